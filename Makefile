@@ -1,0 +1,87 @@
+# cylstab — build, test, benchmark and the default regime map.
+#   make          library build/libcylstab.a and the tool bin/cylstab
+#   make deps     install the Debian packages that are missing (run by the
+#                 other targets too)
+#   make test     build and run the cmocka test suite
+#   make map      the default regime map: results/map.csv, results/mode_map.png
+#   make bench    benchmarks
+#   make asan     the test suite under AddressSanitizer/UBSan
+
+CC      ?= cc
+OPT     ?= -O2
+WARN    := -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wstrict-prototypes \
+           -Wmissing-prototypes
+ifeq ($(CI),true)
+WARN    += -Werror
+endif
+CFLAGS  ?=
+CFLAGS  += -std=c11 -D_POSIX_C_SOURCE=200809L $(OPT) -g $(WARN) -fopenmp \
+           -Iinclude -MMD -MP
+LDLIBS  := -lsundials_kinsol -lsundials_cvode -lsundials_sunlinsoldense \
+           -lsundials_sunmatrixdense -lsundials_nvecserial -llapacke -lopenblas \
+           -linih -lcjson -lgsl -lm
+LDFLAGS += -fopenmp
+
+BUILD   ?= build
+LIB_SRC := $(wildcard src/*.c)
+CLI_SRC := $(wildcard src/cli/*.c)
+TEST_SRC:= $(wildcard tests/test_*.c)
+BENCH_SRC:= $(wildcard tests/bench_*.c)
+LIB_OBJ := $(LIB_SRC:%.c=$(BUILD)/%.o)
+CLI_OBJ := $(CLI_SRC:%.c=$(BUILD)/%.o)
+TESTS   := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
+BENCHES := $(BENCH_SRC:tests/%.c=$(BUILD)/tests/%)
+LIB     := $(BUILD)/libcylstab.a
+BIN     := bin/cylstab
+
+.PHONY: all deps test map bench asan clean format
+all: $(BIN)
+
+deps:
+	@sh mk/deps.sh
+
+# Every build checks (fast) that the packages are there, installing them
+# on a fresh machine.
+$(BUILD)/.deps: mk/deps.sh
+	@sh mk/deps.sh
+	@mkdir -p $(BUILD) && touch $@
+
+$(BUILD)/%.o: %.c | $(BUILD)/.deps
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -c $< -o $@
+
+$(LIB): $(LIB_OBJ)
+	@mkdir -p $(dir $@)
+	$(AR) rcs $@ $^
+
+$(BIN): $(CLI_OBJ) $(LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) $(CLI_OBJ) $(LIB) $(LDLIBS) -o $@
+
+$(BUILD)/tests/%: $(BUILD)/tests/%.o $(LIB)
+	$(CC) $(LDFLAGS) $< $(LIB) $(LDLIBS) -lcmocka -o $@
+
+test: $(BIN) $(TESTS)
+	@sh tests/run.sh $(BUILD)/tests $(TESTS)
+
+bench: $(BIN) $(BENCHES)
+	@sh tests/bench.sh $(BENCHES)
+
+MAP_ARGS ?= --nu 0.5:3.5:0.01 --sweep both
+map: $(BIN)
+	@mkdir -p results
+	$(BIN) map $(MAP_ARGS) --out results/map.csv
+	gnuplot -e "datafile='results/map.csv'; outfile='results/mode_map.png'" plots/mode_map.gp
+	@echo "cylstab: wrote results/map.csv and results/mode_map.png"
+
+asan:
+	$(MAKE) BUILD=build-asan OPT="-O1 -fsanitize=address,undefined -fno-omit-frame-pointer" \
+	  LDFLAGS="-fsanitize=address,undefined" BIN=build-asan/cylstab test
+
+format:
+	clang-format -i $(LIB_SRC) $(CLI_SRC) $(TEST_SRC) $(BENCH_SRC) include/cylstab/*.h src/*.h src/cli/*.h 2>/dev/null || true
+
+clean:
+	rm -rf build build-asan bin
+
+-include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(TESTS:=.d)

@@ -1,0 +1,24 @@
+#!/bin/sh
+# Installs the Debian packages cylstab needs when they are missing; does
+# nothing when they are all there. Not root: prints the apt-get line and
+# fails, so that the user can run it.
+set -u
+PKGS="libsundials-dev liblapacke-dev libopenblas-dev libinih-dev libcmocka-dev libcjson-dev libgsl-dev gnuplot-nox pkg-config"
+missing=""
+for p in $PKGS; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then
+    missing="$missing $p"
+  fi
+done
+[ -z "$missing" ] && exit 0
+line="apt-get install -y$missing"
+if [ "$(id -u)" != 0 ]; then
+  echo "cylstab: missing packages:$missing" >&2
+  echo "cylstab: run as root:  apt-get update && $line" >&2
+  exit 1
+fi
+echo "cylstab: installing:$missing" >&2
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -qq >&2 || exit 1
+# shellcheck disable=SC2086
+apt-get install -y -qq $missing >&2 || exit 1

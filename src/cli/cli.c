@@ -1,0 +1,269 @@
+/* Option handling, errors and atomic output shared by the verbs. */
+#include "cli.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+void cli_init(cli_ctx *ctx, const char *verb, int argc) {
+  memset(ctx, 0, sizeof *ctx);
+  ctx->verb = verb;
+  ctx->sets = calloc((size_t)(argc > 0 ? argc : 1), sizeof *ctx->sets);
+  cylstab_params_default(&ctx->params);
+}
+
+void cli_free(cli_ctx *ctx) {
+  free(ctx->sets);
+  ctx->sets = NULL;
+}
+
+int cli_common_option(cli_ctx *ctx, int opt, const char *arg) {
+  switch (opt) {
+  case CLI_OPT_PARAMS:
+    ctx->params_file = arg;
+    return 1;
+  case CLI_OPT_SET:
+    if (ctx->sets != NULL)
+      ctx->sets[ctx->n_sets++] = arg;
+    return 1;
+  case CLI_OPT_HELP:
+    ctx->want_help = 1;
+    return 1;
+  default:
+    return 0;
+  }
+}
+
+int cli_error(const cli_ctx *ctx, int code, const char *fmt, ...) {
+  va_list ap;
+  fprintf(stderr, "cylstab: %s: ", ctx->verb);
+  va_start(ap, fmt);
+  vfprintf(stderr, fmt, ap);
+  va_end(ap);
+  fputc('\n', stderr);
+  return code;
+}
+
+int cli_lib_error(const cli_ctx *ctx, int status, const cylstab_diag *diag) {
+  int code = status == CYLSTAB_ERR_INPUT ? CLI_USAGE : CLI_FAIL;
+  if (diag != NULL && diag->message[0] != '\0')
+    return cli_error(ctx, code, "%s", diag->message);
+  return cli_error(ctx, code, "%s", cylstab_strerror(status));
+}
+
+int cli_bad_option(const cli_ctx *ctx, char **argv) {
+  (void)argv;
+  return cli_error(ctx, CLI_USAGE, "bad option %s (see `cylstab %s --help`)",
+                   optind > 0 && argv[optind - 1] != NULL ? argv[optind - 1]
+                                                          : "",
+                   ctx->verb);
+}
+
+int cli_load_params(cli_ctx *ctx) {
+  cylstab_diag diag;
+  cylstab_diag_clear(&diag);
+  if (ctx->params_file != NULL &&
+      cylstab_params_load(&ctx->params, ctx->params_file, &diag) != CYLSTAB_OK)
+    return cli_error(ctx, CLI_USAGE, "%s", diag.message);
+  for (size_t i = 0; i < ctx->n_sets; i++)
+    if (cylstab_params_assign(&ctx->params, ctx->sets[i], &diag) != CYLSTAB_OK)
+      return cli_error(ctx, CLI_USAGE, "--set %s", diag.message);
+  if (cylstab_params_validate(&ctx->params, &diag) != CYLSTAB_OK)
+    return cli_error(ctx, CLI_USAGE, "%s", diag.message);
+  return CLI_OK;
+}
+
+static int to_double(const char *s, double *out) {
+  char *end = NULL;
+  if (s == NULL || *s == '\0')
+    return -1;
+  errno = 0;
+  double v = strtod(s, &end);
+  if (*end != '\0' || errno == ERANGE || !isfinite(v))
+    return -1;
+  *out = v;
+  return 0;
+}
+
+int cli_parse_double(const cli_ctx *ctx, const char *name, const char *arg,
+                     double *out) {
+  if (to_double(arg, out) != 0)
+    return cli_error(ctx, CLI_USAGE, "%s: '%s' is not a finite number", name,
+                     arg != NULL ? arg : "");
+  return CLI_OK;
+}
+
+int cli_parse_positive(const cli_ctx *ctx, const char *name, const char *arg,
+                       double *out) {
+  if (cli_parse_double(ctx, name, arg, out) != CLI_OK)
+    return CLI_USAGE;
+  if (!(*out > 0.0))
+    return cli_error(ctx, CLI_USAGE, "%s = %s: must be > 0", name, arg);
+  return CLI_OK;
+}
+
+int cli_parse_range(const cli_ctx *ctx, const char *name, const char *arg,
+                    int positive, double *a, double *b, double *step) {
+  char buf[256];
+  if (arg == NULL || strlen(arg) >= sizeof buf)
+    return cli_error(ctx, CLI_USAGE, "%s: expected A:B or A:B:STEP", name);
+  strcpy(buf, arg);
+  char *parts[4] = {NULL, NULL, NULL, NULL};
+  size_t np = 0;
+  char *save = NULL;
+  for (char *tok = strtok_r(buf, ":", &save); tok != NULL && np < 4;
+       tok = strtok_r(NULL, ":", &save))
+    parts[np++] = tok;
+  if (np < 2 || np > 3 || to_double(parts[0], a) != 0 ||
+      to_double(parts[1], b) != 0 ||
+      (np == 3 && to_double(parts[2], step) != 0))
+    return cli_error(ctx, CLI_USAGE,
+                     "%s '%s': expected A:B or A:B:STEP with finite numbers",
+                     name, arg);
+  if (np == 2)
+    *step = NAN;
+  if (positive && !(*a > 0.0))
+    return cli_error(ctx, CLI_USAGE,
+                     "%s '%s': the range must start above 0 (nu > 0; the "
+                     "model is singular at nu = 0)",
+                     name, arg);
+  if (!(*a < *b))
+    return cli_error(ctx, CLI_USAGE, "%s '%s': empty or reversed range (need A < B)",
+                     name, arg);
+  if (np == 3 && !(*step > 0.0))
+    return cli_error(ctx, CLI_USAGE, "%s '%s': STEP must be > 0", name, arg);
+  return CLI_OK;
+}
+
+int cli_parse_vector(const cli_ctx *ctx, const char *name, const char *arg,
+                     size_t n, double *out) {
+  char buf[1024];
+  if (arg == NULL || strlen(arg) >= sizeof buf)
+    return cli_error(ctx, CLI_USAGE, "%s: expected %zu comma-separated numbers",
+                     name, n);
+  strcpy(buf, arg);
+  size_t k = 0;
+  char *save = NULL;
+  for (char *tok = strtok_r(buf, ",", &save); tok != NULL;
+       tok = strtok_r(NULL, ",", &save)) {
+    if (k >= n || to_double(tok, &out[k]) != 0)
+      return cli_error(ctx, CLI_USAGE,
+                       "%s '%s': expected %zu comma-separated finite numbers",
+                       name, arg, n);
+    k++;
+  }
+  if (k != n)
+    return cli_error(ctx, CLI_USAGE,
+                     "%s '%s': expected %zu comma-separated numbers, got %zu",
+                     name, arg, n, k);
+  return CLI_OK;
+}
+
+int cli_out_open(const cli_ctx *ctx, const char *path, cli_out *out) {
+  memset(out, 0, sizeof *out);
+  if (path == NULL || *path == '\0')
+    return cli_error(ctx, CLI_USAGE, "--out: a file name is required");
+  if (strcmp(path, "-") == 0) {
+    out->f = stdout;
+    out->is_stdout = 1;
+    return CLI_OK;
+  }
+  size_t len = strlen(path) + 16;
+  out->tmp = malloc(len);
+  out->path = strdup(path);
+  if (out->tmp == NULL || out->path == NULL) {
+    cli_out_abort(out);
+    return cli_error(ctx, CLI_FAIL, "out of memory");
+  }
+  snprintf(out->tmp, len, "%s.tmp.XXXXXX", path);
+  int fd = mkstemp(out->tmp);
+  if (fd < 0) {
+    int e = errno;
+    free(out->tmp);
+    out->tmp = NULL;
+    cli_out_abort(out);
+    return cli_error(ctx, CLI_USAGE, "--out %s: cannot create the file: %s",
+                     path, strerror(e));
+  }
+  fchmod(fd, 0644);
+  out->f = fdopen(fd, "w");
+  if (out->f == NULL) {
+    close(fd);
+    cli_out_abort(out);
+    return cli_error(ctx, CLI_FAIL, "--out %s: fdopen failed", path);
+  }
+  return CLI_OK;
+}
+
+int cli_out_commit(const cli_ctx *ctx, cli_out *out) {
+  if (out->is_stdout) {
+    fflush(stdout);
+    return CLI_OK;
+  }
+  int bad = ferror(out->f) != 0;
+  bad |= fclose(out->f) != 0;
+  out->f = NULL;
+  if (bad || rename(out->tmp, out->path) != 0) {
+    int e = errno;
+    char *p = out->path;
+    out->path = NULL;
+    cli_out_abort(out);
+    int rc = cli_error(ctx, CLI_FAIL, "--out %s: writing failed: %s", p,
+                       strerror(e));
+    free(p);
+    return rc;
+  }
+  free(out->tmp);
+  free(out->path);
+  out->tmp = out->path = NULL;
+  return CLI_OK;
+}
+
+void cli_out_abort(cli_out *out) {
+  if (out->f != NULL && !out->is_stdout)
+    fclose(out->f);
+  if (out->tmp != NULL)
+    unlink(out->tmp);
+  free(out->tmp);
+  free(out->path);
+  memset(out, 0, sizeof *out);
+}
+
+int cli_stderr_is_tty(void) { return isatty(STDERR_FILENO); }
+
+int cli_resolve_speed(const cli_ctx *ctx, const char *nu_arg,
+                      const char *velocity_arg, int required,
+                      cylstab_speed *out, int *given) {
+  *given = 0;
+  if (nu_arg != NULL && velocity_arg != NULL)
+    return cli_error(ctx, CLI_USAGE,
+                     "give either --nu or --velocity, not both");
+  if (nu_arg == NULL && velocity_arg == NULL) {
+    if (required)
+      return cli_error(ctx, CLI_USAGE,
+                       "a flow speed is required: --nu X (dimensionless, > 0) "
+                       "or --velocity V (m/s, > 0)");
+    return CLI_OK;
+  }
+  double v;
+  const char *name = nu_arg != NULL ? "--nu" : "--velocity";
+  if (cli_parse_double(ctx, name, nu_arg != NULL ? nu_arg : velocity_arg, &v) !=
+      CLI_OK)
+    return CLI_USAGE;
+  if (!(v > 0.0))
+    return cli_error(ctx, CLI_USAGE,
+                     "%s = %g: must be > 0 (the model is singular at nu = 0)",
+                     name, v);
+  cylstab_diag diag;
+  cylstab_diag_clear(&diag);
+  int st = cylstab_params_speed(&ctx->params, nu_arg != NULL ? v : 0.0,
+                                nu_arg != NULL ? 0.0 : v, out, &diag);
+  if (st != CYLSTAB_OK)
+    return cli_lib_error(ctx, st, &diag);
+  *given = 1;
+  return CLI_OK;
+}

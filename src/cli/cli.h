@@ -1,0 +1,106 @@
+/* Shared pieces of the command-line tool: option handling common to every
+ * verb, error reporting with exit codes, and output files that are written
+ * to a temporary name and renamed only when complete. */
+#ifndef CYLSTAB_CLI_H
+#define CYLSTAB_CLI_H
+
+#include "cylstab/errors.h"
+#include "cylstab/params.h"
+
+#include <getopt.h>
+#include <stdio.h>
+
+/* Exit codes. */
+enum { CLI_OK = 0, CLI_FAIL = 1, CLI_USAGE = 2 };
+
+/* Options every verb takes; their long-option ids. */
+enum {
+  CLI_OPT_PARAMS = 1000,
+  CLI_OPT_SET,
+  CLI_OPT_HELP,
+  CLI_OPT_NU,
+  CLI_OPT_VELOCITY,
+  CLI_OPT_JSON,
+  CLI_OPT_OUT,
+  CLI_OPT_FIRST_VERB = 1100 /* verbs number their own options from here */
+};
+
+#define CLI_COMMON_OPTIONS                                                     \
+  {"params", required_argument, NULL, CLI_OPT_PARAMS},                         \
+      {"set", required_argument, NULL, CLI_OPT_SET},                           \
+      {"help", no_argument, NULL, CLI_OPT_HELP}
+
+#define CLI_COMMON_HELP                                                        \
+  "  --params FILE     parameter file (INI; see analyses/default.ini)\n"       \
+  "  --set KEY=VALUE   override one parameter (repeatable), e.g. delta=120\n"  \
+  "  --help            this text\n"
+
+typedef struct cli_ctx {
+  const char *verb;
+  const char *params_file;
+  const char **sets;
+  size_t n_sets;
+  cylstab_params params;
+  int want_help;
+} cli_ctx;
+
+void cli_init(cli_ctx *ctx, const char *verb, int argc);
+void cli_free(cli_ctx *ctx);
+
+/* Handle a common option; returns 1 if it was one, 0 if not. */
+int cli_common_option(cli_ctx *ctx, int opt, const char *arg);
+
+/* Load the file and apply the --set overrides (file first). Prints the
+ * error and returns CLI_USAGE on bad input, CLI_OK otherwise. */
+int cli_load_params(cli_ctx *ctx);
+
+/* "cylstab: <verb>: <message>" on stderr; returns code. */
+int cli_error(const cli_ctx *ctx, int code, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+/* Report a library failure: exit code 2 for CYLSTAB_ERR_INPUT, 1 otherwise. */
+int cli_lib_error(const cli_ctx *ctx, int status, const cylstab_diag *diag);
+
+/* getopt_long's complaint about an unknown option or a missing argument. */
+int cli_bad_option(const cli_ctx *ctx, char **argv);
+
+/* Numbers from arguments: whole string, finite. Print and return CLI_USAGE
+ * on failure. */
+int cli_parse_double(const cli_ctx *ctx, const char *name, const char *arg,
+                     double *out);
+int cli_parse_positive(const cli_ctx *ctx, const char *name, const char *arg,
+                       double *out);
+/* "A:B" or "A:B:STEP" with A < B, both > 0 when positive != 0; step > 0.
+ * *step is NAN when absent. */
+int cli_parse_range(const cli_ctx *ctx, const char *name, const char *arg,
+                    int positive, double *a, double *b, double *step);
+/* Comma-separated list of exactly n numbers. */
+int cli_parse_vector(const cli_ctx *ctx, const char *name, const char *arg,
+                     size_t n, double *out);
+
+/* An output file written under a temporary name in the same folder and
+ * renamed over the final name by cli_out_commit; cli_out_abort removes it.
+ * "-" means standard output. */
+typedef struct cli_out {
+  FILE *f;
+  char *tmp;
+  char *path;
+  int is_stdout;
+} cli_out;
+
+int cli_out_open(const cli_ctx *ctx, const char *path, cli_out *out);
+int cli_out_commit(const cli_ctx *ctx, cli_out *out);
+void cli_out_abort(cli_out *out);
+
+/* Standard error is a terminal (for progress bars). */
+int cli_stderr_is_tty(void);
+
+/* --nu X | --velocity V: exactly one (required != 0) or at most one.
+ * *given is set to 1 when a speed was given. */
+int cli_resolve_speed(const cli_ctx *ctx, const char *nu_arg,
+                      const char *velocity_arg, int required,
+                      cylstab_speed *out, int *given);
+#endif

@@ -1,0 +1,44 @@
+/* cylstab — bifurcation and stability analysis of a suspended cylinder with
+ * a stabilizer in an air stream. Dispatches to the verbs. */
+#include "cli.h"
+#include "verbs.h"
+
+#include <string.h>
+
+static const cli_verb verbs[] = {
+    {"params", cli_cmd_params,
+     "print every parameter, the derived similarity numbers and a speed"},
+    {"simulate", cli_cmd_simulate,
+     "integrate system (10) in time and write the trajectory as CSV"},
+};
+
+#define N_VERBS (sizeof verbs / sizeof verbs[0])
+
+static void usage(FILE *f) {
+  fprintf(f, "usage: cylstab VERB [options]   (cylstab VERB --help)\n\n"
+             "Bifurcation and stability analysis of a cylinder with a "
+             "stabilizer hung\non a cable in an air stream (a sling load in a "
+             "wind tunnel).\n\nverbs:\n");
+  for (size_t i = 0; i < N_VERBS; i++)
+    fprintf(f, "  %-11s %s\n", verbs[i].name, verbs[i].summary);
+}
+
+int main(int argc, char **argv) {
+  if (argc < 2) {
+    usage(stderr);
+    return CLI_USAGE;
+  }
+  if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
+      strcmp(argv[1], "help") == 0) {
+    usage(stdout);
+    return CLI_OK;
+  }
+  for (size_t i = 0; i < N_VERBS; i++)
+    if (strcmp(argv[1], verbs[i].name) == 0)
+      return verbs[i].run(argc - 1, argv + 1);
+  fprintf(stderr, "cylstab: unknown verb '%s' (accepted: ", argv[1]);
+  for (size_t i = 0; i < N_VERBS; i++)
+    fprintf(stderr, "%s%s", i ? ", " : "", verbs[i].name);
+  fprintf(stderr, ")\n");
+  return CLI_USAGE;
+}

@@ -1,0 +1,14 @@
+/* The verbs of the command-line tool: each is one call into the library. */
+#ifndef CYLSTAB_CLI_VERBS_H
+#define CYLSTAB_CLI_VERBS_H
+
+typedef struct cli_verb {
+  const char *name;
+  int (*run)(int argc, char **argv);
+  const char *summary;
+} cli_verb;
+
+int cli_cmd_params(int argc, char **argv);
+int cli_cmd_simulate(int argc, char **argv);
+
+#endif
