@@ -356,6 +356,14 @@ int cylstab_params_validate(const cylstab_params *p, cylstab_diag *diag) {
   return CYLSTAB_OK;
 }
 
+void cylstab_format_double(double v, char *buf, size_t len) {
+  for (int prec = 15; prec <= 17; prec++) {
+    snprintf(buf, len, "%.*g", prec, v);
+    if (strtod(buf, NULL) == v)
+      return;
+  }
+}
+
 void cylstab_params_format(const cylstab_params *p, size_t i, char *buf,
                            size_t len) {
   const cylstab_param_info *info = cylstab_params_info(i);
@@ -371,7 +379,7 @@ void cylstab_params_format(const cylstab_params *p, size_t i, char *buf,
     if (isnan(v))
       snprintf(buf, len, "%s", "");
     else
-      snprintf(buf, len, "%.17g", v);
+      cylstab_format_double(v, buf, len);
     break;
   }
   case CYLSTAB_PARAM_LONG:

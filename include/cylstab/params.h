@@ -89,7 +89,12 @@ int cylstab_params_load(cylstab_params *p, const char *path,
 /* Checks that span keys (e.g. valid_angle <= valid_angle_max). */
 int cylstab_params_validate(const cylstab_params *p, cylstab_diag *diag);
 
-/* Value of key i as text (%.17g for numbers). */
+/* Shortest decimal text of v that reads back to exactly v (%.15g, %.16g or
+ * %.17g), so that 1.06 prints as 1.06 and every value round-trips. */
+void cylstab_format_double(double v, char *buf, size_t len);
+
+/* Value of key i as text (cylstab_format_double for numbers; empty for an
+ * optional number that is not given). */
 void cylstab_params_format(const cylstab_params *p, size_t i, char *buf,
                            size_t len);
 

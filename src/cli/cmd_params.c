@@ -21,10 +21,9 @@ static const char *help =
     "  --velocity V      flow speed in m/s, > 0\n" CLI_COMMON_HELP;
 
 static void print_value(const char *key, double v, const char *note) {
-  if (isnan(v))
-    printf("%s = nan", key);
-  else
-    printf("%s = %.17g", key, v);
+  char buf[40];
+  cylstab_format_double(v, buf, sizeof buf);
+  printf("%s = %s", key, buf);
   if (note != NULL)
     printf("\n# ^ %s", note);
   putchar('\n');
