@@ -35,6 +35,7 @@ LIB     := $(BUILD)/libcylstab.a
 BIN     := bin/cylstab
 
 .PHONY: all deps test map bench asan clean format
+.SECONDARY:
 all: $(BIN)
 
 deps:

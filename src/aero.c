@@ -61,9 +61,8 @@ int cylstab_aero_init(cylstab_aero_kind kind, double cxa0, double cza_b,
   out->kind = kind;
   switch (kind) {
   case CYLSTAB_AERO_LINEAR: {
-    const double lin[3][5] = {{cxa0, 0, 0, 0, 0},
-                              {0, cza_b, 0, 0, 0},
-                              {0, my_b, 0, 0, 0}};
+    const double lin[3][5] = {
+        {cxa0, 0, 0, 0, 0}, {0, cza_b, 0, 0, 0}, {0, my_b, 0, 0, 0}};
     for (int c = 0; c < 3; c++)
       for (int s = 0; s < 3; s++)
         set_poly(&out->seg[c][s], 0.0, lin[c]);
@@ -119,8 +118,7 @@ void cylstab_aero_eval(const cylstab_aero *aero, double beta, int order,
   }
 }
 
-void cylstab_aero_coeffs(const cylstab_aero *aero, double beta,
-                         double out[3]) {
+void cylstab_aero_coeffs(const cylstab_aero *aero, double beta, double out[3]) {
   double ab = fabs(beta);
   double sg = beta < 0.0 ? -1.0 : 1.0;
   int seg = segment_of(ab);

@@ -19,8 +19,8 @@ struct cylstab_integrator {
   N_Vector y;
   SUNMatrix A;
   SUNLinearSolver LS;
-  double t;      /* time of the last returned state */
-  double tn;     /* CVODE's internal time (end of the last step) */
+  double t;  /* time of the last returned state */
+  double tn; /* CVODE's internal time (end of the last step) */
   long restarts;
   long acc[3]; /* steps, rhs and Jacobian evaluations before restarts */
   char last_error[256]; /* from CVODE's error handler */
@@ -73,8 +73,9 @@ static int check_cv(struct cylstab_integrator *it, int flag, const char *fn,
             flag == CV_REPTD_RHSFUNC_ERR || flag == CV_UNREC_RHSFUNC_ERR)
                ? CYLSTAB_ERR_RHS
                : CYLSTAB_ERR_SOLVER;
-  return cylstab_diag_set(diag, st, fn, flag, "%s failed at t = %.10g (flag %d%s%s)",
-                          fn, it != NULL ? it->tn : 0.0, flag,
+  return cylstab_diag_set(diag, st, fn, flag,
+                          "%s failed at t = %.10g (flag %d%s%s)", fn,
+                          it != NULL ? it->tn : 0.0, flag,
                           it != NULL && it->last_error[0] ? "): " : ")",
                           it != NULL ? it->last_error : "");
 }
@@ -130,8 +131,8 @@ int cylstab_integrator_create(const cylstab_ode *ode,
   int flag = SUNContext_Create(NULL, &it->ctx);
   if (flag != 0) {
     free(it);
-    return cylstab_diag_set(diag, CYLSTAB_ERR_SOLVER, "SUNContext_Create",
-                            flag, "SUNContext_Create failed (flag %d)", flag);
+    return cylstab_diag_set(diag, CYLSTAB_ERR_SOLVER, "SUNContext_Create", flag,
+                            "SUNContext_Create failed (flag %d)", flag);
   }
   int st = CYLSTAB_OK;
   it->y = N_VNew_Serial(n, it->ctx);
@@ -152,8 +153,7 @@ int cylstab_integrator_create(const cylstab_ode *ode,
   if (st == CYLSTAB_OK)
     st = check_cv(it, flag, "CVodeSetErrHandlerFn", diag);
   if (st == CYLSTAB_OK)
-    st = check_cv(it, CVodeInit(it->mem, cv_rhs, t0, it->y), "CVodeInit",
-                  diag);
+    st = check_cv(it, CVodeInit(it->mem, cv_rhs, t0, it->y), "CVodeInit", diag);
   if (st == CYLSTAB_OK)
     st = check_cv(it, CVodeSetUserData(it->mem, it), "CVodeSetUserData", diag);
   if (st == CYLSTAB_OK)
@@ -238,8 +238,8 @@ static int one_step(struct cylstab_integrator *it, double t_toward,
      * step starts on the new polynomial piece with fresh history. */
     it->restarts++;
     add_counts(it);
-    int st = check_cv(it, CVodeReInit(it->mem, tret, it->y), "CVodeReInit",
-                      diag);
+    int st =
+        check_cv(it, CVodeReInit(it->mem, tret, it->y), "CVodeReInit", diag);
     if (st != CYLSTAB_OK)
       return st;
   }
@@ -307,8 +307,8 @@ int cylstab_integrator_step(cylstab_integrator *it, double t_limit, double *t,
 
 double cylstab_integrator_time(const cylstab_integrator *it) { return it->t; }
 
-int cylstab_integrator_interpolate(cylstab_integrator *it, double t,
-                                   double *y, cylstab_diag *diag) {
+int cylstab_integrator_interpolate(cylstab_integrator *it, double t, double *y,
+                                   cylstab_diag *diag) {
   if (t == it->tn) {
     memcpy(y, N_VGetArrayPointer(it->y), it->ode.n * sizeof *y);
     return CYLSTAB_OK;

@@ -7,8 +7,7 @@
 const char *const cylstab_model_state_names[CYLSTAB_NSTATE] = {
     "theta", "dtheta", "gamma", "dgamma", "beta", "dbeta"};
 
-static const unsigned char angles_bounded[CYLSTAB_NSTATE] = {1, 0, 1,
-                                                             0, 1, 0};
+static const unsigned char angles_bounded[CYLSTAB_NSTATE] = {1, 0, 1, 0, 1, 0};
 
 int cylstab_model_init(const cylstab_params *p, cylstab_model *out,
                        cylstab_diag *diag) {

@@ -12,14 +12,20 @@
 #define PI 3.14159265358979323846
 
 #define D_(key, sec, lo, hi, lo_open, hi_open, doc)                            \
-  {#key, sec, CYLSTAB_PARAM_DOUBLE, offsetof(cylstab_params, key), lo, hi,     \
-   lo_open, hi_open, 0, doc}
+  {                                                                            \
+#key, sec, CYLSTAB_PARAM_DOUBLE, offsetof(cylstab_params, key), lo, hi,    \
+        lo_open, hi_open, 0, doc                                               \
+  }
 #define OPT_(key, sec, lo, hi, lo_open, doc)                                   \
-  {#key, sec, CYLSTAB_PARAM_DOUBLE, offsetof(cylstab_params, key), lo, hi,     \
-   lo_open, 1, 1, doc}
+  {                                                                            \
+#key, sec, CYLSTAB_PARAM_DOUBLE, offsetof(cylstab_params, key), lo, hi,    \
+        lo_open, 1, 1, doc                                                     \
+  }
 #define L_(key, sec, lo, hi, doc)                                              \
-  {#key, sec, CYLSTAB_PARAM_LONG, offsetof(cylstab_params, key), lo, hi, 0, 0, \
-   0, doc}
+  {                                                                            \
+#key, sec, CYLSTAB_PARAM_LONG, offsetof(cylstab_params, key), lo, hi, 0,   \
+        0, 0, doc                                                              \
+  }
 
 static const cylstab_param_info table[] = {
     D_(l, "body", 0, INF, 1, 1,
@@ -82,11 +88,10 @@ static const cylstab_param_info table[] = {
     D_(diverge_bound, "solver", 0, INF, 1, 1,
        "an angle past this bound counts as diverged, rad (MODEL.md: 10)"),
     L_(max_steps, "solver", 1, 1e9, "CVODE step limit per output interval"),
-    {"method", "solver", CYLSTAB_PARAM_METHOD,
-     offsetof(cylstab_params, method), 0, 0, 0, 0, 0,
+    {"method", "solver", CYLSTAB_PARAM_METHOD, offsetof(cylstab_params, method),
+     0, 0, 0, 0, 0,
      "CVODE linear multistep method: adams (non-stiff, default) or bdf"},
-    D_(cont_ds, "continuation", 0, INF, 1, 1,
-       "initial pseudo-arclength step"),
+    D_(cont_ds, "continuation", 0, INF, 1, 1, "initial pseudo-arclength step"),
     D_(cont_ds_min, "continuation", 0, INF, 1, 1,
        "smallest step before continuation gives up"),
     D_(cont_ds_max, "continuation", 0, INF, 1, 1, "largest step"),
@@ -292,7 +297,7 @@ struct load_ctx {
 };
 
 static int load_handler(void *user, const char *section, const char *name,
-                       const char *value) {
+                        const char *value) {
   struct load_ctx *ctx = user;
   if (ctx->status != CYLSTAB_OK)
     return 1; /* first error only; ini_parse reports its line */
@@ -411,9 +416,9 @@ int cylstab_params_derive(const cylstab_params *p, cylstab_derived *out,
   out->R1_given = !isnan(p->R1);
   out->L_over_l_given = !isnan(p->L_over_l);
   out->R = out->R_given ? p->R : p->rho * out->s * p->l / (2.0 * p->mass);
-  out->R1 = out->R1_given ? p->R1
-                          : p->rho * out->s * p->L * p->l * p->l /
-                                (2.0 * p->Jy);
+  out->R1 = out->R1_given
+                ? p->R1
+                : p->rho * out->s * p->L * p->l * p->l / (2.0 * p->Jy);
   out->L_over_l = out->L_over_l_given ? p->L_over_l : p->L / p->l;
   out->k = out->L_over_l / 2.0;
   out->w0 = sqrt(p->g / p->l);
@@ -422,8 +427,8 @@ int cylstab_params_derive(const cylstab_params *p, cylstab_derived *out,
   out->rho_sl_m = p->rho * out->s * p->l / p->mass;
   double damp = p->mu * out->L_over_l;
   double net = damp - p->mys * out->k;
-  out->delta_eff = (net != 0.0 && damp / net > 0.0) ? p->delta * damp / net
-                                                    : NAN;
+  out->delta_eff =
+      (net != 0.0 && damp / net > 0.0) ? p->delta * damp / net : NAN;
   out->eps_vdp = p->my_b != 0.0 ? damp * sqrt(out->R1 / fabs(p->my_b)) : NAN;
   return CYLSTAB_OK;
 }

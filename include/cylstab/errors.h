@@ -19,7 +19,7 @@
   X(CYLSTAB_ERR_NOMEM, -2, "out of memory")                                    \
   X(CYLSTAB_ERR_SOLVER, -3, "solver failure")                                  \
   X(CYLSTAB_ERR_NOCONV, -4, "solver did not converge")                         \
-  X(CYLSTAB_ERR_RHS, -5, "right-hand side failed (non-finite value)")         \
+  X(CYLSTAB_ERR_RHS, -5, "right-hand side failed (non-finite value)")          \
   X(CYLSTAB_ERR_IO, -6, "input/output error")                                  \
   X(CYLSTAB_ERR_LAPACK, -7, "LAPACK failure")
 

@@ -18,10 +18,10 @@
 
 typedef struct cylstab_integrate_opts {
   double rtol, atol;
-  long max_steps;          /* per call of _advance */
+  long max_steps; /* per call of _advance */
   cylstab_ode_method method;
-  double bound;            /* divergence bound; <= 0 disables the check */
-  double h_max;            /* largest step, 0 = no limit */
+  double bound; /* divergence bound; <= 0 disables the check */
+  double h_max; /* largest step, 0 = no limit */
 } cylstab_integrate_opts;
 
 /* Options from the [solver] section. */
@@ -29,10 +29,10 @@ void cylstab_integrate_opts_from_params(const cylstab_params *p,
                                         cylstab_integrate_opts *out);
 
 typedef struct cylstab_integrate_stats {
-  long steps;       /* internal steps since the last reset */
+  long steps; /* internal steps since the last reset */
   long rhs_evals;
   long jac_evals;
-  long restarts;    /* switching-function crossings (restarts) */
+  long restarts; /* switching-function crossings (restarts) */
 } cylstab_integrate_stats;
 
 typedef struct cylstab_integrator cylstab_integrator;
@@ -68,8 +68,8 @@ int cylstab_integrator_step(cylstab_integrator *it, double t_limit, double *t,
 double cylstab_integrator_time(const cylstab_integrator *it);
 
 /* Dense output: state at t within the last internal step. */
-int cylstab_integrator_interpolate(cylstab_integrator *it, double t,
-                                   double *y, cylstab_diag *diag);
+int cylstab_integrator_interpolate(cylstab_integrator *it, double t, double *y,
+                                   cylstab_diag *diag);
 
 void cylstab_integrator_stats(const cylstab_integrator *it,
                               cylstab_integrate_stats *out);

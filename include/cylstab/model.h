@@ -46,8 +46,7 @@ int cylstab_model_switches(double t, const double *y, double nu, double *g,
                            void *user);
 
 /* The model as an ODE at speed nu (ode keeps a pointer to model). */
-void cylstab_model_ode(const cylstab_model *model, double nu,
-                       cylstab_ode *ode);
+void cylstab_model_ode(const cylstab_model *model, double nu, cylstab_ode *ode);
 
 /* Pitch of the trivial equilibrium gamma = beta = 0: -R nu^2 cxa(0). */
 double cylstab_model_trivial_theta(const cylstab_model *model, double nu);

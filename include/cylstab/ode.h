@@ -20,22 +20,22 @@ typedef int (*cylstab_rhs_fn)(double t, const double *y, double p, double *f,
 
 /* jac[i + j*n] = d f_i / d y_j (column major, like SUNDenseMatrix and
  * LAPACK). */
-typedef int (*cylstab_jac_fn)(double t, const double *y, double p,
-                              double *jac, void *user);
+typedef int (*cylstab_jac_fn)(double t, const double *y, double p, double *jac,
+                              void *user);
 
 /* g[0..n_switch-1]: functions whose zeros are places where the right-hand
  * side is not smooth (a jump of a tabulated coefficient). Integrators locate
  * those crossings and restart there instead of stepping across them. */
-typedef int (*cylstab_switch_fn)(double t, const double *y, double p,
-                                 double *g, void *user);
+typedef int (*cylstab_switch_fn)(double t, const double *y, double p, double *g,
+                                 void *user);
 
 typedef struct cylstab_ode {
-  size_t n;                  /* dimension */
-  cylstab_rhs_fn rhs;        /* required */
-  cylstab_jac_fn jac;        /* may be NULL: solvers then use differences */
-  double p;                  /* value of the parameter being varied */
-  void *user;                /* passed to every callback */
-  size_t n_switch;           /* number of switching functions (0 = none) */
+  size_t n;                   /* dimension */
+  cylstab_rhs_fn rhs;         /* required */
+  cylstab_jac_fn jac;         /* may be NULL: solvers then use differences */
+  double p;                   /* value of the parameter being varied */
+  void *user;                 /* passed to every callback */
+  size_t n_switch;            /* number of switching functions (0 = none) */
   cylstab_switch_fn switches; /* NULL when n_switch == 0 */
   /* Components checked against a divergence bound (1 = checked); NULL
    * means every component. For the cylinder: the three angles. */

@@ -55,11 +55,11 @@ typedef struct cylstab_param_info {
   const char *key;
   const char *section;
   cylstab_param_type type;
-  size_t offset;       /* into cylstab_params */
-  double lo, hi;       /* accepted range for numbers */
+  size_t offset;        /* into cylstab_params */
+  double lo, hi;        /* accepted range for numbers */
   int lo_open, hi_open; /* 1 = bound excluded */
-  int optional;        /* 1 = NaN allowed, meaning "derive" */
-  const char *doc;     /* one line: meaning, unit, where the default is from */
+  int optional;         /* 1 = NaN allowed, meaning "derive" */
+  const char *doc;      /* one line: meaning, unit, where the default is from */
 } cylstab_param_info;
 
 /* Fill p with the MODEL.md defaults. */
@@ -100,16 +100,16 @@ void cylstab_params_format(const cylstab_params *p, size_t i, char *buf,
 
 /* The similarity numbers and other derived groups. */
 typedef struct cylstab_derived {
-  double s;          /* cross-section pi D^2/4, m^2 */
+  double s; /* cross-section pi D^2/4, m^2 */
   double R, R1, L_over_l;
   int R_given, R1_given, L_over_l_given;
-  double k;          /* L/(2l) = L_over_l/2 */
-  double w0;         /* sqrt(g/l), 1/s */
-  double v_scale;    /* sqrt(g l), m/s: v = nu * v_scale */
-  double Jy_ml2;     /* Jy/(m l^2) */
-  double rho_sl_m;   /* rho s l / m */
-  double delta_eff;  /* delta mu L/l / (mu L/l - mys k); NaN if undefined */
-  double eps_vdp;    /* mu (L/l) sqrt(R1/|my_b|) (linear-table van der Pol) */
+  double k;         /* L/(2l) = L_over_l/2 */
+  double w0;        /* sqrt(g/l), 1/s */
+  double v_scale;   /* sqrt(g l), m/s: v = nu * v_scale */
+  double Jy_ml2;    /* Jy/(m l^2) */
+  double rho_sl_m;  /* rho s l / m */
+  double delta_eff; /* delta mu L/l / (mu L/l - mys k); NaN if undefined */
+  double eps_vdp;   /* mu (L/l) sqrt(R1/|my_b|) (linear-table van der Pol) */
 } cylstab_derived;
 
 int cylstab_params_derive(const cylstab_params *p, cylstab_derived *out,

@@ -132,8 +132,9 @@ int cli_parse_range(const cli_ctx *ctx, const char *name, const char *arg,
                      "model is singular at nu = 0)",
                      name, arg);
   if (!(*a < *b))
-    return cli_error(ctx, CLI_USAGE, "%s '%s': empty or reversed range (need A < B)",
-                     name, arg);
+    return cli_error(ctx, CLI_USAGE,
+                     "%s '%s': empty or reversed range (need A < B)", name,
+                     arg);
   if (np == 3 && !(*step > 0.0))
     return cli_error(ctx, CLI_USAGE, "%s '%s': STEP must be > 0", name, arg);
   return CLI_OK;

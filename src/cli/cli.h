@@ -27,8 +27,9 @@ enum {
 
 #define CLI_COMMON_OPTIONS                                                     \
   {"params", required_argument, NULL, CLI_OPT_PARAMS},                         \
-      {"set", required_argument, NULL, CLI_OPT_SET},                           \
-      {"help", no_argument, NULL, CLI_OPT_HELP}
+      {"set", required_argument, NULL, CLI_OPT_SET}, {                         \
+    "help", no_argument, NULL, CLI_OPT_HELP                                    \
+  }
 
 #define CLI_COMMON_HELP                                                        \
   "  --params FILE     parameter file (INI; see analyses/default.ini)\n"       \

@@ -64,8 +64,8 @@ int cli_cmd_params(int argc, char **argv) {
     goto done;
   cylstab_speed speed;
   int have_speed = 0;
-  if ((rc = cli_resolve_speed(&ctx, nu_arg, vel_arg, 0, &speed,
-                              &have_speed)) != CLI_OK)
+  if ((rc = cli_resolve_speed(&ctx, nu_arg, vel_arg, 0, &speed, &have_speed)) !=
+      CLI_OK)
     goto done;
   cylstab_derived d;
   cylstab_diag diag;

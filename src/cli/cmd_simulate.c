@@ -90,8 +90,8 @@ int cli_cmd_simulate(int argc, char **argv) {
     goto done;
   cylstab_speed speed;
   int have_speed;
-  if ((rc = cli_resolve_speed(&ctx, nu_arg, vel_arg, 1, &speed,
-                              &have_speed)) != CLI_OK)
+  if ((rc = cli_resolve_speed(&ctx, nu_arg, vel_arg, 1, &speed, &have_speed)) !=
+      CLI_OK)
     goto done;
   double t_end, dt = 0.1;
   if (tend_arg == NULL) {
