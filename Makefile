@@ -41,13 +41,19 @@ all: $(BIN)
 deps:
 	@sh mk/deps.sh
 
-# Every build checks (fast) that the packages are there, installing them
-# on a fresh machine.
-$(BUILD)/.deps: mk/deps.sh
-	@sh mk/deps.sh
-	@mkdir -p $(BUILD) && touch $@
+# The headers (and tools) the build needs; when one is missing, every build
+# target runs `make deps` first, so that on a fresh machine `make test` and
+# `make map` need nothing typed before them.
+NEEDED := /usr/include/cvode/cvode.h /usr/include/kinsol/kinsol.h \
+          /usr/include/lapacke.h /usr/include/ini.h /usr/include/cmocka.h \
+          /usr/include/cjson/cJSON.h /usr/include/gsl/gsl_odeiv2.h \
+          /usr/bin/gnuplot /usr/bin/pkg-config
+MISSING := $(filter-out $(wildcard $(NEEDED)),$(NEEDED))
+ifneq ($(MISSING),)
+DEPS_FIRST := deps
+endif
 
-$(BUILD)/%.o: %.c | $(BUILD)/.deps
+$(BUILD)/%.o: %.c | $(DEPS_FIRST)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -c $< -o $@
 
@@ -69,7 +75,7 @@ bench: $(BIN) $(BENCHES)
 	@sh tests/bench.sh $(BENCHES)
 
 MAP_ARGS ?= --nu 0.5:3.5:0.01 --sweep both
-map: $(BIN)
+map: $(DEPS_FIRST) $(BIN)
 	@mkdir -p results
 	$(BIN) map $(MAP_ARGS) --out results/map.csv
 	gnuplot -e "datafile='results/map.csv'; outfile='results/mode_map.png'" plots/mode_map.gp
