@@ -20,8 +20,15 @@ struct cylstab_integrator {
   SUNMatrix A;
   SUNLinearSolver LS;
   double t;  /* time of the last returned state */
-  double tn; /* CVODE's internal time (end of the last step) */
+  double tn; /* end of the last step, or the switch crossing it hit */
   long restarts;
+  /* A switch crossing was returned at tn: CVODE is restarted there at the
+   * next step, not at once, so that the dense output of the step that
+   * contained the crossing stays usable up to tn. */
+  int restart_pending;
+  /* The right-hand side failed (non-zero status or non-finite value). */
+  int rhs_failed;
+  double rhs_fail_t;
   long acc[3]; /* steps, rhs and Jacobian evaluations before restarts */
   char last_error[256]; /* from CVODE's error handler */
 };
@@ -35,12 +42,23 @@ static void error_handler(int error_code, const char *module,
   snprintf(it->last_error, sizeof it->last_error, "%s: %s", function, msg);
 }
 
+/* A failing right-hand side (non-zero status, or a non-finite value, which
+ * the ODE interface counts as failure) is unrecoverable: CVODE stops at once
+ * with CV_UNREC_RHSFUNC_ERR instead of shrinking the step towards the place
+ * of the failure until the step limit hides the cause. */
 static int cv_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *data) {
   struct cylstab_integrator *it = data;
-  return it->ode.rhs(t, N_VGetArrayPointer(y), it->ode.p,
-                     N_VGetArrayPointer(ydot), it->ode.user) == 0
-             ? 0
-             : 1;
+  double *f = N_VGetArrayPointer(ydot);
+  int bad =
+      it->ode.rhs(t, N_VGetArrayPointer(y), it->ode.p, f, it->ode.user) != 0;
+  for (size_t i = 0; i < it->ode.n && !bad; i++)
+    bad = !isfinite(f[i]);
+  if (bad) {
+    it->rhs_failed = 1;
+    it->rhs_fail_t = t;
+    return -1;
+  }
+  return 0;
 }
 
 static int cv_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J,
@@ -73,10 +91,16 @@ static int check_cv(struct cylstab_integrator *it, int flag, const char *fn,
             flag == CV_REPTD_RHSFUNC_ERR || flag == CV_UNREC_RHSFUNC_ERR)
                ? CYLSTAB_ERR_RHS
                : CYLSTAB_ERR_SOLVER;
+  if (st == CYLSTAB_ERR_RHS && it != NULL && it->rhs_failed)
+    return cylstab_diag_set(diag, st, fn, flag,
+                            "the right-hand side failed (error status or "
+                            "non-finite value) at t = %.10g, p = %.10g "
+                            "(%s flag %d)",
+                            it->rhs_fail_t, it->ode.p, fn, flag);
   return cylstab_diag_set(diag, st, fn, flag,
-                          "%s failed at t = %.10g (flag %d%s%s)", fn,
+                          "%s failed at t = %.10g (flag %d)%s%s", fn,
                           it != NULL ? it->tn : 0.0, flag,
-                          it != NULL && it->last_error[0] ? "): " : ")",
+                          it != NULL && it->last_error[0] ? ": " : "",
                           it != NULL ? it->last_error : "");
 }
 
@@ -196,6 +220,8 @@ int cylstab_integrator_reset(cylstab_integrator *it, double t0,
   memcpy(N_VGetArrayPointer(it->y), y0, it->ode.n * sizeof(double));
   it->t = it->tn = t0;
   it->restarts = 0;
+  it->restart_pending = 0;
+  it->rhs_failed = 0;
   memset(it->acc, 0, sizeof it->acc);
   it->last_error[0] = '\0';
   return check_cv(it, CVodeReInit(it->mem, t0, it->y), "CVodeReInit", diag);
@@ -224,24 +250,31 @@ static void add_counts(struct cylstab_integrator *it) {
     it->acc[2] += v;
 }
 
-/* One CVODE step; restarts at a switching-function crossing. Leaves the
- * state at the end of the step in it->y and its time in it->tn. */
+/* One CVODE step. At a switching-function crossing the step ends there
+ * (it->y is the state at the crossing) and the restart (CVodeReInit, so
+ * that the next step starts on the new polynomial piece with fresh
+ * history) is done at the beginning of the next step: until then the dense
+ * output of the step that contained the crossing serves output times up to
+ * it (CVodeReInit discards it). Leaves the state in it->y and its time in
+ * it->tn. */
 static int one_step(struct cylstab_integrator *it, double t_toward,
                     cylstab_diag *diag) {
+  if (it->restart_pending) {
+    add_counts(it);
+    it->restart_pending = 0;
+    int st =
+        check_cv(it, CVodeReInit(it->mem, it->tn, it->y), "CVodeReInit", diag);
+    if (st != CYLSTAB_OK)
+      return st;
+  }
   sunrealtype tret = it->tn;
   int flag = CVode(it->mem, t_toward, it->y, &tret, CV_ONE_STEP);
   if (flag < 0)
     return check_cv(it, flag, "CVode", diag);
   it->tn = tret;
   if (flag == CV_ROOT_RETURN) {
-    /* it->y is the state at the crossing: restart there, so that the next
-     * step starts on the new polynomial piece with fresh history. */
     it->restarts++;
-    add_counts(it);
-    int st =
-        check_cv(it, CVodeReInit(it->mem, tret, it->y), "CVodeReInit", diag);
-    if (st != CYLSTAB_OK)
-      return st;
+    it->restart_pending = 1;
   }
   return CYLSTAB_OK;
 }
@@ -309,6 +342,12 @@ double cylstab_integrator_time(const cylstab_integrator *it) { return it->t; }
 
 int cylstab_integrator_interpolate(cylstab_integrator *it, double t, double *y,
                                    cylstab_diag *diag) {
+  /* past a crossing the interpolant would still follow the old piece */
+  if (t > it->tn)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "integrator", 0,
+                            "interpolation at t = %.17g past the last state "
+                            "at t = %.17g",
+                            t, it->tn);
   if (t == it->tn) {
     memcpy(y, N_VGetArrayPointer(it->y), it->ode.n * sizeof *y);
     return CYLSTAB_OK;

@@ -67,7 +67,9 @@ int cylstab_integrator_step(cylstab_integrator *it, double t_limit, double *t,
 /* Time of the last returned state. */
 double cylstab_integrator_time(const cylstab_integrator *it);
 
-/* Dense output: state at t within the last internal step. */
+/* Dense output: state at t within the last internal step, t not past the
+ * last returned state (a step that hit a switch crossing ends there; its
+ * interpolant stays usable until the next step restarts CVODE). */
 int cylstab_integrator_interpolate(cylstab_integrator *it, double t, double *y,
                                    cylstab_diag *diag);
 
