@@ -1,0 +1,676 @@
+/* The CVODE wrapper: textbook systems through the cylstab_ode interface
+ * (exact solutions, a right-hand side with a jump, divergence, a failing
+ * right-hand side), and the cylinder model in its van der Pol limit
+ * (MODEL.md section 6), with the stabilizer (averaging), at the default
+ * parameters, and with the discontinuous printed table. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include "cylstab/integrate.h"
+#include "cylstab/model.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static cylstab_integrate_opts tight(double rtol, double atol) {
+  cylstab_integrate_opts o;
+  memset(&o, 0, sizeof o);
+  o.rtol = rtol;
+  o.atol = atol;
+  o.max_steps = 1000000;
+  o.method = CYLSTAB_METHOD_ADAMS;
+  o.bound = 0.0;
+  return o;
+}
+
+/* ---- textbook systems ------------------------------------------------ */
+
+/* x' = v, v' = -x; switching functions x -+ 0.3 where nothing jumps, so
+ * the solution is cos t whatever the restarts do. */
+static int osc_rhs(double t, const double *y, double p, double *f, void *user) {
+  (void)t;
+  (void)p;
+  (void)user;
+  f[0] = y[1];
+  f[1] = -y[0];
+  return 0;
+}
+
+static int osc_switches(double t, const double *y, double p, double *g,
+                        void *user) {
+  (void)t;
+  (void)p;
+  (void)user;
+  g[0] = y[0] - 0.3;
+  g[1] = y[0] + 0.3;
+  return 0;
+}
+
+/* Dense output at many times while the integrator restarts at every switch
+ * crossing: outputs that fall inside a step that ends at a crossing, or
+ * whose step is cut by a restart, must still be the interpolated solution.
+ * rtol 1e-10 over ~5 periods: global error ~1e-9; 1e-7 leaves a margin and
+ * is far below the error of a wrong interpolant (>= 1e-3). */
+static void advance_should_interpolate_across_restarts(void **state) {
+  (void)state;
+  cylstab_ode ode;
+  memset(&ode, 0, sizeof ode);
+  ode.n = 2;
+  ode.rhs = osc_rhs;
+  ode.n_switch = 2;
+  ode.switches = osc_switches;
+  cylstab_integrate_opts o = tight(1e-10, 1e-12);
+  double y0[2] = {1.0, 0.0}, y[2];
+  cylstab_integrator *it = NULL;
+  cylstab_diag diag;
+  assert_int_equal(cylstab_integrator_create(&ode, &o, 0.0, y0, &it, &diag), 0);
+  double worst = 0.0;
+  for (int i = 1; i <= 3000; i++) {
+    double t = 0.01 * i;
+    int st = cylstab_integrator_advance(it, t, y, &diag);
+    if (st != CYLSTAB_OK)
+      fail_msg("advance to %g: %s", t, diag.message);
+    worst = fmax(worst, fmax(fabs(y[0] - cos(t)), fabs(y[1] + sin(t))));
+  }
+  cylstab_integrate_stats stats;
+  cylstab_integrator_stats(it, &stats);
+  /* x = cos t crosses +-0.3 four times per period 2 pi: 19 times in 30 */
+  assert_int_equal(stats.restarts, 19);
+  print_message("oscillator: worst error %.3g over %ld restarts\n", worst,
+                stats.restarts);
+  assert_true(worst < 1e-7);
+  cylstab_integrator_free(it);
+}
+
+/* x'' = -sign(x): a right-hand side that jumps at x = 0. From x = 1,
+ * x' = 0 the exact motion is made of parabolas, period 4 sqrt(2), crossing
+ * x = 0 at t = (2k+1) sqrt(2). */
+static int bang_rhs(double t, const double *y, double p, double *f,
+                    void *user) {
+  (void)t;
+  (void)p;
+  (void)user;
+  f[0] = y[1];
+  f[1] = y[0] > 0.0 ? -1.0 : (y[0] < 0.0 ? 1.0 : (y[1] > 0.0 ? 1.0 : -1.0));
+  return 0;
+}
+
+static int bang_switch(double t, const double *y, double p, double *g,
+                       void *user) {
+  (void)t;
+  (void)p;
+  (void)user;
+  g[0] = y[0];
+  return 0;
+}
+
+static void bang_exact(double t, double *x, double *v) {
+  double q = sqrt(2.0), T = 4.0 * q;
+  double s = fmod(t, T);
+  if (s <= q) {
+    *x = 1.0 - s * s / 2.0;
+    *v = -s;
+  } else if (s <= 3.0 * q) {
+    *x = -1.0 + (s - 2.0 * q) * (s - 2.0 * q) / 2.0;
+    *v = s - 2.0 * q;
+  } else {
+    *x = 1.0 - (s - T) * (s - T) / 2.0;
+    *v = -(s - T);
+  }
+}
+
+static void advance_should_restart_at_a_jump(void **state) {
+  (void)state;
+  cylstab_ode ode;
+  memset(&ode, 0, sizeof ode);
+  ode.n = 2;
+  ode.rhs = bang_rhs;
+  ode.n_switch = 1;
+  ode.switches = bang_switch;
+  cylstab_integrate_opts o = tight(1e-10, 1e-12);
+  double y0[2] = {1.0, 0.0}, y[2];
+  cylstab_integrator *it = NULL;
+  cylstab_diag diag;
+  assert_int_equal(cylstab_integrator_create(&ode, &o, 0.0, y0, &it, &diag), 0);
+  double worst = 0.0;
+  for (int i = 1; i <= 200; i++) {
+    double t = 0.1 * i, x, v;
+    int st = cylstab_integrator_advance(it, t, y, &diag);
+    if (st != CYLSTAB_OK)
+      fail_msg("advance to %g: %s", t, diag.message);
+    bang_exact(t, &x, &v);
+    worst = fmax(worst, fmax(fabs(y[0] - x), fabs(y[1] - v)));
+  }
+  cylstab_integrate_stats stats;
+  cylstab_integrator_stats(it, &stats);
+  print_message("bang-bang: worst error %.3g, %ld restarts, %ld steps\n", worst,
+                stats.restarts, stats.steps);
+  /* crossings at (2k+1) sqrt(2) <= 20: k = 0..6 */
+  assert_int_equal(stats.restarts, 7);
+  /* local errors of rtol 1e-10 accumulate over ~350 steps and 20 time
+   * units: ~1e-8 measured (with or without restarts, CVODE's own step
+   * control copes with this jump); 1e-7 bounds it. */
+  assert_true(worst < 1e-7);
+
+  /* step by step: the steps end at the crossings (the restart points) */
+  assert_int_equal(cylstab_integrator_reset(it, 0.0, y0, NAN, &diag), 0);
+  long seen = 0;
+  double t = 0.0, t_prev = 0.0;
+  while (t < 20.0) {
+    t_prev = t;
+    assert_int_equal(cylstab_integrator_step(it, 20.0, &t, y, &diag), 0);
+    cylstab_integrator_stats(it, &stats);
+    if (stats.restarts > seen) {
+      seen = stats.restarts;
+      double tc = (2.0 * (double)seen - 1.0) * sqrt(2.0);
+      /* the numerical x crosses where the numerical solution does: its
+       * time is off by the solution error (< 1e-7, |x'| = sqrt(2) there),
+       * but x itself is at the switch to the root tolerance */
+      if (!(fabs(t - tc) < 1e-7))
+        fail_msg("crossing %ld at %.17g, exact %.17g (x %g)", seen, t, tc,
+                 y[0]);
+      assert_true(fabs(y[0]) < 1e-12);
+      /* the interpolant of the step that ended at the crossing is still
+       * there (the restart happens at the next step) */
+      double ym[2], xm, vm, tm = 0.5 * (t_prev + t);
+      assert_int_equal(cylstab_integrator_interpolate(it, tm, ym, &diag), 0);
+      bang_exact(tm, &xm, &vm);
+      assert_true(fabs(ym[0] - xm) < 1e-7);
+      /* and nothing past the crossing */
+      assert_int_equal(cylstab_integrator_interpolate(it, t + 1e-3, ym, &diag),
+                       CYLSTAB_ERR_INPUT);
+    }
+  }
+  assert_int_equal(seen, 7);
+  cylstab_integrator_free(it);
+}
+
+/* y' = y leaves any bound: a named result, with the state where it left. */
+static int grow_rhs(double t, const double *y, double p, double *f,
+                    void *user) {
+  (void)t;
+  (void)user;
+  f[0] = p * y[0];
+  f[1] = 0.0;
+  return 0;
+}
+
+static void advance_should_stop_on_divergence(void **state) {
+  (void)state;
+  cylstab_ode ode;
+  memset(&ode, 0, sizeof ode);
+  ode.n = 2;
+  ode.rhs = grow_rhs;
+  ode.p = 1.0;
+  cylstab_integrate_opts o = tight(1e-8, 1e-10);
+  o.bound = 100.0;
+  double y0[2] = {1.0, 0.5}, y[2];
+  cylstab_integrator *it = NULL;
+  cylstab_diag diag;
+  assert_int_equal(cylstab_integrator_create(&ode, &o, 0.0, y0, &it, &diag), 0);
+  int st = cylstab_integrator_advance(it, 50.0, y, &diag);
+  assert_int_equal(st, CYLSTAB_DIVERGED);
+  double t = cylstab_integrator_time(it);
+  /* left |y| <= 100 at t = ln 100 = 4.605, detected at the end of the
+   * step that crossed: within one step (< 1 time unit here) after it */
+  assert_true(y[0] > 100.0);
+  assert_true(t >= log(100.0) && t < log(100.0) + 1.0);
+  assert_true(fabs(y[0] - exp(t)) < 1e-6 * exp(t));
+  cylstab_integrator_free(it);
+
+  /* the same through the one-call convenience function */
+  assert_int_equal(cylstab_integrate(&ode, &o, 0.0, y0, 50.0, y, &diag),
+                   CYLSTAB_DIVERGED);
+
+  /* only the bounded components count */
+  const unsigned char mask[2] = {0, 1};
+  ode.bounded = mask;
+  assert_int_equal(cylstab_integrate(&ode, &o, 0.0, y0, 6.0, y, &diag),
+                   CYLSTAB_OK);
+  assert_true(fabs(y[0] - exp(6.0)) < 1e-6 * exp(6.0));
+  /* and a bound <= 0 disables the check */
+  ode.bounded = NULL;
+  o.bound = 0.0;
+  assert_int_equal(cylstab_integrate(&ode, &o, 0.0, y0, 6.0, y, &diag),
+                   CYLSTAB_OK);
+}
+
+/* Right-hand sides that fail: a non-finite value written with status 0,
+ * a non-zero status from the first call, and one that starts failing
+ * part-way (t > 1). Each is CYLSTAB_ERR_RHS with a diagnostic, never
+ * numbers and never a hang. */
+static int nan_rhs(double t, const double *y, double p, double *f, void *user) {
+  (void)t;
+  (void)y;
+  (void)p;
+  (void)user;
+  f[0] = NAN;
+  return 0;
+}
+
+static int fail_rhs(double t, const double *y, double p, double *f,
+                    void *user) {
+  (void)p;
+  (void)user;
+  f[0] = -y[0];
+  return t > *(const double *)user ? 1 : 0;
+}
+
+static int late_nan_rhs(double t, const double *y, double p, double *f,
+                        void *user) {
+  (void)p;
+  (void)user;
+  f[0] = t > 1.0 ? NAN : -y[0];
+  return 0;
+}
+
+static void advance_should_report_a_failing_rhs(void **state) {
+  (void)state;
+  cylstab_ode ode;
+  memset(&ode, 0, sizeof ode);
+  ode.n = 1;
+  cylstab_integrate_opts o = tight(1e-8, 1e-10);
+  o.max_steps = 100000;
+  double y0[1] = {1.0}, y[1];
+  cylstab_diag diag;
+
+  ode.rhs = nan_rhs;
+  cylstab_diag_clear(&diag);
+  assert_int_equal(cylstab_integrate(&ode, &o, 0.0, y0, 2.0, y, &diag),
+                   CYLSTAB_ERR_RHS);
+  assert_true(diag.status == CYLSTAB_ERR_RHS && diag.message[0] != '\0');
+  print_message("NaN rhs: %s: %s\n", diag.where, diag.message);
+
+  double always = -1.0;
+  ode.rhs = fail_rhs;
+  ode.user = &always;
+  cylstab_diag_clear(&diag);
+  assert_int_equal(cylstab_integrate(&ode, &o, 0.0, y0, 2.0, y, &diag),
+                   CYLSTAB_ERR_RHS);
+  assert_true(diag.message[0] != '\0');
+
+  double after_one = 1.0;
+  ode.user = &after_one;
+  cylstab_diag_clear(&diag);
+  assert_int_equal(cylstab_integrate(&ode, &o, 0.0, y0, 2.0, y, &diag),
+                   CYLSTAB_ERR_RHS);
+  print_message("rhs failing at t > 1: %s: %s\n", diag.where, diag.message);
+
+  ode.rhs = late_nan_rhs;
+  ode.user = NULL;
+  cylstab_diag_clear(&diag);
+  assert_int_equal(cylstab_integrate(&ode, &o, 0.0, y0, 2.0, y, &diag),
+                   CYLSTAB_ERR_RHS);
+  assert_true(strstr(diag.message, "t = 1") != NULL ||
+              strstr(diag.message, "t = 0.9") != NULL);
+  print_message("NaN at t > 1: %s: %s\n", diag.where, diag.message);
+}
+
+static void create_should_reject_bad_input(void **state) {
+  (void)state;
+  cylstab_ode ode;
+  memset(&ode, 0, sizeof ode);
+  ode.n = 2;
+  ode.rhs = osc_rhs;
+  double y0[2] = {1.0, 0.0};
+  cylstab_integrator *it = (cylstab_integrator *)&ode;
+  cylstab_diag diag;
+  cylstab_integrate_opts o = tight(0.0, 1e-10);
+  assert_int_equal(cylstab_integrator_create(&ode, &o, 0.0, y0, &it, &diag),
+                   CYLSTAB_ERR_INPUT);
+  assert_null(it);
+  o = tight(1e-8, 1e-10);
+  ode.n_switch = 1; /* but no switching function */
+  assert_int_equal(cylstab_integrator_create(&ode, &o, 0.0, y0, &it, &diag),
+                   CYLSTAB_ERR_INPUT);
+  assert_null(it);
+  ode.n_switch = 0;
+  ode.rhs = NULL;
+  assert_int_equal(cylstab_integrator_create(&ode, &o, 0.0, y0, &it, &diag),
+                   CYLSTAB_ERR_INPUT);
+  cylstab_integrator_free(NULL);
+  /* going backwards is refused */
+  ode.rhs = osc_rhs;
+  assert_int_equal(cylstab_integrator_create(&ode, &o, 0.0, y0, &it, &diag), 0);
+  double y[2];
+  assert_int_equal(cylstab_integrator_advance(it, 1.0, y, &diag), 0);
+  assert_int_equal(cylstab_integrator_advance(it, 0.5, y, &diag),
+                   CYLSTAB_ERR_INPUT);
+  /* reset with a new parameter reuses the integrator from scratch */
+  assert_int_equal(cylstab_integrator_reset(it, 0.0, y0, NAN, &diag), 0);
+  assert_int_equal(cylstab_integrator_advance(it, 1.0, y, &diag), 0);
+  assert_true(fabs(y[0] - cos(1.0)) < 1e-6);
+  cylstab_integrator_free(it);
+}
+
+/* ---- the cylinder ------------------------------------------------------ */
+
+/* Events of one component along a trajectory, refined on CVODE's dense
+ * output of the step that contains them (bisection to 1e-13 in time; the
+ * interpolant is as accurate as the step): the times of upward zero
+ * crossings of y[ix] and the values of y[ix] at the zeros of y[iv] from
+ * + to - (maxima, as y[iv] = y[ix]'). */
+typedef struct events {
+  double up[4096];
+  size_t n_up;
+  double max[4096];
+  size_t n_max;
+  double min[4096];
+  size_t n_min;
+} events;
+
+static double refine(cylstab_integrator *it, size_t n, int comp, double ta,
+                     double fa, double tb, double *y) {
+  for (int k = 0; k < 200 && tb - ta > 1e-13 * fmax(1.0, fabs(tb)); k++) {
+    double tm = 0.5 * (ta + tb);
+    assert_int_equal(cylstab_integrator_interpolate(it, tm, y, NULL), 0);
+    if ((y[comp] > 0.0) == (fa > 0.0)) {
+      ta = tm;
+      fa = y[comp];
+    } else {
+      tb = tm;
+    }
+  }
+  double t = 0.5 * (ta + tb);
+  assert_int_equal(cylstab_integrator_interpolate(it, t, y, NULL), 0);
+  (void)n;
+  return t;
+}
+
+/* Integrate from t0 to t1 step by step, recording events after t_rec. */
+static void record(cylstab_integrator *it, size_t n, int ix, int iv, double t1,
+                   double t_rec, events *ev) {
+  memset(ev, 0, sizeof *ev);
+  double y[8], yp[8], t, tp = cylstab_integrator_time(it), yr[8];
+  assert_int_equal(cylstab_integrator_interpolate(it, tp, yp, NULL), 0);
+  while (tp < t1) {
+    cylstab_diag diag;
+    int st = cylstab_integrator_step(it, t1, &t, y, &diag);
+    if (st != CYLSTAB_OK)
+      fail_msg("step at t = %g: %s", tp, diag.message);
+    if (t > t_rec) {
+      if (yp[ix] < 0.0 && y[ix] >= 0.0 && ev->n_up < 4096)
+        ev->up[ev->n_up++] = refine(it, n, ix, tp, yp[ix], t, yr);
+      if (yp[iv] > 0.0 && y[iv] <= 0.0 && ev->n_max < 4096) {
+        refine(it, n, iv, tp, yp[iv], t, yr);
+        ev->max[ev->n_max++] = yr[ix];
+      }
+      if (yp[iv] < 0.0 && y[iv] >= 0.0 && ev->n_min < 4096) {
+        refine(it, n, iv, tp, yp[iv], t, yr);
+        ev->min[ev->n_min++] = yr[ix];
+      }
+    }
+    tp = t;
+    memcpy(yp, y, n * sizeof *y);
+  }
+}
+
+/* MODEL.md section 6: aero = linear, R = 0, mys = czs = 0 and no roll: the
+ * sideslip obeys van der Pol with eps = mu (L/l) sqrt(R1/|my_b|); choosing
+ * R1 = |my_b| / (mu L/l)^2 makes eps = 1. Amplitude
+ * 2.0086198608748431/sqrt(delta), period 6.6632868593231301/w,
+ * w = nu sqrt(R1 |my_b|), each to 1e-6. */
+#define VDP_A 2.0086198608748431
+#define VDP_T 6.6632868593231301
+
+static void vdp_model(double delta, cylstab_model *m) {
+  cylstab_params p;
+  cylstab_params_default(&p);
+  p.aero = CYLSTAB_AERO_LINEAR;
+  p.R = 0.0;
+  p.mys = 0.0;
+  p.czs = 0.0;
+  p.delta = delta;
+  double lol = p.L / p.l;
+  p.R1 = fabs(p.my_b) / (p.mu * lol * p.mu * lol);
+  assert_int_equal(cylstab_model_init(&p, m, NULL), 0);
+  assert_true(fabs(m->derived.eps_vdp - 1.0) < 1e-14);
+}
+
+static void vdp_limit_should_give_the_classical_cycle(void **state) {
+  (void)state;
+  const double deltas[3] = {22.0, 88.0, 200.0};
+  const double nu = 1.3;
+  for (int i = 0; i < 3; i++) {
+    cylstab_model m;
+    vdp_model(deltas[i], &m);
+    cylstab_ode ode;
+    cylstab_model_ode(&m, nu, &ode);
+    double w = nu * sqrt(m.R1 * 2.553); /* |my_b|, MODEL.md default */
+    double period = VDP_T / w, amp = VDP_A / sqrt(deltas[i]);
+    /* start on x = 2, x' = 0, 0.4% off the cycle. The cycle's nontrivial
+     * Floquet multiplier at eps = 1 is exp(-integral of eps (x^2 - 1))
+     * ~ 1e-3 per period, so after 8 periods the transient is below
+     * 1e-20; the test still checks that the last cycles agree. */
+    double y0[CYLSTAB_NSTATE] = {0, 0, 0, 0, 2.0 / sqrt(deltas[i]), 0};
+    cylstab_integrate_opts o = tight(1e-11, 1e-14);
+    cylstab_integrator *it = NULL;
+    cylstab_diag diag;
+    assert_int_equal(cylstab_integrator_create(&ode, &o, 0.0, y0, &it, &diag),
+                     0);
+    static events ev;
+    record(it, CYLSTAB_NSTATE, CYLSTAB_BETA, CYLSTAB_DBETA, 12.0 * period,
+           8.0 * period, &ev);
+    assert_true(ev.n_up >= 3 && ev.n_max >= 3);
+    double a = ev.max[ev.n_max - 1], a_prev = ev.max[ev.n_max - 2];
+    double T = ev.up[ev.n_up - 1] - ev.up[ev.n_up - 2];
+    double T_prev = ev.up[ev.n_up - 2] - ev.up[ev.n_up - 3];
+    /* settled: successive cycles agree far below the tolerance tested */
+    assert_true(fabs(a - a_prev) < 1e-9 * a);
+    assert_true(fabs(T - T_prev) < 1e-9 * T);
+    double ea = a / amp - 1.0, et = T / period - 1.0;
+    print_message("vdP delta %g: amplitude rel. error %.2e, period %.2e\n",
+                  deltas[i], ea, et);
+    assert_true(fabs(ea) < 1e-6);
+    assert_true(fabs(et) < 1e-6);
+    /* roll and pitch stay exactly zero */
+    double y[CYLSTAB_NSTATE];
+    assert_int_equal(cylstab_integrator_interpolate(
+                         it, cylstab_integrator_time(it), y, NULL),
+                     0);
+    assert_true(y[0] == 0.0 && y[2] == 0.0 && y[3] == 0.0);
+    cylstab_integrator_free(it);
+  }
+}
+
+/* Integrate ode from y0 until the maxima of y[ix] settle: successive
+ * maxima agree to settle_rel (transient detected, not assumed). Returns the
+ * last maximum; *cycles gets the number of maxima seen. */
+static double settled_max(const cylstab_ode *ode, const double *y0,
+                          double period, double settle_rel, int max_cycles,
+                          int ix, int iv, int *cycles) {
+  cylstab_integrate_opts o = tight(1e-11, 1e-14);
+  cylstab_integrator *it = NULL;
+  cylstab_diag diag;
+  assert_int_equal(cylstab_integrator_create(ode, &o, 0.0, y0, &it, &diag), 0);
+  static events ev;
+  double prev = NAN, a = NAN;
+  int n = 0;
+  for (int chunk = 0; chunk < max_cycles / 4; chunk++) {
+    double t1 = cylstab_integrator_time(it) + 4.0 * period;
+    record(it, ode->n, ix, iv, t1, 0.0, &ev);
+    for (size_t k = 0; k < ev.n_max; k++) {
+      prev = a;
+      a = ev.max[k];
+      n++;
+    }
+    if (n >= 3 && fabs(a - prev) < settle_rel * fabs(a))
+      break;
+  }
+  cylstab_integrator_free(it);
+  *cycles = n;
+  assert_true(fabs(a - prev) < settle_rel * fabs(a));
+  return a;
+}
+
+/* MODEL.md section 6: stabilizer on (mys = 1), piecewise table, R = 0: roll
+ * stays zero and averaging gives the yaw amplitude 2/sqrt(delta_eff),
+ * delta_eff = delta mu (L/l) / (mu (L/l) - mys k) = delta mu / (mu - mys/2)
+ * (k = L/(2l)) = 4 delta / 3 with the defaults, within 2% for delta >= 50,
+ * the error shrinking as delta grows (the cubic stiffness of my and the
+ * finite eps correct it at second order). With R = 0 the equation in
+ * s = nu tau does not contain nu at all, so the amplitude is the same at
+ * every speed: to the accuracy of the measurement, rtol 1e-11 and
+ * maxima refined on the interpolant, i.e. ~1e-10; asserted to 1e-8. */
+static void stabilizer_should_give_the_averaged_amplitude(void **state) {
+  (void)state;
+  const double deltas[4] = {50.0, 88.0, 150.0, 300.0};
+  const double nus[2] = {0.8, 2.0};
+  double prev_err = INFINITY;
+  for (int i = 0; i < 4; i++) {
+    cylstab_params p;
+    cylstab_params_default(&p);
+    p.R = 0.0;
+    p.delta = deltas[i];
+    cylstab_model m;
+    assert_int_equal(cylstab_model_init(&p, &m, NULL), 0);
+    double delta_eff = deltas[i] * p.mu / (p.mu - p.mys / 2.0);
+    assert_true(fabs(m.derived.delta_eff / delta_eff - 1.0) < 1e-14);
+    double want = 2.0 / sqrt(delta_eff), amp[2];
+    for (int j = 0; j < 2; j++) {
+      cylstab_ode ode;
+      cylstab_model_ode(&m, nus[j], &ode);
+      /* yaw period ~ 2 pi / (nu sqrt(R1 |my_b|)); the settling check
+       * compares successive maxima, the averaged decay rate of amplitude
+       * deviations is eps_eff/2 = R1 (mu L/l - mys k)/(2 sqrt(R1|my_b|))
+       * ~ 0.1 per radian of s, i.e. a factor ~0.5 per cycle: ~35 cycles
+       * for 1e-10 */
+      double period = 2.0 * 3.14159265358979 / (nus[j] * sqrt(m.R1 * 2.553));
+      double y0[CYLSTAB_NSTATE] = {0, 0, 0, 0, want, 0};
+      int cycles;
+      amp[j] = settled_max(&ode, y0, period, 1e-10, 400, CYLSTAB_BETA,
+                           CYLSTAB_DBETA, &cycles);
+      print_message("stabilizer delta %g nu %g: amplitude %.10f, "
+                    "2/sqrt(delta_eff) %.10f, rel. error %.3e (%d cycles)\n",
+                    deltas[i], nus[j], amp[j], want, amp[j] / want - 1.0,
+                    cycles);
+    }
+    double err = fabs(amp[0] / want - 1.0);
+    assert_true(err < 0.02);
+    assert_true(err < prev_err);
+    prev_err = err;
+    assert_true(fabs(amp[1] / amp[0] - 1.0) < 1e-8);
+  }
+}
+
+/* MODEL.md section 7 / the paper: at nu = 0.8 the default model is in
+ * the yaw-only regime, roll amplitude (half the peak-to-peak of gamma after
+ * the transient) below 0.05 rad. The transient is detected: windows of 200
+ * tau are compared until their roll amplitudes agree to 1e-3 (the
+ * classification's settle_tol); the roll damping R nu cxa / 2 ~ 0.006 per
+ * tau lets it settle within ~1000 tau. */
+static void default_model_should_be_yaw_only_at_low_speed(void **state) {
+  (void)state;
+  cylstab_params p;
+  cylstab_params_default(&p);
+  cylstab_model m;
+  assert_int_equal(cylstab_model_init(&p, &m, NULL), 0);
+  cylstab_ode ode;
+  cylstab_model_ode(&m, 0.8, &ode);
+  cylstab_integrate_opts o;
+  cylstab_integrate_opts_from_params(&p, &o);
+  double y0[CYLSTAB_NSTATE] = {0, 0, 0, 0, 0.01, 0};
+  cylstab_integrator *it = NULL;
+  cylstab_diag diag;
+  assert_int_equal(cylstab_integrator_create(&ode, &o, 0.0, y0, &it, &diag), 0);
+  static events ev;
+  double amp = NAN, prev = NAN;
+  int settled = 0;
+  for (int w = 0; w < 25 && !settled; w++) {
+    record(it, CYLSTAB_NSTATE, CYLSTAB_GAMMA, CYLSTAB_DGAMMA, 200.0 * (w + 1),
+           0.0, &ev);
+    assert_true(ev.n_max > 10 && ev.n_min > 10);
+    double hi = -INFINITY, lo = INFINITY;
+    for (size_t k = 0; k < ev.n_max; k++)
+      hi = fmax(hi, ev.max[k]);
+    for (size_t k = 0; k < ev.n_min; k++)
+      lo = fmin(lo, ev.min[k]);
+    prev = amp;
+    amp = 0.5 * (hi - lo);
+    settled = w > 0 && fabs(amp - prev) < 1e-3 * amp;
+  }
+  cylstab_integrator_free(it);
+  print_message("default nu 0.8: roll amplitude %.6f rad (settled %d)\n", amp,
+                settled);
+  assert_true(settled);
+  assert_true(amp < 0.05);
+}
+
+/* aero = printed at nu = 2.28 (constant-amplitude roll, paper Fig. 3): the
+ * motion crosses the jumps of the table hundreds of times; the integrator
+ * locates each crossing and restarts there. No solver failure to tau =
+ * 2000, and the final state agrees between rtol 1e-8 and 1e-10 (atol =
+ * rtol / 100, so that the absolute part does not dominate for angles ~0.1)
+ * to 1e-4. Measured: ~1e-5 (a phase drift growing linearly in time on a
+ * stable periodic motion; rtol 1e-11 and 1e-12 agree with 1e-10 to 1e-7).
+ */
+static void printed_table_should_integrate_across_the_jumps(void **state) {
+  (void)state;
+  cylstab_params p;
+  cylstab_params_default(&p);
+  p.aero = CYLSTAB_AERO_PRINTED;
+  cylstab_model m;
+  assert_int_equal(cylstab_model_init(&p, &m, NULL), 0);
+  cylstab_ode ode;
+  cylstab_model_ode(&m, 2.28, &ode);
+  assert_int_equal(ode.n_switch, 4);
+  const double rtol[2] = {1e-8, 1e-10};
+  double yend[2][CYLSTAB_NSTATE];
+  long restarts[2];
+  for (int k = 0; k < 2; k++) {
+    cylstab_integrate_opts o;
+    cylstab_integrate_opts_from_params(&p, &o);
+    o.rtol = rtol[k];
+    o.atol = rtol[k] / 100.0;
+    o.max_steps = 10000000;
+    double y0[CYLSTAB_NSTATE] = {0, 0, 0, 0, 0.01, 0};
+    cylstab_integrator *it = NULL;
+    cylstab_diag diag;
+    assert_int_equal(cylstab_integrator_create(&ode, &o, 0.0, y0, &it, &diag),
+                     0);
+    /* output every 0.1 as `cylstab simulate` does, so that dense output
+     * across restarts is exercised too */
+    for (int i = 1; i <= 20000; i++) {
+      int st = cylstab_integrator_advance(it, 0.1 * i, yend[k], &diag);
+      if (st != CYLSTAB_OK)
+        fail_msg("rtol %g: tau %g: %s", rtol[k], 0.1 * i, diag.message);
+    }
+    cylstab_integrate_stats stats;
+    cylstab_integrator_stats(it, &stats);
+    restarts[k] = stats.restarts;
+    print_message("printed nu 2.28 rtol %g: %ld steps, %ld restarts\n", rtol[k],
+                  stats.steps, stats.restarts);
+    cylstab_integrator_free(it);
+  }
+  double diff = 0.0;
+  for (int i = 0; i < CYLSTAB_NSTATE; i++)
+    diff = fmax(diff, fabs(yend[0][i] - yend[1][i]));
+  print_message("printed nu 2.28: final states differ by %.3g\n", diff);
+  assert_true(diff < 1e-4);
+  /* it did cross the jumps, and the crossings were restarts: after the
+   * transient |beta| peaks at 0.319, past 0.27 (not 0.34) on either side in
+   * about 2 of 3 yaw half-cycles, ~940 crossings in all (the issue's
+   * "thousands" is an overstatement). Both tolerances see the same ones. */
+  assert_true(restarts[0] > 500);
+  assert_true(labs(restarts[0] - restarts[1]) <= 2);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(advance_should_interpolate_across_restarts),
+      cmocka_unit_test(advance_should_restart_at_a_jump),
+      cmocka_unit_test(advance_should_stop_on_divergence),
+      cmocka_unit_test(advance_should_report_a_failing_rhs),
+      cmocka_unit_test(create_should_reject_bad_input),
+      cmocka_unit_test(vdp_limit_should_give_the_classical_cycle),
+      cmocka_unit_test(stabilizer_should_give_the_averaged_amplitude),
+      cmocka_unit_test(default_model_should_be_yaw_only_at_low_speed),
+      cmocka_unit_test(printed_table_should_integrate_across_the_jumps),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
