@@ -91,6 +91,25 @@ static const cylstab_param_info table[] = {
     {"method", "solver", CYLSTAB_PARAM_METHOD, offsetof(cylstab_params, method),
      0, 0, 0, 0, 0,
      "CVODE linear multistep method: adams (non-stiff, default) or bdf"},
+    D_(eq_tol, "solver", 0, 1, 1, 1,
+       "equilibria: residual max-norm accepted from KINSOL (1e-12)"),
+    L_(eq_max_iter, "solver", 1, 1e6,
+       "equilibria: Newton iterations per start (100)"),
+    D_(eq_dedup_tol, "solver", 0, 1, 1, 1,
+       "equilibria: two roots closer than this (max-norm) are one (1e-7)"),
+    D_(eq_beta_lo, "solver", -INF, INF, 1, 1,
+       "equilibria: lower end of the sideslip search range, rad (-1.2)"),
+    D_(eq_beta_hi, "solver", -INF, INF, 1, 1,
+       "equilibria: upper end of the sideslip search range, rad (1.2)"),
+    L_(eq_starts, "solver", 2, 1e6,
+       "equilibria: starting points on the sideslip grid (97)"),
+    D_(routh_zero_tol, "solver", 0, 1, 0, 1,
+       "Routh array: entry counted as zero below this times its rows' "
+       "scale (1e-10)"),
+    D_(hopf_step, "solver", 0, INF, 1, 1,
+       "Hopf scan: grid step in nu before refinement (0.005)"),
+    D_(hopf_tol, "solver", 0, 1, 1, 1,
+       "Hopf refinement: bracket width in nu (1e-10)"),
     D_(cont_ds, "continuation", 0, INF, 1, 1, "initial pseudo-arclength step"),
     D_(cont_ds_min, "continuation", 0, INF, 1, 1,
        "smallest step before continuation gives up"),
@@ -138,6 +157,15 @@ void cylstab_params_default(cylstab_params *p) {
   p->diverge_bound = 10.0;
   p->max_steps = 100000;
   p->method = CYLSTAB_METHOD_ADAMS;
+  p->eq_tol = 1e-12;
+  p->eq_max_iter = 100;
+  p->eq_dedup_tol = 1e-7;
+  p->eq_beta_lo = -1.2;
+  p->eq_beta_hi = 1.2;
+  p->eq_starts = 97;
+  p->routh_zero_tol = 1e-10;
+  p->hopf_step = 0.005;
+  p->hopf_tol = 1e-10;
   p->cont_ds = 0.02;
   p->cont_ds_min = 1e-6;
   p->cont_ds_max = 0.1;
@@ -349,6 +377,10 @@ int cylstab_params_validate(const cylstab_params *p, cylstab_diag *diag) {
                             "valid_angle = %g must not exceed valid_angle_max "
                             "= %g",
                             p->valid_angle, p->valid_angle_max);
+  if (!(p->eq_beta_lo < p->eq_beta_hi))
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
+                            "eq_beta_lo = %g must be below eq_beta_hi = %g",
+                            p->eq_beta_lo, p->eq_beta_hi);
   if (p->settle_t_min >= p->settle_t_max)
     return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
                             "settle_t_min = %g must be below settle_t_max = %g",

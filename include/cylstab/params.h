@@ -37,6 +37,10 @@ typedef struct cylstab_params {
   double rtol, atol, diverge_bound;
   long max_steps;
   cylstab_ode_method method;
+  /* [solver]: equilibria, linear stability, Hopf points */
+  double eq_tol, eq_dedup_tol, eq_beta_lo, eq_beta_hi;
+  long eq_max_iter, eq_starts;
+  double routh_zero_tol, hopf_step, hopf_tol;
   /* [continuation] */
   double cont_ds, cont_ds_min, cont_ds_max;
   long cont_max_points, shoot_segments;
