@@ -49,6 +49,14 @@ typedef struct cylstab_hopf_point {
   double re_lambda; /* Re lambda of the critical pair at p (residual) */
   double p_bracket; /* width of the final bracket of the refinement */
   int n_unstable;   /* eigenvalues with Re > 0 other than the pair */
+  /* Routh-Hurwitz view of the same crossing: Delta_{n-1} (Hurwitz
+   * determinant, from the characteristic polynomial, not from the
+   * eigenvalues) at the ends of the scan interval that bracketed it, and
+   * whether it changes sign there (it must at a simple crossing, Orlando's
+   * formula: Delta_{n-1} ~ prod_{i<j} (lambda_i + lambda_j)). NAN / 0 when
+   * not computed (cylstab_hopf_analyse alone). */
+  double hurwitz_lo, hurwitz_hi;
+  int hurwitz_sign_change;
 } cylstab_hopf_point;
 
 /* How the equilibrium at parameter p is obtained: on entry x holds a guess
