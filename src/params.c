@@ -76,13 +76,39 @@ static const cylstab_param_info table[] = {
     D_(valid_angle_max, "classify", 0, INF, 1, 1,
        "angle past which the motion is physically meaningless, rad (pi/2)"),
     D_(settle_window, "classify", 0, INF, 1, 1,
-       "length of the windows compared to detect settling, tau units"),
+       "length of the windows compared to detect settling, tau units (100: "
+       "~15 periods of the ~6.5 tau roll/yaw oscillation)"),
     D_(settle_tol, "classify", 0, 1, 1, 1,
-       "relative agreement of successive windows that counts as settled"),
+       "relative agreement of successive windows that counts as settled "
+       "(1e-3: the accuracy asked of the map's amplitudes)"),
+    D_(settle_atol, "classify", 0, INF, 0, 1,
+       "absolute floor of that agreement, rad (1e-9: above RK4 round-off, "
+       "below any amplitude of interest)"),
+    D_(settle_depth_tol, "classify", 0, 1, 0, 1,
+       "agreement of the modulation depth of successive windows (0.002: a "
+       "fifth of mod_depth_min)"),
     D_(settle_t_min, "classify", 0, INF, 0, 1,
-       "time integrated before the first window is analysed, tau units"),
+       "time integrated from a cold start before the first window, tau "
+       "units (0: settling is detected, not assumed)"),
     D_(settle_t_max, "classify", 0, INF, 1, 1,
-       "time limit: not settled by then = unsettled, tau units"),
+       "time limit: not settled by then = unsettled, tau units (20000: "
+       "transients near unstable orbits last thousands)"),
+    D_(env_repeat_tol, "classify", 0, 1, 1, 1,
+       "envelope counts as repeating (periodic motion) if maxima p apart "
+       "agree to this fraction of the roll amplitude (1e-3)"),
+    L_(env_period_max, "classify", 1, 1000,
+       "longest exact envelope repeat looked for, in roll maxima (8)"),
+    D_(cross_hyst, "classify", 0, 1, 0, 1,
+       "hysteresis of the midline crossings that delimit one oscillation, "
+       "fraction of the half range (0.2)"),
+    D_(irregular_cv, "classify", 0, INF, 1, 1,
+       "relative spread of the modulation periods past which a deep "
+       "modulation is irregular, not beating (0.1)"),
+    L_(min_maxima, "classify", 3, 1e6,
+       "roll maxima a window needs before it gives a verdict (8)"),
+    D_(hyst_tol, "classify", 0, INF, 1, 1,
+       "map: up and down sweeps differ (hysteresis) where the regimes differ "
+       "or the roll amplitudes by more than this fraction (0.01)"),
     D_(rtol, "solver", 0, 1e-2, 1, 0, "relative tolerance of CVODE (1e-8)"),
     D_(atol, "solver", 0, 1, 1, 0, "absolute tolerance of CVODE (1e-10)"),
     D_(diverge_bound, "solver", 0, INF, 1, 1,
@@ -110,6 +136,9 @@ static const cylstab_param_info table[] = {
        "Hopf scan: grid step in nu before refinement (0.005)"),
     D_(hopf_tol, "solver", 0, 1, 1, 1,
        "Hopf refinement: bracket width in nu (1e-10)"),
+    D_(map_step, "solver", 0, 1, 1, 0,
+       "fixed RK4 step of the map's sweeps, tau units (see "
+       "analyses/section4/README.md for the convergence study)"),
     D_(cont_ds, "continuation", 0, INF, 1, 1, "initial pseudo-arclength step"),
     D_(cont_ds_min, "continuation", 0, INF, 1, 1,
        "smallest step before continuation gives up"),
@@ -148,10 +177,18 @@ void cylstab_params_default(cylstab_params *p) {
   p->mod_depth_min = 0.01;
   p->valid_angle = 0.35;
   p->valid_angle_max = PI / 2.0;
-  p->settle_window = 200.0;
+  p->settle_window = 100.0;
   p->settle_tol = 1e-3;
-  p->settle_t_min = 300.0;
+  p->settle_atol = 1e-9;
+  p->settle_depth_tol = 2e-3;
+  p->settle_t_min = 0.0;
   p->settle_t_max = 20000.0;
+  p->env_repeat_tol = 1e-3;
+  p->env_period_max = 8;
+  p->cross_hyst = 0.2;
+  p->irregular_cv = 0.1;
+  p->min_maxima = 8;
+  p->hyst_tol = 0.01;
   p->rtol = 1e-8;
   p->atol = 1e-10;
   p->diverge_bound = 10.0;
@@ -166,6 +203,7 @@ void cylstab_params_default(cylstab_params *p) {
   p->routh_zero_tol = 1e-10;
   p->hopf_step = 0.005;
   p->hopf_tol = 1e-10;
+  p->map_step = 0.1;
   p->cont_ds = 0.02;
   p->cont_ds_min = 1e-6;
   p->cont_ds_max = 0.1;

@@ -10,6 +10,9 @@ static const cli_verb verbs[] = {
      "print every parameter, the derived similarity numbers and a speed"},
     {"simulate", cli_cmd_simulate,
      "integrate system (10) in time and write the trajectory as CSV"},
+    {"map", cli_cmd_map,
+     "regime of the settled motion over a range of speeds (sweeps, "
+     "hysteresis)"},
 };
 
 #define N_VERBS (sizeof verbs / sizeof verbs[0])

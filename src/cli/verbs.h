@@ -10,5 +10,6 @@ typedef struct cli_verb {
 
 int cli_cmd_params(int argc, char **argv);
 int cli_cmd_simulate(int argc, char **argv);
+int cli_cmd_map(int argc, char **argv);
 
 #endif

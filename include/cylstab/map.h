@@ -1,0 +1,117 @@
+/* cylstab/map.h — the regime map: sweeps in the speed nu, each speed
+ * integrated past its transient and classified (classify.h).
+ *
+ * Grid: nu_i = a + i*step, i = 0 .. N-1, the last one <= b (+1e-9 step).
+ *
+ * Sweeps:
+ *   up    each speed starts from the final state of the previous one, the
+ *         first from y0 ("warm starts": the motion is followed along its
+ *         attractor, so the transient is short);
+ *   down  the same from the top;
+ *   both  the two, side by side on two threads; where their verdicts
+ *         differ (regime, or roll amplitude by more than hyst_tol) two
+ *         attractors coexist: hysteresis;
+ *   cold  every speed from y0 (independent, parallel over the speeds).
+ * A speed that diverged hands y0 on instead of its state.
+ *
+ * Each speed is integrated with the fixed-step RK4 of rk4.h (step
+ * map_step) window by window (cylstab_settle): from a cold start after
+ * settle_t_min, until two successive windows agree or settle_t_max.
+ * With t_fixed > 0 the map is instead the brute-force method of the paper:
+ * every speed from y0 over tau in [0, t_fixed], the whole series classified
+ * afterwards (cylstab_classify_series).
+ *
+ * Results do not depend on the number of threads: the work of each sweep
+ * and each cold speed is the same whichever thread does it. */
+#ifndef CYLSTAB_MAP_H
+#define CYLSTAB_MAP_H
+
+#include "cylstab/classify.h"
+#include "cylstab/errors.h"
+#include "cylstab/model.h"
+
+#include <stdio.h>
+
+typedef enum cylstab_sweep {
+  CYLSTAB_SWEEP_UP = 0,
+  CYLSTAB_SWEEP_DOWN = 1,
+  CYLSTAB_SWEEP_BOTH = 2,
+  CYLSTAB_SWEEP_COLD = 3
+} cylstab_sweep;
+
+/* "up", "down", "both", "cold" <-> the enum; parse: CYLSTAB_ERR_INPUT on an
+ * unknown name. */
+const char *cylstab_sweep_name(cylstab_sweep s);
+int cylstab_sweep_parse(const char *name, cylstab_sweep *out);
+
+/* Called after each speed with the number done and the total (serialised:
+ * never from two threads at once). */
+typedef void (*cylstab_map_progress_fn)(size_t done, size_t total, void *user);
+
+typedef struct cylstab_map_opts {
+  double nu_a, nu_b, nu_step;
+  cylstab_sweep sweep;
+  int threads;     /* >= 1 */
+  double h;        /* RK4 step (map_step) */
+  double t_fixed;  /* > 0: brute force over [0, t_fixed] */
+  double hyst_tol; /* relative roll-amplitude difference */
+  double y0[CYLSTAB_NSTATE];
+  cylstab_classify_opts classify;
+  cylstab_map_progress_fn progress; /* may be NULL */
+  void *progress_user;
+} cylstab_map_opts;
+
+/* Defaults from a parameter set: up sweep, 1 thread, y0 = the default start
+ * of `simulate` (all zero but beta = 0.01); the grid is left to the
+ * caller. */
+void cylstab_map_opts_from_params(const cylstab_params *p,
+                                  cylstab_map_opts *out);
+
+typedef struct cylstab_map_point {
+  double nu, velocity; /* velocity in m/s */
+  cylstab_sweep sweep; /* UP, DOWN or COLD */
+  cylstab_classification c;
+  double t_integrated; /* tau integrated at this speed */
+  double y_end[CYLSTAB_NSTATE];
+} cylstab_map_point;
+
+typedef struct cylstab_map {
+  size_t n_nu;
+  cylstab_map_point *up, *down, *cold; /* n_nu each, or NULL */
+  double w0;                           /* 1/s, to convert frequencies */
+} cylstab_map;
+
+/* Number of grid speeds for a:b:step, or 0 if the grid is invalid. */
+size_t cylstab_map_grid_size(double a, double b, double step);
+
+/* Compute the map. Bad grid (a <= 0, a >= b, step <= 0), threads < 1 or
+ * h <= 0: CYLSTAB_ERR_INPUT, nothing allocated. A right-hand-side failure
+ * is a negative status with the speed in diag. On success free with
+ * cylstab_map_free (accepts NULL members). */
+int cylstab_map_run(const cylstab_model *model, const cylstab_map_opts *opts,
+                    cylstab_map *out, cylstab_diag *diag);
+void cylstab_map_free(cylstab_map *map);
+
+/* 1 where up and down verdicts at grid speed i differ (both present). */
+int cylstab_map_differs(const cylstab_map *map, size_t i, double hyst_tol);
+
+/* CSV with a header line: nu,velocity_ms,sweep,regime,roll_amp,yaw_amp,
+ * mod_depth,yaw_freq,roll_freq,valid,max_angle,env_max,env_min,mod_period,
+ * settle_tau,tau_integrated — frequencies as omega/w0 (the pendulum is 1),
+ * mod_period and times in tau; up rows, then down rows, then cold rows,
+ * each in increasing nu. Returns CYLSTAB_ERR_IO if the stream failed. */
+int cylstab_map_write_csv(const cylstab_map *map, FILE *f);
+
+/* One line of bands for a sweep, e.g.
+ * "yaw-only 0.50-2.20 | constant-roll 2.21-2.29 | beating 2.30-3.50"
+ * (runs of equal regime, from the first to the last grid speed of the
+ * run; validity levels do not split runs). */
+int cylstab_map_bands(const cylstab_map *map, cylstab_sweep which, char *buf,
+                      size_t len);
+
+/* The speeds where up and down differ, as runs "2.31-2.45, 3.10"; "none"
+ * if there are none. */
+int cylstab_map_hysteresis(const cylstab_map *map, double hyst_tol, char *buf,
+                           size_t len);
+
+#endif

@@ -1,0 +1,285 @@
+/* Regime classifier on synthetic signals whose answers are known by
+ * construction: pure sines, amplitude-modulated sines of known depth,
+ * periodic motion with unequal maxima, growing signals, noise (seeded). */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include "cylstab/classify.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+#define PI 3.14159265358979323846
+
+/* Signals sampled at dt = 0.05 over [0, T]; roll and sideslip given as
+ * functions of time. */
+typedef double (*signal_fn)(double t, const double *a);
+
+typedef struct buf {
+  size_t n;
+  double *t, *g, *b;
+} buf;
+
+static uint64_t rng_state;
+
+/* xorshift64* and Box-Muller: a seeded Gaussian, same on every machine. */
+static double uniform(void) {
+  rng_state ^= rng_state >> 12;
+  rng_state ^= rng_state << 25;
+  rng_state ^= rng_state >> 27;
+  return ((double)((rng_state * 2685821657736338717ULL) >> 11) + 0.5) /
+         9007199254740992.0;
+}
+
+static double gauss(void) {
+  return sqrt(-2.0 * log(uniform())) * cos(2.0 * PI * uniform());
+}
+
+static buf make(signal_fn fg, const double *ag, signal_fn fb, const double *ab,
+                double T, double noise) {
+  buf s;
+  double dt = 0.05;
+  s.n = (size_t)(T / dt) + 1;
+  s.t = malloc(s.n * sizeof *s.t);
+  s.g = malloc(s.n * sizeof *s.g);
+  s.b = malloc(s.n * sizeof *s.b);
+  assert_non_null(s.t);
+  assert_non_null(s.g);
+  assert_non_null(s.b);
+  rng_state = 0x9E3779B97F4A7C15ULL;
+  for (size_t i = 0; i < s.n; i++) {
+    s.t[i] = (double)i * dt;
+    s.g[i] = fg(s.t[i], ag) + noise * gauss();
+    s.b[i] = fb(s.t[i], ab) + noise * gauss();
+  }
+  return s;
+}
+
+static void drop(buf *s) {
+  free(s->t);
+  free(s->g);
+  free(s->b);
+}
+
+static cylstab_classification classify(const buf *s,
+                                       const cylstab_classify_opts *o) {
+  cylstab_series ser = {s->n, s->t, s->g, s->b, NULL, NULL, NULL};
+  cylstab_classification c;
+  cylstab_diag d;
+  cylstab_diag_clear(&d);
+  assert_int_equal(cylstab_classify_series(&ser, o, &c, &d), CYLSTAB_OK);
+  return c;
+}
+
+static cylstab_classify_opts defaults(void) {
+  cylstab_params p;
+  cylstab_params_default(&p);
+  cylstab_classify_opts o;
+  cylstab_classify_opts_from_params(&p, &o);
+  return o;
+}
+
+/* a[0] sin(a[1] t + a[2]) */
+static double sine(double t, const double *a) {
+  return a[0] * sin(a[1] * t + a[2]);
+}
+
+/* a[0] (1 + a[3] cos(a[4] t)) sin(a[1] t) : envelope depth a[3] exactly */
+static double am(double t, const double *a) {
+  return a[0] * (1.0 + a[3] * cos(a[4] * t)) * sin(a[1] * t + a[2]);
+}
+
+/* a[0] exp(t / a[3]) sin(a[1] t) */
+static double growing(double t, const double *a) {
+  return a[0] * exp(t / a[3]) * sin(a[1] * t);
+}
+
+static const double yaw[3] = {0.2, 1.0, 0.5};
+
+/* A pure sine of amplitude 0.3 rad: periodic, roll above roll_amp_min.
+ * Sampled at w dt = 0.05 the refined peaks are exact to ~(w dt)^4 A/24 ~
+ * 1e-7 of A, hence 1e-6 on amplitude and depth; frequency from 300 maxima
+ * over ~1900 time units, exact to the peak-time error 1e-6 / 1900. */
+static void pure_sine_should_be_constant_roll(void **state) {
+  (void)state;
+  const double g[3] = {0.3, 1.0, 0.0};
+  buf s = make(sine, g, sine, yaw, 2000.0, 0.0);
+  cylstab_classify_opts o = defaults();
+  cylstab_classification c = classify(&s, &o);
+  assert_int_equal(c.regime, CYLSTAB_REGIME_CONSTANT_ROLL);
+  assert_true(fabs(c.stats.roll_amp - 0.3) < 1e-6);
+  assert_true(fabs(c.stats.yaw_amp - 0.2) < 1e-6);
+  assert_true(c.stats.mod_depth < 1e-6);
+  assert_true(fabs(c.stats.roll_freq - 1.0 / (2.0 * PI)) < 1e-6);
+  assert_int_equal(c.stats.env_period, 1);
+  assert_int_equal(c.valid, 0);
+  drop(&s);
+}
+
+/* Roll 0.01 rad, below roll_amp_min = 0.05: yaw-only. */
+static void small_sine_should_be_yaw_only(void **state) {
+  (void)state;
+  const double g[3] = {0.01, 1.0, 0.0};
+  buf s = make(sine, g, sine, yaw, 1000.0, 0.0);
+  cylstab_classify_opts o = defaults();
+  cylstab_classification c = classify(&s, &o);
+  assert_int_equal(c.regime, CYLSTAB_REGIME_YAW_ONLY);
+  assert_true(fabs(c.stats.roll_amp - 0.01) < 1e-7);
+  drop(&s);
+}
+
+/* Envelope A (1 + m cos(W t)) with W incommensurate with the carrier: a
+ * torus, depth (max - min)/(max + min) = m exactly. Required: depth to 1%
+ * of m, for a deep (m = 0.2) and a shallow (m = 0.02, near the birth of a
+ * torus) modulation. */
+static void am_sine_should_be_beating_with_its_depth(void **state) {
+  (void)state;
+  const double ms[2] = {0.2, 0.02};
+  for (int k = 0; k < 2; k++) {
+    const double g[5] = {0.8, 1.0, 0.0, ms[k], 2.0 * PI / (93.0 + PI / 7)};
+    buf s = make(am, g, sine, yaw, 4000.0, 0.0);
+    cylstab_classify_opts o = defaults();
+    cylstab_classification c = classify(&s, &o);
+    assert_int_equal(c.regime, CYLSTAB_REGIME_BEATING);
+    assert_true(fabs(c.stats.mod_depth - ms[k]) < 0.01 * ms[k]);
+    /* the modulation period is that of the envelope, 93.45 */
+    assert_true(fabs(c.stats.mod_period - (93.0 + PI / 7)) <
+                0.02 * (93.0 + PI / 7));
+    drop(&s);
+  }
+}
+
+/* sin t (1 + 0.1 cos(t/2)): the envelope alternates between two values and
+ * repeats after two maxima. Depth 0.1 but periodic: not beating. */
+static void unequal_maxima_should_not_be_beating(void **state) {
+  (void)state;
+  const double g[5] = {0.5, 1.0, 0.0, 0.1, 0.5};
+  buf s = make(am, g, sine, yaw, 2000.0, 0.0);
+  cylstab_classify_opts o = defaults();
+  cylstab_classification c = classify(&s, &o);
+  assert_int_equal(c.regime, CYLSTAB_REGIME_CONSTANT_ROLL);
+  assert_int_equal(c.stats.env_period, 2);
+  assert_true(c.stats.mod_depth > 0.05);
+  drop(&s);
+}
+
+/* 0.1 e^{t/100} sin t passes 10 rad within a period after t = 100 ln 100 =
+ * 460.5 (where the envelope reaches it): diverged. The same growth
+ * kept below the bound (T = 400: 5.5 rad) is a transient: successive
+ * windows never agree, so unsettled, never a class. */
+static void growing_signal_should_diverge_or_stay_unsettled(void **state) {
+  (void)state;
+  const double g[4] = {0.1, 1.0, 0.0, 100.0};
+  buf s = make(growing, g, sine, yaw, 1000.0, 0.0);
+  cylstab_classify_opts o = defaults();
+  cylstab_classification c = classify(&s, &o);
+  assert_int_equal(c.regime, CYLSTAB_REGIME_DIVERGED);
+  assert_true(c.settle_time >= 100.0 * log(100.0) &&
+              c.settle_time < 100.0 * log(100.0) + 2.0 * PI);
+  drop(&s);
+  s = make(growing, g, sine, yaw, 400.0, 0.0);
+  c = classify(&s, &o);
+  assert_int_equal(c.regime, CYLSTAB_REGIME_UNSETTLED);
+  drop(&s);
+}
+
+/* Gaussian noise of sigma = 0.002 rad on both signals. Each refined peak is
+ * off by ~sigma, extremes of a window by up to ~4 sigma = 0.008 (relative
+ * 0.008/0.3 = 2.7%): thresholds that compare peaks must exceed that, so
+ * the test sets env_repeat_tol = 0.05 and settle_tol = 0.03 (a user of
+ * measured data sets them to the noise level of the sensor). Expected: the
+ * pure sine is still constant-roll with amplitude to 4 sigma; the AM sine
+ * of depth 0.2 still beating, depth to 0.01 absolute (the noise raises
+ * both envelope extremes alike and biases the depth by ~ -4 sigma / 0.8
+ * relative ~ 1%). */
+static void noisy_signals_should_keep_their_class(void **state) {
+  (void)state;
+  cylstab_classify_opts o = defaults();
+  o.env_repeat_tol = 0.05;
+  o.settle_tol = 0.03;
+  o.settle_depth_tol = 0.01;
+  const double g[3] = {0.3, 1.0, 0.0};
+  buf s = make(sine, g, sine, yaw, 2000.0, 0.002);
+  cylstab_classification c = classify(&s, &o);
+  assert_int_equal(c.regime, CYLSTAB_REGIME_CONSTANT_ROLL);
+  assert_true(fabs(c.stats.roll_amp - 0.3) < 0.008);
+  drop(&s);
+  const double ga[5] = {0.8, 1.0, 0.0, 0.2, 2.0 * PI / (93.0 + PI / 7)};
+  s = make(am, ga, sine, yaw, 4000.0, 0.002);
+  c = classify(&s, &o);
+  assert_int_equal(c.regime, CYLSTAB_REGIME_BEATING);
+  assert_true(fabs(c.stats.mod_depth - 0.2) < 0.01);
+  drop(&s);
+}
+
+/* Envelope 1 + 0.3 (cos(W1 t) + cos(W2 t))/2 with W2/W1 irrational and
+ * close: the crossings of the envelope's midline come at very unequal
+ * intervals, so the deep modulation is not regular: irregular, not
+ * beating. */
+static double two_tone(double t, const double *a) {
+  return a[0] *
+         (1.0 + 0.15 * (cos(a[1] * t) + cos(a[2] * t)) + 0.1 * cos(a[3] * t)) *
+         sin(t);
+}
+
+static void irregular_modulation_should_be_irregular(void **state) {
+  (void)state;
+  const double g[4] = {0.8, 2.0 * PI / 61.0, 2.0 * PI / 61.0 * sqrt(2.0),
+                       2.0 * PI / 61.0 * PI};
+  buf s = make(two_tone, g, sine, yaw, 8000.0, 0.0);
+  cylstab_classify_opts o = defaults();
+  cylstab_classification c = classify(&s, &o);
+  assert_int_equal(c.regime, CYLSTAB_REGIME_IRREGULAR);
+  drop(&s);
+}
+
+/* Validity levels: 0.5 rad > valid_angle = 0.35; 2 rad > pi/2. Both still
+ * classified (constant-roll). */
+static void large_angles_should_be_flagged_not_rejected(void **state) {
+  (void)state;
+  const double amps[2] = {0.5, 2.0};
+  for (int k = 0; k < 2; k++) {
+    const double g[3] = {amps[k], 1.0, 0.0};
+    buf s = make(sine, g, sine, yaw, 1000.0, 0.0);
+    cylstab_classify_opts o = defaults();
+    cylstab_classification c = classify(&s, &o);
+    assert_int_equal(c.regime, CYLSTAB_REGIME_CONSTANT_ROLL);
+    assert_int_equal(c.valid, k + 1);
+    drop(&s);
+  }
+}
+
+static void bad_series_should_be_rejected(void **state) {
+  (void)state;
+  double t[4] = {0.0, 1.0, 1.0, 2.0}, x[4] = {0, 0, 0, 0};
+  cylstab_series s = {4, t, x, x, NULL, NULL, NULL};
+  cylstab_window_stats w;
+  cylstab_classification c;
+  cylstab_classify_opts o = defaults();
+  cylstab_diag d;
+  cylstab_diag_clear(&d);
+  assert_int_equal(cylstab_classify_window(&s, 0, 4, &o, &w, &d),
+                   CYLSTAB_ERR_INPUT);
+  s.n = 2;
+  assert_int_equal(cylstab_classify_series(&s, &o, &c, &d), CYLSTAB_ERR_INPUT);
+  assert_string_equal(cylstab_regime_name(CYLSTAB_REGIME_BEATING), "beating");
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(pure_sine_should_be_constant_roll),
+      cmocka_unit_test(small_sine_should_be_yaw_only),
+      cmocka_unit_test(am_sine_should_be_beating_with_its_depth),
+      cmocka_unit_test(unequal_maxima_should_not_be_beating),
+      cmocka_unit_test(growing_signal_should_diverge_or_stay_unsettled),
+      cmocka_unit_test(noisy_signals_should_keep_their_class),
+      cmocka_unit_test(irregular_modulation_should_be_irregular),
+      cmocka_unit_test(large_angles_should_be_flagged_not_rejected),
+      cmocka_unit_test(bad_series_should_be_rejected),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,181 @@
+/* The sweep engine: the default model's regimes on the up sweep at the
+ * paper's speeds, independence of the thread count, band summaries, bad
+ * grids. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include "cylstab/map.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void setup_model(cylstab_params *p, cylstab_model *m) {
+  cylstab_params_default(p);
+  assert_int_equal(cylstab_model_init(p, m, NULL), CYLSTAB_OK);
+}
+
+static const cylstab_map_point *at(const cylstab_map *map,
+                                   const cylstab_map_point *pts, double nu) {
+  for (size_t i = 0; i < map->n_nu; i++)
+    if (fabs(pts[i].nu - nu) < 1e-9)
+      return &pts[i];
+  fail_msg("nu = %g not on the grid", nu);
+  return NULL;
+}
+
+/* MODEL.md section 7 and the paper's Section 4: yaw-only at low speed,
+ * constant-amplitude roll at nu = 2.28 (Fig. 3), beating at nu = 2.6
+ * (Fig. 4), on the up sweep from the default start with the default
+ * parameters. The regime thresholds are MODEL.md's (0.05 rad, depth 0.01);
+ * settled beating at the defaults is a few per cent deep, so its depth is
+ * asserted between 0.01 and 0.1. */
+static void default_up_sweep_should_give_the_papers_regimes(void **state) {
+  (void)state;
+  cylstab_params p;
+  cylstab_model m;
+  setup_model(&p, &m);
+  cylstab_map_opts o;
+  cylstab_map_opts_from_params(&p, &o);
+  o.nu_a = 0.5;
+  o.nu_b = 2.6;
+  o.nu_step = 0.01;
+  o.sweep = CYLSTAB_SWEEP_UP;
+  cylstab_map map;
+  cylstab_diag d;
+  cylstab_diag_clear(&d);
+  assert_int_equal(cylstab_map_run(&m, &o, &map, &d), CYLSTAB_OK);
+  assert_int_equal(map.n_nu, 211);
+  const cylstab_map_point *a = at(&map, map.up, 1.0);
+  const cylstab_map_point *b = at(&map, map.up, 2.28);
+  const cylstab_map_point *c = at(&map, map.up, 2.6);
+  print_message("nu = 1.0: %s A_g %.4f; 2.28: %s A_g %.4f; 2.6: %s A_g %.4f "
+                "depth %.4f\n",
+                cylstab_regime_name(a->c.regime), a->c.stats.roll_amp,
+                cylstab_regime_name(b->c.regime), b->c.stats.roll_amp,
+                cylstab_regime_name(c->c.regime), c->c.stats.roll_amp,
+                c->c.stats.mod_depth);
+  assert_int_equal(a->c.regime, CYLSTAB_REGIME_YAW_ONLY);
+  assert_int_equal(b->c.regime, CYLSTAB_REGIME_CONSTANT_ROLL);
+  assert_int_equal(c->c.regime, CYLSTAB_REGIME_BEATING);
+  assert_true(c->c.stats.mod_depth >= 0.01 && c->c.stats.mod_depth < 0.1);
+  /* velocities are nu sqrt(g l) */
+  assert_true(fabs(b->velocity - 2.28 * sqrt(9.81 * 1.06)) < 1e-9);
+  cylstab_map_free(&map);
+}
+
+/* Both sweeps and cold starts on 1 and 2 threads: the same numbers, bit
+ * for bit (each sweep is sequential and does the same work whichever
+ * thread runs it). */
+static void results_should_not_depend_on_threads(void **state) {
+  (void)state;
+  cylstab_params p;
+  cylstab_model m;
+  setup_model(&p, &m);
+  const cylstab_sweep kinds[2] = {CYLSTAB_SWEEP_BOTH, CYLSTAB_SWEEP_COLD};
+  for (int k = 0; k < 2; k++) {
+    cylstab_map_opts o;
+    cylstab_map_opts_from_params(&p, &o);
+    o.nu_a = 2.5;
+    o.nu_b = 2.7;
+    o.nu_step = 0.05;
+    o.sweep = kinds[k];
+    cylstab_map m1, m2;
+    o.threads = 1;
+    assert_int_equal(cylstab_map_run(&m, &o, &m1, NULL), CYLSTAB_OK);
+    o.threads = 2;
+    assert_int_equal(cylstab_map_run(&m, &o, &m2, NULL), CYLSTAB_OK);
+    /* the CSV, byte for byte */
+    char *c1 = NULL, *c2 = NULL;
+    size_t l1 = 0, l2 = 0;
+    FILE *f1 = open_memstream(&c1, &l1), *f2 = open_memstream(&c2, &l2);
+    assert_non_null(f1);
+    assert_non_null(f2);
+    assert_int_equal(cylstab_map_write_csv(&m1, f1), CYLSTAB_OK);
+    assert_int_equal(cylstab_map_write_csv(&m2, f2), CYLSTAB_OK);
+    fclose(f1);
+    fclose(f2);
+    assert_true(l1 > 100);
+    assert_int_equal(l1, l2);
+    assert_memory_equal(c1, c2, l1);
+    free(c1);
+    free(c2);
+    /* and the states handed on along the sweeps */
+    const cylstab_map_point *s1[3] = {m1.up, m1.down, m1.cold};
+    const cylstab_map_point *s2[3] = {m2.up, m2.down, m2.cold};
+    for (int s = 0; s < 3; s++)
+      for (size_t i = 0; s1[s] != NULL && i < m1.n_nu; i++)
+        assert_memory_equal(s1[s][i].y_end, s2[s][i].y_end,
+                            sizeof s1[s][i].y_end);
+    cylstab_map_free(&m1);
+    cylstab_map_free(&m2);
+  }
+}
+
+/* Band and hysteresis summaries of a map built by hand. */
+static void summaries_should_list_runs_of_equal_regime(void **state) {
+  (void)state;
+  cylstab_map_point up[5], down[5];
+  memset(up, 0, sizeof up);
+  memset(down, 0, sizeof down);
+  const int ru[5] = {0, 0, 1, 2, 2}, rd[5] = {0, 0, 1, 1, 2};
+  for (int i = 0; i < 5; i++) {
+    up[i].nu = down[i].nu = 1.0 + 0.1 * i;
+    up[i].c.regime = (cylstab_regime)ru[i];
+    down[i].c.regime = (cylstab_regime)rd[i];
+    up[i].c.stats.roll_amp = down[i].c.stats.roll_amp = 0.5;
+  }
+  down[0].c.stats.roll_amp = 0.6; /* same regime, other amplitude */
+  cylstab_map map = {5, up, down, NULL, 1.0};
+  char buf[256];
+  assert_int_equal(cylstab_map_bands(&map, CYLSTAB_SWEEP_UP, buf, sizeof buf),
+                   CYLSTAB_OK);
+  assert_string_equal(buf, "yaw-only 1.00-1.10 | constant-roll 1.20-1.20 | "
+                           "beating 1.30-1.40");
+  assert_int_equal(cylstab_map_hysteresis(&map, 0.01, buf, sizeof buf),
+                   CYLSTAB_OK);
+  assert_string_equal(buf, "1.00, 1.30");
+  assert_int_equal(cylstab_map_bands(&map, CYLSTAB_SWEEP_UP, buf, 10),
+                   CYLSTAB_ERR_INPUT); /* does not fit */
+}
+
+static void bad_grids_should_be_rejected(void **state) {
+  (void)state;
+  cylstab_params p;
+  cylstab_model m;
+  setup_model(&p, &m);
+  cylstab_map_opts o;
+  cylstab_map_opts_from_params(&p, &o);
+  const double bad[4][3] = {
+      {1.0, 2.0, 0.0}, {1.0, 2.0, -0.1}, {2.0, 2.0, 0.1}, {0.0, 2.0, 0.1}};
+  for (int k = 0; k < 4; k++) {
+    o.nu_a = bad[k][0];
+    o.nu_b = bad[k][1];
+    o.nu_step = bad[k][2];
+    cylstab_map map;
+    cylstab_diag d;
+    cylstab_diag_clear(&d);
+    assert_int_equal(cylstab_map_run(&m, &o, &map, &d), CYLSTAB_ERR_INPUT);
+    assert_null(map.up);
+  }
+  assert_int_equal(cylstab_map_grid_size(0.5, 3.5, 0.01), 301);
+  cylstab_sweep s;
+  assert_int_equal(cylstab_sweep_parse("sideways", &s), CYLSTAB_ERR_INPUT);
+  assert_int_equal(cylstab_sweep_parse("both", &s), CYLSTAB_OK);
+  assert_int_equal(s, CYLSTAB_SWEEP_BOTH);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(default_up_sweep_should_give_the_papers_regimes),
+      cmocka_unit_test(results_should_not_depend_on_threads),
+      cmocka_unit_test(summaries_should_list_runs_of_equal_regime),
+      cmocka_unit_test(bad_grids_should_be_rejected),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}

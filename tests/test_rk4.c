@@ -1,0 +1,143 @@
+/* The fast integrator of the sweeps: exact solutions, order 4, agreement
+ * with the reference integrator CVODE on the cylinder model, and its error
+ * paths. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include "cylstab/integrate.h"
+#include "cylstab/model.h"
+#include "cylstab/rk4.h"
+
+#include <math.h>
+
+/* x'' = -x: exact solution cos t. */
+static int harmonic(double t, const double *y, double p, double *f,
+                    void *user) {
+  (void)t;
+  (void)p;
+  (void)user;
+  f[0] = y[1];
+  f[1] = -y[0];
+  return 0;
+}
+
+static double harmonic_error(double h) {
+  cylstab_ode ode = {2, harmonic, NULL, 0.0, NULL, 0, NULL, NULL, NULL};
+  cylstab_rk4 *rk = NULL;
+  assert_int_equal(cylstab_rk4_create(&ode, h, 0.0, &rk, NULL), CYLSTAB_OK);
+  double y[2] = {1.0, 0.0};
+  assert_int_equal(cylstab_rk4_integrate(rk, 0.0, 100.0, y, NULL, NULL),
+                   CYLSTAB_OK);
+  cylstab_rk4_free(rk);
+  return hypot(y[0] - cos(100.0), y[1] + sin(100.0));
+}
+
+/* Classical RK4 on x'' = -x: the phase error per unit time is h^4/120, so
+ * over t = 100 at h = 0.1 the error is 100 * 1e-4/120 = 8.3e-5; halving h
+ * divides it by 2^4 = 16 (order 4: the observed order within 0.05 of 4). */
+static void rk4_should_have_order_four(void **state) {
+  (void)state;
+  double e1 = harmonic_error(0.1), e2 = harmonic_error(0.05);
+  assert_true(fabs(e1 - 100.0 * 1e-4 / 120.0) < 0.05 * e1);
+  double order = log(e1 / e2) / log(2.0);
+  assert_true(fabs(order - 4.0) < 0.05);
+}
+
+/* System (10) at nu = 2.28 from the default start over tau in [0, 300]
+ * (the roll grows from 0 to 0.9 rad and settles): RK4 at the map's step
+ * against CVODE at rtol 1e-11. The RK4 global error grows with the
+ * amplitude and the phase drift of the orbit; measured 7e-4 at h = 0.1 and
+ * 14x less at h = 0.05. Required: 1e-3 at the map step (the accuracy asked
+ * of the map's amplitudes) and the order-4 ratio between h and h/2 within
+ * [12, 20]. */
+static void rk4_should_agree_with_cvode_on_the_model(void **state) {
+  (void)state;
+  cylstab_params p;
+  cylstab_params_default(&p);
+  cylstab_model m;
+  assert_int_equal(cylstab_model_init(&p, &m, NULL), CYLSTAB_OK);
+  cylstab_ode ode;
+  cylstab_model_ode(&m, 2.28, &ode);
+  const double y0[CYLSTAB_NSTATE] = {0, 0, 0, 0, 0.01, 0};
+  double ref[CYLSTAB_NSTATE];
+  cylstab_integrate_opts io;
+  cylstab_integrate_opts_from_params(&p, &io);
+  io.rtol = 1e-11;
+  io.atol = 1e-13;
+  io.max_steps = 10000000;
+  assert_int_equal(cylstab_integrate(&ode, &io, 0.0, y0, 300.0, ref, NULL),
+                   CYLSTAB_OK);
+  double err[2];
+  for (int k = 0; k < 2; k++) {
+    cylstab_rk4 *rk = NULL;
+    double h = p.map_step / (double)(1 << k);
+    assert_int_equal(cylstab_rk4_create(&ode, h, 10.0, &rk, NULL), CYLSTAB_OK);
+    double y[CYLSTAB_NSTATE];
+    for (int i = 0; i < CYLSTAB_NSTATE; i++)
+      y[i] = y0[i];
+    assert_int_equal(cylstab_rk4_integrate(rk, 0.0, 300.0, y, NULL, NULL),
+                     CYLSTAB_OK);
+    cylstab_rk4_free(rk);
+    err[k] = 0.0;
+    for (int i = 0; i < CYLSTAB_NSTATE; i++)
+      err[k] = fmax(err[k], fabs(y[i] - ref[i]));
+  }
+  print_message("rk4 vs CVODE at nu = 2.28, tau = 300: %.3g (h = %g), %.3g "
+                "(h/2)\n",
+                err[0], p.map_step, err[1]);
+  assert_true(err[0] < 1e-3);
+  assert_true(err[0] / err[1] > 12.0 && err[0] / err[1] < 20.0);
+}
+
+/* y' = y leaves the bound 10 at t = ln(10 / 1) = 2.30. */
+static int exponential(double t, const double *y, double p, double *f,
+                       void *user) {
+  (void)t;
+  (void)p;
+  (void)user;
+  f[0] = y[0];
+  return 0;
+}
+
+static void rk4_should_report_divergence_and_failures(void **state) {
+  (void)state;
+  cylstab_ode ode = {1, exponential, NULL, 0.0, NULL, 0, NULL, NULL, NULL};
+  cylstab_rk4 *rk = NULL;
+  cylstab_diag d;
+  cylstab_diag_clear(&d);
+  assert_int_equal(cylstab_rk4_create(&ode, 0.0, 10.0, &rk, &d),
+                   CYLSTAB_ERR_INPUT);
+  assert_null(rk);
+  assert_int_equal(cylstab_rk4_create(&ode, 0.01, 10.0, &rk, &d), CYLSTAB_OK);
+  double y = 1.0, t_stop = 0.0;
+  assert_int_equal(cylstab_rk4_integrate(rk, 0.0, 5.0, &y, &t_stop, &d),
+                   CYLSTAB_DIVERGED);
+  assert_true(t_stop >= log(10.0) && t_stop < log(10.0) + 0.01 + 1e-12);
+  cylstab_rk4_free(rk);
+  /* the model's right-hand side fails for nu <= 0 */
+  cylstab_params p;
+  cylstab_params_default(&p);
+  cylstab_model m;
+  assert_int_equal(cylstab_model_init(&p, &m, NULL), CYLSTAB_OK);
+  cylstab_ode mo;
+  cylstab_model_ode(&m, -1.0, &mo);
+  assert_int_equal(cylstab_rk4_create(&mo, 0.1, 10.0, &rk, &d), CYLSTAB_OK);
+  double ym[CYLSTAB_NSTATE] = {0, 0, 0, 0, 0.01, 0};
+  assert_int_equal(cylstab_rk4_step(rk, 0.0, ym, &d), CYLSTAB_ERR_RHS);
+  assert_true(ym[CYLSTAB_BETA] == 0.01);
+  cylstab_rk4_free(rk);
+  cylstab_rk4_free(NULL);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(rk4_should_have_order_four),
+      cmocka_unit_test(rk4_should_agree_with_cvode_on_the_model),
+      cmocka_unit_test(rk4_should_report_divergence_and_failures),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
