@@ -342,14 +342,14 @@ int cylstab_params_assign(cylstab_params *p, const char *assignment,
   const char *eq = strchr(assignment, '=');
   if (eq == NULL || eq == assignment)
     return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
-                            "--set: expected key=value, got '%s'", assignment);
+                            "expected key=value, got '%s'", assignment);
   char key[64];
   size_t n = (size_t)(eq - assignment);
   while (n > 0 && (assignment[n - 1] == ' ' || assignment[n - 1] == '\t'))
     n--;
   if (n >= sizeof key)
     return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
-                            "--set: key too long in '%s'", assignment);
+                            "key too long in '%s'", assignment);
   memcpy(key, assignment, n);
   key[n] = '\0';
   return cylstab_params_set(p, key, eq + 1, diag);
@@ -360,7 +360,21 @@ struct load_ctx {
   const char *path;
   int status;
   char msg[200]; /* the first error, without file and line */
+  FILE *f;
+  int line;     /* lines read so far (the line being handled) */
+  int err_line; /* line of the first handler error */
 };
+
+/* fgets that counts lines, so that the handler knows its line: ini_parse
+ * returns the line of the first error of any kind, which need not be the
+ * line of the key the handler rejected. */
+static char *counting_reader(char *str, int num, void *stream) {
+  struct load_ctx *ctx = stream;
+  char *r = fgets(str, num, ctx->f);
+  if (r != NULL)
+    ctx->line++;
+  return r;
+}
 
 static int load_handler(void *user, const char *section, const char *name,
                         const char *value) {
@@ -373,6 +387,7 @@ static int load_handler(void *user, const char *section, const char *name,
   if (info != NULL && section[0] != '\0' &&
       strcmp(section, info->section) != 0) {
     ctx->status = CYLSTAB_ERR_INPUT;
+    ctx->err_line = ctx->line;
     snprintf(ctx->msg, sizeof ctx->msg,
              "key '%.40s' belongs in section [%s], not [%.40s]", name,
              info->section, section);
@@ -383,6 +398,7 @@ static int load_handler(void *user, const char *section, const char *name,
   int st = cylstab_params_set(ctx->p, name, value, &inner);
   if (st != CYLSTAB_OK) {
     ctx->status = st;
+    ctx->err_line = ctx->line;
     snprintf(ctx->msg, sizeof ctx->msg, "%.180s", inner.message);
     return 0;
   }
@@ -392,15 +408,25 @@ static int load_handler(void *user, const char *section, const char *name,
 int cylstab_params_load(cylstab_params *p, const char *path,
                         cylstab_diag *diag) {
   cylstab_params work = *p;
-  struct load_ctx ctx = {&work, path, CYLSTAB_OK, ""};
-  int rc = ini_parse(path, load_handler, &ctx);
+  struct load_ctx ctx = {&work, path, CYLSTAB_OK, "", NULL, 0, 0};
+  ctx.f = fopen(path, "r");
+  if (ctx.f == NULL)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", -1,
+                            "--params %.100s: cannot open or read the file",
+                            path);
+  int rc = ini_parse_stream(counting_reader, &ctx, load_handler, &ctx);
+  /* fopen succeeds on a directory, reading then fails (EISDIR) */
+  if (ferror(ctx.f))
+    rc = -1;
+  fclose(ctx.f);
   if (rc < 0)
     return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", rc,
                             "--params %.100s: cannot open or read the file",
                             path);
-  if (ctx.status != CYLSTAB_OK)
-    return cylstab_diag_set(diag, ctx.status, "params", rc, "%.100s:%d: %s",
-                            path, rc, ctx.msg);
+  /* the first error in file order: a rejected key, or a malformed line */
+  if (ctx.status != CYLSTAB_OK && (rc <= 0 || ctx.err_line <= rc))
+    return cylstab_diag_set(diag, ctx.status, "params", ctx.err_line,
+                            "%.100s:%d: %s", path, ctx.err_line, ctx.msg);
   if (rc > 0)
     return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", rc,
                             "%.100s:%d: not a 'key = value' line or section",
