@@ -55,11 +55,19 @@ int cli_lib_error(const cli_ctx *ctx, int status, const cylstab_diag *diag) {
   return cli_error(ctx, code, "%s", cylstab_strerror(status));
 }
 
+/* With opterr = 0 getopt_long returns '?' both for an unknown option and
+ * for a known one whose argument is missing; glibc then leaves the option's
+ * id in optopt (our long options are numbered from CLI_OPT_PARAMS up), and 0
+ * or the character of an unknown option otherwise. */
 int cli_bad_option(const cli_ctx *ctx, char **argv) {
-  (void)argv;
-  return cli_error(ctx, CLI_USAGE, "bad option %s (see `cylstab %s --help`)",
-                   optind > 0 && argv[optind - 1] != NULL ? argv[optind - 1]
-                                                          : "",
+  const char *arg =
+      optind > 0 && argv[optind - 1] != NULL ? argv[optind - 1] : "";
+  if (optopt >= CLI_OPT_PARAMS)
+    return cli_error(ctx, CLI_USAGE,
+                     "option %s needs a value (see `cylstab %s --help`)", arg,
+                     ctx->verb);
+  return cli_error(ctx, CLI_USAGE,
+                   "unknown option %s (see `cylstab %s --help`)", arg,
                    ctx->verb);
 }
 
@@ -71,7 +79,8 @@ int cli_load_params(cli_ctx *ctx) {
     return cli_error(ctx, CLI_USAGE, "%s", diag.message);
   for (size_t i = 0; i < ctx->n_sets; i++)
     if (cylstab_params_assign(&ctx->params, ctx->sets[i], &diag) != CYLSTAB_OK)
-      return cli_error(ctx, CLI_USAGE, "--set %s", diag.message);
+      return cli_error(ctx, CLI_USAGE, "--set %s: %s", ctx->sets[i],
+                       diag.message);
   if (cylstab_params_validate(&ctx->params, &diag) != CYLSTAB_OK)
     return cli_error(ctx, CLI_USAGE, "%s", diag.message);
   return CLI_OK;
