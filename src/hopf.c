@@ -734,3 +734,63 @@ int cylstab_hopf_scan(const cylstab_ode *ode_template, double p_lo, double p_hi,
   *n_found = found;
   return st;
 }
+
+int cylstab_hopf_follow(const cylstab_ode *ode_template, double p_from,
+                        double p_to, size_t n_steps,
+                        cylstab_hopf_equilibrium_fn eq_fn, void *eq_ctx,
+                        const double *x_from, double lambda_re,
+                        double lambda_im, const cylstab_hopf_opts *opts,
+                        cylstab_hopf_point *out, int *found,
+                        cylstab_diag *diag) {
+  *found = 0;
+  memset(out, 0, sizeof *out);
+  out->p = p_from;
+  out->re_lambda = lambda_re;
+  out->omega = lambda_im;
+  if (!isfinite(p_from) || !isfinite(p_to) || p_from == p_to || n_steps < 1)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "cylstab_hopf_follow", 0,
+                            "need p_from != p_to and n_steps >= 1");
+  branch b;
+  int st = branch_init(&b, ode_template, eq_fn, eq_ctx, x_from, opts, diag);
+  if (st != CYLSTAB_OK)
+    return st;
+  double complex ref = lambda_re + I * lambda_im;
+  double re_prev = lambda_re, p_prev = p_from, x_prev[NMAX];
+  memcpy(x_prev, x_from, b.n * sizeof *x_prev);
+  for (size_t k = 1; k <= n_steps && st == CYLSTAB_OK; k++) {
+    double p = k == n_steps
+                   ? p_to
+                   : p_from + (p_to - p_from) * (double)k / (double)n_steps;
+    st = branch_at(&b, p);
+    if (st != CYLSTAB_OK)
+      break;
+    long j = nearest_up(&b, ref);
+    if (j < 0)
+      break; /* the pair became real */
+    double re = b.wr[j];
+    out->re_lambda = re;
+    out->omega = b.wi[j];
+    if ((re > 0.0) != (re_prev > 0.0)) {
+      double xc[NMAX];
+      memcpy(xc, b.x, b.n * sizeof *xc);
+      memcpy(b.x, x_prev, b.n * sizeof *x_prev);
+      double pa = p_prev < p ? p_prev : p, pb = p_prev < p ? p : p_prev;
+      double complex ra = ref;
+      if (pa == p) {
+        ra = b.wr[j] + I * b.wi[j];
+        memcpy(b.x, xc, b.n * sizeof *xc);
+      }
+      st = refine_in(&b, pa, pb, ra, out);
+      if (st == CYLSTAB_OK)
+        *found = 1;
+      break;
+    }
+    ref = b.wr[j] + I * b.wi[j];
+    re_prev = re;
+    p_prev = p;
+    out->p = p;
+    memcpy(x_prev, b.x, b.n * sizeof *x_prev);
+  }
+  branch_free(&b);
+  return st;
+}

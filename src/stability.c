@@ -3,9 +3,13 @@
  * labels. */
 #include "cylstab/stability.h"
 
+#include "cylstab/equilibria.h"
+
 #include <float.h>
 #include <lapacke.h>
 #include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -431,4 +435,262 @@ int cylstab_stability_model(const cylstab_model *model, double nu,
     return st;
   return cylstab_routh_compute(out->charpoly, N, routh_zero_tol, &out->routh,
                                diag);
+}
+
+/* ---- Hopf points and the stability query of the cylinder ------------- */
+
+int cylstab_stability_hopf_model(const cylstab_model *model, double nu_lo,
+                                 double nu_hi, double nu_step,
+                                 const cylstab_hopf_opts *opts,
+                                 cylstab_hopf_point *out, size_t max,
+                                 size_t *n_found, cylstab_diag *diag) {
+  *n_found = 0;
+  if (!(nu_lo > 0.0) || !(nu_lo < nu_hi) || !(nu_step > 0.0) ||
+      !isfinite(nu_hi))
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "stability", 0,
+                            "need 0 < nu_lo < nu_hi and a step > 0 (got "
+                            "[%g, %g], step %g)",
+                            nu_lo, nu_hi, nu_step);
+  double span = (nu_hi - nu_lo) / nu_step;
+  if (span > 1e7)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "stability", 0,
+                            "%.3g grid points: too many (step %g)", span,
+                            nu_step);
+  size_t n_grid = (size_t)ceil(span - 1e-9) + 1;
+  if (n_grid < 2)
+    n_grid = 2;
+  cylstab_ode ode;
+  cylstab_model_ode(model, nu_lo, &ode);
+  double x0[CYLSTAB_NSTATE];
+  cylstab_model_trivial_state(model, nu_lo, x0);
+  int st = cylstab_hopf_scan(&ode, nu_lo, nu_hi, n_grid,
+                             cylstab_equilibria_model_trivial, (void *)model,
+                             x0, opts, out, max, n_found, diag);
+  size_t ns = *n_found < max ? *n_found : max;
+  for (size_t i = 0; i < ns; i++)
+    out[i].mode = cylstab_stability_mode(out[i].q_re, out[i].q_im, NULL);
+  return st;
+}
+
+static size_t follow_steps(double a, double b, double step) {
+  double s = fabs(b - a) / step;
+  return s < 1.0 ? 1 : (size_t)ceil(s - 1e-9);
+}
+
+/* Append printf-style text to buf. */
+static void cat(char *buf, size_t len, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+static void cat(char *buf, size_t len, const char *fmt, ...) {
+  size_t used = strlen(buf);
+  if (used + 1 >= len)
+    return;
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(buf + used, len - used, fmt, ap);
+  va_end(ap);
+}
+
+static const char *crit(const cylstab_hopf_point *h) {
+  return h->supercritical ? "supercritical" : "subcritical";
+}
+
+static void build_verdict(cylstab_stability_query *q) {
+  char *v = q->verdict;
+  size_t len = sizeof q->verdict;
+  const cylstab_stability_report *r = &q->rep;
+  v[0] = '\0';
+  int rh = r->routh.sign_changes;
+  if (rh == 0 && r->routh.n_axis == 0)
+    cat(v, len,
+        "Routh-Hurwitz: stable (no sign change in the first column, all "
+        "Hurwitz determinants positive).");
+  else {
+    cat(v, len, "Routh-Hurwitz: unstable (%d root%s in the right half-plane",
+        rh, rh == 1 ? "" : "s");
+    int first = 1;
+    for (size_t k = 0; k < q->n_pairs; k++)
+      if (q->pair[k].re > 0.0) {
+        cat(v, len, "%s the %s pair", first ? ":" : " and",
+            cylstab_mode_name(q->pair[k].mode));
+        first = 0;
+      }
+    for (size_t i = 0; i < CYLSTAB_NSTATE; i++)
+      if (r->wi[i] == 0.0 && r->wr[i] > 0.0) {
+        cat(v, len, "%s a real root %.4g (%s)", first ? ":" : " and", r->wr[i],
+            cylstab_mode_name(r->mode[i]));
+        first = 0;
+      }
+    cat(v, len, ")");
+    if (r->routh.n_axis > 0)
+      cat(v, len, ", %d on the imaginary axis", r->routh.n_axis);
+    cat(v, len, ".");
+    if (rh != r->n_unstable)
+      cat(v, len,
+          " (The eigenvalues count %d: the equilibrium is within rounding "
+          "of a crossing.)",
+          r->n_unstable);
+  }
+  for (size_t k = 0; k < q->n_pairs; k++) {
+    const cylstab_stability_pair *p = &q->pair[k];
+    const char *m = cylstab_mode_name(p->mode);
+    double f_hz = q->rep.freq_hz[p->index];
+    if (p->re > 0.0) {
+      cat(v, len, " The %s pair (%.4g Hz) is unstable, Re lambda = %.3g", m,
+          f_hz, p->re);
+      if (p->has_below) {
+        cat(v, len, "; it became unstable at the %s%s Hopf point nu = %.6g",
+            p->below.secondary ? "secondary " : "", crit(&p->below),
+            p->below.p);
+        if (p->below.mode != p->mode)
+          cat(v, len,
+              " (where its eigenvector is %s-like: the pairs exchange "
+              "character between there and here)",
+              cylstab_mode_name(p->below.mode));
+        if (p->below.supercritical && p->below.secondary)
+          cat(v, len,
+              " (l1 = %.3g < 0): the %s oscillation born there saturates "
+              "in its own mode, but the equilibrium was already unstable "
+              "through another pair, so at its birth that cycle is not an "
+              "attractor (its fate further on is a question for the "
+              "periodic orbits)",
+              p->below.l1, m);
+        else if (p->below.supercritical)
+          cat(v, len,
+              " (l1 = %.3g < 0): the instability saturates into a bounded "
+              "%s oscillation, not a divergence",
+              p->below.l1, m);
+        else
+          cat(v, len,
+              " (l1 = %.3g > 0): the cycle born there is unstable; the "
+              "instability does not saturate locally (a jump to a large "
+              "oscillation or a divergence)",
+              p->below.l1);
+      } else {
+        cat(v, len,
+            "; it stays unstable down to nu = %.4g (Re lambda = %.3g "
+            "there), no Hopf point below",
+            p->below.p, p->below.re_lambda);
+        if (p->below.mode != p->mode && p->below.mode >= 0)
+          cat(v, len,
+              "; followed down in nu it becomes the %s pair (the pairs "
+              "exchange character near the 1:1 resonance of the yaw and "
+              "pendulum frequencies)",
+              cylstab_mode_name(p->below.mode));
+        if (isfinite(p->below.l1))
+          cat(v, len,
+              "; its Lyapunov coefficient evaluated there, l1 = %.3g, "
+              "says the nonlinearity %s it (%s)",
+              p->below.l1,
+              p->below.l1 < 0.0 ? "saturates" : "does not saturate",
+              p->below.l1 < 0.0 ? "a bounded oscillation"
+                                : "no small bounded oscillation");
+      }
+      if (p->has_above)
+        cat(v, len, "; it restabilizes at nu = %.6g (%s Hopf, l1 = %.3g)",
+            p->above.p, crit(&p->above), p->above.l1);
+      cat(v, len, ".");
+    } else {
+      cat(v, len, " %c%s pair (%.4g Hz): stable, margin Re lambda = %.3g",
+          m[0] >= 'a' && m[0] <= 'z' ? (char)(m[0] - 'a' + 'A') : m[0], m + 1,
+          f_hz, p->re);
+      if (p->has_above)
+        cat(v, len, "; it loses stability at nu = %.6g (%s Hopf, l1 = %.3g)",
+            p->above.p, crit(&p->above), p->above.l1);
+      else
+        cat(v, len, "; no crossing up to nu = %.4g", q->nu_hi);
+      if (p->has_below)
+        cat(v, len, " (it was unstable below nu = %.6g)", p->below.p);
+      cat(v, len, ".");
+    }
+  }
+}
+
+int cylstab_stability_query_run(
+    const cylstab_model *model, double nu, double nu_lo, double nu_hi,
+    double nu_step, double routh_zero_tol, const cylstab_hopf_opts *opts,
+    cylstab_eigen_work *w, cylstab_stability_query *out, cylstab_diag *diag) {
+  memset(out, 0, sizeof *out);
+  out->i_below = out->i_above = -1;
+  if (!(nu > 0.0) || !(nu_lo > 0.0) || !(nu_lo < nu) || !(nu < nu_hi))
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "stability", 0,
+                            "need 0 < nu_lo < nu < nu_hi (got %g < %g < %g)",
+                            nu_lo, nu, nu_hi);
+  out->nu_lo = nu_lo;
+  out->nu_hi = nu_hi;
+  double x[CYLSTAB_NSTATE];
+  cylstab_model_trivial_state(model, nu, x);
+  int st =
+      cylstab_stability_model(model, nu, x, routh_zero_tol, w, &out->rep, diag);
+  if (st != CYLSTAB_OK)
+    return st;
+  st = cylstab_stability_hopf_model(model, nu_lo, nu_hi, nu_step, opts,
+                                    out->hopf, CYLSTAB_STABILITY_MAX_HOPF,
+                                    &out->n_hopf, diag);
+  if (st != CYLSTAB_OK)
+    return st;
+  size_t ns = out->n_hopf < CYLSTAB_STABILITY_MAX_HOPF
+                  ? out->n_hopf
+                  : CYLSTAB_STABILITY_MAX_HOPF;
+  for (size_t i = 0; i < ns; i++) {
+    if (out->hopf[i].p <= nu)
+      out->i_below = (long)i;
+    else if (out->i_above < 0)
+      out->i_above = (long)i;
+  }
+  cylstab_ode ode;
+  cylstab_model_ode(model, nu, &ode);
+  const cylstab_stability_report *r = &out->rep;
+  for (size_t i = 0; i < CYLSTAB_NSTATE && st == CYLSTAB_OK; i++) {
+    double mag = fmax(1.0, hypot(r->wr[i], r->wi[i]));
+    if (!(r->wi[i] > opts->imag_min * mag))
+      continue;
+    cylstab_stability_pair *p = &out->pair[out->n_pairs++];
+    p->index = i;
+    p->mode = r->mode[i];
+    p->re = r->wr[i];
+    p->im = r->wi[i];
+    int found = 0;
+    st = cylstab_hopf_follow(&ode, nu, nu_lo, follow_steps(nu, nu_lo, nu_step),
+                             cylstab_equilibria_model_trivial, (void *)model, x,
+                             p->re, p->im, opts, &p->below, &found, diag);
+    if (st != CYLSTAB_OK)
+      break;
+    p->has_below = found;
+    if (found)
+      p->below.mode =
+          cylstab_stability_mode(p->below.q_re, p->below.q_im, NULL);
+    else {
+      /* No crossing below: l1 of the pair where the follow stopped. */
+      cylstab_hopf_point hp;
+      cylstab_ode o2 = ode;
+      o2.p = p->below.p;
+      double x2[CYLSTAB_NSTATE];
+      cylstab_model_trivial_state(model, o2.p, x2);
+      cylstab_diag d2;
+      cylstab_diag_clear(&d2);
+      if (cylstab_hopf_analyse(&o2, x2, p->below.omega, opts, &hp, &d2) ==
+          CYLSTAB_OK) {
+        p->below.l1 = hp.l1;
+        p->below.mode = cylstab_stability_mode(hp.q_re, hp.q_im, NULL);
+      } else {
+        p->below.l1 = NAN;
+        p->below.mode = CYLSTAB_MODE_NONE;
+      }
+    }
+    st = cylstab_hopf_follow(&ode, nu, nu_hi, follow_steps(nu, nu_hi, nu_step),
+                             cylstab_equilibria_model_trivial, (void *)model, x,
+                             p->re, p->im, opts, &p->above, &found, diag);
+    if (st != CYLSTAB_OK)
+      break;
+    p->has_above = found;
+    if (found)
+      p->above.mode =
+          cylstab_stability_mode(p->above.q_re, p->above.q_im, NULL);
+  }
+  if (st == CYLSTAB_OK)
+    build_verdict(out);
+  return st;
 }

@@ -144,4 +144,19 @@ int cylstab_hopf_scan(const cylstab_ode *ode_template, double p_lo, double p_hi,
                       const cylstab_hopf_opts *opts, cylstab_hopf_point *out,
                       size_t max, size_t *n_found, cylstab_diag *diag);
 
+/* Follow one complex pair from p_from towards p_to (either direction) over
+ * n_steps equal steps: the pair nearest lambda (Im > 0) at p_from, tracked
+ * by the nearest eigenvalue from step to step. At the first sign change of
+ * its real part, refine it (cylstab_hopf_refine) into *out and set
+ * *found = 1; *found = 0 if its real part keeps its sign up to p_to (or the
+ * pair becomes real on the way: then *found = 0 and out->p is the last p
+ * where it was complex). x_from: the equilibrium at p_from. */
+int cylstab_hopf_follow(const cylstab_ode *ode_template, double p_from,
+                        double p_to, size_t n_steps,
+                        cylstab_hopf_equilibrium_fn eq_fn, void *eq_ctx,
+                        const double *x_from, double lambda_re,
+                        double lambda_im, const cylstab_hopf_opts *opts,
+                        cylstab_hopf_point *out, int *found,
+                        cylstab_diag *diag);
+
 #endif

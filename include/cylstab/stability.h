@@ -16,6 +16,7 @@
 #define CYLSTAB_STABILITY_H
 
 #include "cylstab/errors.h"
+#include "cylstab/hopf.h"
 #include "cylstab/model.h"
 
 #include <stddef.h>
@@ -112,5 +113,51 @@ int cylstab_stability_model(const cylstab_model *model, double nu,
                             const double x[CYLSTAB_NSTATE],
                             double routh_zero_tol, cylstab_eigen_work *w,
                             cylstab_stability_report *out, cylstab_diag *diag);
+
+/* Hopf points of the trivial equilibrium of the model on [nu_lo, nu_hi]
+ * (grid step nu_step, refined to opts->p_tol), each labelled with the mode
+ * of its critical eigenvector. Same returns as cylstab_hopf_scan. */
+int cylstab_stability_hopf_model(const cylstab_model *model, double nu_lo,
+                                 double nu_hi, double nu_step,
+                                 const cylstab_hopf_opts *opts,
+                                 cylstab_hopf_point *out, size_t max,
+                                 size_t *n_found, cylstab_diag *diag);
+
+/* One oscillatory pair of the stability query, followed in nu. */
+typedef struct cylstab_stability_pair {
+  size_t index; /* into report.wr/wi (the member with Im > 0) */
+  int mode;
+  double re, im; /* at the queried nu */
+  int has_below, has_above;
+  cylstab_hopf_point below; /* its crossing followed down in nu; if none,
+                               below.p is where the follow stopped and
+                               below.l1 the coefficient evaluated there
+                               (off the axis: an indication only) */
+  cylstab_hopf_point above; /* its crossing followed up in nu */
+} cylstab_stability_pair;
+
+#define CYLSTAB_STABILITY_MAX_HOPF 64
+
+typedef struct cylstab_stability_query {
+  cylstab_stability_report rep;
+  double nu_lo, nu_hi; /* range of the Hopf scan and of the follows */
+  size_t n_pairs;
+  cylstab_stability_pair pair[CYLSTAB_NSTATE / 2];
+  size_t n_hopf; /* Hopf points on [nu_lo, nu_hi] (stored up to
+                    CYLSTAB_STABILITY_MAX_HOPF) */
+  cylstab_hopf_point hopf[CYLSTAB_STABILITY_MAX_HOPF];
+  long i_below, i_above; /* nearest Hopf point below / above nu, -1 */
+  char verdict[2048];    /* plain-language conclusion */
+} cylstab_stability_query;
+
+/* The engineer's query at speed nu: the trivial equilibrium, its
+ * eigenvalues by mode, Routh-Hurwitz, the Hopf points on [nu_lo, nu_hi]
+ * (nu_lo < nu < nu_hi), every oscillatory pair followed down and up to its
+ * Hopf crossings, and a verdict built from these numbers. w: a workspace
+ * for n = 6. out is large: allocate it, not on a small stack. */
+int cylstab_stability_query_run(
+    const cylstab_model *model, double nu, double nu_lo, double nu_hi,
+    double nu_step, double routh_zero_tol, const cylstab_hopf_opts *opts,
+    cylstab_eigen_work *w, cylstab_stability_query *out, cylstab_diag *diag);
 
 #endif

@@ -13,6 +13,12 @@ static const cli_verb verbs[] = {
     {"map", cli_cmd_map,
      "regime of the settled motion over a range of speeds (sweeps, "
      "hysteresis)"},
+    {"equilibria", cli_cmd_equilibria,
+     "every equilibrium at one speed (KINSOL from a grid of sideslip starts)"},
+    {"stability", cli_cmd_stability,
+     "linear stability at one speed: modes, Routh-Hurwitz, Hopf, verdict"},
+    {"hopf", cli_cmd_hopf,
+     "Hopf points along nu: frequency, transversality, l1, criticality"},
 };
 
 #define N_VERBS (sizeof verbs / sizeof verbs[0])
