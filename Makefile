@@ -81,9 +81,12 @@ map: $(DEPS_FIRST) $(BIN)
 	gnuplot -e "datafile='results/map.csv'; outfile='results/mode_map.png'" plots/mode_map.gp
 	@echo "cylstab: wrote results/map.csv and results/mode_map.png"
 
+# LDFLAGS given on the command line replaces the makefile's, hence
+# -fopenmp again; the CLI tests must run the sanitized tool (CYLSTAB_BIN).
 asan:
-	$(MAKE) BUILD=build-asan OPT="-O1 -fsanitize=address,undefined -fno-omit-frame-pointer" \
-	  LDFLAGS="-fsanitize=address,undefined" BIN=build-asan/cylstab test
+	CYLSTAB_BIN=build-asan/cylstab $(MAKE) BUILD=build-asan \
+	  OPT="-O1 -fsanitize=address,undefined -fno-omit-frame-pointer" \
+	  LDFLAGS="-fsanitize=address,undefined -fopenmp" BIN=build-asan/cylstab test
 
 format:
 	clang-format -i $(LIB_SRC) $(CLI_SRC) $(TEST_SRC) $(BENCH_SRC) include/cylstab/*.h src/*.h src/cli/*.h 2>/dev/null || true
