@@ -264,6 +264,19 @@ static void params_should_apply_overrides_and_read_back(void **state) {
   expect_usage_error("--nu", "params --nu -1");
 }
 
+/* Ranges A:B:STEP (cli_parse_range, through the map verb): reversed,
+ * empty, non-positive speeds, bad steps and unparsable parts are rejected
+ * before any work, naming the argument. */
+static void map_should_reject_bad_ranges(void **state) {
+  (void)state;
+  const char *bad[] = {"2:1:0.1", "2:2:0.1",  "0:2:0.1", "-1:2:0.1",
+                       "1:2:0",   "1:2:-1",   "1:x:0.1", "1:2:0.1:3",
+                       "1",       "nan:2:0.1"};
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++)
+    expect_usage_error("--nu", "map --quiet --nu %s --out %s/o.csv", bad[i],
+                       dir);
+}
+
 /* Every verb the tool lists answers --help with exit 0 and a usage text. */
 static void help_should_work_on_every_verb(void **state) {
   (void)state;
@@ -300,6 +313,7 @@ int main(void) {
       cmocka_unit_test(simulate_should_leave_no_file_on_failure),
       cmocka_unit_test(simulate_should_write_the_csv),
       cmocka_unit_test(params_should_apply_overrides_and_read_back),
+      cmocka_unit_test(map_should_reject_bad_ranges),
       cmocka_unit_test(help_should_work_on_every_verb),
   };
   return cmocka_run_group_tests(tests, setup_dir, remove_dir);
