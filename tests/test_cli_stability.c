@@ -242,6 +242,10 @@ static void verbs_should_reject_bad_input_with_exit_2(void **state) {
       "equilibria --nu 1 --starts 1",
       "equilibria --nu 1 --extra",
       "stability --nu 1 --set eq_beta_lo=2",
+      "spectrum --nu 1:2 --out -",
+      "spectrum --nu 2:1:0.1 --out -",
+      "spectrum --nu 0:1:0.1 --out -",
+      "spectrum --nu 1:2:0.1",
   };
   for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
     int code;
@@ -258,12 +262,40 @@ static void verbs_should_reject_bad_input_with_exit_2(void **state) {
   }
 }
 
+/* The spectrum table: on every row the Routh count (characteristic
+ * polynomial) equals dgeev's count except within rounding of a crossing,
+ * where Delta_5 is tiny; and the count never drops below 2 (MODEL.md
+ * section 5: an oscillatory pair is unstable at every nu > 0). */
+static void spectrum_should_tabulate_consistent_counts(void **state) {
+  (void)state;
+  int code;
+  char *out = run("spectrum --nu 0.2:4:0.01 --out -", &code, NULL, 0);
+  assert_int_equal(code, 0);
+  char *line = strtok(out, "\n");
+  assert_non_null(line);
+  assert_non_null(strstr(line, "routh_sign_changes"));
+  int rows = 0;
+  while ((line = strtok(NULL, "\n")) != NULL) {
+    double nu, v, h5;
+    int rh, ax, nun;
+    assert_int_equal(
+        sscanf(line, "%lf,%lf,%d,%d,%d,%lf", &nu, &v, &rh, &ax, &nun, &h5), 6);
+    if (fabs(h5) > 1e-12)
+      assert_int_equal(rh, nun);
+    assert_true(nun >= 2);
+    rows++;
+  }
+  assert_int_equal(rows, 381);
+  free(out);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(stability_json_should_parse_and_give_eigenvalues),
       cmocka_unit_test(hopf_json_should_list_crossings_on_the_axis),
       cmocka_unit_test(equilibria_should_list_the_trivial_state),
       cmocka_unit_test(verbs_should_reject_bad_input_with_exit_2),
+      cmocka_unit_test(spectrum_should_tabulate_consistent_counts),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -19,6 +19,8 @@ static const cli_verb verbs[] = {
      "linear stability at one speed: modes, Routh-Hurwitz, Hopf, verdict"},
     {"hopf", cli_cmd_hopf,
      "Hopf points along nu: frequency, transversality, l1, criticality"},
+    {"spectrum", cli_cmd_spectrum,
+     "eigenvalues by mode and the Routh-Hurwitz count along nu (CSV)"},
 };
 
 #define N_VERBS (sizeof verbs / sizeof verbs[0])

@@ -14,5 +14,6 @@ int cli_cmd_map(int argc, char **argv);
 int cli_cmd_equilibria(int argc, char **argv);
 int cli_cmd_stability(int argc, char **argv);
 int cli_cmd_hopf(int argc, char **argv);
+int cli_cmd_spectrum(int argc, char **argv);
 
 #endif
