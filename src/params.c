@@ -145,9 +145,35 @@ static const cylstab_param_info table[] = {
     D_(cont_ds_max, "continuation", 0, INF, 1, 1, "largest step"),
     L_(cont_max_points, "continuation", 1, 1e7, "most points on one branch"),
     L_(shoot_segments, "continuation", 1, 64,
-       "multiple-shooting segments per periodic orbit"),
+       "multiple-shooting segments per periodic orbit (4: each segment "
+       "spans a quarter period, so the segment monodromies stay well "
+       "conditioned on the strongly unstable cylinder orbits, while the "
+       "Newton system stays small, 4*6+1 unknowns)"),
     D_(newton_tol, "continuation", 0, 1, 1, 1,
-       "residual norm accepted by the Newton solves (KINSOL)"),
+       "max-norm of the shooting residual accepted by the Newton solves "
+       "(KINSOL), rechecked after KINSOL stops (1e-10)"),
+    L_(newton_max_iter, "continuation", 1, 1000,
+       "Newton iterations per periodic-orbit solve (20)"),
+    D_(floquet_tol, "continuation", 0, 1, 0, 1,
+       "a nontrivial Floquet multiplier with |mu| > 1 + floquet_tol is "
+       "unstable (1e-6)"),
+    D_(shoot_rtol, "continuation", 0, 1e-2, 1, 0,
+       "relative tolerance of CVODE on the shooting segments (1e-11: the "
+       "integration error must sit well below newton_tol)"),
+    D_(shoot_atol, "continuation", 0, 1, 1, 0,
+       "absolute tolerance of CVODE on the shooting segments (1e-12)"),
+    D_(cont_locate_tol, "continuation", 0, 1, 1, 1,
+       "special points (LPC, PD, NS) are located to this width in the "
+       "parameter (1e-8)"),
+    D_(orbit_transient, "continuation", 0, INF, 0, 1,
+       "--from sim: time integrated before the period is measured, tau "
+       "(1000)"),
+    D_(orbit_window, "continuation", 0, INF, 1, 1,
+       "--from sim: time over which section crossings are recorded, tau "
+       "(300)"),
+    D_(orbit_recur_tol, "continuation", 0, 1, 1, 1,
+       "--from sim: a section crossing closes the orbit when its state "
+       "agrees with the last one to this fraction of the range (1e-3)"),
 };
 
 #define N_KEYS (sizeof table / sizeof table[0])
@@ -210,6 +236,14 @@ void cylstab_params_default(cylstab_params *p) {
   p->cont_max_points = 2000;
   p->shoot_segments = 4;
   p->newton_tol = 1e-10;
+  p->newton_max_iter = 20;
+  p->floquet_tol = 1e-6;
+  p->shoot_rtol = 1e-11;
+  p->shoot_atol = 1e-12;
+  p->cont_locate_tol = 1e-8;
+  p->orbit_transient = 1000.0;
+  p->orbit_window = 300.0;
+  p->orbit_recur_tol = 1e-3;
 }
 
 size_t cylstab_params_count(void) { return N_KEYS; }

@@ -50,6 +50,9 @@ typedef struct cylstab_params {
   double cont_ds, cont_ds_min, cont_ds_max;
   long cont_max_points, shoot_segments;
   double newton_tol;
+  long newton_max_iter;
+  double floquet_tol, shoot_rtol, shoot_atol, cont_locate_tol;
+  double orbit_transient, orbit_window, orbit_recur_tol;
 } cylstab_params;
 
 typedef enum cylstab_param_type {

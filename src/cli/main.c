@@ -21,6 +21,10 @@ static const cli_verb verbs[] = {
      "Hopf points along nu: frequency, transversality, l1, criticality"},
     {"spectrum", cli_cmd_spectrum,
      "eigenvalues by mode and the Routh-Hurwitz count along nu (CSV)"},
+    {"orbit", cli_cmd_orbit,
+     "the periodic orbit at one speed and its Floquet multipliers"},
+    {"continue", cli_cmd_continue,
+     "continue a branch of periodic orbits in nu, cycle bifurcations"},
 };
 
 #define N_VERBS (sizeof verbs / sizeof verbs[0])

@@ -15,5 +15,7 @@ int cli_cmd_equilibria(int argc, char **argv);
 int cli_cmd_stability(int argc, char **argv);
 int cli_cmd_hopf(int argc, char **argv);
 int cli_cmd_spectrum(int argc, char **argv);
+int cli_cmd_orbit(int argc, char **argv);
+int cli_cmd_continue(int argc, char **argv);
 
 #endif

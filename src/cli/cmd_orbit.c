@@ -1,0 +1,153 @@
+/* cylstab orbit: the periodic orbit at one speed, by multiple shooting
+ * from a simulation, with its Floquet multipliers. */
+#include "cli.h"
+#include "orbit_common.h"
+#include "verbs.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+enum { OPT_FROM = CLI_OPT_FIRST_VERB, OPT_Y0 };
+
+static const char *help =
+    "usage: cylstab orbit (--nu X | --velocity V) [--from sim] [--y0 LIST] "
+    "[--json]\n"
+    "                     [--params FILE] [--set K=V]...\n\n"
+    "Find the periodic orbit at one speed: integrate from y0 past the "
+    "transient\n"
+    "(orbit_transient), measure the period between returns to a Poincare "
+    "section\n"
+    "(orbit_window, orbit_recur_tol), then solve the multiple-shooting "
+    "problem\n"
+    "(shoot_segments segments, Newton with a line search by KINSOL to "
+    "newton_tol)\n"
+    "and compute the Floquet multipliers of the monodromy matrix.\n"
+    "Prints nu, the period in tau and in s, the beta and gamma amplitudes "
+    "(half\n"
+    "peak-to-peak, rad), the mean pitch, the multipliers, the error of the "
+    "trivial\n"
+    "multiplier |mu - 1| and the stability (all nontrivial |mu| <= 1 + "
+    "floquet_tol).\n\n"
+    "  --nu X            dimensionless flow speed v/sqrt(g l), > 0\n"
+    "  --velocity V      flow speed in m/s, > 0\n"
+    "  --from sim        start from a simulation (the only start for one "
+    "orbit)\n"
+    "  --y0 LIST         initial state of the simulation (default beta = "
+    "0.01)\n"
+    "  --json            JSON object with the keys nu, period, period_s, "
+    "beta_amp,\n"
+    "                    gamma_amp, theta_mean, multipliers ([re, im] "
+    "pairs),\n"
+    "                    trivial_multiplier_error, max_abs_multiplier, "
+    "n_unstable,\n"
+    "                    stable, residual, newton_iters\n" CLI_COMMON_HELP
+    "\nExit code 1 when no orbit is found (the simulation diverged, did not "
+    "recur,\nor Newton failed): the message says which.\n";
+
+int cli_cmd_orbit(int argc, char **argv) {
+  static const struct option opts[] = {
+      CLI_COMMON_OPTIONS,
+      {"nu", required_argument, NULL, CLI_OPT_NU},
+      {"velocity", required_argument, NULL, CLI_OPT_VELOCITY},
+      {"json", no_argument, NULL, CLI_OPT_JSON},
+      {"from", required_argument, NULL, OPT_FROM},
+      {"y0", required_argument, NULL, OPT_Y0},
+      {NULL, 0, NULL, 0}};
+  cli_ctx ctx;
+  cli_init(&ctx, "orbit", argc);
+  const char *nu_arg = NULL, *vel_arg = NULL, *from = "sim", *y0_arg = NULL;
+  int opt, rc = CLI_OK, json = 0;
+  cli_orbit_env env;
+  memset(&env, 0, sizeof env);
+  opterr = 0;
+  while ((opt = getopt_long(argc, argv, "", opts, NULL)) != -1) {
+    if (cli_common_option(&ctx, opt, optarg))
+      continue;
+    switch (opt) {
+    case CLI_OPT_NU:
+      nu_arg = optarg;
+      break;
+    case CLI_OPT_VELOCITY:
+      vel_arg = optarg;
+      break;
+    case CLI_OPT_JSON:
+      json = 1;
+      break;
+    case OPT_FROM:
+      from = optarg;
+      break;
+    case OPT_Y0:
+      y0_arg = optarg;
+      break;
+    default:
+      rc = cli_bad_option(&ctx, argv);
+      goto done;
+    }
+  }
+  if (ctx.want_help) {
+    fputs(help, stdout);
+    goto done;
+  }
+  if (optind < argc) {
+    rc = cli_error(&ctx, CLI_USAGE, "unexpected argument '%s'", argv[optind]);
+    goto done;
+  }
+  if (strcmp(from, "sim") != 0) {
+    rc = cli_error(&ctx, CLI_USAGE,
+                   "--from '%s': accepted: sim (a Hopf start belongs to "
+                   "`cylstab continue --from hopf`)",
+                   from);
+    goto done;
+  }
+  if ((rc = cli_load_params(&ctx)) != CLI_OK)
+    goto done;
+  cylstab_speed speed;
+  int have_speed;
+  if ((rc = cli_resolve_speed(&ctx, nu_arg, vel_arg, 1, &speed, &have_speed)) !=
+      CLI_OK)
+    goto done;
+  double y0[CYLSTAB_NSTATE] = {0, 0, 0, 0, 0.01, 0};
+  if (y0_arg != NULL && (rc = cli_parse_vector(&ctx, "--y0", y0_arg,
+                                               CYLSTAB_NSTATE, y0)) != CLI_OK)
+    goto done;
+  if ((rc = cli_orbit_setup(&ctx, speed.nu, &env)) != CLI_OK)
+    goto done;
+  cylstab_orbit o;
+  if ((rc = cli_orbit_from_sim(&ctx, &env, speed.nu, y0, &o)) != CLI_OK)
+    goto done;
+  if (json) {
+    cJSON *j = cli_orbit_json(&env.model, &o);
+    char *txt = j != NULL ? cJSON_Print(j) : NULL;
+    if (txt == NULL) {
+      cJSON_Delete(j);
+      rc = cli_error(&ctx, CLI_FAIL, "out of memory");
+      goto done;
+    }
+    printf("%s\n", txt);
+    free(txt);
+    cJSON_Delete(j);
+  } else {
+    printf("nu = %.10g\nperiod = %.12g tau = %.12g s\n", o.p, o.period,
+           o.period / env.model.derived.w0);
+    printf("beta_amp = %.10g rad\ngamma_amp = %.10g rad\ntheta_mean = "
+           "%.10g rad\n",
+           cli_orbit_amp(&o, CYLSTAB_BETA), cli_orbit_amp(&o, CYLSTAB_GAMMA),
+           o.xmean[CYLSTAB_THETA]);
+    printf("multipliers (re, im, |mu|):\n");
+    for (size_t i = 0; i < o.n; i++)
+      printf("  %+.10e %+.10e  %.10g%s\n", o.mult_re[i], o.mult_im[i],
+             hypot(o.mult_re[i], o.mult_im[i]),
+             i == o.trivial ? "  (trivial)" : "");
+    printf("trivial_multiplier_error = %.3g\nresidual = %.3g (%ld Newton "
+           "iterations)\n",
+           o.trivial_error, o.residual, o.newton_iters);
+    printf("stable = %s (%zu unstable multipliers)\n", o.stable ? "yes" : "no",
+           o.n_unstable);
+  }
+  fflush(stdout);
+done:
+  cli_orbit_teardown(&env);
+  cli_free(&ctx);
+  return rc;
+}

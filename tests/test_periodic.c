@@ -1,0 +1,125 @@
+/* Periodic orbits by multiple shooting: textbook systems with published or
+ * closed-form answers run through the same solver as the cylinder. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include "cylstab/model.h"
+#include "cylstab/periodic.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#define PI 3.14159265358979323846
+
+/* ---- classical van der Pol x'' - eps (1 - x^2) x' + x = 0, p = eps ---- */
+static int vdp_rhs(double t, const double *y, double p, double *f, void *user) {
+  (void)t;
+  (void)user;
+  f[0] = y[1];
+  f[1] = p * (1.0 - y[0] * y[0]) * y[1] - y[0];
+  return 0;
+}
+static int vdp_jac(double t, const double *y, double p, double *j, void *user) {
+  (void)t;
+  (void)user;
+  j[0] = 0.0;
+  j[1] = -2.0 * p * y[0] * y[1] - 1.0;
+  j[2] = 1.0;
+  j[3] = p * (1.0 - y[0] * y[0]);
+  return 0;
+}
+static cylstab_ode vdp_ode(double eps) {
+  cylstab_ode o;
+  memset(&o, 0, sizeof o);
+  o.n = 2;
+  o.rhs = vdp_rhs;
+  o.jac = vdp_jac;
+  o.p = eps;
+  return o;
+}
+
+/* ---- Hopf normal form x' = p x - w y - x r^2, y' = w x + p y - y r^2:
+ * the cycle r = sqrt(p), period 2 pi / w; multipliers 1, exp(-2 p T). */
+static int hnf_rhs(double t, const double *y, double p, double *f, void *user) {
+  (void)t;
+  double w = *(const double *)user;
+  double r2 = y[0] * y[0] + y[1] * y[1];
+  f[0] = p * y[0] - w * y[1] - y[0] * r2;
+  f[1] = w * y[0] + p * y[1] - y[1] * r2;
+  return 0;
+}
+
+static cylstab_periodic_opts test_opts(void) {
+  cylstab_params par;
+  cylstab_params_default(&par);
+  cylstab_periodic_opts o;
+  cylstab_periodic_opts_from_params(&par, &o);
+  return o;
+}
+
+static void solve_vdp(double eps, cylstab_orbit *o) {
+  cylstab_ode ode = vdp_ode(eps);
+  cylstab_periodic_opts op = test_opts();
+  cylstab_shooter *s = NULL;
+  cylstab_diag d;
+  assert_int_equal(cylstab_shooter_create(&ode, &op, &s, &d), CYLSTAB_OK);
+  const double y0[2] = {0.5, 0.0};
+  int st = cylstab_periodic_guess_sim(s, eps, y0, o, &d);
+  if (st != CYLSTAB_OK)
+    fprintf(stderr, "guess: %s\n", d.message);
+  assert_int_equal(st, CYLSTAB_OK);
+  st = cylstab_periodic_solve(s, o, &d);
+  if (st != CYLSTAB_OK)
+    fprintf(stderr, "solve: %s\n", d.message);
+  assert_int_equal(st, CYLSTAB_OK);
+  cylstab_shooter_free(s);
+}
+
+/* Published values (MODEL.md section 6; the 16-digit eps = 1 pair is the
+ * standard benchmark value). The shooting residual is <= 1e-10 and CVODE
+ * runs at rtol 1e-11, so the period and the located maximum carry errors
+ * of ~1e-10 relative: 1e-8 leaves two orders of margin. */
+static void vdp_should_match_published_period_and_amplitude_eps1(void **st) {
+  (void)st;
+  cylstab_orbit o;
+  solve_vdp(1.0, &o);
+  double T = 6.6632868593231301, A = 2.0086198608748431;
+  fprintf(stderr,
+          "vdp eps=1: period rel err %.3g, amplitude rel err %.3g, "
+          "|mu_triv - 1| = %.3g, residual %.3g, %ld Newton its\n",
+          fabs(o.period - T) / T, fabs(o.xmax[0] - A) / A, o.trivial_error,
+          o.residual, o.newton_iters);
+  assert_true(fabs(o.period - T) / T < 1e-8);
+  assert_true(fabs(o.xmax[0] - A) / A < 1e-8);
+  assert_true(fabs(-o.xmin[0] - A) / A < 1e-8);
+  assert_true(o.residual <= 1e-10);
+  assert_true(o.trivial_error < 1e-6);
+  assert_int_equal(o.stable, 1);
+}
+
+/* eps = 5: period 11.6122306677 (published to 12 digits); the relaxation
+ * oscillation has fast jumps, 1e-6 relative as the issue asks. */
+static void vdp_should_match_published_period_eps5(void **st) {
+  (void)st;
+  cylstab_orbit o;
+  solve_vdp(5.0, &o);
+  double T = 11.6122306677;
+  fprintf(stderr, "vdp eps=5: period rel err %.3g, |mu_triv - 1| = %.3g\n",
+          fabs(o.period - T) / T, o.trivial_error);
+  assert_true(fabs(o.period - T) / T < 1e-6);
+  assert_true(o.trivial_error < 1e-6);
+  assert_int_equal(o.stable, 1);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(vdp_should_match_published_period_and_amplitude_eps1),
+      cmocka_unit_test(vdp_should_match_published_period_eps5),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
