@@ -23,6 +23,10 @@
  * has collapsed onto an equilibrium (a Hopf point): the shooting problem
  * degenerates there, so the branch stops and says so. */
 #define COLLAPSE_RANGE 1e-7
+/* A fold located on an orbit smaller than this fraction of the largest
+ * orbit of the branch is the branch reaching a Hopf point (the amplitude
+ * passes through zero there and p(s) turns). */
+#define HOPF_FRACTION 0.01
 
 const char *cylstab_point_type_name(int type) {
   switch (type) {
@@ -40,6 +44,8 @@ const char *cylstab_point_type_name(int type) {
     return "NS";
   case CYLSTAB_PT_SC:
     return "SC";
+  case CYLSTAB_PT_H:
+    return "H";
   default:
     return "";
   }
@@ -90,32 +96,45 @@ static size_t count_ns(const cylstab_orbit *o, double tol) {
       c++;
   return c;
 }
-/* Local test functions: PD, mu + 1 of the real multiplier closest to -1;
- * NS, |mu| - 1 of the complex multiplier closest to the unit circle (its
- * angle into *angle). NAN when there is no such multiplier. */
-static double test_pd(const cylstab_orbit *o) {
-  double best = NAN, dist = HUGE_VAL;
+/* Local test functions, tracking the multiplier whose crossing changed the
+ * count: with c = the smaller of the two counts at the ends of the step,
+ * PD: mu + 1 of the (c+1)-th most negative real multiplier;
+ * NS: |mu| - 1 of the (c/2+1)-th largest complex pair (Im > 0), its angle
+ * into *angle. NAN when there is no such multiplier. */
+static double test_pd(const cylstab_orbit *o, size_t c) {
+  double v[CYLSTAB_ORBIT_MAX_N];
+  size_t k = 0;
   for (size_t i = 0; i < o->n; i++)
-    if (i != o->trivial && o->mult_im[i] == 0.0 &&
-        fabs(o->mult_re[i] + 1.0) < dist) {
-      dist = fabs(o->mult_re[i] + 1.0);
-      best = o->mult_re[i] + 1.0;
+    if (i != o->trivial && o->mult_im[i] == 0.0)
+      v[k++] = o->mult_re[i];
+  for (size_t i = 1; i < k; i++) /* ascending */
+    for (size_t j = i; j > 0 && v[j - 1] > v[j]; j--) {
+      double t = v[j];
+      v[j] = v[j - 1];
+      v[j - 1] = t;
     }
-  return best;
+  return c < k ? v[c] + 1.0 : NAN;
 }
-static double test_ns(const cylstab_orbit *o, double *angle) {
-  double best = NAN, dist = HUGE_VAL;
+static double test_ns(const cylstab_orbit *o, size_t c, double *angle) {
+  size_t pair = c / 2, k = 0;
+  /* multipliers are sorted by decreasing modulus */
   for (size_t i = 0; i < o->n; i++)
     if (i != o->trivial && o->mult_im[i] > 0.0) {
-      double g = hypot(o->mult_re[i], o->mult_im[i]) - 1.0;
-      if (fabs(g) < dist) {
-        dist = fabs(g);
-        best = g;
+      if (k++ == pair) {
         if (angle != NULL)
           *angle = atan2(o->mult_im[i], o->mult_re[i]);
+        return hypot(o->mult_re[i], o->mult_im[i]) - 1.0;
       }
     }
-  return best;
+  return NAN;
+}
+
+/* Largest range of a component over the period. */
+static double orbit_size(const cylstab_orbit *o) {
+  double r = 0.0;
+  for (size_t k = 0; k < o->n; k++)
+    r = fmax(r, o->xmax[k] - o->xmin[k]);
+  return r;
 }
 
 static int push(cylstab_cont_point **pts, size_t *n, size_t *cap,
@@ -191,9 +210,9 @@ static int correct(run *r, const double *u, const double *t, double ds,
 
 /* Locate the zero of a test function on the step from (u, t) of length ds
  * (values g0 at 0 and g1 at ds, opposite signs). kind: LPC, PD or NS. */
-static int locate(run *r, int kind, const double *u, const double *t, double ds,
-                  double g0, double g1, cylstab_cont_point *pt,
-                  cylstab_diag *diag) {
+static int locate(run *r, int kind, size_t cidx, const double *u,
+                  const double *t, double ds, double g0, double g1,
+                  cylstab_cont_point *pt, cylstab_diag *diag) {
   double a = 0.0, b = ds, ga = g0, gb = g1;
   int side = 0, have = 0;
   cylstab_orbit o;
@@ -214,9 +233,9 @@ static int locate(run *r, int kind, const double *u, const double *t, double ds,
         return st;
       g = r->tloc[r->N - 1];
     } else if (kind == CYLSTAB_PT_PD) {
-      g = test_pd(&o);
+      g = test_pd(&o, cidx);
     } else {
-      g = test_ns(&o, &angle);
+      g = test_ns(&o, cidx, &angle);
     }
     if (!isfinite(g))
       return cylstab_diag_set(diag, CYLSTAB_ERR_NOCONV, "locate", 0,
@@ -290,6 +309,7 @@ static int run_direction(run *r, const cylstab_cont_point *start, int dir,
     return st;
   double ds = op->ds;
   size_t count = 0;
+  double size_max = orbit_size(&prev);
   *end_status = CYLSTAB_OK;
   reason[0] = '\0';
   for (;;) {
@@ -326,28 +346,43 @@ static int run_direction(run *r, const cylstab_cont_point *start, int dir,
     double pn = r->unew[N - 1];
     int beyond = pn > op->p_max || pn < op->p_min;
     /* events on the step (kept only inside the range) */
-    int located = 0;
+    int located = 0, hopf_end = 0;
     cylstab_cont_point lp;
+    size_max = fmax(size_max, orbit_size(&o));
     int kinds[3] = {CYLSTAB_PT_LPC, CYLSTAB_PT_PD, CYLSTAB_PT_NS};
     for (int e = 0; e < 3; e++) {
       double g0 = NAN, g1 = NAN;
+      size_t c0 = 0, c1 = 0, cm;
       if (kinds[e] == CYLSTAB_PT_LPC) {
         g0 = r->t[N - 1];
         g1 = r->tnew[N - 1];
       } else if (kinds[e] == CYLSTAB_PT_PD) {
-        if (count_pd(&prev, r->ftol) != count_pd(&o, r->ftol)) {
-          g0 = test_pd(&prev);
-          g1 = test_pd(&o);
-        }
-      } else if (count_ns(&prev, r->ftol) != count_ns(&o, r->ftol)) {
-        g0 = test_ns(&prev, NULL);
-        g1 = test_ns(&o, NULL);
+        c0 = count_pd(&prev, r->ftol);
+        c1 = count_pd(&o, r->ftol);
+      } else {
+        c0 = count_ns(&prev, r->ftol);
+        c1 = count_ns(&o, r->ftol);
+      }
+      cm = c0 < c1 ? c0 : c1;
+      if (kinds[e] != CYLSTAB_PT_LPC && c0 != c1) {
+        g0 = kinds[e] == CYLSTAB_PT_PD ? test_pd(&prev, cm)
+                                       : test_ns(&prev, cm, NULL);
+        g1 =
+            kinds[e] == CYLSTAB_PT_PD ? test_pd(&o, cm) : test_ns(&o, cm, NULL);
       }
       if (!isfinite(g0) || !isfinite(g1) || (g0 < 0.0) == (g1 < 0.0))
         continue;
       cylstab_diag dl;
       cylstab_diag_clear(&dl);
-      st = locate(r, kinds[e], r->u, r->t, ds, g0, g1, &lp, &dl);
+      st = locate(r, kinds[e], cm, r->u, r->t, ds, g0, g1, &lp, &dl);
+      if (st == CYLSTAB_OK && kinds[e] == CYLSTAB_PT_LPC &&
+          orbit_size(&lp.orbit) < HOPF_FRACTION * size_max) {
+        /* p(s) turns where the amplitude passes through zero: the branch
+         * reached a Hopf point of the equilibrium, and continuing would
+         * retrace it phase-shifted by half a period */
+        lp.type = CYLSTAB_PT_H;
+        hopf_end = 1;
+      }
       if (st == CYLSTAB_OK && lp.orbit.p >= op->p_min &&
           lp.orbit.p <= op->p_max) {
         if ((st = push(pts, np, cap, &lp)) != CYLSTAB_OK)
@@ -356,6 +391,16 @@ static int run_direction(run *r, const cylstab_cont_point *start, int dir,
           op->progress(&lp, op->progress_data);
         located = 1;
       }
+      if (hopf_end)
+        break;
+    }
+    if (hopf_end) {
+      *end_status = CYLSTAB_NOT_CONVERGED;
+      snprintf(reason, reason_len,
+               "the orbit shrank onto the equilibrium: Hopf point at p = "
+               "%.10g (period %.10g)",
+               lp.orbit.p, lp.orbit.period);
+      break;
     }
     if (beyond) {
       double plim = pn > op->p_max ? op->p_max : op->p_min;

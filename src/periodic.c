@@ -25,6 +25,12 @@
 #define LOCATE_ITERS 60
 /* Most section crossings recorded by the --from sim start. */
 #define SIM_MAX_CROSSINGS 400
+/* The transient is integrated in this many pieces (max_steps applies to
+ * each). */
+#define SIM_TRANSIENT_PIECES 100
+/* A simulation whose every component varies by less than this (relative
+ * to 1 + |y|) over the window has settled on an equilibrium. */
+#define SIM_EQ_RANGE 1e-9
 /* KINSOL's smallest scaled step (below it KINSOL stops; the residual is
  * then checked here like after any other stop). */
 #define KIN_STEP_TOL 1e-14
@@ -859,8 +865,10 @@ int cylstab_periodic_guess_sim(cylstab_shooter *s, double p, const double *y0,
     return st;
   double t = 0.0;
   memcpy(y, y0, n * sizeof *y);
-  if (op->sim_transient > 0.0)
-    st = cylstab_integrator_advance(s->it, op->sim_transient, y, diag);
+  /* the transient in pieces: max_steps bounds each piece, not the whole */
+  for (size_t c = 1; c <= SIM_TRANSIENT_PIECES && st == CYLSTAB_OK; c++)
+    st = cylstab_integrator_advance(
+        s->it, op->sim_transient * (double)c / SIM_TRANSIENT_PIECES, y, diag);
   t = op->sim_transient;
   if (st != CYLSTAB_OK)
     return st;
@@ -888,7 +896,10 @@ int cylstab_periodic_guess_sim(cylstab_shooter *s, double p, const double *y0,
       scale = hi[k] - lo[k];
       ks = k;
     }
-  if (!(scale > 0.0))
+  double ymag = 0.0;
+  for (size_t k = 0; k < n; k++)
+    ymag = fmax(ymag, fmax(fabs(lo[k]), fabs(hi[k])));
+  if (!(scale > SIM_EQ_RANGE * (1.0 + ymag)))
     return cylstab_diag_set(diag, CYLSTAB_ERR_NOCONV, "orbit", 0,
                             "the simulation settled on an equilibrium (no "
                             "oscillation to start from)");

@@ -116,10 +116,113 @@ static void vdp_should_match_published_period_eps5(void **st) {
   assert_int_equal(o.stable, 1);
 }
 
+/* The cycle of the Hopf normal form at p = 0.25, w = 1, from a poor guess
+ * (radius 0.8 instead of 0.5, period 5 instead of 2 pi): Newton with the
+ * line search still converges; radius sqrt(p) and period 2 pi / w to 1e-8
+ * relative, nontrivial multiplier exp(-2 p T) (closed form). */
+static void hopf_normal_form_should_converge_from_a_poor_guess(void **st) {
+  (void)st;
+  double w = 1.0;
+  cylstab_ode ode;
+  memset(&ode, 0, sizeof ode);
+  ode.n = 2;
+  ode.rhs = hnf_rhs;
+  ode.user = &w;
+  cylstab_periodic_opts op = test_opts();
+  cylstab_shooter *s = NULL;
+  cylstab_diag d;
+  assert_int_equal(cylstab_shooter_create(&ode, &op, &s, &d), CYLSTAB_OK);
+  cylstab_orbit o;
+  memset(&o, 0, sizeof o);
+  o.n = 2;
+  o.m = op.segments;
+  o.p = 0.25;
+  o.period = 5.0;
+  for (size_t i = 0; i < o.m; i++) {
+    double ph = 2.0 * PI * (double)i / (double)o.m;
+    o.x[2 * i] = 0.8 * cos(ph);
+    o.x[2 * i + 1] = 0.8 * sin(ph);
+  }
+  int rc = cylstab_periodic_solve(s, &o, &d);
+  if (rc != CYLSTAB_OK)
+    fprintf(stderr, "%s\n", d.message);
+  assert_int_equal(rc, CYLSTAB_OK);
+  size_t k = 1 - o.trivial;
+  fprintf(stderr,
+          "hopf nf poor guess: %ld Newton its, radius err %.3g, "
+          "period err %.3g, multiplier err %.3g\n",
+          o.newton_iters, fabs(o.xmax[0] - 0.5), fabs(o.period - 2.0 * PI),
+          fabs(o.mult_re[k] - exp(-2.0 * 0.25 * 2.0 * PI)));
+  assert_true(fabs(o.xmax[0] - 0.5) / 0.5 < 1e-8);
+  assert_true(fabs(o.period - 2.0 * PI) / (2.0 * PI) < 1e-8);
+  assert_true(fabs(o.mult_re[k] - exp(-PI)) < 1e-8);
+  assert_true(o.trivial_error < 1e-6);
+  /* and the mean of x over the period is 0 (symmetry) */
+  assert_true(fabs(o.xmean[0]) < 1e-8);
+  /* at p = -0.5 there is no cycle: Newton must fail and say so */
+  o.p = -0.5;
+  o.period = 2.0 * PI;
+  rc = cylstab_periodic_solve(s, &o, &d);
+  assert_int_equal(rc, CYLSTAB_ERR_NOCONV);
+  assert_non_null(strstr(d.message, "KINSOL"));
+  cylstab_shooter_free(s);
+}
+
+/* Error paths: the model at nu <= 0 (its right-hand side refuses), a
+ * simulation that settles on an equilibrium, bad sizes. */
+static void errors_should_be_reported_not_hidden(void **st) {
+  (void)st;
+  cylstab_params par;
+  cylstab_params_default(&par);
+  cylstab_model model;
+  cylstab_diag d;
+  assert_int_equal(cylstab_model_init(&par, &model, &d), CYLSTAB_OK);
+  cylstab_ode ode;
+  cylstab_model_ode(&model, 1.0, &ode);
+  cylstab_periodic_opts op = test_opts();
+  cylstab_shooter *s = NULL;
+  assert_int_equal(cylstab_shooter_create(&ode, &op, &s, &d), CYLSTAB_OK);
+  const double y0[6] = {0, 0, 0, 0, 0.01, 0};
+  cylstab_orbit o;
+  memset(&o, 0, sizeof o);
+  assert_true(cylstab_periodic_guess_sim(s, -1.0, y0, &o, &d) < 0);
+  /* a guess at nu = 0: every segment fails, Newton fails */
+  o.n = 6;
+  o.m = op.segments;
+  o.p = 0.0;
+  o.period = 6.0;
+  assert_true(cylstab_periodic_solve(s, &o, &d) < 0);
+  /* mismatched guess */
+  o.m = op.segments + 1;
+  o.p = 1.0;
+  assert_int_equal(cylstab_periodic_solve(s, &o, &d), CYLSTAB_ERR_INPUT);
+  cylstab_shooter_free(s);
+  /* the Hopf normal form at p < 0 settles on the equilibrium */
+  double w = 1.0;
+  cylstab_ode h;
+  memset(&h, 0, sizeof h);
+  h.n = 2;
+  h.rhs = hnf_rhs;
+  h.user = &w;
+  op.sim_transient = 2000.0;
+  assert_int_equal(cylstab_shooter_create(&h, &op, &s, &d), CYLSTAB_OK);
+  const double y1[2] = {0.5, 0.0};
+  assert_int_equal(cylstab_periodic_guess_sim(s, -0.5, y1, &o, &d),
+                   CYLSTAB_ERR_NOCONV);
+  assert_non_null(strstr(d.message, "equilibrium"));
+  cylstab_shooter_free(s);
+  /* sizes */
+  op.segments = 0;
+  assert_int_equal(cylstab_shooter_create(&h, &op, &s, &d), CYLSTAB_ERR_INPUT);
+  assert_null(s);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(vdp_should_match_published_period_and_amplitude_eps1),
       cmocka_unit_test(vdp_should_match_published_period_eps5),
+      cmocka_unit_test(hopf_normal_form_should_converge_from_a_poor_guess),
+      cmocka_unit_test(errors_should_be_reported_not_hidden),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

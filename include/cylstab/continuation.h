@@ -18,10 +18,12 @@
  * out; counts use floquet_tol):
  *   LPC  fold of cycles: dp/ds of the tangent changes sign;
  *   PD   period doubling: the number of real multipliers < -1 changes;
- *        located on mu + 1 of the real multiplier closest to -1;
+ *        located on mu + 1 of that real multiplier;
  *   NS   Neimark-Sacker (torus): the number of complex multipliers with
- *        |mu| > 1 changes; located on |mu| - 1 of the complex pair
- *        closest to the unit circle; its angle arg(mu) in (0, pi);
+ *        |mu| > 1 changes; located on |mu| - 1 of that complex pair; its angle
+ * arg(mu) in (0, pi); H    a fold located on an orbit smaller than 1% of the
+ * largest orbit of the branch: the amplitude passes through zero there, the
+ *        branch has reached a Hopf point of the equilibrium and stops;
  *   SC   the number of unstable multipliers changes without one of the
  *        above (e.g. a real multiplier through +1 that is not a fold):
  *        marked at the later point, not located.
@@ -46,10 +48,11 @@ typedef enum cylstab_point_type {
   CYLSTAB_PT_LPC,   /* "LPC": fold of cycles */
   CYLSTAB_PT_PD,    /* "PD": period doubling */
   CYLSTAB_PT_NS,    /* "NS": Neimark-Sacker */
-  CYLSTAB_PT_SC     /* "SC": stability change (not located) */
+  CYLSTAB_PT_SC,    /* "SC": stability change (not located) */
+  CYLSTAB_PT_H      /* "H": the branch shrank onto a Hopf point */
 } cylstab_point_type;
 
-/* "", "START", "EP", "MX", "LPC", "PD", "NS", "SC" */
+/* "", "START", "EP", "MX", "LPC", "PD", "NS", "SC", "H" */
 const char *cylstab_point_type_name(int type);
 
 typedef struct cylstab_cont_point {

@@ -1,0 +1,448 @@
+/* Continuation of periodic orbits and cycle bifurcations, against closed
+ * forms and published values: the model's van der Pol limit, the Hopf
+ * normal form, a Neimark-Sacker case with a closed-form answer, the first
+ * period doubling of the Rossler system, and the default cylinder branch. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include "cylstab/continuation.h"
+#include "cylstab/model.h"
+#include "cylstab/periodic.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#define PI 3.14159265358979323846
+
+static cylstab_params defaults(void) {
+  cylstab_params p;
+  cylstab_params_default(&p);
+  return p;
+}
+
+static cylstab_shooter *make_shooter(const cylstab_ode *ode,
+                                     const cylstab_params *par) {
+  cylstab_periodic_opts op;
+  cylstab_periodic_opts_from_params(par, &op);
+  cylstab_shooter *s = NULL;
+  cylstab_diag d;
+  int st = cylstab_shooter_create(ode, &op, &s, &d);
+  if (st != CYLSTAB_OK)
+    fprintf(stderr, "shooter: %s\n", d.message);
+  assert_int_equal(st, CYLSTAB_OK);
+  return s;
+}
+
+static void start_from_sim(cylstab_shooter *s, double p, const double *y0,
+                           cylstab_orbit *o) {
+  cylstab_diag d;
+  memset(o, 0, sizeof *o);
+  int st = cylstab_periodic_guess_sim(s, p, y0, o, &d);
+  if (st != CYLSTAB_OK)
+    fprintf(stderr, "guess: %s\n", d.message);
+  assert_int_equal(st, CYLSTAB_OK);
+  st = cylstab_periodic_solve(s, o, &d);
+  if (st != CYLSTAB_OK)
+    fprintf(stderr, "solve: %s\n", d.message);
+  assert_int_equal(st, CYLSTAB_OK);
+}
+
+static void run_branch(cylstab_shooter *s, const cylstab_orbit *start,
+                       const cylstab_params *par, double a, double b, int dir,
+                       cylstab_branch *br) {
+  cylstab_cont_opts co;
+  cylstab_cont_opts_from_params(par, a, b, &co);
+  co.direction = dir;
+  cylstab_diag d;
+  int st = cylstab_continue(s, start, &co, br, &d);
+  if (st != CYLSTAB_OK)
+    fprintf(stderr, "continue: %s\n", d.message);
+  assert_int_equal(st, CYLSTAB_OK);
+}
+
+/* Every point the branch reports as converged has a recomputed residual
+ * within newton_tol (the library's own check; asserted here for every
+ * point of every branch in this file). */
+static void assert_residuals(const cylstab_branch *br, double tol) {
+  for (size_t i = 0; i < br->n; i++)
+    assert_true(br->pts[i].orbit.residual <= tol);
+}
+
+static const cylstab_cont_point *find_type(const cylstab_branch *br, int type) {
+  for (size_t i = 0; i < br->n; i++)
+    if (br->pts[i].type == type)
+      return &br->pts[i];
+  return NULL;
+}
+
+/* ---- the model's van der Pol limit (MODEL.md section 6) ----
+ * aero = linear, R = 0, mys = czs = 0; L_over_l = 0.5, mu = 2 and
+ * R1 = |my_b| make eps = mu (L/l) sqrt(R1/|my_b|) = 1, so the published
+ * eps = 1 values apply: period T_vdp/w with w = nu sqrt(R1 |my_b|),
+ * amplitude of beta A_vdp/sqrt(delta). eps does not depend on nu, so this
+ * holds along the whole branch. With R = 0 pitch and roll are undamped
+ * pendulums (multipliers e^{+-iT} on the unit circle); over nu in
+ * [0.5, 3.5] T = 2.61/nu stays below 2 pi, so they never resonate with
+ * the orbit. Tolerance 1e-8 relative: residual <= 1e-10, CVODE at 1e-11. */
+static void model_vdp_branch_should_have_period_tvdp_over_w(void **state) {
+  (void)state;
+  cylstab_params par = defaults();
+  cylstab_diag d;
+  assert_int_equal(cylstab_params_set(&par, "aero", "linear", &d), 0);
+  par.R = 0.0;
+  par.mys = 0.0;
+  par.czs = 0.0;
+  par.L_over_l = 0.5;
+  par.mu = 2.0;
+  par.R1 = fabs(par.my_b);
+  cylstab_model model;
+  assert_int_equal(cylstab_model_init(&par, &model, &d), CYLSTAB_OK);
+  assert_true(fabs(model.derived.eps_vdp - 1.0) < 1e-15);
+  cylstab_ode ode;
+  cylstab_model_ode(&model, 1.0, &ode);
+  cylstab_shooter *s = make_shooter(&ode, &par);
+  const double y0[6] = {0, 0, 0, 0, 0.01, 0};
+  cylstab_orbit o;
+  start_from_sim(s, 1.0, y0, &o);
+  cylstab_branch br;
+  run_branch(s, &o, &par, 0.5, 3.5, 0, &br);
+  const double T = 6.6632868593231301, A = 2.0086198608748431;
+  double wfac = sqrt(par.R1 * fabs(par.my_b));
+  double worst_T = 0.0, worst_A = 0.0, worst_g = 0.0;
+  for (size_t i = 0; i < br.n; i++) {
+    const cylstab_orbit *oi = &br.pts[i].orbit;
+    double Tx = T / (wfac * oi->p);
+    worst_T = fmax(worst_T, fabs(oi->period - Tx) / Tx);
+    double Ax = A / sqrt(par.delta);
+    worst_A = fmax(worst_A, fabs(oi->xmax[CYLSTAB_BETA] - Ax) / Ax);
+    worst_g = fmax(worst_g, fabs(oi->xmax[CYLSTAB_GAMMA]));
+  }
+  fprintf(stderr,
+          "model vdp branch: %zu points nu %.3f..%.3f, worst period rel "
+          "err %.3g, worst beta amplitude rel err %.3g, max |gamma| %.3g\n",
+          br.n, br.pts[0].orbit.p, br.pts[br.n - 1].orbit.p, worst_T, worst_A,
+          worst_g);
+  assert_true(fabs(br.pts[0].orbit.p - 0.5) < 1e-12);
+  assert_true(fabs(br.pts[br.n - 1].orbit.p - 3.5) < 1e-12);
+  assert_int_equal(br.end_status[0], CYLSTAB_OK);
+  assert_int_equal(br.end_status[1], CYLSTAB_OK);
+  assert_true(worst_T < 1e-8);
+  assert_true(worst_A < 1e-8);
+  assert_true(worst_g < 1e-9); /* roll stays zero (MODEL.md section 6) */
+  assert_residuals(&br, par.newton_tol);
+  cylstab_branch_free(&br);
+  cylstab_shooter_free(s);
+}
+
+/* ---- Hopf normal form x' = p x - w y - x r^2, y' = w x + p y - y r^2 ---
+ * cycle r = sqrt(p) for p > 0, period 2 pi / w, born at p = 0 */
+static int hnf_rhs(double t, const double *y, double p, double *f, void *user) {
+  (void)t;
+  double w = *(const double *)user;
+  double r2 = y[0] * y[0] + y[1] * y[1];
+  f[0] = p * y[0] - w * y[1] - y[0] * r2;
+  f[1] = w * y[0] + p * y[1] - y[1] * r2;
+  return 0;
+}
+
+/* The Hopf point of the normal form with the conventions of hopf.h
+ * (Kuznetsov): q = (1, -i)/sqrt(2), <q, q> = 1, and for
+ * z' = (a + i w) z + s z|z|^2 written in x, y with s = -1,
+ * l1 = 2 s / w. (Filled here: the stability issue's search, src/hopf.c,
+ * had not landed on main when this test was written.) */
+static cylstab_hopf_point hnf_hopf(double w) {
+  cylstab_hopf_point h;
+  memset(&h, 0, sizeof h);
+  h.p = 0.0;
+  h.omega = w;
+  h.dre_dp = 1.0;
+  h.l1 = -2.0 / w;
+  h.supercritical = 1;
+  h.mode = -1;
+  h.n = 2;
+  h.q_re[0] = 1.0 / sqrt(2.0);
+  h.q_im[1] = -1.0 / sqrt(2.0);
+  return h;
+}
+
+/* Radius sqrt(p) and period 2 pi / w (closed form) of the cycle started
+ * at the Hopf point; the branch continued towards the Hopf point ends
+ * there (H) at p = 0. w = 2 so that a missing 1/omega in the amplitude
+ * formula would show. Tolerances: 1e-8 relative (residual 1e-10); the
+ * end at p = 0 to 1e-6 (located on dp/ds to cont_locate_tol = 1e-8 in
+ * arclength, p(s) quadratic there). */
+static void hopf_normal_form_branch_should_start_at_the_hopf_point(void **s_) {
+  (void)s_;
+  double w = 2.0;
+  cylstab_ode ode;
+  memset(&ode, 0, sizeof ode);
+  ode.n = 2;
+  ode.rhs = hnf_rhs;
+  ode.user = &w;
+  cylstab_params par = defaults();
+  cylstab_shooter *s = make_shooter(&ode, &par);
+  cylstab_hopf_point h = hnf_hopf(w);
+  cylstab_orbit o;
+  cylstab_diag d;
+  double p0 = 0.04;
+  assert_int_equal(
+      cylstab_periodic_guess_hopf(&h, p0, (size_t)par.shoot_segments, &o, &d),
+      CYLSTAB_OK);
+  /* the guess itself is the exact cycle for the normal form */
+  assert_true(fabs(hypot(o.x[0], o.x[1]) - sqrt(p0)) < 1e-12);
+  int st = cylstab_periodic_solve(s, &o, &d);
+  if (st != CYLSTAB_OK)
+    fprintf(stderr, "solve: %s\n", d.message);
+  assert_int_equal(st, CYLSTAB_OK);
+  fprintf(stderr,
+          "hopf normal form p = %.2f: radius rel err %.3g, period rel err "
+          "%.3g, |mu_triv - 1| %.3g\n",
+          p0, fabs(o.xmax[0] - sqrt(p0)) / sqrt(p0), fabs(o.period - PI) / PI,
+          o.trivial_error);
+  assert_true(fabs(o.xmax[0] - sqrt(p0)) / sqrt(p0) < 1e-8);
+  assert_true(fabs(o.period - 2.0 * PI / w) / (2.0 * PI / w) < 1e-8);
+  /* nontrivial multiplier exp(-2 p T) */
+  size_t k = 1 - o.trivial;
+  assert_true(fabs(o.mult_re[k] - exp(-2.0 * p0 * PI)) < 1e-8);
+  /* the wrong side of the Hopf point has no cycle */
+  assert_int_equal(cylstab_periodic_guess_hopf(&h, -0.01, 4, &o, &d),
+                   CYLSTAB_ERR_INPUT);
+  assert_int_equal(cylstab_periodic_guess_hopf(&h, p0, 4, &o, &d), CYLSTAB_OK);
+  assert_int_equal(cylstab_periodic_solve(s, &o, &d), CYLSTAB_OK);
+  cylstab_branch br;
+  run_branch(s, &o, &par, -0.5, 0.5, -1, &br);
+  const cylstab_cont_point *hp = find_type(&br, CYLSTAB_PT_H);
+  assert_non_null(hp);
+  fprintf(stderr,
+          "hopf normal form branch: %zu points, ends at H p = %.3g "
+          "(period %.12g)\n",
+          br.n, hp->orbit.p, hp->orbit.period);
+  assert_true(fabs(hp->orbit.p) < 1e-6);
+  assert_true(fabs(hp->orbit.period - PI) < 1e-6);
+  for (size_t i = 0; i < br.n; i++) {
+    const cylstab_orbit *oi = &br.pts[i].orbit;
+    if (br.pts[i].type != CYLSTAB_PT_H) {
+      assert_true(fabs(oi->xmax[0] - sqrt(oi->p)) < 1e-8);
+      assert_true(oi->stable);
+    }
+  }
+  assert_residuals(&br, par.newton_tol);
+  cylstab_branch_free(&br);
+  cylstab_shooter_free(s);
+}
+
+/* ---- Neimark-Sacker with a closed form: two Hopf normal forms ----
+ * r' = r (p - r^2), th1' = 1; rho' = rho (r^2 - a - rho^2), th2' = w2.
+ * The cycle rho = 0, r = sqrt(p) has multipliers 1, exp(-2 p 2pi) and
+ * exp((p - a) 2 pi) e^{+-i w2 2 pi}: a torus is born at p = a with angle
+ * 2 pi w2 (mod 2 pi). */
+typedef struct ns_par {
+  double a, w2;
+} ns_par;
+
+static int ns_rhs(double t, const double *y, double p, double *f, void *user) {
+  (void)t;
+  const ns_par *q = user;
+  double r2 = y[0] * y[0] + y[1] * y[1];
+  double g = r2 - q->a - (y[2] * y[2] + y[3] * y[3]);
+  f[0] = y[0] * (p - r2) - y[1];
+  f[1] = y[1] * (p - r2) + y[0];
+  f[2] = y[2] * g - q->w2 * y[3];
+  f[3] = y[3] * g + q->w2 * y[2];
+  return 0;
+}
+
+/* Located to 1e-6 in p as the issue asks (cont_locate_tol = 1e-8); the
+ * angle to 1e-6 (the multipliers carry ~1e-9 errors). w2 = 1.3 so that
+ * the "mod 2 pi" matters: 2 pi w2 mod 2 pi = 0.6 pi. */
+static void ns_case_should_be_located_at_p_equal_a(void **state) {
+  (void)state;
+  ns_par q = {1.0, 1.3};
+  cylstab_ode ode;
+  memset(&ode, 0, sizeof ode);
+  ode.n = 4;
+  ode.rhs = ns_rhs;
+  ode.user = &q;
+  cylstab_params par = defaults();
+  cylstab_shooter *s = make_shooter(&ode, &par);
+  const double y0[4] = {0.5, 0.0, 0.01, 0.0};
+  cylstab_orbit o;
+  start_from_sim(s, 0.8, y0, &o);
+  assert_true(fabs(o.period - 2.0 * PI) < 1e-8);
+  cylstab_branch br;
+  run_branch(s, &o, &par, 0.8, 1.3, 1, &br);
+  const cylstab_cont_point *ns = find_type(&br, CYLSTAB_PT_NS);
+  assert_non_null(ns);
+  double angle = fmod(2.0 * PI * q.w2, 2.0 * PI);
+  fprintf(stderr, "NS: p = %.12f (error %.3g), angle %.12f (error %.3g)\n",
+          ns->orbit.p, fabs(ns->orbit.p - q.a), ns->angle,
+          fabs(ns->angle - angle));
+  assert_true(fabs(ns->orbit.p - q.a) < 1e-6);
+  assert_true(fabs(ns->angle - angle) < 1e-6);
+  /* exactly one NS, stable before, unstable after */
+  size_t n_ns = 0;
+  for (size_t i = 0; i < br.n; i++) {
+    const cylstab_cont_point *pt = &br.pts[i];
+    if (pt->type == CYLSTAB_PT_NS)
+      n_ns++;
+    else if (pt->orbit.p < q.a - 1e-3)
+      assert_true(pt->orbit.stable);
+    else if (pt->orbit.p > q.a + 1e-3)
+      assert_false(pt->orbit.stable);
+  }
+  assert_int_equal(n_ns, 1);
+  assert_null(find_type(&br, CYLSTAB_PT_PD));
+  assert_null(find_type(&br, CYLSTAB_PT_LPC));
+  assert_residuals(&br, par.newton_tol);
+  cylstab_branch_free(&br);
+  cylstab_shooter_free(s);
+}
+
+/* ---- Rossler x' = -y - z, y' = x + a y, z' = b + z (x - c) ---- */
+static int rossler_rhs(double t, const double *y, double c, double *f,
+                       void *user) {
+  (void)t;
+  (void)user;
+  const double a = 0.2, b = 0.2;
+  f[0] = -y[1] - y[2];
+  f[1] = y[0] + a * y[1];
+  f[2] = b + y[2] * (y[0] - c);
+  return 0;
+}
+
+/* The first period doubling on the branch from c = 2.5, confirmed by a
+ * period-2 orbit found by the same solver (from a simulation) just past
+ * it: its period is twice the period at the PD point to 1e-3 relative
+ * (the issue's figure; the period varies by O(c - c_PD)), and it is not
+ * the period-1 orbit traversed twice (its half-period state is far from
+ * its start). */
+static void
+rossler_first_pd_should_be_confirmed_by_a_period_two_orbit(void **state) {
+  (void)state;
+  cylstab_ode ode;
+  memset(&ode, 0, sizeof ode);
+  ode.n = 3;
+  ode.rhs = rossler_rhs;
+  cylstab_params par = defaults();
+  par.newton_tol = 1e-9; /* |x| ~ 10 here: 1e-10 relative */
+  cylstab_shooter *s = make_shooter(&ode, &par);
+  const double y0[3] = {1.0, 1.0, 0.0};
+  cylstab_orbit o;
+  start_from_sim(s, 2.5, y0, &o);
+  cylstab_branch br;
+  run_branch(s, &o, &par, 2.5, 3.5, 1, &br);
+  const cylstab_cont_point *pd = find_type(&br, CYLSTAB_PT_PD);
+  assert_non_null(pd);
+  assert_residuals(&br, par.newton_tol);
+  double c2 = pd->orbit.p + 0.01;
+  cylstab_orbit o2;
+  start_from_sim(s, c2, y0, &o2);
+  fprintf(stderr, "period-2 guess T = %.10g\n", o2.period);
+  double half[3];
+  cylstab_diag d;
+  assert_int_equal(cylstab_periodic_sample(s, &o2, 0.5 * o2.period, half, &d),
+                   CYLSTAB_OK);
+  double sep = 0.0;
+  for (int k = 0; k < 3; k++)
+    sep = fmax(sep, fabs(half[k] - o2.x[k]));
+  double rel = fabs(o2.period - 2.0 * pd->orbit.period) / o2.period;
+  fprintf(stderr,
+          "Rossler: PD at c = %.10f (period %.10f); period-2 orbit at c = "
+          "%.4f: period %.10f, |T2 - 2 T_PD|/T2 = %.3g, half-period "
+          "separation %.3g\n",
+          pd->orbit.p, pd->orbit.period, c2, o2.period, rel, sep);
+  assert_true(rel < 1e-3);
+  assert_true(sep > 1e-2);
+  cylstab_branch_free(&br);
+  cylstab_shooter_free(s);
+}
+
+/* ---- the default cylinder branch ---- */
+static void default_branch_should_have_trivial_multiplier_one(void **st_) {
+  (void)st_;
+  cylstab_params par = defaults();
+  cylstab_model model;
+  cylstab_diag d;
+  assert_int_equal(cylstab_model_init(&par, &model, &d), CYLSTAB_OK);
+  cylstab_ode ode;
+  cylstab_model_ode(&model, 0.5, &ode);
+  cylstab_shooter *s = make_shooter(&ode, &par);
+  const double y0[6] = {0, 0, 0, 0, 0.01, 0};
+  cylstab_orbit o;
+  start_from_sim(s, 0.5, y0, &o);
+  cylstab_branch br;
+  run_branch(s, &o, &par, 0.5, 3.5, 0, &br);
+  double worst = 0.0;
+  for (size_t i = 0; i < br.n; i++)
+    worst = fmax(worst, br.pts[i].orbit.trivial_error);
+  fprintf(stderr,
+          "default branch: %zu points, nu %.4f .. %.4f, worst "
+          "|mu_triv - 1| = %.3g\n",
+          br.n, br.pts[0].orbit.p, br.pts[br.n - 1].orbit.p, worst);
+  assert_true(br.n > 10);
+  assert_true(worst < 1e-6);
+  assert_residuals(&br, par.newton_tol);
+  cylstab_branch_free(&br);
+  cylstab_shooter_free(s);
+}
+
+/* A Newton failure is reported, never hidden: with a newton_tol below
+ * what the integration can deliver no point is accepted; the branch stops
+ * with a failure status and reason instead of reporting points whose
+ * residual exceeds the tolerance. */
+static void
+impossible_tolerance_should_stop_the_branch_with_a_failure(void **state) {
+  (void)state;
+  double w = 1.0;
+  cylstab_ode ode;
+  memset(&ode, 0, sizeof ode);
+  ode.n = 2;
+  ode.rhs = hnf_rhs;
+  ode.user = &w;
+  cylstab_params par = defaults();
+  cylstab_shooter *s = make_shooter(&ode, &par);
+  cylstab_hopf_point h = hnf_hopf(w);
+  cylstab_orbit o;
+  cylstab_diag d;
+  assert_int_equal(cylstab_periodic_guess_hopf(&h, 0.25, 4, &o, &d),
+                   CYLSTAB_OK);
+  assert_int_equal(cylstab_periodic_solve(s, &o, &d), CYLSTAB_OK);
+  cylstab_shooter_free(s);
+  /* now the same start with a tolerance CVODE at rtol 1e-4 cannot meet */
+  par.shoot_rtol = 1e-4;
+  par.shoot_atol = 1e-6;
+  par.newton_tol = 1e-14;
+  s = make_shooter(&ode, &par);
+  cylstab_orbit g = o;
+  g.p = 0.3;
+  assert_int_equal(cylstab_periodic_solve(s, &g, &d), CYLSTAB_ERR_NOCONV);
+  fprintf(stderr, "impossible tolerance: %s\n", d.message);
+  cylstab_branch br;
+  run_branch(s, &o, &par, 0.1, 0.5, 1, &br);
+  assert_true(br.end_status[1] < 0);
+  assert_non_null(strstr(br.end_reason[1], "cont_ds_min"));
+  assert_int_equal(br.n, 1); /* only the start: no step was accepted */
+  assert_int_equal(br.pts[0].type, CYLSTAB_PT_START);
+  assert_true(br.failed_steps > 0);
+  cylstab_branch_free(&br);
+  cylstab_shooter_free(s);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(model_vdp_branch_should_have_period_tvdp_over_w),
+      cmocka_unit_test(hopf_normal_form_branch_should_start_at_the_hopf_point),
+      cmocka_unit_test(ns_case_should_be_located_at_p_equal_a),
+      cmocka_unit_test(
+          rossler_first_pd_should_be_confirmed_by_a_period_two_orbit),
+      cmocka_unit_test(default_branch_should_have_trivial_multiplier_one),
+      cmocka_unit_test(
+          impossible_tolerance_should_stop_the_branch_with_a_failure),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
