@@ -145,21 +145,19 @@ static const cylstab_param_info table[] = {
     D_(cont_ds_max, "continuation", 0, INF, 1, 1, "largest step"),
     L_(cont_max_points, "continuation", 1, 1e7, "most points on one branch"),
     L_(shoot_segments, "continuation", 1, 64,
-       "multiple-shooting segments per periodic orbit (4: each segment "
-       "spans a quarter period, so the segment monodromies stay well "
-       "conditioned on the strongly unstable cylinder orbits, while the "
-       "Newton system stays small, 4*6+1 unknowns)"),
+       "shooting segments per orbit (4: quarter-period segments keep the "
+       "monodromies well conditioned; Newton size 4*6+1)"),
     D_(newton_tol, "continuation", 0, 1, 1, 1,
-       "max-norm of the shooting residual accepted by the Newton solves "
-       "(KINSOL), rechecked after KINSOL stops (1e-10)"),
+       "max-norm of the shooting residual accepted by Newton (KINSOL), "
+       "rechecked after KINSOL stops (1e-10)"),
     L_(newton_max_iter, "continuation", 1, 1000,
        "Newton iterations per periodic-orbit solve (20)"),
     D_(floquet_tol, "continuation", 0, 1, 0, 1,
        "a nontrivial Floquet multiplier with |mu| > 1 + floquet_tol is "
        "unstable (1e-6)"),
     D_(shoot_rtol, "continuation", 0, 1e-2, 1, 0,
-       "relative tolerance of CVODE on the shooting segments (1e-11: the "
-       "integration error must sit well below newton_tol)"),
+       "CVODE relative tolerance on the shooting segments (1e-11, well "
+       "below newton_tol)"),
     D_(shoot_atol, "continuation", 0, 1, 1, 0,
        "absolute tolerance of CVODE on the shooting segments (1e-12)"),
     D_(cont_locate_tol, "continuation", 0, 1, 1, 1,
@@ -172,8 +170,8 @@ static const cylstab_param_info table[] = {
        "--from sim: time over which section crossings are recorded, tau "
        "(300)"),
     D_(orbit_recur_tol, "continuation", 0, 1, 1, 1,
-       "--from sim: a section crossing closes the orbit when its state "
-       "agrees with the last one to this fraction of the range (1e-3)"),
+       "--from sim: a crossing closes the orbit when its state agrees with "
+       "the last one to this fraction of the range"),
 };
 
 #define N_KEYS (sizeof table / sizeof table[0])
