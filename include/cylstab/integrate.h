@@ -4,7 +4,15 @@
  *
  *  - switching functions of the ODE (jumps of the printed aerodynamic table):
  *    each crossing is located with CVODE's root finding and the integrator
- *    restarts there (CVodeReInit), so no step straddles a jump;
+ *    restarts there (CVodeReInit), so that the steps after a crossing start
+ *    on the new piece with fresh history. CVODE looks for roots in accepted
+ *    steps only, so the one step that contains a crossing is still taken
+ *    across the jump (its error test shrinks it until it passes). That
+ *    works to rtol 1e-11 (printed table, nu = 0.5..3.5, tau 3000) but at
+ *    rtol 1e-12 the Newton iteration of that step can diverge (nu = 2.28,
+ *    tau 1687.7: CYLSTAB_ERR_RHS with a non-finite state); never stepping
+ *    across a jump needs discontinuity locking (the right-hand side held
+ *    on one piece per step), which cylstab_ode does not express yet;
  *  - divergence: a bounded component leaving |y_i| <= bound stops the
  *    integration with the named result CYLSTAB_DIVERGED.
  *
