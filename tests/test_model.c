@@ -104,9 +104,10 @@ static void rhs_should_match_system_10(void **state) {
  * 5262 for cza, times R nu^2 <= 0.14, and of my, 642, times R1 nu^2 <= 2.3),
  * i.e. <= 3.5e-8 for h = 1e-5; rounding eps |f| / h <= 2e-16 * 10 / 1e-5 =
  * 2e-10. The Frobenius norm of the Jacobian is >= sqrt(3) (the three unit
- * entries), so the norm-relative error of a correct Jacobian is < 2e-8,
- * well below the 1e-6 asked for; a wrong entry (a missing term is at least
- * ~1e-2 here) gives > 1e-3. */
+ * entries), so the norm-relative error of a correct Jacobian is below
+ * sqrt(36) * 3.5e-8 / sqrt(3) = 1.3e-7 (measured: 4.8e-9), under the 1e-6
+ * asked for; the smallest term of the Jacobian, R czs k = 7e-3, against a
+ * norm <= ~30 makes a wrong or missing entry > 2e-4. */
 #define FD_STEP 1e-5
 #define JAC_REL_TOL 1e-6
 
