@@ -9,8 +9,8 @@
 #include <string.h>
 
 static const char *help =
-    "usage: cylstab spectrum --nu A:B:STEP --out FILE.csv [--params FILE] "
-    "[--set K=V]...\n\n"
+    "usage: cylstab spectrum --nu A:B:STEP --out FILE.csv\n"
+    "                        [--params FILE] [--set K=V]...\n\n"
     "Linear stability of the trivial equilibrium on a grid of speeds. One "
     "row per\n"
     "nu with the columns\n"
