@@ -24,6 +24,7 @@ void cylstab_classify_opts_from_params(const cylstab_params *p,
   out->settle_tol = p->settle_tol;
   out->settle_atol = p->settle_atol;
   out->settle_depth_tol = p->settle_depth_tol;
+  out->settle_depth_floor = p->settle_depth_floor;
   out->settle_t_min = p->settle_t_min;
   out->settle_t_max = p->settle_t_max;
   out->env_repeat_tol = p->env_repeat_tol;
@@ -172,7 +173,7 @@ static double frequency(const double *te, size_t n) {
 }
 
 /* Envelope analysis: repeat period, refined extremes, modulation. */
-static void envelope(const double *te, const double *ve, size_t n,
+static void envelope(const double *te, const double *ve, size_t n, double mid,
                      const cylstab_classify_opts *o, cylstab_window_stats *s) {
   size_t imax = 0, imin = 0;
   for (size_t i = 1; i < n; i++) {
@@ -207,7 +208,9 @@ static void envelope(const double *te, const double *ve, size_t n,
       s->env_min = -v;
     }
   }
-  double sum = s->env_max + s->env_min;
+  /* envelope heights above the midline of gamma (= the maxima themselves
+   * for a roll symmetric about 0, MODEL.md's definition) */
+  double sum = s->env_max + s->env_min - 2.0 * mid;
   s->mod_depth = sum > 0.0 ? (s->env_max - s->env_min) / sum : 0.0;
   s->mod_period = 0.0;
   s->mod_cv = 0.0;
@@ -318,7 +321,7 @@ int cylstab_classify_window(const cylstab_series *s, size_t i0, size_t i1,
   out->env_max = out->env_min = NAN;
   out->mod_depth = NAN;
   if (ng >= 2)
-    envelope(te, ve, ng, opts, out);
+    envelope(te, ve, ng, gm, opts, out);
   free(buf);
   if (out->roll_amp < opts->roll_amp_min)
     out->regime = CYLSTAB_REGIME_YAW_ONLY;
@@ -348,6 +351,13 @@ int cylstab_classify_agree(const cylstab_window_stats *a,
     return 0;
   if (!close_to(a->roll_amp, b->roll_amp, o) ||
       !close_to(a->yaw_amp, b->yaw_amp, o))
+    return 0;
+  /* a periodic envelope: any residual modulation must not grow (a start
+   * close to an orbit that has just lost stability lingers there with a
+   * slowly growing modulation, which the amplitudes alone do not show) */
+  if ((a->regime == CYLSTAB_REGIME_YAW_ONLY ||
+       a->regime == CYLSTAB_REGIME_CONSTANT_ROLL) &&
+      b->mod_depth > o->settle_depth_floor && b->mod_depth > a->mod_depth)
     return 0;
   if (a->regime == CYLSTAB_REGIME_YAW_ONLY)
     return 1;

@@ -33,6 +33,7 @@ void cylstab_map_opts_from_params(const cylstab_params *p,
   out->h = p->map_step;
   out->t_fixed = 0.0;
   out->hyst_tol = p->hyst_tol;
+  out->predict = (int)p->map_predict;
   out->y0[CYLSTAB_BETA] = 0.01;
   cylstab_classify_opts_from_params(p, &out->classify);
 }
@@ -142,6 +143,80 @@ static int run_fixed(worker *w, double nu, double *y, cylstab_map_point *pt,
   return cylstab_classify_series(&s, &co, &pt->c, diag);
 }
 
+/* A settled motion with one roll maximum per period: its state at a roll
+ * maximum is a point of the orbit, comparable from speed to speed. */
+static int periodic(const cylstab_classification *c) {
+  return (c->regime == CYLSTAB_REGIME_CONSTANT_ROLL ||
+          c->regime == CYLSTAB_REGIME_YAW_ONLY) &&
+         c->stats.env_period == 1;
+}
+
+/* Cubic Hermite interpolant at s in [0, 1] of a step of length H. */
+static double hermite(double s, double H, double ya, double fa, double yb,
+                      double fb) {
+  double h00 = (1.0 + 2.0 * s) * (1.0 - s) * (1.0 - s);
+  double h10 = s * (1.0 - s) * (1.0 - s);
+  double h01 = s * s * (3.0 - 2.0 * s);
+  double h11 = s * s * (s - 1.0);
+  return h00 * ya + h10 * H * fa + h01 * yb + h11 * H * fb;
+}
+
+/* Bisection steps locating the section inside one step: 2^-40 of h. */
+#define SECTION_BISECT 40
+
+/* Integrate on to the next roll maximum above the midline (gamma' from +
+ * to -), at most MAX_SECTION_PERIODS roll periods, and leave there the
+ * state interpolated (cubic Hermite, O(h^4)) on the section in y, with
+ * pt->section = 1. Not found: pt->section = 0 and y the state reached. */
+#define MAX_SECTION_PERIODS 3.0
+
+static int to_section(worker *w, double nu, long *k_abs, double *y,
+                      cylstab_map_point *pt, cylstab_diag *diag) {
+  double h = w->o->h;
+  const cylstab_window_stats *ws = &pt->c.stats;
+  double mid = ws->env_max - ws->roll_amp; /* ~ midline of gamma */
+  double span = isfinite(ws->roll_freq) && ws->roll_freq > 0.0
+                    ? MAX_SECTION_PERIODS / ws->roll_freq
+                    : 0.0;
+  long n = (long)ceil(span / h);
+  double ya[CYLSTAB_NSTATE], fa[CYLSTAB_NSTATE], fb[CYLSTAB_NSTATE];
+  cylstab_ode mo;
+  cylstab_model_ode(w->model, nu, &mo);
+  for (long k = 0; k < n; k++) {
+    memcpy(ya, y, sizeof ya);
+    int st = cylstab_rk4_step(w->rk, (double)*k_abs * h, y, diag);
+    (*k_abs)++;
+    if (st != CYLSTAB_OK)
+      return st == CYLSTAB_DIVERGED ? CYLSTAB_OK : st;
+    if (!(ya[CYLSTAB_DGAMMA] > 0.0 && y[CYLSTAB_DGAMMA] <= 0.0 &&
+          y[CYLSTAB_GAMMA] > mid))
+      continue;
+    double ta = (double)(*k_abs - 1) * h;
+    if (mo.rhs(ta, ya, nu, fa, mo.user) != 0 ||
+        mo.rhs(ta + h, y, nu, fb, mo.user) != 0)
+      return cylstab_diag_set(diag, CYLSTAB_ERR_RHS, "map", 0,
+                              "right-hand side failed at nu = %.10g", nu);
+    double lo = 0.0, hi = 1.0;
+    for (int it = 0; it < SECTION_BISECT; it++) {
+      double s = 0.5 * (lo + hi);
+      double d = hermite(s, h, ya[CYLSTAB_DGAMMA], fa[CYLSTAB_DGAMMA],
+                         y[CYLSTAB_DGAMMA], fb[CYLSTAB_DGAMMA]);
+      if (d > 0.0)
+        lo = s;
+      else
+        hi = s;
+    }
+    double s = 0.5 * (lo + hi);
+    for (int i = 0; i < CYLSTAB_NSTATE; i++)
+      pt->y_section[i] = hermite(s, h, ya[i], fa[i], y[i], fb[i]);
+    pt->section = 1;
+    memcpy(y, pt->y_section, sizeof pt->y_section);
+    /* the next speed starts on the section, at time 0 of its own */
+    return CYLSTAB_OK;
+  }
+  return CYLSTAB_OK;
+}
+
 /* Window by window until settled or settle_t_max. y: start in, end out. */
 static int run_settle(worker *w, double nu, double *y, int cold,
                       cylstab_map_point *pt, cylstab_diag *diag) {
@@ -198,7 +273,11 @@ static int run_settle(worker *w, double nu, double *y, int cold,
   }
   pt->c = set.result;
   pt->t_integrated = (double)k_abs * h;
-  return CYLSTAB_OK;
+  if (w->o->predict && periodic(&pt->c)) {
+    st = to_section(w, nu, &k_abs, y, pt, diag);
+    pt->t_integrated = (double)k_abs * h;
+  }
+  return st;
 }
 
 static int run_speed(worker *w, double nu, const double *start, int cold,
@@ -254,6 +333,7 @@ static int run_job(worker *w, const job *jb, cylstab_map *map, shared *sh,
   }
   cylstab_map_point *pts = jb->kind == CYLSTAB_SWEEP_UP ? map->up : map->down;
   const double *start = o->y0;
+  double pred[CYLSTAB_NSTATE];
   int cold = 1;
   for (size_t k = 0; k < n; k++) {
     size_t i = jb->kind == CYLSTAB_SWEEP_UP ? k : n - 1 - k;
@@ -263,6 +343,15 @@ static int run_job(worker *w, const job *jb, cylstab_map *map, shared *sh,
     tick(sh);
     cold = pts[i].c.regime == CYLSTAB_REGIME_DIVERGED;
     start = cold ? o->y0 : pts[i].y_end;
+    /* secant predictor along a branch of periodic orbits: both previous
+     * speeds ended on the section with the same regime */
+    size_t ip = jb->kind == CYLSTAB_SWEEP_UP ? i - 1 : i + 1;
+    if (!cold && k > 0 && pts[i].section && pts[ip].section &&
+        pts[i].c.regime == pts[ip].c.regime) {
+      for (int c = 0; c < CYLSTAB_NSTATE; c++)
+        pred[c] = 2.0 * pts[i].y_section[c] - pts[ip].y_section[c];
+      start = pred;
+    }
   }
   return CYLSTAB_OK;
 }

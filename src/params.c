@@ -87,6 +87,9 @@ static const cylstab_param_info table[] = {
     D_(settle_depth_tol, "classify", 0, 1, 0, 1,
        "agreement of the modulation depth of successive windows (0.002: a "
        "fifth of mod_depth_min)"),
+    D_(settle_depth_floor, "classify", 0, 1, 0, 1,
+       "residual modulation depth of a periodic motion above which it must "
+       "not grow between windows (1e-5: above the integration error)"),
     D_(settle_t_min, "classify", 0, INF, 0, 1,
        "time integrated from a cold start before the first window, tau "
        "units (0: settling is detected, not assumed)"),
@@ -139,6 +142,9 @@ static const cylstab_param_info table[] = {
     D_(map_step, "solver", 0, 1, 1, 0,
        "fixed RK4 step of the map's sweeps, tau units (see "
        "analyses/section4/README.md for the convergence study)"),
+    L_(map_predict, "solver", 0, 1,
+       "map sweeps: 1 = start each speed from the secant prediction of the "
+       "orbit on the roll section, 0 = from the last state (1)"),
     D_(cont_ds, "continuation", 0, INF, 1, 1, "initial pseudo-arclength step"),
     D_(cont_ds_min, "continuation", 0, INF, 1, 1,
        "smallest step before continuation gives up"),
@@ -205,6 +211,7 @@ void cylstab_params_default(cylstab_params *p) {
   p->settle_tol = 1e-3;
   p->settle_atol = 1e-9;
   p->settle_depth_tol = 2e-3;
+  p->settle_depth_floor = 1e-5;
   p->settle_t_min = 0.0;
   p->settle_t_max = 20000.0;
   p->env_repeat_tol = 1e-3;
@@ -228,6 +235,7 @@ void cylstab_params_default(cylstab_params *p) {
   p->hopf_step = 0.005;
   p->hopf_tol = 1e-10;
   p->map_step = 0.1;
+  p->map_predict = 1;
   p->cont_ds = 0.02;
   p->cont_ds_min = 1e-6;
   p->cont_ds_max = 0.1;

@@ -28,7 +28,11 @@
  * successive windows give the same provisional regime and agree in roll and
  * yaw amplitude (relative settle_tol, absolute floor settle_atol), in the
  * envelope extremes for modulated motion, and in depth (absolute
- * settle_depth_tol). The verdict is the later window's. A series that has
+ * settle_depth_tol); for a periodic verdict (yaw-only, constant-roll) the
+ * residual modulation depth must moreover not grow from one window to the
+ * next once above settle_depth_floor (a start next to an orbit that has
+ * just lost stability lingers there, its modulation growing slowly). The
+ * verdict is the later window's. A series that has
  * not settled by its end (or by settle_t_max) is CYLSTAB_REGIME_UNSETTLED,
  * never classified from a transient; an angle past diverge_bound or a
  * non-finite sample is CYLSTAB_REGIME_DIVERGED (a bounded motion is never
@@ -65,6 +69,7 @@ typedef struct cylstab_classify_opts {
   double roll_amp_min, mod_depth_min;
   double valid_angle, valid_angle_max;
   double settle_window, settle_tol, settle_atol, settle_depth_tol;
+  double settle_depth_floor;
   double settle_t_min, settle_t_max;
   double env_repeat_tol; /* relative to A_g */
   long env_period_max;   /* longest exact repeat looked for, in maxima */

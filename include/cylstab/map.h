@@ -12,7 +12,14 @@
  *         differ (regime, or roll amplitude by more than hyst_tol) two
  *         attractors coexist: hysteresis;
  *   cold  every speed from y0 (independent, parallel over the speeds).
- * A speed that diverged hands y0 on instead of its state.
+ * A speed that diverged hands y0 on instead of its state. With predict
+ * (map_predict = 1), a settled periodic motion (one roll maximum per
+ * period) is integrated on to its next roll maximum (the section gamma' =
+ * 0, gamma above its midline), and where the two previous speeds of the
+ * sweep both ended on the section in the same regime the next speed starts
+ * from the secant prediction 2 y_k - y_{k-1} of the orbit's point on the
+ * section: the start is then off the new orbit by O(step^2) instead of
+ * O(step), and settles in fewer windows.
  *
  * Each speed is integrated with the fixed-step RK4 of rk4.h (step
  * map_step) window by window (cylstab_settle): from a cold start after
@@ -55,6 +62,7 @@ typedef struct cylstab_map_opts {
   double h;        /* RK4 step (map_step) */
   double t_fixed;  /* > 0: brute force over [0, t_fixed] */
   double hyst_tol; /* relative roll-amplitude difference */
+  int predict;     /* secant predictor on the roll section */
   double y0[CYLSTAB_NSTATE];
   cylstab_classify_opts classify;
   cylstab_map_progress_fn progress; /* may be NULL */
@@ -73,6 +81,8 @@ typedef struct cylstab_map_point {
   cylstab_classification c;
   double t_integrated; /* tau integrated at this speed */
   double y_end[CYLSTAB_NSTATE];
+  int section; /* 1: y_section is the state at a roll maximum */
+  double y_section[CYLSTAB_NSTATE];
 } cylstab_map_point;
 
 typedef struct cylstab_map {

@@ -33,7 +33,8 @@ typedef struct cylstab_params {
   /* [classify] */
   double roll_amp_min, mod_depth_min, valid_angle, valid_angle_max;
   double settle_window, settle_tol, settle_t_max, settle_t_min;
-  double settle_atol, settle_depth_tol, env_repeat_tol, cross_hyst;
+  double settle_atol, settle_depth_tol, settle_depth_floor, env_repeat_tol;
+  double cross_hyst;
   double irregular_cv;
   long env_period_max, min_maxima;
   double hyst_tol;
@@ -45,7 +46,8 @@ typedef struct cylstab_params {
   double eq_tol, eq_dedup_tol, eq_beta_lo, eq_beta_hi;
   long eq_max_iter, eq_starts;
   double routh_zero_tol, hopf_step, hopf_tol;
-  double map_step; /* fixed RK4 step of the map's sweeps, tau units */
+  double map_step;  /* fixed RK4 step of the map's sweeps, tau units */
+  long map_predict; /* 1: secant predictor along branches of orbits */
   /* [continuation] */
   double cont_ds, cont_ds_min, cont_ds_max;
   long cont_max_points, shoot_segments;
