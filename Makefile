@@ -74,7 +74,7 @@ test: $(BIN) $(TESTS)
 bench: $(BIN) $(BENCHES)
 	@sh tests/bench.sh $(BENCHES)
 
-MAP_ARGS ?= --nu 0.5:3.5:0.01 --sweep both
+MAP_ARGS ?= --nu 0.5:3.5:0.01 --sweep both --threads 2
 map: $(DEPS_FIRST) $(BIN)
 	@mkdir -p results
 	$(BIN) map $(MAP_ARGS) --out results/map.csv

@@ -1,0 +1,155 @@
+/* Benchmark of the regime map (run by `make bench`).
+ *
+ * Side by side in one run, on 1 and 2 threads:
+ *   - the default map: nu 0.5:3.5:0.01, both sweeps (602 speed runs),
+ *     warm starts, secant predictor, settling detection, RK4 at map_step;
+ *   - the brute-force method of the paper: fixed-step RK4 over tau in
+ *     [0, 2500] from the default start at every speed (301 runs, parallel
+ *     over the speeds), the whole series classified afterwards, at the
+ *     largest step that reproduces the verdicts and amplitudes (to 1e-3) of
+ *     the same method at a quarter of the smallest candidate step. The bench
+ *     finds that step itself among 0.4, 0.3, 0.2, 0.1.
+ * Each timing is the fastest of REPEATS runs (the machine is shared, so
+ * the minimum is the least disturbed figure); the ratio is of figures taken
+ * in the same run. */
+#include "cylstab/map.h"
+
+#include <math.h>
+#include <omp.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#define REPEATS 3
+#define BRUTE_T 2500.0
+#define AMP_TOL 1e-3
+
+static int run(const cylstab_model *m, cylstab_map_opts *o, cylstab_map *out,
+               double *best) {
+  *best = INFINITY;
+  for (int r = 0; r < REPEATS; r++) {
+    cylstab_map map;
+    cylstab_diag d;
+    cylstab_diag_clear(&d);
+    double t0 = omp_get_wtime();
+    int st = cylstab_map_run(m, o, &map, &d);
+    double dt = omp_get_wtime() - t0;
+    if (st != CYLSTAB_OK) {
+      fprintf(stderr, "bench_map: %s\n", d.message);
+      return st;
+    }
+    if (dt < *best)
+      *best = dt;
+    if (r + 1 < REPEATS || out == NULL)
+      cylstab_map_free(&map);
+    else
+      *out = map;
+  }
+  return CYLSTAB_OK;
+}
+
+static double tau_total(const cylstab_map *m) {
+  double s = 0.0;
+  const cylstab_map_point *sets[3] = {m->up, m->down, m->cold};
+  for (int k = 0; k < 3; k++)
+    for (size_t i = 0; sets[k] != NULL && i < m->n_nu; i++)
+      s += sets[k][i].t_integrated;
+  return s;
+}
+
+/* Worst amplitude difference and verdict mismatches of two cold maps. */
+static void compare(const cylstab_map *a, const cylstab_map *b, int *n_diff,
+                    double *worst) {
+  *n_diff = 0;
+  *worst = 0.0;
+  for (size_t i = 0; i < a->n_nu; i++) {
+    const cylstab_classification *x = &a->cold[i].c, *y = &b->cold[i].c;
+    if (x->regime != y->regime) {
+      (*n_diff)++;
+      continue;
+    }
+    if (x->regime == CYLSTAB_REGIME_UNSETTLED ||
+        x->regime == CYLSTAB_REGIME_DIVERGED)
+      continue;
+    *worst = fmax(*worst, fabs(x->stats.roll_amp - y->stats.roll_amp));
+    *worst = fmax(*worst, fabs(x->stats.yaw_amp - y->stats.yaw_amp));
+  }
+}
+
+int main(void) {
+  cylstab_params p;
+  cylstab_params_default(&p);
+  cylstab_model m;
+  cylstab_diag d;
+  cylstab_diag_clear(&d);
+  if (cylstab_model_init(&p, &m, &d) != CYLSTAB_OK) {
+    fprintf(stderr, "bench_map: %s\n", d.message);
+    return 1;
+  }
+  cylstab_map_opts o;
+  cylstab_map_opts_from_params(&p, &o);
+  o.nu_a = 0.5;
+  o.nu_b = 3.5;
+  o.nu_step = 0.01;
+
+  /* the brute force's largest step: candidates against a quarter of the
+   * smallest one, on 2 threads (the verdicts do not depend on threads) */
+  const double cand[4] = {0.4, 0.3, 0.2, 0.1};
+  cylstab_map_opts b = o;
+  b.t_fixed = BRUTE_T;
+  b.sweep = CYLSTAB_SWEEP_COLD;
+  b.threads = 2;
+  b.h = cand[3] / 4.0;
+  cylstab_map ref;
+  if (cylstab_map_run(&m, &b, &ref, &d) != CYLSTAB_OK) {
+    fprintf(stderr, "bench_map: %s\n", d.message);
+    return 1;
+  }
+  double h_brute = cand[3];
+  for (int k = 0; k < 4; k++) {
+    cylstab_map cm;
+    b.h = cand[k];
+    if (cylstab_map_run(&m, &b, &cm, &d) != CYLSTAB_OK) {
+      fprintf(stderr, "bench_map: %s\n", d.message);
+      return 1;
+    }
+    int nd;
+    double worst;
+    compare(&cm, &ref, &nd, &worst);
+    cylstab_map_free(&cm);
+    printf("bench_map: brute force h = %.3g vs h = %.3g: %d verdicts differ, "
+           "amplitudes within %.2g\n",
+           cand[k], cand[3] / 4.0, nd, worst);
+    if (nd == 0 && worst <= AMP_TOL) {
+      h_brute = cand[k];
+      break;
+    }
+  }
+  cylstab_map_free(&ref);
+  b.h = h_brute;
+
+  printf("bench_map: default map nu 0.5:3.5:0.01 both sweeps (map_step %g, "
+         "predictor %s) vs brute force [0, %g] from y0 at every speed (RK4 h "
+         "= %g)\n",
+         o.h, o.predict ? "on" : "off", BRUTE_T, h_brute);
+  printf("%-8s %10s %12s %12s %10s %12s %8s\n", "threads", "map_s",
+         "map_ms/run", "map_tau", "brute_s", "brute_tau", "ratio");
+  o.sweep = CYLSTAB_SWEEP_BOTH;
+  for (int th = 1; th <= 2; th++) {
+    cylstab_map mm, bm;
+    double tm, tb;
+    o.threads = th;
+    b.threads = th;
+    if (run(&m, &o, &mm, &tm) != CYLSTAB_OK ||
+        run(&m, &b, &bm, &tb) != CYLSTAB_OK)
+      return 1;
+    double runs = 2.0 * (double)mm.n_nu;
+    printf("%-8d %10.3f %12.3f %12.0f %10.3f %12.0f %8.2f\n", th, tm,
+           1e3 * tm / runs, tau_total(&mm), tb, tau_total(&bm), tb / tm);
+    cylstab_map_free(&mm);
+    cylstab_map_free(&bm);
+  }
+  printf("bench_map: ratio = brute-force wall time / map wall time, same "
+         "threads, same run; map_ms/run = wall time per speed run (602 runs: "
+         "301 speeds x 2 sweeps)\n");
+  return 0;
+}
