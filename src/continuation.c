@@ -27,6 +27,13 @@
  * orbit of the branch is the branch reaching a Hopf point (the amplitude
  * passes through zero there and p(s) turns). */
 #define HOPF_FRACTION 0.01
+/* ... or smaller than this fraction of the larger orbit at the ends of its
+ * step (a genuine fold changes the size little within a step). */
+#define HOPF_STEP_FRACTION 0.25
+/* When a fold cannot be located (Newton fails next to the equilibrium) and
+ * the smaller orbit at the ends of its step is below this fraction of the
+ * largest orbit of the branch, it is taken as a Hopf point (not located). */
+#define HOPF_SMALL 0.3
 
 const char *cylstab_point_type_name(int type) {
   switch (type) {
@@ -244,6 +251,7 @@ static int locate(run *r, int kind, size_t cidx, const double *u,
     memset(pt, 0, sizeof *pt);
     pt->orbit = o;
     pt->type = kind;
+    pt->located = 1;
     pt->angle = kind == CYLSTAB_PT_NS ? angle : 0.0;
     pt->critical = g;
     pt->dp_ds = kind == CYLSTAB_PT_LPC ? g : NAN;
@@ -304,7 +312,11 @@ static int run_direction(run *r, const cylstab_cont_point *start, int dir,
   /* initial tangent oriented along dir * e_p */
   memset(r->tnew, 0, N * sizeof *r->tnew);
   r->tnew[N - 1] = (double)dir;
-  int st = cylstab_shooter_tangent(r->s, r->u, r->tnew, r->w, r->t, diag);
+  /* the phase row of the Jacobian: the start's own x_0 as reference (the
+   * shooter may hold the reference of another direction's last step) */
+  int st = cylstab_shooter_set_phase(r->s, r->u, prev.p, diag);
+  if (st == CYLSTAB_OK)
+    st = cylstab_shooter_tangent(r->s, r->u, r->tnew, r->w, r->t, diag);
   if (st != CYLSTAB_OK)
     return st;
   double ds = op->ds;
@@ -375,8 +387,31 @@ static int run_direction(run *r, const cylstab_cont_point *start, int dir,
       cylstab_diag dl;
       cylstab_diag_clear(&dl);
       st = locate(r, kinds[e], cm, r->u, r->t, ds, g0, g1, &lp, &dl);
-      if (st == CYLSTAB_OK && kinds[e] == CYLSTAB_PT_LPC &&
-          orbit_size(&lp.orbit) < HOPF_FRACTION * size_max) {
+      if (st == CYLSTAB_ERR_NOMEM)
+        return cylstab_diag_set(diag, st, "continuation", 0, "out of memory");
+      if (st != CYLSTAB_OK) {
+        /* detected, not located: reported at the nearer end of the step
+         * with located = 0 (never dropped) */
+        memset(&lp, 0, sizeof lp);
+        lp.orbit = o;
+        lp.type = kinds[e];
+        lp.located = 0;
+        lp.dp_ds = r->tnew[N - 1];
+        if (kinds[e] == CYLSTAB_PT_NS)
+          test_ns(&o, cm, &lp.angle);
+        if (kinds[e] == CYLSTAB_PT_LPC &&
+            fmin(orbit_size(&prev), orbit_size(&o)) < HOPF_SMALL * size_max) {
+          lp.orbit = orbit_size(&prev) < orbit_size(&o) ? prev : o;
+          lp.type = CYLSTAB_PT_H;
+          hopf_end = 1;
+        }
+        snprintf(lp.note, sizeof lp.note, "not located: %s", dl.message);
+        st = CYLSTAB_OK;
+      } else if (kinds[e] == CYLSTAB_PT_LPC &&
+                 (orbit_size(&lp.orbit) < HOPF_FRACTION * size_max ||
+                  orbit_size(&lp.orbit) <
+                      HOPF_STEP_FRACTION *
+                          fmax(orbit_size(&prev), orbit_size(&o)))) {
         /* p(s) turns where the amplitude passes through zero: the branch
          * reached a Hopf point of the equilibrium, and continuing would
          * retrace it phase-shifted by half a period */
@@ -398,8 +433,12 @@ static int run_direction(run *r, const cylstab_cont_point *start, int dir,
       *end_status = CYLSTAB_NOT_CONVERGED;
       snprintf(reason, reason_len,
                "the orbit shrank onto the equilibrium: Hopf point at p = "
-               "%.10g (period %.10g)",
-               lp.orbit.p, lp.orbit.period);
+               "%.10g (period %.10g)%s",
+               lp.orbit.p, lp.orbit.period,
+               lp.located ? ""
+                          : ", not located: Newton failed next to the "
+                            "equilibrium; p is that of the nearest "
+                            "orbit");
       break;
     }
     if (beyond) {
@@ -414,6 +453,7 @@ static int run_direction(run *r, const cylstab_cont_point *start, int dir,
         break;
       }
       ep.type = CYLSTAB_PT_EP;
+      ep.located = 1;
       ep.dp_ds = r->tnew[N - 1];
       if ((st = push(pts, np, cap, &ep)) != CYLSTAB_OK)
         return cylstab_diag_set(diag, st, "continuation", 0, "out of memory");
@@ -426,6 +466,7 @@ static int run_direction(run *r, const cylstab_cont_point *start, int dir,
     cylstab_cont_point np_pt;
     memset(&np_pt, 0, sizeof np_pt);
     np_pt.orbit = o;
+    np_pt.located = 1;
     np_pt.dp_ds = r->tnew[N - 1];
     np_pt.type = (!located && o.n_unstable != prev.n_unstable)
                      ? CYLSTAB_PT_SC
@@ -505,6 +546,7 @@ int cylstab_continue(cylstab_shooter *s, const cylstab_orbit *start,
   memset(&sp, 0, sizeof sp);
   sp.orbit = *start;
   sp.type = CYLSTAB_PT_START;
+  sp.located = 1;
   /* down: computed into its own list, then reversed in front */
   cylstab_cont_point *down = NULL, *up = NULL;
   size_t nd = 0, cd = 0, nu = 0, cu = 0;
@@ -533,7 +575,8 @@ int cylstab_continue(cylstab_shooter *s, const cylstab_orbit *start,
     set_weights(&r, start->period);
     memset(r.tnew, 0, r.N * sizeof *r.tnew);
     r.tnew[r.N - 1] = 1.0;
-    if (cylstab_shooter_tangent(s, r.u, r.tnew, r.w, r.t, NULL) == CYLSTAB_OK)
+    if (cylstab_shooter_set_phase(s, r.u, start->p, NULL) == CYLSTAB_OK &&
+        cylstab_shooter_tangent(s, r.u, r.tnew, r.w, r.t, NULL) == CYLSTAB_OK)
       out->pts[nd].dp_ds = r.t[r.N - 1];
   }
   free(down);

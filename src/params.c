@@ -178,6 +178,9 @@ static const cylstab_param_info table[] = {
     D_(orbit_recur_tol, "continuation", 0, 1, 1, 1,
        "--from sim: a crossing closes the orbit when its state agrees with "
        "the last one to this fraction of the range"),
+    D_(hopf_start_amp, "continuation", 0, INF, 1, 1,
+       "--from hopf: amplitude of the first cycle (max-norm of x - x_H), "
+       "rad (0.02)"),
 };
 
 #define N_KEYS (sizeof table / sizeof table[0])
@@ -250,6 +253,7 @@ void cylstab_params_default(cylstab_params *p) {
   p->orbit_transient = 1000.0;
   p->orbit_window = 300.0;
   p->orbit_recur_tol = 1e-3;
+  p->hopf_start_amp = 0.02;
 }
 
 size_t cylstab_params_count(void) { return N_KEYS; }

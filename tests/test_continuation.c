@@ -12,6 +12,7 @@
 #include "cylstab/continuation.h"
 #include "cylstab/model.h"
 #include "cylstab/periodic.h"
+#include "cylstab/stability.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -150,24 +151,34 @@ static int hnf_rhs(double t, const double *y, double p, double *f, void *user) {
   return 0;
 }
 
-/* The Hopf point of the normal form with the conventions of hopf.h
- * (Kuznetsov): q = (1, -i)/sqrt(2), <q, q> = 1, and for
- * z' = (a + i w) z + s z|z|^2 written in x, y with s = -1,
- * l1 = 2 s / w. (Filled here: the stability issue's search, src/hopf.c,
- * had not landed on main when this test was written.) */
-static cylstab_hopf_point hnf_hopf(double w) {
-  cylstab_hopf_point h;
-  memset(&h, 0, sizeof h);
-  h.p = 0.0;
-  h.omega = w;
-  h.dre_dp = 1.0;
-  h.l1 = -2.0 / w;
-  h.supercritical = 1;
-  h.mode = -1;
-  h.n = 2;
-  h.q_re[0] = 1.0 / sqrt(2.0);
-  h.q_im[1] = -1.0 / sqrt(2.0);
-  return h;
+/* The Hopf point of the normal form as the stability work finds it:
+ * cylstab_hopf_scan (src/hopf.c) over p in [-0.5, 0.5] from the
+ * equilibrium 0. Its conventions (hopf.h, Kuznetsov): <q, q> = 1 and, for
+ * z' = (a + i w) z + s z|z|^2 in x, y with s = -1, l1 = 2 s / w. */
+static cylstab_hopf_point hnf_hopf(double *w) {
+  cylstab_ode ode;
+  memset(&ode, 0, sizeof ode);
+  ode.n = 2;
+  ode.rhs = hnf_rhs;
+  ode.user = w;
+  cylstab_hopf_opts ho;
+  cylstab_hopf_opts_default(&ho);
+  cylstab_hopf_point h[4];
+  size_t nf = 0;
+  cylstab_diag d;
+  const double x0[2] = {0.0, 0.0};
+  int st = cylstab_hopf_scan(&ode, -0.5, 0.5, 11, NULL, NULL, x0, &ho, h, 4,
+                             &nf, &d);
+  if (st != CYLSTAB_OK)
+    fprintf(stderr, "hopf scan: %s\n", d.message);
+  assert_int_equal(st, CYLSTAB_OK);
+  assert_int_equal(nf, 1);
+  /* the record the periodic start relies on, against the closed form */
+  assert_true(fabs(h[0].p) < 1e-8);
+  assert_true(fabs(h[0].omega - *w) < 1e-8);
+  assert_true(fabs(h[0].dre_dp - 1.0) < 1e-5);
+  assert_true(fabs(h[0].l1 - (-2.0 / *w)) < 1e-4);
+  return h[0];
 }
 
 /* Radius sqrt(p) and period 2 pi / w (closed form) of the cycle started
@@ -186,15 +197,18 @@ static void hopf_normal_form_branch_should_start_at_the_hopf_point(void **s_) {
   ode.user = &w;
   cylstab_params par = defaults();
   cylstab_shooter *s = make_shooter(&ode, &par);
-  cylstab_hopf_point h = hnf_hopf(w);
+  cylstab_hopf_point h = hnf_hopf(&w);
   cylstab_orbit o;
   cylstab_diag d;
   double p0 = 0.04;
   assert_int_equal(
       cylstab_periodic_guess_hopf(&h, p0, (size_t)par.shoot_segments, &o, &d),
       CYLSTAB_OK);
-  /* the guess itself is the exact cycle for the normal form */
-  assert_true(fabs(hypot(o.x[0], o.x[1]) - sqrt(p0)) < 1e-12);
+  /* the guess itself is the cycle of the normal form (to the accuracy of
+   * l1 and dRe/dp from the finite differences of src/hopf.c) */
+  fprintf(stderr, "hopf guess radius rel err %.3g\n",
+          fabs(hypot(o.x[0], o.x[1]) - sqrt(p0)) / sqrt(p0));
+  assert_true(fabs(hypot(o.x[0], o.x[1]) - sqrt(p0)) / sqrt(p0) < 1e-3);
   int st = cylstab_periodic_solve(s, &o, &d);
   if (st != CYLSTAB_OK)
     fprintf(stderr, "solve: %s\n", d.message);
@@ -342,7 +356,6 @@ rossler_first_pd_should_be_confirmed_by_a_period_two_orbit(void **state) {
   double c2 = pd->orbit.p + 0.01;
   cylstab_orbit o2;
   start_from_sim(s, c2, y0, &o2);
-  fprintf(stderr, "period-2 guess T = %.10g\n", o2.period);
   double half[3];
   cylstab_diag d;
   assert_int_equal(cylstab_periodic_sample(s, &o2, 0.5 * o2.period, half, &d),
@@ -386,6 +399,34 @@ static void default_branch_should_have_trivial_multiplier_one(void **st_) {
           br.n, br.pts[0].orbit.p, br.pts[br.n - 1].orbit.p, worst);
   assert_true(br.n > 10);
   assert_true(worst < 1e-6);
+  /* the branch ends where it shrinks onto the equilibrium: at a Hopf point
+   * the stability work finds independently (eigenvalues of the
+   * equilibrium, Brent to 1e-10). 1e-5 in nu and in the relative period:
+   * the end is located on dp/ds next to a degenerate shooting problem
+   * (amplitude -> 0), which limits it to ~1e-6. */
+  const cylstab_cont_point *h = find_type(&br, CYLSTAB_PT_H);
+  assert_non_null(h);
+  cylstab_hopf_opts ho;
+  cylstab_hopf_opts_default(&ho);
+  cylstab_hopf_point hp[8];
+  size_t nf = 0;
+  assert_int_equal(cylstab_stability_hopf_model(&model, 0.5, 3.5, par.hopf_step,
+                                                &ho, hp, 8, &nf, &d),
+                   CYLSTAB_OK);
+  double best = HUGE_VAL, Th = 0.0;
+  for (size_t i = 0; i < nf && i < 8; i++)
+    if (fabs(hp[i].p - h->orbit.p) < best) {
+      best = fabs(hp[i].p - h->orbit.p);
+      Th = 2.0 * PI / hp[i].omega;
+    }
+  fprintf(stderr,
+          "default branch H at nu = %.10f, period %.10f; nearest "
+          "Hopf point of the equilibrium %.3g away in nu, period "
+          "rel diff %.3g\n",
+          h->orbit.p, h->orbit.period, best, fabs(h->orbit.period - Th) / Th);
+  assert_true(h->located);
+  assert_true(best < 1e-5);
+  assert_true(fabs(h->orbit.period - Th) / Th < 1e-5);
   assert_residuals(&br, par.newton_tol);
   cylstab_branch_free(&br);
   cylstab_shooter_free(s);
@@ -406,7 +447,7 @@ impossible_tolerance_should_stop_the_branch_with_a_failure(void **state) {
   ode.user = &w;
   cylstab_params par = defaults();
   cylstab_shooter *s = make_shooter(&ode, &par);
-  cylstab_hopf_point h = hnf_hopf(w);
+  cylstab_hopf_point h = hnf_hopf(&w);
   cylstab_orbit o;
   cylstab_diag d;
   assert_int_equal(cylstab_periodic_guess_hopf(&h, 0.25, 4, &o, &d),

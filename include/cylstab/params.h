@@ -54,7 +54,7 @@ typedef struct cylstab_params {
   double newton_tol;
   long newton_max_iter;
   double floquet_tol, shoot_rtol, shoot_atol, cont_locate_tol;
-  double orbit_transient, orbit_window, orbit_recur_tol;
+  double orbit_transient, orbit_window, orbit_recur_tol, hopf_start_amp;
 } cylstab_params;
 
 typedef enum cylstab_param_type {

@@ -34,8 +34,12 @@ static const char *help =
     "  --from sim        start from a simulation at nu0 from y0 "
     "(orbit_transient,\n"
     "                    orbit_window; see `cylstab orbit --help`)\n"
-    "  --from hopf       start at the Hopf point of the equilibrium nearest "
-    "to nu0\n"
+    "  --from hopf       start at the Hopf point of the trivial equilibrium "
+    "nearest\n"
+    "                    to nu0 (as `cylstab hopf` finds them): the "
+    "normal-form cycle\n"
+    "                    of amplitude hopf_start_amp at the nu that l1 "
+    "gives for it\n"
     "  --nu0 X           starting speed, > 0\n"
     "  --range A:B       continuation range in nu\n"
     "  --direction D     both (default), up or down\n"
@@ -43,7 +47,8 @@ static const char *help =
     "0.01)\n"
     "  --out FILE        branch CSV, one row per orbit in branch order:\n"
     "                    nu,period,period_s,beta_amp,gamma_amp,theta_mean,\n"
-    "                    max_abs_multiplier,n_unstable,stable,label,angle,\n"
+    "                    max_abs_multiplier,n_unstable,stable,label,angle,"
+    "located,\n"
     "                    trivial_multiplier_error,residual,newton_iters,\n"
     "                    mu1_re,mu1_im,...,mu6_re,mu6_im (multipliers by "
     "decreasing\n"
@@ -184,16 +189,16 @@ int cli_cmd_continue(int argc, char **argv) {
     rc = cli_error(&ctx, CLI_USAGE, "--out FILE.csv is required");
     goto done;
   }
-  if (strcmp(from, "hopf") == 0) {
-    rc = cli_error(&ctx, CLI_USAGE,
-                   "--from hopf: the Hopf-point search (src/hopf.c) is not "
-                   "in this build yet; use --from sim");
-    goto done;
-  }
   if ((rc = cli_orbit_setup(&ctx, nu0, &env)) != CLI_OK)
     goto done;
   cylstab_orbit start;
-  if ((rc = cli_orbit_from_sim(&ctx, &env, nu0, y0, &start)) != CLI_OK)
+  cylstab_hopf_point hopf;
+  int from_hopf = strcmp(from, "hopf") == 0;
+  if (from_hopf)
+    rc = cli_orbit_from_hopf(&ctx, &env, nu0, a, b, &start, &hopf);
+  else
+    rc = cli_orbit_from_sim(&ctx, &env, nu0, y0, &start);
+  if (rc != CLI_OK)
     goto done;
   cylstab_cont_opts co;
   cylstab_cont_opts_from_params(&ctx.params, a, b, &co);
@@ -221,7 +226,7 @@ int cli_cmd_continue(int argc, char **argv) {
     const cylstab_cont_point *pt = &br.pts[i];
     cli_orbit_csv_row(out.f, &env.model, &pt->orbit,
                       cylstab_point_type_name(pt->type),
-                      pt->type == CYLSTAB_PT_NS ? pt->angle : NAN);
+                      pt->type == CYLSTAB_PT_NS ? pt->angle : NAN, pt->located);
     fputc('\n', out.f);
   }
   if ((rc = cli_out_commit(&ctx, &out)) != CLI_OK)
@@ -243,6 +248,9 @@ int cli_cmd_continue(int argc, char **argv) {
       cJSON_AddNumberToObject(o, "period", pt->orbit.period);
       if (pt->type == CYLSTAB_PT_NS)
         cJSON_AddNumberToObject(o, "angle", pt->angle);
+      cJSON_AddBoolToObject(o, "located", pt->located);
+      if (!pt->located)
+        cJSON_AddStringToObject(o, "note", pt->note);
       cJSON_AddNumberToObject(o, "beta_amp",
                               cli_orbit_amp(&pt->orbit, CYLSTAB_BETA));
       cJSON_AddNumberToObject(o, "gamma_amp",
@@ -260,6 +268,15 @@ int cli_cmd_continue(int argc, char **argv) {
       cJSON_AddStringToObject(e, "reason", br.end_reason[k]);
       cJSON_AddItemToArray(ends, e);
     }
+    if (from_hopf) {
+      cJSON *hj = cJSON_AddObjectToObject(j, "hopf");
+      cJSON_AddNumberToObject(hj, "nu", hopf.p);
+      cJSON_AddNumberToObject(hj, "omega", hopf.omega);
+      cJSON_AddNumberToObject(hj, "period", 6.283185307179586 / hopf.omega);
+      cJSON_AddNumberToObject(hj, "l1", hopf.l1);
+      cJSON_AddNumberToObject(hj, "dre_dnu", hopf.dre_dp);
+      cJSON_AddNumberToObject(hj, "start_nu", start.p);
+    }
     cJSON_AddNumberToObject(j, "points", (double)br.n);
     cJSON_AddNumberToObject(j, "newton_iters", (double)br.newton_iters);
     cJSON_AddNumberToObject(j, "failed_steps", (double)br.failed_steps);
@@ -269,6 +286,11 @@ int cli_cmd_continue(int argc, char **argv) {
     free(txt);
     cJSON_Delete(j);
   } else {
+    if (from_hopf)
+      printf("start: Hopf point nu = %.10f (omega %.10g, period %.10g, l1 "
+             "%.6g); first orbit at nu = %.10f\n",
+             hopf.p, hopf.omega, 6.283185307179586 / hopf.omega, hopf.l1,
+             start.p);
     for (size_t i = 0; i < br.n; i++) {
       const cylstab_cont_point *pt = &br.pts[i];
       if (pt->type == CYLSTAB_PT_REGULAR)
@@ -277,10 +299,11 @@ int cli_cmd_continue(int argc, char **argv) {
              cylstab_point_type_name(pt->type), pt->orbit.p, pt->orbit.period);
       if (pt->type == CYLSTAB_PT_NS)
         printf("  angle = %.10g rad", pt->angle);
-      printf("  beta_amp = %.6g  gamma_amp = %.6g  %s\n",
+      printf("  beta_amp = %.6g  gamma_amp = %.6g  %s%s\n",
              cli_orbit_amp(&pt->orbit, CYLSTAB_BETA),
              cli_orbit_amp(&pt->orbit, CYLSTAB_GAMMA),
-             pt->orbit.stable ? "stable" : "unstable");
+             pt->orbit.stable ? "stable" : "unstable",
+             pt->located ? "" : "  (detected, not located)");
     }
     printf("%zu points, %ld Newton iterations, %zu failed steps retried\n",
            br.n, br.newton_iters, br.failed_steps);

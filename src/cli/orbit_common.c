@@ -2,8 +2,10 @@
 #include "orbit_common.h"
 
 #include "cylstab/continuation.h"
+#include "cylstab/stability.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 int cli_orbit_setup(const cli_ctx *ctx, double nu, cli_orbit_env *env) {
@@ -57,21 +59,82 @@ int cli_orbit_from_sim(const cli_ctx *ctx, cli_orbit_env *env, double nu,
   return CLI_OK;
 }
 
+#define MAX_HOPF 64
+
+int cli_orbit_from_hopf(const cli_ctx *ctx, cli_orbit_env *env, double nu0,
+                        double a, double b, cylstab_orbit *o,
+                        cylstab_hopf_point *h) {
+  cylstab_diag diag;
+  cylstab_diag_clear(&diag);
+  cylstab_hopf_opts ho;
+  cylstab_hopf_opts_default(&ho);
+  ho.p_tol = ctx->params.hopf_tol;
+  cylstab_hopf_point *hp = calloc(MAX_HOPF, sizeof *hp);
+  if (hp == NULL)
+    return cli_error(ctx, CLI_FAIL, "out of memory");
+  size_t nf = 0;
+  int st = cylstab_stability_hopf_model(
+      &env->model, a, b, ctx->params.hopf_step, &ho, hp, MAX_HOPF, &nf, &diag);
+  if (st != CYLSTAB_OK) {
+    free(hp);
+    return cli_lib_error(ctx, st, &diag);
+  }
+  size_t ns = nf < MAX_HOPF ? nf : MAX_HOPF, best = ns;
+  for (size_t i = 0; i < ns; i++)
+    if (isfinite(hp[i].l1) && hp[i].l1 != 0.0 && isfinite(hp[i].dre_dp) &&
+        hp[i].dre_dp != 0.0 &&
+        (best == ns || fabs(hp[i].p - nu0) < fabs(hp[best].p - nu0)))
+      best = i;
+  if (best == ns) {
+    free(hp);
+    return cli_error(ctx, CLI_FAIL,
+                     "--from hopf: no Hopf point of the trivial equilibrium "
+                     "with l1 != 0 for nu in [%g, %g] (%zu crossings found)",
+                     a, b, nf);
+  }
+  *h = hp[best];
+  free(hp);
+  /* amplitude: x - x_H = 2 r Re(q e^{i phi}) has max-norm 2 r max|q_k| */
+  double qmax = 0.0;
+  for (size_t k = 0; k < h->n; k++)
+    qmax = fmax(qmax, hypot(h->q_re[k], h->q_im[k]));
+  double r = ctx->params.hopf_start_amp / (2.0 * qmax);
+  /* r^2 = -dre_dp (p - p_H) / (omega l1) */
+  double dp = -r * r * h->omega * h->l1 / h->dre_dp;
+  double p = h->p + dp;
+  if (!(p > a && p < b))
+    return cli_error(ctx, CLI_FAIL,
+                     "--from hopf: the cycle of amplitude hopf_start_amp = "
+                     "%g born at the Hopf point nu = %.10g lies at nu = "
+                     "%.10g, outside the range [%g, %g]",
+                     ctx->params.hopf_start_amp, h->p, p, a, b);
+  memset(o, 0, sizeof *o);
+  st = cylstab_periodic_guess_hopf(h, p, env->popts.segments, o, &diag);
+  if (st == CYLSTAB_OK)
+    st = cylstab_periodic_solve(env->s, o, &diag);
+  if (st != CYLSTAB_OK)
+    return cli_error(ctx, CLI_FAIL,
+                     "--from hopf: no periodic orbit at nu = %.10g next to "
+                     "the Hopf point nu = %.10g (l1 = %.6g): %s",
+                     p, h->p, h->l1, diag.message);
+  return CLI_OK;
+}
+
 double cli_orbit_amp(const cylstab_orbit *o, int k) {
   return 0.5 * (o->xmax[k] - o->xmin[k]);
 }
 
 void cli_orbit_csv_header(FILE *f) {
   fprintf(f, "nu,period,period_s,beta_amp,gamma_amp,theta_mean,"
-             "max_abs_multiplier,n_unstable,stable,label,angle,"
+             "max_abs_multiplier,n_unstable,stable,label,angle,located,"
              "trivial_multiplier_error,residual,newton_iters");
   for (int i = 1; i <= CYLSTAB_NSTATE; i++)
     fprintf(f, ",mu%d_re,mu%d_im", i, i);
 }
 
 void cli_orbit_csv_row(FILE *f, const cylstab_model *model,
-                       const cylstab_orbit *o, const char *label,
-                       double angle) {
+                       const cylstab_orbit *o, const char *label, double angle,
+                       int located) {
   fprintf(f, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%zu,%d,%s,", o->p,
           o->period, o->period / model->derived.w0,
           cli_orbit_amp(o, CYLSTAB_BETA), cli_orbit_amp(o, CYLSTAB_GAMMA),
@@ -79,7 +142,7 @@ void cli_orbit_csv_row(FILE *f, const cylstab_model *model,
           o->n_unstable, o->stable, label);
   if (isfinite(angle))
     fprintf(f, "%.17g", angle);
-  fprintf(f, ",%.17g,%.17g,%ld", o->trivial_error, o->residual,
+  fprintf(f, ",%d,%.17g,%.17g,%ld", located, o->trivial_error, o->residual,
           o->newton_iters);
   for (size_t i = 0; i < o->n; i++)
     fprintf(f, ",%.17g,%.17g", o->mult_re[i], o->mult_im[i]);

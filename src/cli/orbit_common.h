@@ -29,10 +29,21 @@ void cli_orbit_teardown(cli_orbit_env *env);
 int cli_orbit_from_sim(const cli_ctx *ctx, cli_orbit_env *env, double nu,
                        const double *y0, cylstab_orbit *o);
 
+/* Start at the Hopf point of the trivial equilibrium on [a, b] nearest to
+ * nu0 (cylstab_stability_hopf_model, grid hopf_step, refined to hopf_tol):
+ * the cycle of the normal form with amplitude hopf_start_amp (max-norm of
+ * its deviation from the equilibrium), at the nu the first Lyapunov
+ * coefficient gives for it, then solved. The Hopf point into *h. Prints
+ * the error; returns a CLI exit code. */
+int cli_orbit_from_hopf(const cli_ctx *ctx, cli_orbit_env *env, double nu0,
+                        double a, double b, cylstab_orbit *o,
+                        cylstab_hopf_point *h);
+
 /* The CSV columns of one orbit (no newline at the end of the header). */
 void cli_orbit_csv_header(FILE *f);
 void cli_orbit_csv_row(FILE *f, const cylstab_model *model,
-                       const cylstab_orbit *o, const char *label, double angle);
+                       const cylstab_orbit *o, const char *label, double angle,
+                       int located);
 
 /* The JSON object of one orbit (NULL when out of memory). */
 cJSON *cli_orbit_json(const cylstab_model *model, const cylstab_orbit *o);
