@@ -405,8 +405,9 @@ struct load_ctx {
   int status;
   char msg[200]; /* the first error, without file and line */
   FILE *f;
-  int line;     /* lines read so far (the line being handled) */
-  int err_line; /* line of the first handler error */
+  int line;                   /* lines read so far (the line being handled) */
+  int err_line;               /* line of the first handler error */
+  unsigned char seen[N_KEYS]; /* keys already given in this file */
 };
 
 /* fgets that counts lines, so that the handler knows its line: ini_parse
@@ -437,6 +438,18 @@ static int load_handler(void *user, const char *section, const char *name,
              info->section, section);
     return 0;
   }
+  /* libinih hands an indented line on to the previous key as a further
+   * value (multi-line values): refuse it, and a key given twice, rather
+   * than letting the last one win silently. */
+  if (info != NULL && ctx->seen[info - table]++) {
+    ctx->status = CYLSTAB_ERR_INPUT;
+    ctx->err_line = ctx->line;
+    snprintf(ctx->msg, sizeof ctx->msg,
+             "key '%.40s' given twice (or an indented line continues its "
+             "value)",
+             name);
+    return 0;
+  }
   cylstab_diag inner;
   cylstab_diag_clear(&inner);
   int st = cylstab_params_set(ctx->p, name, value, &inner);
@@ -452,7 +465,11 @@ static int load_handler(void *user, const char *section, const char *name,
 int cylstab_params_load(cylstab_params *p, const char *path,
                         cylstab_diag *diag) {
   cylstab_params work = *p;
-  struct load_ctx ctx = {&work, path, CYLSTAB_OK, "", NULL, 0, 0};
+  struct load_ctx ctx;
+  memset(&ctx, 0, sizeof ctx);
+  ctx.p = &work;
+  ctx.path = path;
+  ctx.status = CYLSTAB_OK;
   ctx.f = fopen(path, "r");
   if (ctx.f == NULL)
     return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", -1,

@@ -350,6 +350,10 @@ static void load_should_report_bad_files(void **state) {
   /* the first error in file order, whatever its kind */
   expect_load_error("[body]\njunk\n[damping]\ndelta = x\n", "2", NULL);
   expect_load_error("[damping]\ndelta = x\njunk\n", "2", "delta");
+  /* a key given twice, or an indented continuation line (libinih's
+   * multi-line values), is refused rather than the last value winning */
+  expect_load_error("[damping]\ndelta = 90\ndelta = 91\n", "3", "twice");
+  expect_load_error("[damping]\ndelta = 90\n  91\n", "3", "delta");
   /* unreadable: missing file, a directory */
   cylstab_params p;
   cylstab_params_default(&p);
