@@ -2,6 +2,7 @@
  * over independent work. */
 #include "cylstab/map.h"
 
+#include "cylstab/periodic.h"
 #include "cylstab/rk4.h"
 
 #include <math.h>
@@ -34,6 +35,9 @@ void cylstab_map_opts_from_params(const cylstab_params *p,
   out->t_fixed = 0.0;
   out->hyst_tol = p->hyst_tol;
   out->predict = (int)p->map_predict;
+  out->floquet = 0;
+  cylstab_periodic_opts_from_params(p, &out->periodic);
+  out->periodic.sim_transient = 0.0; /* the map hands on a settled state */
   out->y0[CYLSTAB_BETA] = 0.01;
   cylstab_classify_opts_from_params(p, &out->classify);
 }
@@ -57,6 +61,7 @@ typedef struct worker {
   const cylstab_model *model;
   const cylstab_map_opts *o;
   cylstab_rk4 *rk;
+  cylstab_shooter *shooter; /* floquet cross-check, one per job */
   size_t cap;
   double *buf; /* 6 arrays of cap: t, theta, gamma, dgamma, beta, dbeta */
 } worker;
@@ -280,6 +285,43 @@ static int run_settle(worker *w, double nu, double *y, int cold,
   return st;
 }
 
+/* The Floquet cross-check of a periodic verdict. A failure to find the
+ * orbit is a result of the cross-check (noted), not an error of the map. */
+static void cross_check(worker *w, double nu, cylstab_map_point *pt) {
+  const cylstab_regime r = pt->c.regime;
+  if (r != CYLSTAB_REGIME_YAW_ONLY && r != CYLSTAB_REGIME_CONSTANT_ROLL)
+    return;
+  pt->orbit_period = pt->mu_max = NAN;
+  cylstab_diag d;
+  cylstab_diag_clear(&d);
+  cylstab_orbit *orb = malloc(sizeof *orb);
+  int st = orb == NULL ? CYLSTAB_ERR_NOMEM : CYLSTAB_OK;
+  if (st == CYLSTAB_OK)
+    st = cylstab_periodic_guess_sim(w->shooter, nu, pt->y_end, orb, &d);
+  if (st == CYLSTAB_OK)
+    st = cylstab_periodic_solve(w->shooter, orb, &d);
+  if (st != CYLSTAB_OK) {
+    pt->floquet = -1;
+    snprintf(pt->floquet_note, sizeof pt->floquet_note, "%s",
+             st == CYLSTAB_ERR_NOCONV && strstr(d.message, "recurrence")
+                 ? "no-recurrence"
+             : st == CYLSTAB_DIVERGED ? "diverged"
+                                      : "newton-failed");
+    free(orb);
+    return;
+  }
+  pt->floquet = 1;
+  pt->orbit_period = orb->period;
+  pt->n_unstable = orb->n_unstable;
+  pt->mu_max = 0.0;
+  for (size_t k = 0; k < orb->n; k++)
+    if (k != orb->trivial)
+      pt->mu_max = fmax(pt->mu_max, hypot(orb->mult_re[k], orb->mult_im[k]));
+  snprintf(pt->floquet_note, sizeof pt->floquet_note, "%s",
+           orb->stable ? "stable" : "unstable");
+  free(orb);
+}
+
 static int run_speed(worker *w, double nu, const double *start, int cold,
                      cylstab_sweep which, cylstab_map_point *pt,
                      cylstab_diag *diag) {
@@ -293,6 +335,8 @@ static int run_speed(worker *w, double nu, const double *start, int cold,
   int st = w->o->t_fixed > 0.0 ? run_fixed(w, nu, y, pt, diag)
                                : run_settle(w, nu, y, cold, pt, diag);
   memcpy(pt->y_end, y, sizeof y);
+  if (st == CYLSTAB_OK && w->shooter != NULL)
+    cross_check(w, nu, pt);
   return st;
 }
 
@@ -320,8 +364,29 @@ static double grid_nu(const cylstab_map_opts *o, size_t i) {
   return o->nu_a + (double)i * o->nu_step;
 }
 
+static int run_job_inner(worker *w, const job *jb, cylstab_map *map, shared *sh,
+                         cylstab_diag *diag);
+
+/* A job with its own shooter (created fresh, so that the cross-check does
+ * not depend on which jobs a thread ran before). */
 static int run_job(worker *w, const job *jb, cylstab_map *map, shared *sh,
                    cylstab_diag *diag) {
+  w->shooter = NULL;
+  if (w->o->floquet) {
+    cylstab_ode ode;
+    cylstab_model_ode(w->model, w->o->nu_a, &ode);
+    int st = cylstab_shooter_create(&ode, &w->o->periodic, &w->shooter, diag);
+    if (st != CYLSTAB_OK)
+      return st;
+  }
+  int st = run_job_inner(w, jb, map, sh, diag);
+  cylstab_shooter_free(w->shooter);
+  w->shooter = NULL;
+  return st;
+}
+
+static int run_job_inner(worker *w, const job *jb, cylstab_map *map, shared *sh,
+                         cylstab_diag *diag) {
   const cylstab_map_opts *o = w->o;
   size_t n = map->n_nu;
   if (jb->kind == CYLSTAB_SWEEP_COLD) {
@@ -388,6 +453,7 @@ int cylstab_map_run(const cylstab_model *model, const cylstab_map_opts *o,
                             o->classify.settle_window, o->h);
   out->n_nu = n;
   out->w0 = model->derived.w0;
+  out->floquet = o->floquet;
   int want_up = o->sweep == CYLSTAB_SWEEP_UP || o->sweep == CYLSTAB_SWEEP_BOTH;
   int want_down =
       o->sweep == CYLSTAB_SWEEP_DOWN || o->sweep == CYLSTAB_SWEEP_BOTH;
@@ -428,7 +494,7 @@ int cylstab_map_run(const cylstab_model *model, const cylstab_map_opts *o,
   long n_jobs_l = (long)n_jobs;
 #pragma omp parallel num_threads(o->threads)
   {
-    worker w = {model, o, NULL, 0, NULL};
+    worker w = {model, o, NULL, NULL, 0, NULL};
     cylstab_ode ode;
     cylstab_model_ode(model, o->nu_a, &ode);
     cylstab_diag d0;
@@ -486,8 +552,12 @@ static void put(FILE *f, double v) {
 int cylstab_map_write_csv(const cylstab_map *map, FILE *f) {
   fputs("nu,velocity_ms,sweep,regime,roll_amp,yaw_amp,mod_depth,yaw_freq,"
         "roll_freq,valid,max_angle,env_max,env_min,mod_period,settle_tau,"
-        "tau_integrated\n",
+        "tau_integrated",
         f);
+  int fl = map->floquet;
+  if (fl)
+    fputs(",orbit_period,mu_max,n_unstable,floquet_note", f);
+  fputc('\n', f);
   const cylstab_map_point *sets[3] = {map->up, map->down, map->cold};
   const double two_pi = 6.283185307179586;
   for (int s = 0; s < 3; s++) {
@@ -511,6 +581,12 @@ int cylstab_map_write_csv(const cylstab_map *map, FILE *f) {
       put(f, real && w->mod_period > 0.0 ? w->mod_period : NAN);
       put(f, p->c.settle_time);
       put(f, p->t_integrated);
+      if (fl && p->floquet == 1)
+        fprintf(f, ",%.10g,%.10g,%zu,%s", p->orbit_period, p->mu_max,
+                p->n_unstable, p->floquet_note);
+      else if (fl)
+        fprintf(f, ",nan,nan,,%s",
+                p->floquet == 0 ? "not-periodic" : p->floquet_note);
       fputc('\n', f);
     }
   }

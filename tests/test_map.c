@@ -85,6 +85,7 @@ static void results_should_not_depend_on_threads(void **state) {
     o.nu_b = 2.7;
     o.nu_step = 0.05;
     o.sweep = kinds[k];
+    o.floquet = k == 0; /* the cross-check too */
     cylstab_map m1, m2;
     o.threads = 1;
     assert_int_equal(cylstab_map_run(&m, &o, &m1, NULL), CYLSTAB_OK);
@@ -117,6 +118,39 @@ static void results_should_not_depend_on_threads(void **state) {
   }
 }
 
+/* The Floquet cross-check beside periodic verdicts near nu = 2.28: the
+ * orbit solved by shooting is stable (all nontrivial |mu| < 1) like the
+ * simulation says, and its period agrees with the roll frequency the
+ * classifier measured from the maxima of the settled motion (two
+ * independent estimates of one period: the classifier's over a 100 tau
+ * window to the maxima-time error ~1e-6, so 1e-4 relative is ample). */
+static void floquet_cross_check_should_agree_with_the_verdict(void **state) {
+  (void)state;
+  cylstab_params p;
+  cylstab_model m;
+  setup_model(&p, &m);
+  cylstab_map_opts o;
+  cylstab_map_opts_from_params(&p, &o);
+  o.nu_a = 2.26;
+  o.nu_b = 2.30;
+  o.nu_step = 0.02;
+  o.floquet = 1;
+  cylstab_map map;
+  cylstab_diag d;
+  cylstab_diag_clear(&d);
+  assert_int_equal(cylstab_map_run(&m, &o, &map, &d), CYLSTAB_OK);
+  for (size_t i = 0; i < map.n_nu; i++) {
+    const cylstab_map_point *pt = &map.up[i];
+    assert_int_equal(pt->c.regime, CYLSTAB_REGIME_CONSTANT_ROLL);
+    assert_int_equal(pt->floquet, 1);
+    assert_int_equal(pt->n_unstable, 0);
+    assert_true(pt->mu_max < 1.0);
+    double T_cls = 1.0 / pt->c.stats.roll_freq;
+    assert_true(fabs(pt->orbit_period - T_cls) < 1e-4 * T_cls);
+  }
+  cylstab_map_free(&map);
+}
+
 /* Band and hysteresis summaries of a map built by hand. */
 static void summaries_should_list_runs_of_equal_regime(void **state) {
   (void)state;
@@ -131,7 +165,7 @@ static void summaries_should_list_runs_of_equal_regime(void **state) {
     up[i].c.stats.roll_amp = down[i].c.stats.roll_amp = 0.5;
   }
   down[0].c.stats.roll_amp = 0.6; /* same regime, other amplitude */
-  cylstab_map map = {5, up, down, NULL, 1.0};
+  cylstab_map map = {5, up, down, NULL, 1.0, 0};
   char buf[256];
   assert_int_equal(cylstab_map_bands(&map, CYLSTAB_SWEEP_UP, buf, sizeof buf),
                    CYLSTAB_OK);
@@ -174,6 +208,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(default_up_sweep_should_give_the_papers_regimes),
       cmocka_unit_test(results_should_not_depend_on_threads),
+      cmocka_unit_test(floquet_cross_check_should_agree_with_the_verdict),
       cmocka_unit_test(summaries_should_list_runs_of_equal_regime),
       cmocka_unit_test(bad_grids_should_be_rejected),
   };

@@ -28,6 +28,14 @@
  * every speed from y0 over tau in [0, t_fixed], the whole series classified
  * afterwards (cylstab_classify_series).
  *
+ * Cross-check (floquet): at every speed with a periodic verdict (yaw-only
+ * or constant-roll) the periodic orbit is solved by multiple shooting
+ * (periodic.h) from the settled state (CVODE, no transient: the guess is
+ * taken over orbit_window) and its Floquet multipliers written beside the
+ * verdict: a stable orbit (all nontrivial |mu| <= 1 + floquet_tol) agrees
+ * with a periodic verdict; beating is born where a complex pair leaves the
+ * unit circle. Costs ~0.1-0.2 s per speed.
+ *
  * Results do not depend on the number of threads: the work of each sweep
  * and each cold speed is the same whichever thread does it. */
 #ifndef CYLSTAB_MAP_H
@@ -36,6 +44,7 @@
 #include "cylstab/classify.h"
 #include "cylstab/errors.h"
 #include "cylstab/model.h"
+#include "cylstab/periodic.h"
 
 #include <stdio.h>
 
@@ -63,6 +72,8 @@ typedef struct cylstab_map_opts {
   double t_fixed;  /* > 0: brute force over [0, t_fixed] */
   double hyst_tol; /* relative roll-amplitude difference */
   int predict;     /* secant predictor on the roll section */
+  int floquet;     /* cross-check periodic verdicts with shooting */
+  cylstab_periodic_opts periodic; /* its settings */
   double y0[CYLSTAB_NSTATE];
   cylstab_classify_opts classify;
   cylstab_map_progress_fn progress; /* may be NULL */
@@ -83,12 +94,21 @@ typedef struct cylstab_map_point {
   double y_end[CYLSTAB_NSTATE];
   int section; /* 1: y_section is the state at a roll maximum */
   double y_section[CYLSTAB_NSTATE];
+  /* Floquet cross-check (opts.floquet, periodic verdicts only):
+   * floquet = 1 orbit found, -1 not found (floquet_note says why), 0 not
+   * attempted. */
+  int floquet;
+  double orbit_period; /* tau */
+  double mu_max;       /* largest nontrivial |multiplier| */
+  size_t n_unstable;   /* nontrivial |mu| > 1 + floquet_tol */
+  char floquet_note[96];
 } cylstab_map_point;
 
 typedef struct cylstab_map {
   size_t n_nu;
   cylstab_map_point *up, *down, *cold; /* n_nu each, or NULL */
   double w0;                           /* 1/s, to convert frequencies */
+  int floquet;                         /* the cross-check was run */
 } cylstab_map;
 
 /* Number of grid speeds for a:b:step, or 0 if the grid is invalid. */
@@ -107,7 +127,8 @@ int cylstab_map_differs(const cylstab_map *map, size_t i, double hyst_tol);
 
 /* CSV with a header line: nu,velocity_ms,sweep,regime,roll_amp,yaw_amp,
  * mod_depth,yaw_freq,roll_freq,valid,max_angle,env_max,env_min,mod_period,
- * settle_tau,tau_integrated — frequencies as omega/w0 (the pendulum is 1),
+ * settle_tau,tau_integrated (and with floquet: orbit_period,mu_max,
+ * n_unstable,floquet_note) — frequencies as omega/w0 (the pendulum is 1),
  * mod_period and times in tau; up rows, then down rows, then cold rows,
  * each in increasing nu. Returns CYLSTAB_ERR_IO if the stream failed. */
 int cylstab_map_write_csv(const cylstab_map *map, FILE *f);

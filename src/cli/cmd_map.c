@@ -10,14 +10,19 @@
 #include <stdlib.h>
 #include <string.h>
 
-enum { OPT_SWEEP = CLI_OPT_FIRST_VERB, OPT_THREADS, OPT_TFIXED, OPT_QUIET };
+enum {
+  OPT_SWEEP = CLI_OPT_FIRST_VERB,
+  OPT_THREADS,
+  OPT_TFIXED,
+  OPT_QUIET,
+  OPT_FLOQUET
+};
 
 static const char *help =
     "usage: cylstab map --nu A:B:STEP --out FILE.csv [--sweep up|down|both|"
     "cold]\n"
-    "                   [--threads N] [--brute-force T] [--quiet] [--params "
-    "FILE]\n"
-    "                   [--set K=V]...\n\n"
+    "                   [--threads N] [--brute-force T] [--floquet] [--quiet]\n"
+    "                   [--params FILE] [--set K=V]...\n\n"
     "For each speed nu = A, A+STEP, ... <= B integrate system (10) past its\n"
     "transient and classify the settled motion (yaw-only, constant-roll,\n"
     "beating, irregular, diverged, or unsettled at settle_t_max).\n\n"
@@ -32,6 +37,15 @@ static const char *help =
     "                    any N\n"
     "  --brute-force T   instead: every speed from the default start over\n"
     "                    tau in [0, T], the whole series classified after\n"
+    "  --floquet         cross-check: at each periodic verdict solve the "
+    "orbit by\n"
+    "                    multiple shooting from the settled state and add "
+    "the\n"
+    "                    columns orbit_period,mu_max (largest nontrivial\n"
+    "                    |multiplier|),n_unstable,floquet_note (stable,\n"
+    "                    unstable, no-recurrence, newton-failed, "
+    "not-periodic);\n"
+    "                    ~0.1-0.2 s per speed\n"
     "  --quiet           no progress bar\n"
     "  --out FILE        output CSV ('-' for standard output)\n" CLI_COMMON_HELP
     "\nThe CSV columns: nu,velocity_ms,sweep,regime,roll_amp,yaw_amp,"
@@ -63,12 +77,13 @@ int cli_cmd_map(int argc, char **argv) {
       {"threads", required_argument, NULL, OPT_THREADS},
       {"brute-force", required_argument, NULL, OPT_TFIXED},
       {"quiet", no_argument, NULL, OPT_QUIET},
+      {"floquet", no_argument, NULL, OPT_FLOQUET},
       {NULL, 0, NULL, 0}};
   cli_ctx ctx;
   cli_init(&ctx, "map", argc);
   const char *nu_arg = NULL, *out_path = NULL, *sweep_arg = NULL;
   const char *threads_arg = NULL, *tfixed_arg = NULL;
-  int quiet = 0, opt, rc = CLI_OK;
+  int quiet = 0, floquet = 0, opt, rc = CLI_OK;
   cylstab_map map = {0};
   cli_out out = {0};
   opterr = 0;
@@ -94,6 +109,9 @@ int cli_cmd_map(int argc, char **argv) {
     case OPT_QUIET:
       quiet = 1;
       break;
+    case OPT_FLOQUET:
+      floquet = 1;
+      break;
     default:
       rc = cli_bad_option(&ctx, argv);
       goto done;
@@ -111,6 +129,7 @@ int cli_cmd_map(int argc, char **argv) {
     goto done;
   cylstab_map_opts mo;
   cylstab_map_opts_from_params(&ctx.params, &mo);
+  mo.floquet = floquet;
   if (nu_arg == NULL) {
     rc = cli_error(&ctx, CLI_USAGE, "--nu A:B:STEP is required");
     goto done;
