@@ -198,6 +198,7 @@ static int correct(run *r, const double *u, const double *t, double ds,
   st = cylstab_shooter_solve_arclength(r->s, r->upred, t, r->w, uout, iters,
                                        &res, diag);
   r->b->newton_iters += *iters;
+  r->b->solves++;
   if (st != CYLSTAB_OK)
     return st;
   if (wdist(r, uout, r->upred) > JUMP_FACTOR * fabs(ds))
@@ -287,6 +288,7 @@ static int end_point(run *r, const double *u, const double *unew, double p_lim,
   memset(o, 0, sizeof *o);
   cylstab_orbit_from_u(r->ep, r->n, r->m, o);
   int st = cylstab_periodic_solve(r->s, o, diag);
+  r->b->solves++;
   if (st == CYLSTAB_OK)
     r->b->newton_iters += o->newton_iters;
   return st;
@@ -551,10 +553,17 @@ int cylstab_continue(cylstab_shooter *s, const cylstab_orbit *start,
   cylstab_cont_point *down = NULL, *up = NULL;
   size_t nd = 0, cd = 0, nu = 0, cu = 0;
   int st = CYLSTAB_OK;
-  if (opts->direction <= 0)
+  /* a start on a range limit has nothing to continue towards it */
+  if (opts->direction <= 0 && start->p <= opts->p_min)
+    snprintf(out->end_reason[0], sizeof out->end_reason[0],
+             "the start lies on the range limit p = %.10g", opts->p_min);
+  else if (opts->direction <= 0)
     st = run_direction(&r, &sp, -1, &down, &nd, &cd, &out->end_status[0],
                        out->end_reason[0], sizeof out->end_reason[0], diag);
-  if (st == CYLSTAB_OK && opts->direction >= 0)
+  if (st == CYLSTAB_OK && opts->direction >= 0 && start->p >= opts->p_max)
+    snprintf(out->end_reason[1], sizeof out->end_reason[1],
+             "the start lies on the range limit p = %.10g", opts->p_max);
+  else if (st == CYLSTAB_OK && opts->direction >= 0)
     st = run_direction(&r, &sp, +1, &up, &nu, &cu, &out->end_status[1],
                        out->end_reason[1], sizeof out->end_reason[1], diag);
   if (st == CYLSTAB_OK) {

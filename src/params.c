@@ -165,7 +165,8 @@ static const cylstab_param_info table[] = {
        "CVODE relative tolerance on the shooting segments (1e-11, well "
        "below newton_tol)"),
     D_(shoot_atol, "continuation", 0, 1, 1, 0,
-       "absolute tolerance of CVODE on the shooting segments (1e-12)"),
+       "CVODE absolute tolerance on the shooting segments (1e-13: the errors "
+       "of many steps add up near newton_tol otherwise)"),
     D_(cont_locate_tol, "continuation", 0, 1, 1, 1,
        "special points (LPC, PD, NS) are located to this width in the "
        "parameter (1e-8)"),
@@ -248,7 +249,7 @@ void cylstab_params_default(cylstab_params *p) {
   p->newton_max_iter = 20;
   p->floquet_tol = 1e-6;
   p->shoot_rtol = 1e-11;
-  p->shoot_atol = 1e-12;
+  p->shoot_atol = 1e-13;
   p->cont_locate_tol = 1e-8;
   p->orbit_transient = 1000.0;
   p->orbit_window = 300.0;

@@ -533,14 +533,29 @@ static int newton(struct cylstab_shooter *s, int k, long *iters, double *res,
   KINGetNumNonlinSolvIters(s->kin[k], &nni);
   *iters = nni;
   if (flag < 0) {
+    /* KINSOL gave up (e.g. its line search found no decrease at the noise
+     * floor of the integration): the iterate still counts if its residual,
+     * recomputed here, meets newton_tol */
     const char *why =
         s->fail_diag.message[0] ? s->fail_diag.message : s->kin_msg;
     char *name = KINGetReturnFlagName(flag);
-    cylstab_diag_set(diag, CYLSTAB_ERR_NOCONV, "KINSol", flag,
-                     "Newton (KINSOL) failed after %ld iterations: %s%s%s", nni,
-                     name != NULL ? name : "?", why[0] ? ": " : "", why);
+    char msg[320];
+    snprintf(msg, sizeof msg, "%s%s%.200s", name != NULL ? name : "?",
+             why[0] ? ": " : "", why);
     free(name);
-    return CYLSTAB_ERR_NOCONV;
+    int rs = (flag == KIN_LINESEARCH_NONCONV || flag == KIN_MAXITER_REACHED)
+                 ? residual(s, N_VGetArrayPointer(s->ku[k]), N, s->fbuf)
+                 : CYLSTAB_ERR_NOCONV;
+    double r = rs == CYLSTAB_OK ? max_abs(s->fbuf, N) : HUGE_VAL;
+    if (!(r <= s->opts.newton_tol)) {
+      cylstab_diag_set(diag, CYLSTAB_ERR_NOCONV, "KINSol", flag,
+                       "Newton (KINSOL) failed after %ld iterations "
+                       "(residual %.3g, newton_tol %.3g): %s",
+                       nni, r, s->opts.newton_tol, msg);
+      return CYLSTAB_ERR_NOCONV;
+    }
+    *res = r;
+    return CYLSTAB_OK;
   }
   /* never take KINSOL's word for it: recompute the residual */
   int st = residual(s, N_VGetArrayPointer(s->ku[k]), N, s->fbuf);

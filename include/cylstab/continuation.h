@@ -80,7 +80,8 @@ typedef struct cylstab_branch {
    * CYLSTAB_OK, reason "". */
   int end_status[2];
   char end_reason[2][512];
-  long newton_iters;   /* over all corrections, located points included */
+  long newton_iters;   /* over all Newton solves, located points included */
+  size_t solves;       /* Newton solves (steps, retries, location, ends) */
   size_t corrections;  /* accepted corrections */
   size_t failed_steps; /* corrections that failed and were retried */
 } cylstab_branch;
