@@ -129,42 +129,45 @@ static void refine(const double *t, const double *x, const double *dx,
   *xp = sign * xv;
 }
 
-/* Maxima of the complete excursions of x above its midline (hysteresis h
- * around m) among samples i0..i1-1: times and values into te, ve (capacity
- * cap). Returns the count. */
-static size_t excursion_peaks(const double *t, const double *x,
-                              const double *dx, size_t i0, size_t i1, double m,
-                              double h, double sign, double *te, double *ve,
-                              size_t cap) {
-  int state = 0; /* 0 unknown, -1 on the other side, +1 beyond after -1 */
-  size_t jmax = i0, n = 0;
+/* One pass over samples i0..i1-1 of x: the maxima of the complete
+ * excursions above its midline m (hysteresis h), times and values into te,
+ * ve (capacity cap, count returned), and the smallest refined minimum of
+ * the complete excursions below it into *vmin (unchanged if none). */
+static size_t excursions(const double *t, const double *x, const double *dx,
+                         size_t i0, size_t i1, double m, double h, double *te,
+                         double *ve, size_t cap, double *vmin) {
+  int state = 0; /* 0 unknown, +-1 above/below, +-2 after the other side */
+  size_t jx = i0, n = 0;
   for (size_t i = i0; i < i1; i++) {
-    double u = sign * (x[i] - m);
+    double u = x[i] - m;
     if (u < -h) {
-      if (state == 1 && n < cap) {
-        refine(t, x, dx, i0, i1, jmax, sign, &te[n], &ve[n]);
+      if (state == 2 && n < cap) {
+        refine(t, x, dx, i0, i1, jx, 1.0, &te[n], &ve[n]);
         n++;
       }
-      state = -1;
+      if (state > 0 || state == 0) {
+        state = state == 0 ? -1 : -2;
+        jx = i;
+      } else if (x[i] < x[jx])
+        jx = i;
     } else if (u > h) {
-      if (state == -1) {
-        state = 1;
-        jmax = i;
-      } else if (state == 1 && sign * x[i] > sign * x[jmax])
-        jmax = i;
+      if (state == -2) {
+        double tp, v;
+        refine(t, x, dx, i0, i1, jx, -1.0, &tp, &v);
+        if (v < *vmin)
+          *vmin = v;
+      }
+      if (state < 0 || state == 0) {
+        state = state == 0 ? 1 : 2;
+        jx = i;
+      } else if (x[i] > x[jx])
+        jx = i;
     }
   }
   return n;
 }
 
-/* Extremes of the refined peaks (sign +1 largest, -1 smallest). */
-static double peak_extreme(const double *ve, size_t n, double sign,
-                           double start) {
-  double v = start;
-  for (size_t i = 0; i < n; i++)
-    v = sign > 0 ? fmax(v, ve[i]) : fmin(v, ve[i]);
-  return v;
-}
+static double dmax(double a, double b) { return a > b ? a : b; }
 
 static double frequency(const double *te, size_t n) {
   if (n < 2 || !(te[n - 1] > te[0]))
@@ -270,7 +273,7 @@ int cylstab_classify_window(const cylstab_series *s, size_t i0, size_t i1,
   for (size_t i = i0; i < i1; i++) {
     double g = s->gamma[i], b = s->beta[i];
     double th = s->theta != NULL ? s->theta[i] : 0.0;
-    if (!isfinite(g) || !isfinite(b) || !isfinite(th) || !isfinite(s->t[i])) {
+    if (!isfinite(g + b + th + s->t[i])) {
       out->finite = 0;
       out->max_angle = INFINITY;
       return CYLSTAB_OK;
@@ -280,11 +283,16 @@ int cylstab_classify_window(const cylstab_series *s, size_t i0, size_t i1,
                               "time must increase (t[%zu] = %.10g after "
                               "%.10g)",
                               i, s->t[i], s->t[i - 1]);
-    gmin = fmin(gmin, g);
-    gmax = fmax(gmax, g);
-    bmin = fmin(bmin, b);
-    bmax = fmax(bmax, b);
-    amax = fmax(amax, fmax(fabs(g), fmax(fabs(b), fabs(th))));
+    /* finite here: plain comparisons (fmin/fmax are library calls) */
+    if (g < gmin)
+      gmin = g;
+    if (g > gmax)
+      gmax = g;
+    if (b < bmin)
+      bmin = b;
+    if (b > bmax)
+      bmax = b;
+    amax = dmax(amax, dmax(fabs(g), dmax(fabs(b), fabs(th))));
   }
   out->max_angle = amax;
   out->roll_amp = 0.5 * (gmax - gmin);
@@ -299,23 +307,19 @@ int cylstab_classify_window(const cylstab_series *s, size_t i0, size_t i1,
    * is low by up to A (w h)^2 / 8) */
   double bm = 0.5 * (bmax + bmin), bh = opts->cross_hyst * out->yaw_amp;
   double gm = 0.5 * (gmax + gmin), gh = opts->cross_hyst * out->roll_amp;
-  size_t nb = excursion_peaks(s->t, s->beta, s->dbeta, i0, i1, bm, bh, -1.0, te,
-                              ve, cap);
-  bmin = peak_extreme(ve, nb, -1.0, bmin);
-  size_t ng = excursion_peaks(s->t, s->gamma, s->dgamma, i0, i1, gm, gh, -1.0,
-                              te, ve, cap);
-  gmin = peak_extreme(ve, ng, -1.0, gmin);
-  nb = excursion_peaks(s->t, s->beta, s->dbeta, i0, i1, bm, bh, 1.0, te, ve,
-                       cap);
-  bmax = peak_extreme(ve, nb, 1.0, bmax);
+  size_t nb =
+      excursions(s->t, s->beta, s->dbeta, i0, i1, bm, bh, te, ve, cap, &bmin);
+  for (size_t i = 0; i < nb; i++)
+    bmax = dmax(bmax, ve[i]);
   out->yaw_amp = 0.5 * (bmax - bmin);
   out->yaw_freq = frequency(te, nb);
-  ng = excursion_peaks(s->t, s->gamma, s->dgamma, i0, i1, gm, gh, 1.0, te, ve,
-                       cap);
-  gmax = peak_extreme(ve, ng, 1.0, gmax);
+  size_t ng =
+      excursions(s->t, s->gamma, s->dgamma, i0, i1, gm, gh, te, ve, cap, &gmin);
+  for (size_t i = 0; i < ng; i++)
+    gmax = dmax(gmax, ve[i]);
   out->roll_amp = 0.5 * (gmax - gmin);
-  out->max_angle = fmax(out->max_angle, fmax(fmax(fabs(gmax), fabs(gmin)),
-                                             fmax(fabs(bmax), fabs(bmin))));
+  out->max_angle = dmax(out->max_angle, dmax(dmax(fabs(gmax), fabs(gmin)),
+                                             dmax(fabs(bmax), fabs(bmin))));
   out->n_roll_max = ng;
   out->roll_freq = frequency(te, ng);
   out->env_max = out->env_min = NAN;
