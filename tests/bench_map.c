@@ -148,6 +148,25 @@ int main(void) {
     cylstab_map_free(&mm);
     cylstab_map_free(&bm);
   }
+  /* for information: the map at twice its step (not the default: at 0.2
+   * one verdict flips at nu = 2.77 down, where the yaw-only orbit's
+   * multiplier is within 1e-3 of the unit circle) */
+  {
+    cylstab_map mm, bm;
+    double tm, tb;
+    o.threads = 2;
+    b.threads = 2;
+    o.h = 2.0 * p.map_step;
+    if (run(&m, &o, &mm, &tm) != CYLSTAB_OK ||
+        run(&m, &b, &bm, &tb) != CYLSTAB_OK)
+      return 1;
+    printf("%-8s %10.3f %12.3f %12.0f %10.3f %12.0f %8.2f   (map_step %g, "
+           "not the default)\n",
+           "2", tm, 1e3 * tm / (2.0 * (double)mm.n_nu), tau_total(&mm), tb,
+           tau_total(&bm), tb / tm, o.h);
+    cylstab_map_free(&mm);
+    cylstab_map_free(&bm);
+  }
   printf("bench_map: ratio = brute-force wall time / map wall time, same "
          "threads, same run; map_ms/run = wall time per speed run (602 runs: "
          "301 speeds x 2 sweeps)\n");
