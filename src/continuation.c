@@ -185,8 +185,11 @@ static double wdist(const run *r, const double *a, const double *b) {
 
 /* Corrected point at arclength ds from (u, t): into uout, with its orbit
  * (Floquet, profile). */
+/* Corrected point; with tan_out != NULL also its tangent, computed before
+ * the multipliers so that the monodromies of the tangent's Jacobian are
+ * reused for them. */
 static int correct(run *r, const double *u, const double *t, double ds,
-                   double *uout, cylstab_orbit *o, long *iters,
+                   double *uout, double *tan_out, cylstab_orbit *o, long *iters,
                    cylstab_diag *diag) {
   size_t N = r->N;
   for (size_t k = 0; k < N; k++)
@@ -206,6 +209,11 @@ static int correct(run *r, const double *u, const double *t, double ds,
                             "the corrected point is %.3g away from its "
                             "predictor (step %.3g): branch jumping",
                             wdist(r, uout, r->upred), ds);
+  if (tan_out != NULL) {
+    st = cylstab_shooter_tangent(r->s, uout, t, r->w, tan_out, diag);
+    if (st != CYLSTAB_OK)
+      return st;
+  }
   memset(o, 0, sizeof *o);
   cylstab_orbit_from_u(uout, r->n, r->m, o);
   o->residual = res;
@@ -231,14 +239,12 @@ static int locate(run *r, int kind, size_t cidx, const double *u,
     if (!(sm > fmin(a, b) && sm < fmax(a, b)))
       sm = 0.5 * (a + b);
     long iters = 0;
-    int st = correct(r, u, t, sm, r->uloc, &o, &iters, diag);
+    int st = correct(r, u, t, sm, r->uloc,
+                     kind == CYLSTAB_PT_LPC ? r->tloc : NULL, &o, &iters, diag);
     if (st != CYLSTAB_OK)
       return st;
     double angle = 0.0, g;
     if (kind == CYLSTAB_PT_LPC) {
-      st = cylstab_shooter_tangent(r->s, r->uloc, t, r->w, r->tloc, diag);
-      if (st != CYLSTAB_OK)
-        return st;
       g = r->tloc[r->N - 1];
     } else if (kind == CYLSTAB_PT_PD) {
       g = test_pd(&o, cidx);
@@ -338,9 +344,7 @@ static int run_direction(run *r, const cylstab_cont_point *start, int dir,
     cylstab_diag d;
     cylstab_diag_clear(&d);
     set_weights(r, r->u[N - 2]);
-    st = correct(r, r->u, r->t, ds, r->unew, &o, &iters, &d);
-    if (st == CYLSTAB_OK)
-      st = cylstab_shooter_tangent(r->s, r->unew, r->t, r->w, r->tnew, &d);
+    st = correct(r, r->u, r->t, ds, r->unew, r->tnew, &o, &iters, &d);
     if (st == CYLSTAB_ERR_NOMEM)
       return cylstab_diag_set(diag, st, "continuation", 0, "out of memory");
     if (st != CYLSTAB_OK) {

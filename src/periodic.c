@@ -60,9 +60,10 @@ struct cylstab_shooter {
   double *phi;    /* m blocks of n*n */
   double *dphidp; /* m blocks of n */
   double *xend;   /* m blocks of n */
-  double *fbuf;   /* N */
-  double *tan_a;  /* N*N */
-  lapack_int *ipiv;
+  double *phi_u;  /* (x, T, p) the monodromies in phi belong to */
+  int phi_valid;
+  double *fbuf;  /* N */
+  double *tan_a; /* N*N */
   double *mono, *mono_tmp, *geev_a, *geev_work;
   lapack_int geev_lwork;
   double jx[CYLSTAB_ORBIT_MAX_N * CYLSTAB_ORBIT_MAX_N];
@@ -232,6 +233,7 @@ static int jacobian(struct cylstab_shooter *s, const double *u, size_t N,
   memset(J, 0, N * N * sizeof *J);
   cylstab_ode o = s->ode;
   o.p = p;
+  s->phi_valid = 0;
   for (size_t i = 0; i < m; i++) {
     int st = var_flow(s, i, u + i * n, T / (double)m, p);
     if (st != CYLSTAB_OK)
@@ -254,6 +256,9 @@ static int jacobian(struct cylstab_shooter *s, const double *u, size_t N,
       for (size_t r = 0; r < n; r++)
         J[(i * n + r) + (mn + 1) * N] = -s->dphidp[i * n + r];
   }
+  memcpy(s->phi_u, u, (mn + 1) * sizeof *u);
+  s->phi_u[mn + 1] = p;
+  s->phi_valid = 1;
   for (size_t c = 0; c < n; c++)
     J[mn + c * N] = s->fref[c];
   if (N == mn + 2)
@@ -318,9 +323,9 @@ void cylstab_shooter_free(cylstab_shooter *s) {
   free(s->phi);
   free(s->dphidp);
   free(s->xend);
+  free(s->phi_u);
   free(s->fbuf);
   free(s->tan_a);
-  free(s->ipiv);
   free(s->mono);
   free(s->mono_tmp);
   free(s->geev_a);
@@ -367,15 +372,15 @@ int cylstab_shooter_create(const cylstab_ode *ode,
   s->phi = calloc(m * n * n, sizeof *s->phi);
   s->dphidp = calloc(m * n, sizeof *s->dphidp);
   s->xend = calloc(m * n, sizeof *s->xend);
+  s->phi_u = calloc(N, sizeof *s->phi_u);
   s->fbuf = calloc(N, sizeof *s->fbuf);
   s->tan_a = calloc(N * N, sizeof *s->tan_a);
-  s->ipiv = calloc(N, sizeof *s->ipiv);
   s->mono = calloc(n * n, sizeof *s->mono);
   s->mono_tmp = calloc(n * n, sizeof *s->mono_tmp);
   s->geev_a = calloc(n * n, sizeof *s->geev_a);
   if (s->var_bounded == NULL || s->yv == NULL || s->phi == NULL ||
-      s->dphidp == NULL || s->xend == NULL || s->fbuf == NULL ||
-      s->tan_a == NULL || s->ipiv == NULL || s->mono == NULL ||
+      s->dphidp == NULL || s->xend == NULL || s->phi_u == NULL ||
+      s->fbuf == NULL || s->tan_a == NULL || s->mono == NULL ||
       s->mono_tmp == NULL || s->geev_a == NULL) {
     cylstab_shooter_free(s);
     return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "shooter", 0,
@@ -592,6 +597,50 @@ int cylstab_shooter_solve_arclength(cylstab_shooter *s, const double *u_pred,
   return st;
 }
 
+/* Solve A x = b in place (A column major N x N, overwritten) by Gaussian
+ * elimination with partial pivoting. Written out rather than LAPACK's
+ * dgesv so that the result does not depend on how many threads the BLAS
+ * uses (the CSV must be byte-identical for any thread count). Returns
+ * non-zero for a zero pivot. */
+static int lu_solve(double *A, size_t N, double *b) {
+  for (size_t k = 0; k < N; k++) {
+    size_t piv = k;
+    double big = fabs(A[k + k * N]);
+    for (size_t i = k + 1; i < N; i++)
+      if (fabs(A[i + k * N]) > big) {
+        big = fabs(A[i + k * N]);
+        piv = i;
+      }
+    if (!(big > 0.0) || !isfinite(big))
+      return 1;
+    if (piv != k) {
+      for (size_t j = 0; j < N; j++) {
+        double t = A[k + j * N];
+        A[k + j * N] = A[piv + j * N];
+        A[piv + j * N] = t;
+      }
+      double t = b[k];
+      b[k] = b[piv];
+      b[piv] = t;
+    }
+    for (size_t i = k + 1; i < N; i++) {
+      double l = A[i + k * N] / A[k + k * N];
+      if (l == 0.0)
+        continue;
+      for (size_t j = k + 1; j < N; j++)
+        A[i + j * N] -= l * A[k + j * N];
+      b[i] -= l * b[k];
+    }
+  }
+  for (size_t k = N; k-- > 0;) {
+    double acc = b[k];
+    for (size_t j = k + 1; j < N; j++)
+      acc -= A[k + j * N] * b[j];
+    b[k] = acc / A[k + k * N];
+  }
+  return 0;
+}
+
 int cylstab_shooter_tangent(cylstab_shooter *s, const double *u,
                             const double *t_prev, const double *weights,
                             double *tangent, cylstab_diag *diag) {
@@ -604,13 +653,9 @@ int cylstab_shooter_tangent(cylstab_shooter *s, const double *u,
     return cylstab_diag_set(diag, st, "tangent", 0, "%s", s->fail_diag.message);
   memset(tangent, 0, N * sizeof *tangent);
   tangent[N - 1] = 1.0;
-  lapack_int info =
-      LAPACKE_dgesv(LAPACK_COL_MAJOR, (lapack_int)N, 1, s->tan_a, (lapack_int)N,
-                    s->ipiv, tangent, (lapack_int)N);
-  if (info != 0)
-    return cylstab_diag_set(diag, CYLSTAB_ERR_LAPACK, "dgesv", (int)info,
-                            "tangent: singular extended Jacobian (info %d)",
-                            (int)info);
+  if (lu_solve(s->tan_a, N, tangent) != 0)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_LAPACK, "tangent", 0,
+                            "tangent: singular extended Jacobian");
   double nrm = 0.0, dot = 0.0;
   for (size_t k = 0; k < N; k++) {
     nrm += weights[k] * tangent[k] * tangent[k];
@@ -618,7 +663,7 @@ int cylstab_shooter_tangent(cylstab_shooter *s, const double *u,
   }
   nrm = sqrt(nrm);
   if (!(nrm > 0.0) || !isfinite(nrm))
-    return cylstab_diag_set(diag, CYLSTAB_ERR_LAPACK, "dgesv", 0,
+    return cylstab_diag_set(diag, CYLSTAB_ERR_LAPACK, "tangent", 0,
                             "tangent: non-finite solution");
   double sg = dot < 0.0 ? -1.0 : 1.0;
   for (size_t k = 0; k < N; k++)
@@ -634,7 +679,14 @@ int cylstab_periodic_floquet(cylstab_shooter *s, cylstab_orbit *o, double *mono,
                              cylstab_diag *diag) {
   size_t n = s->n, m = s->m;
   cylstab_diag_clear(&s->fail_diag);
-  for (size_t i = 0; i < m; i++) {
+  /* the monodromies of the last Jacobian are reused when they belong to
+   * this very orbit (bitwise: the continuation computes the tangent at a
+   * point just before its multipliers) */
+  int cached = s->phi_valid && s->phi_u[m * n] == o->period &&
+               s->phi_u[m * n + 1] == o->p &&
+               memcmp(s->phi_u, o->x, m * n * sizeof *o->x) == 0;
+  for (size_t i = 0; i < m && !cached; i++) {
+    s->phi_valid = 0;
     int st = var_flow(s, i, o->x + i * n, o->period / (double)m, o->p);
     if (st != CYLSTAB_OK)
       return cylstab_diag_set(diag, st, "floquet", 0, "%s",

@@ -290,6 +290,30 @@ static void failure_should_exit_1_and_say_why(void **state) {
   assert_false(exists(path));
 }
 
+/* The CSV does not depend on the number of BLAS/OpenMP threads (the
+ * tangent's linear solve is written out; the multipliers are of a 6 x 6
+ * matrix): byte-identical on 1 and 2 threads. */
+static void csv_should_not_depend_on_threads(void **state) {
+  (void)state;
+  const char *a = "/tmp/cylstab_cli_periodic_t1.csv",
+             *b = "/tmp/cylstab_cli_periodic_t2.csv";
+  char cmd[1024];
+  for (int th = 1; th <= 2; th++) {
+    snprintf(cmd, sizeof cmd,
+             "OPENBLAS_NUM_THREADS=%d OMP_NUM_THREADS=%d %s continue --from "
+             "sim --nu0 1 --range 0.9:1.2 --out %s >/dev/null 2>&1",
+             th, th, tool(), th == 1 ? a : b);
+    assert_int_equal(system(cmd), 0);
+  }
+  static char ca[1 << 16], cb[1 << 16];
+  slurp_into(a, ca, sizeof ca);
+  slurp_into(b, cb, sizeof cb);
+  assert_true(strlen(ca) > 100);
+  assert_string_equal(ca, cb);
+  remove(a);
+  remove(b);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(orbit_json_should_have_the_documented_keys),
@@ -297,6 +321,7 @@ int main(void) {
       cmocka_unit_test(continue_json_should_list_special_points),
       cmocka_unit_test(bad_input_should_exit_2_without_a_file),
       cmocka_unit_test(failure_should_exit_1_and_say_why),
+      cmocka_unit_test(csv_should_not_depend_on_threads),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
