@@ -62,6 +62,7 @@ typedef struct worker {
   const cylstab_map_opts *o;
   cylstab_rk4 *rk;
   cylstab_shooter *shooter; /* floquet cross-check, one per job */
+  int warm;                 /* running a warm sweep (uses the section) */
   size_t cap;
   double *buf; /* 6 arrays of cap: t, theta, gamma, dgamma, beta, dbeta */
 } worker;
@@ -278,7 +279,7 @@ static int run_settle(worker *w, double nu, double *y, int cold,
   }
   pt->c = set.result;
   pt->t_integrated = (double)k_abs * h;
-  if (w->o->predict && periodic(&pt->c)) {
+  if (w->o->predict && w->warm && periodic(&pt->c)) {
     st = to_section(w, nu, &k_abs, y, pt, diag);
     pt->t_integrated = (double)k_abs * h;
   }
@@ -372,6 +373,7 @@ static int run_job_inner(worker *w, const job *jb, cylstab_map *map, shared *sh,
 static int run_job(worker *w, const job *jb, cylstab_map *map, shared *sh,
                    cylstab_diag *diag) {
   w->shooter = NULL;
+  w->warm = jb->kind != CYLSTAB_SWEEP_COLD;
   if (w->o->floquet) {
     cylstab_ode ode;
     cylstab_model_ode(w->model, w->o->nu_a, &ode);
@@ -494,7 +496,7 @@ int cylstab_map_run(const cylstab_model *model, const cylstab_map_opts *o,
   long n_jobs_l = (long)n_jobs;
 #pragma omp parallel num_threads(o->threads)
   {
-    worker w = {model, o, NULL, NULL, 0, NULL};
+    worker w = {model, o, NULL, NULL, 0, 0, NULL};
     cylstab_ode ode;
     cylstab_model_ode(model, o->nu_a, &ode);
     cylstab_diag d0;
