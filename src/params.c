@@ -162,8 +162,8 @@ static const cylstab_param_info table[] = {
        "a nontrivial Floquet multiplier with |mu| > 1 + floquet_tol is "
        "unstable (1e-6)"),
     D_(shoot_rtol, "continuation", 0, 1e-2, 1, 0,
-       "CVODE relative tolerance on the shooting segments (1e-11, well "
-       "below newton_tol)"),
+       "CVODE relative tolerance on the shooting segments (1e-12: the "
+       "integration noise must sit well below newton_tol)"),
     D_(shoot_atol, "continuation", 0, 1, 1, 0,
        "CVODE absolute tolerance on the shooting segments (1e-13: the errors "
        "of many steps add up near newton_tol otherwise)"),
@@ -248,7 +248,7 @@ void cylstab_params_default(cylstab_params *p) {
   p->newton_tol = 1e-10;
   p->newton_max_iter = 20;
   p->floquet_tol = 1e-6;
-  p->shoot_rtol = 1e-11;
+  p->shoot_rtol = 1e-12;
   p->shoot_atol = 1e-13;
   p->cont_locate_tol = 1e-8;
   p->orbit_transient = 1000.0;

@@ -89,7 +89,7 @@ static const cylstab_cont_point *find_type(const cylstab_branch *br, int type) {
  * holds along the whole branch. With R = 0 pitch and roll are undamped
  * pendulums (multipliers e^{+-iT} on the unit circle); over nu in
  * [0.5, 3.5] T = 2.61/nu stays below 2 pi, so they never resonate with
- * the orbit. Tolerance 1e-8 relative: residual <= 1e-10, CVODE at 1e-11. */
+ * the orbit. Tolerance 1e-8 relative: residual <= 1e-10, CVODE at 1e-12. */
 static void model_vdp_branch_should_have_period_tvdp_over_w(void **state) {
   (void)state;
   cylstab_params par = defaults();

@@ -82,7 +82,7 @@ static void solve_vdp(double eps, cylstab_orbit *o) {
 
 /* Published values (MODEL.md section 6; the 16-digit eps = 1 pair is the
  * standard benchmark value). The shooting residual is <= 1e-10 and CVODE
- * runs at rtol 1e-11, so the period and the located maximum carry errors
+ * runs at rtol 1e-12, so the period and the located maximum carry errors
  * of ~1e-10 relative: 1e-8 leaves two orders of margin. */
 static void vdp_should_match_published_period_and_amplitude_eps1(void **st) {
   (void)st;
