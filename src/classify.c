@@ -1,6 +1,8 @@
 /* Regime classification of a roll/sideslip time series (MODEL.md §7). */
 #include "cylstab/classify.h"
 
+#include "hermite_impl.h"
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -99,12 +101,8 @@ static int hermite_peak(double ta, double xa, double da, double tb, double xb,
   }
   if (!(s >= 0.0 && s <= 1.0))
     return -1;
-  double h00 = (1.0 + 2.0 * s) * (1.0 - s) * (1.0 - s);
-  double h10 = s * (1.0 - s) * (1.0 - s);
-  double h01 = s * s * (3.0 - 2.0 * s);
-  double h11 = s * s * (s - 1.0);
   *tp = ta + s * H;
-  *xp = h00 * xa + h10 * H * da + h01 * xb + h11 * H * db;
+  *xp = cylstab_hermite(s, H, xa, da, xb, db);
   return 0;
 }
 

@@ -4,6 +4,7 @@
 
 #include "cylstab/periodic.h"
 #include "cylstab/rk4.h"
+#include "hermite_impl.h"
 
 #include <math.h>
 #include <omp.h>
@@ -119,6 +120,23 @@ static void mark_diverged(cylstab_map_point *pt, double t, const double *y) {
   pt->c.stats.roll_freq = pt->c.stats.yaw_freq = NAN;
 }
 
+/* One RK4 step from time *k_abs * h; *k_abs counts it. An angle past the
+ * bound marks pt diverged there (CYLSTAB_DIVERGED); a failure is returned
+ * with the speed in diag. */
+static int advance(worker *w, double nu, long *k_abs, double *y,
+                   cylstab_map_point *pt, cylstab_diag *diag) {
+  double h = w->o->h;
+  int st = cylstab_rk4_step(w->rk, (double)*k_abs * h, y, diag);
+  (*k_abs)++;
+  if (st == CYLSTAB_DIVERGED) {
+    mark_diverged(pt, (double)*k_abs * h, y);
+    pt->t_integrated = (double)*k_abs * h;
+  } else if (st != CYLSTAB_OK)
+    return cylstab_diag_set(diag, st, "map", 0, "at nu = %.10g: %s", nu,
+                            diag != NULL ? diag->message : "");
+  return st;
+}
+
 /* Brute force: [0, t_fixed] from y, then classify the whole series. */
 static int run_fixed(worker *w, double nu, double *y, cylstab_map_point *pt,
                      cylstab_diag *diag) {
@@ -129,18 +147,11 @@ static int run_fixed(worker *w, double nu, double *y, cylstab_map_point *pt,
   if (st != CYLSTAB_OK)
     return st;
   store(w, 0, 0.0, y);
+  long k_abs = 0;
   for (size_t k = 1; k <= n; k++) {
-    double t = (double)(k - 1) * h;
-    st = cylstab_rk4_step(w->rk, t, y, diag);
-    if (st == CYLSTAB_DIVERGED) {
-      mark_diverged(pt, t + h, y);
-      pt->t_integrated = t + h;
-      return CYLSTAB_OK;
-    }
-    if (st != CYLSTAB_OK)
-      return cylstab_diag_set(diag, st, "map", 0, "at nu = %.10g: %s", nu,
-                              diag != NULL ? diag->message : "");
-    store(w, k, (double)k * h, y);
+    if ((st = advance(w, nu, &k_abs, y, pt, diag)) != CYLSTAB_OK)
+      return st == CYLSTAB_DIVERGED ? CYLSTAB_OK : st;
+    store(w, k, (double)k_abs * h, y);
   }
   cylstab_series s = series_of(w, n + 1);
   cylstab_classify_opts co = o->classify;
@@ -155,16 +166,6 @@ static int periodic(const cylstab_classification *c) {
   return (c->regime == CYLSTAB_REGIME_CONSTANT_ROLL ||
           c->regime == CYLSTAB_REGIME_YAW_ONLY) &&
          c->stats.env_period == 1;
-}
-
-/* Cubic Hermite interpolant at s in [0, 1] of a step of length H. */
-static double hermite(double s, double H, double ya, double fa, double yb,
-                      double fb) {
-  double h00 = (1.0 + 2.0 * s) * (1.0 - s) * (1.0 - s);
-  double h10 = s * (1.0 - s) * (1.0 - s);
-  double h01 = s * s * (3.0 - 2.0 * s);
-  double h11 = s * s * (s - 1.0);
-  return h00 * ya + h10 * H * fa + h01 * yb + h11 * H * fb;
 }
 
 /* Bisection steps locating the section inside one step: 2^-40 of h. */
@@ -190,8 +191,7 @@ static int to_section(worker *w, double nu, long *k_abs, double *y,
   cylstab_model_ode(w->model, nu, &mo);
   for (long k = 0; k < n; k++) {
     memcpy(ya, y, sizeof ya);
-    int st = cylstab_rk4_step(w->rk, (double)*k_abs * h, y, diag);
-    (*k_abs)++;
+    int st = advance(w, nu, k_abs, y, pt, diag);
     if (st != CYLSTAB_OK)
       return st == CYLSTAB_DIVERGED ? CYLSTAB_OK : st;
     if (!(ya[CYLSTAB_DGAMMA] > 0.0 && y[CYLSTAB_DGAMMA] <= 0.0 &&
@@ -205,8 +205,8 @@ static int to_section(worker *w, double nu, long *k_abs, double *y,
     double lo = 0.0, hi = 1.0;
     for (int it = 0; it < SECTION_BISECT; it++) {
       double s = 0.5 * (lo + hi);
-      double d = hermite(s, h, ya[CYLSTAB_DGAMMA], fa[CYLSTAB_DGAMMA],
-                         y[CYLSTAB_DGAMMA], fb[CYLSTAB_DGAMMA]);
+      double d = cylstab_hermite(s, h, ya[CYLSTAB_DGAMMA], fa[CYLSTAB_DGAMMA],
+                                 y[CYLSTAB_DGAMMA], fb[CYLSTAB_DGAMMA]);
       if (d > 0.0)
         lo = s;
       else
@@ -214,7 +214,7 @@ static int to_section(worker *w, double nu, long *k_abs, double *y,
     }
     double s = 0.5 * (lo + hi);
     for (int i = 0; i < CYLSTAB_NSTATE; i++)
-      pt->y_section[i] = hermite(s, h, ya[i], fa[i], y[i], fb[i]);
+      pt->y_section[i] = cylstab_hermite(s, h, ya[i], fa[i], y[i], fb[i]);
     pt->section = 1;
     memcpy(y, pt->y_section, sizeof pt->y_section);
     /* the next speed starts on the section, at time 0 of its own */
@@ -233,17 +233,9 @@ static int run_settle(worker *w, double nu, double *y, int cold,
   int st;
   if (cold && co->settle_t_min > 0.0) {
     long n0 = (long)ceil(co->settle_t_min / h * (1.0 - 1e-12));
-    for (; k_abs < n0; k_abs++) {
-      st = cylstab_rk4_step(w->rk, (double)k_abs * h, y, diag);
-      if (st == CYLSTAB_DIVERGED) {
-        mark_diverged(pt, (double)(k_abs + 1) * h, y);
-        pt->t_integrated = (double)(k_abs + 1) * h;
-        return CYLSTAB_OK;
-      }
-      if (st != CYLSTAB_OK)
-        return cylstab_diag_set(diag, st, "map", 0, "at nu = %.10g: %s", nu,
-                                diag != NULL ? diag->message : "");
-    }
+    while (k_abs < n0)
+      if ((st = advance(w, nu, &k_abs, y, pt, diag)) != CYLSTAB_OK)
+        return st == CYLSTAB_DIVERGED ? CYLSTAB_OK : st;
   }
   cylstab_settle set;
   cylstab_settle_init(&set, co, 0.25 * co->settle_t_max);
@@ -253,16 +245,8 @@ static int run_settle(worker *w, double nu, double *y, int cold,
       return st;
     store(w, 0, (double)k_abs * h, y);
     for (size_t k = 1; k <= n; k++) {
-      st = cylstab_rk4_step(w->rk, (double)k_abs * h, y, diag);
-      k_abs++;
-      if (st == CYLSTAB_DIVERGED) {
-        mark_diverged(pt, (double)k_abs * h, y);
-        pt->t_integrated = (double)k_abs * h;
-        return CYLSTAB_OK;
-      }
-      if (st != CYLSTAB_OK)
-        return cylstab_diag_set(diag, st, "map", 0, "at nu = %.10g: %s", nu,
-                                diag != NULL ? diag->message : "");
+      if ((st = advance(w, nu, &k_abs, y, pt, diag)) != CYLSTAB_OK)
+        return st == CYLSTAB_DIVERGED ? CYLSTAB_OK : st;
       store(w, k, (double)k_abs * h, y);
     }
     cylstab_series s = series_of(w, n + 1);

@@ -151,6 +151,33 @@ static void floquet_cross_check_should_agree_with_the_verdict(void **state) {
   cylstab_map_free(&map);
 }
 
+/* With a divergence bound below the settled roll (0.89 rad at nu = 2.28)
+ * every speed leaves the bound: diverged, at the time it crossed, with no
+ * amplitudes; the next speed of the sweep starts again from y0. */
+static void leaving_the_bound_should_be_diverged(void **state) {
+  (void)state;
+  cylstab_params p;
+  cylstab_model m;
+  setup_model(&p, &m);
+  cylstab_map_opts o;
+  cylstab_map_opts_from_params(&p, &o);
+  o.nu_a = 2.2;
+  o.nu_b = 2.3;
+  o.nu_step = 0.05;
+  o.classify.diverge_bound = 0.5;
+  cylstab_map map;
+  assert_int_equal(cylstab_map_run(&m, &o, &map, NULL), CYLSTAB_OK);
+  for (size_t i = 0; i < map.n_nu; i++) {
+    const cylstab_map_point *pt = &map.up[i];
+    assert_int_equal(pt->c.regime, CYLSTAB_REGIME_DIVERGED);
+    assert_true(pt->c.max_angle > 0.5 && pt->c.max_angle < 0.6);
+    assert_true(pt->c.settle_time > 0.0 &&
+                pt->c.settle_time == pt->t_integrated);
+    assert_true(isnan(pt->c.stats.roll_amp));
+  }
+  cylstab_map_free(&map);
+}
+
 /* Band and hysteresis summaries of a map built by hand. */
 static void summaries_should_list_runs_of_equal_regime(void **state) {
   (void)state;
@@ -209,6 +236,7 @@ int main(void) {
       cmocka_unit_test(default_up_sweep_should_give_the_papers_regimes),
       cmocka_unit_test(results_should_not_depend_on_threads),
       cmocka_unit_test(floquet_cross_check_should_agree_with_the_verdict),
+      cmocka_unit_test(leaving_the_bound_should_be_diverged),
       cmocka_unit_test(summaries_should_list_runs_of_equal_regime),
       cmocka_unit_test(bad_grids_should_be_rejected),
   };
