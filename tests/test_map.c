@@ -153,7 +153,9 @@ static void floquet_cross_check_should_agree_with_the_verdict(void **state) {
 
 /* With a divergence bound below the settled roll (0.89 rad at nu = 2.28)
  * every speed leaves the bound: diverged, at the time it crossed, with no
- * amplitudes; the next speed of the sweep starts again from y0. */
+ * amplitudes; the next speed of the sweep starts again from y0. The
+ * crossing is seen at the end of an RK4 step, at most |gamma'| h ~ 1.2 *
+ * 0.1 rad past the bound. */
 static void leaving_the_bound_should_be_diverged(void **state) {
   (void)state;
   cylstab_params p;
