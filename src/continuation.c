@@ -597,3 +597,44 @@ int cylstab_continue(cylstab_shooter *s, const cylstab_orbit *start,
   free(work);
   return st;
 }
+
+int cylstab_branch_add_hopf(cylstab_shooter *s, const cylstab_hopf_point *h,
+                            cylstab_branch *b, cylstab_diag *diag) {
+  const cylstab_periodic_opts *po = cylstab_shooter_opts(s);
+  if (b->n == 0 || h->n != b->pts[0].orbit.n || !(h->omega > 0.0))
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "branch", 0,
+                            "the Hopf point does not match the branch");
+  cylstab_cont_point pt;
+  memset(&pt, 0, sizeof pt);
+  cylstab_orbit *o = &pt.orbit;
+  o->n = h->n;
+  o->m = po->segments;
+  o->p = h->p;
+  o->period = 2.0 * 3.14159265358979323846 / h->omega;
+  for (size_t i = 0; i < o->m; i++)
+    memcpy(o->x + i * o->n, h->x, o->n * sizeof *h->x);
+  int st = cylstab_periodic_floquet(s, o, NULL, diag);
+  if (st == CYLSTAB_OK)
+    st = cylstab_periodic_profile(s, o, diag);
+  if (st != CYLSTAB_OK)
+    return st;
+  pt.type = CYLSTAB_PT_H;
+  pt.located = 1;
+  pt.dp_ds = NAN;
+  if (b->n == b->cap) {
+    cylstab_cont_point *q = realloc(b->pts, (b->cap + 1) * sizeof *q);
+    if (q == NULL)
+      return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "branch", 0,
+                              "out of memory");
+    b->pts = q;
+    b->cap++;
+  }
+  if (h->p < b->pts[0].orbit.p) {
+    memmove(b->pts + 1, b->pts, b->n * sizeof *b->pts);
+    b->pts[0] = pt;
+  } else {
+    b->pts[b->n] = pt;
+  }
+  b->n++;
+  return CYLSTAB_OK;
+}

@@ -314,6 +314,51 @@ static void csv_should_not_depend_on_threads(void **state) {
   remove(b);
 }
 
+/* continue --from hopf: the branch ends on the Hopf point `cylstab hopf`
+ * reports (same nu, period 2 pi / omega), and its first orbit has the
+ * amplitude the normal form predicts from l1: hopf_start_amp = 0.02 rad
+ * (max-norm of the deviation; here the roll angle), to 5 % (the normal
+ * form is the leading order in the amplitude), period 2 pi / omega to
+ * 1e-4 (the period changes at second order). */
+static void continue_from_hopf_should_start_at_the_hopf_point(void **state) {
+  (void)state;
+  assert_int_equal(run("hopf --nu 2.7:2.9 --json"), 0);
+  cJSON *hj = cJSON_Parse(out_text);
+  assert_non_null(hj);
+  assert_int_equal(cJSON_GetArraySize(hj), 1);
+  double nu_h = num(cJSON_GetArrayItem(hj, 0), "nu");
+  double T_h = 2.0 * PI / num(cJSON_GetArrayItem(hj, 0), "omega");
+  cJSON_Delete(hj);
+  const char *path = "/tmp/cylstab_cli_periodic_hopf.csv";
+  remove(path);
+  assert_int_equal(run("continue --from hopf --nu0 2.8 --range 2.7:2.9 --out "
+                       "%s --json",
+                       path),
+                   0);
+  cJSON *j = cJSON_Parse(out_text);
+  assert_non_null(j);
+  const cJSON *sp = cJSON_GetObjectItem(j, "special_points");
+  int n_h = 0, n_start = 0;
+  for (int i = 0; i < cJSON_GetArraySize(sp); i++) {
+    const cJSON *o = cJSON_GetArrayItem(sp, i);
+    const char *ty = cJSON_GetObjectItem(o, "type")->valuestring;
+    if (strcmp(ty, "H") == 0) {
+      assert_true(fabs(num(o, "nu") - nu_h) < 1e-12);
+      assert_true(fabs(num(o, "period") - T_h) < 1e-9 * T_h);
+      n_h++;
+    } else if (strcmp(ty, "START") == 0) {
+      double amp = fmax(num(o, "gamma_amp"), num(o, "beta_amp"));
+      assert_true(fabs(amp - 0.02) < 0.05 * 0.02);
+      assert_true(fabs(num(o, "period") - T_h) < 1e-4 * T_h);
+      n_start++;
+    }
+  }
+  assert_int_equal(n_h, 1);
+  assert_int_equal(n_start, 1);
+  cJSON_Delete(j);
+  remove(path);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(orbit_json_should_have_the_documented_keys),
@@ -322,6 +367,7 @@ int main(void) {
       cmocka_unit_test(bad_input_should_exit_2_without_a_file),
       cmocka_unit_test(failure_should_exit_1_and_say_why),
       cmocka_unit_test(csv_should_not_depend_on_threads),
+      cmocka_unit_test(continue_from_hopf_should_start_at_the_hopf_point),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -115,6 +115,14 @@ int cylstab_continue(cylstab_shooter *s, const cylstab_orbit *start,
 
 void cylstab_branch_free(cylstab_branch *b);
 
+/* The Hopf point h as the zero-amplitude end of a branch: the "orbit" is
+ * the equilibrium x_H with period 2 pi / omega, its multipliers those of
+ * the constant solution (exp(A T), the critical pair at 1), type H,
+ * located (by the Hopf refinement). Inserted before the first point when
+ * h->p lies below the branch's first p, after the last one otherwise. */
+int cylstab_branch_add_hopf(cylstab_shooter *s, const cylstab_hopf_point *h,
+                            cylstab_branch *b, cylstab_diag *diag);
+
 /* Largest modulus among the nontrivial multipliers of an orbit. */
 double cylstab_orbit_max_nontrivial(const cylstab_orbit *o);
 

@@ -42,7 +42,9 @@ static const char *help =
     "gives for it\n"
     "  --nu0 X           starting speed, > 0\n"
     "  --range A:B       continuation range in nu\n"
-    "  --direction D     both (default), up or down\n"
+    "  --direction D     both, up or down (default: both; --from hopf: "
+    "away from\n"
+    "                    the Hopf point, which then ends the branch as H)\n"
     "  --y0 LIST         initial state of the simulation (default beta = "
     "0.01)\n"
     "  --out FILE        branch CSV, one row per orbit in branch order:\n"
@@ -91,7 +93,7 @@ int cli_cmd_continue(int argc, char **argv) {
   cli_ctx ctx;
   cli_init(&ctx, "continue", argc);
   const char *from = NULL, *nu0_arg = NULL, *range_arg = NULL, *y0_arg = NULL,
-             *out_path = NULL, *dir_arg = "both";
+             *out_path = NULL, *dir_arg = NULL;
   int opt, rc = CLI_OK, json = 0;
   cli_orbit_env env;
   memset(&env, 0, sizeof env);
@@ -144,7 +146,9 @@ int cli_cmd_continue(int argc, char **argv) {
     goto done;
   }
   int direction = 0;
-  if (strcmp(dir_arg, "up") == 0)
+  if (dir_arg == NULL)
+    ;
+  else if (strcmp(dir_arg, "up") == 0)
     direction = 1;
   else if (strcmp(dir_arg, "down") == 0)
     direction = -1;
@@ -200,6 +204,12 @@ int cli_cmd_continue(int argc, char **argv) {
     rc = cli_orbit_from_sim(&ctx, &env, nu0, y0, &start);
   if (rc != CLI_OK)
     goto done;
+  /* from a Hopf point, by default continue away from it and end the
+   * branch on the Hopf point itself (the shooting problem degenerates next
+   * to it, so the side towards it is not continued) */
+  int add_hopf = from_hopf && dir_arg == NULL;
+  if (add_hopf)
+    direction = start.p > hopf.p ? 1 : -1;
   cylstab_cont_opts co;
   cylstab_cont_opts_from_params(&ctx.params, a, b, &co);
   co.direction = direction;
@@ -214,6 +224,8 @@ int cli_cmd_continue(int argc, char **argv) {
   int st = cylstab_continue(env.s, &start, &co, &br, &diag);
   if (show)
     fputc('\n', stderr);
+  if (st == CYLSTAB_OK && add_hopf)
+    st = cylstab_branch_add_hopf(env.s, &hopf, &br, &diag);
   if (st != CYLSTAB_OK) {
     rc = cli_lib_error(&ctx, st, &diag);
     goto done;
@@ -264,7 +276,7 @@ int cli_cmd_continue(int argc, char **argv) {
         continue;
       cJSON *e = cJSON_CreateObject();
       cJSON_AddStringToObject(e, "direction", k == 0 ? "down" : "up");
-      cJSON_AddBoolToObject(e, "ok", br.end_status[k] == CYLSTAB_OK);
+      cJSON_AddBoolToObject(e, "ok", br.end_status[k] >= 0);
       cJSON_AddStringToObject(e, "reason", br.end_reason[k]);
       cJSON_AddItemToArray(ends, e);
     }
