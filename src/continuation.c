@@ -396,7 +396,7 @@ static int run_direction(run *r, const cylstab_cont_point *start, int dir,
       if (st == CYLSTAB_ERR_NOMEM)
         return cylstab_diag_set(diag, st, "continuation", 0, "out of memory");
       if (st != CYLSTAB_OK) {
-        /* detected, not located: reported at the nearer end of the step
+        /* detected, not located: reported at the end of the step
          * with located = 0 (never dropped) */
         memset(&lp, 0, sizeof lp);
         lp.orbit = o;

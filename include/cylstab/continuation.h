@@ -32,8 +32,8 @@
  * cont_locate_tol (which bounds the width in p, |dp/ds| <= 1). Each
  * located point is inserted into the branch with its type. A point that is
  * detected but cannot be located (a Newton failure inside the step) is
- * still inserted, as the nearer end of the step with located = 0 and the
- * reason in note. */
+ * still inserted, as the end of the step (for H: the smaller orbit of the
+ * two ends) with located = 0 and the reason in note. */
 #ifndef CYLSTAB_CONTINUATION_H
 #define CYLSTAB_CONTINUATION_H
 
@@ -65,7 +65,7 @@ typedef struct cylstab_cont_point {
   double critical;     /* PD/NS: the test function at the located point */
   double dp_ds;        /* p-component of the tangent */
   int located;         /* special points: 1 located on the test function,
-                          0 only detected (orbit = the nearer step end) */
+                          0 only detected (orbit = a step end) */
   char note[400];      /* why a detected point was not located */
 } cylstab_cont_point;
 
