@@ -27,6 +27,7 @@ void cylstab_classify_opts_from_params(const cylstab_params *p,
   out->settle_atol = p->settle_atol;
   out->settle_depth_tol = p->settle_depth_tol;
   out->settle_depth_floor = p->settle_depth_floor;
+  out->settle_window_max = p->settle_window_max;
   out->settle_t_min = p->settle_t_min;
   out->settle_t_max = p->settle_t_max;
   out->env_repeat_tol = p->env_repeat_tol;
@@ -465,7 +466,8 @@ int cylstab_classify_series(const cylstab_series *s,
   double t_end = fmin(s->t[s->n - 1], t_first + opts->settle_t_max);
   double ts = t_first + opts->settle_t_min;
   cylstab_settle set;
-  cylstab_settle_init(&set, opts, 0.25 * (t_end - t_first));
+  cylstab_settle_init(&set, opts,
+                      fmin(opts->settle_window_max, 0.25 * (t_end - t_first)));
   while (ts + set.window <= t_end * (1.0 + 1e-12)) {
     double W = set.window;
     size_t i0 = lower_index(s->t, s->n, ts);

@@ -238,7 +238,8 @@ static int run_settle(worker *w, double nu, double *y, int cold,
         return st == CYLSTAB_DIVERGED ? CYLSTAB_OK : st;
   }
   cylstab_settle set;
-  cylstab_settle_init(&set, co, 0.25 * co->settle_t_max);
+  cylstab_settle_init(&set, co,
+                      fmin(co->settle_window_max, 0.25 * co->settle_t_max));
   for (;;) {
     size_t n = (size_t)ceil(set.window / h * (1.0 - 1e-12));
     if ((st = worker_reserve(w, n + 1, diag)) != CYLSTAB_OK)

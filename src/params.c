@@ -87,6 +87,9 @@ static const cylstab_param_info table[] = {
     D_(settle_depth_tol, "classify", 0, 1, 0, 1,
        "agreement of the modulation depth of successive windows (0.002: a "
        "fifth of mod_depth_min)"),
+    D_(settle_window_max, "classify", 0, INF, 1, 1,
+       "longest window the doubling for slow modulations may reach, tau "
+       "(800: 3 periods of a 270 tau = 90 s modulation)"),
     D_(settle_depth_floor, "classify", 0, 1, 0, 1,
        "residual modulation depth of a periodic motion above which it must "
        "not grow between windows (1e-5: above the integration error)"),
@@ -216,6 +219,7 @@ void cylstab_params_default(cylstab_params *p) {
   p->settle_atol = 1e-9;
   p->settle_depth_tol = 2e-3;
   p->settle_depth_floor = 1e-5;
+  p->settle_window_max = 800.0;
   p->settle_t_min = 0.0;
   p->settle_t_max = 20000.0;
   p->env_repeat_tol = 1e-3;

@@ -70,6 +70,7 @@ typedef struct cylstab_classify_opts {
   double valid_angle, valid_angle_max;
   double settle_window, settle_tol, settle_atol, settle_depth_tol;
   double settle_depth_floor;
+  double settle_window_max; /* longest window the doubling may reach */
   double settle_t_min, settle_t_max;
   double env_repeat_tol; /* relative to A_g */
   long env_period_max;   /* longest exact repeat looked for, in maxima */

@@ -34,6 +34,7 @@ typedef struct cylstab_params {
   double roll_amp_min, mod_depth_min, valid_angle, valid_angle_max;
   double settle_window, settle_tol, settle_t_max, settle_t_min;
   double settle_atol, settle_depth_tol, settle_depth_floor, env_repeat_tol;
+  double settle_window_max;
   double cross_hyst;
   double irregular_cv;
   long env_period_max, min_maxima;
