@@ -3,6 +3,8 @@
  * differences of the right-hand side. */
 #include "cylstab/hopf.h"
 
+#include "dense_impl.h"
+
 #include "cylstab/equilibria.h"
 #include "cylstab/stability.h"
 
@@ -154,42 +156,6 @@ static void cform_qqqbar(fd_ctx *c, const double *a, const double *b,
              I * (ts[i] - td[i] + 4.0 * tb[i]) / 6.0;
 }
 
-/* Solve M z = r (n x n complex, M row-major in m, destroyed). Returns 0,
- * or -1 if singular. */
-static int csolve(double complex *m, double complex *r, size_t n) {
-  for (size_t k = 0; k < n; k++) {
-    size_t piv = k;
-    for (size_t i = k + 1; i < n; i++)
-      if (cabs(m[i * n + k]) > cabs(m[piv * n + k]))
-        piv = i;
-    if (cabs(m[piv * n + k]) == 0.0)
-      return -1;
-    if (piv != k) {
-      for (size_t j = 0; j < n; j++) {
-        double complex t = m[k * n + j];
-        m[k * n + j] = m[piv * n + j];
-        m[piv * n + j] = t;
-      }
-      double complex t = r[k];
-      r[k] = r[piv];
-      r[piv] = t;
-    }
-    for (size_t i = k + 1; i < n; i++) {
-      double complex f = m[i * n + k] / m[k * n + k];
-      for (size_t j = k; j < n; j++)
-        m[i * n + j] -= f * m[k * n + j];
-      r[i] -= f * r[k];
-    }
-  }
-  for (size_t k = n; k-- > 0;) {
-    double complex s = r[k];
-    for (size_t j = k + 1; j < n; j++)
-      s -= m[k * n + j] * r[j];
-    r[k] = s / m[k * n + k];
-  }
-  return 0;
-}
-
 static double complex cdot(const double complex *p, const double complex *v,
                            size_t n) {
   double complex s = 0.0;
@@ -227,20 +193,22 @@ static int l1_core(const cylstab_ode *ode, const double *x, const double *A,
   bform_c(&c, q, q, bqq);
   cform_qqqbar(&c, a, b, cq);
   /* w1 = A^{-1} B(q, qbar) */
+  double work[4 * NMAX * NMAX + 2 * NMAX], *cols[2 * NMAX];
+  sunindextype piv[2 * NMAX];
   for (size_t i = 0; i < n; i++)
     for (size_t j = 0; j < n; j++)
-      m[i * n + j] = A[i + j * n];
+      m[i + j * n] = A[i + j * n];
   memcpy(w1, bqqb, n * sizeof *w1);
-  if (csolve(m, w1, n) != 0)
+  if (cylstab_dense_solve_complex(m, n, w1, work, cols, piv) != 0)
     return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "cylstab_hopf_l1", 0,
                             "the Jacobian is singular (a zero eigenvalue: "
                             "Bogdanov-Takens or fold-Hopf, l1 undefined)");
   /* w2 = (2 i w I - A)^{-1} B(q, q) */
   for (size_t i = 0; i < n; i++)
     for (size_t j = 0; j < n; j++)
-      m[i * n + j] = (i == j ? 2.0 * I * omega : 0.0) - A[i + j * n];
+      m[i + j * n] = (i == j ? 2.0 * I * omega : 0.0) - A[i + j * n];
   memcpy(w2, bqq, n * sizeof *w2);
-  if (csolve(m, w2, n) != 0)
+  if (cylstab_dense_solve_complex(m, n, w2, work, cols, piv) != 0)
     return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "cylstab_hopf_l1", 0,
                             "2 i omega is an eigenvalue (1:2 resonance), l1 "
                             "undefined");

@@ -3,6 +3,8 @@
  * or a Hopf point. */
 #include "cylstab/periodic.h"
 
+#include "dense_impl.h"
+
 #include <kinsol/kinsol.h>
 #include <lapacke.h>
 #include <math.h>
@@ -62,8 +64,10 @@ struct cylstab_shooter {
   double *xend;   /* m blocks of n */
   double *phi_u;  /* (x, T, p) the monodromies in phi belong to */
   int phi_valid;
-  double *fbuf;  /* N */
-  double *tan_a; /* N*N */
+  double *fbuf;          /* N */
+  double *tan_a;         /* N*N */
+  double **tan_cols;     /* N column pointers into tan_a (LU workspace) */
+  sunindextype *tan_piv; /* N pivots */
   double *mono, *mono_tmp, *geev_a, *geev_work;
   lapack_int geev_lwork;
   double jx[CYLSTAB_ORBIT_MAX_N * CYLSTAB_ORBIT_MAX_N];
@@ -326,6 +330,8 @@ void cylstab_shooter_free(cylstab_shooter *s) {
   free(s->phi_u);
   free(s->fbuf);
   free(s->tan_a);
+  free(s->tan_cols);
+  free(s->tan_piv);
   free(s->mono);
   free(s->mono_tmp);
   free(s->geev_a);
@@ -375,13 +381,16 @@ int cylstab_shooter_create(const cylstab_ode *ode,
   s->phi_u = calloc(N, sizeof *s->phi_u);
   s->fbuf = calloc(N, sizeof *s->fbuf);
   s->tan_a = calloc(N * N, sizeof *s->tan_a);
+  s->tan_cols = calloc(N, sizeof *s->tan_cols);
+  s->tan_piv = calloc(N, sizeof *s->tan_piv);
   s->mono = calloc(n * n, sizeof *s->mono);
   s->mono_tmp = calloc(n * n, sizeof *s->mono_tmp);
   s->geev_a = calloc(n * n, sizeof *s->geev_a);
   if (s->var_bounded == NULL || s->yv == NULL || s->phi == NULL ||
       s->dphidp == NULL || s->xend == NULL || s->phi_u == NULL ||
-      s->fbuf == NULL || s->tan_a == NULL || s->mono == NULL ||
-      s->mono_tmp == NULL || s->geev_a == NULL) {
+      s->fbuf == NULL || s->tan_a == NULL || s->tan_cols == NULL ||
+      s->tan_piv == NULL || s->mono == NULL || s->mono_tmp == NULL ||
+      s->geev_a == NULL) {
     cylstab_shooter_free(s);
     return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "shooter", 0,
                             "out of memory");
@@ -597,50 +606,6 @@ int cylstab_shooter_solve_arclength(cylstab_shooter *s, const double *u_pred,
   return st;
 }
 
-/* Solve A x = b in place (A column major N x N, overwritten) by Gaussian
- * elimination with partial pivoting. Written out rather than LAPACK's
- * dgesv so that the result does not depend on how many threads the BLAS
- * uses (the CSV must be byte-identical for any thread count). Returns
- * non-zero for a zero pivot. */
-static int lu_solve(double *A, size_t N, double *b) {
-  for (size_t k = 0; k < N; k++) {
-    size_t piv = k;
-    double big = fabs(A[k + k * N]);
-    for (size_t i = k + 1; i < N; i++)
-      if (fabs(A[i + k * N]) > big) {
-        big = fabs(A[i + k * N]);
-        piv = i;
-      }
-    if (!(big > 0.0) || !isfinite(big))
-      return 1;
-    if (piv != k) {
-      for (size_t j = 0; j < N; j++) {
-        double t = A[k + j * N];
-        A[k + j * N] = A[piv + j * N];
-        A[piv + j * N] = t;
-      }
-      double t = b[k];
-      b[k] = b[piv];
-      b[piv] = t;
-    }
-    for (size_t i = k + 1; i < N; i++) {
-      double l = A[i + k * N] / A[k + k * N];
-      if (l == 0.0)
-        continue;
-      for (size_t j = k + 1; j < N; j++)
-        A[i + j * N] -= l * A[k + j * N];
-      b[i] -= l * b[k];
-    }
-  }
-  for (size_t k = N; k-- > 0;) {
-    double acc = b[k];
-    for (size_t j = k + 1; j < N; j++)
-      acc -= A[k + j * N] * b[j];
-    b[k] = acc / A[k + k * N];
-  }
-  return 0;
-}
-
 int cylstab_shooter_tangent(cylstab_shooter *s, const double *u,
                             const double *t_prev, const double *weights,
                             double *tangent, cylstab_diag *diag) {
@@ -653,7 +618,10 @@ int cylstab_shooter_tangent(cylstab_shooter *s, const double *u,
     return cylstab_diag_set(diag, st, "tangent", 0, "%s", s->fail_diag.message);
   memset(tangent, 0, N * sizeof *tangent);
   tangent[N - 1] = 1.0;
-  if (lu_solve(s->tan_a, N, tangent) != 0)
+  /* SUNDIALS' dense LU: single-threaded, so the tangent (and the CSV) does
+   * not depend on the BLAS thread count, which LAPACK's dgesv did at this
+   * size. */
+  if (cylstab_dense_solve(s->tan_a, N, tangent, s->tan_cols, s->tan_piv) != 0)
     return cylstab_diag_set(diag, CYLSTAB_ERR_LAPACK, "tangent", 0,
                             "tangent: singular extended Jacobian");
   double nrm = 0.0, dot = 0.0;

@@ -20,6 +20,28 @@ static const char *help =
     "  --nu X            dimensionless flow speed (Froude number), > 0\n"
     "  --velocity V      flow speed in m/s, > 0\n" CLI_COMMON_HELP;
 
+/* A comment wrapped at word boundaries into lines of at most 78
+ * characters: libinih reads lines of at most 200, so a long key
+ * description must not end up on one line when the output is read back. */
+static void print_comment(const char *text) {
+  const size_t width = 76;
+  while (*text != '\0') {
+    size_t len = strlen(text);
+    size_t cut = len;
+    if (len > width) {
+      cut = width;
+      while (cut > 0 && text[cut] != ' ')
+        cut--;
+      if (cut == 0)
+        cut = width;
+    }
+    printf("# %.*s\n", (int)cut, text);
+    text += cut;
+    while (*text == ' ')
+      text++;
+  }
+}
+
 static void print_value(const char *key, double v, const char *note) {
   char buf[40];
   cylstab_format_double(v, buf, sizeof buf);
@@ -87,7 +109,8 @@ int cli_cmd_params(int argc, char **argv) {
       printf("\n[%s]\n", section);
     }
     cylstab_params_format(&ctx.params, i, buf, sizeof buf);
-    printf("# %s\n%s = %s\n", info->doc, info->key, buf);
+    print_comment(info->doc);
+    printf("%s = %s\n", info->key, buf);
   }
   printf("\n[derived]\n");
   printf("# similarity numbers in use (given ones override the dimensional "
