@@ -187,6 +187,31 @@ static void growing_signal_should_diverge_or_stay_unsettled(void **state) {
   drop(&s);
 }
 
+/* 0.3 (1 + e^{-t/100}) sin t: a transient decaying onto a constant roll of
+ * 0.3 rad. Two successive windows of length W differ in amplitude by
+ * 0.3 e^{-t0/100} (1 - e^{-W/100}) for the later one starting at t0, which
+ * is below settle_tol = 1e-3 of 0.3 only from t0 = 100 ln(632) = 645 on
+ * (W = 100; later for the longer windows the classifier may switch to while
+ * the envelope is too deep to be judged). So: settled, but not before 645
+ * (never from the transient), and the amplitude is the settled one to the
+ * agreement tolerance, 0.3e-3. */
+static double decaying(double t, const double *a) {
+  (void)a;
+  return 0.3 * (1.0 + exp(-t / 100.0)) * sin(t);
+}
+
+static void decaying_transient_should_settle_after_it(void **state) {
+  (void)state;
+  buf s = make(decaying, NULL, sine, yaw, 3000.0, 0.0);
+  cylstab_classify_opts o = defaults();
+  cylstab_classification c = classify(&s, &o);
+  assert_int_equal(c.regime, CYLSTAB_REGIME_CONSTANT_ROLL);
+  assert_true(c.settle_time >= 100.0 * log(632.0));
+  assert_true(c.settle_time < 2000.0);
+  assert_true(fabs(c.stats.roll_amp - 0.3) < 0.3e-3);
+  drop(&s);
+}
+
 /* Gaussian noise of sigma = 0.002 rad on both signals. Each refined peak is
  * off by ~sigma, extremes of a window by up to ~4 sigma = 0.008 (relative
  * 0.008/0.3 = 2.7%): thresholds that compare peaks must exceed that, so
@@ -276,6 +301,7 @@ int main(void) {
       cmocka_unit_test(am_sine_should_be_beating_with_its_depth),
       cmocka_unit_test(unequal_maxima_should_not_be_beating),
       cmocka_unit_test(growing_signal_should_diverge_or_stay_unsettled),
+      cmocka_unit_test(decaying_transient_should_settle_after_it),
       cmocka_unit_test(noisy_signals_should_keep_their_class),
       cmocka_unit_test(irregular_modulation_should_be_irregular),
       cmocka_unit_test(large_angles_should_be_flagged_not_rejected),
