@@ -71,6 +71,20 @@ int cli_bad_option(const cli_ctx *ctx, char **argv) {
                    ctx->verb);
 }
 
+int cli_after_options(const cli_ctx *ctx, int argc, char **argv,
+                      const char *help, int *rc) {
+  if (ctx->want_help) {
+    fputs(help, stdout);
+    *rc = CLI_OK;
+    return 1;
+  }
+  if (optind < argc) {
+    *rc = cli_error(ctx, CLI_USAGE, "unexpected argument '%s'", argv[optind]);
+    return 1;
+  }
+  return 0;
+}
+
 int cli_load_params(cli_ctx *ctx) {
   cylstab_diag diag;
   cylstab_diag_clear(&diag);

@@ -131,14 +131,8 @@ int cli_cmd_continue(int argc, char **argv) {
       goto done;
     }
   }
-  if (ctx.want_help) {
-    fputs(help, stdout);
+  if (cli_after_options(&ctx, argc, argv, help, &rc))
     goto done;
-  }
-  if (optind < argc) {
-    rc = cli_error(&ctx, CLI_USAGE, "unexpected argument '%s'", argv[optind]);
-    goto done;
-  }
   if (from == NULL || (strcmp(from, "sim") != 0 && strcmp(from, "hopf") != 0)) {
     rc = cli_error(&ctx, CLI_USAGE, "--from sim|hopf is required%s%s%s",
                    from != NULL ? " (got '" : "", from != NULL ? from : "",

@@ -85,14 +85,8 @@ int cli_cmd_orbit(int argc, char **argv) {
       goto done;
     }
   }
-  if (ctx.want_help) {
-    fputs(help, stdout);
+  if (cli_after_options(&ctx, argc, argv, help, &rc))
     goto done;
-  }
-  if (optind < argc) {
-    rc = cli_error(&ctx, CLI_USAGE, "unexpected argument '%s'", argv[optind]);
-    goto done;
-  }
   if (strcmp(from, "sim") != 0) {
     rc = cli_error(&ctx, CLI_USAGE,
                    "--from '%s': accepted: sim (a Hopf start belongs to "

@@ -78,14 +78,8 @@ int cli_cmd_simulate(int argc, char **argv) {
       goto done;
     }
   }
-  if (ctx.want_help) {
-    fputs(help, stdout);
+  if (cli_after_options(&ctx, argc, argv, help, &rc))
     goto done;
-  }
-  if (optind < argc) {
-    rc = cli_error(&ctx, CLI_USAGE, "unexpected argument '%s'", argv[optind]);
-    goto done;
-  }
   if ((rc = cli_load_params(&ctx)) != CLI_OK)
     goto done;
   cylstab_speed speed;
