@@ -1,6 +1,8 @@
 /* Equilibria with KINSOL; the cylinder's equilibrium search. */
 #include "cylstab/equilibria.h"
 
+#include "sundials_impl.h"
+
 #include <kinsol/kinsol.h>
 #include <math.h>
 #include <nvector/nvector_serial.h>
@@ -21,8 +23,8 @@ struct cylstab_equilibria_solver {
   SUNLinearSolver LS;
   const cylstab_ode *ode; /* during a solve */
   int rhs_failed;
-  char last_error[256]; /* KINSOL's error handler */
-  char last_info[128];  /* KINSOL's info handler (last line) */
+  cylstab_sundials_msg last_error; /* KINSOL's error handler */
+  char last_info[128];             /* KINSOL's info handler (last line) */
 };
 
 void cylstab_equilibria_opts_default(cylstab_equilibria_opts *opts) {
@@ -37,14 +39,6 @@ void cylstab_equilibria_opts_from_params(const cylstab_params *p,
   out->ftol = p->eq_tol;
   out->max_iter = p->eq_max_iter;
   out->dedup_tol = p->eq_dedup_tol;
-}
-
-static void err_handler(int error_code, const char *module,
-                        const char *function, char *msg, void *data) {
-  (void)error_code;
-  (void)module;
-  struct cylstab_equilibria_solver *s = data;
-  snprintf(s->last_error, sizeof s->last_error, "%s: %s", function, msg);
 }
 
 static void info_handler(const char *module, const char *function, char *msg,
@@ -96,13 +90,6 @@ void cylstab_equilibria_solver_free(cylstab_equilibria_solver *s) {
   free(s);
 }
 
-static int check_kin(int flag, const char *fn, cylstab_diag *diag) {
-  if (flag >= 0)
-    return CYLSTAB_OK;
-  return cylstab_diag_set(diag, CYLSTAB_ERR_SOLVER, fn, flag,
-                          "%s failed (flag %d)", fn, flag);
-}
-
 int cylstab_equilibria_solver_create(size_t n,
                                      const cylstab_equilibria_opts *opts,
                                      cylstab_equilibria_solver **out,
@@ -118,7 +105,7 @@ int cylstab_equilibria_solver_create(size_t n,
   s->n = n;
   s->opts = *opts;
   int flag = SUNContext_Create(NULL, &s->ctx);
-  int st = check_kin(flag, "SUNContext_Create", diag);
+  int st = cylstab_sundials_check(flag, "SUNContext_Create", diag);
   sunindextype sn = (sunindextype)n;
   if (st == CYLSTAB_OK) {
     s->u = N_VNew_Serial(sn, s->ctx);
@@ -135,32 +122,37 @@ int cylstab_equilibria_solver_create(size_t n,
   if (st == CYLSTAB_OK) {
     N_VConst(1.0, s->scale);
     N_VConst(0.0, s->u);
-    st = check_kin(KINSetErrHandlerFn(s->mem, err_handler, s),
-                   "KINSetErrHandlerFn", diag);
+    st = cylstab_sundials_check(
+        KINSetErrHandlerFn(s->mem, cylstab_sundials_keep_error, &s->last_error),
+        "KINSetErrHandlerFn", diag);
   }
   if (st == CYLSTAB_OK)
-    st = check_kin(KINSetInfoHandlerFn(s->mem, info_handler, s),
-                   "KINSetInfoHandlerFn", diag);
+    st = cylstab_sundials_check(KINSetInfoHandlerFn(s->mem, info_handler, s),
+                                "KINSetInfoHandlerFn", diag);
   if (st == CYLSTAB_OK)
-    st = check_kin(KINSetPrintLevel(s->mem, 0), "KINSetPrintLevel", diag);
+    st = cylstab_sundials_check(KINSetPrintLevel(s->mem, 0), "KINSetPrintLevel",
+                                diag);
   if (st == CYLSTAB_OK)
-    st = check_kin(KINInit(s->mem, kin_f, s->u), "KINInit", diag);
+    st = cylstab_sundials_check(KINInit(s->mem, kin_f, s->u), "KINInit", diag);
   if (st == CYLSTAB_OK)
-    st = check_kin(KINSetUserData(s->mem, s), "KINSetUserData", diag);
+    st = cylstab_sundials_check(KINSetUserData(s->mem, s), "KINSetUserData",
+                                diag);
   if (st == CYLSTAB_OK)
-    st = check_kin(KINSetLinearSolver(s->mem, s->LS, s->J),
-                   "KINSetLinearSolver", diag);
+    st = cylstab_sundials_check(KINSetLinearSolver(s->mem, s->LS, s->J),
+                                "KINSetLinearSolver", diag);
   if (st == CYLSTAB_OK)
-    st = check_kin(KINSetJacFn(s->mem, kin_jac), "KINSetJacFn", diag);
+    st = cylstab_sundials_check(KINSetJacFn(s->mem, kin_jac), "KINSetJacFn",
+                                diag);
   if (st == CYLSTAB_OK)
-    st = check_kin(KINSetFuncNormTol(s->mem, opts->ftol), "KINSetFuncNormTol",
-                   diag);
+    st = cylstab_sundials_check(KINSetFuncNormTol(s->mem, opts->ftol),
+                                "KINSetFuncNormTol", diag);
   if (st == CYLSTAB_OK)
-    st = check_kin(KINSetNumMaxIters(s->mem, opts->max_iter),
-                   "KINSetNumMaxIters", diag);
+    st = cylstab_sundials_check(KINSetNumMaxIters(s->mem, opts->max_iter),
+                                "KINSetNumMaxIters", diag);
   /* A fresh Jacobian every iteration: these systems are tiny. */
   if (st == CYLSTAB_OK)
-    st = check_kin(KINSetMaxSetupCalls(s->mem, 1), "KINSetMaxSetupCalls", diag);
+    st = cylstab_sundials_check(KINSetMaxSetupCalls(s->mem, 1),
+                                "KINSetMaxSetupCalls", diag);
   if (st != CYLSTAB_OK) {
     cylstab_equilibria_solver_free(s);
     return st;
@@ -215,7 +207,7 @@ int cylstab_equilibria_solve(cylstab_equilibria_solver *s,
   }
   s->ode = ode;
   s->rhs_failed = 0;
-  s->last_error[0] = '\0';
+  s->last_error.text[0] = '\0';
   s->last_info[0] = '\0';
   int flag = KINSol(s->mem, s->u, KIN_LINESEARCH, s->scale, s->scale);
   long nni = 0;
@@ -233,7 +225,8 @@ int cylstab_equilibria_solve(cylstab_equilibria_solver *s,
         diag, CYLSTAB_ERR_NOCONV, "KINSol", flag,
         "KINSol failed at p = %.10g after %ld iterations (flag %d), "
         "residual %.3g%s%s",
-        ode->p, nni, flag, r, s->last_error[0] ? ": " : "", s->last_error);
+        ode->p, nni, flag, r, s->last_error.text[0] ? ": " : "",
+        s->last_error.text);
   if (rst != CYLSTAB_OK || !(r <= s->opts.ftol))
     return cylstab_diag_set(
         diag, CYLSTAB_ERR_NOCONV, "KINSol", flag,

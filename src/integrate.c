@@ -2,6 +2,8 @@
  * bound. */
 #include "cylstab/integrate.h"
 
+#include "sundials_impl.h"
+
 #include <cvode/cvode.h>
 #include <math.h>
 #include <nvector/nvector_serial.h>
@@ -30,17 +32,8 @@ struct cylstab_integrator {
   int rhs_failed;
   double rhs_fail_t;
   long acc[3]; /* steps, rhs and Jacobian evaluations before restarts */
-  char last_error[256]; /* from CVODE's error handler */
+  cylstab_sundials_msg last_error; /* from CVODE's error handler */
 };
-
-/* Keep CVODE's own message instead of letting it print. */
-static void error_handler(int error_code, const char *module,
-                          const char *function, char *msg, void *data) {
-  (void)error_code;
-  (void)module;
-  struct cylstab_integrator *it = data;
-  snprintf(it->last_error, sizeof it->last_error, "%s: %s", function, msg);
-}
 
 /* A failing right-hand side (non-zero status, or a non-finite value, which
  * the ODE interface counts as failure) is unrecoverable: CVODE stops at once
@@ -100,8 +93,8 @@ static int check_cv(struct cylstab_integrator *it, int flag, const char *fn,
   return cylstab_diag_set(diag, st, fn, flag,
                           "%s failed at t = %.10g (flag %d)%s%s", fn,
                           it != NULL ? it->tn : 0.0, flag,
-                          it != NULL && it->last_error[0] ? ": " : "",
-                          it != NULL ? it->last_error : "");
+                          it != NULL && it->last_error.text[0] ? ": " : "",
+                          it != NULL ? it->last_error.text : "");
 }
 
 void cylstab_integrate_opts_from_params(const cylstab_params *p,
@@ -173,7 +166,8 @@ int cylstab_integrator_create(const cylstab_ode *ode,
     return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "CVodeCreate", 0,
                             "CVodeCreate failed");
   }
-  flag = CVodeSetErrHandlerFn(it->mem, error_handler, it);
+  flag = CVodeSetErrHandlerFn(it->mem, cylstab_sundials_keep_error,
+                              &it->last_error);
   if (st == CYLSTAB_OK)
     st = check_cv(it, flag, "CVodeSetErrHandlerFn", diag);
   if (st == CYLSTAB_OK)
@@ -223,7 +217,7 @@ int cylstab_integrator_reset(cylstab_integrator *it, double t0,
   it->restart_pending = 0;
   it->rhs_failed = 0;
   memset(it->acc, 0, sizeof it->acc);
-  it->last_error[0] = '\0';
+  it->last_error.text[0] = '\0';
   return check_cv(it, CVodeReInit(it->mem, t0, it->y), "CVodeReInit", diag);
 }
 

@@ -4,6 +4,7 @@
 #include "cylstab/periodic.h"
 
 #include "dense_impl.h"
+#include "sundials_impl.h"
 
 #include <kinsol/kinsol.h>
 #include <lapacke.h>
@@ -56,7 +57,7 @@ struct cylstab_shooter {
   const double *u_pred, *tangent, *weights;
   int fail_status; /* why the last callback failed (CYLSTAB_*) */
   cylstab_diag fail_diag;
-  char kin_msg[256];
+  cylstab_sundials_msg kin_msg; /* KINSOL's error handler */
   /* workspaces */
   double *yv;     /* nv */
   double *phi;    /* m blocks of n*n */
@@ -293,14 +294,6 @@ static int kin_jac(N_Vector uu, N_Vector fu, SUNMatrix Jm, void *data,
              : 1;
 }
 
-static void kin_err(int error_code, const char *module, const char *function,
-                    char *msg, void *data) {
-  (void)error_code;
-  (void)module;
-  struct cylstab_shooter *s = data;
-  snprintf(s->kin_msg, sizeof s->kin_msg, "%s: %s", function, msg);
-}
-
 /* ------------------------------------------------------------- create */
 
 void cylstab_shooter_free(cylstab_shooter *s) {
@@ -337,13 +330,6 @@ void cylstab_shooter_free(cylstab_shooter *s) {
   free(s->geev_a);
   free(s->geev_work);
   free(s);
-}
-
-static int check_kin(int flag, const char *fn, cylstab_diag *diag) {
-  if (flag >= 0)
-    return CYLSTAB_OK;
-  return cylstab_diag_set(diag, CYLSTAB_ERR_SOLVER, fn, flag,
-                          "%s failed (flag %d)", fn, flag);
 }
 
 int cylstab_shooter_create(const cylstab_ode *ode,
@@ -457,31 +443,36 @@ int cylstab_shooter_create(const cylstab_ode *ode,
     N_VConst(1.0, s->kscale[k]);
     N_VConst(0.0, s->ku[k]);
     void *mem = s->kin[k];
-    st = check_kin(KINSetErrHandlerFn(mem, kin_err, s), "KINSetErrHandlerFn",
-                   diag);
+    st = cylstab_sundials_check(
+        KINSetErrHandlerFn(mem, cylstab_sundials_keep_error, &s->kin_msg),
+        "KINSetErrHandlerFn", diag);
     if (st == CYLSTAB_OK)
-      st = check_kin(KINInit(mem, kin_func, s->ku[k]), "KINInit", diag);
+      st = cylstab_sundials_check(KINInit(mem, kin_func, s->ku[k]), "KINInit",
+                                  diag);
     if (st == CYLSTAB_OK)
-      st = check_kin(KINSetUserData(mem, s), "KINSetUserData", diag);
+      st = cylstab_sundials_check(KINSetUserData(mem, s), "KINSetUserData",
+                                  diag);
     if (st == CYLSTAB_OK)
-      st = check_kin(KINSetLinearSolver(mem, s->kLS[k], s->kJ[k]),
-                     "KINSetLinearSolver", diag);
+      st = cylstab_sundials_check(KINSetLinearSolver(mem, s->kLS[k], s->kJ[k]),
+                                  "KINSetLinearSolver", diag);
     if (st == CYLSTAB_OK)
-      st = check_kin(KINSetJacFn(mem, kin_jac), "KINSetJacFn", diag);
+      st = cylstab_sundials_check(KINSetJacFn(mem, kin_jac), "KINSetJacFn",
+                                  diag);
     /* a fresh Jacobian every iteration: exact Newton, quadratic
      * convergence, and the segment monodromies are cheap next to the
      * failed steps a stale Jacobian causes on strongly unstable orbits */
     if (st == CYLSTAB_OK)
-      st = check_kin(KINSetMaxSetupCalls(mem, 1), "KINSetMaxSetupCalls", diag);
+      st = cylstab_sundials_check(KINSetMaxSetupCalls(mem, 1),
+                                  "KINSetMaxSetupCalls", diag);
     if (st == CYLSTAB_OK)
-      st = check_kin(KINSetFuncNormTol(mem, opts->newton_tol),
-                     "KINSetFuncNormTol", diag);
+      st = cylstab_sundials_check(KINSetFuncNormTol(mem, opts->newton_tol),
+                                  "KINSetFuncNormTol", diag);
     if (st == CYLSTAB_OK)
-      st = check_kin(KINSetScaledStepTol(mem, KIN_STEP_TOL),
-                     "KINSetScaledStepTol", diag);
+      st = cylstab_sundials_check(KINSetScaledStepTol(mem, KIN_STEP_TOL),
+                                  "KINSetScaledStepTol", diag);
     if (st == CYLSTAB_OK)
-      st = check_kin(KINSetNumMaxIters(mem, opts->newton_max_iter),
-                     "KINSetNumMaxIters", diag);
+      st = cylstab_sundials_check(KINSetNumMaxIters(mem, opts->newton_max_iter),
+                                  "KINSetNumMaxIters", diag);
   }
   if (st != CYLSTAB_OK) {
     cylstab_shooter_free(s);
@@ -538,7 +529,7 @@ static double max_abs(const double *v, size_t n) {
 static int newton(struct cylstab_shooter *s, int k, long *iters, double *res,
                   cylstab_diag *diag) {
   size_t N = s->m * s->n + 1 + (size_t)k;
-  s->kin_msg[0] = '\0';
+  s->kin_msg.text[0] = '\0';
   s->fail_status = CYLSTAB_OK;
   cylstab_diag_clear(&s->fail_diag);
   int flag =
@@ -551,7 +542,7 @@ static int newton(struct cylstab_shooter *s, int k, long *iters, double *res,
      * floor of the integration): the iterate still counts if its residual,
      * recomputed here, meets newton_tol */
     const char *why =
-        s->fail_diag.message[0] ? s->fail_diag.message : s->kin_msg;
+        s->fail_diag.message[0] ? s->fail_diag.message : s->kin_msg.text;
     char *name = KINGetReturnFlagName(flag);
     char msg[320];
     snprintf(msg, sizeof msg, "%s%s%.200s", name != NULL ? name : "?",
