@@ -2,6 +2,7 @@
  * over independent work. */
 #include "cylstab/map.h"
 
+#include "cylstab/abm.h"
 #include "cylstab/periodic.h"
 #include "cylstab/rk4.h"
 #include "hermite_impl.h"
@@ -33,6 +34,7 @@ void cylstab_map_opts_from_params(const cylstab_params *p,
   out->sweep = CYLSTAB_SWEEP_UP;
   out->threads = 1;
   out->h = p->map_step;
+  out->order = (int)p->map_order;
   out->t_fixed = 0.0;
   out->hyst_tol = p->hyst_tol;
   out->predict = (int)p->map_predict;
@@ -61,7 +63,8 @@ size_t cylstab_map_grid_size(double a, double b, double step) {
 typedef struct worker {
   const cylstab_model *model;
   const cylstab_map_opts *o;
-  cylstab_rk4 *rk;
+  cylstab_rk4 *rk;          /* the brute force, and the sweeps at order 0 */
+  cylstab_abm *ab;          /* the sweeps at order > 0 */
   cylstab_shooter *shooter; /* floquet cross-check, one per job */
   int warm;                 /* running a warm sweep (uses the section) */
   size_t cap;
@@ -120,13 +123,31 @@ static void mark_diverged(cylstab_map_point *pt, double t, const double *y) {
   pt->c.stats.roll_freq = pt->c.stats.yaw_freq = NAN;
 }
 
-/* One RK4 step from time *k_abs * h; *k_abs counts it. An angle past the
- * bound marks pt diverged there (CYLSTAB_DIVERGED); a failure is returned
- * with the speed in diag. */
+/* The sweeps integrate with ABM (order > 0), the brute force with RK4. */
+static int use_abm(const worker *w) {
+  return w->ab != NULL && !(w->o->t_fixed > 0.0);
+}
+
+/* Start the integrator of a settling run at time 0 from y (ABM builds its
+ * history from there). */
+static int begin(worker *w, double nu, const double *y, cylstab_diag *diag) {
+  if (!use_abm(w))
+    return CYLSTAB_OK;
+  int st = cylstab_abm_start(w->ab, 0.0, y, diag);
+  if (st != CYLSTAB_OK)
+    return cylstab_diag_set(diag, st, "map", 0, "at nu = %.10g: %s", nu,
+                            diag != NULL ? diag->message : "");
+  return CYLSTAB_OK;
+}
+
+/* One step of h from time *k_abs * h (ABM or RK4); *k_abs counts it. An
+ * angle past the bound marks pt diverged there (CYLSTAB_DIVERGED); a
+ * failure is returned with the speed in diag. */
 static int advance(worker *w, double nu, long *k_abs, double *y,
                    cylstab_map_point *pt, cylstab_diag *diag) {
   double h = w->o->h;
-  int st = cylstab_rk4_step(w->rk, (double)*k_abs * h, y, diag);
+  int st = use_abm(w) ? cylstab_abm_step(w->ab, y, diag)
+                      : cylstab_rk4_step(w->rk, (double)*k_abs * h, y, diag);
   (*k_abs)++;
   if (st == CYLSTAB_DIVERGED) {
     mark_diverged(pt, (double)*k_abs * h, y);
@@ -230,7 +251,9 @@ static int run_settle(worker *w, double nu, double *y, int cold,
   const cylstab_classify_opts *co = &o->classify;
   double h = o->h;
   long k_abs = 0; /* time = k_abs * h exactly, no drift */
-  int st;
+  int st = begin(w, nu, y, diag);
+  if (st != CYLSTAB_OK)
+    return st;
   if (cold && co->settle_t_min > 0.0) {
     long n0 = (long)ceil(co->settle_t_min / h * (1.0 - 1e-12));
     while (k_abs < n0)
@@ -318,6 +341,8 @@ static int run_speed(worker *w, double nu, const double *start, int cold,
   double y[CYLSTAB_NSTATE];
   memcpy(y, start, sizeof y);
   cylstab_rk4_set_param(w->rk, nu);
+  if (w->ab != NULL)
+    cylstab_abm_set_param(w->ab, nu);
   int st = w->o->t_fixed > 0.0 ? run_fixed(w, nu, y, pt, diag)
                                : run_settle(w, nu, y, cold, pt, diag);
   memcpy(pt->y_end, y, sizeof y);
@@ -432,6 +457,10 @@ int cylstab_map_run(const cylstab_model *model, const cylstab_map_opts *o,
   if (!(o->h > 0.0))
     return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "map", 0,
                             "map_step must be > 0 (got %g)", o->h);
+  if (o->order != 0 && (o->order < 2 || o->order > CYLSTAB_ABM_MAX_ORDER))
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "map", 0,
+                            "map_order must be 0 (RK4) or in [2, %d] (got %d)",
+                            CYLSTAB_ABM_MAX_ORDER, o->order);
   if (!(o->classify.settle_window > 0.0) ||
       !(o->classify.settle_window >= 10.0 * o->h))
     return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "map", 0,
@@ -481,13 +510,16 @@ int cylstab_map_run(const cylstab_model *model, const cylstab_map_opts *o,
   long n_jobs_l = (long)n_jobs;
 #pragma omp parallel num_threads(o->threads)
   {
-    worker w = {model, o, NULL, NULL, 0, 0, NULL};
+    worker w = {model, o, NULL, NULL, NULL, 0, 0, NULL};
     cylstab_ode ode;
     cylstab_model_ode(model, o->nu_a, &ode);
     cylstab_diag d0;
     cylstab_diag_clear(&d0);
     int st0 =
         cylstab_rk4_create(&ode, o->h, o->classify.diverge_bound, &w.rk, &d0);
+    if (st0 == CYLSTAB_OK && o->order > 0 && !(o->t_fixed > 0.0))
+      st0 = cylstab_abm_create(&ode, o->h, o->order, o->classify.diverge_bound,
+                               &w.ab, &d0);
 #pragma omp for schedule(dynamic, 1)
     for (long j = 0; j < n_jobs_l; j++) {
       cylstab_diag_clear(&diags[j]);
@@ -499,6 +531,7 @@ int cylstab_map_run(const cylstab_model *model, const cylstab_map_opts *o,
       status[j] = run_job(&w, &jobs[j], out, &sh, &diags[j]);
     }
     cylstab_rk4_free(w.rk);
+    cylstab_abm_free(w.ab);
     free(w.buf);
   }
   int st = CYLSTAB_OK;

@@ -2,7 +2,9 @@
  *
  * Side by side in one run, on 1 and 2 threads:
  *   - the default map: nu 0.5:3.5:0.01, both sweeps (602 speed runs),
- *     warm starts, secant predictor, settling detection, RK4 at map_step;
+ *     warm starts, secant predictor, settling detection, Adams-Bashforth-
+ *     Moulton of order map_order at map_step (two right-hand sides per
+ *     step);
  *   - the brute-force method of the paper: fixed-step RK4 over tau in
  *     [0, 2500] from the default start at every speed (301 runs, parallel
  *     over the speeds), the whole series classified afterwards, at the
@@ -11,7 +13,9 @@
  *     finds that step itself among 0.4, 0.3, 0.2, 0.1.
  * Each timing is the fastest of REPEATS runs (the machine is shared, so
  * the minimum is the least disturbed figure); the ratio is of figures taken
- * in the same run. */
+ * in the same run. A last row, for information: the map with the sweeps'
+ * previous integrator, RK4 at map_step (map_order = 0, four right-hand
+ * sides per step). */
 #include "cylstab/map.h"
 
 #include <math.h>
@@ -128,9 +132,9 @@ int main(void) {
   b.h = h_brute;
 
   printf("bench_map: default map nu 0.5:3.5:0.01 both sweeps (map_step %g, "
-         "predictor %s) vs brute force [0, %g] from y0 at every speed (RK4 h "
-         "= %g)\n",
-         o.h, o.predict ? "on" : "off", BRUTE_T, h_brute);
+         "map_order %d, predictor %s) vs brute force [0, %g] from y0 at every "
+         "speed (RK4 h = %g)\n",
+         o.h, o.order, o.predict ? "on" : "off", BRUTE_T, h_brute);
   printf("%-8s %10s %12s %12s %10s %12s %8s\n", "threads", "map_s",
          "map_ms/run", "map_tau", "brute_s", "brute_tau", "ratio");
   o.sweep = CYLSTAB_SWEEP_BOTH;
@@ -148,22 +152,20 @@ int main(void) {
     cylstab_map_free(&mm);
     cylstab_map_free(&bm);
   }
-  /* for information: the map at twice its step (not the default: at 0.2
-   * one verdict flips at nu = 2.77 down, where the yaw-only orbit's
-   * multiplier is within 1e-3 of the unit circle) */
+  /* for information: the map with RK4 sweeps (map_order = 0) */
   {
     cylstab_map mm, bm;
     double tm, tb;
     o.threads = 2;
     b.threads = 2;
-    o.h = 2.0 * p.map_step;
+    o.order = 0;
     if (run(&m, &o, &mm, &tm) != CYLSTAB_OK ||
         run(&m, &b, &bm, &tb) != CYLSTAB_OK)
       return 1;
-    printf("%-8s %10.3f %12.3f %12.0f %10.3f %12.0f %8.2f   (map_step %g, "
-           "not the default)\n",
+    printf("%-8s %10.3f %12.3f %12.0f %10.3f %12.0f %8.2f   (RK4 sweeps, "
+           "map_order 0, not the default)\n",
            "2", tm, 1e3 * tm / (2.0 * (double)mm.n_nu), tau_total(&mm), tb,
-           tau_total(&bm), tb / tm, o.h);
+           tau_total(&bm), tb / tm);
     cylstab_map_free(&mm);
     cylstab_map_free(&bm);
   }

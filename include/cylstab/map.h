@@ -21,9 +21,12 @@
  * section: the start is then off the new orbit by O(step^2) instead of
  * O(step), and settles in fewer windows.
  *
- * Each speed is integrated with the fixed-step RK4 of rk4.h (step
- * map_step) window by window (cylstab_settle): from a cold start after
- * settle_t_min, until two successive windows agree or settle_t_max.
+ * Each speed is integrated with fixed steps of map_step window by window
+ * (cylstab_settle): from a cold start after settle_t_min, until two
+ * successive windows agree or settle_t_max. The integrator (map_order): the
+ * Adams-Bashforth-Moulton predictor-corrector of abm.h of that order (two
+ * right-hand sides per step), restarted at every speed; 0 = the classical
+ * RK4 of rk4.h (four). Every step is a sample of the classified series.
  * With t_fixed > 0 the map is instead the brute-force method of the paper:
  * every speed from y0 over tau in [0, t_fixed], the whole series classified
  * afterwards (cylstab_classify_series).
@@ -68,7 +71,8 @@ typedef struct cylstab_map_opts {
   double nu_a, nu_b, nu_step;
   cylstab_sweep sweep;
   int threads;     /* >= 1 */
-  double h;        /* RK4 step (map_step) */
+  double h;        /* step (map_step) */
+  int order;       /* sweeps: 0 RK4, k > 0 Adams-Bashforth-Moulton (abm.h) */
   double t_fixed;  /* > 0: brute force over [0, t_fixed] */
   double hyst_tol; /* relative roll-amplitude difference */
   int predict;     /* secant predictor on the roll section */

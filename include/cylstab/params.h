@@ -47,7 +47,8 @@ typedef struct cylstab_params {
   double eq_tol, eq_dedup_tol, eq_beta_lo, eq_beta_hi;
   long eq_max_iter, eq_starts;
   double routh_zero_tol, hopf_step, hopf_tol;
-  double map_step;  /* fixed RK4 step of the map's sweeps, tau units */
+  double map_step;  /* fixed step of the map's sweeps, tau units */
+  long map_order;   /* map sweeps: 0 RK4, k Adams-Bashforth-Moulton order k */
   long map_predict; /* 1: secant predictor along branches of orbits */
   /* [continuation] */
   double cont_ds, cont_ds_min, cont_ds_max;

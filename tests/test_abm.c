@@ -1,0 +1,171 @@
+/* The map's integrator, Adams-Bashforth-Moulton PECE: exact solutions,
+ * order, agreement with the reference integrator CVODE on the cylinder
+ * model, and its error paths. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include "cylstab/abm.h"
+#include "cylstab/integrate.h"
+#include "cylstab/model.h"
+
+#include <math.h>
+
+/* x'' = -x: exact solution cos t. */
+static int harmonic(double t, const double *y, double p, double *f,
+                    void *user) {
+  (void)t;
+  (void)p;
+  (void)user;
+  f[0] = y[1];
+  f[1] = -y[0];
+  return 0;
+}
+
+static double harmonic_error(int order, double h) {
+  cylstab_ode ode = {2, harmonic, NULL, 0.0, NULL, 0, NULL, NULL, NULL};
+  cylstab_abm *it = NULL;
+  assert_int_equal(cylstab_abm_create(&ode, h, order, 0.0, &it, NULL),
+                   CYLSTAB_OK);
+  double y[2] = {1.0, 0.0};
+  long n = lround(100.0 / h);
+  assert_int_equal(cylstab_abm_integrate(it, 0.0, n, y, NULL, NULL),
+                   CYLSTAB_OK);
+  cylstab_abm_free(it);
+  return hypot(y[0] - cos(100.0), y[1] + sin(100.0));
+}
+
+/* The Adams-Bashforth k-step predictor with the Adams-Moulton corrector
+ * on the same history (k + 1 points) is a method of order k + 1: halving
+ * h divides the error over t = 100 by 2^(k+1). Observed order within 0.15
+ * of k + 1 for k = 3, 4, 5 (h = 0.1 and 0.05; the history's RK4 start at
+ * h/8 is far more accurate and does not show). Tests the coefficients too:
+ * any wrong one drops the order to 1 or less. */
+static void abm_should_have_order_k_plus_one(void **state) {
+  (void)state;
+  for (int k = 3; k <= 5; k++) {
+    double e1 = harmonic_error(k, 0.1), e2 = harmonic_error(k, 0.05);
+    double order = log(e1 / e2) / log(2.0);
+    print_message("abm order %d: error %.3g (h = 0.1), %.3g (h = 0.05), "
+                  "observed order %.3f\n",
+                  k, e1, e2, order);
+    assert_true(fabs(order - (double)(k + 1)) < 0.15);
+  }
+}
+
+/* System (10) at nu = 2.28 from the default start over tau in [0, 300]
+ * (the roll grows from 0 to 0.9 rad and settles; beta crosses the C^1
+ * junction of the aerodynamic table at 0.27): ABM of the map's order at
+ * the map's step against CVODE at rtol 1e-11. Required: 1e-3 at the map
+ * step (the accuracy asked of the map's amplitudes; measured 6.6e-4, RK4
+ * at the same step 7e-4), and a convergence ratio between h and h/2 of at
+ * least 2^5 = 32 (a method of order 6 gives 64 asymptotically; measured
+ * 158, the h = 0.1 error being dominated by the phase drift of the
+ * orbit). */
+static void abm_should_agree_with_cvode_on_the_model(void **state) {
+  (void)state;
+  cylstab_params p;
+  cylstab_params_default(&p);
+  cylstab_model m;
+  assert_int_equal(cylstab_model_init(&p, &m, NULL), CYLSTAB_OK);
+  cylstab_ode ode;
+  cylstab_model_ode(&m, 2.28, &ode);
+  const double y0[CYLSTAB_NSTATE] = {0, 0, 0, 0, 0.01, 0};
+  double ref[CYLSTAB_NSTATE];
+  cylstab_integrate_opts io;
+  cylstab_integrate_opts_from_params(&p, &io);
+  io.rtol = 1e-11;
+  io.atol = 1e-13;
+  io.max_steps = 10000000;
+  assert_int_equal(cylstab_integrate(&ode, &io, 0.0, y0, 300.0, ref, NULL),
+                   CYLSTAB_OK);
+  double err[2];
+  for (int k = 0; k < 2; k++) {
+    cylstab_abm *it = NULL;
+    double h = p.map_step / (double)(1 << k);
+    assert_int_equal(
+        cylstab_abm_create(&ode, h, (int)p.map_order, 10.0, &it, NULL),
+        CYLSTAB_OK);
+    double y[CYLSTAB_NSTATE];
+    for (int i = 0; i < CYLSTAB_NSTATE; i++)
+      y[i] = y0[i];
+    assert_int_equal(
+        cylstab_abm_integrate(it, 0.0, lround(300.0 / h), y, NULL, NULL),
+        CYLSTAB_OK);
+    cylstab_abm_free(it);
+    err[k] = 0.0;
+    for (int i = 0; i < CYLSTAB_NSTATE; i++)
+      err[k] = fmax(err[k], fabs(y[i] - ref[i]));
+  }
+  print_message("abm (order %ld) vs CVODE at nu = 2.28, tau = 300: %.3g (h = "
+                "%g), %.3g (h/2)\n",
+                p.map_order, err[0], p.map_step, err[1]);
+  assert_true(err[0] < 1e-3);
+  assert_true(err[0] / err[1] > 32.0);
+}
+
+/* y' = y leaves the bound 10 at t = ln(10 / 1) = 2.30. */
+static int exponential(double t, const double *y, double p, double *f,
+                       void *user) {
+  (void)t;
+  (void)p;
+  (void)user;
+  f[0] = y[0];
+  return 0;
+}
+
+static void abm_should_report_divergence_and_failures(void **state) {
+  (void)state;
+  cylstab_ode ode = {1, exponential, NULL, 0.0, NULL, 0, NULL, NULL, NULL};
+  cylstab_abm *it = NULL;
+  cylstab_diag d;
+  cylstab_diag_clear(&d);
+  assert_int_equal(cylstab_abm_create(&ode, 0.0, 5, 10.0, &it, &d),
+                   CYLSTAB_ERR_INPUT);
+  assert_null(it);
+  assert_int_equal(cylstab_abm_create(&ode, 0.01, 1, 10.0, &it, &d),
+                   CYLSTAB_ERR_INPUT);
+  assert_int_equal(
+      cylstab_abm_create(&ode, 0.01, CYLSTAB_ABM_MAX_ORDER + 1, 10.0, &it, &d),
+      CYLSTAB_ERR_INPUT);
+  assert_null(it);
+  assert_int_equal(cylstab_abm_create(&ode, 0.01, 5, 10.0, &it, &d),
+                   CYLSTAB_OK);
+  double y = 1.0, t_stop = 0.0;
+  assert_int_equal(cylstab_abm_integrate(it, 0.0, 500, &y, &t_stop, &d),
+                   CYLSTAB_DIVERGED);
+  assert_true(t_stop >= log(10.0) && t_stop < log(10.0) + 0.01 + 1e-12);
+  assert_true(y > 10.0);
+  cylstab_abm_free(it);
+  /* the model's right-hand side fails for nu <= 0 */
+  cylstab_params p;
+  cylstab_params_default(&p);
+  cylstab_model m;
+  assert_int_equal(cylstab_model_init(&p, &m, NULL), CYLSTAB_OK);
+  cylstab_ode mo;
+  cylstab_model_ode(&m, 1.0, &mo);
+  assert_int_equal(cylstab_abm_create(&mo, 0.1, 5, 10.0, &it, &d), CYLSTAB_OK);
+  double ym[CYLSTAB_NSTATE] = {0, 0, 0, 0, 0.01, 0};
+  assert_int_equal(cylstab_abm_start(it, 0.0, ym, &d), CYLSTAB_OK);
+  for (int k = 0; k < 10; k++) /* past the history's start */
+    assert_int_equal(cylstab_abm_step(it, ym, &d), CYLSTAB_OK);
+  double keep = ym[CYLSTAB_BETA];
+  cylstab_abm_set_param(it, -1.0);
+  assert_int_equal(cylstab_abm_step(it, ym, &d), CYLSTAB_ERR_RHS);
+  assert_true(ym[CYLSTAB_BETA] == keep);
+  assert_int_equal(cylstab_abm_start(it, 0.0, ym, &d), CYLSTAB_ERR_RHS);
+  cylstab_abm_free(it);
+  cylstab_abm_free(NULL);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(abm_should_have_order_k_plus_one),
+      cmocka_unit_test(abm_should_agree_with_cvode_on_the_model),
+      cmocka_unit_test(abm_should_report_divergence_and_failures),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
