@@ -118,15 +118,23 @@ void cylstab_aero_eval(const cylstab_aero *aero, double beta, int order,
   }
 }
 
+/* Value of a piece at s: Horner from the top, the same operations (and so
+ * the same result) as poly_deriv(c, s, 0), without its loops. */
+static double poly_value(const double c[5], double s) {
+  return (((c[4] * s + c[3]) * s + c[2]) * s + c[1]) * s + c[0];
+}
+
 void cylstab_aero_coeffs(const cylstab_aero *aero, double beta, double out[3]) {
   double ab = fabs(beta);
   double sg = beta < 0.0 ? -1.0 : 1.0;
   int seg = segment_of(ab);
-  for (int c = 0; c < 3; c++) {
-    const cylstab_aero_poly *p = &aero->seg[c][seg];
-    double v = poly_deriv(p->c, ab - p->shift, 0);
-    out[c] = parity[c] == 1 ? sg * v : v;
-  }
+  const cylstab_aero_poly *px = &aero->seg[CYLSTAB_AERO_CXA][seg];
+  const cylstab_aero_poly *pz = &aero->seg[CYLSTAB_AERO_CZA][seg];
+  const cylstab_aero_poly *pm = &aero->seg[CYLSTAB_AERO_MY][seg];
+  /* cxa even, cza and my odd (parity[]) */
+  out[CYLSTAB_AERO_CXA] = poly_value(px->c, ab - px->shift);
+  out[CYLSTAB_AERO_CZA] = sg * poly_value(pz->c, ab - pz->shift);
+  out[CYLSTAB_AERO_MY] = sg * poly_value(pm->c, ab - pm->shift);
 }
 
 const char *cylstab_aero_kind_name(cylstab_aero_kind kind) {

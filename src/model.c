@@ -51,10 +51,9 @@ int cylstab_model_rhs(double t, const double *y, double nu, double *f,
              (-m->mys * m->k * sb +
               m->mu * m->L_over_l * dbe * (1.0 - m->delta * be * be)) +
          dga / nu;
-  for (int i = 0; i < CYLSTAB_NSTATE; i++)
-    if (!isfinite(f[i]))
-      return 1;
-  return 0;
+  /* one test for all six: a NaN or an infinity in any makes the sum
+   * non-finite (finite values overflow it only past 1e308) */
+  return isfinite(f[0] + f[1] + f[2] + f[3] + f[4] + f[5]) ? 0 : 1;
 }
 
 int cylstab_model_jac(double t, const double *y, double nu, double *jac,
