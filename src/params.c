@@ -147,7 +147,7 @@ static const cylstab_param_info table[] = {
        "analyses/section4/README.md for the convergence study)"),
     L_(map_order, "solver", 0, 12,
        "integrator of the map's sweeps: 0 = classical RK4, k = the "
-       "Adams-Bashforth-Moulton predictor-corrector of order k (5)"),
+       "Adams-Bashforth-Moulton predictor-corrector of order k (0)"),
     L_(map_predict, "solver", 0, 1,
        "map sweeps: 1 = start each speed from the secant prediction of the "
        "orbit on the roll section, 0 = from the last state (1)"),
@@ -246,7 +246,7 @@ void cylstab_params_default(cylstab_params *p) {
   p->hopf_step = 0.005;
   p->hopf_tol = 1e-10;
   p->map_step = 0.1;
-  p->map_order = 5;
+  p->map_order = 0;
   p->map_predict = 1;
   p->cont_ds = 0.02;
   p->cont_ds_min = 1e-6;

@@ -2,9 +2,8 @@
  *
  * Side by side in one run, on 1 and 2 threads:
  *   - the default map: nu 0.5:3.5:0.01, both sweeps (602 speed runs),
- *     warm starts, secant predictor, settling detection, Adams-Bashforth-
- *     Moulton of order map_order at map_step (two right-hand sides per
- *     step);
+ *     warm starts, secant predictor, settling detection, RK4 at map_step
+ *     (map_order 0);
  *   - the brute-force method of the paper: fixed-step RK4 over tau in
  *     [0, 2500] from the default start at every speed (301 runs, parallel
  *     over the speeds), the whole series classified afterwards, at the
@@ -13,9 +12,10 @@
  *     finds that step itself among 0.4, 0.3, 0.2, 0.1.
  * Each timing is the fastest of REPEATS runs (the machine is shared, so
  * the minimum is the least disturbed figure); the ratio is of figures taken
- * in the same run. A last row, for information: the map with the sweeps'
- * previous integrator, RK4 at map_step (map_order = 0, four right-hand
- * sides per step). */
+ * in the same run. A last row, for information: the map with
+ * Adams-Bashforth-Moulton sweeps of order 5 at map_step (map_order = 5,
+ * two right-hand sides per step instead of four; the same verdicts, no
+ * faster in wall time). */
 #include "cylstab/map.h"
 
 #include <math.h>
@@ -152,18 +152,18 @@ int main(void) {
     cylstab_map_free(&mm);
     cylstab_map_free(&bm);
   }
-  /* for information: the map with RK4 sweeps (map_order = 0) */
+  /* for information: the map with ABM sweeps (map_order = 5) */
   {
     cylstab_map mm, bm;
     double tm, tb;
     o.threads = 2;
     b.threads = 2;
-    o.order = 0;
+    o.order = 5;
     if (run(&m, &o, &mm, &tm) != CYLSTAB_OK ||
         run(&m, &b, &bm, &tb) != CYLSTAB_OK)
       return 1;
-    printf("%-8s %10.3f %12.3f %12.0f %10.3f %12.0f %8.2f   (RK4 sweeps, "
-           "map_order 0, not the default)\n",
+    printf("%-8s %10.3f %12.3f %12.0f %10.3f %12.0f %8.2f   (ABM sweeps, "
+           "map_order 5, not the default)\n",
            "2", tm, 1e3 * tm / (2.0 * (double)mm.n_nu), tau_total(&mm), tb,
            tau_total(&bm), tb / tm);
     cylstab_map_free(&mm);

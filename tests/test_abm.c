@@ -58,13 +58,16 @@ static void abm_should_have_order_k_plus_one(void **state) {
 
 /* System (10) at nu = 2.28 from the default start over tau in [0, 300]
  * (the roll grows from 0 to 0.9 rad and settles; beta crosses the C^1
- * junction of the aerodynamic table at 0.27): ABM of the map's order at
- * the map's step against CVODE at rtol 1e-11. Required: 1e-3 at the map
+ * junction of the aerodynamic table at 0.27): ABM of order 5 (the order
+ * that reproduces the map's verdicts, map_order = 5) at the map's step
+ * against CVODE at rtol 1e-11. Required: 1e-3 at the map
  * step (the accuracy asked of the map's amplitudes; measured 6.6e-4, RK4
  * at the same step 7e-4), and a convergence ratio between h and h/2 of at
  * least 2^5 = 32 (a method of order 6 gives 64 asymptotically; measured
  * 158, the h = 0.1 error being dominated by the phase drift of the
  * orbit). */
+#define MAP_ABM_ORDER 5
+
 static void abm_should_agree_with_cvode_on_the_model(void **state) {
   (void)state;
   cylstab_params p;
@@ -87,7 +90,7 @@ static void abm_should_agree_with_cvode_on_the_model(void **state) {
     cylstab_abm *it = NULL;
     double h = p.map_step / (double)(1 << k);
     assert_int_equal(
-        cylstab_abm_create(&ode, h, (int)p.map_order, 10.0, &it, NULL),
+        cylstab_abm_create(&ode, h, MAP_ABM_ORDER, 10.0, &it, NULL),
         CYLSTAB_OK);
     double y[CYLSTAB_NSTATE];
     for (int i = 0; i < CYLSTAB_NSTATE; i++)
@@ -100,9 +103,9 @@ static void abm_should_agree_with_cvode_on_the_model(void **state) {
     for (int i = 0; i < CYLSTAB_NSTATE; i++)
       err[k] = fmax(err[k], fabs(y[i] - ref[i]));
   }
-  print_message("abm (order %ld) vs CVODE at nu = 2.28, tau = 300: %.3g (h = "
+  print_message("abm (order %d) vs CVODE at nu = 2.28, tau = 300: %.3g (h = "
                 "%g), %.3g (h/2)\n",
-                p.map_order, err[0], p.map_step, err[1]);
+                MAP_ABM_ORDER, err[0], p.map_step, err[1]);
   assert_true(err[0] < 1e-3);
   assert_true(err[0] / err[1] > 32.0);
 }

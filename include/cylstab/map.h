@@ -23,10 +23,11 @@
  *
  * Each speed is integrated with fixed steps of map_step window by window
  * (cylstab_settle): from a cold start after settle_t_min, until two
- * successive windows agree or settle_t_max. The integrator (map_order): the
- * Adams-Bashforth-Moulton predictor-corrector of abm.h of that order (two
- * right-hand sides per step), restarted at every speed; 0 = the classical
- * RK4 of rk4.h (four). Every step is a sample of the classified series.
+ * successive windows agree or settle_t_max. The integrator (map_order): 0
+ * = the classical RK4 of rk4.h (four right-hand sides per step); k > 0 =
+ * the Adams-Bashforth-Moulton predictor-corrector of abm.h of order k (two
+ * per step), restarted at every speed. Every step is a sample of the
+ * classified series.
  * With t_fixed > 0 the map is instead the brute-force method of the paper:
  * every speed from y0 over tau in [0, t_fixed], the whole series classified
  * afterwards (cylstab_classify_series).
