@@ -179,8 +179,12 @@ static int rk4(struct cylstab_abm *it, double t, const double *y, double H,
 }
 
 /* out = y + h (c0 f0 + sum_j c[j] F_j) over the k history rows F_j (f0
- * may be NULL). For COMBINE_REG components (system (10)) the sums are
- * kept in registers; the same order of operations either way. */
+ * may be NULL), oldest row first and the newest values (f_n, f0) last:
+ * the sum over the older history does not wait for the right-hand side
+ * just evaluated, so it overlaps with it and only the last terms lie on
+ * the critical path of the step. For COMBINE_REG components (system (10))
+ * the sums are kept in registers; the same order of operations either
+ * way. */
 #define COMBINE_REG 6
 
 static void combine(int k, size_t n, const double *restrict F,
@@ -189,15 +193,7 @@ static void combine(int k, size_t n, const double *restrict F,
                     double h, double *restrict out) {
   if (n == COMBINE_REG) { /* spelled out: -O2 does not unroll it */
     double a0 = 0.0, a1 = 0.0, a2 = 0.0, a3 = 0.0, a4 = 0.0, a5 = 0.0;
-    if (f0 != NULL) {
-      a0 = c0 * f0[0];
-      a1 = c0 * f0[1];
-      a2 = c0 * f0[2];
-      a3 = c0 * f0[3];
-      a4 = c0 * f0[4];
-      a5 = c0 * f0[5];
-    }
-    for (int j = 0; j < k; j++) {
+    for (int j = k - 1; j >= 0; j--) {
       const double cj = c[j], *restrict row = F + (size_t)j * COMBINE_REG;
       a0 += cj * row[0];
       a1 += cj * row[1];
@@ -205,6 +201,14 @@ static void combine(int k, size_t n, const double *restrict F,
       a3 += cj * row[3];
       a4 += cj * row[4];
       a5 += cj * row[5];
+    }
+    if (f0 != NULL) {
+      a0 += c0 * f0[0];
+      a1 += c0 * f0[1];
+      a2 += c0 * f0[2];
+      a3 += c0 * f0[3];
+      a4 += c0 * f0[4];
+      a5 += c0 * f0[5];
     }
     out[0] = y[0] + h * a0;
     out[1] = y[1] + h * a1;
@@ -215,9 +219,11 @@ static void combine(int k, size_t n, const double *restrict F,
     return;
   }
   for (size_t i = 0; i < n; i++) {
-    double s = f0 != NULL ? c0 * f0[i] : 0.0;
-    for (int j = 0; j < k; j++)
+    double s = 0.0;
+    for (int j = k - 1; j >= 0; j--)
       s += c[j] * F[(size_t)j * n + i];
+    if (f0 != NULL)
+      s += c0 * f0[i];
     out[i] = y[i] + h * s;
   }
 }

@@ -11,9 +11,8 @@
  *
  * In the map (map_order = 5): on system (10) at a step of 0.1 ABM of order
  * 5 is as accurate as RK4 at the same step (tests/test_abm.c; the map
- * reproduces the same verdicts) with half the right-hand sides, but the
- * combination of the history lies on the critical path of every step: with
- * the right-hand side at ~15-20 ns it is no faster than RK4 in wall time
+ * reproduces the same verdicts) with half the right-hand sides and 13%
+ * fewer instructions, but measured no faster than RK4 in wall time
  * (analyses/section4/README.md), so RK4 stays the default. Higher orders
  * at larger steps lose stability or accuracy on the fast yaw at high speed
  * (omega ~ 2.6 at nu = 3.5).
