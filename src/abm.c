@@ -1,6 +1,8 @@
 /* Fixed-step Adams-Bashforth-Moulton PECE. */
 #include "cylstab/abm.h"
 
+#include "cylstab/rk4.h"
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -18,7 +20,8 @@ struct cylstab_abm {
   double *f; /* 2k rows of n, a ring stored twice: rows r .. r + k - 1 are
                 f_n, f_{n-1}, ..., f_{n-k+1}, contiguous */
   int r;
-  double *yp, *fp, *k1, *k2, *k3, *yt, *ys;
+  double *yp, *fp;
+  cylstab_rk4 *starter; /* RK4 at h / ABM_START_SUBSTEPS for the history */
 };
 
 static double binom(int n, int k) {
@@ -74,11 +77,19 @@ int cylstab_abm_create(const cylstab_ode *ode, double h, int order,
                             CYLSTAB_ABM_MAX_ORDER);
   size_t n = ode->n;
   struct cylstab_abm *it = calloc(1, sizeof *it);
-  double *w = calloc((2 * (size_t)order + 7) * n, sizeof *w);
+  double *w = calloc((2 * (size_t)order + 2) * n, sizeof *w);
   if (it == NULL || w == NULL) {
     free(it);
     free(w);
     return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "abm", 0, "out of memory");
+  }
+  /* the divergence bound is checked once per ABM step, not in the starter */
+  int st =
+      cylstab_rk4_create(ode, h / ABM_START_SUBSTEPS, 0.0, &it->starter, diag);
+  if (st != CYLSTAB_OK) {
+    free(it);
+    free(w);
+    return st;
   }
   it->ode = *ode;
   it->h = h;
@@ -87,11 +98,6 @@ int cylstab_abm_create(const cylstab_ode *ode, double h, int order,
   it->f = w;
   it->yp = w + 2 * (size_t)order * n;
   it->fp = it->yp + n;
-  it->k1 = it->fp + n;
-  it->k2 = it->k1 + n;
-  it->k3 = it->k2 + n;
-  it->yt = it->k3 + n;
-  it->ys = it->yt + n;
   coefficients(order, it->b, it->a);
   *out = it;
   return CYLSTAB_OK;
@@ -100,11 +106,15 @@ int cylstab_abm_create(const cylstab_ode *ode, double h, int order,
 void cylstab_abm_free(cylstab_abm *it) {
   if (it == NULL)
     return;
+  cylstab_rk4_free(it->starter);
   free(it->f);
   free(it);
 }
 
-void cylstab_abm_set_param(cylstab_abm *it, double p) { it->ode.p = p; }
+void cylstab_abm_set_param(cylstab_abm *it, double p) {
+  it->ode.p = p;
+  cylstab_rk4_set_param(it->starter, p);
+}
 
 const double *cylstab_abm_f(const cylstab_abm *it) {
   return it->f + (size_t)it->r * it->ode.n;
@@ -151,31 +161,6 @@ static int out_of_bound(const struct cylstab_abm *it, const double *y) {
   for (size_t i = 0; i < o->n; i++)
     out |= (bd == NULL || bd[i]) && !(fabs(y[i]) <= bound);
   return out;
-}
-
-/* One RK4 step of H from (t, y) into yout (the start of the history). */
-static int rk4(struct cylstab_abm *it, double t, const double *y, double H,
-               double *yout, cylstab_diag *diag) {
-  size_t n = it->ode.n;
-  double *k1 = it->k1, *k2 = it->k2, *k3 = it->k3, *yt = it->yt;
-  int st = rhs(it, t, y, k1, diag);
-  for (size_t i = 0; i < n && st == CYLSTAB_OK; i++)
-    yt[i] = y[i] + 0.5 * H * k1[i];
-  if (st == CYLSTAB_OK)
-    st = rhs(it, t + 0.5 * H, yt, k2, diag);
-  for (size_t i = 0; i < n && st == CYLSTAB_OK; i++)
-    yt[i] = y[i] + 0.5 * H * k2[i];
-  if (st == CYLSTAB_OK)
-    st = rhs(it, t + 0.5 * H, yt, k3, diag);
-  for (size_t i = 0; i < n && st == CYLSTAB_OK; i++)
-    yt[i] = y[i] + H * k3[i];
-  if (st == CYLSTAB_OK)
-    st = rhs(it, t + H, yt, it->fp, diag); /* k4 */
-  if (st != CYLSTAB_OK)
-    return st;
-  for (size_t i = 0; i < n; i++)
-    yout[i] = y[i] + H / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + it->fp[i]);
-  return CYLSTAB_OK;
 }
 
 /* out = y + h (c0 f0 + sum_j c[j] F_j) over the k history rows F_j (f0
@@ -236,10 +221,9 @@ int cylstab_abm_step(cylstab_abm *it, double *y, cylstab_diag *diag) {
     double Hs = h / ABM_START_SUBSTEPS;
     memcpy(it->yp, y, n * sizeof *y);
     for (int m = 0; m < ABM_START_SUBSTEPS; m++) {
-      st = rk4(it, it->t + (double)m * Hs, it->yp, Hs, it->ys, diag);
+      st = cylstab_rk4_step(it->starter, it->t + (double)m * Hs, it->yp, diag);
       if (st != CYLSTAB_OK)
         return st;
-      memcpy(it->yp, it->ys, n * sizeof *it->ys);
     }
   } else {
     /* f_n, f_{n-1}, ... contiguous (the ring stored twice) */
