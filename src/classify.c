@@ -402,7 +402,19 @@ int cylstab_settle_push(cylstab_settle *s, const cylstab_window_stats *w,
     s->result.valid = 2;
     return 1;
   }
-  if (s->have_prev && cylstab_classify_agree(&s->prev, w, opts)) {
+  s->pushed++;
+  int agree = s->have_prev && cylstab_classify_agree(&s->prev, w, opts);
+  /* The first window of a run also holds the decay of the fast transient
+   * that the start (a change of speed) sets off, which can make its
+   * modulation depth larger than the next window's while the modulation
+   * itself grows: against it, a residual modulation above the floor
+   * proves nothing, and the next pair decides. */
+  int periodic = w->regime == CYLSTAB_REGIME_YAW_ONLY ||
+                 w->regime == CYLSTAB_REGIME_CONSTANT_ROLL;
+  if (agree && periodic && s->pushed == 2 &&
+      w->mod_depth > opts->settle_depth_floor)
+    agree = 0;
+  if (agree) {
     s->result.regime = (cylstab_regime)w->regime;
     s->result.settle_time = w->t0;
     s->result.max_angle = w->max_angle;

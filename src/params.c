@@ -92,7 +92,8 @@ static const cylstab_param_info table[] = {
        "(800: 3 periods of a 270 tau = 90 s modulation)"),
     D_(settle_depth_floor, "classify", 0, 1, 0, 1,
        "residual modulation depth of a periodic motion above which it must "
-       "not grow between windows (1e-5: above the integration error)"),
+       "not grow between windows, the run's first window not counting "
+       "(1e-5: above the integration error)"),
     D_(settle_t_min, "classify", 0, INF, 0, 1,
        "time integrated from a cold start before the first window, tau "
        "units (0: settling is detected, not assumed)"),

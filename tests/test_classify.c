@@ -212,6 +212,36 @@ static void decaying_transient_should_settle_after_it(void **state) {
   drop(&s);
 }
 
+/* A small roll, 0.024 rad (yaw-only, as the map's down sweep finds at nu =
+ * 2.77), whose residual modulation grows slowly, depth m(t) = 0.004
+ * e^{t/5000} (2 % per 100 tau window), under an envelope dip 0.01 e^{-t/10}
+ * over the first tens of tau: the decay of the fast transient a change of
+ * speed sets off. The dip lowers the first window's smallest roll maximum,
+ * so its depth (0.0050) is above the second window's (0.0041), while every
+ * later pair of windows sees the depth grow (checked for the 30 windows of
+ * [0, 3000]); the amplitudes agree to 2e-4 throughout. The motion never
+ * settles: unsettled, never yaw-only from the comparison with the first
+ * window. */
+static double growing_modulation(double t, const double *a) {
+  (void)a;
+  double m = 0.004 * exp(t / 5000.0);
+  double env = 1.0 + m * cos(2.0 * PI * t / 33.0) - 0.01 * exp(-t / 10.0);
+  return 0.024 * env * sin(t);
+}
+
+static void first_window_transient_should_not_settle_growth(void **state) {
+  (void)state;
+  const double y[3] = {0.2, 0.9, 0.0};
+  buf s = make(growing_modulation, NULL, sine, y, 3000.0, 0.0);
+  cylstab_classify_opts o = defaults();
+  cylstab_classification c = classify(&s, &o);
+  assert_int_equal(c.regime, CYLSTAB_REGIME_UNSETTLED);
+  /* the last window is yaw-only, its depth grown (m(2900) = 0.0071) */
+  assert_int_equal(c.stats.regime, CYLSTAB_REGIME_YAW_ONLY);
+  assert_true(c.stats.mod_depth > 0.95 * 0.004 * exp(2900.0 / 5000.0));
+  drop(&s);
+}
+
 /* Gaussian noise of sigma = 0.002 rad on both signals. Each refined peak is
  * off by ~sigma, extremes of a window by up to ~4 sigma = 0.008 (relative
  * 0.008/0.3 = 2.7%): thresholds that compare peaks must exceed that, so
@@ -302,6 +332,7 @@ int main(void) {
       cmocka_unit_test(unequal_maxima_should_not_be_beating),
       cmocka_unit_test(growing_signal_should_diverge_or_stay_unsettled),
       cmocka_unit_test(decaying_transient_should_settle_after_it),
+      cmocka_unit_test(first_window_transient_should_not_settle_growth),
       cmocka_unit_test(noisy_signals_should_keep_their_class),
       cmocka_unit_test(irregular_modulation_should_be_irregular),
       cmocka_unit_test(large_angles_should_be_flagged_not_rejected),

@@ -151,6 +151,42 @@ static void floquet_cross_check_should_agree_with_the_verdict(void **state) {
   cylstab_map_free(&map);
 }
 
+/* nu = 2.77 on the down sweep: the yaw-only orbit of the high branch has
+ * lost stability at its Neimark-Sacker point nu = 2.7731 (the periodic-orbit
+ * continuation), so the motion inherited from 2.78 lingers next to it while
+ * its roll modulation grows (e-folding times of 1e4 tau and more, RK4 at
+ * h = 0.025 from the map's start). No verdict may come from that
+ * transient. The
+ * first window of the run holds the decay of the start's fast transient
+ * too (yaw amplitude 1.1e-3 above the next window's): with settle_tol just
+ * above that (1.2e-3, 1.5e-3) the two first windows used to agree and the
+ * first one's inflated depth hid the growth, giving yaw-only. */
+static void slow_growth_next_to_an_orbit_should_not_be_a_verdict(void **state) {
+  (void)state;
+  cylstab_params p;
+  cylstab_model m;
+  setup_model(&p, &m);
+  const double tols[3] = {1e-3, 1.2e-3, 1.5e-3};
+  for (int k = 0; k < 3; k++) {
+    cylstab_map_opts o;
+    cylstab_map_opts_from_params(&p, &o);
+    o.nu_a = 0.5;
+    o.nu_b = 3.5;
+    o.nu_step = 0.01;
+    o.sweep = CYLSTAB_SWEEP_DOWN;
+    o.classify.settle_tol = tols[k];
+    cylstab_map map;
+    cylstab_diag d;
+    cylstab_diag_clear(&d);
+    assert_int_equal(cylstab_map_run(&m, &o, &map, &d), CYLSTAB_OK);
+    const cylstab_map_point *pt = at(&map, map.down, 2.77);
+    print_message("settle_tol %g: nu = 2.77 down %s after %.0f tau\n", tols[k],
+                  cylstab_regime_name(pt->c.regime), pt->t_integrated);
+    assert_int_not_equal(pt->c.regime, CYLSTAB_REGIME_YAW_ONLY);
+    cylstab_map_free(&map);
+  }
+}
+
 /* With a divergence bound below the settled roll (0.89 rad at nu = 2.28)
  * every speed leaves the bound: diverged, at the time it crossed, with no
  * amplitudes; the next speed of the sweep starts again from y0. The
@@ -238,6 +274,7 @@ int main(void) {
       cmocka_unit_test(default_up_sweep_should_give_the_papers_regimes),
       cmocka_unit_test(results_should_not_depend_on_threads),
       cmocka_unit_test(floquet_cross_check_should_agree_with_the_verdict),
+      cmocka_unit_test(slow_growth_next_to_an_orbit_should_not_be_a_verdict),
       cmocka_unit_test(leaving_the_bound_should_be_diverged),
       cmocka_unit_test(summaries_should_list_runs_of_equal_regime),
       cmocka_unit_test(bad_grids_should_be_rejected),

@@ -31,8 +31,11 @@
  * settle_depth_tol); for a periodic verdict (yaw-only, constant-roll) the
  * residual modulation depth must moreover not grow from one window to the
  * next once above settle_depth_floor (a start next to an orbit that has
- * just lost stability lingers there, its modulation growing slowly). The
- * verdict is the later window's. A series that has
+ * just lost stability lingers there, its modulation growing slowly); a
+ * pair with the run's first window does not count then, since that window
+ * also holds the decay of the fast transient that a change of speed sets
+ * off, which can make its depth larger than the next window's while the
+ * modulation itself grows. The verdict is the later window's. A series that has
  * not settled by its end (or by settle_t_max) is CYLSTAB_REGIME_UNSETTLED,
  * never classified from a transient; an angle past diverge_bound or a
  * non-finite sample is CYLSTAB_REGIME_DIVERGED (a bounded motion is never
@@ -151,6 +154,7 @@ typedef struct cylstab_settle {
   double window, window_max;
   cylstab_window_stats prev;
   int have_prev, prev_irregular;
+  size_t pushed; /* windows pushed so far */
   cylstab_classification result;
 } cylstab_settle;
 
