@@ -8,14 +8,15 @@
  *     [0, 2500] from the default start at every speed (301 runs, parallel
  *     over the speeds), the whole series classified afterwards, at the
  *     largest step that reproduces the verdicts and amplitudes (to 1e-3) of
- *     the same method at a quarter of the smallest candidate step. The bench
- *     finds that step itself among 0.4, 0.3, 0.2, 0.1.
+ *     the same method at h = 0.025. The bench finds that step itself among
+ *     the candidates cand[] (0.4 ... 0.1).
  * Each timing is the fastest of REPEATS runs (the machine is shared, so
  * the minimum is the least disturbed figure); the ratio is of figures taken
- * in the same run. A last row, for information: the map with
+ * in the same run. Two last rows, for information: the map with
  * Adams-Bashforth-Moulton sweeps of order 5 at map_step (map_order = 5,
- * two right-hand sides per step instead of four; the same verdicts, no
- * faster in wall time). */
+ * two right-hand sides per step instead of four; the same verdicts), and
+ * the map with RK4 at its own largest step found by the brute force's rule
+ * (both sweeps against the map at h = 0.025), which is not the default. */
 #include "cylstab/map.h"
 
 #include <math.h>
@@ -26,6 +27,12 @@
 #define REPEATS 3
 #define BRUTE_T 2500.0
 #define AMP_TOL 1e-3
+
+/* Candidate steps, the same for the brute force and (for information) the
+ * map, against the same method at H_REF. */
+static const double cand[] = {0.4, 0.3, 0.25, 0.2, 0.175, 0.15, 0.125, 0.1};
+#define N_CAND (sizeof cand / sizeof cand[0])
+#define H_REF 0.025
 
 static int run(const cylstab_model *m, cylstab_map_opts *o, cylstab_map *out,
                double *best) {
@@ -60,23 +67,56 @@ static double tau_total(const cylstab_map *m) {
   return s;
 }
 
-/* Worst amplitude difference and verdict mismatches of two cold maps. */
+/* Worst amplitude difference and verdict mismatches of two maps over the
+ * sweeps both have (cold for the brute force, up and down for the map). */
 static void compare(const cylstab_map *a, const cylstab_map *b, int *n_diff,
                     double *worst) {
   *n_diff = 0;
   *worst = 0.0;
-  for (size_t i = 0; i < a->n_nu; i++) {
-    const cylstab_classification *x = &a->cold[i].c, *y = &b->cold[i].c;
-    if (x->regime != y->regime) {
-      (*n_diff)++;
-      continue;
+  const cylstab_map_point *pa[3] = {a->up, a->down, a->cold};
+  const cylstab_map_point *pb[3] = {b->up, b->down, b->cold};
+  for (int k = 0; k < 3; k++)
+    for (size_t i = 0; pa[k] != NULL && pb[k] != NULL && i < a->n_nu; i++) {
+      const cylstab_classification *x = &pa[k][i].c, *y = &pb[k][i].c;
+      if (x->regime != y->regime) {
+        (*n_diff)++;
+        continue;
+      }
+      if (x->regime == CYLSTAB_REGIME_UNSETTLED ||
+          x->regime == CYLSTAB_REGIME_DIVERGED)
+        continue;
+      *worst = fmax(*worst, fabs(x->stats.roll_amp - y->stats.roll_amp));
+      *worst = fmax(*worst, fabs(x->stats.yaw_amp - y->stats.yaw_amp));
     }
-    if (x->regime == CYLSTAB_REGIME_UNSETTLED ||
-        x->regime == CYLSTAB_REGIME_DIVERGED)
-      continue;
-    *worst = fmax(*worst, fabs(x->stats.roll_amp - y->stats.roll_amp));
-    *worst = fmax(*worst, fabs(x->stats.yaw_amp - y->stats.yaw_amp));
+}
+
+/* The largest of the candidate steps (descending) whose map reproduces the
+ * verdicts of ref and its amplitudes to AMP_TOL; 0 if none does. */
+static int largest_step(const cylstab_model *m, cylstab_map_opts o,
+                        const char *what, const cylstab_map *ref, double *out) {
+  *out = 0.0;
+  for (size_t k = 0; k < N_CAND; k++) {
+    cylstab_map cm;
+    cylstab_diag d;
+    cylstab_diag_clear(&d);
+    o.h = cand[k];
+    if (cylstab_map_run(m, &o, &cm, &d) != CYLSTAB_OK) {
+      fprintf(stderr, "bench_map: %s\n", d.message);
+      return 1;
+    }
+    int nd;
+    double worst;
+    compare(&cm, ref, &nd, &worst);
+    cylstab_map_free(&cm);
+    printf("bench_map: %s h = %.3g vs h = %.3g: %d verdicts differ, "
+           "amplitudes within %.2g\n",
+           what, cand[k], H_REF, nd, worst);
+    if (nd == 0 && worst <= AMP_TOL) {
+      *out = cand[k];
+      return 0;
+    }
   }
+  return 0;
 }
 
 int main(void) {
@@ -95,41 +135,42 @@ int main(void) {
   o.nu_b = 3.5;
   o.nu_step = 0.01;
 
-  /* the brute force's largest step: candidates against a quarter of the
-   * smallest one, on 2 threads (the verdicts do not depend on threads) */
-  const double cand[4] = {0.4, 0.3, 0.2, 0.1};
+  /* the brute force's largest step among the candidates, against the same
+   * method at H_REF, on 2 threads (the verdicts do not depend on threads) */
   cylstab_map_opts b = o;
   b.t_fixed = BRUTE_T;
   b.sweep = CYLSTAB_SWEEP_COLD;
   b.threads = 2;
-  b.h = cand[3] / 4.0;
+  b.h = H_REF;
   cylstab_map ref;
   if (cylstab_map_run(&m, &b, &ref, &d) != CYLSTAB_OK) {
     fprintf(stderr, "bench_map: %s\n", d.message);
     return 1;
   }
-  double h_brute = cand[3];
-  for (int k = 0; k < 4; k++) {
-    cylstab_map cm;
-    b.h = cand[k];
-    if (cylstab_map_run(&m, &b, &cm, &d) != CYLSTAB_OK) {
-      fprintf(stderr, "bench_map: %s\n", d.message);
-      return 1;
-    }
-    int nd;
-    double worst;
-    compare(&cm, &ref, &nd, &worst);
-    cylstab_map_free(&cm);
-    printf("bench_map: brute force h = %.3g vs h = %.3g: %d verdicts differ, "
-           "amplitudes within %.2g\n",
-           cand[k], cand[3] / 4.0, nd, worst);
-    if (nd == 0 && worst <= AMP_TOL) {
-      h_brute = cand[k];
-      break;
-    }
-  }
+  double h_brute;
+  if (largest_step(&m, b, "brute force", &ref, &h_brute) != 0)
+    return 1;
   cylstab_map_free(&ref);
+  if (!(h_brute > 0.0)) {
+    fprintf(stderr, "bench_map: no candidate step reproduces the brute "
+                    "force's reference\n");
+    return 1;
+  }
   b.h = h_brute;
+  /* for information: the map's own largest step by the same rule (the
+   * default map_step is kept below it, see analyses/section4/README.md) */
+  cylstab_map_opts mo = o;
+  mo.sweep = CYLSTAB_SWEEP_BOTH;
+  mo.threads = 2;
+  mo.h = H_REF;
+  if (cylstab_map_run(&m, &mo, &ref, &d) != CYLSTAB_OK) {
+    fprintf(stderr, "bench_map: %s\n", d.message);
+    return 1;
+  }
+  double h_map;
+  if (largest_step(&m, mo, "map", &ref, &h_map) != 0)
+    return 1;
+  cylstab_map_free(&ref);
 
   printf("bench_map: default map nu 0.5:3.5:0.01 both sweeps (map_step %g, "
          "map_order %d, predictor %s) vs brute force [0, %g] from y0 at every "
@@ -166,6 +207,24 @@ int main(void) {
            "map_order 5, not the default)\n",
            "2", tm, 1e3 * tm / (2.0 * (double)mm.n_nu), tau_total(&mm), tb,
            tau_total(&bm), tb / tm);
+    cylstab_map_free(&mm);
+    cylstab_map_free(&bm);
+  }
+  /* for information: the map at its own largest step */
+  if (h_map > 0.0 && h_map != o.h) {
+    cylstab_map mm, bm;
+    double tm, tb;
+    o.threads = 2;
+    b.threads = 2;
+    o.order = 0;
+    o.h = h_map;
+    if (run(&m, &o, &mm, &tm) != CYLSTAB_OK ||
+        run(&m, &b, &bm, &tb) != CYLSTAB_OK)
+      return 1;
+    printf("%-8s %10.3f %12.3f %12.0f %10.3f %12.0f %8.2f   (RK4 sweeps at "
+           "map_step %g, the map's largest passing step, not the default)\n",
+           "2", tm, 1e3 * tm / (2.0 * (double)mm.n_nu), tau_total(&mm), tb,
+           tau_total(&bm), tb / tm, h_map);
     cylstab_map_free(&mm);
     cylstab_map_free(&bm);
   }
