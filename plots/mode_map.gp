@@ -24,6 +24,10 @@ set multiplot layout 2,1 title "cylstab regime map: settled motion against the f
 set grid
 set xrange [0.5:3.5]
 set key outside right top vertical
+# the same plot area in both panels (the keys differ in width), so that a
+# speed lies at the same height on the page in both
+set lmargin at screen 0.07
+set rmargin at screen 0.84
 set style fill transparent solid 0.18 noborder
 
 # the paper's observations
