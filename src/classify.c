@@ -362,7 +362,12 @@ int cylstab_classify_agree(const cylstab_window_stats *a,
        a->regime == CYLSTAB_REGIME_CONSTANT_ROLL) &&
       b->mod_depth > o->settle_depth_floor && b->mod_depth > a->mod_depth)
     return 0;
-  if (a->regime == CYLSTAB_REGIME_YAW_ONLY)
+  /* a yaw-only motion is judged on its roll envelope too once that carries
+   * a residual modulation: its half peak-to-peak can stay put while the
+   * roll maxima still move (a drifting midline, a modulation that grows
+   * unevenly next to an orbit that has lost stability) */
+  if (a->regime == CYLSTAB_REGIME_YAW_ONLY &&
+      b->mod_depth <= o->settle_depth_floor)
     return 1;
   if (!close_to(a->env_max, b->env_max, o) ||
       !close_to(a->env_min, b->env_min, o))

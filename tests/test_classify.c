@@ -242,6 +242,29 @@ static void first_window_transient_should_not_settle_growth(void **state) {
   drop(&s);
 }
 
+/* 0.03 sin t + 0.0007 t/100: a small roll (yaw-only) whose midline drifts
+ * by 0.0007 rad per 100 tau window. Its half peak-to-peak stays 0.0303
+ * (to 1e-4 relative) and its envelope depth stays 0.010-0.011 in every
+ * window, but the roll maxima move by 2.3 % from one window to the next:
+ * the motion has not settled over [0, 1000], so unsettled (the roll
+ * envelope used to be ignored for yaw-only, which gave yaw-only at 300). */
+static double drifting_roll(double t, const double *a) {
+  (void)a;
+  return 0.03 * sin(t) + 0.0007 * t / 100.0;
+}
+
+static void moving_roll_maxima_should_not_settle_yaw_only(void **state) {
+  (void)state;
+  const double y[3] = {0.2, 0.9, 0.0};
+  buf s = make(drifting_roll, NULL, sine, y, 1000.0, 0.0);
+  cylstab_classify_opts o = defaults();
+  cylstab_classification c = classify(&s, &o);
+  assert_int_equal(c.regime, CYLSTAB_REGIME_UNSETTLED);
+  assert_int_equal(c.stats.regime, CYLSTAB_REGIME_YAW_ONLY);
+  assert_true(fabs(c.stats.roll_amp - 0.0303) < 1e-4);
+  drop(&s);
+}
+
 /* Gaussian noise of sigma = 0.002 rad on both signals. Each refined peak is
  * off by ~sigma, extremes of a window by up to ~4 sigma = 0.008 (relative
  * 0.008/0.3 = 2.7%): thresholds that compare peaks must exceed that, so
@@ -333,6 +356,7 @@ int main(void) {
       cmocka_unit_test(growing_signal_should_diverge_or_stay_unsettled),
       cmocka_unit_test(decaying_transient_should_settle_after_it),
       cmocka_unit_test(first_window_transient_should_not_settle_growth),
+      cmocka_unit_test(moving_roll_maxima_should_not_settle_yaw_only),
       cmocka_unit_test(noisy_signals_should_keep_their_class),
       cmocka_unit_test(irregular_modulation_should_be_irregular),
       cmocka_unit_test(large_angles_should_be_flagged_not_rejected),

@@ -27,9 +27,10 @@
  * Settling is detected, not assumed: the motion counts as settled when two
  * successive windows give the same provisional regime and agree in roll and
  * yaw amplitude (relative settle_tol, absolute floor settle_atol), in the
- * envelope extremes for modulated motion, and in depth (absolute
- * settle_depth_tol); for a periodic verdict (yaw-only, constant-roll) the
- * residual modulation depth must moreover not grow from one window to the
+ * envelope extremes for modulated motion (for yaw-only motion too once its
+ * roll envelope's depth is above settle_depth_floor), and in depth
+ * (absolute settle_depth_tol); for a periodic verdict (yaw-only, constant-roll)
+ * the residual modulation depth must moreover not grow from one window to the
  * next once above settle_depth_floor (a start next to an orbit that has
  * just lost stability lingers there, its modulation growing slowly); a
  * pair with the run's first window does not count then, since that window
