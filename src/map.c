@@ -654,29 +654,64 @@ int cylstab_map_bands(const cylstab_map *map, cylstab_sweep which, char *buf,
   return st;
 }
 
-int cylstab_map_hysteresis(const cylstab_map *map, double hyst_tol, char *buf,
-                           size_t len) {
-  if (len > 0)
-    buf[0] = '\0';
-  if (map->up == NULL || map->down == NULL)
-    return CYLSTAB_ERR_INPUT;
+/* The grid speeds where marked(map, i, arg) holds, as runs "a-b, c";
+ * "none" if there are none. */
+typedef int (*speed_mark)(const cylstab_map *map, size_t i, const void *arg);
+
+static int speed_runs(const cylstab_map *map, speed_mark marked,
+                      const void *arg, const cylstab_map_point *grid, char *buf,
+                      size_t len) {
   size_t pos = 0;
   int st = CYLSTAB_OK, any = 0;
   for (size_t i = 0; i < map->n_nu && st == CYLSTAB_OK; i++) {
-    if (!cylstab_map_differs(map, i, hyst_tol))
+    if (!marked(map, i, arg))
       continue;
     size_t j = i;
-    while (j + 1 < map->n_nu && cylstab_map_differs(map, j + 1, hyst_tol))
+    while (j + 1 < map->n_nu && marked(map, j + 1, arg))
       j++;
     if (j > i)
-      st = append(buf, len, &pos, "%s%.2f-%.2f", any ? ", " : "", map->up[i].nu,
-                  map->up[j].nu);
+      st = append(buf, len, &pos, "%s%.2f-%.2f", any ? ", " : "", grid[i].nu,
+                  grid[j].nu);
     else
-      st = append(buf, len, &pos, "%s%.2f", any ? ", " : "", map->up[i].nu);
+      st = append(buf, len, &pos, "%s%.2f", any ? ", " : "", grid[i].nu);
     any = 1;
     i = j;
   }
   if (!any)
     st = append(buf, len, &pos, "none");
   return st;
+}
+
+static int differs_mark(const cylstab_map *map, size_t i, const void *arg) {
+  return cylstab_map_differs(map, i, *(const double *)arg);
+}
+
+int cylstab_map_hysteresis(const cylstab_map *map, double hyst_tol, char *buf,
+                           size_t len) {
+  if (len > 0)
+    buf[0] = '\0';
+  if (map->up == NULL || map->down == NULL)
+    return CYLSTAB_ERR_INPUT;
+  return speed_runs(map, differs_mark, &hyst_tol, map->up, buf, len);
+}
+
+static int unstable_mark(const cylstab_map *map, size_t i, const void *arg) {
+  (void)map;
+  const cylstab_map_point *p = (const cylstab_map_point *)arg + i;
+  return p->floquet == 1 && p->n_unstable > 0 &&
+         (p->c.regime == CYLSTAB_REGIME_YAW_ONLY ||
+          p->c.regime == CYLSTAB_REGIME_CONSTANT_ROLL);
+}
+
+int cylstab_map_floquet_unstable(const cylstab_map *map, cylstab_sweep which,
+                                 char *buf, size_t len) {
+  const cylstab_map_point *p = which == CYLSTAB_SWEEP_UP     ? map->up
+                               : which == CYLSTAB_SWEEP_DOWN ? map->down
+                               : which == CYLSTAB_SWEEP_COLD ? map->cold
+                                                             : NULL;
+  if (len > 0)
+    buf[0] = '\0';
+  if (p == NULL || !map->floquet)
+    return CYLSTAB_ERR_INPUT;
+  return speed_runs(map, unstable_mark, p, p, buf, len);
 }

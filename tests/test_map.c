@@ -241,6 +241,24 @@ static void summaries_should_list_runs_of_equal_regime(void **state) {
   assert_string_equal(buf, "1.00, 1.30");
   assert_int_equal(cylstab_map_bands(&map, CYLSTAB_SWEEP_UP, buf, 10),
                    CYLSTAB_ERR_INPUT); /* does not fit */
+  /* the Floquet summary: only periodic verdicts on unstable orbits */
+  assert_int_equal(
+      cylstab_map_floquet_unstable(&map, CYLSTAB_SWEEP_UP, buf, sizeof buf),
+      CYLSTAB_ERR_INPUT); /* no cross-check run */
+  map.floquet = 1;
+  assert_int_equal(
+      cylstab_map_floquet_unstable(&map, CYLSTAB_SWEEP_UP, buf, sizeof buf),
+      CYLSTAB_OK);
+  assert_string_equal(buf, "none");
+  for (int i = 0; i < 5; i++) {
+    down[i].floquet = 1;
+    down[i].n_unstable = i >= 1 ? 2 : 0; /* 1.00 stable */
+  }
+  down[4].floquet = -1; /* 1.40: beating, no orbit */
+  assert_int_equal(
+      cylstab_map_floquet_unstable(&map, CYLSTAB_SWEEP_DOWN, buf, sizeof buf),
+      CYLSTAB_OK);
+  assert_string_equal(buf, "1.10-1.30");
 }
 
 static void bad_grids_should_be_rejected(void **state) {

@@ -150,4 +150,14 @@ int cylstab_map_bands(const cylstab_map *map, cylstab_sweep which, char *buf,
 int cylstab_map_hysteresis(const cylstab_map *map, double hyst_tol, char *buf,
                            size_t len);
 
+/* With the Floquet cross-check (map->floquet): the speeds of a sweep whose
+ * periodic verdict (yaw-only, constant-roll) sits next to an orbit the
+ * cross-check found unstable, as runs "2.76-2.79"; "none" if there are
+ * none. A stable periodic orbit is what such a verdict means (MODEL.md
+ * section 7); next to an unstable one the motion is a torus around it or a
+ * transient too slow for the windows to see. CYLSTAB_ERR_INPUT without the
+ * cross-check or the sweep, or if buf is too small. */
+int cylstab_map_floquet_unstable(const cylstab_map *map, cylstab_sweep which,
+                                 char *buf, size_t len);
+
 #endif

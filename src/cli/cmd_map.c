@@ -45,7 +45,10 @@ static const char *help =
     "                    |multiplier|),n_unstable,floquet_note (stable,\n"
     "                    unstable, no-recurrence, newton-failed, "
     "not-periodic);\n"
-    "                    ~0.1-0.2 s per speed\n"
+    "                    ~0.1-0.2 s per speed; standard error names the "
+    "speeds\n"
+    "                    where a periodic verdict sits next to an unstable "
+    "orbit\n"
     "  --quiet           no progress bar\n"
     "  --out FILE        output CSV ('-' for standard output)\n" CLI_COMMON_HELP
     "\nThe CSV columns: nu,velocity_ms,sweep,regime,roll_amp,yaw_amp,"
@@ -208,6 +211,15 @@ int cli_cmd_map(int argc, char **argv) {
       cylstab_map_hysteresis(&map, mo.hyst_tol, line, sizeof line) ==
           CYLSTAB_OK)
     fprintf(stderr, "hysteresis (up and down differ): %s\n", line);
+  for (int k = 0; k < 3 && map.floquet; k++) {
+    if (cylstab_map_floquet_unstable(&map, kinds[k], line, sizeof line) ==
+            CYLSTAB_OK &&
+        strcmp(line, "none") != 0)
+      fprintf(stderr,
+              "%s: periodic verdict next to an unstable orbit (a torus "
+              "around it, or a transient too slow to see) at %s\n",
+              cylstab_sweep_name(kinds[k]), line);
+  }
 done:
   cylstab_map_free(&map);
   cli_free(&ctx);
