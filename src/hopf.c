@@ -58,16 +58,27 @@ static void eval_at(fd_ctx *c, const double *w, double h, double *f) {
     c->failed = 1;
 }
 
-/* D^2 F[w, w] */
-static void q2(fd_ctx *c, const double *w_in, double *out) {
-  size_t n = c->n;
-  double s = norm_inf(w_in, n), w[NMAX], fp[NMAX], fm[NMAX];
+/* w = w_in / s with s = its max-norm, returned; 0 (and out zeroed: every
+ * derivative along a zero direction is zero) if w_in is zero. */
+static double unit_direction(size_t n, const double *w_in, double *w,
+                             double *out) {
+  double s = norm_inf(w_in, n);
   if (s == 0.0) {
     memset(out, 0, n * sizeof *out);
-    return;
+    return 0.0;
   }
   for (size_t i = 0; i < n; i++)
     w[i] = w_in[i] / s;
+  return s;
+}
+
+/* D^2 F[w, w] */
+static void q2(fd_ctx *c, const double *w_in, double *out) {
+  size_t n = c->n;
+  double w[NMAX], fp[NMAX], fm[NMAX];
+  double s = unit_direction(n, w_in, w, out);
+  if (s == 0.0)
+    return;
   double h = c->h2;
   eval_at(c, w, h, fp);
   eval_at(c, w, -h, fm);
@@ -78,13 +89,10 @@ static void q2(fd_ctx *c, const double *w_in, double *out) {
 /* D^3 F[w, w, w] */
 static void t3(fd_ctx *c, const double *w_in, double *out) {
   size_t n = c->n;
-  double s = norm_inf(w_in, n), w[NMAX], f1[NMAX], f2[NMAX], m1[NMAX], m2[NMAX];
-  if (s == 0.0) {
-    memset(out, 0, n * sizeof *out);
+  double w[NMAX], f1[NMAX], f2[NMAX], m1[NMAX], m2[NMAX];
+  double s = unit_direction(n, w_in, w, out);
+  if (s == 0.0)
     return;
-  }
-  for (size_t i = 0; i < n; i++)
-    w[i] = w_in[i] / s;
   double h = c->h3;
   eval_at(c, w, h, f1);
   eval_at(c, w, 2.0 * h, f2);

@@ -632,11 +632,18 @@ append(char *buf, size_t len, size_t *pos, const char *fmt, ...) {
   return CYLSTAB_OK;
 }
 
+/* The points of one sweep (NULL if the map has not got it). */
+static const cylstab_map_point *sweep_points(const cylstab_map *map,
+                                             cylstab_sweep which) {
+  return which == CYLSTAB_SWEEP_UP     ? map->up
+         : which == CYLSTAB_SWEEP_DOWN ? map->down
+         : which == CYLSTAB_SWEEP_COLD ? map->cold
+                                       : NULL;
+}
+
 int cylstab_map_bands(const cylstab_map *map, cylstab_sweep which, char *buf,
                       size_t len) {
-  const cylstab_map_point *p = which == CYLSTAB_SWEEP_UP     ? map->up
-                               : which == CYLSTAB_SWEEP_DOWN ? map->down
-                                                             : map->cold;
+  const cylstab_map_point *p = sweep_points(map, which);
   if (len > 0)
     buf[0] = '\0';
   if (p == NULL)
@@ -705,10 +712,7 @@ static int unstable_mark(const cylstab_map *map, size_t i, const void *arg) {
 
 int cylstab_map_floquet_unstable(const cylstab_map *map, cylstab_sweep which,
                                  char *buf, size_t len) {
-  const cylstab_map_point *p = which == CYLSTAB_SWEEP_UP     ? map->up
-                               : which == CYLSTAB_SWEEP_DOWN ? map->down
-                               : which == CYLSTAB_SWEEP_COLD ? map->cold
-                                                             : NULL;
+  const cylstab_map_point *p = sweep_points(map, which);
   if (len > 0)
     buf[0] = '\0';
   if (p == NULL || !map->floquet)

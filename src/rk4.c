@@ -48,8 +48,6 @@ void cylstab_rk4_free(cylstab_rk4 *it) {
 
 void cylstab_rk4_set_param(cylstab_rk4 *it, double p) { it->ode.p = p; }
 
-double cylstab_rk4_h(const cylstab_rk4 *it) { return it->h; }
-
 static int step_h(struct cylstab_rk4 *it, double t, double h, double *y,
                   cylstab_diag *diag) {
   const cylstab_ode *o = &it->ode;

@@ -31,9 +31,6 @@ void cylstab_rk4_free(cylstab_rk4 *it);
 /* Change the parameter p of the ODE (e.g. the next speed of a sweep). */
 void cylstab_rk4_set_param(cylstab_rk4 *it, double p);
 
-/* Step size. */
-double cylstab_rk4_h(const cylstab_rk4 *it);
-
 /* One step of size h from (t, y): y is overwritten with y(t + h).
  * Returns CYLSTAB_OK, CYLSTAB_DIVERGED (y holds the state past the bound),
  * or CYLSTAB_ERR_RHS (y unchanged) with the time in diag. */
