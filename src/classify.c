@@ -15,6 +15,10 @@ const char *cylstab_regime_name(cylstab_regime r) {
   return (int)r >= 0 && r < CYLSTAB_REGIME_COUNT ? regime_names[r] : "?";
 }
 
+int cylstab_regime_is_periodic(int r) {
+  return r == CYLSTAB_REGIME_YAW_ONLY || r == CYLSTAB_REGIME_CONSTANT_ROLL;
+}
+
 void cylstab_classify_opts_from_params(const cylstab_params *p,
                                        cylstab_classify_opts *out) {
   memset(out, 0, sizeof *out);
@@ -358,8 +362,7 @@ int cylstab_classify_agree(const cylstab_window_stats *a,
   /* a periodic envelope: any residual modulation must not grow (a start
    * close to an orbit that has just lost stability lingers there with a
    * slowly growing modulation, which the amplitudes alone do not show) */
-  if ((a->regime == CYLSTAB_REGIME_YAW_ONLY ||
-       a->regime == CYLSTAB_REGIME_CONSTANT_ROLL) &&
+  if (cylstab_regime_is_periodic(a->regime) &&
       b->mod_depth > o->settle_depth_floor && b->mod_depth > a->mod_depth)
     return 0;
   /* a yaw-only motion is judged on its roll envelope too once that carries
@@ -414,8 +417,7 @@ int cylstab_settle_push(cylstab_settle *s, const cylstab_window_stats *w,
    * modulation depth larger than the next window's while the modulation
    * itself grows: against it, a residual modulation above the floor
    * proves nothing, and the next pair decides. */
-  int periodic = w->regime == CYLSTAB_REGIME_YAW_ONLY ||
-                 w->regime == CYLSTAB_REGIME_CONSTANT_ROLL;
+  int periodic = cylstab_regime_is_periodic(w->regime);
   if (agree && periodic && s->pushed == 2 &&
       w->mod_depth > opts->settle_depth_floor)
     agree = 0;

@@ -68,6 +68,10 @@ typedef enum cylstab_regime {
  * "unsettled"; "?" for anything else. */
 const char *cylstab_regime_name(cylstab_regime r);
 
+/* 1 for the periodic verdicts (yaw-only, constant-roll): what a stable
+ * periodic orbit gives (MODEL.md section 7); 0 otherwise. */
+int cylstab_regime_is_periodic(int r);
+
 /* Thresholds (from the [classify] section, diverge_bound from [solver]). */
 typedef struct cylstab_classify_opts {
   double roll_amp_min, mod_depth_min;
