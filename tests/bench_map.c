@@ -119,6 +119,29 @@ static int largest_step(const cylstab_model *m, cylstab_map_opts o,
   return 0;
 }
 
+/* One row: the map (o) and the brute force (b) timed one after the other
+ * on the same threads, so that each ratio is of figures taken together
+ * (the brute force is timed again for every row for that reason). */
+static int side_by_side(const cylstab_model *m, cylstab_map_opts *o,
+                        cylstab_map_opts *b, int threads, const char *note) {
+  cylstab_map mm, bm;
+  double tm, tb;
+  o->threads = threads;
+  b->threads = threads;
+  if (run(m, o, &mm, &tm) != CYLSTAB_OK)
+    return 1;
+  if (run(m, b, &bm, &tb) != CYLSTAB_OK) {
+    cylstab_map_free(&mm);
+    return 1;
+  }
+  printf("%-8d %10.3f %12.3f %12.0f %10.3f %12.0f %8.2f%s\n", threads, tm,
+         1e3 * tm / (2.0 * (double)mm.n_nu), tau_total(&mm), tb, tau_total(&bm),
+         tb / tm, note);
+  cylstab_map_free(&mm);
+  cylstab_map_free(&bm);
+  return 0;
+}
+
 int main(void) {
   cylstab_params p;
   cylstab_params_default(&p);
@@ -179,54 +202,26 @@ int main(void) {
   printf("%-8s %10s %12s %12s %10s %12s %8s\n", "threads", "map_s",
          "map_ms/run", "map_tau", "brute_s", "brute_tau", "ratio");
   o.sweep = CYLSTAB_SWEEP_BOTH;
-  for (int th = 1; th <= 2; th++) {
-    cylstab_map mm, bm;
-    double tm, tb;
-    o.threads = th;
-    b.threads = th;
-    if (run(&m, &o, &mm, &tm) != CYLSTAB_OK ||
-        run(&m, &b, &bm, &tb) != CYLSTAB_OK)
+  for (int th = 1; th <= 2; th++)
+    if (side_by_side(&m, &o, &b, th, "") != 0)
       return 1;
-    double runs = 2.0 * (double)mm.n_nu;
-    printf("%-8d %10.3f %12.3f %12.0f %10.3f %12.0f %8.2f\n", th, tm,
-           1e3 * tm / runs, tau_total(&mm), tb, tau_total(&bm), tb / tm);
-    cylstab_map_free(&mm);
-    cylstab_map_free(&bm);
-  }
   /* for information: the map with ABM sweeps (map_order = 5) */
-  {
-    cylstab_map mm, bm;
-    double tm, tb;
-    o.threads = 2;
-    b.threads = 2;
-    o.order = 5;
-    if (run(&m, &o, &mm, &tm) != CYLSTAB_OK ||
-        run(&m, &b, &bm, &tb) != CYLSTAB_OK)
-      return 1;
-    printf("%-8s %10.3f %12.3f %12.0f %10.3f %12.0f %8.2f   (ABM sweeps, "
-           "map_order 5, not the default)\n",
-           "2", tm, 1e3 * tm / (2.0 * (double)mm.n_nu), tau_total(&mm), tb,
-           tau_total(&bm), tb / tm);
-    cylstab_map_free(&mm);
-    cylstab_map_free(&bm);
-  }
+  o.order = 5;
+  if (side_by_side(&m, &o, &b, 2,
+                   "   (ABM sweeps, map_order 5, not the "
+                   "default)") != 0)
+    return 1;
   /* for information: the map at its own largest step */
   if (h_map > 0.0 && h_map != o.h) {
-    cylstab_map mm, bm;
-    double tm, tb;
-    o.threads = 2;
-    b.threads = 2;
+    char note[128];
+    snprintf(note, sizeof note,
+             "   (RK4 sweeps at map_step %g, the map's largest passing step, "
+             "not the default)",
+             h_map);
     o.order = 0;
     o.h = h_map;
-    if (run(&m, &o, &mm, &tm) != CYLSTAB_OK ||
-        run(&m, &b, &bm, &tb) != CYLSTAB_OK)
+    if (side_by_side(&m, &o, &b, 2, note) != 0)
       return 1;
-    printf("%-8s %10.3f %12.3f %12.0f %10.3f %12.0f %8.2f   (RK4 sweeps at "
-           "map_step %g, the map's largest passing step, not the default)\n",
-           "2", tm, 1e3 * tm / (2.0 * (double)mm.n_nu), tau_total(&mm), tb,
-           tau_total(&bm), tb / tm, h_map);
-    cylstab_map_free(&mm);
-    cylstab_map_free(&bm);
   }
   printf("bench_map: ratio = brute-force wall time / map wall time, same "
          "threads, same run; map_ms/run = wall time per speed run (602 runs: "
