@@ -11,22 +11,13 @@
 #include "cylstab/abm.h"
 #include "cylstab/integrate.h"
 #include "cylstab/model.h"
+#include "support.h"
 
 #include <math.h>
 
-/* x'' = -x: exact solution cos t. */
-static int harmonic(double t, const double *y, double p, double *f,
-                    void *user) {
-  (void)t;
-  (void)p;
-  (void)user;
-  f[0] = y[1];
-  f[1] = -y[0];
-  return 0;
-}
-
+/* x'' = -x from (1, 0) over [0, 100]: distance from (cos t, -sin t). */
 static double harmonic_error(int order, double h) {
-  cylstab_ode ode = {2, harmonic, NULL, 0.0, NULL, 0, NULL, NULL, NULL};
+  cylstab_ode ode = support_ode(2, support_harmonic_rhs, NULL);
   cylstab_abm *it = NULL;
   assert_int_equal(cylstab_abm_create(&ode, h, order, 0.0, &it, NULL),
                    CYLSTAB_OK);
@@ -68,61 +59,31 @@ static void abm_should_have_order_k_plus_one(void **state) {
  * orbit). */
 #define MAP_ABM_ORDER 5
 
+static void abm_run(const cylstab_ode *ode, double h, double t1, double *y) {
+  cylstab_abm *it = NULL;
+  assert_int_equal(cylstab_abm_create(ode, h, MAP_ABM_ORDER, 10.0, &it, NULL),
+                   CYLSTAB_OK);
+  assert_int_equal(
+      cylstab_abm_integrate(it, 0.0, lround(t1 / h), y, NULL, NULL),
+      CYLSTAB_OK);
+  cylstab_abm_free(it);
+}
+
 static void abm_should_agree_with_cvode_on_the_model(void **state) {
   (void)state;
-  cylstab_params p;
-  cylstab_params_default(&p);
-  cylstab_model m;
-  assert_int_equal(cylstab_model_init(&p, &m, NULL), CYLSTAB_OK);
-  cylstab_ode ode;
-  cylstab_model_ode(&m, 2.28, &ode);
-  const double y0[CYLSTAB_NSTATE] = {0, 0, 0, 0, 0.01, 0};
-  double ref[CYLSTAB_NSTATE];
-  cylstab_integrate_opts io;
-  cylstab_integrate_opts_from_params(&p, &io);
-  io.rtol = 1e-11;
-  io.atol = 1e-13;
-  io.max_steps = 10000000;
-  assert_int_equal(cylstab_integrate(&ode, &io, 0.0, y0, 300.0, ref, NULL),
-                   CYLSTAB_OK);
-  double err[2];
-  for (int k = 0; k < 2; k++) {
-    cylstab_abm *it = NULL;
-    double h = p.map_step / (double)(1 << k);
-    assert_int_equal(
-        cylstab_abm_create(&ode, h, MAP_ABM_ORDER, 10.0, &it, NULL),
-        CYLSTAB_OK);
-    double y[CYLSTAB_NSTATE];
-    for (int i = 0; i < CYLSTAB_NSTATE; i++)
-      y[i] = y0[i];
-    assert_int_equal(
-        cylstab_abm_integrate(it, 0.0, lround(300.0 / h), y, NULL, NULL),
-        CYLSTAB_OK);
-    cylstab_abm_free(it);
-    err[k] = 0.0;
-    for (int i = 0; i < CYLSTAB_NSTATE; i++)
-      err[k] = fmax(err[k], fabs(y[i] - ref[i]));
-  }
+  double h, err[2];
+  support_fixed_step_vs_cvode(2.28, 300.0, abm_run, &h, err);
   print_message("abm (order %d) vs CVODE at nu = 2.28, tau = 300: %.3g (h = "
                 "%g), %.3g (h/2)\n",
-                MAP_ABM_ORDER, err[0], p.map_step, err[1]);
+                MAP_ABM_ORDER, err[0], h, err[1]);
   assert_true(err[0] < 1e-3);
   assert_true(err[0] / err[1] > 32.0);
 }
 
 /* y' = y leaves the bound 10 at t = ln(10 / 1) = 2.30. */
-static int exponential(double t, const double *y, double p, double *f,
-                       void *user) {
-  (void)t;
-  (void)p;
-  (void)user;
-  f[0] = y[0];
-  return 0;
-}
-
 static void abm_should_report_divergence_and_failures(void **state) {
   (void)state;
-  cylstab_ode ode = {1, exponential, NULL, 0.0, NULL, 0, NULL, NULL, NULL};
+  cylstab_ode ode = support_ode(1, support_exponential_rhs, NULL);
   cylstab_abm *it = NULL;
   cylstab_diag d;
   cylstab_diag_clear(&d);
@@ -145,9 +106,8 @@ static void abm_should_report_divergence_and_failures(void **state) {
   cylstab_abm_free(it);
   /* the model's right-hand side fails for nu <= 0 */
   cylstab_params p;
-  cylstab_params_default(&p);
   cylstab_model m;
-  assert_int_equal(cylstab_model_init(&p, &m, NULL), CYLSTAB_OK);
+  support_default_model(&p, &m);
   cylstab_ode mo;
   cylstab_model_ode(&m, 1.0, &mo);
   assert_int_equal(cylstab_abm_create(&mo, 0.1, 5, 10.0, &it, &d), CYLSTAB_OK);

@@ -1,0 +1,112 @@
+/* Helpers shared by several test files. Every tests/test_*.c is its own
+ * binary linked only against the library and cmocka, so everything here is
+ * static inline (no warning where a file does not use a helper). Include
+ * after <cmocka.h>. */
+#ifndef CYLSTAB_TESTS_SUPPORT_H
+#define CYLSTAB_TESTS_SUPPORT_H
+
+#include "cylstab/integrate.h"
+#include "cylstab/model.h"
+#include "cylstab/ode.h"
+
+#include <math.h>
+#include <string.h>
+
+/* An ode of dimension n with right-hand side rhs and user data user; every
+ * other field zero (no Jacobian, p = 0, no switches, every component
+ * bounded, no names). */
+static inline cylstab_ode support_ode(size_t n, cylstab_rhs_fn rhs,
+                                      void *user) {
+  cylstab_ode ode;
+  memset(&ode, 0, sizeof ode);
+  ode.n = n;
+  ode.rhs = rhs;
+  ode.user = user;
+  return ode;
+}
+
+/* The default parameters and the model built from them. */
+static inline void support_default_model(cylstab_params *p, cylstab_model *m) {
+  cylstab_params_default(p);
+  assert_int_equal(cylstab_model_init(p, m, NULL), CYLSTAB_OK);
+}
+
+/* max_i |a[i] - b[i]| */
+static inline double support_max_diff(const double *a, const double *b,
+                                      size_t n) {
+  double d = 0.0;
+  for (size_t i = 0; i < n; i++)
+    d = fmax(d, fabs(a[i] - b[i]));
+  return d;
+}
+
+/* x'' = -x: exact solution cos t. */
+static inline int support_harmonic_rhs(double t, const double *y, double p,
+                                       double *f, void *user) {
+  (void)t;
+  (void)p;
+  (void)user;
+  f[0] = y[1];
+  f[1] = -y[0];
+  return 0;
+}
+
+/* y' = y */
+static inline int support_exponential_rhs(double t, const double *y, double p,
+                                          double *f, void *user) {
+  (void)t;
+  (void)p;
+  (void)user;
+  f[0] = y[0];
+  return 0;
+}
+
+/* Hopf normal form x' = p x - w y - x r^2, y' = w x + p y - y r^2, w =
+ * *(double *)user: the cycle r = sqrt(p) for p > 0, period 2 pi / w,
+ * multipliers 1, exp(-2 p T), born at p = 0. */
+static inline int support_hopf_nf_rhs(double t, const double *y, double p,
+                                      double *f, void *user) {
+  (void)t;
+  double w = *(const double *)user;
+  double r2 = y[0] * y[0] + y[1] * y[1];
+  f[0] = p * y[0] - w * y[1] - y[0] * r2;
+  f[1] = w * y[0] + p * y[1] - y[1] * r2;
+  return 0;
+}
+
+/* A fixed-step integrator under test: integrate ode from (0, y) to t1 with
+ * step h, y overwritten by the end state (asserting success). */
+typedef void (*support_fixed_step_fn)(const cylstab_ode *ode, double h,
+                                      double t1, double *y);
+
+/* System (10) with the default parameters at speed nu from the default
+ * start {0, 0, 0, 0, 0.01, 0} over [0, t1]: run at h = map_step (*h) and
+ * at h/2, err[k] = max-norm distance of the end state from CVODE at rtol
+ * 1e-11, atol 1e-13. */
+static inline void support_fixed_step_vs_cvode(double nu, double t1,
+                                               support_fixed_step_fn run,
+                                               double *h, double err[2]) {
+  cylstab_params p;
+  cylstab_model m;
+  support_default_model(&p, &m);
+  cylstab_ode ode;
+  cylstab_model_ode(&m, nu, &ode);
+  const double y0[CYLSTAB_NSTATE] = {0, 0, 0, 0, 0.01, 0};
+  double ref[CYLSTAB_NSTATE];
+  cylstab_integrate_opts io;
+  cylstab_integrate_opts_from_params(&p, &io);
+  io.rtol = 1e-11;
+  io.atol = 1e-13;
+  io.max_steps = 10000000;
+  assert_int_equal(cylstab_integrate(&ode, &io, 0.0, y0, t1, ref, NULL),
+                   CYLSTAB_OK);
+  *h = p.map_step;
+  for (int k = 0; k < 2; k++) {
+    double y[CYLSTAB_NSTATE];
+    memcpy(y, y0, sizeof y);
+    run(&ode, p.map_step / (double)(1 << k), t1, y);
+    err[k] = support_max_diff(y, ref, CYLSTAB_NSTATE);
+  }
+}
+
+#endif
