@@ -9,15 +9,33 @@
 #include <cmocka.h>
 
 #include "cylstab/map.h"
+#include "support.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-static void setup_model(cylstab_params *p, cylstab_model *m) {
-  cylstab_params_default(p);
-  assert_int_equal(cylstab_model_init(p, m, NULL), CYLSTAB_OK);
+/* The map options of p on the grid nu_a:nu_step:nu_b. */
+static cylstab_map_opts grid_opts(const cylstab_params *p, double nu_a,
+                                  double nu_b, double nu_step) {
+  cylstab_map_opts o;
+  cylstab_map_opts_from_params(p, &o);
+  o.nu_a = nu_a;
+  o.nu_b = nu_b;
+  o.nu_step = nu_step;
+  return o;
+}
+
+/* A map run that must succeed. */
+static void run_map(const cylstab_model *m, const cylstab_map_opts *o,
+                    cylstab_map *map) {
+  cylstab_diag d;
+  cylstab_diag_clear(&d);
+  int st = cylstab_map_run(m, o, map, &d);
+  if (st != CYLSTAB_OK)
+    print_message("map run: %s\n", d.message);
+  assert_int_equal(st, CYLSTAB_OK);
 }
 
 static const cylstab_map_point *at(const cylstab_map *map,
@@ -39,17 +57,11 @@ static void default_up_sweep_should_give_the_papers_regimes(void **state) {
   (void)state;
   cylstab_params p;
   cylstab_model m;
-  setup_model(&p, &m);
-  cylstab_map_opts o;
-  cylstab_map_opts_from_params(&p, &o);
-  o.nu_a = 0.5;
-  o.nu_b = 2.6;
-  o.nu_step = 0.01;
+  support_default_model(&p, &m);
+  cylstab_map_opts o = grid_opts(&p, 0.5, 2.6, 0.01);
   o.sweep = CYLSTAB_SWEEP_UP;
   cylstab_map map;
-  cylstab_diag d;
-  cylstab_diag_clear(&d);
-  assert_int_equal(cylstab_map_run(&m, &o, &map, &d), CYLSTAB_OK);
+  run_map(&m, &o, &map);
   assert_int_equal(map.n_nu, 211);
   const cylstab_map_point *a = at(&map, map.up, 1.0);
   const cylstab_map_point *b = at(&map, map.up, 2.28);
@@ -76,21 +88,17 @@ static void results_should_not_depend_on_threads(void **state) {
   (void)state;
   cylstab_params p;
   cylstab_model m;
-  setup_model(&p, &m);
+  support_default_model(&p, &m);
   const cylstab_sweep kinds[2] = {CYLSTAB_SWEEP_BOTH, CYLSTAB_SWEEP_COLD};
   for (int k = 0; k < 2; k++) {
-    cylstab_map_opts o;
-    cylstab_map_opts_from_params(&p, &o);
-    o.nu_a = 2.5;
-    o.nu_b = 2.7;
-    o.nu_step = 0.05;
+    cylstab_map_opts o = grid_opts(&p, 2.5, 2.7, 0.05);
     o.sweep = kinds[k];
     o.floquet = k == 0; /* the cross-check too */
     cylstab_map m1, m2;
     o.threads = 1;
-    assert_int_equal(cylstab_map_run(&m, &o, &m1, NULL), CYLSTAB_OK);
+    run_map(&m, &o, &m1);
     o.threads = 2;
-    assert_int_equal(cylstab_map_run(&m, &o, &m2, NULL), CYLSTAB_OK);
+    run_map(&m, &o, &m2);
     /* the CSV, byte for byte */
     char *c1 = NULL, *c2 = NULL;
     size_t l1 = 0, l2 = 0;
@@ -128,17 +136,11 @@ static void floquet_cross_check_should_agree_with_the_verdict(void **state) {
   (void)state;
   cylstab_params p;
   cylstab_model m;
-  setup_model(&p, &m);
-  cylstab_map_opts o;
-  cylstab_map_opts_from_params(&p, &o);
-  o.nu_a = 2.26;
-  o.nu_b = 2.30;
-  o.nu_step = 0.02;
+  support_default_model(&p, &m);
+  cylstab_map_opts o = grid_opts(&p, 2.26, 2.30, 0.02);
   o.floquet = 1;
   cylstab_map map;
-  cylstab_diag d;
-  cylstab_diag_clear(&d);
-  assert_int_equal(cylstab_map_run(&m, &o, &map, &d), CYLSTAB_OK);
+  run_map(&m, &o, &map);
   for (size_t i = 0; i < map.n_nu; i++) {
     const cylstab_map_point *pt = &map.up[i];
     assert_int_equal(pt->c.regime, CYLSTAB_REGIME_CONSTANT_ROLL);
@@ -165,20 +167,14 @@ static void slow_growth_next_to_an_orbit_should_not_be_a_verdict(void **state) {
   (void)state;
   cylstab_params p;
   cylstab_model m;
-  setup_model(&p, &m);
+  support_default_model(&p, &m);
   const double tols[3] = {1e-3, 1.2e-3, 1.5e-3};
   for (int k = 0; k < 3; k++) {
-    cylstab_map_opts o;
-    cylstab_map_opts_from_params(&p, &o);
-    o.nu_a = 0.5;
-    o.nu_b = 3.5;
-    o.nu_step = 0.01;
+    cylstab_map_opts o = grid_opts(&p, 0.5, 3.5, 0.01);
     o.sweep = CYLSTAB_SWEEP_DOWN;
     o.classify.settle_tol = tols[k];
     cylstab_map map;
-    cylstab_diag d;
-    cylstab_diag_clear(&d);
-    assert_int_equal(cylstab_map_run(&m, &o, &map, &d), CYLSTAB_OK);
+    run_map(&m, &o, &map);
     const cylstab_map_point *pt = at(&map, map.down, 2.77);
     print_message("settle_tol %g: nu = 2.77 down %s after %.0f tau\n", tols[k],
                   cylstab_regime_name(pt->c.regime), pt->t_integrated);
@@ -196,15 +192,11 @@ static void leaving_the_bound_should_be_diverged(void **state) {
   (void)state;
   cylstab_params p;
   cylstab_model m;
-  setup_model(&p, &m);
-  cylstab_map_opts o;
-  cylstab_map_opts_from_params(&p, &o);
-  o.nu_a = 2.2;
-  o.nu_b = 2.3;
-  o.nu_step = 0.05;
+  support_default_model(&p, &m);
+  cylstab_map_opts o = grid_opts(&p, 2.2, 2.3, 0.05);
   o.classify.diverge_bound = 0.5;
   cylstab_map map;
-  assert_int_equal(cylstab_map_run(&m, &o, &map, NULL), CYLSTAB_OK);
+  run_map(&m, &o, &map);
   for (size_t i = 0; i < map.n_nu; i++) {
     const cylstab_map_point *pt = &map.up[i];
     assert_int_equal(pt->c.regime, CYLSTAB_REGIME_DIVERGED);
@@ -265,7 +257,7 @@ static void bad_grids_should_be_rejected(void **state) {
   (void)state;
   cylstab_params p;
   cylstab_model m;
-  setup_model(&p, &m);
+  support_default_model(&p, &m);
   cylstab_map_opts o;
   cylstab_map_opts_from_params(&p, &o);
   const double bad[4][3] = {
