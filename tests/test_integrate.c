@@ -12,6 +12,7 @@
 
 #include "cylstab/integrate.h"
 #include "cylstab/model.h"
+#include "support.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -28,18 +29,20 @@ static cylstab_integrate_opts tight(double rtol, double atol) {
   return o;
 }
 
+/* An integrator from (0, y0) whose creation must succeed. */
+static cylstab_integrator *start(const cylstab_ode *ode,
+                                 const cylstab_integrate_opts *o,
+                                 const double *y0) {
+  cylstab_integrator *it = NULL;
+  cylstab_diag diag;
+  assert_int_equal(cylstab_integrator_create(ode, o, 0.0, y0, &it, &diag), 0);
+  return it;
+}
+
 /* ---- textbook systems ------------------------------------------------ */
 
-/* x' = v, v' = -x; switching functions x -+ 0.3 where nothing jumps, so
- * the solution is cos t whatever the restarts do. */
-static int osc_rhs(double t, const double *y, double p, double *f, void *user) {
-  (void)t;
-  (void)p;
-  (void)user;
-  f[0] = y[1];
-  f[1] = -y[0];
-  return 0;
-}
+/* x' = v, v' = -x (support_harmonic_rhs); switching functions x -+ 0.3
+ * where nothing jumps, so the solution is cos t whatever the restarts do. */
 
 static int osc_switches(double t, const double *y, double p, double *g,
                         void *user) {
@@ -58,17 +61,13 @@ static int osc_switches(double t, const double *y, double p, double *g,
  * is far below the error of a wrong interpolant (>= 1e-3). */
 static void advance_should_interpolate_across_restarts(void **state) {
   (void)state;
-  cylstab_ode ode;
-  memset(&ode, 0, sizeof ode);
-  ode.n = 2;
-  ode.rhs = osc_rhs;
+  cylstab_ode ode = support_ode(2, support_harmonic_rhs, NULL);
   ode.n_switch = 2;
   ode.switches = osc_switches;
   cylstab_integrate_opts o = tight(1e-10, 1e-12);
   double y0[2] = {1.0, 0.0}, y[2];
-  cylstab_integrator *it = NULL;
+  cylstab_integrator *it = start(&ode, &o, y0);
   cylstab_diag diag;
-  assert_int_equal(cylstab_integrator_create(&ode, &o, 0.0, y0, &it, &diag), 0);
   double worst = 0.0;
   for (int i = 1; i <= 3000; i++) {
     double t = 0.01 * i;
@@ -126,17 +125,13 @@ static void bang_exact(double t, double *x, double *v) {
 
 static void advance_should_restart_at_a_jump(void **state) {
   (void)state;
-  cylstab_ode ode;
-  memset(&ode, 0, sizeof ode);
-  ode.n = 2;
-  ode.rhs = bang_rhs;
+  cylstab_ode ode = support_ode(2, bang_rhs, NULL);
   ode.n_switch = 1;
   ode.switches = bang_switch;
   cylstab_integrate_opts o = tight(1e-10, 1e-12);
   double y0[2] = {1.0, 0.0}, y[2];
-  cylstab_integrator *it = NULL;
+  cylstab_integrator *it = start(&ode, &o, y0);
   cylstab_diag diag;
-  assert_int_equal(cylstab_integrator_create(&ode, &o, 0.0, y0, &it, &diag), 0);
   double worst = 0.0;
   for (int i = 1; i <= 200; i++) {
     double t = 0.1 * i, x, v;
@@ -202,17 +197,13 @@ static int grow_rhs(double t, const double *y, double p, double *f,
 
 static void advance_should_stop_on_divergence(void **state) {
   (void)state;
-  cylstab_ode ode;
-  memset(&ode, 0, sizeof ode);
-  ode.n = 2;
-  ode.rhs = grow_rhs;
+  cylstab_ode ode = support_ode(2, grow_rhs, NULL);
   ode.p = 1.0;
   cylstab_integrate_opts o = tight(1e-8, 1e-10);
   o.bound = 100.0;
   double y0[2] = {1.0, 0.5}, y[2];
-  cylstab_integrator *it = NULL;
+  cylstab_integrator *it = start(&ode, &o, y0);
   cylstab_diag diag;
-  assert_int_equal(cylstab_integrator_create(&ode, &o, 0.0, y0, &it, &diag), 0);
   int st = cylstab_integrator_advance(it, 50.0, y, &diag);
   assert_int_equal(st, CYLSTAB_DIVERGED);
   double t = cylstab_integrator_time(it);
@@ -271,9 +262,7 @@ static int late_nan_rhs(double t, const double *y, double p, double *f,
 
 static void advance_should_report_a_failing_rhs(void **state) {
   (void)state;
-  cylstab_ode ode;
-  memset(&ode, 0, sizeof ode);
-  ode.n = 1;
+  cylstab_ode ode = support_ode(1, NULL, NULL);
   cylstab_integrate_opts o = tight(1e-8, 1e-10);
   o.max_steps = 100000;
   double y0[1] = {1.0}, y[1];
@@ -313,10 +302,7 @@ static void advance_should_report_a_failing_rhs(void **state) {
 
 static void create_should_reject_bad_input(void **state) {
   (void)state;
-  cylstab_ode ode;
-  memset(&ode, 0, sizeof ode);
-  ode.n = 2;
-  ode.rhs = osc_rhs;
+  cylstab_ode ode = support_ode(2, support_harmonic_rhs, NULL);
   double y0[2] = {1.0, 0.0};
   cylstab_integrator *it = (cylstab_integrator *)&ode;
   cylstab_diag diag;
@@ -335,7 +321,7 @@ static void create_should_reject_bad_input(void **state) {
                    CYLSTAB_ERR_INPUT);
   cylstab_integrator_free(NULL);
   /* going backwards is refused */
-  ode.rhs = osc_rhs;
+  ode.rhs = support_harmonic_rhs;
   assert_int_equal(cylstab_integrator_create(&ode, &o, 0.0, y0, &it, &diag), 0);
   double y[2];
   assert_int_equal(cylstab_integrator_advance(it, 1.0, y, &diag), 0);
@@ -449,10 +435,7 @@ static void vdp_limit_should_give_the_classical_cycle(void **state) {
      * 1e-20; the test still checks that the last cycles agree. */
     double y0[CYLSTAB_NSTATE] = {0, 0, 0, 0, 2.0 / sqrt(deltas[i]), 0};
     cylstab_integrate_opts o = tight(1e-11, 1e-14);
-    cylstab_integrator *it = NULL;
-    cylstab_diag diag;
-    assert_int_equal(cylstab_integrator_create(&ode, &o, 0.0, y0, &it, &diag),
-                     0);
+    cylstab_integrator *it = start(&ode, &o, y0);
     static events ev;
     record(it, CYLSTAB_NSTATE, CYLSTAB_BETA, CYLSTAB_DBETA, 12.0 * period,
            8.0 * period, &ev);
@@ -485,9 +468,7 @@ static double settled_max(const cylstab_ode *ode, const double *y0,
                           double period, double settle_rel, int max_cycles,
                           int ix, int iv, int *cycles) {
   cylstab_integrate_opts o = tight(1e-11, 1e-14);
-  cylstab_integrator *it = NULL;
-  cylstab_diag diag;
-  assert_int_equal(cylstab_integrator_create(ode, &o, 0.0, y0, &it, &diag), 0);
+  cylstab_integrator *it = start(ode, &o, y0);
   static events ev;
   double prev = NAN, a = NAN;
   int n = 0;
@@ -567,17 +548,14 @@ static void stabilizer_should_give_the_averaged_amplitude(void **state) {
 static void default_model_should_be_yaw_only_at_low_speed(void **state) {
   (void)state;
   cylstab_params p;
-  cylstab_params_default(&p);
   cylstab_model m;
-  assert_int_equal(cylstab_model_init(&p, &m, NULL), 0);
+  support_default_model(&p, &m);
   cylstab_ode ode;
   cylstab_model_ode(&m, 0.8, &ode);
   cylstab_integrate_opts o;
   cylstab_integrate_opts_from_params(&p, &o);
   double y0[CYLSTAB_NSTATE] = {0, 0, 0, 0, 0.01, 0};
-  cylstab_integrator *it = NULL;
-  cylstab_diag diag;
-  assert_int_equal(cylstab_integrator_create(&ode, &o, 0.0, y0, &it, &diag), 0);
+  cylstab_integrator *it = start(&ode, &o, y0);
   static events ev;
   double amp = NAN, prev = NAN;
   int settled = 0;
@@ -629,10 +607,8 @@ static void printed_table_should_integrate_across_the_jumps(void **state) {
     o.atol = rtol[k] / 100.0;
     o.max_steps = 10000000;
     double y0[CYLSTAB_NSTATE] = {0, 0, 0, 0, 0.01, 0};
-    cylstab_integrator *it = NULL;
+    cylstab_integrator *it = start(&ode, &o, y0);
     cylstab_diag diag;
-    assert_int_equal(cylstab_integrator_create(&ode, &o, 0.0, y0, &it, &diag),
-                     0);
     /* output every 0.1 as `cylstab simulate` does, so that dense output
      * across restarts is exercised too */
     for (int i = 1; i <= 20000; i++) {
@@ -647,9 +623,7 @@ static void printed_table_should_integrate_across_the_jumps(void **state) {
                   stats.steps, stats.restarts);
     cylstab_integrator_free(it);
   }
-  double diff = 0.0;
-  for (int i = 0; i < CYLSTAB_NSTATE; i++)
-    diff = fmax(diff, fabs(yend[0][i] - yend[1][i]));
+  double diff = support_max_diff(yend[0], yend[1], CYLSTAB_NSTATE);
   print_message("printed nu 2.28: final states differ by %.3g\n", diff);
   assert_true(diff < 1e-4);
   /* it did cross the jumps, and the crossings were restarts: after the
