@@ -13,6 +13,7 @@
 #include "cylstab/model.h"
 #include "cylstab/periodic.h"
 #include "cylstab/stability.h"
+#include "support.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -141,26 +142,14 @@ static void model_vdp_branch_should_have_period_tvdp_over_w(void **state) {
 }
 
 /* ---- Hopf normal form x' = p x - w y - x r^2, y' = w x + p y - y r^2 ---
- * cycle r = sqrt(p) for p > 0, period 2 pi / w, born at p = 0 */
-static int hnf_rhs(double t, const double *y, double p, double *f, void *user) {
-  (void)t;
-  double w = *(const double *)user;
-  double r2 = y[0] * y[0] + y[1] * y[1];
-  f[0] = p * y[0] - w * y[1] - y[0] * r2;
-  f[1] = w * y[0] + p * y[1] - y[1] * r2;
-  return 0;
-}
-
+ * cycle r = sqrt(p) for p > 0, period 2 pi / w, born at p = 0
+ * (support_hopf_nf_rhs) */
 /* The Hopf point of the normal form as the stability work finds it:
  * cylstab_hopf_scan (src/hopf.c) over p in [-0.5, 0.5] from the
  * equilibrium 0. Its conventions (hopf.h, Kuznetsov): <q, q> = 1 and, for
  * z' = (a + i w) z + s z|z|^2 in x, y with s = -1, l1 = 2 s / w. */
 static cylstab_hopf_point hnf_hopf(double *w) {
-  cylstab_ode ode;
-  memset(&ode, 0, sizeof ode);
-  ode.n = 2;
-  ode.rhs = hnf_rhs;
-  ode.user = w;
+  cylstab_ode ode = support_ode(2, support_hopf_nf_rhs, w);
   cylstab_hopf_opts ho;
   cylstab_hopf_opts_default(&ho);
   cylstab_hopf_point h[4];
@@ -190,11 +179,7 @@ static cylstab_hopf_point hnf_hopf(double *w) {
 static void hopf_normal_form_branch_should_start_at_the_hopf_point(void **s_) {
   (void)s_;
   double w = 2.0;
-  cylstab_ode ode;
-  memset(&ode, 0, sizeof ode);
-  ode.n = 2;
-  ode.rhs = hnf_rhs;
-  ode.user = &w;
+  cylstab_ode ode = support_ode(2, support_hopf_nf_rhs, &w);
   cylstab_params par = defaults();
   cylstab_shooter *s = make_shooter(&ode, &par);
   cylstab_hopf_point h = hnf_hopf(&w);
@@ -277,11 +262,7 @@ static int ns_rhs(double t, const double *y, double p, double *f, void *user) {
 static void ns_case_should_be_located_at_p_equal_a(void **state) {
   (void)state;
   ns_par q = {1.0, 1.3};
-  cylstab_ode ode;
-  memset(&ode, 0, sizeof ode);
-  ode.n = 4;
-  ode.rhs = ns_rhs;
-  ode.user = &q;
+  cylstab_ode ode = support_ode(4, ns_rhs, &q);
   cylstab_params par = defaults();
   cylstab_shooter *s = make_shooter(&ode, &par);
   const double y0[4] = {0.5, 0.0, 0.01, 0.0};
@@ -338,10 +319,7 @@ static int rossler_rhs(double t, const double *y, double c, double *f,
 static void
 rossler_first_pd_should_be_confirmed_by_a_period_two_orbit(void **state) {
   (void)state;
-  cylstab_ode ode;
-  memset(&ode, 0, sizeof ode);
-  ode.n = 3;
-  ode.rhs = rossler_rhs;
+  cylstab_ode ode = support_ode(3, rossler_rhs, NULL);
   cylstab_params par = defaults();
   par.newton_tol = 1e-9; /* |x| ~ 10 here: 1e-10 relative */
   cylstab_shooter *s = make_shooter(&ode, &par);
@@ -360,9 +338,7 @@ rossler_first_pd_should_be_confirmed_by_a_period_two_orbit(void **state) {
   cylstab_diag d;
   assert_int_equal(cylstab_periodic_sample(s, &o2, 0.5 * o2.period, half, &d),
                    CYLSTAB_OK);
-  double sep = 0.0;
-  for (int k = 0; k < 3; k++)
-    sep = fmax(sep, fabs(half[k] - o2.x[k]));
+  double sep = support_max_diff(half, o2.x, 3);
   double rel = fabs(o2.period - 2.0 * pd->orbit.period) / o2.period;
   fprintf(stderr,
           "Rossler: PD at c = %.10f (period %.10f); period-2 orbit at c = "
@@ -440,11 +416,7 @@ static void
 impossible_tolerance_should_stop_the_branch_with_a_failure(void **state) {
   (void)state;
   double w = 1.0;
-  cylstab_ode ode;
-  memset(&ode, 0, sizeof ode);
-  ode.n = 2;
-  ode.rhs = hnf_rhs;
-  ode.user = &w;
+  cylstab_ode ode = support_ode(2, support_hopf_nf_rhs, &w);
   cylstab_params par = defaults();
   cylstab_shooter *s = make_shooter(&ode, &par);
   cylstab_hopf_point h = hnf_hopf(&w);

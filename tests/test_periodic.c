@@ -9,6 +9,7 @@
 
 #include "cylstab/model.h"
 #include "cylstab/periodic.h"
+#include "support.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -34,25 +35,15 @@ static int vdp_jac(double t, const double *y, double p, double *j, void *user) {
   return 0;
 }
 static cylstab_ode vdp_ode(double eps) {
-  cylstab_ode o;
-  memset(&o, 0, sizeof o);
-  o.n = 2;
-  o.rhs = vdp_rhs;
+  cylstab_ode o = support_ode(2, vdp_rhs, NULL);
   o.jac = vdp_jac;
   o.p = eps;
   return o;
 }
 
-/* ---- Hopf normal form x' = p x - w y - x r^2, y' = w x + p y - y r^2:
- * the cycle r = sqrt(p), period 2 pi / w; multipliers 1, exp(-2 p T). */
-static int hnf_rhs(double t, const double *y, double p, double *f, void *user) {
-  (void)t;
-  double w = *(const double *)user;
-  double r2 = y[0] * y[0] + y[1] * y[1];
-  f[0] = p * y[0] - w * y[1] - y[0] * r2;
-  f[1] = w * y[0] + p * y[1] - y[1] * r2;
-  return 0;
-}
+/* ---- Hopf normal form x' = p x - w y - x r^2, y' = w x + p y - y r^2
+ * (support_hopf_nf_rhs): the cycle r = sqrt(p), period 2 pi / w;
+ * multipliers 1, exp(-2 p T). */
 
 static cylstab_periodic_opts test_opts(void) {
   cylstab_params par;
@@ -123,11 +114,7 @@ static void vdp_should_match_published_period_eps5(void **st) {
 static void hopf_normal_form_should_converge_from_a_poor_guess(void **st) {
   (void)st;
   double w = 1.0;
-  cylstab_ode ode;
-  memset(&ode, 0, sizeof ode);
-  ode.n = 2;
-  ode.rhs = hnf_rhs;
-  ode.user = &w;
+  cylstab_ode ode = support_ode(2, support_hopf_nf_rhs, &w);
   cylstab_periodic_opts op = test_opts();
   cylstab_shooter *s = NULL;
   cylstab_diag d;
@@ -173,10 +160,9 @@ static void hopf_normal_form_should_converge_from_a_poor_guess(void **st) {
 static void errors_should_be_reported_not_hidden(void **st) {
   (void)st;
   cylstab_params par;
-  cylstab_params_default(&par);
   cylstab_model model;
+  support_default_model(&par, &model);
   cylstab_diag d;
-  assert_int_equal(cylstab_model_init(&par, &model, &d), CYLSTAB_OK);
   cylstab_ode ode;
   cylstab_model_ode(&model, 1.0, &ode);
   cylstab_periodic_opts op = test_opts();
@@ -199,11 +185,7 @@ static void errors_should_be_reported_not_hidden(void **st) {
   cylstab_shooter_free(s);
   /* the Hopf normal form at p < 0 settles on the equilibrium */
   double w = 1.0;
-  cylstab_ode h;
-  memset(&h, 0, sizeof h);
-  h.n = 2;
-  h.rhs = hnf_rhs;
-  h.user = &w;
+  cylstab_ode h = support_ode(2, support_hopf_nf_rhs, &w);
   op.sim_transient = 2000.0;
   assert_int_equal(cylstab_shooter_create(&h, &op, &s, &d), CYLSTAB_OK);
   const double y1[2] = {0.5, 0.0};
