@@ -10,6 +10,7 @@
 
 #include "cylstab/equilibria.h"
 #include "cylstab/model.h"
+#include "support.h"
 
 #include <math.h>
 #include <string.h>
@@ -67,10 +68,7 @@ static int no_root_rhs(double t, const double *y, double p, double *f,
 
 static void solve_should_report_failure_when_there_is_no_root(void **state) {
   (void)state;
-  cylstab_ode ode;
-  memset(&ode, 0, sizeof ode);
-  ode.n = 2;
-  ode.rhs = no_root_rhs;
+  cylstab_ode ode = support_ode(2, no_root_rhs, NULL);
   cylstab_equilibria_opts o;
   cylstab_equilibria_opts_default(&o);
   cylstab_equilibria_solver *s = NULL;

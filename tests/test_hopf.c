@@ -18,6 +18,7 @@
 #include "cylstab/hopf.h"
 #include "cylstab/model.h"
 #include "cylstab/stability.h"
+#include "support.h"
 
 #include <math.h>
 #include <string.h>
@@ -58,12 +59,8 @@ static void scan_should_find_the_normal_form_hopf(void **state) {
   double ss[2] = {-0.7, 0.45};
   for (int k = 0; k < 2; k++) {
     nf_par par = {1.5, ss[k]};
-    cylstab_ode ode;
-    memset(&ode, 0, sizeof ode);
-    ode.n = 2;
-    ode.rhs = nf_rhs;
+    cylstab_ode ode = support_ode(2, nf_rhs, &par);
     ode.jac = nf_jac;
-    ode.user = &par;
     cylstab_hopf_opts o;
     cylstab_hopf_opts_default(&o);
     double x0[2] = {1e-3, -2e-3}; /* KINSOL continuation from here */
@@ -109,11 +106,8 @@ static void scan_should_find_the_brusselator_hopf(void **state) {
   double as[3] = {1.0, 2.0, 0.5};
   for (int k = 0; k < 3; k++) {
     double a = as[k];
-    cylstab_ode ode;
-    memset(&ode, 0, sizeof ode);
-    ode.n = 2;
-    ode.rhs = br_rhs; /* no analytic Jacobian: the difference path */
-    ode.user = &a;
+    /* no analytic Jacobian: the difference path */
+    cylstab_ode ode = support_ode(2, br_rhs, &a);
     cylstab_hopf_opts o;
     cylstab_hopf_opts_default(&o);
     double bh = 1.0 + a * a;
@@ -186,11 +180,7 @@ scan_should_find_the_3d_hopf_with_centre_manifold_term(void **state) {
   (void)state;
   s3 c = {0.8, 0.3, -1.0, 1.0, 2.0, {{0}}};
   rotation(c.Q, 0.7, -1.1);
-  cylstab_ode ode;
-  memset(&ode, 0, sizeof ode);
-  ode.n = 3;
-  ode.rhs = s3_rhs;
-  ode.user = &c;
+  cylstab_ode ode = support_ode(3, s3_rhs, &c);
   cylstab_hopf_opts o;
   cylstab_hopf_opts_default(&o);
   double x0[3] = {0.01, 0.0, -0.01};
@@ -236,10 +226,7 @@ static int origin_eq(const cylstab_ode *ode, double p, double *x, void *ctx,
 
 static void scan_should_flag_a_secondary_hopf(void **state) {
   (void)state;
-  cylstab_ode ode;
-  memset(&ode, 0, sizeof ode);
-  ode.n = 4;
-  ode.rhs = two_rhs;
+  cylstab_ode ode = support_ode(4, two_rhs, NULL);
   cylstab_hopf_opts o;
   cylstab_hopf_opts_default(&o);
   double x0[4] = {0};
@@ -262,11 +249,7 @@ static void scan_should_flag_a_secondary_hopf(void **state) {
 static void refine_should_reject_a_bracket_without_crossing(void **state) {
   (void)state;
   nf_par par = {1.0, -1.0};
-  cylstab_ode ode;
-  memset(&ode, 0, sizeof ode);
-  ode.n = 2;
-  ode.rhs = nf_rhs;
-  ode.user = &par;
+  cylstab_ode ode = support_ode(2, nf_rhs, &par);
   cylstab_hopf_opts o;
   cylstab_hopf_opts_default(&o);
   double x0[2] = {0, 0};
@@ -287,9 +270,8 @@ static void refine_should_reject_a_bracket_without_crossing(void **state) {
 static void model_scan_should_agree_with_hurwitz(void **state) {
   (void)state;
   cylstab_params p;
-  cylstab_params_default(&p);
   cylstab_model m;
-  assert_int_equal(cylstab_model_init(&p, &m, NULL), 0);
+  support_default_model(&p, &m);
   cylstab_ode ode;
   cylstab_model_ode(&m, 0.2, &ode);
   cylstab_hopf_opts o;
