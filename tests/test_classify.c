@@ -83,6 +83,17 @@ static cylstab_classify_opts defaults(void) {
   return o;
 }
 
+/* Noise-free signals over [0, T] classified with the default options. */
+static cylstab_classification classify_clean(signal_fn fg, const double *ag,
+                                             signal_fn fb, const double *ab,
+                                             double T) {
+  buf s = make(fg, ag, fb, ab, T, 0.0);
+  cylstab_classify_opts o = defaults();
+  cylstab_classification c = classify(&s, &o);
+  drop(&s);
+  return c;
+}
+
 /* a[0] sin(a[1] t + a[2]) */
 static double sine(double t, const double *a) {
   return a[0] * sin(a[1] * t + a[2]);
@@ -107,9 +118,7 @@ static const double yaw[3] = {0.2, 1.0, 0.5};
 static void pure_sine_should_be_constant_roll(void **state) {
   (void)state;
   const double g[3] = {0.3, 1.0, 0.0};
-  buf s = make(sine, g, sine, yaw, 2000.0, 0.0);
-  cylstab_classify_opts o = defaults();
-  cylstab_classification c = classify(&s, &o);
+  cylstab_classification c = classify_clean(sine, g, sine, yaw, 2000.0);
   assert_int_equal(c.regime, CYLSTAB_REGIME_CONSTANT_ROLL);
   assert_true(fabs(c.stats.roll_amp - 0.3) < 1e-6);
   assert_true(fabs(c.stats.yaw_amp - 0.2) < 1e-6);
@@ -117,19 +126,15 @@ static void pure_sine_should_be_constant_roll(void **state) {
   assert_true(fabs(c.stats.roll_freq - 1.0 / (2.0 * PI)) < 1e-6);
   assert_int_equal(c.stats.env_period, 1);
   assert_int_equal(c.valid, 0);
-  drop(&s);
 }
 
 /* Roll 0.01 rad, below roll_amp_min = 0.05: yaw-only. */
 static void small_sine_should_be_yaw_only(void **state) {
   (void)state;
   const double g[3] = {0.01, 1.0, 0.0};
-  buf s = make(sine, g, sine, yaw, 1000.0, 0.0);
-  cylstab_classify_opts o = defaults();
-  cylstab_classification c = classify(&s, &o);
+  cylstab_classification c = classify_clean(sine, g, sine, yaw, 1000.0);
   assert_int_equal(c.regime, CYLSTAB_REGIME_YAW_ONLY);
   assert_true(fabs(c.stats.roll_amp - 0.01) < 1e-7);
-  drop(&s);
 }
 
 /* Envelope A (1 + m cos(W t)) with W incommensurate with the carrier: a
@@ -141,15 +146,12 @@ static void am_sine_should_be_beating_with_its_depth(void **state) {
   const double ms[2] = {0.2, 0.02};
   for (int k = 0; k < 2; k++) {
     const double g[5] = {0.8, 1.0, 0.0, ms[k], 2.0 * PI / (93.0 + PI / 7)};
-    buf s = make(am, g, sine, yaw, 4000.0, 0.0);
-    cylstab_classify_opts o = defaults();
-    cylstab_classification c = classify(&s, &o);
+    cylstab_classification c = classify_clean(am, g, sine, yaw, 4000.0);
     assert_int_equal(c.regime, CYLSTAB_REGIME_BEATING);
     assert_true(fabs(c.stats.mod_depth - ms[k]) < 0.01 * ms[k]);
     /* the modulation period is that of the envelope, 93.45 */
     assert_true(fabs(c.stats.mod_period - (93.0 + PI / 7)) <
                 0.02 * (93.0 + PI / 7));
-    drop(&s);
   }
 }
 
@@ -158,13 +160,10 @@ static void am_sine_should_be_beating_with_its_depth(void **state) {
 static void unequal_maxima_should_not_be_beating(void **state) {
   (void)state;
   const double g[5] = {0.5, 1.0, 0.0, 0.1, 0.5};
-  buf s = make(am, g, sine, yaw, 2000.0, 0.0);
-  cylstab_classify_opts o = defaults();
-  cylstab_classification c = classify(&s, &o);
+  cylstab_classification c = classify_clean(am, g, sine, yaw, 2000.0);
   assert_int_equal(c.regime, CYLSTAB_REGIME_CONSTANT_ROLL);
   assert_int_equal(c.stats.env_period, 2);
   assert_true(c.stats.mod_depth > 0.05);
-  drop(&s);
 }
 
 /* 0.1 e^{t/100} sin t passes 10 rad within a period after t = 100 ln 100 =
@@ -174,17 +173,12 @@ static void unequal_maxima_should_not_be_beating(void **state) {
 static void growing_signal_should_diverge_or_stay_unsettled(void **state) {
   (void)state;
   const double g[4] = {0.1, 1.0, 0.0, 100.0};
-  buf s = make(growing, g, sine, yaw, 1000.0, 0.0);
-  cylstab_classify_opts o = defaults();
-  cylstab_classification c = classify(&s, &o);
+  cylstab_classification c = classify_clean(growing, g, sine, yaw, 1000.0);
   assert_int_equal(c.regime, CYLSTAB_REGIME_DIVERGED);
   assert_true(c.settle_time >= 100.0 * log(100.0) &&
               c.settle_time < 100.0 * log(100.0) + 2.0 * PI);
-  drop(&s);
-  s = make(growing, g, sine, yaw, 400.0, 0.0);
-  c = classify(&s, &o);
+  c = classify_clean(growing, g, sine, yaw, 400.0);
   assert_int_equal(c.regime, CYLSTAB_REGIME_UNSETTLED);
-  drop(&s);
 }
 
 /* 0.3 (1 + e^{-t/100}) sin t: a transient decaying onto a constant roll of
@@ -202,14 +196,11 @@ static double decaying(double t, const double *a) {
 
 static void decaying_transient_should_settle_after_it(void **state) {
   (void)state;
-  buf s = make(decaying, NULL, sine, yaw, 3000.0, 0.0);
-  cylstab_classify_opts o = defaults();
-  cylstab_classification c = classify(&s, &o);
+  cylstab_classification c = classify_clean(decaying, NULL, sine, yaw, 3000.0);
   assert_int_equal(c.regime, CYLSTAB_REGIME_CONSTANT_ROLL);
   assert_true(c.settle_time >= 100.0 * log(632.0));
   assert_true(c.settle_time < 2000.0);
   assert_true(fabs(c.stats.roll_amp - 0.3) < 0.3e-3);
-  drop(&s);
 }
 
 /* A small roll, 0.024 rad (yaw-only, as the map's down sweep finds at nu =
@@ -232,14 +223,12 @@ static double growing_modulation(double t, const double *a) {
 static void first_window_transient_should_not_settle_growth(void **state) {
   (void)state;
   const double y[3] = {0.2, 0.9, 0.0};
-  buf s = make(growing_modulation, NULL, sine, y, 3000.0, 0.0);
-  cylstab_classify_opts o = defaults();
-  cylstab_classification c = classify(&s, &o);
+  cylstab_classification c =
+      classify_clean(growing_modulation, NULL, sine, y, 3000.0);
   assert_int_equal(c.regime, CYLSTAB_REGIME_UNSETTLED);
   /* the last window is yaw-only, its depth grown (m(2900) = 0.0071) */
   assert_int_equal(c.stats.regime, CYLSTAB_REGIME_YAW_ONLY);
   assert_true(c.stats.mod_depth > 0.95 * 0.004 * exp(2900.0 / 5000.0));
-  drop(&s);
 }
 
 /* 0.03 sin t + 0.0007 t/100: a small roll (yaw-only) whose midline drifts
@@ -256,13 +245,11 @@ static double drifting_roll(double t, const double *a) {
 static void moving_roll_maxima_should_not_settle_yaw_only(void **state) {
   (void)state;
   const double y[3] = {0.2, 0.9, 0.0};
-  buf s = make(drifting_roll, NULL, sine, y, 1000.0, 0.0);
-  cylstab_classify_opts o = defaults();
-  cylstab_classification c = classify(&s, &o);
+  cylstab_classification c =
+      classify_clean(drifting_roll, NULL, sine, y, 1000.0);
   assert_int_equal(c.regime, CYLSTAB_REGIME_UNSETTLED);
   assert_int_equal(c.stats.regime, CYLSTAB_REGIME_YAW_ONLY);
   assert_true(fabs(c.stats.roll_amp - 0.0303) < 1e-4);
-  drop(&s);
 }
 
 /* Gaussian noise of sigma = 0.002 rad on both signals. Each refined peak is
@@ -308,11 +295,8 @@ static void irregular_modulation_should_be_irregular(void **state) {
   (void)state;
   const double g[4] = {0.8, 2.0 * PI / 61.0, 2.0 * PI / 61.0 * sqrt(2.0),
                        2.0 * PI / 61.0 * PI};
-  buf s = make(two_tone, g, sine, yaw, 8000.0, 0.0);
-  cylstab_classify_opts o = defaults();
-  cylstab_classification c = classify(&s, &o);
+  cylstab_classification c = classify_clean(two_tone, g, sine, yaw, 8000.0);
   assert_int_equal(c.regime, CYLSTAB_REGIME_IRREGULAR);
-  drop(&s);
 }
 
 /* Validity levels: 0.5 rad > valid_angle = 0.35; 2 rad > pi/2. Both still
@@ -322,12 +306,9 @@ static void large_angles_should_be_flagged_not_rejected(void **state) {
   const double amps[2] = {0.5, 2.0};
   for (int k = 0; k < 2; k++) {
     const double g[3] = {amps[k], 1.0, 0.0};
-    buf s = make(sine, g, sine, yaw, 1000.0, 0.0);
-    cylstab_classify_opts o = defaults();
-    cylstab_classification c = classify(&s, &o);
+    cylstab_classification c = classify_clean(sine, g, sine, yaw, 1000.0);
     assert_int_equal(c.regime, CYLSTAB_REGIME_CONSTANT_ROLL);
     assert_int_equal(c.valid, k + 1);
-    drop(&s);
   }
 }
 
