@@ -67,6 +67,19 @@ static void run_branch(cylstab_shooter *s, const cylstab_orbit *start,
   assert_int_equal(st, CYLSTAB_OK);
 }
 
+/* The branch of ode through the orbit found from a simulation at p0 from
+ * y0, continued over [a, b] in direction dir. Returns the shooter. */
+static cylstab_shooter *branch_from_sim(const cylstab_ode *ode,
+                                        const cylstab_params *par, double p0,
+                                        const double *y0, double a, double b,
+                                        int dir, cylstab_branch *br) {
+  cylstab_shooter *s = make_shooter(ode, par);
+  cylstab_orbit o;
+  start_from_sim(s, p0, y0, &o);
+  run_branch(s, &o, par, a, b, dir, br);
+  return s;
+}
+
 /* Every point the branch reports as converged has a recomputed residual
  * within newton_tol (the library's own check; asserted here for every
  * point of every branch in this file). */
@@ -107,12 +120,9 @@ static void model_vdp_branch_should_have_period_tvdp_over_w(void **state) {
   assert_true(fabs(model.derived.eps_vdp - 1.0) < 1e-15);
   cylstab_ode ode;
   cylstab_model_ode(&model, 1.0, &ode);
-  cylstab_shooter *s = make_shooter(&ode, &par);
   const double y0[6] = {0, 0, 0, 0, 0.01, 0};
-  cylstab_orbit o;
-  start_from_sim(s, 1.0, y0, &o);
   cylstab_branch br;
-  run_branch(s, &o, &par, 0.5, 3.5, 0, &br);
+  cylstab_shooter *s = branch_from_sim(&ode, &par, 1.0, y0, 0.5, 3.5, 0, &br);
   const double T = 6.6632868593231301, A = 2.0086198608748431;
   double wfac = sqrt(par.R1 * fabs(par.my_b));
   double worst_T = 0.0, worst_A = 0.0, worst_g = 0.0;
@@ -322,12 +332,9 @@ rossler_first_pd_should_be_confirmed_by_a_period_two_orbit(void **state) {
   cylstab_ode ode = support_ode(3, rossler_rhs, NULL);
   cylstab_params par = defaults();
   par.newton_tol = 1e-9; /* |x| ~ 10 here: 1e-10 relative */
-  cylstab_shooter *s = make_shooter(&ode, &par);
   const double y0[3] = {1.0, 1.0, 0.0};
-  cylstab_orbit o;
-  start_from_sim(s, 2.5, y0, &o);
   cylstab_branch br;
-  run_branch(s, &o, &par, 2.5, 3.5, 1, &br);
+  cylstab_shooter *s = branch_from_sim(&ode, &par, 2.5, y0, 2.5, 3.5, 1, &br);
   const cylstab_cont_point *pd = find_type(&br, CYLSTAB_PT_PD);
   assert_non_null(pd);
   assert_residuals(&br, par.newton_tol);
@@ -360,12 +367,9 @@ static void default_branch_should_have_trivial_multiplier_one(void **st_) {
   assert_int_equal(cylstab_model_init(&par, &model, &d), CYLSTAB_OK);
   cylstab_ode ode;
   cylstab_model_ode(&model, 0.5, &ode);
-  cylstab_shooter *s = make_shooter(&ode, &par);
   const double y0[6] = {0, 0, 0, 0, 0.01, 0};
-  cylstab_orbit o;
-  start_from_sim(s, 0.5, y0, &o);
   cylstab_branch br;
-  run_branch(s, &o, &par, 0.5, 3.5, 0, &br);
+  cylstab_shooter *s = branch_from_sim(&ode, &par, 0.5, y0, 0.5, 3.5, 0, &br);
   double worst = 0.0;
   for (size_t i = 0; i < br.n; i++)
     worst = fmax(worst, br.pts[i].orbit.trivial_error);
