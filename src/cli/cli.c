@@ -85,6 +85,61 @@ int cli_after_options(const cli_ctx *ctx, int argc, char **argv,
   return 0;
 }
 
+int cli_parse_options(cli_ctx *ctx, int argc, char **argv, const cli_opt *opts,
+                      const char *help, int *rc) {
+  static const struct option common[] = {
+      {"params", required_argument, NULL, CLI_OPT_PARAMS},
+      {"set", required_argument, NULL, CLI_OPT_SET},
+      {"help", no_argument, NULL, CLI_OPT_HELP}};
+  const size_t n_common = sizeof common / sizeof common[0];
+  size_t n = 0;
+  while (opts[n].name != NULL)
+    n++;
+  struct option *lo = calloc(n_common + n + 1, sizeof *lo);
+  if (lo == NULL) {
+    *rc = cli_error(ctx, CLI_FAIL, "out of memory");
+    return 1;
+  }
+  memcpy(lo, common, sizeof common);
+  /* the verb's options are numbered from CLI_OPT_FIRST_VERB in table order */
+  for (size_t i = 0; i < n; i++)
+    lo[n_common + i] = (struct option){
+        opts[i].name, opts[i].flag != NULL ? no_argument : required_argument,
+        NULL, CLI_OPT_FIRST_VERB + (int)i};
+  int opt, stop = 0;
+  opterr = 0;
+  while (!stop && (opt = getopt_long(argc, argv, "", lo, NULL)) != -1) {
+    if (cli_common_option(ctx, opt, optarg))
+      continue;
+    size_t i = (size_t)(opt - CLI_OPT_FIRST_VERB);
+    if (opt < CLI_OPT_FIRST_VERB || i >= n) {
+      *rc = cli_bad_option(ctx, argv);
+      stop = 1;
+    } else if (opts[i].flag != NULL)
+      *opts[i].flag = 1;
+    else
+      *opts[i].arg = optarg;
+  }
+  free(lo);
+  return stop || cli_after_options(ctx, argc, argv, help, rc);
+}
+
+int cli_parse(cli_ctx *ctx, int argc, char **argv, const cli_opt *opts,
+              const char *help, int *rc) {
+  if (cli_parse_options(ctx, argc, argv, opts, help, rc))
+    return 1;
+  return (*rc = cli_load_params(ctx)) != CLI_OK;
+}
+
+int cli_model_init(const cli_ctx *ctx, cylstab_model *model) {
+  cylstab_diag diag;
+  cylstab_diag_clear(&diag);
+  int st = cylstab_model_init(&ctx->params, model, &diag);
+  if (st != CYLSTAB_OK)
+    return cli_lib_error(ctx, st, &diag);
+  return CLI_OK;
+}
+
 int cli_load_params(cli_ctx *ctx) {
   cylstab_diag diag;
   cylstab_diag_clear(&diag);

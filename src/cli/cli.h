@@ -5,6 +5,7 @@
 #define CYLSTAB_CLI_H
 
 #include "cylstab/errors.h"
+#include "cylstab/model.h"
 #include "cylstab/params.h"
 
 #include <getopt.h>
@@ -18,18 +19,8 @@ enum {
   CLI_OPT_PARAMS = 1000,
   CLI_OPT_SET,
   CLI_OPT_HELP,
-  CLI_OPT_NU,
-  CLI_OPT_VELOCITY,
-  CLI_OPT_JSON,
-  CLI_OPT_OUT,
-  CLI_OPT_FIRST_VERB = 1100 /* verbs number their own options from here */
+  CLI_OPT_FIRST_VERB = 1100 /* a verb's options, numbered by cli_parse */
 };
-
-#define CLI_COMMON_OPTIONS                                                     \
-  {"params", required_argument, NULL, CLI_OPT_PARAMS},                         \
-      {"set", required_argument, NULL, CLI_OPT_SET}, {                         \
-    "help", no_argument, NULL, CLI_OPT_HELP                                    \
-  }
 
 #define CLI_COMMON_HELP                                                        \
   "  --params FILE     parameter file (INI; see analyses/default.ini)\n"       \
@@ -47,6 +38,39 @@ typedef struct cli_ctx {
 
 void cli_init(cli_ctx *ctx, const char *verb, int argc);
 void cli_free(cli_ctx *ctx);
+
+/* One option of a verb, for cli_parse: its long name and where it goes:
+ * CLI_ARG (required_argument) stores the value in *arg, CLI_FLAG
+ * (no_argument) sets *flag to 1. A verb's table ends with CLI_OPTS_END;
+ * the common options (--params, --set, --help) come first by themselves. */
+typedef struct cli_opt {
+  const char *name;
+  const char **arg;
+  int *flag;
+} cli_opt;
+
+#define CLI_ARG(name, var)                                                     \
+  { (name), (var), NULL }
+#define CLI_FLAG(name, var)                                                    \
+  { (name), NULL, (var) }
+#define CLI_OPTS_END                                                           \
+  { NULL, NULL, NULL }
+
+/* The option loop of a verb: getopt_long over the common options and
+ * opts, the common ones into ctx, a bad option reported (cli_bad_option),
+ * then cli_after_options. Returns 1 when the verb should stop there (*rc
+ * set: the help was printed or an error), 0 to go on. */
+int cli_parse_options(cli_ctx *ctx, int argc, char **argv, const cli_opt *opts,
+                      const char *help, int *rc);
+
+/* cli_parse_options, then cli_load_params. Returns 1 when the verb should
+ * stop there (*rc set), 0 to go on. */
+int cli_parse(cli_ctx *ctx, int argc, char **argv, const cli_opt *opts,
+              const char *help, int *rc);
+
+/* cylstab_model_init from ctx->params; prints the error. Returns a CLI
+ * exit code. */
+int cli_model_init(const cli_ctx *ctx, cylstab_model *model);
 
 /* Handle a common option; returns 1 if it was one, 0 if not. */
 int cli_common_option(cli_ctx *ctx, int opt, const char *arg);

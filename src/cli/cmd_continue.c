@@ -10,8 +10,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-enum { OPT_FROM = CLI_OPT_FIRST_VERB, OPT_NU0, OPT_RANGE, OPT_Y0, OPT_DIR };
-
 static const char *help =
     "usage: cylstab continue --from sim|hopf --nu0 X --range A:B --out "
     "FILE.csv\n"
@@ -80,58 +78,24 @@ static void progress(const cylstab_cont_point *pt, void *data) {
 }
 
 int cli_cmd_continue(int argc, char **argv) {
-  static const struct option opts[] = {
-      CLI_COMMON_OPTIONS,
-      {"json", no_argument, NULL, CLI_OPT_JSON},
-      {"out", required_argument, NULL, CLI_OPT_OUT},
-      {"from", required_argument, NULL, OPT_FROM},
-      {"nu0", required_argument, NULL, OPT_NU0},
-      {"range", required_argument, NULL, OPT_RANGE},
-      {"y0", required_argument, NULL, OPT_Y0},
-      {"direction", required_argument, NULL, OPT_DIR},
-      {NULL, 0, NULL, 0}};
   cli_ctx ctx;
   cli_init(&ctx, "continue", argc);
   const char *from = NULL, *nu0_arg = NULL, *range_arg = NULL, *y0_arg = NULL,
              *out_path = NULL, *dir_arg = NULL;
-  int opt, rc = CLI_OK, json = 0;
+  int rc = CLI_OK, json = 0;
+  const cli_opt opts[] = {
+      CLI_FLAG("json", &json),        CLI_ARG("out", &out_path),
+      CLI_ARG("from", &from),         CLI_ARG("nu0", &nu0_arg),
+      CLI_ARG("range", &range_arg),   CLI_ARG("y0", &y0_arg),
+      CLI_ARG("direction", &dir_arg), CLI_OPTS_END,
+  };
   cli_orbit_env env;
   memset(&env, 0, sizeof env);
   cylstab_branch br;
   memset(&br, 0, sizeof br);
   cli_out out = {0};
-  opterr = 0;
-  while ((opt = getopt_long(argc, argv, "", opts, NULL)) != -1) {
-    if (cli_common_option(&ctx, opt, optarg))
-      continue;
-    switch (opt) {
-    case CLI_OPT_JSON:
-      json = 1;
-      break;
-    case CLI_OPT_OUT:
-      out_path = optarg;
-      break;
-    case OPT_FROM:
-      from = optarg;
-      break;
-    case OPT_NU0:
-      nu0_arg = optarg;
-      break;
-    case OPT_RANGE:
-      range_arg = optarg;
-      break;
-    case OPT_Y0:
-      y0_arg = optarg;
-      break;
-    case OPT_DIR:
-      dir_arg = optarg;
-      break;
-    default:
-      rc = cli_bad_option(&ctx, argv);
-      goto done;
-    }
-  }
-  if (cli_after_options(&ctx, argc, argv, help, &rc))
+  /* --from and --direction are checked before the parameters are loaded */
+  if (cli_parse_options(&ctx, argc, argv, opts, help, &rc))
     goto done;
   if (from == NULL || (strcmp(from, "sim") != 0 && strcmp(from, "hopf") != 0)) {
     rc = cli_error(&ctx, CLI_USAGE, "--from sim|hopf is required%s%s%s",

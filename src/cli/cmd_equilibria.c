@@ -10,8 +10,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-enum { OPT_BETA = CLI_OPT_FIRST_VERB, OPT_STARTS };
-
 static const char *help =
     "usage: cylstab equilibria (--nu X | --velocity V) [--beta-range A:B]\n"
     "                          [--starts N] [--params FILE] [--set K=V]...\n\n"
@@ -36,44 +34,20 @@ static const char *help =
     "([solver]).\n" CLI_COMMON_HELP;
 
 int cli_cmd_equilibria(int argc, char **argv) {
-  static const struct option opts[] = {
-      CLI_COMMON_OPTIONS,
-      {"nu", required_argument, NULL, CLI_OPT_NU},
-      {"velocity", required_argument, NULL, CLI_OPT_VELOCITY},
-      {"beta-range", required_argument, NULL, OPT_BETA},
-      {"starts", required_argument, NULL, OPT_STARTS},
-      {NULL, 0, NULL, 0}};
   cli_ctx ctx;
   cli_init(&ctx, "equilibria", argc);
   const char *nu_arg = NULL, *vel_arg = NULL, *beta_arg = NULL,
              *starts_arg = NULL;
-  int opt, rc = CLI_OK;
+  const cli_opt opts[] = {
+      CLI_ARG("nu", &nu_arg),
+      CLI_ARG("velocity", &vel_arg),
+      CLI_ARG("beta-range", &beta_arg),
+      CLI_ARG("starts", &starts_arg),
+      CLI_OPTS_END,
+  };
+  int rc = CLI_OK;
   cylstab_equilibrium *eq = NULL;
-  opterr = 0;
-  while ((opt = getopt_long(argc, argv, "", opts, NULL)) != -1) {
-    if (cli_common_option(&ctx, opt, optarg))
-      continue;
-    switch (opt) {
-    case CLI_OPT_NU:
-      nu_arg = optarg;
-      break;
-    case CLI_OPT_VELOCITY:
-      vel_arg = optarg;
-      break;
-    case OPT_BETA:
-      beta_arg = optarg;
-      break;
-    case OPT_STARTS:
-      starts_arg = optarg;
-      break;
-    default:
-      rc = cli_bad_option(&ctx, argv);
-      goto done;
-    }
-  }
-  if (cli_after_options(&ctx, argc, argv, help, &rc))
-    goto done;
-  if ((rc = cli_load_params(&ctx)) != CLI_OK)
+  if (cli_parse(&ctx, argc, argv, opts, help, &rc))
     goto done;
   cylstab_speed speed;
   int have_speed;
@@ -106,13 +80,8 @@ int cli_cmd_equilibria(int argc, char **argv) {
     n_starts = (long)v;
   }
   cylstab_model model;
-  cylstab_diag diag;
-  cylstab_diag_clear(&diag);
-  int st = cylstab_model_init(&ctx.params, &model, &diag);
-  if (st != CYLSTAB_OK) {
-    rc = cli_lib_error(&ctx, st, &diag);
+  if ((rc = cli_model_init(&ctx, &model)) != CLI_OK)
     goto done;
-  }
   cylstab_equilibria_opts eo;
   cylstab_equilibria_opts_from_params(&ctx.params, &eo);
   size_t cap = (size_t)n_starts + 1, nf = 0, nfail = 0;
@@ -121,9 +90,11 @@ int cli_cmd_equilibria(int argc, char **argv) {
     rc = cli_error(&ctx, CLI_FAIL, "out of memory");
     goto done;
   }
-  st = cylstab_equilibria_model_find(&model, speed.nu, blo, bhi,
-                                     (size_t)n_starts, &eo, eq, cap, &nf,
-                                     &nfail, &diag);
+  cylstab_diag diag;
+  cylstab_diag_clear(&diag);
+  int st = cylstab_equilibria_model_find(&model, speed.nu, blo, bhi,
+                                         (size_t)n_starts, &eo, eq, cap, &nf,
+                                         &nfail, &diag);
   if (st != CYLSTAB_OK) {
     rc = cli_lib_error(&ctx, st, &diag);
     goto done;

@@ -42,32 +42,17 @@ static void progress(size_t done, size_t total, void *ctx) {
 }
 
 int cli_cmd_hopf(int argc, char **argv) {
-  static const struct option opts[] = {
-      CLI_COMMON_OPTIONS,
-      {"nu", required_argument, NULL, CLI_OPT_NU},
-      {"json", no_argument, NULL, CLI_OPT_JSON},
-      {NULL, 0, NULL, 0}};
   cli_ctx ctx;
   cli_init(&ctx, "hopf", argc);
   const char *nu_arg = NULL;
-  int opt, rc = CLI_OK, json = 0;
+  int rc = CLI_OK, json = 0;
+  const cli_opt opts[] = {
+      CLI_ARG("nu", &nu_arg),
+      CLI_FLAG("json", &json),
+      CLI_OPTS_END,
+  };
   cylstab_hopf_point *hp = NULL;
-  opterr = 0;
-  while ((opt = getopt_long(argc, argv, "", opts, NULL)) != -1) {
-    if (cli_common_option(&ctx, opt, optarg))
-      continue;
-    if (opt == CLI_OPT_NU)
-      nu_arg = optarg;
-    else if (opt == CLI_OPT_JSON)
-      json = 1;
-    else {
-      rc = cli_bad_option(&ctx, argv);
-      goto done;
-    }
-  }
-  if (cli_after_options(&ctx, argc, argv, help, &rc))
-    goto done;
-  if ((rc = cli_load_params(&ctx)) != CLI_OK)
+  if (cli_parse(&ctx, argc, argv, opts, help, &rc))
     goto done;
   if (nu_arg == NULL) {
     rc = cli_error(&ctx, CLI_USAGE, "--nu A:B is required (0 < A < B)");
@@ -84,13 +69,10 @@ int cli_cmd_hopf(int argc, char **argv) {
     goto done;
   }
   cylstab_model model;
+  if ((rc = cli_model_init(&ctx, &model)) != CLI_OK)
+    goto done;
   cylstab_diag diag;
   cylstab_diag_clear(&diag);
-  int st = cylstab_model_init(&ctx.params, &model, &diag);
-  if (st != CYLSTAB_OK) {
-    rc = cli_lib_error(&ctx, st, &diag);
-    goto done;
-  }
   cylstab_hopf_opts ho;
   cylstab_hopf_opts_default(&ho);
   ho.p_tol = ctx.params.hopf_tol;
@@ -103,8 +85,8 @@ int cli_cmd_hopf(int argc, char **argv) {
     goto done;
   }
   size_t nf = 0;
-  st = cylstab_stability_hopf_model(&model, a, b, step, &ho, hp, MAX_HOPF, &nf,
-                                    &diag);
+  int st = cylstab_stability_hopf_model(&model, a, b, step, &ho, hp, MAX_HOPF,
+                                        &nf, &diag);
   if (show)
     fputc('\n', stderr);
   if (st != CYLSTAB_OK) {

@@ -10,14 +10,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-enum {
-  OPT_SWEEP = CLI_OPT_FIRST_VERB,
-  OPT_THREADS,
-  OPT_TFIXED,
-  OPT_QUIET,
-  OPT_FLOQUET
-};
-
 static const char *help =
     "usage: cylstab map --nu A:B:STEP --out FILE.csv [--sweep up|down|both|"
     "cold]\n"
@@ -72,57 +64,24 @@ static void progress(size_t done, size_t total, void *user) {
 }
 
 int cli_cmd_map(int argc, char **argv) {
-  static const struct option opts[] = {
-      CLI_COMMON_OPTIONS,
-      {"nu", required_argument, NULL, CLI_OPT_NU},
-      {"out", required_argument, NULL, CLI_OPT_OUT},
-      {"sweep", required_argument, NULL, OPT_SWEEP},
-      {"threads", required_argument, NULL, OPT_THREADS},
-      {"brute-force", required_argument, NULL, OPT_TFIXED},
-      {"quiet", no_argument, NULL, OPT_QUIET},
-      {"floquet", no_argument, NULL, OPT_FLOQUET},
-      {NULL, 0, NULL, 0}};
   cli_ctx ctx;
   cli_init(&ctx, "map", argc);
   const char *nu_arg = NULL, *out_path = NULL, *sweep_arg = NULL;
   const char *threads_arg = NULL, *tfixed_arg = NULL;
-  int quiet = 0, floquet = 0, opt, rc = CLI_OK;
+  int quiet = 0, floquet = 0, rc = CLI_OK;
+  const cli_opt opts[] = {
+      CLI_ARG("nu", &nu_arg),
+      CLI_ARG("out", &out_path),
+      CLI_ARG("sweep", &sweep_arg),
+      CLI_ARG("threads", &threads_arg),
+      CLI_ARG("brute-force", &tfixed_arg),
+      CLI_FLAG("quiet", &quiet),
+      CLI_FLAG("floquet", &floquet),
+      CLI_OPTS_END,
+  };
   cylstab_map map = {0};
   cli_out out = {0};
-  opterr = 0;
-  while ((opt = getopt_long(argc, argv, "", opts, NULL)) != -1) {
-    if (cli_common_option(&ctx, opt, optarg))
-      continue;
-    switch (opt) {
-    case CLI_OPT_NU:
-      nu_arg = optarg;
-      break;
-    case CLI_OPT_OUT:
-      out_path = optarg;
-      break;
-    case OPT_SWEEP:
-      sweep_arg = optarg;
-      break;
-    case OPT_THREADS:
-      threads_arg = optarg;
-      break;
-    case OPT_TFIXED:
-      tfixed_arg = optarg;
-      break;
-    case OPT_QUIET:
-      quiet = 1;
-      break;
-    case OPT_FLOQUET:
-      floquet = 1;
-      break;
-    default:
-      rc = cli_bad_option(&ctx, argv);
-      goto done;
-    }
-  }
-  if (cli_after_options(&ctx, argc, argv, help, &rc))
-    goto done;
-  if ((rc = cli_load_params(&ctx)) != CLI_OK)
+  if (cli_parse(&ctx, argc, argv, opts, help, &rc))
     goto done;
   cylstab_map_opts mo;
   cylstab_map_opts_from_params(&ctx.params, &mo);
@@ -172,18 +131,15 @@ int cli_cmd_map(int argc, char **argv) {
     goto done;
   }
   cylstab_model model;
+  if ((rc = cli_model_init(&ctx, &model)) != CLI_OK)
+    goto done;
   cylstab_diag diag;
   cylstab_diag_clear(&diag);
-  int st = cylstab_model_init(&ctx.params, &model, &diag);
-  if (st != CYLSTAB_OK) {
-    rc = cli_lib_error(&ctx, st, &diag);
-    goto done;
-  }
   if ((rc = cli_out_open(&ctx, out_path, &out)) != CLI_OK)
     goto done;
   if (!quiet && cli_stderr_is_tty())
     mo.progress = progress;
-  st = cylstab_map_run(&model, &mo, &map, &diag);
+  int st = cylstab_map_run(&model, &mo, &map, &diag);
   if (st != CYLSTAB_OK) {
     cli_out_abort(&out);
     rc = cli_lib_error(&ctx, st, &diag);

@@ -8,8 +8,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-enum { OPT_FROM = CLI_OPT_FIRST_VERB, OPT_Y0 };
-
 static const char *help =
     "usage: cylstab orbit (--nu X | --velocity V) [--from sim] [--y0 LIST] "
     "[--json]\n"
@@ -46,46 +44,19 @@ static const char *help =
     "recur,\nor Newton failed): the message says which.\n";
 
 int cli_cmd_orbit(int argc, char **argv) {
-  static const struct option opts[] = {
-      CLI_COMMON_OPTIONS,
-      {"nu", required_argument, NULL, CLI_OPT_NU},
-      {"velocity", required_argument, NULL, CLI_OPT_VELOCITY},
-      {"json", no_argument, NULL, CLI_OPT_JSON},
-      {"from", required_argument, NULL, OPT_FROM},
-      {"y0", required_argument, NULL, OPT_Y0},
-      {NULL, 0, NULL, 0}};
   cli_ctx ctx;
   cli_init(&ctx, "orbit", argc);
   const char *nu_arg = NULL, *vel_arg = NULL, *from = "sim", *y0_arg = NULL;
-  int opt, rc = CLI_OK, json = 0;
+  int rc = CLI_OK, json = 0;
+  const cli_opt opts[] = {
+      CLI_ARG("nu", &nu_arg),  CLI_ARG("velocity", &vel_arg),
+      CLI_FLAG("json", &json), CLI_ARG("from", &from),
+      CLI_ARG("y0", &y0_arg),  CLI_OPTS_END,
+  };
   cli_orbit_env env;
   memset(&env, 0, sizeof env);
-  opterr = 0;
-  while ((opt = getopt_long(argc, argv, "", opts, NULL)) != -1) {
-    if (cli_common_option(&ctx, opt, optarg))
-      continue;
-    switch (opt) {
-    case CLI_OPT_NU:
-      nu_arg = optarg;
-      break;
-    case CLI_OPT_VELOCITY:
-      vel_arg = optarg;
-      break;
-    case CLI_OPT_JSON:
-      json = 1;
-      break;
-    case OPT_FROM:
-      from = optarg;
-      break;
-    case OPT_Y0:
-      y0_arg = optarg;
-      break;
-    default:
-      rc = cli_bad_option(&ctx, argv);
-      goto done;
-    }
-  }
-  if (cli_after_options(&ctx, argc, argv, help, &rc))
+  /* --from is checked before the parameters are loaded */
+  if (cli_parse_options(&ctx, argc, argv, opts, help, &rc))
     goto done;
   if (strcmp(from, "sim") != 0) {
     rc = cli_error(&ctx, CLI_USAGE,

@@ -52,31 +52,16 @@ static void print_value(const char *key, double v, const char *note) {
 }
 
 int cli_cmd_params(int argc, char **argv) {
-  static const struct option opts[] = {
-      CLI_COMMON_OPTIONS,
-      {"nu", required_argument, NULL, CLI_OPT_NU},
-      {"velocity", required_argument, NULL, CLI_OPT_VELOCITY},
-      {NULL, 0, NULL, 0}};
   cli_ctx ctx;
   cli_init(&ctx, "params", argc);
   const char *nu_arg = NULL, *vel_arg = NULL;
-  int opt, rc = CLI_OK;
-  opterr = 0;
-  while ((opt = getopt_long(argc, argv, "", opts, NULL)) != -1) {
-    if (cli_common_option(&ctx, opt, optarg))
-      continue;
-    if (opt == CLI_OPT_NU)
-      nu_arg = optarg;
-    else if (opt == CLI_OPT_VELOCITY)
-      vel_arg = optarg;
-    else {
-      rc = cli_bad_option(&ctx, argv);
-      goto done;
-    }
-  }
-  if (cli_after_options(&ctx, argc, argv, help, &rc))
-    goto done;
-  if ((rc = cli_load_params(&ctx)) != CLI_OK)
+  const cli_opt opts[] = {
+      CLI_ARG("nu", &nu_arg),
+      CLI_ARG("velocity", &vel_arg),
+      CLI_OPTS_END,
+  };
+  int rc = CLI_OK;
+  if (cli_parse(&ctx, argc, argv, opts, help, &rc))
     goto done;
   cylstab_speed speed;
   int have_speed = 0;

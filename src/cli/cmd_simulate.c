@@ -9,8 +9,6 @@
 #include <math.h>
 #include <string.h>
 
-enum { OPT_TEND = CLI_OPT_FIRST_VERB, OPT_DTOUT, OPT_Y0 };
-
 static const char *help =
     "usage: cylstab simulate (--nu X | --velocity V) --t-end T --out "
     "FILE.csv\n"
@@ -34,53 +32,23 @@ static const char *help =
     "file\nholds the motion up to there and a note says so (exit code 0).\n";
 
 int cli_cmd_simulate(int argc, char **argv) {
-  static const struct option opts[] = {
-      CLI_COMMON_OPTIONS,
-      {"nu", required_argument, NULL, CLI_OPT_NU},
-      {"velocity", required_argument, NULL, CLI_OPT_VELOCITY},
-      {"out", required_argument, NULL, CLI_OPT_OUT},
-      {"t-end", required_argument, NULL, OPT_TEND},
-      {"dt-out", required_argument, NULL, OPT_DTOUT},
-      {"y0", required_argument, NULL, OPT_Y0},
-      {NULL, 0, NULL, 0}};
   cli_ctx ctx;
   cli_init(&ctx, "simulate", argc);
   const char *nu_arg = NULL, *vel_arg = NULL, *out_path = NULL;
   const char *tend_arg = NULL, *dt_arg = NULL, *y0_arg = NULL;
-  int opt, rc = CLI_OK;
+  const cli_opt opts[] = {
+      CLI_ARG("nu", &nu_arg),
+      CLI_ARG("velocity", &vel_arg),
+      CLI_ARG("out", &out_path),
+      CLI_ARG("t-end", &tend_arg),
+      CLI_ARG("dt-out", &dt_arg),
+      CLI_ARG("y0", &y0_arg),
+      CLI_OPTS_END,
+  };
+  int rc = CLI_OK;
   cylstab_integrator *it = NULL;
   cli_out out = {0};
-  opterr = 0;
-  while ((opt = getopt_long(argc, argv, "", opts, NULL)) != -1) {
-    if (cli_common_option(&ctx, opt, optarg))
-      continue;
-    switch (opt) {
-    case CLI_OPT_NU:
-      nu_arg = optarg;
-      break;
-    case CLI_OPT_VELOCITY:
-      vel_arg = optarg;
-      break;
-    case CLI_OPT_OUT:
-      out_path = optarg;
-      break;
-    case OPT_TEND:
-      tend_arg = optarg;
-      break;
-    case OPT_DTOUT:
-      dt_arg = optarg;
-      break;
-    case OPT_Y0:
-      y0_arg = optarg;
-      break;
-    default:
-      rc = cli_bad_option(&ctx, argv);
-      goto done;
-    }
-  }
-  if (cli_after_options(&ctx, argc, argv, help, &rc))
-    goto done;
-  if ((rc = cli_load_params(&ctx)) != CLI_OK)
+  if (cli_parse(&ctx, argc, argv, opts, help, &rc))
     goto done;
   cylstab_speed speed;
   int have_speed;
@@ -113,18 +81,15 @@ int cli_cmd_simulate(int argc, char **argv) {
   }
 
   cylstab_model model;
+  if ((rc = cli_model_init(&ctx, &model)) != CLI_OK)
+    goto done;
   cylstab_diag diag;
   cylstab_diag_clear(&diag);
-  int st = cylstab_model_init(&ctx.params, &model, &diag);
-  if (st != CYLSTAB_OK) {
-    rc = cli_lib_error(&ctx, st, &diag);
-    goto done;
-  }
   cylstab_ode ode;
   cylstab_model_ode(&model, speed.nu, &ode);
   cylstab_integrate_opts io;
   cylstab_integrate_opts_from_params(&ctx.params, &io);
-  st = cylstab_integrator_create(&ode, &io, 0.0, y, &it, &diag);
+  int st = cylstab_integrator_create(&ode, &io, 0.0, y, &it, &diag);
   if (st != CYLSTAB_OK) {
     rc = cli_lib_error(&ctx, st, &diag);
     goto done;

@@ -36,33 +36,18 @@ static const char *help =
     "output)\n" CLI_COMMON_HELP;
 
 int cli_cmd_spectrum(int argc, char **argv) {
-  static const struct option opts[] = {
-      CLI_COMMON_OPTIONS,
-      {"nu", required_argument, NULL, CLI_OPT_NU},
-      {"out", required_argument, NULL, CLI_OPT_OUT},
-      {NULL, 0, NULL, 0}};
   cli_ctx ctx;
   cli_init(&ctx, "spectrum", argc);
   const char *nu_arg = NULL, *out_path = NULL;
-  int opt, rc = CLI_OK;
+  const cli_opt opts[] = {
+      CLI_ARG("nu", &nu_arg),
+      CLI_ARG("out", &out_path),
+      CLI_OPTS_END,
+  };
+  int rc = CLI_OK;
   cylstab_eigen_work *w = NULL;
   cli_out out = {0};
-  opterr = 0;
-  while ((opt = getopt_long(argc, argv, "", opts, NULL)) != -1) {
-    if (cli_common_option(&ctx, opt, optarg))
-      continue;
-    if (opt == CLI_OPT_NU)
-      nu_arg = optarg;
-    else if (opt == CLI_OPT_OUT)
-      out_path = optarg;
-    else {
-      rc = cli_bad_option(&ctx, argv);
-      goto done;
-    }
-  }
-  if (cli_after_options(&ctx, argc, argv, help, &rc))
-    goto done;
-  if ((rc = cli_load_params(&ctx)) != CLI_OK)
+  if (cli_parse(&ctx, argc, argv, opts, help, &rc))
     goto done;
   if (nu_arg == NULL) {
     rc = cli_error(&ctx, CLI_USAGE, "--nu A:B:STEP is required");
@@ -85,11 +70,11 @@ int cli_cmd_spectrum(int argc, char **argv) {
     goto done;
   }
   cylstab_model model;
+  if ((rc = cli_model_init(&ctx, &model)) != CLI_OK)
+    goto done;
   cylstab_diag diag;
   cylstab_diag_clear(&diag);
-  int st = cylstab_model_init(&ctx.params, &model, &diag);
-  if (st == CYLSTAB_OK)
-    st = cylstab_eigen_work_create(CYLSTAB_NSTATE, &w, &diag);
+  int st = cylstab_eigen_work_create(CYLSTAB_NSTATE, &w, &diag);
   if (st != CYLSTAB_OK) {
     rc = cli_lib_error(&ctx, st, &diag);
     goto done;

@@ -11,8 +11,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-enum { OPT_HOPF_RANGE = CLI_OPT_FIRST_VERB };
-
 static const char *help =
     "usage: cylstab stability (--nu X | --velocity V) [--json]\n"
     "                         [--hopf-range A:B] [--params FILE] [--set "
@@ -68,44 +66,20 @@ static void print_hopf_line(const char *what, const cylstab_hopf_point *h,
 }
 
 int cli_cmd_stability(int argc, char **argv) {
-  static const struct option opts[] = {
-      CLI_COMMON_OPTIONS,
-      {"nu", required_argument, NULL, CLI_OPT_NU},
-      {"velocity", required_argument, NULL, CLI_OPT_VELOCITY},
-      {"json", no_argument, NULL, CLI_OPT_JSON},
-      {"hopf-range", required_argument, NULL, OPT_HOPF_RANGE},
-      {NULL, 0, NULL, 0}};
   cli_ctx ctx;
   cli_init(&ctx, "stability", argc);
   const char *nu_arg = NULL, *vel_arg = NULL, *range_arg = NULL;
-  int opt, rc = CLI_OK, json = 0;
+  int rc = CLI_OK, json = 0;
+  const cli_opt opts[] = {
+      CLI_ARG("nu", &nu_arg),
+      CLI_ARG("velocity", &vel_arg),
+      CLI_FLAG("json", &json),
+      CLI_ARG("hopf-range", &range_arg),
+      CLI_OPTS_END,
+  };
   cylstab_stability_query *q = NULL;
   cylstab_eigen_work *w = NULL;
-  opterr = 0;
-  while ((opt = getopt_long(argc, argv, "", opts, NULL)) != -1) {
-    if (cli_common_option(&ctx, opt, optarg))
-      continue;
-    switch (opt) {
-    case CLI_OPT_NU:
-      nu_arg = optarg;
-      break;
-    case CLI_OPT_VELOCITY:
-      vel_arg = optarg;
-      break;
-    case CLI_OPT_JSON:
-      json = 1;
-      break;
-    case OPT_HOPF_RANGE:
-      range_arg = optarg;
-      break;
-    default:
-      rc = cli_bad_option(&ctx, argv);
-      goto done;
-    }
-  }
-  if (cli_after_options(&ctx, argc, argv, help, &rc))
-    goto done;
-  if ((rc = cli_load_params(&ctx)) != CLI_OK)
+  if (cli_parse(&ctx, argc, argv, opts, help, &rc))
     goto done;
   cylstab_speed speed;
   int have_speed;
@@ -132,11 +106,11 @@ int cli_cmd_stability(int argc, char **argv) {
     }
   }
   cylstab_model model;
+  if ((rc = cli_model_init(&ctx, &model)) != CLI_OK)
+    goto done;
   cylstab_diag diag;
   cylstab_diag_clear(&diag);
-  int st = cylstab_model_init(&ctx.params, &model, &diag);
-  if (st == CYLSTAB_OK)
-    st = cylstab_eigen_work_create(CYLSTAB_NSTATE, &w, &diag);
+  int st = cylstab_eigen_work_create(CYLSTAB_NSTATE, &w, &diag);
   if (st != CYLSTAB_OK) {
     rc = cli_lib_error(&ctx, st, &diag);
     goto done;

@@ -18,12 +18,12 @@ int cli_orbit_setup(const cli_ctx *ctx, double nu, cli_orbit_env *env) {
                      "shooting and Floquet multipliers need a C^1 "
                      "right-hand side (use aero = piecewise, the default, "
                      "or linear)");
-  int st = cylstab_model_init(&ctx->params, &env->model, &diag);
-  if (st != CYLSTAB_OK)
-    return cli_lib_error(ctx, st, &diag);
+  int rc = cli_model_init(ctx, &env->model);
+  if (rc != CLI_OK)
+    return rc;
   cylstab_model_ode(&env->model, nu, &env->ode);
   cylstab_periodic_opts_from_params(&ctx->params, &env->popts);
-  st = cylstab_shooter_create(&env->ode, &env->popts, &env->s, &diag);
+  int st = cylstab_shooter_create(&env->ode, &env->popts, &env->s, &diag);
   if (st != CYLSTAB_OK)
     return cli_lib_error(ctx, st, &diag);
   return CLI_OK;
