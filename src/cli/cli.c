@@ -140,6 +140,31 @@ int cli_model_init(const cli_ctx *ctx, cylstab_model *model) {
   return CLI_OK;
 }
 
+int cli_require(const cli_ctx *ctx, const char *arg, const char *message) {
+  if (arg == NULL)
+    return cli_error(ctx, CLI_USAGE, "%s", message);
+  return CLI_OK;
+}
+
+int cli_parse_y0(const cli_ctx *ctx, const char *arg,
+                 double y0[CYLSTAB_NSTATE]) {
+  for (int k = 0; k < CYLSTAB_NSTATE; k++)
+    y0[k] = k == CYLSTAB_BETA ? 0.01 : 0.0;
+  if (arg == NULL)
+    return CLI_OK;
+  return cli_parse_vector(ctx, "--y0", arg, CYLSTAB_NSTATE, y0);
+}
+
+int cli_print_json(const cli_ctx *ctx, cJSON *j) {
+  char *txt = j != NULL ? cJSON_Print(j) : NULL;
+  cJSON_Delete(j);
+  if (txt == NULL)
+    return cli_error(ctx, CLI_FAIL, "out of memory");
+  puts(txt);
+  cJSON_free(txt);
+  return CLI_OK;
+}
+
 int cli_load_params(cli_ctx *ctx) {
   cylstab_diag diag;
   cylstab_diag_clear(&diag);
@@ -317,6 +342,9 @@ int cli_stderr_is_tty(void) { return isatty(STDERR_FILENO); }
 int cli_resolve_speed(const cli_ctx *ctx, const char *nu_arg,
                       const char *velocity_arg, int required,
                       cylstab_speed *out, int *given) {
+  int dummy;
+  if (given == NULL)
+    given = &dummy;
   *given = 0;
   if (nu_arg != NULL && velocity_arg != NULL)
     return cli_error(ctx, CLI_USAGE,

@@ -8,6 +8,7 @@
 #include "cylstab/model.h"
 #include "cylstab/params.h"
 
+#include <cjson/cJSON.h>
 #include <getopt.h>
 #include <stdio.h>
 
@@ -72,6 +73,20 @@ int cli_parse(cli_ctx *ctx, int argc, char **argv, const cli_opt *opts,
  * exit code. */
 int cli_model_init(const cli_ctx *ctx, cylstab_model *model);
 
+/* "MESSAGE" (e.g. "--out FILE.csv is required") and CLI_USAGE when arg is
+ * NULL, CLI_OK otherwise. */
+int cli_require(const cli_ctx *ctx, const char *arg, const char *message);
+
+/* The initial state of a simulation: --y0 LIST (CYLSTAB_NSTATE numbers) when
+ * arg is not NULL, else all zero but beta = 0.01. Prints the error and
+ * returns CLI_USAGE on bad input. */
+int cli_parse_y0(const cli_ctx *ctx, const char *arg,
+                 double y0[CYLSTAB_NSTATE]);
+
+/* Print j (NULL: out of memory) on standard output and delete it. Returns
+ * CLI_OK, or CLI_FAIL with the error printed when out of memory. */
+int cli_print_json(const cli_ctx *ctx, cJSON *j);
+
 /* Handle a common option; returns 1 if it was one, 0 if not. */
 int cli_common_option(cli_ctx *ctx, int opt, const char *arg);
 
@@ -130,7 +145,7 @@ void cli_out_abort(cli_out *out);
 int cli_stderr_is_tty(void);
 
 /* --nu X | --velocity V: exactly one (required != 0) or at most one.
- * *given is set to 1 when a speed was given. */
+ * *given (when not NULL) is set to 1 when a speed was given. */
 int cli_resolve_speed(const cli_ctx *ctx, const char *nu_arg,
                       const char *velocity_arg, int required,
                       cylstab_speed *out, int *given);

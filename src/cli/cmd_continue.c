@@ -118,16 +118,12 @@ int cli_cmd_continue(int argc, char **argv) {
   if ((rc = cli_load_params(&ctx)) != CLI_OK)
     goto done;
   double nu0, a, b, step;
-  if (nu0_arg == NULL) {
-    rc = cli_error(&ctx, CLI_USAGE, "--nu0 X is required (> 0)");
+  if ((rc = cli_require(&ctx, nu0_arg, "--nu0 X is required (> 0)")) != CLI_OK)
     goto done;
-  }
   if ((rc = cli_parse_positive(&ctx, "--nu0", nu0_arg, &nu0)) != CLI_OK)
     goto done;
-  if (range_arg == NULL) {
-    rc = cli_error(&ctx, CLI_USAGE, "--range A:B is required");
+  if ((rc = cli_require(&ctx, range_arg, "--range A:B is required")) != CLI_OK)
     goto done;
-  }
   if ((rc = cli_parse_range(&ctx, "--range", range_arg, 1, &a, &b, &step)) !=
       CLI_OK)
     goto done;
@@ -143,14 +139,12 @@ int cli_cmd_continue(int argc, char **argv) {
                    range_arg);
     goto done;
   }
-  double y0[CYLSTAB_NSTATE] = {0, 0, 0, 0, 0.01, 0};
-  if (y0_arg != NULL && (rc = cli_parse_vector(&ctx, "--y0", y0_arg,
-                                               CYLSTAB_NSTATE, y0)) != CLI_OK)
+  double y0[CYLSTAB_NSTATE];
+  if ((rc = cli_parse_y0(&ctx, y0_arg, y0)) != CLI_OK)
     goto done;
-  if (out_path == NULL) {
-    rc = cli_error(&ctx, CLI_USAGE, "--out FILE.csv is required");
+  if ((rc = cli_require(&ctx, out_path, "--out FILE.csv is required")) !=
+      CLI_OK)
     goto done;
-  }
   if ((rc = cli_orbit_setup(&ctx, nu0, &env)) != CLI_OK)
     goto done;
   cylstab_orbit start;

@@ -50,8 +50,7 @@ int cli_cmd_equilibria(int argc, char **argv) {
   if (cli_parse(&ctx, argc, argv, opts, help, &rc))
     goto done;
   cylstab_speed speed;
-  int have_speed;
-  if ((rc = cli_resolve_speed(&ctx, nu_arg, vel_arg, 1, &speed, &have_speed)) !=
+  if ((rc = cli_resolve_speed(&ctx, nu_arg, vel_arg, 1, &speed, NULL)) !=
       CLI_OK)
     goto done;
   double blo = ctx.params.eq_beta_lo, bhi = ctx.params.eq_beta_hi, step;

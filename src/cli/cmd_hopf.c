@@ -54,10 +54,9 @@ int cli_cmd_hopf(int argc, char **argv) {
   cylstab_hopf_point *hp = NULL;
   if (cli_parse(&ctx, argc, argv, opts, help, &rc))
     goto done;
-  if (nu_arg == NULL) {
-    rc = cli_error(&ctx, CLI_USAGE, "--nu A:B is required (0 < A < B)");
+  if ((rc = cli_require(&ctx, nu_arg, "--nu A:B is required (0 < A < B)")) !=
+      CLI_OK)
     goto done;
-  }
   double a, b, step;
   if ((rc = cli_parse_range(&ctx, "--nu", nu_arg, 1, &a, &b, &step)) != CLI_OK)
     goto done;
@@ -115,14 +114,8 @@ int cli_cmd_hopf(int argc, char **argv) {
                             hp[i].hurwitz_sign_change);
       cJSON_AddItemToArray(arr, o);
     }
-    char *txt = cJSON_Print(arr);
-    cJSON_Delete(arr);
-    if (txt == NULL) {
-      rc = cli_error(&ctx, CLI_FAIL, "out of memory");
+    if ((rc = cli_print_json(&ctx, arr)) != CLI_OK)
       goto done;
-    }
-    puts(txt);
-    cJSON_free(txt);
   } else {
     printf("# Hopf points of the trivial equilibrium, nu in [%.17g, %.17g], "
            "grid step %g, refined to %g: %zu found\n",

@@ -86,10 +86,8 @@ int cli_cmd_map(int argc, char **argv) {
   cylstab_map_opts mo;
   cylstab_map_opts_from_params(&ctx.params, &mo);
   mo.floquet = floquet;
-  if (nu_arg == NULL) {
-    rc = cli_error(&ctx, CLI_USAGE, "--nu A:B:STEP is required");
+  if ((rc = cli_require(&ctx, nu_arg, "--nu A:B:STEP is required")) != CLI_OK)
     goto done;
-  }
   if ((rc = cli_parse_range(&ctx, "--nu", nu_arg, 1, &mo.nu_a, &mo.nu_b,
                             &mo.nu_step)) != CLI_OK)
     goto done;
@@ -126,10 +124,9 @@ int cli_cmd_map(int argc, char **argv) {
       (rc = cli_parse_positive(&ctx, "--brute-force", tfixed_arg,
                                &mo.t_fixed)) != CLI_OK)
     goto done;
-  if (out_path == NULL) {
-    rc = cli_error(&ctx, CLI_USAGE, "--out FILE.csv is required");
+  if ((rc = cli_require(&ctx, out_path, "--out FILE.csv is required")) !=
+      CLI_OK)
     goto done;
-  }
   cylstab_model model;
   if ((rc = cli_model_init(&ctx, &model)) != CLI_OK)
     goto done;

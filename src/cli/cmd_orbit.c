@@ -68,13 +68,11 @@ int cli_cmd_orbit(int argc, char **argv) {
   if ((rc = cli_load_params(&ctx)) != CLI_OK)
     goto done;
   cylstab_speed speed;
-  int have_speed;
-  if ((rc = cli_resolve_speed(&ctx, nu_arg, vel_arg, 1, &speed, &have_speed)) !=
+  if ((rc = cli_resolve_speed(&ctx, nu_arg, vel_arg, 1, &speed, NULL)) !=
       CLI_OK)
     goto done;
-  double y0[CYLSTAB_NSTATE] = {0, 0, 0, 0, 0.01, 0};
-  if (y0_arg != NULL && (rc = cli_parse_vector(&ctx, "--y0", y0_arg,
-                                               CYLSTAB_NSTATE, y0)) != CLI_OK)
+  double y0[CYLSTAB_NSTATE];
+  if ((rc = cli_parse_y0(&ctx, y0_arg, y0)) != CLI_OK)
     goto done;
   if ((rc = cli_orbit_setup(&ctx, speed.nu, &env)) != CLI_OK)
     goto done;
@@ -82,16 +80,8 @@ int cli_cmd_orbit(int argc, char **argv) {
   if ((rc = cli_orbit_from_sim(&ctx, &env, speed.nu, y0, &o)) != CLI_OK)
     goto done;
   if (json) {
-    cJSON *j = cli_orbit_json(&env.model, &o);
-    char *txt = j != NULL ? cJSON_Print(j) : NULL;
-    if (txt == NULL) {
-      cJSON_Delete(j);
-      rc = cli_error(&ctx, CLI_FAIL, "out of memory");
+    if ((rc = cli_print_json(&ctx, cli_orbit_json(&env.model, &o))) != CLI_OK)
       goto done;
-    }
-    printf("%s\n", txt);
-    free(txt);
-    cJSON_Delete(j);
   } else {
     printf("nu = %.10g\nperiod = %.12g tau = %.12g s\n", o.p, o.period,
            o.period / env.model.derived.w0);

@@ -51,15 +51,13 @@ int cli_cmd_simulate(int argc, char **argv) {
   if (cli_parse(&ctx, argc, argv, opts, help, &rc))
     goto done;
   cylstab_speed speed;
-  int have_speed;
-  if ((rc = cli_resolve_speed(&ctx, nu_arg, vel_arg, 1, &speed, &have_speed)) !=
+  if ((rc = cli_resolve_speed(&ctx, nu_arg, vel_arg, 1, &speed, NULL)) !=
       CLI_OK)
     goto done;
   double t_end, dt = 0.1;
-  if (tend_arg == NULL) {
-    rc = cli_error(&ctx, CLI_USAGE, "--t-end T is required (tau units, > 0)");
+  if ((rc = cli_require(&ctx, tend_arg,
+                        "--t-end T is required (tau units, > 0)")) != CLI_OK)
     goto done;
-  }
   if ((rc = cli_parse_positive(&ctx, "--t-end", tend_arg, &t_end)) != CLI_OK)
     goto done;
   if (dt_arg != NULL &&
@@ -71,14 +69,12 @@ int cli_cmd_simulate(int argc, char **argv) {
                    t_end / dt);
     goto done;
   }
-  double y[CYLSTAB_NSTATE] = {0, 0, 0, 0, 0.01, 0};
-  if (y0_arg != NULL && (rc = cli_parse_vector(&ctx, "--y0", y0_arg,
-                                               CYLSTAB_NSTATE, y)) != CLI_OK)
+  double y[CYLSTAB_NSTATE];
+  if ((rc = cli_parse_y0(&ctx, y0_arg, y)) != CLI_OK)
     goto done;
-  if (out_path == NULL) {
-    rc = cli_error(&ctx, CLI_USAGE, "--out FILE.csv is required");
+  if ((rc = cli_require(&ctx, out_path, "--out FILE.csv is required")) !=
+      CLI_OK)
     goto done;
-  }
 
   cylstab_model model;
   if ((rc = cli_model_init(&ctx, &model)) != CLI_OK)

@@ -49,10 +49,8 @@ int cli_cmd_spectrum(int argc, char **argv) {
   cli_out out = {0};
   if (cli_parse(&ctx, argc, argv, opts, help, &rc))
     goto done;
-  if (nu_arg == NULL) {
-    rc = cli_error(&ctx, CLI_USAGE, "--nu A:B:STEP is required");
+  if ((rc = cli_require(&ctx, nu_arg, "--nu A:B:STEP is required")) != CLI_OK)
     goto done;
-  }
   double a, b, step;
   if ((rc = cli_parse_range(&ctx, "--nu", nu_arg, 1, &a, &b, &step)) != CLI_OK)
     goto done;
@@ -65,10 +63,9 @@ int cli_cmd_spectrum(int argc, char **argv) {
                    (b - a) / step);
     goto done;
   }
-  if (out_path == NULL) {
-    rc = cli_error(&ctx, CLI_USAGE, "--out FILE.csv is required");
+  if ((rc = cli_require(&ctx, out_path, "--out FILE.csv is required")) !=
+      CLI_OK)
     goto done;
-  }
   cylstab_model model;
   if ((rc = cli_model_init(&ctx, &model)) != CLI_OK)
     goto done;

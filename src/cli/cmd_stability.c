@@ -82,8 +82,7 @@ int cli_cmd_stability(int argc, char **argv) {
   if (cli_parse(&ctx, argc, argv, opts, help, &rc))
     goto done;
   cylstab_speed speed;
-  int have_speed;
-  if ((rc = cli_resolve_speed(&ctx, nu_arg, vel_arg, 1, &speed, &have_speed)) !=
+  if ((rc = cli_resolve_speed(&ctx, nu_arg, vel_arg, 1, &speed, NULL)) !=
       CLI_OK)
     goto done;
   double nu = speed.nu;
@@ -199,14 +198,7 @@ int cli_cmd_stability(int argc, char **argv) {
       cJSON_AddItemToArray(pj, o);
     }
     cJSON_AddStringToObject(root, "verdict", q->verdict);
-    char *txt = cJSON_Print(root);
-    cJSON_Delete(root);
-    if (txt == NULL) {
-      rc = cli_error(&ctx, CLI_FAIL, "out of memory");
-      goto done;
-    }
-    puts(txt);
-    cJSON_free(txt);
+    rc = cli_print_json(&ctx, root);
     goto done;
   }
   printf("Stability of the trivial equilibrium at nu = %.10g (v = %.4g m/s, "
