@@ -21,7 +21,8 @@ void cli_free(cli_ctx *ctx) {
   ctx->sets = NULL;
 }
 
-int cli_common_option(cli_ctx *ctx, int opt, const char *arg) {
+/* Handle a common option; returns 1 if it was one, 0 if not. */
+static int cli_common_option(cli_ctx *ctx, int opt, const char *arg) {
   switch (opt) {
   case CLI_OPT_PARAMS:
     ctx->params_file = arg;
@@ -71,8 +72,11 @@ int cli_bad_option(const cli_ctx *ctx, char **argv) {
                    ctx->verb);
 }
 
-int cli_after_options(const cli_ctx *ctx, int argc, char **argv,
-                      const char *help, int *rc) {
+/* After the option loop: with --help print the verb's help on standard
+ * output (*rc = 0), and refuse a stray positional argument (*rc = 2).
+ * Returns 1 when the verb should stop there, 0 to go on. */
+static int cli_after_options(const cli_ctx *ctx, int argc, char **argv,
+                             const char *help, int *rc) {
   if (ctx->want_help) {
     fputs(help, stdout);
     *rc = CLI_OK;

@@ -87,15 +87,6 @@ int cli_parse_y0(const cli_ctx *ctx, const char *arg,
  * CLI_OK, or CLI_FAIL with the error printed when out of memory. */
 int cli_print_json(const cli_ctx *ctx, cJSON *j);
 
-/* Handle a common option; returns 1 if it was one, 0 if not. */
-int cli_common_option(cli_ctx *ctx, int opt, const char *arg);
-
-/* After a verb's option loop: with --help print the verb's help on
- * standard output (*rc = 0), and refuse a stray positional argument
- * (*rc = 2). Returns 1 when the verb should stop there, 0 to go on. */
-int cli_after_options(const cli_ctx *ctx, int argc, char **argv,
-                      const char *help, int *rc);
-
 /* Load the file and apply the --set overrides (file first). Prints the
  * error and returns CLI_USAGE on bad input, CLI_OK otherwise. */
 int cli_load_params(cli_ctx *ctx);
