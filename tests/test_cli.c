@@ -175,6 +175,11 @@ static void simulate_should_reject_bad_arguments(void **state) {
   expect_usage_error("--bogus", SIM " --bogus", dir);
   expect_usage_error("--bogus", SIM " --bogus=3", dir);
   expect_usage_error("-x", SIM " -x", dir);
+  /* a flag given a value is named as such, not as a missing value */
+  expect_usage_error("--help takes no value", SIM " --help=1", dir);
+  expect_usage_error("--floquet takes no value",
+                     "map --nu 1:1.1:0.1 --out %s/o.csv --floquet=yes", dir);
+  expect_usage_error("--out needs a value", "map --nu 1:1.1:0.1 --out");
   expect_usage_error("extra", SIM " extra", dir);
 }
 

@@ -56,14 +56,26 @@ int cli_lib_error(const cli_ctx *ctx, int status, const cylstab_diag *diag) {
   return cli_error(ctx, code, "%s", cylstab_strerror(status));
 }
 
-/* With opterr = 0 getopt_long returns '?' both for an unknown option and
- * for a known one whose argument is missing; glibc then leaves the option's
- * id in optopt (our long options are numbered from CLI_OPT_PARAMS up), and 0
- * or the character of an unknown option otherwise. */
-int cli_bad_option(const cli_ctx *ctx, char **argv) {
+/* With opterr = 0 getopt_long returns '?' for an unknown option, for a
+ * known one whose value is missing and for a flag given a value
+ * ("--help=1"); glibc then leaves the known option's id in optopt (our long
+ * options are numbered from CLI_OPT_PARAMS up), and 0 or the character of
+ * an unknown option otherwise. lo: the option table given to getopt_long,
+ * to tell a flag from an option that takes a value. */
+static int cli_bad_option(const cli_ctx *ctx, char **argv,
+                          const struct option *lo) {
   const char *arg =
       optind > 0 && argv[optind - 1] != NULL ? argv[optind - 1] : "";
-  if (optopt >= CLI_OPT_PARAMS)
+  const struct option *known = NULL;
+  for (size_t i = 0; optopt >= CLI_OPT_PARAMS && lo[i].name != NULL; i++)
+    if (lo[i].val == optopt)
+      known = &lo[i];
+  if (known != NULL && known->has_arg == no_argument)
+    return cli_error(ctx, CLI_USAGE,
+                     "option --%s takes no value (got '%s'; see `cylstab %s "
+                     "--help`)",
+                     known->name, arg, ctx->verb);
+  if (known != NULL)
     return cli_error(ctx, CLI_USAGE,
                      "option %s needs a value (see `cylstab %s --help`)", arg,
                      ctx->verb);
@@ -117,7 +129,7 @@ int cli_parse_options(cli_ctx *ctx, int argc, char **argv, const cli_opt *opts,
       continue;
     size_t i = (size_t)(opt - CLI_OPT_FIRST_VERB);
     if (opt < CLI_OPT_FIRST_VERB || i >= n) {
-      *rc = cli_bad_option(ctx, argv);
+      *rc = cli_bad_option(ctx, argv, lo);
       stop = 1;
     } else if (opts[i].flag != NULL)
       *opts[i].flag = 1;

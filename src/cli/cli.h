@@ -101,9 +101,6 @@ int cli_error(const cli_ctx *ctx, int code, const char *fmt, ...)
 /* Report a library failure: exit code 2 for CYLSTAB_ERR_INPUT, 1 otherwise. */
 int cli_lib_error(const cli_ctx *ctx, int status, const cylstab_diag *diag);
 
-/* getopt_long's complaint about an unknown option or a missing argument. */
-int cli_bad_option(const cli_ctx *ctx, char **argv);
-
 /* Numbers from arguments: whole string, finite. Print and return CLI_USAGE
  * on failure. */
 int cli_parse_double(const cli_ctx *ctx, const char *name, const char *arg,

@@ -244,11 +244,7 @@ int cli_cmd_continue(int argc, char **argv) {
     cJSON_AddNumberToObject(j, "points", (double)br.n);
     cJSON_AddNumberToObject(j, "newton_iters", (double)br.newton_iters);
     cJSON_AddNumberToObject(j, "failed_steps", (double)br.failed_steps);
-    char *txt = cJSON_Print(j);
-    if (txt != NULL)
-      printf("%s\n", txt);
-    free(txt);
-    cJSON_Delete(j);
+    rc = cli_print_json(&ctx, j);
   } else {
     if (from_hopf)
       printf("start: Hopf point nu = %.10f (omega %.10g, period %.10g, l1 "
