@@ -302,10 +302,38 @@ static void cross_check(worker *w, double nu, cylstab_map_point *pt) {
   cylstab_diag_clear(&d);
   cylstab_orbit *orb = malloc(sizeof *orb);
   int st = orb == NULL ? CYLSTAB_ERR_NOMEM : CYLSTAB_OK;
-  if (st == CYLSTAB_OK)
+  /* The run ended on a settled periodic motion whose period the window
+   * gives: the yaw maxima for a yaw-only motion (its roll, if any, can be
+   * a residual mode of another frequency), the roll maxima for a constant
+   * roll with one maximum per period. Start the Newton solve from the
+   * final state with that period. A constant roll whose envelope repeats
+   * only after several maxima may be one orbit of that many turns or a
+   * one-turn orbit with a residual alternation: only the recurrence test
+   * of a simulation tells, so it starts from a simulation, as does any
+   * speed where the start from the final state fails. */
+  const cylstab_window_stats *ws = &pt->c.stats;
+  double period = NAN;
+  if (pt->c.regime == CYLSTAB_REGIME_YAW_ONLY && ws->yaw_freq > 0.0)
+    period = 1.0 / ws->yaw_freq;
+  else if (ws->env_period == 1 && ws->roll_freq > 0.0)
+    period = 1.0 / ws->roll_freq;
+  int solved = 0;
+  if (st == CYLSTAB_OK && isfinite(period)) {
+    st = cylstab_periodic_guess_point(w->shooter, nu, pt->y_end, period, orb,
+                                      &d);
+    if (st == CYLSTAB_OK)
+      st = cylstab_periodic_solve(w->shooter, orb, &d);
+    solved = st == CYLSTAB_OK;
+    if (!solved && st != CYLSTAB_ERR_NOMEM) {
+      cylstab_diag_clear(&d);
+      st = CYLSTAB_OK;
+    }
+  }
+  if (st == CYLSTAB_OK && !solved) {
     st = cylstab_periodic_guess_sim(w->shooter, nu, pt->y_end, orb, &d);
-  if (st == CYLSTAB_OK)
-    st = cylstab_periodic_solve(w->shooter, orb, &d);
+    if (st == CYLSTAB_OK)
+      st = cylstab_periodic_solve(w->shooter, orb, &d);
+  }
   if (st != CYLSTAB_OK) {
     pt->floquet = -1;
     snprintf(pt->floquet_note, sizeof pt->floquet_note, "%s",

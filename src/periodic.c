@@ -875,9 +875,31 @@ int cylstab_periodic_solve(cylstab_shooter *s, cylstab_orbit *o,
 
 /* -------------------------------------------------------------- guesses */
 
+/* The guess at p: segment starts sampled along [0, period] from x0 (the
+ * integrator's own trajectory, so the guess is continuous but for the
+ * period's error). */
+static int sample_segments(cylstab_shooter *s, double p, const double *x0,
+                           double period, cylstab_orbit *g,
+                           cylstab_diag *diag) {
+  size_t n = s->n, m = s->m;
+  g->n = n;
+  g->m = m;
+  g->p = p;
+  g->period = period;
+  memcpy(g->x, x0, n * sizeof *x0);
+  int st = cylstab_integrator_reset(s->it, 0.0, g->x, p, diag);
+  for (size_t i = 1; i < m && st == CYLSTAB_OK; i++)
+    st = cylstab_integrator_advance(s->it, period * (double)i / (double)m,
+                                    g->x + i * n, diag);
+  if (st == CYLSTAB_DIVERGED)
+    st = cylstab_diag_set(diag, CYLSTAB_ERR_NOCONV, "orbit", 0,
+                          "the orbit left the divergence bound");
+  return st;
+}
+
 int cylstab_periodic_guess_sim(cylstab_shooter *s, double p, const double *y0,
                                cylstab_orbit *g, cylstab_diag *diag) {
-  size_t n = s->n, m = s->m;
+  size_t n = s->n;
   const cylstab_periodic_opts *op = &s->opts;
   double y[CYLSTAB_ORBIT_MAX_N], yp[CYLSTAB_ORBIT_MAX_N];
   double lo[CYLSTAB_ORBIT_MAX_N], hi[CYLSTAB_ORBIT_MAX_N];
@@ -992,21 +1014,25 @@ int cylstab_periodic_guess_sim(cylstab_shooter *s, double p, const double *y0,
                             op->sim_window, nc,
                             s->ode.names != NULL ? s->ode.names[ks] : "x");
   }
-  g->n = n;
-  g->m = m;
-  g->p = p;
-  g->period = period;
-  memcpy(g->x, yl, n * sizeof *y);
+  st = sample_segments(s, p, yl, period, g, diag);
   free(ct);
   free(cy);
-  st = cylstab_integrator_reset(s->it, 0.0, g->x, p, diag);
-  for (size_t i = 1; i < m && st == CYLSTAB_OK; i++)
-    st = cylstab_integrator_advance(s->it, period * (double)i / (double)m,
-                                    g->x + i * n, diag);
-  if (st == CYLSTAB_DIVERGED)
-    st = cylstab_diag_set(diag, CYLSTAB_ERR_NOCONV, "orbit", 0,
-                          "the orbit left the divergence bound");
   return st;
+}
+
+int cylstab_periodic_guess_point(cylstab_shooter *s, double p, const double *x0,
+                                 double period, cylstab_orbit *guess,
+                                 cylstab_diag *diag) {
+  if (!(period > 0.0) || !isfinite(period))
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "orbit", 0,
+                            "the period of the start must be > 0 (got %g)",
+                            period);
+  for (size_t k = 0; k < s->n; k++)
+    if (!isfinite(x0[k]))
+      return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "orbit", 0,
+                              "the start point is not finite");
+  s->ode.p = p;
+  return sample_segments(s, p, x0, period, guess, diag);
 }
 
 int cylstab_periodic_guess_hopf(const cylstab_hopf_point *h, double p, size_t m,

@@ -9,6 +9,7 @@
 #include <cmocka.h>
 
 #include "cylstab/map.h"
+#include "cylstab/periodic.h"
 #include "support.h"
 
 #include <math.h>
@@ -153,6 +154,66 @@ static void floquet_cross_check_should_agree_with_the_verdict(void **state) {
   cylstab_map_free(&map);
 }
 
+/* The cross-check starts its Newton solve from the run's final state and
+ * the period of the settled window. It must reach the orbit that a start
+ * from a simulation of that state reaches (the recurrence of section
+ * crossings, cylstab_periodic_guess_sim): the same period and largest
+ * multiplier. Both solves stop at a shooting residual <= newton_tol with
+ * CVODE at rtol 1e-12, so two starts give one orbit to ~1e-9 (measured
+ * over the default map: 8e-10 in period, 6e-10 in |mu|); 1e-8 leaves a
+ * margin of 10. Yaw-only at delta = 60 from nu = 3.0 down is the case where
+ * the roll maxima do not give the orbit's period (their envelope repeats
+ * every second maximum), so the yaw maxima must. */
+static void
+floquet_start_should_reach_the_simulated_starts_orbit(void **state) {
+  (void)state;
+  const double delta[2] = {0.0, 60.0};
+  const double grid[2][2] = {{2.26, 2.30}, {2.94, 3.0}};
+  for (int c = 0; c < 2; c++) {
+    cylstab_params p;
+    cylstab_model m;
+    cylstab_params_default(&p);
+    if (delta[c] > 0.0)
+      p.delta = delta[c];
+    cylstab_diag d;
+    assert_int_equal(cylstab_model_init(&p, &m, &d), CYLSTAB_OK);
+    cylstab_map_opts o = grid_opts(&p, grid[c][0], grid[c][1], 0.02);
+    o.sweep = c == 0 ? CYLSTAB_SWEEP_UP : CYLSTAB_SWEEP_DOWN;
+    o.floquet = 1;
+    cylstab_map map;
+    run_map(&m, &o, &map);
+    const cylstab_map_point *pts = c == 0 ? map.up : map.down;
+    cylstab_ode ode;
+    cylstab_model_ode(&m, o.nu_a, &ode);
+    cylstab_shooter *s = NULL;
+    assert_int_equal(cylstab_shooter_create(&ode, &o.periodic, &s, &d),
+                     CYLSTAB_OK);
+    for (size_t i = 0; i < map.n_nu; i++) {
+      const cylstab_map_point *pt = &pts[i];
+      assert_true(cylstab_regime_is_periodic(pt->c.regime));
+      assert_int_equal(pt->floquet, 1);
+      cylstab_orbit orb;
+      assert_int_equal(
+          cylstab_periodic_guess_sim(s, pt->nu, pt->y_end, &orb, &d),
+          CYLSTAB_OK);
+      assert_int_equal(cylstab_periodic_solve(s, &orb, &d), CYLSTAB_OK);
+      double mu = 0.0;
+      for (size_t k = 0; k < orb.n; k++)
+        if (k != orb.trivial)
+          mu = fmax(mu, hypot(orb.mult_re[k], orb.mult_im[k]));
+      print_message("delta %g nu %.2f %s: period %.10g / %.10g, |mu| %.10g / "
+                    "%.10g\n",
+                    p.delta, pt->nu, cylstab_regime_name(pt->c.regime),
+                    pt->orbit_period, orb.period, pt->mu_max, mu);
+      assert_true(fabs(pt->orbit_period - orb.period) < 1e-8 * orb.period);
+      assert_true(fabs(pt->mu_max - mu) < 1e-8);
+      assert_int_equal(pt->n_unstable, orb.n_unstable);
+    }
+    cylstab_shooter_free(s);
+    cylstab_map_free(&map);
+  }
+}
+
 /* nu = 2.77 on the down sweep: the yaw-only orbit of the high branch has
  * lost stability at its Neimark-Sacker point nu = 2.7731 (the periodic-orbit
  * continuation), so the motion inherited from 2.78 lingers next to it while
@@ -284,6 +345,7 @@ int main(void) {
       cmocka_unit_test(default_up_sweep_should_give_the_papers_regimes),
       cmocka_unit_test(results_should_not_depend_on_threads),
       cmocka_unit_test(floquet_cross_check_should_agree_with_the_verdict),
+      cmocka_unit_test(floquet_start_should_reach_the_simulated_starts_orbit),
       cmocka_unit_test(slow_growth_next_to_an_orbit_should_not_be_a_verdict),
       cmocka_unit_test(leaving_the_bound_should_be_diverged),
       cmocka_unit_test(summaries_should_list_runs_of_equal_regime),

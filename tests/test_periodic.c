@@ -155,6 +155,45 @@ static void hopf_normal_form_should_converge_from_a_poor_guess(void **st) {
   cylstab_shooter_free(s);
 }
 
+/* A start from one point near the cycle and a rough period (what a settled
+ * simulation gives: the state at its end and the time between maxima):
+ * van der Pol at eps = 1 from (2, 0), 0.4 % inside the published
+ * amplitude, with a period 2.5 % short. Newton must reach the published
+ * period and amplitude to 1e-8 relative, as from the simulated start (same
+ * solver, same tolerances). A period <= 0 or a non-finite point is bad
+ * input. */
+static void guess_point_should_reach_the_cycle_from_a_point(void **st) {
+  (void)st;
+  cylstab_ode ode = vdp_ode(1.0);
+  cylstab_periodic_opts op = test_opts();
+  cylstab_shooter *s = NULL;
+  cylstab_diag d;
+  assert_int_equal(cylstab_shooter_create(&ode, &op, &s, &d), CYLSTAB_OK);
+  double T = 6.6632868593231301, A = 2.0086198608748431;
+  const double x0[2] = {2.0, 0.0};
+  cylstab_orbit o;
+  assert_int_equal(cylstab_periodic_guess_point(s, 1.0, x0, 0.975 * T, &o, &d),
+                   CYLSTAB_OK);
+  int rc = cylstab_periodic_solve(s, &o, &d);
+  if (rc != CYLSTAB_OK)
+    fprintf(stderr, "solve: %s\n", d.message);
+  assert_int_equal(rc, CYLSTAB_OK);
+  fprintf(stderr,
+          "vdp from a point: period rel err %.3g, amplitude rel err "
+          "%.3g, %ld Newton its\n",
+          fabs(o.period - T) / T, fabs(o.xmax[0] - A) / A, o.newton_iters);
+  assert_true(fabs(o.period - T) / T < 1e-8);
+  assert_true(fabs(o.xmax[0] - A) / A < 1e-8);
+  assert_int_equal(o.stable, 1);
+  assert_int_equal(cylstab_periodic_guess_point(s, 1.0, x0, 0.0, &o, &d),
+                   CYLSTAB_ERR_INPUT);
+  assert_non_null(strstr(d.message, "period"));
+  const double bad[2] = {NAN, 0.0};
+  assert_int_equal(cylstab_periodic_guess_point(s, 1.0, bad, T, &o, &d),
+                   CYLSTAB_ERR_INPUT);
+  cylstab_shooter_free(s);
+}
+
 /* Error paths: the model at nu <= 0 (its right-hand side refuses), a
  * simulation that settles on an equilibrium, bad sizes. */
 static void errors_should_be_reported_not_hidden(void **st) {
@@ -204,6 +243,7 @@ int main(void) {
       cmocka_unit_test(vdp_should_match_published_period_and_amplitude_eps1),
       cmocka_unit_test(vdp_should_match_published_period_eps5),
       cmocka_unit_test(hopf_normal_form_should_converge_from_a_poor_guess),
+      cmocka_unit_test(guess_point_should_reach_the_cycle_from_a_point),
       cmocka_unit_test(errors_should_be_reported_not_hidden),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

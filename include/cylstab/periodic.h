@@ -125,6 +125,17 @@ int cylstab_periodic_sample(cylstab_shooter *s, const cylstab_orbit *orbit,
 int cylstab_periodic_guess_sim(cylstab_shooter *s, double p, const double *y0,
                                cylstab_orbit *guess, cylstab_diag *diag);
 
+/* Start from a point x0 on (or very near) a settled periodic motion at p
+ * and its period, known approximately (for instance from the times of
+ * successive maxima of a settled simulation): the segment starts are
+ * sampled along [0, period] from x0; cylstab_periodic_solve corrects both.
+ * No simulation window, so this costs one period of integration where
+ * cylstab_periodic_guess_sim costs two windows. CYLSTAB_ERR_INPUT for a
+ * period <= 0 or a non-finite x0. */
+int cylstab_periodic_guess_point(cylstab_shooter *s, double p, const double *x0,
+                                 double period, cylstab_orbit *guess,
+                                 cylstab_diag *diag);
+
 /* Start from a Hopf point: at p the guess is
  *   x(phi) = x_H + 2 r Re(q e^{i phi}),  T = 2 pi / omega,
  * with r = sqrt(-dre_dp (p - p_H) / (omega l1)) (Kuznetsov's normal form
