@@ -520,6 +520,14 @@ int cylstab_params_validate(const cylstab_params *p, cylstab_diag *diag) {
     return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
                             "settle_t_min = %g must be below settle_t_max = %g",
                             p->settle_t_min, p->settle_t_max);
+  /* a verdict compares two windows after settle_t_min: with less room
+   * than that every motion would end unsettled, whatever it does */
+  if (p->settle_t_max < p->settle_t_min + 2.0 * p->settle_window)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
+                            "settle_t_max = %g must be at least settle_t_min "
+                            "+ 2 settle_window = %g (two windows to compare)",
+                            p->settle_t_max,
+                            p->settle_t_min + 2.0 * p->settle_window);
   if (p->cont_ds_min > p->cont_ds || p->cont_ds > p->cont_ds_max)
     return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
                             "continuation steps must satisfy cont_ds_min <= "

@@ -102,6 +102,8 @@ static void bad_input_should_exit_2_without_a_file(void **state) {
       "--nu 1:2:0.1 --sweep sideways",
       "--nu 1:2:0.1 --threads 0",
       "--nu 1:2:0.1 --set settle_tol=2",
+      "--nu 1:2:0.1 --set settle_t_max=150", /* < 2 settle windows */
+      "--nu 1:2:0.1 --brute-force 150",      /* the same for the window */
   };
   char out[] = "/tmp/cylstab_cli_map_bad.csv";
   for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {

@@ -380,6 +380,14 @@ static void validate_should_check_key_pairs(void **state) {
   p.settle_t_min = p.settle_t_max;
   assert_int_equal(cylstab_params_validate(&p, &diag), CYLSTAB_ERR_INPUT);
   assert_non_null(strstr(diag.message, "settle_t_min"));
+  /* room for two windows after settle_t_min, no less */
+  cylstab_params_default(&p);
+  p.settle_t_min = 500.0;
+  p.settle_t_max = p.settle_t_min + 2.0 * p.settle_window;
+  assert_int_equal(cylstab_params_validate(&p, &diag), CYLSTAB_OK);
+  p.settle_t_max = nextafter(p.settle_t_max, 0.0);
+  assert_int_equal(cylstab_params_validate(&p, &diag), CYLSTAB_ERR_INPUT);
+  assert_non_null(strstr(diag.message, "settle_t_max"));
   cylstab_params_default(&p);
   p.cont_ds = 1.0;
   assert_int_equal(cylstab_params_validate(&p, &diag), CYLSTAB_ERR_INPUT);
