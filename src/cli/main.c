@@ -10,6 +10,9 @@ static const cli_verb verbs[] = {
      "print every parameter, the derived similarity numbers and a speed"},
     {"simulate", cli_cmd_simulate,
      "integrate system (10) in time and write the trajectory as CSV"},
+    {"classify", cli_cmd_classify,
+     "regime of a recorded roll/sideslip time series (CSV, simulated or "
+     "measured)"},
     {"map", cli_cmd_map,
      "regime of the settled motion over a range of speeds (sweeps, "
      "hysteresis)"},

@@ -10,6 +10,7 @@ typedef struct cli_verb {
 
 int cli_cmd_params(int argc, char **argv);
 int cli_cmd_simulate(int argc, char **argv);
+int cli_cmd_classify(int argc, char **argv);
 int cli_cmd_map(int argc, char **argv);
 int cli_cmd_equilibria(int argc, char **argv);
 int cli_cmd_stability(int argc, char **argv);

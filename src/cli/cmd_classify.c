@@ -1,0 +1,334 @@
+/* cylstab classify: the regime of a recorded time series of roll and
+ * sideslip (simulated or measured), read from a CSV with a header. */
+#include "cli.h"
+#include "verbs.h"
+
+#include "cylstab/classify.h"
+#include "cylstab/model.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char *help =
+    "usage: cylstab classify --in FILE.csv [--time tau|t_s] [--json]\n"
+    "                        [--params FILE] [--set K=V]...\n\n"
+    "The regime of a recorded motion (MODEL.md section 7): yaw-only, "
+    "constant-roll,\n"
+    "beating, irregular, diverged, or unsettled when successive windows "
+    "still\n"
+    "disagree at the end of the record. The CSV needs a header naming its "
+    "columns\n"
+    "(as `cylstab simulate` writes); these are read, the others ignored:\n"
+    "  tau or t_s      time: dimensionless tau = t w0, or seconds (converted "
+    "with\n"
+    "                  w0 = sqrt(g/l) of the parameters); increasing\n"
+    "  gamma, beta     roll and sideslip angles, rad\n"
+    "  dgamma, dbeta   their derivatives in tau (optional: they place the "
+    "maxima\n"
+    "                  between samples more exactly)\n"
+    "  theta           pitch angle, rad (optional: counts in the largest "
+    "angle)\n\n"
+    "  --in FILE       the series ('-' for standard input)\n"
+    "  --time COL      the time column when both are present (default tau)\n"
+    "  --json          the verdict and the deciding window's statistics as "
+    "JSON\n" CLI_COMMON_HELP
+    "\nWindows of settle_window tau from settle_t_min, tolerances and "
+    "thresholds are\nthe [classify] parameters. Frequencies are printed in "
+    "rad per tau and in Hz.\n";
+
+/* The columns read, in this order; the first three are required (one of
+ * tau and t_s). */
+enum { COL_TAU, COL_TS, COL_GAMMA, COL_BETA, COL_DGAMMA, COL_DBETA, COL_THETA };
+#define N_COLS 7
+static const char *const col_names[N_COLS] = {
+    "tau", "t_s", "gamma", "beta", "dgamma", "dbeta", "theta"};
+
+typedef struct record {
+  size_t n, cap;
+  double *v[N_COLS]; /* v[c] NULL when column c is not read */
+} record;
+
+static void record_free(record *r) {
+  for (int c = 0; c < N_COLS; c++)
+    free(r->v[c]);
+}
+
+/* The field of line (comma separated, '\r' and spaces trimmed) at index k
+ * into buf; 0 if the line has fewer fields. */
+static int field(const char *line, size_t k, char *buf, size_t len) {
+  const char *p = line;
+  for (size_t i = 0; i < k; i++) {
+    p = strchr(p, ',');
+    if (p == NULL)
+      return 0;
+    p++;
+  }
+  while (*p == ' ' || *p == '\t')
+    p++;
+  size_t m = strcspn(p, ",\r\n");
+  while (m > 0 && (p[m - 1] == ' ' || p[m - 1] == '\t'))
+    m--;
+  if (m >= len)
+    m = len - 1;
+  memcpy(buf, p, m);
+  buf[m] = '\0';
+  return 1;
+}
+
+static int grow(const cli_ctx *ctx, record *r) {
+  if (r->n < r->cap)
+    return CLI_OK;
+  size_t cap = r->cap ? 2 * r->cap : 4096;
+  for (int c = 0; c < N_COLS; c++) {
+    double *b = realloc(r->v[c], cap * sizeof *b);
+    if (b == NULL)
+      return cli_error(ctx, CLI_FAIL, "out of memory (%zu rows)", r->n);
+    r->v[c] = b;
+  }
+  r->cap = cap;
+  return CLI_OK;
+}
+
+/* Read the columns of the header into r; idx[c] the field index of column
+ * c, -1 if absent (r->v[c] then freed). */
+static int read_csv(const cli_ctx *ctx, const char *path, FILE *f, record *r,
+                    long idx[N_COLS]) {
+  char *line = NULL;
+  size_t len = 0;
+  ssize_t got = getline(&line, &len, f);
+  if (got <= 0) {
+    free(line);
+    return cli_error(ctx, CLI_USAGE, "--in %s: empty file (need a header)",
+                     path);
+  }
+  for (int c = 0; c < N_COLS; c++)
+    idx[c] = -1;
+  char name[64];
+  for (size_t k = 0; field(line, k, name, sizeof name); k++)
+    for (int c = 0; c < N_COLS; c++)
+      if (strcmp(name, col_names[c]) == 0 && idx[c] < 0)
+        idx[c] = (long)k;
+  int rc = CLI_OK;
+  if (idx[COL_TAU] < 0 && idx[COL_TS] < 0)
+    rc = cli_error(ctx, CLI_USAGE,
+                   "--in %s: no time column (need 'tau' or 't_s' in the "
+                   "header)",
+                   path);
+  else if (idx[COL_GAMMA] < 0 || idx[COL_BETA] < 0)
+    rc = cli_error(ctx, CLI_USAGE,
+                   "--in %s: no '%s' column in the header (need gamma and "
+                   "beta, rad)",
+                   path, idx[COL_GAMMA] < 0 ? "gamma" : "beta");
+  long lineno = 1;
+  while (rc == CLI_OK && (got = getline(&line, &len, f)) > 0) {
+    lineno++;
+    if (strspn(line, " \t\r\n") == (size_t)got)
+      continue; /* blank line */
+    if ((rc = grow(ctx, r)) != CLI_OK)
+      break;
+    for (int c = 0; c < N_COLS && rc == CLI_OK; c++) {
+      if (idx[c] < 0)
+        continue;
+      char cell[128], *end;
+      if (!field(line, (size_t)idx[c], cell, sizeof cell)) {
+        rc = cli_error(ctx, CLI_USAGE, "%s:%ld: no '%s' field (line too short)",
+                       path, lineno, col_names[c]);
+        break;
+      }
+      errno = 0;
+      double v = strtod(cell, &end);
+      if (end == cell || *end != '\0' || errno == ERANGE || !isfinite(v))
+        rc = cli_error(ctx, CLI_USAGE,
+                       "%s:%ld: column '%s': '%s' is not a finite number", path,
+                       lineno, col_names[c], cell);
+      else
+        r->v[c][r->n] = v;
+    }
+    if (rc == CLI_OK)
+      r->n++;
+  }
+  free(line);
+  if (rc == CLI_OK && ferror(f))
+    rc = cli_error(ctx, CLI_USAGE, "--in %s: read error", path);
+  for (int c = 0; c < N_COLS; c++)
+    if (idx[c] < 0) {
+      free(r->v[c]);
+      r->v[c] = NULL;
+    }
+  return rc;
+}
+
+static cJSON *verdict_json(const cylstab_classification *c, double w0,
+                           const char *time_col, size_t n) {
+  const cylstab_window_stats *s = &c->stats;
+  const double two_pi = 6.283185307179586;
+  cJSON *j = cJSON_CreateObject();
+  cJSON_AddStringToObject(j, "regime", cylstab_regime_name(c->regime));
+  cJSON_AddNumberToObject(j, "samples", (double)n);
+  cJSON_AddStringToObject(j, "time_column", time_col);
+  if (isfinite(c->settle_time))
+    cJSON_AddNumberToObject(j, "settle_tau", c->settle_time);
+  else
+    cJSON_AddNullToObject(j, "settle_tau");
+  cJSON_AddNumberToObject(j, "max_angle", c->max_angle);
+  cJSON_AddNumberToObject(j, "valid", c->valid);
+  if (c->regime == CYLSTAB_REGIME_DIVERGED)
+    return j;
+  cJSON *w = cJSON_AddObjectToObject(j, "window");
+  const struct {
+    const char *name;
+    double v;
+  } f[] = {{"t0", s->t0},
+           {"t1", s->t1},
+           {"roll_amp", s->roll_amp},
+           {"yaw_amp", s->yaw_amp},
+           {"env_max", s->env_max},
+           {"env_min", s->env_min},
+           {"mod_depth", s->mod_depth},
+           {"mod_period", s->mod_period > 0.0 ? s->mod_period : NAN},
+           {"yaw_freq", two_pi * s->yaw_freq},
+           {"roll_freq", two_pi * s->roll_freq},
+           {"yaw_freq_hz", s->yaw_freq * w0},
+           {"roll_freq_hz", s->roll_freq * w0}};
+  for (size_t i = 0; i < sizeof f / sizeof f[0]; i++)
+    if (isfinite(f[i].v))
+      cJSON_AddNumberToObject(w, f[i].name, f[i].v);
+    else
+      cJSON_AddNullToObject(w, f[i].name);
+  cJSON_AddNumberToObject(w, "roll_maxima", (double)s->n_roll_max);
+  return j;
+}
+
+static void verdict_text(const cylstab_classification *c, double w0,
+                         const char *path, size_t n, double t_first,
+                         double t_last) {
+  const cylstab_window_stats *s = &c->stats;
+  const double two_pi = 6.283185307179586;
+  printf("%s: %zu samples, tau %.6g to %.6g\n", path, n, t_first, t_last);
+  if (isfinite(c->settle_time))
+    printf("regime: %s (settled: the windows from tau = %.6g agree)\n",
+           cylstab_regime_name(c->regime), c->settle_time);
+  else
+    printf("regime: %s\n", cylstab_regime_name(c->regime));
+  if (c->regime != CYLSTAB_REGIME_DIVERGED) {
+    printf("%s window tau %.6g to %.6g:\n",
+           isfinite(c->settle_time) ? "deciding" : "last", s->t0, s->t1);
+    printf("  roll amplitude %.6g rad, yaw amplitude %.6g rad\n", s->roll_amp,
+           s->yaw_amp);
+    printf("  roll maxima %zu, envelope %.6g to %.6g rad, modulation depth "
+           "%.6g",
+           s->n_roll_max, s->env_min, s->env_max, s->mod_depth);
+    if (s->mod_period > 0.0)
+      printf(", period %.6g tau", s->mod_period);
+    printf("\n  yaw frequency %.6g rad/tau (%.6g Hz), roll frequency %.6g "
+           "rad/tau (%.6g Hz)\n",
+           two_pi * s->yaw_freq, s->yaw_freq * w0, two_pi * s->roll_freq,
+           s->roll_freq * w0);
+  }
+  printf("largest angle %.6g rad, validity %d (%s)\n", c->max_angle, c->valid,
+         c->valid == 0   ? "small angles"
+         : c->valid == 1 ? "past valid_angle: small-angle model strained"
+                         : "past valid_angle_max: not physical");
+}
+
+int cli_cmd_classify(int argc, char **argv) {
+  cli_ctx ctx;
+  cli_init(&ctx, "classify", argc);
+  const char *in_path = NULL, *time_arg = NULL;
+  int json = 0;
+  const cli_opt opts[] = {
+      CLI_ARG("in", &in_path),
+      CLI_ARG("time", &time_arg),
+      CLI_FLAG("json", &json),
+      CLI_OPTS_END,
+  };
+  int rc = CLI_OK;
+  record r = {0};
+  FILE *f = NULL;
+  if (cli_parse(&ctx, argc, argv, opts, help, &rc))
+    goto done;
+  if ((rc = cli_require(&ctx, in_path,
+                        "--in FILE.csv is required ('-' for standard "
+                        "input)")) != CLI_OK)
+    goto done;
+  if (time_arg != NULL && strcmp(time_arg, "tau") != 0 &&
+      strcmp(time_arg, "t_s") != 0) {
+    rc = cli_error(&ctx, CLI_USAGE, "--time '%s': expected tau or t_s",
+                   time_arg);
+    goto done;
+  }
+  cylstab_model model;
+  if ((rc = cli_model_init(&ctx, &model)) != CLI_OK)
+    goto done;
+  double w0 = model.derived.w0;
+  f = strcmp(in_path, "-") == 0 ? stdin : fopen(in_path, "r");
+  if (f == NULL) {
+    rc = cli_error(&ctx, CLI_USAGE, "--in %s: cannot open: %s", in_path,
+                   strerror(errno));
+    goto done;
+  }
+  long idx[N_COLS];
+  if ((rc = read_csv(&ctx, in_path, f, &r, idx)) != CLI_OK)
+    goto done;
+  int use_ts =
+      time_arg != NULL ? strcmp(time_arg, "t_s") == 0 : idx[COL_TAU] < 0;
+  const char *time_col = use_ts ? "t_s" : "tau";
+  double *t = r.v[use_ts ? COL_TS : COL_TAU];
+  if (t == NULL) {
+    rc = cli_error(&ctx, CLI_USAGE, "--time %s: no such column in %s", time_col,
+                   in_path);
+    goto done;
+  }
+  if (r.n < 3) {
+    rc = cli_error(&ctx, CLI_USAGE, "--in %s: %zu rows (need at least 3)",
+                   in_path, r.n);
+    goto done;
+  }
+  for (size_t i = 0; i < r.n; i++) {
+    if (use_ts)
+      t[i] *= w0; /* seconds to tau */
+    if (i > 0 && !(t[i] > t[i - 1])) {
+      rc = cli_error(&ctx, CLI_USAGE,
+                     "--in %s: column '%s' does not increase at data row %zu",
+                     in_path, time_col, i + 1);
+      goto done;
+    }
+  }
+  cylstab_series s = {r.n,
+                      t,
+                      r.v[COL_GAMMA],
+                      r.v[COL_BETA],
+                      r.v[COL_DGAMMA],
+                      r.v[COL_DBETA],
+                      r.v[COL_THETA]};
+  cylstab_classify_opts co;
+  cylstab_classify_opts_from_params(&ctx.params, &co);
+  if (t[r.n - 1] - t[0] < co.settle_t_min + 2.0 * co.settle_window) {
+    rc = cli_error(&ctx, CLI_USAGE,
+                   "--in %s: the record spans %.6g tau, less than settle_t_min "
+                   "+ 2 settle_window = %.6g (two windows to compare)",
+                   in_path, t[r.n - 1] - t[0],
+                   co.settle_t_min + 2.0 * co.settle_window);
+    goto done;
+  }
+  cylstab_classification c;
+  cylstab_diag diag;
+  cylstab_diag_clear(&diag);
+  int st = cylstab_classify_series(&s, &co, &c, &diag);
+  if (st != CYLSTAB_OK) {
+    rc = cli_lib_error(&ctx, st, &diag);
+    goto done;
+  }
+  if (json)
+    rc = cli_print_json(&ctx, verdict_json(&c, w0, time_col, r.n));
+  else
+    verdict_text(&c, w0, in_path, r.n, t[0], t[r.n - 1]);
+done:
+  if (f != NULL && f != stdin)
+    fclose(f);
+  record_free(&r);
+  cli_free(&ctx);
+  return rc;
+}
