@@ -39,6 +39,7 @@ void cylstab_map_opts_from_params(const cylstab_params *p,
   out->hyst_tol = p->hyst_tol;
   out->predict = (int)p->map_predict;
   out->floquet = 0;
+  out->floquet_from_sim = 0;
   cylstab_periodic_opts_from_params(p, &out->periodic);
   out->periodic.sim_transient = 0.0; /* the map hands on a settled state */
   out->y0[CYLSTAB_BETA] = 0.01;
@@ -318,7 +319,7 @@ static void cross_check(worker *w, double nu, cylstab_map_point *pt) {
   else if (ws->env_period == 1 && ws->roll_freq > 0.0)
     period = 1.0 / ws->roll_freq;
   int solved = 0;
-  if (st == CYLSTAB_OK && isfinite(period)) {
+  if (st == CYLSTAB_OK && isfinite(period) && !w->o->floquet_from_sim) {
     st = cylstab_periodic_guess_point(w->shooter, nu, pt->y_end, period, orb,
                                       &d);
     if (st == CYLSTAB_OK)

@@ -16,13 +16,15 @@
  * Adams-Bashforth-Moulton sweeps of order 5 at map_step (map_order = 5,
  * two right-hand sides per step instead of four; the same verdicts), and
  * the map with RK4 at its own largest step found by the brute force's rule
- * (both sweeps against the map at h = 0.025), which is not the default. */
+ * (both sweeps against the map at h = 0.025), which is not the default.
+ * Last, the Floquet cross-check's two starts side by side (bench_floquet). */
 #include "cylstab/map.h"
 
 #include <math.h>
 #include <omp.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #define REPEATS 3
 #define BRUTE_T 2500.0
@@ -142,6 +144,62 @@ static int side_by_side(const cylstab_model *m, cylstab_map_opts *o,
   return 0;
 }
 
+/* The Floquet cross-check (map --floquet) on the band edges' range, both
+ * sweeps on 2 threads, its Newton solves started from each run's final
+ * state (the default) and from a simulation of it (600 tau of CVODE, the
+ * start used before): the wall times side by side, one run each (seconds
+ * long, so less disturbed than the map's), and how far the two starts'
+ * orbits differ. */
+static int bench_floquet(const cylstab_model *m, cylstab_map_opts o) {
+  o.nu_a = 2.2;
+  o.nu_b = 2.9;
+  o.nu_step = 0.02;
+  o.sweep = CYLSTAB_SWEEP_BOTH;
+  o.threads = 2;
+  o.floquet = 1;
+  cylstab_map a, b;
+  cylstab_diag d;
+  cylstab_diag_clear(&d);
+  double t0 = omp_get_wtime();
+  if (cylstab_map_run(m, &o, &a, &d) != CYLSTAB_OK) {
+    fprintf(stderr, "bench_map: %s\n", d.message);
+    return 1;
+  }
+  double ta = omp_get_wtime() - t0;
+  o.floquet_from_sim = 1;
+  t0 = omp_get_wtime();
+  if (cylstab_map_run(m, &o, &b, &d) != CYLSTAB_OK) {
+    fprintf(stderr, "bench_map: %s\n", d.message);
+    cylstab_map_free(&a);
+    return 1;
+  }
+  double tb = omp_get_wtime() - t0;
+  size_t n_orbits = 0, n_other = 0;
+  double dp = 0.0, dmu = 0.0;
+  for (int s = 0; s < 2; s++)
+    for (size_t i = 0; i < a.n_nu; i++) {
+      const cylstab_map_point *x = s ? &a.down[i] : &a.up[i];
+      const cylstab_map_point *y = s ? &b.down[i] : &b.up[i];
+      if (x->floquet != y->floquet ||
+          strcmp(x->floquet_note, y->floquet_note) != 0)
+        n_other++;
+      else if (x->floquet == 1) {
+        n_orbits++;
+        dp =
+            fmax(dp, fabs(x->orbit_period - y->orbit_period) / y->orbit_period);
+        dmu = fmax(dmu, fabs(x->mu_max - y->mu_max));
+      }
+    }
+  printf("bench_map: floquet cross-check nu 2.2:2.9:0.02 both sweeps, 2 "
+         "threads: start from the final state %.3f s, from a simulation "
+         "%.3f s, ratio %.2f; %zu orbits, periods within %.1e relative, "
+         "|mu| within %.1e, %zu outcomes differ\n",
+         ta, tb, tb / ta, n_orbits, dp, dmu, n_other);
+  cylstab_map_free(&a);
+  cylstab_map_free(&b);
+  return 0;
+}
+
 int main(void) {
   cylstab_params p;
   cylstab_params_default(&p);
@@ -226,5 +284,7 @@ int main(void) {
   printf("bench_map: ratio = brute-force wall time / map wall time, same "
          "threads, same run; map_ms/run = wall time per speed run (602 runs: "
          "301 speeds x 2 sweeps)\n");
-  return 0;
+  o.order = (int)p.map_order;
+  o.h = p.map_step;
+  return bench_floquet(&m, o);
 }

@@ -78,6 +78,11 @@ typedef struct cylstab_map_opts {
   double hyst_tol; /* relative roll-amplitude difference */
   int predict;     /* secant predictor on the roll section */
   int floquet;     /* cross-check periodic verdicts with shooting */
+  int floquet_from_sim;           /* 1: its Newton solve always starts from a
+                                   * simulation of the final state (the slower
+                                   * start, for comparison); 0: from the final state
+                                   * with the settled window's period where that is
+                                   * unambiguous */
   cylstab_periodic_opts periodic; /* its settings */
   double y0[CYLSTAB_NSTATE];
   cylstab_classify_opts classify;
