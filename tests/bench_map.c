@@ -11,13 +11,14 @@
  *     the same method at h = 0.025. The bench finds that step itself among
  *     the candidates cand[] (0.4 ... 0.1).
  * Each timing is the fastest of REPEATS runs (the machine is shared, so
- * the minimum is the least disturbed figure); the ratio is of figures taken
- * in the same run. Two last rows, for information: the map with
- * Adams-Bashforth-Moulton sweeps of order 5 at map_step (map_order = 5,
- * two right-hand sides per step instead of four; the same verdicts), and
- * the map with RK4 at its own largest step found by the brute force's rule
- * (both sweeps against the map at h = 0.025), which is not the default.
- * Last, the Floquet cross-check's two starts side by side (bench_floquet). */
+ * the minimum is the least disturbed figure), the map's and the brute
+ * force's taken in turn; the ratio is of figures taken together. Two last rows,
+ * for information: the map with Adams-Bashforth-Moulton sweeps of order 5 at
+ * map_step (map_order = 5, two right-hand sides per step instead of four; the
+ * same verdicts), and the map with RK4 at its own largest step found by the
+ * brute force's rule (both sweeps against the map at h = 0.025), which is not
+ * the default. Last, the Floquet cross-check's two starts side by side
+ * (bench_floquet). */
 #include "cylstab/map.h"
 
 #include <math.h>
@@ -36,27 +37,23 @@ static const double cand[] = {0.4, 0.3, 0.25, 0.2, 0.175, 0.15, 0.125, 0.1};
 #define N_CAND (sizeof cand / sizeof cand[0])
 #define H_REF 0.025
 
-static int run(const cylstab_model *m, cylstab_map_opts *o, cylstab_map *out,
-               double *best) {
-  *best = INFINITY;
-  for (int r = 0; r < REPEATS; r++) {
-    cylstab_map map;
-    cylstab_diag d;
-    cylstab_diag_clear(&d);
-    double t0 = omp_get_wtime();
-    int st = cylstab_map_run(m, o, &map, &d);
-    double dt = omp_get_wtime() - t0;
-    if (st != CYLSTAB_OK) {
-      fprintf(stderr, "bench_map: %s\n", d.message);
-      return st;
-    }
-    if (dt < *best)
-      *best = dt;
-    if (r + 1 < REPEATS || out == NULL)
-      cylstab_map_free(&map);
-    else
-      *out = map;
+/* One timed map run; *out keeps the map when out is not NULL. */
+static int timed(const cylstab_model *m, const cylstab_map_opts *o,
+                 cylstab_map *out, double *dt) {
+  cylstab_map map;
+  cylstab_diag d;
+  cylstab_diag_clear(&d);
+  double t0 = omp_get_wtime();
+  int st = cylstab_map_run(m, o, &map, &d);
+  *dt = omp_get_wtime() - t0;
+  if (st != CYLSTAB_OK) {
+    fprintf(stderr, "bench_map: %s\n", d.message);
+    return st;
   }
+  if (out != NULL)
+    *out = map;
+  else
+    cylstab_map_free(&map);
   return CYLSTAB_OK;
 }
 
@@ -121,20 +118,29 @@ static int largest_step(const cylstab_model *m, cylstab_map_opts o,
   return 0;
 }
 
-/* One row: the map (o) and the brute force (b) timed one after the other
- * on the same threads, so that each ratio is of figures taken together
- * (the brute force is timed again for every row for that reason). */
+/* One row: the map (o) and the brute force (b) on the same threads, timed
+ * in turn REPEATS times (map, brute force, map, ...), so that the two
+ * figures of a ratio are taken together (the brute force is timed again
+ * for every row for that reason); each is the fastest of its REPEATS runs,
+ * the least disturbed on a shared machine. */
 static int side_by_side(const cylstab_model *m, cylstab_map_opts *o,
                         cylstab_map_opts *b, int threads, const char *note) {
   cylstab_map mm, bm;
-  double tm, tb;
+  double tm = INFINITY, tb = INFINITY;
   o->threads = threads;
   b->threads = threads;
-  if (run(m, o, &mm, &tm) != CYLSTAB_OK)
-    return 1;
-  if (run(m, b, &bm, &tb) != CYLSTAB_OK) {
-    cylstab_map_free(&mm);
-    return 1;
+  for (int r = 0; r < REPEATS; r++) {
+    double t;
+    int last = r + 1 == REPEATS;
+    if (timed(m, o, last ? &mm : NULL, &t) != CYLSTAB_OK)
+      return 1;
+    tm = fmin(tm, t);
+    if (timed(m, b, last ? &bm : NULL, &t) != CYLSTAB_OK) {
+      if (last)
+        cylstab_map_free(&mm);
+      return 1;
+    }
+    tb = fmin(tb, t);
   }
   printf("%-8d %10.3f %12.3f %12.0f %10.3f %12.0f %8.2f%s\n", threads, tm,
          1e3 * tm / (2.0 * (double)mm.n_nu), tau_total(&mm), tb, tau_total(&bm),
