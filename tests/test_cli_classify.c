@@ -166,6 +166,24 @@ static void modulated_sine_should_be_beating_with_its_depth(void **state) {
   cJSON_Delete(j);
 }
 
+/* A header written by a spreadsheet: a UTF-8 byte order mark before the
+ * first name, spaces around the names, Windows line ends. */
+static void spreadsheet_header_should_be_read(void **state) {
+  (void)state;
+  FILE *f = fopen(csv, "w");
+  assert_non_null(f);
+  fputs("\xEF\xBB\xBFtau , gamma , beta\r\n", f);
+  for (long i = 0; i <= 20000; i++) {
+    double t = 0.05 * (double)i;
+    fprintf(f, "%.17g, %.17g, %.17g\r\n", t, 0.5 * sin(t), 0.3 * cos(t));
+  }
+  fclose(f);
+  cJSON *j = verdict();
+  assert_string_equal(regime_of(j), "constant-roll");
+  assert_true(fabs(window_value(j, "roll_amp") - 0.5) < 1e-3 * 0.5);
+  cJSON_Delete(j);
+}
+
 /* A small roll (0.01 rad, below roll_amp_min = 0.05): yaw-only. A roll
  * growing as e^(0.01 tau) from 0.01 passes diverge_bound (10 rad) after
  * ln(1000)/0.01 = 691 tau: diverged. A slow growth that never settles
@@ -265,6 +283,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(sine_should_be_constant_roll_in_either_time_unit),
       cmocka_unit_test(modulated_sine_should_be_beating_with_its_depth),
+      cmocka_unit_test(spreadsheet_header_should_be_read),
       cmocka_unit_test(small_growing_and_drifting_signals_should_be_told_apart),
       cmocka_unit_test(simulation_piped_in_should_be_classified),
       cmocka_unit_test(bad_input_should_exit_2_naming_the_problem),

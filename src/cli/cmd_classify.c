@@ -105,8 +105,10 @@ static int read_csv(const cli_ctx *ctx, const char *path, FILE *f, record *r,
   }
   for (int c = 0; c < N_COLS; c++)
     idx[c] = -1;
+  /* a spreadsheet's UTF-8 byte order mark before the first name */
+  const char *hdr = strncmp(line, "\xEF\xBB\xBF", 3) == 0 ? line + 3 : line;
   char name[64];
-  for (size_t k = 0; field(line, k, name, sizeof name); k++)
+  for (size_t k = 0; field(hdr, k, name, sizeof name); k++)
     for (int c = 0; c < N_COLS; c++)
       if (strcmp(name, col_names[c]) == 0 && idx[c] < 0)
         idx[c] = (long)k;
