@@ -10,7 +10,10 @@
 #include "cylstab/ode.h"
 
 #include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <sys/wait.h>
 
 /* An ode of dimension n with right-hand side rhs and user data user; every
  * other field zero (no Jacobian, p = 0, no switches, every component
@@ -107,6 +110,44 @@ static inline void support_fixed_step_vs_cvode(double nu, double t1,
     run(&ode, p.map_step / (double)(1 << k), t1, y);
     err[k] = support_max_diff(y, ref, CYLSTAB_NSTATE);
   }
+}
+
+/* ---- the tool run as a program (the CLI tests) ---- */
+
+/* The tool under test: $CYLSTAB_BIN, by default bin/cylstab. */
+static inline const char *support_tool(void) {
+  const char *b = getenv("CYLSTAB_BIN");
+  return b != NULL && *b != '\0' ? b : "bin/cylstab";
+}
+
+/* Up to cap - 1 bytes of the file at path into buf, NUL-terminated; "" if
+ * it cannot be read. */
+static inline void support_slurp(const char *path, char *buf, size_t cap) {
+  buf[0] = '\0';
+  FILE *f = fopen(path, "rb");
+  if (f == NULL)
+    return;
+  size_t n = fread(buf, 1, cap - 1, f);
+  buf[n] = '\0';
+  fclose(f);
+}
+
+/* Run the shell command cmd with its standard output to out_path and its
+ * standard error to err_path, then read both back (support_slurp) into
+ * out and err. Returns the exit status, -1 if the command did not exit. */
+static inline int support_run_captured(const char *cmd, const char *out_path,
+                                       const char *err_path, char *out,
+                                       size_t out_cap, char *err,
+                                       size_t err_cap) {
+  size_t len = strlen(cmd) + strlen(out_path) + strlen(err_path) + 16;
+  char *full = malloc(len);
+  assert_non_null(full);
+  snprintf(full, len, "%s >%s 2>%s", cmd, out_path, err_path);
+  int rc = system(full);
+  free(full);
+  support_slurp(out_path, out, out_cap);
+  support_slurp(err_path, err, err_cap);
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
 #endif

@@ -9,6 +9,8 @@
 
 #include <cmocka.h>
 
+#include "support.h"
+
 #include <dirent.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -20,40 +22,22 @@
 static char dir[64];
 static char out_text[1 << 16], err_text[1 << 12];
 
-static const char *tool(void) {
-  const char *b = getenv("CYLSTAB_BIN");
-  return b != NULL && *b != '\0' ? b : "bin/cylstab";
-}
-
-static void slurp(const char *path, char *buf, size_t len) {
-  FILE *f = fopen(path, "r");
-  size_t n = 0;
-  if (f != NULL) {
-    n = fread(buf, 1, len - 1, f);
-    fclose(f);
-  }
-  buf[n] = '\0';
-}
-
 /* Run the tool with args (a shell fragment; %s in it is replaced by the
  * test folder) and return its exit status; stdout and stderr in out_text,
  * err_text. */
 static int run(const char *fmt, ...) {
-  char args[1024], cmd[1400];
+  char args[1024], cmd[1200], out_path[96], err_path[96];
   va_list ap;
   va_start(ap, fmt);
   vsnprintf(args, sizeof args, fmt, ap);
   va_end(ap);
-  snprintf(cmd, sizeof cmd, "%s %s >%s/stdout 2>%s/stderr", tool(), args, dir,
-           dir);
-  int rc = system(cmd);
-  char path[128];
-  snprintf(path, sizeof path, "%s/stdout", dir);
-  slurp(path, out_text, sizeof out_text);
-  snprintf(path, sizeof path, "%s/stderr", dir);
-  slurp(path, err_text, sizeof err_text);
-  assert_true(WIFEXITED(rc));
-  return WEXITSTATUS(rc);
+  snprintf(cmd, sizeof cmd, "%s %s", support_tool(), args);
+  snprintf(out_path, sizeof out_path, "%s/stdout", dir);
+  snprintf(err_path, sizeof err_path, "%s/stderr", dir);
+  int rc = support_run_captured(cmd, out_path, err_path, out_text,
+                                sizeof out_text, err_text, sizeof err_text);
+  assert_true(rc >= 0);
+  return rc;
 }
 
 static int exists(const char *name) {
@@ -219,7 +203,7 @@ static void simulate_should_write_the_csv(void **state) {
     fail_msg("%s", err_text);
   char path[128], text[4096];
   snprintf(path, sizeof path, "%s/ok.csv", dir);
-  slurp(path, text, sizeof text);
+  support_slurp(path, text, sizeof text);
   assert_true(strncmp(text,
                       "tau,theta,dtheta,gamma,dgamma,beta,dbeta,t_s,wx,wy,wz\n",
                       54) == 0);

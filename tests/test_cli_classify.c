@@ -8,6 +8,8 @@
 
 #include <cmocka.h>
 
+#include "support.h"
+
 #include "cylstab/params.h"
 
 #include <cjson/cJSON.h>
@@ -19,41 +21,22 @@
 
 #define PI 3.14159265358979323846
 
-static const char *tool(void) {
-  const char *b = getenv("CYLSTAB_BIN");
-  return b != NULL && *b != '\0' ? b : "bin/cylstab";
-}
-
 static char out_text[1 << 16], err_text[1 << 12];
 static const char *csv = "/tmp/cylstab_test_classify.csv";
+static const char *out_file = "/tmp/cylstab_test_classify.out";
 static const char *err_file = "/tmp/cylstab_test_classify.err";
 
-static void slurp(const char *path, char *buf, size_t len) {
-  buf[0] = '\0';
-  FILE *f = fopen(path, "r");
-  if (f == NULL)
-    return;
-  size_t n = fread(buf, 1, len - 1, f);
-  buf[n] = '\0';
-  fclose(f);
-}
-
-/* Run "cylstab classify ARGS" (ARGS may hold a pipe before it: then the
- * whole command is given); stdout into out_text, stderr into err_text. */
+/* Run "cylstab classify ARGS"; stdout into out_text, stderr into
+ * err_text. */
 static int run(const char *fmt, ...) {
-  char args[1024], cmd[1400];
+  char args[1024], cmd[1200];
   va_list ap;
   va_start(ap, fmt);
   vsnprintf(args, sizeof args, fmt, ap);
   va_end(ap);
-  snprintf(cmd, sizeof cmd, "%s classify %s 2>%s", tool(), args, err_file);
-  FILE *p = popen(cmd, "r");
-  assert_non_null(p);
-  size_t n = fread(out_text, 1, sizeof out_text - 1, p);
-  out_text[n] = '\0';
-  int rc = pclose(p);
-  slurp(err_file, err_text, sizeof err_text);
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  snprintf(cmd, sizeof cmd, "%s classify %s", support_tool(), args);
+  return support_run_captured(cmd, out_file, err_file, out_text,
+                              sizeof out_text, err_text, sizeof err_text);
 }
 
 /* Write t, gamma, beta (and their derivatives when with_d) sampled every
@@ -216,15 +199,12 @@ static void simulation_piped_in_should_be_classified(void **state) {
   (void)state;
   char cmd[600];
   snprintf(cmd, sizeof cmd,
-           "%s simulate --nu 1.0 --t-end 1500 --out - | %s classify --in - "
-           ">%s.out 2>%s",
-           tool(), tool(), csv, err_file);
-  int rc = system(cmd);
-  assert_true(WIFEXITED(rc) && WEXITSTATUS(rc) == 0);
-  char path[256];
-  snprintf(path, sizeof path, "%s.out", csv);
-  slurp(path, out_text, sizeof out_text);
-  remove(path);
+           "%s simulate --nu 1.0 --t-end 1500 --out - | %s classify --in -",
+           support_tool(), support_tool());
+  assert_int_equal(support_run_captured(cmd, out_file, err_file, out_text,
+                                        sizeof out_text, err_text,
+                                        sizeof err_text),
+                   0);
   assert_non_null(strstr(out_text, "regime: yaw-only"));
 }
 
@@ -276,6 +256,7 @@ static void bad_input_should_exit_2_naming_the_problem(void **state) {
   expect_usage_error("--time t_s", "--in %s --time t_s", csv);
   expect_usage_error("roll_amp_min", "--in %s --set roll_amp_min=-1", csv);
   remove(csv);
+  remove(out_file);
   remove(err_file);
 }
 

@@ -8,6 +8,8 @@
 
 #include <cmocka.h>
 
+#include "support.h"
+
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -15,14 +17,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-static const char *tool(void) {
-  const char *b = getenv("CYLSTAB_BIN");
-  return b != NULL && *b != '\0' ? b : "bin/cylstab";
-}
-
 static int run(const char *args) {
   char cmd[1400];
-  snprintf(cmd, sizeof cmd, "%s map %s", tool(), args);
+  snprintf(cmd, sizeof cmd, "%s map %s", support_tool(), args);
   int rc = system(cmd);
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }

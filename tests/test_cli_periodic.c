@@ -9,6 +9,8 @@
 
 #include <cmocka.h>
 
+#include "support.h"
+
 #include <cjson/cJSON.h>
 #include <math.h>
 #include <stdio.h>
@@ -20,39 +22,20 @@
 
 #define PI 3.14159265358979323846
 
-static const char *tool(void) {
-  const char *b = getenv("CYLSTAB_BIN");
-  return b != NULL && *b != '\0' ? b : "bin/cylstab";
-}
-
 static char out_text[1 << 20];
 static char err_text[1 << 14];
 
-static void slurp_into(const char *path, char *buf, size_t cap) {
-  buf[0] = '\0';
-  FILE *f = fopen(path, "rb");
-  if (f == NULL)
-    return;
-  size_t n = fread(buf, 1, cap - 1, f);
-  buf[n] = '\0';
-  fclose(f);
-}
-
 /* Run `cylstab ARGS`, stdout into out_text, stderr into err_text. */
 static int run(const char *fmt, ...) {
-  char args[1024], cmd[1400];
+  char args[1024], cmd[1200];
   va_list ap;
   va_start(ap, fmt);
   vsnprintf(args, sizeof args, fmt, ap);
   va_end(ap);
-  snprintf(cmd, sizeof cmd,
-           "%s %s >/tmp/cylstab_cli_periodic.out "
-           "2>/tmp/cylstab_cli_periodic.err",
-           tool(), args);
-  int rc = system(cmd);
-  slurp_into("/tmp/cylstab_cli_periodic.out", out_text, sizeof out_text);
-  slurp_into("/tmp/cylstab_cli_periodic.err", err_text, sizeof err_text);
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  snprintf(cmd, sizeof cmd, "%s %s", support_tool(), args);
+  return support_run_captured(cmd, "/tmp/cylstab_cli_periodic.out",
+                              "/tmp/cylstab_cli_periodic.err", out_text,
+                              sizeof out_text, err_text, sizeof err_text);
 }
 
 /* Field k (0-based) of a CSV line into buf (empty fields kept). */
@@ -302,12 +285,12 @@ static void csv_should_not_depend_on_threads(void **state) {
     snprintf(cmd, sizeof cmd,
              "OPENBLAS_NUM_THREADS=%d OMP_NUM_THREADS=%d %s continue --from "
              "sim --nu0 1 --range 0.9:1.2 --out %s >/dev/null 2>&1",
-             th, th, tool(), th == 1 ? a : b);
+             th, th, support_tool(), th == 1 ? a : b);
     assert_int_equal(system(cmd), 0);
   }
   static char ca[1 << 16], cb[1 << 16];
-  slurp_into(a, ca, sizeof ca);
-  slurp_into(b, cb, sizeof cb);
+  support_slurp(a, ca, sizeof ca);
+  support_slurp(b, cb, sizeof cb);
   assert_true(strlen(ca) > 100);
   assert_string_equal(ca, cb);
   remove(a);

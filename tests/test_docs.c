@@ -8,6 +8,8 @@
 
 #include <cmocka.h>
 
+#include "support.h"
+
 #include "cylstab/params.h"
 
 #include <ini.h>
@@ -16,11 +18,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-
-static const char *tool(void) {
-  const char *b = getenv("CYLSTAB_BIN");
-  return b != NULL && *b != '\0' ? b : "bin/cylstab";
-}
 
 /* Lines of README.md of the form "$ bin/cylstab ARGS": run each with the
  * tool under test and expect exit status 0 and, where --out names a file,
@@ -39,7 +36,7 @@ static void readme_examples_should_run(void **state) {
     line[strcspn(line, "\n")] = '\0';
     const char *args = line + strlen(prefix);
     char cmd[1400];
-    snprintf(cmd, sizeof cmd, "%s %s > /dev/null", tool(), args);
+    snprintf(cmd, sizeof cmd, "%s %s > /dev/null", support_tool(), args);
     const char *out = strstr(args, "--out ");
     char path[256] = "";
     if (out != NULL) {
