@@ -77,11 +77,14 @@ static int field(const char *line, size_t k, char *buf, size_t len) {
   return 1;
 }
 
-static int grow(const cli_ctx *ctx, record *r) {
+/* Room for one more row in the columns the header has (idx[c] >= 0). */
+static int grow(const cli_ctx *ctx, record *r, const long idx[N_COLS]) {
   if (r->n < r->cap)
     return CLI_OK;
   size_t cap = r->cap ? 2 * r->cap : 4096;
   for (int c = 0; c < N_COLS; c++) {
+    if (idx[c] < 0)
+      continue;
     double *b = realloc(r->v[c], cap * sizeof *b);
     if (b == NULL)
       return cli_error(ctx, CLI_FAIL, "out of memory (%zu rows)", r->n);
@@ -92,7 +95,7 @@ static int grow(const cli_ctx *ctx, record *r) {
 }
 
 /* Read the columns of the header into r; idx[c] the field index of column
- * c, -1 if absent (r->v[c] then freed). */
+ * c, -1 if absent (r->v[c] then stays NULL). */
 static int read_csv(const cli_ctx *ctx, const char *path, FILE *f, record *r,
                     long idx[N_COLS]) {
   char *line = NULL;
@@ -128,25 +131,21 @@ static int read_csv(const cli_ctx *ctx, const char *path, FILE *f, record *r,
     lineno++;
     if (strspn(line, " \t\r\n") == (size_t)got)
       continue; /* blank line */
-    if ((rc = grow(ctx, r)) != CLI_OK)
+    if ((rc = grow(ctx, r, idx)) != CLI_OK)
       break;
     for (int c = 0; c < N_COLS && rc == CLI_OK; c++) {
       if (idx[c] < 0)
         continue;
-      char cell[128], *end;
+      char cell[128];
       if (!field(line, (size_t)idx[c], cell, sizeof cell)) {
         rc = cli_error(ctx, CLI_USAGE, "%s:%ld: no '%s' field (line too short)",
                        path, lineno, col_names[c]);
         break;
       }
-      errno = 0;
-      double v = strtod(cell, &end);
-      if (end == cell || *end != '\0' || errno == ERANGE || !isfinite(v))
-        rc = cli_error(ctx, CLI_USAGE,
-                       "%s:%ld: column '%s': '%s' is not a finite number", path,
-                       lineno, col_names[c], cell);
-      else
-        r->v[c][r->n] = v;
+      char where[512];
+      snprintf(where, sizeof where, "%s:%ld: column '%s'", path, lineno,
+               col_names[c]);
+      rc = cli_parse_double(ctx, where, cell, &r->v[c][r->n]);
     }
     if (rc == CLI_OK)
       r->n++;
@@ -154,11 +153,6 @@ static int read_csv(const cli_ctx *ctx, const char *path, FILE *f, record *r,
   free(line);
   if (rc == CLI_OK && ferror(f))
     rc = cli_error(ctx, CLI_USAGE, "--in %s: read error", path);
-  for (int c = 0; c < N_COLS; c++)
-    if (idx[c] < 0) {
-      free(r->v[c]);
-      r->v[c] = NULL;
-    }
   return rc;
 }
 
