@@ -249,6 +249,8 @@ static void bad_input_should_exit_2_naming_the_problem(void **state) {
   expect_usage_error("does not increase", "--in %s", csv);
   write_text("tau,gamma,beta\n0,0,0\n");
   expect_usage_error("rows", "--in %s", csv);
+  write_text("tau,gamma,beta\n");
+  expect_usage_error("0 rows", "--in %s", csv);
   test_signal s = {0.5, 0.0, 0.0, 0.0, 0.3};
   write_signal(&s, 150.0, 0.05, 0, "tau", 1.0);
   expect_usage_error("settle_window", "--in %s", csv);

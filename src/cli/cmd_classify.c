@@ -271,8 +271,7 @@ int cli_cmd_classify(int argc, char **argv) {
   int use_ts =
       time_arg != NULL ? strcmp(time_arg, "t_s") == 0 : idx[COL_TAU] < 0;
   const char *time_col = use_ts ? "t_s" : "tau";
-  double *t = r.v[use_ts ? COL_TS : COL_TAU];
-  if (t == NULL) {
+  if (idx[use_ts ? COL_TS : COL_TAU] < 0) {
     rc = cli_error(&ctx, CLI_USAGE, "--time %s: no such column in %s", time_col,
                    in_path);
     goto done;
@@ -282,6 +281,7 @@ int cli_cmd_classify(int argc, char **argv) {
                    in_path, r.n);
     goto done;
   }
+  double *t = r.v[use_ts ? COL_TS : COL_TAU];
   for (size_t i = 0; i < r.n; i++) {
     if (use_ts)
       t[i] *= w0; /* seconds to tau */
