@@ -42,6 +42,10 @@ void cylstab_classify_opts_from_params(const cylstab_params *p,
   out->diverge_bound = p->diverge_bound;
 }
 
+double cylstab_classify_min_span(const cylstab_classify_opts *opts) {
+  return opts->settle_t_min + 2.0 * opts->settle_window;
+}
+
 int cylstab_classify_validity(double max_angle,
                               const cylstab_classify_opts *opts) {
   if (!(max_angle <= opts->valid_angle_max))

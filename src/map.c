@@ -493,14 +493,13 @@ int cylstab_map_run(const cylstab_model *model, const cylstab_map_opts *o,
                             "settle_window = %g must hold at least 10 steps "
                             "of map_step = %g",
                             o->classify.settle_window, o->h);
-  if (o->t_fixed > 0.0 &&
-      o->t_fixed < o->classify.settle_t_min + 2.0 * o->classify.settle_window)
-    return cylstab_diag_set(
-        diag, CYLSTAB_ERR_INPUT, "map", 0,
-        "the brute-force window %g must be at least "
-        "settle_t_min + 2 settle_window = %g (two windows "
-        "to compare)",
-        o->t_fixed, o->classify.settle_t_min + 2.0 * o->classify.settle_window);
+  double span = cylstab_classify_min_span(&o->classify);
+  if (o->t_fixed > 0.0 && o->t_fixed < span)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "map", 0,
+                            "the brute-force window %g must be at least "
+                            "settle_t_min + 2 settle_window = %g (two windows "
+                            "to compare)",
+                            o->t_fixed, span);
   out->n_nu = n;
   out->w0 = model->derived.w0;
   out->floquet = o->floquet;

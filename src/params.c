@@ -1,6 +1,8 @@
 /* Parameter set, key table, INI reading (libinih) and derived groups. */
 #include "cylstab/params.h"
 
+#include "cylstab/classify.h"
+
 #include <errno.h>
 #include <ini.h>
 #include <math.h>
@@ -520,14 +522,14 @@ int cylstab_params_validate(const cylstab_params *p, cylstab_diag *diag) {
     return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
                             "settle_t_min = %g must be below settle_t_max = %g",
                             p->settle_t_min, p->settle_t_max);
-  /* a verdict compares two windows after settle_t_min: with less room
-   * than that every motion would end unsettled, whatever it does */
-  if (p->settle_t_max < p->settle_t_min + 2.0 * p->settle_window)
+  cylstab_classify_opts co;
+  cylstab_classify_opts_from_params(p, &co);
+  double span = cylstab_classify_min_span(&co);
+  if (p->settle_t_max < span)
     return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
                             "settle_t_max = %g must be at least settle_t_min "
                             "+ 2 settle_window = %g (two windows to compare)",
-                            p->settle_t_max,
-                            p->settle_t_min + 2.0 * p->settle_window);
+                            p->settle_t_max, span);
   if (p->cont_ds_min > p->cont_ds || p->cont_ds > p->cont_ds_max)
     return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
                             "continuation steps must satisfy cont_ds_min <= "

@@ -91,6 +91,10 @@ typedef struct cylstab_classify_opts {
 void cylstab_classify_opts_from_params(const cylstab_params *p,
                                        cylstab_classify_opts *out);
 
+/* The shortest span of a series, in its time units, on which a motion can
+ * settle: two windows after settle_t_min (a verdict compares two). */
+double cylstab_classify_min_span(const cylstab_classify_opts *opts);
+
 /* A time series. t strictly increasing; gamma and beta required; dgamma
  * and dbeta (their time derivatives) optional: with them the extrema are
  * located on the cubic Hermite interpolant between samples, without them on

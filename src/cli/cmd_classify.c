@@ -301,12 +301,12 @@ int cli_cmd_classify(int argc, char **argv) {
                       r.v[COL_THETA]};
   cylstab_classify_opts co;
   cylstab_classify_opts_from_params(&ctx.params, &co);
-  if (t[r.n - 1] - t[0] < co.settle_t_min + 2.0 * co.settle_window) {
+  double span = cylstab_classify_min_span(&co);
+  if (t[r.n - 1] - t[0] < span) {
     rc = cli_error(&ctx, CLI_USAGE,
                    "--in %s: the record spans %.6g tau, less than settle_t_min "
                    "+ 2 settle_window = %.6g (two windows to compare)",
-                   in_path, t[r.n - 1] - t[0],
-                   co.settle_t_min + 2.0 * co.settle_window);
+                   in_path, t[r.n - 1] - t[0], span);
     goto done;
   }
   cylstab_classification c;
