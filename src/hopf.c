@@ -249,6 +249,17 @@ static int normalize_qp(double complex *q, double complex *p, size_t n) {
   return 0;
 }
 
+/* q and p from their real and imaginary parts, then normalize_qp. */
+static int qp_of_parts(const double *q_re, const double *q_im,
+                       const double *p_re, const double *p_im, size_t n,
+                       double complex *q, double complex *p) {
+  for (size_t i = 0; i < n; i++) {
+    q[i] = q_re[i] + I * q_im[i];
+    p[i] = p_re[i] + I * p_im[i];
+  }
+  return normalize_qp(q, p, n);
+}
+
 int cylstab_hopf_l1(const cylstab_ode *ode, const double *x, double omega,
                     const double *q_re, const double *q_im, const double *p_re,
                     const double *p_im, const cylstab_hopf_opts *opts,
@@ -262,11 +273,7 @@ int cylstab_hopf_l1(const cylstab_ode *ode, const double *x, double omega,
     return cylstab_diag_set(diag, CYLSTAB_ERR_RHS, "cylstab_hopf_l1", 0,
                             "Jacobian fails at the equilibrium");
   double complex q[NMAX], p[NMAX];
-  for (size_t i = 0; i < n; i++) {
-    q[i] = q_re[i] + I * q_im[i];
-    p[i] = p_re[i] + I * p_im[i];
-  }
-  if (normalize_qp(q, p, n) != 0)
+  if (qp_of_parts(q_re, q_im, p_re, p_im, n, q, p) != 0)
     return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "cylstab_hopf_l1", 0,
                             "q = 0 or <p, q> = 0");
   return l1_core(ode, x, A, omega, q, p, opts, l1, diag);
@@ -410,11 +417,7 @@ static int analyse_with(cylstab_eigen_work *ew, const cylstab_ode *ode,
   cylstab_eigen_vector(vr, wi, n, jj, qr, qi);
   cylstab_eigen_vector(vl, wi, n, jj, pr, pi_);
   double complex q[NMAX], p[NMAX];
-  for (size_t i = 0; i < n; i++) {
-    q[i] = qr[i] + I * qi[i];
-    p[i] = pr[i] + I * pi_[i];
-  }
-  if (normalize_qp(q, p, n) != 0)
+  if (qp_of_parts(qr, qi, pr, pi_, n, q, p) != 0)
     return cylstab_diag_set(diag, CYLSTAB_ERR_LAPACK, "cylstab_hopf_analyse", 0,
                             "degenerate eigenvectors (<p, q> = 0)");
   out->p = ode->p;
