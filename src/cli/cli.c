@@ -259,6 +259,16 @@ int cli_parse_range(const cli_ctx *ctx, const char *name, const char *arg,
   return CLI_OK;
 }
 
+int cli_parse_interval(const cli_ctx *ctx, const char *name, const char *arg,
+                       int positive, double *a, double *b,
+                       const char *no_step) {
+  double step;
+  int rc = cli_parse_range(ctx, name, arg, positive, a, b, &step);
+  if (rc == CLI_OK && !isnan(step))
+    rc = cli_error(ctx, CLI_USAGE, "%s '%s': %s", name, arg, no_step);
+  return rc;
+}
+
 int cli_parse_vector(const cli_ctx *ctx, const char *name, const char *arg,
                      size_t n, double *out) {
   char buf[1024];

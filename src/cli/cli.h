@@ -111,6 +111,11 @@ int cli_parse_positive(const cli_ctx *ctx, const char *name, const char *arg,
  * *step is NAN when absent. */
 int cli_parse_range(const cli_ctx *ctx, const char *name, const char *arg,
                     int positive, double *a, double *b, double *step);
+/* cli_parse_range for an interval: "A:B" alone. A STEP is refused with
+ * "NAME 'ARG': no_step" (no_step says why, e.g. "expected A:B (the grid is
+ * --starts)"). */
+int cli_parse_interval(const cli_ctx *ctx, const char *name, const char *arg,
+                       int positive, double *a, double *b, const char *no_step);
 /* Comma-separated list of exactly n numbers. */
 int cli_parse_vector(const cli_ctx *ctx, const char *name, const char *arg,
                      size_t n, double *out);

@@ -117,23 +117,17 @@ int cli_cmd_continue(int argc, char **argv) {
   }
   if ((rc = cli_load_params(&ctx)) != CLI_OK)
     goto done;
-  double nu0, a, b, step;
+  double nu0, a, b;
   if ((rc = cli_require(&ctx, nu0_arg, "--nu0 X is required (> 0)")) != CLI_OK)
     goto done;
   if ((rc = cli_parse_positive(&ctx, "--nu0", nu0_arg, &nu0)) != CLI_OK)
     goto done;
   if ((rc = cli_require(&ctx, range_arg, "--range A:B is required")) != CLI_OK)
     goto done;
-  if ((rc = cli_parse_range(&ctx, "--range", range_arg, 1, &a, &b, &step)) !=
-      CLI_OK)
+  if ((rc = cli_parse_interval(&ctx, "--range", range_arg, 1, &a, &b,
+                               "no STEP here (the step is adaptive: "
+                               "cont_ds, cont_ds_min, cont_ds_max)")) != CLI_OK)
     goto done;
-  if (!isnan(step)) {
-    rc = cli_error(&ctx, CLI_USAGE,
-                   "--range '%s': no STEP here (the step is adaptive: "
-                   "cont_ds, cont_ds_min, cont_ds_max)",
-                   range_arg);
-    goto done;
-  }
   if (!(nu0 >= a && nu0 <= b)) {
     rc = cli_error(&ctx, CLI_USAGE, "--nu0 %g lies outside --range %s", nu0,
                    range_arg);

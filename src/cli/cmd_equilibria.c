@@ -53,17 +53,12 @@ int cli_cmd_equilibria(int argc, char **argv) {
   if ((rc = cli_resolve_speed(&ctx, nu_arg, vel_arg, 1, &speed, NULL)) !=
       CLI_OK)
     goto done;
-  double blo = ctx.params.eq_beta_lo, bhi = ctx.params.eq_beta_hi, step;
+  double blo = ctx.params.eq_beta_lo, bhi = ctx.params.eq_beta_hi;
   if (beta_arg != NULL) {
-    if ((rc = cli_parse_range(&ctx, "--beta-range", beta_arg, 0, &blo, &bhi,
-                              &step)) != CLI_OK)
+    if ((rc = cli_parse_interval(&ctx, "--beta-range", beta_arg, 0, &blo, &bhi,
+                                 "expected A:B (the grid is --starts)")) !=
+        CLI_OK)
       goto done;
-    if (!isnan(step)) {
-      rc = cli_error(&ctx, CLI_USAGE,
-                     "--beta-range '%s': expected A:B (the grid is --starts)",
-                     beta_arg);
-      goto done;
-    }
   }
   long n_starts = ctx.params.eq_starts;
   if (starts_arg != NULL) {

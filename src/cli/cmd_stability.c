@@ -86,17 +86,12 @@ int cli_cmd_stability(int argc, char **argv) {
       CLI_OK)
     goto done;
   double nu = speed.nu;
-  double lo = fmin(0.05, nu / 2.0), hi = fmax(5.0, 2.0 * nu), step;
+  double lo = fmin(0.05, nu / 2.0), hi = fmax(5.0, 2.0 * nu);
   if (range_arg != NULL) {
-    if ((rc = cli_parse_range(&ctx, "--hopf-range", range_arg, 1, &lo, &hi,
-                              &step)) != CLI_OK)
+    if ((rc = cli_parse_interval(&ctx, "--hopf-range", range_arg, 1, &lo, &hi,
+                                 "expected A:B (the step is hopf_step)")) !=
+        CLI_OK)
       goto done;
-    if (!isnan(step)) {
-      rc = cli_error(&ctx, CLI_USAGE,
-                     "--hopf-range '%s': expected A:B (the step is hopf_step)",
-                     range_arg);
-      goto done;
-    }
     if (!(lo < nu && nu < hi)) {
       rc = cli_error(&ctx, CLI_USAGE,
                      "--hopf-range %s must contain nu = %g strictly inside",
