@@ -116,10 +116,6 @@ void cylstab_abm_set_param(cylstab_abm *it, double p) {
   cylstab_rk4_set_param(it->starter, p);
 }
 
-const double *cylstab_abm_f(const cylstab_abm *it) {
-  return it->f + (size_t)it->r * it->ode.n;
-}
-
 static int rhs(struct cylstab_abm *it, double t, const double *y, double *f,
                cylstab_diag *diag) {
   if (it->ode.rhs(t, y, it->ode.p, f, it->ode.user) != 0)

@@ -51,9 +51,6 @@ int cylstab_abm_start(cylstab_abm *it, double t0, const double *y0,
  * (y past the bound) or CYLSTAB_ERR_RHS (y and the history unchanged). */
 int cylstab_abm_step(cylstab_abm *it, double *y, cylstab_diag *diag);
 
-/* The right-hand side at the current state (kept by the last step). */
-const double *cylstab_abm_f(const cylstab_abm *it);
-
 /* Integrate from t0 to t0 + n h. Same returns as _step; on
  * CYLSTAB_DIVERGED *t_stop (may be NULL) is the time of that step. */
 int cylstab_abm_integrate(cylstab_abm *it, double t0, long n, double *y,
