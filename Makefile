@@ -1,5 +1,6 @@
 # cylstab — build, test, benchmark and the default regime map.
-#   make          library build/libcylstab.a and the tool bin/cylstab
+#   make          the libraries build/libcylstab_core.a (generic numerics),
+#                 build/libcylstab.a (core + the cylinder) and bin/cylstab
 #   make deps     install the Debian packages that are missing (run by the
 #                 other targets too)
 #   make test     build and run the cmocka test suite
@@ -17,20 +18,25 @@ endif
 CFLAGS  ?=
 CFLAGS  += -std=c11 -D_POSIX_C_SOURCE=200809L $(OPT) -g $(WARN) -fopenmp \
            -Iinclude -MMD -MP
-LDLIBS  := -lsundials_kinsol -lsundials_cvode -lsundials_sunlinsoldense \
-           -lsundials_sunmatrixdense -lsundials_nvecserial -llapacke -lopenblas \
-           -linih -lcjson -lm
+LDLIBS_CORE := -lsundials_kinsol -lsundials_cvode -lsundials_sunlinsoldense \
+           -lsundials_sunmatrixdense -lsundials_nvecserial -llapacke -lopenblas -lm
+LDLIBS  := $(LDLIBS_CORE) -linih -lcjson
 LDFLAGS += -fopenmp
 
 BUILD   ?= build
-LIB_SRC := $(wildcard src/*.c)
+CORE_SRC:= $(wildcard src/core/*.c)
+CYL_SRC := $(wildcard src/cylinder/*.c)
 CLI_SRC := $(wildcard src/cli/*.c)
+CORE_TEST_SRC := $(wildcard tests/core/test_*.c)
 TEST_SRC:= $(wildcard tests/test_*.c)
 BENCH_SRC:= $(wildcard tests/bench_*.c)
-LIB_OBJ := $(LIB_SRC:%.c=$(BUILD)/%.o)
+CORE_OBJ:= $(CORE_SRC:%.c=$(BUILD)/%.o)
+CYL_OBJ := $(CYL_SRC:%.c=$(BUILD)/%.o)
 CLI_OBJ := $(CLI_SRC:%.c=$(BUILD)/%.o)
+CORE_TESTS := $(CORE_TEST_SRC:tests/core/%.c=$(BUILD)/tests/core/%)
 TESTS   := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 BENCHES := $(BENCH_SRC:tests/%.c=$(BUILD)/tests/%)
+CORE_LIB:= $(BUILD)/libcylstab_core.a
 LIB     := $(BUILD)/libcylstab.a
 BIN     := bin/cylstab
 
@@ -56,19 +62,32 @@ $(BUILD)/%.o: %.c | $(DEPS_FIRST)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -c $< -o $@
 
-$(LIB): $(LIB_OBJ)
+# The core alone, and the whole library (core and cylinder); each archive
+# is written anew so that it never keeps a member whose source is gone.
+$(CORE_LIB): $(CORE_OBJ)
 	@mkdir -p $(dir $@)
+	rm -f $@
+	$(AR) rcs $@ $^
+
+$(LIB): $(CORE_OBJ) $(CYL_OBJ)
+	@mkdir -p $(dir $@)
+	rm -f $@
 	$(AR) rcs $@ $^
 
 $(BIN): $(CLI_OBJ) $(LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(LDFLAGS) $(CLI_OBJ) $(LIB) $(LDLIBS) -o $@
 
+# The core's tests link against the core alone: the linker proves that the
+# generic numerics need nothing of the cylinder.
+$(BUILD)/tests/core/%: $(BUILD)/tests/core/%.o $(CORE_LIB)
+	$(CC) $(LDFLAGS) $< $(CORE_LIB) $(LDLIBS_CORE) -lcmocka -o $@
+
 $(BUILD)/tests/%: $(BUILD)/tests/%.o $(LIB)
 	$(CC) $(LDFLAGS) $< $(LIB) $(LDLIBS) -lcmocka -o $@
 
-test: $(BIN) $(TESTS)
-	@sh tests/run.sh $(BUILD)/tests $(TESTS)
+test: $(BIN) $(CORE_TESTS) $(TESTS)
+	@sh tests/run.sh $(BUILD)/tests $(CORE_TESTS) $(TESTS)
 
 bench: $(BIN) $(BENCHES)
 	@sh tests/bench.sh $(BENCHES)
@@ -88,9 +107,11 @@ asan:
 	  LDFLAGS="-fsanitize=address,undefined -fopenmp" BIN=build-asan/cylstab test
 
 format:
-	clang-format -i $(LIB_SRC) $(CLI_SRC) $(TEST_SRC) $(BENCH_SRC) include/cylstab/*.h src/*.h src/cli/*.h 2>/dev/null || true
+	clang-format -i $(CORE_SRC) $(CYL_SRC) $(CLI_SRC) $(CORE_TEST_SRC) $(TEST_SRC) \
+	  $(BENCH_SRC) include/cylstab/*/*.h src/*/*.h tests/*.h 2>/dev/null || true
 
 clean:
 	rm -rf build build-asan bin
 
--include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(TESTS:=.d) $(BENCHES:=.d)
+-include $(CORE_OBJ:.o=.d) $(CYL_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(CORE_TESTS:=.d) \
+  $(TESTS:=.d) $(BENCHES:=.d)

@@ -5,9 +5,10 @@
 #ifndef CYLSTAB_TESTS_SUPPORT_H
 #define CYLSTAB_TESTS_SUPPORT_H
 
-#include "cylstab/integrate.h"
-#include "cylstab/model.h"
-#include "cylstab/ode.h"
+#include "cylstab/core/integrate.h"
+#include "cylstab/core/ode.h"
+#include "cylstab/cylinder/model.h"
+#include "cylstab/cylinder/options.h"
 
 #include <math.h>
 #include <stdio.h>

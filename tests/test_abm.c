@@ -8,9 +8,9 @@
 
 #include <cmocka.h>
 
-#include "cylstab/abm.h"
-#include "cylstab/integrate.h"
-#include "cylstab/model.h"
+#include "cylstab/core/abm.h"
+#include "cylstab/core/integrate.h"
+#include "cylstab/cylinder/model.h"
 #include "support.h"
 
 #include <math.h>

@@ -9,7 +9,7 @@
 
 #include <cmocka.h>
 
-#include "cylstab/aero.h"
+#include "cylstab/cylinder/aero.h"
 
 #include <math.h>
 

@@ -8,7 +8,8 @@
 
 #include <cmocka.h>
 
-#include "cylstab/classify.h"
+#include "cylstab/cylinder/options.h"
+#include "cylstab/core/classify.h"
 
 #include <math.h>
 #include <stdlib.h>

@@ -10,7 +10,7 @@
 
 #include "support.h"
 
-#include "cylstab/params.h"
+#include "cylstab/cylinder/params.h"
 
 #include <cjson/cJSON.h>
 #include <math.h>

@@ -8,8 +8,8 @@
 
 #include <cmocka.h>
 
-#include "cylstab/model.h"
-#include "cylstab/stability.h"
+#include "cylstab/cylinder/model.h"
+#include "cylstab/cylinder/stability.h"
 
 #include <cjson/cJSON.h>
 #include <complex.h>

@@ -9,10 +9,11 @@
 
 #include <cmocka.h>
 
-#include "cylstab/continuation.h"
-#include "cylstab/model.h"
-#include "cylstab/periodic.h"
-#include "cylstab/stability.h"
+#include "cylstab/cylinder/options.h"
+#include "cylstab/core/continuation.h"
+#include "cylstab/cylinder/model.h"
+#include "cylstab/core/periodic.h"
+#include "cylstab/cylinder/stability.h"
 #include "support.h"
 
 #include <math.h>

@@ -10,7 +10,7 @@
 
 #include "support.h"
 
-#include "cylstab/params.h"
+#include "cylstab/cylinder/params.h"
 
 #include <ini.h>
 #include <math.h>

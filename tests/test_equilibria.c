@@ -8,8 +8,8 @@
 
 #include <cmocka.h>
 
-#include "cylstab/equilibria.h"
-#include "cylstab/model.h"
+#include "cylstab/cylinder/equilibria.h"
+#include "cylstab/cylinder/model.h"
 #include "support.h"
 
 #include <math.h>

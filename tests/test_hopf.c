@@ -14,10 +14,10 @@
 
 #include <cmocka.h>
 
-#include "cylstab/equilibria.h"
-#include "cylstab/hopf.h"
-#include "cylstab/model.h"
-#include "cylstab/stability.h"
+#include "cylstab/cylinder/equilibria.h"
+#include "cylstab/core/hopf.h"
+#include "cylstab/cylinder/model.h"
+#include "cylstab/cylinder/stability.h"
 #include "support.h"
 
 #include <math.h>

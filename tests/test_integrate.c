@@ -10,8 +10,9 @@
 
 #include <cmocka.h>
 
-#include "cylstab/integrate.h"
-#include "cylstab/model.h"
+#include "cylstab/cylinder/options.h"
+#include "cylstab/core/integrate.h"
+#include "cylstab/cylinder/model.h"
 #include "support.h"
 
 #include <math.h>

@@ -9,7 +9,7 @@
 
 #include <cmocka.h>
 
-#include "cylstab/model.h"
+#include "cylstab/cylinder/model.h"
 
 #include <math.h>
 #include <string.h>

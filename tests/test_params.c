@@ -8,7 +8,7 @@
 
 #include <cmocka.h>
 
-#include "cylstab/params.h"
+#include "cylstab/cylinder/params.h"
 
 #include <math.h>
 #include <stdio.h>

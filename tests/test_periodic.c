@@ -7,8 +7,9 @@
 
 #include <cmocka.h>
 
-#include "cylstab/model.h"
-#include "cylstab/periodic.h"
+#include "cylstab/cylinder/options.h"
+#include "cylstab/cylinder/model.h"
+#include "cylstab/core/periodic.h"
 #include "support.h"
 
 #include <math.h>

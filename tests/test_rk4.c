@@ -8,9 +8,9 @@
 
 #include <cmocka.h>
 
-#include "cylstab/integrate.h"
-#include "cylstab/model.h"
-#include "cylstab/rk4.h"
+#include "cylstab/core/integrate.h"
+#include "cylstab/cylinder/model.h"
+#include "cylstab/core/rk4.h"
 #include "support.h"
 
 #include <math.h>

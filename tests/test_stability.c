@@ -9,7 +9,7 @@
 
 #include <cmocka.h>
 
-#include "cylstab/stability.h"
+#include "cylstab/cylinder/stability.h"
 
 #include <complex.h>
 #include <math.h>

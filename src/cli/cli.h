@@ -4,9 +4,10 @@
 #ifndef CYLSTAB_CLI_H
 #define CYLSTAB_CLI_H
 
-#include "cylstab/errors.h"
-#include "cylstab/model.h"
-#include "cylstab/params.h"
+#include "cylstab/core/errors.h"
+#include "cylstab/cylinder/model.h"
+#include "cylstab/cylinder/options.h"
+#include "cylstab/cylinder/params.h"
 
 #include <cjson/cJSON.h>
 #include <getopt.h>

@@ -3,8 +3,8 @@
 #include "cli.h"
 #include "verbs.h"
 
-#include "cylstab/classify.h"
-#include "cylstab/model.h"
+#include "cylstab/core/classify.h"
+#include "cylstab/cylinder/model.h"
 
 #include <errno.h>
 #include <math.h>

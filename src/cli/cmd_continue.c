@@ -4,7 +4,7 @@
 #include "orbit_common.h"
 #include "verbs.h"
 
-#include "cylstab/continuation.h"
+#include "cylstab/core/continuation.h"
 
 #include <math.h>
 #include <stdlib.h>

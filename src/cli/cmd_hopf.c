@@ -2,7 +2,7 @@
 #include "cli.h"
 #include "verbs.h"
 
-#include "cylstab/stability.h"
+#include "cylstab/cylinder/stability.h"
 
 #include <cjson/cJSON.h>
 #include <math.h>

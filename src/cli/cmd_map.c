@@ -3,8 +3,8 @@
 #include "cli.h"
 #include "verbs.h"
 
-#include "cylstab/map.h"
-#include "cylstab/model.h"
+#include "cylstab/cylinder/map.h"
+#include "cylstab/cylinder/model.h"
 
 #include <math.h>
 #include <stdlib.h>

@@ -4,7 +4,7 @@
 #include "cli.h"
 #include "verbs.h"
 
-#include "cylstab/params.h"
+#include "cylstab/cylinder/params.h"
 
 #include <math.h>
 #include <string.h>

@@ -3,8 +3,8 @@
 #include "cli.h"
 #include "verbs.h"
 
-#include "cylstab/integrate.h"
-#include "cylstab/model.h"
+#include "cylstab/core/integrate.h"
+#include "cylstab/cylinder/model.h"
 
 #include <math.h>
 #include <string.h>

@@ -3,7 +3,7 @@
 #include "cli.h"
 #include "verbs.h"
 
-#include "cylstab/stability.h"
+#include "cylstab/cylinder/stability.h"
 
 #include <math.h>
 #include <string.h>

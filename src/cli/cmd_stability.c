@@ -3,8 +3,8 @@
 #include "cli.h"
 #include "verbs.h"
 
-#include "cylstab/equilibria.h"
-#include "cylstab/stability.h"
+#include "cylstab/cylinder/equilibria.h"
+#include "cylstab/cylinder/stability.h"
 
 #include <cjson/cJSON.h>
 #include <math.h>

@@ -1,8 +1,8 @@
 /* Shared pieces of the periodic-orbit verbs. */
 #include "orbit_common.h"
 
-#include "cylstab/continuation.h"
-#include "cylstab/stability.h"
+#include "cylstab/core/continuation.h"
+#include "cylstab/cylinder/stability.h"
 
 #include <math.h>
 #include <stdlib.h>

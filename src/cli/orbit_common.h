@@ -6,8 +6,8 @@
 
 #include "cli.h"
 
-#include "cylstab/model.h"
-#include "cylstab/periodic.h"
+#include "cylstab/cylinder/model.h"
+#include "cylstab/core/periodic.h"
 
 #include <cjson/cJSON.h>
 #include <stdio.h>

@@ -1,0 +1,101 @@
+/* cylstab/core/integrate.h — the reference time integrator: CVODE (Adams or
+ * BDF) with the ODE's analytic Jacobian handed to SUNDIALS' dense linear
+ * solver, dense output at requested times, and two kinds of events:
+ *
+ *  - switching functions of the ODE (jumps of the printed aerodynamic table):
+ *    each crossing is located with CVODE's root finding and the integrator
+ *    restarts there (CVodeReInit), so that the steps after a crossing start
+ *    on the new piece with fresh history. CVODE looks for roots in accepted
+ *    steps only, so the one step that contains a crossing is still taken
+ *    across the jump (its error test shrinks it until it passes). That
+ *    works to rtol 1e-11 (printed table, nu = 0.5..3.5, tau 3000) but at
+ *    rtol 1e-12 the Newton iteration of that step can diverge (nu = 2.28,
+ *    tau 1687.7: CYLSTAB_ERR_RHS with a non-finite state); never stepping
+ *    across a jump needs discontinuity locking (the right-hand side held
+ *    on one piece per step), which cylstab_ode does not express yet;
+ *  - divergence: a bounded component leaving |y_i| <= bound stops the
+ *    integration with the named result CYLSTAB_DIVERGED.
+ *
+ * One integrator owns its own SUNContext: create one per thread. */
+#ifndef CYLSTAB_CORE_INTEGRATE_H
+#define CYLSTAB_CORE_INTEGRATE_H
+
+#include "cylstab/core/errors.h"
+#include "cylstab/core/ode.h"
+
+/* The linear multistep family of CVODE. */
+typedef enum cylstab_ode_method {
+  CYLSTAB_METHOD_ADAMS = 0, /* Adams-Moulton: non-stiff problems */
+  CYLSTAB_METHOD_BDF = 1    /* backward differentiation: stiff problems */
+} cylstab_ode_method;
+
+typedef struct cylstab_integrate_opts {
+  double rtol, atol;
+  long max_steps; /* per call of _advance */
+  cylstab_ode_method method;
+  double bound; /* divergence bound; <= 0 disables the check */
+  double h_max; /* largest step, 0 = no limit */
+} cylstab_integrate_opts;
+
+/* rtol 1e-8, atol 1e-10, max_steps 1e5, Adams, no divergence bound, no
+ * step limit (the reasons beside each in integrate.c). */
+void cylstab_integrate_opts_default(cylstab_integrate_opts *out);
+
+typedef struct cylstab_integrate_stats {
+  long steps; /* internal steps since the last reset */
+  long rhs_evals;
+  long jac_evals;
+  long restarts; /* switching-function crossings (restarts) */
+} cylstab_integrate_stats;
+
+typedef struct cylstab_integrator cylstab_integrator;
+
+/* Create an integrator for ode (copied; ode->user must outlive it), at
+ * (t0, y0). On failure *out is NULL and diag says which SUNDIALS call
+ * failed. Free with cylstab_integrator_free. */
+int cylstab_integrator_create(const cylstab_ode *ode,
+                              const cylstab_integrate_opts *opts, double t0,
+                              const double *y0, cylstab_integrator **out,
+                              cylstab_diag *diag);
+
+/* Restart from (t0, y0), optionally with a new parameter value p (pass NAN
+ * to keep it). Reuses all memory. */
+int cylstab_integrator_reset(cylstab_integrator *it, double t0,
+                             const double *y0, double p, cylstab_diag *diag);
+
+/* Integrate to t_out (>= the current output time) and write y(t_out).
+ * Returns CYLSTAB_OK; CYLSTAB_DIVERGED (a named result, not an error: y_out
+ * then holds the state where the bound was crossed, at
+ * cylstab_integrator_time); or a negative status (solver or right-hand-side
+ * failure, too many steps) with the place and CVODE's flag in diag. */
+int cylstab_integrator_advance(cylstab_integrator *it, double t_out,
+                               double *y_out, cylstab_diag *diag);
+
+/* One internal step (not past t_limit): *t and y get the state at the end
+ * of the step. Same returns as _advance. For callers that watch every step
+ * (event detection, maxima of a signal). */
+int cylstab_integrator_step(cylstab_integrator *it, double t_limit, double *t,
+                            double *y, cylstab_diag *diag);
+
+/* Time of the last returned state. */
+double cylstab_integrator_time(const cylstab_integrator *it);
+
+/* Dense output: state at t within the last internal step, t not past the
+ * last returned state (a step that hit a switch crossing ends there; its
+ * interpolant stays usable until the next step restarts CVODE). */
+int cylstab_integrator_interpolate(cylstab_integrator *it, double t, double *y,
+                                   cylstab_diag *diag);
+
+void cylstab_integrator_stats(const cylstab_integrator *it,
+                              cylstab_integrate_stats *out);
+
+/* Accepts NULL. */
+void cylstab_integrator_free(cylstab_integrator *it);
+
+/* Convenience: integrate ode from (t0, y0) to t1 and return y(t1) in y1. */
+int cylstab_integrate(const cylstab_ode *ode,
+                      const cylstab_integrate_opts *opts, double t0,
+                      const double *y0, double t1, double *y1,
+                      cylstab_diag *diag);
+
+#endif

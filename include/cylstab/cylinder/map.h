@@ -1,0 +1,168 @@
+/* cylstab/cylinder/map.h — the regime map: sweeps in the speed nu, each speed
+ * integrated past its transient and classified (classify.h).
+ *
+ * Grid: nu_i = a + i*step, i = 0 .. N-1, the last one <= b (+1e-9 step).
+ *
+ * Sweeps:
+ *   up    each speed starts from the final state of the previous one, the
+ *         first from y0 ("warm starts": the motion is followed along its
+ *         attractor, so the transient is short);
+ *   down  the same from the top;
+ *   both  the two, side by side on two threads; where their verdicts
+ *         differ (regime, or roll amplitude by more than hyst_tol) two
+ *         attractors coexist: hysteresis;
+ *   cold  every speed from y0 (independent, parallel over the speeds).
+ * A speed that diverged hands y0 on instead of its state. With predict
+ * (map_predict = 1), a settled periodic motion (one roll maximum per
+ * period) is integrated on to its next roll maximum (the section gamma' =
+ * 0, gamma above its midline), and where the two previous speeds of the
+ * sweep both ended on the section in the same regime the next speed starts
+ * from the secant prediction 2 y_k - y_{k-1} of the orbit's point on the
+ * section: the start is then off the new orbit by O(step^2) instead of
+ * O(step), and settles in fewer windows.
+ *
+ * Each speed is integrated with fixed steps of map_step window by window
+ * (cylstab_settle): from a cold start after settle_t_min, until two
+ * successive windows agree or settle_t_max. The integrator (map_order): 0
+ * = the classical RK4 of rk4.h (four right-hand sides per step); k > 0 =
+ * the Adams-Bashforth-Moulton predictor-corrector of abm.h of order k (two
+ * per step), restarted at every speed. Every step is a sample of the
+ * classified series.
+ * With t_fixed > 0 the map is instead the brute-force method of the paper:
+ * every speed from y0 over tau in [0, t_fixed], the whole series classified
+ * afterwards (cylstab_classify_series).
+ *
+ * Cross-check (floquet): at every speed with a periodic verdict (yaw-only
+ * or constant-roll) the periodic orbit is solved by multiple shooting
+ * (periodic.h) from the settled state (CVODE, no transient: the guess is
+ * taken over orbit_window) and its Floquet multipliers written beside the
+ * verdict: a stable orbit (all nontrivial |mu| <= 1 + floquet_tol) agrees
+ * with a periodic verdict; beating is born where a complex pair leaves the
+ * unit circle. Costs ~0.1-0.2 s per speed.
+ *
+ * Results do not depend on the number of threads: the work of each sweep
+ * and each cold speed is the same whichever thread does it. */
+#ifndef CYLSTAB_CYLINDER_MAP_H
+#define CYLSTAB_CYLINDER_MAP_H
+
+#include "cylstab/core/classify.h"
+#include "cylstab/core/errors.h"
+#include "cylstab/core/periodic.h"
+#include "cylstab/cylinder/model.h"
+
+#include <stdio.h>
+
+typedef enum cylstab_sweep {
+  CYLSTAB_SWEEP_UP = 0,
+  CYLSTAB_SWEEP_DOWN = 1,
+  CYLSTAB_SWEEP_BOTH = 2,
+  CYLSTAB_SWEEP_COLD = 3
+} cylstab_sweep;
+
+/* "up", "down", "both", "cold" <-> the enum; parse: CYLSTAB_ERR_INPUT on an
+ * unknown name. */
+const char *cylstab_sweep_name(cylstab_sweep s);
+int cylstab_sweep_parse(const char *name, cylstab_sweep *out);
+
+/* Called after each speed with the number done and the total (serialised:
+ * never from two threads at once). */
+typedef void (*cylstab_map_progress_fn)(size_t done, size_t total, void *user);
+
+typedef struct cylstab_map_opts {
+  double nu_a, nu_b, nu_step;
+  cylstab_sweep sweep;
+  int threads;     /* >= 1 */
+  double h;        /* step (map_step) */
+  int order;       /* sweeps: 0 RK4, k > 0 Adams-Bashforth-Moulton (abm.h) */
+  double t_fixed;  /* > 0: brute force over [0, t_fixed] */
+  double hyst_tol; /* relative roll-amplitude difference */
+  int predict;     /* secant predictor on the roll section */
+  int floquet;     /* cross-check periodic verdicts with shooting */
+  int floquet_from_sim;           /* 1: its Newton solve always starts from a
+                                   * simulation of the final state (the slower
+                                   * start, for comparison); 0: from the final state
+                                   * with the settled window's period where that is
+                                   * unambiguous */
+  cylstab_periodic_opts periodic; /* its settings */
+  double y0[CYLSTAB_NSTATE];
+  cylstab_classify_opts classify;
+  cylstab_map_progress_fn progress; /* may be NULL */
+  void *progress_user;
+} cylstab_map_opts;
+
+/* Defaults from a parameter set: up sweep, 1 thread, y0 = the default start
+ * of `simulate` (all zero but beta = 0.01); the grid is left to the
+ * caller. */
+void cylstab_map_opts_from_params(const cylstab_params *p,
+                                  cylstab_map_opts *out);
+
+typedef struct cylstab_map_point {
+  double nu, velocity; /* velocity in m/s */
+  cylstab_sweep sweep; /* UP, DOWN or COLD */
+  cylstab_classification c;
+  double t_integrated; /* tau integrated at this speed */
+  double y_end[CYLSTAB_NSTATE];
+  int section; /* 1: y_section is the state at a roll maximum */
+  double y_section[CYLSTAB_NSTATE];
+  /* Floquet cross-check (opts.floquet, periodic verdicts only):
+   * floquet = 1 orbit found, -1 not found (floquet_note says why), 0 not
+   * attempted. */
+  int floquet;
+  double orbit_period; /* tau */
+  double mu_max;       /* largest nontrivial |multiplier| */
+  size_t n_unstable;   /* nontrivial |mu| > 1 + floquet_tol */
+  char floquet_note[96];
+} cylstab_map_point;
+
+typedef struct cylstab_map {
+  size_t n_nu;
+  cylstab_map_point *up, *down, *cold; /* n_nu each, or NULL */
+  double w0;                           /* 1/s, to convert frequencies */
+  int floquet;                         /* the cross-check was run */
+} cylstab_map;
+
+/* Number of grid speeds for a:b:step, or 0 if the grid is invalid. */
+size_t cylstab_map_grid_size(double a, double b, double step);
+
+/* Compute the map. Bad grid (a <= 0, a >= b, step <= 0), threads < 1 or
+ * h <= 0: CYLSTAB_ERR_INPUT, nothing allocated. A right-hand-side failure
+ * is a negative status with the speed in diag. On success free with
+ * cylstab_map_free (accepts NULL members). */
+int cylstab_map_run(const cylstab_model *model, const cylstab_map_opts *opts,
+                    cylstab_map *out, cylstab_diag *diag);
+void cylstab_map_free(cylstab_map *map);
+
+/* 1 where up and down verdicts at grid speed i differ (both present). */
+int cylstab_map_differs(const cylstab_map *map, size_t i, double hyst_tol);
+
+/* CSV with a header line: nu,velocity_ms,sweep,regime,roll_amp,yaw_amp,
+ * mod_depth,yaw_freq,roll_freq,valid,max_angle,env_max,env_min,mod_period,
+ * settle_tau,tau_integrated (and with floquet: orbit_period,mu_max,
+ * n_unstable,floquet_note) — frequencies as omega/w0 (the pendulum is 1),
+ * mod_period and times in tau; up rows, then down rows, then cold rows,
+ * each in increasing nu. Returns CYLSTAB_ERR_IO if the stream failed. */
+int cylstab_map_write_csv(const cylstab_map *map, FILE *f);
+
+/* One line of bands for a sweep, e.g.
+ * "yaw-only 0.50-2.20 | constant-roll 2.21-2.29 | beating 2.30-3.50"
+ * (runs of equal regime, from the first to the last grid speed of the
+ * run; validity levels do not split runs). */
+int cylstab_map_bands(const cylstab_map *map, cylstab_sweep which, char *buf,
+                      size_t len);
+
+/* The speeds where up and down differ, as runs "2.31-2.45, 3.10"; "none"
+ * if there are none. */
+int cylstab_map_hysteresis(const cylstab_map *map, double hyst_tol, char *buf,
+                           size_t len);
+
+/* With the Floquet cross-check (map->floquet): the speeds of a sweep whose
+ * periodic verdict (yaw-only, constant-roll) sits next to an orbit the
+ * cross-check found unstable, as runs "2.76-2.79"; "none" if there are
+ * none. A stable periodic orbit is what such a verdict means (MODEL.md
+ * section 7); next to an unstable one the motion is a torus around it or a
+ * transient too slow for the windows to see. CYLSTAB_ERR_INPUT without the
+ * cross-check or the sweep, or if buf is too small. */
+int cylstab_map_floquet_unstable(const cylstab_map *map, cylstab_sweep which,
+                                 char *buf, size_t len);
+
+#endif

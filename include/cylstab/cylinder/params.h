@@ -1,0 +1,142 @@
+/* cylstab/cylinder/params.h — the parameter set (MODEL.md section 4) and the
+ * settings of the solvers, read from INI files and `key=value` overrides.
+ *
+ * Every key is optional and has the MODEL.md default. Key names are unique
+ * across sections, so an override names only the key (`delta=120`). The
+ * similarity numbers R, R1 and L_over_l are derived from the dimensional
+ * inputs unless given explicitly, in which case the given value wins. */
+#ifndef CYLSTAB_CYLINDER_PARAMS_H
+#define CYLSTAB_CYLINDER_PARAMS_H
+
+#include "cylstab/core/errors.h"
+#include "cylstab/core/integrate.h"
+#include "cylstab/cylinder/aero.h"
+
+#include <stddef.h>
+
+typedef struct cylstab_params {
+  /* [body] */
+  double l, L, D, mass, Jy;
+  /* [air] */
+  double rho, g, nu_air;
+  /* [aero] */
+  cylstab_aero_kind aero;
+  double cxa0, cza_b, my_b, czs, mys;
+  /* [damping] */
+  double mu, delta;
+  /* [similarity]: NaN = derive from the dimensional inputs */
+  double R, R1, L_over_l;
+  /* [classify] */
+  double roll_amp_min, mod_depth_min, valid_angle, valid_angle_max;
+  double settle_window, settle_tol, settle_t_max, settle_t_min;
+  double settle_atol, settle_depth_tol, settle_depth_floor, env_repeat_tol;
+  double settle_window_max;
+  double cross_hyst;
+  double irregular_cv;
+  long env_period_max, min_maxima;
+  double hyst_tol;
+  /* [solver] */
+  double rtol, atol, diverge_bound;
+  long max_steps;
+  cylstab_ode_method method;
+  /* [solver]: equilibria, linear stability, Hopf points */
+  double eq_tol, eq_dedup_tol, eq_beta_lo, eq_beta_hi;
+  long eq_max_iter, eq_starts;
+  double routh_zero_tol, hopf_step, hopf_tol;
+  double map_step;  /* fixed step of the map's sweeps, tau units */
+  long map_order;   /* map sweeps: 0 RK4, k Adams-Bashforth-Moulton order k */
+  long map_predict; /* 1: secant predictor along branches of orbits */
+  /* [continuation] */
+  double cont_ds, cont_ds_min, cont_ds_max;
+  long cont_max_points, shoot_segments;
+  double newton_tol;
+  long newton_max_iter;
+  double floquet_tol, shoot_rtol, shoot_atol, cont_locate_tol;
+  double orbit_transient, orbit_window, orbit_recur_tol, hopf_start_amp;
+} cylstab_params;
+
+typedef enum cylstab_param_type {
+  CYLSTAB_PARAM_DOUBLE,
+  CYLSTAB_PARAM_LONG,
+  CYLSTAB_PARAM_AERO,
+  CYLSTAB_PARAM_METHOD
+} cylstab_param_type;
+
+/* Description of one key, for tools that list or document them. */
+typedef struct cylstab_param_info {
+  const char *key;
+  const char *section;
+  cylstab_param_type type;
+  size_t offset;        /* into cylstab_params */
+  double lo, hi;        /* accepted range for numbers */
+  int lo_open, hi_open; /* 1 = bound excluded */
+  int optional;         /* 1 = NaN allowed, meaning "derive" */
+  const char *doc;      /* one line: meaning, unit, where the default is from */
+} cylstab_param_info;
+
+/* Fill p with the MODEL.md defaults. */
+void cylstab_params_default(cylstab_params *p);
+
+/* The key table (count and i-th entry, NULL past the end). */
+size_t cylstab_params_count(void);
+const cylstab_param_info *cylstab_params_info(size_t i);
+const cylstab_param_info *cylstab_params_find(const char *key);
+
+/* Set one key from its text. Unknown key, unparsable or non-finite number,
+ * value out of range: CYLSTAB_ERR_INPUT with the key and the accepted range
+ * in diag->message. p is unchanged on failure. */
+int cylstab_params_set(cylstab_params *p, const char *key, const char *value,
+                       cylstab_diag *diag);
+
+/* Same, from "key=value". */
+int cylstab_params_assign(cylstab_params *p, const char *assignment,
+                          cylstab_diag *diag);
+
+/* Read an INI file on top of p. The section a key appears in must be its
+ * own section (or "[derived]"/"[speed]", which `cylstab params` writes and
+ * which are skipped when read back). Errors name the file, line and key. */
+int cylstab_params_load(cylstab_params *p, const char *path,
+                        cylstab_diag *diag);
+
+/* Checks that span keys (e.g. valid_angle <= valid_angle_max). */
+int cylstab_params_validate(const cylstab_params *p, cylstab_diag *diag);
+
+/* Shortest decimal text of v that reads back to exactly v (%.15g, %.16g or
+ * %.17g), so that 1.06 prints as 1.06 and every value round-trips. */
+void cylstab_format_double(double v, char *buf, size_t len);
+
+/* Value of key i as text (cylstab_format_double for numbers; empty for an
+ * optional number that is not given). */
+void cylstab_params_format(const cylstab_params *p, size_t i, char *buf,
+                           size_t len);
+
+/* The similarity numbers and other derived groups. */
+typedef struct cylstab_derived {
+  double s; /* cross-section pi D^2/4, m^2 */
+  double R, R1, L_over_l;
+  int R_given, R1_given, L_over_l_given;
+  double k;         /* L/(2l) = L_over_l/2 */
+  double w0;        /* sqrt(g/l), 1/s */
+  double v_scale;   /* sqrt(g l), m/s: v = nu * v_scale */
+  double Jy_ml2;    /* Jy/(m l^2) */
+  double rho_sl_m;  /* rho s l / m */
+  double delta_eff; /* delta mu L/l / (mu L/l - mys k); NaN if undefined */
+  double eps_vdp;   /* mu (L/l) sqrt(R1/|my_b|) (linear-table van der Pol) */
+} cylstab_derived;
+
+int cylstab_params_derive(const cylstab_params *p, cylstab_derived *out,
+                          cylstab_diag *diag);
+
+/* Speed in both forms. */
+typedef struct cylstab_speed {
+  double nu, velocity; /* dimensionless, m/s */
+  double Re, Sh;       /* Reynolds v D / nu_air, Strouhal 1/(2 pi nu) */
+} cylstab_speed;
+
+/* From nu (velocity <= 0 ignored) or from velocity in m/s (nu <= 0 then).
+ * Exactly one must be positive; nu <= 0 is rejected (the model is singular
+ * there). */
+int cylstab_params_speed(const cylstab_params *p, double nu, double velocity,
+                         cylstab_speed *out, cylstab_diag *diag);
+
+#endif

@@ -1,0 +1,647 @@
+/* Pseudo-arclength continuation of periodic orbits, step control, test
+ * functions and location of cycle bifurcations (LPC, PD, NS). */
+#include "cylstab/core/continuation.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Step control factors (see the header). */
+#define DS_GROW 1.5
+#define DS_SHRINK 0.7
+#define EASY_ITERS 2
+#define HARD_ITERS 6
+/* A corrected point further than this many ds from its predictor is a
+ * jump to another branch: rejected. */
+#define JUMP_FACTOR 2.0
+/* Most secant/bisection steps when locating a special point (the bracket
+ * at least halves every second step: 2^-30 of a step is below any useful
+ * cont_locate_tol). */
+#define LOCATE_MAX 60
+/* A branch whose every component varies by less than this over the period
+ * has collapsed onto an equilibrium (a Hopf point): the shooting problem
+ * degenerates there, so the branch stops and says so. */
+#define COLLAPSE_RANGE 1e-7
+/* A fold located on an orbit smaller than this fraction of the largest
+ * orbit of the branch is the branch reaching a Hopf point (the amplitude
+ * passes through zero there and p(s) turns). */
+#define HOPF_FRACTION 0.01
+/* ... or smaller than this fraction of the larger orbit at the ends of its
+ * step (a genuine fold changes the size little within a step). */
+#define HOPF_STEP_FRACTION 0.25
+/* When a fold cannot be located (Newton fails next to the equilibrium) and
+ * the smaller orbit at the ends of its step is below this fraction of the
+ * largest orbit of the branch, it is taken as a Hopf point (not located). */
+#define HOPF_SMALL 0.3
+
+const char *cylstab_point_type_name(int type) {
+  switch (type) {
+  case CYLSTAB_PT_START:
+    return "START";
+  case CYLSTAB_PT_EP:
+    return "EP";
+  case CYLSTAB_PT_MX:
+    return "MX";
+  case CYLSTAB_PT_LPC:
+    return "LPC";
+  case CYLSTAB_PT_PD:
+    return "PD";
+  case CYLSTAB_PT_NS:
+    return "NS";
+  case CYLSTAB_PT_SC:
+    return "SC";
+  case CYLSTAB_PT_H:
+    return "H";
+  default:
+    return "";
+  }
+}
+
+void cylstab_cont_opts_default(double p_min, double p_max,
+                               cylstab_cont_opts *out) {
+  memset(out, 0, sizeof *out);
+  /* ds 0.02, within [1e-6, 0.1]: the first step a small fraction of an O(1)
+   * parameter range; the control grows it on easy corrections; below 1e-6
+   * the branch is not being followed but stuck */
+  out->ds = 0.02;
+  out->ds_min = 1e-6;
+  out->ds_max = 0.1;
+  /* a bound on the work of one direction, far above a smooth branch's
+   * hundred points */
+  out->max_points = 2000;
+  out->p_min = p_min;
+  out->p_max = p_max;
+  /* special points to 1e-8 in the parameter: two orders above the
+   * Newton tolerance's effect on the test functions */
+  out->locate_tol = 1e-8;
+  out->direction = 0;
+}
+
+void cylstab_branch_free(cylstab_branch *b) {
+  if (b == NULL)
+    return;
+  free(b->pts);
+  b->pts = NULL;
+  b->n = b->cap = 0;
+}
+
+double cylstab_orbit_max_nontrivial(const cylstab_orbit *o) {
+  double r = 0.0;
+  for (size_t i = 0; i < o->n; i++)
+    if (i != o->trivial)
+      r = fmax(r, hypot(o->mult_re[i], o->mult_im[i]));
+  return r;
+}
+
+/* Counts of the nontrivial multipliers that define the events. */
+static size_t count_pd(const cylstab_orbit *o, double tol) {
+  size_t c = 0;
+  for (size_t i = 0; i < o->n; i++)
+    if (i != o->trivial && o->mult_im[i] == 0.0 && o->mult_re[i] < -1.0 - tol)
+      c++;
+  return c;
+}
+static size_t count_ns(const cylstab_orbit *o, double tol) {
+  size_t c = 0;
+  for (size_t i = 0; i < o->n; i++)
+    if (i != o->trivial && o->mult_im[i] != 0.0 &&
+        hypot(o->mult_re[i], o->mult_im[i]) > 1.0 + tol)
+      c++;
+  return c;
+}
+/* Local test functions, tracking the multiplier whose crossing changed the
+ * count: with c = the smaller of the two counts at the ends of the step,
+ * PD: mu + 1 of the (c+1)-th most negative real multiplier;
+ * NS: |mu| - 1 of the (c/2+1)-th largest complex pair (Im > 0), its angle
+ * into *angle. NAN when there is no such multiplier. */
+static double test_pd(const cylstab_orbit *o, size_t c) {
+  double v[CYLSTAB_ORBIT_MAX_N];
+  size_t k = 0;
+  for (size_t i = 0; i < o->n; i++)
+    if (i != o->trivial && o->mult_im[i] == 0.0)
+      v[k++] = o->mult_re[i];
+  for (size_t i = 1; i < k; i++) /* ascending */
+    for (size_t j = i; j > 0 && v[j - 1] > v[j]; j--) {
+      double t = v[j];
+      v[j] = v[j - 1];
+      v[j - 1] = t;
+    }
+  return c < k ? v[c] + 1.0 : NAN;
+}
+static double test_ns(const cylstab_orbit *o, size_t c, double *angle) {
+  size_t pair = c / 2, k = 0;
+  /* multipliers are sorted by decreasing modulus */
+  for (size_t i = 0; i < o->n; i++)
+    if (i != o->trivial && o->mult_im[i] > 0.0) {
+      if (k++ == pair) {
+        if (angle != NULL)
+          *angle = atan2(o->mult_im[i], o->mult_re[i]);
+        return hypot(o->mult_re[i], o->mult_im[i]) - 1.0;
+      }
+    }
+  return NAN;
+}
+
+/* Largest range of a component over the period. */
+static double orbit_size(const cylstab_orbit *o) {
+  double r = 0.0;
+  for (size_t k = 0; k < o->n; k++)
+    r = fmax(r, o->xmax[k] - o->xmin[k]);
+  return r;
+}
+
+static int push(cylstab_cont_point **pts, size_t *n, size_t *cap,
+                const cylstab_cont_point *pt) {
+  if (*n == *cap) {
+    size_t nc = *cap ? 2 * *cap : 64;
+    cylstab_cont_point *q = realloc(*pts, nc * sizeof *q);
+    if (q == NULL)
+      return CYLSTAB_ERR_NOMEM;
+    *pts = q;
+    *cap = nc;
+  }
+  (*pts)[(*n)++] = *pt;
+  return CYLSTAB_OK;
+}
+
+/* Working memory of one continuation run. */
+typedef struct run {
+  cylstab_shooter *s;
+  const cylstab_cont_opts *opts;
+  size_t n, m, N;
+  double ftol;
+  double *u, *t, *w, *upred, *unew, *tnew, *uloc, *tloc, *ep;
+  cylstab_branch *b;
+} run;
+
+static void set_weights(run *r, double T) {
+  size_t mn = r->n * r->m;
+  for (size_t k = 0; k < mn; k++)
+    r->w[k] = 1.0 / (double)r->m;
+  r->w[mn] = 1.0 / (T * T);
+  r->w[mn + 1] = 1.0;
+}
+
+static double wdist(const run *r, const double *a, const double *b) {
+  double s = 0.0;
+  for (size_t k = 0; k < r->N; k++)
+    s += r->w[k] * (a[k] - b[k]) * (a[k] - b[k]);
+  return sqrt(s);
+}
+
+/* Corrected point at arclength ds from (u, t): into uout, with its orbit
+ * (Floquet, profile). */
+/* Corrected point; with tan_out != NULL also its tangent, computed before
+ * the multipliers so that the monodromies of the tangent's Jacobian are
+ * reused for them. */
+static int correct(run *r, const double *u, const double *t, double ds,
+                   double *uout, double *tan_out, cylstab_orbit *o, long *iters,
+                   cylstab_diag *diag) {
+  size_t N = r->N;
+  for (size_t k = 0; k < N; k++)
+    r->upred[k] = u[k] + ds * t[k];
+  int st = cylstab_shooter_set_phase(r->s, u, u[N - 1], diag);
+  if (st != CYLSTAB_OK)
+    return st;
+  double res = 0.0;
+  st = cylstab_shooter_solve_arclength(r->s, r->upred, t, r->w, uout, iters,
+                                       &res, diag);
+  r->b->newton_iters += *iters;
+  r->b->solves++;
+  if (st != CYLSTAB_OK)
+    return st;
+  if (wdist(r, uout, r->upred) > JUMP_FACTOR * fabs(ds))
+    return cylstab_diag_set(diag, CYLSTAB_ERR_NOCONV, "continuation", 0,
+                            "the corrected point is %.3g away from its "
+                            "predictor (step %.3g): branch jumping",
+                            wdist(r, uout, r->upred), ds);
+  if (tan_out != NULL) {
+    st = cylstab_shooter_tangent(r->s, uout, t, r->w, tan_out, diag);
+    if (st != CYLSTAB_OK)
+      return st;
+  }
+  memset(o, 0, sizeof *o);
+  cylstab_orbit_from_u(uout, r->n, r->m, o);
+  o->residual = res;
+  o->newton_iters = *iters;
+  st = cylstab_periodic_floquet(r->s, o, NULL, diag);
+  if (st == CYLSTAB_OK)
+    st = cylstab_periodic_profile(r->s, o, diag);
+  return st;
+}
+
+/* Locate the zero of a test function on the step from (u, t) of length ds
+ * (values g0 at 0 and g1 at ds, opposite signs). kind: LPC, PD or NS. */
+static int locate(run *r, int kind, size_t cidx, const double *u,
+                  const double *t, double ds, double g0, double g1,
+                  cylstab_cont_point *pt, cylstab_diag *diag) {
+  double a = 0.0, b = ds, ga = g0, gb = g1;
+  int side = 0, have = 0;
+  cylstab_orbit o;
+  for (int it = 0; it < LOCATE_MAX; it++) {
+    if (have && fabs(b - a) < r->opts->locate_tol)
+      break;
+    double sm = (a * gb - b * ga) / (gb - ga);
+    if (!(sm > fmin(a, b) && sm < fmax(a, b)))
+      sm = 0.5 * (a + b);
+    long iters = 0;
+    int st = correct(r, u, t, sm, r->uloc,
+                     kind == CYLSTAB_PT_LPC ? r->tloc : NULL, &o, &iters, diag);
+    if (st != CYLSTAB_OK)
+      return st;
+    double angle = 0.0, g;
+    if (kind == CYLSTAB_PT_LPC) {
+      g = r->tloc[r->N - 1];
+    } else if (kind == CYLSTAB_PT_PD) {
+      g = test_pd(&o, cidx);
+    } else {
+      g = test_ns(&o, cidx, &angle);
+    }
+    if (!isfinite(g))
+      return cylstab_diag_set(diag, CYLSTAB_ERR_NOCONV, "locate", 0,
+                              "%s test function undefined inside the step",
+                              cylstab_point_type_name(kind));
+    memset(pt, 0, sizeof *pt);
+    pt->orbit = o;
+    pt->type = kind;
+    pt->located = 1;
+    pt->angle = kind == CYLSTAB_PT_NS ? angle : 0.0;
+    pt->critical = g;
+    pt->dp_ds = kind == CYLSTAB_PT_LPC ? g : NAN;
+    have = 1;
+    if (g == 0.0)
+      break;
+    if ((g < 0.0) == (ga < 0.0)) {
+      a = sm;
+      ga = g;
+      if (side == -1)
+        gb *= 0.5;
+      side = -1;
+    } else {
+      b = sm;
+      gb = g;
+      if (side == 1)
+        ga *= 0.5;
+      side = 1;
+    }
+  }
+  return CYLSTAB_OK;
+}
+
+/* Solve at p = p_lim with a guess interpolated between u and unew. */
+static int end_point(run *r, const double *u, const double *unew, double p_lim,
+                     cylstab_orbit *o, cylstab_diag *diag) {
+  size_t N = r->N;
+  double pa = u[N - 1], pb = unew[N - 1];
+  double th = pb != pa ? (p_lim - pa) / (pb - pa) : 1.0;
+  for (size_t k = 0; k < N; k++)
+    r->ep[k] = u[k] + th * (unew[k] - u[k]);
+  r->ep[N - 1] = p_lim;
+  memset(o, 0, sizeof *o);
+  cylstab_orbit_from_u(r->ep, r->n, r->m, o);
+  int st = cylstab_periodic_solve(r->s, o, diag);
+  r->b->solves++;
+  if (st == CYLSTAB_OK)
+    r->b->newton_iters += o->newton_iters;
+  return st;
+}
+
+static int collapsed(const cylstab_orbit *o) {
+  for (size_t k = 0; k < o->n; k++)
+    if (o->xmax[k] - o->xmin[k] > COLLAPSE_RANGE)
+      return 0;
+  return 1;
+}
+
+/* One direction: points appended to (*pts, *np) after the start. */
+static int run_direction(run *r, const cylstab_cont_point *start, int dir,
+                         cylstab_cont_point **pts, size_t *np, size_t *cap,
+                         int *end_status, char *reason, size_t reason_len,
+                         cylstab_diag *diag) {
+  const cylstab_cont_opts *op = r->opts;
+  size_t N = r->N;
+  cylstab_orbit prev = start->orbit, o;
+  cylstab_orbit_to_u(&prev, r->u);
+  set_weights(r, prev.period);
+  /* initial tangent oriented along dir * e_p */
+  memset(r->tnew, 0, N * sizeof *r->tnew);
+  r->tnew[N - 1] = (double)dir;
+  /* the phase row of the Jacobian: the start's own x_0 as reference (the
+   * shooter may hold the reference of another direction's last step) */
+  int st = cylstab_shooter_set_phase(r->s, r->u, prev.p, diag);
+  if (st == CYLSTAB_OK)
+    st = cylstab_shooter_tangent(r->s, r->u, r->tnew, r->w, r->t, diag);
+  if (st != CYLSTAB_OK)
+    return st;
+  double ds = op->ds;
+  size_t count = 0;
+  double size_max = orbit_size(&prev);
+  *end_status = CYLSTAB_OK;
+  reason[0] = '\0';
+  for (;;) {
+    if (count >= op->max_points) {
+      *end_status = CYLSTAB_NOT_CONVERGED;
+      snprintf(reason, reason_len,
+               "stopped after cont_max_points = %zu points at p = %.10g",
+               op->max_points, r->u[N - 1]);
+      break;
+    }
+    long iters = 0;
+    cylstab_diag d;
+    cylstab_diag_clear(&d);
+    set_weights(r, r->u[N - 2]);
+    st = correct(r, r->u, r->t, ds, r->unew, r->tnew, &o, &iters, &d);
+    if (st == CYLSTAB_ERR_NOMEM)
+      return cylstab_diag_set(diag, st, "continuation", 0, "out of memory");
+    if (st != CYLSTAB_OK) {
+      r->b->failed_steps++;
+      ds *= 0.5;
+      if (ds < op->ds_min) {
+        *end_status = st;
+        snprintf(reason, reason_len,
+                 "step size below cont_ds_min = %.3g after Newton failures "
+                 "at p = %.10g: %s",
+                 op->ds_min, r->u[N - 1], d.message);
+        break;
+      }
+      continue;
+    }
+    r->b->corrections++;
+    double pn = r->unew[N - 1];
+    int beyond = pn > op->p_max || pn < op->p_min;
+    /* events on the step (kept only inside the range) */
+    int located = 0, hopf_end = 0;
+    cylstab_cont_point lp;
+    size_max = fmax(size_max, orbit_size(&o));
+    int kinds[3] = {CYLSTAB_PT_LPC, CYLSTAB_PT_PD, CYLSTAB_PT_NS};
+    for (int e = 0; e < 3; e++) {
+      double g0 = NAN, g1 = NAN;
+      size_t c0 = 0, c1 = 0, cm;
+      if (kinds[e] == CYLSTAB_PT_LPC) {
+        g0 = r->t[N - 1];
+        g1 = r->tnew[N - 1];
+      } else if (kinds[e] == CYLSTAB_PT_PD) {
+        c0 = count_pd(&prev, r->ftol);
+        c1 = count_pd(&o, r->ftol);
+      } else {
+        c0 = count_ns(&prev, r->ftol);
+        c1 = count_ns(&o, r->ftol);
+      }
+      cm = c0 < c1 ? c0 : c1;
+      if (kinds[e] != CYLSTAB_PT_LPC && c0 != c1) {
+        g0 = kinds[e] == CYLSTAB_PT_PD ? test_pd(&prev, cm)
+                                       : test_ns(&prev, cm, NULL);
+        g1 =
+            kinds[e] == CYLSTAB_PT_PD ? test_pd(&o, cm) : test_ns(&o, cm, NULL);
+      }
+      if (!isfinite(g0) || !isfinite(g1) || (g0 < 0.0) == (g1 < 0.0))
+        continue;
+      cylstab_diag dl;
+      cylstab_diag_clear(&dl);
+      st = locate(r, kinds[e], cm, r->u, r->t, ds, g0, g1, &lp, &dl);
+      if (st == CYLSTAB_ERR_NOMEM)
+        return cylstab_diag_set(diag, st, "continuation", 0, "out of memory");
+      if (st != CYLSTAB_OK) {
+        /* detected, not located: reported at the end of the step
+         * with located = 0 (never dropped) */
+        memset(&lp, 0, sizeof lp);
+        lp.orbit = o;
+        lp.type = kinds[e];
+        lp.located = 0;
+        lp.dp_ds = r->tnew[N - 1];
+        if (kinds[e] == CYLSTAB_PT_NS)
+          test_ns(&o, cm, &lp.angle);
+        if (kinds[e] == CYLSTAB_PT_LPC &&
+            fmin(orbit_size(&prev), orbit_size(&o)) < HOPF_SMALL * size_max) {
+          lp.orbit = orbit_size(&prev) < orbit_size(&o) ? prev : o;
+          lp.type = CYLSTAB_PT_H;
+          hopf_end = 1;
+        }
+        snprintf(lp.note, sizeof lp.note, "not located: %s", dl.message);
+        st = CYLSTAB_OK;
+      } else if (kinds[e] == CYLSTAB_PT_LPC &&
+                 (orbit_size(&lp.orbit) < HOPF_FRACTION * size_max ||
+                  orbit_size(&lp.orbit) <
+                      HOPF_STEP_FRACTION *
+                          fmax(orbit_size(&prev), orbit_size(&o)))) {
+        /* p(s) turns where the amplitude passes through zero: the branch
+         * reached a Hopf point of the equilibrium, and continuing would
+         * retrace it phase-shifted by half a period */
+        lp.type = CYLSTAB_PT_H;
+        hopf_end = 1;
+      }
+      if (st == CYLSTAB_OK && lp.orbit.p >= op->p_min &&
+          lp.orbit.p <= op->p_max) {
+        if ((st = push(pts, np, cap, &lp)) != CYLSTAB_OK)
+          return cylstab_diag_set(diag, st, "continuation", 0, "out of memory");
+        if (op->progress != NULL)
+          op->progress(&lp, op->progress_data);
+        located = 1;
+      }
+      if (hopf_end)
+        break;
+    }
+    if (hopf_end) {
+      *end_status = CYLSTAB_NOT_CONVERGED;
+      snprintf(reason, reason_len,
+               "the orbit shrank onto the equilibrium: Hopf point at p = "
+               "%.10g (period %.10g)%s",
+               lp.orbit.p, lp.orbit.period,
+               lp.located ? ""
+                          : ", not located: Newton failed next to the "
+                            "equilibrium; p is that of the nearest "
+                            "orbit");
+      break;
+    }
+    if (beyond) {
+      double plim = pn > op->p_max ? op->p_max : op->p_min;
+      cylstab_cont_point ep;
+      memset(&ep, 0, sizeof ep);
+      st = end_point(r, r->u, r->unew, plim, &ep.orbit, &d);
+      if (st != CYLSTAB_OK) {
+        *end_status = st;
+        snprintf(reason, reason_len,
+                 "no orbit at the range limit p = %.10g: %s", plim, d.message);
+        break;
+      }
+      ep.type = CYLSTAB_PT_EP;
+      ep.located = 1;
+      ep.dp_ds = r->tnew[N - 1];
+      if ((st = push(pts, np, cap, &ep)) != CYLSTAB_OK)
+        return cylstab_diag_set(diag, st, "continuation", 0, "out of memory");
+      if (op->progress != NULL)
+        op->progress(&ep, op->progress_data);
+      *end_status = CYLSTAB_OK;
+      snprintf(reason, reason_len, "reached the range limit p = %.10g", plim);
+      break;
+    }
+    cylstab_cont_point np_pt;
+    memset(&np_pt, 0, sizeof np_pt);
+    np_pt.orbit = o;
+    np_pt.located = 1;
+    np_pt.dp_ds = r->tnew[N - 1];
+    np_pt.type = (!located && o.n_unstable != prev.n_unstable)
+                     ? CYLSTAB_PT_SC
+                     : CYLSTAB_PT_REGULAR;
+    if ((st = push(pts, np, cap, &np_pt)) != CYLSTAB_OK)
+      return cylstab_diag_set(diag, st, "continuation", 0, "out of memory");
+    if (op->progress != NULL)
+      op->progress(&np_pt, op->progress_data);
+    count++;
+    memcpy(r->u, r->unew, N * sizeof *r->u);
+    memcpy(r->t, r->tnew, N * sizeof *r->t);
+    prev = o;
+    if (collapsed(&o)) {
+      (*pts)[*np - 1].type = CYLSTAB_PT_MX;
+      *end_status = CYLSTAB_NOT_CONVERGED;
+      snprintf(reason, reason_len,
+               "the orbit collapsed onto an equilibrium (a Hopf point) at "
+               "p = %.10g",
+               o.p);
+      break;
+    }
+    if (iters <= EASY_ITERS)
+      ds = fmin(ds * DS_GROW, op->ds_max);
+    else if (iters >= HARD_ITERS)
+      ds = fmax(ds * DS_SHRINK, op->ds_min);
+  }
+  if (*end_status != CYLSTAB_OK && *np > 0 &&
+      (*pts)[*np - 1].type == CYLSTAB_PT_REGULAR)
+    (*pts)[*np - 1].type = CYLSTAB_PT_MX;
+  return CYLSTAB_OK;
+}
+
+int cylstab_continue(cylstab_shooter *s, const cylstab_orbit *start,
+                     const cylstab_cont_opts *opts, cylstab_branch *out,
+                     cylstab_diag *diag) {
+  memset(out, 0, sizeof *out);
+  if (!(opts->p_min < opts->p_max) || !(start->p >= opts->p_min) ||
+      !(start->p <= opts->p_max))
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "continuation", 0,
+                            "the start p = %.10g must lie in the range "
+                            "[%.10g, %.10g]",
+                            start->p, opts->p_min, opts->p_max);
+  if (!(opts->ds_min > 0.0) || !(opts->ds_min <= opts->ds) ||
+      !(opts->ds <= opts->ds_max) || opts->max_points < 1 ||
+      !(opts->locate_tol > 0.0))
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "continuation", 0,
+                            "need 0 < cont_ds_min <= cont_ds <= cont_ds_max, "
+                            "cont_max_points >= 1, cont_locate_tol > 0");
+  const cylstab_periodic_opts *po = cylstab_shooter_opts(s);
+  if (start->n == 0 || start->m != po->segments)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "continuation", 0,
+                            "the start orbit does not match the solver");
+  run r;
+  memset(&r, 0, sizeof r);
+  r.s = s;
+  r.opts = opts;
+  r.n = start->n;
+  r.m = start->m;
+  r.N = cylstab_shooter_size(s);
+  r.ftol = po->floquet_tol;
+  r.b = out;
+  double *work = calloc(9 * r.N, sizeof *work);
+  if (work == NULL)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "continuation", 0,
+                            "out of memory");
+  double *wp = work;
+  r.u = wp;
+  r.t = (wp += r.N);
+  r.w = (wp += r.N);
+  r.upred = (wp += r.N);
+  r.unew = (wp += r.N);
+  r.tnew = (wp += r.N);
+  r.uloc = (wp += r.N);
+  r.tloc = (wp += r.N);
+  r.ep = (wp += r.N);
+  cylstab_cont_point sp;
+  memset(&sp, 0, sizeof sp);
+  sp.orbit = *start;
+  sp.type = CYLSTAB_PT_START;
+  sp.located = 1;
+  /* down: computed into its own list, then reversed in front */
+  cylstab_cont_point *down = NULL, *up = NULL;
+  size_t nd = 0, cd = 0, nu = 0, cu = 0;
+  int st = CYLSTAB_OK;
+  /* a start on a range limit has nothing to continue towards it */
+  if (opts->direction <= 0 && start->p <= opts->p_min)
+    snprintf(out->end_reason[0], sizeof out->end_reason[0],
+             "the start lies on the range limit p = %.10g", opts->p_min);
+  else if (opts->direction <= 0)
+    st = run_direction(&r, &sp, -1, &down, &nd, &cd, &out->end_status[0],
+                       out->end_reason[0], sizeof out->end_reason[0], diag);
+  if (st == CYLSTAB_OK && opts->direction >= 0 && start->p >= opts->p_max)
+    snprintf(out->end_reason[1], sizeof out->end_reason[1],
+             "the start lies on the range limit p = %.10g", opts->p_max);
+  else if (st == CYLSTAB_OK && opts->direction >= 0)
+    st = run_direction(&r, &sp, +1, &up, &nu, &cu, &out->end_status[1],
+                       out->end_reason[1], sizeof out->end_reason[1], diag);
+  if (st == CYLSTAB_OK) {
+    out->cap = nd + nu + 1;
+    out->pts = malloc(out->cap * sizeof *out->pts);
+    if (out->pts == NULL)
+      st = cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "continuation", 0,
+                            "out of memory");
+  }
+  if (st == CYLSTAB_OK) {
+    for (size_t i = 0; i < nd; i++)
+      out->pts[out->n++] = down[nd - 1 - i];
+    out->pts[out->n++] = sp;
+    for (size_t i = 0; i < nu; i++)
+      out->pts[out->n++] = up[i];
+    /* dp/ds at the start along the direction of the listing */
+    cylstab_orbit_to_u(start, r.u);
+    set_weights(&r, start->period);
+    memset(r.tnew, 0, r.N * sizeof *r.tnew);
+    r.tnew[r.N - 1] = 1.0;
+    if (cylstab_shooter_set_phase(s, r.u, start->p, NULL) == CYLSTAB_OK &&
+        cylstab_shooter_tangent(s, r.u, r.tnew, r.w, r.t, NULL) == CYLSTAB_OK)
+      out->pts[nd].dp_ds = r.t[r.N - 1];
+  }
+  free(down);
+  free(up);
+  free(work);
+  return st;
+}
+
+int cylstab_branch_add_hopf(cylstab_shooter *s, const cylstab_hopf_point *h,
+                            cylstab_branch *b, cylstab_diag *diag) {
+  const cylstab_periodic_opts *po = cylstab_shooter_opts(s);
+  if (b->n == 0 || h->n != b->pts[0].orbit.n || !(h->omega > 0.0))
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "branch", 0,
+                            "the Hopf point does not match the branch");
+  cylstab_cont_point pt;
+  memset(&pt, 0, sizeof pt);
+  cylstab_orbit *o = &pt.orbit;
+  o->n = h->n;
+  o->m = po->segments;
+  o->p = h->p;
+  o->period = 2.0 * 3.14159265358979323846 / h->omega;
+  for (size_t i = 0; i < o->m; i++)
+    memcpy(o->x + i * o->n, h->x, o->n * sizeof *h->x);
+  int st = cylstab_periodic_floquet(s, o, NULL, diag);
+  if (st == CYLSTAB_OK)
+    st = cylstab_periodic_profile(s, o, diag);
+  if (st != CYLSTAB_OK)
+    return st;
+  pt.type = CYLSTAB_PT_H;
+  pt.located = 1;
+  pt.dp_ds = NAN;
+  if (b->n == b->cap) {
+    cylstab_cont_point *q = realloc(b->pts, (b->cap + 1) * sizeof *q);
+    if (q == NULL)
+      return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "branch", 0,
+                              "out of memory");
+    b->pts = q;
+    b->cap++;
+  }
+  if (h->p < b->pts[0].orbit.p) {
+    memmove(b->pts + 1, b->pts, b->n * sizeof *b->pts);
+    b->pts[0] = pt;
+  } else {
+    b->pts[b->n] = pt;
+  }
+  b->n++;
+  return CYLSTAB_OK;
+}

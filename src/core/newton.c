@@ -1,0 +1,203 @@
+/* Dense Newton with KINSOL; see newton.h. */
+#include "cylstab/core/newton.h"
+
+#include "sundials_impl.h"
+
+#include <kinsol/kinsol.h>
+#include <math.h>
+#include <nvector/nvector_serial.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+struct cylstab_newton {
+  size_t n;
+  cylstab_newton_opts opts;
+  cylstab_newton_fn f;
+  cylstab_newton_jac_fn jac;
+  void *user;
+  SUNContext ctx;
+  void *mem;
+  N_Vector u, scale;
+  SUNMatrix J;
+  SUNLinearSolver LS;
+  double *F;                       /* n: the residual recomputed here */
+  cylstab_sundials_msg last_error; /* KINSOL's error handler */
+};
+
+void cylstab_newton_opts_default(cylstab_newton_opts *opts) {
+  opts->ftol = 1e-12;
+  opts->max_iter = 100;
+  opts->step_tol = 0.0;
+}
+
+static int kin_f(N_Vector u, N_Vector fval, void *data) {
+  struct cylstab_newton *s = data;
+  int r = s->f(N_VGetArrayPointer(u), N_VGetArrayPointer(fval), s->user);
+  return r == 0 ? 0 : (r > 0 ? 1 : -1);
+}
+
+static int kin_jac(N_Vector u, N_Vector fu, SUNMatrix J, void *data,
+                   N_Vector t1, N_Vector t2) {
+  (void)fu;
+  (void)t1;
+  (void)t2;
+  struct cylstab_newton *s = data;
+  int r = s->jac(N_VGetArrayPointer(u), SM_DATA_D(J), s->user);
+  return r == 0 ? 0 : (r > 0 ? 1 : -1);
+}
+
+void cylstab_newton_free(cylstab_newton *s) {
+  if (s == NULL)
+    return;
+  if (s->mem != NULL)
+    KINFree(&s->mem);
+  if (s->LS != NULL)
+    SUNLinSolFree(s->LS);
+  if (s->J != NULL)
+    SUNMatDestroy(s->J);
+  if (s->u != NULL)
+    N_VDestroy(s->u);
+  if (s->scale != NULL)
+    N_VDestroy(s->scale);
+  if (s->ctx != NULL)
+    SUNContext_Free(&s->ctx);
+  free(s->F);
+  free(s);
+}
+
+/* The KINSOL settings, each call checked at the boundary. */
+static int configure(struct cylstab_newton *s, cylstab_diag *diag) {
+  void *mem = s->mem;
+  int st = cylstab_sundials_check(
+      KINSetErrHandlerFn(mem, cylstab_sundials_keep_error, &s->last_error),
+      "KINSetErrHandlerFn", diag);
+  if (st == CYLSTAB_OK)
+    st = cylstab_sundials_check(KINSetPrintLevel(mem, 0), "KINSetPrintLevel",
+                                diag);
+  if (st == CYLSTAB_OK)
+    st = cylstab_sundials_check(KINInit(mem, kin_f, s->u), "KINInit", diag);
+  if (st == CYLSTAB_OK)
+    st = cylstab_sundials_check(KINSetUserData(mem, s), "KINSetUserData", diag);
+  if (st == CYLSTAB_OK)
+    st = cylstab_sundials_check(KINSetLinearSolver(mem, s->LS, s->J),
+                                "KINSetLinearSolver", diag);
+  if (st == CYLSTAB_OK)
+    st = cylstab_sundials_check(KINSetJacFn(mem, kin_jac), "KINSetJacFn", diag);
+  /* A fresh Jacobian every iteration: exact Newton, quadratic convergence;
+   * the systems are small, and a stale Jacobian costs failed steps on
+   * strongly unstable periodic orbits. */
+  if (st == CYLSTAB_OK)
+    st = cylstab_sundials_check(KINSetMaxSetupCalls(mem, 1),
+                                "KINSetMaxSetupCalls", diag);
+  if (st == CYLSTAB_OK)
+    st = cylstab_sundials_check(KINSetFuncNormTol(mem, s->opts.ftol),
+                                "KINSetFuncNormTol", diag);
+  if (st == CYLSTAB_OK && s->opts.step_tol > 0.0)
+    st = cylstab_sundials_check(KINSetScaledStepTol(mem, s->opts.step_tol),
+                                "KINSetScaledStepTol", diag);
+  if (st == CYLSTAB_OK)
+    st = cylstab_sundials_check(KINSetNumMaxIters(mem, s->opts.max_iter),
+                                "KINSetNumMaxIters", diag);
+  return st;
+}
+
+int cylstab_newton_create(size_t n, const cylstab_newton_opts *opts,
+                          cylstab_newton_fn f, cylstab_newton_jac_fn jac,
+                          void *user, cylstab_newton **out,
+                          cylstab_diag *diag) {
+  *out = NULL;
+  if (n == 0 || f == NULL || jac == NULL || !(opts->ftol > 0.0) ||
+      opts->max_iter < 1 || !(opts->step_tol >= 0.0))
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "newton", 0,
+                            "need n > 0, a residual and a Jacobian, ftol > "
+                            "0, max_iter >= 1 and step_tol >= 0");
+  struct cylstab_newton *s = calloc(1, sizeof *s);
+  if (s == NULL || (s->F = calloc(n, sizeof *s->F)) == NULL) {
+    free(s);
+    return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "newton", 0,
+                            "out of memory");
+  }
+  s->n = n;
+  s->opts = *opts;
+  s->f = f;
+  s->jac = jac;
+  s->user = user;
+  int st = cylstab_sundials_check(SUNContext_Create(NULL, &s->ctx),
+                                  "SUNContext_Create", diag);
+  sunindextype sn = (sunindextype)n;
+  if (st == CYLSTAB_OK) {
+    s->u = N_VNew_Serial(sn, s->ctx);
+    s->scale = N_VNew_Serial(sn, s->ctx);
+    s->J = SUNDenseMatrix(sn, sn, s->ctx);
+    s->LS = s->u != NULL && s->J != NULL ? SUNLinSol_Dense(s->u, s->J, s->ctx)
+                                         : NULL;
+    s->mem = KINCreate(s->ctx);
+    if (s->u == NULL || s->scale == NULL || s->J == NULL || s->LS == NULL ||
+        s->mem == NULL)
+      st = cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "KINCreate", 0,
+                            "could not allocate the KINSOL solver");
+  }
+  if (st == CYLSTAB_OK) {
+    N_VConst(1.0, s->scale);
+    N_VConst(0.0, s->u);
+    st = configure(s, diag);
+  }
+  if (st != CYLSTAB_OK) {
+    cylstab_newton_free(s);
+    return st;
+  }
+  *out = s;
+  return CYLSTAB_OK;
+}
+
+size_t cylstab_newton_size(const cylstab_newton *s) { return s->n; }
+
+double cylstab_newton_residual(cylstab_newton *s, const double *u,
+                               double *F_out) {
+  double *F = F_out != NULL ? F_out : s->F;
+  if (s->f(u, F, s->user) != 0)
+    return HUGE_VAL;
+  double r = 0.0;
+  for (size_t i = 0; i < s->n; i++)
+    r = fmax(r, fabs(F[i]));
+  return isfinite(r) ? r : HUGE_VAL;
+}
+
+int cylstab_newton_solve(cylstab_newton *s, double *u, const cylstab_diag *why,
+                         double *res_norm, long *iters, cylstab_diag *diag) {
+  if (res_norm != NULL)
+    *res_norm = HUGE_VAL;
+  if (iters != NULL)
+    *iters = 0;
+  memcpy(N_VGetArrayPointer(s->u), u, s->n * sizeof *u);
+  s->last_error.text[0] = '\0';
+  int flag = KINSol(s->mem, s->u, KIN_LINESEARCH, s->scale, s->scale);
+  long nni = 0;
+  KINGetNumNonlinSolvIters(s->mem, &nni);
+  if (iters != NULL)
+    *iters = nni;
+  memcpy(u, N_VGetArrayPointer(s->u), s->n * sizeof *u);
+  /* never take KINSOL's word for it: the residual, recomputed here, decides
+   * (a failure of KINSOL's line search at the noise floor of an integrated
+   * residual still gives a root when the residual meets ftol) */
+  double r = cylstab_newton_residual(s, u, NULL);
+  if (res_norm != NULL)
+    *res_norm = r;
+  if (r <= s->opts.ftol)
+    return CYLSTAB_OK;
+  const char *cb = why != NULL && why->message[0] ? why->message : "";
+  const char *kin = s->last_error.text;
+  char *name = KINGetReturnFlagName(flag);
+  int st = r == HUGE_VAL && flag >= 0 ? CYLSTAB_ERR_RHS : CYLSTAB_ERR_NOCONV;
+  cylstab_diag_set(diag, st, "KINSol", flag,
+                   "Newton (KINSOL, %s) stopped after %ld iterations with "
+                   "residual %.3g > %.3g%s%.120s%s%.120s",
+                   name != NULL ? name : "?", nni, r, s->opts.ftol,
+                   cb[0] ? ": " : "", cb, kin[0] ? ": " : "", kin);
+  free(name);
+  return st;
+}

@@ -1,0 +1,123 @@
+/* The variational system of the shooting method: the state, the
+ * monodromy of a segment and the derivative of the flow in p, integrated
+ * together; and the flows of one segment. */
+#include "periodic_impl.h"
+
+#include <math.h>
+#include <string.h>
+
+/* --------------------------------------------------- variational system */
+
+/* y = (x, Z (n x n, column major), z_p): x' = f, Z' = J Z, z_p' = J z_p +
+ * f_p. */
+static int var_rhs(double t, const double *y, double p, double *f, void *user) {
+  struct cylstab_shooter *s = user;
+  size_t n = s->n;
+  cylstab_ode o = s->ode;
+  o.p = p;
+  if (o.rhs(t, y, p, f, o.user) != 0)
+    return 1;
+  if (cylstab_ode_jacobian(&o, t, y, s->jx) != CYLSTAB_OK)
+    return 1;
+  double h = FD_STEP_P * fmax(1.0, fabs(p));
+  if (o.rhs(t, y, p + h, s->f1, o.user) != 0 ||
+      o.rhs(t, y, p - h, s->f2, o.user) != 0)
+    return 1;
+  for (size_t c = 0; c <= n; c++) {
+    const double *z = y + n + c * n;
+    double *dz = f + n + c * n;
+    for (size_t i = 0; i < n; i++) {
+      double acc = c == n ? (s->f1[i] - s->f2[i]) / (2.0 * h) : 0.0;
+      for (size_t j = 0; j < n; j++)
+        acc += s->jx[i + j * n] * z[j];
+      dz[i] = acc;
+    }
+  }
+  for (size_t i = 0; i < s->nv; i++)
+    if (!isfinite(f[i]))
+      return 1;
+  return 0;
+}
+
+/* Block-diagonal approximation (the second derivatives of f coupling Z to
+ * x are left out): good enough for CVODE's Newton iteration. */
+static int var_jac(double t, const double *y, double p, double *jac,
+                   void *user) {
+  struct cylstab_shooter *s = user;
+  size_t n = s->n, nv = s->nv;
+  cylstab_ode o = s->ode;
+  o.p = p;
+  if (cylstab_ode_jacobian(&o, t, y, s->jx) != CYLSTAB_OK)
+    return 1;
+  memset(jac, 0, nv * nv * sizeof *jac);
+  for (size_t b = 0; b < n + 2; b++)
+    for (size_t j = 0; j < n; j++)
+      for (size_t i = 0; i < n; i++)
+        jac[(b * n + i) + (b * n + j) * nv] = s->jx[i + j * n];
+  return 0;
+}
+
+/* ------------------------------------------------------------ segments */
+
+int cylstab_shoot_fail(struct cylstab_shooter *s, int st) {
+  s->fail_status = st;
+  return st;
+}
+
+/* x1 = phi(x0, dt) at p. */
+int cylstab_shoot_flow(struct cylstab_shooter *s, const double *x0, double dt,
+                       double p, double *x1) {
+  cylstab_diag *d = &s->fail_diag;
+  if (!(dt > 0.0) || !isfinite(dt))
+    return cylstab_shoot_fail(
+        s, cylstab_diag_set(d, CYLSTAB_ERR_NOCONV, "shooting", 0,
+                            "non-positive period %.6g in the "
+                            "iteration",
+                            dt));
+  int st = cylstab_integrator_reset(s->it, 0.0, x0, p, d);
+  if (st == CYLSTAB_OK)
+    st = cylstab_integrator_advance(s->it, dt, x1, d);
+  if (st == CYLSTAB_DIVERGED)
+    st = cylstab_diag_set(d, CYLSTAB_ERR_NOCONV, "shooting", 0,
+                          "a segment left the divergence bound at t = %.6g",
+                          cylstab_integrator_time(s->it));
+  return st == CYLSTAB_OK ? CYLSTAB_OK : cylstab_shoot_fail(s, st);
+}
+
+/* Variational flow of segment i from x0: Phi_i, d phi/dp, end state. */
+int cylstab_shoot_var_flow(struct cylstab_shooter *s, size_t i,
+                           const double *x0, double dt, double p) {
+  size_t n = s->n;
+  cylstab_diag *d = &s->fail_diag;
+  if (!(dt > 0.0) || !isfinite(dt))
+    return cylstab_shoot_fail(
+        s, cylstab_diag_set(d, CYLSTAB_ERR_NOCONV, "shooting", 0,
+                            "non-positive period in the iteration"));
+  memset(s->yv, 0, s->nv * sizeof *s->yv);
+  memcpy(s->yv, x0, n * sizeof *x0);
+  for (size_t j = 0; j < n; j++)
+    s->yv[n + j * n + j] = 1.0;
+  int st = cylstab_integrator_reset(s->itv, 0.0, s->yv, p, d);
+  if (st == CYLSTAB_OK)
+    st = cylstab_integrator_advance(s->itv, dt, s->yv, d);
+  if (st == CYLSTAB_DIVERGED)
+    st = cylstab_diag_set(d, CYLSTAB_ERR_NOCONV, "shooting", 0,
+                          "a segment left the divergence bound");
+  if (st != CYLSTAB_OK)
+    return cylstab_shoot_fail(s, st);
+  memcpy(s->xend + i * n, s->yv, n * sizeof *s->yv);
+  memcpy(s->phi + i * n * n, s->yv + n, n * n * sizeof *s->yv);
+  memcpy(s->dphidp + i * n, s->yv + n + n * n, n * sizeof *s->yv);
+  return CYLSTAB_OK;
+}
+
+void cylstab_shoot_variational_ode(struct cylstab_shooter *s) {
+  memset(&s->var, 0, sizeof s->var);
+  s->var.n = s->nv;
+  s->var.rhs = var_rhs;
+  s->var.jac = var_jac;
+  s->var.p = s->ode.p;
+  s->var.user = s;
+  s->var.bounded = s->var_bounded;
+  s->var.n_switch = 0; /* shooting assumes a C^1 right-hand side */
+}

@@ -1,0 +1,754 @@
+/* The regime map: warm-started sweeps in nu, settling detection, OpenMP
+ * over independent work. */
+#include "cylstab/cylinder/map.h"
+
+#include "../core/hermite_impl.h"
+#include "cylstab/core/abm.h"
+#include "cylstab/core/periodic.h"
+#include "cylstab/core/rk4.h"
+#include "cylstab/cylinder/options.h"
+
+#include <math.h>
+#include <omp.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char *const sweep_names[] = {"up", "down", "both", "cold"};
+
+const char *cylstab_sweep_name(cylstab_sweep s) {
+  return (int)s >= 0 && s <= CYLSTAB_SWEEP_COLD ? sweep_names[s] : "?";
+}
+
+int cylstab_sweep_parse(const char *name, cylstab_sweep *out) {
+  for (int i = 0; i <= CYLSTAB_SWEEP_COLD; i++)
+    if (name != NULL && strcmp(name, sweep_names[i]) == 0) {
+      *out = (cylstab_sweep)i;
+      return CYLSTAB_OK;
+    }
+  return CYLSTAB_ERR_INPUT;
+}
+
+void cylstab_map_opts_from_params(const cylstab_params *p,
+                                  cylstab_map_opts *out) {
+  memset(out, 0, sizeof *out);
+  out->sweep = CYLSTAB_SWEEP_UP;
+  out->threads = 1;
+  out->h = p->map_step;
+  out->order = (int)p->map_order;
+  out->t_fixed = 0.0;
+  out->hyst_tol = p->hyst_tol;
+  out->predict = (int)p->map_predict;
+  out->floquet = 0;
+  out->floquet_from_sim = 0;
+  cylstab_periodic_opts_from_params(p, &out->periodic);
+  out->periodic.sim_transient = 0.0; /* the map hands on a settled state */
+  out->y0[CYLSTAB_BETA] = 0.01;
+  cylstab_classify_opts_from_params(p, &out->classify);
+}
+
+/* Tolerance of the grid's end point, in steps: b is included when it lies
+ * within 1e-9 steps of a grid speed (decimal steps are not exact). */
+#define GRID_END_TOL 1e-9
+
+size_t cylstab_map_grid_size(double a, double b, double step) {
+  if (!(a > 0.0) || !(b > a) || !(step > 0.0) || !isfinite(a) || !isfinite(b) ||
+      !isfinite(step))
+    return 0;
+  double n = floor((b - a) / step + GRID_END_TOL) + 1.0;
+  if (!(n >= 1.0) || n > 1e8)
+    return 0;
+  return (size_t)n;
+}
+
+/* Per-thread workspace. */
+typedef struct worker {
+  const cylstab_model *model;
+  const cylstab_map_opts *o;
+  cylstab_rk4 *rk;          /* the brute force, and the sweeps at order 0 */
+  cylstab_abm *ab;          /* the sweeps at order > 0 */
+  cylstab_shooter *shooter; /* floquet cross-check, one per job */
+  int warm;                 /* running a warm sweep (uses the section) */
+  size_t cap;
+  double *buf; /* 6 arrays of cap: t, theta, gamma, dgamma, beta, dbeta */
+} worker;
+
+static int worker_reserve(worker *w, size_t n, cylstab_diag *diag) {
+  if (n <= w->cap)
+    return CYLSTAB_OK;
+  size_t cap = n + n / 2 + 16;
+  double *b = realloc(w->buf, 6 * cap * sizeof *b);
+  if (b == NULL)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "map", 0,
+                            "out of memory (%zu samples)", n);
+  w->buf = b;
+  w->cap = cap;
+  return CYLSTAB_OK;
+}
+
+static void store(worker *w, size_t k, double t, const double *y) {
+  double *b = w->buf;
+  size_t c = w->cap;
+  b[k] = t;
+  b[c + k] = y[CYLSTAB_THETA];
+  b[2 * c + k] = y[CYLSTAB_GAMMA];
+  b[3 * c + k] = y[CYLSTAB_DGAMMA];
+  b[4 * c + k] = y[CYLSTAB_BETA];
+  b[5 * c + k] = y[CYLSTAB_DBETA];
+}
+
+static cylstab_series series_of(const worker *w, size_t n) {
+  size_t c = w->cap;
+  cylstab_series s = {n,
+                      w->buf,
+                      w->buf + 2 * c,
+                      w->buf + 4 * c,
+                      w->buf + 3 * c,
+                      w->buf + 5 * c,
+                      w->buf + c};
+  return s;
+}
+
+static double angle_max(const double *y) {
+  return fmax(fabs(y[CYLSTAB_THETA]),
+              fmax(fabs(y[CYLSTAB_GAMMA]), fabs(y[CYLSTAB_BETA])));
+}
+
+static void mark_diverged(cylstab_map_point *pt, double t, const double *y) {
+  memset(&pt->c, 0, sizeof pt->c);
+  pt->c.regime = CYLSTAB_REGIME_DIVERGED;
+  pt->c.settle_time = t;
+  pt->c.max_angle = angle_max(y);
+  pt->c.valid = 2;
+  pt->c.stats.roll_amp = pt->c.stats.yaw_amp = NAN;
+  pt->c.stats.mod_depth = pt->c.stats.env_max = pt->c.stats.env_min = NAN;
+  pt->c.stats.roll_freq = pt->c.stats.yaw_freq = NAN;
+}
+
+/* The sweeps integrate with ABM (order > 0), the brute force with RK4. */
+static int use_abm(const worker *w) {
+  return w->ab != NULL && !(w->o->t_fixed > 0.0);
+}
+
+/* Start the integrator of a settling run at time 0 from y (ABM builds its
+ * history from there). */
+static int begin(worker *w, double nu, const double *y, cylstab_diag *diag) {
+  if (!use_abm(w))
+    return CYLSTAB_OK;
+  int st = cylstab_abm_start(w->ab, 0.0, y, diag);
+  if (st != CYLSTAB_OK)
+    return cylstab_diag_set(diag, st, "map", 0, "at nu = %.10g: %s", nu,
+                            diag != NULL ? diag->message : "");
+  return CYLSTAB_OK;
+}
+
+/* One step of h from time *k_abs * h (ABM or RK4); *k_abs counts it. An
+ * angle past the bound marks pt diverged there (CYLSTAB_DIVERGED); a
+ * failure is returned with the speed in diag. */
+static int advance(worker *w, double nu, long *k_abs, double *y,
+                   cylstab_map_point *pt, cylstab_diag *diag) {
+  double h = w->o->h;
+  int st = use_abm(w) ? cylstab_abm_step(w->ab, y, diag)
+                      : cylstab_rk4_step(w->rk, (double)*k_abs * h, y, diag);
+  (*k_abs)++;
+  if (st == CYLSTAB_DIVERGED) {
+    mark_diverged(pt, (double)*k_abs * h, y);
+    pt->t_integrated = (double)*k_abs * h;
+  } else if (st != CYLSTAB_OK)
+    return cylstab_diag_set(diag, st, "map", 0, "at nu = %.10g: %s", nu,
+                            diag != NULL ? diag->message : "");
+  return st;
+}
+
+/* Brute force: [0, t_fixed] from y, then classify the whole series. */
+static int run_fixed(worker *w, double nu, double *y, cylstab_map_point *pt,
+                     cylstab_diag *diag) {
+  const cylstab_map_opts *o = w->o;
+  double h = o->h;
+  size_t n = (size_t)ceil(o->t_fixed / h * (1.0 - 1e-12));
+  int st = worker_reserve(w, n + 1, diag);
+  if (st != CYLSTAB_OK)
+    return st;
+  store(w, 0, 0.0, y);
+  long k_abs = 0;
+  for (size_t k = 1; k <= n; k++) {
+    if ((st = advance(w, nu, &k_abs, y, pt, diag)) != CYLSTAB_OK)
+      return st == CYLSTAB_DIVERGED ? CYLSTAB_OK : st;
+    store(w, k, (double)k_abs * h, y);
+  }
+  cylstab_series s = series_of(w, n + 1);
+  cylstab_classify_opts co = o->classify;
+  co.settle_t_max = o->t_fixed;
+  pt->t_integrated = (double)n * h;
+  return cylstab_classify_series(&s, &co, &pt->c, diag);
+}
+
+/* A settled motion with one roll maximum per period: its state at a roll
+ * maximum is a point of the orbit, comparable from speed to speed. */
+static int periodic(const cylstab_classification *c) {
+  return cylstab_regime_is_periodic(c->regime) && c->stats.env_period == 1;
+}
+
+/* Bisection steps locating the section inside one step: 2^-40 of h. */
+#define SECTION_BISECT 40
+
+/* Integrate on to the next roll maximum above the midline (gamma' from +
+ * to -), at most MAX_SECTION_PERIODS roll periods, and leave there the
+ * state interpolated (cubic Hermite, O(h^4)) on the section in y, with
+ * pt->section = 1. Not found: pt->section = 0 and y the state reached. */
+#define MAX_SECTION_PERIODS 3.0
+
+static int to_section(worker *w, double nu, long *k_abs, double *y,
+                      cylstab_map_point *pt, cylstab_diag *diag) {
+  double h = w->o->h;
+  const cylstab_window_stats *ws = &pt->c.stats;
+  double mid = ws->env_max - ws->roll_amp; /* ~ midline of gamma */
+  double span = isfinite(ws->roll_freq) && ws->roll_freq > 0.0
+                    ? MAX_SECTION_PERIODS / ws->roll_freq
+                    : 0.0;
+  long n = (long)ceil(span / h);
+  double ya[CYLSTAB_NSTATE], fa[CYLSTAB_NSTATE], fb[CYLSTAB_NSTATE];
+  cylstab_ode mo;
+  cylstab_model_ode(w->model, nu, &mo);
+  for (long k = 0; k < n; k++) {
+    memcpy(ya, y, sizeof ya);
+    int st = advance(w, nu, k_abs, y, pt, diag);
+    if (st != CYLSTAB_OK)
+      return st == CYLSTAB_DIVERGED ? CYLSTAB_OK : st;
+    if (!(ya[CYLSTAB_DGAMMA] > 0.0 && y[CYLSTAB_DGAMMA] <= 0.0 &&
+          y[CYLSTAB_GAMMA] > mid))
+      continue;
+    double ta = (double)(*k_abs - 1) * h;
+    if (mo.rhs(ta, ya, nu, fa, mo.user) != 0 ||
+        mo.rhs(ta + h, y, nu, fb, mo.user) != 0)
+      return cylstab_diag_set(diag, CYLSTAB_ERR_RHS, "map", 0,
+                              "right-hand side failed at nu = %.10g", nu);
+    double lo = 0.0, hi = 1.0;
+    for (int it = 0; it < SECTION_BISECT; it++) {
+      double s = 0.5 * (lo + hi);
+      double d = cylstab_hermite(s, h, ya[CYLSTAB_DGAMMA], fa[CYLSTAB_DGAMMA],
+                                 y[CYLSTAB_DGAMMA], fb[CYLSTAB_DGAMMA]);
+      if (d > 0.0)
+        lo = s;
+      else
+        hi = s;
+    }
+    double s = 0.5 * (lo + hi);
+    for (int i = 0; i < CYLSTAB_NSTATE; i++)
+      pt->y_section[i] = cylstab_hermite(s, h, ya[i], fa[i], y[i], fb[i]);
+    pt->section = 1;
+    memcpy(y, pt->y_section, sizeof pt->y_section);
+    /* the next speed starts on the section, at time 0 of its own */
+    return CYLSTAB_OK;
+  }
+  return CYLSTAB_OK;
+}
+
+/* Window by window until settled or settle_t_max. y: start in, end out. */
+static int run_settle(worker *w, double nu, double *y, int cold,
+                      cylstab_map_point *pt, cylstab_diag *diag) {
+  const cylstab_map_opts *o = w->o;
+  const cylstab_classify_opts *co = &o->classify;
+  double h = o->h;
+  long k_abs = 0; /* time = k_abs * h exactly, no drift */
+  int st = begin(w, nu, y, diag);
+  if (st != CYLSTAB_OK)
+    return st;
+  if (cold && co->settle_t_min > 0.0) {
+    long n0 = (long)ceil(co->settle_t_min / h * (1.0 - 1e-12));
+    while (k_abs < n0)
+      if ((st = advance(w, nu, &k_abs, y, pt, diag)) != CYLSTAB_OK)
+        return st == CYLSTAB_DIVERGED ? CYLSTAB_OK : st;
+  }
+  cylstab_settle set;
+  cylstab_settle_init(&set, co,
+                      fmin(co->settle_window_max, 0.25 * co->settle_t_max));
+  for (;;) {
+    size_t n = (size_t)ceil(set.window / h * (1.0 - 1e-12));
+    if ((st = worker_reserve(w, n + 1, diag)) != CYLSTAB_OK)
+      return st;
+    store(w, 0, (double)k_abs * h, y);
+    for (size_t k = 1; k <= n; k++) {
+      if ((st = advance(w, nu, &k_abs, y, pt, diag)) != CYLSTAB_OK)
+        return st == CYLSTAB_DIVERGED ? CYLSTAB_OK : st;
+      store(w, k, (double)k_abs * h, y);
+    }
+    cylstab_series s = series_of(w, n + 1);
+    cylstab_window_stats ws;
+    if ((st = cylstab_classify_window(&s, 0, n + 1, co, &ws, diag)) !=
+        CYLSTAB_OK)
+      return st;
+    if (cylstab_settle_push(&set, &ws, co))
+      break;
+    if ((double)k_abs * h + set.window > co->settle_t_max * (1.0 + 1e-12)) {
+      cylstab_settle_finish(&set, co);
+      break;
+    }
+  }
+  pt->c = set.result;
+  pt->t_integrated = (double)k_abs * h;
+  if (w->o->predict && w->warm && periodic(&pt->c)) {
+    st = to_section(w, nu, &k_abs, y, pt, diag);
+    pt->t_integrated = (double)k_abs * h;
+  }
+  return st;
+}
+
+/* The Floquet cross-check of a periodic verdict. A failure to find the
+ * orbit is a result of the cross-check (noted), not an error of the map. */
+static void cross_check(worker *w, double nu, cylstab_map_point *pt) {
+  if (!cylstab_regime_is_periodic(pt->c.regime))
+    return;
+  pt->orbit_period = pt->mu_max = NAN;
+  cylstab_diag d;
+  cylstab_diag_clear(&d);
+  cylstab_orbit *orb = malloc(sizeof *orb);
+  int st = orb == NULL ? CYLSTAB_ERR_NOMEM : CYLSTAB_OK;
+  /* The run ended on a settled periodic motion whose period the window
+   * gives: the yaw maxima for a yaw-only motion (its roll, if any, can be
+   * a residual mode of another frequency), the roll maxima for a constant
+   * roll with one maximum per period. Start the Newton solve from the
+   * final state with that period. A constant roll whose envelope repeats
+   * only after several maxima may be one orbit of that many turns or a
+   * one-turn orbit with a residual alternation: only the recurrence test
+   * of a simulation tells, so it starts from a simulation, as does any
+   * speed where the start from the final state fails. */
+  const cylstab_window_stats *ws = &pt->c.stats;
+  double period = NAN;
+  if (pt->c.regime == CYLSTAB_REGIME_YAW_ONLY && ws->yaw_freq > 0.0)
+    period = 1.0 / ws->yaw_freq;
+  else if (ws->env_period == 1 && ws->roll_freq > 0.0)
+    period = 1.0 / ws->roll_freq;
+  int solved = 0;
+  if (st == CYLSTAB_OK && isfinite(period) && !w->o->floquet_from_sim) {
+    st = cylstab_periodic_guess_point(w->shooter, nu, pt->y_end, period, orb,
+                                      &d);
+    if (st == CYLSTAB_OK)
+      st = cylstab_periodic_solve(w->shooter, orb, &d);
+    solved = st == CYLSTAB_OK;
+    if (!solved && st != CYLSTAB_ERR_NOMEM) {
+      cylstab_diag_clear(&d);
+      st = CYLSTAB_OK;
+    }
+  }
+  if (st == CYLSTAB_OK && !solved) {
+    st = cylstab_periodic_guess_sim(w->shooter, nu, pt->y_end, orb, &d);
+    if (st == CYLSTAB_OK)
+      st = cylstab_periodic_solve(w->shooter, orb, &d);
+  }
+  if (st != CYLSTAB_OK) {
+    pt->floquet = -1;
+    snprintf(pt->floquet_note, sizeof pt->floquet_note, "%s",
+             st == CYLSTAB_ERR_NOCONV && strstr(d.message, "recurrence")
+                 ? "no-recurrence"
+             : st == CYLSTAB_DIVERGED ? "diverged"
+                                      : "newton-failed");
+    free(orb);
+    return;
+  }
+  pt->floquet = 1;
+  pt->orbit_period = orb->period;
+  pt->n_unstable = orb->n_unstable;
+  pt->mu_max = 0.0;
+  for (size_t k = 0; k < orb->n; k++)
+    if (k != orb->trivial)
+      pt->mu_max = fmax(pt->mu_max, hypot(orb->mult_re[k], orb->mult_im[k]));
+  snprintf(pt->floquet_note, sizeof pt->floquet_note, "%s",
+           orb->stable ? "stable" : "unstable");
+  free(orb);
+}
+
+static int run_speed(worker *w, double nu, const double *start, int cold,
+                     cylstab_sweep which, cylstab_map_point *pt,
+                     cylstab_diag *diag) {
+  memset(pt, 0, sizeof *pt);
+  pt->nu = nu;
+  pt->velocity = nu * w->model->derived.v_scale;
+  pt->sweep = which;
+  double y[CYLSTAB_NSTATE];
+  memcpy(y, start, sizeof y);
+  cylstab_rk4_set_param(w->rk, nu);
+  if (w->ab != NULL)
+    cylstab_abm_set_param(w->ab, nu);
+  int st = w->o->t_fixed > 0.0 ? run_fixed(w, nu, y, pt, diag)
+                               : run_settle(w, nu, y, cold, pt, diag);
+  memcpy(pt->y_end, y, sizeof y);
+  if (st == CYLSTAB_OK && w->shooter != NULL)
+    cross_check(w, nu, pt);
+  return st;
+}
+
+/* One unit of independent work: a whole warm sweep or one cold speed. */
+typedef struct job {
+  cylstab_sweep kind;
+  size_t index; /* the speed, for cold jobs */
+} job;
+
+typedef struct shared {
+  const cylstab_map_opts *o;
+  size_t done, total;
+} shared;
+
+static void tick(shared *sh) {
+#pragma omp critical(cylstab_map_progress)
+  {
+    sh->done++;
+    if (sh->o->progress != NULL)
+      sh->o->progress(sh->done, sh->total, sh->o->progress_user);
+  }
+}
+
+static double grid_nu(const cylstab_map_opts *o, size_t i) {
+  return o->nu_a + (double)i * o->nu_step;
+}
+
+static int run_job_inner(worker *w, const job *jb, cylstab_map *map, shared *sh,
+                         cylstab_diag *diag);
+
+/* A job with its own shooter (created fresh, so that the cross-check does
+ * not depend on which jobs a thread ran before). */
+static int run_job(worker *w, const job *jb, cylstab_map *map, shared *sh,
+                   cylstab_diag *diag) {
+  w->shooter = NULL;
+  w->warm = jb->kind != CYLSTAB_SWEEP_COLD;
+  if (w->o->floquet) {
+    cylstab_ode ode;
+    cylstab_model_ode(w->model, w->o->nu_a, &ode);
+    int st = cylstab_shooter_create(&ode, &w->o->periodic, &w->shooter, diag);
+    if (st != CYLSTAB_OK)
+      return st;
+  }
+  int st = run_job_inner(w, jb, map, sh, diag);
+  cylstab_shooter_free(w->shooter);
+  w->shooter = NULL;
+  return st;
+}
+
+static int run_job_inner(worker *w, const job *jb, cylstab_map *map, shared *sh,
+                         cylstab_diag *diag) {
+  const cylstab_map_opts *o = w->o;
+  size_t n = map->n_nu;
+  if (jb->kind == CYLSTAB_SWEEP_COLD) {
+    int st = run_speed(w, grid_nu(o, jb->index), o->y0, 1, CYLSTAB_SWEEP_COLD,
+                       &map->cold[jb->index], diag);
+    if (st == CYLSTAB_OK)
+      tick(sh);
+    return st;
+  }
+  cylstab_map_point *pts = jb->kind == CYLSTAB_SWEEP_UP ? map->up : map->down;
+  const double *start = o->y0;
+  double pred[CYLSTAB_NSTATE];
+  int cold = 1;
+  for (size_t k = 0; k < n; k++) {
+    size_t i = jb->kind == CYLSTAB_SWEEP_UP ? k : n - 1 - k;
+    int st = run_speed(w, grid_nu(o, i), start, cold, jb->kind, &pts[i], diag);
+    if (st != CYLSTAB_OK)
+      return st;
+    tick(sh);
+    cold = pts[i].c.regime == CYLSTAB_REGIME_DIVERGED;
+    start = cold ? o->y0 : pts[i].y_end;
+    /* secant predictor along a branch of periodic orbits: both previous
+     * speeds ended on the section with the same regime */
+    size_t ip = jb->kind == CYLSTAB_SWEEP_UP ? i - 1 : i + 1;
+    if (!cold && k > 0 && pts[i].section && pts[ip].section &&
+        pts[i].c.regime == pts[ip].c.regime) {
+      for (int c = 0; c < CYLSTAB_NSTATE; c++)
+        pred[c] = 2.0 * pts[i].y_section[c] - pts[ip].y_section[c];
+      start = pred;
+    }
+  }
+  return CYLSTAB_OK;
+}
+
+void cylstab_map_free(cylstab_map *map) {
+  if (map == NULL)
+    return;
+  free(map->up);
+  free(map->down);
+  free(map->cold);
+  memset(map, 0, sizeof *map);
+}
+
+int cylstab_map_run(const cylstab_model *model, const cylstab_map_opts *o,
+                    cylstab_map *out, cylstab_diag *diag) {
+  memset(out, 0, sizeof *out);
+  size_t n = cylstab_map_grid_size(o->nu_a, o->nu_b, o->nu_step);
+  if (n == 0)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "map", 0,
+                            "bad speed grid %g:%g:%g (need 0 < A < B, STEP > "
+                            "0)",
+                            o->nu_a, o->nu_b, o->nu_step);
+  if (o->threads < 1)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "map", 0,
+                            "threads must be >= 1 (got %d)", o->threads);
+  if (!(o->h > 0.0))
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "map", 0,
+                            "map_step must be > 0 (got %g)", o->h);
+  if (o->order != 0 && (o->order < 2 || o->order > CYLSTAB_ABM_MAX_ORDER))
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "map", 0,
+                            "map_order must be 0 (RK4) or in [2, %d] (got %d)",
+                            CYLSTAB_ABM_MAX_ORDER, o->order);
+  if (!(o->classify.settle_window > 0.0) ||
+      !(o->classify.settle_window >= 10.0 * o->h))
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "map", 0,
+                            "settle_window = %g must hold at least 10 steps "
+                            "of map_step = %g",
+                            o->classify.settle_window, o->h);
+  double span = cylstab_classify_min_span(&o->classify);
+  if (o->t_fixed > 0.0 && o->t_fixed < span)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "map", 0,
+                            "the brute-force window %g must be at least "
+                            "settle_t_min + 2 settle_window = %g (two windows "
+                            "to compare)",
+                            o->t_fixed, span);
+  out->n_nu = n;
+  out->w0 = model->derived.w0;
+  out->floquet = o->floquet;
+  int want_up = o->sweep == CYLSTAB_SWEEP_UP || o->sweep == CYLSTAB_SWEEP_BOTH;
+  int want_down =
+      o->sweep == CYLSTAB_SWEEP_DOWN || o->sweep == CYLSTAB_SWEEP_BOTH;
+  int want_cold = o->sweep == CYLSTAB_SWEEP_COLD;
+  if (o->t_fixed > 0.0) { /* brute force: no warm starts at all */
+    want_up = want_down = 0;
+    want_cold = 1;
+  }
+  size_t n_jobs = (size_t)(want_up + want_down) + (want_cold ? n : 0);
+  job *jobs = calloc(n_jobs, sizeof *jobs);
+  int *status = calloc(n_jobs, sizeof *status);
+  cylstab_diag *diags = calloc(n_jobs, sizeof *diags);
+  if (want_up)
+    out->up = calloc(n, sizeof *out->up);
+  if (want_down)
+    out->down = calloc(n, sizeof *out->down);
+  if (want_cold)
+    out->cold = calloc(n, sizeof *out->cold);
+  if (jobs == NULL || status == NULL || diags == NULL ||
+      (want_up && out->up == NULL) || (want_down && out->down == NULL) ||
+      (want_cold && out->cold == NULL)) {
+    free(jobs);
+    free(status);
+    free(diags);
+    cylstab_map_free(out);
+    return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "map", 0, "out of memory");
+  }
+  size_t nj = 0;
+  if (want_up)
+    jobs[nj++].kind = CYLSTAB_SWEEP_UP;
+  if (want_down)
+    jobs[nj++].kind = CYLSTAB_SWEEP_DOWN;
+  for (size_t i = 0; want_cold && i < n; i++) {
+    jobs[nj].kind = CYLSTAB_SWEEP_COLD;
+    jobs[nj++].index = i;
+  }
+  shared sh = {o, 0, (size_t)(want_up + want_down + want_cold) * n};
+  long n_jobs_l = (long)n_jobs;
+#pragma omp parallel num_threads(o->threads)
+  {
+    worker w = {model, o, NULL, NULL, NULL, 0, 0, NULL};
+    cylstab_ode ode;
+    cylstab_model_ode(model, o->nu_a, &ode);
+    cylstab_diag d0;
+    cylstab_diag_clear(&d0);
+    int st0 =
+        cylstab_rk4_create(&ode, o->h, o->classify.diverge_bound, &w.rk, &d0);
+    if (st0 == CYLSTAB_OK && o->order > 0 && !(o->t_fixed > 0.0))
+      st0 = cylstab_abm_create(&ode, o->h, o->order, o->classify.diverge_bound,
+                               &w.ab, &d0);
+#pragma omp for schedule(dynamic, 1)
+    for (long j = 0; j < n_jobs_l; j++) {
+      cylstab_diag_clear(&diags[j]);
+      if (st0 != CYLSTAB_OK) {
+        status[j] = st0;
+        diags[j] = d0;
+        continue;
+      }
+      status[j] = run_job(&w, &jobs[j], out, &sh, &diags[j]);
+    }
+    cylstab_rk4_free(w.rk);
+    cylstab_abm_free(w.ab);
+    free(w.buf);
+  }
+  int st = CYLSTAB_OK;
+  for (size_t j = 0; j < n_jobs; j++)
+    if (status[j] != CYLSTAB_OK) { /* the first failing job, by index */
+      st = status[j];
+      if (diag != NULL)
+        *diag = diags[j];
+      break;
+    }
+  free(jobs);
+  free(status);
+  free(diags);
+  if (st != CYLSTAB_OK)
+    cylstab_map_free(out);
+  return st;
+}
+
+int cylstab_map_differs(const cylstab_map *map, size_t i, double hyst_tol) {
+  if (map->up == NULL || map->down == NULL || i >= map->n_nu)
+    return 0;
+  const cylstab_classification *a = &map->up[i].c, *b = &map->down[i].c;
+  if (a->regime != b->regime)
+    return 1;
+  double ra = a->stats.roll_amp, rb = b->stats.roll_amp;
+  if (isnan(ra) || isnan(rb))
+    return 0;
+  return fabs(ra - rb) > hyst_tol * fmax(fabs(ra), fabs(rb));
+}
+
+static void put(FILE *f, double v) {
+  if (isnan(v))
+    fputs(",nan", f);
+  else
+    fprintf(f, ",%.10g", v);
+}
+
+int cylstab_map_write_csv(const cylstab_map *map, FILE *f) {
+  fputs("nu,velocity_ms,sweep,regime,roll_amp,yaw_amp,mod_depth,yaw_freq,"
+        "roll_freq,valid,max_angle,env_max,env_min,mod_period,settle_tau,"
+        "tau_integrated",
+        f);
+  int fl = map->floquet;
+  if (fl)
+    fputs(",orbit_period,mu_max,n_unstable,floquet_note", f);
+  fputc('\n', f);
+  const cylstab_map_point *sets[3] = {map->up, map->down, map->cold};
+  const double two_pi = 6.283185307179586;
+  for (int s = 0; s < 3; s++) {
+    if (sets[s] == NULL)
+      continue;
+    for (size_t i = 0; i < map->n_nu; i++) {
+      const cylstab_map_point *p = &sets[s][i];
+      const cylstab_window_stats *w = &p->c.stats;
+      int real = p->c.regime != CYLSTAB_REGIME_DIVERGED;
+      fprintf(f, "%.10g,%.10g,%s,%s", p->nu, p->velocity,
+              cylstab_sweep_name(p->sweep), cylstab_regime_name(p->c.regime));
+      put(f, real ? w->roll_amp : NAN);
+      put(f, real ? w->yaw_amp : NAN);
+      put(f, real ? w->mod_depth : NAN);
+      put(f, real ? two_pi * w->yaw_freq : NAN);
+      put(f, real ? two_pi * w->roll_freq : NAN);
+      fprintf(f, ",%d", p->c.valid);
+      put(f, p->c.max_angle);
+      put(f, real ? w->env_max : NAN);
+      put(f, real ? w->env_min : NAN);
+      put(f, real && w->mod_period > 0.0 ? w->mod_period : NAN);
+      put(f, p->c.settle_time);
+      put(f, p->t_integrated);
+      if (fl && p->floquet == 1)
+        fprintf(f, ",%.10g,%.10g,%zu,%s", p->orbit_period, p->mu_max,
+                p->n_unstable, p->floquet_note);
+      else if (fl)
+        fprintf(f, ",nan,nan,,%s",
+                p->floquet == 0 ? "not-periodic" : p->floquet_note);
+      fputc('\n', f);
+    }
+  }
+  return ferror(f) ? CYLSTAB_ERR_IO : CYLSTAB_OK;
+}
+
+#if defined(__GNUC__)
+__attribute__((format(printf, 4, 5)))
+#endif
+static int
+append(char *buf, size_t len, size_t *pos, const char *fmt, ...) {
+  if (*pos >= len)
+    return CYLSTAB_ERR_INPUT;
+  va_list ap;
+  va_start(ap, fmt);
+  int k = vsnprintf(buf + *pos, len - *pos, fmt, ap);
+  va_end(ap);
+  if (k < 0 || (size_t)k >= len - *pos) {
+    *pos = len;
+    return CYLSTAB_ERR_INPUT;
+  }
+  *pos += (size_t)k;
+  return CYLSTAB_OK;
+}
+
+/* The points of one sweep (NULL if the map has not got it). */
+static const cylstab_map_point *sweep_points(const cylstab_map *map,
+                                             cylstab_sweep which) {
+  return which == CYLSTAB_SWEEP_UP     ? map->up
+         : which == CYLSTAB_SWEEP_DOWN ? map->down
+         : which == CYLSTAB_SWEEP_COLD ? map->cold
+                                       : NULL;
+}
+
+int cylstab_map_bands(const cylstab_map *map, cylstab_sweep which, char *buf,
+                      size_t len) {
+  const cylstab_map_point *p = sweep_points(map, which);
+  if (len > 0)
+    buf[0] = '\0';
+  if (p == NULL)
+    return CYLSTAB_ERR_INPUT;
+  size_t pos = 0;
+  int st = CYLSTAB_OK;
+  for (size_t i = 0; i < map->n_nu && st == CYLSTAB_OK;) {
+    size_t j = i;
+    while (j + 1 < map->n_nu && p[j + 1].c.regime == p[i].c.regime)
+      j++;
+    st = append(buf, len, &pos, "%s%s %.2f-%.2f", i ? " | " : "",
+                cylstab_regime_name(p[i].c.regime), p[i].nu, p[j].nu);
+    i = j + 1;
+  }
+  return st;
+}
+
+/* The grid speeds where marked(map, i, arg) holds, as runs "a-b, c";
+ * "none" if there are none. */
+typedef int (*speed_mark)(const cylstab_map *map, size_t i, const void *arg);
+
+static int speed_runs(const cylstab_map *map, speed_mark marked,
+                      const void *arg, const cylstab_map_point *grid, char *buf,
+                      size_t len) {
+  size_t pos = 0;
+  int st = CYLSTAB_OK, any = 0;
+  for (size_t i = 0; i < map->n_nu && st == CYLSTAB_OK; i++) {
+    if (!marked(map, i, arg))
+      continue;
+    size_t j = i;
+    while (j + 1 < map->n_nu && marked(map, j + 1, arg))
+      j++;
+    if (j > i)
+      st = append(buf, len, &pos, "%s%.2f-%.2f", any ? ", " : "", grid[i].nu,
+                  grid[j].nu);
+    else
+      st = append(buf, len, &pos, "%s%.2f", any ? ", " : "", grid[i].nu);
+    any = 1;
+    i = j;
+  }
+  if (!any)
+    st = append(buf, len, &pos, "none");
+  return st;
+}
+
+static int differs_mark(const cylstab_map *map, size_t i, const void *arg) {
+  return cylstab_map_differs(map, i, *(const double *)arg);
+}
+
+int cylstab_map_hysteresis(const cylstab_map *map, double hyst_tol, char *buf,
+                           size_t len) {
+  if (len > 0)
+    buf[0] = '\0';
+  if (map->up == NULL || map->down == NULL)
+    return CYLSTAB_ERR_INPUT;
+  return speed_runs(map, differs_mark, &hyst_tol, map->up, buf, len);
+}
+
+static int unstable_mark(const cylstab_map *map, size_t i, const void *arg) {
+  (void)map;
+  const cylstab_map_point *p = (const cylstab_map_point *)arg + i;
+  return p->floquet == 1 && p->n_unstable > 0 &&
+         cylstab_regime_is_periodic(p->c.regime);
+}
+
+int cylstab_map_floquet_unstable(const cylstab_map *map, cylstab_sweep which,
+                                 char *buf, size_t len) {
+  const cylstab_map_point *p = sweep_points(map, which);
+  if (len > 0)
+    buf[0] = '\0';
+  if (p == NULL || !map->floquet)
+    return CYLSTAB_ERR_INPUT;
+  return speed_runs(map, unstable_mark, p, p, buf, len);
+}

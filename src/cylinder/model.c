@@ -1,0 +1,149 @@
+/* System (10): right-hand side, analytic Jacobian, body-axis rates. */
+#include "cylstab/cylinder/model.h"
+
+#include <math.h>
+#include <string.h>
+
+const char *const cylstab_model_state_names[CYLSTAB_NSTATE] = {
+    "theta", "dtheta", "gamma", "dgamma", "beta", "dbeta"};
+
+static const unsigned char angles_bounded[CYLSTAB_NSTATE] = {1, 0, 1, 0, 1, 0};
+
+int cylstab_model_init(const cylstab_params *p, cylstab_model *out,
+                       cylstab_diag *diag) {
+  memset(out, 0, sizeof *out);
+  int st = cylstab_params_derive(p, &out->derived, diag);
+  if (st != CYLSTAB_OK)
+    return st;
+  st = cylstab_aero_init(p->aero, p->cxa0, p->cza_b, p->my_b, &out->aero);
+  if (st != CYLSTAB_OK)
+    return cylstab_diag_set(diag, st, "model", 0, "aero: unknown table");
+  out->R = out->derived.R;
+  out->R1 = out->derived.R1;
+  out->L_over_l = out->derived.L_over_l;
+  out->k = out->derived.k;
+  out->czs = p->czs;
+  out->mys = p->mys;
+  out->mu = p->mu;
+  out->delta = p->delta;
+  return CYLSTAB_OK;
+}
+
+int cylstab_model_rhs(double t, const double *y, double nu, double *f,
+                      void *user) {
+  (void)t;
+  const cylstab_model *m = user;
+  if (!(nu > 0.0))
+    return 1;
+  double c[3];
+  cylstab_aero_coeffs(&m->aero, y[CYLSTAB_BETA], c);
+  double cxa = c[CYLSTAB_AERO_CXA], cza = c[CYLSTAB_AERO_CZA],
+         my = c[CYLSTAB_AERO_MY];
+  double th = y[0], dth = y[1], ga = y[2], dga = y[3], be = y[4], dbe = y[5];
+  double sb = dbe - ga / nu;
+  f[0] = dth;
+  f[1] = -th + m->R * nu * (-nu * cxa + dga * cza - 2.0 * cxa * dth);
+  f[2] = dga;
+  f[3] = -ga + m->R * nu * (-nu * cza - cxa * dga - m->czs * m->k * sb);
+  f[4] = dbe;
+  f[5] = m->R1 * nu * nu * my +
+         m->R1 * nu *
+             (-m->mys * m->k * sb +
+              m->mu * m->L_over_l * dbe * (1.0 - m->delta * be * be)) +
+         dga / nu;
+  /* one test for all six: a NaN or an infinity in any makes the sum
+   * non-finite (finite values overflow it only past 1e308) */
+  return isfinite(f[0] + f[1] + f[2] + f[3] + f[4] + f[5]) ? 0 : 1;
+}
+
+int cylstab_model_jac(double t, const double *y, double nu, double *jac,
+                      void *user) {
+  (void)t;
+  const cylstab_model *m = user;
+  if (!(nu > 0.0))
+    return 1;
+  double d[3][CYLSTAB_AERO_MAX_ORDER + 1];
+  cylstab_aero_eval(&m->aero, y[CYLSTAB_BETA], 1, d);
+  double cxa = d[CYLSTAB_AERO_CXA][0], dcxa = d[CYLSTAB_AERO_CXA][1];
+  double cza = d[CYLSTAB_AERO_CZA][0], dcza = d[CYLSTAB_AERO_CZA][1];
+  double dmy = d[CYLSTAB_AERO_MY][1];
+  double dth = y[1], dga = y[3], be = y[4], dbe = y[5];
+  const int n = CYLSTAB_NSTATE;
+  memset(jac, 0, (size_t)(n * n) * sizeof *jac);
+#define J(i, j) jac[(i) + (j)*n]
+  J(0, 1) = 1.0;
+  J(1, 0) = -1.0;
+  J(1, 1) = -2.0 * m->R * nu * cxa;
+  J(1, 3) = m->R * nu * cza;
+  J(1, 4) = m->R * nu * (-nu * dcxa + dga * dcza - 2.0 * dcxa * dth);
+  J(2, 3) = 1.0;
+  J(3, 2) = -1.0 + m->R * m->czs * m->k;
+  J(3, 3) = -m->R * nu * cxa;
+  J(3, 4) = m->R * nu * (-nu * dcza - dcxa * dga);
+  J(3, 5) = -m->R * nu * m->czs * m->k;
+  J(4, 5) = 1.0;
+  J(5, 2) = m->R1 * m->mys * m->k;
+  J(5, 3) = 1.0 / nu;
+  J(5, 4) = m->R1 * nu * nu * dmy -
+            2.0 * m->R1 * nu * m->mu * m->L_over_l * m->delta * dbe * be;
+  J(5, 5) = m->R1 * nu *
+            (-m->mys * m->k + m->mu * m->L_over_l * (1.0 - m->delta * be * be));
+#undef J
+  return 0;
+}
+
+int cylstab_model_switches(double t, const double *y, double nu, double *g,
+                           void *user) {
+  (void)t;
+  (void)nu;
+  (void)user;
+  double b = y[CYLSTAB_BETA];
+  g[0] = b - CYLSTAB_AERO_B1;
+  g[1] = b + CYLSTAB_AERO_B1;
+  g[2] = b - CYLSTAB_AERO_B2;
+  g[3] = b + CYLSTAB_AERO_B2;
+  return 0;
+}
+
+void cylstab_model_ode(const cylstab_model *model, double nu,
+                       cylstab_ode *ode) {
+  memset(ode, 0, sizeof *ode);
+  ode->n = CYLSTAB_NSTATE;
+  ode->rhs = cylstab_model_rhs;
+  ode->jac = cylstab_model_jac;
+  ode->p = nu;
+  ode->user = (void *)model; /* callbacks treat it as const */
+  if (cylstab_aero_is_discontinuous(&model->aero)) {
+    ode->n_switch = 4;
+    ode->switches = cylstab_model_switches;
+  }
+  ode->bounded = angles_bounded;
+  ode->names = cylstab_model_state_names;
+}
+
+double cylstab_model_trivial_theta(const cylstab_model *model, double nu) {
+  double c[3];
+  cylstab_aero_coeffs(&model->aero, 0.0, c);
+  return -model->R * nu * nu * c[CYLSTAB_AERO_CXA];
+}
+
+void cylstab_model_trivial_state(const cylstab_model *model, double nu,
+                                 double y[CYLSTAB_NSTATE]) {
+  memset(y, 0, CYLSTAB_NSTATE * sizeof *y);
+  y[CYLSTAB_THETA] = cylstab_model_trivial_theta(model, nu);
+}
+
+int cylstab_model_body_rates(const cylstab_model *model, double nu,
+                             const double y[CYLSTAB_NSTATE], double w[3]) {
+  double f[CYLSTAB_NSTATE];
+  if (cylstab_model_rhs(0.0, y, nu, f, (void *)model) != 0)
+    return CYLSTAB_ERR_RHS;
+  double th = y[0], dth = y[1], dga = y[3];
+  double psi = y[4] + dga / nu;
+  double dpsi = y[5] + f[3] / nu;
+  double w0 = model->derived.w0;
+  w[0] = w0 * (dth * sin(psi) + dga * cos(psi) * cos(th));
+  w[1] = w0 * (dpsi - dga * sin(th));
+  w[2] = w0 * (dth * cos(psi) - dga * sin(psi) * cos(th));
+  return CYLSTAB_OK;
+}

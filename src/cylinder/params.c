@@ -1,0 +1,631 @@
+/* Parameter set, key table, INI reading (libinih) and derived groups. */
+#include "cylstab/cylinder/params.h"
+
+#include "cylstab/cylinder/options.h"
+
+#include <errno.h>
+#include <ini.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define INF HUGE_VAL
+#define PI 3.14159265358979323846
+
+#define D_(key, sec, lo, hi, lo_open, hi_open, doc)                            \
+  {                                                                            \
+#key, sec, CYLSTAB_PARAM_DOUBLE, offsetof(cylstab_params, key), lo, hi,    \
+        lo_open, hi_open, 0, doc                                               \
+  }
+#define OPT_(key, sec, lo, hi, lo_open, doc)                                   \
+  {                                                                            \
+#key, sec, CYLSTAB_PARAM_DOUBLE, offsetof(cylstab_params, key), lo, hi,    \
+        lo_open, 1, 1, doc                                                     \
+  }
+#define L_(key, sec, lo, hi, doc)                                              \
+  {                                                                            \
+#key, sec, CYLSTAB_PARAM_LONG, offsetof(cylstab_params, key), lo, hi, 0,   \
+        0, 0, doc                                                              \
+  }
+
+static const cylstab_param_info table[] = {
+    D_(l, "body", 0, INF, 1, 1,
+       "suspension point to cylinder axis, m (paper: 1.06)"),
+    D_(L, "body", 0, INF, 1, 1, "cylinder length, m (paper: 0.46)"),
+    D_(D, "body", 0, INF, 1, 1, "cylinder diameter, m (paper: 0.25)"),
+    D_(mass, "body", 0, INF, 1, 1,
+       "mass, kg (not in the paper: estimate 2.0 for hollow cylinder, "
+       "electronics, plate)"),
+    D_(Jy, "body", 0, INF, 1, 1,
+       "yaw moment of inertia, kg m^2 (not in the paper: estimate 0.06, "
+       "Jy/m ~ 0.03 m^2)"),
+    D_(rho, "air", 0, INF, 1, 1,
+       "air density, kg/m^3 (standard air 1.2; not given in the paper)"),
+    D_(g, "air", 0, INF, 1, 1, "gravitational acceleration, m/s^2 (9.81)"),
+    D_(nu_air, "air", 0, INF, 1, 1,
+       "kinematic viscosity of air, m^2/s, for Re only (1.5e-5)"),
+    {"aero", "aero", CYLSTAB_PARAM_AERO, offsetof(cylstab_params, aero), 0, 0,
+     0, 0, 0,
+     "aerodynamic table: piecewise (C1 Hermite middle, default), printed, "
+     "linear"},
+    D_(cxa0, "aero", -INF, INF, 1, 1,
+       "linear table: drag coefficient (0.962, inner cxa at beta = 0)"),
+    D_(cza_b, "aero", -INF, INF, 1, 1,
+       "linear table: crosswind slope, 1/rad (-4.187, inner cza)"),
+    D_(my_b, "aero", -INF, INF, 1, 1,
+       "linear table: yaw moment slope, 1/rad (-2.553, inner my)"),
+    D_(czs, "aero", 0, INF, 0, 1,
+       "stabilizer crosswind slope (paper: 2.0, plate of aspect ratio two)"),
+    D_(mys, "aero", 0, INF, 0, 1,
+       "stabilizer yaw moment slope (paper: 1.0, arm L/2)"),
+    D_(mu, "damping", -INF, INF, 1, 1,
+       "rotational yaw derivative mu of eq. (5) (paper: 2, not measured)"),
+    D_(delta, "damping", 0, INF, 0, 1,
+       "its cubic coefficient delta, 1/rad^2 (paper: 88, fitted to the "
+       "beating onset)"),
+    OPT_(R, "similarity", 0, INF, 0,
+         "R = rho s l/(2 m); empty = derived from the dimensional inputs"),
+    OPT_(R1, "similarity", 0, INF, 0,
+         "R1 = rho s L l^2/(2 Jy); empty = derived"),
+    OPT_(L_over_l, "similarity", 0, INF, 1, "L/l; empty = derived"),
+    D_(roll_amp_min, "classify", 0, INF, 1, 1,
+       "roll amplitude below which the motion is yaw-only, rad (0.05)"),
+    D_(mod_depth_min, "classify", 0, 1, 1, 1,
+       "envelope modulation depth from which roll is beating (0.01)"),
+    D_(valid_angle, "classify", 0, INF, 1, 1,
+       "angle past which small-angle assumptions fail, rad (0.35 = 20 deg)"),
+    D_(valid_angle_max, "classify", 0, INF, 1, 1,
+       "angle past which the motion is physically meaningless, rad (pi/2)"),
+    D_(settle_window, "classify", 0, INF, 1, 1,
+       "length of the windows compared to detect settling, tau units (100: "
+       "~15 periods of the ~6.5 tau roll/yaw oscillation)"),
+    D_(settle_tol, "classify", 0, 1, 1, 1,
+       "relative agreement of successive windows that counts as settled "
+       "(1e-3: the accuracy asked of the map's amplitudes)"),
+    D_(settle_atol, "classify", 0, INF, 0, 1,
+       "absolute floor of that agreement, rad (1e-9: above RK4 round-off, "
+       "below any amplitude of interest)"),
+    D_(settle_depth_tol, "classify", 0, 1, 0, 1,
+       "agreement of the modulation depth of successive windows (0.002: a "
+       "fifth of mod_depth_min)"),
+    D_(settle_window_max, "classify", 0, INF, 1, 1,
+       "longest window the doubling for slow modulations may reach, tau "
+       "(800: 3 periods of a 270 tau = 90 s modulation)"),
+    D_(settle_depth_floor, "classify", 0, 1, 0, 1,
+       "residual modulation depth of a periodic motion above which it must "
+       "not grow between windows, the run's first window not counting "
+       "(1e-5: above the integration error)"),
+    D_(settle_t_min, "classify", 0, INF, 0, 1,
+       "time integrated from a cold start before the first window, tau "
+       "units (0: settling is detected, not assumed)"),
+    D_(settle_t_max, "classify", 0, INF, 1, 1,
+       "time limit: not settled by then = unsettled, tau units (20000: "
+       "transients near unstable orbits last thousands)"),
+    D_(env_repeat_tol, "classify", 0, 1, 1, 1,
+       "envelope counts as repeating (periodic motion) if maxima p apart "
+       "agree to this fraction of the roll amplitude (1e-3)"),
+    L_(env_period_max, "classify", 1, 1000,
+       "longest exact envelope repeat looked for, in roll maxima (8)"),
+    D_(cross_hyst, "classify", 0, 1, 0, 1,
+       "hysteresis of the midline crossings that delimit one oscillation, "
+       "fraction of the half range (0.2)"),
+    D_(irregular_cv, "classify", 0, INF, 1, 1,
+       "relative spread of the modulation periods past which a deep "
+       "modulation is irregular, not beating (0.1)"),
+    L_(min_maxima, "classify", 3, 1e6,
+       "roll maxima a window needs before it gives a verdict (8)"),
+    D_(hyst_tol, "classify", 0, INF, 1, 1,
+       "map: up and down sweeps differ (hysteresis) where the regimes differ "
+       "or the roll amplitudes by more than this fraction (0.01)"),
+    D_(rtol, "solver", 0, 1e-2, 1, 0, "relative tolerance of CVODE (1e-8)"),
+    D_(atol, "solver", 0, 1, 1, 0, "absolute tolerance of CVODE (1e-10)"),
+    D_(diverge_bound, "solver", 0, INF, 1, 1,
+       "an angle past this bound counts as diverged, rad (MODEL.md: 10)"),
+    L_(max_steps, "solver", 1, 1e9, "CVODE step limit per output interval"),
+    {"method", "solver", CYLSTAB_PARAM_METHOD, offsetof(cylstab_params, method),
+     0, 0, 0, 0, 0,
+     "CVODE linear multistep method: adams (non-stiff, default) or bdf"},
+    D_(eq_tol, "solver", 0, 1, 1, 1,
+       "equilibria: residual max-norm accepted from KINSOL (1e-12)"),
+    L_(eq_max_iter, "solver", 1, 1e6,
+       "equilibria: Newton iterations per start (100)"),
+    D_(eq_dedup_tol, "solver", 0, 1, 1, 1,
+       "equilibria: two roots closer than this (max-norm) are one (1e-7)"),
+    D_(eq_beta_lo, "solver", -INF, INF, 1, 1,
+       "equilibria: lower end of the sideslip search range, rad (-1.2)"),
+    D_(eq_beta_hi, "solver", -INF, INF, 1, 1,
+       "equilibria: upper end of the sideslip search range, rad (1.2)"),
+    L_(eq_starts, "solver", 2, 1e6,
+       "equilibria: starting points on the sideslip grid (97)"),
+    D_(routh_zero_tol, "solver", 0, 1, 0, 1,
+       "Routh array: entry counted as zero below this times its rows' "
+       "scale (1e-10)"),
+    D_(hopf_step, "solver", 0, INF, 1, 1,
+       "Hopf scan: grid step in nu before refinement (0.005)"),
+    D_(hopf_tol, "solver", 0, 1, 1, 1,
+       "Hopf refinement: bracket width in nu (1e-10)"),
+    D_(map_step, "solver", 0, 1, 1, 0,
+       "fixed step of the map's sweeps, tau units (see "
+       "analyses/section4/README.md for the convergence study)"),
+    L_(map_order, "solver", 0, 12,
+       "integrator of the map's sweeps: 0 = classical RK4, k = the "
+       "Adams-Bashforth-Moulton predictor-corrector of order k (0)"),
+    L_(map_predict, "solver", 0, 1,
+       "map sweeps: 1 = start each speed from the secant prediction of the "
+       "orbit on the roll section, 0 = from the last state (1)"),
+    D_(cont_ds, "continuation", 0, INF, 1, 1, "initial pseudo-arclength step"),
+    D_(cont_ds_min, "continuation", 0, INF, 1, 1,
+       "smallest step before continuation gives up"),
+    D_(cont_ds_max, "continuation", 0, INF, 1, 1, "largest step"),
+    L_(cont_max_points, "continuation", 1, 1e7, "most points on one branch"),
+    L_(shoot_segments, "continuation", 1, 64,
+       "shooting segments per orbit (4: quarter-period segments keep the "
+       "monodromies well conditioned; Newton size 4*6+1)"),
+    D_(newton_tol, "continuation", 0, 1, 1, 1,
+       "max-norm of the shooting residual accepted by Newton (KINSOL), "
+       "rechecked after KINSOL stops (1e-10)"),
+    L_(newton_max_iter, "continuation", 1, 1000,
+       "Newton iterations per periodic-orbit solve (20)"),
+    D_(floquet_tol, "continuation", 0, 1, 0, 1,
+       "a nontrivial Floquet multiplier with |mu| > 1 + floquet_tol is "
+       "unstable (1e-6)"),
+    D_(shoot_rtol, "continuation", 0, 1e-2, 1, 0,
+       "CVODE relative tolerance on the shooting segments (1e-12: the "
+       "integration noise must sit well below newton_tol)"),
+    D_(shoot_atol, "continuation", 0, 1, 1, 0,
+       "CVODE absolute tolerance on the shooting segments (1e-13: the errors "
+       "of many steps add up near newton_tol otherwise)"),
+    D_(cont_locate_tol, "continuation", 0, 1, 1, 1,
+       "special points (LPC, PD, NS) are located to this width in the "
+       "parameter (1e-8)"),
+    D_(orbit_transient, "continuation", 0, INF, 0, 1,
+       "--from sim: time integrated before the period is measured, tau "
+       "(1000)"),
+    D_(orbit_window, "continuation", 0, INF, 1, 1,
+       "--from sim: time over which section crossings are recorded, tau "
+       "(300)"),
+    D_(orbit_recur_tol, "continuation", 0, 1, 1, 1,
+       "--from sim: a crossing closes the orbit when its state agrees with "
+       "the last one to this fraction of the range"),
+    D_(hopf_start_amp, "continuation", 0, INF, 1, 1,
+       "--from hopf: amplitude of the first cycle (max-norm of x - x_H), "
+       "rad (0.02)"),
+};
+
+#define N_KEYS (sizeof table / sizeof table[0])
+
+void cylstab_params_default(cylstab_params *p) {
+  memset(p, 0, sizeof *p);
+  p->l = 1.06;
+  p->L = 0.46;
+  p->D = 0.25;
+  p->mass = 2.0;
+  p->Jy = 0.06;
+  p->rho = 1.2;
+  p->g = 9.81;
+  p->nu_air = 1.5e-5;
+  p->aero = CYLSTAB_AERO_PIECEWISE;
+  p->cxa0 = 0.962;
+  p->cza_b = -4.187;
+  p->my_b = -2.553;
+  p->czs = 2.0;
+  p->mys = 1.0;
+  p->mu = 2.0;
+  p->delta = 88.0;
+  p->R = NAN;
+  p->R1 = NAN;
+  p->L_over_l = NAN;
+  p->roll_amp_min = 0.05;
+  p->mod_depth_min = 0.01;
+  p->valid_angle = 0.35;
+  p->valid_angle_max = PI / 2.0;
+  p->settle_window = 100.0;
+  p->settle_tol = 1e-3;
+  p->settle_atol = 1e-9;
+  p->settle_depth_tol = 2e-3;
+  p->settle_depth_floor = 1e-5;
+  p->settle_window_max = 800.0;
+  p->settle_t_min = 0.0;
+  p->settle_t_max = 20000.0;
+  p->env_repeat_tol = 1e-3;
+  p->env_period_max = 8;
+  p->cross_hyst = 0.2;
+  p->irregular_cv = 0.1;
+  p->min_maxima = 8;
+  p->hyst_tol = 0.01;
+  p->rtol = 1e-8;
+  p->atol = 1e-10;
+  p->diverge_bound = 10.0;
+  p->max_steps = 100000;
+  p->method = CYLSTAB_METHOD_ADAMS;
+  p->eq_tol = 1e-12;
+  p->eq_max_iter = 100;
+  p->eq_dedup_tol = 1e-7;
+  p->eq_beta_lo = -1.2;
+  p->eq_beta_hi = 1.2;
+  p->eq_starts = 97;
+  p->routh_zero_tol = 1e-10;
+  p->hopf_step = 0.005;
+  p->hopf_tol = 1e-10;
+  p->map_step = 0.1;
+  p->map_order = 0;
+  p->map_predict = 1;
+  p->cont_ds = 0.02;
+  p->cont_ds_min = 1e-6;
+  p->cont_ds_max = 0.1;
+  p->cont_max_points = 2000;
+  p->shoot_segments = 4;
+  p->newton_tol = 1e-10;
+  p->newton_max_iter = 20;
+  p->floquet_tol = 1e-6;
+  p->shoot_rtol = 1e-12;
+  p->shoot_atol = 1e-13;
+  p->cont_locate_tol = 1e-8;
+  p->orbit_transient = 1000.0;
+  p->orbit_window = 300.0;
+  p->orbit_recur_tol = 1e-3;
+  p->hopf_start_amp = 0.02;
+}
+
+size_t cylstab_params_count(void) { return N_KEYS; }
+
+const cylstab_param_info *cylstab_params_info(size_t i) {
+  return i < N_KEYS ? &table[i] : NULL;
+}
+
+const cylstab_param_info *cylstab_params_find(const char *key) {
+  for (size_t i = 0; i < N_KEYS; i++)
+    if (strcmp(table[i].key, key) == 0)
+      return &table[i];
+  return NULL;
+}
+
+static void describe_range(const cylstab_param_info *info, char *buf,
+                           size_t len) {
+  if (isinf(info->lo) && isinf(info->hi))
+    snprintf(buf, len, "any finite number");
+  else if (isinf(info->hi))
+    snprintf(buf, len, "%s %g", info->lo_open ? ">" : ">=", info->lo);
+  else if (isinf(info->lo))
+    snprintf(buf, len, "%s %g", info->hi_open ? "<" : "<=", info->hi);
+  else
+    snprintf(buf, len, "%s%g, %g%s", info->lo_open ? "(" : "[", info->lo,
+             info->hi, info->hi_open ? ")" : "]");
+}
+
+static int in_range(const cylstab_param_info *info, double v) {
+  if (info->lo_open ? !(v > info->lo) : !(v >= info->lo))
+    return 0;
+  if (info->hi_open ? !(v < info->hi) : !(v <= info->hi))
+    return 0;
+  return 1;
+}
+
+/* Parse a whole string as a finite double. */
+static int parse_double(const char *s, double *out) {
+  char *end = NULL;
+  errno = 0;
+  while (*s == ' ' || *s == '\t')
+    s++;
+  if (*s == '\0')
+    return -1;
+  double v = strtod(s, &end);
+  while (*end == ' ' || *end == '\t')
+    end++;
+  if (*end != '\0' || errno == ERANGE || !isfinite(v))
+    return -1;
+  *out = v;
+  return 0;
+}
+
+int cylstab_params_set(cylstab_params *p, const char *key, const char *value,
+                       cylstab_diag *diag) {
+  const cylstab_param_info *info = cylstab_params_find(key);
+  if (info == NULL)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
+                            "unknown parameter '%s' (see `cylstab params` for "
+                            "the keys)",
+                            key);
+  char *base = (char *)p;
+  char range[96];
+  describe_range(info, range, sizeof range);
+  switch (info->type) {
+  case CYLSTAB_PARAM_DOUBLE: {
+    double v;
+    const char *s = value;
+    while (*s == ' ' || *s == '\t')
+      s++;
+    if (info->optional && *s == '\0') {
+      *(double *)(base + info->offset) = NAN;
+      return CYLSTAB_OK;
+    }
+    if (parse_double(value, &v) != 0)
+      return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
+                              "%s: '%s' is not a finite number (accepted: %s)",
+                              key, value, range);
+    if (!in_range(info, v))
+      return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
+                              "%s = %g is out of range (accepted: %s)", key, v,
+                              range);
+    *(double *)(base + info->offset) = v;
+    return CYLSTAB_OK;
+  }
+  case CYLSTAB_PARAM_LONG: {
+    double v;
+    if (parse_double(value, &v) != 0 || v != floor(v))
+      return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
+                              "%s: '%s' is not an integer (accepted: %s)", key,
+                              value, range);
+    if (!in_range(info, v))
+      return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
+                              "%s = %g is out of range (accepted: %s)", key, v,
+                              range);
+    *(long *)(base + info->offset) = (long)v;
+    return CYLSTAB_OK;
+  }
+  case CYLSTAB_PARAM_AERO: {
+    cylstab_aero_kind k;
+    char name[32];
+    if (sscanf(value, " %31s", name) != 1 ||
+        cylstab_aero_kind_parse(name, &k) != CYLSTAB_OK)
+      return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
+                              "aero: unknown table '%s' (accepted: piecewise, "
+                              "printed, linear)",
+                              value);
+    *(cylstab_aero_kind *)(base + info->offset) = k;
+    return CYLSTAB_OK;
+  }
+  case CYLSTAB_PARAM_METHOD: {
+    char name[32];
+    if (sscanf(value, " %31s", name) == 1 && strcmp(name, "adams") == 0)
+      *(cylstab_ode_method *)(base + info->offset) = CYLSTAB_METHOD_ADAMS;
+    else if (sscanf(value, " %31s", name) == 1 && strcmp(name, "bdf") == 0)
+      *(cylstab_ode_method *)(base + info->offset) = CYLSTAB_METHOD_BDF;
+    else
+      return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
+                              "method: unknown method '%s' (accepted: adams, "
+                              "bdf)",
+                              value);
+    return CYLSTAB_OK;
+  }
+  }
+  return CYLSTAB_ERR_INPUT;
+}
+
+int cylstab_params_assign(cylstab_params *p, const char *assignment,
+                          cylstab_diag *diag) {
+  const char *eq = strchr(assignment, '=');
+  if (eq == NULL || eq == assignment)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
+                            "expected key=value, got '%s'", assignment);
+  char key[64];
+  size_t n = (size_t)(eq - assignment);
+  while (n > 0 && (assignment[n - 1] == ' ' || assignment[n - 1] == '\t'))
+    n--;
+  if (n >= sizeof key)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
+                            "key too long in '%s'", assignment);
+  memcpy(key, assignment, n);
+  key[n] = '\0';
+  return cylstab_params_set(p, key, eq + 1, diag);
+}
+
+struct load_ctx {
+  cylstab_params *p;
+  const char *path;
+  int status;
+  char msg[200]; /* the first error, without file and line */
+  FILE *f;
+  int line;                   /* lines read so far (the line being handled) */
+  int err_line;               /* line of the first handler error */
+  unsigned char seen[N_KEYS]; /* keys already given in this file */
+};
+
+/* fgets that counts lines, so that the handler knows its line: ini_parse
+ * returns the line of the first error of any kind, which need not be the
+ * line of the key the handler rejected. */
+static char *counting_reader(char *str, int num, void *stream) {
+  struct load_ctx *ctx = stream;
+  char *r = fgets(str, num, ctx->f);
+  if (r != NULL)
+    ctx->line++;
+  return r;
+}
+
+static int load_handler(void *user, const char *section, const char *name,
+                        const char *value) {
+  struct load_ctx *ctx = user;
+  if (ctx->status != CYLSTAB_OK)
+    return 1; /* first error only; ini_parse reports its line */
+  if (strcmp(section, "derived") == 0 || strcmp(section, "speed") == 0)
+    return 1;
+  const cylstab_param_info *info = cylstab_params_find(name);
+  if (info != NULL && section[0] != '\0' &&
+      strcmp(section, info->section) != 0) {
+    ctx->status = CYLSTAB_ERR_INPUT;
+    ctx->err_line = ctx->line;
+    snprintf(ctx->msg, sizeof ctx->msg,
+             "key '%.40s' belongs in section [%s], not [%.40s]", name,
+             info->section, section);
+    return 0;
+  }
+  /* libinih hands an indented line on to the previous key as a further
+   * value (multi-line values): refuse it, and a key given twice, rather
+   * than letting the last one win silently. */
+  if (info != NULL && ctx->seen[info - table]++) {
+    ctx->status = CYLSTAB_ERR_INPUT;
+    ctx->err_line = ctx->line;
+    snprintf(ctx->msg, sizeof ctx->msg,
+             "key '%.40s' given twice (or an indented line continues its "
+             "value)",
+             name);
+    return 0;
+  }
+  cylstab_diag inner;
+  cylstab_diag_clear(&inner);
+  int st = cylstab_params_set(ctx->p, name, value, &inner);
+  if (st != CYLSTAB_OK) {
+    ctx->status = st;
+    ctx->err_line = ctx->line;
+    snprintf(ctx->msg, sizeof ctx->msg, "%.180s", inner.message);
+    return 0;
+  }
+  return 1;
+}
+
+int cylstab_params_load(cylstab_params *p, const char *path,
+                        cylstab_diag *diag) {
+  cylstab_params work = *p;
+  struct load_ctx ctx;
+  memset(&ctx, 0, sizeof ctx);
+  ctx.p = &work;
+  ctx.path = path;
+  ctx.status = CYLSTAB_OK;
+  ctx.f = fopen(path, "r");
+  if (ctx.f == NULL)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", -1,
+                            "--params %.100s: cannot open or read the file",
+                            path);
+  int rc = ini_parse_stream(counting_reader, &ctx, load_handler, &ctx);
+  /* fopen succeeds on a directory, reading then fails (EISDIR) */
+  if (ferror(ctx.f))
+    rc = -1;
+  fclose(ctx.f);
+  if (rc < 0)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", rc,
+                            "--params %.100s: cannot open or read the file",
+                            path);
+  /* the first error in file order: a rejected key, or a malformed line */
+  if (ctx.status != CYLSTAB_OK && (rc <= 0 || ctx.err_line <= rc))
+    return cylstab_diag_set(diag, ctx.status, "params", ctx.err_line,
+                            "%.100s:%d: %s", path, ctx.err_line, ctx.msg);
+  if (rc > 0)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", rc,
+                            "%.100s:%d: not a 'key = value' line or section",
+                            path, rc);
+  *p = work;
+  return CYLSTAB_OK;
+}
+
+int cylstab_params_validate(const cylstab_params *p, cylstab_diag *diag) {
+  if (p->valid_angle > p->valid_angle_max)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
+                            "valid_angle = %g must not exceed valid_angle_max "
+                            "= %g",
+                            p->valid_angle, p->valid_angle_max);
+  if (!(p->eq_beta_lo < p->eq_beta_hi))
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
+                            "eq_beta_lo = %g must be below eq_beta_hi = %g",
+                            p->eq_beta_lo, p->eq_beta_hi);
+  if (p->settle_t_min >= p->settle_t_max)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
+                            "settle_t_min = %g must be below settle_t_max = %g",
+                            p->settle_t_min, p->settle_t_max);
+  cylstab_classify_opts co;
+  cylstab_classify_opts_from_params(p, &co);
+  double span = cylstab_classify_min_span(&co);
+  if (p->settle_t_max < span)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
+                            "settle_t_max = %g must be at least settle_t_min "
+                            "+ 2 settle_window = %g (two windows to compare)",
+                            p->settle_t_max, span);
+  if (p->cont_ds_min > p->cont_ds || p->cont_ds > p->cont_ds_max)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
+                            "continuation steps must satisfy cont_ds_min <= "
+                            "cont_ds <= cont_ds_max (got %g, %g, %g)",
+                            p->cont_ds_min, p->cont_ds, p->cont_ds_max);
+  return CYLSTAB_OK;
+}
+
+void cylstab_format_double(double v, char *buf, size_t len) {
+  for (int prec = 15; prec <= 17; prec++) {
+    snprintf(buf, len, "%.*g", prec, v);
+    if (strtod(buf, NULL) == v)
+      return;
+  }
+}
+
+void cylstab_params_format(const cylstab_params *p, size_t i, char *buf,
+                           size_t len) {
+  const cylstab_param_info *info = cylstab_params_info(i);
+  if (info == NULL || len == 0) {
+    if (len > 0)
+      buf[0] = '\0';
+    return;
+  }
+  const char *base = (const char *)p;
+  switch (info->type) {
+  case CYLSTAB_PARAM_DOUBLE: {
+    double v = *(const double *)(base + info->offset);
+    if (isnan(v))
+      snprintf(buf, len, "%s", "");
+    else
+      cylstab_format_double(v, buf, len);
+    break;
+  }
+  case CYLSTAB_PARAM_LONG:
+    snprintf(buf, len, "%ld", *(const long *)(base + info->offset));
+    break;
+  case CYLSTAB_PARAM_AERO:
+    snprintf(buf, len, "%s",
+             cylstab_aero_kind_name(
+                 *(const cylstab_aero_kind *)(base + info->offset)));
+    break;
+  case CYLSTAB_PARAM_METHOD:
+    snprintf(buf, len, "%s",
+             *(const cylstab_ode_method *)(base + info->offset) ==
+                     CYLSTAB_METHOD_BDF
+                 ? "bdf"
+                 : "adams");
+    break;
+  }
+}
+
+int cylstab_params_derive(const cylstab_params *p, cylstab_derived *out,
+                          cylstab_diag *diag) {
+  int st = cylstab_params_validate(p, diag);
+  if (st != CYLSTAB_OK)
+    return st;
+  memset(out, 0, sizeof *out);
+  out->s = PI * p->D * p->D / 4.0;
+  out->R_given = !isnan(p->R);
+  out->R1_given = !isnan(p->R1);
+  out->L_over_l_given = !isnan(p->L_over_l);
+  out->R = out->R_given ? p->R : p->rho * out->s * p->l / (2.0 * p->mass);
+  out->R1 = out->R1_given
+                ? p->R1
+                : p->rho * out->s * p->L * p->l * p->l / (2.0 * p->Jy);
+  out->L_over_l = out->L_over_l_given ? p->L_over_l : p->L / p->l;
+  out->k = out->L_over_l / 2.0;
+  out->w0 = sqrt(p->g / p->l);
+  out->v_scale = sqrt(p->g * p->l);
+  out->Jy_ml2 = p->Jy / (p->mass * p->l * p->l);
+  out->rho_sl_m = p->rho * out->s * p->l / p->mass;
+  double damp = p->mu * out->L_over_l;
+  double net = damp - p->mys * out->k;
+  out->delta_eff =
+      (net != 0.0 && damp / net > 0.0) ? p->delta * damp / net : NAN;
+  out->eps_vdp = p->my_b != 0.0 ? damp * sqrt(out->R1 / fabs(p->my_b)) : NAN;
+  return CYLSTAB_OK;
+}
+
+int cylstab_params_speed(const cylstab_params *p, double nu, double velocity,
+                         cylstab_speed *out, cylstab_diag *diag) {
+  double vs = sqrt(p->g * p->l);
+  if (!(nu > 0.0) && !(velocity > 0.0))
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "speed", 0,
+                            "the flow speed must be positive (nu > 0 or "
+                            "--velocity > 0 m/s): the model is singular at "
+                            "nu = 0");
+  if (!(nu > 0.0))
+    nu = velocity / vs;
+  if (!isfinite(nu))
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "speed", 0,
+                            "the flow speed must be a finite number");
+  out->nu = nu;
+  out->velocity = nu * vs;
+  out->Re = out->velocity * p->D / p->nu_air;
+  out->Sh = 1.0 / (2.0 * PI * nu);
+  return CYLSTAB_OK;
+}
