@@ -87,6 +87,7 @@ $(BUILD)/tests/%: $(BUILD)/tests/%.o $(LIB)
 	$(CC) $(LDFLAGS) $< $(LIB) $(LDLIBS) -lcmocka -o $@
 
 test: $(BIN) $(CORE_TESTS) $(TESTS)
+	@sh tests/layers.sh
 	@sh tests/run.sh $(BUILD)/tests $(CORE_TESTS) $(TESTS)
 
 bench: $(BIN) $(BENCHES)

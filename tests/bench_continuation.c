@@ -9,10 +9,10 @@
  * points included), Newton solves (steps, retries, location of special
  * points, the end) and KINSOL iterations per solve, failed steps retried,
  * and the worst |mu_trivial - 1| over the branch. */
-#include "cylstab/cylinder/options.h"
 #include "cylstab/core/continuation.h"
-#include "cylstab/cylinder/model.h"
 #include "cylstab/core/periodic.h"
+#include "cylstab/cylinder/model.h"
+#include "cylstab/cylinder/options.h"
 
 #include <math.h>
 #include <omp.h>

@@ -6,8 +6,8 @@
  *  - the equilibrium search at nu = 2 (97 KINSOL starts),
  *  - one dgeev + characteristic polynomial + Routh array of the 6x6 Jacobian.
  * Figures only; nothing is asserted (speed is not a test). */
-#include "cylstab/cylinder/equilibria.h"
 #include "cylstab/core/hopf.h"
+#include "cylstab/cylinder/equilibria.h"
 #include "cylstab/cylinder/stability.h"
 
 #include <stdio.h>

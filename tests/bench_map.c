@@ -19,8 +19,8 @@
  * brute force's rule (both sweeps against the map at h = 0.025), which is not
  * the default. Last, the Floquet cross-check's two starts side by side
  * (bench_floquet). */
-#include "cylstab/cylinder/options.h"
 #include "cylstab/cylinder/map.h"
+#include "cylstab/cylinder/options.h"
 
 #include <math.h>
 #include <omp.h>

@@ -1,12 +1,13 @@
-/* Helpers shared by several test files. Every tests/test_*.c is its own
- * binary linked only against the library and cmocka, so everything here is
+/* Helpers shared by the cylinder's and the tool's test files (the core's
+ * helpers are in core/support_core.h). Every tests/test_*.c is its own
+ * binary linked against the library and cmocka, so everything here is
  * static inline (no warning where a file does not use a helper). Include
  * after <cmocka.h>. */
 #ifndef CYLSTAB_TESTS_SUPPORT_H
 #define CYLSTAB_TESTS_SUPPORT_H
 
-#include "cylstab/core/integrate.h"
-#include "cylstab/core/ode.h"
+#include "core/support_core.h"
+
 #include "cylstab/cylinder/model.h"
 #include "cylstab/cylinder/options.h"
 
@@ -16,66 +17,10 @@
 #include <string.h>
 #include <sys/wait.h>
 
-/* An ode of dimension n with right-hand side rhs and user data user; every
- * other field zero (no Jacobian, p = 0, no switches, every component
- * bounded, no names). */
-static inline cylstab_ode support_ode(size_t n, cylstab_rhs_fn rhs,
-                                      void *user) {
-  cylstab_ode ode;
-  memset(&ode, 0, sizeof ode);
-  ode.n = n;
-  ode.rhs = rhs;
-  ode.user = user;
-  return ode;
-}
-
 /* The default parameters and the model built from them. */
 static inline void support_default_model(cylstab_params *p, cylstab_model *m) {
   cylstab_params_default(p);
   assert_int_equal(cylstab_model_init(p, m, NULL), CYLSTAB_OK);
-}
-
-/* max_i |a[i] - b[i]| */
-static inline double support_max_diff(const double *a, const double *b,
-                                      size_t n) {
-  double d = 0.0;
-  for (size_t i = 0; i < n; i++)
-    d = fmax(d, fabs(a[i] - b[i]));
-  return d;
-}
-
-/* x'' = -x: exact solution cos t. */
-static inline int support_harmonic_rhs(double t, const double *y, double p,
-                                       double *f, void *user) {
-  (void)t;
-  (void)p;
-  (void)user;
-  f[0] = y[1];
-  f[1] = -y[0];
-  return 0;
-}
-
-/* y' = y */
-static inline int support_exponential_rhs(double t, const double *y, double p,
-                                          double *f, void *user) {
-  (void)t;
-  (void)p;
-  (void)user;
-  f[0] = y[0];
-  return 0;
-}
-
-/* Hopf normal form x' = p x - w y - x r^2, y' = w x + p y - y r^2, w =
- * *(double *)user: the cycle r = sqrt(p) for p > 0, period 2 pi / w,
- * multipliers 1, exp(-2 p T), born at p = 0. */
-static inline int support_hopf_nf_rhs(double t, const double *y, double p,
-                                      double *f, void *user) {
-  (void)t;
-  double w = *(const double *)user;
-  double r2 = y[0] * y[0] + y[1] * y[1];
-  f[0] = p * y[0] - w * y[1] - y[0] * r2;
-  f[1] = w * y[0] + p * y[1] - y[1] * r2;
-  return 0;
 }
 
 /* A fixed-step integrator under test: integrate ode from (0, y) to t1 with

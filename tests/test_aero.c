@@ -1,7 +1,7 @@
 /* Aerodynamic tables: continuity of the Hermite-matched middle segments,
  * the printed polynomials and their documented jumps, symmetry, the linear
  * table (MODEL.md section 3). The printed polynomials are written out here
- * again, independently of src/aero.c, as the paper prints them. */
+ * again, independently of src/cylinder/aero.c, as the paper prints them. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>

@@ -8,9 +8,9 @@
 
 #include <cmocka.h>
 
-#include "cylstab/cylinder/options.h"
-#include "cylstab/cylinder/map.h"
 #include "cylstab/core/periodic.h"
+#include "cylstab/cylinder/map.h"
+#include "cylstab/cylinder/options.h"
 #include "support.h"
 
 #include <math.h>

@@ -9,9 +9,8 @@
 #include <cmocka.h>
 
 #include "cylstab/core/integrate.h"
-#include "cylstab/cylinder/model.h"
 #include "cylstab/core/rk4.h"
-#include "support.h"
+#include "support_core.h"
 
 #include <math.h>
 
@@ -38,32 +37,6 @@ static void rk4_should_have_order_four(void **state) {
   assert_true(fabs(order - 4.0) < 0.05);
 }
 
-/* System (10) at nu = 2.28 from the default start over tau in [0, 300]
- * (the roll grows from 0 to 0.9 rad and settles): RK4 at the map's step
- * against CVODE at rtol 1e-11. The RK4 global error grows with the
- * amplitude and the phase drift of the orbit; measured 7e-4 at h = 0.1 and
- * 14x less at h = 0.05. Required: 1e-3 at the map step (the accuracy asked
- * of the map's amplitudes) and the order-4 ratio between h and h/2 within
- * [12, 20]. */
-static void rk4_run(const cylstab_ode *ode, double h, double t1, double *y) {
-  cylstab_rk4 *rk = NULL;
-  assert_int_equal(cylstab_rk4_create(ode, h, 10.0, &rk, NULL), CYLSTAB_OK);
-  assert_int_equal(cylstab_rk4_integrate(rk, 0.0, t1, y, NULL, NULL),
-                   CYLSTAB_OK);
-  cylstab_rk4_free(rk);
-}
-
-static void rk4_should_agree_with_cvode_on_the_model(void **state) {
-  (void)state;
-  double h, err[2];
-  support_fixed_step_vs_cvode(2.28, 300.0, rk4_run, &h, err);
-  print_message("rk4 vs CVODE at nu = 2.28, tau = 300: %.3g (h = %g), %.3g "
-                "(h/2)\n",
-                err[0], h, err[1]);
-  assert_true(err[0] < 1e-3);
-  assert_true(err[0] / err[1] > 12.0 && err[0] / err[1] < 20.0);
-}
-
 /* y' = y leaves the bound 10 at t = ln(10 / 1) = 2.30. */
 static void rk4_should_report_divergence_and_failures(void **state) {
   (void)state;
@@ -80,16 +53,13 @@ static void rk4_should_report_divergence_and_failures(void **state) {
                    CYLSTAB_DIVERGED);
   assert_true(t_stop >= log(10.0) && t_stop < log(10.0) + 0.01 + 1e-12);
   cylstab_rk4_free(rk);
-  /* the model's right-hand side fails for nu <= 0 */
-  cylstab_params p;
-  cylstab_model m;
-  support_default_model(&p, &m);
-  cylstab_ode mo;
-  cylstab_model_ode(&m, -1.0, &mo);
+  /* a right-hand side that refuses p <= 0 */
+  cylstab_ode mo = support_ode(2, support_refusing_rhs, NULL);
+  mo.p = -1.0;
   assert_int_equal(cylstab_rk4_create(&mo, 0.1, 10.0, &rk, &d), CYLSTAB_OK);
-  double ym[CYLSTAB_NSTATE] = {0, 0, 0, 0, 0.01, 0};
+  double ym[2] = {0.01, 0};
   assert_int_equal(cylstab_rk4_step(rk, 0.0, ym, &d), CYLSTAB_ERR_RHS);
-  assert_true(ym[CYLSTAB_BETA] == 0.01);
+  assert_true(ym[0] == 0.01);
   cylstab_rk4_free(rk);
   cylstab_rk4_free(NULL);
 }
@@ -97,7 +67,6 @@ static void rk4_should_report_divergence_and_failures(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(rk4_should_have_order_four),
-      cmocka_unit_test(rk4_should_agree_with_cvode_on_the_model),
       cmocka_unit_test(rk4_should_report_divergence_and_failures),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

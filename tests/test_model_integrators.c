@@ -1,8 +1,8 @@
-/* The CVODE wrapper: textbook systems through the cylstab_ode interface
- * (exact solutions, a right-hand side with a jump, divergence, a failing
- * right-hand side), and the cylinder model in its van der Pol limit
- * (MODEL.md section 6), with the stabilizer (averaging), at the default
- * parameters, and with the discontinuous printed table. */
+/* The integrators on the cylinder model: the fast fixed-step ones of the
+ * map (RK4, Adams-Bashforth-Moulton) against the reference CVODE at
+ * nu = 2.28, and CVODE on the model in its van der Pol limit (docs/model.md
+ * section 6), with the stabilizer (averaging), at the default parameters,
+ * and with the discontinuous printed table. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -10,9 +10,11 @@
 
 #include <cmocka.h>
 
-#include "cylstab/cylinder/options.h"
+#include "cylstab/core/abm.h"
 #include "cylstab/core/integrate.h"
+#include "cylstab/core/rk4.h"
 #include "cylstab/cylinder/model.h"
+#include "cylstab/cylinder/options.h"
 #include "support.h"
 
 #include <math.h>
@@ -40,302 +42,68 @@ static cylstab_integrator *start(const cylstab_ode *ode,
   return it;
 }
 
-/* ---- textbook systems ------------------------------------------------ */
+/* ---- the fixed-step integrators of the map ---------------------------- */
 
-/* x' = v, v' = -x (support_harmonic_rhs); switching functions x -+ 0.3
- * where nothing jumps, so the solution is cos t whatever the restarts do. */
+#define MAP_ABM_ORDER 5
 
-static int osc_switches(double t, const double *y, double p, double *g,
-                        void *user) {
-  (void)t;
-  (void)p;
-  (void)user;
-  g[0] = y[0] - 0.3;
-  g[1] = y[0] + 0.3;
-  return 0;
-}
-
-/* Dense output at many times while the integrator restarts at every switch
- * crossing: outputs that fall inside a step that ends at a crossing, or
- * whose step is cut by a restart, must still be the interpolated solution.
- * rtol 1e-10 over ~5 periods: global error ~1e-9; 1e-7 leaves a margin and
- * is far below the error of a wrong interpolant (>= 1e-3). */
-static void advance_should_interpolate_across_restarts(void **state) {
-  (void)state;
-  cylstab_ode ode = support_ode(2, support_harmonic_rhs, NULL);
-  ode.n_switch = 2;
-  ode.switches = osc_switches;
-  cylstab_integrate_opts o = tight(1e-10, 1e-12);
-  double y0[2] = {1.0, 0.0}, y[2];
-  cylstab_integrator *it = start(&ode, &o, y0);
-  cylstab_diag diag;
-  double worst = 0.0;
-  for (int i = 1; i <= 3000; i++) {
-    double t = 0.01 * i;
-    int st = cylstab_integrator_advance(it, t, y, &diag);
-    if (st != CYLSTAB_OK)
-      fail_msg("advance to %g: %s", t, diag.message);
-    worst = fmax(worst, fmax(fabs(y[0] - cos(t)), fabs(y[1] + sin(t))));
-  }
-  cylstab_integrate_stats stats;
-  cylstab_integrator_stats(it, &stats);
-  /* x = cos t crosses +-0.3 four times per period 2 pi: 19 times in 30 */
-  assert_int_equal(stats.restarts, 19);
-  print_message("oscillator: worst error %.3g over %ld restarts\n", worst,
-                stats.restarts);
-  assert_true(worst < 1e-7);
-  cylstab_integrator_free(it);
-}
-
-/* x'' = -sign(x): a right-hand side that jumps at x = 0. From x = 1,
- * x' = 0 the exact motion is made of parabolas, period 4 sqrt(2), crossing
- * x = 0 at t = (2k+1) sqrt(2). */
-static int bang_rhs(double t, const double *y, double p, double *f,
-                    void *user) {
-  (void)t;
-  (void)p;
-  (void)user;
-  f[0] = y[1];
-  f[1] = y[0] > 0.0 ? -1.0 : (y[0] < 0.0 ? 1.0 : (y[1] > 0.0 ? 1.0 : -1.0));
-  return 0;
-}
-
-static int bang_switch(double t, const double *y, double p, double *g,
-                       void *user) {
-  (void)t;
-  (void)p;
-  (void)user;
-  g[0] = y[0];
-  return 0;
-}
-
-static void bang_exact(double t, double *x, double *v) {
-  double q = sqrt(2.0), T = 4.0 * q;
-  double s = fmod(t, T);
-  if (s <= q) {
-    *x = 1.0 - s * s / 2.0;
-    *v = -s;
-  } else if (s <= 3.0 * q) {
-    *x = -1.0 + (s - 2.0 * q) * (s - 2.0 * q) / 2.0;
-    *v = s - 2.0 * q;
-  } else {
-    *x = 1.0 - (s - T) * (s - T) / 2.0;
-    *v = -(s - T);
-  }
-}
-
-static void advance_should_restart_at_a_jump(void **state) {
-  (void)state;
-  cylstab_ode ode = support_ode(2, bang_rhs, NULL);
-  ode.n_switch = 1;
-  ode.switches = bang_switch;
-  cylstab_integrate_opts o = tight(1e-10, 1e-12);
-  double y0[2] = {1.0, 0.0}, y[2];
-  cylstab_integrator *it = start(&ode, &o, y0);
-  cylstab_diag diag;
-  double worst = 0.0;
-  for (int i = 1; i <= 200; i++) {
-    double t = 0.1 * i, x, v;
-    int st = cylstab_integrator_advance(it, t, y, &diag);
-    if (st != CYLSTAB_OK)
-      fail_msg("advance to %g: %s", t, diag.message);
-    bang_exact(t, &x, &v);
-    worst = fmax(worst, fmax(fabs(y[0] - x), fabs(y[1] - v)));
-  }
-  cylstab_integrate_stats stats;
-  cylstab_integrator_stats(it, &stats);
-  print_message("bang-bang: worst error %.3g, %ld restarts, %ld steps\n", worst,
-                stats.restarts, stats.steps);
-  /* crossings at (2k+1) sqrt(2) <= 20: k = 0..6 */
-  assert_int_equal(stats.restarts, 7);
-  /* local errors of rtol 1e-10 accumulate over ~350 steps and 20 time
-   * units: ~1e-8 measured (with or without restarts, CVODE's own step
-   * control copes with this jump); 1e-7 bounds it. */
-  assert_true(worst < 1e-7);
-
-  /* step by step: the steps end at the crossings (the restart points) */
-  assert_int_equal(cylstab_integrator_reset(it, 0.0, y0, NAN, &diag), 0);
-  long seen = 0;
-  double t = 0.0, t_prev = 0.0;
-  while (t < 20.0) {
-    t_prev = t;
-    assert_int_equal(cylstab_integrator_step(it, 20.0, &t, y, &diag), 0);
-    cylstab_integrator_stats(it, &stats);
-    if (stats.restarts > seen) {
-      seen = stats.restarts;
-      double tc = (2.0 * (double)seen - 1.0) * sqrt(2.0);
-      /* the numerical x crosses where the numerical solution does: its
-       * time is off by the solution error (< 1e-7, |x'| = sqrt(2) there),
-       * but x itself is at the switch to the root tolerance */
-      if (!(fabs(t - tc) < 1e-7))
-        fail_msg("crossing %ld at %.17g, exact %.17g (x %g)", seen, t, tc,
-                 y[0]);
-      assert_true(fabs(y[0]) < 1e-12);
-      /* the interpolant of the step that ended at the crossing is still
-       * there (the restart happens at the next step) */
-      double ym[2], xm, vm, tm = 0.5 * (t_prev + t);
-      assert_int_equal(cylstab_integrator_interpolate(it, tm, ym, &diag), 0);
-      bang_exact(tm, &xm, &vm);
-      assert_true(fabs(ym[0] - xm) < 1e-7);
-      /* and nothing past the crossing */
-      assert_int_equal(cylstab_integrator_interpolate(it, t + 1e-3, ym, &diag),
-                       CYLSTAB_ERR_INPUT);
-    }
-  }
-  assert_int_equal(seen, 7);
-  cylstab_integrator_free(it);
-}
-
-/* y' = y leaves any bound: a named result, with the state where it left. */
-static int grow_rhs(double t, const double *y, double p, double *f,
-                    void *user) {
-  (void)t;
-  (void)user;
-  f[0] = p * y[0];
-  f[1] = 0.0;
-  return 0;
-}
-
-static void advance_should_stop_on_divergence(void **state) {
-  (void)state;
-  cylstab_ode ode = support_ode(2, grow_rhs, NULL);
-  ode.p = 1.0;
-  cylstab_integrate_opts o = tight(1e-8, 1e-10);
-  o.bound = 100.0;
-  double y0[2] = {1.0, 0.5}, y[2];
-  cylstab_integrator *it = start(&ode, &o, y0);
-  cylstab_diag diag;
-  int st = cylstab_integrator_advance(it, 50.0, y, &diag);
-  assert_int_equal(st, CYLSTAB_DIVERGED);
-  double t = cylstab_integrator_time(it);
-  /* left |y| <= 100 at t = ln 100 = 4.605, detected at the end of the
-   * step that crossed: within one step (< 1 time unit here) after it */
-  assert_true(y[0] > 100.0);
-  assert_true(t >= log(100.0) && t < log(100.0) + 1.0);
-  assert_true(fabs(y[0] - exp(t)) < 1e-6 * exp(t));
-  cylstab_integrator_free(it);
-
-  /* the same through the one-call convenience function */
-  assert_int_equal(cylstab_integrate(&ode, &o, 0.0, y0, 50.0, y, &diag),
-                   CYLSTAB_DIVERGED);
-
-  /* only the bounded components count */
-  const unsigned char mask[2] = {0, 1};
-  ode.bounded = mask;
-  assert_int_equal(cylstab_integrate(&ode, &o, 0.0, y0, 6.0, y, &diag),
+static void abm_run(const cylstab_ode *ode, double h, double t1, double *y) {
+  cylstab_abm *it = NULL;
+  assert_int_equal(cylstab_abm_create(ode, h, MAP_ABM_ORDER, 10.0, &it, NULL),
                    CYLSTAB_OK);
-  assert_true(fabs(y[0] - exp(6.0)) < 1e-6 * exp(6.0));
-  /* and a bound <= 0 disables the check */
-  ode.bounded = NULL;
-  o.bound = 0.0;
-  assert_int_equal(cylstab_integrate(&ode, &o, 0.0, y0, 6.0, y, &diag),
+  assert_int_equal(
+      cylstab_abm_integrate(it, 0.0, lround(t1 / h), y, NULL, NULL),
+      CYLSTAB_OK);
+  cylstab_abm_free(it);
+}
+
+/* System (10) at nu = 2.28 from the default start over tau in [0, 300]
+ * (the roll grows from 0 to 0.9 rad and settles; beta crosses the C^1
+ * junction of the aerodynamic table at 0.27): ABM of order 5 (the order
+ * that reproduces the map's verdicts, map_order = 5) at the map's step
+ * against CVODE at rtol 1e-11. Required: 1e-3 at the map
+ * step (the accuracy asked of the map's amplitudes; measured 6.6e-4, RK4
+ * at the same step 7e-4), and a convergence ratio between h and h/2 of at
+ * least 2^5 = 32 (a method of order 6 gives 64 asymptotically; measured
+ * 158, the h = 0.1 error being dominated by the phase drift of the
+ * orbit). */
+static void abm_should_agree_with_cvode_on_the_model(void **state) {
+  (void)state;
+  double h, err[2];
+  support_fixed_step_vs_cvode(2.28, 300.0, abm_run, &h, err);
+  print_message("abm (order %d) vs CVODE at nu = 2.28, tau = 300: %.3g (h = "
+                "%g), %.3g (h/2)\n",
+                MAP_ABM_ORDER, err[0], h, err[1]);
+  assert_true(err[0] < 1e-3);
+  assert_true(err[0] / err[1] > 32.0);
+}
+
+/* System (10) at nu = 2.28 from the default start over tau in [0, 300]
+ * (the roll grows from 0 to 0.9 rad and settles): RK4 at the map's step
+ * against CVODE at rtol 1e-11. The RK4 global error grows with the
+ * amplitude and the phase drift of the orbit; measured 7e-4 at h = 0.1 and
+ * 14x less at h = 0.05. Required: 1e-3 at the map step (the accuracy asked
+ * of the map's amplitudes) and the order-4 ratio between h and h/2 within
+ * [12, 20]. */
+static void rk4_run(const cylstab_ode *ode, double h, double t1, double *y) {
+  cylstab_rk4 *rk = NULL;
+  assert_int_equal(cylstab_rk4_create(ode, h, 10.0, &rk, NULL), CYLSTAB_OK);
+  assert_int_equal(cylstab_rk4_integrate(rk, 0.0, t1, y, NULL, NULL),
                    CYLSTAB_OK);
+  cylstab_rk4_free(rk);
 }
 
-/* Right-hand sides that fail: a non-finite value written with status 0,
- * a non-zero status from the first call, and one that starts failing
- * part-way (t > 1). Each is CYLSTAB_ERR_RHS with a diagnostic, never
- * numbers and never a hang. */
-static int nan_rhs(double t, const double *y, double p, double *f, void *user) {
-  (void)t;
-  (void)y;
-  (void)p;
-  (void)user;
-  f[0] = NAN;
-  return 0;
-}
-
-static int fail_rhs(double t, const double *y, double p, double *f,
-                    void *user) {
-  (void)p;
-  (void)user;
-  f[0] = -y[0];
-  return t > *(const double *)user ? 1 : 0;
-}
-
-static int late_nan_rhs(double t, const double *y, double p, double *f,
-                        void *user) {
-  (void)p;
-  (void)user;
-  f[0] = t > 1.0 ? NAN : -y[0];
-  return 0;
-}
-
-static void advance_should_report_a_failing_rhs(void **state) {
+static void rk4_should_agree_with_cvode_on_the_model(void **state) {
   (void)state;
-  cylstab_ode ode = support_ode(1, NULL, NULL);
-  cylstab_integrate_opts o = tight(1e-8, 1e-10);
-  o.max_steps = 100000;
-  double y0[1] = {1.0}, y[1];
-  cylstab_diag diag;
-
-  ode.rhs = nan_rhs;
-  cylstab_diag_clear(&diag);
-  assert_int_equal(cylstab_integrate(&ode, &o, 0.0, y0, 2.0, y, &diag),
-                   CYLSTAB_ERR_RHS);
-  assert_true(diag.status == CYLSTAB_ERR_RHS && diag.message[0] != '\0');
-  print_message("NaN rhs: %s: %s\n", diag.where, diag.message);
-
-  double always = -1.0;
-  ode.rhs = fail_rhs;
-  ode.user = &always;
-  cylstab_diag_clear(&diag);
-  assert_int_equal(cylstab_integrate(&ode, &o, 0.0, y0, 2.0, y, &diag),
-                   CYLSTAB_ERR_RHS);
-  assert_true(diag.message[0] != '\0');
-
-  double after_one = 1.0;
-  ode.user = &after_one;
-  cylstab_diag_clear(&diag);
-  assert_int_equal(cylstab_integrate(&ode, &o, 0.0, y0, 2.0, y, &diag),
-                   CYLSTAB_ERR_RHS);
-  print_message("rhs failing at t > 1: %s: %s\n", diag.where, diag.message);
-
-  ode.rhs = late_nan_rhs;
-  ode.user = NULL;
-  cylstab_diag_clear(&diag);
-  assert_int_equal(cylstab_integrate(&ode, &o, 0.0, y0, 2.0, y, &diag),
-                   CYLSTAB_ERR_RHS);
-  assert_true(strstr(diag.message, "t = 1") != NULL ||
-              strstr(diag.message, "t = 0.9") != NULL);
-  print_message("NaN at t > 1: %s: %s\n", diag.where, diag.message);
+  double h, err[2];
+  support_fixed_step_vs_cvode(2.28, 300.0, rk4_run, &h, err);
+  print_message("rk4 vs CVODE at nu = 2.28, tau = 300: %.3g (h = %g), %.3g "
+                "(h/2)\n",
+                err[0], h, err[1]);
+  assert_true(err[0] < 1e-3);
+  assert_true(err[0] / err[1] > 12.0 && err[0] / err[1] < 20.0);
 }
 
-static void create_should_reject_bad_input(void **state) {
-  (void)state;
-  cylstab_ode ode = support_ode(2, support_harmonic_rhs, NULL);
-  double y0[2] = {1.0, 0.0};
-  cylstab_integrator *it = (cylstab_integrator *)&ode;
-  cylstab_diag diag;
-  cylstab_integrate_opts o = tight(0.0, 1e-10);
-  assert_int_equal(cylstab_integrator_create(&ode, &o, 0.0, y0, &it, &diag),
-                   CYLSTAB_ERR_INPUT);
-  assert_null(it);
-  o = tight(1e-8, 1e-10);
-  ode.n_switch = 1; /* but no switching function */
-  assert_int_equal(cylstab_integrator_create(&ode, &o, 0.0, y0, &it, &diag),
-                   CYLSTAB_ERR_INPUT);
-  assert_null(it);
-  ode.n_switch = 0;
-  ode.rhs = NULL;
-  assert_int_equal(cylstab_integrator_create(&ode, &o, 0.0, y0, &it, &diag),
-                   CYLSTAB_ERR_INPUT);
-  cylstab_integrator_free(NULL);
-  /* going backwards is refused */
-  ode.rhs = support_harmonic_rhs;
-  assert_int_equal(cylstab_integrator_create(&ode, &o, 0.0, y0, &it, &diag), 0);
-  double y[2];
-  assert_int_equal(cylstab_integrator_advance(it, 1.0, y, &diag), 0);
-  assert_int_equal(cylstab_integrator_advance(it, 0.5, y, &diag),
-                   CYLSTAB_ERR_INPUT);
-  /* reset with a new parameter reuses the integrator from scratch */
-  assert_int_equal(cylstab_integrator_reset(it, 0.0, y0, NAN, &diag), 0);
-  assert_int_equal(cylstab_integrator_advance(it, 1.0, y, &diag), 0);
-  assert_true(fabs(y[0] - cos(1.0)) < 1e-6);
-  cylstab_integrator_free(it);
-}
-
-/* ---- the cylinder ------------------------------------------------------ */
+/* ---- CVODE on the cylinder ------------------------------------------- */
 
 /* Events of one component along a trajectory, refined on CVODE's dense
  * output of the step that contains them (bisection to 1e-13 in time; the
@@ -637,11 +405,8 @@ static void printed_table_should_integrate_across_the_jumps(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(advance_should_interpolate_across_restarts),
-      cmocka_unit_test(advance_should_restart_at_a_jump),
-      cmocka_unit_test(advance_should_stop_on_divergence),
-      cmocka_unit_test(advance_should_report_a_failing_rhs),
-      cmocka_unit_test(create_should_reject_bad_input),
+      cmocka_unit_test(abm_should_agree_with_cvode_on_the_model),
+      cmocka_unit_test(rk4_should_agree_with_cvode_on_the_model),
       cmocka_unit_test(vdp_limit_should_give_the_classical_cycle),
       cmocka_unit_test(stabilizer_should_give_the_averaged_amplitude),
       cmocka_unit_test(default_model_should_be_yaw_only_at_low_speed),

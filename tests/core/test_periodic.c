@@ -7,10 +7,8 @@
 
 #include <cmocka.h>
 
-#include "cylstab/cylinder/options.h"
-#include "cylstab/cylinder/model.h"
 #include "cylstab/core/periodic.h"
-#include "support.h"
+#include "support_core.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -47,10 +45,8 @@ static cylstab_ode vdp_ode(double eps) {
  * multipliers 1, exp(-2 p T). */
 
 static cylstab_periodic_opts test_opts(void) {
-  cylstab_params par;
-  cylstab_params_default(&par);
   cylstab_periodic_opts o;
-  cylstab_periodic_opts_from_params(&par, &o);
+  cylstab_periodic_opts_default(&o);
   return o;
 }
 
@@ -195,25 +191,23 @@ static void guess_point_should_reach_the_cycle_from_a_point(void **st) {
   cylstab_shooter_free(s);
 }
 
-/* Error paths: the model at nu <= 0 (its right-hand side refuses), a
- * simulation that settles on an equilibrium, bad sizes. */
+/* Error paths: a right-hand side that refuses p <= 0 (as the cylinder's
+ * does at nu <= 0), a simulation that settles on an equilibrium, bad
+ * sizes. */
 static void errors_should_be_reported_not_hidden(void **st) {
   (void)st;
-  cylstab_params par;
-  cylstab_model model;
-  support_default_model(&par, &model);
   cylstab_diag d;
-  cylstab_ode ode;
-  cylstab_model_ode(&model, 1.0, &ode);
+  cylstab_ode ode = support_ode(2, support_refusing_rhs, NULL);
+  ode.p = 1.0;
   cylstab_periodic_opts op = test_opts();
   cylstab_shooter *s = NULL;
   assert_int_equal(cylstab_shooter_create(&ode, &op, &s, &d), CYLSTAB_OK);
-  const double y0[6] = {0, 0, 0, 0, 0.01, 0};
+  const double y0[2] = {0.01, 0};
   cylstab_orbit o;
   memset(&o, 0, sizeof o);
   assert_true(cylstab_periodic_guess_sim(s, -1.0, y0, &o, &d) < 0);
-  /* a guess at nu = 0: every segment fails, Newton fails */
-  o.n = 6;
+  /* a guess at p = 0: every segment fails, Newton fails */
+  o.n = 2;
   o.m = op.segments;
   o.p = 0.0;
   o.period = 6.0;

@@ -10,8 +10,7 @@
 
 #include "cylstab/core/abm.h"
 #include "cylstab/core/integrate.h"
-#include "cylstab/cylinder/model.h"
-#include "support.h"
+#include "support_core.h"
 
 #include <math.h>
 
@@ -47,39 +46,6 @@ static void abm_should_have_order_k_plus_one(void **state) {
   }
 }
 
-/* System (10) at nu = 2.28 from the default start over tau in [0, 300]
- * (the roll grows from 0 to 0.9 rad and settles; beta crosses the C^1
- * junction of the aerodynamic table at 0.27): ABM of order 5 (the order
- * that reproduces the map's verdicts, map_order = 5) at the map's step
- * against CVODE at rtol 1e-11. Required: 1e-3 at the map
- * step (the accuracy asked of the map's amplitudes; measured 6.6e-4, RK4
- * at the same step 7e-4), and a convergence ratio between h and h/2 of at
- * least 2^5 = 32 (a method of order 6 gives 64 asymptotically; measured
- * 158, the h = 0.1 error being dominated by the phase drift of the
- * orbit). */
-#define MAP_ABM_ORDER 5
-
-static void abm_run(const cylstab_ode *ode, double h, double t1, double *y) {
-  cylstab_abm *it = NULL;
-  assert_int_equal(cylstab_abm_create(ode, h, MAP_ABM_ORDER, 10.0, &it, NULL),
-                   CYLSTAB_OK);
-  assert_int_equal(
-      cylstab_abm_integrate(it, 0.0, lround(t1 / h), y, NULL, NULL),
-      CYLSTAB_OK);
-  cylstab_abm_free(it);
-}
-
-static void abm_should_agree_with_cvode_on_the_model(void **state) {
-  (void)state;
-  double h, err[2];
-  support_fixed_step_vs_cvode(2.28, 300.0, abm_run, &h, err);
-  print_message("abm (order %d) vs CVODE at nu = 2.28, tau = 300: %.3g (h = "
-                "%g), %.3g (h/2)\n",
-                MAP_ABM_ORDER, err[0], h, err[1]);
-  assert_true(err[0] < 1e-3);
-  assert_true(err[0] / err[1] > 32.0);
-}
-
 /* y' = y leaves the bound 10 at t = ln(10 / 1) = 2.30. */
 static void abm_should_report_divergence_and_failures(void **state) {
   (void)state;
@@ -104,21 +70,18 @@ static void abm_should_report_divergence_and_failures(void **state) {
   assert_true(t_stop >= log(10.0) && t_stop < log(10.0) + 0.01 + 1e-12);
   assert_true(y > 10.0);
   cylstab_abm_free(it);
-  /* the model's right-hand side fails for nu <= 0 */
-  cylstab_params p;
-  cylstab_model m;
-  support_default_model(&p, &m);
-  cylstab_ode mo;
-  cylstab_model_ode(&m, 1.0, &mo);
+  /* a right-hand side that refuses p <= 0 */
+  cylstab_ode mo = support_ode(2, support_refusing_rhs, NULL);
+  mo.p = 1.0;
   assert_int_equal(cylstab_abm_create(&mo, 0.1, 5, 10.0, &it, &d), CYLSTAB_OK);
-  double ym[CYLSTAB_NSTATE] = {0, 0, 0, 0, 0.01, 0};
+  double ym[2] = {0.01, 0};
   assert_int_equal(cylstab_abm_start(it, 0.0, ym, &d), CYLSTAB_OK);
   for (int k = 0; k < 10; k++) /* past the history's start */
     assert_int_equal(cylstab_abm_step(it, ym, &d), CYLSTAB_OK);
-  double keep = ym[CYLSTAB_BETA];
+  double keep = ym[0];
   cylstab_abm_set_param(it, -1.0);
   assert_int_equal(cylstab_abm_step(it, ym, &d), CYLSTAB_ERR_RHS);
-  assert_true(ym[CYLSTAB_BETA] == keep);
+  assert_true(ym[0] == keep);
   assert_int_equal(cylstab_abm_start(it, 0.0, ym, &d), CYLSTAB_ERR_RHS);
   cylstab_abm_free(it);
   cylstab_abm_free(NULL);
@@ -127,7 +90,6 @@ static void abm_should_report_divergence_and_failures(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(abm_should_have_order_k_plus_one),
-      cmocka_unit_test(abm_should_agree_with_cvode_on_the_model),
       cmocka_unit_test(abm_should_report_divergence_and_failures),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -8,7 +8,6 @@
 
 #include <cmocka.h>
 
-#include "cylstab/cylinder/options.h"
 #include "cylstab/core/classify.h"
 
 #include <math.h>
@@ -77,10 +76,8 @@ static cylstab_classification classify(const buf *s,
 }
 
 static cylstab_classify_opts defaults(void) {
-  cylstab_params p;
-  cylstab_params_default(&p);
   cylstab_classify_opts o;
-  cylstab_classify_opts_from_params(&p, &o);
+  cylstab_classify_opts_default(&o);
   return o;
 }
 

@@ -9,12 +9,9 @@
 
 #include <cmocka.h>
 
-#include "cylstab/cylinder/options.h"
 #include "cylstab/core/continuation.h"
-#include "cylstab/cylinder/model.h"
 #include "cylstab/core/periodic.h"
-#include "cylstab/cylinder/stability.h"
-#include "support.h"
+#include "support_core.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -22,19 +19,17 @@
 
 #define PI 3.14159265358979323846
 
-static cylstab_params defaults(void) {
-  cylstab_params p;
-  cylstab_params_default(&p);
-  return p;
+static cylstab_periodic_opts popts(void) {
+  cylstab_periodic_opts op;
+  cylstab_periodic_opts_default(&op);
+  return op;
 }
 
 static cylstab_shooter *make_shooter(const cylstab_ode *ode,
-                                     const cylstab_params *par) {
-  cylstab_periodic_opts op;
-  cylstab_periodic_opts_from_params(par, &op);
+                                     const cylstab_periodic_opts *op) {
   cylstab_shooter *s = NULL;
   cylstab_diag d;
-  int st = cylstab_shooter_create(ode, &op, &s, &d);
+  int st = cylstab_shooter_create(ode, op, &s, &d);
   if (st != CYLSTAB_OK)
     fprintf(stderr, "shooter: %s\n", d.message);
   assert_int_equal(st, CYLSTAB_OK);
@@ -55,11 +50,10 @@ static void start_from_sim(cylstab_shooter *s, double p, const double *y0,
   assert_int_equal(st, CYLSTAB_OK);
 }
 
-static void run_branch(cylstab_shooter *s, const cylstab_orbit *start,
-                       const cylstab_params *par, double a, double b, int dir,
-                       cylstab_branch *br) {
+static void run_branch(cylstab_shooter *s, const cylstab_orbit *start, double a,
+                       double b, int dir, cylstab_branch *br) {
   cylstab_cont_opts co;
-  cylstab_cont_opts_from_params(par, a, b, &co);
+  cylstab_cont_opts_default(a, b, &co);
   co.direction = dir;
   cylstab_diag d;
   int st = cylstab_continue(s, start, &co, br, &d);
@@ -71,13 +65,13 @@ static void run_branch(cylstab_shooter *s, const cylstab_orbit *start,
 /* The branch of ode through the orbit found from a simulation at p0 from
  * y0, continued over [a, b] in direction dir. Returns the shooter. */
 static cylstab_shooter *branch_from_sim(const cylstab_ode *ode,
-                                        const cylstab_params *par, double p0,
-                                        const double *y0, double a, double b,
-                                        int dir, cylstab_branch *br) {
-  cylstab_shooter *s = make_shooter(ode, par);
+                                        const cylstab_periodic_opts *op,
+                                        double p0, const double *y0, double a,
+                                        double b, int dir, cylstab_branch *br) {
+  cylstab_shooter *s = make_shooter(ode, op);
   cylstab_orbit o;
   start_from_sim(s, p0, y0, &o);
-  run_branch(s, &o, par, a, b, dir, br);
+  run_branch(s, &o, a, b, dir, br);
   return s;
 }
 
@@ -96,67 +90,11 @@ static const cylstab_cont_point *find_type(const cylstab_branch *br, int type) {
   return NULL;
 }
 
-/* ---- the model's van der Pol limit (MODEL.md section 6) ----
- * aero = linear, R = 0, mys = czs = 0; L_over_l = 0.5, mu = 2 and
- * R1 = |my_b| make eps = mu (L/l) sqrt(R1/|my_b|) = 1, so the published
- * eps = 1 values apply: period T_vdp/w with w = nu sqrt(R1 |my_b|),
- * amplitude of beta A_vdp/sqrt(delta). eps does not depend on nu, so this
- * holds along the whole branch. With R = 0 pitch and roll are undamped
- * pendulums (multipliers e^{+-iT} on the unit circle); over nu in
- * [0.5, 3.5] T = 2.61/nu stays below 2 pi, so they never resonate with
- * the orbit. Tolerance 1e-8 relative: residual <= 1e-10, CVODE at 1e-12. */
-static void model_vdp_branch_should_have_period_tvdp_over_w(void **state) {
-  (void)state;
-  cylstab_params par = defaults();
-  cylstab_diag d;
-  assert_int_equal(cylstab_params_set(&par, "aero", "linear", &d), 0);
-  par.R = 0.0;
-  par.mys = 0.0;
-  par.czs = 0.0;
-  par.L_over_l = 0.5;
-  par.mu = 2.0;
-  par.R1 = fabs(par.my_b);
-  cylstab_model model;
-  assert_int_equal(cylstab_model_init(&par, &model, &d), CYLSTAB_OK);
-  assert_true(fabs(model.derived.eps_vdp - 1.0) < 1e-15);
-  cylstab_ode ode;
-  cylstab_model_ode(&model, 1.0, &ode);
-  const double y0[6] = {0, 0, 0, 0, 0.01, 0};
-  cylstab_branch br;
-  cylstab_shooter *s = branch_from_sim(&ode, &par, 1.0, y0, 0.5, 3.5, 0, &br);
-  const double T = 6.6632868593231301, A = 2.0086198608748431;
-  double wfac = sqrt(par.R1 * fabs(par.my_b));
-  double worst_T = 0.0, worst_A = 0.0, worst_g = 0.0;
-  for (size_t i = 0; i < br.n; i++) {
-    const cylstab_orbit *oi = &br.pts[i].orbit;
-    double Tx = T / (wfac * oi->p);
-    worst_T = fmax(worst_T, fabs(oi->period - Tx) / Tx);
-    double Ax = A / sqrt(par.delta);
-    worst_A = fmax(worst_A, fabs(oi->xmax[CYLSTAB_BETA] - Ax) / Ax);
-    worst_g = fmax(worst_g, fabs(oi->xmax[CYLSTAB_GAMMA]));
-  }
-  fprintf(stderr,
-          "model vdp branch: %zu points nu %.3f..%.3f, worst period rel "
-          "err %.3g, worst beta amplitude rel err %.3g, max |gamma| %.3g\n",
-          br.n, br.pts[0].orbit.p, br.pts[br.n - 1].orbit.p, worst_T, worst_A,
-          worst_g);
-  assert_true(fabs(br.pts[0].orbit.p - 0.5) < 1e-12);
-  assert_true(fabs(br.pts[br.n - 1].orbit.p - 3.5) < 1e-12);
-  assert_int_equal(br.end_status[0], CYLSTAB_OK);
-  assert_int_equal(br.end_status[1], CYLSTAB_OK);
-  assert_true(worst_T < 1e-8);
-  assert_true(worst_A < 1e-8);
-  assert_true(worst_g < 1e-9); /* roll stays zero (MODEL.md section 6) */
-  assert_residuals(&br, par.newton_tol);
-  cylstab_branch_free(&br);
-  cylstab_shooter_free(s);
-}
-
 /* ---- Hopf normal form x' = p x - w y - x r^2, y' = w x + p y - y r^2 ---
  * cycle r = sqrt(p) for p > 0, period 2 pi / w, born at p = 0
  * (support_hopf_nf_rhs) */
 /* The Hopf point of the normal form as the stability work finds it:
- * cylstab_hopf_scan (src/hopf.c) over p in [-0.5, 0.5] from the
+ * cylstab_hopf_scan (src/core/hopf.c) over p in [-0.5, 0.5] from the
  * equilibrium 0. Its conventions (hopf.h, Kuznetsov): <q, q> = 1 and, for
  * z' = (a + i w) z + s z|z|^2 in x, y with s = -1, l1 = 2 s / w. */
 static cylstab_hopf_point hnf_hopf(double *w) {
@@ -191,17 +129,16 @@ static void hopf_normal_form_branch_should_start_at_the_hopf_point(void **s_) {
   (void)s_;
   double w = 2.0;
   cylstab_ode ode = support_ode(2, support_hopf_nf_rhs, &w);
-  cylstab_params par = defaults();
+  cylstab_periodic_opts par = popts();
   cylstab_shooter *s = make_shooter(&ode, &par);
   cylstab_hopf_point h = hnf_hopf(&w);
   cylstab_orbit o;
   cylstab_diag d;
   double p0 = 0.04;
-  assert_int_equal(
-      cylstab_periodic_guess_hopf(&h, p0, (size_t)par.shoot_segments, &o, &d),
-      CYLSTAB_OK);
+  assert_int_equal(cylstab_periodic_guess_hopf(&h, p0, par.segments, &o, &d),
+                   CYLSTAB_OK);
   /* the guess itself is the cycle of the normal form (to the accuracy of
-   * l1 and dRe/dp from the finite differences of src/hopf.c) */
+   * l1 and dRe/dp from the finite differences of src/core/hopf.c) */
   fprintf(stderr, "hopf guess radius rel err %.3g\n",
           fabs(hypot(o.x[0], o.x[1]) - sqrt(p0)) / sqrt(p0));
   assert_true(fabs(hypot(o.x[0], o.x[1]) - sqrt(p0)) / sqrt(p0) < 1e-3);
@@ -225,7 +162,7 @@ static void hopf_normal_form_branch_should_start_at_the_hopf_point(void **s_) {
   assert_int_equal(cylstab_periodic_guess_hopf(&h, p0, 4, &o, &d), CYLSTAB_OK);
   assert_int_equal(cylstab_periodic_solve(s, &o, &d), CYLSTAB_OK);
   cylstab_branch br;
-  run_branch(s, &o, &par, -0.5, 0.5, -1, &br);
+  run_branch(s, &o, -0.5, 0.5, -1, &br);
   const cylstab_cont_point *hp = find_type(&br, CYLSTAB_PT_H);
   assert_non_null(hp);
   fprintf(stderr,
@@ -274,14 +211,14 @@ static void ns_case_should_be_located_at_p_equal_a(void **state) {
   (void)state;
   ns_par q = {1.0, 1.3};
   cylstab_ode ode = support_ode(4, ns_rhs, &q);
-  cylstab_params par = defaults();
+  cylstab_periodic_opts par = popts();
   cylstab_shooter *s = make_shooter(&ode, &par);
   const double y0[4] = {0.5, 0.0, 0.01, 0.0};
   cylstab_orbit o;
   start_from_sim(s, 0.8, y0, &o);
   assert_true(fabs(o.period - 2.0 * PI) < 1e-8);
   cylstab_branch br;
-  run_branch(s, &o, &par, 0.8, 1.3, 1, &br);
+  run_branch(s, &o, 0.8, 1.3, 1, &br);
   const cylstab_cont_point *ns = find_type(&br, CYLSTAB_PT_NS);
   assert_non_null(ns);
   double angle = fmod(2.0 * PI * q.w2, 2.0 * PI);
@@ -331,7 +268,7 @@ static void
 rossler_first_pd_should_be_confirmed_by_a_period_two_orbit(void **state) {
   (void)state;
   cylstab_ode ode = support_ode(3, rossler_rhs, NULL);
-  cylstab_params par = defaults();
+  cylstab_periodic_opts par = popts();
   par.newton_tol = 1e-9; /* |x| ~ 10 here: 1e-10 relative */
   const double y0[3] = {1.0, 1.0, 0.0};
   cylstab_branch br;
@@ -359,60 +296,6 @@ rossler_first_pd_should_be_confirmed_by_a_period_two_orbit(void **state) {
   cylstab_shooter_free(s);
 }
 
-/* ---- the default cylinder branch ---- */
-static void default_branch_should_have_trivial_multiplier_one(void **st_) {
-  (void)st_;
-  cylstab_params par = defaults();
-  cylstab_model model;
-  cylstab_diag d;
-  assert_int_equal(cylstab_model_init(&par, &model, &d), CYLSTAB_OK);
-  cylstab_ode ode;
-  cylstab_model_ode(&model, 0.5, &ode);
-  const double y0[6] = {0, 0, 0, 0, 0.01, 0};
-  cylstab_branch br;
-  cylstab_shooter *s = branch_from_sim(&ode, &par, 0.5, y0, 0.5, 3.5, 0, &br);
-  double worst = 0.0;
-  for (size_t i = 0; i < br.n; i++)
-    worst = fmax(worst, br.pts[i].orbit.trivial_error);
-  fprintf(stderr,
-          "default branch: %zu points, nu %.4f .. %.4f, worst "
-          "|mu_triv - 1| = %.3g\n",
-          br.n, br.pts[0].orbit.p, br.pts[br.n - 1].orbit.p, worst);
-  assert_true(br.n > 10);
-  assert_true(worst < 1e-6);
-  /* the branch ends where it shrinks onto the equilibrium: at a Hopf point
-   * the stability work finds independently (eigenvalues of the
-   * equilibrium, Brent to 1e-10). 1e-5 in nu and in the relative period:
-   * the end is located on dp/ds next to a degenerate shooting problem
-   * (amplitude -> 0), which limits it to ~1e-6. */
-  const cylstab_cont_point *h = find_type(&br, CYLSTAB_PT_H);
-  assert_non_null(h);
-  cylstab_hopf_opts ho;
-  cylstab_hopf_opts_default(&ho);
-  cylstab_hopf_point hp[8];
-  size_t nf = 0;
-  assert_int_equal(cylstab_stability_hopf_model(&model, 0.5, 3.5, par.hopf_step,
-                                                &ho, hp, 8, &nf, &d),
-                   CYLSTAB_OK);
-  double best = HUGE_VAL, Th = 0.0;
-  for (size_t i = 0; i < nf && i < 8; i++)
-    if (fabs(hp[i].p - h->orbit.p) < best) {
-      best = fabs(hp[i].p - h->orbit.p);
-      Th = 2.0 * PI / hp[i].omega;
-    }
-  fprintf(stderr,
-          "default branch H at nu = %.10f, period %.10f; nearest "
-          "Hopf point of the equilibrium %.3g away in nu, period "
-          "rel diff %.3g\n",
-          h->orbit.p, h->orbit.period, best, fabs(h->orbit.period - Th) / Th);
-  assert_true(h->located);
-  assert_true(best < 1e-5);
-  assert_true(fabs(h->orbit.period - Th) / Th < 1e-5);
-  assert_residuals(&br, par.newton_tol);
-  cylstab_branch_free(&br);
-  cylstab_shooter_free(s);
-}
-
 /* A Newton failure is reported, never hidden: with a newton_tol below
  * what the integration can deliver no point is accepted; the branch stops
  * with a failure status and reason instead of reporting points whose
@@ -422,7 +305,7 @@ impossible_tolerance_should_stop_the_branch_with_a_failure(void **state) {
   (void)state;
   double w = 1.0;
   cylstab_ode ode = support_ode(2, support_hopf_nf_rhs, &w);
-  cylstab_params par = defaults();
+  cylstab_periodic_opts par = popts();
   cylstab_shooter *s = make_shooter(&ode, &par);
   cylstab_hopf_point h = hnf_hopf(&w);
   cylstab_orbit o;
@@ -432,8 +315,8 @@ impossible_tolerance_should_stop_the_branch_with_a_failure(void **state) {
   assert_int_equal(cylstab_periodic_solve(s, &o, &d), CYLSTAB_OK);
   cylstab_shooter_free(s);
   /* now the same start with a tolerance CVODE at rtol 1e-4 cannot meet */
-  par.shoot_rtol = 1e-4;
-  par.shoot_atol = 1e-6;
+  par.integ.rtol = 1e-4;
+  par.integ.atol = 1e-6;
   par.newton_tol = 1e-14;
   s = make_shooter(&ode, &par);
   cylstab_orbit g = o;
@@ -441,7 +324,7 @@ impossible_tolerance_should_stop_the_branch_with_a_failure(void **state) {
   assert_int_equal(cylstab_periodic_solve(s, &g, &d), CYLSTAB_ERR_NOCONV);
   fprintf(stderr, "impossible tolerance: %s\n", d.message);
   cylstab_branch br;
-  run_branch(s, &o, &par, 0.1, 0.5, 1, &br);
+  run_branch(s, &o, 0.1, 0.5, 1, &br);
   assert_true(br.end_status[1] < 0);
   assert_non_null(strstr(br.end_reason[1], "cont_ds_min"));
   assert_int_equal(br.n, 1); /* only the start: no step was accepted */
@@ -453,12 +336,10 @@ impossible_tolerance_should_stop_the_branch_with_a_failure(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(model_vdp_branch_should_have_period_tvdp_over_w),
       cmocka_unit_test(hopf_normal_form_branch_should_start_at_the_hopf_point),
       cmocka_unit_test(ns_case_should_be_located_at_p_equal_a),
       cmocka_unit_test(
           rossler_first_pd_should_be_confirmed_by_a_period_two_orbit),
-      cmocka_unit_test(default_branch_should_have_trivial_multiplier_one),
       cmocka_unit_test(
           impossible_tolerance_should_stop_the_branch_with_a_failure),
   };

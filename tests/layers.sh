@@ -1,0 +1,14 @@
+#!/bin/sh
+# The layers: the core (src/core, include/cylstab/core) includes nothing of
+# the cylinder, and the core's tests neither; the linker checks the code
+# itself (tests/core link against libcylstab_core alone). Prints the
+# offending lines and fails.
+cd "$(dirname "$0")/.." || exit 2
+bad=$(grep -n '#include *"cylstab/cylinder/\|#include *"\.\./cylinder/\|#include *"support\.h"' \
+        src/core/*.[ch] include/cylstab/core/*.h tests/core/*.[ch] 2>/dev/null)
+if [ -n "$bad" ]; then
+  echo "layers: the core includes the cylinder:" >&2
+  echo "$bad" >&2
+  exit 1
+fi
+echo "layers: the core includes no cylinder header"
