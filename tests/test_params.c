@@ -211,6 +211,82 @@ static void set_should_accept_good_values(void **state) {
   assert_true(p.rtol == 1e-10);
 }
 
+/* What `--par KEY` may vary: the real-valued keys, R, R1 and L_over_l
+ * included; not the speed (nu is the axis every such computation already
+ * has), not a table or method name, not an integer setting, not an unknown
+ * key; each refusal says which of these it is. */
+static void check_numeric_should_accept_real_keys_only(void **state) {
+  (void)state;
+  const char *good[] = {"delta", "mu", "Jy", "mass", "R", "R1", "L_over_l",
+                        "rtol", "settle_tol"};
+  for (size_t i = 0; i < sizeof good / sizeof good[0]; i++)
+    assert_int_equal(cylstab_params_check_numeric(good[i], NULL), CYLSTAB_OK);
+  struct {
+    const char *key, *says;
+  } bad[] = {{"nu", "flow speed"},   {"velocity", "flow speed"},
+             {"aero", "table"},      {"method", "method"},
+             {"max_steps", "integer"}, {"map_max_rows", "integer"},
+             {"deltaa", "unknown"},  {"", "required"}};
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+    cylstab_diag diag;
+    cylstab_diag_clear(&diag);
+    assert_int_equal(cylstab_params_check_numeric(bad[i].key, &diag),
+                     CYLSTAB_ERR_INPUT);
+    if (strstr(diag.message, bad[i].says) == NULL)
+      print_error("%s: '%s' lacks '%s'\n", bad[i].key, diag.message,
+                  bad[i].says);
+    assert_non_null(strstr(diag.message, bad[i].says));
+  }
+}
+
+/* set_number stores the double itself (no text in between), checks the
+ * key's range, leaves p as it was on a refusal, and makes a derived group
+ * given; get_number reads back what the model uses. */
+static void set_number_should_set_given_values_in_range(void **state) {
+  (void)state;
+  cylstab_params p, before;
+  cylstab_params_default(&p);
+  cylstab_diag diag;
+  const double v = 0.1 + 0.2; /* not a short decimal */
+  assert_int_equal(cylstab_params_set_number(&p, "Jy", v, &diag), CYLSTAB_OK);
+  assert_true(p.Jy == v);
+  double got = 0.0;
+  assert_int_equal(cylstab_params_get_number(&p, "Jy", &got, &diag),
+                   CYLSTAB_OK);
+  assert_true(got == v);
+  /* R1 derived until set, then given */
+  cylstab_derived d;
+  assert_int_equal(cylstab_params_derive(&p, &d, NULL), CYLSTAB_OK);
+  assert_int_equal(cylstab_params_get_number(&p, "R1", &got, &diag),
+                   CYLSTAB_OK);
+  assert_true(got == d.R1);
+  assert_int_equal(cylstab_params_set_number(&p, "R1", 0.3, &diag),
+                   CYLSTAB_OK);
+  assert_int_equal(cylstab_params_derive(&p, &d, NULL), CYLSTAB_OK);
+  assert_true(d.R1_given && d.R1 == 0.3);
+  assert_int_equal(cylstab_params_get_number(&p, "R1", &got, &diag),
+                   CYLSTAB_OK);
+  assert_true(got == 0.3);
+  /* refusals leave p as it was */
+  before = p;
+  assert_int_equal(cylstab_params_set_number(&p, "Jy", 0.0, &diag),
+                   CYLSTAB_ERR_INPUT);
+  assert_non_null(strstr(diag.message, "Jy"));
+  assert_non_null(strstr(diag.message, "> 0"));
+  assert_int_equal(cylstab_params_set_number(&p, "delta", NAN, &diag),
+                   CYLSTAB_ERR_INPUT);
+  assert_int_equal(cylstab_params_set_number(&p, "delta", INFINITY, &diag),
+                   CYLSTAB_ERR_INPUT);
+  assert_int_equal(cylstab_params_set_number(&p, "nu", 2.0, &diag),
+                   CYLSTAB_ERR_INPUT);
+  assert_non_null(strstr(diag.message, "flow speed"));
+  assert_int_equal(cylstab_params_set_number(&p, "max_steps", 10.0, &diag),
+                   CYLSTAB_ERR_INPUT);
+  assert_true(same_params(&p, &before));
+  assert_int_equal(cylstab_params_get_number(&p, "aero", &got, &diag),
+                   CYLSTAB_ERR_INPUT);
+}
+
 /* `--set delta=120` names no section. */
 static void assign_should_take_key_equals_value(void **state) {
   (void)state;
@@ -432,6 +508,8 @@ int main(void) {
       cmocka_unit_test(set_should_reject_bad_values),
       cmocka_unit_test(set_should_accept_good_values),
       cmocka_unit_test(assign_should_take_key_equals_value),
+      cmocka_unit_test(check_numeric_should_accept_real_keys_only),
+      cmocka_unit_test(set_number_should_set_given_values_in_range),
       cmocka_unit_test(format_should_round_trip),
       cmocka_unit_test(load_should_read_sections_and_keys),
       cmocka_unit_test(load_should_report_bad_files),

@@ -154,6 +154,10 @@ static const cylstab_param_info table[] = {
     L_(map_predict, "solver", 0, 1,
        "map sweeps: 1 = start each speed from the secant prediction of the "
        "orbit on the roll section, 0 = from the last state (1)"),
+    L_(map_max_rows, "solver", 1, 1e9,
+       "most rows (values, or pairs of values, of the --par parameters) in "
+       "one map grid (100000: ~5 CPU hours of default rows; stops a typo "
+       "in a step before it runs)"),
     D_(cont_ds, "continuation", 0, INF, 1, 1, "initial pseudo-arclength step"),
     D_(cont_ds_min, "continuation", 0, INF, 1, 1,
        "smallest step before continuation gives up"),
@@ -251,6 +255,7 @@ void cylstab_params_default(cylstab_params *p) {
   p->map_step = 0.1;
   p->map_order = 0;
   p->map_predict = 1;
+  p->map_max_rows = 100000;
   p->cont_ds = 0.02;
   p->cont_ds_min = 1e-6;
   p->cont_ds_max = 0.1;
@@ -391,6 +396,87 @@ int cylstab_params_set(cylstab_params *p, const char *key, const char *value,
   }
   }
   return CYLSTAB_ERR_INPUT;
+}
+
+/* The speed by any of its names. */
+static int is_speed_name(const char *key) {
+  return strcmp(key, "nu") == 0 || strcmp(key, "velocity") == 0 ||
+         strcmp(key, "velocity_ms") == 0;
+}
+
+int cylstab_params_check_numeric(const char *key, cylstab_diag *diag) {
+  if (key == NULL || *key == '\0')
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
+                            "a parameter key is required");
+  if (is_speed_name(key))
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
+                            "'%s' is the flow speed, not a parameter: the "
+                            "speed is given by --nu or --velocity",
+                            key);
+  const cylstab_param_info *info = cylstab_params_find(key);
+  if (info == NULL)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
+                            "unknown parameter '%s' (see `cylstab params` for "
+                            "the keys)",
+                            key);
+  switch (info->type) {
+  case CYLSTAB_PARAM_DOUBLE:
+    return CYLSTAB_OK;
+  case CYLSTAB_PARAM_LONG:
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
+                            "'%s' is an integer setting, not a numeric "
+                            "parameter (one that takes any real value in a "
+                            "range)",
+                            key);
+  case CYLSTAB_PARAM_AERO:
+  case CYLSTAB_PARAM_METHOD:
+    break;
+  }
+  return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
+                          "'%s' is not a numeric parameter (it names a %s)",
+                          key,
+                          info->type == CYLSTAB_PARAM_AERO
+                              ? "table: piecewise, printed or linear"
+                              : "method: adams or bdf");
+}
+
+int cylstab_params_set_number(cylstab_params *p, const char *key, double v,
+                              cylstab_diag *diag) {
+  int st = cylstab_params_check_numeric(key, diag);
+  if (st != CYLSTAB_OK)
+    return st;
+  const cylstab_param_info *info = cylstab_params_find(key);
+  char range[96];
+  describe_range(info, range, sizeof range);
+  if (!isfinite(v))
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
+                            "%s: %g is not a finite number (accepted: %s)", key,
+                            v, range);
+  if (!in_range(info, v))
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
+                            "%s = %.17g is out of range (accepted: %s)", key, v,
+                            range);
+  *(double *)((char *)p + info->offset) = v;
+  return CYLSTAB_OK;
+}
+
+int cylstab_params_get_number(const cylstab_params *p, const char *key,
+                              double *v, cylstab_diag *diag) {
+  int st = cylstab_params_check_numeric(key, diag);
+  if (st != CYLSTAB_OK)
+    return st;
+  const cylstab_param_info *info = cylstab_params_find(key);
+  double x = *(const double *)((const char *)p + info->offset);
+  if (info->optional && isnan(x)) {
+    cylstab_derived d;
+    if ((st = cylstab_params_derive(p, &d, diag)) != CYLSTAB_OK)
+      return st;
+    x = strcmp(key, "R") == 0    ? d.R
+        : strcmp(key, "R1") == 0 ? d.R1
+                                 : d.L_over_l;
+  }
+  *v = x;
+  return CYLSTAB_OK;
 }
 
 int cylstab_params_assign(cylstab_params *p, const char *assignment,

@@ -46,6 +46,7 @@ typedef struct cylstab_params {
   double map_step;  /* fixed step of the map's sweeps, tau units */
   long map_order;   /* map sweeps: 0 RK4, k Adams-Bashforth-Moulton order k */
   long map_predict; /* 1: secant predictor along branches of orbits */
+  long map_max_rows; /* most rows (--par values) of one map grid */
   /* [continuation] */
   double cont_ds, cont_ds_min, cont_ds_max;
   long cont_max_points, shoot_segments;
@@ -87,6 +88,31 @@ const cylstab_param_info *cylstab_params_find(const char *key);
  * in diag->message. p is unchanged on failure. */
 int cylstab_params_set(cylstab_params *p, const char *key, const char *value,
                        cylstab_diag *diag);
+
+/* The numeric parameters: the keys whose value is a real number
+ * (CYLSTAB_PARAM_DOUBLE), the similarity numbers R, R1 and L_over_l among
+ * them. These are what a map grid or a continuation may vary (`--par KEY`).
+ * CYLSTAB_OK if key is one; otherwise CYLSTAB_ERR_INPUT with the reason in
+ * diag->message: `nu` (or `velocity`) is the flow speed, the axis every such
+ * computation already has, not a parameter; an unknown key; a key that is
+ * not a number (aero, method) or an integer setting (max_steps, ...). */
+int cylstab_params_check_numeric(const char *key, cylstab_diag *diag);
+
+/* Set numeric key to v: the checks of cylstab_params_check_numeric, then v
+ * finite and within the key's accepted range (CYLSTAB_ERR_INPUT naming the
+ * key and the range; p unchanged on failure). R, R1 and L_over_l set this
+ * way are given: the model uses the value set, not the one derived from the
+ * dimensional inputs. Constraints between keys (valid_angle <=
+ * valid_angle_max, ...) are left to cylstab_params_validate. */
+int cylstab_params_set_number(cylstab_params *p, const char *key, double v,
+                              cylstab_diag *diag);
+
+/* The value of numeric key in p as the model uses it: the stored value, or
+ * for R, R1, L_over_l not given, the value derived from the dimensional
+ * inputs (so that a continuation in R1 starts where the model is). Errors as
+ * cylstab_params_check_numeric, or those of cylstab_params_derive. */
+int cylstab_params_get_number(const cylstab_params *p, const char *key,
+                              double *v, cylstab_diag *diag);
 
 /* Same, from "key=value". */
 int cylstab_params_assign(cylstab_params *p, const char *assignment,
