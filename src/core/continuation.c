@@ -3,6 +3,7 @@
 #include "cylstab/core/continuation.h"
 
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -314,197 +315,313 @@ static int collapsed(const cylstab_orbit *o) {
   return 1;
 }
 
+/* The state of one direction: where its points go, how it ended, and the
+ * step control between points. */
+typedef struct direction {
+  cylstab_cont_point **pts;
+  size_t *np, *cap;
+  int *end_status;
+  char *reason;
+  size_t reason_len;
+  cylstab_orbit prev; /* the last accepted orbit */
+  double ds;
+  size_t count;    /* accepted points */
+  double size_max; /* largest orbit so far */
+} direction;
+
+/* Append pt to the direction's points and report it to the progress
+ * callback. */
+static int emit(run *r, direction *dn, const cylstab_cont_point *pt,
+                cylstab_diag *diag) {
+  int st = push(dn->pts, dn->np, dn->cap, pt);
+  if (st != CYLSTAB_OK)
+    return cylstab_diag_set(diag, st, "continuation", 0, "out of memory");
+  if (r->opts->progress != NULL)
+    r->opts->progress(pt, r->opts->progress_data);
+  return CYLSTAB_OK;
+}
+
+/* The direction ends with status st, for the reason in the format. */
+static void finish(direction *dn, int st, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+static void finish(direction *dn, int st, const char *fmt, ...) {
+  *dn->end_status = st;
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(dn->reason, dn->reason_len, fmt, ap);
+  va_end(ap);
+}
+
+/* The start of a direction: u = the start orbit, its weights, and its
+ * tangent oriented along dir * e_p. */
+static int start_direction(run *r, const cylstab_cont_point *start, int dir,
+                           direction *dn, cylstab_diag *diag) {
+  size_t N = r->N;
+  dn->prev = start->orbit;
+  cylstab_orbit_to_u(&dn->prev, r->u);
+  set_weights(r, dn->prev.period);
+  memset(r->tnew, 0, N * sizeof *r->tnew);
+  r->tnew[N - 1] = (double)dir;
+  /* the phase row of the Jacobian: the start's own x_0 as reference (the
+   * shooter may hold the reference of another direction's last step) */
+  int st = cylstab_shooter_set_phase(r->s, r->u, dn->prev.p, diag);
+  if (st == CYLSTAB_OK)
+    st = cylstab_shooter_tangent(r->s, r->u, r->tnew, r->w, r->t, diag);
+  if (st != CYLSTAB_OK)
+    return st;
+  dn->ds = r->opts->ds;
+  dn->count = 0;
+  dn->size_max = orbit_size(&dn->prev);
+  *dn->end_status = CYLSTAB_OK;
+  dn->reason[0] = '\0';
+  return CYLSTAB_OK;
+}
+
+/* Values of the test function of kind at the two ends of the step (prev,
+ * o) into g0, g1, and c, the smaller of the counts at the ends (PD, NS);
+ * returns 1 when they bracket a zero. */
+static int event_on_step(const run *r, int kind, const cylstab_orbit *prev,
+                         const cylstab_orbit *o, double *g0, double *g1,
+                         size_t *c) {
+  size_t N = r->N, c0 = 0, c1 = 0;
+  *g0 = *g1 = NAN;
+  if (kind == CYLSTAB_PT_LPC) {
+    *g0 = r->t[N - 1];
+    *g1 = r->tnew[N - 1];
+  } else if (kind == CYLSTAB_PT_PD) {
+    c0 = count_pd(prev, r->ftol);
+    c1 = count_pd(o, r->ftol);
+  } else {
+    c0 = count_ns(prev, r->ftol);
+    c1 = count_ns(o, r->ftol);
+  }
+  *c = c0 < c1 ? c0 : c1;
+  if (kind != CYLSTAB_PT_LPC && c0 != c1) {
+    *g0 = kind == CYLSTAB_PT_PD ? test_pd(prev, *c) : test_ns(prev, *c, NULL);
+    *g1 = kind == CYLSTAB_PT_PD ? test_pd(o, *c) : test_ns(o, *c, NULL);
+  }
+  return isfinite(*g0) && isfinite(*g1) && (*g0 < 0.0) != (*g1 < 0.0);
+}
+
+/* A special point detected on the step but not located (why in dl): the
+ * end of the step, with located = 0; a fold next to the equilibrium is
+ * taken as the Hopf end (the smaller orbit of the two ends), *hopf_end =
+ * 1. */
+static void unlocated_event(const run *r, const direction *dn, int kind,
+                            size_t c, const cylstab_orbit *o,
+                            const cylstab_diag *dl, cylstab_cont_point *lp,
+                            int *hopf_end) {
+  memset(lp, 0, sizeof *lp);
+  lp->orbit = *o;
+  lp->type = kind;
+  lp->located = 0;
+  lp->dp_ds = r->tnew[r->N - 1];
+  if (kind == CYLSTAB_PT_NS)
+    test_ns(o, c, &lp->angle);
+  if (kind == CYLSTAB_PT_LPC &&
+      fmin(orbit_size(&dn->prev), orbit_size(o)) < HOPF_SMALL * dn->size_max) {
+    lp->orbit = orbit_size(&dn->prev) < orbit_size(o) ? dn->prev : *o;
+    lp->type = CYLSTAB_PT_H;
+    *hopf_end = 1;
+  }
+  snprintf(lp->note, sizeof lp->note, "not located: %s", dl->message);
+}
+
+/* A located fold is the branch reaching a Hopf point when its orbit is
+ * small: p(s) turns where the amplitude passes through zero, and
+ * continuing would retrace the branch phase-shifted by half a period. */
+static int fold_is_hopf(const direction *dn, const cylstab_orbit *o,
+                        const cylstab_cont_point *lp) {
+  double sz = orbit_size(&lp->orbit);
+  return sz < HOPF_FRACTION * dn->size_max ||
+         sz < HOPF_STEP_FRACTION * fmax(orbit_size(&dn->prev), orbit_size(o));
+}
+
+/* The special points on the step from dn->prev to o (kept only inside the
+ * range), each located and appended: *located = 1 if any was; *hopf_end
+ * = 1 when the branch reached a Hopf point (lp is that point). */
+static int step_events(run *r, direction *dn, const cylstab_orbit *o,
+                       int *located, int *hopf_end, cylstab_cont_point *lp,
+                       cylstab_diag *diag) {
+  const cylstab_cont_opts *op = r->opts;
+  int kinds[3] = {CYLSTAB_PT_LPC, CYLSTAB_PT_PD, CYLSTAB_PT_NS};
+  *located = *hopf_end = 0;
+  for (int e = 0; e < 3; e++) {
+    double g0, g1;
+    size_t cm;
+    if (!event_on_step(r, kinds[e], &dn->prev, o, &g0, &g1, &cm))
+      continue;
+    cylstab_diag dl;
+    cylstab_diag_clear(&dl);
+    int st = locate(r, kinds[e], cm, r->u, r->t, dn->ds, g0, g1, lp, &dl);
+    if (st == CYLSTAB_ERR_NOMEM)
+      return cylstab_diag_set(diag, st, "continuation", 0, "out of memory");
+    if (st != CYLSTAB_OK) {
+      /* detected, not located: never dropped */
+      unlocated_event(r, dn, kinds[e], cm, o, &dl, lp, hopf_end);
+    } else if (kinds[e] == CYLSTAB_PT_LPC && fold_is_hopf(dn, o, lp)) {
+      lp->type = CYLSTAB_PT_H;
+      *hopf_end = 1;
+    }
+    if (lp->orbit.p >= op->p_min && lp->orbit.p <= op->p_max) {
+      if ((st = emit(r, dn, lp, diag)) != CYLSTAB_OK)
+        return st;
+      *located = 1;
+    }
+    if (*hopf_end)
+      break;
+  }
+  return CYLSTAB_OK;
+}
+
+/* The step left the range: the end point solved at the limit, and the
+ * direction ends there (or on the failure to solve it). */
+static int end_at_limit(run *r, direction *dn, cylstab_diag *diag) {
+  const cylstab_cont_opts *op = r->opts;
+  double pn = r->unew[r->N - 1];
+  double plim = pn > op->p_max ? op->p_max : op->p_min;
+  cylstab_cont_point ep;
+  memset(&ep, 0, sizeof ep);
+  cylstab_diag d;
+  cylstab_diag_clear(&d);
+  int st = end_point(r, r->u, r->unew, plim, &ep.orbit, &d);
+  if (st != CYLSTAB_OK) {
+    finish(dn, st, "no orbit at the range limit p = %.10g: %s", plim,
+           d.message);
+    return CYLSTAB_OK;
+  }
+  ep.type = CYLSTAB_PT_EP;
+  ep.located = 1;
+  ep.dp_ds = r->tnew[r->N - 1];
+  if ((st = emit(r, dn, &ep, diag)) != CYLSTAB_OK)
+    return st;
+  finish(dn, CYLSTAB_OK, "reached the range limit p = %.10g", plim);
+  return CYLSTAB_OK;
+}
+
+/* Append the corrected point o (SC when the stability changed without a
+ * located special point) and make it the current one; *stop = 1 when the
+ * orbit collapsed onto an equilibrium. */
+static int accept_point(run *r, direction *dn, const cylstab_orbit *o,
+                        int located, int *stop, cylstab_diag *diag) {
+  size_t N = r->N;
+  cylstab_cont_point pt;
+  memset(&pt, 0, sizeof pt);
+  pt.orbit = *o;
+  pt.located = 1;
+  pt.dp_ds = r->tnew[N - 1];
+  pt.type = (!located && o->n_unstable != dn->prev.n_unstable)
+                ? CYLSTAB_PT_SC
+                : CYLSTAB_PT_REGULAR;
+  int st = emit(r, dn, &pt, diag);
+  if (st != CYLSTAB_OK)
+    return st;
+  dn->count++;
+  memcpy(r->u, r->unew, N * sizeof *r->u);
+  memcpy(r->t, r->tnew, N * sizeof *r->t);
+  dn->prev = *o;
+  *stop = 0;
+  if (collapsed(o)) {
+    (*dn->pts)[*dn->np - 1].type = CYLSTAB_PT_MX;
+    finish(dn, CYLSTAB_NOT_CONVERGED,
+           "the orbit collapsed onto an equilibrium (a Hopf point) at "
+           "p = %.10g",
+           o->p);
+    *stop = 1;
+  }
+  return CYLSTAB_OK;
+}
+
+/* Step control after an accepted correction of iters Newton iterations. */
+static void adapt_step(run *r, direction *dn, long iters) {
+  if (iters <= EASY_ITERS)
+    dn->ds = fmin(dn->ds * DS_GROW, r->opts->ds_max);
+  else if (iters >= HARD_ITERS)
+    dn->ds = fmax(dn->ds * DS_SHRINK, r->opts->ds_min);
+}
+
+/* One step of the direction: correct, look for special points on it, end
+ * at a Hopf point or a range limit, or accept the point. *stop = 1 when
+ * the direction has ended (how: dn->end_status, dn->reason). */
+static int direction_step(run *r, direction *dn, int *stop,
+                          cylstab_diag *diag) {
+  const cylstab_cont_opts *op = r->opts;
+  size_t N = r->N;
+  *stop = 1;
+  long iters = 0;
+  cylstab_diag d;
+  cylstab_diag_clear(&d);
+  cylstab_orbit o;
+  set_weights(r, r->u[N - 2]);
+  int st = correct(r, r->u, r->t, dn->ds, r->unew, r->tnew, &o, &iters, &d);
+  if (st == CYLSTAB_ERR_NOMEM)
+    return cylstab_diag_set(diag, st, "continuation", 0, "out of memory");
+  if (st != CYLSTAB_OK) {
+    r->b->failed_steps++;
+    dn->ds *= 0.5;
+    if (dn->ds < op->ds_min)
+      finish(dn, st,
+             "step size below cont_ds_min = %.3g after Newton failures "
+             "at p = %.10g: %s",
+             op->ds_min, r->u[N - 1], d.message);
+    else
+      *stop = 0;
+    return CYLSTAB_OK;
+  }
+  r->b->corrections++;
+  double pn = r->unew[N - 1];
+  int beyond = pn > op->p_max || pn < op->p_min;
+  dn->size_max = fmax(dn->size_max, orbit_size(&o));
+  int located = 0, hopf_end = 0;
+  cylstab_cont_point lp;
+  st = step_events(r, dn, &o, &located, &hopf_end, &lp, diag);
+  if (st != CYLSTAB_OK)
+    return st;
+  if (hopf_end) {
+    finish(dn, CYLSTAB_NOT_CONVERGED,
+           "the orbit shrank onto the equilibrium: Hopf point at p = "
+           "%.10g (period %.10g)%s",
+           lp.orbit.p, lp.orbit.period,
+           lp.located ? ""
+                      : ", not located: Newton failed next to the "
+                        "equilibrium; p is that of the nearest "
+                        "orbit");
+    return CYLSTAB_OK;
+  }
+  if (beyond)
+    return end_at_limit(r, dn, diag);
+  st = accept_point(r, dn, &o, located, stop, diag);
+  if (st == CYLSTAB_OK && !*stop)
+    adapt_step(r, dn, iters);
+  return st;
+}
+
 /* One direction: points appended to (*pts, *np) after the start. */
 static int run_direction(run *r, const cylstab_cont_point *start, int dir,
                          cylstab_cont_point **pts, size_t *np, size_t *cap,
                          int *end_status, char *reason, size_t reason_len,
                          cylstab_diag *diag) {
-  const cylstab_cont_opts *op = r->opts;
-  size_t N = r->N;
-  cylstab_orbit prev = start->orbit, o;
-  cylstab_orbit_to_u(&prev, r->u);
-  set_weights(r, prev.period);
-  /* initial tangent oriented along dir * e_p */
-  memset(r->tnew, 0, N * sizeof *r->tnew);
-  r->tnew[N - 1] = (double)dir;
-  /* the phase row of the Jacobian: the start's own x_0 as reference (the
-   * shooter may hold the reference of another direction's last step) */
-  int st = cylstab_shooter_set_phase(r->s, r->u, prev.p, diag);
-  if (st == CYLSTAB_OK)
-    st = cylstab_shooter_tangent(r->s, r->u, r->tnew, r->w, r->t, diag);
+  direction dn;
+  memset(&dn, 0, sizeof dn);
+  dn.pts = pts;
+  dn.np = np;
+  dn.cap = cap;
+  dn.end_status = end_status;
+  dn.reason = reason;
+  dn.reason_len = reason_len;
+  int st = start_direction(r, start, dir, &dn, diag);
   if (st != CYLSTAB_OK)
     return st;
-  double ds = op->ds;
-  size_t count = 0;
-  double size_max = orbit_size(&prev);
-  *end_status = CYLSTAB_OK;
-  reason[0] = '\0';
-  for (;;) {
-    if (count >= op->max_points) {
-      *end_status = CYLSTAB_NOT_CONVERGED;
-      snprintf(reason, reason_len,
-               "stopped after cont_max_points = %zu points at p = %.10g",
-               op->max_points, r->u[N - 1]);
+  for (int stop = 0; !stop;) {
+    if (dn.count >= r->opts->max_points) {
+      finish(&dn, CYLSTAB_NOT_CONVERGED,
+             "stopped after cont_max_points = %zu points at p = %.10g",
+             r->opts->max_points, r->u[r->N - 1]);
       break;
     }
-    long iters = 0;
-    cylstab_diag d;
-    cylstab_diag_clear(&d);
-    set_weights(r, r->u[N - 2]);
-    st = correct(r, r->u, r->t, ds, r->unew, r->tnew, &o, &iters, &d);
-    if (st == CYLSTAB_ERR_NOMEM)
-      return cylstab_diag_set(diag, st, "continuation", 0, "out of memory");
-    if (st != CYLSTAB_OK) {
-      r->b->failed_steps++;
-      ds *= 0.5;
-      if (ds < op->ds_min) {
-        *end_status = st;
-        snprintf(reason, reason_len,
-                 "step size below cont_ds_min = %.3g after Newton failures "
-                 "at p = %.10g: %s",
-                 op->ds_min, r->u[N - 1], d.message);
-        break;
-      }
-      continue;
-    }
-    r->b->corrections++;
-    double pn = r->unew[N - 1];
-    int beyond = pn > op->p_max || pn < op->p_min;
-    /* events on the step (kept only inside the range) */
-    int located = 0, hopf_end = 0;
-    cylstab_cont_point lp;
-    size_max = fmax(size_max, orbit_size(&o));
-    int kinds[3] = {CYLSTAB_PT_LPC, CYLSTAB_PT_PD, CYLSTAB_PT_NS};
-    for (int e = 0; e < 3; e++) {
-      double g0 = NAN, g1 = NAN;
-      size_t c0 = 0, c1 = 0, cm;
-      if (kinds[e] == CYLSTAB_PT_LPC) {
-        g0 = r->t[N - 1];
-        g1 = r->tnew[N - 1];
-      } else if (kinds[e] == CYLSTAB_PT_PD) {
-        c0 = count_pd(&prev, r->ftol);
-        c1 = count_pd(&o, r->ftol);
-      } else {
-        c0 = count_ns(&prev, r->ftol);
-        c1 = count_ns(&o, r->ftol);
-      }
-      cm = c0 < c1 ? c0 : c1;
-      if (kinds[e] != CYLSTAB_PT_LPC && c0 != c1) {
-        g0 = kinds[e] == CYLSTAB_PT_PD ? test_pd(&prev, cm)
-                                       : test_ns(&prev, cm, NULL);
-        g1 =
-            kinds[e] == CYLSTAB_PT_PD ? test_pd(&o, cm) : test_ns(&o, cm, NULL);
-      }
-      if (!isfinite(g0) || !isfinite(g1) || (g0 < 0.0) == (g1 < 0.0))
-        continue;
-      cylstab_diag dl;
-      cylstab_diag_clear(&dl);
-      st = locate(r, kinds[e], cm, r->u, r->t, ds, g0, g1, &lp, &dl);
-      if (st == CYLSTAB_ERR_NOMEM)
-        return cylstab_diag_set(diag, st, "continuation", 0, "out of memory");
-      if (st != CYLSTAB_OK) {
-        /* detected, not located: reported at the end of the step
-         * with located = 0 (never dropped) */
-        memset(&lp, 0, sizeof lp);
-        lp.orbit = o;
-        lp.type = kinds[e];
-        lp.located = 0;
-        lp.dp_ds = r->tnew[N - 1];
-        if (kinds[e] == CYLSTAB_PT_NS)
-          test_ns(&o, cm, &lp.angle);
-        if (kinds[e] == CYLSTAB_PT_LPC &&
-            fmin(orbit_size(&prev), orbit_size(&o)) < HOPF_SMALL * size_max) {
-          lp.orbit = orbit_size(&prev) < orbit_size(&o) ? prev : o;
-          lp.type = CYLSTAB_PT_H;
-          hopf_end = 1;
-        }
-        snprintf(lp.note, sizeof lp.note, "not located: %s", dl.message);
-        st = CYLSTAB_OK;
-      } else if (kinds[e] == CYLSTAB_PT_LPC &&
-                 (orbit_size(&lp.orbit) < HOPF_FRACTION * size_max ||
-                  orbit_size(&lp.orbit) <
-                      HOPF_STEP_FRACTION *
-                          fmax(orbit_size(&prev), orbit_size(&o)))) {
-        /* p(s) turns where the amplitude passes through zero: the branch
-         * reached a Hopf point of the equilibrium, and continuing would
-         * retrace it phase-shifted by half a period */
-        lp.type = CYLSTAB_PT_H;
-        hopf_end = 1;
-      }
-      if (st == CYLSTAB_OK && lp.orbit.p >= op->p_min &&
-          lp.orbit.p <= op->p_max) {
-        if ((st = push(pts, np, cap, &lp)) != CYLSTAB_OK)
-          return cylstab_diag_set(diag, st, "continuation", 0, "out of memory");
-        if (op->progress != NULL)
-          op->progress(&lp, op->progress_data);
-        located = 1;
-      }
-      if (hopf_end)
-        break;
-    }
-    if (hopf_end) {
-      *end_status = CYLSTAB_NOT_CONVERGED;
-      snprintf(reason, reason_len,
-               "the orbit shrank onto the equilibrium: Hopf point at p = "
-               "%.10g (period %.10g)%s",
-               lp.orbit.p, lp.orbit.period,
-               lp.located ? ""
-                          : ", not located: Newton failed next to the "
-                            "equilibrium; p is that of the nearest "
-                            "orbit");
-      break;
-    }
-    if (beyond) {
-      double plim = pn > op->p_max ? op->p_max : op->p_min;
-      cylstab_cont_point ep;
-      memset(&ep, 0, sizeof ep);
-      st = end_point(r, r->u, r->unew, plim, &ep.orbit, &d);
-      if (st != CYLSTAB_OK) {
-        *end_status = st;
-        snprintf(reason, reason_len,
-                 "no orbit at the range limit p = %.10g: %s", plim, d.message);
-        break;
-      }
-      ep.type = CYLSTAB_PT_EP;
-      ep.located = 1;
-      ep.dp_ds = r->tnew[N - 1];
-      if ((st = push(pts, np, cap, &ep)) != CYLSTAB_OK)
-        return cylstab_diag_set(diag, st, "continuation", 0, "out of memory");
-      if (op->progress != NULL)
-        op->progress(&ep, op->progress_data);
-      *end_status = CYLSTAB_OK;
-      snprintf(reason, reason_len, "reached the range limit p = %.10g", plim);
-      break;
-    }
-    cylstab_cont_point np_pt;
-    memset(&np_pt, 0, sizeof np_pt);
-    np_pt.orbit = o;
-    np_pt.located = 1;
-    np_pt.dp_ds = r->tnew[N - 1];
-    np_pt.type = (!located && o.n_unstable != prev.n_unstable)
-                     ? CYLSTAB_PT_SC
-                     : CYLSTAB_PT_REGULAR;
-    if ((st = push(pts, np, cap, &np_pt)) != CYLSTAB_OK)
-      return cylstab_diag_set(diag, st, "continuation", 0, "out of memory");
-    if (op->progress != NULL)
-      op->progress(&np_pt, op->progress_data);
-    count++;
-    memcpy(r->u, r->unew, N * sizeof *r->u);
-    memcpy(r->t, r->tnew, N * sizeof *r->t);
-    prev = o;
-    if (collapsed(&o)) {
-      (*pts)[*np - 1].type = CYLSTAB_PT_MX;
-      *end_status = CYLSTAB_NOT_CONVERGED;
-      snprintf(reason, reason_len,
-               "the orbit collapsed onto an equilibrium (a Hopf point) at "
-               "p = %.10g",
-               o.p);
-      break;
-    }
-    if (iters <= EASY_ITERS)
-      ds = fmin(ds * DS_GROW, op->ds_max);
-    else if (iters >= HARD_ITERS)
-      ds = fmax(ds * DS_SHRINK, op->ds_min);
+    st = direction_step(r, &dn, &stop, diag);
+    if (st != CYLSTAB_OK)
+      return st;
   }
   if (*end_status != CYLSTAB_OK && *np > 0 &&
       (*pts)[*np - 1].type == CYLSTAB_PT_REGULAR)
