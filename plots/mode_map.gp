@@ -14,9 +14,9 @@ set datafile separator ","
 set datafile missing "nan"
 
 ri(s) = s eq "yaw-only" ? 0 : s eq "constant-roll" ? 1 : s eq "beating" ? 2 : \
-        s eq "irregular" ? 3 : s eq "diverged" ? 4 : 5
+        s eq "irregular" ? 3 : s eq "diverged" ? 4 : s eq "rest" ? 6 : 5
 col(i) = i == 0 ? 0x4a90d9 : i == 1 ? 0x2ca02c : i == 2 ? 0xd62728 : \
-         i == 3 ? 0x9467bd : i == 4 ? 0x000000 : 0xaaaaaa
+         i == 3 ? 0x9467bd : i == 4 ? 0x000000 : i == 6 ? 0xe8d8a0 : 0xaaaaaa
 isup(s) = s eq "up"
 isdown(s) = s eq "down"
 
@@ -44,7 +44,7 @@ plot datafile skip 1 using 1:(isup(strcol(3)) ? 0.47 * ymax : NaN):(0.005):(0.47
        with boxxyerror lc rgb variable notitle, \
      datafile skip 1 using 1:(isdown(strcol(3)) ? 0.97 * ymax : NaN):(0.005):(0.03 * ymax):(col(ri(strcol(4)))) \
        with boxxyerror fs solid 0.6 noborder lc rgb variable notitle, \
-     for [r in "yaw-only constant-roll beating irregular diverged unsettled"] \
+     for [r in "rest yaw-only constant-roll beating irregular diverged unsettled"] \
        1/0 with boxes lc rgb col(ri(r)) fs solid 0.5 title r, \
      datafile skip 1 using 1:(isup(strcol(3)) ? $5 : NaN):(col(ri(strcol(4)))) \
        with points pt 7 ps 0.7 lc rgb variable title "up sweep", \

@@ -341,6 +341,106 @@ static void bad_grids_should_be_rejected(void **state) {
   assert_int_equal(s, CYLSTAB_SWEEP_BOTH);
 }
 
+/* MODEL.md section 6: aero = linear, R = 0, mys = czs = 0 leaves the roll
+ * exactly zero and the sideslip a van der Pol oscillator; with R1 =
+ * |my_b| / (mu L/l)^2 its eps is 1, so the limit cycle's amplitude is the
+ * published A_vdp(1) = 2.0086198608748431 over sqrt(delta). The map must
+ * call it yaw-only (a roll of exactly zero has no envelope: before the
+ * fix every speed was unsettled) with that amplitude, to the 1% the
+ * classifier's amplitude is asked for here (its window accuracy is
+ * settle_tol = 1e-3). */
+static void vdp_limit_should_be_yaw_only_with_the_cycles_amplitude(
+    void **state) {
+  (void)state;
+  cylstab_params p;
+  cylstab_params_default(&p);
+  p.aero = CYLSTAB_AERO_LINEAR;
+  p.R = 0.0;
+  p.mys = 0.0;
+  p.czs = 0.0;
+  double lol = p.L / p.l;
+  p.R1 = fabs(p.my_b) / (p.mu * lol * p.mu * lol);
+  cylstab_model m;
+  assert_int_equal(cylstab_model_init(&p, &m, NULL), CYLSTAB_OK);
+  assert_true(fabs(m.derived.eps_vdp - 1.0) < 1e-14);
+  cylstab_map_opts o = grid_opts(&p, 1.0, 1.3, 0.3);
+  cylstab_map map;
+  run_map(&m, &o, &map);
+  double amp = 2.0086198608748431 / sqrt(p.delta);
+  for (size_t i = 0; i < map.n_nu; i++) {
+    const cylstab_map_point *pt = &map.up[i];
+    print_message("vdp nu = %g: %s yaw_amp %.9f (cycle %.9f, rel %.2e) "
+                  "roll_amp %g\n",
+                  pt->nu, cylstab_regime_name(pt->c.regime),
+                  pt->c.stats.yaw_amp, amp,
+                  fabs(pt->c.stats.yaw_amp - amp) / amp, pt->c.stats.roll_amp);
+    assert_int_equal(pt->c.regime, CYLSTAB_REGIME_YAW_ONLY);
+    assert_true(pt->c.stats.roll_amp == 0.0);
+    assert_true(fabs(pt->c.stats.yaw_amp - amp) < 0.01 * amp);
+  }
+  cylstab_map_free(&map);
+}
+
+/* A parameter set whose equilibrium is stable at low speed and unstable
+ * from nu ~ 1.05 (the issue's example: mu = 0.35, delta = 256, mass = 6,
+ * czs = 4, mys = 2). Up to 1.04 the motion from the default start decays:
+ * rest (amplitudes below rest_amp, not yaw-only). A warm start inherits a
+ * state at the equilibrium to round-off, which stays there even where the
+ * equilibrium is unstable (before the fix: amplitudes of 1e-87 at 1.12,
+ * called yaw-only); the sweep restarts such a speed from y0 and says so.
+ * Above the loss of stability the up sweep then reaches the same yaw
+ * oscillation as a start from y0 (amplitudes to the settle accuracy,
+ * 1e-3, asserted to 1e-2). */
+static void sweep_after_rest_should_restart_from_the_default_start(
+    void **state) {
+  (void)state;
+  cylstab_params p;
+  cylstab_params_default(&p);
+  p.mu = 0.35;
+  p.delta = 256.0;
+  p.mass = 6.0;
+  p.czs = 4.0;
+  p.mys = 2.0;
+  cylstab_model m;
+  assert_int_equal(cylstab_model_init(&p, &m, NULL), CYLSTAB_OK);
+  cylstab_map_opts o = grid_opts(&p, 0.9, 1.2, 0.02);
+  cylstab_map map, cold;
+  run_map(&m, &o, &map);
+  o.sweep = CYLSTAB_SWEEP_COLD;
+  run_map(&m, &o, &cold);
+  const cylstab_map_point *lo = at(&map, map.up, 0.92);
+  assert_int_equal(at(&map, map.up, 0.9)->c.regime, CYLSTAB_REGIME_REST);
+  assert_int_equal(lo->c.regime, CYLSTAB_REGIME_REST);
+  assert_int_equal(lo->restart, CYLSTAB_MAP_RESTART_REST);
+  assert_int_equal(at(&map, map.up, 0.9)->restart, 0);
+  const double hi[3] = {1.12, 1.16, 1.2};
+  for (int k = 0; k < 3; k++) {
+    const cylstab_map_point *u = at(&map, map.up, hi[k]);
+    const cylstab_map_point *c = at(&cold, cold.cold, hi[k]);
+    print_message("nu = %g: up %s yaw %.6g, cold %s yaw %.6g\n", hi[k],
+                  cylstab_regime_name(u->c.regime), u->c.stats.yaw_amp,
+                  cylstab_regime_name(c->c.regime), c->c.stats.yaw_amp);
+    assert_int_equal(u->c.regime, CYLSTAB_REGIME_YAW_ONLY);
+    assert_int_equal(c->c.regime, CYLSTAB_REGIME_YAW_ONLY);
+    assert_true(u->c.stats.yaw_amp > 0.05);
+    assert_true(fabs(u->c.stats.yaw_amp - c->c.stats.yaw_amp) <
+                0.01 * c->c.stats.yaw_amp);
+  }
+  char buf[4096];
+  FILE *f = tmpfile();
+  assert_non_null(f);
+  assert_int_equal(cylstab_map_write_csv(&map, f), CYLSTAB_OK);
+  rewind(f);
+  size_t n = fread(buf, 1, sizeof buf - 1, f);
+  buf[n] = '\0';
+  fclose(f);
+  assert_non_null(strstr(buf, ",note\n"));
+  assert_non_null(strstr(buf, "restarted from y0: the previous speed ended at "
+                              "rest"));
+  cylstab_map_free(&map);
+  cylstab_map_free(&cold);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(default_up_sweep_should_give_the_papers_regimes),
@@ -351,6 +451,8 @@ int main(void) {
       cmocka_unit_test(leaving_the_bound_should_be_diverged),
       cmocka_unit_test(summaries_should_list_runs_of_equal_regime),
       cmocka_unit_test(bad_grids_should_be_rejected),
+      cmocka_unit_test(vdp_limit_should_be_yaw_only_with_the_cycles_amplitude),
+      cmocka_unit_test(sweep_after_rest_should_restart_from_the_default_start),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

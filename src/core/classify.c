@@ -9,7 +9,7 @@
 
 static const char *const regime_names[CYLSTAB_REGIME_COUNT] = {
     "yaw-only",  "constant-roll", "beating",
-    "irregular", "diverged",      "unsettled"};
+    "irregular", "diverged",      "unsettled", "rest"};
 
 const char *cylstab_regime_name(cylstab_regime r) {
   return (int)r >= 0 && r < CYLSTAB_REGIME_COUNT ? regime_names[r] : "?";
@@ -25,6 +25,10 @@ void cylstab_classify_opts_default(cylstab_classify_opts *out) {
    * 1/w0 (one pendulum period is 2 pi) */
   out->roll_amp_min = 0.05;  /* a roll below 3 degrees is no roll swing */
   out->mod_depth_min = 0.01; /* shallow beating near a torus' birth */
+  /* rest: far above round-off (1e-16) and the settle_atol floor of the
+   * integration error (1e-9), far below any physical oscillation (the
+   * paper's gyroscope resolves ~1e-3 rad of swing) */
+  out->rest_amp = 1e-6;
   out->valid_angle = 0.35;   /* 20 degrees: small-angle models fail */
   out->valid_angle_max = 1.57079632679489661923; /* pi/2 */
   out->settle_window = 100.0;     /* ~15 periods of a ~6.5-unit oscillation */
@@ -336,7 +340,9 @@ int cylstab_classify_window(const cylstab_series *s, size_t i0, size_t i1,
   if (ng >= 2)
     envelope(te, ve, ng, gm, opts, out);
   free(buf);
-  if (out->roll_amp < opts->roll_amp_min)
+  if (out->roll_amp < opts->rest_amp && out->yaw_amp < opts->rest_amp)
+    out->regime = CYLSTAB_REGIME_REST;
+  else if (out->roll_amp < opts->roll_amp_min)
     out->regime = CYLSTAB_REGIME_YAW_ONLY;
   else if (ng < (size_t)opts->min_maxima)
     out->regime = CYLSTAB_REGIME_UNSETTLED; /* undecided: too few maxima */
@@ -362,6 +368,11 @@ int cylstab_classify_agree(const cylstab_window_stats *a,
   if (!a->finite || !b->finite || a->regime != b->regime ||
       a->regime == CYLSTAB_REGIME_UNSETTLED)
     return 0;
+  /* at rest: settled unless the amplitudes grow (no absolute floor: a
+   * motion growing from round-off leaves an unstable equilibrium) */
+  if (a->regime == CYLSTAB_REGIME_REST)
+    return b->roll_amp <= a->roll_amp * (1.0 + o->settle_tol) &&
+           b->yaw_amp <= a->yaw_amp * (1.0 + o->settle_tol);
   if (!close_to(a->roll_amp, b->roll_amp, o) ||
       !close_to(a->yaw_amp, b->yaw_amp, o))
     return 0;
@@ -376,8 +387,8 @@ int cylstab_classify_agree(const cylstab_window_stats *a,
    * roll maxima still move (a drifting midline, a modulation that grows
    * unevenly next to an orbit that has lost stability) */
   if (a->regime == CYLSTAB_REGIME_YAW_ONLY &&
-      b->mod_depth <= o->settle_depth_floor)
-    return 1;
+      !(b->mod_depth > o->settle_depth_floor))
+    return 1; /* NaN: no roll maxima at all (a roll exactly zero) */
   if (!close_to(a->env_max, b->env_max, o) ||
       !close_to(a->env_min, b->env_min, o))
     return 0;

@@ -424,6 +424,51 @@ static int run_job(worker *w, const job *jb, cylstab_map *map, shared *sh,
   return st;
 }
 
+/* Why a warm sweep starts a speed from y0 instead of the previous final
+ * state: that state diverged, or it is at rest (the equilibrium to within
+ * rest_amp), where it carries no perturbation and would stay put even
+ * where the equilibrium is unstable (MODEL.md section 7). 0: inherit. */
+static int restart_reason(const cylstab_map_point *prev) {
+  if (prev->c.regime == CYLSTAB_REGIME_DIVERGED)
+    return CYLSTAB_MAP_RESTART_DIVERGED;
+  if (prev->c.regime == CYLSTAB_REGIME_REST)
+    return CYLSTAB_MAP_RESTART_REST;
+  return 0;
+}
+
+/* A warm sweep over the speeds nus[0..n-1] (increasing), upwards or
+ * (down) from the top; pts[i] is the point of nus[i]. */
+static int warm_sweep(worker *w, const double *nus, size_t n, int down,
+                      cylstab_sweep kind, cylstab_map_point *pts, shared *sh,
+                      cylstab_diag *diag) {
+  const cylstab_map_opts *o = w->o;
+  const double *start = o->y0;
+  double pred[CYLSTAB_NSTATE];
+  int cold = 1, restart = 0;
+  for (size_t k = 0; k < n; k++) {
+    size_t i = down ? n - 1 - k : k;
+    int st = run_speed(w, nus[i], start, cold, kind, &pts[i], diag);
+    if (st != CYLSTAB_OK)
+      return st;
+    pts[i].restart = restart;
+    if (sh != NULL)
+      tick(sh);
+    restart = restart_reason(&pts[i]);
+    cold = restart != 0;
+    start = cold ? o->y0 : pts[i].y_end;
+    /* secant predictor along a branch of periodic orbits: both previous
+     * speeds ended on the section with the same regime */
+    size_t ip = down ? i + 1 : i - 1;
+    if (!cold && k > 0 && pts[i].section && pts[ip].section &&
+        pts[i].c.regime == pts[ip].c.regime) {
+      for (int c = 0; c < CYLSTAB_NSTATE; c++)
+        pred[c] = 2.0 * pts[i].y_section[c] - pts[ip].y_section[c];
+      start = pred;
+    }
+  }
+  return CYLSTAB_OK;
+}
+
 static int run_job_inner(worker *w, const job *jb, cylstab_map *map, shared *sh,
                          cylstab_diag *diag) {
   const cylstab_map_opts *o = w->o;
@@ -435,29 +480,17 @@ static int run_job_inner(worker *w, const job *jb, cylstab_map *map, shared *sh,
       tick(sh);
     return st;
   }
-  cylstab_map_point *pts = jb->kind == CYLSTAB_SWEEP_UP ? map->up : map->down;
-  const double *start = o->y0;
-  double pred[CYLSTAB_NSTATE];
-  int cold = 1;
-  for (size_t k = 0; k < n; k++) {
-    size_t i = jb->kind == CYLSTAB_SWEEP_UP ? k : n - 1 - k;
-    int st = run_speed(w, grid_nu(o, i), start, cold, jb->kind, &pts[i], diag);
-    if (st != CYLSTAB_OK)
-      return st;
-    tick(sh);
-    cold = pts[i].c.regime == CYLSTAB_REGIME_DIVERGED;
-    start = cold ? o->y0 : pts[i].y_end;
-    /* secant predictor along a branch of periodic orbits: both previous
-     * speeds ended on the section with the same regime */
-    size_t ip = jb->kind == CYLSTAB_SWEEP_UP ? i - 1 : i + 1;
-    if (!cold && k > 0 && pts[i].section && pts[ip].section &&
-        pts[i].c.regime == pts[ip].c.regime) {
-      for (int c = 0; c < CYLSTAB_NSTATE; c++)
-        pred[c] = 2.0 * pts[i].y_section[c] - pts[ip].y_section[c];
-      start = pred;
-    }
-  }
-  return CYLSTAB_OK;
+  double *nus = malloc(n * sizeof *nus);
+  if (nus == NULL)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "map", 0,
+                            "out of memory");
+  for (size_t i = 0; i < n; i++)
+    nus[i] = grid_nu(o, i);
+  int down = jb->kind == CYLSTAB_SWEEP_DOWN;
+  int st = warm_sweep(w, nus, n, down, jb->kind, down ? map->down : map->up,
+                      sh, diag);
+  free(nus);
+  return st;
 }
 
 void cylstab_map_free(cylstab_map *map) {
@@ -584,6 +617,17 @@ int cylstab_map_run(const cylstab_model *model, const cylstab_map_opts *o,
   return st;
 }
 
+const char *cylstab_map_restart_note(int restart) {
+  switch (restart) {
+  case CYLSTAB_MAP_RESTART_REST:
+    return "restarted from y0: the previous speed ended at rest";
+  case CYLSTAB_MAP_RESTART_DIVERGED:
+    return "restarted from y0: the previous speed diverged";
+  default:
+    return "";
+  }
+}
+
 int cylstab_map_differs(const cylstab_map *map, size_t i, double hyst_tol) {
   if (map->up == NULL || map->down == NULL || i >= map->n_nu)
     return 0;
@@ -611,6 +655,7 @@ int cylstab_map_write_csv(const cylstab_map *map, FILE *f) {
   int fl = map->floquet;
   if (fl)
     fputs(",orbit_period,mu_max,n_unstable,floquet_note", f);
+  fputs(",note", f);
   fputc('\n', f);
   const cylstab_map_point *sets[3] = {map->up, map->down, map->cold};
   const double two_pi = 6.283185307179586;
@@ -641,6 +686,7 @@ int cylstab_map_write_csv(const cylstab_map *map, FILE *f) {
       else if (fl)
         fprintf(f, ",nan,nan,,%s",
                 p->floquet == 0 ? "not-periodic" : p->floquet_note);
+      fprintf(f, ",%s", cylstab_map_restart_note(p->restart));
       fputc('\n', f);
     }
   }

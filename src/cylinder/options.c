@@ -55,6 +55,7 @@ void cylstab_classify_opts_from_params(const cylstab_params *p,
   cylstab_classify_opts_default(out);
   out->roll_amp_min = p->roll_amp_min;
   out->mod_depth_min = p->mod_depth_min;
+  out->rest_amp = p->rest_amp;
   out->valid_angle = p->valid_angle;
   out->valid_angle_max = p->valid_angle_max;
   out->settle_window = p->settle_window;

@@ -73,6 +73,10 @@ static const cylstab_param_info table[] = {
        "roll amplitude below which the motion is yaw-only, rad (0.05)"),
     D_(mod_depth_min, "classify", 0, 1, 1, 1,
        "envelope modulation depth from which roll is beating (0.01)"),
+    D_(rest_amp, "classify", 0, INF, 1, 1,
+       "roll and yaw amplitudes below which the motion is at rest at the "
+       "equilibrium, rad (1e-6: far above round-off and the integration "
+       "error, far below any physical swing)"),
     D_(valid_angle, "classify", 0, INF, 1, 1,
        "angle past which small-angle assumptions fail, rad (0.35 = 20 deg)"),
     D_(valid_angle_max, "classify", 0, INF, 1, 1,
@@ -222,6 +226,7 @@ void cylstab_params_default(cylstab_params *p) {
   p->L_over_l = NAN;
   p->roll_amp_min = 0.05;
   p->mod_depth_min = 0.01;
+  p->rest_amp = 1e-6;
   p->valid_angle = 0.35;
   p->valid_angle_max = PI / 2.0;
   p->settle_window = 100.0;
@@ -600,6 +605,11 @@ int cylstab_params_validate(const cylstab_params *p, cylstab_diag *diag) {
                             "valid_angle = %g must not exceed valid_angle_max "
                             "= %g",
                             p->valid_angle, p->valid_angle_max);
+  if (!(p->rest_amp < p->roll_amp_min))
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
+                            "rest_amp = %g must be below roll_amp_min = %g "
+                            "(rest is below any yaw-only swing)",
+                            p->rest_amp, p->roll_amp_min);
   if (!(p->eq_beta_lo < p->eq_beta_hi))
     return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
                             "eq_beta_lo = %g must be below eq_beta_hi = %g",

@@ -310,6 +310,48 @@ static void large_angles_should_be_flagged_not_rejected(void **state) {
   }
 }
 
+static double zero(double t, const double *a) {
+  (void)t;
+  (void)a;
+  return 0.0;
+}
+
+/* a[0] exp(-t / a[3]) sin(a[1] t) */
+static double decaying_to_zero(double t, const double *a) {
+  return a[0] * exp(-t / a[3]) * sin(a[1] * t);
+}
+
+/* A roll exactly zero (the van der Pol limit of the model: no roll
+ * maxima, no envelope, a NaN depth) beside a sustained yaw sine: yaw-only
+ * with the yaw amplitude, never unsettled. */
+static void zero_roll_should_be_yaw_only(void **state) {
+  (void)state;
+  cylstab_classification c = classify_clean(zero, NULL, sine, yaw, 1000.0);
+  assert_int_equal(c.regime, CYLSTAB_REGIME_YAW_ONLY);
+  assert_true(c.stats.roll_amp == 0.0);
+  assert_true(fabs(c.stats.yaw_amp - 0.2) < 1e-6);
+  assert_true(c.settle_time <= 100.0 + 1e-9);
+}
+
+/* A motion decaying to the equilibrium (time constant 40: the amplitude
+ * falls by e^-2.5 per window of 100, to ~1e-11 by t = 1000) is rest, not
+ * yaw-only; a body exactly at rest (constant zero) too. A motion growing
+ * from 1e-30 (time constant 40) is not at rest while below rest_amp:
+ * its amplitudes grow from window to window. */
+static void decay_to_equilibrium_should_be_rest(void **state) {
+  (void)state;
+  const double g[4] = {0.01, 1.0, 0.0, 40.0}, b[4] = {0.02, 1.3, 0.0, 40.0};
+  cylstab_classification c = classify_clean(decaying_to_zero, g, decaying_to_zero, b, 2000.0);
+  assert_int_equal(c.regime, CYLSTAB_REGIME_REST);
+  assert_true(c.stats.roll_amp < 1e-6 && c.stats.yaw_amp < 1e-6);
+  c = classify_clean(zero, NULL, zero, NULL, 1000.0);
+  assert_int_equal(c.regime, CYLSTAB_REGIME_REST);
+  assert_string_equal(cylstab_regime_name(CYLSTAB_REGIME_REST), "rest");
+  const double gg[4] = {1e-30, 1.0, 0.0, 40.0}, gb[4] = {1e-30, 1.3, 0.0, 40.0};
+  c = classify_clean(growing, gg, growing, gb, 1000.0);
+  assert_int_not_equal(c.regime, CYLSTAB_REGIME_REST);
+}
+
 static void bad_series_should_be_rejected(void **state) {
   (void)state;
   double t[4] = {0.0, 1.0, 1.0, 2.0}, x[4] = {0, 0, 0, 0};
@@ -330,6 +372,8 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(pure_sine_should_be_constant_roll),
       cmocka_unit_test(small_sine_should_be_yaw_only),
+      cmocka_unit_test(zero_roll_should_be_yaw_only),
+      cmocka_unit_test(decay_to_equilibrium_should_be_rest),
       cmocka_unit_test(am_sine_should_be_beating_with_its_depth),
       cmocka_unit_test(unequal_maxima_should_not_be_beating),
       cmocka_unit_test(growing_signal_should_diverge_or_stay_unsettled),

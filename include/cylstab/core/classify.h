@@ -60,11 +60,12 @@ typedef enum cylstab_regime {
   CYLSTAB_REGIME_IRREGULAR = 3,
   CYLSTAB_REGIME_DIVERGED = 4,
   CYLSTAB_REGIME_UNSETTLED = 5,
-  CYLSTAB_REGIME_COUNT = 6
+  CYLSTAB_REGIME_REST = 6, /* decays to the equilibrium: no oscillation */
+  CYLSTAB_REGIME_COUNT = 7
 } cylstab_regime;
 
 /* "yaw-only", "constant-roll", "beating", "irregular", "diverged",
- * "unsettled"; "?" for anything else. */
+ * "unsettled", "rest"; "?" for anything else. */
 const char *cylstab_regime_name(cylstab_regime r);
 
 /* 1 for the periodic verdicts (yaw-only, constant-roll): what a stable
@@ -74,6 +75,7 @@ int cylstab_regime_is_periodic(int r);
 /* Thresholds (from the [classify] section, diverge_bound from [solver]). */
 typedef struct cylstab_classify_opts {
   double roll_amp_min, mod_depth_min;
+  double rest_amp; /* rad: every amplitude below it = rest */
   double valid_angle, valid_angle_max;
   double settle_window, settle_tol, settle_atol, settle_depth_tol;
   double settle_depth_floor;

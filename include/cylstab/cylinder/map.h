@@ -12,7 +12,11 @@
  *         differ (regime, or roll amplitude by more than hyst_tol) two
  *         attractors coexist: hysteresis;
  *   cold  every speed from y0 (independent, parallel over the speeds).
- * A speed that diverged hands y0 on instead of its state. With predict
+ * A speed that diverged, or ended at rest (regime rest: at the equilibrium
+ * to within rest_amp, where a state carries no perturbation and would stay
+ * there even where the equilibrium is unstable), hands y0 on instead of
+ * its state: the next speed restarts from the default perturbation, and
+ * its point says so (restart, and the CSV's note column). With predict
  * (map_predict = 1), a settled periodic motion (one roll maximum per
  * period) is integrated on to its next roll maximum (the section gamma' =
  * 0, gamma above its midline), and where the two previous speeds of the
@@ -96,6 +100,15 @@ typedef struct cylstab_map_opts {
 void cylstab_map_opts_from_params(const cylstab_params *p,
                                   cylstab_map_opts *out);
 
+/* Why a warm sweep started a speed from y0 (cylstab_map_point.restart). */
+enum {
+  CYLSTAB_MAP_RESTART_REST = 1,    /* the previous speed ended at rest */
+  CYLSTAB_MAP_RESTART_DIVERGED = 2 /* the previous speed diverged */
+};
+
+/* The note for the CSV ("" for 0). */
+const char *cylstab_map_restart_note(int restart);
+
 typedef struct cylstab_map_point {
   double nu, velocity; /* velocity in m/s */
   cylstab_sweep sweep; /* UP, DOWN or COLD */
@@ -112,6 +125,7 @@ typedef struct cylstab_map_point {
   double mu_max;       /* largest nontrivial |multiplier| */
   size_t n_unstable;   /* nontrivial |mu| > 1 + floquet_tol */
   char floquet_note[96];
+  int restart; /* 0, or CYLSTAB_MAP_RESTART_*: started from y0 */
 } cylstab_map_point;
 
 typedef struct cylstab_map {
@@ -138,7 +152,8 @@ int cylstab_map_differs(const cylstab_map *map, size_t i, double hyst_tol);
 /* CSV with a header line: nu,velocity_ms,sweep,regime,roll_amp,yaw_amp,
  * mod_depth,yaw_freq,roll_freq,valid,max_angle,env_max,env_min,mod_period,
  * settle_tau,tau_integrated (and with floquet: orbit_period,mu_max,
- * n_unstable,floquet_note) — frequencies as omega/w0 (the pendulum is 1),
+ * n_unstable,floquet_note), note (empty, or why a warm sweep restarted the
+ * speed from y0) — frequencies as omega/w0 (the pendulum is 1),
  * mod_period and times in tau; up rows, then down rows, then cold rows,
  * each in increasing nu. Returns CYLSTAB_ERR_IO if the stream failed. */
 int cylstab_map_write_csv(const cylstab_map *map, FILE *f);
