@@ -19,7 +19,7 @@ CFLAGS  ?=
 CFLAGS  += -std=c11 -D_POSIX_C_SOURCE=200809L $(OPT) -g $(WARN) -fopenmp \
            -Iinclude -MMD -MP
 LDLIBS_CORE := -lsundials_kinsol -lsundials_cvode -lsundials_sunlinsoldense \
-           -lsundials_sunmatrixdense -lsundials_nvecserial -llapacke -lopenblas -lm
+           -lsundials_sunmatrixdense -lsundials_nvecserial -llapacke -lopenblas -lfftw3 -lm
 LDLIBS  := $(LDLIBS_CORE) -linih -lcjson
 LDFLAGS += -fopenmp
 
@@ -52,7 +52,7 @@ deps:
 # `make map` need nothing typed before them.
 NEEDED := /usr/include/cvode/cvode.h /usr/include/kinsol/kinsol.h \
           /usr/include/lapacke.h /usr/include/ini.h /usr/include/cmocka.h \
-          /usr/include/cjson/cJSON.h /usr/bin/gnuplot
+          /usr/include/cjson/cJSON.h /usr/include/fftw3.h /usr/bin/gnuplot
 MISSING := $(filter-out $(wildcard $(NEEDED)),$(NEEDED))
 ifneq ($(MISSING),)
 DEPS_FIRST := deps

@@ -3,7 +3,7 @@
 # nothing when they are all there. Not root: prints the apt-get line and
 # fails, so that the user can run it.
 set -u
-PKGS="libsundials-dev liblapacke-dev libopenblas-dev libinih-dev libcmocka-dev libcjson-dev gnuplot-nox"
+PKGS="libsundials-dev liblapacke-dev libopenblas-dev libinih-dev libcmocka-dev libcjson-dev libfftw3-dev gnuplot-nox"
 missing=""
 for p in $PKGS; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then

@@ -18,6 +18,8 @@ static const cli_verb verbs[] = {
      "hysteresis)"},
     {"equilibria", cli_cmd_equilibria,
      "every equilibrium at one speed (KINSOL from a grid of sideslip starts)"},
+    {"regime", cli_cmd_regime,
+     "the settled motion at one speed: regime, amplitudes, rates, verdict"},
     {"stability", cli_cmd_stability,
      "linear stability at one speed: modes, Routh-Hurwitz, Hopf, verdict"},
     {"hopf", cli_cmd_hopf,

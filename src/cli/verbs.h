@@ -18,5 +18,6 @@ int cli_cmd_hopf(int argc, char **argv);
 int cli_cmd_spectrum(int argc, char **argv);
 int cli_cmd_orbit(int argc, char **argv);
 int cli_cmd_continue(int argc, char **argv);
+int cli_cmd_regime(int argc, char **argv);
 
 #endif

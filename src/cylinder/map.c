@@ -493,6 +493,100 @@ static int run_job_inner(worker *w, const job *jb, cylstab_map *map, shared *sh,
   return st;
 }
 
+/* The integrators of a worker, as the map's threads make them. */
+static int worker_open(worker *w, const cylstab_model *model,
+                       const cylstab_map_opts *o, cylstab_diag *diag) {
+  memset(w, 0, sizeof *w);
+  w->model = model;
+  w->o = o;
+  cylstab_ode ode;
+  cylstab_model_ode(model, o->nu_a > 0.0 ? o->nu_a : 1.0, &ode);
+  int st = cylstab_rk4_create(&ode, o->h, o->classify.diverge_bound, &w->rk,
+                              diag);
+  if (st == CYLSTAB_OK && o->order > 0 && !(o->t_fixed > 0.0))
+    st = cylstab_abm_create(&ode, o->h, o->order, o->classify.diverge_bound,
+                            &w->ab, diag);
+  return st;
+}
+
+static void worker_close(worker *w) {
+  cylstab_rk4_free(w->rk);
+  cylstab_abm_free(w->ab);
+  cylstab_shooter_free(w->shooter);
+  free(w->buf);
+  memset(w, 0, sizeof *w);
+}
+
+/* Most speeds a warm sweep to one speed may take. */
+#define SPEED_MAX_STEPS 100000
+
+int cylstab_map_speed(const cylstab_model *model, const cylstab_map_opts *o,
+                      double nu, double nu_from, cylstab_map_point *out,
+                      cylstab_diag *diag) {
+  memset(out, 0, sizeof *out);
+  if (!(nu > 0.0) || !isfinite(nu))
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "map", 0,
+                            "nu = %g must be > 0", nu);
+  int sweep = nu_from > 0.0 && nu_from != nu;
+  if (sweep && (!(o->nu_step > 0.0) || !isfinite(nu_from)))
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "map", 0,
+                            "a sweep from nu = %g needs a step > 0 (got %g)",
+                            nu_from, o->nu_step);
+  if (!(o->h > 0.0) || !(o->classify.settle_window >= 10.0 * o->h))
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "map", 0,
+                            "settle_window = %g must hold at least 10 steps "
+                            "of map_step = %g",
+                            o->classify.settle_window, o->h);
+  size_t k = 0;
+  if (sweep) {
+    double steps = ceil(fabs(nu - nu_from) / o->nu_step - GRID_END_TOL);
+    if (!(steps <= SPEED_MAX_STEPS))
+      return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "map", 0,
+                              "a sweep from %g to %g in steps of %g takes "
+                              "more than %d speeds",
+                              nu_from, nu, o->nu_step, SPEED_MAX_STEPS);
+    k = steps < 1.0 ? 1 : (size_t)steps;
+  }
+  size_t n = k + 1;
+  double *nus = malloc(n * sizeof *nus);
+  cylstab_map_point *pts = calloc(n, sizeof *pts);
+  worker w;
+  int st = nus == NULL || pts == NULL
+               ? cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "map", 0,
+                                  "out of memory")
+               : worker_open(&w, model, o, diag);
+  if (st == CYLSTAB_OK) {
+    /* increasing grid: lo + i (hi - lo)/k, the end points exact */
+    double lo = sweep ? fmin(nu, nu_from) : nu, hi = sweep ? fmax(nu, nu_from)
+                                                            : nu;
+    for (size_t i = 0; i < n; i++)
+      nus[i] = i == 0 ? lo : i == k ? hi : lo + (double)i * (hi - lo) / (double)k;
+    int down = sweep && nu_from > nu;
+    w.warm = 1;
+    cylstab_sweep kind = down ? CYLSTAB_SWEEP_DOWN : CYLSTAB_SWEEP_UP;
+    if (!sweep) {
+      w.warm = 0;
+      st = run_speed(&w, nu, o->y0, 1, CYLSTAB_SWEEP_COLD, &pts[0], diag);
+    } else
+      st = warm_sweep(&w, nus, n, down, kind, pts, NULL, diag);
+    cylstab_map_point *last = &pts[down || !sweep ? 0 : n - 1];
+    if (st == CYLSTAB_OK && o->floquet) {
+      cylstab_ode ode;
+      cylstab_model_ode(model, nu, &ode);
+      st = cylstab_shooter_create(&ode, &o->periodic, &w.shooter, diag);
+      if (st == CYLSTAB_OK)
+        cross_check(&w, nu, last);
+    }
+    if (st == CYLSTAB_OK)
+      *out = *last;
+  }
+  if (nus != NULL && pts != NULL)
+    worker_close(&w);
+  free(nus);
+  free(pts);
+  return st;
+}
+
 void cylstab_map_free(cylstab_map *map) {
   if (map == NULL)
     return;

@@ -136,4 +136,9 @@ void cylstab_stability_build_verdict(cylstab_stability_query *q) {
       cat(v, len, ".");
     }
   }
+  cat(v, len,
+      " This describes the equilibrium only; the motion the load settles "
+      "into at this speed (regime, amplitudes, rates): `cylstab regime "
+      "--nu %.6g`.",
+      q->rep.nu);
 }

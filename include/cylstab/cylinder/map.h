@@ -146,6 +146,17 @@ int cylstab_map_run(const cylstab_model *model, const cylstab_map_opts *opts,
                     cylstab_map *out, cylstab_diag *diag);
 void cylstab_map_free(cylstab_map *map);
 
+/* The settled motion at one speed nu as the map computes it. nu_from <= 0
+ * (or == nu): from y0, as the first speed of a sweep (a cold start). Else
+ * at the end of a warm sweep from nu_from to nu (up or down) over the
+ * speeds nu_from + i (nu - nu_from)/k, k = ceil(|nu - nu_from| / nu_step),
+ * the last one exactly nu: the branch a slowly changing tunnel speed
+ * follows. With opts->floquet the cross-check is run at nu alone. The
+ * grid fields nu_a, nu_b of opts are not used. */
+int cylstab_map_speed(const cylstab_model *model, const cylstab_map_opts *opts,
+                      double nu, double nu_from, cylstab_map_point *out,
+                      cylstab_diag *diag);
+
 /* 1 where up and down verdicts at grid speed i differ (both present). */
 int cylstab_map_differs(const cylstab_map *map, size_t i, double hyst_tol);
 

@@ -1,0 +1,479 @@
+/* cylstab regime: the settled motion at one speed, as the map computes it,
+ * with its amplitudes in rad, degrees and body rates, frequencies, the
+ * validity flag, optionally its periodic orbit, and a plain verdict. */
+#include "cli.h"
+#include "orbit_common.h"
+#include "verbs.h"
+
+#include "cylstab/cylinder/map.h"
+#include "cylstab/cylinder/rates.h"
+#include "cylstab/cylinder/stability.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char *help =
+    "usage: cylstab regime (--nu X | --velocity V) [--sweep-from A] "
+    "[--sweep-step S]\n"
+    "                      [--floquet] [--rate-span T] [--json] [--params "
+    "FILE] [--set K=V]...\n\n"
+    "What the load does at one speed: the settled motion as `cylstab map` "
+    "computes\n"
+    "it (fixed-step integration window by window until two windows agree, "
+    "MODEL.md\n"
+    "section 7), from the default start (beta = 0.01), or with --sweep-from "
+    "A at the\n"
+    "end of a warm-started sweep from nu = A to the speed (the branch a "
+    "slowly\n"
+    "changing tunnel speed follows). Then, from the settled state, T "
+    "seconds of the\n"
+    "motion (CVODE, sampled every 0.017 s as the paper's GY-521) give the "
+    "body-axis\n"
+    "rates wx (roll rate) and wy (yaw rate): the amplitude and frequency of "
+    "the\n"
+    "dominant spectral line of each (the estimator `cylstab record` applies "
+    "to a\n"
+    "measured record) and the largest |w|.\n\n"
+    "Printed: regime; roll and yaw amplitudes (half peak-to-peak of gamma, "
+    "beta) in\n"
+    "rad and degrees; roll-rate and yaw-rate amplitudes in 1/s; roll and "
+    "yaw\n"
+    "frequencies in Hz and as omega/w0 (the roll frequency beside the "
+    "verdict, with\n"
+    "whether it lies in the pendulum band 0.8-1.25 w0 where the paper's "
+    "roll\n"
+    "regimes live); modulation depth and period (s) for beating; the "
+    "validity flag\n"
+    "(0: every angle within valid_angle, 1: past it, 2: past "
+    "valid_angle_max) and\n"
+    "the largest angle that sets it; the settle time; the equilibrium's "
+    "verdict in\n"
+    "one line (`cylstab stability` says more); a plain verdict.\n\n"
+    "  --nu X            dimensionless flow speed v/sqrt(g l), > 0\n"
+    "  --velocity V      flow speed in m/s, > 0 (the nu it becomes is "
+    "printed, and\n"
+    "                    the nu of the paper's scale v/3.114 m/s)\n"
+    "  --sweep-from A    start a warm sweep at nu = A (> 0) and follow it "
+    "to the speed\n"
+    "  --sweep-step S    its step in nu (default 0.01, as `make map`)\n"
+    "  --floquet         the periodic orbit and its multipliers: for a "
+    "periodic\n"
+    "                    verdict the orbit the motion settled on; for "
+    "beating the\n"
+    "                    unstable orbit inside the torus (Newton from the "
+    "settled\n"
+    "                    state with the roll period) and the angle of its "
+    "unstable\n"
+    "                    complex pair (Neimark-Sacker)\n"
+    "  --rate-span T     seconds of motion for the rates (default 120; at "
+    "least\n"
+    "                    3 modulation periods for beating)\n"
+    "  --json            one JSON object: nu, velocity_ms, regime, roll_amp, "
+    "yaw_amp,\n"
+    "                    roll_amp_deg, yaw_amp_deg, roll_rate_amp, "
+    "yaw_rate_amp,\n"
+    "                    roll_rate_peak, yaw_rate_peak, roll_freq_hz, "
+    "yaw_freq_hz,\n"
+    "                    roll_freq (omega/w0), pendulum_band, mod_depth, "
+    "mod_period_s,\n"
+    "                    valid, max_angle, settle_tau, orbit ({period, "
+    "period_s,\n"
+    "                    mu_max, stable, n_unstable, ns_angle} or null), "
+    "equilibrium_stable,\n"
+    "                    equilibrium, verdict\n" CLI_COMMON_HELP
+    "\nExit code 1 when the integration fails (not for a motion that "
+    "diverges or\ndoes not settle: those are verdicts).\n";
+
+#define PI 3.14159265358979323846
+#define RAD2DEG (180.0 / PI)
+/* the pendulum band of MODEL.md section 7 (roll frequency / w0) */
+#define BAND_LO 0.8
+#define BAND_HI 1.25
+/* the paper's speed scale: (7.1 m/s, nu 2.28) and (8.1 m/s, nu 2.6) */
+#define PAPER_V_SCALE 3.114
+/* sample interval of the rates: the paper's GY-521 read-out */
+#define RATE_DT 0.017
+
+typedef struct orbit_result {
+  int found;
+  double period, mu_max, ns_angle;
+  int stable;
+  size_t n_unstable;
+  char note[160];
+} orbit_result;
+
+/* The orbit of --floquet: the map's cross-check for a periodic verdict;
+ * for beating the orbit inside the torus from the final state. */
+static void find_orbit(const cli_ctx *ctx, double nu,
+                       const cylstab_map_point *pt, orbit_result *r) {
+  memset(r, 0, sizeof *r);
+  r->ns_angle = NAN;
+  if (cylstab_regime_is_periodic(pt->c.regime)) {
+    if (pt->floquet == 1) {
+      r->found = 1;
+      r->period = pt->orbit_period;
+      r->mu_max = pt->mu_max;
+      r->stable = pt->n_unstable == 0;
+      r->n_unstable = pt->n_unstable;
+    } else
+      snprintf(r->note, sizeof r->note, "no orbit found (%s)",
+               pt->floquet_note);
+    return;
+  }
+  if (pt->c.regime != CYLSTAB_REGIME_BEATING) {
+    snprintf(r->note, sizeof r->note, "no orbit looked for: the motion is %s",
+             cylstab_regime_name(pt->c.regime));
+    return;
+  }
+  cli_orbit_env env;
+  if (cli_orbit_setup(ctx, nu, &env) != CLI_OK) {
+    snprintf(r->note, sizeof r->note, "the shooting solver could not be set "
+                                      "up");
+    return;
+  }
+  cylstab_orbit *o = malloc(sizeof *o);
+  cylstab_diag d;
+  cylstab_diag_clear(&d);
+  int st = o == NULL ? CYLSTAB_ERR_NOMEM : CYLSTAB_OK;
+  double period = 1.0 / pt->c.stats.roll_freq;
+  if (st == CYLSTAB_OK)
+    st = cylstab_periodic_guess_point(env.s, nu, pt->y_end, period, o, &d);
+  if (st == CYLSTAB_OK)
+    st = cylstab_periodic_solve(env.s, o, &d);
+  if (st == CYLSTAB_OK) {
+    r->found = 1;
+    r->period = o->period;
+    r->mu_max = cylstab_orbit_max_nontrivial(o);
+    r->stable = o->stable;
+    r->n_unstable = o->n_unstable;
+    for (size_t k = 0; k < o->n; k++)
+      if (k != o->trivial && o->mult_im[k] > 0.0 &&
+          hypot(o->mult_re[k], o->mult_im[k]) > 1.0 + env.popts.floquet_tol) {
+        r->ns_angle = atan2(o->mult_im[k], o->mult_re[k]);
+        break;
+      }
+  } else
+    snprintf(r->note, sizeof r->note,
+             "no orbit inside the torus from the settled state: %.100s",
+             d.message);
+  free(o);
+  cli_orbit_teardown(&env);
+}
+
+/* The equilibrium's verdict in one line. */
+static int equilibrium_line(const cli_ctx *ctx, const cylstab_model *m,
+                            double nu, int *stable, char *buf, size_t len) {
+  cylstab_eigen_work *w = NULL;
+  cylstab_diag d;
+  cylstab_diag_clear(&d);
+  int st = cylstab_eigen_work_create(CYLSTAB_NSTATE, &w, &d);
+  cylstab_stability_report *r = malloc(sizeof *r);
+  if (st == CYLSTAB_OK && r == NULL)
+    st = CYLSTAB_ERR_NOMEM;
+  double x[CYLSTAB_NSTATE];
+  cylstab_model_trivial_state(m, nu, x);
+  if (st == CYLSTAB_OK)
+    st = cylstab_stability_model(m, nu, x, ctx->params.routh_zero_tol, w, r,
+                                 &d);
+  if (st == CYLSTAB_OK) {
+    *stable = r->n_unstable == 0;
+    size_t pos = (size_t)snprintf(
+        buf, len, "the equilibrium (gamma = beta = 0) is %s",
+        *stable ? "stable" : "unstable");
+    const char *sep = ": ";
+    for (int i = 0; i < CYLSTAB_NSTATE && pos < len; i++)
+      if (r->wr[i] > 0.0 && r->wi[i] >= 0.0) {
+        pos += (size_t)snprintf(buf + pos, len - pos,
+                                "%sthe %s pair grows (Re lambda = %.3g)", sep,
+                                cylstab_mode_name(r->mode[i]), r->wr[i]);
+        sep = ", ";
+      }
+    if (pos < len)
+      snprintf(buf + pos, len - pos, " (details: `cylstab stability --nu "
+                                     "%.6g`)",
+               nu);
+  }
+  free(r);
+  cylstab_eigen_work_free(w);
+  if (st != CYLSTAB_OK)
+    return cli_lib_error(ctx, st, &d);
+  return CLI_OK;
+}
+
+int cli_cmd_regime(int argc, char **argv) {
+  cli_ctx ctx;
+  cli_init(&ctx, "regime", argc);
+  const char *nu_arg = NULL, *vel_arg = NULL, *from_arg = NULL,
+             *step_arg = NULL, *span_arg = NULL;
+  int rc = CLI_OK, json = 0, floquet = 0;
+  const cli_opt opts[] = {
+      CLI_ARG("nu", &nu_arg),          CLI_ARG("velocity", &vel_arg),
+      CLI_ARG("sweep-from", &from_arg), CLI_ARG("sweep-step", &step_arg),
+      CLI_ARG("rate-span", &span_arg), CLI_FLAG("floquet", &floquet),
+      CLI_FLAG("json", &json),         CLI_OPTS_END,
+  };
+  cylstab_trajectory tr;
+  memset(&tr, 0, sizeof tr);
+  if (cli_parse(&ctx, argc, argv, opts, help, &rc))
+    goto done;
+  cylstab_speed speed;
+  if ((rc = cli_resolve_speed(&ctx, nu_arg, vel_arg, 1, &speed, NULL)) !=
+      CLI_OK)
+    goto done;
+  double nu = speed.nu, nu_from = 0.0, step = 0.01, span = 120.0;
+  if (from_arg != NULL &&
+      (rc = cli_parse_positive(&ctx, "--sweep-from", from_arg, &nu_from)) !=
+          CLI_OK)
+    goto done;
+  if (step_arg != NULL &&
+      (rc = cli_parse_positive(&ctx, "--sweep-step", step_arg, &step)) !=
+          CLI_OK)
+    goto done;
+  if (span_arg != NULL &&
+      (rc = cli_parse_positive(&ctx, "--rate-span", span_arg, &span)) !=
+          CLI_OK)
+    goto done;
+  if (span > 1e5) {
+    rc = cli_error(&ctx, CLI_USAGE, "--rate-span %s: at most 1e5 s", span_arg);
+    goto done;
+  }
+  if (ctx.params.aero == CYLSTAB_AERO_PRINTED && floquet) {
+    rc = cli_error(&ctx, CLI_USAGE,
+                   "--floquet needs a C^1 right-hand side: aero = printed "
+                   "has jumps (use piecewise or linear)");
+    goto done;
+  }
+  cylstab_model model;
+  if ((rc = cli_model_init(&ctx, &model)) != CLI_OK)
+    goto done;
+  cylstab_map_opts mo;
+  cylstab_map_opts_from_params(&ctx.params, &mo);
+  mo.nu_step = step;
+  mo.floquet = floquet;
+  cylstab_map_point pt;
+  cylstab_diag diag;
+  cylstab_diag_clear(&diag);
+  int st = cylstab_map_speed(&model, &mo, nu, nu_from, &pt, &diag);
+  if (st != CYLSTAB_OK) {
+    rc = cli_lib_error(&ctx, st, &diag);
+    goto done;
+  }
+  const cylstab_classification *c = &pt.c;
+  const cylstab_window_stats *ws = &c->stats;
+  double w0 = model.derived.w0;
+  int beating = c->regime == CYLSTAB_REGIME_BEATING;
+  int real = c->regime != CYLSTAB_REGIME_DIVERGED;
+  double mod_period_s = beating && ws->mod_period > 0.0 ? ws->mod_period / w0
+                                                        : NAN;
+  if (beating && isfinite(mod_period_s) && span < 3.0 * mod_period_s)
+    span = 3.0 * mod_period_s;
+  cylstab_rate_lines rl;
+  memset(&rl, 0, sizeof rl);
+  rl.roll_rate_amp = rl.yaw_rate_amp = NAN;
+  rl.roll_rate_peak = rl.yaw_rate_peak = NAN;
+  if (real) {
+    cylstab_integrate_opts io;
+    cylstab_integrate_opts_from_params(&ctx.params, &io);
+    size_t n = (size_t)ceil(span / RATE_DT) + 1;
+    st = cylstab_trajectory_sample(&model, nu, pt.y_end, n, RATE_DT, &io, &tr,
+                                   &diag);
+    cylstab_spectrum_opts so;
+    cylstab_spectrum_opts_default(&so);
+    if (st == CYLSTAB_OK)
+      st = cylstab_rate_lines_of(tr.w, tr.n, tr.dt_s, &so, &rl, &diag);
+    if (st != CYLSTAB_OK) {
+      rc = cli_lib_error(&ctx, st, &diag);
+      goto done;
+    }
+  }
+  orbit_result orb;
+  memset(&orb, 0, sizeof orb);
+  if (floquet)
+    find_orbit(&ctx, nu, &pt, &orb);
+  char eq[512];
+  int eq_stable = 0;
+  if ((rc = equilibrium_line(&ctx, &model, nu, &eq_stable, eq, sizeof eq)) !=
+      CLI_OK)
+    goto done;
+  /* maxima per tau times w0 (tau per second) = cycles per second */
+  double roll_hz = ws->roll_freq * w0;
+  double yaw_hz = ws->yaw_freq * w0;
+  double roll_rel = ws->roll_freq * 2.0 * PI;
+  int band = isfinite(roll_rel) && roll_rel >= BAND_LO && roll_rel <= BAND_HI;
+  /* the plain verdict */
+  char verdict[1024];
+  const char *valid_txt =
+      c->valid == 0 ? "every angle stays within the small-angle range of "
+                      "the model"
+      : c->valid == 1
+          ? "an angle passes valid_angle (20 deg): the small-angle model no "
+            "longer holds there, take the figures as indicative"
+          : "an angle passes pi/2: physically meaningless for a suspended "
+            "body; the model has left its range";
+  switch (c->regime) {
+  case CYLSTAB_REGIME_REST:
+    snprintf(verdict, sizeof verdict,
+             "The load comes to rest at its equilibrium at nu = %.4g: no "
+             "sustained oscillation.",
+             nu);
+    break;
+  case CYLSTAB_REGIME_YAW_ONLY:
+    snprintf(verdict, sizeof verdict,
+             "Yaw only at nu = %.4g: a sustained oscillation about the "
+             "suspension of %.3g deg (yaw rate %.3g 1/s at %.3g Hz), roll "
+             "%.3g deg; harmless in the paper's sense. %c%s.",
+             nu, ws->yaw_amp * RAD2DEG, rl.yaw_rate_amp, yaw_hz,
+             ws->roll_amp * RAD2DEG, (char)(valid_txt[0] - 'a' + 'A'),
+             valid_txt + 1);
+    break;
+  case CYLSTAB_REGIME_CONSTANT_ROLL:
+  case CYLSTAB_REGIME_BEATING:
+    snprintf(verdict, sizeof verdict,
+             "%s at nu = %.4g: the load swings transversely by %.3g deg "
+             "(roll rate %.3g 1/s) at %.3g Hz = %.3g w0, %s the pendulum "
+             "band%s%s; yaw %.3g deg. %c%s.",
+             beating ? "Beating" : "Constant-amplitude roll", nu,
+             ws->roll_amp * RAD2DEG, rl.roll_rate_amp, roll_hz, roll_rel,
+             band ? "inside" : "outside",
+             band ? "" : " (a roll forced by the yaw, not the paper's "
+                         "pendulum swing)",
+             beating ? ", its amplitude modulated" : "",
+             ws->yaw_amp * RAD2DEG, (char)(valid_txt[0] - 'a' + 'A'),
+             valid_txt + 1);
+    break;
+  case CYLSTAB_REGIME_IRREGULAR:
+    snprintf(verdict, sizeof verdict,
+             "Irregular roll at nu = %.4g: a deep modulation that does not "
+             "repeat, roll up to %.3g deg.",
+             nu, ws->roll_amp * RAD2DEG);
+    break;
+  case CYLSTAB_REGIME_DIVERGED:
+    snprintf(verdict, sizeof verdict,
+             "The motion diverges at nu = %.4g (an angle left %g rad): no "
+             "bounded motion from this start.",
+             nu, ctx.params.diverge_bound);
+    break;
+  default:
+    snprintf(verdict, sizeof verdict,
+             "Not settled by tau = %g at nu = %.4g: no verdict (a transient "
+             "near an unstable orbit can last thousands of tau; raise "
+             "settle_t_max or try --sweep-from).",
+             ctx.params.settle_t_max, nu);
+  }
+  if (json) {
+    cJSON *j = cJSON_CreateObject();
+    cJSON_AddNumberToObject(j, "nu", nu);
+    cJSON_AddNumberToObject(j, "velocity_ms", speed.velocity);
+    if (vel_arg != NULL)
+      cJSON_AddNumberToObject(j, "nu_paper_scale",
+                              speed.velocity / PAPER_V_SCALE);
+    if (nu_from > 0.0)
+      cJSON_AddNumberToObject(j, "sweep_from", nu_from);
+    cJSON_AddStringToObject(j, "regime", cylstab_regime_name(c->regime));
+#define NUM(key, v)                                                            \
+  do {                                                                         \
+    double v_ = (v);                                                           \
+    if (isfinite(v_))                                                          \
+      cJSON_AddNumberToObject(j, key, v_);                                     \
+    else                                                                       \
+      cJSON_AddNullToObject(j, key);                                           \
+  } while (0)
+    NUM("roll_amp", real ? ws->roll_amp : NAN);
+    NUM("yaw_amp", real ? ws->yaw_amp : NAN);
+    NUM("roll_amp_deg", real ? ws->roll_amp * RAD2DEG : NAN);
+    NUM("yaw_amp_deg", real ? ws->yaw_amp * RAD2DEG : NAN);
+    NUM("roll_rate_amp", rl.roll_rate_amp);
+    NUM("yaw_rate_amp", rl.yaw_rate_amp);
+    NUM("roll_rate_peak", rl.roll_rate_peak);
+    NUM("yaw_rate_peak", rl.yaw_rate_peak);
+    NUM("roll_freq_hz", real ? roll_hz : NAN);
+    NUM("yaw_freq_hz", real ? yaw_hz : NAN);
+    NUM("roll_freq", real ? roll_rel : NAN);
+    cJSON_AddBoolToObject(j, "pendulum_band", band);
+    NUM("mod_depth", real ? ws->mod_depth : NAN);
+    NUM("mod_period_s", mod_period_s);
+    cJSON_AddNumberToObject(j, "valid", c->valid);
+    NUM("max_angle", c->max_angle);
+    NUM("settle_tau", c->settle_time);
+    if (pt.restart)
+      cJSON_AddStringToObject(j, "note", cylstab_map_restart_note(pt.restart));
+    if (floquet && orb.found) {
+      cJSON *o = cJSON_AddObjectToObject(j, "orbit");
+      cJSON_AddNumberToObject(o, "period", orb.period);
+      cJSON_AddNumberToObject(o, "period_s", orb.period / w0);
+      cJSON_AddNumberToObject(o, "mu_max", orb.mu_max);
+      cJSON_AddBoolToObject(o, "stable", orb.stable);
+      cJSON_AddNumberToObject(o, "n_unstable", (double)orb.n_unstable);
+      if (isfinite(orb.ns_angle))
+        cJSON_AddNumberToObject(o, "ns_angle", orb.ns_angle);
+    } else {
+      cJSON_AddNullToObject(j, "orbit");
+      if (floquet)
+        cJSON_AddStringToObject(j, "orbit_note", orb.note);
+    }
+#undef NUM
+    cJSON_AddBoolToObject(j, "equilibrium_stable", eq_stable);
+    cJSON_AddStringToObject(j, "equilibrium", eq);
+    cJSON_AddStringToObject(j, "verdict", verdict);
+    rc = cli_print_json(&ctx, j);
+    goto done;
+  }
+  if (vel_arg != NULL)
+    printf("velocity = %.6g m/s -> nu = %.6g (l = %g m); on the paper's "
+           "scale (v / %.4g m/s) nu = %.4g\n",
+           speed.velocity, nu, ctx.params.l, PAPER_V_SCALE,
+           speed.velocity / PAPER_V_SCALE);
+  else
+    printf("nu = %.10g (velocity %.6g m/s)\n", nu, speed.velocity);
+  if (nu_from > 0.0)
+    printf("start: a warm sweep from nu = %g in steps of at most %g%s\n",
+           nu_from, step,
+           pt.restart ? " (the last speed restarted from y0)" : "");
+  else
+    printf("start: y0 (beta = 0.01), as the first speed of a map\n");
+  printf("regime: %s\n", cylstab_regime_name(c->regime));
+  if (real) {
+    printf("roll amplitude: %.6g rad = %.4g deg\n", ws->roll_amp,
+           ws->roll_amp * RAD2DEG);
+    printf("yaw amplitude:  %.6g rad = %.4g deg\n", ws->yaw_amp,
+           ws->yaw_amp * RAD2DEG);
+    printf("roll-rate amplitude (wx): %.4g 1/s (peak %.4g 1/s)\n",
+           rl.roll_rate_amp, rl.roll_rate_peak);
+    printf("yaw-rate amplitude (wy):  %.4g 1/s (peak %.4g 1/s)\n",
+           rl.yaw_rate_amp, rl.yaw_rate_peak);
+    printf("roll frequency: %.6g Hz = %.4g w0 (%s the pendulum band %.2f-%.2f "
+           "w0)\n",
+           roll_hz, roll_rel, band ? "inside" : "outside", BAND_LO, BAND_HI);
+    printf("yaw frequency:  %.6g Hz = %.4g w0\n", yaw_hz,
+           ws->yaw_freq * 2.0 * PI);
+    if (beating)
+      printf("modulation: depth %.4g, period %.4g s (%.4g tau)\n",
+             ws->mod_depth, mod_period_s, ws->mod_period);
+    printf("validity: %d (largest angle %.4g rad = %.3g deg; valid_angle %g, "
+           "valid_angle_max %.4g)\n",
+           c->valid, c->max_angle, c->max_angle * RAD2DEG,
+           ctx.params.valid_angle, ctx.params.valid_angle_max);
+  }
+  if (isfinite(c->settle_time))
+    printf("settled from tau = %g (%.4g s after the start of the speed)\n",
+           c->settle_time, c->settle_time / w0);
+  if (floquet) {
+    if (orb.found) {
+      printf("orbit: period %.10g tau = %.6g s, largest |mu| %.10g, %s (%zu "
+             "unstable)",
+             orb.period, orb.period / w0, orb.mu_max,
+             orb.stable ? "stable" : "unstable", orb.n_unstable);
+      if (isfinite(orb.ns_angle))
+        printf(", NS angle %.6g rad", orb.ns_angle);
+      printf("\n");
+    } else
+      printf("orbit: %s\n", orb.note);
+  }
+  printf("equilibrium: %s\n", eq);
+  printf("verdict: %s\n", verdict);
+done:
+  cylstab_trajectory_free(&tr);
+  cli_free(&ctx);
+  return rc;
+}

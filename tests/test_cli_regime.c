@@ -1,0 +1,154 @@
+/* `cylstab regime` run as a program: at the paper's speeds it must give
+ * what the map gives for the same start (the same computation: the map's
+ * rows are the reference), with --sweep-from what the map's up sweep
+ * gives, and bad input refused. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include "support_cli.h"
+
+static support_cli cli;
+
+static cJSON *regime_json(const char *args) {
+  assert_int_equal(support_cli_run(&cli, "regime %s --json", args), 0);
+  cJSON *j = cJSON_Parse(cli.out);
+  assert_non_null(j);
+  return j;
+}
+
+static double cell(const char *csv, double nu, const char *col) {
+  char buf[64];
+  assert_int_equal(support_csv_cell(csv, nu, col, buf, sizeof buf), 0);
+  return strtod(buf, NULL);
+}
+
+static void check_row(cJSON *j, const char *csv, double nu) {
+  char reg[64];
+  assert_int_equal(support_csv_cell(csv, nu, "regime", reg, sizeof reg), 0);
+  const char *r = cJSON_GetStringValue(cJSON_GetObjectItem(j, "regime"));
+  assert_non_null(r);
+  print_message("nu = %g: regime %s (map %s), roll_amp %.10g (map %.10g), "
+                "yaw_amp %.10g (map %.10g), roll rate %.4g 1/s at %.4g Hz\n",
+                nu, r, reg, support_json_num(j, "roll_amp"),
+                cell(csv, nu, "roll_amp"), support_json_num(j, "yaw_amp"),
+                cell(csv, nu, "yaw_amp"), support_json_num(j, "roll_rate_amp"),
+                support_json_num(j, "roll_freq_hz"));
+  assert_string_equal(r, reg);
+  /* the map prints 10 significant digits */
+  const char *keys[3] = {"roll_amp", "yaw_amp", "mod_depth"};
+  for (int k = 0; k < 3; k++) {
+    double a = support_json_num(j, keys[k]), b = cell(csv, nu, keys[k]);
+    assert_true(fabs(a - b) <= 1e-9 * fabs(b) + 1e-15);
+  }
+  /* roll frequency: the map's omega/w0 column, in Hz in the JSON */
+  assert_true(fabs(support_json_num(j, "roll_freq") -
+                   cell(csv, nu, "roll_freq")) < 1e-9);
+}
+
+/* From the default start, regime is the map's first speed (a cold start):
+ * nu = 1.0 yaw-only, 2.28 constant-roll, 2.6 beating with the map's
+ * amplitudes and depth to its 10 printed digits. */
+static void regime_should_match_the_maps_rows(void **state) {
+  (void)state;
+  const double nus[3] = {1.0, 2.28, 2.6};
+  const char *want[3] = {"yaw-only", "constant-roll", "beating"};
+  for (int k = 0; k < 3; k++) {
+    assert_int_equal(support_cli_run(&cli, "map --nu %g:%g:0.01 --out -",
+                                     nus[k], nus[k] + 0.01),
+                     0);
+    char *csv = strdup(cli.out);
+    assert_non_null(csv);
+    char args[64];
+    snprintf(args, sizeof args, "--nu %g", nus[k]);
+    cJSON *j = regime_json(args);
+    check_row(j, csv, nus[k]);
+    assert_string_equal(
+        cJSON_GetStringValue(cJSON_GetObjectItem(j, "regime")), want[k]);
+    /* rates present and positive; the beating's modulation period in s */
+    assert_true(support_json_num(j, "roll_rate_amp") > 0.0);
+    assert_true(support_json_num(j, "yaw_rate_amp") > 0.0);
+    assert_true(cJSON_IsNull(cJSON_GetObjectItem(j, "orbit")));
+    assert_true(cJSON_IsFalse(cJSON_GetObjectItem(j, "equilibrium_stable")));
+    if (k == 2)
+      assert_true(support_json_num(j, "mod_period_s") > 10.0);
+    cJSON_Delete(j);
+    free(csv);
+  }
+}
+
+/* --sweep-from A: the end of the up sweep from A, as the map's up sweep
+ * over the same speeds (the grids differ in the last bits only: 2.26 +
+ * i 0.01 against 2.26 + i 0.04/4), to 1e-6 of the amplitudes. */
+static void sweep_from_should_match_the_maps_up_sweep(void **state) {
+  (void)state;
+  assert_int_equal(support_cli_run(&cli, "map --nu 2.5:2.56:0.02 --out -"), 0);
+  char *csv = strdup(cli.out);
+  assert_non_null(csv);
+  cJSON *j = regime_json("--nu 2.56 --sweep-from 2.5 --sweep-step 0.02");
+  char reg[64];
+  assert_int_equal(support_csv_cell(csv, 2.56, "regime", reg, sizeof reg), 0);
+  assert_string_equal(cJSON_GetStringValue(cJSON_GetObjectItem(j, "regime")),
+                      reg);
+  double a = support_json_num(j, "roll_amp"), b = cell(csv, 2.56, "roll_amp");
+  print_message("sweep from 2.5: %s roll_amp %.10g, map %.10g\n", reg, a, b);
+  assert_true(fabs(a - b) < 1e-6 * b);
+  assert_true(support_json_num(j, "sweep_from") == 2.5);
+  cJSON_Delete(j);
+  free(csv);
+}
+
+/* --velocity: the nu it becomes and the paper's scale; --floquet at 2.28
+ * the stable orbit of the map's cross-check. */
+static void velocity_and_floquet_should_be_reported(void **state) {
+  (void)state;
+  cJSON *j = regime_json("--velocity 7.1 --floquet");
+  double nu = support_json_num(j, "nu");
+  assert_true(fabs(nu - 7.1 / sqrt(9.81 * 1.06)) < 1e-12);
+  assert_true(fabs(support_json_num(j, "nu_paper_scale") - 7.1 / 3.114) <
+              1e-12);
+  cJSON *o = cJSON_GetObjectItem(j, "orbit");
+  assert_true(cJSON_IsObject(o));
+  assert_true(support_json_num(o, "period") > 0.0);
+  cJSON_Delete(j);
+  assert_int_equal(support_cli_run(&cli, "regime --nu 2.28"), 0);
+  assert_non_null(strstr(cli.out, "verdict: Constant-amplitude roll"));
+  assert_non_null(strstr(cli.out, "pendulum band"));
+}
+
+static void bad_input_should_exit_2(void **state) {
+  (void)state;
+  assert_int_equal(support_cli_run(&cli, "regime --nu 0"), 2);
+  assert_non_null(strstr(cli.err, "--nu"));
+  assert_int_equal(support_cli_run(&cli, "regime --nu 1 --sweep-from -1"), 2);
+  assert_non_null(strstr(cli.err, "--sweep-from"));
+  assert_int_equal(support_cli_run(&cli, "regime"), 2);
+  assert_int_equal(support_cli_run(&cli, "regime --nu 1 --rate-span 0"), 2);
+  assert_int_equal(support_cli_run(&cli, "stability --nu 2.28"), 0);
+  assert_non_null(strstr(cli.out, "cylstab regime --nu 2.28"));
+}
+
+static int setup(void **state) {
+  (void)state;
+  support_cli_init(&cli);
+  return 0;
+}
+
+static int teardown(void **state) {
+  (void)state;
+  support_cli_done(&cli);
+  return 0;
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(regime_should_match_the_maps_rows),
+      cmocka_unit_test(sweep_from_should_match_the_maps_up_sweep),
+      cmocka_unit_test(velocity_and_floquet_should_be_reported),
+      cmocka_unit_test(bad_input_should_exit_2),
+  };
+  return cmocka_run_group_tests(tests, setup, teardown);
+}
