@@ -7,6 +7,7 @@
 #include <cvode/cvode.h>
 #include <math.h>
 #include <nvector/nvector_serial.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sundials/sundials_context.h>
@@ -387,5 +388,76 @@ int cylstab_integrate(const cylstab_ode *ode,
     return st;
   st = cylstab_integrator_advance(it, t1, y1, diag);
   cylstab_integrator_free(it);
+  return st;
+}
+
+double cylstab_grid_point(double a, double step, size_t k) {
+  double x = a + (double)k * step;
+  char buf[40];
+  snprintf(buf, sizeof buf, "%.15g", x);
+  return strtod(buf, NULL);
+}
+
+/* The end of a grid is included within this many steps of a grid point. */
+#define GRID_END_TOL 1e-9
+/* The most points a grid may have (a guard against a step of 1e-300). */
+#define GRID_MAX_POINTS 1e8
+
+size_t cylstab_grid_count(double a, double b, double step) {
+  if (!isfinite(a) || !isfinite(b) || !isfinite(step) || !(b >= a) ||
+      !(step > 0.0))
+    return 0;
+  double n = floor((b - a) / step + GRID_END_TOL) + 1.0;
+  if (!(n >= 1.0) || n > GRID_MAX_POINTS)
+    return 0;
+  return (size_t)n;
+}
+
+int cylstab_integrate_grid(const cylstab_ode *ode,
+                           const cylstab_integrate_opts *opts, double t0,
+                           const double *y0, double t1, double dt,
+                           cylstab_sample_fn sample, void *user,
+                           double *t_last, double *y_last, cylstab_diag *diag) {
+  size_t n = cylstab_grid_count(t0, t1, dt);
+  if (!(t1 > t0) || n == 0 || sample == NULL)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "cylstab_integrate_grid",
+                            0,
+                            "need t1 > t0, dt > 0 and at most 1e8 samples "
+                            "(got t0 = %g, t1 = %g, dt = %g)",
+                            t0, t1, dt);
+  double *y = malloc(2 * ode->n * sizeof *y), *last = y + ode->n;
+  if (y == NULL)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "cylstab_integrate_grid",
+                            0, "out of memory");
+  memcpy(y, y0, ode->n * sizeof *y);
+  memcpy(last, y0, ode->n * sizeof *y);
+  cylstab_integrator *it = NULL;
+  int st = cylstab_integrator_create(ode, opts, t0, y0, &it, diag);
+  double t = t0;
+  /* the grid, then t1 itself when the last grid point falls short of it by
+   * more than the grid's end tolerance */
+  double t_grid_end = cylstab_grid_point(t0, dt, n - 1);
+  size_t n_out = n + (t1 - t_grid_end > GRID_END_TOL * dt ? 1 : 0);
+  for (size_t k = 0; st == CYLSTAB_OK && k < n_out; k++) {
+    double tk = k < n ? cylstab_grid_point(t0, dt, k) : t1;
+    if (k > 0) {
+      st = cylstab_integrator_advance(it, tk, y, diag);
+      if (st == CYLSTAB_DIVERGED)
+        tk = cylstab_integrator_time(it);
+      else if (st != CYLSTAB_OK)
+        break;
+    }
+    t = tk;
+    memcpy(last, y, ode->n * sizeof *y);
+    int s = sample(tk, y, user);
+    if (s != CYLSTAB_OK)
+      st = s;
+  }
+  if (t_last != NULL)
+    *t_last = t;
+  if (y_last != NULL)
+    memcpy(y_last, last, ode->n * sizeof *y);
+  cylstab_integrator_free(it);
+  free(y);
   return st;
 }

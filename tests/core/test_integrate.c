@@ -333,6 +333,120 @@ static void create_should_reject_bad_input(void **state) {
   cylstab_integrator_free(it);
 }
 
+/* ---- output on a time grid ----------------------------------------- */
+
+/* Grid points are the decimals meant: 0.1 + 2 * 0.1 is 0.30000000000000004
+ * in binary, the grid point is the double nearest 0.3; every point stays
+ * within 5e-15 relative of the plain sum (15 significant digits). The
+ * count includes the end within 1e-9 steps and refuses bad grids. */
+static void grid_should_give_the_decimal_points(void **state) {
+  (void)state;
+  assert_true(0.1 + 2.0 * 0.1 != 0.3);
+  assert_true(cylstab_grid_point(0.1, 0.1, 2) == 0.3);
+  assert_true(cylstab_grid_point(0.5, 0.01, 220) == 2.7);
+  assert_true(cylstab_grid_point(0.2, 0.01, 380) == 4.0);
+  for (size_t k = 0; k < 1000; k++) {
+    double sum = 0.2 + (double)k * 0.003, g = cylstab_grid_point(0.2, 0.003, k);
+    assert_true(fabs(g - sum) <= 5e-15 * fabs(sum));
+  }
+  assert_int_equal(cylstab_grid_count(0.0, 1.0, 0.1), 11);
+  assert_int_equal(cylstab_grid_count(0.5, 3.5, 0.01), 301);
+  assert_int_equal(cylstab_grid_count(0.2, 4.0, 0.01), 381);
+  assert_int_equal(cylstab_grid_count(1.0, 1.0, 0.1), 1);
+  assert_int_equal(cylstab_grid_count(0.0, 1.0, 0.3), 4);
+  assert_int_equal(cylstab_grid_count(2.0, 1.0, 0.1), 0);
+  assert_int_equal(cylstab_grid_count(0.0, 1.0, 0.0), 0);
+  assert_int_equal(cylstab_grid_count(0.0, 1.0, -0.1), 0);
+  assert_int_equal(cylstab_grid_count(0.0, NAN, 0.1), 0);
+  assert_int_equal(cylstab_grid_count(0.0, 1.0, 1e-9), 0); /* > 1e8 */
+}
+
+typedef struct samples {
+  size_t n, stop_at;
+  double t[64], x[64];
+} samples;
+
+static int keep(double t, const double *y, void *user) {
+  samples *s = user;
+  if (s->n < 64) {
+    s->t[s->n] = t;
+    s->x[s->n] = y[0];
+  }
+  s->n++;
+  return s->stop_at > 0 && s->n == s->stop_at ? CYLSTAB_ERR_IO : CYLSTAB_OK;
+}
+
+/* x'' = -x from (1, 0): samples at 0, 0.25, ..., 1 and at the end 1.1
+ * (off the grid), each cos t to 1e-7 (rtol 1e-10: the global error over
+ * one time unit is ~1e-10); the last sample returned. */
+static void integrate_grid_should_sample_the_solution(void **state) {
+  (void)state;
+  cylstab_ode ode = support_ode(2, support_harmonic_rhs, NULL);
+  cylstab_integrate_opts o = tight(1e-10, 1e-12);
+  double y0[2] = {1.0, 0.0}, y_last[2], t_last = NAN;
+  samples s = {0};
+  assert_int_equal(cylstab_integrate_grid(&ode, &o, 0.0, y0, 1.1, 0.25, keep,
+                                          &s, &t_last, y_last, NULL),
+                   CYLSTAB_OK);
+  assert_int_equal(s.n, 6);
+  const double want[6] = {0.0, 0.25, 0.5, 0.75, 1.0, 1.1};
+  for (size_t i = 0; i < 6; i++) {
+    assert_true(s.t[i] == want[i]);
+    assert_true(fabs(s.x[i] - cos(want[i])) < 1e-7);
+  }
+  assert_true(t_last == 1.1);
+  assert_true(fabs(y_last[0] - cos(1.1)) < 1e-7);
+  /* an end on the grid is sampled once */
+  memset(&s, 0, sizeof s);
+  assert_int_equal(cylstab_integrate_grid(&ode, &o, 0.0, y0, 1.0, 0.1, keep,
+                                          &s, NULL, NULL, NULL),
+                   CYLSTAB_OK);
+  assert_int_equal(s.n, 11);
+  assert_true(s.t[3] == 0.3 && s.t[10] == 1.0);
+  /* a sink that stops: its status, the samples before it stand */
+  memset(&s, 0, sizeof s);
+  s.stop_at = 3;
+  assert_int_equal(cylstab_integrate_grid(&ode, &o, 0.0, y0, 1.0, 0.1, keep,
+                                          &s, &t_last, NULL, NULL),
+                   CYLSTAB_ERR_IO);
+  assert_int_equal(s.n, 3);
+  assert_true(t_last == 0.2);
+  /* bad input */
+  cylstab_diag diag;
+  assert_int_equal(cylstab_integrate_grid(&ode, &o, 1.0, y0, 1.0, 0.1, keep,
+                                          &s, NULL, NULL, &diag),
+                   CYLSTAB_ERR_INPUT);
+  assert_int_equal(cylstab_integrate_grid(&ode, &o, 0.0, y0, 1.0, 0.0, keep,
+                                          &s, NULL, NULL, &diag),
+                   CYLSTAB_ERR_INPUT);
+}
+
+/* y' = y from 1 with the bound 100: CYLSTAB_DIVERGED, the last sample the
+ * state where the bound was crossed (t >= ln 100, within a step); a
+ * failing right-hand side is its error status. */
+static void integrate_grid_should_end_at_divergence(void **state) {
+  (void)state;
+  cylstab_ode ode = support_ode(2, grow_rhs, NULL);
+  ode.p = 1.0;
+  cylstab_integrate_opts o = tight(1e-8, 1e-10);
+  o.bound = 100.0;
+  double y0[2] = {1.0, 0.5}, y_last[2], t_last = NAN;
+  samples s = {0};
+  assert_int_equal(cylstab_integrate_grid(&ode, &o, 0.0, y0, 50.0, 1.0, keep,
+                                          &s, &t_last, y_last, NULL),
+                   CYLSTAB_DIVERGED);
+  assert_true(t_last >= log(100.0) && t_last < log(100.0) + 1.0);
+  assert_true(y_last[0] > 100.0);
+  assert_int_equal(s.n, 6); /* t = 0, 1, 2, 3, 4 and the crossing */
+  assert_true(s.t[5] == t_last);
+  cylstab_ode bad = support_ode(2, nan_rhs, NULL);
+  cylstab_diag diag;
+  memset(&s, 0, sizeof s);
+  assert_int_equal(cylstab_integrate_grid(&bad, &o, 0.0, y0, 1.0, 0.1, keep,
+                                          &s, NULL, NULL, &diag),
+                   CYLSTAB_ERR_RHS);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(advance_should_interpolate_across_restarts),
@@ -340,6 +454,9 @@ int main(void) {
       cmocka_unit_test(advance_should_stop_on_divergence),
       cmocka_unit_test(advance_should_report_a_failing_rhs),
       cmocka_unit_test(create_should_reject_bad_input),
+      cmocka_unit_test(grid_should_give_the_decimal_points),
+      cmocka_unit_test(integrate_grid_should_sample_the_solution),
+      cmocka_unit_test(integrate_grid_should_end_at_divergence),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -98,4 +98,38 @@ int cylstab_integrate(const cylstab_ode *ode,
                       const double *y0, double t1, double *y1,
                       cylstab_diag *diag);
 
+/* ---- output on a time grid ---- */
+
+/* The k-th point a + k step of a decimal grid, rounded to 15 significant
+ * digits: the decimal the caller meant (0.1 + 2 * 0.1 is
+ * 0.30000000000000004 in binary; the grid point meant is 0.3), at most
+ * 5e-15 relative from the sum, so that printed grid values read as
+ * written. */
+double cylstab_grid_point(double a, double step, size_t k);
+
+/* The number of grid points a + k step <= b, the end included when it lies
+ * within 1e-9 steps of a grid point (decimal steps are not exact); 0 if
+ * the grid is invalid (a, b, step not finite, b < a, step <= 0) or holds
+ * more than 1e8 points. */
+size_t cylstab_grid_count(double a, double b, double step);
+
+/* Called at each output time with the state there; a return other than
+ * CYLSTAB_OK stops cylstab_integrate_grid, which returns that value (a
+ * sink that cannot write returns CYLSTAB_ERR_IO). */
+typedef int (*cylstab_sample_fn)(double t, const double *y, void *user);
+
+/* Integrate ode from (t0, y0) and hand the state to sample at the grid
+ * times t0 + k dt (cylstab_grid_point) up to t1, and at t1 when it lies off
+ * the grid. Returns CYLSTAB_OK; CYLSTAB_DIVERGED (a named result: the last
+ * sample is the state where the bound was crossed, at that time); a
+ * negative status (bad input: t1 <= t0, dt <= 0, more than 1e8 samples; or
+ * a solver failure, with diag: the samples handed on before it stand); or
+ * what sample returned. *t_last and y_last (each may be NULL) get the last
+ * sample. */
+int cylstab_integrate_grid(const cylstab_ode *ode,
+                           const cylstab_integrate_opts *opts, double t0,
+                           const double *y0, double t1, double dt,
+                           cylstab_sample_fn sample, void *user,
+                           double *t_last, double *y_last, cylstab_diag *diag);
+
 #endif
