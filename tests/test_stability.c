@@ -78,10 +78,70 @@ static void mode_should_label_the_decoupled_pitch_pair(void **state) {
   cylstab_eigen_work_free(w);
 }
 
+typedef struct spectrum_rows {
+  size_t n;
+  double nu[64];
+  cylstab_spectrum_row last;
+} spectrum_rows;
+
+static int keep_row(const cylstab_spectrum_row *row, void *user) {
+  spectrum_rows *s = user;
+  if (s->n < 64)
+    s->nu[s->n] = row->rep.nu;
+  s->last = *row;
+  s->n++;
+  /* R = 0: theta'' = -theta decouples, so the pitch pair is +-i exactly
+   * (to the eigensolver's rounding, 1e-12) and holds all the pitch
+   * energy: the per-mode columns must pick it */
+  assert_true(fabs(row->mode_re[CYLSTAB_MODE_PITCH]) < 1e-12);
+  assert_true(fabs(row->mode_im[CYLSTAB_MODE_PITCH] - 1.0) < 1e-12);
+  assert_int_equal(row->n_pairs, 3);
+  return CYLSTAB_OK;
+}
+
+/* The spectrum along nu: one row per grid speed (cylstab_grid_point), the
+ * report the same as cylstab_stability_model's at that speed, the pitch
+ * pair of the decoupled case found by its eigenvector; bad input
+ * refused. */
+static void spectrum_should_give_one_row_per_grid_speed(void **state) {
+  (void)state;
+  cylstab_params p;
+  cylstab_params_default(&p);
+  p.R = 0.0;
+  cylstab_model m;
+  assert_int_equal(cylstab_model_init(&p, &m, NULL), 0);
+  spectrum_rows s;
+  memset(&s, 0, sizeof s);
+  assert_int_equal(cylstab_stability_spectrum(&m, 0.5, 0.1, 21, 1e-10,
+                                              keep_row, &s, NULL),
+                   CYLSTAB_OK);
+  assert_int_equal(s.n, 21);
+  assert_true(s.nu[2] == 0.7 && s.nu[20] == 2.5);
+  cylstab_eigen_work *w = NULL;
+  assert_int_equal(cylstab_eigen_work_create(6, &w, NULL), 0);
+  double x[6];
+  cylstab_model_trivial_state(&m, 2.5, x);
+  cylstab_stability_report rep;
+  assert_int_equal(cylstab_stability_model(&m, 2.5, x, 1e-10, w, &rep, NULL),
+                   0);
+  assert_memory_equal(rep.wr, s.last.rep.wr, sizeof rep.wr);
+  assert_memory_equal(rep.wi, s.last.rep.wi, sizeof rep.wi);
+  assert_int_equal(rep.routh.sign_changes, s.last.rep.routh.sign_changes);
+  cylstab_eigen_work_free(w);
+  cylstab_diag diag;
+  assert_int_equal(
+      cylstab_stability_spectrum(&m, 0.0, 0.1, 3, 1e-10, keep_row, &s, &diag),
+      CYLSTAB_ERR_INPUT);
+  assert_int_equal(
+      cylstab_stability_spectrum(&m, 1.0, 0.1, 0, 1e-10, keep_row, &s, &diag),
+      CYLSTAB_ERR_INPUT);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(routh_should_match_the_eigenvalues_of_the_model),
       cmocka_unit_test(mode_should_label_the_decoupled_pitch_pair),
+      cmocka_unit_test(spectrum_should_give_one_row_per_grid_speed),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

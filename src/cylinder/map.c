@@ -47,18 +47,15 @@ void cylstab_map_opts_from_params(const cylstab_params *p,
   cylstab_classify_opts_from_params(p, &out->classify);
 }
 
-/* Tolerance of the grid's end point, in steps: b is included when it lies
- * within 1e-9 steps of a grid speed (decimal steps are not exact). */
+/* Tolerance of a grid's end point, in steps (as cylstab_grid_count): b is
+ * included when it lies within 1e-9 steps of a grid speed (decimal steps
+ * are not exact). */
 #define GRID_END_TOL 1e-9
 
 size_t cylstab_map_grid_size(double a, double b, double step) {
-  if (!(a > 0.0) || !(b > a) || !(step > 0.0) || !isfinite(a) || !isfinite(b) ||
-      !isfinite(step))
+  if (!(a > 0.0) || !(b > a))
     return 0;
-  double n = floor((b - a) / step + GRID_END_TOL) + 1.0;
-  if (!(n >= 1.0) || n > 1e8)
-    return 0;
-  return (size_t)n;
+  return cylstab_grid_count(a, b, step);
 }
 
 /* Per-thread workspace. */
@@ -399,7 +396,7 @@ static void tick(shared *sh) {
 }
 
 static double grid_nu(const cylstab_map_opts *o, size_t i) {
-  return o->nu_a + (double)i * o->nu_step;
+  return cylstab_grid_point(o->nu_a, o->nu_step, i);
 }
 
 static int run_job_inner(worker *w, const job *jb, cylstab_map *map, shared *sh,
@@ -734,12 +731,18 @@ int cylstab_map_differs(const cylstab_map *map, size_t i, double hyst_tol) {
   return fabs(ra - rb) > hyst_tol * fmax(fabs(ra), fabs(rb));
 }
 
-static void put(FILE *f, double v) {
+/* ",v" in the shortest form that reads back to v ("nan" where it does
+ * not apply); sep = 0 for the first field. */
+static void put_field(FILE *f, double v, int sep) {
+  char buf[40];
   if (isnan(v))
-    fputs(",nan", f);
+    snprintf(buf, sizeof buf, "nan");
   else
-    fprintf(f, ",%.10g", v);
+    cylstab_format_double(v, buf, sizeof buf);
+  fprintf(f, "%s%s", sep ? "," : "", buf);
 }
+
+static void put(FILE *f, double v) { put_field(f, v, 1); }
 
 int cylstab_map_write_csv(const cylstab_map *map, FILE *f) {
   fputs("nu,velocity_ms,sweep,regime,roll_amp,yaw_amp,mod_depth,yaw_freq,"
@@ -748,7 +751,7 @@ int cylstab_map_write_csv(const cylstab_map *map, FILE *f) {
         f);
   int fl = map->floquet;
   if (fl)
-    fputs(",orbit_period,mu_max,n_unstable,floquet_note", f);
+    fputs(",period,mu_max,n_unstable,floquet_note", f);
   fputs(",note", f);
   fputc('\n', f);
   const cylstab_map_point *sets[3] = {map->up, map->down, map->cold};
@@ -760,8 +763,10 @@ int cylstab_map_write_csv(const cylstab_map *map, FILE *f) {
       const cylstab_map_point *p = &sets[s][i];
       const cylstab_window_stats *w = &p->c.stats;
       int real = p->c.regime != CYLSTAB_REGIME_DIVERGED;
-      fprintf(f, "%.10g,%.10g,%s,%s", p->nu, p->velocity,
-              cylstab_sweep_name(p->sweep), cylstab_regime_name(p->c.regime));
+      put_field(f, p->nu, 0);
+      put(f, p->velocity);
+      fprintf(f, ",%s,%s", cylstab_sweep_name(p->sweep),
+              cylstab_regime_name(p->c.regime));
       put(f, real ? w->roll_amp : NAN);
       put(f, real ? w->yaw_amp : NAN);
       put(f, real ? w->mod_depth : NAN);
@@ -774,11 +779,12 @@ int cylstab_map_write_csv(const cylstab_map *map, FILE *f) {
       put(f, real && w->mod_period > 0.0 ? w->mod_period : NAN);
       put(f, p->c.settle_time);
       put(f, p->t_integrated);
-      if (fl && p->floquet == 1)
-        fprintf(f, ",%.10g,%.10g,%zu,%s", p->orbit_period, p->mu_max,
-                p->n_unstable, p->floquet_note);
-      else if (fl)
-        fprintf(f, ",nan,nan,,%s",
+      if (fl && p->floquet == 1) {
+        put(f, p->orbit_period);
+        put(f, p->mu_max);
+        fprintf(f, ",%zu,%s", p->n_unstable, p->floquet_note);
+      } else if (fl)
+        fprintf(f, ",nan,nan,nan,%s",
                 p->floquet == 0 ? "not-periodic" : p->floquet_note);
       fprintf(f, ",%s", cylstab_map_restart_note(p->restart));
       fputc('\n', f);

@@ -4,6 +4,7 @@
  * built in verdict.c). */
 #include "cylstab/cylinder/stability.h"
 
+#include "cylstab/core/integrate.h"
 #include "cylstab/cylinder/equilibria.h"
 #include "verdict_impl.h"
 
@@ -218,5 +219,50 @@ int cylstab_stability_query_run(
   }
   if (st == CYLSTAB_OK)
     cylstab_stability_build_verdict(out);
+  return st;
+}
+
+int cylstab_stability_spectrum(const cylstab_model *model, double a,
+                               double step, size_t n, double routh_zero_tol,
+                               cylstab_spectrum_fn row_fn, void *user,
+                               cylstab_diag *diag) {
+  if (!(a > 0.0) || !(step > 0.0) || n == 0 || row_fn == NULL)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT,
+                            "cylstab_stability_spectrum", 0,
+                            "need nu > 0, step > 0 and at least one speed "
+                            "(got %g, %g, %zu)",
+                            a, step, n);
+  cylstab_eigen_work *w = NULL;
+  int st = cylstab_eigen_work_create(CYLSTAB_NSTATE, &w, diag);
+  if (st != CYLSTAB_OK)
+    return st;
+  cylstab_spectrum_row row;
+  for (size_t k = 0; k < n && st == CYLSTAB_OK; k++) {
+    double nu = cylstab_grid_point(a, step, k), x[CYLSTAB_NSTATE];
+    cylstab_model_trivial_state(model, nu, x);
+    st = cylstab_stability_model(model, nu, x, routh_zero_tol, w, &row.rep,
+                                 diag);
+    if (st != CYLSTAB_OK) {
+      char msg[sizeof diag->message];
+      snprintf(msg, sizeof msg, "%s", diag != NULL ? diag->message : "");
+      cylstab_diag_set(diag, st, "cylstab_stability_spectrum", 0,
+                       "at nu = %.17g: %s", nu, msg);
+      break;
+    }
+    /* the pairs (Im > 0) come first in the report (sorted by Im) */
+    row.n_pairs = 0;
+    while (row.n_pairs < CYLSTAB_NSTATE && row.rep.wi[row.n_pairs] > 0.0)
+      row.n_pairs++;
+    for (int m = 0; m < 3; m++) {
+      long best = -1;
+      for (size_t i = 0; i < row.n_pairs; i++)
+        if (best < 0 || row.rep.energy[i][m] > row.rep.energy[best][m])
+          best = (long)i;
+      row.mode_re[m] = best >= 0 ? row.rep.wr[best] : NAN;
+      row.mode_im[m] = best >= 0 ? row.rep.wi[best] : NAN;
+    }
+    st = row_fn(&row, user);
+  }
+  cylstab_eigen_work_free(w);
   return st;
 }

@@ -1,7 +1,9 @@
 /* cylstab/cylinder/map.h — the regime map: sweeps in the speed nu, each speed
  * integrated past its transient and classified (classify.h).
  *
- * Grid: nu_i = a + i*step, i = 0 .. N-1, the last one <= b (+1e-9 step).
+ * Grid: nu_i = a + i*step rounded to 15 significant digits (the decimal
+ * meant: cylstab_grid_point), i = 0 .. N-1, the last one <= b (+1e-9
+ * step).
  *
  * Sweeps:
  *   up    each speed starts from the final state of the previous one, the
@@ -162,11 +164,13 @@ int cylstab_map_differs(const cylstab_map *map, size_t i, double hyst_tol);
 
 /* CSV with a header line: nu,velocity_ms,sweep,regime,roll_amp,yaw_amp,
  * mod_depth,yaw_freq,roll_freq,valid,max_angle,env_max,env_min,mod_period,
- * settle_tau,tau_integrated (and with floquet: orbit_period,mu_max,
- * n_unstable,floquet_note), note (empty, or why a warm sweep restarted the
- * speed from y0) — frequencies as omega/w0 (the pendulum is 1),
- * mod_period and times in tau; up rows, then down rows, then cold rows,
- * each in increasing nu. Returns CYLSTAB_ERR_IO if the stream failed. */
+ * settle_tau,tau_integrated (and with floquet: period (of the orbit
+ * solved by shooting), mu_max,n_unstable,floquet_note), note (empty, or
+ * why a warm sweep restarted the speed from y0) — frequencies as omega/w0
+ * (the pendulum is 1), mod_period and times in tau; every number in the
+ * shortest form that reads back to the same double, "nan" where it does
+ * not apply; up rows, then down rows, then cold rows, each in increasing
+ * nu. Returns CYLSTAB_ERR_IO if the stream failed. */
 int cylstab_map_write_csv(const cylstab_map *map, FILE *f);
 
 /* One line of bands for a sweep, e.g.

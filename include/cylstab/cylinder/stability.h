@@ -98,4 +98,32 @@ int cylstab_stability_query_run(
     double nu_step, double routh_zero_tol, const cylstab_hopf_opts *opts,
     cylstab_eigen_work *w, cylstab_stability_query *out, cylstab_diag *diag);
 
+/* One row of the spectrum along nu: the report at the trivial equilibrium
+ * and, for each mode (pitch, roll, yaw), the oscillatory pair (Im > 0)
+ * with the largest share of its eigenvector energy in that mode's (angle,
+ * rate) pair, NaN when there is no pair (near the 1:1 resonance of yaw
+ * and pendulum the pairs exchange character: label from the eigenvector,
+ * not the order). rep.wr/wi[0 .. n_pairs) are the pairs, by decreasing
+ * Im. */
+typedef struct cylstab_spectrum_row {
+  cylstab_stability_report rep;
+  size_t n_pairs;
+  double mode_re[3], mode_im[3];
+} cylstab_spectrum_row;
+
+/* Called with each row in increasing nu; a return other than CYLSTAB_OK
+ * stops cylstab_stability_spectrum, which returns that value. */
+typedef int (*cylstab_spectrum_fn)(const cylstab_spectrum_row *row,
+                                   void *user);
+
+/* The spectrum of the trivial equilibrium on the grid nu_k =
+ * cylstab_grid_point(a, step, k), k < n (integrate.h), each row handed to
+ * row_fn as it is computed. a <= 0, step <= 0 or n = 0:
+ * CYLSTAB_ERR_INPUT; a failure at one speed: its status, with the speed
+ * in diag (the rows before it were handed on). */
+int cylstab_stability_spectrum(const cylstab_model *model, double a,
+                               double step, size_t n, double routh_zero_tol,
+                               cylstab_spectrum_fn row_fn, void *user,
+                               cylstab_diag *diag);
+
 #endif
