@@ -16,7 +16,8 @@ set terminal pngcairo size 1000,800 font ",10"
 set output outfile
 set datafile separator ','
 
-# columns of `cylstab continue`
+# columns of `cylstab continue` (nu, ..., yaw_amp = 4, roll_amp = 5, ...,
+# stable = 9, label = 10)
 NU = 1; BETA = 4; GAMMA = 5; STABLE = 9; LABEL = 10
 
 stab(c) = (column(STABLE) == 1 || strcol(LABEL) ne "") ? column(c) : NaN

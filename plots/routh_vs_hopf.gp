@@ -53,9 +53,9 @@ plot spectrum skip 1 using NU:REP with lines lw 2 lc rgb modecolor("pitch") \
        with points pt 7 ps 0.35 lc rgb variable notitle, \
      '' skip 1 every 4 using NU:P3RE:(modecolor(strcol(P3MODE))) \
        with points pt 7 ps 0.35 lc rgb variable notitle, \
-     hopf skip 2 using HNU:(0.0):(modecolor(strcol(HMODE))) \
+     hopf skip 1 using HNU:(0.0):(modecolor(strcol(HMODE))) \
        with points pt 6 ps 2.5 lw 2 lc rgb variable title "Hopf points", \
-     '' skip 2 using HNU:(0.0):(sprintf(" {/Symbol n}_H = %.4f\n %s %s\n l_1 = %.3g", \
+     '' skip 1 using HNU:(0.0):(sprintf(" {/Symbol n}_H = %.4f\n %s %s\n l_1 = %.3g", \
        column(HNU), strcol(HMODE), strcol(HCRIT), column(HL1))) \
        with labels left offset 1,2.5 font ",9" notitle
 

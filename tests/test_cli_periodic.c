@@ -84,9 +84,9 @@ static void orbit_json_should_have_the_documented_keys(void **state) {
   assert_true(fabs(num(j, "nu") - 2.0) < 1e-15);
   double T = T_VDP / (W_VDP * 2.0);
   assert_true(fabs(num(j, "period") - T) / T < 1e-8);
-  assert_true(fabs(num(j, "beta_amp") - 2.0086198608748431 / sqrt(88.0)) <
+  assert_true(fabs(num(j, "yaw_amp") - 2.0086198608748431 / sqrt(88.0)) <
               1e-8);
-  assert_true(fabs(num(j, "gamma_amp")) < 1e-9);
+  assert_true(fabs(num(j, "roll_amp")) < 1e-9);
   double terr = num(j, "trivial_multiplier_error");
   assert_true(terr < 1e-6);
   const cJSON *mu = cJSON_GetObjectItem(j, "multipliers");
@@ -128,15 +128,15 @@ static void continue_should_write_the_branch_csv(void **state) {
   const char *path = "/tmp/cylstab_cli_periodic_branch.csv";
   remove(path);
   assert_int_equal(
-      run("continue --from sim --nu0 1 --range 0.8:1.5 --out %s " VDP_SETS,
+      run("continue --from sim --nu0 1 --nu 0.8:1.5 --out %s " VDP_SETS,
           path),
       0);
   FILE *f = fopen(path, "r");
   assert_non_null(f);
   char line[4096];
   assert_non_null(fgets(line, sizeof line, f));
-  const char *head = "nu,period,period_s,beta_amp,gamma_amp,theta_mean,"
-                     "max_abs_multiplier,n_unstable,stable,label";
+  const char *head = "nu,period,period_s,yaw_amp,roll_amp,theta_mean,"
+                     "mu_max,n_unstable,stable,label";
   assert_true(strncmp(line, head, strlen(head)) == 0);
   assert_non_null(strstr(line, "mu6_re,mu6_im"));
   size_t rows = 0, n_ep = 0, n_start = 0;
@@ -174,7 +174,7 @@ static void continue_json_should_list_special_points(void **state) {
   (void)state;
   const char *path = "/tmp/cylstab_cli_periodic_ns.csv";
   remove(path);
-  assert_int_equal(run("continue --from sim --nu0 2.45 --range 2.4:2.6 "
+  assert_int_equal(run("continue --from sim --nu0 2.45 --nu 2.4:2.6 "
                        "--direction up --out %s --json",
                        path),
                    0);
@@ -246,6 +246,16 @@ static void bad_input_should_exit_2_without_a_file(void **state) {
       "--from sim --nu0 1",
       "--from sim --nu0 1 --range 0.5:2 --direction sideways",
       "--from sim --nu0 1 --range 0.5:2 --set aero=printed",
+      /* the range as --nu A:B (--range is its alias) or --velocity A:B */
+      "--from sim --nu0 1 --nu 2:0.5",
+      "--from sim --nu0 1 --nu 0.5:2:0.1",
+      "--from sim --nu0 1 --nu 1",
+      "--from sim --nu0 1 --nu 0.5:2 --range 0.5:2",
+      "--from sim --nu0 1 --nu 0.5:2 --velocity 2:6",
+      "--from sim --nu0 1 --velocity 6:2",
+      "--from sim --nu0 3 --velocity 2:6", /* 3 > 6 m/s / 3.22 m/s */
+      "--from sim --nu0 1 --velocity0 3 --nu 0.5:2",
+      "--from sim --velocity0 -3 --nu 0.5:2",
   };
   for (size_t i = 0; i < sizeof cont_bad / sizeof *cont_bad; i++) {
     remove(path);
@@ -284,7 +294,7 @@ static void csv_should_not_depend_on_threads(void **state) {
   for (int th = 1; th <= 2; th++) {
     snprintf(cmd, sizeof cmd,
              "OPENBLAS_NUM_THREADS=%d OMP_NUM_THREADS=%d %s continue --from "
-             "sim --nu0 1 --range 0.9:1.2 --out %s >/dev/null 2>&1",
+             "sim --nu0 1 --nu 0.9:1.2 --out %s >/dev/null 2>&1",
              th, th, support_tool(), th == 1 ? a : b);
     assert_int_equal(system(cmd), 0);
   }
@@ -314,7 +324,7 @@ static void continue_from_hopf_should_start_at_the_hopf_point(void **state) {
   cJSON_Delete(hj);
   const char *path = "/tmp/cylstab_cli_periodic_hopf.csv";
   remove(path);
-  assert_int_equal(run("continue --from hopf --nu0 2.8 --range 2.7:2.9 --out "
+  assert_int_equal(run("continue --from hopf --nu0 2.8 --nu 2.7:2.9 --out "
                        "%s --json",
                        path),
                    0);
@@ -330,7 +340,7 @@ static void continue_from_hopf_should_start_at_the_hopf_point(void **state) {
       assert_true(fabs(num(o, "period") - T_h) < 1e-9 * T_h);
       n_h++;
     } else if (strcmp(ty, "START") == 0) {
-      double amp = fmax(num(o, "gamma_amp"), num(o, "beta_amp"));
+      double amp = fmax(num(o, "roll_amp"), num(o, "yaw_amp"));
       assert_true(fabs(amp - 0.02) < 0.05 * 0.02);
       assert_true(fabs(num(o, "period") - T_h) < 1e-4 * T_h);
       n_start++;

@@ -207,10 +207,12 @@ static void equilibria_should_list_the_trivial_state(void **state) {
   cylstab_params_default(&par);
   cylstab_model m;
   assert_int_equal(cylstab_model_init(&par, &m, NULL), 0);
-  /* the trivial row starts with theta = -R nu^2 cxa(0) */
-  char want[64];
-  snprintf(want, sizeof want, "\n%.17g,0,0,0,0,0,",
-           cylstab_model_trivial_theta(&m, 2.0));
+  /* the trivial row starts with theta = -R nu^2 cxa(0), printed in the
+   * shortest form that reads back to it */
+  char theta[40], want[64];
+  cylstab_format_double(cylstab_model_trivial_theta(&m, 2.0), theta,
+                        sizeof theta);
+  snprintf(want, sizeof want, "\n%s,0,0,0,0,0,", theta);
   assert_non_null(strstr(out, want));
   free(out);
 }

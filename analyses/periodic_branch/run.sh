@@ -33,7 +33,7 @@ run() { # name, then the continue options
   name=$1
   shift
   tmp=$out/periodic_branch_$name.json.tmp.$$
-  "$bin" continue --params "$params" --range "$range" "$@" \
+  "$bin" continue --params "$params" --nu "$range" "$@" \
     --out "$out/periodic_branch_$name.csv" --json >"$tmp" || {
     rm -f "$tmp"
     exit 1

@@ -1,4 +1,7 @@
-/* Option handling, errors and atomic output shared by the verbs. */
+/* The context of a verb, errors and the JSON error object, JSON results
+ * with shortest round-trip numbers, numbers and CSV rows as text, and
+ * output files written atomically. Options: cli_options.c; speeds and
+ * numbers from arguments: cli_args.c. */
 #include "cli.h"
 
 #include <errno.h>
@@ -13,40 +16,45 @@ void cli_init(cli_ctx *ctx, const char *verb, int argc) {
   memset(ctx, 0, sizeof *ctx);
   ctx->verb = verb;
   ctx->sets = calloc((size_t)(argc > 0 ? argc : 1), sizeof *ctx->sets);
+  ctx->rep = calloc(1, sizeof *ctx->rep);
   cylstab_params_default(&ctx->params);
 }
 
-void cli_free(cli_ctx *ctx) {
-  free(ctx->sets);
-  ctx->sets = NULL;
-}
-
-/* Handle a common option; returns 1 if it was one, 0 if not. */
-static int cli_common_option(cli_ctx *ctx, int opt, const char *arg) {
-  switch (opt) {
-  case CLI_OPT_PARAMS:
-    ctx->params_file = arg;
-    return 1;
-  case CLI_OPT_SET:
-    if (ctx->sets != NULL)
-      ctx->sets[ctx->n_sets++] = arg;
-    return 1;
-  case CLI_OPT_HELP:
-    ctx->want_help = 1;
-    return 1;
-  default:
-    return 0;
-  }
-}
+/* ---- errors and notes ---- */
 
 int cli_error(const cli_ctx *ctx, int code, const char *fmt, ...) {
+  char msg[sizeof ctx->rep->err_msg];
   va_list ap;
-  fprintf(stderr, "cylstab: %s: ", ctx->verb);
   va_start(ap, fmt);
-  vfprintf(stderr, fmt, ap);
+  vsnprintf(msg, sizeof msg, fmt, ap);
   va_end(ap);
-  fputc('\n', stderr);
+  fprintf(stderr, "cylstab: %s: %s\n", ctx->verb, msg);
+  if (code != CLI_OK && ctx->rep != NULL && ctx->rep->err_code == 0) {
+    ctx->rep->err_code = code;
+    memcpy(ctx->rep->err_msg, msg, sizeof msg);
+  }
   return code;
+}
+
+void cli_note(const cli_ctx *ctx, const char *fmt, ...) {
+  if (ctx->rep == NULL)
+    return;
+  char *notes = ctx->rep->notes;
+  size_t cap = sizeof ctx->rep->notes, pos = strlen(notes);
+  int k = snprintf(notes + pos, cap - pos, "cylstab: %s: note: ", ctx->verb);
+  if (k < 0 || (size_t)k >= cap - pos) {
+    notes[pos] = '\0'; /* no room: the note is dropped whole */
+    return;
+  }
+  va_list ap;
+  va_start(ap, fmt);
+  int m = vsnprintf(notes + pos + (size_t)k, cap - pos - (size_t)k, fmt, ap);
+  va_end(ap);
+  if (m < 0 || (size_t)m + 1 >= cap - pos - (size_t)k) {
+    notes[pos] = '\0';
+    return;
+  }
+  strcat(notes, "\n");
 }
 
 int cli_lib_error(const cli_ctx *ctx, int status, const cylstab_diag *diag) {
@@ -56,96 +64,170 @@ int cli_lib_error(const cli_ctx *ctx, int status, const cylstab_diag *diag) {
   return cli_error(ctx, code, "%s", cylstab_strerror(status));
 }
 
-/* With opterr = 0 getopt_long returns '?' for an unknown option, for a
- * known one whose value is missing and for a flag given a value
- * ("--help=1"); glibc then leaves the known option's id in optopt (our long
- * options are numbered from CLI_OPT_PARAMS up), and 0 or the character of
- * an unknown option otherwise. lo: the option table given to getopt_long,
- * to tell a flag from an option that takes a value. */
-static int cli_bad_option(const cli_ctx *ctx, char **argv,
-                          const struct option *lo) {
-  const char *arg =
-      optind > 0 && argv[optind - 1] != NULL ? argv[optind - 1] : "";
-  const struct option *known = NULL;
-  for (size_t i = 0; optopt >= CLI_OPT_PARAMS && lo[i].name != NULL; i++)
-    if (lo[i].val == optopt)
-      known = &lo[i];
-  if (known != NULL && known->has_arg == no_argument)
-    return cli_error(ctx, CLI_USAGE,
-                     "option --%s takes no value (got '%s'; see `cylstab %s "
-                     "--help`)",
-                     known->name, arg, ctx->verb);
-  if (known != NULL)
-    return cli_error(ctx, CLI_USAGE,
-                     "option %s needs a value (see `cylstab %s --help`)", arg,
-                     ctx->verb);
-  return cli_error(ctx, CLI_USAGE,
-                   "unknown option %s (see `cylstab %s --help`)", arg,
-                   ctx->verb);
+void cli_json_error_write(FILE *f, const char *message, int code) {
+  fputs("{\"error\": \"", f);
+  for (const unsigned char *p = (const unsigned char *)message; *p; p++) {
+    if (*p == '"' || *p == '\\')
+      fprintf(f, "\\%c", *p);
+    else if (*p == '\n')
+      fputs("\\n", f);
+    else if (*p == '\t')
+      fputs("\\t", f);
+    else if (*p < 0x20 || *p == 0x7f)
+      fprintf(f, "\\u%04x", *p);
+    else
+      fputc(*p, f);
+  }
+  fprintf(f, "\", \"exit\": %d}\n", code);
 }
 
-/* After the option loop: with --help print the verb's help on standard
- * output (*rc = 0), and refuse a stray positional argument (*rc = 2).
- * Returns 1 when the verb should stop there, 0 to go on. */
-static int cli_after_options(const cli_ctx *ctx, int argc, char **argv,
-                             const char *help, int *rc) {
-  if (ctx->want_help) {
-    fputs(help, stdout);
-    *rc = CLI_OK;
-    return 1;
+int cli_finish(cli_ctx *ctx, int rc) {
+  if (rc == CLI_STOP)
+    rc = CLI_OK;
+  if (ctx->finished)
+    return rc;
+  ctx->finished = 1;
+  cli_report *r = ctx->rep;
+  if (r != NULL && rc != CLI_USAGE && r->notes[0] != '\0')
+    fputs(r->notes, stderr);
+  if (r != NULL && r->result != NULL) {
+    cJSON *j = r->result;
+    r->result = NULL;
+    if (rc != CLI_OK)
+      cJSON_Delete(j);
+    else if (cli_json_write(j, stdout) != 0)
+      rc = cli_error(ctx, CLI_FAIL, "out of memory (printing the JSON)");
   }
-  if (optind < argc) {
-    *rc = cli_error(ctx, CLI_USAGE, "unexpected argument '%s'", argv[optind]);
-    return 1;
+  if (rc != CLI_OK && ctx->json) {
+    char generic[64];
+    snprintf(generic, sizeof generic, "failed (exit code %d)", rc);
+    cli_json_error_write(stdout,
+                         r != NULL && r->err_code != 0 ? r->err_msg : generic,
+                         rc);
+  }
+  fflush(stdout);
+  free(ctx->sets);
+  ctx->sets = NULL;
+  free(ctx->rep);
+  ctx->rep = NULL;
+  return rc;
+}
+
+void cli_free(cli_ctx *ctx) {
+  cli_finish(ctx, ctx->rep != NULL ? ctx->rep->err_code : CLI_OK);
+}
+
+/* ---- JSON ---- */
+
+/* Every number below node into a raw item with the shortest text that
+ * reads back to it (null for NaN and infinities), in place: the key and
+ * the position are kept. Returns -1 when out of memory. */
+static int shortest_numbers(cJSON *node) {
+  for (cJSON *it = node->child; it != NULL; it = it->next) {
+    if (cJSON_IsNumber(it)) {
+      int keep = it->type & cJSON_StringIsConst;
+      if (!isfinite(it->valuedouble)) {
+        it->type = cJSON_NULL | keep;
+        continue;
+      }
+      cli_num n = cli_n(it->valuedouble);
+      size_t len = strlen(n.s) + 1;
+      char *txt = cJSON_malloc(len);
+      if (txt == NULL)
+        return -1;
+      memcpy(txt, n.s, len);
+      it->valuestring = txt;
+      it->type = cJSON_Raw | keep;
+    } else if ((cJSON_IsArray(it) || cJSON_IsObject(it)) &&
+               shortest_numbers(it) != 0)
+      return -1;
   }
   return 0;
 }
 
-int cli_parse_options(cli_ctx *ctx, int argc, char **argv, const cli_opt *opts,
-                      const char *help, int *rc) {
-  static const struct option common[] = {
-      {"params", required_argument, NULL, CLI_OPT_PARAMS},
-      {"set", required_argument, NULL, CLI_OPT_SET},
-      {"help", no_argument, NULL, CLI_OPT_HELP}};
-  const size_t n_common = sizeof common / sizeof common[0];
-  size_t n = 0;
-  while (opts[n].name != NULL)
-    n++;
-  struct option *lo = calloc(n_common + n + 1, sizeof *lo);
-  if (lo == NULL) {
-    *rc = cli_error(ctx, CLI_FAIL, "out of memory");
-    return 1;
+int cli_json_write(cJSON *j, FILE *f) {
+  if (j == NULL)
+    return -1;
+  char *txt = NULL;
+  if (cJSON_IsNumber(j)) { /* a bare number: wrap it to reuse the pass */
+    cJSON *box = cJSON_CreateArray();
+    if (box == NULL) {
+      cJSON_Delete(j);
+      return -1;
+    }
+    cJSON_AddItemToArray(box, j);
+    int st = shortest_numbers(box);
+    txt = st == 0 ? cJSON_Print(box->child) : NULL;
+    cJSON_Delete(box);
+  } else {
+    txt = shortest_numbers(j) == 0 ? cJSON_Print(j) : NULL;
+    cJSON_Delete(j);
   }
-  memcpy(lo, common, sizeof common);
-  /* the verb's options are numbered from CLI_OPT_FIRST_VERB in table order */
-  for (size_t i = 0; i < n; i++)
-    lo[n_common + i] = (struct option){
-        opts[i].name, opts[i].flag != NULL ? no_argument : required_argument,
-        NULL, CLI_OPT_FIRST_VERB + (int)i};
-  int opt, stop = 0;
-  opterr = 0;
-  while (!stop && (opt = getopt_long(argc, argv, "", lo, NULL)) != -1) {
-    if (cli_common_option(ctx, opt, optarg))
-      continue;
-    size_t i = (size_t)(opt - CLI_OPT_FIRST_VERB);
-    if (opt < CLI_OPT_FIRST_VERB || i >= n) {
-      *rc = cli_bad_option(ctx, argv, lo);
-      stop = 1;
-    } else if (opts[i].flag != NULL)
-      *opts[i].flag = 1;
-    else
-      *opts[i].arg = optarg;
-  }
-  free(lo);
-  return stop || cli_after_options(ctx, argc, argv, help, rc);
+  if (txt == NULL)
+    return -1;
+  fputs(txt, f);
+  fputc('\n', f);
+  cJSON_free(txt);
+  return 0;
 }
 
-int cli_parse(cli_ctx *ctx, int argc, char **argv, const cli_opt *opts,
-              const char *help, int *rc) {
-  if (cli_parse_options(ctx, argc, argv, opts, help, rc))
-    return 1;
-  return (*rc = cli_load_params(ctx)) != CLI_OK;
+int cli_print_json(const cli_ctx *ctx, cJSON *j) {
+  if (j == NULL)
+    return cli_error(ctx, CLI_FAIL, "out of memory (building the JSON)");
+  if (ctx->rep == NULL) { /* no report: print now */
+    if (cli_json_write(j, stdout) != 0)
+      return cli_error(ctx, CLI_FAIL, "out of memory (printing the JSON)");
+    return CLI_OK;
+  }
+  cJSON_Delete(ctx->rep->result);
+  ctx->rep->result = j;
+  return CLI_OK;
 }
+
+/* ---- numbers and CSV rows ---- */
+
+cli_num cli_n(double v) {
+  cli_num n;
+  if (isnan(v))
+    strcpy(n.s, "nan");
+  else if (isinf(v))
+    strcpy(n.s, v > 0 ? "inf" : "-inf");
+  else
+    cylstab_format_double(v, n.s, sizeof n.s);
+  return n;
+}
+
+void cli_csv_begin(cli_csv *c, FILE *f) {
+  c->f = f;
+  c->col = 0;
+}
+
+static void csv_sep(cli_csv *c) {
+  if (c->col++ > 0)
+    fputc(',', c->f);
+}
+
+void cli_csv_num(cli_csv *c, double v) {
+  csv_sep(c);
+  fputs(cli_n(v).s, c->f);
+}
+
+void cli_csv_int(cli_csv *c, long v) {
+  csv_sep(c);
+  fprintf(c->f, "%ld", v);
+}
+
+void cli_csv_str(cli_csv *c, const char *s) {
+  csv_sep(c);
+  fputs(s != NULL ? s : "", c->f);
+}
+
+void cli_csv_end(cli_csv *c) {
+  fputc('\n', c->f);
+  c->col = 0;
+}
+
+/* ---- the verb's set-up ---- */
 
 int cli_model_init(const cli_ctx *ctx, cylstab_model *model) {
   cylstab_diag diag;
@@ -171,16 +253,6 @@ int cli_parse_y0(const cli_ctx *ctx, const char *arg,
   return cli_parse_vector(ctx, "--y0", arg, CYLSTAB_NSTATE, y0);
 }
 
-int cli_print_json(const cli_ctx *ctx, cJSON *j) {
-  char *txt = j != NULL ? cJSON_Print(j) : NULL;
-  cJSON_Delete(j);
-  if (txt == NULL)
-    return cli_error(ctx, CLI_FAIL, "out of memory");
-  puts(txt);
-  cJSON_free(txt);
-  return CLI_OK;
-}
-
 int cli_load_params(cli_ctx *ctx) {
   cylstab_diag diag;
   cylstab_diag_clear(&diag);
@@ -196,100 +268,17 @@ int cli_load_params(cli_ctx *ctx) {
   return CLI_OK;
 }
 
-static int to_double(const char *s, double *out) {
-  char *end = NULL;
-  if (s == NULL || *s == '\0')
-    return -1;
-  errno = 0;
-  double v = strtod(s, &end);
-  if (*end != '\0' || errno == ERANGE || !isfinite(v))
-    return -1;
-  *out = v;
-  return 0;
-}
+/* ---- output files ---- */
 
-int cli_parse_double(const cli_ctx *ctx, const char *name, const char *arg,
-                     double *out) {
-  if (to_double(arg, out) != 0)
-    return cli_error(ctx, CLI_USAGE, "%s: '%s' is not a finite number", name,
-                     arg != NULL ? arg : "");
-  return CLI_OK;
-}
-
-int cli_parse_positive(const cli_ctx *ctx, const char *name, const char *arg,
-                       double *out) {
-  if (cli_parse_double(ctx, name, arg, out) != CLI_OK)
-    return CLI_USAGE;
-  if (!(*out > 0.0))
-    return cli_error(ctx, CLI_USAGE, "%s = %s: must be > 0", name, arg);
-  return CLI_OK;
-}
-
-int cli_parse_range(const cli_ctx *ctx, const char *name, const char *arg,
-                    int positive, double *a, double *b, double *step) {
-  char buf[256];
-  if (arg == NULL || strlen(arg) >= sizeof buf)
-    return cli_error(ctx, CLI_USAGE, "%s: expected A:B or A:B:STEP", name);
-  strcpy(buf, arg);
-  char *parts[4] = {NULL, NULL, NULL, NULL};
-  size_t np = 0;
-  char *save = NULL;
-  for (char *tok = strtok_r(buf, ":", &save); tok != NULL && np < 4;
-       tok = strtok_r(NULL, ":", &save))
-    parts[np++] = tok;
-  if (np < 2 || np > 3 || to_double(parts[0], a) != 0 ||
-      to_double(parts[1], b) != 0 ||
-      (np == 3 && to_double(parts[2], step) != 0))
+int cli_check_out(const cli_ctx *ctx, const char *path) {
+  if (path == NULL)
+    return cli_error(ctx, CLI_USAGE, "--out FILE.csv is required");
+  if (*path == '\0')
+    return cli_error(ctx, CLI_USAGE, "--out: a file name is required");
+  if (ctx->json && strcmp(path, "-") == 0)
     return cli_error(ctx, CLI_USAGE,
-                     "%s '%s': expected A:B or A:B:STEP with finite numbers",
-                     name, arg);
-  if (np == 2)
-    *step = NAN;
-  if (positive && !(*a > 0.0))
-    return cli_error(ctx, CLI_USAGE,
-                     "%s '%s': the range must start above 0 (nu > 0; the "
-                     "model is singular at nu = 0)",
-                     name, arg);
-  if (!(*a < *b))
-    return cli_error(ctx, CLI_USAGE,
-                     "%s '%s': empty or reversed range (need A < B)", name,
-                     arg);
-  if (np == 3 && !(*step > 0.0))
-    return cli_error(ctx, CLI_USAGE, "%s '%s': STEP must be > 0", name, arg);
-  return CLI_OK;
-}
-
-int cli_parse_interval(const cli_ctx *ctx, const char *name, const char *arg,
-                       int positive, double *a, double *b,
-                       const char *no_step) {
-  double step;
-  int rc = cli_parse_range(ctx, name, arg, positive, a, b, &step);
-  if (rc == CLI_OK && !isnan(step))
-    rc = cli_error(ctx, CLI_USAGE, "%s '%s': %s", name, arg, no_step);
-  return rc;
-}
-
-int cli_parse_vector(const cli_ctx *ctx, const char *name, const char *arg,
-                     size_t n, double *out) {
-  char buf[1024];
-  if (arg == NULL || strlen(arg) >= sizeof buf)
-    return cli_error(ctx, CLI_USAGE, "%s: expected %zu comma-separated numbers",
-                     name, n);
-  strcpy(buf, arg);
-  size_t k = 0;
-  char *save = NULL;
-  for (char *tok = strtok_r(buf, ",", &save); tok != NULL;
-       tok = strtok_r(NULL, ",", &save)) {
-    if (k >= n || to_double(tok, &out[k]) != 0)
-      return cli_error(ctx, CLI_USAGE,
-                       "%s '%s': expected %zu comma-separated finite numbers",
-                       name, arg, n);
-    k++;
-  }
-  if (k != n)
-    return cli_error(ctx, CLI_USAGE,
-                     "%s '%s': expected %zu comma-separated numbers, got %zu",
-                     name, arg, n, k);
+                     "--out -: with --json standard output carries the JSON; "
+                     "give the CSV a file name");
   return CLI_OK;
 }
 
@@ -298,6 +287,8 @@ int cli_out_open(const cli_ctx *ctx, const char *path, cli_out *out) {
   if (path == NULL || *path == '\0')
     return cli_error(ctx, CLI_USAGE, "--out: a file name is required");
   if (strcmp(path, "-") == 0) {
+    if (ctx->json)
+      return cli_check_out(ctx, path);
     out->f = stdout;
     out->is_stdout = 1;
     return CLI_OK;
@@ -364,39 +355,3 @@ void cli_out_abort(cli_out *out) {
 }
 
 int cli_stderr_is_tty(void) { return isatty(STDERR_FILENO); }
-
-int cli_resolve_speed(const cli_ctx *ctx, const char *nu_arg,
-                      const char *velocity_arg, int required,
-                      cylstab_speed *out, int *given) {
-  int dummy;
-  if (given == NULL)
-    given = &dummy;
-  *given = 0;
-  if (nu_arg != NULL && velocity_arg != NULL)
-    return cli_error(ctx, CLI_USAGE,
-                     "give either --nu or --velocity, not both");
-  if (nu_arg == NULL && velocity_arg == NULL) {
-    if (required)
-      return cli_error(ctx, CLI_USAGE,
-                       "a flow speed is required: --nu X (dimensionless, > 0) "
-                       "or --velocity V (m/s, > 0)");
-    return CLI_OK;
-  }
-  double v;
-  const char *name = nu_arg != NULL ? "--nu" : "--velocity";
-  if (cli_parse_double(ctx, name, nu_arg != NULL ? nu_arg : velocity_arg, &v) !=
-      CLI_OK)
-    return CLI_USAGE;
-  if (!(v > 0.0))
-    return cli_error(ctx, CLI_USAGE,
-                     "%s = %g: must be > 0 (the model is singular at nu = 0)",
-                     name, v);
-  cylstab_diag diag;
-  cylstab_diag_clear(&diag);
-  int st = cylstab_params_speed(&ctx->params, nu_arg != NULL ? v : 0.0,
-                                nu_arg != NULL ? 0.0 : v, out, &diag);
-  if (st != CYLSTAB_OK)
-    return cli_lib_error(ctx, st, &diag);
-  *given = 1;
-  return CLI_OK;
-}

@@ -1,6 +1,41 @@
-/* Shared pieces of the command-line tool: option handling common to every
- * verb, error reporting with exit codes, and output files that are written
- * to a temporary name and renamed only when complete. */
+/* Shared pieces of the command-line tool. They carry the convention every
+ * verb follows, so that a verb gets it by using them:
+ *
+ *  - options: long options matched exactly (no abbreviation); an unknown
+ *    or abbreviated one is refused (exit 2) naming the options it could
+ *    have meant. The common options --params, --set, --help and --json
+ *    come with every verb (cli_parse_options).
+ *  - errors: cli_error / cli_lib_error write "cylstab: <verb>: <message>"
+ *    on stderr and return the exit code (0 ok, 1 solver failure, 2 bad
+ *    input). With --json the first failure is also the only thing on
+ *    standard output: {"error": "<message>", "exit": N} (cli_finish).
+ *  - JSON results: cli_print_json holds the object; cli_finish prints it
+ *    (every number in the shortest form that reads back to the same
+ *    double, NaN and infinities as null) unless the verb failed.
+ *  - numbers in text and CSV: cli_n (the shortest round-trip text) and the
+ *    cli_csv_* row writer ("nan" for a number that does not apply).
+ *  - speeds: --nu X | --velocity V (cli_resolve_speed) and ranges --nu
+ *    A:B[:STEP] | --velocity A:B[:STEP] (cli_resolve_speed_range); a speed
+ *    given in m/s is converted with v = nu sqrt(g l) of the parameter set
+ *    and a note on stderr gives the nu it becomes and the nu of the
+ *    paper's scale v / 3.114 m/s.
+ *  - output files are written under a temporary name and renamed when
+ *    complete (cli_out_*).
+ *
+ * A verb is three functions: parse (options into an arguments struct),
+ * run (one call into the library), print; its entry point is
+ *
+ *   int cli_cmd_x(int argc, char **argv) {
+ *     cli_ctx ctx;
+ *     cli_init(&ctx, "x", argc);
+ *     x_args a; x_result r = {0};
+ *     int rc = x_parse(&ctx, argc, argv, &a);  // CLI_STOP after --help
+ *     if (rc == CLI_OK) rc = x_run(&ctx, &a, &r);
+ *     if (rc == CLI_OK) rc = x_print(&ctx, &a, &r);
+ *     x_result_free(&r);
+ *     return cli_finish(&ctx, rc);
+ *   }
+ */
 #ifndef CYLSTAB_CLI_H
 #define CYLSTAB_CLI_H
 
@@ -10,24 +45,31 @@
 #include "cylstab/cylinder/params.h"
 
 #include <cjson/cJSON.h>
-#include <getopt.h>
 #include <stdio.h>
 
-/* Exit codes. */
-enum { CLI_OK = 0, CLI_FAIL = 1, CLI_USAGE = 2 };
-
-/* Options every verb takes; their long-option ids. */
-enum {
-  CLI_OPT_PARAMS = 1000,
-  CLI_OPT_SET,
-  CLI_OPT_HELP,
-  CLI_OPT_FIRST_VERB = 1100 /* a verb's options, numbered by cli_parse */
-};
+/* Exit codes. CLI_STOP is not one: a parse function returns it when the
+ * verb should stop with exit code 0 (--help printed); cli_finish maps it
+ * to CLI_OK. */
+enum { CLI_OK = 0, CLI_FAIL = 1, CLI_USAGE = 2, CLI_STOP = -1 };
 
 #define CLI_COMMON_HELP                                                        \
   "  --params FILE     parameter file (INI; see analyses/default.ini)\n"       \
   "  --set KEY=VALUE   override one parameter (repeatable), e.g. delta=120\n"  \
-  "  --help            this text\n"
+  "  --json            the result as JSON on standard output; a failure as\n"  \
+  "                    {\"error\": \"<message>\", \"exit\": N} (and the "      \
+  "usual\n"                                                                    \
+  "                    line on standard error), nothing else on stdout\n"      \
+  "  --help            this text\n"                                            \
+  "Long options are matched exactly (no abbreviations).\n"
+
+/* What a verb reports, kept apart from the context so that functions
+ * given a const cli_ctx can still record a failure. */
+typedef struct cli_report {
+  int err_code;       /* the first failure's exit code (0: none) */
+  char err_msg[1024]; /* its message (without "cylstab: <verb>: ") */
+  cJSON *result;      /* held by cli_print_json, printed by cli_finish */
+  char notes[2048];   /* speed conversions, printed by cli_finish */
+} cli_report;
 
 typedef struct cli_ctx {
   const char *verb;
@@ -36,15 +78,32 @@ typedef struct cli_ctx {
   size_t n_sets;
   cylstab_params params;
   int want_help;
+  int json; /* --json was given */
+  cli_report *rep;
+  int finished;
 } cli_ctx;
 
+/* argc: the verb's argument count (room for the --set overrides). */
 void cli_init(cli_ctx *ctx, const char *verb, int argc);
+
+/* The end of a verb: with rc != 0 and --json, the error object on
+ * standard output (the first failure's message, "exit" = rc); with rc ==
+ * 0 the held JSON result. The notes go to stderr unless the input was bad
+ * (rc = 2). Frees ctx. Returns the exit code (CLI_STOP -> CLI_OK; CLI_FAIL
+ * if printing the result failed). Calling it again does nothing. */
+int cli_finish(cli_ctx *ctx, int rc);
+
+/* cli_finish with the exit code of the first failure reported (for verbs
+ * that end with cli_free(&ctx); return rc;). */
 void cli_free(cli_ctx *ctx);
 
 /* One option of a verb, for cli_parse: its long name and where it goes:
- * CLI_ARG (required_argument) stores the value in *arg, CLI_FLAG
- * (no_argument) sets *flag to 1. A verb's table ends with CLI_OPTS_END;
- * the common options (--params, --set, --help) come first by themselves. */
+ * CLI_ARG (takes a value) stores the value in *arg, CLI_FLAG (no value)
+ * sets *flag to 1. A verb's table ends with CLI_OPTS_END; the common
+ * options (--params, --set, --help, --json) need not be listed (a verb
+ * that lists "json" as a flag gets it set as well as ctx->json). Values
+ * are given as "--name VALUE" or "--name=VALUE"; a repeated option keeps
+ * its last value (but --set, which accumulates). */
 typedef struct cli_opt {
   const char *name;
   const char **arg;
@@ -58,10 +117,11 @@ typedef struct cli_opt {
 #define CLI_OPTS_END                                                           \
   { NULL, NULL, NULL }
 
-/* The option loop of a verb: getopt_long over the common options and
- * opts, the common ones into ctx, a bad option reported (cli_bad_option),
- * then cli_after_options. Returns 1 when the verb should stop there (*rc
- * set: the help was printed or an error), 0 to go on. */
+/* The option loop of a verb: exact matching of the common options and
+ * opts; an unknown or abbreviated option, a missing value, a value given
+ * to a flag or a positional argument is refused (*rc = 2). With --help the
+ * help text is printed (*rc = 0). Returns 1 when the verb should stop
+ * there (*rc set), 0 to go on. */
 int cli_parse_options(cli_ctx *ctx, int argc, char **argv, const cli_opt *opts,
                       const char *help, int *rc);
 
@@ -69,6 +129,11 @@ int cli_parse_options(cli_ctx *ctx, int argc, char **argv, const cli_opt *opts,
  * stop there (*rc set), 0 to go on. */
 int cli_parse(cli_ctx *ctx, int argc, char **argv, const cli_opt *opts,
               const char *help, int *rc);
+
+/* cli_parse as a parse function's status: CLI_OK to go on, CLI_STOP after
+ * --help, or the error's exit code. */
+int cli_parse_status(cli_ctx *ctx, int argc, char **argv, const cli_opt *opts,
+                     const char *help);
 
 /* cylstab_model_init from ctx->params; prints the error. Returns a CLI
  * exit code. */
@@ -84,23 +149,45 @@ int cli_require(const cli_ctx *ctx, const char *arg, const char *message);
 int cli_parse_y0(const cli_ctx *ctx, const char *arg,
                  double y0[CYLSTAB_NSTATE]);
 
-/* Print j (NULL: out of memory) on standard output and delete it. Returns
- * CLI_OK, or CLI_FAIL with the error printed when out of memory. */
+/* Hand the JSON result j to ctx (it is printed by cli_finish when the verb
+ * succeeds, deleted otherwise; a result held before is replaced). j NULL:
+ * out of memory, CLI_FAIL with the error reported. Returns CLI_OK. */
 int cli_print_json(const cli_ctx *ctx, cJSON *j);
+
+/* Print j on f, every number in the shortest form that reads back to the
+ * same double (cJSON 1.7.15 prints %.15g when that reads back within a
+ * relative DBL_EPSILON, which is not exact: 0.30000000000000004 comes out
+ * as 0.3; and never tries %.16g: 1/3 comes out with 17 digits). NaN and
+ * infinities as null. Deletes j. Returns 0, or -1 when out of memory. */
+int cli_json_write(cJSON *j, FILE *f);
 
 /* Load the file and apply the --set overrides (file first). Prints the
  * error and returns CLI_USAGE on bad input, CLI_OK otherwise. */
 int cli_load_params(cli_ctx *ctx);
 
-/* "cylstab: <verb>: <message>" on stderr; returns code. */
+/* "cylstab: <verb>: <message>" on stderr; returns code. A code other than
+ * CLI_OK is a failure: the first one is kept for the JSON error object.
+ * Code CLI_OK is a note (stderr only). */
 int cli_error(const cli_ctx *ctx, int code, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 3, 4)))
 #endif
     ;
 
+/* A note kept until cli_finish (printed on stderr unless the input turns
+ * out bad): "cylstab: <verb>: note: <text>". */
+void cli_note(const cli_ctx *ctx, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
 /* Report a library failure: exit code 2 for CYLSTAB_ERR_INPUT, 1 otherwise. */
 int cli_lib_error(const cli_ctx *ctx, int status, const cylstab_diag *diag);
+
+/* The error object {"error": message, "exit": code} and a newline on f
+ * (written without allocating). */
+void cli_json_error_write(FILE *f, const char *message, int code);
 
 /* Numbers from arguments: whole string, finite. Print and return CLI_USAGE
  * on failure. */
@@ -123,7 +210,8 @@ int cli_parse_vector(const cli_ctx *ctx, const char *name, const char *arg,
 
 /* An output file written under a temporary name in the same folder and
  * renamed over the final name by cli_out_commit; cli_out_abort removes it.
- * "-" means standard output. */
+ * "-" means standard output (refused with --json, whose object standard
+ * output carries). */
 typedef struct cli_out {
   FILE *f;
   char *tmp;
@@ -135,12 +223,81 @@ int cli_out_open(const cli_ctx *ctx, const char *path, cli_out *out);
 int cli_out_commit(const cli_ctx *ctx, cli_out *out);
 void cli_out_abort(cli_out *out);
 
+/* --out PATH checked before any work: required, and not "-" with --json.
+ * Prints the error and returns CLI_USAGE, or CLI_OK. */
+int cli_check_out(const cli_ctx *ctx, const char *path);
+
 /* Standard error is a terminal (for progress bars). */
 int cli_stderr_is_tty(void);
 
+/* ---- numbers as text ---- */
+
+/* The shortest decimal text that reads back to v (cylstab_format_double),
+ * "nan", "inf", "-inf". Used as cli_n(x).s in a printf argument list: the
+ * value lives to the end of the full expression (C11 6.2.4p8). */
+typedef struct cli_num {
+  char s[32];
+} cli_num;
+cli_num cli_n(double v);
+
+/* A CSV row: fields separated by commas, numbers by cli_n ("nan" where a
+ * number does not apply), names as they are (a name must hold no comma,
+ * quote or line break: CSV on stdout is a header line and rows, nothing
+ * else). */
+typedef struct cli_csv {
+  FILE *f;
+  size_t col;
+} cli_csv;
+void cli_csv_begin(cli_csv *c, FILE *f);
+void cli_csv_num(cli_csv *c, double v);
+void cli_csv_int(cli_csv *c, long v);
+void cli_csv_str(cli_csv *c, const char *s);
+void cli_csv_end(cli_csv *c);
+
+/* ---- speeds ---- */
+
+/* The nu of the paper's own speed scale: v / 3.114 m/s (the sqrt(g l)
+ * implied by its pairs 7.1 m/s = 2.28 and 8.1 m/s = 2.6; MODEL.md
+ * section 4). */
+#define CLI_PAPER_V_SCALE 3.114
+
 /* --nu X | --velocity V: exactly one (required != 0) or at most one.
- * *given (when not NULL) is set to 1 when a speed was given. */
+ * *given (when not NULL) is set to 1 when a speed was given. A velocity
+ * adds the note "--velocity V m/s is nu = ... (sqrt(g l) = ... m/s); nu =
+ * ... on the paper's scale v / 3.114 m/s". */
 int cli_resolve_speed(const cli_ctx *ctx, const char *nu_arg,
                       const char *velocity_arg, int required,
                       cylstab_speed *out, int *given);
+
+/* cli_resolve_speed with the option names given (e.g. "--nu0",
+ * "--velocity0"). */
+int cli_resolve_speed_named(const cli_ctx *ctx, const char *nu_name,
+                            const char *nu_arg, const char *velocity_name,
+                            const char *velocity_arg, int required,
+                            cylstab_speed *out, int *given);
+
+/* A range of speeds, always in nu: from --nu A:B[:STEP], or from
+ * --velocity A:B[:STEP] in m/s with A, B and STEP each divided by sqrt(g l)
+ * (so the grid is the same as that of the --nu range of the converted
+ * numbers, and a note gives both). */
+typedef enum cli_step_rule {
+  CLI_STEP_REQUIRED, /* A:B:STEP */
+  CLI_STEP_OPTIONAL, /* A:B or A:B:STEP; step NAN when absent */
+  CLI_STEP_REFUSED   /* A:B; why_no_step says why */
+} cli_step_rule;
+
+typedef struct cli_speed_range {
+  double a, b, step; /* nu */
+  int from_velocity;
+  const char *option; /* "--nu" or "--velocity" (or the alias given) */
+  const char *text;   /* the argument as given */
+} cli_speed_range;
+
+/* Exactly one of nu_arg, velocity_arg (the option names nu_name,
+ * velocity_name). Prints the error and returns CLI_USAGE on bad input. */
+int cli_resolve_speed_range(const cli_ctx *ctx, const char *nu_name,
+                            const char *nu_arg, const char *velocity_name,
+                            const char *velocity_arg, cli_step_rule rule,
+                            const char *why_no_step, cli_speed_range *out);
+
 #endif

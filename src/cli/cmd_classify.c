@@ -33,7 +33,16 @@ static const char *help =
     "  --in FILE       the series ('-' for standard input)\n"
     "  --time COL      the time column when both are present (default tau)\n"
     "  --json          the verdict and the deciding window's statistics as "
-    "JSON\n" CLI_COMMON_HELP
+    "JSON:\n"
+    "                  {regime, samples, time_column, settle_tau, max_angle, "
+    "valid,\n"
+    "                  window: {t0, t1, roll_amp, yaw_amp, env_max, env_min, "
+    "mod_depth,\n"
+    "                  mod_period, yaw_freq, roll_freq (rad/tau), "
+    "yaw_freq_hz,\n"
+    "                  roll_freq_hz, roll_maxima}} (null where a number does "
+    "not\n"
+    "                  apply)\n" CLI_COMMON_HELP
     "\nWindows of settle_window tau from settle_t_min, tolerances and "
     "thresholds are\nthe [classify] parameters. Frequencies are printed in "
     "rad per tau and in Hz.\n";
@@ -229,102 +238,120 @@ static void verdict_text(const cylstab_classification *c, double w0,
                          : "past valid_angle_max: not physical");
 }
 
+typedef struct classify_args {
+  const char *in_path, *time_arg;
+} classify_args;
+
+typedef struct classify_data {
+  record r;
+  const char *time_col;
+  double *t; /* the time column, in tau */
+  double w0;
+  cylstab_classification c;
+} classify_data;
+
+static int classify_parse(cli_ctx *ctx, int argc, char **argv,
+                          classify_args *a) {
+  const cli_opt opts[] = {
+      CLI_ARG("in", &a->in_path),
+      CLI_ARG("time", &a->time_arg),
+      CLI_OPTS_END,
+  };
+  int rc = cli_parse_status(ctx, argc, argv, opts, help);
+  if (rc != CLI_OK)
+    return rc;
+  if ((rc = cli_require(ctx, a->in_path,
+                        "--in FILE.csv is required ('-' for standard "
+                        "input)")) != CLI_OK)
+    return rc;
+  if (a->time_arg != NULL && strcmp(a->time_arg, "tau") != 0 &&
+      strcmp(a->time_arg, "t_s") != 0)
+    return cli_error(ctx, CLI_USAGE, "--time '%s': expected tau or t_s",
+                     a->time_arg);
+  return CLI_OK;
+}
+
+/* Read the series and check it: a time column that increases, at least 3
+ * rows spanning two settle windows. */
+static int classify_load(const cli_ctx *ctx, const classify_args *a,
+                         classify_data *d) {
+  cylstab_model model;
+  int rc = cli_model_init(ctx, &model);
+  if (rc != CLI_OK)
+    return rc;
+  d->w0 = model.derived.w0;
+  FILE *f = strcmp(a->in_path, "-") == 0 ? stdin : fopen(a->in_path, "r");
+  if (f == NULL)
+    return cli_error(ctx, CLI_USAGE, "--in %s: cannot open: %s", a->in_path,
+                     strerror(errno));
+  long idx[N_COLS];
+  rc = read_csv(ctx, a->in_path, f, &d->r, idx);
+  if (f != stdin)
+    fclose(f);
+  if (rc != CLI_OK)
+    return rc;
+  int use_ts = a->time_arg != NULL ? strcmp(a->time_arg, "t_s") == 0
+                                   : idx[COL_TAU] < 0;
+  d->time_col = use_ts ? "t_s" : "tau";
+  if (idx[use_ts ? COL_TS : COL_TAU] < 0)
+    return cli_error(ctx, CLI_USAGE, "--time %s: no such column in %s",
+                     d->time_col, a->in_path);
+  size_t n = d->r.n;
+  if (n < 3)
+    return cli_error(ctx, CLI_USAGE, "--in %s: %zu rows (need at least 3)",
+                     a->in_path, n);
+  double *t = d->t = d->r.v[use_ts ? COL_TS : COL_TAU];
+  for (size_t i = 0; i < n; i++) {
+    if (use_ts)
+      t[i] *= d->w0; /* seconds to tau */
+    if (i > 0 && !(t[i] > t[i - 1]))
+      return cli_error(ctx, CLI_USAGE,
+                       "--in %s: column '%s' does not increase at data row %zu",
+                       a->in_path, d->time_col, i + 1);
+  }
+  return CLI_OK;
+}
+
+static int classify_run(const cli_ctx *ctx, const classify_args *a,
+                        classify_data *d) {
+  const record *r = &d->r;
+  cylstab_series s = {r->n,          d->t,          r->v[COL_GAMMA],
+                      r->v[COL_BETA], r->v[COL_DGAMMA], r->v[COL_DBETA],
+                      r->v[COL_THETA]};
+  cylstab_classify_opts co;
+  cylstab_classify_opts_from_params(&ctx->params, &co);
+  double span = cylstab_classify_min_span(&co);
+  double have = d->t[r->n - 1] - d->t[0];
+  if (have < span)
+    return cli_error(ctx, CLI_USAGE,
+                     "--in %s: the record spans %.6g tau, less than "
+                     "settle_t_min + 2 settle_window = %.6g (two windows to "
+                     "compare)",
+                     a->in_path, have, span);
+  cylstab_diag diag;
+  cylstab_diag_clear(&diag);
+  int st = cylstab_classify_series(&s, &co, &d->c, &diag);
+  return st == CYLSTAB_OK ? CLI_OK : cli_lib_error(ctx, st, &diag);
+}
+
 int cli_cmd_classify(int argc, char **argv) {
   cli_ctx ctx;
   cli_init(&ctx, "classify", argc);
-  const char *in_path = NULL, *time_arg = NULL;
-  int json = 0;
-  const cli_opt opts[] = {
-      CLI_ARG("in", &in_path),
-      CLI_ARG("time", &time_arg),
-      CLI_FLAG("json", &json),
-      CLI_OPTS_END,
-  };
-  int rc = CLI_OK;
-  record r = {0};
-  FILE *f = NULL;
-  if (cli_parse(&ctx, argc, argv, opts, help, &rc))
-    goto done;
-  if ((rc = cli_require(&ctx, in_path,
-                        "--in FILE.csv is required ('-' for standard "
-                        "input)")) != CLI_OK)
-    goto done;
-  if (time_arg != NULL && strcmp(time_arg, "tau") != 0 &&
-      strcmp(time_arg, "t_s") != 0) {
-    rc = cli_error(&ctx, CLI_USAGE, "--time '%s': expected tau or t_s",
-                   time_arg);
-    goto done;
+  classify_args a = {NULL, NULL};
+  classify_data d;
+  memset(&d, 0, sizeof d);
+  int rc = classify_parse(&ctx, argc, argv, &a);
+  if (rc == CLI_OK)
+    rc = classify_load(&ctx, &a, &d);
+  if (rc == CLI_OK)
+    rc = classify_run(&ctx, &a, &d);
+  if (rc == CLI_OK) {
+    if (ctx.json)
+      rc = cli_print_json(&ctx,
+                          verdict_json(&d.c, d.w0, d.time_col, d.r.n));
+    else
+      verdict_text(&d.c, d.w0, a.in_path, d.r.n, d.t[0], d.t[d.r.n - 1]);
   }
-  cylstab_model model;
-  if ((rc = cli_model_init(&ctx, &model)) != CLI_OK)
-    goto done;
-  double w0 = model.derived.w0;
-  f = strcmp(in_path, "-") == 0 ? stdin : fopen(in_path, "r");
-  if (f == NULL) {
-    rc = cli_error(&ctx, CLI_USAGE, "--in %s: cannot open: %s", in_path,
-                   strerror(errno));
-    goto done;
-  }
-  long idx[N_COLS];
-  if ((rc = read_csv(&ctx, in_path, f, &r, idx)) != CLI_OK)
-    goto done;
-  int use_ts =
-      time_arg != NULL ? strcmp(time_arg, "t_s") == 0 : idx[COL_TAU] < 0;
-  const char *time_col = use_ts ? "t_s" : "tau";
-  if (idx[use_ts ? COL_TS : COL_TAU] < 0) {
-    rc = cli_error(&ctx, CLI_USAGE, "--time %s: no such column in %s", time_col,
-                   in_path);
-    goto done;
-  }
-  if (r.n < 3) {
-    rc = cli_error(&ctx, CLI_USAGE, "--in %s: %zu rows (need at least 3)",
-                   in_path, r.n);
-    goto done;
-  }
-  double *t = r.v[use_ts ? COL_TS : COL_TAU];
-  for (size_t i = 0; i < r.n; i++) {
-    if (use_ts)
-      t[i] *= w0; /* seconds to tau */
-    if (i > 0 && !(t[i] > t[i - 1])) {
-      rc = cli_error(&ctx, CLI_USAGE,
-                     "--in %s: column '%s' does not increase at data row %zu",
-                     in_path, time_col, i + 1);
-      goto done;
-    }
-  }
-  cylstab_series s = {r.n,
-                      t,
-                      r.v[COL_GAMMA],
-                      r.v[COL_BETA],
-                      r.v[COL_DGAMMA],
-                      r.v[COL_DBETA],
-                      r.v[COL_THETA]};
-  cylstab_classify_opts co;
-  cylstab_classify_opts_from_params(&ctx.params, &co);
-  double span = cylstab_classify_min_span(&co);
-  if (t[r.n - 1] - t[0] < span) {
-    rc = cli_error(&ctx, CLI_USAGE,
-                   "--in %s: the record spans %.6g tau, less than settle_t_min "
-                   "+ 2 settle_window = %.6g (two windows to compare)",
-                   in_path, t[r.n - 1] - t[0], span);
-    goto done;
-  }
-  cylstab_classification c;
-  cylstab_diag diag;
-  cylstab_diag_clear(&diag);
-  int st = cylstab_classify_series(&s, &co, &c, &diag);
-  if (st != CYLSTAB_OK) {
-    rc = cli_lib_error(&ctx, st, &diag);
-    goto done;
-  }
-  if (json)
-    rc = cli_print_json(&ctx, verdict_json(&c, w0, time_col, r.n));
-  else
-    verdict_text(&c, w0, in_path, r.n, t[0], t[r.n - 1]);
-done:
-  if (f != NULL && f != stdin)
-    fclose(f);
-  record_free(&r);
-  cli_free(&ctx);
-  return rc;
+  record_free(&d.r);
+  return cli_finish(&ctx, rc);
 }

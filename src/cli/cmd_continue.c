@@ -11,8 +11,8 @@
 #include <string.h>
 
 static const char *help =
-    "usage: cylstab continue --from sim|hopf --nu0 X --range A:B --out "
-    "FILE.csv\n"
+    "usage: cylstab continue --from sim|hopf (--nu0 X | --velocity0 V)\n"
+    "                        (--nu A:B | --velocity A:B) --out FILE.csv\n"
     "                        [--direction both|up|down] [--y0 LIST] "
     "[--json]\n"
     "                        [--params FILE] [--set K=V]...\n\n"
@@ -39,29 +39,42 @@ static const char *help =
     "                    of amplitude hopf_start_amp at the nu that l1 "
     "gives for it\n"
     "  --nu0 X           starting speed, > 0\n"
-    "  --range A:B       continuation range in nu\n"
+    "  --velocity0 V     the same in m/s\n"
+    "  --nu A:B          continuation range in nu (--range A:B: the same)\n"
+    "  --velocity A:B    the same in m/s (A and B divided by sqrt(g l)); the "
+    "output\n"
+    "                    is still in nu\n"
     "  --direction D     both, up or down (default: both; --from hopf: "
     "away from\n"
     "                    the Hopf point, which then ends the branch as H)\n"
     "  --y0 LIST         initial state of the simulation (default beta = "
     "0.01)\n"
-    "  --out FILE        branch CSV, one row per orbit in branch order:\n"
-    "                    nu,period,period_s,beta_amp,gamma_amp,theta_mean,\n"
-    "                    max_abs_multiplier,n_unstable,stable,label,angle,"
-    "located,\n"
-    "                    trivial_multiplier_error,residual,newton_iters,\n"
-    "                    mu1_re,mu1_im,...,mu6_re,mu6_im (multipliers by "
-    "decreasing\n"
-    "                    modulus; amplitudes half peak-to-peak, rad; label "
-    "START, EP\n"
-    "                    (range end), MX (stopped), LPC, PD, NS, SC or "
-    "empty)\n"
+    "  --out FILE        branch CSV, one row per orbit in branch order "
+    "('-' for\n"
+    "                    standard output; not with --json):\n"
+    "                    nu,period,period_s,yaw_amp,roll_amp,theta_mean,"
+    "mu_max,\n"
+    "                    n_unstable,stable,label,angle,located,"
+    "trivial_multiplier_error,\n"
+    "                    residual,newton_iters,mu1_re,mu1_im,...,mu6_re,"
+    "mu6_im\n"
+    "                    (multipliers by decreasing modulus; amplitudes half\n"
+    "                    peak-to-peak of beta and gamma, rad; mu_max the "
+    "largest\n"
+    "                    nontrivial |mu|; angle nan but at NS; label START, "
+    "EP (range\n"
+    "                    end), MX (stopped), LPC, PD, NS, SC, H or empty)\n"
     "  --json            the special points and how the branch ended as "
     "JSON on\n"
-    "                    stdout: {\"special_points\": [{\"type\", \"nu\", "
-    "\"period\",\n"
-    "                    \"angle\" (NS)}, ...], \"ends\": [...], "
-    "\"points\": N}\n" CLI_COMMON_HELP
+    "                    stdout: {\"file\", \"rows\", \"special_points\": "
+    "[{\"type\", \"nu\",\n"
+    "                    \"period\", \"angle\" (NS), \"located\", "
+    "\"yaw_amp\", \"roll_amp\",\n"
+    "                    \"stable\"}, ...], \"ends\": [{\"direction\", "
+    "\"ok\", \"reason\"}],\n"
+    "                    \"hopf\" (--from hopf), \"points\", "
+    "\"newton_iters\",\n"
+    "                    \"failed_steps\"}\n" CLI_COMMON_HELP
     "\nWithout --json the special points are printed one a line. A branch "
     "that stops\nbefore the range ends (Newton failure below cont_ds_min) "
     "is written up to there\nand reported as a failure (exit code 1).\n";
@@ -77,88 +90,108 @@ static void progress(const cylstab_cont_point *pt, void *data) {
           pc->count, pt->orbit.p, pt->orbit.period);
 }
 
-int cli_cmd_continue(int argc, char **argv) {
-  cli_ctx ctx;
-  cli_init(&ctx, "continue", argc);
-  const char *from = NULL, *nu0_arg = NULL, *range_arg = NULL, *y0_arg = NULL,
-             *out_path = NULL, *dir_arg = NULL;
-  int rc = CLI_OK, json = 0;
-  const cli_opt opts[] = {
-      CLI_FLAG("json", &json),        CLI_ARG("out", &out_path),
-      CLI_ARG("from", &from),         CLI_ARG("nu0", &nu0_arg),
-      CLI_ARG("range", &range_arg),   CLI_ARG("y0", &y0_arg),
-      CLI_ARG("direction", &dir_arg), CLI_OPTS_END,
-  };
-  cli_orbit_env env;
-  memset(&env, 0, sizeof env);
-  cylstab_branch br;
-  memset(&br, 0, sizeof br);
-  cli_out out = {0};
-  /* --from and --direction are checked before the parameters are loaded */
-  if (cli_parse_options(&ctx, argc, argv, opts, help, &rc))
-    goto done;
-  if (from == NULL || (strcmp(from, "sim") != 0 && strcmp(from, "hopf") != 0)) {
-    rc = cli_error(&ctx, CLI_USAGE, "--from sim|hopf is required%s%s%s",
-                   from != NULL ? " (got '" : "", from != NULL ? from : "",
-                   from != NULL ? "')" : "");
-    goto done;
-  }
-  int direction = 0;
-  if (dir_arg == NULL)
-    ;
-  else if (strcmp(dir_arg, "up") == 0)
-    direction = 1;
-  else if (strcmp(dir_arg, "down") == 0)
-    direction = -1;
-  else if (strcmp(dir_arg, "both") != 0) {
-    rc = cli_error(&ctx, CLI_USAGE,
-                   "--direction '%s': accepted: both, up, down", dir_arg);
-    goto done;
-  }
-  if ((rc = cli_load_params(&ctx)) != CLI_OK)
-    goto done;
-  double nu0, a, b;
-  if ((rc = cli_require(&ctx, nu0_arg, "--nu0 X is required (> 0)")) != CLI_OK)
-    goto done;
-  if ((rc = cli_parse_positive(&ctx, "--nu0", nu0_arg, &nu0)) != CLI_OK)
-    goto done;
-  if ((rc = cli_require(&ctx, range_arg, "--range A:B is required")) != CLI_OK)
-    goto done;
-  if ((rc = cli_parse_interval(&ctx, "--range", range_arg, 1, &a, &b,
-                               "no STEP here (the step is adaptive: "
-                               "cont_ds, cont_ds_min, cont_ds_max)")) != CLI_OK)
-    goto done;
-  if (!(nu0 >= a && nu0 <= b)) {
-    rc = cli_error(&ctx, CLI_USAGE, "--nu0 %g lies outside --range %s", nu0,
-                   range_arg);
-    goto done;
-  }
+typedef struct continue_args {
+  int from_hopf;
+  int direction;    /* 0 both, 1 up, -1 down */
+  int dir_given;    /* --direction was given */
+  double nu0, a, b; /* start and range, nu */
   double y0[CYLSTAB_NSTATE];
-  if ((rc = cli_parse_y0(&ctx, y0_arg, y0)) != CLI_OK)
-    goto done;
-  if ((rc = cli_require(&ctx, out_path, "--out FILE.csv is required")) !=
-      CLI_OK)
-    goto done;
-  if ((rc = cli_orbit_setup(&ctx, nu0, &env)) != CLI_OK)
-    goto done;
+  const char *out_path;
+} continue_args;
+
+typedef struct continue_result {
+  cli_orbit_env env;
+  cylstab_branch br;
   cylstab_orbit start;
   cylstab_hopf_point hopf;
-  int from_hopf = strcmp(from, "hopf") == 0;
-  if (from_hopf)
-    rc = cli_orbit_from_hopf(&ctx, &env, nu0, a, b, &start, &hopf);
+  int direction; /* as run (from a Hopf point: away from it) */
+} continue_result;
+
+static int continue_parse(cli_ctx *ctx, int argc, char **argv,
+                          continue_args *a) {
+  const char *from = NULL, *nu0_arg = NULL, *vel0_arg = NULL,
+             *nu_arg = NULL, *range_arg = NULL, *vel_arg = NULL,
+             *y0_arg = NULL, *dir_arg = NULL;
+  const cli_opt opts[] = {
+      CLI_ARG("out", &a->out_path),   CLI_ARG("from", &from),
+      CLI_ARG("nu0", &nu0_arg),       CLI_ARG("velocity0", &vel0_arg),
+      CLI_ARG("nu", &nu_arg),         CLI_ARG("range", &range_arg),
+      CLI_ARG("velocity", &vel_arg),  CLI_ARG("y0", &y0_arg),
+      CLI_ARG("direction", &dir_arg), CLI_OPTS_END,
+  };
+  int rc = CLI_OK;
+  /* --from and --direction are checked before the parameters are loaded */
+  if (cli_parse_options(ctx, argc, argv, opts, help, &rc))
+    return rc == CLI_OK ? CLI_STOP : rc;
+  if (from == NULL || (strcmp(from, "sim") != 0 && strcmp(from, "hopf") != 0))
+    return cli_error(ctx, CLI_USAGE, "--from sim|hopf is required%s%s%s",
+                     from != NULL ? " (got '" : "", from != NULL ? from : "",
+                     from != NULL ? "')" : "");
+  a->from_hopf = strcmp(from, "hopf") == 0;
+  a->dir_given = dir_arg != NULL;
+  if (dir_arg == NULL || strcmp(dir_arg, "both") == 0)
+    a->direction = 0;
+  else if (strcmp(dir_arg, "up") == 0)
+    a->direction = 1;
+  else if (strcmp(dir_arg, "down") == 0)
+    a->direction = -1;
   else
-    rc = cli_orbit_from_sim(&ctx, &env, nu0, y0, &start);
+    return cli_error(ctx, CLI_USAGE,
+                     "--direction '%s': accepted: both, up, down", dir_arg);
+  if ((rc = cli_load_params(ctx)) != CLI_OK)
+    return rc;
+  cylstab_speed s0;
+  if ((rc = cli_resolve_speed_named(ctx, "--nu0", nu0_arg, "--velocity0",
+                                    vel0_arg, 1, &s0, NULL)) != CLI_OK)
+    return rc;
+  a->nu0 = s0.nu;
+  if (nu_arg != NULL && range_arg != NULL)
+    return cli_error(ctx, CLI_USAGE,
+                     "give --nu A:B or its alias --range A:B, not both");
+  const char *nu_name = range_arg != NULL ? "--range" : "--nu";
+  cli_speed_range r;
+  if ((rc = cli_resolve_speed_range(
+           ctx, nu_name, nu_arg != NULL ? nu_arg : range_arg, "--velocity",
+           vel_arg, CLI_STEP_REFUSED,
+           "no STEP here (the step is adaptive: cont_ds, cont_ds_min, "
+           "cont_ds_max; the start is --nu0)",
+           &r)) != CLI_OK)
+    return rc;
+  a->a = r.a;
+  a->b = r.b;
+  if (!(a->nu0 >= a->a && a->nu0 <= a->b))
+    return cli_error(ctx, CLI_USAGE, "the start nu0 = %s lies outside %s %s",
+                     cli_n(a->nu0).s, r.option, r.text);
+  if ((rc = cli_parse_y0(ctx, y0_arg, a->y0)) != CLI_OK)
+    return rc;
+  return cli_check_out(ctx, a->out_path);
+}
+
+/* The start (from a simulation or a Hopf point), then one call into the
+ * library: the continuation (and, from a Hopf point, the point itself
+ * added as the branch's end). */
+static int continue_run(const cli_ctx *ctx, const continue_args *a,
+                        continue_result *r) {
+  int rc = cli_orbit_setup(ctx, a->nu0, &r->env);
   if (rc != CLI_OK)
-    goto done;
+    return rc;
+  if (a->from_hopf)
+    rc = cli_orbit_from_hopf(ctx, &r->env, a->nu0, a->a, a->b, &r->start,
+                             &r->hopf);
+  else
+    rc = cli_orbit_from_sim(ctx, &r->env, a->nu0, a->y0, &r->start);
+  if (rc != CLI_OK)
+    return rc;
   /* from a Hopf point, by default continue away from it and end the
    * branch on the Hopf point itself (the shooting problem degenerates next
    * to it, so the side towards it is not continued) */
-  int add_hopf = from_hopf && dir_arg == NULL;
+  int add_hopf = a->from_hopf && !a->dir_given;
+  r->direction = a->direction;
   if (add_hopf)
-    direction = start.p > hopf.p ? 1 : -1;
+    r->direction = r->start.p > r->hopf.p ? 1 : -1;
   cylstab_cont_opts co;
-  cylstab_cont_opts_from_params(&ctx.params, a, b, &co);
-  co.direction = direction;
+  cylstab_cont_opts_from_params(&ctx->params, a->a, a->b, &co);
+  co.direction = r->direction;
   progress_ctx pc = {0};
   int show = cli_stderr_is_tty();
   if (show) {
@@ -167,117 +200,152 @@ int cli_cmd_continue(int argc, char **argv) {
   }
   cylstab_diag diag;
   cylstab_diag_clear(&diag);
-  int st = cylstab_continue(env.s, &start, &co, &br, &diag);
+  int st = cylstab_continue(r->env.s, &r->start, &co, &r->br, &diag);
   if (show)
     fputc('\n', stderr);
   if (st == CYLSTAB_OK && add_hopf)
-    st = cylstab_branch_add_hopf(env.s, &hopf, &br, &diag);
-  if (st != CYLSTAB_OK) {
-    rc = cli_lib_error(&ctx, st, &diag);
-    goto done;
-  }
-  if ((rc = cli_out_open(&ctx, out_path, &out)) != CLI_OK)
-    goto done;
+    st = cylstab_branch_add_hopf(r->env.s, &r->hopf, &r->br, &diag);
+  return st == CYLSTAB_OK ? CLI_OK : cli_lib_error(ctx, st, &diag);
+}
+
+static int continue_write_csv(const cli_ctx *ctx, const continue_args *a,
+                              const continue_result *r) {
+  cli_out out;
+  int rc = cli_out_open(ctx, a->out_path, &out);
+  if (rc != CLI_OK)
+    return rc;
   cli_orbit_csv_header(out.f);
   fputc('\n', out.f);
-  for (size_t i = 0; i < br.n; i++) {
-    const cylstab_cont_point *pt = &br.pts[i];
-    cli_orbit_csv_row(out.f, &env.model, &pt->orbit,
+  for (size_t i = 0; i < r->br.n; i++) {
+    const cylstab_cont_point *pt = &r->br.pts[i];
+    cli_orbit_csv_row(out.f, &r->env.model, &pt->orbit,
                       cylstab_point_type_name(pt->type),
                       pt->type == CYLSTAB_PT_NS ? pt->angle : NAN, pt->located);
     fputc('\n', out.f);
   }
-  if ((rc = cli_out_commit(&ctx, &out)) != CLI_OK)
-    goto done;
-  int failed = 0;
-  for (int k = 0; k < 2; k++)
-    if (br.end_status[k] < 0)
-      failed = 1;
-  if (json) {
-    cJSON *j = cJSON_CreateObject();
-    cJSON *sp = cJSON_AddArrayToObject(j, "special_points");
-    for (size_t i = 0; i < br.n; i++) {
-      const cylstab_cont_point *pt = &br.pts[i];
-      if (pt->type == CYLSTAB_PT_REGULAR)
-        continue;
-      cJSON *o = cJSON_CreateObject();
-      cJSON_AddStringToObject(o, "type", cylstab_point_type_name(pt->type));
-      cJSON_AddNumberToObject(o, "nu", pt->orbit.p);
-      cJSON_AddNumberToObject(o, "period", pt->orbit.period);
-      if (pt->type == CYLSTAB_PT_NS)
-        cJSON_AddNumberToObject(o, "angle", pt->angle);
-      cJSON_AddBoolToObject(o, "located", pt->located);
-      if (!pt->located)
-        cJSON_AddStringToObject(o, "note", pt->note);
-      cJSON_AddNumberToObject(o, "beta_amp",
-                              cli_orbit_amp(&pt->orbit, CYLSTAB_BETA));
-      cJSON_AddNumberToObject(o, "gamma_amp",
-                              cli_orbit_amp(&pt->orbit, CYLSTAB_GAMMA));
-      cJSON_AddBoolToObject(o, "stable", pt->orbit.stable);
-      cJSON_AddItemToArray(sp, o);
-    }
-    cJSON *ends = cJSON_AddArrayToObject(j, "ends");
-    for (int k = 0; k < 2; k++) {
-      if ((k == 0 && direction > 0) || (k == 1 && direction < 0))
-        continue;
-      cJSON *e = cJSON_CreateObject();
-      cJSON_AddStringToObject(e, "direction", k == 0 ? "down" : "up");
-      cJSON_AddBoolToObject(e, "ok", br.end_status[k] >= 0);
-      cJSON_AddStringToObject(e, "reason", br.end_reason[k]);
-      cJSON_AddItemToArray(ends, e);
-    }
-    if (from_hopf) {
-      cJSON *hj = cJSON_AddObjectToObject(j, "hopf");
-      cJSON_AddNumberToObject(hj, "nu", hopf.p);
-      cJSON_AddNumberToObject(hj, "omega", hopf.omega);
-      cJSON_AddNumberToObject(hj, "period", 6.283185307179586 / hopf.omega);
-      cJSON_AddNumberToObject(hj, "l1", hopf.l1);
-      cJSON_AddNumberToObject(hj, "dre_dnu", hopf.dre_dp);
-      cJSON_AddNumberToObject(hj, "start_nu", start.p);
-    }
-    cJSON_AddNumberToObject(j, "points", (double)br.n);
-    cJSON_AddNumberToObject(j, "newton_iters", (double)br.newton_iters);
-    cJSON_AddNumberToObject(j, "failed_steps", (double)br.failed_steps);
-    rc = cli_print_json(&ctx, j);
-  } else {
-    if (from_hopf)
-      printf("start: Hopf point nu = %.10f (omega %.10g, period %.10g, l1 "
-             "%.6g); first orbit at nu = %.10f\n",
-             hopf.p, hopf.omega, 6.283185307179586 / hopf.omega, hopf.l1,
-             start.p);
-    for (size_t i = 0; i < br.n; i++) {
-      const cylstab_cont_point *pt = &br.pts[i];
-      if (pt->type == CYLSTAB_PT_REGULAR)
-        continue;
-      printf("%-5s nu = %.10f  period = %.10g",
-             cylstab_point_type_name(pt->type), pt->orbit.p, pt->orbit.period);
-      if (pt->type == CYLSTAB_PT_NS)
-        printf("  angle = %.10g rad", pt->angle);
-      printf("  beta_amp = %.6g  gamma_amp = %.6g  %s%s\n",
-             cli_orbit_amp(&pt->orbit, CYLSTAB_BETA),
-             cli_orbit_amp(&pt->orbit, CYLSTAB_GAMMA),
-             pt->orbit.stable ? "stable" : "unstable",
-             pt->located ? "" : "  (detected, not located)");
-    }
-    printf("%zu points, %ld Newton iterations, %zu failed steps retried\n",
-           br.n, br.newton_iters, br.failed_steps);
+  return cli_out_commit(ctx, &out);
+}
+
+/* The ends of the branch that were continued (k = 0 down, 1 up). */
+static int end_run(const continue_result *r, int k) {
+  return !((k == 0 && r->direction > 0) || (k == 1 && r->direction < 0));
+}
+
+static cJSON *continue_json(const continue_args *a, const continue_result *r) {
+  const cylstab_branch *br = &r->br;
+  cJSON *j = cJSON_CreateObject();
+  cJSON_AddStringToObject(j, "file", a->out_path);
+  cJSON_AddNumberToObject(j, "rows", (double)br->n);
+  cJSON *sp = cJSON_AddArrayToObject(j, "special_points");
+  for (size_t i = 0; i < br->n; i++) {
+    const cylstab_cont_point *pt = &br->pts[i];
+    if (pt->type == CYLSTAB_PT_REGULAR)
+      continue;
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "type", cylstab_point_type_name(pt->type));
+    cJSON_AddNumberToObject(o, "nu", pt->orbit.p);
+    cJSON_AddNumberToObject(o, "period", pt->orbit.period);
+    if (pt->type == CYLSTAB_PT_NS)
+      cJSON_AddNumberToObject(o, "angle", pt->angle);
+    cJSON_AddBoolToObject(o, "located", pt->located);
+    if (!pt->located)
+      cJSON_AddStringToObject(o, "note", pt->note);
+    cJSON_AddNumberToObject(o, "yaw_amp",
+                            cli_orbit_amp(&pt->orbit, CYLSTAB_BETA));
+    cJSON_AddNumberToObject(o, "roll_amp",
+                            cli_orbit_amp(&pt->orbit, CYLSTAB_GAMMA));
+    cJSON_AddBoolToObject(o, "stable", pt->orbit.stable);
+    cJSON_AddItemToArray(sp, o);
   }
+  cJSON *ends = cJSON_AddArrayToObject(j, "ends");
+  for (int k = 0; k < 2; k++) {
+    if (!end_run(r, k))
+      continue;
+    cJSON *e = cJSON_CreateObject();
+    cJSON_AddStringToObject(e, "direction", k == 0 ? "down" : "up");
+    cJSON_AddBoolToObject(e, "ok", br->end_status[k] >= 0);
+    cJSON_AddStringToObject(e, "reason", br->end_reason[k]);
+    cJSON_AddItemToArray(ends, e);
+  }
+  if (a->from_hopf) {
+    cJSON *hj = cJSON_AddObjectToObject(j, "hopf");
+    cJSON_AddNumberToObject(hj, "nu", r->hopf.p);
+    cJSON_AddNumberToObject(hj, "omega", r->hopf.omega);
+    cJSON_AddNumberToObject(hj, "period", 6.283185307179586 / r->hopf.omega);
+    cJSON_AddNumberToObject(hj, "l1", r->hopf.l1);
+    cJSON_AddNumberToObject(hj, "dre_dnu", r->hopf.dre_dp);
+    cJSON_AddNumberToObject(hj, "start_nu", r->start.p);
+  }
+  cJSON_AddNumberToObject(j, "points", (double)br->n);
+  cJSON_AddNumberToObject(j, "newton_iters", (double)br->newton_iters);
+  cJSON_AddNumberToObject(j, "failed_steps", (double)br->failed_steps);
+  return j;
+}
+
+static void continue_text(const continue_args *a, const continue_result *r) {
+  const cylstab_branch *br = &r->br;
+  if (a->from_hopf)
+    printf("start: Hopf point nu = %s (omega %s, period %s, l1 %s); first "
+           "orbit at nu = %s\n",
+           cli_n(r->hopf.p).s, cli_n(r->hopf.omega).s,
+           cli_n(6.283185307179586 / r->hopf.omega).s, cli_n(r->hopf.l1).s,
+           cli_n(r->start.p).s);
+  for (size_t i = 0; i < br->n; i++) {
+    const cylstab_cont_point *pt = &br->pts[i];
+    if (pt->type == CYLSTAB_PT_REGULAR)
+      continue;
+    printf("%-5s nu = %s  period = %s", cylstab_point_type_name(pt->type),
+           cli_n(pt->orbit.p).s, cli_n(pt->orbit.period).s);
+    if (pt->type == CYLSTAB_PT_NS)
+      printf("  angle = %s rad", cli_n(pt->angle).s);
+    printf("  yaw_amp = %s  roll_amp = %s  %s%s\n",
+           cli_n(cli_orbit_amp(&pt->orbit, CYLSTAB_BETA)).s,
+           cli_n(cli_orbit_amp(&pt->orbit, CYLSTAB_GAMMA)).s,
+           pt->orbit.stable ? "stable" : "unstable",
+           pt->located ? "" : "  (detected, not located)");
+  }
+  printf("%zu points, %ld Newton iterations, %zu failed steps retried\n",
+         br->n, br->newton_iters, br->failed_steps);
+}
+
+/* The file (written also when an end failed: up to there), the summary,
+ * and the ends: a branch that stopped short is a failure (exit 1). */
+static int continue_print(const cli_ctx *ctx, const continue_args *a,
+                          const continue_result *r) {
+  int rc = continue_write_csv(ctx, a, r);
+  if (rc != CLI_OK)
+    return rc;
+  if (ctx->json)
+    rc = cli_print_json(ctx, continue_json(a, r));
+  else
+    continue_text(a, r);
   fflush(stdout);
   for (int k = 0; k < 2; k++) {
-    if ((k == 0 && direction > 0) || (k == 1 && direction < 0))
+    if (!end_run(r, k))
       continue;
-    if (br.end_status[k] < 0)
-      cli_error(&ctx, CLI_FAIL, "branch %s: %s (%s written up to there)",
-                k == 0 ? "down" : "up", br.end_reason[k], out_path);
-    else if (br.end_status[k] != CYLSTAB_OK)
-      cli_error(&ctx, CLI_OK, "note: branch %s: %s", k == 0 ? "down" : "up",
-                br.end_reason[k]);
+    if (r->br.end_status[k] < 0)
+      rc = cli_error(ctx, CLI_FAIL, "branch %s: %s (%s written up to there)",
+                     k == 0 ? "down" : "up", r->br.end_reason[k], a->out_path);
+    else if (r->br.end_status[k] != CYLSTAB_OK)
+      cli_error(ctx, CLI_OK, "note: branch %s: %s", k == 0 ? "down" : "up",
+                r->br.end_reason[k]);
   }
-  if (failed)
-    rc = CLI_FAIL;
-done:
-  cylstab_branch_free(&br);
-  cli_orbit_teardown(&env);
-  cli_free(&ctx);
   return rc;
+}
+
+int cli_cmd_continue(int argc, char **argv) {
+  cli_ctx ctx;
+  cli_init(&ctx, "continue", argc);
+  continue_args a;
+  memset(&a, 0, sizeof a);
+  continue_result r;
+  memset(&r, 0, sizeof r);
+  int rc = continue_parse(&ctx, argc, argv, &a);
+  if (rc == CLI_OK)
+    rc = continue_run(&ctx, &a, &r);
+  if (rc == CLI_OK)
+    rc = continue_print(&ctx, &a, &r);
+  cylstab_branch_free(&r.br);
+  cli_orbit_teardown(&r.env);
+  return cli_finish(&ctx, rc);
 }

@@ -10,27 +10,36 @@
 #include <string.h>
 
 static const char *help =
-    "usage: cylstab hopf --nu A:B[:STEP] [--json] [--params FILE] [--set "
-    "K=V]...\n\n"
+    "usage: cylstab hopf (--nu A:B[:STEP] | --velocity A:B[:STEP]) [--json]\n"
+    "                    [--params FILE] [--set K=V]...\n\n"
     "Hopf points of the trivial equilibrium (gamma = beta = 0) for nu in "
     "[A, B]:\n"
     "eigenvalues on a grid of step STEP (default hopf_step = 0.005), every\n"
     "complex pair followed from point to point, each sign change of its "
     "real\n"
-    "part refined with Brent's method to hopf_tol (1e-10) in nu. For each:\n"
-    "  nu         nu_H; v_ms the speed in m/s\n"
-    "  omega      crossing frequency Im lambda, 1/tau (freq_hz in Hz)\n"
-    "  dre_dnu    transversality d(Re lambda)/d nu (> 0: loses stability as "
-    "nu grows)\n"
-    "  secondary  another pair already unstable there\n"
-    "  l1         first Lyapunov coefficient (Kuznetsov, <q,q> = 1)\n"
+    "part refined with Brent's method to hopf_tol (1e-10) in nu. CSV on "
+    "standard\n"
+    "output, one row per Hopf point (the search is summed up on standard "
+    "error):\n"
+    "  nu          nu_H; velocity_ms the speed in m/s\n"
+    "  omega       crossing frequency Im lambda, 1/tau (freq_hz in Hz)\n"
+    "  dre_dnu     transversality d(Re lambda)/d nu (> 0: loses stability "
+    "as nu grows)\n"
+    "  secondary   another pair already unstable there (0/1)\n"
+    "  l1          first Lyapunov coefficient (Kuznetsov, <q,q> = 1)\n"
     "  criticality supercritical (l1 < 0, a stable cycle) or subcritical\n"
-    "  mode       pitch / roll / yaw from the critical eigenvector\n"
-    "  hurwitz    whether Delta_5 changes sign across the crossing (the "
-    "Routh-Hurwitz\n"
-    "             view of the same event)\n\n"
+    "  mode        pitch / roll / yaw from the critical eigenvector\n"
+    "  hurwitz_sign_change  whether Delta_5 changes sign across the crossing "
+    "(the\n"
+    "              Routh-Hurwitz view of the same event; 0/1)\n\n"
     "  --nu A:B[:STEP]   range of the dimensionless speed, 0 < A < B\n"
-    "  --json            a JSON list of objects instead of the table\n"
+    "  --velocity A:B[:STEP]  the same in m/s (A, B, STEP divided by "
+    "sqrt(g l));\n"
+    "                    the output is still in nu and velocity_ms\n"
+    "  --json            a JSON list of objects with the same keys "
+    "(secondary and\n"
+    "                    hurwitz_sign_change as true/false) instead of the "
+    "CSV\n"
     "Progress goes to standard error when it is a terminal.\n" CLI_COMMON_HELP;
 
 enum { MAX_HOPF = 256 };
@@ -41,99 +50,138 @@ static void progress(size_t done, size_t total, void *ctx) {
     fprintf(stderr, "\rcylstab: hopf: %zu of %zu grid points", done, total);
 }
 
+typedef struct hopf_args {
+  double a, b, step;
+} hopf_args;
+
+typedef struct hopf_result {
+  cylstab_hopf_point *hp;
+  size_t n_found, n_kept;
+  double p_tol, v_scale, w0;
+} hopf_result;
+
+static int hopf_parse(cli_ctx *ctx, int argc, char **argv, hopf_args *a) {
+  const char *nu_arg = NULL, *vel_arg = NULL;
+  const cli_opt opts[] = {
+      CLI_ARG("nu", &nu_arg),
+      CLI_ARG("velocity", &vel_arg),
+      CLI_OPTS_END,
+  };
+  int rc = cli_parse_status(ctx, argc, argv, opts, help);
+  if (rc != CLI_OK)
+    return rc;
+  cli_speed_range r;
+  if ((rc = cli_resolve_speed_range(ctx, "--nu", nu_arg, "--velocity", vel_arg,
+                                    CLI_STEP_OPTIONAL, NULL, &r)) != CLI_OK)
+    return rc;
+  a->a = r.a;
+  a->b = r.b;
+  a->step = isnan(r.step) ? ctx->params.hopf_step : r.step;
+  if ((a->b - a->a) / a->step > 1e7)
+    return cli_error(ctx, CLI_USAGE, "%s %s: %.3g grid points, too many",
+                     r.option, r.text, (a->b - a->a) / a->step);
+  return CLI_OK;
+}
+
+static int hopf_run(const cli_ctx *ctx, const hopf_args *a, hopf_result *r) {
+  cylstab_model model;
+  int rc = cli_model_init(ctx, &model);
+  if (rc != CLI_OK)
+    return rc;
+  r->v_scale = model.derived.v_scale;
+  r->w0 = model.derived.w0;
+  cylstab_hopf_opts ho;
+  cylstab_hopf_opts_default(&ho);
+  ho.p_tol = ctx->params.hopf_tol;
+  r->p_tol = ho.p_tol;
+  int show = cli_stderr_is_tty() && (a->b - a->a) / a->step > 2000;
+  if (show)
+    ho.progress = progress;
+  r->hp = calloc(MAX_HOPF, sizeof *r->hp);
+  if (r->hp == NULL)
+    return cli_error(ctx, CLI_FAIL, "out of memory");
+  cylstab_diag diag;
+  cylstab_diag_clear(&diag);
+  int st = cylstab_stability_hopf_model(&model, a->a, a->b, a->step, &ho,
+                                        r->hp, MAX_HOPF, &r->n_found, &diag);
+  if (show)
+    fputc('\n', stderr);
+  r->n_kept = r->n_found < MAX_HOPF ? r->n_found : MAX_HOPF;
+  return st == CYLSTAB_OK ? CLI_OK : cli_lib_error(ctx, st, &diag);
+}
+
+static const double two_pi = 6.283185307179586;
+
+static cJSON *hopf_json(const hopf_result *r) {
+  cJSON *arr = cJSON_CreateArray();
+  for (size_t i = 0; arr != NULL && i < r->n_kept; i++) {
+    const cylstab_hopf_point *h = &r->hp[i];
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddNumberToObject(o, "nu", h->p);
+    cJSON_AddNumberToObject(o, "velocity_ms", h->p * r->v_scale);
+    cJSON_AddNumberToObject(o, "omega", h->omega);
+    cJSON_AddNumberToObject(o, "freq_hz", h->omega * r->w0 / two_pi);
+    cJSON_AddNumberToObject(o, "dre_dnu", h->dre_dp);
+    cJSON_AddBoolToObject(o, "secondary", h->secondary);
+    cJSON_AddNumberToObject(o, "l1", h->l1);
+    cJSON_AddStringToObject(o, "criticality",
+                            h->supercritical ? "supercritical" : "subcritical");
+    cJSON_AddStringToObject(o, "mode", cylstab_mode_name(h->mode));
+    cJSON_AddBoolToObject(o, "hurwitz_sign_change", h->hurwitz_sign_change);
+    cJSON_AddItemToArray(arr, o);
+  }
+  return arr;
+}
+
+static void hopf_csv(const hopf_result *r) {
+  printf("nu,velocity_ms,omega,freq_hz,dre_dnu,secondary,l1,criticality,mode,"
+         "hurwitz_sign_change\n");
+  cli_csv c;
+  cli_csv_begin(&c, stdout);
+  for (size_t i = 0; i < r->n_kept; i++) {
+    const cylstab_hopf_point *h = &r->hp[i];
+    cli_csv_num(&c, h->p);
+    cli_csv_num(&c, h->p * r->v_scale);
+    cli_csv_num(&c, h->omega);
+    cli_csv_num(&c, h->omega * r->w0 / two_pi);
+    cli_csv_num(&c, h->dre_dp);
+    cli_csv_int(&c, h->secondary);
+    cli_csv_num(&c, h->l1);
+    cli_csv_str(&c, h->supercritical ? "supercritical" : "subcritical");
+    cli_csv_str(&c, cylstab_mode_name(h->mode));
+    cli_csv_int(&c, h->hurwitz_sign_change);
+    cli_csv_end(&c);
+  }
+}
+
+static int hopf_print(const cli_ctx *ctx, const hopf_args *a,
+                      const hopf_result *r) {
+  cli_error(ctx, CLI_OK,
+            "note: Hopf points of the trivial equilibrium, nu in [%s, %s], "
+            "grid step %s, refined to %s: %zu found",
+            cli_n(a->a).s, cli_n(a->b).s, cli_n(a->step).s, cli_n(r->p_tol).s,
+            r->n_found);
+  if (r->n_found > r->n_kept)
+    cli_error(ctx, CLI_OK, "note: %zu Hopf points, only the first %zu shown",
+              r->n_found, r->n_kept);
+  if (ctx->json)
+    return cli_print_json(ctx, hopf_json(r));
+  hopf_csv(r);
+  return CLI_OK;
+}
+
 int cli_cmd_hopf(int argc, char **argv) {
   cli_ctx ctx;
   cli_init(&ctx, "hopf", argc);
-  const char *nu_arg = NULL;
-  int rc = CLI_OK, json = 0;
-  const cli_opt opts[] = {
-      CLI_ARG("nu", &nu_arg),
-      CLI_FLAG("json", &json),
-      CLI_OPTS_END,
-  };
-  cylstab_hopf_point *hp = NULL;
-  if (cli_parse(&ctx, argc, argv, opts, help, &rc))
-    goto done;
-  if ((rc = cli_require(&ctx, nu_arg, "--nu A:B is required (0 < A < B)")) !=
-      CLI_OK)
-    goto done;
-  double a, b, step;
-  if ((rc = cli_parse_range(&ctx, "--nu", nu_arg, 1, &a, &b, &step)) != CLI_OK)
-    goto done;
-  if (isnan(step))
-    step = ctx.params.hopf_step;
-  if ((b - a) / step > 1e7) {
-    rc = cli_error(&ctx, CLI_USAGE, "--nu %s: %.3g grid points, too many",
-                   nu_arg, (b - a) / step);
-    goto done;
-  }
-  cylstab_model model;
-  if ((rc = cli_model_init(&ctx, &model)) != CLI_OK)
-    goto done;
-  cylstab_diag diag;
-  cylstab_diag_clear(&diag);
-  cylstab_hopf_opts ho;
-  cylstab_hopf_opts_default(&ho);
-  ho.p_tol = ctx.params.hopf_tol;
-  int show = cli_stderr_is_tty() && (b - a) / step > 2000;
-  if (show)
-    ho.progress = progress;
-  hp = calloc(MAX_HOPF, sizeof *hp);
-  if (hp == NULL) {
-    rc = cli_error(&ctx, CLI_FAIL, "out of memory");
-    goto done;
-  }
-  size_t nf = 0;
-  int st = cylstab_stability_hopf_model(&model, a, b, step, &ho, hp, MAX_HOPF,
-                                        &nf, &diag);
-  if (show)
-    fputc('\n', stderr);
-  if (st != CYLSTAB_OK) {
-    rc = cli_lib_error(&ctx, st, &diag);
-    goto done;
-  }
-  size_t ns = nf < MAX_HOPF ? nf : MAX_HOPF;
-  double vs = model.derived.v_scale, w0 = model.derived.w0;
-  const double two_pi = 6.283185307179586;
-  if (json) {
-    cJSON *arr = cJSON_CreateArray();
-    for (size_t i = 0; i < ns; i++) {
-      cJSON *o = cJSON_CreateObject();
-      cJSON_AddNumberToObject(o, "nu", hp[i].p);
-      cJSON_AddNumberToObject(o, "v_ms", hp[i].p * vs);
-      cJSON_AddNumberToObject(o, "omega", hp[i].omega);
-      cJSON_AddNumberToObject(o, "freq_hz", hp[i].omega * w0 / two_pi);
-      cJSON_AddNumberToObject(o, "dre_dnu", hp[i].dre_dp);
-      cJSON_AddBoolToObject(o, "secondary", hp[i].secondary);
-      cJSON_AddNumberToObject(o, "l1", hp[i].l1);
-      cJSON_AddStringToObject(o, "criticality",
-                              hp[i].supercritical ? "supercritical"
-                                                  : "subcritical");
-      cJSON_AddStringToObject(o, "mode", cylstab_mode_name(hp[i].mode));
-      cJSON_AddBoolToObject(o, "hurwitz_sign_change",
-                            hp[i].hurwitz_sign_change);
-      cJSON_AddItemToArray(arr, o);
-    }
-    if ((rc = cli_print_json(&ctx, arr)) != CLI_OK)
-      goto done;
-  } else {
-    printf("# Hopf points of the trivial equilibrium, nu in [%.17g, %.17g], "
-           "grid step %g, refined to %g: %zu found\n",
-           a, b, step, ho.p_tol, nf);
-    printf("nu,v_ms,omega,freq_hz,dre_dnu,secondary,l1,criticality,mode,"
-           "hurwitz_sign_change\n");
-    for (size_t i = 0; i < ns; i++)
-      printf("%.17g,%.17g,%.17g,%.17g,%.17g,%d,%.17g,%s,%s,%d\n", hp[i].p,
-             hp[i].p * vs, hp[i].omega, hp[i].omega * w0 / two_pi, hp[i].dre_dp,
-             hp[i].secondary, hp[i].l1,
-             hp[i].supercritical ? "supercritical" : "subcritical",
-             cylstab_mode_name(hp[i].mode), hp[i].hurwitz_sign_change);
-  }
-  if (nf > ns)
-    cli_error(&ctx, CLI_OK, "note: %zu Hopf points, only the first %zu shown",
-              nf, ns);
-done:
-  free(hp);
-  cli_free(&ctx);
-  return rc;
+  hopf_args a;
+  memset(&a, 0, sizeof a);
+  hopf_result r;
+  memset(&r, 0, sizeof r);
+  int rc = hopf_parse(&ctx, argc, argv, &a);
+  if (rc == CLI_OK)
+    rc = hopf_run(&ctx, &a, &r);
+  if (rc == CLI_OK)
+    rc = hopf_print(&ctx, &a, &r);
+  free(r.hp);
+  return cli_finish(&ctx, rc);
 }

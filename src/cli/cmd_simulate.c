@@ -12,129 +12,193 @@
 static const char *help =
     "usage: cylstab simulate (--nu X | --velocity V) --t-end T --out "
     "FILE.csv\n"
-    "                        [--dt-out H] [--y0 a,b,c,d,e,f] [--params FILE] "
-    "[--set K=V]...\n\n"
+    "                        [--dt-out H] [--y0 a,b,c,d,e,f] [--json] "
+    "[--params FILE]\n"
+    "                        [--set K=V]...\n\n"
     "Integrate the equations of motion (system 10) from tau = 0 to T with "
     "CVODE\n"
     "and write a CSV with the columns\n"
     "  tau,theta,dtheta,gamma,dgamma,beta,dbeta,t_s,wx,wy,wz\n"
     "(tau = t w0 dimensionless, angles in rad, t_s in s, wx wy wz the "
     "body-axis\n"
-    "angular rates in 1/s that the paper's gyroscope records).\n\n"
+    "angular rates in 1/s that the paper's gyroscope records). Output times\n"
+    "are k H rounded to 15 digits (the decimal meant), and T.\n\n"
     "  --nu X            dimensionless flow speed v/sqrt(g l), > 0\n"
     "  --velocity V      flow speed in m/s, > 0\n"
     "  --t-end T         end time in tau units, > 0\n"
     "  --dt-out H        output interval in tau units (default 0.1)\n"
     "  --y0 LIST         initial state theta,theta',gamma,gamma',beta,beta'\n"
     "                    (default all zero but beta = 0.01)\n"
-    "  --out FILE        output CSV ('-' for standard output)\n" CLI_COMMON_HELP
+    "  --out FILE        output CSV ('-' for standard output; not with "
+    "--json)\n"
+    "  --json            a summary instead of nothing on stdout: {\"file\", "
+    "\"rows\",\n"
+    "                    \"nu\", \"velocity_ms\", \"tau_start\", "
+    "\"tau_end\", \"t_s_end\",\n"
+    "                    \"diverged\", \"final_state\": {theta, dtheta, "
+    "gamma, dgamma,\n"
+    "                    beta, dbeta}} (tau_end: the last row)\n" CLI_COMMON_HELP
     "\nIf an angle leaves the divergence bound (diverge_bound, [solver]) the "
     "file\nholds the motion up to there and a note says so (exit code 0).\n";
+
+typedef struct simulate_args {
+  cylstab_speed speed;
+  double t_end, dt;
+  double y0[CYLSTAB_NSTATE];
+  const char *out_path;
+} simulate_args;
+
+typedef struct simulate_result {
+  size_t rows;
+  double tau_last;
+  double y_last[CYLSTAB_NSTATE];
+  int diverged;
+  double bound; /* the divergence bound, for the note */
+} simulate_result;
+
+static int simulate_parse(cli_ctx *ctx, int argc, char **argv,
+                          simulate_args *a) {
+  const char *nu_arg = NULL, *vel_arg = NULL, *tend_arg = NULL,
+             *dt_arg = NULL, *y0_arg = NULL;
+  const cli_opt opts[] = {
+      CLI_ARG("nu", &nu_arg),       CLI_ARG("velocity", &vel_arg),
+      CLI_ARG("out", &a->out_path), CLI_ARG("t-end", &tend_arg),
+      CLI_ARG("dt-out", &dt_arg),   CLI_ARG("y0", &y0_arg),
+      CLI_OPTS_END,
+  };
+  int rc = cli_parse_status(ctx, argc, argv, opts, help);
+  if (rc != CLI_OK)
+    return rc;
+  if ((rc = cli_resolve_speed(ctx, nu_arg, vel_arg, 1, &a->speed, NULL)) !=
+      CLI_OK)
+    return rc;
+  a->dt = 0.1;
+  if ((rc = cli_require(ctx, tend_arg,
+                        "--t-end T is required (tau units, > 0)")) != CLI_OK ||
+      (rc = cli_parse_positive(ctx, "--t-end", tend_arg, &a->t_end)) != CLI_OK)
+    return rc;
+  if (dt_arg != NULL &&
+      (rc = cli_parse_positive(ctx, "--dt-out", dt_arg, &a->dt)) != CLI_OK)
+    return rc;
+  if (a->t_end / a->dt > 1e8)
+    return cli_error(ctx, CLI_USAGE,
+                     "--t-end/--dt-out = %.3g rows: too many (at most 1e8)",
+                     a->t_end / a->dt);
+  if ((rc = cli_parse_y0(ctx, y0_arg, a->y0)) != CLI_OK)
+    return rc;
+  return cli_check_out(ctx, a->out_path);
+}
+
+/* The print side of the run: each sample is a CSV row (and, on a
+ * terminal, a throttled progress line). */
+typedef struct row_sink {
+  const cylstab_model *model;
+  double nu, t_end;
+  FILE *f;
+  size_t rows;
+  int progress;
+} row_sink;
+
+static int write_row(double tau, const double *y, void *user) {
+  row_sink *s = user;
+  double w[3];
+  cylstab_model_body_rates(s->model, s->nu, y, w);
+  cli_csv c;
+  cli_csv_begin(&c, s->f);
+  cli_csv_num(&c, tau);
+  for (int k = 0; k < CYLSTAB_NSTATE; k++)
+    cli_csv_num(&c, y[k]);
+  cli_csv_num(&c, tau / s->model->derived.w0);
+  for (int k = 0; k < 3; k++)
+    cli_csv_num(&c, w[k]);
+  cli_csv_end(&c);
+  if (s->progress && s->rows % 2000 == 0)
+    fprintf(stderr, "\rcylstab: simulate: tau %.0f of %.0f", tau, s->t_end);
+  s->rows++;
+  return ferror(s->f) ? CYLSTAB_ERR_IO : CYLSTAB_OK;
+}
+
+/* One call into the library (cylstab_integrate_grid) with the rows
+ * written to the output file as they come. */
+static int simulate_run(const cli_ctx *ctx, const simulate_args *a,
+                        simulate_result *r) {
+  cylstab_model model;
+  int rc = cli_model_init(ctx, &model);
+  if (rc != CLI_OK)
+    return rc;
+  cylstab_ode ode;
+  cylstab_model_ode(&model, a->speed.nu, &ode);
+  cylstab_integrate_opts io;
+  cylstab_integrate_opts_from_params(&ctx->params, &io);
+  r->bound = io.bound;
+  cli_out out;
+  if ((rc = cli_out_open(ctx, a->out_path, &out)) != CLI_OK)
+    return rc;
+  fprintf(out.f, "tau,theta,dtheta,gamma,dgamma,beta,dbeta,t_s,wx,wy,wz\n");
+  row_sink sink = {&model, a->speed.nu, a->t_end, out.f, 0,
+                   cli_stderr_is_tty() && a->t_end / a->dt > 10000};
+  cylstab_diag diag;
+  cylstab_diag_clear(&diag);
+  int st = cylstab_integrate_grid(&ode, &io, 0.0, a->y0, a->t_end, a->dt,
+                                  write_row, &sink, &r->tau_last, r->y_last,
+                                  &diag);
+  if (sink.progress)
+    fputc('\n', stderr);
+  r->rows = sink.rows;
+  r->diverged = st == CYLSTAB_DIVERGED;
+  if (st == CYLSTAB_ERR_IO) {
+    cli_out_abort(&out);
+    return cli_error(ctx, CLI_FAIL, "--out %s: writing failed", a->out_path);
+  }
+  if (st != CYLSTAB_OK && st != CYLSTAB_DIVERGED) {
+    cli_out_abort(&out);
+    return cli_error(ctx, st == CYLSTAB_ERR_INPUT ? CLI_USAGE : CLI_FAIL,
+                     "integration failed at nu = %s after tau = %s: %s",
+                     cli_n(a->speed.nu).s, cli_n(r->tau_last).s, diag.message);
+  }
+  return cli_out_commit(ctx, &out);
+}
+
+static int simulate_print(const cli_ctx *ctx, const simulate_args *a,
+                          const simulate_result *r) {
+  if (r->diverged)
+    cli_error(ctx, CLI_OK,
+              "note: diverged at tau = %s (an angle left the bound %s rad); "
+              "the file ends there",
+              cli_n(r->tau_last).s, cli_n(r->bound).s);
+  if (!ctx->json)
+    return CLI_OK;
+  cylstab_derived d;
+  if (cylstab_params_derive(&ctx->params, &d, NULL) != CYLSTAB_OK)
+    d.w0 = NAN;
+  static const char *const names[CYLSTAB_NSTATE] = {
+      "theta", "dtheta", "gamma", "dgamma", "beta", "dbeta"};
+  cJSON *j = cJSON_CreateObject();
+  cJSON_AddStringToObject(j, "file", a->out_path);
+  cJSON_AddNumberToObject(j, "rows", (double)r->rows);
+  cJSON_AddNumberToObject(j, "nu", a->speed.nu);
+  cJSON_AddNumberToObject(j, "velocity_ms", a->speed.velocity);
+  cJSON_AddNumberToObject(j, "tau_start", 0.0);
+  cJSON_AddNumberToObject(j, "tau_end", r->tau_last);
+  cJSON_AddNumberToObject(j, "t_s_end", r->tau_last / d.w0);
+  cJSON_AddBoolToObject(j, "diverged", r->diverged);
+  cJSON *fs = cJSON_AddObjectToObject(j, "final_state");
+  for (int k = 0; k < CYLSTAB_NSTATE; k++)
+    cJSON_AddNumberToObject(fs, names[k], r->y_last[k]);
+  return cli_print_json(ctx, j);
+}
 
 int cli_cmd_simulate(int argc, char **argv) {
   cli_ctx ctx;
   cli_init(&ctx, "simulate", argc);
-  const char *nu_arg = NULL, *vel_arg = NULL, *out_path = NULL;
-  const char *tend_arg = NULL, *dt_arg = NULL, *y0_arg = NULL;
-  const cli_opt opts[] = {
-      CLI_ARG("nu", &nu_arg),
-      CLI_ARG("velocity", &vel_arg),
-      CLI_ARG("out", &out_path),
-      CLI_ARG("t-end", &tend_arg),
-      CLI_ARG("dt-out", &dt_arg),
-      CLI_ARG("y0", &y0_arg),
-      CLI_OPTS_END,
-  };
-  int rc = CLI_OK;
-  cylstab_integrator *it = NULL;
-  cli_out out = {0};
-  if (cli_parse(&ctx, argc, argv, opts, help, &rc))
-    goto done;
-  cylstab_speed speed;
-  if ((rc = cli_resolve_speed(&ctx, nu_arg, vel_arg, 1, &speed, NULL)) !=
-      CLI_OK)
-    goto done;
-  double t_end, dt = 0.1;
-  if ((rc = cli_require(&ctx, tend_arg,
-                        "--t-end T is required (tau units, > 0)")) != CLI_OK)
-    goto done;
-  if ((rc = cli_parse_positive(&ctx, "--t-end", tend_arg, &t_end)) != CLI_OK)
-    goto done;
-  if (dt_arg != NULL &&
-      (rc = cli_parse_positive(&ctx, "--dt-out", dt_arg, &dt)) != CLI_OK)
-    goto done;
-  if (t_end / dt > 1e8) {
-    rc = cli_error(&ctx, CLI_USAGE,
-                   "--t-end/--dt-out = %.3g rows: too many (at most 1e8)",
-                   t_end / dt);
-    goto done;
-  }
-  double y[CYLSTAB_NSTATE];
-  if ((rc = cli_parse_y0(&ctx, y0_arg, y)) != CLI_OK)
-    goto done;
-  if ((rc = cli_require(&ctx, out_path, "--out FILE.csv is required")) !=
-      CLI_OK)
-    goto done;
-
-  cylstab_model model;
-  if ((rc = cli_model_init(&ctx, &model)) != CLI_OK)
-    goto done;
-  cylstab_diag diag;
-  cylstab_diag_clear(&diag);
-  cylstab_ode ode;
-  cylstab_model_ode(&model, speed.nu, &ode);
-  cylstab_integrate_opts io;
-  cylstab_integrate_opts_from_params(&ctx.params, &io);
-  int st = cylstab_integrator_create(&ode, &io, 0.0, y, &it, &diag);
-  if (st != CYLSTAB_OK) {
-    rc = cli_lib_error(&ctx, st, &diag);
-    goto done;
-  }
-  if ((rc = cli_out_open(&ctx, out_path, &out)) != CLI_OK)
-    goto done;
-  fprintf(out.f, "tau,theta,dtheta,gamma,dgamma,beta,dbeta,t_s,wx,wy,wz\n");
-  size_t n_out = (size_t)floor(t_end / dt + 1e-9);
-  int progress = cli_stderr_is_tty() && n_out > 10000;
-  double w0 = model.derived.w0;
-  for (size_t i = 0; i <= n_out + 1; i++) {
-    double tau = i <= n_out ? (double)i * dt : t_end;
-    if (i == n_out + 1 && !(t_end > (double)n_out * dt * (1.0 + 1e-12)))
-      break;
-    if (i > 0)
-      st = cylstab_integrator_advance(it, tau, y, &diag);
-    if (st == CYLSTAB_DIVERGED)
-      tau = cylstab_integrator_time(it);
-    else if (st != CYLSTAB_OK) {
-      cli_out_abort(&out);
-      if (progress)
-        fputc('\n', stderr);
-      rc = cli_error(&ctx, CLI_FAIL,
-                     "integration failed at nu = %.10g near tau = %.10g: %s",
-                     speed.nu, cylstab_integrator_time(it), diag.message);
-      goto done;
-    }
-    double w[3];
-    cylstab_model_body_rates(&model, speed.nu, y, w);
-    fprintf(out.f, "%.17g", tau);
-    for (int k = 0; k < CYLSTAB_NSTATE; k++)
-      fprintf(out.f, ",%.17g", y[k]);
-    fprintf(out.f, ",%.17g,%.17g,%.17g,%.17g\n", tau / w0, w[0], w[1], w[2]);
-    if (progress && i % 2000 == 0)
-      fprintf(stderr, "\rcylstab: simulate: tau %.0f of %.0f", tau, t_end);
-    if (st == CYLSTAB_DIVERGED)
-      break;
-  }
-  if (progress)
-    fputc('\n', stderr);
-  if ((rc = cli_out_commit(&ctx, &out)) != CLI_OK)
-    goto done;
-  if (st == CYLSTAB_DIVERGED)
-    cli_error(&ctx, CLI_OK,
-              "note: diverged at tau = %.10g (an angle left the bound %g "
-              "rad); the file ends there",
-              cylstab_integrator_time(it), io.bound);
-done:
-  cylstab_integrator_free(it);
-  cli_free(&ctx);
-  return rc;
+  simulate_args a;
+  memset(&a, 0, sizeof a);
+  simulate_result r;
+  memset(&r, 0, sizeof r);
+  int rc = simulate_parse(&ctx, argc, argv, &a);
+  if (rc == CLI_OK)
+    rc = simulate_run(&ctx, &a, &r);
+  if (rc == CLI_OK)
+    rc = simulate_print(&ctx, &a, &r);
+  return cli_finish(&ctx, rc);
 }

@@ -5,16 +5,19 @@
 
 #include "cylstab/cylinder/stability.h"
 
+#include "cylstab/core/integrate.h"
+
 #include <math.h>
 #include <string.h>
 
 static const char *help =
-    "usage: cylstab spectrum --nu A:B:STEP --out FILE.csv\n"
-    "                        [--params FILE] [--set K=V]...\n\n"
+    "usage: cylstab spectrum (--nu A:B:STEP | --velocity A:B:STEP) --out "
+    "FILE.csv\n"
+    "                        [--json] [--params FILE] [--set K=V]...\n\n"
     "Linear stability of the trivial equilibrium on a grid of speeds. One "
     "row per\n"
     "nu with the columns\n"
-    "  nu,v_ms,routh_sign_changes,routh_on_axis,n_unstable,hurwitz5,\n"
+    "  nu,velocity_ms,routh_sign_changes,routh_on_axis,n_unstable,hurwitz5,\n"
     "  re_pitch,im_pitch,re_roll,im_roll,re_yaw,im_yaw,\n"
     "  pair1_re,pair1_im,pair1_mode,pair2_re,...,pair3_mode\n"
     "routh_sign_changes: sign changes of the first column of the Routh "
@@ -30,99 +33,206 @@ static const char *help =
     "pairK: the three pairs by decreasing Im with the label of their "
     "eigenvector\n"
     "(near the 1:1 resonance of yaw and pendulum the pairs exchange "
-    "character).\n\n"
+    "character);\n"
+    "nan (mode -) where there is no such pair. Grid speeds are A + k STEP "
+    "rounded\n"
+    "to 15 digits (the decimal meant).\n\n"
     "  --nu A:B:STEP     speeds, 0 < A < B, STEP > 0\n"
-    "  --out FILE        output CSV ('-' for standard "
-    "output)\n" CLI_COMMON_HELP;
+    "  --velocity A:B:STEP  the same in m/s (A, B, STEP divided by sqrt(g "
+    "l)); the\n"
+    "                    output is still in nu and velocity_ms\n"
+    "  --out FILE        output CSV ('-' for standard output; not with "
+    "--json)\n"
+    "  --json            {\"file\" (null without --out), \"rows\", \"nu\": "
+    "{from, to,\n"
+    "                    step}, \"spectrum\": [one object per row, keyed by "
+    "the CSV's\n"
+    "                    column names]} on stdout; --out is then "
+    "optional\n" CLI_COMMON_HELP;
+
+typedef struct spectrum_args {
+  double a, b, step;
+  size_t n;
+  const char *out_path;
+} spectrum_args;
+
+static const char *const mode_keys[3][2] = {
+    {"re_pitch", "im_pitch"}, {"re_roll", "im_roll"}, {"re_yaw", "im_yaw"}};
+
+static int spectrum_parse(cli_ctx *ctx, int argc, char **argv,
+                          spectrum_args *a) {
+  const char *nu_arg = NULL, *vel_arg = NULL;
+  const cli_opt opts[] = {
+      CLI_ARG("nu", &nu_arg),
+      CLI_ARG("velocity", &vel_arg),
+      CLI_ARG("out", &a->out_path),
+      CLI_OPTS_END,
+  };
+  int rc = cli_parse_status(ctx, argc, argv, opts, help);
+  if (rc != CLI_OK)
+    return rc;
+  cli_speed_range r;
+  if ((rc = cli_resolve_speed_range(ctx, "--nu", nu_arg, "--velocity", vel_arg,
+                                    CLI_STEP_REQUIRED, NULL, &r)) != CLI_OK)
+    return rc;
+  a->a = r.a;
+  a->b = r.b;
+  a->step = r.step;
+  a->n = cylstab_grid_count(a->a, a->b, a->step);
+  if ((a->b - a->a) / a->step > 1e7 || a->n == 0)
+    return cli_error(ctx, CLI_USAGE, "%s %s: %.3g rows, too many", r.option,
+                     r.text, (a->b - a->a) / a->step);
+  if (ctx->json && a->out_path == NULL)
+    return CLI_OK; /* the rows go into the JSON only */
+  return cli_check_out(ctx, a->out_path);
+}
+
+/* The print side: each row into the CSV and/or the JSON array. */
+typedef struct spectrum_sink {
+  FILE *f;     /* NULL: no CSV */
+  cJSON *rows; /* NULL: no JSON */
+  double v_scale;
+  size_t n;
+  int oom;
+} spectrum_sink;
+
+static void row_csv(FILE *f, const cylstab_spectrum_row *row, double vs) {
+  const cylstab_stability_report *r = &row->rep;
+  cli_csv c;
+  cli_csv_begin(&c, f);
+  cli_csv_num(&c, r->nu);
+  cli_csv_num(&c, r->nu * vs);
+  cli_csv_int(&c, r->routh.sign_changes);
+  cli_csv_int(&c, r->routh.n_axis);
+  cli_csv_int(&c, r->n_unstable);
+  cli_csv_num(&c, r->routh.hurwitz[4]);
+  for (int m = 0; m < 3; m++) {
+    cli_csv_num(&c, row->mode_re[m]);
+    cli_csv_num(&c, row->mode_im[m]);
+  }
+  for (size_t i = 0; i < 3; i++) {
+    int have = i < row->n_pairs;
+    cli_csv_num(&c, have ? r->wr[i] : NAN);
+    cli_csv_num(&c, have ? r->wi[i] : NAN);
+    cli_csv_str(&c, have ? cylstab_mode_name(r->mode[i]) : "-");
+  }
+  cli_csv_end(&c);
+}
+
+static cJSON *row_json(const cylstab_spectrum_row *row, double vs) {
+  const cylstab_stability_report *r = &row->rep;
+  cJSON *o = cJSON_CreateObject();
+  cJSON_AddNumberToObject(o, "nu", r->nu);
+  cJSON_AddNumberToObject(o, "velocity_ms", r->nu * vs);
+  cJSON_AddNumberToObject(o, "routh_sign_changes", r->routh.sign_changes);
+  cJSON_AddNumberToObject(o, "routh_on_axis", r->routh.n_axis);
+  cJSON_AddNumberToObject(o, "n_unstable", r->n_unstable);
+  cJSON_AddNumberToObject(o, "hurwitz5", r->routh.hurwitz[4]);
+  for (int m = 0; m < 3; m++) {
+    cJSON_AddNumberToObject(o, mode_keys[m][0], row->mode_re[m]);
+    cJSON_AddNumberToObject(o, mode_keys[m][1], row->mode_im[m]);
+  }
+  for (size_t i = 0; i < 3; i++) {
+    char key[16];
+    int have = i < row->n_pairs;
+    snprintf(key, sizeof key, "pair%zu_re", i + 1);
+    cJSON_AddNumberToObject(o, key, have ? r->wr[i] : NAN);
+    snprintf(key, sizeof key, "pair%zu_im", i + 1);
+    cJSON_AddNumberToObject(o, key, have ? r->wi[i] : NAN);
+    snprintf(key, sizeof key, "pair%zu_mode", i + 1);
+    cJSON_AddStringToObject(o, key,
+                            have ? cylstab_mode_name(r->mode[i]) : "-");
+  }
+  return o;
+}
+
+static int spectrum_row(const cylstab_spectrum_row *row, void *user) {
+  spectrum_sink *s = user;
+  if (s->f != NULL) {
+    row_csv(s->f, row, s->v_scale);
+    if (ferror(s->f))
+      return CYLSTAB_ERR_IO;
+  }
+  if (s->rows != NULL) {
+    cJSON *o = row_json(row, s->v_scale);
+    if (o == NULL) {
+      s->oom = 1;
+      return CYLSTAB_ERR_NOMEM;
+    }
+    cJSON_AddItemToArray(s->rows, o);
+  }
+  s->n++;
+  return CYLSTAB_OK;
+}
+
+/* One call into the library, the rows written as they come. */
+static int spectrum_run(const cli_ctx *ctx, const spectrum_args *a,
+                        cJSON **rows) {
+  cylstab_model model;
+  int rc = cli_model_init(ctx, &model);
+  if (rc != CLI_OK)
+    return rc;
+  cli_out out;
+  memset(&out, 0, sizeof out);
+  if (a->out_path != NULL &&
+      (rc = cli_out_open(ctx, a->out_path, &out)) != CLI_OK)
+    return rc;
+  spectrum_sink sink = {out.f, NULL, model.derived.v_scale, 0, 0};
+  if (ctx->json && (sink.rows = *rows = cJSON_CreateArray()) == NULL) {
+    cli_out_abort(&out);
+    return cli_error(ctx, CLI_FAIL, "out of memory");
+  }
+  if (out.f != NULL)
+    fprintf(out.f, "nu,velocity_ms,routh_sign_changes,routh_on_axis,"
+                   "n_unstable,hurwitz5,re_pitch,im_pitch,re_roll,im_roll,"
+                   "re_yaw,im_yaw,pair1_re,pair1_im,pair1_mode,pair2_re,"
+                   "pair2_im,pair2_mode,pair3_re,pair3_im,pair3_mode\n");
+  cylstab_diag diag;
+  cylstab_diag_clear(&diag);
+  int st = cylstab_stability_spectrum(&model, a->a, a->step, a->n,
+                                      ctx->params.routh_zero_tol,
+                                      spectrum_row, &sink, &diag);
+  if (st != CYLSTAB_OK) {
+    cli_out_abort(&out);
+    if (st == CYLSTAB_ERR_IO)
+      return cli_error(ctx, CLI_FAIL, "--out %s: writing failed", a->out_path);
+    if (sink.oom)
+      return cli_error(ctx, CLI_FAIL, "out of memory");
+    return cli_lib_error(ctx, st, &diag);
+  }
+  return out.f != NULL ? cli_out_commit(ctx, &out) : CLI_OK;
+}
+
+static int spectrum_print(const cli_ctx *ctx, const spectrum_args *a,
+                          cJSON **rows) {
+  if (!ctx->json)
+    return CLI_OK;
+  cJSON *j = cJSON_CreateObject();
+  if (a->out_path != NULL)
+    cJSON_AddStringToObject(j, "file", a->out_path);
+  else
+    cJSON_AddNullToObject(j, "file");
+  cJSON_AddNumberToObject(j, "rows", (double)cJSON_GetArraySize(*rows));
+  cJSON *g = cJSON_AddObjectToObject(j, "nu");
+  cJSON_AddNumberToObject(g, "from", a->a);
+  cJSON_AddNumberToObject(g, "to", a->b);
+  cJSON_AddNumberToObject(g, "step", a->step);
+  cJSON_AddItemToObject(j, "spectrum", *rows);
+  *rows = NULL;
+  return cli_print_json(ctx, j);
+}
 
 int cli_cmd_spectrum(int argc, char **argv) {
   cli_ctx ctx;
   cli_init(&ctx, "spectrum", argc);
-  const char *nu_arg = NULL, *out_path = NULL;
-  const cli_opt opts[] = {
-      CLI_ARG("nu", &nu_arg),
-      CLI_ARG("out", &out_path),
-      CLI_OPTS_END,
-  };
-  int rc = CLI_OK;
-  cylstab_eigen_work *w = NULL;
-  cli_out out = {0};
-  if (cli_parse(&ctx, argc, argv, opts, help, &rc))
-    goto done;
-  if ((rc = cli_require(&ctx, nu_arg, "--nu A:B:STEP is required")) != CLI_OK)
-    goto done;
-  double a, b, step;
-  if ((rc = cli_parse_range(&ctx, "--nu", nu_arg, 1, &a, &b, &step)) != CLI_OK)
-    goto done;
-  if (isnan(step)) {
-    rc = cli_error(&ctx, CLI_USAGE, "--nu %s: give the step, A:B:STEP", nu_arg);
-    goto done;
-  }
-  if ((b - a) / step > 1e7) {
-    rc = cli_error(&ctx, CLI_USAGE, "--nu %s: %.3g rows, too many", nu_arg,
-                   (b - a) / step);
-    goto done;
-  }
-  if ((rc = cli_require(&ctx, out_path, "--out FILE.csv is required")) !=
-      CLI_OK)
-    goto done;
-  cylstab_model model;
-  if ((rc = cli_model_init(&ctx, &model)) != CLI_OK)
-    goto done;
-  cylstab_diag diag;
-  cylstab_diag_clear(&diag);
-  int st = cylstab_eigen_work_create(CYLSTAB_NSTATE, &w, &diag);
-  if (st != CYLSTAB_OK) {
-    rc = cli_lib_error(&ctx, st, &diag);
-    goto done;
-  }
-  if ((rc = cli_out_open(&ctx, out_path, &out)) != CLI_OK)
-    goto done;
-  fprintf(out.f, "nu,v_ms,routh_sign_changes,routh_on_axis,n_unstable,"
-                 "hurwitz5,re_pitch,im_pitch,re_roll,im_roll,re_yaw,im_yaw,"
-                 "pair1_re,pair1_im,pair1_mode,pair2_re,pair2_im,pair2_mode,"
-                 "pair3_re,pair3_im,pair3_mode\n");
-  size_t n = (size_t)floor((b - a) / step + 1e-9);
-  for (size_t k = 0; k <= n; k++) {
-    double nu = a + step * (double)k, x[CYLSTAB_NSTATE];
-    cylstab_model_trivial_state(&model, nu, x);
-    cylstab_stability_report r;
-    st = cylstab_stability_model(&model, nu, x, ctx.params.routh_zero_tol, w,
-                                 &r, &diag);
-    if (st != CYLSTAB_OK) {
-      cli_out_abort(&out);
-      rc = cli_error(&ctx, CLI_FAIL, "at nu = %.10g: %s", nu, diag.message);
-      goto done;
-    }
-    fprintf(out.f, "%.17g,%.17g,%d,%d,%d,%.17g", nu, nu * model.derived.v_scale,
-            r.routh.sign_changes, r.routh.n_axis, r.n_unstable,
-            r.routh.hurwitz[4]);
-    /* The pairs (Im > 0) come first in the report (sorted by Im). */
-    size_t np = 0;
-    while (np < CYLSTAB_NSTATE && r.wi[np] > 0.0)
-      np++;
-    for (int m = 0; m < 3; m++) {
-      long best = -1;
-      for (size_t i = 0; i < np; i++)
-        if (best < 0 || r.energy[i][m] > r.energy[best][m])
-          best = (long)i;
-      if (best >= 0)
-        fprintf(out.f, ",%.17g,%.17g", r.wr[best], r.wi[best]);
-      else
-        fprintf(out.f, ",nan,nan");
-    }
-    for (size_t i = 0; i < 3; i++) {
-      if (i < np)
-        fprintf(out.f, ",%.17g,%.17g,%s", r.wr[i], r.wi[i],
-                cylstab_mode_name(r.mode[i]));
-      else
-        fprintf(out.f, ",nan,nan,-");
-    }
-    fputc('\n', out.f);
-  }
-  rc = cli_out_commit(&ctx, &out);
-done:
-  cylstab_eigen_work_free(w);
-  cli_free(&ctx);
-  return rc;
+  spectrum_args a;
+  memset(&a, 0, sizeof a);
+  cJSON *rows = NULL;
+  int rc = spectrum_parse(&ctx, argc, argv, &a);
+  if (rc == CLI_OK)
+    rc = spectrum_run(&ctx, &a, &rows);
+  if (rc == CLI_OK)
+    rc = spectrum_print(&ctx, &a, &rows);
+  cJSON_Delete(rows);
+  return cli_finish(&ctx, rc);
 }

@@ -33,20 +33,24 @@ static const char *help =
     "Then a plain-language verdict built from these numbers.\n\n"
     "  --nu X            dimensionless flow speed v/sqrt(g l), > 0\n"
     "  --velocity V      flow speed in m/s, > 0\n"
-    "  --json            JSON with the keys equilibrium, eigenvalues, routh, "
-    "hopf,\n"
-    "                    pairs, verdict\n"
+    "  --json            JSON with the keys nu, velocity_ms, equilibrium, "
+    "eigenvalues,\n"
+    "                    routh, hopf, pairs, verdict (a Hopf point: nu, "
+    "velocity_ms,\n"
+    "                    omega, freq_hz, dre_dnu, secondary, l1, "
+    "criticality, mode)\n"
     "  --hopf-range A:B  nu range searched for Hopf points, A < X < B\n"
     "                    (default min(0.05, X/2) : max(5, 2X))\n"
     "Grid step hopf_step, refinement hopf_tol, Routh zero test "
     "routh_zero_tol\n"
     "([solver]).\n" CLI_COMMON_HELP;
 
-static cJSON *hopf_json(const cylstab_hopf_point *h, double vs) {
+static cJSON *hopf_json(const cylstab_hopf_point *h, double vs, double w0) {
   cJSON *o = cJSON_CreateObject();
   cJSON_AddNumberToObject(o, "nu", h->p);
-  cJSON_AddNumberToObject(o, "v_ms", h->p * vs);
+  cJSON_AddNumberToObject(o, "velocity_ms", h->p * vs);
   cJSON_AddNumberToObject(o, "omega", h->omega);
+  cJSON_AddNumberToObject(o, "freq_hz", h->omega * w0 / 6.283185307179586);
   cJSON_AddNumberToObject(o, "dre_dnu", h->dre_dp);
   cJSON_AddBoolToObject(o, "secondary", h->secondary);
   cJSON_AddNumberToObject(o, "l1", h->l1);
@@ -65,143 +69,168 @@ static void print_hopf_line(const char *what, const cylstab_hopf_point *h,
          cylstab_mode_name(h->mode), h->secondary ? ", secondary" : "");
 }
 
-int cli_cmd_stability(int argc, char **argv) {
-  cli_ctx ctx;
-  cli_init(&ctx, "stability", argc);
+typedef struct stability_args {
+  cylstab_speed speed;
+  double lo, hi; /* the Hopf search range */
+} stability_args;
+
+typedef struct stability_result {
+  cylstab_stability_query *q;
+  double residual; /* of the equilibrium */
+  double v_scale, w0;
+} stability_result;
+
+static int stability_parse(cli_ctx *ctx, int argc, char **argv,
+                           stability_args *a) {
   const char *nu_arg = NULL, *vel_arg = NULL, *range_arg = NULL;
-  int rc = CLI_OK, json = 0;
   const cli_opt opts[] = {
       CLI_ARG("nu", &nu_arg),
       CLI_ARG("velocity", &vel_arg),
-      CLI_FLAG("json", &json),
       CLI_ARG("hopf-range", &range_arg),
       CLI_OPTS_END,
   };
-  cylstab_stability_query *q = NULL;
-  cylstab_eigen_work *w = NULL;
-  if (cli_parse(&ctx, argc, argv, opts, help, &rc))
-    goto done;
-  cylstab_speed speed;
-  if ((rc = cli_resolve_speed(&ctx, nu_arg, vel_arg, 1, &speed, NULL)) !=
+  int rc = cli_parse_status(ctx, argc, argv, opts, help);
+  if (rc != CLI_OK)
+    return rc;
+  if ((rc = cli_resolve_speed(ctx, nu_arg, vel_arg, 1, &a->speed, NULL)) !=
       CLI_OK)
-    goto done;
-  double nu = speed.nu;
-  double lo = fmin(0.05, nu / 2.0), hi = fmax(5.0, 2.0 * nu);
+    return rc;
+  double nu = a->speed.nu;
+  a->lo = fmin(0.05, nu / 2.0);
+  a->hi = fmax(5.0, 2.0 * nu);
   if (range_arg != NULL) {
-    if ((rc = cli_parse_interval(&ctx, "--hopf-range", range_arg, 1, &lo, &hi,
+    if ((rc = cli_parse_interval(ctx, "--hopf-range", range_arg, 1, &a->lo,
+                                 &a->hi,
                                  "expected A:B (the step is hopf_step)")) !=
         CLI_OK)
-      goto done;
-    if (!(lo < nu && nu < hi)) {
-      rc = cli_error(&ctx, CLI_USAGE,
-                     "--hopf-range %s must contain nu = %g strictly inside",
-                     range_arg, nu);
-      goto done;
-    }
+      return rc;
+    if (!(a->lo < nu && nu < a->hi))
+      return cli_error(ctx, CLI_USAGE,
+                       "--hopf-range %s must contain nu = %s strictly inside",
+                       range_arg, cli_n(nu).s);
   }
+  return CLI_OK;
+}
+
+static int stability_run(const cli_ctx *ctx, const stability_args *a,
+                         stability_result *r) {
   cylstab_model model;
-  if ((rc = cli_model_init(&ctx, &model)) != CLI_OK)
-    goto done;
+  int rc = cli_model_init(ctx, &model);
+  if (rc != CLI_OK)
+    return rc;
+  r->v_scale = model.derived.v_scale;
+  r->w0 = model.derived.w0;
   cylstab_diag diag;
   cylstab_diag_clear(&diag);
+  cylstab_eigen_work *w = NULL;
   int st = cylstab_eigen_work_create(CYLSTAB_NSTATE, &w, &diag);
-  if (st != CYLSTAB_OK) {
-    rc = cli_lib_error(&ctx, st, &diag);
-    goto done;
-  }
-  q = malloc(sizeof *q);
-  if (q == NULL) {
-    rc = cli_error(&ctx, CLI_FAIL, "out of memory");
-    goto done;
+  if (st != CYLSTAB_OK)
+    return cli_lib_error(ctx, st, &diag);
+  r->q = malloc(sizeof *r->q);
+  if (r->q == NULL) {
+    cylstab_eigen_work_free(w);
+    return cli_error(ctx, CLI_FAIL, "out of memory");
   }
   cylstab_hopf_opts ho;
   cylstab_hopf_opts_default(&ho);
-  ho.p_tol = ctx.params.hopf_tol;
-  st = cylstab_stability_query_run(&model, nu, lo, hi, ctx.params.hopf_step,
-                                   ctx.params.routh_zero_tol, &ho, w, q, &diag);
-  if (st != CYLSTAB_OK) {
-    rc = cli_lib_error(&ctx, st, &diag);
-    goto done;
-  }
-  const cylstab_stability_report *r = &q->rep;
+  ho.p_tol = ctx->params.hopf_tol;
+  st = cylstab_stability_query_run(&model, a->speed.nu, a->lo, a->hi,
+                                   ctx->params.hopf_step,
+                                   ctx->params.routh_zero_tol, &ho, w, r->q,
+                                   &diag);
+  cylstab_eigen_work_free(w);
+  if (st != CYLSTAB_OK)
+    return cli_lib_error(ctx, st, &diag);
   cylstab_ode ode;
-  cylstab_model_ode(&model, nu, &ode);
-  double res = NAN;
-  cylstab_equilibria_residual(&ode, r->x, &res);
-  double vs = model.derived.v_scale;
-  if (json) {
-    cJSON *root = cJSON_CreateObject();
-    cJSON_AddNumberToObject(root, "nu", nu);
-    cJSON_AddNumberToObject(root, "v_ms", speed.velocity);
-    cJSON *eq = cJSON_AddObjectToObject(root, "equilibrium");
-    cJSON_AddNumberToObject(eq, "theta", r->x[CYLSTAB_THETA]);
-    cJSON_AddNumberToObject(eq, "gamma", r->x[CYLSTAB_GAMMA]);
-    cJSON_AddNumberToObject(eq, "beta", r->x[CYLSTAB_BETA]);
-    cJSON_AddItemToObject(eq, "state",
-                          cJSON_CreateDoubleArray(r->x, CYLSTAB_NSTATE));
-    cJSON_AddNumberToObject(eq, "residual", res);
-    cJSON *ev = cJSON_AddArrayToObject(root, "eigenvalues");
-    for (int i = 0; i < CYLSTAB_NSTATE; i++) {
-      cJSON *o = cJSON_CreateObject();
-      cJSON_AddNumberToObject(o, "re", r->wr[i]);
-      cJSON_AddNumberToObject(o, "im", r->wi[i]);
-      cJSON_AddStringToObject(o, "mode", cylstab_mode_name(r->mode[i]));
-      cJSON_AddNumberToObject(o, "freq_hz", r->freq_hz[i]);
-      cJSON *e = cJSON_AddObjectToObject(o, "energy");
-      cJSON_AddNumberToObject(e, "pitch", r->energy[i][0]);
-      cJSON_AddNumberToObject(e, "roll", r->energy[i][1]);
-      cJSON_AddNumberToObject(e, "yaw", r->energy[i][2]);
-      cJSON_AddItemToArray(ev, o);
-    }
-    cJSON *ro = cJSON_AddObjectToObject(root, "routh");
-    cJSON_AddNumberToObject(ro, "sign_changes", r->routh.sign_changes);
-    cJSON_AddItemToObject(
-        ro, "hurwitz",
-        cJSON_CreateDoubleArray(r->routh.hurwitz, CYLSTAB_NSTATE));
-    cJSON_AddItemToObject(
-        ro, "first_column",
-        cJSON_CreateDoubleArray(r->routh.first_col, CYLSTAB_NSTATE + 1));
-    cJSON_AddItemToObject(
-        ro, "charpoly",
-        cJSON_CreateDoubleArray(r->charpoly, CYLSTAB_NSTATE + 1));
-    cJSON_AddNumberToObject(ro, "on_axis", r->routh.n_axis);
-    cJSON_AddBoolToObject(ro, "stable", r->routh.hurwitz_stable);
-    cJSON *hj = cJSON_AddArrayToObject(root, "hopf");
-    if (q->i_below >= 0) {
-      cJSON *o = hopf_json(&q->hopf[q->i_below], vs);
-      cJSON_AddStringToObject(o, "side", "below");
-      cJSON_AddItemToArray(hj, o);
-    }
-    if (q->i_above >= 0) {
-      cJSON *o = hopf_json(&q->hopf[q->i_above], vs);
-      cJSON_AddStringToObject(o, "side", "above");
-      cJSON_AddItemToArray(hj, o);
-    }
-    cJSON *pj = cJSON_AddArrayToObject(root, "pairs");
-    for (size_t k = 0; k < q->n_pairs; k++) {
-      const cylstab_stability_pair *p = &q->pair[k];
-      cJSON *o = cJSON_CreateObject();
-      cJSON_AddStringToObject(o, "mode", cylstab_mode_name(p->mode));
-      cJSON_AddNumberToObject(o, "re", p->re);
-      cJSON_AddNumberToObject(o, "im", p->im);
-      cJSON_AddItemToObject(o, "hopf_below",
-                            p->has_below ? hopf_json(&p->below, vs)
-                                         : cJSON_CreateNull());
-      cJSON_AddItemToObject(o, "hopf_above",
-                            p->has_above ? hopf_json(&p->above, vs)
-                                         : cJSON_CreateNull());
-      cJSON_AddItemToArray(pj, o);
-    }
-    cJSON_AddStringToObject(root, "verdict", q->verdict);
-    rc = cli_print_json(&ctx, root);
-    goto done;
+  cylstab_model_ode(&model, a->speed.nu, &ode);
+  r->residual = NAN;
+  cylstab_equilibria_residual(&ode, r->q->rep.x, &r->residual);
+  return CLI_OK;
+}
+
+static cJSON *stability_json(const stability_args *a,
+                             const stability_result *res) {
+  const cylstab_stability_query *q = res->q;
+  const cylstab_stability_report *r = &q->rep;
+  double vs = res->v_scale, w0 = res->w0;
+  cJSON *root = cJSON_CreateObject();
+  cJSON_AddNumberToObject(root, "nu", a->speed.nu);
+  cJSON_AddNumberToObject(root, "velocity_ms", a->speed.velocity);
+  cJSON *eq = cJSON_AddObjectToObject(root, "equilibrium");
+  cJSON_AddNumberToObject(eq, "theta", r->x[CYLSTAB_THETA]);
+  cJSON_AddNumberToObject(eq, "gamma", r->x[CYLSTAB_GAMMA]);
+  cJSON_AddNumberToObject(eq, "beta", r->x[CYLSTAB_BETA]);
+  cJSON_AddItemToObject(eq, "state",
+                        cJSON_CreateDoubleArray(r->x, CYLSTAB_NSTATE));
+  cJSON_AddNumberToObject(eq, "residual", res->residual);
+  cJSON *ev = cJSON_AddArrayToObject(root, "eigenvalues");
+  for (int i = 0; i < CYLSTAB_NSTATE; i++) {
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddNumberToObject(o, "re", r->wr[i]);
+    cJSON_AddNumberToObject(o, "im", r->wi[i]);
+    cJSON_AddStringToObject(o, "mode", cylstab_mode_name(r->mode[i]));
+    cJSON_AddNumberToObject(o, "freq_hz", r->freq_hz[i]);
+    cJSON *e = cJSON_AddObjectToObject(o, "energy");
+    cJSON_AddNumberToObject(e, "pitch", r->energy[i][0]);
+    cJSON_AddNumberToObject(e, "roll", r->energy[i][1]);
+    cJSON_AddNumberToObject(e, "yaw", r->energy[i][2]);
+    cJSON_AddItemToArray(ev, o);
   }
-  printf("Stability of the trivial equilibrium at nu = %.10g (v = %.4g m/s, "
-         "Re = %.3g, Sh = %.4g)\n\n",
-         nu, speed.velocity, speed.Re, speed.Sh);
+  cJSON *ro = cJSON_AddObjectToObject(root, "routh");
+  cJSON_AddNumberToObject(ro, "sign_changes", r->routh.sign_changes);
+  cJSON_AddItemToObject(
+      ro, "hurwitz", cJSON_CreateDoubleArray(r->routh.hurwitz, CYLSTAB_NSTATE));
+  cJSON_AddItemToObject(
+      ro, "first_column",
+      cJSON_CreateDoubleArray(r->routh.first_col, CYLSTAB_NSTATE + 1));
+  cJSON_AddItemToObject(
+      ro, "charpoly", cJSON_CreateDoubleArray(r->charpoly, CYLSTAB_NSTATE + 1));
+  cJSON_AddNumberToObject(ro, "on_axis", r->routh.n_axis);
+  cJSON_AddBoolToObject(ro, "stable", r->routh.hurwitz_stable);
+  cJSON *hj = cJSON_AddArrayToObject(root, "hopf");
+  if (q->i_below >= 0) {
+    cJSON *o = hopf_json(&q->hopf[q->i_below], vs, w0);
+    cJSON_AddStringToObject(o, "side", "below");
+    cJSON_AddItemToArray(hj, o);
+  }
+  if (q->i_above >= 0) {
+    cJSON *o = hopf_json(&q->hopf[q->i_above], vs, w0);
+    cJSON_AddStringToObject(o, "side", "above");
+    cJSON_AddItemToArray(hj, o);
+  }
+  cJSON *pj = cJSON_AddArrayToObject(root, "pairs");
+  for (size_t k = 0; k < q->n_pairs; k++) {
+    const cylstab_stability_pair *p = &q->pair[k];
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "mode", cylstab_mode_name(p->mode));
+    cJSON_AddNumberToObject(o, "re", p->re);
+    cJSON_AddNumberToObject(o, "im", p->im);
+    cJSON_AddItemToObject(o, "hopf_below",
+                          p->has_below ? hopf_json(&p->below, vs, w0)
+                                       : cJSON_CreateNull());
+    cJSON_AddItemToObject(o, "hopf_above",
+                          p->has_above ? hopf_json(&p->above, vs, w0)
+                                       : cJSON_CreateNull());
+    cJSON_AddItemToArray(pj, o);
+  }
+  cJSON_AddStringToObject(root, "verdict", q->verdict);
+  return root;
+}
+
+static void stability_text(const stability_args *a,
+                           const stability_result *res) {
+  const cylstab_stability_query *q = res->q;
+  const cylstab_stability_report *r = &q->rep;
+  double vs = res->v_scale;
+  printf("Stability of the trivial equilibrium at nu = %s (v = %s m/s, "
+         "Re = %.3g, Sh = %.4g;\n  nu = %.4g on the paper's speed scale v / "
+         "%g m/s)\n\n",
+         cli_n(a->speed.nu).s, cli_n(a->speed.velocity).s, a->speed.Re,
+         a->speed.Sh, a->speed.velocity / CLI_PAPER_V_SCALE, CLI_PAPER_V_SCALE);
   printf("Equilibrium: theta = %.6g rad (%.4g deg nose-down), gamma = beta = "
          "0; residual %.2g\n\n",
-         r->x[CYLSTAB_THETA], -r->x[CYLSTAB_THETA] * 57.29577951308232, res);
+         r->x[CYLSTAB_THETA], -r->x[CYLSTAB_THETA] * 57.29577951308232,
+         res->residual);
   printf("Eigenvalues (1/tau; frequency in Hz; eigenvector energy "
          "pitch/roll/yaw):\n");
   for (int i = 0; i < CYLSTAB_NSTATE; i++)
@@ -227,9 +256,24 @@ int cli_cmd_stability(int argc, char **argv) {
   else
     printf("  none above\n");
   printf("\nVerdict: %s\n", q->verdict);
-done:
-  free(q);
-  cylstab_eigen_work_free(w);
-  cli_free(&ctx);
-  return rc;
+}
+
+int cli_cmd_stability(int argc, char **argv) {
+  cli_ctx ctx;
+  cli_init(&ctx, "stability", argc);
+  stability_args a;
+  memset(&a, 0, sizeof a);
+  stability_result r;
+  memset(&r, 0, sizeof r);
+  int rc = stability_parse(&ctx, argc, argv, &a);
+  if (rc == CLI_OK)
+    rc = stability_run(&ctx, &a, &r);
+  if (rc == CLI_OK) {
+    if (ctx.json)
+      rc = cli_print_json(&ctx, stability_json(&a, &r));
+    else
+      stability_text(&a, &r);
+  }
+  free(r.q);
+  return cli_finish(&ctx, rc);
 }

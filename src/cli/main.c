@@ -56,9 +56,19 @@ int main(int argc, char **argv) {
   for (size_t i = 0; i < N_VERBS; i++)
     if (strcmp(argv[1], verbs[i].name) == 0)
       return verbs[i].run(argc - 1, argv + 1);
-  fprintf(stderr, "cylstab: unknown verb '%s' (accepted: ", argv[1]);
-  for (size_t i = 0; i < N_VERBS; i++)
-    fprintf(stderr, "%s%s", i ? ", " : "", verbs[i].name);
-  fprintf(stderr, ")\n");
+  char msg[512];
+  size_t pos = (size_t)snprintf(msg, sizeof msg,
+                                "unknown verb '%.200s' (accepted: ", argv[1]);
+  for (size_t i = 0; i < N_VERBS && pos < sizeof msg; i++)
+    pos += (size_t)snprintf(msg + pos, sizeof msg - pos, "%s%s", i ? ", " : "",
+                            verbs[i].name);
+  if (pos < sizeof msg)
+    snprintf(msg + pos, sizeof msg - pos, ")");
+  fprintf(stderr, "cylstab: %s\n", msg);
+  for (int i = 2; i < argc; i++)
+    if (strcmp(argv[i], "--json") == 0) {
+      cli_json_error_write(stdout, msg, CLI_USAGE);
+      break;
+    }
   return CLI_USAGE;
 }

@@ -125,9 +125,9 @@ double cli_orbit_amp(const cylstab_orbit *o, int k) {
 }
 
 void cli_orbit_csv_header(FILE *f) {
-  fprintf(f, "nu,period,period_s,beta_amp,gamma_amp,theta_mean,"
-             "max_abs_multiplier,n_unstable,stable,label,angle,located,"
-             "trivial_multiplier_error,residual,newton_iters");
+  fprintf(f, "nu,period,period_s,yaw_amp,roll_amp,theta_mean,mu_max,"
+             "n_unstable,stable,label,angle,located,trivial_multiplier_error,"
+             "residual,newton_iters");
   for (int i = 1; i <= CYLSTAB_NSTATE; i++)
     fprintf(f, ",mu%d_re,mu%d_im", i, i);
 }
@@ -135,17 +135,27 @@ void cli_orbit_csv_header(FILE *f) {
 void cli_orbit_csv_row(FILE *f, const cylstab_model *model,
                        const cylstab_orbit *o, const char *label, double angle,
                        int located) {
-  fprintf(f, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%zu,%d,%s,", o->p,
-          o->period, o->period / model->derived.w0,
-          cli_orbit_amp(o, CYLSTAB_BETA), cli_orbit_amp(o, CYLSTAB_GAMMA),
-          o->xmean[CYLSTAB_THETA], cylstab_orbit_max_nontrivial(o),
-          o->n_unstable, o->stable, label);
-  if (isfinite(angle))
-    fprintf(f, "%.17g", angle);
-  fprintf(f, ",%d,%.17g,%.17g,%ld", located, o->trivial_error, o->residual,
-          o->newton_iters);
-  for (size_t i = 0; i < o->n; i++)
-    fprintf(f, ",%.17g,%.17g", o->mult_re[i], o->mult_im[i]);
+  cli_csv c;
+  cli_csv_begin(&c, f);
+  cli_csv_num(&c, o->p);
+  cli_csv_num(&c, o->period);
+  cli_csv_num(&c, o->period / model->derived.w0);
+  cli_csv_num(&c, cli_orbit_amp(o, CYLSTAB_BETA));
+  cli_csv_num(&c, cli_orbit_amp(o, CYLSTAB_GAMMA));
+  cli_csv_num(&c, o->xmean[CYLSTAB_THETA]);
+  cli_csv_num(&c, cylstab_orbit_max_nontrivial(o));
+  cli_csv_int(&c, (long)o->n_unstable);
+  cli_csv_int(&c, o->stable);
+  cli_csv_str(&c, label);
+  cli_csv_num(&c, angle); /* nan but at NS points */
+  cli_csv_int(&c, located);
+  cli_csv_num(&c, o->trivial_error);
+  cli_csv_num(&c, o->residual);
+  cli_csv_int(&c, o->newton_iters);
+  for (size_t i = 0; i < o->n; i++) {
+    cli_csv_num(&c, o->mult_re[i]);
+    cli_csv_num(&c, o->mult_im[i]);
+  }
 }
 
 cJSON *cli_orbit_json(const cylstab_model *model, const cylstab_orbit *o) {
@@ -155,8 +165,8 @@ cJSON *cli_orbit_json(const cylstab_model *model, const cylstab_orbit *o) {
   cJSON_AddNumberToObject(j, "nu", o->p);
   cJSON_AddNumberToObject(j, "period", o->period);
   cJSON_AddNumberToObject(j, "period_s", o->period / model->derived.w0);
-  cJSON_AddNumberToObject(j, "beta_amp", cli_orbit_amp(o, CYLSTAB_BETA));
-  cJSON_AddNumberToObject(j, "gamma_amp", cli_orbit_amp(o, CYLSTAB_GAMMA));
+  cJSON_AddNumberToObject(j, "yaw_amp", cli_orbit_amp(o, CYLSTAB_BETA));
+  cJSON_AddNumberToObject(j, "roll_amp", cli_orbit_amp(o, CYLSTAB_GAMMA));
   cJSON_AddNumberToObject(j, "theta_mean", o->xmean[CYLSTAB_THETA]);
   cJSON *mu = cJSON_AddArrayToObject(j, "multipliers");
   for (size_t i = 0; mu != NULL && i < o->n; i++) {
@@ -166,8 +176,7 @@ cJSON *cli_orbit_json(const cylstab_model *model, const cylstab_orbit *o) {
     cJSON_AddItemToArray(mu, pair);
   }
   cJSON_AddNumberToObject(j, "trivial_multiplier_error", o->trivial_error);
-  cJSON_AddNumberToObject(j, "max_abs_multiplier",
-                          cylstab_orbit_max_nontrivial(o));
+  cJSON_AddNumberToObject(j, "mu_max", cylstab_orbit_max_nontrivial(o));
   cJSON_AddNumberToObject(j, "n_unstable", (double)o->n_unstable);
   cJSON_AddBoolToObject(j, "stable", o->stable);
   cJSON_AddNumberToObject(j, "residual", o->residual);

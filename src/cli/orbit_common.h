@@ -39,13 +39,19 @@ int cli_orbit_from_hopf(const cli_ctx *ctx, cli_orbit_env *env, double nu0,
                         double a, double b, cylstab_orbit *o,
                         cylstab_hopf_point *h);
 
-/* The CSV columns of one orbit (no newline at the end of the header). */
+/* The CSV columns of one orbit (no newline at the end of the header or the
+ * row): nu, period (tau), period_s, yaw_amp and roll_amp (half
+ * peak-to-peak of beta and gamma, rad), theta_mean, mu_max (largest
+ * nontrivial |multiplier|), n_unstable, stable, label, angle (NS points;
+ * nan otherwise), located, trivial_multiplier_error, residual,
+ * newton_iters, mu1_re, mu1_im, ... */
 void cli_orbit_csv_header(FILE *f);
 void cli_orbit_csv_row(FILE *f, const cylstab_model *model,
                        const cylstab_orbit *o, const char *label, double angle,
                        int located);
 
-/* The JSON object of one orbit (NULL when out of memory). */
+/* The JSON object of one orbit (NULL when out of memory): the keys of the
+ * CSV row, the multipliers as [re, im] pairs. */
 cJSON *cli_orbit_json(const cylstab_model *model, const cylstab_orbit *o);
 
 /* Half peak-to-peak of component k. */

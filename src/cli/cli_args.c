@@ -1,0 +1,222 @@
+/* Numbers, ranges and speeds from arguments. */
+#include "cli.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static int to_double(const char *s, double *out) {
+  char *end = NULL;
+  if (s == NULL || *s == '\0')
+    return -1;
+  errno = 0;
+  double v = strtod(s, &end);
+  if (*end != '\0' || errno == ERANGE || !isfinite(v))
+    return -1;
+  *out = v;
+  return 0;
+}
+
+int cli_parse_double(const cli_ctx *ctx, const char *name, const char *arg,
+                     double *out) {
+  if (to_double(arg, out) != 0)
+    return cli_error(ctx, CLI_USAGE, "%s: '%s' is not a finite number", name,
+                     arg != NULL ? arg : "");
+  return CLI_OK;
+}
+
+int cli_parse_positive(const cli_ctx *ctx, const char *name, const char *arg,
+                       double *out) {
+  if (cli_parse_double(ctx, name, arg, out) != CLI_OK)
+    return CLI_USAGE;
+  if (!(*out > 0.0))
+    return cli_error(ctx, CLI_USAGE, "%s = %s: must be > 0", name, arg);
+  return CLI_OK;
+}
+
+int cli_parse_range(const cli_ctx *ctx, const char *name, const char *arg,
+                    int positive, double *a, double *b, double *step) {
+  char buf[256];
+  if (arg == NULL || strlen(arg) >= sizeof buf)
+    return cli_error(ctx, CLI_USAGE, "%s: expected A:B or A:B:STEP", name);
+  strcpy(buf, arg);
+  char *parts[4] = {NULL, NULL, NULL, NULL};
+  size_t np = 0;
+  char *save = NULL;
+  for (char *tok = strtok_r(buf, ":", &save); tok != NULL && np < 4;
+       tok = strtok_r(NULL, ":", &save))
+    parts[np++] = tok;
+  if (np < 2 || np > 3 || to_double(parts[0], a) != 0 ||
+      to_double(parts[1], b) != 0 ||
+      (np == 3 && to_double(parts[2], step) != 0))
+    return cli_error(ctx, CLI_USAGE,
+                     "%s '%s': expected A:B or A:B:STEP with finite numbers",
+                     name, arg);
+  if (np == 2)
+    *step = NAN;
+  if (positive && !(*a > 0.0))
+    return cli_error(ctx, CLI_USAGE,
+                     "%s '%s': the range must start above 0 (nu > 0; the "
+                     "model is singular at nu = 0)",
+                     name, arg);
+  if (!(*a < *b))
+    return cli_error(ctx, CLI_USAGE,
+                     "%s '%s': empty or reversed range (need A < B)", name,
+                     arg);
+  if (np == 3 && !(*step > 0.0))
+    return cli_error(ctx, CLI_USAGE, "%s '%s': STEP must be > 0", name, arg);
+  return CLI_OK;
+}
+
+int cli_parse_interval(const cli_ctx *ctx, const char *name, const char *arg,
+                       int positive, double *a, double *b,
+                       const char *no_step) {
+  double step;
+  int rc = cli_parse_range(ctx, name, arg, positive, a, b, &step);
+  if (rc == CLI_OK && !isnan(step))
+    rc = cli_error(ctx, CLI_USAGE, "%s '%s': %s", name, arg, no_step);
+  return rc;
+}
+
+int cli_parse_vector(const cli_ctx *ctx, const char *name, const char *arg,
+                     size_t n, double *out) {
+  char buf[1024];
+  if (arg == NULL || strlen(arg) >= sizeof buf)
+    return cli_error(ctx, CLI_USAGE, "%s: expected %zu comma-separated numbers",
+                     name, n);
+  strcpy(buf, arg);
+  size_t k = 0;
+  char *save = NULL;
+  for (char *tok = strtok_r(buf, ",", &save); tok != NULL;
+       tok = strtok_r(NULL, ",", &save)) {
+    if (k >= n || to_double(tok, &out[k]) != 0)
+      return cli_error(ctx, CLI_USAGE,
+                       "%s '%s': expected %zu comma-separated finite numbers",
+                       name, arg, n);
+    k++;
+  }
+  if (k != n)
+    return cli_error(ctx, CLI_USAGE,
+                     "%s '%s': expected %zu comma-separated numbers, got %zu",
+                     name, arg, n, k);
+  return CLI_OK;
+}
+
+
+/* "... ; on the paper's scale (v / 3.114 m/s) nu = ..." for a note. */
+static double paper_nu(double v) { return v / CLI_PAPER_V_SCALE; }
+
+int cli_resolve_speed_named(const cli_ctx *ctx, const char *nu_name,
+                            const char *nu_arg, const char *velocity_name,
+                            const char *velocity_arg, int required,
+                            cylstab_speed *out, int *given) {
+  int dummy;
+  if (given == NULL)
+    given = &dummy;
+  *given = 0;
+  if (nu_arg != NULL && velocity_arg != NULL)
+    return cli_error(ctx, CLI_USAGE, "give either %s or %s, not both", nu_name,
+                     velocity_name);
+  if (nu_arg == NULL && velocity_arg == NULL) {
+    if (required)
+      return cli_error(ctx, CLI_USAGE,
+                       "a flow speed is required: %s X (dimensionless, > 0) "
+                       "or %s V (m/s, > 0)",
+                       nu_name, velocity_name);
+    return CLI_OK;
+  }
+  double v;
+  const char *name = nu_arg != NULL ? nu_name : velocity_name;
+  const char *arg = nu_arg != NULL ? nu_arg : velocity_arg;
+  if (cli_parse_double(ctx, name, arg, &v) != CLI_OK)
+    return CLI_USAGE;
+  if (!(v > 0.0))
+    return cli_error(ctx, CLI_USAGE,
+                     "%s = %s: must be > 0 (the model is singular at nu = 0)",
+                     name, arg);
+  cylstab_diag diag;
+  cylstab_diag_clear(&diag);
+  int st = cylstab_params_speed(&ctx->params, nu_arg != NULL ? v : 0.0,
+                                nu_arg != NULL ? 0.0 : v, out, &diag);
+  if (st != CYLSTAB_OK)
+    return cli_lib_error(ctx, st, &diag);
+  cylstab_derived d;
+  if (velocity_arg != NULL &&
+      cylstab_params_derive(&ctx->params, &d, NULL) == CYLSTAB_OK)
+    cli_note(ctx,
+             "%s %s m/s is nu = %s (v = nu sqrt(g l), sqrt(g l) = %s m/s "
+             "here); on the paper's scale (v / %g m/s) nu = %s",
+             velocity_name, arg, cli_n(out->nu).s,
+             cli_n(d.v_scale).s, CLI_PAPER_V_SCALE,
+             cli_n(paper_nu(v)).s);
+  *given = 1;
+  return CLI_OK;
+}
+
+int cli_resolve_speed(const cli_ctx *ctx, const char *nu_arg,
+                      const char *velocity_arg, int required,
+                      cylstab_speed *out, int *given) {
+  return cli_resolve_speed_named(ctx, "--nu", nu_arg, "--velocity",
+                                 velocity_arg, required, out, given);
+}
+
+int cli_resolve_speed_range(const cli_ctx *ctx, const char *nu_name,
+                            const char *nu_arg, const char *velocity_name,
+                            const char *velocity_arg, cli_step_rule rule,
+                            const char *why_no_step, cli_speed_range *out) {
+  const char *form = rule == CLI_STEP_REQUIRED   ? "A:B:STEP"
+                     : rule == CLI_STEP_OPTIONAL ? "A:B[:STEP]"
+                                                 : "A:B";
+  memset(out, 0, sizeof *out);
+  if (nu_arg != NULL && velocity_arg != NULL)
+    return cli_error(ctx, CLI_USAGE, "give either %s or %s, not both", nu_name,
+                     velocity_name);
+  if (nu_arg == NULL && velocity_arg == NULL)
+    return cli_error(ctx, CLI_USAGE,
+                     "a range of speeds is required: %s %s (dimensionless, "
+                     "0 < A < B) or %s %s (m/s)",
+                     nu_name, form, velocity_name, form);
+  out->from_velocity = velocity_arg != NULL;
+  out->option = out->from_velocity ? velocity_name : nu_name;
+  out->text = out->from_velocity ? velocity_arg : nu_arg;
+  double a, b, step;
+  if (cli_parse_range(ctx, out->option, out->text, 1, &a, &b, &step) != CLI_OK)
+    return CLI_USAGE;
+  if (rule == CLI_STEP_REQUIRED && isnan(step))
+    return cli_error(ctx, CLI_USAGE, "%s '%s': STEP is required (%s)",
+                     out->option, out->text, form);
+  if (rule == CLI_STEP_REFUSED && !isnan(step))
+    return cli_error(ctx, CLI_USAGE, "%s '%s': %s", out->option, out->text,
+                     why_no_step != NULL ? why_no_step : "expected A:B");
+  if (out->from_velocity) {
+    cylstab_derived d;
+    cylstab_diag diag;
+    cylstab_diag_clear(&diag);
+    int st = cylstab_params_derive(&ctx->params, &d, &diag);
+    if (st != CYLSTAB_OK)
+      return cli_lib_error(ctx, st, &diag);
+    double vs = d.v_scale;
+    if (isnan(step))
+      cli_note(ctx,
+               "%s %s m/s is --nu %s:%s (v = nu sqrt(g l), sqrt(g l) = %s "
+               "m/s here); on the paper's scale (v / %g m/s) nu %s to %s",
+               out->option, out->text, cli_n(a / vs).s, cli_n(b / vs).s,
+               cli_n(vs).s, CLI_PAPER_V_SCALE, cli_n(paper_nu(a)).s,
+               cli_n(paper_nu(b)).s);
+    else
+      cli_note(ctx,
+               "%s %s m/s is --nu %s:%s:%s (v = nu sqrt(g l), sqrt(g l) = "
+               "%s m/s here); on the paper's scale (v / %g m/s) nu %s to %s",
+               out->option, out->text, cli_n(a / vs).s, cli_n(b / vs).s,
+               cli_n(step / vs).s, cli_n(vs).s, CLI_PAPER_V_SCALE,
+               cli_n(paper_nu(a)).s, cli_n(paper_nu(b)).s);
+    a /= vs;
+    b /= vs;
+    step /= vs; /* NaN stays NaN */
+  }
+  out->a = a;
+  out->b = b;
+  out->step = step;
+  return CLI_OK;
+}
