@@ -15,7 +15,7 @@ const char *cylstab_regime_name(cylstab_regime r) {
   return (int)r >= 0 && r < CYLSTAB_REGIME_COUNT ? regime_names[r] : "?";
 }
 
-int cylstab_regime_is_periodic(int r) {
+int cylstab_regime_is_periodic(cylstab_regime r) {
   return r == CYLSTAB_REGIME_YAW_ONLY || r == CYLSTAB_REGIME_CONSTANT_ROLL;
 }
 
@@ -439,7 +439,7 @@ int cylstab_settle_push(cylstab_settle *s, const cylstab_window_stats *w,
       w->mod_depth > opts->settle_depth_floor)
     agree = 0;
   if (agree) {
-    s->result.regime = (cylstab_regime)w->regime;
+    s->result.regime = w->regime;
     s->result.settle_time = w->t0;
     s->result.max_angle = w->max_angle;
     s->result.valid = cylstab_classify_validity(w->max_angle, opts);

@@ -70,7 +70,7 @@ const char *cylstab_regime_name(cylstab_regime r);
 
 /* 1 for the periodic verdicts (yaw-only, constant-roll): what a stable
  * periodic orbit gives (MODEL.md section 7); 0 otherwise. */
-int cylstab_regime_is_periodic(int r);
+int cylstab_regime_is_periodic(cylstab_regime r);
 
 /* Thresholds (from the [classify] section, diverge_bound from [solver]). */
 typedef struct cylstab_classify_opts {
@@ -114,7 +114,7 @@ typedef struct cylstab_series {
  * (CYLSTAB_REGIME_UNSETTLED = undecided). */
 typedef struct cylstab_window_stats {
   double t0, t1;
-  int regime;
+  cylstab_regime regime;
   double roll_amp, yaw_amp;   /* half peak-to-peak, rad */
   double env_max, env_min;    /* roll envelope extremes (refined), rad */
   double mod_depth;           /* (env_max - env_min)/(env_max + env_min) */
