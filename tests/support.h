@@ -16,6 +16,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 /* The default parameters and the model built from them. */
 static inline void support_default_model(cylstab_params *p, cylstab_model *m) {
@@ -64,6 +65,41 @@ static inline void support_fixed_step_vs_cvode(double nu, double t1,
 static inline const char *support_tool(void) {
   const char *b = getenv("CYLSTAB_BIN");
   return b != NULL && *b != '\0' ? b : "bin/cylstab";
+}
+
+/* The folder of this run's temporary files: made on first use with
+ * mkdtemp under $TMPDIR (default /tmp) and removed, with what is in it,
+ * when the program exits, so that two runs at once (make test beside make
+ * asan) never share a file. */
+static inline char *support_tmp_dir_buf_(void) {
+  static char dir[256];
+  return dir;
+}
+static inline void support_tmp_cleanup_(void) {
+  char cmd[300];
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", support_tmp_dir_buf_());
+  if (system(cmd) != 0)
+    fprintf(stderr, "could not remove %s\n", support_tmp_dir_buf_());
+}
+static inline const char *support_tmp_dir(void) {
+  char *dir = support_tmp_dir_buf_();
+  if (dir[0] == '\0') {
+    const char *t = getenv("TMPDIR");
+    snprintf(dir, 256, "%s/cylstab-test-XXXXXX",
+             t != NULL && *t != '\0' ? t : "/tmp");
+    assert_non_null(mkdtemp(dir));
+    atexit(support_tmp_cleanup_);
+  }
+  return dir;
+}
+
+/* The path of the temporary file `name` of this run (support_tmp_dir) in
+ * buf; returns buf. */
+static inline const char *support_tmp_path(char *buf, size_t cap,
+                                           const char *name) {
+  int n = snprintf(buf, cap, "%s/%s", support_tmp_dir(), name);
+  assert_true(n > 0 && (size_t)n < cap);
+  return buf;
 }
 
 /* Up to cap - 1 bytes of the file at path into buf, NUL-terminated; "" if

@@ -22,9 +22,9 @@
 #define PI 3.14159265358979323846
 
 static char out_text[1 << 16], err_text[1 << 12];
-static const char *csv = "/tmp/cylstab_test_classify.csv";
-static const char *out_file = "/tmp/cylstab_test_classify.out";
-static const char *err_file = "/tmp/cylstab_test_classify.err";
+/* The signal file and the captured output, in this run's temporary folder
+ * (set by main). */
+static char csv[512], out_file[512], err_file[512];
 
 /* Run "cylstab classify ARGS"; stdout into out_text, stderr into
  * err_text. */
@@ -263,6 +263,9 @@ static void bad_input_should_exit_2_naming_the_problem(void **state) {
 }
 
 int main(void) {
+  support_tmp_path(csv, sizeof csv, "signal.csv");
+  support_tmp_path(out_file, sizeof out_file, "out");
+  support_tmp_path(err_file, sizeof err_file, "err");
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(sine_should_be_constant_roll_in_either_time_unit),
       cmocka_unit_test(modulated_sine_should_be_beating_with_its_depth),

@@ -46,12 +46,10 @@ static int exists(const char *path) {
 
 static void threads_should_give_identical_csv(void **state) {
   (void)state;
-  char dir[] = "/tmp/cylstab_cli_map_XXXXXX";
-  assert_non_null(mkdtemp(dir));
-  char args[1024], a[64], b[64], err[64];
-  snprintf(a, sizeof a, "%s/t1.csv", dir);
-  snprintf(b, sizeof b, "%s/t2.csv", dir);
-  snprintf(err, sizeof err, "%s/err.txt", dir);
+  char args[1024], a[256], b[256], err[256];
+  support_tmp_path(a, sizeof a, "t1.csv");
+  support_tmp_path(b, sizeof b, "t2.csv");
+  support_tmp_path(err, sizeof err, "err.txt");
   snprintf(args, sizeof args,
            "--nu 2.2:2.7:0.05 --sweep both --threads 1 --out %s 2>%s", a, err);
   assert_int_equal(run(args), 0);
@@ -83,7 +81,6 @@ static void threads_should_give_identical_csv(void **state) {
   remove(a);
   remove(b);
   remove(err);
-  rmdir(dir);
 }
 
 static void bad_input_should_exit_2_without_a_file(void **state) {
@@ -102,10 +99,11 @@ static void bad_input_should_exit_2_without_a_file(void **state) {
       "--nu 1:2:0.1 --set settle_t_max=150", /* < 2 settle windows */
       "--nu 1:2:0.1 --brute-force 150",      /* the same for the window */
   };
-  char out[] = "/tmp/cylstab_cli_map_bad.csv";
+  char out[256];
+  support_tmp_path(out, sizeof out, "bad.csv");
   for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
     remove(out);
-    char args[512];
+    char args[1024];
     snprintf(args, sizeof args, "%s --out %s 2>/dev/null", bad[i], out);
     int rc = run(args);
     if (rc != 2)

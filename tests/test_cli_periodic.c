@@ -33,9 +33,11 @@ static int run(const char *fmt, ...) {
   vsnprintf(args, sizeof args, fmt, ap);
   va_end(ap);
   snprintf(cmd, sizeof cmd, "%s %s", support_tool(), args);
-  return support_run_captured(cmd, "/tmp/cylstab_cli_periodic.out",
-                              "/tmp/cylstab_cli_periodic.err", out_text,
-                              sizeof out_text, err_text, sizeof err_text);
+  char out_path[512], err_path[512];
+  return support_run_captured(
+      cmd, support_tmp_path(out_path, sizeof out_path, "out"),
+      support_tmp_path(err_path, sizeof err_path, "err"), out_text,
+      sizeof out_text, err_text, sizeof err_text);
 }
 
 /* Field k (0-based) of a CSV line into buf (empty fields kept). */
@@ -60,10 +62,16 @@ static int exists(const char *path) {
 }
 
 /* The van der Pol limit of MODEL.md section 6 with eps = 1 (see
- * test_continuation.c): period 6.6632868593231301 / (2.553 nu). */
+ * test_continuation.c): period 6.6632868593231301 / (2.553 nu). A transient
+ * of 100 tau instead of the default 1000 (made for the cylinder's slow
+ * transients near unstable orbits): this limit cycle's nontrivial Floquet
+ * multiplier is 8.6e-4 per period (T = 2.61 / nu <= 3.3 tau here), so 100
+ * tau is over 30 periods, and the start 0.01 grows to the cycle within a
+ * few tau (growth rate nu sqrt(R1 |my_b|) / 2 per tau). The assertions are
+ * on the orbit the shooting solves, whatever the start. */
 #define VDP_SETS                                                               \
   "--set aero=linear --set R=0 --set mys=0 --set czs=0 --set L_over_l=0.5 "    \
-  "--set R1=2.553 --set mu=2"
+  "--set R1=2.553 --set mu=2 --set orbit_transient=100"
 static const double T_VDP = 6.6632868593231301, W_VDP = 2.553;
 
 static double num(const cJSON *o, const char *key) {
@@ -125,7 +133,9 @@ static void orbit_json_should_have_the_documented_keys(void **state) {
  * period is T_vdp / w to 1e-8. */
 static void continue_should_write_the_branch_csv(void **state) {
   (void)state;
-  const char *path = "/tmp/cylstab_cli_periodic_branch.csv";
+  char path_buf[512];
+  const char *path =
+      support_tmp_path(path_buf, sizeof path_buf, "branch.csv");
   remove(path);
   assert_int_equal(
       run("continue --from sim --nu0 1 --nu 0.8:1.5 --out %s " VDP_SETS,
@@ -172,7 +182,9 @@ static void continue_should_write_the_branch_csv(void **state) {
  * (max nontrivial |mu| = 1 to 1e-6, the definition of the point). */
 static void continue_json_should_list_special_points(void **state) {
   (void)state;
-  const char *path = "/tmp/cylstab_cli_periodic_ns.csv";
+  char path_buf[512];
+  const char *path =
+      support_tmp_path(path_buf, sizeof path_buf, "ns.csv");
   remove(path);
   assert_int_equal(run("continue --from sim --nu0 2.45 --nu 2.4:2.6 "
                        "--direction up --out %s --json",
@@ -220,7 +232,9 @@ static void continue_json_should_list_special_points(void **state) {
 /* Bad input: exit code 2, a one-line message, no output file. */
 static void bad_input_should_exit_2_without_a_file(void **state) {
   (void)state;
-  const char *path = "/tmp/cylstab_cli_periodic_bad.csv";
+  char path_buf[512];
+  const char *path =
+      support_tmp_path(path_buf, sizeof path_buf, "bad.csv");
   const char *orbit_bad[] = {
       "orbit --nu 0",
       "orbit --nu -1",
@@ -274,7 +288,9 @@ static void failure_should_exit_1_and_say_why(void **state) {
   assert_int_equal(run("orbit --nu 1 --set orbit_window=1"), 1);
   assert_non_null(strstr(err_text, "recurrence"));
   assert_int_equal(out_text[0], '\0');
-  const char *path = "/tmp/cylstab_cli_periodic_fail.csv";
+  char path_buf[512];
+  const char *path =
+      support_tmp_path(path_buf, sizeof path_buf, "fail.csv");
   remove(path);
   assert_int_equal(run("continue --from sim --nu0 1 --range 0.5:2 "
                        "--set orbit_window=1 --out %s",
@@ -288,8 +304,9 @@ static void failure_should_exit_1_and_say_why(void **state) {
  * matrix): byte-identical on 1 and 2 threads. */
 static void csv_should_not_depend_on_threads(void **state) {
   (void)state;
-  const char *a = "/tmp/cylstab_cli_periodic_t1.csv",
-             *b = "/tmp/cylstab_cli_periodic_t2.csv";
+  char a_buf[512], b_buf[512];
+  const char *a = support_tmp_path(a_buf, sizeof a_buf, "t1.csv"),
+             *b = support_tmp_path(b_buf, sizeof b_buf, "t2.csv");
   char cmd[1024];
   for (int th = 1; th <= 2; th++) {
     snprintf(cmd, sizeof cmd,
@@ -322,7 +339,9 @@ static void continue_from_hopf_should_start_at_the_hopf_point(void **state) {
   double nu_h = num(cJSON_GetArrayItem(hj, 0), "nu");
   double T_h = 2.0 * PI / num(cJSON_GetArrayItem(hj, 0), "omega");
   cJSON_Delete(hj);
-  const char *path = "/tmp/cylstab_cli_periodic_hopf.csv";
+  char path_buf[512];
+  const char *path =
+      support_tmp_path(path_buf, sizeof path_buf, "hopf.csv");
   remove(path);
   assert_int_equal(run("continue --from hopf --nu0 2.8 --nu 2.7:2.9 --out "
                        "%s --json",

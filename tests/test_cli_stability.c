@@ -10,6 +10,7 @@
 
 #include "cylstab/cylinder/model.h"
 #include "cylstab/cylinder/stability.h"
+#include "support.h"
 
 #include <cjson/cJSON.h>
 #include <complex.h>
@@ -19,17 +20,12 @@
 #include <string.h>
 #include <sys/wait.h>
 
-static const char *bin(void) {
-  const char *b = getenv("CYLSTAB_BIN");
-  return b != NULL && *b ? b : "bin/cylstab";
-}
-
 /* Run `cylstab ARGS`, capture stdout (malloc'd) and the exit code; stderr
  * goes to a file so that tests can look at it. */
 static char *run(const char *args, int *code, char *err, size_t errlen) {
-  char cmd[1024];
-  snprintf(cmd, sizeof cmd, "%s %s 2>build/tests/cli_stability.err", bin(),
-           args);
+  char cmd[1024], err_path[512];
+  support_tmp_path(err_path, sizeof err_path, "err");
+  snprintf(cmd, sizeof cmd, "%s %s 2>%s", support_tool(), args, err_path);
   FILE *p = popen(cmd, "r");
   assert_non_null(p);
   size_t cap = 1 << 16, len = 0;
@@ -49,7 +45,7 @@ static char *run(const char *args, int *code, char *err, size_t errlen) {
   *code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   if (err != NULL) {
     err[0] = '\0';
-    FILE *e = fopen("build/tests/cli_stability.err", "r");
+    FILE *e = fopen(err_path, "r");
     if (e != NULL) {
       size_t n = fread(err, 1, errlen - 1, e);
       err[n] = '\0';

@@ -152,9 +152,13 @@ static void model_vdp_branch_should_have_period_tvdp_over_w(void **state) {
   cylstab_shooter_free(s);
 }
 
-/* ---- the default cylinder branch ---- */
+/* ---- the default cylinder branch ----
+ * The whole branch over nu in [0.5, 3.5] (73 orbits, each shot with its
+ * variational equations; about 4 s): a slow case, run by make test-slow
+ * (CI runs it). */
 static void default_branch_should_have_trivial_multiplier_one(void **st_) {
   (void)st_;
+  support_slow();
   cylstab_params par = defaults();
   cylstab_model model;
   cylstab_diag d;

@@ -13,6 +13,14 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* A slow case, run by `make test-slow` (which sets CYLSTAB_TEST_SLOW) and
+ * skipped by `make test`; CI runs both. Call first in the case. */
+#define support_slow()                                                         \
+  do {                                                                         \
+    if (getenv("CYLSTAB_TEST_SLOW") == NULL)                                   \
+      skip();                                                                  \
+  } while (0)
+
 /* An ode of dimension n with right-hand side rhs and user data user; every
  * other field zero (no Jacobian, p = 0, no switches, every component
  * bounded, no names). */
