@@ -1,27 +1,47 @@
-# cylstab — build, test, benchmark and the default regime map.
-#   make          the libraries build/libcylstab_core.a (generic numerics),
-#                 build/libcylstab.a (core + the cylinder) and bin/cylstab
-#   make deps     install the Debian packages that are missing (run by the
-#                 other targets too)
-#   make test     build and run the cmocka test suite
-#   make map      the default regime map: results/map.csv, results/mode_map.png
-#   make bench    benchmarks
-#   make asan     the test suite under AddressSanitizer/UBSan
+# cylstab — build, test, install, benchmark and the default regime map.
+#   make            the libraries build/libcylstab_core.a (generic numerics),
+#                   build/libcylstab.a (core + the cylinder), their shared
+#                   versions build/libcylstab{,_core}.so.MAJOR and bin/cylstab
+#   make deps       install the Debian packages that are missing (run by the
+#                   other targets too)
+#   make test       build and run the test suite (`make -j2 test`: the test
+#                   binaries in parallel, one log each in build/tests/)
+#   make test-slow  the long cases `make test` skips (CI runs both)
+#   make man        the man pages build/man/cylstab.1, cylstab-VERB.1
+#   make install    PREFIX=/usr/local DESTDIR= : bin, lib, include, pkg-config
+#                   files, man pages, docs;  make uninstall  removes them
+#   make map        the default regime map: results/map.csv, results/mode_map.png
+#   make bench      benchmarks
+#   make asan       the test suite under AddressSanitizer/UBSan (build-asan/)
+#
+# CC, CFLAGS, CPPFLAGS and LDFLAGS on the command line are the user's: the
+# flags the build needs (-std=c11, -Iinclude, -fopenmp, the warnings) are
+# kept apart in ALL_CFLAGS / ALL_CPPFLAGS / ALL_LDFLAGS, so `make CFLAGS=-O0`
+# or `make CC=clang` change only what they name. CI=true adds -Werror.
 
-CC      ?= cc
-OPT     ?= -O2
+CFLAGS  ?= -O2 -g
 WARN    := -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wstrict-prototypes \
            -Wmissing-prototypes
 ifeq ($(CI),true)
 WARN    += -Werror
 endif
-CFLAGS  ?=
-CFLAGS  += -std=c11 -D_POSIX_C_SOURCE=200809L $(OPT) -g $(WARN) -fopenmp \
-           -Iinclude -MMD -MP
+# SANITIZE: instrumentation added to compiling and linking alike (make asan).
+SANITIZE ?=
+ALL_CPPFLAGS = -Iinclude -D_POSIX_C_SOURCE=200809L -MMD -MP $(CPPFLAGS)
+ALL_CFLAGS   = -std=c11 $(WARN) -fopenmp $(SANITIZE) $(CFLAGS)
+ALL_LDFLAGS  = -fopenmp $(SANITIZE) $(LDFLAGS)
 LDLIBS_CORE := -lsundials_kinsol -lsundials_cvode -lsundials_sunlinsoldense \
            -lsundials_sunmatrixdense -lsundials_nvecserial -llapacke -lopenblas -lfftw3 -lm
-LDLIBS  := $(LDLIBS_CORE) -linih -lcjson
-LDFLAGS += -fopenmp
+LDLIBS_CYL  := -linih -lcjson
+LDLIBS  := $(LDLIBS_CORE) $(LDLIBS_CYL)
+
+# The version: include/cylstab/version.h is its only source.
+VERSION_H := include/cylstab/version.h
+version_part = $(shell sed -n 's/^\#define CYLSTAB_VERSION_$(1) \([0-9]*\).*/\1/p' $(VERSION_H))
+V_MAJOR := $(call version_part,MAJOR)
+V_MINOR := $(call version_part,MINOR)
+V_PATCH := $(call version_part,PATCH)
+VERSION := $(V_MAJOR).$(V_MINOR).$(V_PATCH)
 
 BUILD   ?= build
 CORE_SRC:= $(wildcard src/core/*.c)
@@ -33,16 +53,22 @@ BENCH_SRC:= $(wildcard tests/bench_*.c)
 CORE_OBJ:= $(CORE_SRC:%.c=$(BUILD)/%.o)
 CYL_OBJ := $(CYL_SRC:%.c=$(BUILD)/%.o)
 CLI_OBJ := $(CLI_SRC:%.c=$(BUILD)/%.o)
+CORE_PIC:= $(CORE_SRC:%.c=$(BUILD)/pic/%.o)
+CYL_PIC := $(CYL_SRC:%.c=$(BUILD)/pic/%.o)
 CORE_TESTS := $(CORE_TEST_SRC:tests/core/%.c=$(BUILD)/tests/core/%)
 TESTS   := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 BENCHES := $(BENCH_SRC:tests/%.c=$(BUILD)/tests/%)
 CORE_LIB:= $(BUILD)/libcylstab_core.a
 LIB     := $(BUILD)/libcylstab.a
+# Shared libraries: real name .so.MAJOR.MINOR.PATCH, soname .so.MAJOR.
+CORE_SO := $(BUILD)/libcylstab_core.so.$(VERSION)
+SO      := $(BUILD)/libcylstab.so.$(VERSION)
 BIN     := bin/cylstab
 
-.PHONY: all deps test map bench asan clean format
+.PHONY: all deps test test-slow tests-build man install uninstall map bench \
+        asan clean format FORCE
 .SECONDARY:
-all: $(BIN)
+all: $(BIN) $(CORE_SO) $(SO)
 
 deps:
 	@sh mk/deps.sh
@@ -52,7 +78,8 @@ deps:
 # `make map` need nothing typed before them.
 NEEDED := /usr/include/cvode/cvode.h /usr/include/kinsol/kinsol.h \
           /usr/include/lapacke.h /usr/include/ini.h /usr/include/cmocka.h \
-          /usr/include/cjson/cJSON.h /usr/include/fftw3.h /usr/bin/gnuplot
+          /usr/include/cjson/cJSON.h /usr/include/fftw3.h /usr/bin/gnuplot /usr/bin/help2man \
+          /usr/bin/groff /usr/bin/pkg-config
 MISSING := $(filter-out $(wildcard $(NEEDED)),$(NEEDED))
 ifneq ($(MISSING),)
 DEPS_FIRST := deps
@@ -60,7 +87,13 @@ endif
 
 $(BUILD)/%.o: %.c | $(DEPS_FIRST)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) -c $< -o $@
+	$(CC) $(ALL_CPPFLAGS) $(ALL_CFLAGS) -c $< -o $@
+
+# The objects of the shared libraries: position-independent, built apart so
+# that the static archives and the tool keep the non-PIC code.
+$(BUILD)/pic/%.o: %.c | $(DEPS_FIRST)
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CPPFLAGS) $(ALL_CFLAGS) -fPIC -c $< -o $@
 
 # The core alone, and the whole library (core and cylinder); each archive
 # is written anew so that it never keeps a member whose source is gone.
@@ -74,21 +107,139 @@ $(LIB): $(CORE_OBJ) $(CYL_OBJ)
 	rm -f $@
 	$(AR) rcs $@ $^
 
+# The shared libraries, each with its soname and the two links a linker and
+# a loader look for (libX.so -> libX.so.MAJOR -> libX.so.MAJOR.MINOR.PATCH);
+# they record their own dependencies, so `-lcylstab` alone links.
+$(BUILD)/lib%.so.$(VERSION):
+	@mkdir -p $(dir $@)
+	$(CC) -shared -Wl,-soname,lib$*.so.$(V_MAJOR) $(ALL_LDFLAGS) $(filter %.o,$^) \
+	  $(SO_LIBS) -o $@
+	ln -sf lib$*.so.$(VERSION) $(BUILD)/lib$*.so.$(V_MAJOR)
+	ln -sf lib$*.so.$(V_MAJOR) $(BUILD)/lib$*.so
+$(CORE_SO): $(CORE_PIC)
+$(CORE_SO): SO_LIBS := $(LDLIBS_CORE)
+$(SO): $(CORE_PIC) $(CYL_PIC)
+$(SO): SO_LIBS := $(LDLIBS)
+
 $(BIN): $(CLI_OBJ) $(LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(LDFLAGS) $(CLI_OBJ) $(LIB) $(LDLIBS) -o $@
+	$(CC) $(ALL_LDFLAGS) $(CLI_OBJ) $(LIB) $(LDLIBS) -o $@
 
 # The core's tests link against the core alone: the linker proves that the
 # generic numerics need nothing of the cylinder.
 $(BUILD)/tests/core/%: $(BUILD)/tests/core/%.o $(CORE_LIB)
-	$(CC) $(LDFLAGS) $< $(CORE_LIB) $(LDLIBS_CORE) -lcmocka -o $@
+	$(CC) $(ALL_LDFLAGS) $< $(CORE_LIB) $(LDLIBS_CORE) -lcmocka -o $@
 
 $(BUILD)/tests/%: $(BUILD)/tests/%.o $(LIB)
-	$(CC) $(LDFLAGS) $< $(LIB) $(LDLIBS) -lcmocka -o $@
+	$(CC) $(ALL_LDFLAGS) $< $(LIB) $(LDLIBS) -lcmocka -o $@
 
-test: $(BIN) $(CORE_TESTS) $(TESTS)
-	@sh tests/layers.sh
-	@sh tests/run.sh $(BUILD)/tests $(CORE_TESTS) $(TESTS)
+# ---- the test suite ----
+# One log per test binary or check, each its own target, so that `make -j2
+# test` runs them side by side; tests/run_one.sh never fails the target (the
+# status is in the log), tests/summary.sh prints a line per log, the log of
+# every failure, and "N passed, N failed" over all of them. The CLI tests
+# run the tool under test, $(BIN) (CYLSTAB_BIN). Slowest first: make starts
+# the prerequisites in this order.
+TEST_BINS := $(TESTS) $(CORE_TESTS)
+CHECK_LOGS := $(BUILD)/tests/layers.log $(BUILD)/tests/man.log \
+              $(BUILD)/tests/example.log
+TEST_LOGS := $(TEST_BINS:=.log) $(CHECK_LOGS)
+RUN_ONE = CYLSTAB_BIN=$(BIN) sh tests/run_one.sh
+
+test: $(TEST_LOGS)
+	@sh tests/summary.sh $^
+
+tests-build: $(BIN) $(TEST_BINS)
+
+$(BUILD)/tests/%.log: $(BUILD)/tests/% $(BIN) FORCE
+	@$(RUN_ONE) $@ $<
+
+$(BUILD)/tests/layers.log: FORCE
+	@mkdir -p $(dir $@)
+	@$(RUN_ONE) $@ sh tests/layers.sh
+
+
+$(BUILD)/tests/man.log: $(BUILD)/man/.stamp FORCE
+	@$(RUN_ONE) $@ sh tests/man.sh $(BUILD)/man
+
+# The example, built with pkg-config against an installed tree and run.
+STAGE := $(abspath $(BUILD)/stage)
+$(BUILD)/tests/example.log: $(BUILD)/stage/.stamp FORCE
+	@CC="$(CC)" SANITIZE="$(SANITIZE)" $(RUN_ONE) $@ sh tests/example.sh \
+	  $(STAGE) /usr $(BUILD)/examples
+
+$(BUILD)/stage/.stamp: all $(BUILD)/man/.stamp
+	rm -rf $(BUILD)/stage
+	$(MAKE) --no-print-directory install DESTDIR=$(STAGE) PREFIX=/usr >/dev/null
+	@touch $@
+
+# The cases that call support_slow() are skipped by `make test` and run
+# here (every case of their binaries, with CYLSTAB_TEST_SLOW=1).
+SLOW_BINS := $(patsubst tests/%.c,$(BUILD)/tests/%,$(shell grep -l 'support_slow()' $(TEST_SRC) $(CORE_TEST_SRC) 2>/dev/null))
+test-slow: $(SLOW_BINS:=.slow-log)
+	@sh tests/summary.sh $^
+
+$(BUILD)/tests/%.slow-log: $(BUILD)/tests/% $(BIN) FORCE
+	@CYLSTAB_TEST_SLOW=1 $(RUN_ONE) $@ $<
+
+FORCE:
+
+# ---- man pages: generated from the --help texts (help2man), one for the
+# tool and one per verb that `cylstab --help` lists ----
+man: $(BUILD)/man/.stamp
+$(BUILD)/man/.stamp: $(BIN) mk/man.sh | $(DEPS_FIRST)
+	sh mk/man.sh $(BIN) $(BUILD)/man
+	@touch $@
+
+# ---- install ----
+PREFIX     ?= /usr/local
+DESTDIR    ?=
+BINDIR     ?= $(PREFIX)/bin
+LIBDIR     ?= $(PREFIX)/lib
+INCLUDEDIR ?= $(PREFIX)/include
+MANDIR     ?= $(PREFIX)/share/man
+DOCDIR     ?= $(PREFIX)/share/doc/cylstab
+PCDIR      ?= $(LIBDIR)/pkgconfig
+PC_FILES   := $(BUILD)/cylstab.pc $(BUILD)/cylstab_core.pc
+
+$(BUILD)/%.pc: mk/%.pc.in $(VERSION_H) FORCE
+	@mkdir -p $(dir $@)
+	@sed -e 's|@PREFIX@|$(PREFIX)|; s|@LIBDIR@|$(LIBDIR)|; s|@INCLUDEDIR@|$(INCLUDEDIR)|' \
+	  -e 's|@VERSION@|$(VERSION)|' $< > $@.tmp && mv $@.tmp $@
+
+install: all man $(PC_FILES)
+	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(LIBDIR) $(DESTDIR)$(PCDIR) \
+	  $(DESTDIR)$(INCLUDEDIR)/cylstab/core $(DESTDIR)$(INCLUDEDIR)/cylstab/cylinder \
+	  $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(DOCDIR)/docs
+	install -m 755 $(BIN) $(DESTDIR)$(BINDIR)/cylstab
+	install -m 644 $(LIB) $(CORE_LIB) $(DESTDIR)$(LIBDIR)/
+	for l in libcylstab libcylstab_core; do \
+	  install -m 755 $(BUILD)/$$l.so.$(VERSION) $(DESTDIR)$(LIBDIR)/ && \
+	  ln -sf $$l.so.$(VERSION) $(DESTDIR)$(LIBDIR)/$$l.so.$(V_MAJOR) && \
+	  ln -sf $$l.so.$(V_MAJOR) $(DESTDIR)$(LIBDIR)/$$l.so || exit 1; \
+	done
+	install -m 644 include/cylstab.h $(DESTDIR)$(INCLUDEDIR)/
+	install -m 644 include/cylstab/*.h $(DESTDIR)$(INCLUDEDIR)/cylstab/
+	install -m 644 include/cylstab/core/*.h $(DESTDIR)$(INCLUDEDIR)/cylstab/core/
+	install -m 644 include/cylstab/cylinder/*.h $(DESTDIR)$(INCLUDEDIR)/cylstab/cylinder/
+	install -m 644 $(PC_FILES) $(DESTDIR)$(PCDIR)/
+	install -m 644 $(BUILD)/man/*.1 $(DESTDIR)$(MANDIR)/man1/
+	install -m 644 LICENSE README.md $(DESTDIR)$(DOCDIR)/
+	$(if $(wildcard docs/*.md),install -m 644 docs/*.md $(DESTDIR)$(DOCDIR)/docs/)
+
+# Removes what install put there (the man pages by the names in build/man,
+# or every cylstab*.1 when that is gone) and the folders left empty.
+uninstall:
+	rm -f $(DESTDIR)$(BINDIR)/cylstab
+	rm -f $(DESTDIR)$(LIBDIR)/libcylstab.a $(DESTDIR)$(LIBDIR)/libcylstab_core.a
+	rm -f $(DESTDIR)$(LIBDIR)/libcylstab.so* $(DESTDIR)$(LIBDIR)/libcylstab_core.so*
+	rm -f $(DESTDIR)$(PCDIR)/cylstab.pc $(DESTDIR)$(PCDIR)/cylstab_core.pc
+	rm -f $(DESTDIR)$(INCLUDEDIR)/cylstab.h
+	rm -rf $(DESTDIR)$(INCLUDEDIR)/cylstab
+	rm -f $(DESTDIR)$(MANDIR)/man1/cylstab.1 $(DESTDIR)$(MANDIR)/man1/cylstab-*.1
+	rm -rf $(DESTDIR)$(DOCDIR)
+	-rmdir -p $(DESTDIR)$(PCDIR) $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(BINDIR) \
+	  $(DESTDIR)$(INCLUDEDIR) 2>/dev/null
 
 bench: $(BIN) $(BENCHES)
 	@sh tests/bench.sh $(BENCHES)
@@ -100,19 +251,19 @@ map: $(DEPS_FIRST) $(BIN)
 	gnuplot -e "datafile='results/map.csv'; outfile='results/mode_map.png'" plots/mode_map.gp
 	@echo "cylstab: wrote results/map.csv and results/mode_map.png"
 
-# LDFLAGS given on the command line replaces the makefile's, hence
-# -fopenmp again; the CLI tests must run the sanitized tool (CYLSTAB_BIN).
+# The suite in its own folder with the sanitizers on (the CLI tests run the
+# sanitized tool: BIN).
 asan:
-	CYLSTAB_BIN=build-asan/cylstab $(MAKE) BUILD=build-asan \
-	  OPT="-O1 -fsanitize=address,undefined -fno-omit-frame-pointer" \
-	  LDFLAGS="-fsanitize=address,undefined -fopenmp" BIN=build-asan/cylstab test
+	$(MAKE) BUILD=build-asan BIN=build-asan/cylstab CFLAGS="-O1 -g" \
+	  SANITIZE="-fsanitize=address,undefined -fno-omit-frame-pointer" test
 
 format:
 	clang-format -i $(CORE_SRC) $(CYL_SRC) $(CLI_SRC) $(CORE_TEST_SRC) $(TEST_SRC) \
-	  $(BENCH_SRC) include/cylstab/*/*.h src/*/*.h tests/*.h 2>/dev/null || true
+	  $(BENCH_SRC) include/cylstab.h include/cylstab/*.h include/cylstab/*/*.h \
+	  src/*/*.h tests/*.h tests/core/*.h examples/*.c 2>/dev/null || true
 
 clean:
 	rm -rf build build-asan bin
 
--include $(CORE_OBJ:.o=.d) $(CYL_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(CORE_TESTS:=.d) \
-  $(TESTS:=.d) $(BENCHES:=.d)
+-include $(CORE_OBJ:.o=.d) $(CYL_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(CORE_PIC:.o=.d) \
+  $(CYL_PIC:.o=.d) $(CORE_TESTS:=.d) $(TESTS:=.d) $(BENCHES:=.d)

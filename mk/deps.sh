@@ -2,8 +2,14 @@
 # Installs the Debian packages cylstab needs when they are missing; does
 # nothing when they are all there. Not root: prints the apt-get line and
 # fails, so that the user can run it.
+#   sh mk/deps.sh      what make, make test, make install and make map need:
+#                      the libraries, cmocka, gnuplot, help2man (man pages
+#                      from the --help texts), groff (the man-page test),
+#                      pkg-config (the example built against the install)
+#   sh mk/deps.sh ci   also clang (CI builds with gcc and clang)
 set -u
-PKGS="libsundials-dev liblapacke-dev libopenblas-dev libinih-dev libcmocka-dev libcjson-dev libfftw3-dev gnuplot-nox"
+PKGS="libsundials-dev liblapacke-dev libopenblas-dev libinih-dev libcmocka-dev libcjson-dev libfftw3-dev gnuplot-nox help2man groff-base pkgconf"
+[ "${1:-}" = ci ] && PKGS="$PKGS clang"
 missing=""
 for p in $PKGS; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then

@@ -3,6 +3,8 @@
 #include "cli.h"
 #include "verbs.h"
 
+#include "cylstab/version.h"
+
 #include <string.h>
 
 static const cli_verb verbs[] = {
@@ -35,7 +37,8 @@ static const cli_verb verbs[] = {
 #define N_VERBS (sizeof verbs / sizeof verbs[0])
 
 static void usage(FILE *f) {
-  fprintf(f, "usage: cylstab VERB [options]   (cylstab VERB --help)\n\n"
+  fprintf(f, "usage: cylstab VERB [options]   (cylstab VERB --help)\n"
+             "       cylstab --version\n\n"
              "Bifurcation and stability analysis of a cylinder with a "
              "stabilizer hung\non a cable in an air stream (a sling load in a "
              "wind tunnel).\n\nverbs:\n");
@@ -51,6 +54,10 @@ int main(int argc, char **argv) {
   if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
       strcmp(argv[1], "help") == 0) {
     usage(stdout);
+    return CLI_OK;
+  }
+  if (strcmp(argv[1], "--version") == 0) {
+    printf("cylstab %s\n", cylstab_version());
     return CLI_OK;
   }
   for (size_t i = 0; i < N_VERBS; i++)

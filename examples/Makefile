@@ -1,0 +1,22 @@
+# The examples, built as a user builds a program of their own: against an
+# installed cylstab found by pkg-config (make install; PKG_CONFIG_PATH if
+# the prefix is not one pkg-config searches).
+#   make            ./brusselator
+#   make OUT=DIR    DIR/brusselator
+PKG_CONFIG ?= pkg-config
+CFLAGS ?= -O2 -g
+OUT ?= .
+CYLSTAB_CFLAGS := $(shell $(PKG_CONFIG) --cflags cylstab)
+CYLSTAB_LIBS := $(shell $(PKG_CONFIG) --libs cylstab)
+
+all: $(OUT)/brusselator
+
+$(OUT)/brusselator: brusselator.c
+	@mkdir -p $(OUT)
+	$(CC) -std=c11 -Wall -Wextra -Wpedantic $(CFLAGS) $(CYLSTAB_CFLAGS) $< \
+	  -o $@ $(LDFLAGS) $(CYLSTAB_LIBS) -lm
+
+clean:
+	rm -f $(OUT)/brusselator
+
+.PHONY: all clean
