@@ -175,7 +175,7 @@ static const cylstab_sweep kinds[3] = {CYLSTAB_SWEEP_UP, CYLSTAB_SWEEP_DOWN,
 /* A periodic verdict next to an orbit the cross-check found unstable. */
 static int floquet_unstable(const cylstab_map_point *p) {
   return p->floquet == 1 && p->n_unstable > 0 &&
-         cylstab_regime_is_periodic((int)p->c.regime);
+         cylstab_regime_is_periodic(p->c.regime);
 }
 
 static void map_summary_text(const cylstab_map *map, double hyst_tol) {
