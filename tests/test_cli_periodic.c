@@ -240,7 +240,7 @@ static void bad_input_should_exit_2_without_a_file(void **state) {
       "orbit --nu -1",
       "orbit",
       "orbit --nu 1 --set aero=printed",
-      "orbit --nu 1 --from hopf",
+      "orbit --nu 1 --from nowhere",
       "orbit --nu 1 --y0 1,2",
       "orbit --nu 1 --set shoot_segments=0",
   };

@@ -5,6 +5,7 @@
 #include "cylstab/cylinder/stability.h"
 
 #include <math.h>
+#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -61,9 +62,21 @@ int cli_orbit_from_sim(const cli_ctx *ctx, cli_orbit_env *env, double nu,
 
 #define MAX_HOPF 64
 
-int cli_orbit_from_hopf(const cli_ctx *ctx, cli_orbit_env *env, double nu0,
-                        double a, double b, cylstab_orbit *o,
-                        cylstab_hopf_point *h) {
+#if defined(__GNUC__)
+__attribute__((format(printf, 4, 5)))
+#endif
+static int why_set(int code, char *why, size_t len, const char *fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(why, len, fmt, ap);
+  va_end(ap);
+  return code;
+}
+
+int cli_orbit_from_hopf_quiet(const cli_ctx *ctx, cli_orbit_env *env,
+                              double nu0, double a, double b, cylstab_orbit *o,
+                              cylstab_hopf_point *h, char *why,
+                              size_t why_len) {
   cylstab_diag diag;
   cylstab_diag_clear(&diag);
   cylstab_hopf_opts ho;
@@ -71,13 +84,14 @@ int cli_orbit_from_hopf(const cli_ctx *ctx, cli_orbit_env *env, double nu0,
   ho.p_tol = ctx->params.hopf_tol;
   cylstab_hopf_point *hp = calloc(MAX_HOPF, sizeof *hp);
   if (hp == NULL)
-    return cli_error(ctx, CLI_FAIL, "out of memory");
+    return why_set(CLI_FAIL, why, why_len, "out of memory");
   size_t nf = 0;
   int st = cylstab_stability_hopf_model(
       &env->model, a, b, ctx->params.hopf_step, &ho, hp, MAX_HOPF, &nf, &diag);
   if (st != CYLSTAB_OK) {
     free(hp);
-    return cli_lib_error(ctx, st, &diag);
+    return why_set(st == CYLSTAB_ERR_INPUT ? CLI_USAGE : CLI_FAIL, why,
+                   why_len, "%s", diag.message);
   }
   size_t ns = nf < MAX_HOPF ? nf : MAX_HOPF, best = ns;
   for (size_t i = 0; i < ns; i++)
@@ -87,7 +101,7 @@ int cli_orbit_from_hopf(const cli_ctx *ctx, cli_orbit_env *env, double nu0,
       best = i;
   if (best == ns) {
     free(hp);
-    return cli_error(ctx, CLI_FAIL,
+    return why_set(CLI_FAIL, why, why_len,
                      "--from hopf: no Hopf point of the trivial equilibrium "
                      "with l1 != 0 for nu in [%g, %g] (%zu crossings found)",
                      a, b, nf);
@@ -103,7 +117,7 @@ int cli_orbit_from_hopf(const cli_ctx *ctx, cli_orbit_env *env, double nu0,
   double dp = -r * r * h->omega * h->l1 / h->dre_dp;
   double p = h->p + dp;
   if (!(p > a && p < b))
-    return cli_error(ctx, CLI_FAIL,
+    return why_set(CLI_FAIL, why, why_len,
                      "--from hopf: the cycle of amplitude hopf_start_amp = "
                      "%g born at the Hopf point nu = %.10g lies at nu = "
                      "%.10g, outside the range [%g, %g]",
@@ -113,10 +127,21 @@ int cli_orbit_from_hopf(const cli_ctx *ctx, cli_orbit_env *env, double nu0,
   if (st == CYLSTAB_OK)
     st = cylstab_periodic_solve(env->s, o, &diag);
   if (st != CYLSTAB_OK)
-    return cli_error(ctx, CLI_FAIL,
+    return why_set(CLI_FAIL, why, why_len,
                      "--from hopf: no periodic orbit at nu = %.10g next to "
                      "the Hopf point nu = %.10g (l1 = %.6g): %s",
                      p, h->p, h->l1, diag.message);
+  return CLI_OK;
+}
+
+int cli_orbit_from_hopf(const cli_ctx *ctx, cli_orbit_env *env, double nu0,
+                        double a, double b, cylstab_orbit *o,
+                        cylstab_hopf_point *h) {
+  char why[1024];
+  int rc = cli_orbit_from_hopf_quiet(ctx, env, nu0, a, b, o, h, why,
+                                     sizeof why);
+  if (rc != CLI_OK)
+    return cli_error(ctx, rc, "%s", why);
   return CLI_OK;
 }
 
