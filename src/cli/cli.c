@@ -5,12 +5,20 @@
 #include "cli.h"
 
 #include <errno.h>
+#include <fcntl.h>
+#include <limits.h>
 #include <math.h>
+#include <pthread.h>
+#include <signal.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
+
+/* The reason of a failed write to standard output seen before the end
+ * (cli_json_write), for cli_close_stdout's message; 0 if none. */
+static int stdout_errno;
 
 void cli_init(cli_ctx *ctx, const char *verb, int argc) {
   memset(ctx, 0, sizeof *ctx);
@@ -105,7 +113,10 @@ int cli_finish(cli_ctx *ctx, int rc) {
                          r != NULL && r->err_code != 0 ? r->err_msg : generic,
                          rc);
   }
-  fflush(stdout);
+  /* a failure here is reported by cli_close_stdout, with its reason */
+  errno = 0;
+  if (fflush(stdout) != 0 && stdout_errno == 0)
+    stdout_errno = errno != 0 ? errno : EIO;
   free(ctx->sets);
   ctx->sets = NULL;
   free(ctx->rep);
@@ -165,9 +176,13 @@ int cli_json_write(cJSON *j, FILE *f) {
   }
   if (txt == NULL)
     return -1;
-  fputs(txt, f);
-  fputc('\n', f);
+  errno = 0;
+  int bad = fputs(txt, f) == EOF || fputc('\n', f) == EOF;
   cJSON_free(txt);
+  /* a write larger than the buffer fails here, not at the final flush:
+   * keep the reason for cli_close_stdout, which reports it */
+  if (bad && f == stdout)
+    stdout_errno = errno != 0 ? errno : EIO;
   return 0;
 }
 
@@ -268,49 +283,285 @@ int cli_load_params(cli_ctx *ctx) {
   return CLI_OK;
 }
 
-/* ---- output files ---- */
+/* ---- output files ------------------------------------------------------
+ *
+ * A regular file is written under a temporary name beside the file it
+ * replaces (the end of its chain of symbolic links, so that a link stays a
+ * link) and renamed over it when complete; it keeps the mode (and, where
+ * the system allows, the owner) of the file it replaces. A character
+ * device or a FIFO (/dev/null, /dev/stdout, a named pipe) is written
+ * through. Anything else (a directory, a block device, a socket) is
+ * refused, and so is a file that is one of the verb's inputs.
+ *
+ * A temporary being written is listed in a table that a signal handler
+ * (SIGINT, SIGTERM, SIGHUP, SIGPIPE, SIGQUIT, SIGXFSZ) and an atexit
+ * handler read, so that an interrupted run leaves the final name as it was
+ * (the previous file or nothing) and no temporary behind. The table is
+ * the one mutable global of the tool: a signal handler has no other way
+ * to know what to remove. */
+
+/* Temporaries written at once (a verb writes one or two). */
+#define CLI_OUT_MAX_PENDING 8
+/* Symbolic links followed before giving up (the kernel's own limit). */
+#define CLI_OUT_MAX_LINKS 40
+
+static char pending_tmp[CLI_OUT_MAX_PENDING][PATH_MAX];
+static volatile sig_atomic_t pending_armed[CLI_OUT_MAX_PENDING];
+static int cleanup_installed;
+
+static void remove_pending(void) {
+  for (int i = 0; i < CLI_OUT_MAX_PENDING; i++)
+    if (pending_armed[i]) {
+      unlink(pending_tmp[i]); /* async-signal-safe */
+      pending_armed[i] = 0;
+    }
+}
+
+static void on_fatal_signal(int sig) {
+  remove_pending();
+  /* SA_RESETHAND restored the default action: die of the same signal */
+  raise(sig);
+}
+
+static void install_cleanup(void) {
+  if (cleanup_installed)
+    return;
+  cleanup_installed = 1;
+  atexit(remove_pending);
+  const int sigs[] = {SIGINT, SIGTERM, SIGHUP, SIGPIPE, SIGQUIT, SIGXFSZ};
+  for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++) {
+    struct sigaction old, sa;
+    /* a signal the caller ignores (nohup) stays ignored */
+    if (sigaction(sigs[i], NULL, &old) != 0 || old.sa_handler == SIG_IGN)
+      continue;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_fatal_signal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = (int)SA_RESETHAND; /* 0x80000000 in an int field */
+    sigaction(sigs[i], &sa, NULL);
+  }
+}
+
+/* The signals of install_cleanup, for blocking them around the creation
+ * of a temporary and its entry in the table. */
+static void fatal_signal_set(sigset_t *set) {
+  sigemptyset(set);
+  sigaddset(set, SIGINT);
+  sigaddset(set, SIGTERM);
+  sigaddset(set, SIGHUP);
+  sigaddset(set, SIGPIPE);
+  sigaddset(set, SIGQUIT);
+  sigaddset(set, SIGXFSZ);
+}
+
+/* path with its chain of symbolic links followed to the name it ends at,
+ * which need not exist (a dangling link names the file to create). NULL
+ * with errno set on a loop (ELOOP), a name too long, or out of memory. */
+static char *follow_links(const char *path) {
+  char *cur = strdup(path);
+  for (int hop = 0; cur != NULL; hop++) {
+    struct stat st;
+    if (lstat(cur, &st) != 0 || !S_ISLNK(st.st_mode))
+      return cur;
+    char link[PATH_MAX];
+    ssize_t n = hop < CLI_OUT_MAX_LINKS
+                    ? readlink(cur, link, sizeof link - 1)
+                    : (errno = ELOOP, -1);
+    if (n < 0 || (size_t)n >= sizeof link - 1) {
+      if (n >= 0)
+        errno = ENAMETOOLONG;
+      free(cur);
+      return NULL;
+    }
+    link[n] = '\0';
+    const char *slash = strrchr(cur, '/');
+    size_t dir_len = link[0] == '/' || slash == NULL
+                         ? 0
+                         : (size_t)(slash - cur) + 1; /* keeps the '/' */
+    char *next = malloc(dir_len + (size_t)n + 1);
+    if (next != NULL) {
+      memcpy(next, cur, dir_len);
+      memcpy(next + dir_len, link, (size_t)n + 1);
+    }
+    free(cur);
+    cur = next;
+  }
+  return NULL;
+}
+
+static const char *file_kind(mode_t m) {
+  if (S_ISDIR(m))
+    return "a directory";
+  if (S_ISBLK(m))
+    return "a block device";
+  if (S_ISSOCK(m))
+    return "a socket";
+  return "not a regular file";
+}
+
+void cli_note_input(cli_ctx *ctx, const char *option, const char *path) {
+  if (path == NULL || ctx->n_inputs >= CLI_MAX_INPUTS)
+    return;
+  ctx->inputs[ctx->n_inputs].option = option;
+  ctx->inputs[ctx->n_inputs].path = path;
+  ctx->n_inputs++;
+}
+
+/* CLI_USAGE (printed) when the regular file st is one of ctx's inputs. */
+static int refuse_input(const cli_ctx *ctx, const char *path,
+                        const struct stat *st) {
+  const char *opt[CLI_MAX_INPUTS + 1], *in[CLI_MAX_INPUTS + 1];
+  size_t n = 0;
+  if (ctx->params_file != NULL) {
+    opt[n] = "--params";
+    in[n++] = ctx->params_file;
+  }
+  for (size_t i = 0; i < ctx->n_inputs; i++) {
+    opt[n] = ctx->inputs[i].option;
+    in[n++] = ctx->inputs[i].path;
+  }
+  for (size_t i = 0; i < n; i++) {
+    struct stat si;
+    if (stat(in[i], &si) == 0 && si.st_dev == st->st_dev &&
+        si.st_ino == st->st_ino)
+      return cli_error(ctx, CLI_USAGE,
+                       "--out %s is the same file as %s %s (it would be "
+                       "overwritten): write the output elsewhere",
+                       path, opt[i], in[i]);
+  }
+  return CLI_OK;
+}
+
+/* What --out path names. CLI_OUT_STDOUT: "-" or a name of our own
+ * standard output; CLI_OUT_DIRECT: a character device or a FIFO;
+ * CLI_OUT_FILE: a regular file, or nothing yet (*exists = 0); -1: refused
+ * (printed; a directory, a block device, a socket, an input of the verb, a
+ * loop of links). */
+enum { CLI_OUT_STDOUT, CLI_OUT_DIRECT, CLI_OUT_FILE };
+
+static int out_kind(const cli_ctx *ctx, const char *path, struct stat *st,
+                    int *exists) {
+  if (path == NULL) {
+    cli_error(ctx, CLI_USAGE, "--out FILE.csv is required");
+    return -1;
+  }
+  if (*path == '\0') {
+    cli_error(ctx, CLI_USAGE, "--out: a file name is required");
+    return -1;
+  }
+  if (ctx->json && strcmp(path, "-") == 0) {
+    cli_error(ctx, CLI_USAGE,
+              "--out -: with --json standard output carries the JSON; give "
+              "the CSV a file name");
+    return -1;
+  }
+  struct stat so;
+  *exists = stat(path, st) == 0;
+  int e = errno;
+  if (strcmp(path, "-") == 0 ||
+      (*exists && fstat(STDOUT_FILENO, &so) == 0 && so.st_dev == st->st_dev &&
+       so.st_ino == st->st_ino && !S_ISDIR(st->st_mode)))
+    return CLI_OUT_STDOUT; /* write to it in order with the rest */
+  if (!*exists && e == ELOOP) {
+    cli_error(ctx, CLI_USAGE, "--out %s: %s", path, strerror(e));
+    return -1;
+  }
+  if (*exists && (S_ISCHR(st->st_mode) || S_ISFIFO(st->st_mode)))
+    return CLI_OUT_DIRECT;
+  if (*exists && !S_ISREG(st->st_mode)) {
+    cli_error(ctx, CLI_USAGE,
+              "--out %s: %s (accepted: a regular file, a character device "
+              "such as /dev/null, a FIFO, or '-')",
+              path, file_kind(st->st_mode));
+    return -1;
+  }
+  if (*exists && refuse_input(ctx, path, st) != CLI_OK)
+    return -1;
+  return CLI_OUT_FILE;
+}
 
 int cli_check_out(const cli_ctx *ctx, const char *path) {
-  if (path == NULL)
-    return cli_error(ctx, CLI_USAGE, "--out FILE.csv is required");
-  if (*path == '\0')
-    return cli_error(ctx, CLI_USAGE, "--out: a file name is required");
-  if (ctx->json && strcmp(path, "-") == 0)
-    return cli_error(ctx, CLI_USAGE,
-                     "--out -: with --json standard output carries the JSON; "
-                     "give the CSV a file name");
-  return CLI_OK;
+  struct stat st;
+  int exists;
+  return out_kind(ctx, path, &st, &exists) < 0 ? CLI_USAGE : CLI_OK;
 }
 
 int cli_out_open(const cli_ctx *ctx, const char *path, cli_out *out) {
   memset(out, 0, sizeof *out);
-  if (path == NULL || *path == '\0')
-    return cli_error(ctx, CLI_USAGE, "--out: a file name is required");
-  if (strcmp(path, "-") == 0) {
-    if (ctx->json)
-      return cli_check_out(ctx, path);
+  struct stat st;
+  int exists, kind = out_kind(ctx, path, &st, &exists);
+  if (kind < 0)
+    return CLI_USAGE;
+  if (kind == CLI_OUT_STDOUT) {
     out->f = stdout;
     out->is_stdout = 1;
     return CLI_OK;
   }
-  size_t len = strlen(path) + 16;
-  out->tmp = malloc(len);
-  out->path = strdup(path);
-  if (out->tmp == NULL || out->path == NULL) {
-    cli_out_abort(out);
-    return cli_error(ctx, CLI_FAIL, "out of memory");
+  if (kind == CLI_OUT_DIRECT) {
+    /* write through (the kernel follows the links, /proc/self/fd too) */
+    int fd = open(path, O_WRONLY | O_NOCTTY | O_CLOEXEC);
+    if (fd < 0 || (out->f = fdopen(fd, "w")) == NULL) {
+      int e = errno;
+      if (fd >= 0)
+        close(fd);
+      return cli_error(ctx, CLI_USAGE, "--out %s: cannot open: %s", path,
+                       strerror(e));
+    }
+    out->path = strdup(path);
+    if (out->path == NULL) {
+      cli_out_abort(out);
+      return cli_error(ctx, CLI_FAIL, "out of memory");
+    }
+    out->direct = 1;
+    return CLI_OK;
   }
-  snprintf(out->tmp, len, "%s.tmp.XXXXXX", path);
-  int fd = mkstemp(out->tmp);
-  if (fd < 0) {
+  out->path = strdup(path);
+  out->target = follow_links(path);
+  if (out->path == NULL || out->target == NULL) {
     int e = errno;
-    free(out->tmp);
-    out->tmp = NULL;
+    cli_out_abort(out);
+    return cli_error(ctx, CLI_USAGE, "--out %s: %s", path, strerror(e));
+  }
+  size_t len = strlen(out->target) + sizeof ".tmp.XXXXXX";
+  int slot = 0;
+  while (slot < CLI_OUT_MAX_PENDING && pending_armed[slot])
+    slot++;
+  if (len > PATH_MAX || slot == CLI_OUT_MAX_PENDING) {
+    cli_out_abort(out);
+    return cli_error(ctx, CLI_USAGE, "--out %s: %s", path,
+                     len > PATH_MAX ? "the name is too long"
+                                    : "too many output files at once");
+  }
+  install_cleanup();
+  /* no signal between the creation of the temporary and its entry */
+  sigset_t block, old;
+  fatal_signal_set(&block);
+  pthread_sigmask(SIG_BLOCK, &block, &old);
+  snprintf(pending_tmp[slot], PATH_MAX, "%s.tmp.XXXXXX", out->target);
+  int fd = mkstemp(pending_tmp[slot]);
+  int e = errno;
+  if (fd >= 0)
+    pending_armed[slot] = 1;
+  pthread_sigmask(SIG_SETMASK, &old, NULL);
+  if (fd < 0) {
     cli_out_abort(out);
     return cli_error(ctx, CLI_USAGE, "--out %s: cannot create the file: %s",
                      path, strerror(e));
   }
-  fchmod(fd, 0644);
+  out->slot = slot + 1;
+  out->tmp = pending_tmp[slot];
+  if (exists) {
+    /* the replaced file's mode and, if allowed, owner; failing to give the
+     * file away is normal for a non-root user (rename's own semantics) */
+    fchmod(fd, st.st_mode & 07777);
+    if ((st.st_uid != geteuid() || st.st_gid != getegid()) &&
+        fchown(fd, st.st_uid, st.st_gid) != 0)
+      fchmod(fd, st.st_mode & 0777);
+  } else {
+    mode_t mask = umask(0);
+    umask(mask);
+    fchmod(fd, 0666 & ~mask);
+  }
   out->f = fdopen(fd, "w");
   if (out->f == NULL) {
     close(fd);
@@ -320,38 +571,82 @@ int cli_out_open(const cli_ctx *ctx, const char *path, cli_out *out) {
   return CLI_OK;
 }
 
+/* fflush and ferror of f: 0, or the errno of the failure (EIO when the
+ * stream only remembers that an earlier write failed). */
+static int stream_error(FILE *f) {
+  errno = 0;
+  int bad = fflush(f) != 0;
+  int e = errno;
+  bad |= ferror(f) != 0;
+  return bad ? (e != 0 ? e : EIO) : 0;
+}
+
 int cli_out_commit(const cli_ctx *ctx, cli_out *out) {
   if (out->is_stdout) {
-    fflush(stdout);
+    int e = stream_error(stdout);
+    if (e != 0)
+      return cli_error(ctx, CLI_FAIL, "--out -: writing failed: %s",
+                       strerror(e));
     return CLI_OK;
   }
-  int bad = ferror(out->f) != 0;
-  bad |= fclose(out->f) != 0;
+  int e = stream_error(out->f);
+  /* the data on the disk before the name: a crash after the rename must
+   * not leave an empty file (fsync is refused by some special files) */
+  if (e == 0 && !out->direct && fsync(fileno(out->f)) != 0 && errno != EINVAL)
+    e = errno;
+  if (fclose(out->f) != 0 && e == 0)
+    e = errno;
   out->f = NULL;
-  if (bad || rename(out->tmp, out->path) != 0) {
-    int e = errno;
-    char *p = out->path;
-    out->path = NULL;
+  if (e == 0 && !out->direct && rename(out->tmp, out->target) != 0)
+    e = errno;
+  if (e != 0) {
+    int rc = cli_error(ctx, CLI_FAIL, "--out %s: writing failed: %s",
+                       out->path, strerror(e));
     cli_out_abort(out);
-    int rc = cli_error(ctx, CLI_FAIL, "--out %s: writing failed: %s", p,
-                       strerror(e));
-    free(p);
     return rc;
   }
-  free(out->tmp);
+  if (out->slot > 0)
+    pending_armed[out->slot - 1] = 0; /* renamed: nothing left to remove */
   free(out->path);
-  out->tmp = out->path = NULL;
+  free(out->target);
+  memset(out, 0, sizeof *out);
   return CLI_OK;
+}
+
+int cli_out_fail(const cli_ctx *ctx, cli_out *out) {
+  int e = out->f != NULL ? stream_error(out->f) : 0;
+  int rc = cli_error(ctx, CLI_FAIL, "--out %s: writing failed: %s",
+                     out->path != NULL ? out->path : "-",
+                     strerror(e != 0 ? e : EIO));
+  cli_out_abort(out);
+  return rc;
 }
 
 void cli_out_abort(cli_out *out) {
   if (out->f != NULL && !out->is_stdout)
     fclose(out->f);
-  if (out->tmp != NULL)
+  if (out->slot > 0 && pending_armed[out->slot - 1]) {
     unlink(out->tmp);
-  free(out->tmp);
+    pending_armed[out->slot - 1] = 0;
+  }
   free(out->path);
+  free(out->target);
   memset(out, 0, sizeof *out);
+}
+
+int cli_close_stdout(const char *verb, int rc) {
+  int e = stream_error(stdout);
+  if (fclose(stdout) != 0 && e == 0)
+    e = errno;
+  if (e == 0 && stdout_errno == 0)
+    return rc;
+  /* the reason seen at the failed write, when the stream only remembers
+   * that one failed */
+  if (stdout_errno != 0 && (e == 0 || e == EIO))
+    e = stdout_errno;
+  fprintf(stderr, "cylstab: %s: writing failed: %s (standard output)\n", verb,
+          strerror(e));
+  return rc != CLI_OK ? rc : CLI_FAIL;
 }
 
 int cli_stderr_is_tty(void) { return isatty(STDERR_FILENO); }

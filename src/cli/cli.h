@@ -71,6 +71,9 @@ typedef struct cli_report {
   char notes[2048];   /* speed conversions, printed by cli_finish */
 } cli_report;
 
+/* Input files besides --params that an output must not overwrite. */
+#define CLI_MAX_INPUTS 4
+
 typedef struct cli_ctx {
   const char *verb;
   const char *params_file;
@@ -81,6 +84,10 @@ typedef struct cli_ctx {
   int json; /* --json was given */
   cli_report *rep;
   int finished;
+  struct {
+    const char *option, *path;
+  } inputs[CLI_MAX_INPUTS]; /* cli_note_input */
+  size_t n_inputs;
 } cli_ctx;
 
 /* argc: the verb's argument count (room for the --set overrides). */
@@ -208,20 +215,48 @@ int cli_parse_interval(const cli_ctx *ctx, const char *name, const char *arg,
 int cli_parse_vector(const cli_ctx *ctx, const char *name, const char *arg,
                      size_t n, double *out);
 
-/* An output file written under a temporary name in the same folder and
- * renamed over the final name by cli_out_commit; cli_out_abort removes it.
- * "-" means standard output (refused with --json, whose object standard
- * output carries). */
+/* An output file (--out PATH), every verb's way to write one:
+ * - "-" (refused with --json, whose object standard output carries), or a
+ *   name of the process's own standard output (/dev/stdout, the file
+ *   stdout is redirected to): written to stdout;
+ * - a character device or a FIFO (/dev/null, a named pipe): written
+ *   through;
+ * - a regular file, new or not: written under a temporary name beside the
+ *   file (after following symbolic links, so a link stays a link) and
+ *   renamed over it by cli_out_commit, keeping the replaced file's mode
+ *   (new files: 0666 less the umask); cli_out_abort removes it, and so do
+ *   a fatal signal (SIGINT, SIGTERM, SIGHUP, SIGPIPE, SIGQUIT, SIGXFSZ)
+ *   and exit: the final name holds the previous file or nothing;
+ * - anything else (a directory, a block device, a socket), or a file that
+ *   is an input of the verb (--params, cli_note_input): refused, exit 2.
+ * cli_out_commit checks every write (fflush, ferror, fclose) and fails
+ * with "writing failed: REASON", exit 1, leaving no file. */
 typedef struct cli_out {
   FILE *f;
-  char *tmp;
-  char *path;
+  char *tmp;    /* the temporary's name (in the cleanup table), or NULL */
+  char *path;   /* the name given */
+  char *target; /* the name renamed over: path, its links followed */
   int is_stdout;
+  int direct; /* written through (device or FIFO) */
+  int slot;   /* entry + 1 in the cleanup table, 0 = none */
 } cli_out;
 
 int cli_out_open(const cli_ctx *ctx, const char *path, cli_out *out);
 int cli_out_commit(const cli_ctx *ctx, cli_out *out);
 void cli_out_abort(cli_out *out);
+/* A write to out failed (a writer returned CYLSTAB_ERR_IO): "--out PATH:
+ * writing failed: REASON", the file removed; returns CLI_FAIL. */
+int cli_out_fail(const cli_ctx *ctx, cli_out *out);
+
+/* An input file of the verb (option is its name, e.g. "--in"): refused as
+ * an --out target. path must outlive ctx (an argv string). */
+void cli_note_input(cli_ctx *ctx, const char *option, const char *path);
+
+/* At the end of the tool (main, after the verb): flush and close standard
+ * output, checking every step; on failure "cylstab: VERB: writing failed:
+ * REASON (standard output)" on stderr and CLI_FAIL (rc if already an
+ * error), else rc. */
+int cli_close_stdout(const char *verb, int rc);
 
 /* --out PATH checked before any work: required, and not "-" with --json.
  * Prints the error and returns CLI_USAGE, or CLI_OK. */

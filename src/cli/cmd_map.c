@@ -253,10 +253,8 @@ static cJSON *map_summary_json(const map_args *a, const cylstab_map *map) {
 
 static int map_print(const cli_ctx *ctx, const map_args *a, cli_out *out,
                      const cylstab_map *map) {
-  if (cylstab_map_write_csv(map, out->f) != CYLSTAB_OK) {
-    cli_out_abort(out);
-    return cli_error(ctx, CLI_FAIL, "--out %s: writing failed", a->out_path);
-  }
+  if (cylstab_map_write_csv(map, out->f) != CYLSTAB_OK)
+    return cli_out_fail(ctx, out);
   int rc = cli_out_commit(ctx, out);
   if (rc != CLI_OK)
     return rc;

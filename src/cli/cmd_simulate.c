@@ -146,10 +146,8 @@ static int simulate_run(const cli_ctx *ctx, const simulate_args *a,
     fputc('\n', stderr);
   r->rows = sink.rows;
   r->diverged = st == CYLSTAB_DIVERGED;
-  if (st == CYLSTAB_ERR_IO) {
-    cli_out_abort(&out);
-    return cli_error(ctx, CLI_FAIL, "--out %s: writing failed", a->out_path);
-  }
+  if (st == CYLSTAB_ERR_IO)
+    return cli_out_fail(ctx, &out);
   if (st != CYLSTAB_OK && st != CYLSTAB_DIVERGED) {
     cli_out_abort(&out);
     return cli_error(ctx, st == CYLSTAB_ERR_INPUT ? CLI_USAGE : CLI_FAIL,

@@ -192,10 +192,10 @@ static int spectrum_run(const cli_ctx *ctx, const spectrum_args *a,
   int st = cylstab_stability_spectrum(&model, a->a, a->step, a->n,
                                       ctx->params.routh_zero_tol,
                                       spectrum_row, &sink, &diag);
+  if (st == CYLSTAB_ERR_IO)
+    return cli_out_fail(ctx, &out);
   if (st != CYLSTAB_OK) {
     cli_out_abort(&out);
-    if (st == CYLSTAB_ERR_IO)
-      return cli_error(ctx, CLI_FAIL, "--out %s: writing failed", a->out_path);
     if (sink.oom)
       return cli_error(ctx, CLI_FAIL, "out of memory");
     return cli_lib_error(ctx, st, &diag);

@@ -54,7 +54,7 @@ int main(int argc, char **argv) {
   if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
       strcmp(argv[1], "help") == 0) {
     usage(stdout);
-    return CLI_OK;
+    return cli_close_stdout("help", CLI_OK);
   }
   if (strcmp(argv[1], "--version") == 0) {
     printf("cylstab %s\n", cylstab_version());
@@ -62,7 +62,8 @@ int main(int argc, char **argv) {
   }
   for (size_t i = 0; i < N_VERBS; i++)
     if (strcmp(argv[1], verbs[i].name) == 0)
-      return verbs[i].run(argc - 1, argv + 1);
+      return cli_close_stdout(verbs[i].name,
+                              verbs[i].run(argc - 1, argv + 1));
   char msg[512];
   size_t pos = (size_t)snprintf(msg, sizeof msg,
                                 "unknown verb '%.200s' (accepted: ", argv[1]);
