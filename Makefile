@@ -79,7 +79,7 @@ deps:
 NEEDED := /usr/include/cvode/cvode.h /usr/include/kinsol/kinsol.h \
           /usr/include/lapacke.h /usr/include/ini.h /usr/include/cmocka.h \
           /usr/include/cjson/cJSON.h /usr/include/fftw3.h /usr/bin/gnuplot /usr/bin/help2man \
-          /usr/bin/groff /usr/bin/pkg-config
+          /usr/bin/groff /usr/bin/pkg-config /usr/bin/python3
 MISSING := $(filter-out $(wildcard $(NEEDED)),$(NEEDED))
 ifneq ($(MISSING),)
 DEPS_FIRST := deps

@@ -5,10 +5,11 @@
 #   sh mk/deps.sh      what make, make test, make install and make map need:
 #                      the libraries, cmocka, gnuplot, help2man (man pages
 #                      from the --help texts), groff (the man-page test),
-#                      pkg-config (the example built against the install)
+#                      pkg-config (the example built against the install),
+#                      python3 (the tests' strict CSV and JSON reader)
 #   sh mk/deps.sh ci   also clang (CI builds with gcc and clang)
 set -u
-PKGS="libsundials-dev liblapacke-dev libopenblas-dev libinih-dev libcmocka-dev libcjson-dev libfftw3-dev gnuplot-nox help2man groff-base pkgconf"
+PKGS="libsundials-dev liblapacke-dev libopenblas-dev libinih-dev libcmocka-dev libcjson-dev libfftw3-dev gnuplot-nox help2man groff-base pkgconf python3"
 [ "${1:-}" = ci ] && PKGS="$PKGS clang"
 missing=""
 for p in $PKGS; do
