@@ -90,8 +90,6 @@ static const char *help =
 /* the pendulum band of MODEL.md section 7 (roll frequency / w0) */
 #define BAND_LO 0.8
 #define BAND_HI 1.25
-/* the paper's speed scale: (7.1 m/s, nu 2.28) and (8.1 m/s, nu 2.6) */
-#define PAPER_V_SCALE 3.114
 /* sample interval of the rates: the paper's GY-521 read-out */
 #define RATE_DT 0.017
 
@@ -201,108 +199,147 @@ static int equilibrium_line(const cli_ctx *ctx, const cylstab_model *m,
   return CLI_OK;
 }
 
-int cli_cmd_regime(int argc, char **argv) {
-  cli_ctx ctx;
-  cli_init(&ctx, "regime", argc);
+typedef struct regime_args {
+  cylstab_speed speed;
+  int velocity_given;
+  double nu_from, step, span; /* span: seconds of motion for the rates */
+  int floquet;
+} regime_args;
+
+typedef struct regime_result {
+  double w0;
+  cylstab_map_point pt;
+  cylstab_rate_lines rl;
+  orbit_result orb;
+  char eq[512];
+  int eq_stable;
+} regime_result;
+
+static int regime_parse(cli_ctx *ctx, int argc, char **argv, regime_args *a) {
   const char *nu_arg = NULL, *vel_arg = NULL, *from_arg = NULL,
              *step_arg = NULL, *span_arg = NULL;
-  int rc = CLI_OK, json = 0, floquet = 0;
   const cli_opt opts[] = {
       CLI_ARG("nu", &nu_arg),          CLI_ARG("velocity", &vel_arg),
       CLI_ARG("sweep-from", &from_arg), CLI_ARG("sweep-step", &step_arg),
-      CLI_ARG("rate-span", &span_arg), CLI_FLAG("floquet", &floquet),
-      CLI_FLAG("json", &json),         CLI_OPTS_END,
+      CLI_ARG("rate-span", &span_arg), CLI_FLAG("floquet", &a->floquet),
+      CLI_OPTS_END,
   };
-  cylstab_trajectory tr;
-  memset(&tr, 0, sizeof tr);
-  if (cli_parse(&ctx, argc, argv, opts, help, &rc))
-    goto done;
-  cylstab_speed speed;
-  if ((rc = cli_resolve_speed(&ctx, nu_arg, vel_arg, 1, &speed, NULL)) !=
+  int rc = cli_parse_status(ctx, argc, argv, opts, help);
+  if (rc != CLI_OK)
+    return rc;
+  if ((rc = cli_resolve_speed(ctx, nu_arg, vel_arg, 1, &a->speed, NULL)) !=
       CLI_OK)
-    goto done;
-  double nu = speed.nu, nu_from = 0.0, step = 0.01, span = 120.0;
+    return rc;
+  a->velocity_given = vel_arg != NULL;
+  a->nu_from = 0.0;
+  a->step = 0.01;
+  a->span = 120.0;
   if (from_arg != NULL &&
-      (rc = cli_parse_positive(&ctx, "--sweep-from", from_arg, &nu_from)) !=
+      (rc = cli_parse_positive(ctx, "--sweep-from", from_arg, &a->nu_from)) !=
           CLI_OK)
-    goto done;
+    return rc;
   if (step_arg != NULL &&
-      (rc = cli_parse_positive(&ctx, "--sweep-step", step_arg, &step)) !=
+      (rc = cli_parse_positive(ctx, "--sweep-step", step_arg, &a->step)) !=
           CLI_OK)
-    goto done;
+    return rc;
   if (span_arg != NULL &&
-      (rc = cli_parse_positive(&ctx, "--rate-span", span_arg, &span)) !=
+      (rc = cli_parse_positive(ctx, "--rate-span", span_arg, &a->span)) !=
           CLI_OK)
-    goto done;
-  if (span > 1e5) {
-    rc = cli_error(&ctx, CLI_USAGE, "--rate-span %s: at most 1e5 s", span_arg);
-    goto done;
-  }
-  if (ctx.params.aero == CYLSTAB_AERO_PRINTED && floquet) {
-    rc = cli_error(&ctx, CLI_USAGE,
-                   "--floquet needs a C^1 right-hand side: aero = printed "
-                   "has jumps (use piecewise or linear)");
-    goto done;
-  }
+    return rc;
+  if (a->span > 1e5)
+    return cli_error(ctx, CLI_USAGE, "--rate-span %s: at most 1e5 s",
+                     span_arg);
+  if (ctx->params.aero == CYLSTAB_AERO_PRINTED && a->floquet)
+    return cli_error(ctx, CLI_USAGE,
+                     "--floquet needs a C^1 right-hand side: aero = printed "
+                     "has jumps (use piecewise or linear)");
+  return CLI_OK;
+}
+
+/* The settled motion (cylstab_map_speed), then from its final state the
+ * rates, the orbit (--floquet) and the equilibrium's one-line verdict. */
+static int regime_run(const cli_ctx *ctx, const regime_args *a,
+                      regime_result *r) {
   cylstab_model model;
-  if ((rc = cli_model_init(&ctx, &model)) != CLI_OK)
-    goto done;
+  int rc = cli_model_init(ctx, &model);
+  if (rc != CLI_OK)
+    return rc;
+  double nu = a->speed.nu;
+  r->w0 = model.derived.w0;
   cylstab_map_opts mo;
-  cylstab_map_opts_from_params(&ctx.params, &mo);
-  mo.nu_step = step;
-  mo.floquet = floquet;
-  cylstab_map_point pt;
+  cylstab_map_opts_from_params(&ctx->params, &mo);
+  mo.nu_step = a->step;
+  mo.floquet = a->floquet;
   cylstab_diag diag;
   cylstab_diag_clear(&diag);
-  int st = cylstab_map_speed(&model, &mo, nu, nu_from, &pt, &diag);
-  if (st != CYLSTAB_OK) {
-    rc = cli_lib_error(&ctx, st, &diag);
-    goto done;
-  }
-  const cylstab_classification *c = &pt.c;
+  int st = cylstab_map_speed(&model, &mo, nu, a->nu_from, &r->pt, &diag);
+  if (st != CYLSTAB_OK)
+    return cli_lib_error(ctx, st, &diag);
+  const cylstab_classification *c = &r->pt.c;
   const cylstab_window_stats *ws = &c->stats;
-  double w0 = model.derived.w0;
   int beating = c->regime == CYLSTAB_REGIME_BEATING;
-  int real = c->regime != CYLSTAB_REGIME_DIVERGED;
-  double mod_period_s = beating && ws->mod_period > 0.0 ? ws->mod_period / w0
-                                                        : NAN;
+  double mod_period_s = beating && ws->mod_period > 0.0
+                            ? ws->mod_period / r->w0
+                            : NAN;
+  double span = a->span;
   if (beating && isfinite(mod_period_s) && span < 3.0 * mod_period_s)
     span = 3.0 * mod_period_s;
-  cylstab_rate_lines rl;
-  memset(&rl, 0, sizeof rl);
-  rl.roll_rate_amp = rl.yaw_rate_amp = NAN;
-  rl.roll_rate_peak = rl.yaw_rate_peak = NAN;
-  if (real) {
+  memset(&r->rl, 0, sizeof r->rl);
+  r->rl.roll_rate_amp = r->rl.yaw_rate_amp = NAN;
+  r->rl.roll_rate_peak = r->rl.yaw_rate_peak = NAN;
+  if (c->regime != CYLSTAB_REGIME_DIVERGED) {
     cylstab_integrate_opts io;
-    cylstab_integrate_opts_from_params(&ctx.params, &io);
+    cylstab_integrate_opts_from_params(&ctx->params, &io);
     size_t n = (size_t)ceil(span / RATE_DT) + 1;
-    st = cylstab_trajectory_sample(&model, nu, pt.y_end, n, RATE_DT, &io, &tr,
-                                   &diag);
+    cylstab_trajectory tr;
+    memset(&tr, 0, sizeof tr);
+    st = cylstab_trajectory_sample(&model, nu, r->pt.y_end, n, RATE_DT, &io,
+                                   &tr, &diag);
     cylstab_spectrum_opts so;
     cylstab_spectrum_opts_default(&so);
     if (st == CYLSTAB_OK)
-      st = cylstab_rate_lines_of(tr.w, tr.n, tr.dt_s, &so, &rl, &diag);
-    if (st != CYLSTAB_OK) {
-      rc = cli_lib_error(&ctx, st, &diag);
-      goto done;
-    }
+      st = cylstab_rate_lines_of(tr.w, tr.n, tr.dt_s, &so, &r->rl, &diag);
+    cylstab_trajectory_free(&tr);
+    if (st != CYLSTAB_OK)
+      return cli_lib_error(ctx, st, &diag);
   }
-  orbit_result orb;
-  memset(&orb, 0, sizeof orb);
-  if (floquet)
-    find_orbit(&ctx, nu, &pt, &orb);
-  char eq[512];
-  int eq_stable = 0;
-  if ((rc = equilibrium_line(&ctx, &model, nu, &eq_stable, eq, sizeof eq)) !=
-      CLI_OK)
-    goto done;
+  memset(&r->orb, 0, sizeof r->orb);
+  if (a->floquet)
+    find_orbit(ctx, nu, &r->pt, &r->orb);
+  return equilibrium_line(ctx, &model, nu, &r->eq_stable, r->eq,
+                          sizeof r->eq);
+}
+
+/* The figures both outputs print, derived from the result. */
+typedef struct regime_figures {
+  int beating, real, band;
+  double mod_period_s, roll_hz, yaw_hz, roll_rel;
+} regime_figures;
+
+static regime_figures figures_of(const regime_result *r) {
+  const cylstab_classification *c = &r->pt.c;
+  const cylstab_window_stats *ws = &c->stats;
+  regime_figures f;
+  f.beating = c->regime == CYLSTAB_REGIME_BEATING;
+  f.real = c->regime != CYLSTAB_REGIME_DIVERGED;
+  f.mod_period_s =
+      f.beating && ws->mod_period > 0.0 ? ws->mod_period / r->w0 : NAN;
   /* maxima per tau times w0 (tau per second) = cycles per second */
-  double roll_hz = ws->roll_freq * w0;
-  double yaw_hz = ws->yaw_freq * w0;
-  double roll_rel = ws->roll_freq * 2.0 * PI;
-  int band = isfinite(roll_rel) && roll_rel >= BAND_LO && roll_rel <= BAND_HI;
-  /* the plain verdict */
-  char verdict[1024];
+  f.roll_hz = ws->roll_freq * r->w0;
+  f.yaw_hz = ws->yaw_freq * r->w0;
+  f.roll_rel = ws->roll_freq * 2.0 * PI;
+  f.band = isfinite(f.roll_rel) && f.roll_rel >= BAND_LO &&
+           f.roll_rel <= BAND_HI;
+  return f;
+}
+
+/* The plain verdict. */
+static void regime_verdict(const cli_ctx *ctx, const regime_args *a,
+                           const regime_result *r, const regime_figures *f,
+                           char *verdict, size_t len) {
+  const cylstab_classification *c = &r->pt.c;
+  const cylstab_window_stats *ws = &c->stats;
+  double nu = a->speed.nu;
   const char *valid_txt =
       c->valid == 0 ? "every angle stays within the small-angle range of "
                       "the model"
@@ -313,64 +350,71 @@ int cli_cmd_regime(int argc, char **argv) {
             "body; the model has left its range";
   switch (c->regime) {
   case CYLSTAB_REGIME_REST:
-    snprintf(verdict, sizeof verdict,
+    snprintf(verdict, len,
              "The load comes to rest at its equilibrium at nu = %.4g: no "
              "sustained oscillation.",
              nu);
     break;
   case CYLSTAB_REGIME_YAW_ONLY:
-    snprintf(verdict, sizeof verdict,
+    snprintf(verdict, len,
              "Yaw only at nu = %.4g: a sustained oscillation about the "
              "suspension of %.3g deg (yaw rate %.3g 1/s at %.3g Hz), roll "
              "%.3g deg; harmless in the paper's sense. %c%s.",
-             nu, ws->yaw_amp * RAD2DEG, rl.yaw_rate_amp, yaw_hz,
+             nu, ws->yaw_amp * RAD2DEG, r->rl.yaw_rate_amp, f->yaw_hz,
              ws->roll_amp * RAD2DEG, (char)(valid_txt[0] - 'a' + 'A'),
              valid_txt + 1);
     break;
   case CYLSTAB_REGIME_CONSTANT_ROLL:
   case CYLSTAB_REGIME_BEATING:
-    snprintf(verdict, sizeof verdict,
+    snprintf(verdict, len,
              "%s at nu = %.4g: the load swings transversely by %.3g deg "
              "(roll rate %.3g 1/s) at %.3g Hz = %.3g w0, %s the pendulum "
              "band%s%s; yaw %.3g deg. %c%s.",
-             beating ? "Beating" : "Constant-amplitude roll", nu,
-             ws->roll_amp * RAD2DEG, rl.roll_rate_amp, roll_hz, roll_rel,
-             band ? "inside" : "outside",
-             band ? "" : " (a roll forced by the yaw, not the paper's "
-                         "pendulum swing)",
-             beating ? ", its amplitude modulated" : "",
+             f->beating ? "Beating" : "Constant-amplitude roll", nu,
+             ws->roll_amp * RAD2DEG, r->rl.roll_rate_amp, f->roll_hz,
+             f->roll_rel, f->band ? "inside" : "outside",
+             f->band ? "" : " (a roll forced by the yaw, not the paper's "
+                            "pendulum swing)",
+             f->beating ? ", its amplitude modulated" : "",
              ws->yaw_amp * RAD2DEG, (char)(valid_txt[0] - 'a' + 'A'),
              valid_txt + 1);
     break;
   case CYLSTAB_REGIME_IRREGULAR:
-    snprintf(verdict, sizeof verdict,
+    snprintf(verdict, len,
              "Irregular roll at nu = %.4g: a deep modulation that does not "
              "repeat, roll up to %.3g deg.",
              nu, ws->roll_amp * RAD2DEG);
     break;
   case CYLSTAB_REGIME_DIVERGED:
-    snprintf(verdict, sizeof verdict,
+    snprintf(verdict, len,
              "The motion diverges at nu = %.4g (an angle left %g rad): no "
              "bounded motion from this start.",
-             nu, ctx.params.diverge_bound);
+             nu, ctx->params.diverge_bound);
     break;
   default:
-    snprintf(verdict, sizeof verdict,
+    snprintf(verdict, len,
              "Not settled by tau = %g at nu = %.4g: no verdict (a transient "
              "near an unstable orbit can last thousands of tau; raise "
              "settle_t_max or try --sweep-from).",
-             ctx.params.settle_t_max, nu);
+             ctx->params.settle_t_max, nu);
   }
-  if (json) {
-    cJSON *j = cJSON_CreateObject();
-    cJSON_AddNumberToObject(j, "nu", nu);
-    cJSON_AddNumberToObject(j, "velocity_ms", speed.velocity);
-    if (vel_arg != NULL)
-      cJSON_AddNumberToObject(j, "nu_paper_scale",
-                              speed.velocity / PAPER_V_SCALE);
-    if (nu_from > 0.0)
-      cJSON_AddNumberToObject(j, "sweep_from", nu_from);
-    cJSON_AddStringToObject(j, "regime", cylstab_regime_name(c->regime));
+}
+
+static cJSON *regime_json(const regime_args *a, const regime_result *r,
+                          const regime_figures *f, const char *verdict) {
+  const cylstab_classification *c = &r->pt.c;
+  const cylstab_window_stats *ws = &c->stats;
+  const orbit_result *orb = &r->orb;
+  int real = f->real;
+  cJSON *j = cJSON_CreateObject();
+  cJSON_AddNumberToObject(j, "nu", a->speed.nu);
+  cJSON_AddNumberToObject(j, "velocity_ms", a->speed.velocity);
+  if (a->velocity_given)
+    cJSON_AddNumberToObject(j, "nu_paper_scale",
+                            a->speed.velocity / CLI_PAPER_V_SCALE);
+  if (a->nu_from > 0.0)
+    cJSON_AddNumberToObject(j, "sweep_from", a->nu_from);
+  cJSON_AddStringToObject(j, "regime", cylstab_regime_name(c->regime));
 #define NUM(key, v)                                                            \
   do {                                                                         \
     double v_ = (v);                                                           \
@@ -379,101 +423,133 @@ int cli_cmd_regime(int argc, char **argv) {
     else                                                                       \
       cJSON_AddNullToObject(j, key);                                           \
   } while (0)
-    NUM("roll_amp", real ? ws->roll_amp : NAN);
-    NUM("yaw_amp", real ? ws->yaw_amp : NAN);
-    NUM("roll_amp_deg", real ? ws->roll_amp * RAD2DEG : NAN);
-    NUM("yaw_amp_deg", real ? ws->yaw_amp * RAD2DEG : NAN);
-    NUM("roll_rate_amp", rl.roll_rate_amp);
-    NUM("yaw_rate_amp", rl.yaw_rate_amp);
-    NUM("roll_rate_peak", rl.roll_rate_peak);
-    NUM("yaw_rate_peak", rl.yaw_rate_peak);
-    NUM("roll_freq_hz", real ? roll_hz : NAN);
-    NUM("yaw_freq_hz", real ? yaw_hz : NAN);
-    NUM("roll_freq", real ? roll_rel : NAN);
-    cJSON_AddBoolToObject(j, "pendulum_band", band);
-    NUM("mod_depth", real ? ws->mod_depth : NAN);
-    NUM("mod_period_s", mod_period_s);
-    cJSON_AddNumberToObject(j, "valid", c->valid);
-    NUM("max_angle", c->max_angle);
-    NUM("settle_tau", c->settle_time);
-    if (pt.restart)
-      cJSON_AddStringToObject(j, "note", cylstab_map_restart_note(pt.restart));
-    if (floquet && orb.found) {
-      cJSON *o = cJSON_AddObjectToObject(j, "orbit");
-      cJSON_AddNumberToObject(o, "period", orb.period);
-      cJSON_AddNumberToObject(o, "period_s", orb.period / w0);
-      cJSON_AddNumberToObject(o, "mu_max", orb.mu_max);
-      cJSON_AddBoolToObject(o, "stable", orb.stable);
-      cJSON_AddNumberToObject(o, "n_unstable", (double)orb.n_unstable);
-      if (isfinite(orb.ns_angle))
-        cJSON_AddNumberToObject(o, "ns_angle", orb.ns_angle);
-    } else {
-      cJSON_AddNullToObject(j, "orbit");
-      if (floquet)
-        cJSON_AddStringToObject(j, "orbit_note", orb.note);
-    }
+  NUM("roll_amp", real ? ws->roll_amp : NAN);
+  NUM("yaw_amp", real ? ws->yaw_amp : NAN);
+  NUM("roll_amp_deg", real ? ws->roll_amp * RAD2DEG : NAN);
+  NUM("yaw_amp_deg", real ? ws->yaw_amp * RAD2DEG : NAN);
+  NUM("roll_rate_amp", r->rl.roll_rate_amp);
+  NUM("yaw_rate_amp", r->rl.yaw_rate_amp);
+  NUM("roll_rate_peak", r->rl.roll_rate_peak);
+  NUM("yaw_rate_peak", r->rl.yaw_rate_peak);
+  NUM("roll_freq_hz", real ? f->roll_hz : NAN);
+  NUM("yaw_freq_hz", real ? f->yaw_hz : NAN);
+  NUM("roll_freq", real ? f->roll_rel : NAN);
+  cJSON_AddBoolToObject(j, "pendulum_band", f->band);
+  NUM("mod_depth", real ? ws->mod_depth : NAN);
+  NUM("mod_period_s", f->mod_period_s);
+  cJSON_AddNumberToObject(j, "valid", c->valid);
+  NUM("max_angle", c->max_angle);
+  NUM("settle_tau", c->settle_time);
 #undef NUM
-    cJSON_AddBoolToObject(j, "equilibrium_stable", eq_stable);
-    cJSON_AddStringToObject(j, "equilibrium", eq);
-    cJSON_AddStringToObject(j, "verdict", verdict);
-    rc = cli_print_json(&ctx, j);
-    goto done;
+  if (r->pt.restart)
+    cJSON_AddStringToObject(j, "note", cylstab_map_restart_note(r->pt.restart));
+  if (a->floquet && orb->found) {
+    cJSON *o = cJSON_AddObjectToObject(j, "orbit");
+    cJSON_AddNumberToObject(o, "period", orb->period);
+    cJSON_AddNumberToObject(o, "period_s", orb->period / r->w0);
+    cJSON_AddNumberToObject(o, "mu_max", orb->mu_max);
+    cJSON_AddBoolToObject(o, "stable", orb->stable);
+    cJSON_AddNumberToObject(o, "n_unstable", (double)orb->n_unstable);
+    if (isfinite(orb->ns_angle))
+      cJSON_AddNumberToObject(o, "ns_angle", orb->ns_angle);
+  } else {
+    cJSON_AddNullToObject(j, "orbit");
+    if (a->floquet)
+      cJSON_AddStringToObject(j, "orbit_note", orb->note);
   }
-  if (vel_arg != NULL)
+  cJSON_AddBoolToObject(j, "equilibrium_stable", r->eq_stable);
+  cJSON_AddStringToObject(j, "equilibrium", r->eq);
+  cJSON_AddStringToObject(j, "verdict", verdict);
+  return j;
+}
+
+static void regime_text(const cli_ctx *ctx, const regime_args *a,
+                        const regime_result *r, const regime_figures *f,
+                        const char *verdict) {
+  const cylstab_classification *c = &r->pt.c;
+  const cylstab_window_stats *ws = &c->stats;
+  const orbit_result *orb = &r->orb;
+  double nu = a->speed.nu, w0 = r->w0;
+  if (a->velocity_given)
     printf("velocity = %.6g m/s -> nu = %.6g (l = %g m); on the paper's "
            "scale (v / %.4g m/s) nu = %.4g\n",
-           speed.velocity, nu, ctx.params.l, PAPER_V_SCALE,
-           speed.velocity / PAPER_V_SCALE);
+           a->speed.velocity, nu, ctx->params.l, CLI_PAPER_V_SCALE,
+           a->speed.velocity / CLI_PAPER_V_SCALE);
   else
-    printf("nu = %.10g (velocity %.6g m/s)\n", nu, speed.velocity);
-  if (nu_from > 0.0)
+    printf("nu = %.10g (velocity %.6g m/s)\n", nu, a->speed.velocity);
+  if (a->nu_from > 0.0)
     printf("start: a warm sweep from nu = %g in steps of at most %g%s\n",
-           nu_from, step,
-           pt.restart ? " (the last speed restarted from y0)" : "");
+           a->nu_from, a->step,
+           r->pt.restart ? " (the last speed restarted from y0)" : "");
   else
     printf("start: y0 (beta = 0.01), as the first speed of a map\n");
   printf("regime: %s\n", cylstab_regime_name(c->regime));
-  if (real) {
+  if (f->real) {
     printf("roll amplitude: %.6g rad = %.4g deg\n", ws->roll_amp,
            ws->roll_amp * RAD2DEG);
     printf("yaw amplitude:  %.6g rad = %.4g deg\n", ws->yaw_amp,
            ws->yaw_amp * RAD2DEG);
     printf("roll-rate amplitude (wx): %.4g 1/s (peak %.4g 1/s)\n",
-           rl.roll_rate_amp, rl.roll_rate_peak);
+           r->rl.roll_rate_amp, r->rl.roll_rate_peak);
     printf("yaw-rate amplitude (wy):  %.4g 1/s (peak %.4g 1/s)\n",
-           rl.yaw_rate_amp, rl.yaw_rate_peak);
+           r->rl.yaw_rate_amp, r->rl.yaw_rate_peak);
     printf("roll frequency: %.6g Hz = %.4g w0 (%s the pendulum band %.2f-%.2f "
            "w0)\n",
-           roll_hz, roll_rel, band ? "inside" : "outside", BAND_LO, BAND_HI);
-    printf("yaw frequency:  %.6g Hz = %.4g w0\n", yaw_hz,
+           f->roll_hz, f->roll_rel, f->band ? "inside" : "outside", BAND_LO,
+           BAND_HI);
+    printf("yaw frequency:  %.6g Hz = %.4g w0\n", f->yaw_hz,
            ws->yaw_freq * 2.0 * PI);
-    if (beating)
+    if (f->beating)
       printf("modulation: depth %.4g, period %.4g s (%.4g tau)\n",
-             ws->mod_depth, mod_period_s, ws->mod_period);
+             ws->mod_depth, f->mod_period_s, ws->mod_period);
     printf("validity: %d (largest angle %.4g rad = %.3g deg; valid_angle %g, "
            "valid_angle_max %.4g)\n",
            c->valid, c->max_angle, c->max_angle * RAD2DEG,
-           ctx.params.valid_angle, ctx.params.valid_angle_max);
+           ctx->params.valid_angle, ctx->params.valid_angle_max);
   }
   if (isfinite(c->settle_time))
     printf("settled from tau = %g (%.4g s after the start of the speed)\n",
            c->settle_time, c->settle_time / w0);
-  if (floquet) {
-    if (orb.found) {
+  if (a->floquet) {
+    if (orb->found) {
       printf("orbit: period %.10g tau = %.6g s, largest |mu| %.10g, %s (%zu "
              "unstable)",
-             orb.period, orb.period / w0, orb.mu_max,
-             orb.stable ? "stable" : "unstable", orb.n_unstable);
-      if (isfinite(orb.ns_angle))
-        printf(", NS angle %.6g rad", orb.ns_angle);
+             orb->period, orb->period / w0, orb->mu_max,
+             orb->stable ? "stable" : "unstable", orb->n_unstable);
+      if (isfinite(orb->ns_angle))
+        printf(", NS angle %.6g rad", orb->ns_angle);
       printf("\n");
     } else
-      printf("orbit: %s\n", orb.note);
+      printf("orbit: %s\n", orb->note);
   }
-  printf("equilibrium: %s\n", eq);
+  printf("equilibrium: %s\n", r->eq);
   printf("verdict: %s\n", verdict);
-done:
-  cylstab_trajectory_free(&tr);
-  cli_free(&ctx);
-  return rc;
+}
+
+static int regime_print(const cli_ctx *ctx, const regime_args *a,
+                        const regime_result *r) {
+  regime_figures f = figures_of(r);
+  char verdict[1024];
+  regime_verdict(ctx, a, r, &f, verdict, sizeof verdict);
+  if (ctx->json)
+    return cli_print_json(ctx, regime_json(a, r, &f, verdict));
+  regime_text(ctx, a, r, &f, verdict);
+  return CLI_OK;
+}
+
+int cli_cmd_regime(int argc, char **argv) {
+  cli_ctx ctx;
+  cli_init(&ctx, "regime", argc);
+  regime_args a;
+  memset(&a, 0, sizeof a);
+  regime_result *r = calloc(1, sizeof *r);
+  int rc = r == NULL ? cli_error(&ctx, CLI_FAIL, "out of memory") : CLI_OK;
+  if (rc == CLI_OK)
+    rc = regime_parse(&ctx, argc, argv, &a);
+  if (rc == CLI_OK)
+    rc = regime_run(&ctx, &a, r);
+  if (rc == CLI_OK)
+    rc = regime_print(&ctx, &a, r);
+  free(r);
+  return cli_finish(&ctx, rc);
 }
