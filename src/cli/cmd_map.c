@@ -63,7 +63,7 @@ static const char *help =
     "sweeps)}\n" CLI_COMMON_HELP
     "\nThe CSV columns: nu,velocity_ms,sweep,regime,roll_amp,yaw_amp,"
     "mod_depth,\nyaw_freq,roll_freq,valid,max_angle,env_max,env_min,"
-    "mod_period,settle_tau,\ntau_integrated[,orbit_period,mu_max,n_unstable,"
+    "mod_period,settle_tau,\ntau_integrated[,period,mu_max,n_unstable,"
     "floquet_note],note (amplitudes in rad; frequencies "
     "as omega/w0, the pendulum\nfrequency being 1; valid 0 = all angles "
     "within valid_angle, 1 = past it,\n2 = past valid_angle_max; times in "

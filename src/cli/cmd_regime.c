@@ -107,7 +107,7 @@ static void find_orbit(const cli_ctx *ctx, double nu,
                        const cylstab_map_point *pt, orbit_result *r) {
   memset(r, 0, sizeof *r);
   r->ns_angle = NAN;
-  if (cylstab_regime_is_periodic((int)pt->c.regime)) {
+  if (cylstab_regime_is_periodic(pt->c.regime)) {
     if (pt->floquet == 1) {
       r->found = 1;
       r->period = pt->orbit_period;

@@ -41,7 +41,12 @@ static void usage(FILE *f) {
              "       cylstab --version\n\n"
              "Bifurcation and stability analysis of a cylinder with a "
              "stabilizer hung\non a cable in an air stream (a sling load in a "
-             "wind tunnel).\n\nverbs:\n");
+             "wind tunnel).\n\n"
+             "Every verb takes --help, --json (the result as JSON on standard "
+             "output,\nor a failure as {\"error\": ..., \"exit\": N}), "
+             "--params FILE and --set KEY=VALUE;\na speed is --nu X or "
+             "--velocity V (m/s), a range --nu A:B[:STEP] or\n--velocity "
+             "A:B[:STEP]; long options are matched exactly.\n\nverbs:\n");
   for (size_t i = 0; i < N_VERBS; i++)
     fprintf(f, "  %-11s %s\n", verbs[i].name, verbs[i].summary);
 }
@@ -73,7 +78,7 @@ int main(int argc, char **argv) {
   if (pos < sizeof msg)
     snprintf(msg + pos, sizeof msg - pos, ")");
   fprintf(stderr, "cylstab: %s\n", msg);
-  for (int i = 2; i < argc; i++)
+  for (int i = 1; i < argc; i++)
     if (strcmp(argv[i], "--json") == 0) {
       cli_json_error_write(stdout, msg, CLI_USAGE);
       break;

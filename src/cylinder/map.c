@@ -183,7 +183,7 @@ static int run_fixed(worker *w, double nu, double *y, cylstab_map_point *pt,
 /* A settled motion with one roll maximum per period: its state at a roll
  * maximum is a point of the orbit, comparable from speed to speed. */
 static int periodic(const cylstab_classification *c) {
-  return cylstab_regime_is_periodic((int)c->regime) && c->stats.env_period == 1;
+  return cylstab_regime_is_periodic(c->regime) && c->stats.env_period == 1;
 }
 
 /* Bisection steps locating the section inside one step: 2^-40 of h. */
@@ -294,7 +294,7 @@ static int run_settle(worker *w, double nu, double *y, int cold,
 /* The Floquet cross-check of a periodic verdict. A failure to find the
  * orbit is a result of the cross-check (noted), not an error of the map. */
 static void cross_check(worker *w, double nu, cylstab_map_point *pt) {
-  if (!cylstab_regime_is_periodic((int)pt->c.regime))
+  if (!cylstab_regime_is_periodic(pt->c.regime))
     return;
   pt->orbit_period = pt->mu_max = NAN;
   cylstab_diag d;
@@ -886,7 +886,7 @@ static int unstable_mark(const cylstab_map *map, size_t i, const void *arg) {
   (void)map;
   const cylstab_map_point *p = (const cylstab_map_point *)arg + i;
   return p->floquet == 1 && p->n_unstable > 0 &&
-         cylstab_regime_is_periodic((int)p->c.regime);
+         cylstab_regime_is_periodic(p->c.regime);
 }
 
 int cylstab_map_floquet_unstable(const cylstab_map *map, cylstab_sweep which,
