@@ -1,6 +1,7 @@
 /* cylstab simulate: integrate system (10) with CVODE and write the
  * trajectory and the body-axis angular rates as CSV. */
 #include "cli.h"
+#include "simulate_impl.h"
 #include "verbs.h"
 
 #include "cylstab/core/integrate.h"
@@ -14,7 +15,10 @@ static const char *help =
     "FILE.csv\n"
     "                        [--dt-out H] [--y0 a,b,c,d,e,f] [--json] "
     "[--params FILE]\n"
-    "                        [--set K=V]...\n\n"
+    "                        [--set K=V]...\n"
+    "       cylstab simulate --format gy521 ...   (a GY-521 gyroscope "
+    "record;\n"
+    "                        `cylstab simulate --format gy521 --help`)\n\n"
     "Integrate the equations of motion (system 10) from tau = 0 to T with "
     "CVODE\n"
     "and write a CSV with the columns\n"
@@ -29,6 +33,8 @@ static const char *help =
     "  --dt-out H        output interval in tau units (default 0.1)\n"
     "  --y0 LIST         initial state theta,theta',gamma,gamma',beta,beta'\n"
     "                    (default all zero but beta = 0.01)\n"
+    "  --format F        csv (default) or gy521 (a record of the paper's "
+    "gyroscope)\n"
     "  --out FILE        output CSV ('-' for standard output; not with "
     "--json)\n"
     "  --json            a summary instead of nothing on stdout: {\"file\", "
@@ -59,8 +65,9 @@ typedef struct simulate_result {
 static int simulate_parse(cli_ctx *ctx, int argc, char **argv,
                           simulate_args *a) {
   const char *nu_arg = NULL, *vel_arg = NULL, *tend_arg = NULL,
-             *dt_arg = NULL, *y0_arg = NULL;
+             *dt_arg = NULL, *y0_arg = NULL, *format = NULL;
   const cli_opt opts[] = {
+      CLI_ARG("format", &format),
       CLI_ARG("nu", &nu_arg),       CLI_ARG("velocity", &vel_arg),
       CLI_ARG("out", &a->out_path), CLI_ARG("t-end", &tend_arg),
       CLI_ARG("dt-out", &dt_arg),   CLI_ARG("y0", &y0_arg),
@@ -69,6 +76,9 @@ static int simulate_parse(cli_ctx *ctx, int argc, char **argv,
   int rc = cli_parse_status(ctx, argc, argv, opts, help);
   if (rc != CLI_OK)
     return rc;
+  if (format != NULL && strcmp(format, "csv") != 0)
+    return cli_error(ctx, CLI_USAGE, "--format '%s': accepted: csv, gy521",
+                     format);
   if ((rc = cli_resolve_speed(ctx, nu_arg, vel_arg, 1, &a->speed, NULL)) !=
       CLI_OK)
     return rc;
@@ -186,7 +196,23 @@ static int simulate_print(const cli_ctx *ctx, const simulate_args *a,
   return cli_print_json(ctx, j);
 }
 
+/* --format gy521 anywhere among the options (as "--format gy521" or
+ * "--format=gy521") selects the record writer, which has options of its
+ * own. */
+static int wants_gy521(int argc, char **argv) {
+  for (int i = 1; i < argc; i++) {
+    if (strcmp(argv[i], "--format=gy521") == 0)
+      return 1;
+    if (strcmp(argv[i], "--format") == 0 && i + 1 < argc &&
+        strcmp(argv[i + 1], "gy521") == 0)
+      return 1;
+  }
+  return 0;
+}
+
 int cli_cmd_simulate(int argc, char **argv) {
+  if (wants_gy521(argc, argv))
+    return cli_simulate_gy521(argc, argv);
   cli_ctx ctx;
   cli_init(&ctx, "simulate", argc);
   simulate_args a;
