@@ -22,6 +22,12 @@ static const cli_verb verbs[] = {
      "every equilibrium at one speed (KINSOL from a grid of sideslip starts)"},
     {"regime", cli_cmd_regime,
      "the settled motion at one speed: regime, amplitudes, rates, verdict"},
+    {"record", cli_cmd_record,
+     "a GY-521 gyroscope record: regime, rate amplitudes and frequencies; "
+     "--calibrate"},
+    {"compare", cli_cmd_compare,
+     "a gyroscope record beside the model at its speed (measured vs "
+     "model)"},
     {"stability", cli_cmd_stability,
      "linear stability at one speed: modes, Routh-Hurwitz, Hopf, verdict"},
     {"hopf", cli_cmd_hopf,

@@ -1,0 +1,314 @@
+/* Options, run and print of the gyroscope-record verbs. */
+#include "record_impl.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define PI 3.14159265358979323846
+
+const char *const record_assumptions[] = {
+    "bias: the mean rate of the still segment, or of the whole record (a "
+    "settled oscillation has a mean rate of about zero)",
+    "drift: the angles' trend removed, their moving average over one period "
+    "of the dominant line taken twice (the first and last two periods not "
+    "analysed)",
+    "angles: roll = integral of wx, yaw psi = integral of wy (small angles: "
+    "cos psi cos theta ~ 1, theta' ~ 0)",
+    "sideslip: eq. (8) at the record's speed, beta = psi - gamma_t / (w0 "
+    "nu), w0 = sqrt(g/l) of the parameters",
+    "samples uniform at the mean read-out interval",
+    "rates: amplitude and frequency of the dominant spectral line of wx and "
+    "wy (Hann window, FFTW)",
+    NULL};
+
+int record_parse_opts(cli_ctx *ctx, int argc, char **argv, const char *help,
+                      record_args *a, const cli_opt *extra,
+                      int allow_calibrate) {
+  const char *nu_arg = NULL, *vel_arg = NULL, *tu = NULL, *gu = NULL,
+             *gs = NULL, *as = NULL, *still = NULL, *cp = NULL, *in = NULL;
+  cli_opt opts[64];
+  const cli_opt mine[] = {
+      CLI_ARG("in", &in),
+      CLI_ARG("record", &in),
+      CLI_ARG("nu", &nu_arg),
+      CLI_ARG("velocity", &vel_arg),
+      CLI_ARG("columns", &a->columns),
+      CLI_ARG("time-unit", &tu),
+      CLI_ARG("gyro-units", &gu),
+      CLI_ARG("gyro-scale", &gs),
+      CLI_ARG("accel-scale", &as),
+      CLI_ARG("axes", &a->axes),
+      CLI_ARG("still", &still),
+      CLI_ARG("calibrate", &a->calibrate),
+      CLI_ARG("calib-periods", &cp),
+  };
+  size_t n = 0;
+  for (size_t i = 0; i < sizeof mine / sizeof *mine; i++)
+    if (allow_calibrate || (strcmp(mine[i].name, "calibrate") != 0 &&
+                            strcmp(mine[i].name, "calib-periods") != 0))
+      opts[n++] = mine[i];
+  for (size_t i = 0; extra != NULL && extra[i].name != NULL && n < 63; i++)
+    opts[n++] = extra[i];
+  opts[n] = (cli_opt)CLI_OPTS_END;
+  int rc = cli_parse_status(ctx, argc, argv, opts, help);
+  if (rc != CLI_OK)
+    return rc;
+  if (in != NULL) {
+    if (a->file != NULL)
+      return cli_error(ctx, CLI_USAGE, "give the record once (FILE or --in "
+                                       "FILE)");
+    a->file = in;
+  }
+  cylstab_record_format_default(&a->fmt);
+  cylstab_record_opts_default(&a->ro);
+  cylstab_classify_opts_from_params(&ctx->params, &a->ro.classify);
+  a->calib_periods = 4.0;
+  cylstab_diag d;
+  cylstab_diag_clear(&d);
+  if (a->columns != NULL &&
+      cylstab_record_parse_columns(a->columns, &a->fmt, &d) != CYLSTAB_OK)
+    return cli_error(ctx, CLI_USAGE, "%s", d.message);
+  if (a->axes != NULL &&
+      cylstab_record_parse_axes(a->axes, &a->fmt, &d) != CYLSTAB_OK)
+    return cli_error(ctx, CLI_USAGE, "%s", d.message);
+  if (tu != NULL) {
+    if (strcmp(tu, "ms") == 0)
+      a->fmt.time_scale = 1e-3;
+    else if (strcmp(tu, "s") == 0)
+      a->fmt.time_scale = 1.0;
+    else
+      return cli_error(ctx, CLI_USAGE, "--time-unit '%s': accepted: ms, s",
+                       tu);
+  }
+  if (gu != NULL) {
+    if (strcmp(gu, "counts") == 0)
+      a->fmt.gyro_units = CYLSTAB_GYRO_COUNTS;
+    else if (strcmp(gu, "deg/s") == 0)
+      a->fmt.gyro_units = CYLSTAB_GYRO_DEG_S;
+    else if (strcmp(gu, "rad/s") == 0)
+      a->fmt.gyro_units = CYLSTAB_GYRO_RAD_S;
+    else
+      return cli_error(ctx, CLI_USAGE,
+                       "--gyro-units '%s': accepted: counts, deg/s, rad/s", gu);
+  }
+  if (gs != NULL && (rc = cli_parse_positive(ctx, "--gyro-scale", gs,
+                                             &a->fmt.gyro_scale)) != CLI_OK)
+    return rc;
+  if (as != NULL && (rc = cli_parse_positive(ctx, "--accel-scale", as,
+                                             &a->fmt.accel_scale)) != CLI_OK)
+    return rc;
+  if (still != NULL) {
+    double step;
+    if ((rc = cli_parse_range(ctx, "--still", still, 0, &a->ro.still_t0,
+                              &a->ro.still_t1, &step)) != CLI_OK)
+      return rc;
+    if (!isnan(step))
+      return cli_error(ctx, CLI_USAGE, "--still '%s': expected A:B seconds",
+                       still);
+  }
+  if (cp != NULL) {
+    if ((rc = cli_parse_positive(ctx, "--calib-periods", cp,
+                                 &a->calib_periods)) != CLI_OK)
+      return rc;
+    if (!(a->calib_periods >= 1.0 && a->calib_periods <= 1000.0))
+      return cli_error(ctx, CLI_USAGE, "--calib-periods %s: in [1, 1000]",
+                       cp);
+  }
+  if (a->calibrate != NULL) {
+    if (a->file != NULL)
+      return cli_error(ctx, CLI_USAGE,
+                       "--calibrate SWING takes the swing record alone (no "
+                       "FILE beside it)");
+    if (nu_arg != NULL || vel_arg != NULL)
+      return cli_error(ctx, CLI_USAGE,
+                       "--calibrate: the swing is at zero flow (no --nu or "
+                       "--velocity)");
+    return CLI_OK;
+  }
+  if (a->file == NULL)
+    return cli_error(ctx, CLI_USAGE,
+                     "a record is required: cylstab %s FILE|- (or --in "
+                     "FILE), or --calibrate SWING",
+                     ctx->verb);
+  if (nu_arg == NULL && vel_arg == NULL)
+    return cli_error(ctx, CLI_USAGE,
+                     "the record's speed is required: the sideslip comes "
+                     "from eq. (8), psi = beta + gamma'/nu (--nu X or "
+                     "--velocity V)");
+  if ((rc = cli_resolve_speed(ctx, nu_arg, vel_arg, 1, &a->speed, NULL)) !=
+      CLI_OK)
+    return rc;
+  a->have_speed = 1;
+  return CLI_OK;
+}
+
+int record_parse(cli_ctx *ctx, int argc, char **argv, const char *help,
+                 record_args *a) {
+  return record_parse_opts(ctx, argc, argv, help, a, NULL, 1);
+}
+
+void record_result_free(record_result *r) { cylstab_record_free(&r->rec); }
+
+static int read_file(const cli_ctx *ctx, const char *path,
+                     const cylstab_record_format *fmt, cylstab_record *rec) {
+  FILE *f = strcmp(path, "-") == 0 ? stdin : fopen(path, "r");
+  if (f == NULL)
+    return cli_error(ctx, CLI_USAGE, "%s: cannot open the record", path);
+  cylstab_diag d;
+  cylstab_diag_clear(&d);
+  int st = cylstab_record_read(f, strcmp(path, "-") == 0 ? "stdin" : path,
+                               fmt, rec, &d);
+  if (f != stdin)
+    fclose(f);
+  if (st != CYLSTAB_OK)
+    return cli_lib_error(ctx, st, &d);
+  return CLI_OK;
+}
+
+int record_run(const cli_ctx *ctx, const record_args *a, record_result *r) {
+  int rc = cli_model_init(ctx, &r->model);
+  if (rc != CLI_OK)
+    return rc;
+  cylstab_diag d;
+  cylstab_diag_clear(&d);
+  if (a->calibrate != NULL) {
+    cylstab_record_format f = a->fmt;
+    f.gyro_units = CYLSTAB_GYRO_COUNTS;
+    if ((rc = read_file(ctx, a->calibrate, &f, &r->rec)) != CLI_OK)
+      return rc;
+    int st = cylstab_record_calibrate(&r->rec, ctx->params.l, ctx->params.g,
+                                      f.gyro_scale, a->calib_periods, &r->cal,
+                                      &d);
+    return st != CYLSTAB_OK ? cli_lib_error(ctx, st, &d) : CLI_OK;
+  }
+  if ((rc = read_file(ctx, a->file, &a->fmt, &r->rec)) != CLI_OK)
+    return rc;
+  cylstab_record_opts ro = a->ro;
+  ro.nu = a->speed.nu;
+  ro.w0 = r->model.derived.w0;
+  int st = cylstab_record_analyse(&r->rec, &ro, &r->an, &d);
+  return st != CYLSTAB_OK ? cli_lib_error(ctx, st, &d) : CLI_OK;
+}
+
+static size_t clipped_total(const cylstab_record_analysis *an) {
+  return an->clipped[0] + an->clipped[1] + an->clipped[2];
+}
+
+static void num_or_null(cJSON *j, const char *key, double v) {
+  if (isfinite(v))
+    cJSON_AddNumberToObject(j, key, v);
+  else
+    cJSON_AddNullToObject(j, key);
+}
+
+int record_print(const cli_ctx *ctx, const record_args *a,
+                 const record_result *r) {
+  if (a->calibrate != NULL) {
+    const cylstab_calibration *c = &r->cal;
+    const char axis[3] = {'x', 'y', 'z'};
+    if (ctx->json) {
+      cJSON *j = cJSON_CreateObject();
+      cJSON_AddStringToObject(j, "file", a->calibrate);
+      cJSON_AddNumberToObject(j, "samples", (double)r->rec.n);
+      cJSON_AddNumberToObject(j, "counts_per_rad_s", c->counts_per_rad_s);
+      cJSON_AddNumberToObject(j, "gyro_scale", c->counts_per_deg_s);
+      cJSON_AddNumberToObject(j, "assumed_gyro_scale", a->fmt.gyro_scale);
+      cJSON_AddNumberToObject(j, "swing_amp", c->swing_amp);
+      cJSON_AddNumberToObject(j, "swing_amp_last", c->swing_amp_last);
+      cJSON_AddNumberToObject(j, "period_s", c->period_s);
+      char ax[2] = {axis[c->axis], '\0'};
+      cJSON_AddStringToObject(j, "axis", ax);
+      cJSON_AddNumberToObject(j, "windows", (double)c->windows);
+      cJSON_AddNumberToObject(j, "spread", c->spread);
+      return cli_print_json(ctx, j);
+    }
+    printf("swing record: %s, %zu samples\n", a->calibrate, r->rec.n);
+    printf("swing: about body axis %c, period %s s, amplitude %.4g rad "
+           "(first window) to %.4g rad (last)\n",
+           axis[c->axis], cli_n(c->period_s).s, c->swing_amp,
+           c->swing_amp_last);
+    printf("gyroscope: %s counts per (1/s) = %s counts per deg/s (%zu "
+           "windows, spread %.3g)\n",
+           cli_n(c->counts_per_rad_s).s, cli_n(c->counts_per_deg_s).s,
+           c->windows, c->spread);
+    printf("use: --gyro-scale %s\n", cli_n(c->counts_per_deg_s).s);
+    return CLI_OK;
+  }
+  const cylstab_record_analysis *an = &r->an;
+  const cylstab_window_stats *ws = &an->stats;
+  int undetermined = an->regime == CYLSTAB_REGIME_UNDETERMINED;
+  size_t clip = clipped_total(an);
+  if (ctx->json) {
+    cJSON *j = cJSON_CreateObject();
+    cJSON_AddStringToObject(j, "file", a->file);
+    cJSON_AddNumberToObject(j, "samples", (double)r->rec.n);
+    cJSON_AddNumberToObject(j, "duration_s", an->duration_s);
+    cJSON_AddNumberToObject(j, "dt_s", an->dt_s);
+    cJSON_AddNumberToObject(j, "nu", a->speed.nu);
+    cJSON_AddNumberToObject(j, "velocity_ms", a->speed.velocity);
+    cJSON_AddStringToObject(j, "regime",
+                            cylstab_record_regime_name(an->regime));
+    if (undetermined) {
+      cJSON_AddStringToObject(j, "reason", an->reason);
+      num_or_null(j, "needed_s", an->needed_s);
+    }
+    cJSON_AddStringToObject(
+        j, "window_regime",
+        cylstab_regime_name((cylstab_regime)an->window_regime));
+    num_or_null(j, "roll_rate_amp", an->lines.roll_rate_amp);
+    num_or_null(j, "yaw_rate_amp", an->lines.yaw_rate_amp);
+    num_or_null(j, "roll_freq_hz", an->lines.roll_freq_hz);
+    num_or_null(j, "yaw_freq_hz", an->lines.yaw_freq_hz);
+    num_or_null(j, "roll_rate_peak", an->lines.roll_rate_peak);
+    num_or_null(j, "yaw_rate_peak", an->lines.yaw_rate_peak);
+    num_or_null(j, "mod_depth", ws->mod_depth);
+    num_or_null(j, "mod_period_s", an->mod_period_s);
+    num_or_null(j, "roll_amp", ws->roll_amp);
+    num_or_null(j, "yaw_amp", ws->yaw_amp);
+    cJSON *b = cJSON_AddArrayToObject(j, "bias");
+    for (int k = 0; k < 3; k++)
+      cJSON_AddItemToArray(b, cJSON_CreateNumber(an->bias[k]));
+    cJSON_AddNumberToObject(j, "clipped", (double)clip);
+    cJSON *cl = cJSON_AddArrayToObject(j, "clipped_by_axis");
+    for (int k = 0; k < 3; k++)
+      cJSON_AddItemToArray(cl, cJSON_CreateNumber((double)an->clipped[k]));
+    num_or_null(j, "full_scale", an->full_scale);
+    cJSON *as = cJSON_AddArrayToObject(j, "assumptions");
+    for (size_t k = 0; record_assumptions[k] != NULL; k++)
+      cJSON_AddItemToArray(as, cJSON_CreateString(record_assumptions[k]));
+    return cli_print_json(ctx, j);
+  }
+  printf("record: %s, %zu samples over %s s (dt %s s), nu = %s\n", a->file,
+         r->rec.n, cli_n(an->duration_s).s, cli_n(an->dt_s).s,
+         cli_n(a->speed.nu).s);
+  printf("assumptions:\n");
+  for (size_t k = 0; record_assumptions[k] != NULL; k++)
+    printf("  - %s\n", record_assumptions[k]);
+  printf("bias removed (1/s): wx %.4g, wy %.4g, wz %.4g\n", an->bias[0],
+         an->bias[1], an->bias[2]);
+  if (clip > 0)
+    printf("CLIPPING: %zu samples at the full scale %.4g 1/s (wx %zu, wy %zu, "
+           "wz %zu): the amplitudes are lower bounds\n",
+           clip, an->full_scale, an->clipped[0], an->clipped[1],
+           an->clipped[2]);
+  else if (isfinite(an->full_scale))
+    printf("clipping: none (full scale %.4g 1/s)\n", an->full_scale);
+  printf("regime: %s\n", cylstab_record_regime_name(an->regime));
+  if (undetermined)
+    printf("  why: %s\n", an->reason);
+  printf("roll rate (wx): amplitude %.4g 1/s at %.5g Hz (peak %.4g 1/s)\n",
+         an->lines.roll_rate_amp, an->lines.roll_freq_hz,
+         an->lines.roll_rate_peak);
+  printf("yaw rate (wy):  amplitude %.4g 1/s at %.5g Hz (peak %.4g 1/s)\n",
+         an->lines.yaw_rate_amp, an->lines.yaw_freq_hz,
+         an->lines.yaw_rate_peak);
+  printf("angles: roll %.4g rad, sideslip %.4g rad (half peak-to-peak)\n",
+         ws->roll_amp, ws->yaw_amp);
+  if (isfinite(ws->mod_depth))
+    printf("envelope: depth %.3g%s", ws->mod_depth,
+           isfinite(an->mod_period_s) ? "" : "\n");
+  if (isfinite(an->mod_period_s))
+    printf(", period %.4g s\n", an->mod_period_s);
+  return CLI_OK;
+}
