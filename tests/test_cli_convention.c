@@ -190,6 +190,9 @@ static void json_errors_should_be_one_object_on_every_verb(void **state) {
 static void json_results_should_be_one_value_on_every_verb(void **state) {
   (void)state;
   assert_int_equal(run("simulate --nu 1 --t-end 1500 --out @/long.csv"), 0);
+  assert_int_equal(run("simulate --format gy521 --nu 2.28 --samples 400 "
+                       "--out @/rec.txt"),
+                   0);
   const struct {
     const char *verb, *args, *csv; /* csv: the file it writes, or NULL */
   } cases[] = {
@@ -209,6 +212,8 @@ static void json_results_should_be_one_value_on_every_verb(void **state) {
        "continue --from sim --nu0 1 --nu 0.9:1.1 --out @/cont.csv --json",
        "cont.csv"},
       {"regime", "regime --nu 1 --json", NULL},
+      {"record", "record @/rec.txt --nu 2.28 --json", NULL},
+      {"compare", "compare --record @/rec.txt --nu 2.28 --json", NULL},
   };
   const size_t n_cases = sizeof cases / sizeof cases[0];
   char verbs[64][32];
@@ -275,6 +280,8 @@ static void csv_output_should_read_strictly(void **state) {
       {"equilibria", "equilibria --nu 2", "e.csv"}, /* CSV on stdout */
       {"continue", "continue --from sim --nu0 1 --nu 0.9:1.1 --out @/f.csv",
        "f.csv"},
+      {"compare", "compare --record @/rec2.txt --nu 2.28 --rates-out @/g.csv",
+       "g.csv"},
   };
   const size_t n_cases = sizeof cases / sizeof cases[0];
   char verbs[64][32];
@@ -292,11 +299,14 @@ static void csv_output_should_read_strictly(void **state) {
                verbs[i]);
   }
   char files[2048] = "";
+  assert_int_equal(run("simulate --format gy521 --nu 2.28 --samples 400 "
+                       "--out @/rec2.txt"),
+                   0);
   for (size_t c = 0; c < n_cases; c++) {
     int rc = run("%s", cases[c].args);
     if (rc != 0)
       fail_msg("%s: exit %d (stderr: %s)", cases[c].args, rc, err_text);
-    if (strstr(cases[c].args, "--out") == NULL) { /* the CSV was stdout */
+    if (strstr(cases[c].args, "-out") == NULL) { /* the CSV was stdout */
       char path[128];
       snprintf(path, sizeof path, "%s/%s", dir, cases[c].file);
       FILE *f = fopen(path, "w");
