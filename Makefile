@@ -141,8 +141,8 @@ $(BUILD)/tests/%: $(BUILD)/tests/%.o $(LIB)
 # run the tool under test, $(BIN) (CYLSTAB_BIN). Slowest first: make starts
 # the prerequisites in this order.
 TEST_BINS := $(TESTS) $(CORE_TESTS)
-CHECK_LOGS := $(BUILD)/tests/layers.log $(BUILD)/tests/man.log \
-              $(BUILD)/tests/example.log
+CHECK_LOGS := $(BUILD)/tests/layers.log $(BUILD)/tests/tree.log \
+              $(BUILD)/tests/man.log $(BUILD)/tests/example.log
 TEST_LOGS := $(TEST_BINS:=.log) $(CHECK_LOGS)
 RUN_ONE = CYLSTAB_BIN=$(BIN) sh tests/run_one.sh
 
@@ -158,6 +158,12 @@ $(BUILD)/tests/layers.log: FORCE
 	@mkdir -p $(dir $@)
 	@$(RUN_ONE) $@ sh tests/layers.sh
 
+
+# The tree points only inside itself (no path outside it, no issue numbers); the
+# umbrella header includes every public header, each compiles alone; the
+# version agrees everywhere.
+$(BUILD)/tests/tree.log: $(BIN) FORCE
+	@$(RUN_ONE) $@ sh tests/tree.sh $(CC)
 
 $(BUILD)/tests/man.log: $(BUILD)/man/.stamp FORCE
 	@$(RUN_ONE) $@ sh tests/man.sh $(BUILD)/man

@@ -1,6 +1,6 @@
 /* Aerodynamic tables: continuity of the Hermite-matched middle segments,
  * the printed polynomials and their documented jumps, symmetry, the linear
- * table (MODEL.md section 3). The printed polynomials are written out here
+ * table (docs/model.md section 3). The printed polynomials are written out here
  * again, independently of src/cylinder/aero.c, as the paper prints them. */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -123,7 +123,7 @@ static void printed_should_reproduce_the_paper_polynomials(void **state) {
           for (int k = 0; k <= CYLSTAB_AERO_MAX_ORDER; k++) {
             double b = samples[r][i];
             /* negative side by symmetry (the paper's negative-side cxa
-             * is a sign typo, MODEL.md section 3) */
+             * is a sign typo, docs/model.md section 3) */
             double sign = sgn > 0 ? 1.0 : ((parity[c] + k) % 2 ? -1.0 : 1.0);
             double want = sign * paper(c, r, b, k);
             double got = value(&a, c, sgn * b, k);
@@ -148,7 +148,7 @@ static void printed_should_match_the_paper_negative_side(void **state) {
     assert_true(fabs(value(&a, CYLSTAB_AERO_MY, b, 0) - my) < POLY_TOL);
   }
   /* and the printed negative-side cxa would be 10.05 at -0.27, far off the
-   * 1.446 of symmetry (MODEL.md; 1.446 is the inner polynomial there, the
+   * 1.446 of symmetry (docs/model.md; 1.446 is the inner polynomial there, the
    * middle cubic gives 1.440, the two differ by the documented jump) */
   double b = -0.27;
   double typo = 15.861 - 145.0 * b - 478.0 * b * b + 514.0 * b * b * b;
@@ -160,7 +160,7 @@ static void printed_should_match_the_paper_negative_side(void **state) {
               0.0005);
 }
 
-/* MODEL.md: "cza jumps by 0.029 at |b| = 0.27 and by 0.044 at |b| = 0.34,
+/* docs/model.md: "cza jumps by 0.029 at |b| = 0.27 and by 0.044 at |b| = 0.34,
  * cxa by 0.005 and 0.006". Those are the paper's figures rounded to the
  * digit shown, so each measured jump (one-sided limits through the API)
  * must lie within half a unit of that digit of the figure. */
@@ -224,7 +224,7 @@ static void piecewise_should_hermite_match_the_paper(void **state) {
     }
 }
 
-/* MODEL.md: the piecewise middle "differs from the printed middle cubic by
+/* docs/model.md: the piecewise middle "differs from the printed middle cubic by
  * at most 0.0059 (cxa), 0.044 (cza), 0.0007 (my)". The figures are rounded
  * to two significant digits; the maxima (at |b| = 0.34, where the printed
  * middle jumps) are 0.005908, 0.04449, 0.000738: each within half a unit of
@@ -313,7 +313,7 @@ static void linear_should_be_constant_and_linear(void **state) {
   assert_int_equal(cylstab_aero_is_discontinuous(&a), 0);
 }
 
-/* The inner linear coefficients are the linear table's defaults (MODEL.md:
+/* The inner linear coefficients are the linear table's defaults (docs/model.md:
  * cxa0 = 0.962, cza_b = -4.187, my_b = -2.553 are the inner polynomials at
  * beta = 0). */
 static void piecewise_should_linearize_to_the_linear_defaults(void **state) {

@@ -194,7 +194,7 @@ small_growing_and_drifting_signals_should_be_told_apart(void **state) {
 }
 
 /* A simulation piped in: the default model at nu = 1.0 is yaw-only (the
- * issue's test point; MODEL.md section 7). The text report names it. */
+ * issue's test point; docs/model.md section 7). The text report names it. */
 static void simulation_piped_in_should_be_classified(void **state) {
   (void)state;
   char cmd[600];

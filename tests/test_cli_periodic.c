@@ -61,7 +61,7 @@ static int exists(const char *path) {
   return stat(path, &st) == 0;
 }
 
-/* The van der Pol limit of MODEL.md section 6 with eps = 1 (see
+/* The van der Pol limit of docs/model.md section 6 with eps = 1 (see
  * test_continuation.c): period 6.6632868593231301 / (2.553 nu). A transient
  * of 100 tau instead of the default 1000 (made for the cylinder's slow
  * transients near unstable orbits): this limit cycle's nontrivial Floquet

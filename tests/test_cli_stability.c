@@ -262,7 +262,7 @@ static void verbs_should_reject_bad_input_with_exit_2(void **state) {
 
 /* The spectrum table: on every row the Routh count (characteristic
  * polynomial) equals dgeev's count except within rounding of a crossing,
- * where Delta_5 is tiny; and the count never drops below 2 (MODEL.md
+ * where Delta_5 is tiny; and the count never drops below 2 (docs/model.md
  * section 5: an oscillatory pair is unstable at every nu > 0). */
 static void spectrum_should_tabulate_consistent_counts(void **state) {
   (void)state;

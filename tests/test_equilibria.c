@@ -82,7 +82,7 @@ static size_t bracket_roots(const cylstab_model *m, double nu, double lo,
 
 static void find_should_match_the_bracketed_roots(void **state) {
   (void)state;
-  /* mys = 200: MODEL.md says other equilibria may exist where my and cza
+  /* mys = 200: docs/model.md says other equilibria may exist where my and cza
    * have other zeros; a strong stabilizer moment creates a pair at
    * |beta| ~ 0.38; the defaults have only the trivial one. */
   const char *sets[3] = {NULL, "mys=200", "mys=400"};

@@ -49,10 +49,10 @@ static const cylstab_map_point *at(const cylstab_map *map,
   return NULL;
 }
 
-/* MODEL.md section 7 and the paper's Section 4: yaw-only at low speed,
+/* docs/model.md section 7 and the paper's Section 4: yaw-only at low speed,
  * constant-amplitude roll at nu = 2.28 (Fig. 3), beating at nu = 2.6
  * (Fig. 4), on the up sweep from the default start with the default
- * parameters. The regime thresholds are MODEL.md's (0.05 rad, depth 0.01);
+ * parameters. The regime thresholds are docs/regimes.md's (0.05 rad, depth 0.01);
  * settled beating at the defaults is a few per cent deep, so its depth is
  * asserted between 0.01 and 0.1. */
 static void default_up_sweep_should_give_the_papers_regimes(void **state) {
@@ -341,7 +341,7 @@ static void bad_grids_should_be_rejected(void **state) {
   assert_int_equal(s, CYLSTAB_SWEEP_BOTH);
 }
 
-/* MODEL.md section 6: aero = linear, R = 0, mys = czs = 0 leaves the roll
+/* docs/model.md section 6: aero = linear, R = 0, mys = czs = 0 leaves the roll
  * exactly zero and the sideslip a van der Pol oscillator; with R1 =
  * |my_b| / (mu L/l)^2 its eps is 1, so the limit cycle's amplitude is the
  * published A_vdp(1) = 2.0086198608748431 over sqrt(delta). The map must

@@ -1,4 +1,4 @@
-/* The equations of motion, system (10) of MODEL.md section 2: right-hand
+/* The equations of motion, system (10) of docs/model.md section 2: right-hand
  * side against the equations written out here independently, the analytic
  * Jacobian against central differences in every aerodynamic sub-range, the
  * trivial equilibrium, switching functions and body-axis rates. */
@@ -41,7 +41,7 @@ static void make_model(cylstab_aero_kind kind, cylstab_model *m) {
 static const cylstab_aero_kind kinds[3] = {
     CYLSTAB_AERO_PIECEWISE, CYLSTAB_AERO_PRINTED, CYLSTAB_AERO_LINEAR};
 
-/* System (10) as MODEL.md writes it. */
+/* System (10) as docs/model.md writes it. */
 static void rhs_by_hand(const cylstab_model *m, const double *y, double nu,
                         double *f) {
   double c[3];
@@ -178,7 +178,7 @@ static void jac_should_match_with_strong_coupling(void **state) {
     }
 }
 
-/* MODEL.md section 5: gamma = beta = 0, theta = -R nu^2 cxa(0) is an
+/* docs/model.md section 5: gamma = beta = 0, theta = -R nu^2 cxa(0) is an
  * equilibrium for every nu > 0. cxa(0) = 0.962 for the measured tables and
  * cxa0 for the linear one; R is the derived default. Rounding: the two
  * terms of theta'' are R nu^2 cxa ~ 0.1 in size. */
@@ -189,7 +189,7 @@ static void trivial_state_should_be_an_equilibrium(void **state) {
   for (int t = 0; t < 3; t++) {
     cylstab_model m;
     make_model(kinds[t], &m);
-    /* R = rho s l / (2 m), s = pi D^2 / 4, from the MODEL.md defaults */
+    /* R = rho s l / (2 m), s = pi D^2 / 4, from the docs/model.md defaults */
     double R =
         1.2 * (3.14159265358979323846 * 0.25 * 0.25 / 4.0) * 1.06 / (2.0 * 2.0);
     for (size_t i = 0; i < sizeof nus / sizeof nus[0]; i++) {
@@ -239,7 +239,7 @@ static void ode_should_carry_switches_for_the_printed_table_only(void **state) {
     assert_true(ode.user == &m);
     assert_non_null(ode.jac);
     assert_non_null(ode.bounded);
-    /* the three angles are bounded, the rates not (MODEL.md section 7) */
+    /* the three angles are bounded, the rates not (docs/model.md section 7) */
     assert_int_equal(ode.bounded[0] + ode.bounded[2] + ode.bounded[4], 3);
     assert_int_equal(ode.bounded[1] + ode.bounded[3] + ode.bounded[5], 0);
     if (kinds[t] != CYLSTAB_AERO_PRINTED) {
@@ -259,7 +259,7 @@ static void ode_should_carry_switches_for_the_printed_table_only(void **state) {
   }
 }
 
-/* MODEL.md section 7, psi = beta + gamma'/nu:
+/* docs/model.md section 7, psi = beta + gamma'/nu:
  * wx = theta' sin psi + gamma' cos psi cos theta, wy = psi' - gamma' sin
  * theta, wz = theta' cos psi - gamma' sin psi cos theta, times w0. */
 static void body_rates_should_follow_section_7(void **state) {
@@ -299,7 +299,7 @@ static void init_should_take_the_derived_numbers(void **state) {
   p.delta = 100.0;
   cylstab_model m;
   assert_int_equal(cylstab_model_init(&p, &m, NULL), 0);
-  /* MODEL.md: R = 0.0156098, R1 = 0.253711, L/l = 0.433962 (six digits) */
+  /* docs/model.md: R = 0.0156098, R1 = 0.253711, L/l = 0.433962 (six digits) */
   assert_true(fabs(m.R / 0.0156098 - 1.0) < 5e-6);
   assert_true(fabs(m.R1 / 0.253711 - 1.0) < 5e-6);
   assert_true(fabs(m.L_over_l / 0.433962 - 1.0) < 5e-6);

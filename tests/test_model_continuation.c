@@ -96,7 +96,7 @@ static const cylstab_cont_point *find_type(const cylstab_branch *br, int type) {
   return NULL;
 }
 
-/* ---- the model's van der Pol limit (MODEL.md section 6) ----
+/* ---- the model's van der Pol limit (docs/model.md section 6) ----
  * aero = linear, R = 0, mys = czs = 0; L_over_l = 0.5, mu = 2 and
  * R1 = |my_b| make eps = mu (L/l) sqrt(R1/|my_b|) = 1, so the published
  * eps = 1 values apply: period T_vdp/w with w = nu sqrt(R1 |my_b|),
@@ -146,7 +146,7 @@ static void model_vdp_branch_should_have_period_tvdp_over_w(void **state) {
   assert_int_equal(br.end_status[1], CYLSTAB_OK);
   assert_true(worst_T < 1e-8);
   assert_true(worst_A < 1e-8);
-  assert_true(worst_g < 1e-9); /* roll stays zero (MODEL.md section 6) */
+  assert_true(worst_g < 1e-9); /* roll stays zero (docs/model.md section 6) */
   assert_residuals(&br, par.newton_tol);
   cylstab_branch_free(&br);
   cylstab_shooter_free(s);

@@ -54,7 +54,7 @@ static void model_scan_should_agree_with_hurwitz(void **state) {
   }
 }
 
-/* The van der Pol limit of MODEL.md section 6 (aero = linear, R = 0,
+/* The van der Pol limit of docs/model.md section 6 (aero = linear, R = 0,
  * mys = czs = 0): the sideslip obeys
  *   beta'' - R1 nu mu (L/l) (1 - delta beta^2) beta' + w^2 beta = 0,
  * w = nu sqrt(R1 |my_b|), an invariant plane of the 6-D system. With mu ->

@@ -165,7 +165,7 @@ static void record(cylstab_integrator *it, size_t n, int ix, int iv, double t1,
   }
 }
 
-/* MODEL.md section 6: aero = linear, R = 0, mys = czs = 0 and no roll: the
+/* docs/model.md section 6: aero = linear, R = 0, mys = czs = 0 and no roll: the
  * sideslip obeys van der Pol with eps = mu (L/l) sqrt(R1/|my_b|); choosing
  * R1 = |my_b| / (mu L/l)^2 makes eps = 1. Amplitude
  * 2.0086198608748431/sqrt(delta), period 6.6632868593231301/w,
@@ -196,7 +196,7 @@ static void vdp_limit_should_give_the_classical_cycle(void **state) {
     vdp_model(deltas[i], &m);
     cylstab_ode ode;
     cylstab_model_ode(&m, nu, &ode);
-    double w = nu * sqrt(m.R1 * 2.553); /* |my_b|, MODEL.md default */
+    double w = nu * sqrt(m.R1 * 2.553); /* |my_b|, docs/model.md default */
     double period = VDP_T / w, amp = VDP_A / sqrt(deltas[i]);
     /* start on x = 2, x' = 0, 0.4% off the cycle. The cycle's nontrivial
      * Floquet multiplier at eps = 1 is exp(-integral of eps (x^2 - 1))
@@ -258,7 +258,7 @@ static double settled_max(const cylstab_ode *ode, const double *y0,
   return a;
 }
 
-/* MODEL.md section 6: stabilizer on (mys = 1), piecewise table, R = 0: roll
+/* docs/model.md section 6: stabilizer on (mys = 1), piecewise table, R = 0: roll
  * stays zero and averaging gives the yaw amplitude 2/sqrt(delta_eff),
  * delta_eff = delta mu (L/l) / (mu (L/l) - mys k) = delta mu / (mu - mys/2)
  * (k = L/(2l)) = 4 delta / 3 with the defaults, within 2% for delta >= 50,
@@ -308,7 +308,7 @@ static void stabilizer_should_give_the_averaged_amplitude(void **state) {
   }
 }
 
-/* MODEL.md section 7 / the paper: at nu = 0.8 the default model is in
+/* docs/model.md section 7 / the paper: at nu = 0.8 the default model is in
  * the yaw-only regime, roll amplitude (half the peak-to-peak of gamma after
  * the transient) below 0.05 rad. The transient is detected: windows of 200
  * tau are compared until their roll amplitudes agree to 1e-3 (the

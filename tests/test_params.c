@@ -1,4 +1,4 @@
-/* Parameters (MODEL.md section 4): defaults, the key table, setting keys
+/* Parameters (docs/model.md section 4): defaults, the key table, setting keys
  * from text with every kind of bad value, INI files with their errors,
  * derived similarity numbers, given R/R1/L_over_l, speeds. */
 #include <setjmp.h>
@@ -39,7 +39,7 @@ static void defaults_should_be_the_model_md_values(void **state) {
   assert_true(p.cxa0 == 0.962 && p.cza_b == -4.187 && p.my_b == -2.553);
   assert_int_equal(p.aero, CYLSTAB_AERO_PIECEWISE);
   assert_true(isnan(p.R) && isnan(p.R1) && isnan(p.L_over_l));
-  assert_true(p.diverge_bound == 10.0); /* MODEL.md section 7 */
+  assert_true(p.diverge_bound == 10.0); /* docs/model.md section 7 */
   assert_true(p.roll_amp_min == 0.05);  /* yaw-only threshold */
   assert_true(p.mod_depth_min == 0.01); /* beating threshold */
   assert_true(p.valid_angle == 0.35);   /* 20 degrees */
@@ -47,7 +47,7 @@ static void defaults_should_be_the_model_md_values(void **state) {
   assert_int_equal(cylstab_params_validate(&p, NULL), 0);
 }
 
-/* MODEL.md: R = 0.0156098, R1 = 0.253711, L/l = 0.433962 (six digits:
+/* docs/model.md: R = 0.0156098, R1 = 0.253711, L/l = 0.433962 (six digits:
  * relative 5e-6); the rest from their definitions. */
 static void derive_should_give_the_similarity_numbers(void **state) {
   (void)state;
@@ -124,7 +124,7 @@ static void keys_should_be_unique_with_known_sections(void **state) {
   }
   assert_null(cylstab_params_info(n));
   assert_null(cylstab_params_find("nonsense"));
-  /* the MODEL.md names */
+  /* the docs/model.md names */
   const char *model_keys[] = {
       "rho", "g",     "l", "L",  "D",        "mass", "Jy",   "czs",   "mys",
       "mu",  "delta", "R", "R1", "L_over_l", "aero", "cxa0", "cza_b", "my_b"};

@@ -37,7 +37,7 @@ static void routh_should_match_the_eigenvalues_of_the_model(void **state) {
     if (minre < 1e-7)
       continue;
     assert_int_equal(rep.routh.sign_changes, rep.n_unstable);
-    /* MODEL.md section 5: at least one oscillatory pair unstable */
+    /* docs/model.md section 5: at least one oscillatory pair unstable */
     assert_true(rep.n_unstable >= 2);
     for (int i = 0; i < 6; i++) {
       double s = rep.energy[i][0] + rep.energy[i][1] + rep.energy[i][2];

@@ -1,5 +1,5 @@
 #!/bin/sh
-# Branches of periodic orbits over nu in [0.5, 3.5] (issue 4).
+# Branches of periodic orbits over nu in [0.5, 3.5].
 #
 # The default model has two branches of periodic orbits on this range:
 #   low   the yaw oscillation that exists from low speed: started from a

@@ -1,5 +1,5 @@
 #!/bin/sh
-# Routh-Hurwitz versus Hopf over nu in [0.2, 4] (issue 3, MODEL.md section 5).
+# Routh-Hurwitz versus Hopf over nu in [0.2, 4] (docs/model.md section 5).
 #
 # Writes, for the parameter file next to this script:
 #   results/routh_vs_hopf.csv       per nu: the Routh-Hurwitz count (from the

@@ -292,7 +292,7 @@ void cli_csv_end(cli_csv *c);
 /* ---- speeds ---- */
 
 /* The nu of the paper's own speed scale: v / 3.114 m/s (the sqrt(g l)
- * implied by its pairs 7.1 m/s = 2.28 and 8.1 m/s = 2.6; MODEL.md
+ * implied by its pairs 7.1 m/s = 2.28 and 8.1 m/s = 2.6; docs/model.md
  * section 4). */
 #define CLI_PAPER_V_SCALE 3.114
 

@@ -14,7 +14,7 @@
 static const char *help =
     "usage: cylstab classify --in FILE.csv [--time tau|t_s] [--json]\n"
     "                        [--params FILE] [--set K=V]...\n\n"
-    "The regime of a recorded motion (MODEL.md section 7): rest, yaw-only, "
+    "The regime of a recorded motion (docs/model.md section 7): rest, yaw-only, "
     "constant-roll,\n"
     "beating, irregular, diverged, or unsettled when successive windows "
     "still\n"

@@ -21,7 +21,7 @@ static const char *help =
     "What the load does at one speed: the settled motion as `cylstab map` "
     "computes\n"
     "it (fixed-step integration window by window until two windows agree, "
-    "MODEL.md\n"
+    "docs/model.md\n"
     "section 7), from the default start (beta = 0.01), or with --sweep-from "
     "A at the\n"
     "end of a warm-started sweep from nu = A to the speed (the branch a "
@@ -87,7 +87,7 @@ static const char *help =
 
 #define PI 3.14159265358979323846
 #define RAD2DEG (180.0 / PI)
-/* the pendulum band of MODEL.md section 7 (roll frequency / w0) */
+/* the pendulum band of docs/model.md section 7 (roll frequency / w0) */
 #define BAND_LO 0.8
 #define BAND_HI 1.25
 /* sample interval of the rates: the paper's GY-521 read-out */

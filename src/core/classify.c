@@ -1,4 +1,4 @@
-/* Regime classification of a roll/sideslip time series (MODEL.md §7). */
+/* Regime classification of a roll/sideslip time series (docs/model.md section 7). */
 #include "cylstab/core/classify.h"
 
 #include "hermite_impl.h"
@@ -225,7 +225,7 @@ static void envelope(const double *te, const double *ve, size_t n, double mid,
     }
   }
   /* envelope heights above the midline of gamma (= the maxima themselves
-   * for a roll symmetric about 0, MODEL.md's definition) */
+   * for a roll symmetric about 0, the definition of docs/regimes.md) */
   double sum = s->env_max + s->env_min - 2.0 * mid;
   s->mod_depth = sum > 0.0 ? (s->env_max - s->env_min) / sum : 0.0;
   s->mod_period = 0.0;

@@ -1,4 +1,4 @@
-/* Aerodynamic tables of MODEL.md section 3. */
+/* Aerodynamic tables of docs/model.md section 3. */
 #include "cylstab/cylinder/aero.h"
 
 #include "cylstab/core/errors.h"

@@ -424,7 +424,7 @@ static int run_job(worker *w, const job *jb, cylstab_map *map, shared *sh,
 /* Why a warm sweep starts a speed from y0 instead of the previous final
  * state: that state diverged, or it is at rest (the equilibrium to within
  * rest_amp), where it carries no perturbation and would stay put even
- * where the equilibrium is unstable (MODEL.md section 7). 0: inherit. */
+ * where the equilibrium is unstable (docs/model.md section 7). 0: inherit. */
 static int restart_reason(const cylstab_map_point *prev) {
   if (prev->c.regime == CYLSTAB_REGIME_DIVERGED)
     return CYLSTAB_MAP_RESTART_DIVERGED;

@@ -125,7 +125,7 @@ static const cylstab_param_info table[] = {
     D_(rtol, "solver", 0, 1e-2, 1, 0, "relative tolerance of CVODE (1e-8)"),
     D_(atol, "solver", 0, 1, 1, 0, "absolute tolerance of CVODE (1e-10)"),
     D_(diverge_bound, "solver", 0, INF, 1, 1,
-       "an angle past this bound counts as diverged, rad (MODEL.md: 10)"),
+       "an angle past this bound counts as diverged, rad (docs/regimes.md: 10)"),
     L_(max_steps, "solver", 1, 1e9, "CVODE step limit per output interval"),
     {"method", "solver", CYLSTAB_PARAM_METHOD, offsetof(cylstab_params, method),
      0, 0, 0, 0, 0,

@@ -1,7 +1,7 @@
 /* The CVODE wrapper: textbook systems through the cylstab_ode interface
  * (exact solutions, a right-hand side with a jump, divergence, a failing
  * right-hand side), and the cylinder model in its van der Pol limit
- * (MODEL.md section 6), with the stabilizer (averaging), at the default
+ * (docs/model.md section 6), with the stabilizer (averaging), at the default
  * parameters, and with the discontinuous printed table. */
 #include <setjmp.h>
 #include <stdarg.h>

@@ -68,7 +68,7 @@ static void solve_vdp(double eps, cylstab_orbit *o) {
   cylstab_shooter_free(s);
 }
 
-/* Published values (MODEL.md section 6; the 16-digit eps = 1 pair is the
+/* Published values (docs/model.md section 6; the 16-digit eps = 1 pair is the
  * standard benchmark value). The shooting residual is <= 1e-10 and CVODE
  * runs at rtol 1e-12, so the period and the located maximum carry errors
  * of ~1e-10 relative: 1e-8 leaves two orders of margin. */

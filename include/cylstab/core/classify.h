@@ -1,5 +1,5 @@
 /* cylstab/core/classify.h — regime classification of a roll/sideslip time
- * series (MODEL.md section 7), simulated or measured.
+ * series (docs/model.md section 7), simulated or measured.
  *
  * The series is cut into successive windows of settle_window time units,
  * the first starting at settle_t_min. Each window gives statistics
@@ -69,7 +69,7 @@ typedef enum cylstab_regime {
 const char *cylstab_regime_name(cylstab_regime r);
 
 /* 1 for the periodic verdicts (yaw-only, constant-roll): what a stable
- * periodic orbit gives (MODEL.md section 7); 0 otherwise. */
+ * periodic orbit gives (docs/model.md section 7); 0 otherwise. */
 int cylstab_regime_is_periodic(cylstab_regime r);
 
 /* Thresholds (from the [classify] section, diverge_bound from [solver]). */

@@ -1,5 +1,5 @@
 /* cylstab/cylinder/aero.h — aerodynamic coefficients of the cylinder with
- * stabilizer as functions of the sideslip angle beta (MODEL.md section 3).
+ * stabilizer as functions of the sideslip angle beta (docs/model.md section 3).
  *
  *   cxa(beta): drag, even;  cza(beta): crosswind force, odd;
  *   my(beta):  yaw moment, odd.

@@ -188,7 +188,7 @@ int cylstab_map_hysteresis(const cylstab_map *map, double hyst_tol, char *buf,
 /* With the Floquet cross-check (map->floquet): the speeds of a sweep whose
  * periodic verdict (yaw-only, constant-roll) sits next to an orbit the
  * cross-check found unstable, as runs "2.76-2.79"; "none" if there are
- * none. A stable periodic orbit is what such a verdict means (MODEL.md
+ * none. A stable periodic orbit is what such a verdict means (docs/model.md
  * section 7); next to an unstable one the motion is a torus around it or a
  * transient too slow for the windows to see. CYLSTAB_ERR_INPUT without the
  * cross-check or the sweep, or if buf is too small. */

@@ -1,5 +1,5 @@
 /* cylstab/cylinder/model.h — the equations of motion, system (10) of the paper
- * (MODEL.md section 2), as a cylstab_ode.
+ * (docs/model.md section 2), as a cylstab_ode.
  *
  * State (in this order): theta, theta', gamma, gamma', beta, beta'; time is
  * tau = t w0; the parameter is the dimensionless speed nu > 0. */
@@ -55,7 +55,7 @@ double cylstab_model_trivial_theta(const cylstab_model *model, double nu);
 void cylstab_model_trivial_state(const cylstab_model *model, double nu,
                                  double y[CYLSTAB_NSTATE]);
 
-/* Body-axis angular rates (MODEL.md section 7) in 1/s at state y:
+/* Body-axis angular rates (docs/model.md section 7) in 1/s at state y:
  * psi = beta + gamma'/nu and
  *   wx = theta' sin psi + gamma' cos psi cos theta,
  *   wy = psi' - gamma' sin theta,

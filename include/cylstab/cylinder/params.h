@@ -1,7 +1,7 @@
-/* cylstab/cylinder/params.h — the parameter set (MODEL.md section 4) and the
+/* cylstab/cylinder/params.h — the parameter set (docs/model.md section 4) and the
  * settings of the solvers, read from INI files and `key=value` overrides.
  *
- * Every key is optional and has the MODEL.md default. Key names are unique
+ * Every key is optional and has the docs/model.md default. Key names are unique
  * across sections, so an override names only the key (`delta=120`). The
  * similarity numbers R, R1 and L_over_l are derived from the dimensional
  * inputs unless given explicitly, in which case the given value wins. */
@@ -75,7 +75,7 @@ typedef struct cylstab_param_info {
   const char *doc;      /* one line: meaning, unit, where the default is from */
 } cylstab_param_info;
 
-/* Fill p with the MODEL.md defaults. */
+/* Fill p with the docs/model.md defaults. */
 void cylstab_params_default(cylstab_params *p);
 
 /* The key table (count and i-th entry, NULL past the end). */

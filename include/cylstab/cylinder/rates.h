@@ -3,7 +3,7 @@
  * dominant spectral lines.
  *
  * The rates are those of cylstab_model_body_rates (eq. (2) with psi = beta
- * + gamma'/nu, MODEL.md section 7), in 1/s. "Roll rate" is wx (about the
+ * + gamma'/nu, docs/model.md section 7), in 1/s. "Roll rate" is wx (about the
  * cylinder's axis), "yaw rate" wy (about the suspension). A rate amplitude
  * is the amplitude of the signal's dominant spectral line
  * (cylstab/core/spectrum.h): for a sinusoid its amplitude, for a beating
