@@ -40,6 +40,7 @@
 #include "cylstab/cylinder/options.h"
 #include "cylstab/cylinder/params.h"
 #include "cylstab/cylinder/rates.h"
+#include "cylstab/cylinder/record.h"
 #include "cylstab/cylinder/stability.h"
 
 #endif
