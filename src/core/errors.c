@@ -26,12 +26,18 @@ int cylstab_diag_set(cylstab_diag *diag, int status, const char *where,
                      int raw_flag, const char *fmt, ...) {
   if (diag == NULL)
     return status;
-  diag->status = status;
-  diag->raw_flag = raw_flag;
-  snprintf(diag->where, sizeof diag->where, "%s", where != NULL ? where : "");
+  /* Formatted into locals first: a caller may pass the diagnostic's own
+   * message or where as an argument ("at nu = %g: %s", diag->message), and
+   * vsnprintf into the buffer it reads from is undefined behaviour. */
+  char msg[sizeof diag->message], at[sizeof diag->where];
+  snprintf(at, sizeof at, "%s", where != NULL ? where : "");
   va_list ap;
   va_start(ap, fmt);
-  vsnprintf(diag->message, sizeof diag->message, fmt, ap);
+  vsnprintf(msg, sizeof msg, fmt, ap);
   va_end(ap);
+  diag->status = status;
+  diag->raw_flag = raw_flag;
+  memcpy(diag->where, at, sizeof at);
+  memcpy(diag->message, msg, sizeof msg);
   return status;
 }

@@ -46,7 +46,8 @@ void cylstab_diag_clear(cylstab_diag *diag);
 
 /* Record a failure in diag (NULL is accepted) and return status, so that
  * callers can write `return cylstab_diag_set(diag, st, "where", 0, fmt, ...)`.
- */
+ * The arguments may include diag->message and diag->where themselves (to
+ * prefix a callee's message: "at nu = %g: %s", diag->message). */
 int cylstab_diag_set(cylstab_diag *diag, int status, const char *where,
                      int raw_flag, const char *fmt, ...)
 #if defined(__GNUC__)
