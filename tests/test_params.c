@@ -442,6 +442,58 @@ static void load_should_report_bad_files(void **state) {
   assert_non_null(strstr(diag.message, tmpdir));
 }
 
+/* Lines are read whole (libinih's own fgets cuts them at 199 bytes): the
+ * tail of a long comment is not a live key, line numbers after a long
+ * line are the file's, a long key line and a NUL byte are refused (the
+ * old reader read 'mass = 5\0x' as 5), and so are /dev/zero and a file
+ * past CYLSTAB_PARAMS_MAX_BYTES, at once. */
+static void load_should_read_whole_lines(void **state) {
+  (void)state;
+  char text[4096];
+  cylstab_params p;
+  cylstab_params_default(&p);
+  cylstab_diag diag;
+  /* a 222-byte comment whose tail reads "mass = 50" */
+  snprintf(text, sizeof text, "[body]\n# a long comment %0182dmass = 50\n", 0);
+  const char *path = write_file("comment.ini", text);
+  assert_int_equal(cylstab_params_load(&p, path, &diag), CYLSTAB_OK);
+  assert_true(p.mass == 2.0);
+  /* the error after a long comment is on the file's line 3 */
+  snprintf(text, sizeof text, "[body]\n# %0400d\nmass = abc\n", 0);
+  expect_load_error(text, "3", "mass");
+  /* a key line past the reader's buffer: refused, not cut */
+  snprintf(text, sizeof text, "[body]\nl = 1\nmass = 2.%0250d\n", 0);
+  expect_load_error(text, "3", "longer than");
+  /* a NUL byte, on the line it is on */
+  path = write_file("nul.ini", "");
+  FILE *f = fopen(path, "wb");
+  assert_non_null(f);
+  fwrite("[body]\nl = 1\nmass = 5\0x\n", 1, 24, f);
+  fclose(f);
+  cylstab_params_default(&p);
+  assert_int_equal(cylstab_params_load(&p, path, &diag), CYLSTAB_ERR_INPUT);
+  if (strstr(diag.message, ":3: a NUL byte") == NULL)
+    fail_msg("%s", diag.message);
+  assert_true(p.mass == 2.0);
+  /* /dev/zero: the first byte */
+  assert_int_equal(cylstab_params_load(&p, "/dev/zero", &diag),
+                   CYLSTAB_ERR_INPUT);
+  assert_non_null(strstr(diag.message, "/dev/zero:1: a NUL byte"));
+  /* past the size bound (comments, so only the size can refuse it) */
+  path = write_file("huge.ini", "");
+  f = fopen(path, "w");
+  assert_non_null(f);
+  for (size_t n = 0; n <= CYLSTAB_PARAMS_MAX_BYTES; n += 10)
+    fputs("# comment\n", f);
+  fclose(f);
+  assert_int_equal(cylstab_params_load(&p, path, &diag), CYLSTAB_ERR_INPUT);
+  assert_non_null(strstr(diag.message, "longer than"));
+  /* Windows line ends and a byte order mark still read */
+  path = write_file("crlf.ini", "\xEF\xBB\xBF[body]\r\nmass = 3\r\n");
+  assert_int_equal(cylstab_params_load(&p, path, &diag), CYLSTAB_OK);
+  assert_true(p.mass == 3.0);
+}
+
 static void validate_should_check_key_pairs(void **state) {
   (void)state;
   cylstab_params p;
@@ -513,6 +565,7 @@ int main(void) {
       cmocka_unit_test(format_should_round_trip),
       cmocka_unit_test(load_should_read_sections_and_keys),
       cmocka_unit_test(load_should_report_bad_files),
+      cmocka_unit_test(load_should_read_whole_lines),
       cmocka_unit_test(validate_should_check_key_pairs),
       cmocka_unit_test(speed_should_convert_and_reject_non_positive),
   };

@@ -504,24 +504,74 @@ int cylstab_params_assign(cylstab_params *p, const char *assignment,
 
 struct load_ctx {
   cylstab_params *p;
-  const char *path;
   int status;
   char msg[200]; /* the first error, without file and line */
   FILE *f;
   int line;                   /* lines read so far (the line being handled) */
   int err_line;               /* line of the first handler error */
   unsigned char seen[N_KEYS]; /* keys already given in this file */
+  size_t bytes;               /* read so far */
+  int read_status;            /* the reader's own refusal, and its line */
+  int read_line;
+  char read_msg[120];
 };
 
-/* fgets that counts lines, so that the handler knows its line: ini_parse
- * returns the line of the first error of any kind, which need not be the
- * line of the key the handler rejected. */
-static char *counting_reader(char *str, int num, void *stream) {
+static char *refuse_read(struct load_ctx *ctx, const char *fmt, size_t v) {
+  ctx->read_status = CYLSTAB_ERR_INPUT;
+  ctx->read_line = ctx->line;
+  snprintf(ctx->read_msg, sizeof ctx->read_msg, fmt, v);
+  return NULL; /* ends the parse */
+}
+
+/* libinih's reader: one whole line per call (its buffer, num bytes, must
+ * hold the line, its newline and a NUL), so that libinih never sees a line
+ * cut in two (it would read the tail of a long comment as a live key) and
+ * the line count is the file's. A comment line too long for the buffer is
+ * handed over cut (it is a comment either way); any other line that long,
+ * a NUL byte (fgets would end the value there), and a file past
+ * CYLSTAB_PARAMS_MAX_BYTES are refused with the line's number. */
+static char *line_reader(char *str, int num, void *stream) {
   struct load_ctx *ctx = stream;
-  char *r = fgets(str, num, ctx->f);
-  if (r != NULL)
-    ctx->line++;
-  return r;
+  if (ctx->read_status != CYLSTAB_OK || num < 4)
+    return NULL;
+  size_t cap = (size_t)num - 2, len = 0; /* room for '\n' and NUL */
+  int c, first = 0, comment = 0, any = 0;
+  while ((c = getc(ctx->f)) != EOF) {
+    any = 1;
+    if (++ctx->bytes > CYLSTAB_PARAMS_MAX_BYTES) {
+      ctx->line++;
+      return refuse_read(ctx,
+                         "the file is longer than %zu bytes (a parameter "
+                         "file is a few kB)",
+                         (size_t)CYLSTAB_PARAMS_MAX_BYTES);
+    }
+    if (c == '\n')
+      break;
+    if (c == '\0') {
+      ctx->line++;
+      return refuse_read(ctx, "a NUL byte (at byte %zu): not a text file",
+                         ctx->bytes);
+    }
+    if (!first && c != ' ' && c != '\t') {
+      first = 1;
+      comment = c == '#' || c == ';';
+    }
+    if (len < cap)
+      str[len++] = (char)c;
+    else if (!comment) {
+      ctx->line++;
+      return refuse_read(ctx,
+                         "line longer than %zu bytes (the INI reader's "
+                         "limit; split the value or shorten the comment)",
+                         cap);
+    }
+  }
+  if (!any)
+    return NULL; /* end of file (or a read error: ferror says) */
+  ctx->line++;
+  str[len++] = '\n';
+  str[len] = '\0';
+  return str;
 }
 
 static int load_handler(void *user, const char *section, const char *name,
@@ -565,38 +615,59 @@ static int load_handler(void *user, const char *section, const char *name,
   return 1;
 }
 
-int cylstab_params_load(cylstab_params *p, const char *path,
-                        cylstab_diag *diag) {
+int cylstab_params_load_file(cylstab_params *p, FILE *f, const char *name,
+                             cylstab_diag *diag) {
   cylstab_params work = *p;
   struct load_ctx ctx;
   memset(&ctx, 0, sizeof ctx);
   ctx.p = &work;
-  ctx.path = path;
   ctx.status = CYLSTAB_OK;
-  ctx.f = fopen(path, "r");
-  if (ctx.f == NULL)
-    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", -1,
-                            "--params %.100s: cannot open or read the file",
-                            path);
-  int rc = ini_parse_stream(counting_reader, &ctx, load_handler, &ctx);
+  ctx.f = f;
+  int rc = ini_parse_stream(line_reader, &ctx, load_handler, &ctx);
   /* fopen succeeds on a directory, reading then fails (EISDIR) */
-  if (ferror(ctx.f))
+  if (ferror(f))
     rc = -1;
-  fclose(ctx.f);
   if (rc < 0)
     return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", rc,
                             "--params %.100s: cannot open or read the file",
-                            path);
-  /* the first error in file order: a rejected key, or a malformed line */
-  if (ctx.status != CYLSTAB_OK && (rc <= 0 || ctx.err_line <= rc))
-    return cylstab_diag_set(diag, ctx.status, "params", ctx.err_line,
-                            "%.100s:%d: %s", path, ctx.err_line, ctx.msg);
-  if (rc > 0)
-    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", rc,
-                            "%.100s:%d: not a 'key = value' line or section",
-                            path, rc);
+                            name);
+  /* the first error in file order: a rejected key, a malformed line, or
+   * the reader's refusal (reading stops there, so it comes last) */
+  int line = 0, status = CYLSTAB_OK;
+  const char *msg = "";
+  if (ctx.status != CYLSTAB_OK) {
+    line = ctx.err_line;
+    status = ctx.status;
+    msg = ctx.msg;
+  }
+  if (rc > 0 && (status == CYLSTAB_OK || rc < line)) {
+    line = rc;
+    status = CYLSTAB_ERR_INPUT;
+    msg = "not a 'key = value' line or section";
+  }
+  if (ctx.read_status != CYLSTAB_OK &&
+      (status == CYLSTAB_OK || ctx.read_line < line)) {
+    line = ctx.read_line;
+    status = ctx.read_status;
+    msg = ctx.read_msg;
+  }
+  if (status != CYLSTAB_OK)
+    return cylstab_diag_set(diag, status, "params", line, "%.100s:%d: %s",
+                            name, line, msg);
   *p = work;
   return CYLSTAB_OK;
+}
+
+int cylstab_params_load(cylstab_params *p, const char *path,
+                        cylstab_diag *diag) {
+  FILE *f = fopen(path, "r");
+  if (f == NULL)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", -1,
+                            "--params %.100s: cannot open or read the file",
+                            path);
+  int st = cylstab_params_load_file(p, f, path, diag);
+  fclose(f);
+  return st;
 }
 
 int cylstab_params_validate(const cylstab_params *p, cylstab_diag *diag) {

@@ -13,6 +13,7 @@
 #include "cylstab/cylinder/aero.h"
 
 #include <stddef.h>
+#include <stdio.h>
 
 typedef struct cylstab_params {
   /* [body] */
@@ -123,6 +124,19 @@ int cylstab_params_assign(cylstab_params *p, const char *assignment,
  * which are skipped when read back). Errors name the file, line and key. */
 int cylstab_params_load(cylstab_params *p, const char *path,
                         cylstab_diag *diag);
+
+/* The longest parameter file read, bytes (a full one is a few kB; the
+ * bound keeps `--params /dev/zero` or an endless pipe from running for
+ * ever). */
+#define CYLSTAB_PARAMS_MAX_BYTES (1024 * 1024)
+
+/* cylstab_params_load from an open stream (name for the messages). Lines
+ * are read whole: a line longer than libinih's line buffer (200 bytes
+ * with its newline and NUL in Debian's build) is refused unless it is a
+ * comment, and so is a NUL byte or a file past CYLSTAB_PARAMS_MAX_BYTES,
+ * each with its line number. f is not closed. */
+int cylstab_params_load_file(cylstab_params *p, FILE *f, const char *name,
+                             cylstab_diag *diag);
 
 /* Checks that span keys (e.g. valid_angle <= valid_angle_max). */
 int cylstab_params_validate(const cylstab_params *p, cylstab_diag *diag);
