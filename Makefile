@@ -32,8 +32,9 @@ ALL_CFLAGS   = -std=c11 $(WARN) -fopenmp $(SANITIZE) $(CFLAGS)
 ALL_LDFLAGS  = -fopenmp $(SANITIZE) $(LDFLAGS)
 LDLIBS_CORE := -lsundials_kinsol -lsundials_cvode -lsundials_sunlinsoldense \
            -lsundials_sunmatrixdense -lsundials_nvecserial -llapacke -lopenblas -lfftw3 -lm
-LDLIBS_CYL  := -linih -lcjson
-LDLIBS  := $(LDLIBS_CORE) $(LDLIBS_CYL)
+# the cylinder reads INI files (inih); cJSON is the tool's (and the tests')
+LDLIBS_CYL  := -linih
+LDLIBS  := $(LDLIBS_CORE) $(LDLIBS_CYL) -lcjson
 
 # The version: include/cylstab/version.h is its only source.
 VERSION_H := include/cylstab/version.h
@@ -119,7 +120,7 @@ $(BUILD)/lib%.so.$(VERSION):
 $(CORE_SO): $(CORE_PIC)
 $(CORE_SO): SO_LIBS := $(LDLIBS_CORE)
 $(SO): $(CORE_PIC) $(CYL_PIC)
-$(SO): SO_LIBS := $(LDLIBS)
+$(SO): SO_LIBS := $(LDLIBS_CORE) $(LDLIBS_CYL)
 
 $(BIN): $(CLI_OBJ) $(LIB)
 	@mkdir -p $(dir $@)

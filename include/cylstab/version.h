@@ -9,7 +9,12 @@
  * CYLSTAB_VERSION_* are the version of the headers a program was compiled
  * with; cylstab_version() that of the library it runs with (the two differ
  * when a program built against one release runs with another shared
- * library of the same MAJOR). */
+ * library of the same MAJOR).
+ *
+ * 1.0.0 is the first version: the first with an installable public API
+ * (these headers, libcylstab.so.1, the pkg-config files), which MAJOR 1
+ * promises to keep; a 0.x would promise nothing to the programs built
+ * against it. */
 #ifndef CYLSTAB_VERSION_H
 #define CYLSTAB_VERSION_H
 
