@@ -139,8 +139,8 @@ $(BUILD)/tests/%: $(BUILD)/tests/%.o $(LIB)
 # test` runs them side by side; tests/run_one.sh never fails the target (the
 # status is in the log), tests/summary.sh prints a line per log, the log of
 # every failure, and "N passed, N failed" over all of them. The CLI tests
-# run the tool under test, $(BIN) (CYLSTAB_BIN). Slowest first: make starts
-# the prerequisites in this order.
+# run the tool under test, $(BIN) (CYLSTAB_BIN). make starts the logs in
+# this order: the cylinder's and the tool's (the long ones) first.
 TEST_BINS := $(TESTS) $(CORE_TESTS)
 CHECK_LOGS := $(BUILD)/tests/layers.log $(BUILD)/tests/tree.log \
               $(BUILD)/tests/man.log $(BUILD)/tests/example.log
@@ -159,10 +159,9 @@ $(BUILD)/tests/layers.log: FORCE
 	@mkdir -p $(dir $@)
 	@$(RUN_ONE) $@ sh tests/layers.sh
 
-
-# The tree points only inside itself (no path outside it, no issue numbers); the
-# umbrella header includes every public header, each compiles alone; the
-# version agrees everywhere.
+# The tree points only inside itself (no path outside it, no issue
+# numbers); the umbrella header includes every public header, each compiles
+# alone; the version agrees everywhere.
 $(BUILD)/tests/tree.log: $(BIN) FORCE
 	@$(RUN_ONE) $@ sh tests/tree.sh $(CC)
 
