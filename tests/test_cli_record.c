@@ -91,6 +91,18 @@ static void noisy_records_should_give_the_regime_and_the_lines(void **state) {
                   support_json_num(rec, "mod_period_s"), str(truth, "regime"));
     assert_string_equal(str(rec, "regime"), want[k]);
     check_lines(rec, truth, nus[k]);
+    if (k == 2) {
+      /* the beating's modulation period against the model's (regime):
+       * the record's envelope crossings over ~4 periods, asked to 3% */
+      assert_int_equal(support_cli_run(&cli, "regime --nu 2.6 --json"), 0);
+      cJSON *m = json_of_run();
+      double tm = support_json_num(m, "mod_period_s");
+      double tr = support_json_num(rec, "mod_period_s");
+      print_message("nu 2.6 modulation: record %.5g s, model %.5g s\n", tr,
+                    tm);
+      assert_true(fabs(tr / tm - 1.0) < 0.03);
+      cJSON_Delete(m);
+    }
     /* the bias removed: 0.05 1/s, to the record's own mean rate */
     double bx = cJSON_GetArrayItem(cJSON_GetObjectItem(rec, "bias"), 0)
                     ->valuedouble;

@@ -13,8 +13,9 @@ const char *const record_assumptions[] = {
     "drift: the angles' trend removed, their moving average over one period "
     "of the dominant line taken twice (the first and last two periods not "
     "analysed)",
-    "angles: roll = integral of wx, yaw psi = integral of wy (small angles: "
-    "cos psi cos theta ~ 1, theta' ~ 0)",
+    "angles: eq. (2) inverted with the pitch at its equilibrium (theta' ~ "
+    "0): psi' = wy + gamma' sin theta, gamma' cos theta = wx cos psi - wz "
+    "sin psi",
     "sideslip: eq. (8) at the record's speed, beta = psi - gamma_t / (w0 "
     "nu), w0 = sqrt(g/l) of the parameters",
     "samples uniform at the mean read-out interval",
@@ -187,6 +188,7 @@ int record_run(const cli_ctx *ctx, const record_args *a, record_result *r) {
   cylstab_record_opts ro = a->ro;
   ro.nu = a->speed.nu;
   ro.w0 = r->model.derived.w0;
+  ro.theta_eq = cylstab_model_trivial_theta(&r->model, a->speed.nu);
   int st = cylstab_record_analyse(&r->rec, &ro, &r->an, &d);
   return st != CYLSTAB_OK ? cli_lib_error(ctx, st, &d) : CLI_OK;
 }

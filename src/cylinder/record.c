@@ -350,6 +350,10 @@ static void remove_trend(double *x, size_t n, size_t p, double *m1,
     x[i] -= m2[i];
 }
 
+/* Fixed-point iterations of the kinematic inversion: the correction of
+ * each is of the order sin(theta_eq) ~ 0.1 of the previous one's. */
+#define RECORD_KINEMATIC_ITERATIONS 6
+
 int cylstab_record_analyse(const cylstab_record *r,
                            const cylstab_record_opts *o,
                            cylstab_record_analysis *out, cylstab_diag *diag) {
@@ -424,45 +428,75 @@ int cylstab_record_analyse(const cylstab_record *r,
       w3[3 * i + (size_t)s] = r->w[3 * i + (size_t)s] - out->bias[s];
   st = cylstab_rate_lines_of(w3, n, dt, &o->spectrum, &out->lines, diag);
   free(w3);
-  /* 2. drift: integrate, remove the trend of one period of each line */
+  /* 2.-3. angles: the kinematics of eq. (2) inverted with the pitch at
+   * its equilibrium theta_eq (theta' ~ 0):
+   *   psi' = wy + gamma_t sin(theta),
+   *   gamma_t cos(theta) = wx cos(psi) - wz sin(psi),
+   * psi and gamma_t by fixed-point iteration from gamma_t = wx, each
+   * integral with its trend removed (the drift); the bias of wz from the
+   * still segment, else the mean of wz + gamma_t sin(psi) cos(theta) (the
+   * body rate wz has a mean of its own) */
   size_t lo = 0, hi = n;
+  double *gd = NULL, *m1 = NULL;
   if (st == CYLSTAB_OK) {
-    double psi = 0.0, gam = 0.0;
-    g[0] = b[0] = 0.0;
-    for (size_t i = 1; i < n; i++) {
-      gam += 0.5 * dt * (wr[i] + wr[i - 1]);
-      psi += 0.5 * dt * (wy[i] + wy[i - 1]);
-      g[i] = gam;
-      b[i] = psi;
-    }
-    double *m1 = malloc(3 * (n + 1) * sizeof *m1);
-    if (m1 == NULL)
+    gd = malloc(n * sizeof *gd);
+    m1 = malloc(3 * (n + 1) * sizeof *m1);
+    if (gd == NULL || m1 == NULL)
       st = cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "record", 0,
                             "out of memory");
-    double fr = out->lines.roll_freq_hz, fy = out->lines.yaw_freq_hz;
-    size_t pr = fr > 0.0 ? (size_t)lround(1.0 / (fr * dt)) : 0;
-    size_t py = fy > 0.0 ? (size_t)lround(1.0 / (fy * dt)) : 0;
-    if (st == CYLSTAB_OK && (pr < 3 || py < 3 || 2 * (pr > py ? pr : py) +
-                                                         16 > n))
-      st = cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "record", 0,
-                            "the record (%zu samples) is too short for its "
-                            "drift removal: two periods of its lines (%.4g "
-                            "Hz, %.4g Hz) at each end and 16 samples",
-                            n, fr, fy);
-    if (st == CYLSTAB_OK) {
-      size_t l1, h1, l2, h2;
-      remove_trend(g, n, pr, m1, m1 + (n + 1), m1 + 2 * (n + 1), &l1, &h1);
-      remove_trend(b, n, py, m1, m1 + (n + 1), m1 + 2 * (n + 1), &l2, &h2);
-      lo = l1 > l2 ? l1 : l2;
-      hi = h1 < h2 ? h1 : h2;
-    }
-    free(m1);
   }
+  double fr = out->lines.roll_freq_hz, fy = out->lines.yaw_freq_hz;
+  size_t pr = fr > 0.0 ? (size_t)lround(1.0 / (fr * dt)) : 0;
+  size_t py = fy > 0.0 ? (size_t)lround(1.0 / (fy * dt)) : 0;
+  if (st == CYLSTAB_OK &&
+      (pr < 3 || py < 3 || 4 * (pr > py ? pr : py) + 16 > n))
+    st = cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "record", 0,
+                          "the record (%zu samples) is too short for its "
+                          "drift removal: two periods of its lines (%.4g "
+                          "Hz, %.4g Hz) at each end and 16 samples",
+                          n, fr, fy);
   if (st == CYLSTAB_OK) {
-    /* 3.-4. gamma, and beta = psi - gamma_t / (w0 nu) (eq. 8) */
+    double ct = cos(o->theta_eq), stt = sin(o->theta_eq);
+    int still = !isnan(o->still_t0);
+    double bz = out->bias[2];
+    size_t l2 = 0, h2 = n;
+    for (size_t i = 0; i < n; i++)
+      gd[i] = wr[i];
+    for (int it = 0; it < RECORD_KINEMATIC_ITERATIONS; it++) {
+      double psi = 0.0;
+      b[0] = 0.0;
+      for (size_t i = 1; i < n; i++) {
+        psi += 0.5 * dt * (wy[i] + gd[i] * stt + wy[i - 1] + gd[i - 1] * stt);
+        b[i] = psi;
+      }
+      remove_trend(b, n, py, m1, m1 + (n + 1), m1 + 2 * (n + 1), &l2, &h2);
+      if (!still) {
+        double sum = 0.0;
+        for (size_t i = l2; i < h2; i++)
+          sum += r->w[3 * i + 2] + gd[i] * sin(b[i]) * ct;
+        bz = sum / (double)(h2 - l2);
+      }
+      for (size_t i = l2; i < h2; i++)
+        gd[i] = (wr[i] * cos(b[i]) - (r->w[3 * i + 2] - bz) * sin(b[i])) / ct;
+    }
+    out->bias[2] = bz;
+    double gam = 0.0;
+    g[0] = 0.0;
+    for (size_t i = 1; i < n; i++) {
+      gam += 0.5 * dt * (gd[i] + gd[i - 1]);
+      g[i] = gam;
+    }
+    size_t l1, h1;
+    remove_trend(g, n, pr, m1, m1 + (n + 1), m1 + 2 * (n + 1), &l1, &h1);
+    lo = l1 > l2 ? l1 : l2;
+    hi = h1 < h2 ? h1 : h2;
+  }
+  free(m1);
+  if (st == CYLSTAB_OK) {
+    /* 4. beta = psi - gamma_t / (w0 nu) (eq. 8) */
     for (size_t i = lo; i < hi; i++) {
-      b[i] = b[i] - wr[i] / (o->w0 * o->nu);
-      dg[i] = wr[i] / o->w0; /* gamma' in tau */
+      b[i] = b[i] - gd[i] / (o->w0 * o->nu);
+      dg[i] = gd[i] / o->w0; /* gamma' in tau */
       tau[i] = (r->t[i] - r->t[0]) * o->w0;
     }
     out->analysed_s = r->t[hi - 1] - r->t[lo];
@@ -472,6 +506,7 @@ int cylstab_record_analyse(const cylstab_record *r,
     st = cylstab_classify_window(&ser, 0, hi - lo, &o->classify, &out->stats,
                                  diag);
   }
+  free(gd);
   free(buf);
   if (st != CYLSTAB_OK)
     return st;

@@ -28,10 +28,12 @@
  *     takes out the bias left, its drift and the slow random walk of
  *     integrated noise); the first and last two periods, where the average
  *     is not defined, are not analysed;
- *  3. angles: roll gamma = the integral of wx, yaw psi = that of wy (the
- *     small-angle reading of eq. (2): cos psi cos theta ~ 1 and theta' ~ 0;
- *     at psi = 0.5 rad it underestimates the roll by ~10%, far inside the
- *     margins of the regime thresholds);
+ *  3. angles: the kinematics of eq. (2) inverted with the pitch at its
+ *     equilibrium theta_eq (theta' ~ 0): psi' = wy + gamma_t sin(theta),
+ *     gamma_t cos(theta) = wx cos(psi) - wz sin(psi), by fixed-point
+ *     iteration from gamma_t = wx (each integral's trend removed), the
+ *     bias of wz from the still segment or the mean of wz + gamma_t
+ *     sin(psi) cos(theta) (the body rate wz has a mean of its own);
  *  4. sideslip from eq. (8), psi = beta + gamma'/nu: beta = psi -
  *     gamma_t / (w0 nu) at the record's speed nu;
  *  5. classification: the window statistics of the classifier
@@ -124,6 +126,7 @@ void cylstab_record_free(cylstab_record *r);
 typedef struct cylstab_record_opts {
   double still_t0, still_t1; /* s; NaN: bias from the whole record */
   double nu;                 /* the record's speed (eq. 8), > 0 */
+  double theta_eq;           /* the pitch of the equilibrium at nu, rad */
   double w0;                 /* sqrt(g/l), 1/s */
   cylstab_classify_opts classify;
   cylstab_spectrum_opts spectrum;
