@@ -193,8 +193,15 @@ int cli_cmd_compare(int argc, char **argv) {
       printf("%-22s %-14.5g %-14.5g %.4g\n", u, q->rec, q->mod,
              q->rec / q->mod);
     }
-    if (an->regime == CYLSTAB_REGIME_UNDETERMINED)
+    if (an->regime == CYLSTAB_REGIME_UNDETERMINED) {
       printf("record undetermined: %s\n", an->reason);
+      if (isfinite(m.mod_period_s) && an->lines.roll_freq_hz > 0.0)
+        printf("the model's modulation period here is %.4g s: two of them "
+               "take %.4g s of analysed record, %.4g s with the two line "
+               "periods the drift removal cuts at each end\n",
+               m.mod_period_s, 2.0 * m.mod_period_s,
+               2.0 * m.mod_period_s + 4.0 / an->lines.roll_freq_hz);
+    }
     size_t clip = an->clipped[0] + an->clipped[1] + an->clipped[2];
     if (clip > 0)
       printf("CLIPPING: %zu record samples at full scale: its amplitudes are "
