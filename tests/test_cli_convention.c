@@ -190,7 +190,7 @@ static void json_errors_should_be_one_object_on_every_verb(void **state) {
 static void json_results_should_be_one_value_on_every_verb(void **state) {
   (void)state;
   assert_int_equal(run("simulate --nu 1 --t-end 1500 --out @/long.csv"), 0);
-  assert_int_equal(run("simulate --format gy521 --nu 2.28 --samples 400 "
+  assert_int_equal(run("simulate --format gy521 --nu 2.28 --samples 800 "
                        "--out @/rec.txt"),
                    0);
   const struct {
@@ -299,7 +299,7 @@ static void csv_output_should_read_strictly(void **state) {
                verbs[i]);
   }
   char files[2048] = "";
-  assert_int_equal(run("simulate --format gy521 --nu 2.28 --samples 400 "
+  assert_int_equal(run("simulate --format gy521 --nu 2.28 --samples 800 "
                        "--out @/rec2.txt"),
                    0);
   for (size_t c = 0; c < n_cases; c++) {
