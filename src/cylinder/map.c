@@ -29,22 +29,28 @@ int cylstab_sweep_parse(const char *name, cylstab_sweep *out) {
   return CYLSTAB_ERR_INPUT;
 }
 
+void cylstab_map_opts_set_params(const cylstab_params *p,
+                                 cylstab_map_opts *o) {
+  o->h = p->map_step;
+  o->order = (int)p->map_order;
+  o->hyst_tol = p->hyst_tol;
+  o->predict = (int)p->map_predict;
+  cylstab_periodic_opts_from_params(p, &o->periodic);
+  o->periodic.sim_transient = 0.0; /* the map hands on a settled state */
+  cylstab_classify_opts_from_params(p, &o->classify);
+}
+
 void cylstab_map_opts_from_params(const cylstab_params *p,
                                   cylstab_map_opts *out) {
   memset(out, 0, sizeof *out);
   out->sweep = CYLSTAB_SWEEP_UP;
   out->threads = 1;
-  out->h = p->map_step;
-  out->order = (int)p->map_order;
   out->t_fixed = 0.0;
-  out->hyst_tol = p->hyst_tol;
-  out->predict = (int)p->map_predict;
   out->floquet = 0;
   out->floquet_from_sim = 0;
-  cylstab_periodic_opts_from_params(p, &out->periodic);
-  out->periodic.sim_transient = 0.0; /* the map hands on a settled state */
   out->y0[CYLSTAB_BETA] = 0.01;
-  cylstab_classify_opts_from_params(p, &out->classify);
+  out->cancel = NULL;
+  cylstab_map_opts_set_params(p, out);
 }
 
 /* Tolerance of a grid's end point, in steps (as cylstab_grid_count): b is
@@ -433,6 +439,15 @@ static int restart_reason(const cylstab_map_point *prev) {
   return 0;
 }
 
+/* A cancel request, checked before every speed. */
+static int cancelled(const cylstab_map_opts *o, cylstab_diag *diag) {
+  if (o->cancel == NULL || *o->cancel == 0)
+    return 0;
+  cylstab_diag_set(diag, CYLSTAB_INTERRUPTED, "map", 0,
+                   "stopped on request");
+  return 1;
+}
+
 /* A warm sweep over the speeds nus[0..n-1] (increasing), upwards or
  * (down) from the top; pts[i] is the point of nus[i]. */
 static int warm_sweep(worker *w, const double *nus, size_t n, int down,
@@ -444,6 +459,8 @@ static int warm_sweep(worker *w, const double *nus, size_t n, int down,
   int cold = 1, restart = 0;
   for (size_t k = 0; k < n; k++) {
     size_t i = down ? n - 1 - k : k;
+    if (k > 0 && cancelled(o, diag))
+      return CYLSTAB_INTERRUPTED;
     int st = run_speed(w, nus[i], start, cold, kind, &pts[i], diag);
     if (st != CYLSTAB_OK)
       return st;
@@ -470,6 +487,8 @@ static int run_job_inner(worker *w, const job *jb, cylstab_map *map, shared *sh,
                          cylstab_diag *diag) {
   const cylstab_map_opts *o = w->o;
   size_t n = map->n_nu;
+  if (cancelled(o, diag))
+    return CYLSTAB_INTERRUPTED;
   if (jb->kind == CYLSTAB_SWEEP_COLD) {
     int st = run_speed(w, grid_nu(o, jb->index), o->y0, 1, CYLSTAB_SWEEP_COLD,
                        &map->cold[jb->index], diag);
@@ -593,9 +612,7 @@ void cylstab_map_free(cylstab_map *map) {
   memset(map, 0, sizeof *map);
 }
 
-int cylstab_map_run(const cylstab_model *model, const cylstab_map_opts *o,
-                    cylstab_map *out, cylstab_diag *diag) {
-  memset(out, 0, sizeof *out);
+int cylstab_map_opts_check(const cylstab_map_opts *o, cylstab_diag *diag) {
   size_t n = cylstab_map_grid_size(o->nu_a, o->nu_b, o->nu_step);
   if (n == 0)
     return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "map", 0,
@@ -625,6 +642,24 @@ int cylstab_map_run(const cylstab_model *model, const cylstab_map_opts *o,
                             "settle_t_min + 2 settle_window = %g (two windows "
                             "to compare)",
                             o->t_fixed, span);
+  return CYLSTAB_OK;
+}
+
+size_t cylstab_map_points(const cylstab_map_opts *o) {
+  size_t n = cylstab_map_grid_size(o->nu_a, o->nu_b, o->nu_step);
+  if (o->t_fixed > 0.0 || o->sweep == CYLSTAB_SWEEP_UP ||
+      o->sweep == CYLSTAB_SWEEP_DOWN || o->sweep == CYLSTAB_SWEEP_COLD)
+    return n;
+  return 2 * n;
+}
+
+int cylstab_map_run(const cylstab_model *model, const cylstab_map_opts *o,
+                    cylstab_map *out, cylstab_diag *diag) {
+  memset(out, 0, sizeof *out);
+  int chk = cylstab_map_opts_check(o, diag);
+  if (chk != CYLSTAB_OK)
+    return chk;
+  size_t n = cylstab_map_grid_size(o->nu_a, o->nu_b, o->nu_step);
   out->n_nu = n;
   out->w0 = model->derived.w0;
   out->floquet = o->floquet;
@@ -744,16 +779,28 @@ static void put_field(FILE *f, double v, int sep) {
 
 static void put(FILE *f, double v) { put_field(f, v, 1); }
 
-int cylstab_map_write_csv(const cylstab_map *map, FILE *f) {
+int cylstab_map_write_csv_header(int floquet, FILE *f) {
   fputs("nu,velocity_ms,sweep,regime,roll_amp,yaw_amp,mod_depth,yaw_freq,"
         "roll_freq,valid,max_angle,env_max,env_min,mod_period,settle_tau,"
         "tau_integrated",
         f);
-  int fl = map->floquet;
-  if (fl)
+  if (floquet)
     fputs(",period,mu_max,n_unstable,floquet_note", f);
   fputs(",note", f);
   fputc('\n', f);
+  return ferror(f) ? CYLSTAB_ERR_IO : CYLSTAB_OK;
+}
+
+int cylstab_map_write_csv(const cylstab_map *map, FILE *f) {
+  int st = cylstab_map_write_csv_header(map->floquet, f);
+  if (st == CYLSTAB_OK)
+    st = cylstab_map_write_csv_rows(map, "", f);
+  return st;
+}
+
+int cylstab_map_write_csv_rows(const cylstab_map *map, const char *prefix,
+                               FILE *f) {
+  int fl = map->floquet;
   const cylstab_map_point *sets[3] = {map->up, map->down, map->cold};
   const double two_pi = 6.283185307179586;
   for (int s = 0; s < 3; s++) {
@@ -763,6 +810,7 @@ int cylstab_map_write_csv(const cylstab_map *map, FILE *f) {
       const cylstab_map_point *p = &sets[s][i];
       const cylstab_window_stats *w = &p->c.stats;
       int real = p->c.regime != CYLSTAB_REGIME_DIVERGED;
+      fputs(prefix, f);
       put_field(f, p->nu, 0);
       put(f, p->velocity);
       fprintf(f, ",%s,%s", cylstab_sweep_name(p->sweep),
@@ -869,6 +917,28 @@ static int speed_runs(const cylstab_map *map, speed_mark marked,
   return st;
 }
 
+typedef struct regime_arg {
+  const cylstab_map_point *p;
+  cylstab_regime regime;
+} regime_arg;
+
+static int regime_mark(const cylstab_map *map, size_t i, const void *arg) {
+  (void)map;
+  const regime_arg *a = arg;
+  return a->p[i].c.regime == a->regime;
+}
+
+int cylstab_map_regime_runs(const cylstab_map *map, cylstab_sweep which,
+                            cylstab_regime regime, char *buf, size_t len) {
+  const cylstab_map_point *p = sweep_points(map, which);
+  if (len > 0)
+    buf[0] = '\0';
+  if (p == NULL)
+    return CYLSTAB_ERR_INPUT;
+  regime_arg a = {p, regime};
+  return speed_runs(map, regime_mark, &a, p, buf, len);
+}
+
 static int differs_mark(const cylstab_map *map, size_t i, const void *arg) {
   return cylstab_map_differs(map, i, *(const double *)arg);
 }
@@ -897,4 +967,79 @@ int cylstab_map_floquet_unstable(const cylstab_map *map, cylstab_sweep which,
   if (p == NULL || !map->floquet)
     return CYLSTAB_ERR_INPUT;
   return speed_runs(map, unstable_mark, p, p, buf, len);
+}
+/* The sweeps a map has, in the order of the CSV, with their labels. */
+static const cylstab_sweep summary_kinds[3] = {
+    CYLSTAB_SWEEP_UP, CYLSTAB_SWEEP_DOWN, CYLSTAB_SWEEP_COLD};
+
+/* Room for the runs of a long grid of speeds. */
+#define SUMMARY_LINE 16384
+
+int cylstab_map_write_summary(const cylstab_map *map, double hyst_tol,
+                              FILE *f) {
+  char *line = malloc(SUMMARY_LINE);
+  if (line == NULL)
+    return CYLSTAB_ERR_NOMEM;
+  for (int k = 0; k < 3; k++) {
+    if (cylstab_map_bands(map, summary_kinds[k], line, SUMMARY_LINE) ==
+        CYLSTAB_OK)
+      fprintf(f, "%-5s %s\n",
+              k == 0   ? "up:"
+              : k == 1 ? "down:"
+                       : "cold:",
+              line);
+  }
+  if (map->up != NULL && map->down != NULL &&
+      cylstab_map_hysteresis(map, hyst_tol, line, SUMMARY_LINE) == CYLSTAB_OK)
+    fprintf(f, "hysteresis (up and down differ): %s\n", line);
+  for (int k = 0; k < 3 && map->floquet; k++) {
+    if (cylstab_map_floquet_unstable(map, summary_kinds[k], line,
+                                     SUMMARY_LINE) == CYLSTAB_OK &&
+        strcmp(line, "none") != 0)
+      fprintf(f,
+              "%s: periodic verdict next to an unstable orbit (a torus "
+              "around it, or a transient too slow to see) at %s\n",
+              cylstab_sweep_name(summary_kinds[k]), line);
+  }
+  free(line);
+  return ferror(f) ? CYLSTAB_ERR_IO : CYLSTAB_OK;
+}
+
+/* "NAME: up RUNS, down RUNS" over the sweeps the map has; with optional,
+ * nothing when no sweep has the regime. */
+static void regime_part(const cylstab_map *map, cylstab_regime r,
+                        int optional, char *line, FILE *f) {
+  int any = 0, first = 1;
+  for (int k = 0; k < 3; k++)
+    if (cylstab_map_regime_runs(map, summary_kinds[k], r, line,
+                                SUMMARY_LINE) == CYLSTAB_OK &&
+        strcmp(line, "none") != 0)
+      any = 1;
+  if (optional && !any)
+    return;
+  fprintf(f, "%s%s:", optional ? " | " : "", cylstab_regime_name(r));
+  for (int k = 0; k < 3; k++)
+    if (cylstab_map_regime_runs(map, summary_kinds[k], r, line,
+                                SUMMARY_LINE) == CYLSTAB_OK) {
+      fprintf(f, "%s %s %s", first ? "" : ",",
+              cylstab_sweep_name(summary_kinds[k]), line);
+      first = 0;
+    }
+}
+
+int cylstab_map_write_compact(const cylstab_map *map, double hyst_tol,
+                              FILE *f) {
+  char *line = malloc(SUMMARY_LINE);
+  if (line == NULL)
+    return CYLSTAB_ERR_NOMEM;
+  regime_part(map, CYLSTAB_REGIME_BEATING, 0, line, f);
+  if (map->up != NULL && map->down != NULL &&
+      cylstab_map_hysteresis(map, hyst_tol, line, SUMMARY_LINE) == CYLSTAB_OK)
+    fprintf(f, " | hysteresis %s", line);
+  regime_part(map, CYLSTAB_REGIME_IRREGULAR, 1, line, f);
+  regime_part(map, CYLSTAB_REGIME_UNSETTLED, 1, line, f);
+  regime_part(map, CYLSTAB_REGIME_DIVERGED, 1, line, f);
+  fputc('\n', f);
+  free(line);
+  return ferror(f) ? CYLSTAB_ERR_IO : CYLSTAB_OK;
 }

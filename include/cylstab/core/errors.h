@@ -15,6 +15,7 @@
   X(CYLSTAB_OK, 0, "success")                                                  \
   X(CYLSTAB_DIVERGED, 1, "the state left the divergence bound")                \
   X(CYLSTAB_NOT_CONVERGED, 2, "not converged yet")                             \
+  X(CYLSTAB_INTERRUPTED, 3, "stopped on request before the end")               \
   X(CYLSTAB_ERR_INPUT, -1, "invalid input")                                    \
   X(CYLSTAB_ERR_NOMEM, -2, "out of memory")                                    \
   X(CYLSTAB_ERR_SOLVER, -3, "solver failure")                                  \

@@ -56,6 +56,7 @@
 #include "cylstab/core/periodic.h"
 #include "cylstab/cylinder/model.h"
 
+#include <signal.h>
 #include <stdio.h>
 
 typedef enum cylstab_sweep {
@@ -94,6 +95,9 @@ typedef struct cylstab_map_opts {
   cylstab_classify_opts classify;
   cylstab_map_progress_fn progress; /* may be NULL */
   void *progress_user;
+  /* may be NULL; when *cancel becomes non-zero (a signal handler sets it)
+   * the map stops before its next speed with CYLSTAB_INTERRUPTED */
+  const volatile sig_atomic_t *cancel;
 } cylstab_map_opts;
 
 /* Defaults from a parameter set: up sweep, 1 thread, y0 = the default start
@@ -101,6 +105,13 @@ typedef struct cylstab_map_opts {
  * caller. */
 void cylstab_map_opts_from_params(const cylstab_params *p,
                                   cylstab_map_opts *out);
+
+/* The members of o that come from a parameter set (h, order, hyst_tol,
+ * predict, periodic, classify) from p, the others (grid, sweep, threads,
+ * t_fixed, floquet, y0, progress, cancel) left as they are: the options of
+ * one row of a grid whose parameter may be a setting of the map. */
+void cylstab_map_opts_set_params(const cylstab_params *p,
+                                 cylstab_map_opts *o);
 
 /* Why a warm sweep started a speed from y0 (cylstab_map_point.restart). */
 enum {
@@ -140,9 +151,18 @@ typedef struct cylstab_map {
 /* Number of grid speeds for a:b:step, or 0 if the grid is invalid. */
 size_t cylstab_map_grid_size(double a, double b, double step);
 
+/* The checks of cylstab_map_run on its options alone (grid, threads,
+ * step, order, windows): CYLSTAB_ERR_INPUT naming the key. */
+int cylstab_map_opts_check(const cylstab_map_opts *o, cylstab_diag *diag);
+
+/* Number of speed runs the map of o makes: the grid's speeds times the
+ * sweeps (two for both). */
+size_t cylstab_map_points(const cylstab_map_opts *o);
+
 /* Compute the map. Bad grid (a <= 0, a >= b, step <= 0), threads < 1 or
  * h <= 0: CYLSTAB_ERR_INPUT, nothing allocated. A right-hand-side failure
- * is a negative status with the speed in diag. On success free with
+ * is a negative status with the speed in diag; a cancel request
+ * CYLSTAB_INTERRUPTED (nothing kept). On success free with
  * cylstab_map_free (accepts NULL members). */
 int cylstab_map_run(const cylstab_model *model, const cylstab_map_opts *opts,
                     cylstab_map *out, cylstab_diag *diag);
@@ -173,12 +193,25 @@ int cylstab_map_differs(const cylstab_map *map, size_t i, double hyst_tol);
  * nu. Returns CYLSTAB_ERR_IO if the stream failed. */
 int cylstab_map_write_csv(const cylstab_map *map, FILE *f);
 
+/* The two parts of cylstab_map_write_csv: the header line (floquet: with
+ * the cross-check's columns), and the rows, each preceded by prefix (e.g.
+ * "0.05," for the extra parameter of a grid row; "" for none). */
+int cylstab_map_write_csv_header(int floquet, FILE *f);
+int cylstab_map_write_csv_rows(const cylstab_map *map, const char *prefix,
+                               FILE *f);
+
 /* One line of bands for a sweep, e.g.
  * "yaw-only 0.50-2.20 | constant-roll 2.21-2.29 | beating 2.30-3.50"
  * (runs of equal regime, from the first to the last grid speed of the
  * run; validity levels do not split runs). */
 int cylstab_map_bands(const cylstab_map *map, cylstab_sweep which, char *buf,
                       size_t len);
+
+/* The speeds of a sweep whose verdict is regime, as runs "2.55-2.63, 2.70";
+ * "none" if there are none. CYLSTAB_ERR_INPUT without the sweep, or if buf
+ * is too small. */
+int cylstab_map_regime_runs(const cylstab_map *map, cylstab_sweep which,
+                            cylstab_regime regime, char *buf, size_t len);
 
 /* The speeds where up and down differ, as runs "2.31-2.45, 3.10"; "none"
  * if there are none. */
@@ -194,5 +227,20 @@ int cylstab_map_hysteresis(const cylstab_map *map, double hyst_tol, char *buf,
  * cross-check or the sweep, or if buf is too small. */
 int cylstab_map_floquet_unstable(const cylstab_map *map, cylstab_sweep which,
                                  char *buf, size_t len);
+
+/* The summary `cylstab map` prints on standard error: the bands of each
+ * sweep ("up:   yaw-only 0.50-1.18 | ..."), the hysteresis speeds with both
+ * sweeps, and with the cross-check the speeds of a periodic verdict next to
+ * an unstable orbit; one line each. CYLSTAB_ERR_IO if the stream failed. */
+int cylstab_map_write_summary(const cylstab_map *map, double hyst_tol,
+                              FILE *f);
+
+/* The same in one line, for a grid of many rows: where each sweep beats,
+ * the hysteresis speeds, and the speeds of any irregular, unsettled or
+ * diverged verdict, e.g.
+ * "beating: up 2.55-2.63, down 2.55-2.63 | hysteresis 2.76-2.79 |
+ *  unsettled: up 2.79, down 2.76-2.77". */
+int cylstab_map_write_compact(const cylstab_map *map, double hyst_tol,
+                              FILE *f);
 
 #endif
