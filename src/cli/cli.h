@@ -106,23 +106,30 @@ void cli_free(cli_ctx *ctx);
 
 /* One option of a verb, for cli_parse: its long name and where it goes:
  * CLI_ARG (takes a value) stores the value in *arg, CLI_FLAG (no value)
- * sets *flag to 1. A verb's table ends with CLI_OPTS_END; the common
- * options (--params, --set, --help, --json) need not be listed (a verb
- * that lists "json" as a flag gets it set as well as ctx->json). Values
- * are given as "--name VALUE" or "--name=VALUE"; a repeated option keeps
- * its last value (but --set, which accumulates). */
+ * sets *flag to 1, CLI_LIST (takes a value, repeatable) appends the value
+ * to list[*n_list], at most max_list times (one more is refused). A verb's
+ * table ends with CLI_OPTS_END; the common options (--params, --set,
+ * --help, --json) need not be listed (a verb that lists "json" as a flag
+ * gets it set as well as ctx->json). Values are given as "--name VALUE" or
+ * "--name=VALUE"; a repeated option keeps its last value (but --set and a
+ * CLI_LIST, which accumulate). */
 typedef struct cli_opt {
   const char *name;
   const char **arg;
   int *flag;
+  const char **list;
+  size_t *n_list;
+  size_t max_list;
 } cli_opt;
 
 #define CLI_ARG(name, var)                                                     \
-  { (name), (var), NULL }
+  { (name), (var), NULL, NULL, NULL, 0 }
 #define CLI_FLAG(name, var)                                                    \
-  { (name), NULL, (var) }
+  { (name), NULL, (var), NULL, NULL, 0 }
+#define CLI_LIST(name, list, n_list, max_list)                                 \
+  { (name), NULL, NULL, (list), (n_list), (max_list) }
 #define CLI_OPTS_END                                                           \
-  { NULL, NULL, NULL }
+  { NULL, NULL, NULL, NULL, NULL, 0 }
 
 /* The option loop of a verb: exact matching of the common options and
  * opts; an unknown or abbreviated option, a missing value, a value given

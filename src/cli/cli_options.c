@@ -100,6 +100,8 @@ static void apply(cli_ctx *ctx, const opt_entry *e, const char *value) {
   if (e->opt != NULL) {
     if (e->opt->flag != NULL)
       *e->opt->flag = 1;
+    else if (e->opt->list != NULL)
+      e->opt->list[(*e->opt->n_list)++] = value;
     else
       *e->opt->arg = value;
     return;
@@ -193,6 +195,11 @@ static int scan(cli_ctx *ctx, int argc, char **argv, const opt_entry *tab,
     for (size_t k = 0; k < nf; k++) {
       if (found[k]->common == COMMON_JSON)
         *json = 1;
+      const cli_opt *o = found[k]->opt;
+      if (report && o != NULL && o->list != NULL &&
+          *o->n_list >= o->max_list)
+        return cli_error(ctx, CLI_USAGE, "--%s given more than %zu times",
+                         o->name, o->max_list);
       if (report)
         apply(ctx, found[k], value);
     }

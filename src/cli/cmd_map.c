@@ -1,19 +1,31 @@
 /* cylstab map: the regime map over a range of speeds (one call into
- * cylstab_map_run), the CSV, and the band summary on standard error. */
+ * cylstab_map_run), or over a grid of one or two parameters besides the
+ * speed (--par: rows of such maps, cylstab_mapgrid_run, journaled so that
+ * an interrupted run resumes); the CSV, and the band summary on standard
+ * error. The grid's rows are computed by an engine (map_driver.h): the
+ * threads of this process, or the ranks of an MPI job (bin/cylstab-mpi). */
 #include "cli.h"
+#include "map_driver.h"
 #include "verbs.h"
 
+#include "cylstab/core/journal.h"
 #include "cylstab/cylinder/map.h"
+#include "cylstab/cylinder/mapgrid.h"
 #include "cylstab/cylinder/model.h"
 
 #include <math.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <time.h>
 
-static const char *help =
+static const char *help_options =
     "usage: cylstab map (--nu A:B:STEP | --velocity A:B:STEP) --out FILE.csv\n"
     "                   [--sweep up|down|both|cold] [--threads N] "
     "[--brute-force T]\n"
+    "                   [--par KEY=A:B:STEP [--par KEY2=A:B:STEP]] "
+    "[--resume]\n"
     "                   [--floquet] [--quiet] [--json] [--params FILE] "
     "[--set K=V]...\n\n"
     "For each speed nu = A, A+STEP, ... <= B integrate system (10) past its\n"
@@ -33,8 +45,14 @@ static const char *help =
     "                    side, and the speeds where they differ (hysteresis);\n"
     "                    cold: every speed from the default start (default "
     "up)\n"
-    "  --threads N       OpenMP threads (default 1); the CSV is the same for\n"
-    "                    any N\n"
+    "  --par KEY=A:B:STEP  a grid: the map at each KEY = A, A+STEP, ... <= B,\n"
+    "                    KEY a real-valued key of `cylstab params` (R, R1,\n"
+    "                    L_over_l then given; not nu); twice: every pair of\n"
+    "                    values. A row is the map --set KEY=value gives, KEY\n"
+    "                    first in the CSV; at most map_max_rows rows\n"
+    "  --resume          continue an interrupted grid run (see below)\n"
+    "  --threads N       OpenMP threads (default 1): the sweeps of a map, or\n"
+    "                    with --par the rows; the CSV is the same for any N\n"
     "  --brute-force T   instead: every speed from the default start over\n"
     "                    tau in [0, T], the whole series classified after\n"
     "  --floquet         cross-check: at each periodic verdict solve the "
@@ -60,38 +78,177 @@ static const char *help =
     "                    nu_from, nu_to, points}], \"floquet_unstable_nu\" "
     "(with\n"
     "                    --floquet)}], \"hysteresis_nu\": [...] (both "
-    "sweeps)}\n" CLI_COMMON_HELP
+    "sweeps)};\n"
+    "                    with --par: file, rows, nu, par [{key, from, to, "
+    "step,\n"
+    "                    values}], grid_rows, resumed_rows, computed_rows\n"
+    CLI_COMMON_HELP;
+
+/* The rest of the help (one string would pass the 4095 characters C
+ * compilers must support). */
+static const char *help_csv =
     "\nThe CSV columns: nu,velocity_ms,sweep,regime,roll_amp,yaw_amp,"
     "mod_depth,\nyaw_freq,roll_freq,valid,max_angle,env_max,env_min,"
     "mod_period,settle_tau,\ntau_integrated[,period,mu_max,n_unstable,"
     "floquet_note],note (amplitudes in rad; frequencies "
     "as omega/w0, the pendulum\nfrequency being 1; valid 0 = all angles "
     "within valid_angle, 1 = past it,\n2 = past valid_angle_max; times in "
-    "tau; nan where a number does not apply).\nThe band summary and the "
-    "hysteresis speeds go to standard error; a progress\nbar too when it is "
-    "a terminal.\n";
+    "tau; nan where a number does not apply);\nwith --par the keys' values "
+    "first. The band summary and the hysteresis\nspeeds go to standard "
+    "error (with --par: per row, or one line per row past 8\nrows); a "
+    "progress bar with the time left too when it is a terminal.\n\n"
+    "A grid run journals each finished row in FILE.csv.journal (not with "
+    "--out -).\nInterrupted, the same command with --resume computes only "
+    "the rows missing\nor damaged there and writes the CSV of an "
+    "uninterrupted run.\n";
 
-static void progress(size_t done, size_t total, void *user) {
-  (void)user;
-  const int width = 40;
-  int k = (int)((double)width * (double)done / (double)total);
-  fprintf(stderr, "\rcylstab: map: [%.*s%*s] %zu/%zu", k,
-          "########################################", width - k, "", done,
-          total);
-  if (done == total)
+/* ---- progress ---- */
+
+/* Redraws of the bar at most this often, s. */
+#define PROGRESS_MIN_INTERVAL 0.25
+
+typedef struct bar {
+  double t0, last;
+  int drawn;
+  size_t rows_total; /* 0: a one-parameter map */
+} bar;
+
+static double now_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void format_left(double s, char *buf, size_t len) {
+  if (!isfinite(s) || s < 0.0) {
+    snprintf(buf, len, "--:--");
+    return;
+  }
+  long t = (long)(s + 0.5);
+  if (t >= 3600)
+    snprintf(buf, len, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
+  else
+    snprintf(buf, len, "%ld:%02ld", t / 60, t % 60);
+}
+
+/* Draw the bar: done of total speed runs (base of them done before this
+ * run, not in the rate), rows when a grid; at most every
+ * PROGRESS_MIN_INTERVAL, and the last. */
+static void draw(bar *b, size_t done, size_t total, size_t base,
+                 size_t rows_done) {
+  double t = now_s();
+  int final = done >= total;
+  if (!final && b->drawn && t - b->last < PROGRESS_MIN_INTERVAL)
+    return;
+  b->last = t;
+  b->drawn = 1;
+  const int width = 30;
+  int k = total > 0 ? (int)((double)width * (double)done / (double)total) : 0;
+  double rate = done > base ? (double)(done - base) / (t - b->t0) : 0.0;
+  char left[32];
+  format_left(rate > 0.0 ? (double)(total - done) / rate : NAN, left,
+              sizeof left);
+  if (b->rows_total > 0)
+    fprintf(stderr,
+            "\rcylstab: map: [%.*s%*s] rows %zu/%zu, speeds %zu/%zu, %s left ",
+            k, "##############################", width - k, "", rows_done,
+            b->rows_total, done, total, final ? "0:00" : left);
+  else
+    fprintf(stderr, "\rcylstab: map: [%.*s%*s] %zu/%zu, %s left ", k,
+            "##############################", width - k, "", done, total,
+            final ? "0:00" : left);
+  if (final)
     fputc('\n', stderr);
   fflush(stderr);
 }
 
+static void progress_1d(size_t done, size_t total, void *user) {
+  draw(user, done, total, 0, 0);
+}
+
+static void progress_grid(const cylstab_mapgrid_progress *pr, void *user) {
+  draw(user, pr->points_done, pr->points_total, pr->points_resumed,
+       pr->rows_done);
+}
+
+/* ---- signals ---- */
+
+/* Set by the handler of SIGINT, SIGTERM and SIGHUP during a grid run: the
+ * signal's number. A handler can reach nothing else, hence the one piece
+ * of static state of the verb. */
+static volatile sig_atomic_t stop_signal = 0;
+
+static void on_signal(int sig) { stop_signal = sig; }
+
+static const int stop_signals[] = {SIGINT, SIGTERM, SIGHUP};
+#define N_STOP_SIGNALS (sizeof stop_signals / sizeof stop_signals[0])
+
+static void catch_signals(struct sigaction old[N_STOP_SIGNALS]) {
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  for (size_t i = 0; i < N_STOP_SIGNALS; i++)
+    sigaction(stop_signals[i], &sa, &old[i]);
+}
+
+static void restore_signals(const struct sigaction old[N_STOP_SIGNALS]) {
+  for (size_t i = 0; i < N_STOP_SIGNALS; i++)
+    sigaction(stop_signals[i], &old[i], NULL);
+}
+
+/* ---- arguments ---- */
+
+#define MAX_PARS CYLSTAB_MAPGRID_MAX_AXES
+/* Rows up to which the summary gives each row's bands in full. */
+#define FULL_SUMMARY_ROWS 8
+
 typedef struct map_args {
   cylstab_map_opts mo;
   const char *out_path;
-  int quiet;
+  int quiet, resume;
+  int threads; /* with --par: rows in parallel (mo.threads is then 1) */
+  cylstab_mapgrid grid;
+  size_t resumed, computed; /* grid rows, for the JSON summary */
+  int signal;               /* the run was stopped by this signal */
 } map_args;
+
+/* --par KEY=A:B:STEP into g. */
+static int parse_par(const cli_ctx *ctx, const char *arg, cylstab_mapgrid *g) {
+  const char *eq = strchr(arg, '=');
+  char key[CYLSTAB_MAPGRID_KEY_MAX];
+  if (eq == NULL || eq == arg || (size_t)(eq - arg) >= sizeof key)
+    return cli_error(ctx, CLI_USAGE,
+                     "--par '%s': expected KEY=A:B:STEP (e.g. Jy=0.03:0.1:"
+                     "0.001)",
+                     arg);
+  memcpy(key, arg, (size_t)(eq - arg));
+  key[eq - arg] = '\0';
+  cylstab_diag diag;
+  cylstab_diag_clear(&diag);
+  if (cylstab_params_check_numeric(key, &diag) != CYLSTAB_OK)
+    return cli_error(ctx, CLI_USAGE, "--par %s: %s", arg, diag.message);
+  char name[64];
+  snprintf(name, sizeof name, "--par %s", key);
+  double a, b, step;
+  int rc = cli_parse_range(ctx, name, eq + 1, 0, &a, &b, &step);
+  if (rc != CLI_OK)
+    return rc;
+  if (isnan(step))
+    return cli_error(ctx, CLI_USAGE, "--par %s: STEP is required (A:B:STEP)",
+                     arg);
+  if (cylstab_mapgrid_add_axis(g, key, a, b, step,
+                               (size_t)ctx->params.map_max_rows,
+                               &diag) != CYLSTAB_OK)
+    return cli_error(ctx, CLI_USAGE, "--par %s: %s", arg, diag.message);
+  return CLI_OK;
+}
 
 static int map_parse(cli_ctx *ctx, int argc, char **argv, map_args *a) {
   const char *nu_arg = NULL, *vel_arg = NULL, *sweep_arg = NULL;
   const char *threads_arg = NULL, *tfixed_arg = NULL;
+  const char *pars[MAX_PARS];
+  size_t n_pars = 0;
   int floquet = 0;
   const cli_opt opts[] = {
       CLI_ARG("nu", &nu_arg),
@@ -100,10 +257,15 @@ static int map_parse(cli_ctx *ctx, int argc, char **argv, map_args *a) {
       CLI_ARG("sweep", &sweep_arg),
       CLI_ARG("threads", &threads_arg),
       CLI_ARG("brute-force", &tfixed_arg),
+      CLI_LIST("par", pars, &n_pars, MAX_PARS),
+      CLI_FLAG("resume", &a->resume),
       CLI_FLAG("quiet", &a->quiet),
       CLI_FLAG("floquet", &floquet),
       CLI_OPTS_END,
   };
+  cylstab_mapgrid_init(&a->grid);
+  char help[8192];
+  snprintf(help, sizeof help, "%s%s", help_options, help_csv);
   int rc = cli_parse_status(ctx, argc, argv, opts, help);
   if (rc != CLI_OK)
     return rc;
@@ -140,21 +302,43 @@ static int map_parse(cli_ctx *ctx, int argc, char **argv, map_args *a) {
       (rc = cli_parse_positive(ctx, "--brute-force", tfixed_arg,
                                &mo->t_fixed)) != CLI_OK)
     return rc;
-  return cli_check_out(ctx, a->out_path);
+  for (size_t i = 0; i < n_pars; i++)
+    if ((rc = parse_par(ctx, pars[i], &a->grid)) != CLI_OK)
+      return rc;
+  if (a->resume && n_pars == 0)
+    return cli_error(ctx, CLI_USAGE,
+                     "--resume continues a grid run (--par); a map over the "
+                     "speeds alone is not journaled");
+  if ((rc = cli_check_out(ctx, a->out_path)) != CLI_OK)
+    return rc;
+  a->threads = mo->threads;
+  if (a->grid.n_axes > 0) {
+    mo->threads = 1; /* a row's sweeps; the rows go on the threads */
+    cylstab_diag diag;
+    cylstab_diag_clear(&diag);
+    if (cylstab_mapgrid_check(&a->grid, &ctx->params, mo, &diag) !=
+        CYLSTAB_OK)
+      return cli_error(ctx, CLI_USAGE, "%s", diag.message);
+  }
+  return CLI_OK;
 }
+
+/* ---- one-parameter map ---- */
 
 /* The output file is opened before the run (a path that cannot be written
  * is found before the work, not after); the map itself is one call. */
 static int map_run(const cli_ctx *ctx, map_args *a, cli_out *out,
-                   cylstab_map *map) {
+                   cylstab_map *map, bar *b) {
   cylstab_model model;
   int rc = cli_model_init(ctx, &model);
   if (rc != CLI_OK)
     return rc;
   if ((rc = cli_out_open(ctx, a->out_path, out)) != CLI_OK)
     return rc;
-  if (!a->quiet && cli_stderr_is_tty())
-    a->mo.progress = progress;
+  if (!a->quiet && cli_stderr_is_tty()) {
+    a->mo.progress = progress_1d;
+    a->mo.progress_user = b;
+  }
   cylstab_diag diag;
   cylstab_diag_clear(&diag);
   int st = cylstab_map_run(&model, &a->mo, map, &diag);
@@ -178,29 +362,6 @@ static int floquet_unstable(const cylstab_map_point *p) {
          cylstab_regime_is_periodic(p->c.regime);
 }
 
-static void map_summary_text(const cylstab_map *map, double hyst_tol) {
-  char line[4096];
-  for (int k = 0; k < 3; k++) {
-    if (cylstab_map_bands(map, kinds[k], line, sizeof line) == CYLSTAB_OK)
-      fprintf(stderr, "%-5s %s\n",
-              k == 0   ? "up:"
-              : k == 1 ? "down:"
-                       : "cold:",
-              line);
-  }
-  if (map->up != NULL && map->down != NULL &&
-      cylstab_map_hysteresis(map, hyst_tol, line, sizeof line) == CYLSTAB_OK)
-    fprintf(stderr, "hysteresis (up and down differ): %s\n", line);
-  for (int k = 0; k < 3 && map->floquet; k++) {
-    if (cylstab_map_floquet_unstable(map, kinds[k], line, sizeof line) ==
-            CYLSTAB_OK &&
-        strcmp(line, "none") != 0)
-      fprintf(stderr,
-              "%s: periodic verdict next to an unstable orbit (a torus "
-              "around it, or a transient too slow to see) at %s\n",
-              cylstab_sweep_name(kinds[k]), line);
-  }
-}
 
 static cJSON *map_summary_json(const map_args *a, const cylstab_map *map) {
   cJSON *j = cJSON_CreateObject();
@@ -251,6 +412,35 @@ static cJSON *map_summary_json(const map_args *a, const cylstab_map *map) {
   return j;
 }
 
+
+static cJSON *grid_summary_json(const map_args *a) {
+  const cylstab_mapgrid *g = &a->grid;
+  cJSON *j = cJSON_CreateObject();
+  cJSON_AddStringToObject(j, "file", a->out_path);
+  size_t n_nu = cylstab_map_grid_size(a->mo.nu_a, a->mo.nu_b, a->mo.nu_step);
+  cJSON_AddNumberToObject(j, "rows",
+                          (double)(g->n_rows * cylstab_map_points(&a->mo)));
+  cJSON *nu = cJSON_AddObjectToObject(j, "nu");
+  cJSON_AddNumberToObject(nu, "from", a->mo.nu_a);
+  cJSON_AddNumberToObject(nu, "to", a->mo.nu_b);
+  cJSON_AddNumberToObject(nu, "step", a->mo.nu_step);
+  cJSON_AddNumberToObject(nu, "points", (double)n_nu);
+  cJSON *par = cJSON_AddArrayToObject(j, "par");
+  for (size_t k = 0; k < g->n_axes; k++) {
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddItemToArray(par, o);
+    cJSON_AddStringToObject(o, "key", g->axis[k].key);
+    cJSON_AddNumberToObject(o, "from", g->axis[k].a);
+    cJSON_AddNumberToObject(o, "to", g->axis[k].b);
+    cJSON_AddNumberToObject(o, "step", g->axis[k].step);
+    cJSON_AddNumberToObject(o, "values", (double)g->axis[k].n);
+  }
+  cJSON_AddNumberToObject(j, "grid_rows", (double)g->n_rows);
+  cJSON_AddNumberToObject(j, "resumed_rows", (double)a->resumed);
+  cJSON_AddNumberToObject(j, "computed_rows", (double)a->computed);
+  return j;
+}
+
 static int map_print(const cli_ctx *ctx, const map_args *a, cli_out *out,
                      const cylstab_map *map) {
   if (cylstab_map_write_csv(map, out->f) != CYLSTAB_OK)
@@ -258,13 +448,214 @@ static int map_print(const cli_ctx *ctx, const map_args *a, cli_out *out,
   int rc = cli_out_commit(ctx, out);
   if (rc != CLI_OK)
     return rc;
-  map_summary_text(map, a->mo.hyst_tol);
+  cylstab_map_write_summary(map, a->mo.hyst_tol, stderr);
   if (ctx->json)
     rc = cli_print_json(ctx, map_summary_json(a, map));
   return rc;
 }
 
+/* ---- the grid ---- */
+
+/* The rows' summaries in row order from the journal. */
+static void print_summaries(const cylstab_mapgrid *g,
+                            const cylstab_journal *j) {
+  int full = g->n_rows <= FULL_SUMMARY_ROWS;
+  for (size_t r = 0; r < g->n_rows; r++) {
+    char *block = NULL, label[128];
+    const char *f[CYLSTAB_MAPGRID_FIELDS];
+    if (cylstab_journal_get(j, r, &block, f, NULL) != CYLSTAB_OK)
+      continue;
+    cylstab_mapgrid_row_label(g, r, label, sizeof label);
+    if (full) {
+      fprintf(stderr, "%s:\n", label);
+      for (const char *s = f[CYLSTAB_MAPGRID_FIELD_BANDS]; *s != '\0';) {
+        size_t n = strcspn(s, "\n");
+        fprintf(stderr, "  %.*s\n", (int)n, s);
+        s += n + (s[n] == '\n');
+      }
+    } else
+      fprintf(stderr, "%s: %s", label, f[CYLSTAB_MAPGRID_FIELD_COMPACT]);
+    free(block);
+  }
+}
+
+/* What the journal held on resume. */
+static void print_scan(const cli_ctx *ctx, const char *path, size_t n_rows,
+                       const cylstab_journal_scan *scan) {
+  if (!scan->existed)
+    return;
+  cli_error(ctx, CLI_OK, "resuming %s: %zu of %zu rows done", path,
+            scan->n_records, n_rows);
+  for (size_t i = 0; i < scan->n_listed; i++)
+    cli_error(ctx, CLI_OK,
+              "%s:%zu: %s: its row, unless found intact elsewhere in the "
+              "journal, is computed again",
+              path, scan->bad[i].line, scan->bad[i].why);
+  if (scan->n_corrupt > scan->n_listed)
+    cli_error(ctx, CLI_OK, "%s: %zu more damaged lines", path,
+              scan->n_corrupt - scan->n_listed);
+}
+
+static void print_running(const cli_ctx *ctx, const cylstab_mapgrid *g,
+                          const cylstab_mapgrid_report *rep) {
+  if (rep->n_running == 0)
+    return;
+  char list[1024];
+  size_t pos = 0;
+  list[0] = '\0';
+  for (size_t i = 0; i < rep->n_running && pos < sizeof list; i++) {
+    char label[128], rank[32] = "";
+    cylstab_mapgrid_row_label(g, rep->running[i], label, sizeof label);
+    if (rep->running_rank != NULL)
+      snprintf(rank, sizeof rank, " (rank %d)", rep->running_rank[i]);
+    int w = snprintf(list + pos, sizeof list - pos, "%s%s%s", i ? "; " : "",
+                     label, rank);
+    if (w < 0)
+      break;
+    pos += (size_t)w;
+  }
+  cli_error(ctx, CLI_OK, "rows in progress, not kept: %s", list);
+}
+
+static void release(const cli_map_driver *drv) {
+  if (drv->release != NULL)
+    drv->release(drv->user);
+}
+
+/* The journal beside the output ("FILE.journal"), or NULL for "-" (an
+ * anonymous one): *path malloc'd. */
+static int journal_path(const char *out_path, char **path) {
+  *path = NULL;
+  if (strcmp(out_path, "-") == 0)
+    return 0;
+  size_t n = strlen(out_path) + 16;
+  *path = malloc(n);
+  if (*path == NULL)
+    return -1;
+  snprintf(*path, n, "%s.journal", out_path);
+  return 0;
+}
+
+static int grid_run(cli_ctx *ctx, map_args *a, const cli_map_driver *drv) {
+  const cylstab_mapgrid *g = &a->grid;
+  cylstab_diag diag;
+  cylstab_diag_clear(&diag);
+  char *jpath = NULL, *run = NULL;
+  if (journal_path(a->out_path, &jpath) != 0 ||
+      cylstab_mapgrid_describe(g, &ctx->params, &a->mo, &run) != CYLSTAB_OK) {
+    free(jpath);
+    release(drv);
+    return cli_error(ctx, CLI_FAIL, "out of memory");
+  }
+  struct stat sb;
+  if (jpath != NULL && !a->resume && stat(jpath, &sb) == 0) {
+    int rc = cli_error(ctx, CLI_USAGE,
+                       "%s holds an interrupted run of this output: add "
+                       "--resume to continue it, or remove it to start again",
+                       jpath);
+    free(jpath);
+    free(run);
+    release(drv);
+    return rc;
+  }
+  cylstab_journal *j = NULL;
+  cylstab_journal_scan scan;
+  int st = cylstab_journal_open(jpath, run, g->n_rows, CYLSTAB_MAPGRID_FIELDS,
+                                a->resume, &j, &scan, &diag);
+  free(run);
+  if (st != CYLSTAB_OK) {
+    free(jpath);
+    release(drv);
+    return cli_lib_error(ctx, st == CYLSTAB_ERR_IO ? CYLSTAB_ERR_INPUT : st,
+                         &diag);
+  }
+  print_scan(ctx, jpath, g->n_rows, &scan);
+  bar b = {now_s(), 0.0, 0, g->n_rows};
+  cylstab_mapgrid_run_opts ro = {a->threads, NULL, NULL, &stop_signal};
+  if (!a->quiet && cli_stderr_is_tty()) {
+    ro.progress = progress_grid;
+    ro.progress_user = &b;
+  }
+  struct sigaction old[N_STOP_SIGNALS];
+  stop_signal = 0;
+  catch_signals(old);
+  cylstab_mapgrid_report rep;
+  st = drv->run(g, &ctx->params, &a->mo, &ro, j, &rep, &diag, drv->user);
+  restore_signals(old);
+  if (b.drawn && st != CYLSTAB_OK)
+    fputc('\n', stderr);
+  a->resumed = rep.n_resumed;
+  a->computed = rep.n_computed;
+  int rc = CLI_OK;
+  const char *kept =
+      jpath != NULL ? jpath : "nowhere (no journal with --out -)";
+  if (st == CYLSTAB_INTERRUPTED) {
+    int sig = stop_signal;
+    print_running(ctx, g, &rep);
+    rc = cli_error(ctx, CLI_FAIL,
+                   "interrupted%s: %zu of %zu rows done, kept in %s%s",
+                   sig == SIGINT    ? " (SIGINT)"
+                   : sig == SIGTERM ? " (SIGTERM)"
+                   : sig == SIGHUP  ? " (SIGHUP)"
+                                    : "",
+                   cylstab_journal_count(j), g->n_rows, kept,
+                   jpath != NULL ? "; the same command with --resume continues"
+                                 : "");
+    a->signal = sig;
+  } else {
+    for (size_t i = 0; i < rep.n_failed; i++) {
+      char where[32] = "";
+      if (rep.failed[i].rank >= 0)
+        snprintf(where, sizeof where, " on rank %d", rep.failed[i].rank);
+      cli_error(ctx, CLI_OK, "a row failed%s: %s", where,
+                rep.failed[i].message);
+    }
+    if (st == CYLSTAB_ERR_SOLVER)
+      rc = cli_error(ctx, CLI_FAIL,
+                     "%zu of %zu rows failed (above); the rows done (%zu) "
+                     "are kept in %s, and --resume computes only the "
+                     "missing rows",
+                     rep.n_failed, g->n_rows, cylstab_journal_count(j), kept);
+    else if (st != CYLSTAB_OK) {
+      print_running(ctx, g, &rep);
+      rc = cli_lib_error(ctx, st, &diag);
+    }
+  }
+  cylstab_mapgrid_report_free(&rep);
+  cli_out out = {0};
+  if (rc == CLI_OK && (rc = cli_out_open(ctx, a->out_path, &out)) == CLI_OK) {
+    if (cylstab_mapgrid_write_csv(g, a->mo.floquet, j, out.f, &diag) !=
+        CYLSTAB_OK) {
+      cli_out_abort(&out);
+      rc = cli_error(ctx, CLI_FAIL, "--out %s: %s", a->out_path, diag.message);
+    } else
+      rc = cli_out_commit(ctx, &out);
+  }
+  if (rc == CLI_OK)
+    print_summaries(g, j);
+  cylstab_journal_free(j, rc == CLI_OK);
+  free(jpath);
+  if (rc == CLI_OK && ctx->json)
+    rc = cli_print_json(ctx, grid_summary_json(a));
+  return rc;
+}
+
+/* The threaded engine of bin/cylstab. */
+static int run_threads(const cylstab_mapgrid *g, const cylstab_params *base,
+                       const cylstab_map_opts *tmpl,
+                       const cylstab_mapgrid_run_opts *ro, cylstab_journal *j,
+                       cylstab_mapgrid_report *rep, cylstab_diag *diag,
+                       void *user) {
+  (void)user;
+  return cylstab_mapgrid_run(g, base, tmpl, ro, j, rep, diag);
+}
+
 int cli_cmd_map(int argc, char **argv) {
+  const cli_map_driver drv = {1, run_threads, NULL, NULL, NULL, NULL};
+  return cli_map_main(argc, argv, &drv);
+}
+
+int cli_map_main(int argc, char **argv, const cli_map_driver *drv) {
   cli_ctx ctx;
   cli_init(&ctx, "map", argc);
   map_args a;
@@ -274,10 +665,26 @@ int cli_cmd_map(int argc, char **argv) {
   cli_out out;
   memset(&out, 0, sizeof out);
   int rc = map_parse(&ctx, argc, argv, &a);
-  if (rc == CLI_OK)
-    rc = map_run(&ctx, &a, &out, &map);
-  if (rc == CLI_OK)
-    rc = map_print(&ctx, &a, &out, &map);
+  /* every process of the job has read the arguments: go on only if all
+   * took them (a file one of them cannot read) */
+  if (drv->agree != NULL && !drv->agree(rc == CLI_OK, drv->user) &&
+      rc == CLI_OK)
+    rc = cli_error(&ctx, CLI_USAGE,
+                   "another process of the job refused these arguments (a "
+                   "file it cannot read?)");
+  if (rc == CLI_OK && a.grid.n_axes > 0)
+    rc = drv->root ? grid_run(&ctx, &a, drv)
+                   : drv->serve(&a.grid, &ctx.params, &a.mo, a.threads,
+                                drv->user);
+  else if (rc == CLI_OK && drv->root) {
+    bar b = {now_s(), 0.0, 0, 0};
+    rc = map_run(&ctx, &a, &out, &map, &b);
+    if (rc == CLI_OK)
+      rc = map_print(&ctx, &a, &out, &map);
+  }
   cylstab_map_free(&map);
-  return cli_finish(&ctx, rc);
+  rc = cli_finish(&ctx, rc);
+  if (a.signal != 0) /* die of it, as the caller expects */
+    raise(a.signal);
+  return rc;
 }

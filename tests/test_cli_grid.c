@@ -1,0 +1,386 @@
+/* `cylstab map --par` run as a program: the rows of a grid equal separate
+ * maps run with --set KEY=value; the CSV is the same on 1, 2 and 3
+ * threads; a run stopped by SIGTERM or SIGKILL and resumed writes the CSV
+ * of an uninterrupted run; a damaged journal line is found and its row
+ * computed again; bad input is refused with exit 2 and no file; the
+ * progress bar on a terminal is throttled and says the time left. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include "support.h"
+#include "support_grid.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* A grid small enough for a test, wide enough to hold every regime of the
+ * band edges: 7 speeds x 2 sweeps per row. */
+#define SMALL "--nu 2.4:2.7:0.05 --sweep both"
+/* A grid that takes about a second on one thread (9 rows of 151 speeds x
+ * 2 sweeps), to be interrupted part-way. */
+#define LONG "--nu 1.5:3.0:0.01 --sweep both --par Jy=0.05:0.066:0.002"
+
+/* The CSV of LONG run without interruption, computed once for the tests
+ * that compare with it. */
+static char ref_dir[64], ref_csv[128];
+
+static int map(const char *args);
+
+static const char *reference(void) {
+  if (ref_csv[0] == '\0') {
+    grid_tmpdir(ref_dir, "cli_grid_ref");
+    snprintf(ref_csv, sizeof ref_csv, "%s/ref.csv", ref_dir);
+    char args[400];
+    snprintf(args, sizeof args, LONG " --threads 2 --out %s 2>/dev/null",
+             ref_csv);
+    assert_int_equal(map(args), 0);
+  }
+  return ref_csv;
+}
+
+static int map(const char *args) {
+  char cmd[1600];
+  snprintf(cmd, sizeof cmd, "%s map %s", support_tool(), args);
+  return grid_sh(cmd);
+}
+
+/* The lines of text that start with prefix, with the prefix cut off. */
+static char *rows_with(const char *text, const char *prefix) {
+  size_t n = strlen(text), k = strlen(prefix), pos = 0;
+  char *out = malloc(n + 1);
+  assert_non_null(out);
+  for (const char *s = text; *s != '\0';) {
+    size_t len = strcspn(s, "\n") + 1;
+    if (strncmp(s, prefix, k) == 0) {
+      memcpy(out + pos, s + k, len - k);
+      pos += len - k;
+    }
+    s += len;
+  }
+  out[pos] = '\0';
+  return out;
+}
+
+/* Each row of --par Jy=0.05:0.07:0.01 is, line for line, the map run with
+ * --set Jy=0.05, 0.06, 0.07 (its value cut off the front); together they
+ * are the whole grid CSV after its header. */
+static void par_rows_should_equal_maps_run_with_set(void **state) {
+  (void)state;
+  char dir[64], args[1200], grid[128], one[128];
+  grid_tmpdir(dir, "cli_grid");
+  snprintf(grid, sizeof grid, "%s/grid.csv", dir);
+  snprintf(args, sizeof args,
+           SMALL " --par Jy=0.05:0.07:0.01 --out %s 2>%s/err", grid, dir);
+  assert_int_equal(map(args), 0);
+  size_t len = 0;
+  char *g = grid_slurp(grid, &len);
+  assert_non_null(g);
+  const char *head = "Jy,nu,velocity_ms,sweep,regime,";
+  assert_true(strncmp(g, head, strlen(head)) == 0);
+  size_t rows = 0;
+  const char *values[] = {"0.05", "0.06", "0.07"};
+  for (size_t i = 0; i < 3; i++) {
+    snprintf(one, sizeof one, "%s/one.csv", dir);
+    snprintf(args, sizeof args, SMALL " --set Jy=%s --out %s 2>/dev/null",
+             values[i], one);
+    assert_int_equal(map(args), 0);
+    char *m = grid_slurp(one, &len);
+    assert_non_null(m);
+    char prefix[16];
+    snprintf(prefix, sizeof prefix, "%s,", values[i]);
+    char *mine = rows_with(g, prefix);
+    const char *body = strchr(m, '\n') + 1;
+    assert_string_equal(mine, body);
+    for (const char *s = body; *s; s++)
+      rows += *s == '\n';
+    free(mine);
+    free(m);
+  }
+  assert_int_equal(rows, 3 * 14);
+  assert_int_equal(grid_lines(grid), 1 + rows);
+  /* the summary names each row, with its bands */
+  char errp[128];
+  snprintf(errp, sizeof errp, "%s/err", dir);
+  char *err = grid_slurp(errp, &len);
+  assert_non_null(err);
+  assert_non_null(strstr(err, "Jy=0.06:\n  up:   "));
+  assert_non_null(strstr(err, "  hysteresis (up and down differ): "));
+  free(err);
+  free(g);
+  grid_rmdir(dir);
+}
+
+/* Two parameters (a 3 x 3 stack), on 1, 2 and 3 threads: one file, byte
+ * for byte; and more than 8 rows get one summary line each. */
+static void par_threads_should_give_identical_csv(void **state) {
+  (void)state;
+  char dir[64], args[1200], f[3][128];
+  grid_tmpdir(dir, "cli_grid");
+  for (int t = 0; t < 3; t++) {
+    snprintf(f[t], sizeof f[t], "%s/t%d.csv", dir, t + 1);
+    snprintf(args, sizeof args,
+             SMALL " --par mu=1.9:2.1:0.1 --par Jy=0.05:0.07:0.01 "
+                   "--threads %d --out %s 2>%s/err%d",
+             t + 1, f[t], dir, t + 1);
+    assert_int_equal(map(args), 0);
+  }
+  grid_assert_same_file(f[0], f[1]);
+  grid_assert_same_file(f[0], f[2]);
+  assert_int_equal(grid_lines(f[0]), 1 + 9 * 14);
+  size_t len = 0;
+  char *g = grid_slurp(f[0], &len);
+  assert_true(strncmp(g, "mu,Jy,nu,", 9) == 0);
+  assert_non_null(strstr(g, "\n1.9,0.05,2.4,"));
+  assert_non_null(strstr(g, "\n2.1,0.07,2.7,"));
+  free(g);
+  char errp[128];
+  snprintf(errp, sizeof errp, "%s/err2", dir);
+  char *err = grid_slurp(errp, &len);
+  assert_non_null(strstr(err, "\nmu=2, Jy=0.06: beating: up "));
+  assert_null(strstr(err, "  up:   "));
+  free(err);
+  grid_rmdir(dir);
+}
+
+/* Stop a run of LONG with sig once its journal holds two rows; the run
+ * dies of the signal (SIGTERM: after saying how far it got), leaves no
+ * CSV, and keeps its journal. */
+static void interrupt(const char *dir, int sig, const char *csv) {
+  char cmd[1400], journal[160];
+  snprintf(journal, sizeof journal, "%s.journal", csv);
+  snprintf(cmd, sizeof cmd, "%s map " LONG " --out %s 2>%s/interrupted.err",
+           support_tool(), csv, dir);
+  pid_t pid = grid_spawn(cmd);
+  int ok = grid_wait_lines(journal, 3, pid, 60.0);
+  if (!ok)
+    print_error("the run ended before its journal had two rows\n");
+  assert_true(ok);
+  assert_int_equal(kill(pid, sig), 0);
+  int status = grid_wait(pid);
+  assert_true(WIFSIGNALED(status));
+  assert_int_equal(WTERMSIG(status), sig);
+  assert_false(grid_exists(csv));
+  assert_true(grid_exists(journal));
+  if (sig == SIGTERM) {
+    char errp[160];
+    snprintf(errp, sizeof errp, "%s/interrupted.err", dir);
+    size_t len = 0;
+    char *err = grid_slurp(errp, &len);
+    assert_non_null(strstr(err, "interrupted (SIGTERM): "));
+    assert_non_null(strstr(err, "--resume"));
+    free(err);
+  }
+}
+
+/* Interrupted (SIGTERM: the tool's handler; SIGKILL: no chance to do
+ * anything, the journal may end in a cut line) and resumed: the CSV is
+ * the one of an uninterrupted run, byte for byte, and the journal is gone.
+ * Without --resume the journal is not overwritten. */
+static void resume_should_finish_an_interrupted_run(void **state) {
+  (void)state;
+  char dir[64], csv[128], journal[160], args[1400];
+  const char *ref = reference();
+  grid_tmpdir(dir, "cli_grid");
+  snprintf(csv, sizeof csv, "%s/run.csv", dir);
+  snprintf(journal, sizeof journal, "%s.journal", csv);
+  const int sigs[] = {SIGTERM, SIGKILL};
+  for (int k = 0; k < 2; k++) {
+    interrupt(dir, sigs[k], csv);
+    size_t kept = grid_lines(journal) - 1;
+    snprintf(args, sizeof args, LONG " --out %s 2>%s/again.err", csv, dir);
+    assert_int_equal(map(args), 2);
+    assert_false(grid_exists(csv));
+    assert_int_equal(grid_lines(journal) - 1, kept);
+    snprintf(args, sizeof args,
+             LONG " --resume --threads 2 --out %s 2>%s/resume.err", csv, dir);
+    assert_int_equal(map(args), 0);
+    grid_assert_same_file(ref, csv);
+    assert_false(grid_exists(journal));
+    char errp[160];
+    snprintf(errp, sizeof errp, "%s/resume.err", dir);
+    size_t len = 0;
+    char *err = grid_slurp(errp, &len);
+    assert_non_null(strstr(err, "resuming"));
+    free(err);
+    remove(csv);
+  }
+  grid_rmdir(dir);
+}
+
+/* A journal line damaged by hand (one digit changed): the resume names the
+ * line and why, computes that row again, and the CSV is still the
+ * uninterrupted one. A journal written with other parameters is refused
+ * (exit 2), naming the difference, and left alone. */
+static void damaged_journal_line_should_be_found_and_redone(void **state) {
+  (void)state;
+  char dir[64], csv[128], journal[160], args[1400];
+  const char *ref = reference();
+  grid_tmpdir(dir, "cli_grid");
+  snprintf(csv, sizeof csv, "%s/run.csv", dir);
+  snprintf(journal, sizeof journal, "%s.journal", csv);
+  interrupt(dir, SIGTERM, csv);
+  /* change one digit of the second record (line 3) */
+  size_t len = 0;
+  char *j = grid_slurp(journal, &len);
+  char *line3 = strchr(strchr(j, '\n') + 1, '\n') + 1;
+  char *digit = strstr(line3, ",2.");
+  assert_non_null(digit);
+  assert_true(digit < strchr(line3, '\n'));
+  digit[1] = '3';
+  FILE *f = fopen(journal, "wb");
+  fwrite(j, 1, len, f);
+  fclose(f);
+  free(j);
+  /* another run's journal */
+  snprintf(args, sizeof args,
+           LONG " --set delta=90 --resume --out %s 2>%s/other.err", csv, dir);
+  assert_int_equal(map(args), 2);
+  assert_false(grid_exists(csv));
+  char errp[160];
+  snprintf(errp, sizeof errp, "%s/other.err", dir);
+  char *err = grid_slurp(errp, &len);
+  assert_non_null(strstr(err, "another run ('delta=88' there, 'delta=90' "
+                              "here)"));
+  free(err);
+  snprintf(args, sizeof args, LONG " --resume --out %s 2>%s/resume.err", csv,
+           dir);
+  assert_int_equal(map(args), 0);
+  grid_assert_same_file(ref, csv);
+  snprintf(errp, sizeof errp, "%s/resume.err", dir);
+  err = grid_slurp(errp, &len);
+  char want[200];
+  snprintf(want, sizeof want, "%s:3: checksum mismatch", journal);
+  if (strstr(err, want) == NULL)
+    print_error("stderr: %s\n", err);
+  assert_non_null(strstr(err, want));
+  free(err);
+  grid_rmdir(dir);
+}
+
+/* Bad input: exit 2, one line naming the option, neither a CSV nor a
+ * journal. */
+static void bad_par_should_exit_2_without_a_file(void **state) {
+  (void)state;
+  const char *bad[] = {
+      "--par delta",                         /* no range */
+      "--par =1:2:1",                        /* no key */
+      "--par aero=1:2:1",                    /* not numeric */
+      "--par max_steps=100:200:10",          /* an integer setting */
+      "--par nu=2:3:0.1",                    /* the speed */
+      "--par velocity=7:9:0.5",              /* the speed again */
+      "--par deltaa=1:2:1",                  /* unknown */
+      "--par Jy=0.1:0.05:0.01",              /* empty: reversed */
+      "--par Jy=0.05:0.05:0.01",             /* empty: A = B */
+      "--par Jy=0.05:0.1",                   /* no step */
+      "--par Jy=0.05:0.1:0",                 /* step 0 */
+      "--par Jy=x:0.1:0.01",                 /* not a number */
+      "--par Jy=0.03:0.1:0.001 --set map_max_rows=70", /* 71 rows */
+      "--par Jy=0.03:0.1:0.001 --par mu=1:2:0.01",     /* 7171 > 5000 */
+      "--par Jy=0.05:0.07:0.01 --par Jy=0.05:0.07:0.01", /* twice */
+      "--par Jy=0.05:0.07:0.01 --par mu=1:2:1 --par delta=1:2:1",
+      "--par Jy=-0.01:0.05:0.01",            /* a row out of Jy's range */
+      "--par settle_t_max=150:400:250",      /* a row breaking a rule */
+      "--resume",                            /* without --par */
+  };
+  char dir[64];
+  grid_tmpdir(dir, "cli_grid_bad");
+  char out[128], journal[160], errp[128];
+  snprintf(out, sizeof out, "%s/bad.csv", dir);
+  snprintf(journal, sizeof journal, "%s.journal", out);
+  snprintf(errp, sizeof errp, "%s/err", dir);
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+    char args[600];
+    snprintf(args, sizeof args,
+             SMALL " %s --set map_max_rows=5000 --out %s 2>%s", bad[i], out,
+             errp);
+    /* the test's own map_max_rows comes first: a later --set wins */
+    if (strstr(bad[i], "map_max_rows") != NULL)
+      snprintf(args, sizeof args, SMALL " %s --out %s 2>%s", bad[i], out,
+               errp);
+    int rc = map(args);
+    if (rc != 2)
+      print_error("cylstab map %s: exit %d, expected 2\n", bad[i], rc);
+    assert_int_equal(rc, 2);
+    assert_false(grid_exists(out));
+    assert_false(grid_exists(journal));
+    assert_int_equal(grid_lines(errp), 1);
+  }
+  size_t len = 0;
+  snprintf(out, sizeof out, "%s/one.csv", dir);
+  char args[600];
+  snprintf(args, sizeof args, SMALL " --par nu=2:3:0.1 --out %s 2>%s", out,
+           errp);
+  assert_int_equal(map(args), 2);
+  char *err = grid_slurp(errp, &len);
+  assert_non_null(strstr(err, "--par nu=2:3:0.1: 'nu' is the flow speed"));
+  free(err);
+  grid_rmdir(dir);
+}
+
+/* On a terminal (script(1) gives the run one), the bar is redrawn at most
+ * 4 times a second (the first draw, then one per 0.25 s, and the last)
+ * and says the time left; with --quiet there is none; off a terminal
+ * neither. */
+static void progress_should_be_throttled_with_time_left(void **state) {
+  (void)state;
+  if (grid_sh("command -v script >/dev/null 2>&1") != 0) {
+    print_message("skipped: no script(1) to give the run a terminal\n");
+    return;
+  }
+  char dir[64], cmd[1600], log[128], csv[128];
+  grid_tmpdir(dir, "cli_grid_tty");
+  snprintf(log, sizeof log, "%s/tty.log", dir);
+  snprintf(csv, sizeof csv, "%s/p.csv", dir);
+  snprintf(cmd, sizeof cmd,
+           "script -qefc \"%s map " LONG " --threads 2 --out %s\" %s "
+           ">/dev/null 2>&1",
+           support_tool(), csv, log);
+  struct timespec t0, t1;
+  clock_gettime(CLOCK_MONOTONIC, &t0);
+  assert_int_equal(grid_sh(cmd), 0);
+  clock_gettime(CLOCK_MONOTONIC, &t1);
+  double wall = (double)(t1.tv_sec - t0.tv_sec) +
+                1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+  size_t len = 0;
+  char *out = grid_slurp(log, &len);
+  assert_non_null(out);
+  size_t draws = 0;
+  for (size_t i = 0; i < len; i++)
+    draws += out[i] == '\r' && i + 1 < len && out[i + 1] == 'c';
+  print_message("%zu redraws in %.2f s\n", draws, wall);
+  assert_true(draws >= 2);
+  assert_true((double)draws <= 2.0 + wall / 0.25);
+  assert_non_null(strstr(out, " left"));
+  assert_non_null(strstr(out, "rows 9/9, speeds 2718/2718"));
+  free(out);
+  remove(csv);
+  snprintf(cmd, sizeof cmd,
+           "script -qefc \"%s map " SMALL " --par Jy=0.05:0.06:0.01 --quiet "
+           "--out %s\" %s >/dev/null 2>&1",
+           support_tool(), csv, log);
+  assert_int_equal(grid_sh(cmd), 0);
+  out = grid_slurp(log, &len);
+  assert_null(strstr(out, "cylstab: map: ["));
+  free(out);
+  grid_rmdir(dir);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(par_rows_should_equal_maps_run_with_set),
+      cmocka_unit_test(par_threads_should_give_identical_csv),
+      cmocka_unit_test(resume_should_finish_an_interrupted_run),
+      cmocka_unit_test(damaged_journal_line_should_be_found_and_redone),
+      cmocka_unit_test(bad_par_should_exit_2_without_a_file),
+      cmocka_unit_test(progress_should_be_throttled_with_time_left),
+  };
+  int failed = cmocka_run_group_tests(tests, NULL, NULL);
+  if (ref_dir[0] != '\0')
+    grid_rmdir(ref_dir);
+  return failed;
+}
