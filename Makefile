@@ -11,6 +11,12 @@
 #   make install    PREFIX=/usr/local DESTDIR= : bin, lib, include, pkg-config
 #                   files, man pages, docs;  make uninstall  removes them
 #   make map        the default regime map: results/map.csv, results/mode_map.png
+#   make chart      the default regime chart over (nu, Jy): results/chart.csv,
+#                   results/regime_chart.png
+#   make mpi        bin/cylstab-mpi, a map's grid over the ranks of an MPI job
+#                   (Open MPI, which `make mpi-deps` installs: for this target
+#                   only; `make test` runs its tests when mpicc and mpirun are
+#                   there)
 #   make bench      benchmarks
 #   make asan       the test suite under AddressSanitizer/UBSan (build-asan/)
 #
@@ -66,13 +72,16 @@ CORE_SO := $(BUILD)/libcylstab_core.so.$(VERSION)
 SO      := $(BUILD)/libcylstab.so.$(VERSION)
 BIN     := bin/cylstab
 
-.PHONY: all deps test test-slow tests-build man install uninstall map bench \
-        asan clean format FORCE
+.PHONY: all deps mpi-deps mpi test test-slow tests-build man install uninstall \
+        map chart bench asan clean format FORCE
 .SECONDARY:
 all: $(BIN) $(CORE_SO) $(SO)
 
 deps:
 	@sh mk/deps.sh
+
+mpi-deps:
+	@sh mk/deps.sh mpi
 
 # The headers (and tools) the build needs; when one is missing, every build
 # target runs `make deps` first, so that on a fresh machine `make test` and
@@ -126,6 +135,39 @@ $(BIN): $(CLI_OBJ) $(LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_LDFLAGS) $(CLI_OBJ) $(LIB) $(LDLIBS) -o $@
 
+# ---- the MPI tool ----
+# src/mpi/ compiled with Open MPI's wrapper (told to use $(CC)), linked with
+# the CLI but its main and with the library. Nothing else includes MPI
+# (tests/layers.sh); the default build does not need it.
+MPICC   ?= mpicc
+MPI_SRC := $(wildcard src/mpi/*.c)
+MPI_OBJ := $(MPI_SRC:%.c=$(BUILD)/%.o)
+MPI_BIN ?= bin/cylstab-mpi
+CLI_LIB_OBJ = $(filter-out $(BUILD)/src/cli/main.o,$(CLI_OBJ))
+HAVE_MPI := $(shell command -v $(MPICC) >/dev/null 2>&1 && \
+                    command -v mpirun >/dev/null 2>&1 && echo yes)
+ifneq ($(HAVE_MPI),yes)
+MPI_DEPS_FIRST := mpi-deps
+endif
+
+$(BUILD)/src/mpi/%.o: src/mpi/%.c | $(DEPS_FIRST) $(MPI_DEPS_FIRST)
+	@mkdir -p $(dir $@)
+	OMPI_CC="$(CC)" $(MPICC) $(ALL_CPPFLAGS) $(ALL_CFLAGS) -c $< -o $@
+
+$(MPI_BIN): $(MPI_OBJ) $(CLI_LIB_OBJ) $(LIB)
+	@mkdir -p $(dir $@)
+	OMPI_CC="$(CC)" $(MPICC) $(ALL_LDFLAGS) $(MPI_OBJ) $(CLI_LIB_OBJ) $(LIB) \
+	  $(LDLIBS) -o $@
+
+mpi: $(MPI_BIN)
+
+# With Open MPI on the machine the suite builds the MPI tool too and runs
+# its tests (tests/test_cli_mpi.c, told where it is by CYLSTAB_MPI_BIN);
+# without it they say "skipped: no MPI".
+ifeq ($(HAVE_MPI),yes)
+TEST_MPI := $(MPI_BIN)
+endif
+
 # The core's tests link against the core alone: the linker proves that the
 # generic numerics need nothing of the cylinder.
 $(BUILD)/tests/core/%: $(BUILD)/tests/core/%.o $(CORE_LIB)
@@ -145,15 +187,17 @@ TEST_BINS := $(TESTS) $(CORE_TESTS)
 CHECK_LOGS := $(BUILD)/tests/layers.log $(BUILD)/tests/tree.log \
               $(BUILD)/tests/man.log $(BUILD)/tests/example.log
 TEST_LOGS := $(TEST_BINS:=.log) $(CHECK_LOGS)
-RUN_ONE = CYLSTAB_BIN=$(BIN) sh tests/run_one.sh
+RUN_ONE = CYLSTAB_BIN=$(BIN) CYLSTAB_MPI_BIN=$(TEST_MPI) sh tests/run_one.sh
 
 test: $(TEST_LOGS)
 	@sh tests/summary.sh $^
 
-tests-build: $(BIN) $(TEST_BINS)
+tests-build: $(BIN) $(TEST_MPI) $(TEST_BINS)
 
 $(BUILD)/tests/%.log: $(BUILD)/tests/% $(BIN) FORCE
 	@$(RUN_ONE) $@ $<
+
+$(BUILD)/tests/test_cli_mpi.log: $(TEST_MPI)
 
 $(BUILD)/tests/layers.log: FORCE
 	@mkdir -p $(dir $@)
@@ -247,8 +291,8 @@ uninstall:
 	-rmdir -p $(DESTDIR)$(PCDIR) $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(BINDIR) \
 	  $(DESTDIR)$(INCLUDEDIR) 2>/dev/null
 
-bench: $(BIN) $(BENCHES)
-	@sh tests/bench.sh $(BENCHES)
+bench: $(BIN) $(TEST_MPI) $(BENCHES)
+	@CYLSTAB_MPI_BIN=$(TEST_MPI) sh tests/bench.sh $(BENCHES)
 
 MAP_ARGS ?= --nu 0.5:3.5:0.01 --sweep both --threads 2
 map: $(DEPS_FIRST) $(BIN)
@@ -257,14 +301,27 @@ map: $(DEPS_FIRST) $(BIN)
 	gnuplot -e "datafile='results/map.csv'; outfile='results/mode_map.png'" plots/mode_map.gp
 	@echo "cylstab: wrote results/map.csv and results/mode_map.png"
 
+# The default regime chart: nu 1.0-3.5 step 0.01 x Jy 0.03-0.10 step 0.001,
+# both sweeps (251 x 71 speeds x 2 = 35 642 runs); interrupted, `make chart`
+# again continues it from results/chart.csv.journal (--resume).
+CHART_ARGS ?= --nu 1.0:3.5:0.01 --par Jy=0.03:0.10:0.001 --sweep both \
+              --threads 2
+chart: $(DEPS_FIRST) $(BIN)
+	@mkdir -p results
+	$(BIN) map $(CHART_ARGS) --resume --out results/chart.csv
+	gnuplot -e "datafile='results/chart.csv'; outfile='results/regime_chart.png'" \
+	  plots/regime_chart.gp
+	@echo "cylstab: wrote results/chart.csv and results/regime_chart.png"
+
 # The suite in its own folder with the sanitizers on (the CLI tests run the
 # sanitized tool: BIN).
 asan:
-	$(MAKE) BUILD=build-asan BIN=build-asan/cylstab CFLAGS="-O1 -g" \
+	$(MAKE) BUILD=build-asan BIN=build-asan/cylstab \
+	  MPI_BIN=build-asan/cylstab-mpi CFLAGS="-O1 -g" \
 	  SANITIZE="-fsanitize=address,undefined -fno-omit-frame-pointer" test
 
 format:
-	clang-format -i $(CORE_SRC) $(CYL_SRC) $(CLI_SRC) $(CORE_TEST_SRC) $(TEST_SRC) \
+	clang-format -i $(CORE_SRC) $(CYL_SRC) $(CLI_SRC) $(MPI_SRC) $(CORE_TEST_SRC) $(TEST_SRC) \
 	  $(BENCH_SRC) include/cylstab.h include/cylstab/*.h include/cylstab/*/*.h \
 	  src/*/*.h tests/*.h tests/core/*.h examples/*.c 2>/dev/null || true
 
@@ -272,4 +329,5 @@ clean:
 	rm -rf build build-asan bin
 
 -include $(CORE_OBJ:.o=.d) $(CYL_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(CORE_PIC:.o=.d) \
-  $(CYL_PIC:.o=.d) $(CORE_TESTS:=.d) $(TESTS:=.d) $(BENCHES:=.d)
+  $(CYL_PIC:.o=.d) $(CORE_TESTS:=.d) $(TESTS:=.d) $(BENCHES:=.d) \
+  $(MPI_OBJ:.o=.d)

@@ -8,9 +8,12 @@
 #                      pkg-config (the example built against the install),
 #                      python3 (the tests' strict CSV and JSON reader)
 #   sh mk/deps.sh ci   also clang (CI builds with gcc and clang)
+#   sh mk/deps.sh mpi  Open MPI alone, for `make mpi` (bin/cylstab-mpi): the
+#                      library and bin/cylstab do not need it
 set -u
 PKGS="libsundials-dev liblapacke-dev libopenblas-dev libinih-dev libcmocka-dev libcjson-dev libfftw3-dev gnuplot-nox help2man groff-base pkgconf python3"
 [ "${1:-}" = ci ] && PKGS="$PKGS clang"
+[ "${1:-}" = mpi ] && PKGS="libopenmpi-dev openmpi-bin"
 missing=""
 for p in $PKGS; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then

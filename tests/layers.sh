@@ -12,3 +12,13 @@ if [ -n "$bad" ]; then
   exit 1
 fi
 echo "layers: the core includes no cylinder header"
+# MPI only in src/mpi (bin/cylstab-mpi): the library and bin/cylstab build
+# without it
+bad=$(grep -ln '#include *<mpi.h>' src/core/*.[ch] src/cylinder/*.[ch] \
+        src/cli/*.[ch] include/cylstab/*/*.h 2>/dev/null)
+if [ -n "$bad" ]; then
+  echo "layers: MPI outside src/mpi:" >&2
+  echo "$bad" >&2
+  exit 1
+fi
+echo "layers: MPI only in src/mpi"
