@@ -147,8 +147,11 @@ static pid_t rank_pid(pid_t mpirun_pid, int rank) {
 
 /* A job stopped part-way, then resumed: by SIGKILL of rank 1 (mpirun then
  * ends the job; rank 0 keeps what it journaled), resumed on 3 ranks; by
- * SIGTERM to mpirun (which passes it to the ranks; rank 0 says how far it
- * got), resumed by the serial tool. Both end with the serial file. */
+ * SIGTERM to rank 0 (it says how far it got, then dies of it, and mpirun
+ * ends the job), and by SIGTERM to mpirun (which passes it to the ranks;
+ * what rank 0 says then may not reach mpirun's standard error, as mpirun
+ * is going down), both resumed by the serial tool. Each ends with the
+ * serial file. */
 static void mpi_job_stopped_should_resume_to_the_same_csv(void **state) {
   (void)state;
   if (!have_mpi())
@@ -160,7 +163,7 @@ static void mpi_job_stopped_should_resume_to_the_same_csv(void **state) {
   snprintf(journal, sizeof journal, "%s.journal", csv);
   snprintf(args, sizeof args, LONG " --threads 2 --out %s 2>/dev/null", ref);
   assert_int_equal(serial(args), 0);
-  for (int k = 0; k < 2; k++) {
+  for (int k = 0; k < 3; k++) {
     snprintf(cmd, sizeof cmd,
              "mpirun -n 2 --oversubscribe %s map " LONG
              " --out %s >%s/job.out 2>%s/job.err",
@@ -170,10 +173,10 @@ static void mpi_job_stopped_should_resume_to_the_same_csv(void **state) {
     if (!ok)
       print_error("the job ended before its journal had two rows\n");
     assert_true(ok);
-    if (k == 0) {
-      pid_t r1 = rank_pid(pid, 1);
-      assert_true(r1 > 0);
-      assert_int_equal(kill(r1, SIGKILL), 0);
+    if (k < 2) {
+      pid_t r = rank_pid(pid, k == 0 ? 1 : 0);
+      assert_true(r > 0);
+      assert_int_equal(kill(r, k == 0 ? SIGKILL : SIGTERM), 0);
     } else
       assert_int_equal(kill(pid, SIGTERM), 0);
     int status = grid_wait(pid);
@@ -181,16 +184,18 @@ static void mpi_job_stopped_should_resume_to_the_same_csv(void **state) {
     assert_false(grid_exists(csv));
     size_t kept = grid_lines(journal) - 1;
     assert_true(kept >= 1);
-    if (k == 1) {
-      char errp[128];
-      snprintf(errp, sizeof errp, "%s/job.err", dir);
-      size_t len = 0;
-      char *err = grid_slurp(errp, &len);
-      if (strstr(err, "interrupted (SIGTERM)") == NULL)
-        print_error("stderr: %s\n", err);
-      assert_non_null(strstr(err, "interrupted (SIGTERM)"));
-      free(err);
-    }
+    char errp[128];
+    snprintf(errp, sizeof errp, "%s/job.err", dir);
+    size_t len = 0;
+    char *err = grid_slurp(errp, &len);
+    int said = err != NULL && strstr(err, "interrupted (SIGTERM)") != NULL;
+    if (k == 1 && !said)
+      print_error("stderr: %s\n", err);
+    if (k == 1)
+      assert_true(said);
+    if (k == 2 && !said)
+      print_message("(mpirun did not pass on rank 0's last words)\n");
+    free(err);
     snprintf(args, sizeof args, LONG " --resume --out %s 2>%s/resume.err", csv,
              dir);
     int rc = k == 0 ? mpirun(3, args) : serial(args);

@@ -188,8 +188,12 @@ static void catch_signals(struct sigaction old[N_STOP_SIGNALS]) {
   memset(&sa, 0, sizeof sa);
   sa.sa_handler = on_signal;
   sigemptyset(&sa.sa_mask);
-  for (size_t i = 0; i < N_STOP_SIGNALS; i++)
-    sigaction(stop_signals[i], &sa, &old[i]);
+  for (size_t i = 0; i < N_STOP_SIGNALS; i++) {
+    /* a signal the caller ignores (nohup) stays ignored */
+    if (sigaction(stop_signals[i], NULL, &old[i]) == 0 &&
+        old[i].sa_handler != SIG_IGN)
+      sigaction(stop_signals[i], &sa, NULL);
+  }
 }
 
 static void restore_signals(const struct sigaction old[N_STOP_SIGNALS]) {

@@ -253,7 +253,8 @@ typedef struct root {
 
 /* A row back from rank src: journal it, or record its failure. */
 static void settle(root *rt, result *r, int src) {
-  if (rt->where[r->row] >= 0) {
+  /* a row cut short by the stop stays among the rows in progress */
+  if (rt->where[r->row] >= 0 && r->status != CYLSTAB_INTERRUPTED) {
     rt->where[r->row] = -1;
     rt->n_running--;
   }
