@@ -47,6 +47,17 @@ static int have_mpi(void) {
   }
   setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
   setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+  /* Under `make asan`: Open MPI leaves its own allocations at exit (in
+   * libopen-pal, libmpi and the components it loads and unloads, whose
+   * frames LeakSanitizer cannot even name), none of them ours; leak
+   * detection is off for the ranks, every other check of ASan stays on
+   * (our code's leaks are checked by the threaded tests of the same
+   * paths). */
+  const char *asan = getenv("ASAN_OPTIONS");
+  char opts[512];
+  snprintf(opts, sizeof opts, "%s%sdetect_leaks=0", asan != NULL ? asan : "",
+           asan != NULL && *asan != '\0' ? ":" : "");
+  setenv("ASAN_OPTIONS", opts, 1);
   return 1;
 }
 
