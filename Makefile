@@ -36,7 +36,8 @@ SANITIZE ?=
 ALL_CPPFLAGS = -Iinclude -D_POSIX_C_SOURCE=200809L -MMD -MP $(CPPFLAGS)
 ALL_CFLAGS   = -std=c11 $(WARN) -fopenmp $(SANITIZE) $(CFLAGS)
 ALL_LDFLAGS  = -fopenmp $(SANITIZE) $(LDFLAGS)
-LDLIBS_CORE := -lsundials_kinsol -lsundials_cvode -lsundials_sunlinsoldense \
+LDLIBS_CORE := -lsundials_kinsol -lsundials_cvode \
+           -lsundials_sunnonlinsolfixedpoint -lsundials_sunlinsoldense \
            -lsundials_sunmatrixdense -lsundials_nvecserial -llapacke -lopenblas -lfftw3 -lm
 # the cylinder reads INI files (inih); cJSON is the tool's (and the tests')
 LDLIBS_CYL  := -linih

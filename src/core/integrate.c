@@ -13,6 +13,7 @@
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 struct cylstab_integrator {
   cylstab_ode ode;
@@ -22,6 +23,7 @@ struct cylstab_integrator {
   N_Vector y;
   SUNMatrix A;
   SUNLinearSolver LS;
+  SUNNonlinearSolver NLS; /* fixed-point iteration only */
   double t;  /* time of the last returned state */
   double tn; /* end of the last step, or the switch crossing it hit */
   long restarts;
@@ -113,6 +115,9 @@ void cylstab_integrate_opts_default(cylstab_integrate_opts *out) {
   /* no divergence bound unless the caller sets one */
   out->bound = 0.0;
   out->h_max = 0.0;
+  /* Newton: safe on any problem (a caller that knows its system is not
+   * stiff may choose the cheaper fixed-point iteration) */
+  out->iteration = CYLSTAB_ITER_NEWTON;
 }
 
 void cylstab_integrator_free(cylstab_integrator *it) {
@@ -122,6 +127,8 @@ void cylstab_integrator_free(cylstab_integrator *it) {
     CVodeFree(&it->mem);
   if (it->LS != NULL)
     SUNLinSolFree(it->LS);
+  if (it->NLS != NULL)
+    SUNNonlinSolFree(it->NLS);
   if (it->A != NULL)
     SUNMatDestroy(it->A);
   if (it->y != NULL)
@@ -129,6 +136,33 @@ void cylstab_integrator_free(cylstab_integrator *it) {
   if (it->ctx != NULL)
     SUNContext_Free(&it->ctx);
   free(it);
+}
+
+/* Newton iteration with SUNDIALS' dense linear solver and the ODE's
+ * Jacobian when it has one. */
+static int set_newton(struct cylstab_integrator *it, cylstab_diag *diag) {
+  sunindextype n = (sunindextype)it->ode.n;
+  it->A = SUNDenseMatrix(n, n, it->ctx);
+  it->LS = it->A != NULL ? SUNLinSol_Dense(it->y, it->A, it->ctx) : NULL;
+  if (it->LS == NULL)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "SUNLinSol_Dense", 0,
+                            "cannot create the dense linear solver");
+  int st = check_cv(it, CVodeSetLinearSolver(it->mem, it->LS, it->A),
+                    "CVodeSetLinearSolver", diag);
+  if (st == CYLSTAB_OK && it->ode.jac != NULL)
+    st = check_cv(it, CVodeSetJacFn(it->mem, cv_jac), "CVodeSetJacFn", diag);
+  return st;
+}
+
+/* Fixed-point iteration (no acceleration vectors): no matrix, no linear
+ * solver. */
+static int set_fixed_point(struct cylstab_integrator *it, cylstab_diag *diag) {
+  it->NLS = SUNNonlinSol_FixedPoint(it->y, 0, it->ctx);
+  if (it->NLS == NULL)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "SUNNonlinSol_FixedPoint",
+                            0, "cannot create the fixed-point solver");
+  return check_cv(it, CVodeSetNonlinearSolver(it->mem, it->NLS),
+                  "CVodeSetNonlinearSolver", diag);
 }
 
 int cylstab_integrator_create(const cylstab_ode *ode,
@@ -191,17 +225,11 @@ int cylstab_integrator_create(const cylstab_ode *ode,
     st = check_cv(it, CVodeSetMaxStep(it->mem, opts->h_max), "CVodeSetMaxStep",
                   diag);
   if (st == CYLSTAB_OK) {
-    it->A = SUNDenseMatrix(n, n, it->ctx);
-    it->LS = it->A != NULL ? SUNLinSol_Dense(it->y, it->A, it->ctx) : NULL;
-    if (it->LS == NULL)
-      st = cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "SUNLinSol_Dense", 0,
-                            "cannot create the dense linear solver");
+    if (opts->iteration == CYLSTAB_ITER_FIXED_POINT)
+      st = set_fixed_point(it, diag);
+    else
+      st = set_newton(it, diag);
   }
-  if (st == CYLSTAB_OK)
-    st = check_cv(it, CVodeSetLinearSolver(it->mem, it->LS, it->A),
-                  "CVodeSetLinearSolver", diag);
-  if (st == CYLSTAB_OK && ode->jac != NULL)
-    st = check_cv(it, CVodeSetJacFn(it->mem, cv_jac), "CVodeSetJacFn", diag);
   if (st == CYLSTAB_OK && ode->n_switch > 0) {
     st = check_cv(it, CVodeRootInit(it->mem, (int)ode->n_switch, cv_roots),
                   "CVodeRootInit", diag);

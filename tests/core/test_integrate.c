@@ -230,6 +230,37 @@ static void advance_should_stop_on_divergence(void **state) {
                    CYLSTAB_OK);
 }
 
+/* Fixed-point iteration (no Jacobian, no linear solver) on a non-stiff
+ * system: x'' = -x over ~3 periods at rtol 1e-10 gives cos t to 1e-8 (the
+ * global error of that tolerance, as with Newton's iteration; the two
+ * agree to the same level) and evaluates no Jacobian. */
+static void fixed_point_should_integrate_a_non_stiff_system(void **state) {
+  (void)state;
+  cylstab_ode ode = support_ode(2, support_harmonic_rhs, NULL);
+  const double y0[2] = {1.0, 0.0};
+  double yn[2], yf[2];
+  cylstab_integrate_opts o = tight(1e-10, 1e-12);
+  cylstab_diag diag;
+  cylstab_integrator *it = start(&ode, &o, y0);
+  assert_int_equal(cylstab_integrator_advance(it, 20.0, yn, &diag), 0);
+  cylstab_integrator_free(it);
+  o.iteration = CYLSTAB_ITER_FIXED_POINT;
+  it = start(&ode, &o, y0);
+  assert_int_equal(cylstab_integrator_advance(it, 20.0, yf, &diag), 0);
+  cylstab_integrate_stats stats;
+  cylstab_integrator_stats(it, &stats);
+  cylstab_integrator_free(it);
+  fprintf(stderr,
+          "fixed point: |x - cos 20| = %.3g, |x_fp - x_newton| = %.3g, %ld "
+          "steps\n",
+          fabs(yf[0] - cos(20.0)), support_max_diff(yf, yn, 2), stats.steps);
+  assert_true(fabs(yf[0] - cos(20.0)) < 1e-8);
+  assert_true(fabs(yf[1] + sin(20.0)) < 1e-8);
+  assert_true(support_max_diff(yf, yn, 2) < 1e-8);
+  assert_true(stats.steps > 0);
+  assert_int_equal(stats.jac_evals, 0);
+}
+
 /* Right-hand sides that fail: a non-finite value written with status 0,
  * a non-zero status from the first call, and one that starts failing
  * part-way (t > 1). Each is CYLSTAB_ERR_RHS with a diagnostic, never
@@ -453,6 +484,7 @@ int main(void) {
       cmocka_unit_test(advance_should_restart_at_a_jump),
       cmocka_unit_test(advance_should_stop_on_divergence),
       cmocka_unit_test(advance_should_report_a_failing_rhs),
+      cmocka_unit_test(fixed_point_should_integrate_a_non_stiff_system),
       cmocka_unit_test(create_should_reject_bad_input),
       cmocka_unit_test(grid_should_give_the_decimal_points),
       cmocka_unit_test(integrate_grid_should_sample_the_solution),

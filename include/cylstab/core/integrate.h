@@ -29,16 +29,28 @@ typedef enum cylstab_ode_method {
   CYLSTAB_METHOD_BDF = 1    /* backward differentiation: stiff problems */
 } cylstab_ode_method;
 
+/* How CVODE solves the implicit equation of each step. */
+typedef enum cylstab_ode_iteration {
+  /* Newton with the dense linear solver and the ODE's Jacobian (or
+   * CVODE's difference quotients): any problem, stiff ones included */
+  CYLSTAB_ITER_NEWTON = 0,
+  /* fixed-point (functional) iteration, no Jacobian and no linear
+   * algebra: non-stiff problems with Adams, where it converges at the
+   * steps accuracy asks for; on a stiff problem it forces tiny steps */
+  CYLSTAB_ITER_FIXED_POINT = 1
+} cylstab_ode_iteration;
+
 typedef struct cylstab_integrate_opts {
   double rtol, atol;
   long max_steps; /* per call of _advance */
   cylstab_ode_method method;
   double bound; /* divergence bound; <= 0 disables the check */
   double h_max; /* largest step, 0 = no limit */
+  cylstab_ode_iteration iteration;
 } cylstab_integrate_opts;
 
 /* rtol 1e-8, atol 1e-10, max_steps 1e5, Adams, no divergence bound, no
- * step limit (the reasons beside each in integrate.c). */
+ * step limit, Newton iteration (the reasons beside each in integrate.c). */
 void cylstab_integrate_opts_default(cylstab_integrate_opts *out);
 
 typedef struct cylstab_integrate_stats {
