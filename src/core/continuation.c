@@ -173,6 +173,7 @@ typedef struct run {
   size_t n, m, N;
   double ftol;
   double *u, *t, *w, *upred, *unew, *tnew, *uloc, *tloc, *ep;
+  double *ua, *ub, *uguess; /* location: the bracket's ends, the guess */
   cylstab_branch *b;
 } run;
 
@@ -191,14 +192,13 @@ static double wdist(const run *r, const double *a, const double *b) {
   return sqrt(s);
 }
 
-/* Corrected point at arclength ds from (u, t): into uout, with its orbit
- * (Floquet, profile). */
-/* Corrected point; with tan_out != NULL also its tangent, computed before
- * the multipliers so that the monodromies of the tangent's Jacobian are
- * reused for them. */
+/* Corrected point at arclength ds from (u, t) into uout, with its orbit
+ * (Floquet, profile); Newton from guess (NULL: the predictor u + ds t).
+ * With tan_out != NULL also its tangent, computed before the multipliers
+ * so that the monodromies of the tangent's Jacobian are reused for them. */
 static int correct(run *r, const double *u, const double *t, double ds,
-                   double *uout, double *tan_out, cylstab_orbit *o, long *iters,
-                   cylstab_diag *diag) {
+                   const double *guess, double *uout, double *tan_out,
+                   cylstab_orbit *o, long *iters, cylstab_diag *diag) {
   size_t N = r->N;
   for (size_t k = 0; k < N; k++)
     r->upred[k] = u[k] + ds * t[k];
@@ -206,8 +206,9 @@ static int correct(run *r, const double *u, const double *t, double ds,
   if (st != CYLSTAB_OK)
     return st;
   double res = 0.0;
-  st = cylstab_shooter_solve_arclength(r->s, r->upred, t, r->w, uout, iters,
-                                       &res, diag);
+  st = cylstab_shooter_solve_arclength_from(r->s, r->upred, t, r->w,
+                                            guess != NULL ? guess : r->upred,
+                                            uout, iters, &res, diag);
   r->b->newton_iters += *iters;
   r->b->solves++;
   if (st != CYLSTAB_OK)
@@ -233,22 +234,33 @@ static int correct(run *r, const double *u, const double *t, double ds,
 }
 
 /* Locate the zero of a test function on the step from (u, t) of length ds
- * (values g0 at 0 and g1 at ds, opposite signs). kind: LPC, PD or NS. */
+ * to unew (values g0 at 0 and g1 at ds, opposite signs). kind: LPC, PD or
+ * NS. Each evaluation's Newton starts from the point interpolated between
+ * the solutions at the ends of the bracket (both on the branch and on the
+ * evaluation's arclength hyperplane's family: its error shrinks with the
+ * bracket, quadratically in its width). */
 static int locate(run *r, int kind, size_t cidx, const double *u,
-                  const double *t, double ds, double g0, double g1,
-                  cylstab_cont_point *pt, cylstab_diag *diag) {
+                  const double *t, double ds, const double *unew, double g0,
+                  double g1, cylstab_cont_point *pt, cylstab_diag *diag) {
+  size_t N = r->N;
   double a = 0.0, b = ds, ga = g0, gb = g1;
   int side = 0, have = 0;
   cylstab_orbit o;
+  memcpy(r->ua, u, N * sizeof *u);
+  memcpy(r->ub, unew, N * sizeof *u);
   for (int it = 0; it < LOCATE_MAX; it++) {
     if (have && fabs(b - a) < r->opts->locate_tol)
       break;
     double sm = (a * gb - b * ga) / (gb - ga);
     if (!(sm > fmin(a, b) && sm < fmax(a, b)))
       sm = 0.5 * (a + b);
+    double th = (sm - a) / (b - a);
+    for (size_t k = 0; k < N; k++)
+      r->uguess[k] = r->ua[k] + th * (r->ub[k] - r->ua[k]);
     long iters = 0;
-    int st = correct(r, u, t, sm, r->uloc,
-                     kind == CYLSTAB_PT_LPC ? r->tloc : NULL, &o, &iters, diag);
+    int st =
+        correct(r, u, t, sm, r->uguess, r->uloc,
+                kind == CYLSTAB_PT_LPC ? r->tloc : NULL, &o, &iters, diag);
     if (st != CYLSTAB_OK)
       return st;
     double angle = 0.0, g;
@@ -276,12 +288,14 @@ static int locate(run *r, int kind, size_t cidx, const double *u,
     if ((g < 0.0) == (ga < 0.0)) {
       a = sm;
       ga = g;
+      memcpy(r->ua, r->uloc, N * sizeof *r->ua);
       if (side == -1)
         gb *= 0.5;
       side = -1;
     } else {
       b = sm;
       gb = g;
+      memcpy(r->ub, r->uloc, N * sizeof *r->ub);
       if (side == 1)
         ga *= 0.5;
       side = 1;
@@ -453,7 +467,8 @@ static int step_events(run *r, direction *dn, const cylstab_orbit *o,
       continue;
     cylstab_diag dl;
     cylstab_diag_clear(&dl);
-    int st = locate(r, kinds[e], cm, r->u, r->t, dn->ds, g0, g1, lp, &dl);
+    int st = locate(r, kinds[e], cm, r->u, r->t, dn->ds, r->unew, g0, g1, lp,
+                    &dl);
     if (st == CYLSTAB_ERR_NOMEM)
       return cylstab_diag_set(diag, st, "continuation", 0, "out of memory");
     if (st != CYLSTAB_OK) {
@@ -553,7 +568,8 @@ static int direction_step(run *r, direction *dn, int *stop,
   cylstab_diag_clear(&d);
   cylstab_orbit o;
   set_weights(r, r->u[N - 2]);
-  int st = correct(r, r->u, r->t, dn->ds, r->unew, r->tnew, &o, &iters, &d);
+  int st =
+      correct(r, r->u, r->t, dn->ds, NULL, r->unew, r->tnew, &o, &iters, &d);
   if (st == CYLSTAB_ERR_NOMEM)
     return cylstab_diag_set(diag, st, "continuation", 0, "out of memory");
   if (st != CYLSTAB_OK) {
@@ -658,7 +674,7 @@ int cylstab_continue(cylstab_shooter *s, const cylstab_orbit *start,
   r.N = cylstab_shooter_size(s);
   r.ftol = po->floquet_tol;
   r.b = out;
-  double *work = calloc(9 * r.N, sizeof *work);
+  double *work = calloc(12 * r.N, sizeof *work);
   if (work == NULL)
     return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "continuation", 0,
                             "out of memory");
@@ -672,6 +688,9 @@ int cylstab_continue(cylstab_shooter *s, const cylstab_orbit *start,
   r.uloc = (wp += r.N);
   r.tloc = (wp += r.N);
   r.ep = (wp += r.N);
+  r.ua = (wp += r.N);
+  r.ub = (wp += r.N);
+  r.uguess = (wp += r.N);
   cylstab_cont_point sp;
   memset(&sp, 0, sizeof sp);
   sp.orbit = *start;

@@ -331,11 +331,22 @@ int cylstab_shooter_solve_arclength(cylstab_shooter *s, const double *u_pred,
                                     const double *weights, double *u,
                                     long *iters, double *res,
                                     cylstab_diag *diag) {
+  return cylstab_shooter_solve_arclength_from(s, u_pred, tangent, weights,
+                                              u_pred, u, iters, res, diag);
+}
+
+int cylstab_shooter_solve_arclength_from(cylstab_shooter *s,
+                                         const double *u_pred,
+                                         const double *tangent,
+                                         const double *weights,
+                                         const double *u_guess, double *u,
+                                         long *iters, double *res,
+                                         cylstab_diag *diag) {
   size_t N = cylstab_shooter_size(s);
   s->u_pred = u_pred;
   s->tangent = tangent;
   s->weights = weights;
-  memcpy(s->ubuf, u_pred, N * sizeof *u);
+  memcpy(s->ubuf, u_guess, N * sizeof *u);
   int st = newton(s, 1, s->ubuf, iters, res, diag);
   if (st == CYLSTAB_OK)
     memcpy(u, s->ubuf, N * sizeof *u);
