@@ -20,8 +20,8 @@ int cylstab_periodic_floquet(cylstab_shooter *s, cylstab_orbit *o, double *mono,
                memcmp(s->phi_u, o->x, m * n * sizeof *o->x) == 0;
   for (size_t i = 0; i < m && !cached; i++) {
     s->phi_valid = 0;
-    int st =
-        cylstab_shoot_var_flow(s, i, o->x + i * n, o->period / (double)m, o->p);
+    int st = cylstab_shoot_var_flow(s, s->itv, i, o->x + i * n,
+                                    o->period / (double)m, o->p);
     if (st != CYLSTAB_OK)
       return cylstab_diag_set(diag, st, "floquet", 0, "%s",
                               s->fail_diag.message);

@@ -38,7 +38,9 @@ struct cylstab_shooter {
   cylstab_periodic_opts opts;
   size_t n, m, nv;
   unsigned char *var_bounded;
-  cylstab_integrator *it, *itv;
+  /* state; variational to integ's tolerances; variational to jac_rtol
+   * (NULL when not looser) */
+  cylstab_integrator *it, *itv, *itj;
   /* Newton: [0] fixed p (N = m n + 1), [1] pseudo-arclength (m n + 2) */
   cylstab_newton *newton[2];
   /* state of the current solve */
@@ -53,7 +55,7 @@ struct cylstab_shooter {
   double *dphidp; /* m blocks of n */
   double *xend;   /* m blocks of n */
   double *phi_u;  /* (x, T, p) the monodromies in phi belong to */
-  int phi_valid;
+  int phi_valid;  /* phi holds integ.rtol monodromies of phi_u */
   double *ubuf;          /* N: the Newton iterate */
   double *tan_a;         /* N*N */
   double **tan_cols;     /* N column pointers into tan_a (LU workspace) */
@@ -72,17 +74,19 @@ int cylstab_shoot_fail(struct cylstab_shooter *s, int st);
 /* x1 = phi(x0, dt) at p. */
 int cylstab_shoot_flow(struct cylstab_shooter *s, const double *x0, double dt,
                        double p, double *x1);
-/* Variational flow of segment i from x0 over dt at p: Phi_i, d phi/dp and
- * the end state into the shooter's workspaces. */
-int cylstab_shoot_var_flow(struct cylstab_shooter *s, size_t i,
-                           const double *x0, double dt, double p);
+/* Variational flow of segment i from x0 over dt at p with the integrator
+ * iv (s->itv or s->itj): Phi_i, d phi/dp and the end state into the
+ * shooter's workspaces. */
+int cylstab_shoot_var_flow(struct cylstab_shooter *s, cylstab_integrator *iv,
+                           size_t i, const double *x0, double dt, double p);
 
 /* shooting.c: the residual and the dense Jacobian of the system of size N
- * (m n + 1: fixed p; m n + 2: arclength). */
+ * (m n + 1: fixed p; m n + 2: arclength); exact: monodromies to
+ * integ.rtol (and kept in phi for the multipliers), else to jac_rtol. */
 int cylstab_shoot_residual(struct cylstab_shooter *s, const double *u, size_t N,
                            double *F);
 int cylstab_shoot_jacobian(struct cylstab_shooter *s, const double *u, size_t N,
-                           double *J);
+                           int exact, double *J);
 
 /* orbit_profile.c: a zero of component k of f (use_f) or of y_k - level
  * along the last internal step [ta, tb] of the state integrator, by the

@@ -28,6 +28,20 @@ void cylstab_periodic_opts_default(cylstab_periodic_opts *out) {
   cylstab_integrate_opts_default(&out->integ);
   out->integ.rtol = 1e-12; /* the integration noise well below newton_tol */
   out->integ.atol = 1e-13;
+  /* fixed-point iteration: the variational system is as non-stiff as the
+   * ODE, and Newton's iteration costs a dense LU of n(n+2) unknowns (48
+   * for n = 6) at every CVODE setup and a solve at every iteration; on
+   * the cylinder's default branch the fixed-point iteration takes 2.1
+   * times fewer instructions at the same multipliers (to 4e-10) */
+  out->var_iteration = CYLSTAB_ITER_FIXED_POINT;
+  /* the Newton matrix to 1e-8: its error then slows the convergence by
+   * ~1e-8 per iteration, far below the quadratic term at the iterates
+   * that decide convergence (1e-5 -> 1e-10), so a solve takes the
+   * iterations of the exact matrix (on the cylinder's default branch:
+   * the same points and iteration counts); 1e-5 changed the step
+   * control there */
+  out->jac_rtol = 1e-8;
+  out->jac_atol = 1e-9;
   /* --from sim: past a transient of 1000 time units, crossings recorded
    * over 300, the orbit closing where a return agrees to 1e-3 of the
    * range */
@@ -71,17 +85,20 @@ int cylstab_shoot_residual(struct cylstab_shooter *s, const double *u, size_t N,
 }
 
 /* Dense Jacobian (column major, leading dimension N) of the system of size
- * N; for N = m n + 2 the last row is w .* tangent. */
+ * N; for N = m n + 2 the last row is w .* tangent. exact: the monodromies
+ * to integ.rtol (kept for the multipliers of this u); otherwise to
+ * jac_rtol (a Newton matrix). */
 int cylstab_shoot_jacobian(struct cylstab_shooter *s, const double *u, size_t N,
-                           double *J) {
+                           int exact, double *J) {
   size_t n = s->n, m = s->m, mn = n * m;
   double T = u[mn], p = u_param(s, u, N);
   memset(J, 0, N * N * sizeof *J);
   cylstab_ode o = s->ode;
   o.p = p;
   s->phi_valid = 0;
+  cylstab_integrator *iv = exact || s->itj == NULL ? s->itv : s->itj;
   for (size_t i = 0; i < m; i++) {
-    int st = cylstab_shoot_var_flow(s, i, u + i * n, T / (double)m, p);
+    int st = cylstab_shoot_var_flow(s, iv, i, u + i * n, T / (double)m, p);
     if (st != CYLSTAB_OK)
       return st;
     const double *ph = s->phi + i * n * n;
@@ -104,7 +121,7 @@ int cylstab_shoot_jacobian(struct cylstab_shooter *s, const double *u, size_t N,
   }
   memcpy(s->phi_u, u, (mn + 1) * sizeof *u);
   s->phi_u[mn + 1] = p;
-  s->phi_valid = 1;
+  s->phi_valid = iv == s->itv;
   for (size_t c = 0; c < n; c++)
     J[mn + c * N] = s->fref[c];
   if (N == mn + 2)
@@ -122,7 +139,8 @@ static int res_fixed(const double *u, double *F, void *user) {
 }
 static int jac_fixed(const double *u, double *J, void *user) {
   struct cylstab_shooter *s = user;
-  return cylstab_shoot_jacobian(s, u, s->m * s->n + 1, J) == CYLSTAB_OK ? 0 : 1;
+  return cylstab_shoot_jacobian(s, u, s->m * s->n + 1, 0, J) == CYLSTAB_OK ? 0
+                                                                         : 1;
 }
 static int res_arc(const double *u, double *F, void *user) {
   struct cylstab_shooter *s = user;
@@ -130,7 +148,8 @@ static int res_arc(const double *u, double *F, void *user) {
 }
 static int jac_arc(const double *u, double *J, void *user) {
   struct cylstab_shooter *s = user;
-  return cylstab_shoot_jacobian(s, u, s->m * s->n + 2, J) == CYLSTAB_OK ? 0 : 1;
+  return cylstab_shoot_jacobian(s, u, s->m * s->n + 2, 0, J) == CYLSTAB_OK ? 0
+                                                                         : 1;
 }
 
 /* ------------------------------------------------------------- create */
@@ -142,6 +161,7 @@ void cylstab_shooter_free(cylstab_shooter *s) {
   cylstab_newton_free(s->newton[1]);
   cylstab_integrator_free(s->it);
   cylstab_integrator_free(s->itv);
+  cylstab_integrator_free(s->itj);
   free(s->var_bounded);
   free(s->yv);
   free(s->phi);
@@ -174,6 +194,9 @@ static int check_opts(const cylstab_ode *ode, const cylstab_periodic_opts *opts,
     return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "shooter", 0,
                             "newton_tol must be > 0 and newton_max_iter >= "
                             "1");
+  if (!(opts->jac_rtol > 0.0) || !(opts->jac_atol > 0.0))
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "shooter", 0,
+                            "jac_rtol and jac_atol must be > 0");
   return CYLSTAB_OK;
 }
 
@@ -239,6 +262,21 @@ static int create_newton(struct cylstab_shooter *s, cylstab_diag *diag) {
   return st;
 }
 
+/* The variational integrators: itv to integ's tolerances (multipliers,
+ * tangents); itj to jac_rtol / jac_atol for the Newton matrices, only
+ * when those are looser (otherwise itj stays NULL and itv serves). */
+static int create_variational(struct cylstab_shooter *s, cylstab_diag *diag) {
+  cylstab_integrate_opts io = s->opts.integ;
+  if (io.method == CYLSTAB_METHOD_ADAMS)
+    io.iteration = s->opts.var_iteration;
+  int st = cylstab_integrator_create(&s->var, &io, 0.0, s->yv, &s->itv, diag);
+  if (st != CYLSTAB_OK || !(s->opts.jac_rtol > io.rtol))
+    return st;
+  io.rtol = s->opts.jac_rtol;
+  io.atol = fmax(s->opts.jac_atol, io.atol);
+  return cylstab_integrator_create(&s->var, &io, 0.0, s->yv, &s->itj, diag);
+}
+
 int cylstab_shooter_create(const cylstab_ode *ode,
                            const cylstab_periodic_opts *opts,
                            cylstab_shooter **out, cylstab_diag *diag) {
@@ -263,8 +301,7 @@ int cylstab_shooter_create(const cylstab_ode *ode,
     st = cylstab_integrator_create(ode, &opts->integ, 0.0, s->yv, &s->it, diag);
   }
   if (st == CYLSTAB_OK)
-    st = cylstab_integrator_create(&s->var, &opts->integ, 0.0, s->yv, &s->itv,
-                                   diag);
+    st = create_variational(s, diag);
   if (st == CYLSTAB_OK)
     st = create_newton(s, diag);
   if (st != CYLSTAB_OK) {
@@ -360,7 +397,7 @@ int cylstab_shooter_tangent(cylstab_shooter *s, const double *u,
   s->tangent = t_prev;
   s->weights = weights;
   cylstab_diag_clear(&s->fail_diag);
-  int st = cylstab_shoot_jacobian(s, u, N, s->tan_a);
+  int st = cylstab_shoot_jacobian(s, u, N, 1, s->tan_a);
   if (st != CYLSTAB_OK)
     return cylstab_diag_set(diag, st, "tangent", 0, "%s", s->fail_diag.message);
   memset(tangent, 0, N * sizeof *tangent);

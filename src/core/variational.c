@@ -85,8 +85,8 @@ int cylstab_shoot_flow(struct cylstab_shooter *s, const double *x0, double dt,
 }
 
 /* Variational flow of segment i from x0: Phi_i, d phi/dp, end state. */
-int cylstab_shoot_var_flow(struct cylstab_shooter *s, size_t i,
-                           const double *x0, double dt, double p) {
+int cylstab_shoot_var_flow(struct cylstab_shooter *s, cylstab_integrator *iv,
+                           size_t i, const double *x0, double dt, double p) {
   size_t n = s->n;
   cylstab_diag *d = &s->fail_diag;
   if (!(dt > 0.0) || !isfinite(dt))
@@ -97,9 +97,9 @@ int cylstab_shoot_var_flow(struct cylstab_shooter *s, size_t i,
   memcpy(s->yv, x0, n * sizeof *x0);
   for (size_t j = 0; j < n; j++)
     s->yv[n + j * n + j] = 1.0;
-  int st = cylstab_integrator_reset(s->itv, 0.0, s->yv, p, d);
+  int st = cylstab_integrator_reset(iv, 0.0, s->yv, p, d);
   if (st == CYLSTAB_OK)
-    st = cylstab_integrator_advance(s->itv, dt, s->yv, d);
+    st = cylstab_integrator_advance(iv, dt, s->yv, d);
   if (st == CYLSTAB_DIVERGED)
     st = cylstab_diag_set(d, CYLSTAB_ERR_NOCONV, "shooting", 0,
                           "a segment left the divergence bound");

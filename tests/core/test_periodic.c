@@ -104,6 +104,71 @@ static void vdp_should_match_published_period_eps5(void **st) {
   assert_int_equal(o.stable, 1);
 }
 
+/* The variational integrations: Newton's iteration inside CVODE (the
+ * dense LU of the n(n+2) system) and the fixed-point iteration give the
+ * same orbit and multipliers (both integrate to rtol 1e-12: the
+ * multipliers' error is ~1e-10, |mu_triv - 1| measures it), and Newton
+ * matrices integrated to jac_rtol = 1e-8 instead of 1e-12 leave the
+ * solve's iteration count and its solution unchanged (the residual
+ * decides the solution; the matrix only the rate). vdp, eps = 1. */
+static void solve_vdp_with(const cylstab_periodic_opts *op, cylstab_orbit *o) {
+  cylstab_ode ode = vdp_ode(1.0);
+  cylstab_shooter *s = NULL;
+  cylstab_diag d;
+  assert_int_equal(cylstab_shooter_create(&ode, op, &s, &d), CYLSTAB_OK);
+  /* a start off the cycle (radius 2.2 sampled on a circle, period 7), the
+   * same for every variant, so that Newton has a few iterations to do */
+  memset(o, 0, sizeof *o);
+  o->n = 2;
+  o->m = op->segments;
+  o->p = 1.0;
+  o->period = 7.0;
+  for (size_t i = 0; i < o->m; i++) {
+    double ph = 2.0 * PI * (double)i / (double)o->m;
+    o->x[2 * i] = 2.2 * cos(ph);
+    o->x[2 * i + 1] = -2.2 * sin(ph);
+  }
+  int st = cylstab_periodic_solve(s, o, &d);
+  if (st != CYLSTAB_OK)
+    fprintf(stderr, "solve: %s\n", d.message);
+  assert_int_equal(st, CYLSTAB_OK);
+  cylstab_shooter_free(s);
+}
+
+static void variational_options_should_not_change_the_orbit(void **st) {
+  (void)st;
+  cylstab_periodic_opts exact = test_opts();
+  exact.var_iteration = CYLSTAB_ITER_NEWTON;
+  exact.jac_rtol = exact.integ.rtol;
+  exact.jac_atol = exact.integ.atol;
+  cylstab_periodic_opts fp = exact;
+  fp.var_iteration = CYLSTAB_ITER_FIXED_POINT;
+  cylstab_periodic_opts dflt = test_opts();
+  assert_int_equal(dflt.var_iteration, CYLSTAB_ITER_FIXED_POINT);
+  assert_true(dflt.jac_rtol > dflt.integ.rtol);
+  cylstab_orbit oe, of, od;
+  solve_vdp_with(&exact, &oe);
+  solve_vdp_with(&fp, &of);
+  solve_vdp_with(&dflt, &od);
+  fprintf(stderr,
+          "vdp: Newton its %ld (exact) %ld (fixed point) %ld (default); "
+          "period diff %.3g %.3g; |mu_2| diff %.3g %.3g\n",
+          oe.newton_iters, of.newton_iters, od.newton_iters,
+          fabs(of.period - oe.period), fabs(od.period - oe.period),
+          fabs(of.mult_re[1] - oe.mult_re[1]),
+          fabs(od.mult_re[1] - oe.mult_re[1]));
+  assert_true(oe.newton_iters >= 3);
+  assert_int_equal(of.newton_iters, oe.newton_iters);
+  assert_int_equal(od.newton_iters, oe.newton_iters);
+  assert_true(fabs(of.period - oe.period) < 1e-10 * oe.period);
+  assert_true(fabs(od.period - oe.period) < 1e-10 * oe.period);
+  for (size_t i = 0; i < 2; i++) {
+    assert_true(fabs(of.mult_re[i] - oe.mult_re[i]) < 1e-9);
+    assert_true(fabs(od.mult_re[i] - oe.mult_re[i]) < 1e-9);
+  }
+  assert_true(od.trivial_error < 1e-9);
+}
+
 /* The cycle of the Hopf normal form at p = 0.25, w = 1, from a poor guess
  * (radius 0.8 instead of 0.5, period 5 instead of 2 pi): Newton with the
  * line search still converges; radius sqrt(p) and period 2 pi / w to 1e-8
@@ -231,12 +296,19 @@ static void errors_should_be_reported_not_hidden(void **st) {
   op.segments = 0;
   assert_int_equal(cylstab_shooter_create(&h, &op, &s, &d), CYLSTAB_ERR_INPUT);
   assert_null(s);
+  /* tolerances of the Newton matrices */
+  op = test_opts();
+  op.jac_rtol = 0.0;
+  assert_int_equal(cylstab_shooter_create(&h, &op, &s, &d), CYLSTAB_ERR_INPUT);
+  assert_null(s);
+  assert_non_null(strstr(d.message, "jac_rtol"));
 }
 
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(vdp_should_match_published_period_and_amplitude_eps1),
       cmocka_unit_test(vdp_should_match_published_period_eps5),
+      cmocka_unit_test(variational_options_should_not_change_the_orbit),
       cmocka_unit_test(hopf_normal_form_should_converge_from_a_poor_guess),
       cmocka_unit_test(guess_point_should_reach_the_cycle_from_a_point),
       cmocka_unit_test(errors_should_be_reported_not_hidden),

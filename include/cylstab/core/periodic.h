@@ -14,7 +14,14 @@
  * integrated as the variational system (n + n*n + n components: the state,
  * Phi, and d phi/dp for continuation) with the analytic Jacobian of the ODE
  * (or central differences when ode->jac is NULL), and handed to KINSOL
- * (Newton with a line search) as a dense Jacobian. KINSOL's messages go
+ * (Newton with a line search) as a dense Jacobian. The variational system
+ * is no stiffer than the ODE: with Adams its steps are solved by
+ * fixed-point iteration (var_iteration), without the dense LU of an
+ * n(n+2) system. The Newton matrix needs only a few digits (an error
+ * delta in it multiplies the error of each iterate by ~delta; the
+ * residual alone decides the solution), so its monodromies are integrated
+ * to jac_rtol; those of the multipliers and of a branch's tangent, to
+ * integ.rtol. KINSOL's messages go
  * into the caller's cylstab_diag; a point KINSOL calls converged is
  * accepted only if the max-norm of the residual, recomputed here, is at
  * most newton_tol.
@@ -46,6 +53,14 @@ typedef struct cylstab_periodic_opts {
   long newton_max_iter;         /* Newton iterations per solve */
   double floquet_tol;           /* |mu| > 1 + floquet_tol counts as unstable */
   cylstab_integrate_opts integ; /* segment integrations (shoot_rtol...) */
+  /* How CVODE solves each step of the variational integrations when
+   * integ.method is Adams (with BDF: always Newton). */
+  cylstab_ode_iteration var_iteration;
+  /* Tolerances of the variational integrations that build the Newton
+   * matrix of a solve (the monodromies of the multipliers and of the
+   * tangent of a branch are integrated to integ.rtol / integ.atol); used
+   * only when looser than those. */
+  double jac_rtol, jac_atol;
   /* --from sim */
   double sim_transient; /* integrated before crossings are recorded */
   double sim_window;    /* crossings are looked for over this time */
@@ -54,8 +69,9 @@ typedef struct cylstab_periodic_opts {
 
 /* The documented defaults (reasons in shooting.c): 4 segments, Newton to
  * 1e-10 in at most 20 iterations, floquet_tol 1e-6, segments integrated
- * to rtol 1e-12 / atol 1e-13, --from sim: 1000 of transient, 300 of
- * window, recurrence to 1e-3. */
+ * to rtol 1e-12 / atol 1e-13, the variational systems by fixed-point
+ * iteration and those of the Newton matrices to rtol 1e-8 / atol 1e-9,
+ * --from sim: 1000 of transient, 300 of window, recurrence to 1e-3. */
 void cylstab_periodic_opts_default(cylstab_periodic_opts *out);
 
 /* One periodic orbit: plain data, may be copied. */
