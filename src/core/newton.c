@@ -25,6 +25,10 @@ struct cylstab_newton {
   SUNMatrix J;
   SUNLinearSolver LS;
   double *F;                       /* n: the residual recomputed here */
+  /* the last residual KINSOL had evaluated (at F_u), so that the check
+   * after KINSOL returns needs no second evaluation at the same point */
+  double *F_u, *F_last;
+  int F_valid;
   cylstab_sundials_msg last_error; /* KINSOL's error handler */
 };
 
@@ -36,7 +40,14 @@ void cylstab_newton_opts_default(cylstab_newton_opts *opts) {
 
 static int kin_f(N_Vector u, N_Vector fval, void *data) {
   struct cylstab_newton *s = data;
-  int r = s->f(N_VGetArrayPointer(u), N_VGetArrayPointer(fval), s->user);
+  const double *ud = N_VGetArrayPointer(u);
+  double *fd = N_VGetArrayPointer(fval);
+  int r = s->f(ud, fd, s->user);
+  s->F_valid = r == 0;
+  if (r == 0) {
+    memcpy(s->F_u, ud, s->n * sizeof *ud);
+    memcpy(s->F_last, fd, s->n * sizeof *fd);
+  }
   return r == 0 ? 0 : (r > 0 ? 1 : -1);
 }
 
@@ -66,6 +77,8 @@ void cylstab_newton_free(cylstab_newton *s) {
   if (s->ctx != NULL)
     SUNContext_Free(&s->ctx);
   free(s->F);
+  free(s->F_u);
+  free(s->F_last);
   free(s);
 }
 
@@ -116,7 +129,17 @@ int cylstab_newton_create(size_t n, const cylstab_newton_opts *opts,
                             "need n > 0, a residual and a Jacobian, ftol > "
                             "0, max_iter >= 1 and step_tol >= 0");
   struct cylstab_newton *s = calloc(1, sizeof *s);
-  if (s == NULL || (s->F = calloc(n, sizeof *s->F)) == NULL) {
+  if (s != NULL) {
+    s->F = calloc(n, sizeof *s->F);
+    s->F_u = calloc(n, sizeof *s->F_u);
+    s->F_last = calloc(n, sizeof *s->F_last);
+  }
+  if (s == NULL || s->F == NULL || s->F_u == NULL || s->F_last == NULL) {
+    if (s != NULL) {
+      free(s->F);
+      free(s->F_u);
+      free(s->F_last);
+    }
     free(s);
     return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "newton", 0,
                             "out of memory");
@@ -175,16 +198,28 @@ int cylstab_newton_solve(cylstab_newton *s, double *u, const cylstab_diag *why,
     *iters = 0;
   memcpy(N_VGetArrayPointer(s->u), u, s->n * sizeof *u);
   s->last_error.text[0] = '\0';
+  s->F_valid = 0;
   int flag = KINSol(s->mem, s->u, KIN_LINESEARCH, s->scale, s->scale);
   long nni = 0;
   KINGetNumNonlinSolvIters(s->mem, &nni);
   if (iters != NULL)
     *iters = nni;
   memcpy(u, N_VGetArrayPointer(s->u), s->n * sizeof *u);
-  /* never take KINSOL's word for it: the residual, recomputed here, decides
-   * (a failure of KINSOL's line search at the noise floor of an integrated
-   * residual still gives a root when the residual meets ftol) */
-  double r = cylstab_newton_residual(s, u, NULL);
+  /* never take KINSOL's word for it: the residual decides, as the callback
+   * computed it at this very iterate (evaluated again when KINSOL's last
+   * evaluation was at another point); a failure of KINSOL's line search at
+   * the noise floor of an integrated residual still gives a root when the
+   * residual meets ftol */
+  double r;
+  if (s->F_valid && memcmp(s->F_u, u, s->n * sizeof *u) == 0) {
+    r = 0.0;
+    for (size_t i = 0; i < s->n; i++)
+      r = fmax(r, fabs(s->F_last[i]));
+    if (!isfinite(r))
+      r = HUGE_VAL;
+  } else {
+    r = cylstab_newton_residual(s, u, NULL);
+  }
   if (res_norm != NULL)
     *res_norm = r;
   if (r <= s->opts.ftol)

@@ -4,11 +4,13 @@
  * (equilibria.h) and the shooting solver of periodic orbits (periodic.h).
  *
  * A solve is accepted only when the max-norm of F at the final iterate,
- * recomputed here after KINSOL returns, is at most ftol: KINSOL's "step
- * below tolerance" return on its own is not convergence, and a KINSOL
- * failure (line search without decrease at the noise floor of an
- * integration, iteration limit) still counts when the residual meets
- * ftol. KINSOL's messages go into the cylstab_diag, never to a stream.
+ * taken here after KINSOL returns (from the residual callback's own value
+ * at that very iterate, or a new evaluation when KINSOL's last one was at
+ * another point), is at most ftol: KINSOL's "step below tolerance" return
+ * on its own is not convergence, and a KINSOL failure (line search without
+ * decrease at the noise floor of an integration, iteration limit) still
+ * counts when the residual meets ftol. KINSOL's messages go into the
+ * cylstab_diag, never to a stream.
  *
  * One solver owns its SUNContext: create one per thread. */
 #ifndef CYLSTAB_CORE_NEWTON_H
