@@ -19,7 +19,9 @@ for log in "$@"; do
     continue
   fi
   rc=$(sed -n 's/^run_one: exit status \([0-9]*\),.*/\1/p' "$log" | tail -n 1)
-  secs=$(sed -n 's/^run_one: exit status [0-9]*, \(.*\) s$/\1/p' "$log" | tail -n 1)
+  secs=$(sed -n 's/^run_one: exit status [0-9]*, \([0-9.]*\) s.*/\1/p' "$log" | tail -n 1)
+  cpu=$(sed -n 's/^run_one: .*, cpu \([0-9.]*\) s$/\1/p' "$log" | tail -n 1)
+  cpu_total=$(echo "${cpu_total:-0} ${cpu:-0}" | awk '{print $1 + $2}')
   p=$(sed -n 's/^\[  PASSED  \] \([0-9]*\) test.*/\1/p' "$log" | tail -n 1)
   f=$(sed -n 's/^\[  FAILED  \] \([0-9]*\) test.*/\1/p' "$log" | tail -n 1)
   s=$(sed -n 's/^\[  SKIPPED \] \([0-9]*\) test.*/\1/p' "$log" | tail -n 1)
@@ -35,13 +37,14 @@ for log in "$@"; do
   failed=$((failed + ${f:-0} + extra))
   skipped=$((skipped + ${s:-0}))
   if [ "${rc:-1}" = 0 ] && [ "${f:-0}" = 0 ]; then
-    printf 'ok   %-40s %3s passed%s  %6s s\n' "$name" "${p:-0}" \
-      "$([ -n "$s" ] && echo ", $s skipped")" "$secs"
+    printf 'ok   %-40s %3s passed%-12s %6s s (cpu %s s)\n' "$name" "${p:-0}" \
+      "$([ -n "$s" ] && echo ", $s skipped")" "$secs" "${cpu:-?}"
   else
     printf 'FAIL %-40s exit status %s  %6s s\n' "$name" "${rc:-?}" "$secs"
     bad="$bad $log"
   fi
 done
+echo "cpu time of the tests: ${cpu_total:-0} s (user + system)"
 for log in $bad; do
   echo
   echo "==== $log"
