@@ -39,6 +39,7 @@
 #include "cylstab/cylinder/map.h"
 #include "cylstab/cylinder/mapgrid.h"
 #include "cylstab/cylinder/model.h"
+#include "cylstab/cylinder/model_large.h"
 #include "cylstab/cylinder/options.h"
 #include "cylstab/cylinder/params.h"
 #include "cylstab/cylinder/rates.h"

@@ -1,0 +1,939 @@
+/* The large-angle model (docs/large-angle-model.md) against theory: the
+ * large-amplitude pendulum and the conservation laws without air, the
+ * roll-yaw reflection, the exact Jacobian against central differences, the
+ * linearization against system (10) and the terms the paper's reduction
+ * drops, the body rates against the rates of the rotation matrices, the
+ * trivial equilibrium, reference values of an independent symbolic
+ * evaluation, and the agreement of small orbits with system (10). */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include "cylstab/cylinder/model.h"
+#include "cylstab/cylinder/model_large.h"
+
+#include <math.h>
+#include <string.h>
+
+#define N CYLSTAB_NSTATE
+#define PI 3.14159265358979323846
+
+/* Deterministic generator (xorshift64*), so a failure is reproducible. */
+static double uniform(uint64_t *s, double lo, double hi) {
+  *s ^= *s >> 12;
+  *s ^= *s << 25;
+  *s ^= *s >> 27;
+  uint64_t r = *s * 2685821657736338717ull;
+  return lo + (hi - lo) * (double)(r >> 11) / 9007199254740992.0;
+}
+
+static void make_model(cylstab_aero_kind kind, cylstab_model_large *m) {
+  cylstab_params p;
+  cylstab_params_default(&p);
+  p.aero = kind;
+  p.cxa0 = 1.1;
+  p.cza_b = -3.7;
+  p.my_b = -2.2;
+  assert_int_equal(cylstab_model_large_init(&p, m, NULL), CYLSTAB_OK);
+}
+
+/* No air: rho = 0, i.e. R = R1 = 0; the inertia ratio stays that of the
+ * default body (Jy/(m l^2) = 0.06/(2 * 1.06^2) = 0.0267). */
+static void make_airless(cylstab_model_large *m) {
+  cylstab_params p;
+  cylstab_params_default(&p);
+  p.R = 0.0;
+  p.R1 = 0.0;
+  assert_int_equal(cylstab_model_large_init(&p, m, NULL), CYLSTAB_OK);
+  assert_true(fabs(m->Jy_ml2 - 0.06 / (2.0 * 1.06 * 1.06)) < 1e-15);
+}
+
+static const cylstab_aero_kind kinds[3] = {
+    CYLSTAB_AERO_PIECEWISE, CYLSTAB_AERO_PRINTED, CYLSTAB_AERO_LINEAR};
+
+static void rhs_ok(const cylstab_model_large *m, double nu, const double *y,
+                   double *f) {
+  assert_int_equal(cylstab_model_large_rhs(0.0, y, nu, f, (void *)m), 0);
+}
+
+/* Classical fourth-order Runge-Kutta step of size h for any right-hand
+ * side (a textbook method; the test keeps its own so that its error is the
+ * known C h^4). */
+static void rk4_step_fn(cylstab_rhs_fn fn, void *user, double nu, double h,
+                        double *y) {
+  double k1[N], k2[N], k3[N], k4[N], z[N];
+  assert_int_equal(fn(0.0, y, nu, k1, user), 0);
+  for (int i = 0; i < N; i++)
+    z[i] = y[i] + 0.5 * h * k1[i];
+  assert_int_equal(fn(0.0, z, nu, k2, user), 0);
+  for (int i = 0; i < N; i++)
+    z[i] = y[i] + 0.5 * h * k2[i];
+  assert_int_equal(fn(0.0, z, nu, k3, user), 0);
+  for (int i = 0; i < N; i++)
+    z[i] = y[i] + h * k3[i];
+  assert_int_equal(fn(0.0, z, nu, k4, user), 0);
+  for (int i = 0; i < N; i++)
+    y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+}
+
+static void rk4_step(const cylstab_model_large *m, double nu, double h,
+                     double *y) {
+  rk4_step_fn(cylstab_model_large_rhs, (void *)m, nu, h, y);
+}
+
+static void from_euler(const cylstab_model_large *m, double nu, const double *q,
+                       double *y) {
+  assert_int_equal(cylstab_model_large_from_euler(m, nu, q, y), CYLSTAB_OK);
+}
+
+static void kinematics(const cylstab_model_large *m, double nu, const double *y,
+                       cylstab_model_large_kin *kin) {
+  assert_int_equal(cylstab_model_large_kinematics(m, nu, y, kin), CYLSTAB_OK);
+}
+
+/* ---- the pendulum without air ------------------------------------------ */
+
+/* Complete elliptic integral of the first kind K(k) = pi / (2 AGM(1, k')),
+ * k' = sqrt(1 - k^2) (Abramowitz & Stegun 17.6); the AGM converges
+ * quadratically, 8 rounds are far more than double precision needs. */
+static double ellip_k(double k) {
+  double a = 1.0, b = sqrt(1.0 - k * k);
+  for (int i = 0; i < 8; i++) {
+    double an = 0.5 * (a + b);
+    b = sqrt(a * b);
+    a = an;
+  }
+  return PI / (2.0 * a);
+}
+
+/* Time of the n-th downward zero crossing of gamma after tau = 0 with RK4
+ * steps h. Inside the step that brackets it, Newton on the length d of one
+ * RK4 step from the step's start (gamma' of the stepped state as slope):
+ * the crossing is located to the accuracy of the trajectory itself. */
+static double gamma_crossing(const cylstab_model_large *m, double nu,
+                             const double *y0, double h, int n) {
+  double y[N], ya[N];
+  memcpy(y, y0, sizeof y);
+  double t = 0.0;
+  int found = 0;
+  for (long s = 0; s < 10000000; s++) {
+    memcpy(ya, y, sizeof ya);
+    rk4_step(m, nu, h, y);
+    if (ya[CYLSTAB_GAMMA] > 0.0 && y[CYLSTAB_GAMMA] <= 0.0 && ++found == n) {
+      double d = h * ya[CYLSTAB_GAMMA] / (ya[CYLSTAB_GAMMA] - y[CYLSTAB_GAMMA]);
+      for (int it = 0; it < 8; it++) {
+        double z[N];
+        memcpy(z, ya, sizeof z);
+        rk4_step(m, nu, d, z);
+        d -= z[CYLSTAB_GAMMA] / z[CYLSTAB_DGAMMA];
+      }
+      return t + d;
+    }
+    t += h;
+  }
+  fail_msg("no crossing");
+  return NAN;
+}
+
+/* With R = R1 = 0 the yaw equation says Jy wy' = 0 (no aerodynamic moment;
+ * gravity acts on the y axis): a start with theta = theta' = 0 and
+ * psi = psi' = 0 keeps theta = 0, wy = 0, and the roll is exactly the
+ * pendulum gamma'' = -sin gamma, of period 4 K(sin(gamma0/2)) in tau.
+ * Error budget: the RK4 error of a crossing time is C h^4; the period is
+ * taken from the 1st to the 3rd downward crossing (two periods) at
+ * h = 0.004 and h/2. Measured errors 0.7-1.3e-11 at h and 0.7-1.5e-12 at
+ * h/2 (a ratio of ~9 rather than 16: at h/2 the error nears the rounding
+ * of the summed steps), against the 1e-8 asked; the change between h and
+ * h/2 is checked too (< 1.5e-8), so that the error estimate of the h/2
+ * result by step refinement is below the tolerance as well. */
+static void pendulum_should_have_the_elliptic_period(void **state) {
+  (void)state;
+  cylstab_model_large m;
+  make_airless(&m);
+  const double nu = 1.0; /* defines the flow angles; no force without air */
+  const double g0s[3] = {0.1, 1.0, 2.0};
+  for (int i = 0; i < 3; i++) {
+    double q[N] = {0.0, 0.0, g0s[i], 0.0, 0.0, 0.0}, y0[N];
+    from_euler(&m, nu, q, y0);
+    double want = 4.0 * ellip_k(sin(0.5 * g0s[i]));
+    double per[2];
+    for (int r = 0; r < 2; r++) {
+      double h = 0.004 / (double)(1 + r);
+      double t1 = gamma_crossing(&m, nu, y0, h, 1);
+      double t3 = gamma_crossing(&m, nu, y0, h, 3);
+      per[r] = 0.5 * (t3 - t1);
+    }
+    double err = fabs(per[1] - want), change = fabs(per[1] - per[0]);
+    print_message("gamma0 = %.1f: period %.15f, theory %.15f, error %.2g "
+                  "(h = 0.004: %.2g)\n",
+                  g0s[i], per[1], want, err, fabs(per[0] - want));
+    assert_true(err < 1e-8);
+    assert_true(change < 1.5e-8);
+  }
+}
+
+/* Mechanical energy and the vertical angular momentum about the suspension
+ * point, per m g l and m l^2 w0, from the Euler angles:
+ *   E = (wx^2 + wz^2 + j wy^2)/2 - cos theta cos gamma,
+ *       wx^2 + wz^2 = theta'^2 + gamma'^2 cos^2 theta,
+ *   h = wx ex + j wy ey + wz ez, e = the vertical y_g in body axes
+ *       = (cos psi sin theta cos gamma + sin psi sin gamma,
+ *          cos theta cos gamma,
+ *          sin psi sin theta cos gamma - cos psi sin gamma),
+ * the body rates (wx, wy, wz) written here from the rotation order. */
+static void invariants(const cylstab_model_large *m, double nu, const double *y,
+                       double *energy, double *hv) {
+  cylstab_model_large_kin kin;
+  kinematics(m, nu, y, &kin);
+  double th = y[CYLSTAB_THETA], dth = y[CYLSTAB_DTHETA];
+  double ga = y[CYLSTAB_GAMMA], dga = y[CYLSTAB_DGAMMA];
+  double ps = kin.psi, dps = kin.dpsi, j = m->Jy_ml2;
+  double wx = dga * cos(ps) * cos(th) - dth * sin(ps);
+  double wy = dps - dga * sin(th);
+  double wz = dth * cos(ps) + dga * sin(ps) * cos(th);
+  *energy = 0.5 * (wx * wx + wz * wz + j * wy * wy) - cos(th) * cos(ga);
+  double ex = cos(ps) * sin(th) * cos(ga) + sin(ps) * sin(ga);
+  double ey = cos(th) * cos(ga);
+  double ez = sin(ps) * sin(th) * cos(ga) - cos(ps) * sin(ga);
+  *hv = wx * ex + j * wy * ey + wz * ez;
+}
+
+/* Without air the body is a heavy rigid body on a fixed point: E and the
+ * vertical component of the angular momentum are conserved. A fully
+ * three-dimensional start (pitch, roll and yaw all moving; |theta| reaches
+ * 1.14, cos theta 0.41) over 1000 tau with RK4 at h = 0.005: the drift of
+ * RK4 is ~ C h^4 per unit time; measured |dE| = 5.2e-11 and
+ * |dh| = 9.7e-11 (h = 0.01 gives 8.1e-10 and 1.5e-9: 15.5x, order 4),
+ * against 1e-9. nu = 10 only keeps the flow angles defined: at nu = 1
+ * this motion passes close to rho = 0 (the centre moving along the cable
+ * relative to the air), where beta and so the state's coordinates are
+ * singular. */
+static void energy_should_be_conserved_without_air(void **state) {
+  (void)state;
+  cylstab_model_large m;
+  make_airless(&m);
+  m.Jy_ml2 = 0.2; /* a larger Jy makes the gyroscopic terms count */
+  const double nu = 10.0, h = 0.005;
+  double q[N] = {0.4, 0.3, 1.0, -0.5, 0.3, 0.8}, y[N];
+  from_euler(&m, nu, q, y);
+  double e0, h0;
+  invariants(&m, nu, y, &e0, &h0);
+  double de = 0.0, dh = 0.0, thmax = 0.0;
+  for (long s = 1; s <= 200000; s++) {
+    rk4_step(&m, nu, h, y);
+    if (s % 100 == 0) {
+      double e, hv;
+      invariants(&m, nu, y, &e, &hv);
+      de = fmax(de, fabs(e - e0));
+      dh = fmax(dh, fabs(hv - h0));
+    }
+    thmax = fmax(thmax, fabs(y[CYLSTAB_THETA]));
+  }
+  print_message("E0 = %.6f h0 = %.6f: max |dE| = %.2g, max |dh| = %.2g, "
+                "max |theta| = %.3f\n",
+                e0, h0, de, dh, thmax);
+  assert_true(de < 1e-9);
+  assert_true(dh < 1e-9);
+}
+
+/* ---- symmetry and derivatives ---------------------------------------- */
+
+/* A random state with |beta| in [lo, hi] and the given sign; large angles
+ * (|gamma| <= 1.2, |theta| <= 0.6) and rates. */
+static void random_state(uint64_t *s, double lo, double hi, double sgn,
+                         double *y, double *nu) {
+  y[0] = uniform(s, -0.6, 0.6);
+  y[1] = uniform(s, -0.6, 0.6);
+  y[2] = uniform(s, -1.2, 1.2);
+  y[3] = uniform(s, -1.0, 1.0);
+  y[4] = sgn * uniform(s, lo, hi);
+  y[5] = uniform(s, -1.0, 1.0);
+  *nu = uniform(s, 0.8, 3.0);
+}
+
+static const double ranges[3][2] = {{0.0, 0.269}, {0.271, 0.339}, {0.341, 0.8}};
+
+/* (gamma, beta) -> (-gamma, -beta) with the rates (psi -> -psi follows):
+ * cxa even, cza and my odd, and every term of the roll and yaw equations
+ * odd, of the pitch equation even, so f(S y) = S f(y). The same floating
+ * point operations run with flipped signs (sin is odd in the C library),
+ * so equality is expected to rounding: 1e-14 relative (measured: 0). */
+static void rhs_should_commute_with_the_roll_yaw_reflection(void **state) {
+  (void)state;
+  uint64_t s = 2024;
+  const double S[N] = {1, 1, -1, -1, -1, -1};
+  double worst = 0.0;
+  for (int t = 0; t < 3; t++) {
+    cylstab_model_large m;
+    make_model(kinds[t], &m);
+    for (int r = 0; r < 3; r++)
+      for (int rep = 0; rep < 20; rep++) {
+        double y[N], sy[N], f[N], fs[N], nu;
+        random_state(&s, ranges[r][0], ranges[r][1], 1.0, y, &nu);
+        for (int i = 0; i < N; i++)
+          sy[i] = S[i] * y[i];
+        rhs_ok(&m, nu, y, f);
+        rhs_ok(&m, nu, sy, fs);
+        for (int i = 0; i < N; i++) {
+          double e = fabs(fs[i] - S[i] * f[i]) / fmax(1.0, fabs(f[i]));
+          worst = fmax(worst, e);
+          assert_true(e <= 1e-14);
+        }
+        cylstab_model_large_kin k1, k2;
+        kinematics(&m, nu, y, &k1);
+        kinematics(&m, nu, sy, &k2);
+        assert_true(fabs(k2.psi + k1.psi) <= 1e-14);
+        assert_true(fabs(k2.dpsi + k1.dpsi) <= 1e-14 * fmax(1, fabs(k1.dpsi)));
+      }
+  }
+  print_message("reflection: worst relative mismatch %.2g\n", worst);
+}
+
+/* Central differences, step h = 1e-5 max(1, |y_j|): truncation h^2/6 |f'''|
+ * and rounding eps |f|/h. |f'''| is larger than for system (10): beta''
+ * contains the time derivative of the roll force, so the aerodynamic
+ * tables enter with one derivative more (up to 4th derivatives of the
+ * quartic cxa, 24*75 = 1800, times R nu^2 <= 0.14); with |f'''| <= ~1e4
+ * the truncation is <= 2e-7 per entry, rounding <= 2e-16 * 30 / 1e-5 =
+ * 6e-10. Relative to the Frobenius norm of the Jacobian (>= sqrt(3)) a
+ * correct Jacobian is within ~1e-6 (measured: 1.1e-8 worst), while a wrong
+ * or missing entry as small as R czs k = 7e-3 would show as > 2e-4.
+ * |beta| is kept 1e-3 away from the table boundaries, where the printed
+ * table jumps and the piecewise table's second derivative does (the
+ * large model's right-hand side contains the tables' first derivatives,
+ * so there its Jacobian jumps). */
+#define FD_STEP 1e-5
+#define JAC_REL_TOL 1e-6
+
+static double jac_rel_error(const cylstab_model_large *m, const double *y,
+                            double nu) {
+  double jac[N * N], fp[N], fm[N], yp[N];
+  assert_int_equal(cylstab_model_large_jac(0.0, y, nu, jac, (void *)m), 0);
+  double num = 0.0, den = 0.0;
+  for (int j = 0; j < N; j++) {
+    double h = FD_STEP * fmax(1.0, fabs(y[j]));
+    memcpy(yp, y, sizeof yp);
+    yp[j] = y[j] + h;
+    rhs_ok(m, nu, yp, fp);
+    yp[j] = y[j] - h;
+    rhs_ok(m, nu, yp, fm);
+    for (int i = 0; i < N; i++) {
+      double fd = (fp[i] - fm[i]) / (2.0 * h);
+      double e = jac[i + j * N] - fd;
+      num += e * e;
+      den += jac[i + j * N] * jac[i + j * N];
+    }
+  }
+  /* the row of beta' is the unit row e5 (f[4] = y[5]) */
+  for (int j = 0; j < N; j++)
+    assert_true(fabs(jac[4 + j * N] - (j == 5 ? 1.0 : 0.0)) < 1e-12);
+  return sqrt(num / den);
+}
+
+static void jac_should_match_central_differences(void **state) {
+  (void)state;
+  uint64_t s = 987654321;
+  double worst = 0.0;
+  for (int t = 0; t < 3; t++) {
+    cylstab_model_large m;
+    make_model(kinds[t], &m);
+    for (int r = 0; r < 3; r++)
+      for (int sgn = -1; sgn <= 1; sgn += 2)
+        for (int rep = 0; rep < 20; rep++) {
+          double y[N], nu;
+          random_state(&s, ranges[r][0], ranges[r][1], sgn, y, &nu);
+          double e = jac_rel_error(&m, y, nu);
+          worst = fmax(worst, e);
+          if (!(e < JAC_REL_TOL))
+            fail_msg("table %d range %d: Jacobian error %g", t, r, e);
+        }
+  }
+  /* strong coupling: every term of the size of the others */
+  cylstab_params p;
+  cylstab_params_default(&p);
+  p.R = 0.3;
+  p.R1 = 1.5;
+  p.L_over_l = 0.9;
+  p.czs = 3.0;
+  p.mys = 2.0;
+  cylstab_model_large m;
+  assert_int_equal(cylstab_model_large_init(&p, &m, NULL), CYLSTAB_OK);
+  m.Jy_ml2 = 0.2;
+  for (int r = 0; r < 3; r++)
+    for (int rep = 0; rep < 20; rep++) {
+      double y[N], nu;
+      random_state(&s, ranges[r][0], ranges[r][1], rep % 2 ? 1.0 : -1.0, y,
+                   &nu);
+      double e = jac_rel_error(&m, y, nu);
+      worst = fmax(worst, e);
+      assert_true(e < JAC_REL_TOL);
+    }
+  print_message("Jacobian: worst norm-relative error %.3g\n", worst);
+}
+
+/* beta'' (f[5]) is the derivative of beta' along the flow: along the Euler
+ * angles q = (theta, theta', gamma, gamma', psi, psi') and their rates
+ * q' = (theta', theta'', gamma', gamma'', psi', psi''), beta'(q +- hq')
+ * from cylstab_model_large_from_euler (one plain evaluation, no
+ * differentiation) differenced centrally: O(h^2) = 1e-8 with h = 1e-4
+ * and derivatives of order 10-100 here, rounding 1e-16 / 1e-4 = 1e-12:
+ * tolerance 1e-6 relative (measured 9e-9). */
+static void
+rhs_should_give_the_flow_derivative_of_the_sideslip_rate(void **state) {
+  (void)state;
+  uint64_t s = 77;
+  double worst = 0.0;
+  for (int t = 0; t < 3; t++) {
+    cylstab_model_large m;
+    make_model(kinds[t], &m);
+    for (int rep = 0; rep < 30; rep++) {
+      double y[N], nu, f[N];
+      random_state(&s, 0.0, 0.26, rep % 2 ? 1.0 : -1.0, y, &nu);
+      rhs_ok(&m, nu, y, f);
+      cylstab_model_large_kin kin;
+      kinematics(&m, nu, y, &kin);
+      double q[N] = {y[0], y[1], y[2], y[3], kin.psi, kin.dpsi};
+      double dq[N] = {y[1], f[1], y[3], f[3], kin.dpsi, kin.ddpsi};
+      const double h = 1e-4;
+      double qp[N], qm[N], yp[N], ym[N];
+      for (int i = 0; i < N; i++) {
+        qp[i] = q[i] + h * dq[i];
+        qm[i] = q[i] - h * dq[i];
+      }
+      from_euler(&m, nu, qp, yp);
+      from_euler(&m, nu, qm, ym);
+      double fd = (yp[CYLSTAB_DBETA] - ym[CYLSTAB_DBETA]) / (2.0 * h);
+      double e = fabs(fd - f[CYLSTAB_DBETA]) / fmax(1.0, fabs(fd));
+      /* and beta' itself, the derivative of beta */
+      double fdb = (yp[CYLSTAB_BETA] - ym[CYLSTAB_BETA]) / (2.0 * h);
+      double eb = fabs(fdb - f[CYLSTAB_BETA]) / fmax(1.0, fabs(fdb));
+      worst = fmax(worst, fmax(e, eb));
+      assert_true(e < 1e-6 && eb < 1e-6);
+    }
+  }
+  print_message("beta'' against the flow difference: worst %.2g\n", worst);
+}
+
+/* ---- linearization against system (10) --------------------------------- */
+
+/* The linearization at the trivial equilibrium, written out by hand from
+ * the equations of the document (section 8) in the coordinates of the
+ * state, as a function of the flags:
+ *   c_th0:  cos and sin of the equilibrium pitch (1, 0: theta0 -> 0);
+ *   sgn:    the sign of czs in the roll equation (+1 derived, -1 as
+ *           printed in (10));
+ *   exact:  1 = eps' = gamma''/nu and eps'' = gamma'''/nu as they are;
+ *           0 = the pendulum substitution of the paper's reduction,
+ *           gamma'' -> -gamma, gamma''' -> -gamma'.
+ * c0 = cxa(0), z1 = cza'(0), m1 = my'(0). Applied to the perturbation dy,
+ * gives the linear right-hand side into out. */
+typedef struct lin_flags {
+  double cs, sn, sgn;
+  int exact;
+} lin_flags;
+
+static void lin_apply(const cylstab_model_large *m, double nu, double c0,
+                      double z1, double m1, const lin_flags *fl,
+                      const double *dy, double *out) {
+  const cylstab_model *b = &m->base;
+  double R = b->R, R1 = b->R1, k = b->k, czs = fl->sgn * b->czs;
+  double mys = b->mys, ml = b->mu * b->L_over_l, cs = fl->cs, sn = fl->sn;
+  double th = dy[0], dth = dy[1], ga = dy[2], dga = dy[3], be = dy[4],
+         dbe = dy[5];
+  /* pitch: a pendulum in a horizontal wind, effective gravity 1/cos th0 */
+  out[0] = dth;
+  out[1] = -th / cs - R * c0 * nu * (1.0 + cs * cs) * dth;
+  /* roll: gamma'' cs = -gamma - R (c0 nu cs gamma' + nu^2 cz),
+   * cz = z1 beta - czs k wy / (nu cs), wy = psi' - gamma' sn */
+  double g0 = (-ga - R * c0 * nu * cs * dga - R * nu * nu * z1 * be -
+               R * nu * czs * k * dga * sn / cs) /
+              cs;
+  double g1 = R * nu * czs * k / (cs * cs); /* d gamma'' / d psi' */
+  double dpsi;
+  if (fl->exact) /* beta' = psi' - gamma''/nu, gamma'' = g0 + g1 psi' */
+    dpsi = (dbe + g0 / nu) / (1.0 - g1 / nu);
+  else /* psi' = beta' + eps', eps' = gamma''/nu -> -gamma/nu */
+    dpsi = dbe - ga / nu;
+  double gdd = g0 + g1 * dpsi;
+  double wy = dpsi - dga * sn;
+  /* yaw: psi'' = gamma'' sn + R1 nu^2 (m1 beta - mys k wy/(nu cs)
+   *              + mu (L/l) beta'/nu) */
+  double pdd =
+      gdd * sn +
+      R1 * nu * nu * (m1 * be - mys * k * wy / (nu * cs) + ml * dbe / nu);
+  /* gamma''' = d/dtau gamma'' (same coefficients, one derivative on) */
+  double gddd = (-dga - R * c0 * nu * cs * gdd - R * nu * nu * z1 * dbe +
+                 R * nu * czs * k * (pdd - gdd * sn) / cs) /
+                cs;
+  double eps2 = fl->exact ? gddd / nu : -dga / nu;
+  out[2] = dga;
+  out[3] = gdd; /* (10) replaces gamma'' by -gamma only inside eps' */
+  out[4] = dbe;
+  out[5] = pdd - eps2;
+}
+
+static void lin_matrix(const cylstab_model_large *m, double nu, double c0,
+                       double z1, double m1, const lin_flags *fl, double *jac) {
+  for (int j = 0; j < N; j++) {
+    double e[N] = {0}, col[N];
+    e[j] = 1.0;
+    lin_apply(m, nu, c0, z1, m1, fl, e, col);
+    for (int i = 0; i < N; i++)
+      jac[i + j * N] = col[i];
+  }
+}
+
+static double max_abs_diff(const double *a, const double *b) {
+  double d = 0.0;
+  for (int i = 0; i < N * N; i++)
+    d = fmax(d, fabs(a[i] - b[i]));
+  return d;
+}
+
+/* (a) The large model's Jacobian at its equilibrium equals the hand
+ *     linearization at the equilibrium pitch theta0 (exact, derived sign).
+ * (b) System (10)'s Jacobian equals the same hand linearization with
+ *     theta0 -> 0, the printed stabilizer sign and the pendulum
+ *     substitution: so the three differences are exactly the finite pitch
+ *     of the equilibrium, the sign of the stabilizer's roll term, and the
+ *     pendulum substitution of the reduction (the terms are listed in the
+ *     document, section 8). Both to 1e-10 (sums of terms of size <= ~10:
+ *     rounding 1e-14; measured 4e-16).
+ * (c) With cxa(0) = 0 (theta0 = 0) and the printed sign, only the
+ *     pendulum substitution remains, and the differences are, with
+ *     a = R czs k, in closed form (independently of lin_apply):
+ *       d[3][2] = -a^2/(1+a),        d[3][4] = a R nu^2 z1/(1+a),
+ *       d[3][5] = a^2 nu/(1+a),      d[5][4] = R R1 k nu^2 (czs m1 + mys z1),
+ *       d[5][5] = R nu (R1 czs k mu L/l + z1), every other entry 0. */
+static void
+linearization_should_match_system_10_up_to_the_dropped_terms(void **state) {
+  (void)state;
+  const double nus[] = {0.7, 1.5, 2.28, 2.6, 3.4};
+  for (int t = 0; t < 3; t++) {
+    cylstab_model_large m;
+    make_model(kinds[t], &m);
+    double d[3][CYLSTAB_AERO_MAX_ORDER + 1];
+    cylstab_aero_eval(&m.base.aero, 0.0, 1, d);
+    double c0 = d[CYLSTAB_AERO_CXA][0], z1 = d[CYLSTAB_AERO_CZA][1],
+           m1 = d[CYLSTAB_AERO_MY][1];
+    for (size_t i = 0; i < sizeof nus / sizeof nus[0]; i++) {
+      double nu = nus[i], y[N], y10[N], jl[N * N], j10[N * N], jh[N * N];
+      cylstab_model_large_trivial_state(&m, nu, y);
+      cylstab_model_trivial_state(&m.base, nu, y10);
+      assert_int_equal(cylstab_model_large_jac(0.0, y, nu, jl, &m), 0);
+      assert_int_equal(cylstab_model_jac(0.0, y10, nu, j10, &m.base), 0);
+      double th0 = y[CYLSTAB_THETA];
+      lin_flags exact = {cos(th0), sin(th0), 1.0, 1};
+      lin_matrix(&m, nu, c0, z1, m1, &exact, jh);
+      double ea = max_abs_diff(jl, jh);
+      lin_flags paper = {1.0, 0.0, -1.0, 0};
+      lin_matrix(&m, nu, c0, z1, m1, &paper, jh);
+      double eb = max_abs_diff(j10, jh);
+      if (t == 0 && i == 2)
+        print_message("nu = 2.28: (a) %.2g (b) %.2g; |J - J10|max = %.3g\n", ea,
+                      eb, max_abs_diff(jl, j10));
+      assert_true(ea < 1e-10);
+      assert_true(eb < 1e-10);
+    }
+  }
+  /* (c) */
+  cylstab_params p;
+  cylstab_params_default(&p);
+  p.aero = CYLSTAB_AERO_LINEAR;
+  p.cxa0 = 0.0;
+  p.R = 0.2; /* larger than the default so that the O(R^2) terms count */
+  cylstab_model_large m;
+  assert_int_equal(cylstab_model_large_init(&p, &m, NULL), CYLSTAB_OK);
+  m.base.czs = -p.czs; /* (10)'s sign */
+  double R = m.base.R, R1 = m.base.R1, k = m.base.k, czs = p.czs;
+  double mys = m.base.mys, ml = m.base.mu * m.base.L_over_l;
+  double z1 = p.cza_b, m1 = p.my_b, a = R * czs * k;
+  for (int i = 0; i < 3; i++) {
+    double nu = 0.9 + 0.8 * i, y[N], y10[N], jl[N * N], j10[N * N];
+    cylstab_model_large_trivial_state(&m, nu, y);
+    assert_true(y[CYLSTAB_THETA] == 0.0);
+    cylstab_model_trivial_state(&m.base, nu, y10);
+    assert_int_equal(cylstab_model_large_jac(0.0, y, nu, jl, &m), 0);
+    cylstab_model m10 = m.base;
+    m10.czs = czs;
+    assert_int_equal(cylstab_model_jac(0.0, y10, nu, j10, &m10), 0);
+    double want[N][N] = {{0}};
+    want[3][2] = -a * a / (1.0 + a);
+    want[3][4] = a * R * nu * nu * z1 / (1.0 + a);
+    want[3][5] = a * a * nu / (1.0 + a);
+    want[5][4] = R * R1 * k * nu * nu * (czs * m1 + mys * z1);
+    want[5][5] = R * nu * (R1 * czs * k * ml + z1);
+    for (int r = 0; r < N; r++)
+      for (int c = 0; c < N; c++) {
+        double diff = jl[r + c * N] - j10[r + c * N];
+        assert_true(fabs(diff - want[r][c]) < 1e-10);
+      }
+  }
+}
+
+/* ---- body rates --------------------------------------------------------- */
+
+static void mat_mul(double a[3][3], double b[3][3], double c[3][3]) {
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) {
+      c[i][j] = 0.0;
+      for (int k = 0; k < 3; k++)
+        c[i][j] += a[i][k] * b[k][j];
+    }
+}
+
+/* Body axes in the normal axes (columns): first gamma about x_g, then
+ * theta about z'_g, then psi about y: B = Rx(gamma) Rz(theta) Ry(psi). */
+static void rotation(double ga, double th, double ps, double B[3][3]) {
+  double rx[3][3] = {{1, 0, 0}, {0, cos(ga), -sin(ga)}, {0, sin(ga), cos(ga)}};
+  double rz[3][3] = {{cos(th), -sin(th), 0}, {sin(th), cos(th), 0}, {0, 0, 1}};
+  double ry[3][3] = {{cos(ps), 0, sin(ps)}, {0, 1, 0}, {-sin(ps), 0, cos(ps)}};
+  double t[3][3];
+  mat_mul(rx, rz, t);
+  mat_mul(t, ry, B);
+}
+
+/* Omega = B^T dB/dtau is skew; its axial vector is the body angular
+ * velocity. dB/dtau by central differences along (gamma', theta', psi')
+ * with h = 1e-5: truncation h^2/6 |B'''| <= 2e-11 for rates <= ~2,
+ * rounding 1e-16/h = 1e-11: tolerance 1e-8 (measured 7e-11). The rates of
+ * eq. (2) as printed differ by 2 theta' sin psi in wx, and MODEL.md's
+ * version by 2 gamma' sin psi cos theta in wz as well: both fail here. */
+static void body_rates_should_match_rotation_matrix_rates(void **state) {
+  (void)state;
+  cylstab_model_large m;
+  make_model(CYLSTAB_AERO_PIECEWISE, &m);
+  uint64_t s = 31337;
+  double w0 = sqrt(9.81 / 1.06), worst = 0.0, printed_off = 0.0;
+  for (int rep = 0; rep < 50; rep++) {
+    double y[N], nu, w[3];
+    random_state(&s, 0.0, 0.6, rep % 2 ? 1.0 : -1.0, y, &nu);
+    assert_int_equal(cylstab_model_large_body_rates(&m, nu, y, w), 0);
+    cylstab_model_large_kin kin;
+    kinematics(&m, nu, y, &kin);
+    const double h = 1e-5;
+    double ga = y[2], th = y[0], ps = kin.psi;
+    double dga = y[3], dth = y[1], dps = kin.dpsi;
+    double B[3][3], Bp[3][3], Bm[3][3], Bt[3][3], dB[3][3], Om[3][3];
+    rotation(ga, th, ps, B);
+    rotation(ga + h * dga, th + h * dth, ps + h * dps, Bp);
+    rotation(ga - h * dga, th - h * dth, ps - h * dps, Bm);
+    for (int i = 0; i < 3; i++)
+      for (int j = 0; j < 3; j++) {
+        dB[i][j] = (Bp[i][j] - Bm[i][j]) / (2.0 * h);
+        Bt[i][j] = B[j][i];
+      }
+    mat_mul(Bt, dB, Om);
+    double om[3] = {Om[2][1], Om[0][2], Om[1][0]};
+    for (int i = 0; i < 3; i++) {
+      assert_true(fabs(Om[i][i]) < 1e-8);
+      double e = fabs(w[i] / w0 - om[i]);
+      worst = fmax(worst, e);
+      assert_true(e < 1e-8);
+    }
+    /* the printed wx: theta' sin psi + gamma' cos psi cos theta */
+    double wx_printed = dth * sin(ps) + dga * cos(ps) * cos(th);
+    printed_off = fmax(printed_off, fabs(wx_printed - om[0]));
+  }
+  print_message("body rates: worst %.2g; printed wx off by up to %.3g\n", worst,
+                printed_off);
+  assert_true(printed_off > 0.1);
+}
+
+/* ---- equilibrium, errors, round trips, reference values ---------------- */
+
+/* tan theta0 = -R nu^2 cxa(0); f = 0 there to rounding (terms R nu^2 cxa
+ * <= 0.7 in size: 1e-15); and theta0 = atan(x) = x - x^3/3 + O(x^5), with
+ * x = -R nu^2 cxa(0) the pitch of system (10). */
+static void trivial_state_should_be_an_equilibrium(void **state) {
+  (void)state;
+  const double nus[] = {0.1, 0.8, 1.5, 2.28, 2.6, 5.0};
+  for (int t = 0; t < 3; t++) {
+    cylstab_model_large m;
+    make_model(kinds[t], &m);
+    for (size_t i = 0; i < sizeof nus / sizeof nus[0]; i++) {
+      double nu = nus[i], y[N], f[N];
+      cylstab_model_large_trivial_state(&m, nu, y);
+      for (int c = 1; c < N; c++)
+        assert_true(y[c] == 0.0);
+      rhs_ok(&m, nu, y, f);
+      for (int c = 0; c < N; c++)
+        assert_true(fabs(f[c]) <= 1e-15);
+      double x = cylstab_model_trivial_theta(&m.base, nu);
+      double th = y[CYLSTAB_THETA];
+      assert_true(fabs(th - (x - x * x * x / 3.0)) <=
+                  0.21 * fabs(x * x * x * x * x) + 1e-16);
+    }
+  }
+}
+
+static void rhs_should_reject_bad_speed_and_non_finite_state(void **state) {
+  (void)state;
+  cylstab_model_large m;
+  make_model(CYLSTAB_AERO_PIECEWISE, &m);
+  double y[N] = {0, 0, 0, 0, 0.01, 0}, f[N], jac[N * N], w[3], q[N] = {0};
+  cylstab_model_large_kin kin;
+  assert_int_not_equal(cylstab_model_large_rhs(0.0, y, 0.0, f, &m), 0);
+  assert_int_not_equal(cylstab_model_large_rhs(0.0, y, -1.0, f, &m), 0);
+  assert_int_not_equal(cylstab_model_large_rhs(0.0, y, NAN, f, &m), 0);
+  assert_int_not_equal(cylstab_model_large_jac(0.0, y, 0.0, jac, &m), 0);
+  assert_int_not_equal(cylstab_model_large_jac(0.0, y, -2.0, jac, &m), 0);
+  assert_int_equal(cylstab_model_large_kinematics(&m, 0.0, y, &kin),
+                   CYLSTAB_ERR_INPUT);
+  assert_int_equal(cylstab_model_large_body_rates(&m, -1.0, y, w),
+                   CYLSTAB_ERR_INPUT);
+  assert_int_equal(cylstab_model_large_from_euler(&m, 0.0, q, y),
+                   CYLSTAB_ERR_INPUT);
+  y[3] = NAN;
+  assert_int_not_equal(cylstab_model_large_rhs(0.0, y, 1.0, f, &m), 0);
+  assert_int_not_equal(cylstab_model_large_jac(0.0, y, 1.0, jac, &m), 0);
+  y[3] = INFINITY;
+  assert_int_not_equal(cylstab_model_large_rhs(0.0, y, 1.0, f, &m), 0);
+  /* the flow angle is undefined where the centre is at rest in the air:
+   * gamma' = 0 and nu cos theta + theta' = 0 */
+  double z[N] = {0.0, -1.0, 0.2, 0.0, 0.0, 0.0};
+  assert_int_not_equal(cylstab_model_large_rhs(0.0, z, 1.0, f, &m), 0);
+  assert_int_equal(cylstab_model_large_kinematics(&m, 1.0, z, &kin),
+                   CYLSTAB_ERR_RHS);
+}
+
+/* From Euler angles to the state and back: psi = beta + eps and psi' from
+ * beta' = psi' - eps' (solved exactly in the model); the round trip loses
+ * only rounding (1e-13 for values of order one; measured 2e-16). */
+static void kinematics_should_round_trip_through_euler_angles(void **state) {
+  (void)state;
+  uint64_t s = 99;
+  double worst = 0.0;
+  for (int t = 0; t < 3; t++) {
+    cylstab_model_large m;
+    make_model(kinds[t], &m);
+    for (int rep = 0; rep < 50; rep++) {
+      double q[N], y[N], nu;
+      q[0] = uniform(&s, -0.6, 0.6);
+      q[1] = uniform(&s, -0.6, 0.6);
+      q[2] = uniform(&s, -1.2, 1.2);
+      q[3] = uniform(&s, -1.0, 1.0);
+      q[4] = uniform(&s, -0.8, 0.8);
+      q[5] = uniform(&s, -1.5, 1.5);
+      nu = uniform(&s, 0.8, 3.0);
+      from_euler(&m, nu, q, y);
+      cylstab_model_large_kin kin;
+      kinematics(&m, nu, y, &kin);
+      worst = fmax(worst, fmax(fabs(kin.psi - q[4]), fabs(kin.dpsi - q[5])));
+      assert_true(fabs(kin.psi - q[4]) < 1e-13);
+      assert_true(fabs(kin.dpsi - q[5]) < 1e-13);
+      assert_true(fabs(kin.eps - (kin.psi - kin.beta)) < 1e-15);
+      assert_true(kin.beta == y[4] && kin.dbeta == y[5]);
+      /* (6): tan eps = gamma' cos theta / (theta' + nu cos theta) */
+      double te = q[3] * cos(q[0]) / (q[1] + nu * cos(q[0]));
+      assert_true(fabs(tan(kin.eps) - te) < 1e-13);
+      /* (7) without its approximation: u^2 = nu^2 + 2 nu theta' cos
+       * theta + theta'^2 + gamma'^2 cos^2 theta */
+      double u2 = nu * nu + 2.0 * nu * q[1] * cos(q[0]) + q[1] * q[1] +
+                  q[3] * q[3] * cos(q[0]) * cos(q[0]);
+      assert_true(fabs(kin.u * kin.u - u2) < 1e-13);
+      assert_true(fabs(kin.wy - (q[5] - q[3] * sin(q[0]))) < 1e-13);
+    }
+  }
+  print_message("Euler round trip: worst %.2g\n", worst);
+}
+
+/* Reference values of the right-hand side from an independent evaluation
+ * of the equations of the document (sympy, exact rationals, the psi'
+ * equation solved to 40 digits, beta'' as the gradient of beta'(w) along
+ * w'), linear table cxa = 1.1, cza = -3.7 beta, my = -2.2 beta, R = 0.3,
+ * R1 = 1.5, L/l = 0.45, czs = 3, mys = 2, mu = 2, delta = 88,
+ * Jy/(m l^2) = 0.05, nu = 2.3. Agreement to 1e-13 relative (the values are
+ * rounded to 17 digits; measured 7e-16). */
+static void rhs_should_match_symbolic_reference_values(void **state) {
+  (void)state;
+  cylstab_params p;
+  cylstab_params_default(&p);
+  p.aero = CYLSTAB_AERO_LINEAR;
+  p.cxa0 = 1.1;
+  p.cza_b = -3.7;
+  p.my_b = -2.2;
+  p.R = 0.3;
+  p.R1 = 1.5;
+  p.L_over_l = 0.45;
+  p.czs = 3.0;
+  p.mys = 2.0;
+  p.mu = 2.0;
+  p.delta = 88.0;
+  cylstab_model_large m;
+  assert_int_equal(cylstab_model_large_init(&p, &m, NULL), CYLSTAB_OK);
+  m.Jy_ml2 = 0.05;
+  const double ys[3][N] = {{-0.3, 0.4, 0.7, -0.5, 0.15, 0.25},
+                           {0.1, -0.2, -1.2, 0.9, -0.2, -0.6},
+                           {0.0, 0.0, 1.5, 0.0, 0.0, 0.0}};
+  const double want[3][N] = {
+      {0.4, -1.7531997017720551, -0.5, 1.4772255901507263, 0.25,
+       -4.9210912729822658},
+      {-0.2, -1.003960169007027, 0.9, -1.2694292381738963, -0.6,
+       8.483505168784383},
+      {0.0, -1.7457, 0.0, -1.2507774126696607, 0.0, 0.98184463422802526}};
+  const double dpsi[3] = {0.65210889037285535, -0.93744805384181196,
+                          -0.54381626637811331};
+  double worst = 0.0;
+  for (int i = 0; i < 3; i++) {
+    double f[N];
+    rhs_ok(&m, 2.3, ys[i], f);
+    for (int c = 0; c < N; c++) {
+      double e = fabs(f[c] - want[i][c]) / fmax(1.0, fabs(want[i][c]));
+      worst = fmax(worst, e);
+      assert_true(e <= 1e-13);
+    }
+    cylstab_model_large_kin kin;
+    kinematics(&m, 2.3, ys[i], &kin);
+    assert_true(fabs(kin.dpsi - dpsi[i]) < 1e-13);
+  }
+  print_message("symbolic reference: worst relative difference %.2g\n", worst);
+}
+
+/* The ODE wrapper carries the large model's callbacks and (10)'s layout. */
+static void ode_should_use_the_large_callbacks(void **state) {
+  (void)state;
+  for (int t = 0; t < 3; t++) {
+    cylstab_model_large m;
+    make_model(kinds[t], &m);
+    cylstab_ode ode;
+    cylstab_model_large_ode(&m, 1.7, &ode);
+    assert_int_equal(ode.n, N);
+    assert_true(ode.p == 1.7);
+    assert_true(ode.user == &m);
+    assert_true(ode.rhs == cylstab_model_large_rhs);
+    assert_true(ode.jac == cylstab_model_large_jac);
+    assert_int_equal(ode.n_switch, kinds[t] == CYLSTAB_AERO_PRINTED ? 4 : 0);
+    assert_int_equal(ode.bounded[0] + ode.bounded[2] + ode.bounded[4], 3);
+    assert_string_equal(ode.names[4], "beta");
+  }
+}
+
+/* ---- small orbits ------------------------------------------------------ */
+
+/* Largest deviation between the large model and system (10) over
+ * tau in [0, 2 pi] (RK4, h = 0.01, the same steps for both) from the
+ * equilibrium of each plus amp * v; per block: pitch (0, 1) and
+ * roll-yaw (2..5). */
+static void orbit_difference(const cylstab_model_large *m, double nu,
+                             const double *v, double amp, double *d_pitch,
+                             double *d_rollyaw) {
+  double yl[N], ys[N], el[N], es[N];
+  cylstab_model_large_trivial_state(m, nu, el);
+  cylstab_model_trivial_state(&m->base, nu, es);
+  for (int i = 0; i < N; i++) {
+    yl[i] = el[i] + amp * v[i];
+    ys[i] = es[i] + amp * v[i];
+  }
+  *d_pitch = *d_rollyaw = 0.0;
+  const double h = 0.01;
+  for (int s = 0; s < 628; s++) {
+    rk4_step(m, nu, h, yl);
+    rk4_step_fn(cylstab_model_rhs, (void *)&m->base, nu, h, ys);
+    for (int i = 0; i < N; i++) {
+      double d = fabs((yl[i] - el[i]) - (ys[i] - es[i]));
+      if (i < 2)
+        *d_pitch = fmax(*d_pitch, d);
+      else
+        *d_rollyaw = fmax(*d_rollyaw, d);
+    }
+  }
+}
+
+/* Least-squares slope of log d against log amp. */
+static double log_slope(const double *amp, const double *d, int n) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (int i = 0; i < n; i++) {
+    double x = log(amp[i]), y = log(d[i]);
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
+  }
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+/* With R = 0 the two models have the same equilibrium (theta0 = 0) and the
+ * same linearization (every term the reduction drops at linear order
+ * carries a factor R or theta0 = O(R)), so orbits from the same start near
+ * the equilibrium differ at second order in the amplitude. Start on the
+ * pendulum mode of the linearization (gamma = e^{i tau}, beta = B e^{i tau},
+ * B from the yaw equation forced by the roll), amplitudes 1e-3 .. 1e-1 over
+ * tau in [0, 2 pi], and fit the slope of log(difference):
+ *  - pitch: 2 (measured 1.975): the large model's gyroscopic term
+ *    -j wy gamma' cos theta drives the pitch at second order, (10) not;
+ *  - roll and yaw: 3 (measured 2.97): their equations agree to second
+ *    order too;
+ *  - both together: > 1.9, i.e. no first-order difference (measured 2.4,
+ *    the third-order part dominating at the larger amplitudes).
+ * The RK4 errors of the two runs are the same to first order in the
+ * amplitude (the same linear map, the same steps) and cancel. With the
+ * defaults (R > 0) the linearizations differ (section 8 of the document):
+ * the difference is first order, the slope between the two smallest
+ * amplitudes 1 (measured 0.999). Tolerances 0.1 on the slopes (0.05 on the
+ * first-order one, which has no competing term). */
+static void
+small_orbits_should_agree_with_system_10_to_second_order(void **state) {
+  (void)state;
+  const double amps[5] = {1e-3, 3e-3, 1e-2, 3e-2, 1e-1};
+  for (int with_air = 0; with_air < 2; with_air++) {
+    cylstab_params p;
+    cylstab_params_default(&p);
+    if (!with_air)
+      p.R = 0.0;
+    cylstab_model_large m;
+    assert_int_equal(cylstab_model_large_init(&p, &m, NULL), CYLSTAB_OK);
+    const double nu = 1.5;
+    double R1 = m.base.R1, k = m.base.k, mys = m.base.mys;
+    double ml = m.base.mu * m.base.L_over_l, m1 = -2.553;
+    /* B (-1 - i R1 nu (mu L/l - mys k) - R1 nu^2 m1) = R1 mys k + i/nu */
+    double ar = -1.0 - R1 * nu * nu * m1, ai = -R1 * nu * (ml - mys * k);
+    double br = R1 * mys * k, bi = 1.0 / nu, den = ar * ar + ai * ai;
+    double Br = (br * ar + bi * ai) / den, Bi = (bi * ar - br * ai) / den;
+    double v[N] = {0.0, 0.0, 1.0, 0.0, Br, -Bi};
+    double dp[5], dr[5], dt[5];
+    for (int i = 0; i < 5; i++) {
+      orbit_difference(&m, nu, v, amps[i], &dp[i], &dr[i]);
+      dt[i] = fmax(dp[i], dr[i]);
+    }
+    double s_all = log_slope(amps, dt, 5), s_ry = log_slope(amps, dr, 5);
+    print_message("R = %.4g: differences %.2g .. %.2g; slope %.3f "
+                  "(pitch %.3f, roll-yaw %.3f)\n",
+                  m.base.R, dt[0], dt[4], s_all, log_slope(amps, dp, 5), s_ry);
+    if (!with_air) {
+      assert_true(s_all > 1.9);
+      assert_true(fabs(log_slope(amps, dp, 5) - 2.0) < 0.1);
+      assert_true(fabs(s_ry - 3.0) < 0.1);
+    } else {
+      double s01 = log(dt[1] / dt[0]) / log(amps[1] / amps[0]);
+      print_message("R > 0: slope between the two smallest amplitudes %.3f\n",
+                    s01);
+      assert_true(fabs(s01 - 1.0) < 0.05);
+    }
+  }
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(pendulum_should_have_the_elliptic_period),
+      cmocka_unit_test(energy_should_be_conserved_without_air),
+      cmocka_unit_test(rhs_should_commute_with_the_roll_yaw_reflection),
+      cmocka_unit_test(jac_should_match_central_differences),
+      cmocka_unit_test(
+          rhs_should_give_the_flow_derivative_of_the_sideslip_rate),
+      cmocka_unit_test(
+          linearization_should_match_system_10_up_to_the_dropped_terms),
+      cmocka_unit_test(body_rates_should_match_rotation_matrix_rates),
+      cmocka_unit_test(trivial_state_should_be_an_equilibrium),
+      cmocka_unit_test(rhs_should_reject_bad_speed_and_non_finite_state),
+      cmocka_unit_test(kinematics_should_round_trip_through_euler_angles),
+      cmocka_unit_test(rhs_should_match_symbolic_reference_values),
+      cmocka_unit_test(ode_should_use_the_large_callbacks),
+      cmocka_unit_test(
+          small_orbits_should_agree_with_system_10_to_second_order),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
