@@ -149,9 +149,11 @@ int cylstab_abm_start(cylstab_abm *it, double t0, const double *y0,
 
 static int out_of_bound(const struct cylstab_abm *it, const double *y) {
   const double bound = it->bound;
+  const cylstab_ode *o = &it->ode;
+  if (o->domain != NULL && o->domain(y, o->p, o->user) != 0)
+    return 1;
   if (!(bound > 0.0))
     return 0;
-  const cylstab_ode *o = &it->ode;
   const unsigned char *bd = o->bounded;
   int out = 0;
   for (size_t i = 0; i < o->n; i++)

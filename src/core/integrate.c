@@ -257,6 +257,8 @@ int cylstab_integrator_reset(cylstab_integrator *it, double t0,
 }
 
 static int out_of_bound(const struct cylstab_integrator *it, const double *y) {
+  if (it->ode.domain != NULL && it->ode.domain(y, it->ode.p, it->ode.user) != 0)
+    return 1;
   if (!(it->opts.bound > 0.0))
     return 0;
   for (size_t i = 0; i < it->ode.n; i++) {

@@ -76,6 +76,8 @@ static int step_h(struct cylstab_rk4 *it, double t, double h, double *y,
         !(fabs(y[i]) <= it->bound))
       out = 1;
   }
+  if (!out && o->domain != NULL && o->domain(y, o->p, o->user) != 0)
+    out = 1;
   return out ? CYLSTAB_DIVERGED : CYLSTAB_OK;
 }
 

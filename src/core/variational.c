@@ -39,6 +39,12 @@ static int var_rhs(double t, const double *y, double p, double *f, void *user) {
   return 0;
 }
 
+/* The domain of the state x, the first n components. */
+static int var_domain(const double *y, double p, void *user) {
+  const struct cylstab_shooter *s = user;
+  return s->ode.domain(y, p, s->ode.user);
+}
+
 /* Block-diagonal approximation (the second derivatives of f coupling Z to
  * x are left out): good enough for CVODE's Newton iteration. */
 static int var_jac(double t, const double *y, double p, double *jac,
@@ -64,6 +70,13 @@ int cylstab_shoot_fail(struct cylstab_shooter *s, int st) {
   return st;
 }
 
+/* What a diverged segment ending in y left. */
+static const char *left_what(const cylstab_ode *o, double p, const double *y) {
+  return o->domain != NULL && o->domain(y, p, o->user) != 0
+             ? "domain of the coordinates"
+             : "divergence bound";
+}
+
 /* x1 = phi(x0, dt) at p. */
 int cylstab_shoot_flow(struct cylstab_shooter *s, const double *x0, double dt,
                        double p, double *x1) {
@@ -79,7 +92,8 @@ int cylstab_shoot_flow(struct cylstab_shooter *s, const double *x0, double dt,
     st = cylstab_integrator_advance(s->it, dt, x1, d);
   if (st == CYLSTAB_DIVERGED)
     st = cylstab_diag_set(d, CYLSTAB_ERR_NOCONV, "shooting", 0,
-                          "a segment left the divergence bound at t = %.6g",
+                          "a segment left the %s at t = %.6g",
+                          left_what(&s->ode, p, x1),
                           cylstab_integrator_time(s->it));
   return st == CYLSTAB_OK ? CYLSTAB_OK : cylstab_shoot_fail(s, st);
 }
@@ -101,8 +115,9 @@ int cylstab_shoot_var_flow(struct cylstab_shooter *s, cylstab_integrator *iv,
   if (st == CYLSTAB_OK)
     st = cylstab_integrator_advance(iv, dt, s->yv, d);
   if (st == CYLSTAB_DIVERGED)
-    st = cylstab_diag_set(d, CYLSTAB_ERR_NOCONV, "shooting", 0,
-                          "a segment left the divergence bound");
+    st =
+        cylstab_diag_set(d, CYLSTAB_ERR_NOCONV, "shooting", 0,
+                         "a segment left the %s", left_what(&s->ode, p, s->yv));
   if (st != CYLSTAB_OK)
     return cylstab_shoot_fail(s, st);
   memcpy(s->xend + i * n, s->yv, n * sizeof *s->yv);
@@ -119,5 +134,6 @@ void cylstab_shoot_variational_ode(struct cylstab_shooter *s) {
   s->var.p = s->ode.p;
   s->var.user = s;
   s->var.bounded = s->var_bounded;
+  s->var.domain = s->ode.domain != NULL ? var_domain : NULL;
   s->var.n_switch = 0; /* shooting assumes a C^1 right-hand side */
 }

@@ -34,6 +34,17 @@ static inline cylstab_ode support_ode(size_t n, cylstab_rhs_fn rhs,
   return ode;
 }
 
+#define SUPPORT_PI 3.14159265358979323846
+
+/* The domain x > 0 (a chart singular at x = 0, say): with
+ * support_harmonic_rhs from (1, 0), x = cos t leaves it at t = pi/2. */
+static inline int support_half_plane_domain(const double *y, double p,
+                                            void *user) {
+  (void)p;
+  (void)user;
+  return !(y[0] > 0.0);
+}
+
 /* max_i |a[i] - b[i]| */
 static inline double support_max_diff(const double *a, const double *b,
                                       size_t n) {

@@ -87,10 +87,28 @@ static void abm_should_report_divergence_and_failures(void **state) {
   cylstab_abm_free(NULL);
 }
 
+/* As for RK4: x = cos t leaves the domain x > 0 at t = pi/2, the bound
+ * disabled; the step that crossed ends the run (h = 0.01). */
+static void abm_should_stop_where_the_state_leaves_the_domain(void **state) {
+  (void)state;
+  cylstab_ode ode = support_ode(2, support_harmonic_rhs, NULL);
+  ode.domain = support_half_plane_domain;
+  cylstab_abm *it = NULL;
+  assert_int_equal(cylstab_abm_create(&ode, 0.01, 5, 0.0, &it, NULL),
+                   CYLSTAB_OK);
+  double y[2] = {1.0, 0.0}, t_stop = 0.0;
+  assert_int_equal(cylstab_abm_integrate(it, 0.0, 200, y, &t_stop, NULL),
+                   CYLSTAB_DIVERGED);
+  assert_true(t_stop >= 0.5 * SUPPORT_PI && t_stop < 0.5 * SUPPORT_PI + 0.01 + 1e-12);
+  assert_true(y[0] <= 0.0);
+  cylstab_abm_free(it);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(abm_should_have_order_k_plus_one),
       cmocka_unit_test(abm_should_report_divergence_and_failures),
+      cmocka_unit_test(abm_should_stop_where_the_state_leaves_the_domain),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -261,6 +261,26 @@ static void fixed_point_should_integrate_a_non_stiff_system(void **state) {
   assert_int_equal(stats.jac_evals, 0);
 }
 
+/* The domain is checked after every step, the bound disabled: x = cos t
+ * leaves x > 0 at t = pi/2 and the integration stops at the end of that
+ * CVODE step, the state there (x <= 0, on the exact solution to the
+ * tolerance). */
+static void advance_should_stop_where_the_state_leaves_the_domain(void **st) {
+  (void)st;
+  cylstab_ode ode = support_ode(2, support_harmonic_rhs, NULL);
+  ode.domain = support_half_plane_domain;
+  cylstab_integrate_opts o = tight(1e-10, 1e-12);
+  double y0[2] = {1.0, 0.0}, y[2];
+  cylstab_integrator *it = start(&ode, &o, y0);
+  cylstab_diag diag;
+  assert_int_equal(cylstab_integrator_advance(it, 10.0, y, &diag),
+                   CYLSTAB_DIVERGED);
+  double t = cylstab_integrator_time(it);
+  assert_true(t >= 0.5 * SUPPORT_PI && t < 0.5 * SUPPORT_PI + 1.0);
+  assert_true(y[0] <= 0.0 && fabs(y[0] - cos(t)) < 1e-7);
+  cylstab_integrator_free(it);
+}
+
 /* Right-hand sides that fail: a non-finite value written with status 0,
  * a non-zero status from the first call, and one that starts failing
  * part-way (t > 1). Each is CYLSTAB_ERR_RHS with a diagnostic, never
@@ -483,6 +503,7 @@ int main(void) {
       cmocka_unit_test(advance_should_interpolate_across_restarts),
       cmocka_unit_test(advance_should_restart_at_a_jump),
       cmocka_unit_test(advance_should_stop_on_divergence),
+      cmocka_unit_test(advance_should_stop_where_the_state_leaves_the_domain),
       cmocka_unit_test(advance_should_report_a_failing_rhs),
       cmocka_unit_test(fixed_point_should_integrate_a_non_stiff_system),
       cmocka_unit_test(create_should_reject_bad_input),

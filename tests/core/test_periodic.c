@@ -256,6 +256,12 @@ static void guess_point_should_reach_the_cycle_from_a_point(void **st) {
   cylstab_shooter_free(s);
 }
 
+static int small_x_domain(const double *y, double p, void *user) {
+  (void)p;
+  (void)user;
+  return !(fabs(y[0]) < 1.5);
+}
+
 /* Error paths: a right-hand side that refuses p <= 0 (as the cylinder's
  * does at nu <= 0), a simulation that settles on an equilibrium, bad
  * sizes. */
@@ -291,6 +297,25 @@ static void errors_should_be_reported_not_hidden(void **st) {
   assert_int_equal(cylstab_periodic_guess_sim(s, -0.5, y1, &o, &d),
                    CYLSTAB_ERR_NOCONV);
   assert_non_null(strstr(d.message, "equilibrium"));
+  cylstab_shooter_free(s);
+  /* the van der Pol cycle (eps = 1, amplitude 2.009) through a domain
+   * |x| < 1.5: the shooting segments leave it, and Newton says so */
+  cylstab_ode v = vdp_ode(1.0);
+  v.domain = small_x_domain;
+  cylstab_periodic_opts ov = test_opts();
+  assert_int_equal(cylstab_shooter_create(&v, &ov, &s, &d), CYLSTAB_OK);
+  memset(&o, 0, sizeof o);
+  o.n = 2;
+  o.m = ov.segments;
+  o.p = 1.0;
+  o.period = 6.66;
+  for (size_t k = 0; k < o.m; k++) {
+    double ph = 2.0 * SUPPORT_PI * (double)k / (double)o.m;
+    o.x[k * 2] = 2.0 * cos(ph);
+    o.x[k * 2 + 1] = -2.0 * sin(ph);
+  }
+  assert_true(cylstab_periodic_solve(s, &o, &d) < 0);
+  assert_non_null(strstr(d.message, "domain of the coordinates"));
   cylstab_shooter_free(s);
   /* sizes */
   op.segments = 0;

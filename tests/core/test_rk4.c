@@ -64,10 +64,36 @@ static void rk4_should_report_divergence_and_failures(void **state) {
   cylstab_rk4_free(NULL);
 }
 
+/* Leaving the ODE's domain stops the integration like the bound, with the
+ * bound disabled: x = cos t leaves x > 0 at t = pi/2, seen at the end of
+ * the step that crossed (within h = 0.01 after it); without the domain the
+ * same run goes on to t = 2. */
+static void rk4_should_stop_where_the_state_leaves_the_domain(void **state) {
+  (void)state;
+  cylstab_ode ode = support_ode(2, support_harmonic_rhs, NULL);
+  ode.domain = support_half_plane_domain;
+  cylstab_rk4 *rk = NULL;
+  assert_int_equal(cylstab_rk4_create(&ode, 0.01, 0.0, &rk, NULL), CYLSTAB_OK);
+  double y[2] = {1.0, 0.0}, t_stop = 0.0;
+  assert_int_equal(cylstab_rk4_integrate(rk, 0.0, 2.0, y, &t_stop, NULL),
+                   CYLSTAB_DIVERGED);
+  assert_true(t_stop >= 0.5 * SUPPORT_PI && t_stop < 0.5 * SUPPORT_PI + 0.01 + 1e-12);
+  assert_true(y[0] <= 0.0);
+  cylstab_rk4_free(rk);
+  ode.domain = NULL;
+  assert_int_equal(cylstab_rk4_create(&ode, 0.01, 0.0, &rk, NULL), CYLSTAB_OK);
+  double z[2] = {1.0, 0.0};
+  assert_int_equal(cylstab_rk4_integrate(rk, 0.0, 2.0, z, NULL, NULL),
+                   CYLSTAB_OK);
+  assert_true(fabs(z[0] - cos(2.0)) < 1e-8);
+  cylstab_rk4_free(rk);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(rk4_should_have_order_four),
       cmocka_unit_test(rk4_should_report_divergence_and_failures),
+      cmocka_unit_test(rk4_should_stop_where_the_state_leaves_the_domain),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -18,7 +18,7 @@
  * (omega ~ 2.6 at nu = 3.5).
  *
  * Switching functions are not located (like rk4.h); the divergence bound
- * is checked after every step. */
+ * and the ODE's domain (ode.h) are checked after every step. */
 #ifndef CYLSTAB_CORE_ABM_H
 #define CYLSTAB_CORE_ABM_H
 

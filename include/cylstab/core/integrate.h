@@ -13,8 +13,9 @@
  *    tau 1687.7: CYLSTAB_ERR_RHS with a non-finite state); never stepping
  *    across a jump needs discontinuity locking (the right-hand side held
  *    on one piece per step), which cylstab_ode does not express yet;
- *  - divergence: a bounded component leaving |y_i| <= bound stops the
- *    integration with the named result CYLSTAB_DIVERGED.
+ *  - divergence: a bounded component leaving |y_i| <= bound, or the state
+ *    leaving the ODE's domain (ode.h), stops the integration with the
+ *    named result CYLSTAB_DIVERGED.
  *
  * One integrator owns its own SUNContext: create one per thread. */
 #ifndef CYLSTAB_CORE_INTEGRATE_H

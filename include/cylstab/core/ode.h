@@ -29,6 +29,15 @@ typedef int (*cylstab_jac_fn)(double t, const double *y, double p, double *jac,
 typedef int (*cylstab_switch_fn)(double t, const double *y, double p, double *g,
                                  void *user);
 
+/* 0 while y lies in the domain of the system's coordinates, non-zero once
+ * it has left it: a chart of the state that becomes singular somewhere
+ * (Euler angles at gimbal lock, an angle undefined where a speed vanishes)
+ * says so here. Every integrator checks it after each step, whether or not
+ * a divergence bound is set, and stops there as at the bound
+ * (CYLSTAB_DIVERGED: the motion has left what the equations describe); a
+ * caller tells the two apart by calling domain on the final state. */
+typedef int (*cylstab_domain_fn)(const double *y, double p, void *user);
+
 typedef struct cylstab_ode {
   size_t n;                   /* dimension */
   cylstab_rhs_fn rhs;         /* required */
@@ -41,6 +50,7 @@ typedef struct cylstab_ode {
    * means every component. For the cylinder: the three angles. */
   const unsigned char *bounded;
   const char *const *names; /* component names for output, may be NULL */
+  cylstab_domain_fn domain; /* NULL: the coordinates hold everywhere */
 } cylstab_ode;
 
 /* Central finite-difference Jacobian of ode at (t, y), column major into

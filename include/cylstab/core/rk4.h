@@ -9,8 +9,8 @@
  *
  * Switching functions of the ODE are not located: a step that straddles a
  * jump of the printed table is only first-order accurate there (the default
- * piecewise table has no jumps). The divergence bound is checked after
- * every step like in the CVODE wrapper. */
+ * piecewise table has no jumps). The divergence bound and the ODE's
+ * domain (ode.h) are checked after every step like in the CVODE wrapper. */
 #ifndef CYLSTAB_RK4_H
 #define CYLSTAB_RK4_H
 
@@ -32,7 +32,8 @@ void cylstab_rk4_free(cylstab_rk4 *it);
 void cylstab_rk4_set_param(cylstab_rk4 *it, double p);
 
 /* One step of size h from (t, y): y is overwritten with y(t + h).
- * Returns CYLSTAB_OK, CYLSTAB_DIVERGED (y holds the state past the bound),
+ * Returns CYLSTAB_OK, CYLSTAB_DIVERGED (y holds the state past the bound
+ * or outside the domain),
  * or CYLSTAB_ERR_RHS (y unchanged) with the time in diag. */
 int cylstab_rk4_step(cylstab_rk4 *it, double t, double *y, cylstab_diag *diag);
 
