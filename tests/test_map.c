@@ -270,6 +270,62 @@ static void leaving_the_bound_should_be_diverged(void **state) {
   cylstab_map_free(&map);
 }
 
+/* The large model's coordinates are singular at cos theta = 0: without
+ * air (R = R1 = 0) a pitch swing started at theta' = 2.1 > 2 goes over the
+ * top (energy theta'^2/2 - cos theta > 1), reaching theta = pi/2 with
+ * theta' = sqrt(2.1^2 - 2) = 1.55. The map reports it diverged there,
+ * naming the singularity (in the CSV note too), seen at the end of the RK4
+ * step that crossed cos theta = singular_tol: theta within
+ * pi/2 - 0.01 .. pi/2 + 1.55 h (h = 0.1); the sweep restarts from y0.
+ * System (10) has no such singularity: the same start is a bounded linear
+ * pitch swing there (never diverged, the flag at pi/2). */
+static void the_coordinate_singularity_should_be_diverged_and_named(
+    void **state) {
+  (void)state;
+  cylstab_params p;
+  cylstab_params_default(&p);
+  p.R = 0.0;
+  p.R1 = 0.0;
+  p.model = CYLSTAB_MODEL_LARGE;
+  cylstab_model m;
+  assert_int_equal(cylstab_model_init(&p, &m, NULL), CYLSTAB_OK);
+  cylstab_map_opts o = grid_opts(&p, 1.0, 1.1, 0.1);
+  const double y0[CYLSTAB_NSTATE] = {0.0, 2.1, 0.0, 0.0, 0.0, 0.0};
+  memcpy(o.y0, y0, sizeof y0);
+  cylstab_map map;
+  run_map(&m, &o, &map);
+  for (size_t i = 0; i < map.n_nu; i++) {
+    const cylstab_map_point *pt = &map.up[i];
+    assert_int_equal(pt->c.regime, CYLSTAB_REGIME_DIVERGED);
+    assert_int_equal(pt->singular, CYLSTAB_MODEL_SINGULAR_THETA);
+    double th = pt->y_end[CYLSTAB_THETA];
+    assert_true(th > 0.5 * 3.14159265358979 - 0.01 &&
+                th < 0.5 * 3.14159265358979 + 0.16);
+    assert_int_equal(pt->restart, i == 0 ? 0 : CYLSTAB_MAP_RESTART_DIVERGED);
+  }
+  char path[300], text[4096];
+  FILE *f = fopen(support_tmp_path(path, sizeof path, "singular.csv"), "w");
+  assert_non_null(f);
+  assert_int_equal(cylstab_map_write_csv(&map, f), CYLSTAB_OK);
+  fclose(f);
+  support_slurp(path, text, sizeof text);
+  assert_non_null(strstr(text, ",reached the coordinate singularity: cos "
+                               "theta below singular_tol"));
+  assert_non_null(strstr(text, "diverged; reached the coordinate"));
+  cylstab_map_free(&map);
+  p.model = CYLSTAB_MODEL_SMALL;
+  assert_int_equal(cylstab_model_init(&p, &m, NULL), CYLSTAB_OK);
+  cylstab_map_opts o10 = grid_opts(&p, 1.0, 1.1, 0.1);
+  memcpy(o10.y0, y0, sizeof y0);
+  run_map(&m, &o10, &map);
+  for (size_t i = 0; i < map.n_nu; i++) {
+    assert_int_not_equal(map.up[i].c.regime, CYLSTAB_REGIME_DIVERGED);
+    assert_int_equal(map.up[i].singular, 0);
+    assert_int_equal(map.up[i].c.valid, 2);
+  }
+  cylstab_map_free(&map);
+}
+
 /* Band and hysteresis summaries of a map built by hand. */
 static void summaries_should_list_runs_of_equal_regime(void **state) {
   (void)state;
@@ -449,6 +505,7 @@ int main(void) {
       cmocka_unit_test(floquet_start_should_reach_the_simulated_starts_orbit),
       cmocka_unit_test(slow_growth_next_to_an_orbit_should_not_be_a_verdict),
       cmocka_unit_test(leaving_the_bound_should_be_diverged),
+      cmocka_unit_test(the_coordinate_singularity_should_be_diverged_and_named),
       cmocka_unit_test(summaries_should_list_runs_of_equal_regime),
       cmocka_unit_test(bad_grids_should_be_rejected),
       cmocka_unit_test(vdp_limit_should_be_yaw_only_with_the_cycles_amplitude),

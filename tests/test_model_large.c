@@ -30,31 +30,46 @@ static double uniform(uint64_t *s, double lo, double hi) {
   return lo + (hi - lo) * (double)(r >> 11) / 9007199254740992.0;
 }
 
-static void make_model(cylstab_aero_kind kind, cylstab_model_large *m) {
+/* The model of p with kind large (cylstab_model_init). */
+static void large_init(cylstab_params *p, cylstab_model *m) {
+  p->model = CYLSTAB_MODEL_LARGE;
+  assert_int_equal(cylstab_model_init(p, m, NULL), CYLSTAB_OK);
+  assert_int_equal(m->kind, CYLSTAB_MODEL_LARGE);
+}
+
+/* The same parameters as system (10) (kind small; czs_roll, the printed
+ * sign, from the parameters). */
+static cylstab_model as_small(const cylstab_model *m) {
+  cylstab_model s = *m;
+  s.kind = CYLSTAB_MODEL_SMALL;
+  return s;
+}
+
+static void make_model(cylstab_aero_kind kind, cylstab_model *m) {
   cylstab_params p;
   cylstab_params_default(&p);
   p.aero = kind;
   p.cxa0 = 1.1;
   p.cza_b = -3.7;
   p.my_b = -2.2;
-  assert_int_equal(cylstab_model_large_init(&p, m, NULL), CYLSTAB_OK);
+  large_init(&p, m);
 }
 
 /* No air: rho = 0, i.e. R = R1 = 0; the inertia ratio stays that of the
  * default body (Jy/(m l^2) = 0.06/(2 * 1.06^2) = 0.0267). */
-static void make_airless(cylstab_model_large *m) {
+static void make_airless(cylstab_model *m) {
   cylstab_params p;
   cylstab_params_default(&p);
   p.R = 0.0;
   p.R1 = 0.0;
-  assert_int_equal(cylstab_model_large_init(&p, m, NULL), CYLSTAB_OK);
+  large_init(&p, m);
   assert_true(fabs(m->Jy_ml2 - 0.06 / (2.0 * 1.06 * 1.06)) < 1e-15);
 }
 
 static const cylstab_aero_kind kinds[3] = {
     CYLSTAB_AERO_PIECEWISE, CYLSTAB_AERO_PRINTED, CYLSTAB_AERO_LINEAR};
 
-static void rhs_ok(const cylstab_model_large *m, double nu, const double *y,
+static void rhs_ok(const cylstab_model *m, double nu, const double *y,
                    double *f) {
   assert_int_equal(cylstab_model_large_rhs(0.0, y, nu, f, (void *)m), 0);
 }
@@ -79,17 +94,17 @@ static void rk4_step_fn(cylstab_rhs_fn fn, void *user, double nu, double h,
     y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
 }
 
-static void rk4_step(const cylstab_model_large *m, double nu, double h,
+static void rk4_step(const cylstab_model *m, double nu, double h,
                      double *y) {
   rk4_step_fn(cylstab_model_large_rhs, (void *)m, nu, h, y);
 }
 
-static void from_euler(const cylstab_model_large *m, double nu, const double *q,
+static void from_euler(const cylstab_model *m, double nu, const double *q,
                        double *y) {
   assert_int_equal(cylstab_model_large_from_euler(m, nu, q, y), CYLSTAB_OK);
 }
 
-static void kinematics(const cylstab_model_large *m, double nu, const double *y,
+static void kinematics(const cylstab_model *m, double nu, const double *y,
                        cylstab_model_large_kin *kin) {
   assert_int_equal(cylstab_model_large_kinematics(m, nu, y, kin), CYLSTAB_OK);
 }
@@ -113,7 +128,7 @@ static double ellip_k(double k) {
  * steps h. Inside the step that brackets it, Newton on the length d of one
  * RK4 step from the step's start (gamma' of the stepped state as slope):
  * the crossing is located to the accuracy of the trajectory itself. */
-static double gamma_crossing(const cylstab_model_large *m, double nu,
+static double gamma_crossing(const cylstab_model *m, double nu,
                              const double *y0, double h, int n) {
   double y[N], ya[N];
   memcpy(y, y0, sizeof y);
@@ -151,7 +166,7 @@ static double gamma_crossing(const cylstab_model_large *m, double nu,
  * result by step refinement is below the tolerance as well. */
 static void pendulum_should_have_the_elliptic_period(void **state) {
   (void)state;
-  cylstab_model_large m;
+  cylstab_model m;
   make_airless(&m);
   const double nu = 1.0; /* defines the flow angles; no force without air */
   const double g0s[3] = {0.1, 1.0, 2.0};
@@ -184,7 +199,7 @@ static void pendulum_should_have_the_elliptic_period(void **state) {
  *          cos theta cos gamma,
  *          sin psi sin theta cos gamma - cos psi sin gamma),
  * the body rates (wx, wy, wz) written here from the rotation order. */
-static void invariants(const cylstab_model_large *m, double nu, const double *y,
+static void invariants(const cylstab_model *m, double nu, const double *y,
                        double *energy, double *hv) {
   cylstab_model_large_kin kin;
   kinematics(m, nu, y, &kin);
@@ -213,7 +228,7 @@ static void invariants(const cylstab_model_large *m, double nu, const double *y,
  * singular. */
 static void energy_should_be_conserved_without_air(void **state) {
   (void)state;
-  cylstab_model_large m;
+  cylstab_model m;
   make_airless(&m);
   m.Jy_ml2 = 0.2; /* a larger Jy makes the gyroscopic terms count */
   const double nu = 10.0, h = 0.005;
@@ -267,7 +282,7 @@ static void rhs_should_commute_with_the_roll_yaw_reflection(void **state) {
   const double S[N] = {1, 1, -1, -1, -1, -1};
   double worst = 0.0;
   for (int t = 0; t < 3; t++) {
-    cylstab_model_large m;
+    cylstab_model m;
     make_model(kinds[t], &m);
     for (int r = 0; r < 3; r++)
       for (int rep = 0; rep < 20; rep++) {
@@ -308,7 +323,7 @@ static void rhs_should_commute_with_the_roll_yaw_reflection(void **state) {
 #define FD_STEP 1e-5
 #define JAC_REL_TOL 1e-6
 
-static double jac_rel_error(const cylstab_model_large *m, const double *y,
+static double jac_rel_error(const cylstab_model *m, const double *y,
                             double nu) {
   double jac[N * N], fp[N], fm[N], yp[N];
   assert_int_equal(cylstab_model_large_jac(0.0, y, nu, jac, (void *)m), 0);
@@ -338,7 +353,7 @@ static void jac_should_match_central_differences(void **state) {
   uint64_t s = 987654321;
   double worst = 0.0;
   for (int t = 0; t < 3; t++) {
-    cylstab_model_large m;
+    cylstab_model m;
     make_model(kinds[t], &m);
     for (int r = 0; r < 3; r++)
       for (int sgn = -1; sgn <= 1; sgn += 2)
@@ -359,8 +374,8 @@ static void jac_should_match_central_differences(void **state) {
   p.L_over_l = 0.9;
   p.czs = 3.0;
   p.mys = 2.0;
-  cylstab_model_large m;
-  assert_int_equal(cylstab_model_large_init(&p, &m, NULL), CYLSTAB_OK);
+  cylstab_model m;
+  large_init(&p, &m);
   m.Jy_ml2 = 0.2;
   for (int r = 0; r < 3; r++)
     for (int rep = 0; rep < 20; rep++) {
@@ -387,7 +402,7 @@ rhs_should_give_the_flow_derivative_of_the_sideslip_rate(void **state) {
   uint64_t s = 77;
   double worst = 0.0;
   for (int t = 0; t < 3; t++) {
-    cylstab_model_large m;
+    cylstab_model m;
     make_model(kinds[t], &m);
     for (int rep = 0; rep < 30; rep++) {
       double y[N], nu, f[N];
@@ -435,10 +450,10 @@ typedef struct lin_flags {
   int exact;
 } lin_flags;
 
-static void lin_apply(const cylstab_model_large *m, double nu, double c0,
+static void lin_apply(const cylstab_model *m, double nu, double c0,
                       double z1, double m1, const lin_flags *fl,
                       const double *dy, double *out) {
-  const cylstab_model *b = &m->base;
+  const cylstab_model *b = m;
   double R = b->R, R1 = b->R1, k = b->k, czs = fl->sgn * b->czs;
   double mys = b->mys, ml = b->mu * b->L_over_l, cs = fl->cs, sn = fl->sn;
   double th = dy[0], dth = dy[1], ga = dy[2], dga = dy[3], be = dy[4],
@@ -475,7 +490,7 @@ static void lin_apply(const cylstab_model_large *m, double nu, double c0,
   out[5] = pdd - eps2;
 }
 
-static void lin_matrix(const cylstab_model_large *m, double nu, double c0,
+static void lin_matrix(const cylstab_model *m, double nu, double c0,
                        double z1, double m1, const lin_flags *fl, double *jac) {
   for (int j = 0; j < N; j++) {
     double e[N] = {0}, col[N];
@@ -513,18 +528,19 @@ linearization_should_match_system_10_up_to_the_dropped_terms(void **state) {
   (void)state;
   const double nus[] = {0.7, 1.5, 2.28, 2.6, 3.4};
   for (int t = 0; t < 3; t++) {
-    cylstab_model_large m;
+    cylstab_model m;
     make_model(kinds[t], &m);
     double d[3][CYLSTAB_AERO_MAX_ORDER + 1];
-    cylstab_aero_eval(&m.base.aero, 0.0, 1, d);
+    cylstab_aero_eval(&m.aero, 0.0, 1, d);
     double c0 = d[CYLSTAB_AERO_CXA][0], z1 = d[CYLSTAB_AERO_CZA][1],
            m1 = d[CYLSTAB_AERO_MY][1];
     for (size_t i = 0; i < sizeof nus / sizeof nus[0]; i++) {
       double nu = nus[i], y[N], y10[N], jl[N * N], j10[N * N], jh[N * N];
       cylstab_model_large_trivial_state(&m, nu, y);
-      cylstab_model_trivial_state(&m.base, nu, y10);
+      cylstab_model m10 = as_small(&m);
+      cylstab_model_trivial_state(&m10, nu, y10);
       assert_int_equal(cylstab_model_large_jac(0.0, y, nu, jl, &m), 0);
-      assert_int_equal(cylstab_model_jac(0.0, y10, nu, j10, &m.base), 0);
+      assert_int_equal(cylstab_model_jac(0.0, y10, nu, j10, &m10), 0);
       double th0 = y[CYLSTAB_THETA];
       lin_flags exact = {cos(th0), sin(th0), 1.0, 1};
       lin_matrix(&m, nu, c0, z1, m1, &exact, jh);
@@ -545,20 +561,20 @@ linearization_should_match_system_10_up_to_the_dropped_terms(void **state) {
   p.aero = CYLSTAB_AERO_LINEAR;
   p.cxa0 = 0.0;
   p.R = 0.2; /* larger than the default so that the O(R^2) terms count */
-  cylstab_model_large m;
-  assert_int_equal(cylstab_model_large_init(&p, &m, NULL), CYLSTAB_OK);
-  m.base.czs = -p.czs; /* (10)'s sign */
-  double R = m.base.R, R1 = m.base.R1, k = m.base.k, czs = p.czs;
-  double mys = m.base.mys, ml = m.base.mu * m.base.L_over_l;
+  cylstab_model m;
+  large_init(&p, &m);
+  m.czs = -p.czs; /* (10)'s sign */
+  double R = m.R, R1 = m.R1, k = m.k, czs = p.czs;
+  double mys = m.mys, ml = m.mu * m.L_over_l;
   double z1 = p.cza_b, m1 = p.my_b, a = R * czs * k;
   for (int i = 0; i < 3; i++) {
     double nu = 0.9 + 0.8 * i, y[N], y10[N], jl[N * N], j10[N * N];
     cylstab_model_large_trivial_state(&m, nu, y);
     assert_true(y[CYLSTAB_THETA] == 0.0);
-    cylstab_model_trivial_state(&m.base, nu, y10);
+    cylstab_model m10 = as_small(&m);
+    m10.czs = m10.czs_roll = czs;
+    cylstab_model_trivial_state(&m10, nu, y10);
     assert_int_equal(cylstab_model_large_jac(0.0, y, nu, jl, &m), 0);
-    cylstab_model m10 = m.base;
-    m10.czs = czs;
     assert_int_equal(cylstab_model_jac(0.0, y10, nu, j10, &m10), 0);
     double want[N][N] = {{0}};
     want[3][2] = -a * a / (1.0 + a);
@@ -600,11 +616,11 @@ static void rotation(double ga, double th, double ps, double B[3][3]) {
  * velocity. dB/dtau by central differences along (gamma', theta', psi')
  * with h = 1e-5: truncation h^2/6 |B'''| <= 2e-11 for rates <= ~2,
  * rounding 1e-16/h = 1e-11: tolerance 1e-8 (measured 7e-11). The rates of
- * eq. (2) as printed differ by 2 theta' sin psi in wx, and MODEL.md's
+ * eq. (2) as printed differ by 2 theta' sin psi in wx, and docs/model.md's
  * version by 2 gamma' sin psi cos theta in wz as well: both fail here. */
 static void body_rates_should_match_rotation_matrix_rates(void **state) {
   (void)state;
-  cylstab_model_large m;
+  cylstab_model m;
   make_model(CYLSTAB_AERO_PIECEWISE, &m);
   uint64_t s = 31337;
   double w0 = sqrt(9.81 / 1.06), worst = 0.0, printed_off = 0.0;
@@ -652,7 +668,7 @@ static void trivial_state_should_be_an_equilibrium(void **state) {
   (void)state;
   const double nus[] = {0.1, 0.8, 1.5, 2.28, 2.6, 5.0};
   for (int t = 0; t < 3; t++) {
-    cylstab_model_large m;
+    cylstab_model m;
     make_model(kinds[t], &m);
     for (size_t i = 0; i < sizeof nus / sizeof nus[0]; i++) {
       double nu = nus[i], y[N], f[N];
@@ -662,7 +678,8 @@ static void trivial_state_should_be_an_equilibrium(void **state) {
       rhs_ok(&m, nu, y, f);
       for (int c = 0; c < N; c++)
         assert_true(fabs(f[c]) <= 1e-15);
-      double x = cylstab_model_trivial_theta(&m.base, nu);
+      cylstab_model m10 = as_small(&m);
+      double x = cylstab_model_trivial_theta(&m10, nu);
       double th = y[CYLSTAB_THETA];
       assert_true(fabs(th - (x - x * x * x / 3.0)) <=
                   0.21 * fabs(x * x * x * x * x) + 1e-16);
@@ -672,7 +689,7 @@ static void trivial_state_should_be_an_equilibrium(void **state) {
 
 static void rhs_should_reject_bad_speed_and_non_finite_state(void **state) {
   (void)state;
-  cylstab_model_large m;
+  cylstab_model m;
   make_model(CYLSTAB_AERO_PIECEWISE, &m);
   double y[N] = {0, 0, 0, 0, 0.01, 0}, f[N], jac[N * N], w[3], q[N] = {0};
   cylstab_model_large_kin kin;
@@ -708,7 +725,7 @@ static void kinematics_should_round_trip_through_euler_angles(void **state) {
   uint64_t s = 99;
   double worst = 0.0;
   for (int t = 0; t < 3; t++) {
-    cylstab_model_large m;
+    cylstab_model m;
     make_model(kinds[t], &m);
     for (int rep = 0; rep < 50; rep++) {
       double q[N], y[N], nu;
@@ -763,8 +780,8 @@ static void rhs_should_match_symbolic_reference_values(void **state) {
   p.mys = 2.0;
   p.mu = 2.0;
   p.delta = 88.0;
-  cylstab_model_large m;
-  assert_int_equal(cylstab_model_large_init(&p, &m, NULL), CYLSTAB_OK);
+  cylstab_model m;
+  large_init(&p, &m);
   m.Jy_ml2 = 0.05;
   const double ys[3][N] = {{-0.3, 0.4, 0.7, -0.5, 0.15, 0.25},
                            {0.1, -0.2, -1.2, 0.9, -0.2, -0.6},
@@ -797,10 +814,10 @@ static void rhs_should_match_symbolic_reference_values(void **state) {
 static void ode_should_use_the_large_callbacks(void **state) {
   (void)state;
   for (int t = 0; t < 3; t++) {
-    cylstab_model_large m;
+    cylstab_model m;
     make_model(kinds[t], &m);
     cylstab_ode ode;
-    cylstab_model_large_ode(&m, 1.7, &ode);
+    cylstab_model_ode(&m, 1.7, &ode);
     assert_int_equal(ode.n, N);
     assert_true(ode.p == 1.7);
     assert_true(ode.user == &m);
@@ -809,6 +826,7 @@ static void ode_should_use_the_large_callbacks(void **state) {
     assert_int_equal(ode.n_switch, kinds[t] == CYLSTAB_AERO_PRINTED ? 4 : 0);
     assert_int_equal(ode.bounded[0] + ode.bounded[2] + ode.bounded[4], 3);
     assert_string_equal(ode.names[4], "beta");
+    assert_true(ode.domain == cylstab_model_domain);
   }
 }
 
@@ -818,12 +836,13 @@ static void ode_should_use_the_large_callbacks(void **state) {
  * tau in [0, 2 pi] (RK4, h = 0.01, the same steps for both) from the
  * equilibrium of each plus amp * v; per block: pitch (0, 1) and
  * roll-yaw (2..5). */
-static void orbit_difference(const cylstab_model_large *m, double nu,
+static void orbit_difference(const cylstab_model *m, double nu,
                              const double *v, double amp, double *d_pitch,
                              double *d_rollyaw) {
   double yl[N], ys[N], el[N], es[N];
+  cylstab_model m10 = as_small(m);
   cylstab_model_large_trivial_state(m, nu, el);
-  cylstab_model_trivial_state(&m->base, nu, es);
+  cylstab_model_trivial_state(&m10, nu, es);
   for (int i = 0; i < N; i++) {
     yl[i] = el[i] + amp * v[i];
     ys[i] = es[i] + amp * v[i];
@@ -832,7 +851,7 @@ static void orbit_difference(const cylstab_model_large *m, double nu,
   const double h = 0.01;
   for (int s = 0; s < 628; s++) {
     rk4_step(m, nu, h, yl);
-    rk4_step_fn(cylstab_model_rhs, (void *)&m->base, nu, h, ys);
+    rk4_step_fn(cylstab_model_rhs, &m10, nu, h, ys);
     for (int i = 0; i < N; i++) {
       double d = fabs((yl[i] - el[i]) - (ys[i] - es[i]));
       if (i < 2)
@@ -884,11 +903,11 @@ small_orbits_should_agree_with_system_10_to_second_order(void **state) {
     cylstab_params_default(&p);
     if (!with_air)
       p.R = 0.0;
-    cylstab_model_large m;
-    assert_int_equal(cylstab_model_large_init(&p, &m, NULL), CYLSTAB_OK);
+    cylstab_model m;
+    large_init(&p, &m);
     const double nu = 1.5;
-    double R1 = m.base.R1, k = m.base.k, mys = m.base.mys;
-    double ml = m.base.mu * m.base.L_over_l, m1 = -2.553;
+    double R1 = m.R1, k = m.k, mys = m.mys;
+    double ml = m.mu * m.L_over_l, m1 = -2.553;
     /* B (-1 - i R1 nu (mu L/l - mys k) - R1 nu^2 m1) = R1 mys k + i/nu */
     double ar = -1.0 - R1 * nu * nu * m1, ai = -R1 * nu * (ml - mys * k);
     double br = R1 * mys * k, bi = 1.0 / nu, den = ar * ar + ai * ai;
@@ -902,7 +921,7 @@ small_orbits_should_agree_with_system_10_to_second_order(void **state) {
     double s_all = log_slope(amps, dt, 5), s_ry = log_slope(amps, dr, 5);
     print_message("R = %.4g: differences %.2g .. %.2g; slope %.3f "
                   "(pitch %.3f, roll-yaw %.3f)\n",
-                  m.base.R, dt[0], dt[4], s_all, log_slope(amps, dp, 5), s_ry);
+                  m.R, dt[0], dt[4], s_all, log_slope(amps, dp, 5), s_ry);
     if (!with_air) {
       assert_true(s_all > 1.9);
       assert_true(fabs(log_slope(amps, dp, 5) - 2.0) < 0.1);

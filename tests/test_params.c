@@ -106,8 +106,9 @@ static void given_similarity_numbers_should_override(void **state) {
 
 static void keys_should_be_unique_with_known_sections(void **state) {
   (void)state;
-  const char *sections[] = {"body",       "air",      "aero",   "damping",
-                            "similarity", "classify", "solver", "continuation"};
+  const char *sections[] = {"model",    "body",    "air",
+                            "aero",     "damping", "similarity",
+                            "classify", "solver",  "continuation"};
   size_t n = cylstab_params_count();
   assert_true(n > 20);
   for (size_t i = 0; i < n; i++) {
@@ -178,6 +179,13 @@ static void set_should_reject_bad_values(void **state) {
   expect_rejected("max_steps", "0");
   expect_rejected("aero", "quadratic");
   expect_rejected("method", "rk4");
+  expect_rejected("model", "medium");
+  expect_rejected("model", "");
+  expect_rejected("model", "Large");
+  expect_rejected("rates", "printed");
+  expect_rejected("stab_roll", "minus");
+  expect_rejected("singular_tol", "0");
+  expect_rejected("singular_tol", "1");
   /* the range is in the message */
   cylstab_params p;
   cylstab_params_default(&p);
@@ -185,6 +193,10 @@ static void set_should_reject_bad_values(void **state) {
   assert_int_equal(cylstab_params_set(&p, "mass", "0", &diag),
                    CYLSTAB_ERR_INPUT);
   assert_non_null(strstr(diag.message, "> 0"));
+  /* a choice names the accepted values */
+  assert_int_equal(cylstab_params_set(&p, "model", "medium", &diag),
+                   CYLSTAB_ERR_INPUT);
+  assert_non_null(strstr(diag.message, "accepted: small, large"));
   /* unknown key */
   assert_int_equal(cylstab_params_set(&p, "deltaa", "1", &diag),
                    CYLSTAB_ERR_INPUT);
@@ -209,6 +221,15 @@ static void set_should_accept_good_values(void **state) {
   assert_true(p.max_steps == 5000);
   assert_int_equal(cylstab_params_set(&p, "rtol", "1e-10", &diag), 0);
   assert_true(p.rtol == 1e-10);
+  assert_int_equal(p.model, CYLSTAB_MODEL_SMALL);
+  assert_int_equal(cylstab_params_set(&p, "model", " large ", &diag), 0);
+  assert_int_equal(p.model, CYLSTAB_MODEL_LARGE);
+  assert_int_equal(cylstab_params_set(&p, "model", "small", &diag), 0);
+  assert_int_equal(p.model, CYLSTAB_MODEL_SMALL);
+  assert_int_equal(cylstab_params_set(&p, "rates", "rotation", &diag), 0);
+  assert_int_equal(p.rates, CYLSTAB_RATES_ROTATION);
+  assert_int_equal(cylstab_params_set(&p, "stab_roll", "derived", &diag), 0);
+  assert_int_equal(p.stab_roll, CYLSTAB_STAB_ROLL_DERIVED);
 }
 
 /* What `--par KEY` may vary: the real-valued keys, R, R1 and L_over_l
@@ -225,6 +246,7 @@ static void check_numeric_should_accept_real_keys_only(void **state) {
     const char *key, *says;
   } bad[] = {{"nu", "flow speed"},   {"velocity", "flow speed"},
              {"aero", "table"},      {"method", "method"},
+             {"model", "one of: small, large"},
              {"max_steps", "integer"}, {"map_max_rows", "integer"},
              {"deltaa", "unknown"},  {"", "required"}};
   for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
@@ -317,6 +339,9 @@ static void format_should_round_trip(void **state) {
   p.R1 = 0.1 + 0.2;
   p.aero = CYLSTAB_AERO_LINEAR;
   p.method = CYLSTAB_METHOD_BDF;
+  p.model = CYLSTAB_MODEL_LARGE;
+  p.rates = CYLSTAB_RATES_ROTATION;
+  p.stab_roll = CYLSTAB_STAB_ROLL_DERIVED;
   cylstab_params_default(&q);
   for (size_t i = 0; i < cylstab_params_count(); i++) {
     char buf[64];
@@ -326,7 +351,8 @@ static void format_should_round_trip(void **state) {
   }
   assert_true(memcmp(&p.delta, &q.delta, sizeof p.delta) == 0);
   assert_true(q.R1 == p.R1 && isnan(q.R) && q.aero == p.aero);
-  assert_true(q.method == p.method);
+  assert_true(q.method == p.method && q.model == p.model);
+  assert_true(q.rates == p.rates && q.stab_roll == p.stab_roll);
   assert_true(same_params(&p, &q));
 }
 

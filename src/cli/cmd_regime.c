@@ -340,9 +340,13 @@ static void regime_verdict(const cli_ctx *ctx, const regime_args *a,
   const cylstab_classification *c = &r->pt.c;
   const cylstab_window_stats *ws = &c->stats;
   double nu = a->speed.nu;
+  int large = ctx->params.model == CYLSTAB_MODEL_LARGE;
   const char *valid_txt =
-      c->valid == 0 ? "every angle stays within the small-angle range of "
-                      "the model"
+      c->valid == 0 && large
+          ? "every angle stays below pi/2 (the large-angle model makes no "
+            "small-angle assumption)"
+      : c->valid == 0 ? "every angle stays within the small-angle range of "
+                        "the model"
       : c->valid == 1
           ? "an angle passes valid_angle (20 deg): the small-angle model no "
             "longer holds there, take the figures as indicative"
@@ -386,10 +390,17 @@ static void regime_verdict(const cli_ctx *ctx, const regime_args *a,
              nu, ws->roll_amp * RAD2DEG);
     break;
   case CYLSTAB_REGIME_DIVERGED:
-    snprintf(verdict, len,
-             "The motion diverges at nu = %.4g (an angle left %g rad): no "
-             "bounded motion from this start.",
-             nu, ctx->params.diverge_bound);
+    if (r->pt.singular != 0)
+      snprintf(verdict, len,
+               "The motion reaches the singularity of the large model's "
+               "coordinates at nu = %.4g (%s): the equations stop holding "
+               "there; no bounded motion from this start.",
+               nu, cylstab_model_domain_name(r->pt.singular));
+    else
+      snprintf(verdict, len,
+               "The motion diverges at nu = %.4g (an angle left %g rad): no "
+               "bounded motion from this start.",
+               nu, ctx->params.diverge_bound);
     break;
   default:
     snprintf(verdict, len,
@@ -502,10 +513,16 @@ static void regime_text(const cli_ctx *ctx, const regime_args *a,
     if (f->beating)
       printf("modulation: depth %.4g, period %.4g s (%.4g tau)\n",
              ws->mod_depth, f->mod_period_s, ws->mod_period);
-    printf("validity: %d (largest angle %.4g rad = %.3g deg; valid_angle %g, "
-           "valid_angle_max %.4g)\n",
-           c->valid, c->max_angle, c->max_angle * RAD2DEG,
-           ctx->params.valid_angle, ctx->params.valid_angle_max);
+    if (ctx->params.model == CYLSTAB_MODEL_LARGE)
+      printf("validity: %d (largest angle %.4g rad = %.3g deg; the large "
+             "model: valid_angle_max %.4g alone)\n",
+             c->valid, c->max_angle, c->max_angle * RAD2DEG,
+             ctx->params.valid_angle_max);
+    else
+      printf("validity: %d (largest angle %.4g rad = %.3g deg; valid_angle "
+             "%g, valid_angle_max %.4g)\n",
+             c->valid, c->max_angle, c->max_angle * RAD2DEG,
+             ctx->params.valid_angle, ctx->params.valid_angle_max);
   }
   if (isfinite(c->settle_time))
     printf("settled from tau = %g (%.4g s after the start of the speed)\n",

@@ -1,4 +1,5 @@
-/* cylstab simulate: integrate system (10) with CVODE and write the
+/* cylstab simulate: integrate the model (system (10), or the large-angle
+ * model with model = large) with CVODE and write the
  * trajectory and the body-axis angular rates as CSV. */
 #include "cli.h"
 #include "simulate_impl.h"
@@ -19,9 +20,10 @@ static const char *help =
     "       cylstab simulate --format gy521 ...   (a GY-521 gyroscope "
     "record;\n"
     "                        `cylstab simulate --format gy521 --help`)\n\n"
-    "Integrate the equations of motion (system 10) from tau = 0 to T with "
-    "CVODE\n"
-    "and write a CSV with the columns\n"
+    "Integrate the equations of motion (system 10, or with --set "
+    "model=large the\n"
+    "large-angle model) from tau = 0 to T with CVODE and write a CSV with "
+    "the columns\n"
     "  tau,theta,dtheta,gamma,dgamma,beta,dbeta,t_s,wx,wy,wz\n"
     "(tau = t w0 dimensionless, angles in rad, t_s in s, wx wy wz the "
     "body-axis\n"
@@ -43,7 +45,11 @@ static const char *help =
     "\"tau_end\", \"t_s_end\",\n"
     "                    \"diverged\", \"final_state\": {theta, dtheta, "
     "gamma, dgamma,\n"
-    "                    beta, dbeta}} (tau_end: the last row)\n" CLI_COMMON_HELP
+    "                    beta, dbeta}} (tau_end: the last row; with "
+    "model = large\n"
+    "                    also \"singular\": the motion stopped at the "
+    "singularity of\n"
+    "                    the large model's coordinates)\n" CLI_COMMON_HELP
     "\nIf an angle leaves the divergence bound (diverge_bound, [solver]) the "
     "file\nholds the motion up to there and a note says so (exit code 0).\n";
 
@@ -59,6 +65,8 @@ typedef struct simulate_result {
   double tau_last;
   double y_last[CYLSTAB_NSTATE];
   int diverged;
+  int large;    /* model = large */
+  int singular; /* diverged at its coordinates' singularity (model.h) */
   double bound; /* the divergence bound, for the note */
 } simulate_result;
 
@@ -156,6 +164,9 @@ static int simulate_run(const cli_ctx *ctx, const simulate_args *a,
     fputc('\n', stderr);
   r->rows = sink.rows;
   r->diverged = st == CYLSTAB_DIVERGED;
+  r->large = model.kind == CYLSTAB_MODEL_LARGE;
+  r->singular =
+      r->diverged ? cylstab_model_domain(r->y_last, a->speed.nu, &model) : 0;
   if (st == CYLSTAB_ERR_IO)
     return cli_out_fail(ctx, &out);
   if (st != CYLSTAB_OK && st != CYLSTAB_DIVERGED) {
@@ -169,7 +180,13 @@ static int simulate_run(const cli_ctx *ctx, const simulate_args *a,
 
 static int simulate_print(const cli_ctx *ctx, const simulate_args *a,
                           const simulate_result *r) {
-  if (r->diverged)
+  if (r->diverged && r->singular != 0)
+    cli_error(ctx, CLI_OK,
+              "note: diverged at tau = %s: the motion reached the "
+              "singularity of the large model's coordinates (%s); the file "
+              "ends there",
+              cli_n(r->tau_last).s, cylstab_model_domain_name(r->singular));
+  else if (r->diverged)
     cli_error(ctx, CLI_OK,
               "note: diverged at tau = %s (an angle left the bound %s rad); "
               "the file ends there",
@@ -190,6 +207,8 @@ static int simulate_print(const cli_ctx *ctx, const simulate_args *a,
   cJSON_AddNumberToObject(j, "tau_end", r->tau_last);
   cJSON_AddNumberToObject(j, "t_s_end", r->tau_last / d.w0);
   cJSON_AddBoolToObject(j, "diverged", r->diverged);
+  if (r->large)
+    cJSON_AddBoolToObject(j, "singular", r->singular != 0);
   cJSON *fs = cJSON_AddObjectToObject(j, "final_state");
   for (int k = 0; k < CYLSTAB_NSTATE; k++)
     cJSON_AddNumberToObject(fs, names[k], r->y_last[k]);

@@ -19,14 +19,18 @@ int cylstab_equilibria_model_trivial(const cylstab_ode *ode, double p,
 /* Starting point for a given beta: theta, gamma from the equilibrium
  * relations of system (10) with all rates zero:
  *   theta = -R nu^2 cxa(beta),
- *   gamma (1 - R czs k) = -R nu^2 cza(beta). */
+ *   gamma (1 - R czs k) = -R nu^2 cza(beta),
+ * czs with the sign of the roll term of the selected equations (czs_roll
+ * for (10), the derived sign, -czs here, for the large model). Starts
+ * only: the Newton solve is on the selected model. */
 static void start_for_beta(const cylstab_model *m, double nu, double beta,
                            double x[CYLSTAB_NSTATE]) {
   double c[3];
   cylstab_aero_coeffs(&m->aero, beta, c);
   memset(x, 0, CYLSTAB_NSTATE * sizeof *x);
   x[CYLSTAB_THETA] = -m->R * nu * nu * c[CYLSTAB_AERO_CXA];
-  double den = 1.0 - m->R * m->czs * m->k;
+  double czs = m->kind == CYLSTAB_MODEL_LARGE ? -m->czs : m->czs_roll;
+  double den = 1.0 - m->R * czs * m->k;
   x[CYLSTAB_GAMMA] =
       den != 0.0 ? -m->R * nu * nu * c[CYLSTAB_AERO_CZA] / den : 0.0;
   x[CYLSTAB_BETA] = beta;

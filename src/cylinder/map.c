@@ -156,6 +156,7 @@ static int advance(worker *w, double nu, long *k_abs, double *y,
   (*k_abs)++;
   if (st == CYLSTAB_DIVERGED) {
     mark_diverged(pt, (double)*k_abs * h, y);
+    pt->singular = cylstab_model_domain(y, nu, (void *)w->model);
     pt->t_integrated = (double)*k_abs * h;
   } else if (st != CYLSTAB_OK)
     return cylstab_diag_set(diag, st, "map", 0, "at nu = %.10g: %s", nu,
@@ -834,7 +835,11 @@ int cylstab_map_write_csv_rows(const cylstab_map *map, const char *prefix,
       } else if (fl)
         fprintf(f, ",nan,nan,nan,%s",
                 p->floquet == 0 ? "not-periodic" : p->floquet_note);
-      fprintf(f, ",%s", cylstab_map_restart_note(p->restart));
+      const char *rn = cylstab_map_restart_note(p->restart);
+      fprintf(f, ",%s", rn);
+      if (p->singular != 0)
+        fprintf(f, "%sreached the coordinate singularity: %s",
+                rn[0] != '\0' ? "; " : "", cylstab_model_domain_name(p->singular));
       fputc('\n', f);
     }
   }

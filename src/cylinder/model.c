@@ -1,5 +1,8 @@
-/* System (10): right-hand side, analytic Jacobian, body-axis rates. */
+/* System (10): right-hand side, analytic Jacobian, body-axis rates; the
+ * selection between it and the large-angle model (model_large.c). */
 #include "cylstab/cylinder/model.h"
+
+#include "cylstab/cylinder/model_large.h"
 
 #include <math.h>
 #include <string.h>
@@ -26,11 +29,41 @@ int cylstab_model_init(const cylstab_params *p, cylstab_model *out,
   out->mys = p->mys;
   out->mu = p->mu;
   out->delta = p->delta;
+  if (p->model != CYLSTAB_MODEL_SMALL && p->model != CYLSTAB_MODEL_LARGE)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "model", 0,
+                            "model: unknown kind %d (accepted: small, large)",
+                            p->model);
+  out->kind = (cylstab_model_kind)p->model;
+  out->rates = p->rates == CYLSTAB_RATES_ROTATION ? CYLSTAB_RATES_ROTATION
+                                                  : CYLSTAB_RATES_SPEC;
+  out->czs_roll = p->stab_roll == CYLSTAB_STAB_ROLL_DERIVED ? -p->czs : p->czs;
+  out->Jy_ml2 = out->derived.Jy_ml2;
+  out->singular_tol = p->singular_tol;
   return CYLSTAB_OK;
+}
+
+const char *cylstab_model_kind_name(cylstab_model_kind kind) {
+  return kind == CYLSTAB_MODEL_LARGE ? "large" : "small";
 }
 
 int cylstab_model_rhs(double t, const double *y, double nu, double *f,
                       void *user) {
+  const cylstab_model *m = user;
+  return m->kind == CYLSTAB_MODEL_LARGE
+             ? cylstab_model_large_rhs(t, y, nu, f, user)
+             : cylstab_model_small_rhs(t, y, nu, f, user);
+}
+
+int cylstab_model_jac(double t, const double *y, double nu, double *jac,
+                      void *user) {
+  const cylstab_model *m = user;
+  return m->kind == CYLSTAB_MODEL_LARGE
+             ? cylstab_model_large_jac(t, y, nu, jac, user)
+             : cylstab_model_small_jac(t, y, nu, jac, user);
+}
+
+int cylstab_model_small_rhs(double t, const double *y, double nu, double *f,
+                            void *user) {
   (void)t;
   const cylstab_model *m = user;
   if (!(nu > 0.0))
@@ -44,7 +77,7 @@ int cylstab_model_rhs(double t, const double *y, double nu, double *f,
   f[0] = dth;
   f[1] = -th + m->R * nu * (-nu * cxa + dga * cza - 2.0 * cxa * dth);
   f[2] = dga;
-  f[3] = -ga + m->R * nu * (-nu * cza - cxa * dga - m->czs * m->k * sb);
+  f[3] = -ga + m->R * nu * (-nu * cza - cxa * dga - m->czs_roll * m->k * sb);
   f[4] = dbe;
   f[5] = m->R1 * nu * nu * my +
          m->R1 * nu *
@@ -56,8 +89,8 @@ int cylstab_model_rhs(double t, const double *y, double nu, double *f,
   return isfinite(f[0] + f[1] + f[2] + f[3] + f[4] + f[5]) ? 0 : 1;
 }
 
-int cylstab_model_jac(double t, const double *y, double nu, double *jac,
-                      void *user) {
+int cylstab_model_small_jac(double t, const double *y, double nu, double *jac,
+                            void *user) {
   (void)t;
   const cylstab_model *m = user;
   if (!(nu > 0.0))
@@ -77,10 +110,10 @@ int cylstab_model_jac(double t, const double *y, double nu, double *jac,
   J(1, 3) = m->R * nu * cza;
   J(1, 4) = m->R * nu * (-nu * dcxa + dga * dcza - 2.0 * dcxa * dth);
   J(2, 3) = 1.0;
-  J(3, 2) = -1.0 + m->R * m->czs * m->k;
+  J(3, 2) = -1.0 + m->R * m->czs_roll * m->k;
   J(3, 3) = -m->R * nu * cxa;
   J(3, 4) = m->R * nu * (-nu * dcza - dcxa * dga);
-  J(3, 5) = -m->R * nu * m->czs * m->k;
+  J(3, 5) = -m->R * nu * m->czs_roll * m->k;
   J(4, 5) = 1.0;
   J(5, 2) = m->R1 * m->mys * m->k;
   J(5, 3) = 1.0 / nu;
@@ -109,10 +142,17 @@ void cylstab_model_ode(const cylstab_model *model, double nu,
                        cylstab_ode *ode) {
   memset(ode, 0, sizeof *ode);
   ode->n = CYLSTAB_NSTATE;
-  ode->rhs = cylstab_model_rhs;
-  ode->jac = cylstab_model_jac;
+  if (model->kind == CYLSTAB_MODEL_LARGE) {
+    ode->rhs = cylstab_model_large_rhs;
+    ode->jac = cylstab_model_large_jac;
+    ode->domain = cylstab_model_domain;
+  } else {
+    ode->rhs = cylstab_model_small_rhs;
+    ode->jac = cylstab_model_small_jac;
+  }
   ode->p = nu;
   ode->user = (void *)model; /* callbacks treat it as const */
+  /* the large model reads beta at the same index: the same switches */
   if (cylstab_aero_is_discontinuous(&model->aero)) {
     ode->n_switch = 4;
     ode->switches = cylstab_model_switches;
@@ -122,6 +162,8 @@ void cylstab_model_ode(const cylstab_model *model, double nu,
 }
 
 double cylstab_model_trivial_theta(const cylstab_model *model, double nu) {
+  if (model->kind == CYLSTAB_MODEL_LARGE)
+    return cylstab_model_large_trivial_theta(model, nu);
   double c[3];
   cylstab_aero_coeffs(&model->aero, 0.0, c);
   return -model->R * nu * nu * c[CYLSTAB_AERO_CXA];
@@ -135,15 +177,49 @@ void cylstab_model_trivial_state(const cylstab_model *model, double nu,
 
 int cylstab_model_body_rates(const cylstab_model *model, double nu,
                              const double y[CYLSTAB_NSTATE], double w[3]) {
+  if (model->kind == CYLSTAB_MODEL_LARGE)
+    return cylstab_model_large_body_rates(model, nu, y, w);
   double f[CYLSTAB_NSTATE];
-  if (cylstab_model_rhs(0.0, y, nu, f, (void *)model) != 0)
+  if (cylstab_model_small_rhs(0.0, y, nu, f, (void *)model) != 0)
     return CYLSTAB_ERR_RHS;
   double th = y[0], dth = y[1], dga = y[3];
   double psi = y[4] + dga / nu;
   double dpsi = y[5] + f[3] / nu;
   double w0 = model->derived.w0;
-  w[0] = w0 * (dth * sin(psi) + dga * cos(psi) * cos(th));
+  if (model->rates == CYLSTAB_RATES_ROTATION) {
+    w[0] = w0 * (dga * cos(psi) * cos(th) - dth * sin(psi));
+    w[2] = w0 * (dth * cos(psi) + dga * sin(psi) * cos(th));
+  } else {
+    w[0] = w0 * (dth * sin(psi) + dga * cos(psi) * cos(th));
+    w[2] = w0 * (dth * cos(psi) - dga * sin(psi) * cos(th));
+  }
   w[1] = w0 * (dpsi - dga * sin(th));
-  w[2] = w0 * (dth * cos(psi) - dga * sin(psi) * cos(th));
   return CYLSTAB_OK;
+}
+
+int cylstab_model_domain(const double *y, double nu, void *user) {
+  const cylstab_model *m = user;
+  if (m->kind != CYLSTAB_MODEL_LARGE)
+    return 0;
+  double cth = cos(y[CYLSTAB_THETA]);
+  if (!(cth >= m->singular_tol))
+    return CYLSTAB_MODEL_SINGULAR_THETA;
+  /* rho^2 = (gamma' cos theta)^2 + (nu cos theta + theta')^2 */
+  double rho = hypot(y[CYLSTAB_DGAMMA] * cth, nu * cth + y[CYLSTAB_DTHETA]);
+  if (!(rho >= m->singular_tol * nu))
+    return CYLSTAB_MODEL_SINGULAR_FLOW;
+  return 0;
+}
+
+const char *cylstab_model_domain_name(int code) {
+  switch (code) {
+  case CYLSTAB_MODEL_SINGULAR_THETA:
+    return "cos theta below singular_tol (the Euler angles are singular "
+           "where the cable is horizontal)";
+  case CYLSTAB_MODEL_SINGULAR_FLOW:
+    return "rho/nu below singular_tol (the flow along the cable: the "
+           "sideslip is undefined there)";
+  default:
+    return "";
+  }
 }

@@ -148,9 +148,9 @@ typedef struct core_out {
  * output is affine in psi' = w[5] (evaluate() relies on it: a change that
  * makes psi' enter non-linearly must replace its one-step solve by an
  * iteration). */
-static void core(const cylstab_model_large *m, double nu, const jet w[NW],
+static void core(const cylstab_model *m, double nu, const jet w[NW],
                  core_out *o) {
-  const cylstab_model *b = &m->base;
+  const cylstab_model *b = m;
   const jet *th = &w[W_TH], *dth = &w[W_DTH], *ga = &w[W_GA];
   const jet *dga = &w[W_DGA], *be = &w[W_BE], *dps = &w[W_DPS];
   double d[3][CYLSTAB_AERO_MAX_ORDER + 1];
@@ -294,7 +294,7 @@ typedef struct eval {
   core_out o;
 } eval;
 
-static int evaluate(const cylstab_model_large *m, double nu, const double *y,
+static int evaluate(const cylstab_model *m, double nu, const double *y,
                     int want_gradients, eval *e) {
   if (!(nu > 0.0))
     return CYLSTAB_ERR_INPUT;
@@ -344,20 +344,10 @@ static int evaluate(const cylstab_model_large *m, double nu, const double *y,
   return isfinite(sum) ? CYLSTAB_OK : CYLSTAB_ERR_RHS;
 }
 
-int cylstab_model_large_init(const cylstab_params *p, cylstab_model_large *out,
-                             cylstab_diag *diag) {
-  memset(out, 0, sizeof *out);
-  int st = cylstab_model_init(p, &out->base, diag);
-  if (st != CYLSTAB_OK)
-    return st;
-  out->Jy_ml2 = out->base.derived.Jy_ml2;
-  return CYLSTAB_OK;
-}
-
 int cylstab_model_large_rhs(double t, const double *y, double nu, double *f,
                             void *user) {
   (void)t;
-  const cylstab_model_large *m = user;
+  const cylstab_model *m = user;
   eval e;
   if (evaluate(m, nu, y, 0, &e) != CYLSTAB_OK)
     return 1;
@@ -373,7 +363,7 @@ int cylstab_model_large_rhs(double t, const double *y, double nu, double *f,
 int cylstab_model_large_jac(double t, const double *y, double nu, double *jac,
                             void *user) {
   (void)t;
-  const cylstab_model_large *m = user;
+  const cylstab_model *m = user;
   eval e;
   if (evaluate(m, nu, y, 1, &e) != CYLSTAB_OK)
     return 1;
@@ -408,17 +398,7 @@ int cylstab_model_large_jac(double t, const double *y, double nu, double *jac,
   return isfinite(sum) ? 0 : 1;
 }
 
-void cylstab_model_large_ode(const cylstab_model_large *model, double nu,
-                             cylstab_ode *ode) {
-  /* the (10) ODE supplies names, bounded components and the switching
-   * functions of the printed table (they read beta at the same index) */
-  cylstab_model_ode(&model->base, nu, ode);
-  ode->rhs = cylstab_model_large_rhs;
-  ode->jac = cylstab_model_large_jac;
-  ode->user = (void *)model; /* callbacks treat it as const */
-}
-
-int cylstab_model_large_kinematics(const cylstab_model_large *model, double nu,
+int cylstab_model_large_kinematics(const cylstab_model *model, double nu,
                                    const double y[CYLSTAB_NSTATE],
                                    cylstab_model_large_kin *kin) {
   eval e;
@@ -439,7 +419,7 @@ int cylstab_model_large_kinematics(const cylstab_model_large *model, double nu,
   return isfinite(kin->psi + kin->alpha) ? CYLSTAB_OK : CYLSTAB_ERR_RHS;
 }
 
-int cylstab_model_large_from_euler(const cylstab_model_large *model, double nu,
+int cylstab_model_large_from_euler(const cylstab_model *model, double nu,
                                    const double q[CYLSTAB_NSTATE],
                                    double y[CYLSTAB_NSTATE]) {
   if (!(nu > 0.0))
@@ -459,7 +439,7 @@ int cylstab_model_large_from_euler(const cylstab_model_large *model, double nu,
   return isfinite(sum) ? CYLSTAB_OK : CYLSTAB_ERR_RHS;
 }
 
-int cylstab_model_large_body_rates(const cylstab_model_large *model, double nu,
+int cylstab_model_large_body_rates(const cylstab_model *model, double nu,
                                    const double y[CYLSTAB_NSTATE],
                                    double w[3]) {
   cylstab_model_large_kin kin;
@@ -468,7 +448,7 @@ int cylstab_model_large_body_rates(const cylstab_model_large *model, double nu,
     return st;
   double th = y[CYLSTAB_THETA], dth = y[CYLSTAB_DTHETA];
   double dga = y[CYLSTAB_DGAMMA];
-  double w0 = model->base.derived.w0;
+  double w0 = model->derived.w0;
   double sp = sin(kin.psi), cp = cos(kin.psi);
   w[0] = w0 * (dga * cp * cos(th) - dth * sp);
   w[1] = w0 * kin.wy;
@@ -476,14 +456,14 @@ int cylstab_model_large_body_rates(const cylstab_model_large *model, double nu,
   return CYLSTAB_OK;
 }
 
-double cylstab_model_large_trivial_theta(const cylstab_model_large *model,
+double cylstab_model_large_trivial_theta(const cylstab_model *model,
                                          double nu) {
   double c[3];
-  cylstab_aero_coeffs(&model->base.aero, 0.0, c);
-  return atan(-model->base.R * nu * nu * c[CYLSTAB_AERO_CXA]);
+  cylstab_aero_coeffs(&model->aero, 0.0, c);
+  return atan(-model->R * nu * nu * c[CYLSTAB_AERO_CXA]);
 }
 
-void cylstab_model_large_trivial_state(const cylstab_model_large *model,
+void cylstab_model_large_trivial_state(const cylstab_model *model,
                                        double nu, double y[CYLSTAB_NSTATE]) {
   memset(y, 0, CYLSTAB_NSTATE * sizeof *y);
   y[CYLSTAB_THETA] = cylstab_model_large_trivial_theta(model, nu);

@@ -56,7 +56,10 @@ void cylstab_classify_opts_from_params(const cylstab_params *p,
   out->roll_amp_min = p->roll_amp_min;
   out->mod_depth_min = p->mod_depth_min;
   out->rest_amp = p->rest_amp;
-  out->valid_angle = p->valid_angle;
+  /* the first level is about system (10)'s small-angle assumptions; the
+   * large model makes none: its flag has the valid_angle_max level alone */
+  out->valid_angle =
+      p->model == CYLSTAB_MODEL_LARGE ? p->valid_angle_max : p->valid_angle;
   out->valid_angle_max = p->valid_angle_max;
   out->settle_window = p->settle_window;
   out->settle_tol = p->settle_tol;

@@ -16,20 +16,49 @@
 #define D_(key, sec, lo, hi, lo_open, hi_open, doc)                            \
   {                                                                            \
 #key, sec, CYLSTAB_PARAM_DOUBLE, offsetof(cylstab_params, key), lo, hi,    \
-        lo_open, hi_open, 0, doc                                               \
+        lo_open, hi_open, 0, doc, NULL                                         \
   }
 #define OPT_(key, sec, lo, hi, lo_open, doc)                                   \
   {                                                                            \
 #key, sec, CYLSTAB_PARAM_DOUBLE, offsetof(cylstab_params, key), lo, hi,    \
-        lo_open, 1, 1, doc                                                     \
+        lo_open, 1, 1, doc, NULL                                               \
   }
 #define L_(key, sec, lo, hi, doc)                                              \
   {                                                                            \
 #key, sec, CYLSTAB_PARAM_LONG, offsetof(cylstab_params, key), lo, hi, 0,   \
-        0, 0, doc                                                              \
+        0, 0, doc, NULL                                                        \
+  }
+#define C_(key, sec, names, doc)                                               \
+  {                                                                            \
+#key, sec, CYLSTAB_PARAM_CHOICE, offsetof(cylstab_params, key), 0, 0, 0,   \
+        0, 0, doc, names                                                       \
   }
 
+/* The names of the choices, in the order of their enums (params.h). */
+static const char *const model_names[] = {"small", "large", NULL};
+static const char *const rates_names[] = {"spec", "rotation", NULL};
+static const char *const stab_roll_names[] = {"spec", "derived", NULL};
+
 static const cylstab_param_info table[] = {
+    C_(model, "model", model_names,
+       "equations of motion: small = system (10) of the paper (default), "
+       "large = the large-angle model (docs/large-angle-model.md)"),
+    C_(rates, "model", rates_names,
+       "body rates of system (10): spec = docs/model.md section 7 (wx = theta' sin psi + "
+       "gamma' cos psi cos theta, wz = theta' cos psi - gamma' sin psi cos "
+       "theta; default), rotation = the angular velocity of the rotation "
+       "order of Section 2 (wx with -theta' sin psi, wz with +); the large "
+       "model always uses rotation"),
+    C_(stab_roll, "model", stab_roll_names,
+       "sign of the stabilizer term of system (10)'s roll equation: spec = "
+       "-R nu czs k s_b as printed (default), derived = +R nu czs k s_b, the "
+       "sign of the paper's own c_s = -czs dpsi, m_s = -mys dpsi; the large "
+       "model always uses derived"),
+    D_(singular_tol, "model", 0, 1, 1, 1,
+       "large model: the motion has reached the singularity of its "
+       "coordinates (Euler angles at cos theta = 0, sideslip undefined at "
+       "rho = 0) where cos theta or rho/nu falls below this, and stops "
+       "there as diverged (0.01: 0.6 deg from the horizontal cable)"),
     D_(l, "body", 0, INF, 1, 1,
        "suspension point to cylinder axis, m (paper: 1.06)"),
     D_(L, "body", 0, INF, 1, 1, "cylinder length, m (paper: 0.46)"),
@@ -48,7 +77,8 @@ static const cylstab_param_info table[] = {
     {"aero", "aero", CYLSTAB_PARAM_AERO, offsetof(cylstab_params, aero), 0, 0,
      0, 0, 0,
      "aerodynamic table: piecewise (C1 Hermite middle, default), printed, "
-     "linear"},
+     "linear",
+     NULL},
     D_(cxa0, "aero", -INF, INF, 1, 1,
        "linear table: drag coefficient (0.962, inner cxa at beta = 0)"),
     D_(cza_b, "aero", -INF, INF, 1, 1,
@@ -78,7 +108,9 @@ static const cylstab_param_info table[] = {
        "equilibrium, rad (1e-6: far above round-off and the integration "
        "error, far below any physical swing)"),
     D_(valid_angle, "classify", 0, INF, 1, 1,
-       "angle past which small-angle assumptions fail, rad (0.35 = 20 deg)"),
+       "angle past which the small-angle assumptions of system (10) fail, "
+       "rad (0.35 = 20 deg); the large model makes none, its flag has the "
+       "valid_angle_max level alone"),
     D_(valid_angle_max, "classify", 0, INF, 1, 1,
        "angle past which the motion is physically meaningless, rad (pi/2)"),
     D_(settle_window, "classify", 0, INF, 1, 1,
@@ -129,7 +161,8 @@ static const cylstab_param_info table[] = {
     L_(max_steps, "solver", 1, 1e9, "CVODE step limit per output interval"),
     {"method", "solver", CYLSTAB_PARAM_METHOD, offsetof(cylstab_params, method),
      0, 0, 0, 0, 0,
-     "CVODE linear multistep method: adams (non-stiff, default) or bdf"},
+     "CVODE linear multistep method: adams (non-stiff, default) or bdf",
+     NULL},
     D_(eq_tol, "solver", 0, 1, 1, 1,
        "equilibria: residual max-norm accepted from KINSOL (1e-12)"),
     L_(eq_max_iter, "solver", 1, 1e6,
@@ -205,6 +238,10 @@ static const cylstab_param_info table[] = {
 
 void cylstab_params_default(cylstab_params *p) {
   memset(p, 0, sizeof *p);
+  p->model = CYLSTAB_MODEL_SMALL;
+  p->rates = CYLSTAB_RATES_SPEC;
+  p->stab_roll = CYLSTAB_STAB_ROLL_SPEC;
+  p->singular_tol = 0.01;
   p->l = 1.06;
   p->L = 0.46;
   p->D = 0.25;
@@ -312,6 +349,20 @@ static int in_range(const cylstab_param_info *info, double v) {
   return 1;
 }
 
+/* "small, large": the names of a choice. */
+static void choice_names(const cylstab_param_info *info, char *buf,
+                         size_t len) {
+  size_t used = 0;
+  buf[0] = '\0';
+  for (int i = 0; info->choices[i] != NULL && used < len; i++) {
+    int w = snprintf(buf + used, len - used, "%s%s", i > 0 ? ", " : "",
+                     info->choices[i]);
+    if (w < 0)
+      break;
+    used += (size_t)w;
+  }
+}
+
 /* Parse a whole string as a finite double. */
 static int parse_double(const char *s, double *out) {
   char *end = NULL;
@@ -386,6 +437,20 @@ int cylstab_params_set(cylstab_params *p, const char *key, const char *value,
     *(cylstab_aero_kind *)(base + info->offset) = k;
     return CYLSTAB_OK;
   }
+  case CYLSTAB_PARAM_CHOICE: {
+    char name[32];
+    if (sscanf(value, " %31s", name) == 1)
+      for (int i = 0; info->choices[i] != NULL; i++)
+        if (strcmp(name, info->choices[i]) == 0) {
+          *(int *)(base + info->offset) = i;
+          return CYLSTAB_OK;
+        }
+    char names[96];
+    choice_names(info, names, sizeof names);
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
+                            "%s: unknown value '%s' (accepted: %s)", key,
+                            value, names);
+  }
   case CYLSTAB_PARAM_METHOD: {
     char name[32];
     if (sscanf(value, " %31s", name) == 1 && strcmp(name, "adams") == 0)
@@ -433,6 +498,14 @@ int cylstab_params_check_numeric(const char *key, cylstab_diag *diag) {
                             "parameter (one that takes any real value in a "
                             "range)",
                             key);
+  case CYLSTAB_PARAM_CHOICE: {
+    char names[96];
+    choice_names(info, names, sizeof names);
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
+                            "'%s' is not a numeric parameter (it names one "
+                            "of: %s)",
+                            key, names);
+  }
   case CYLSTAB_PARAM_AERO:
   case CYLSTAB_PARAM_METHOD:
     break;
@@ -738,6 +811,10 @@ void cylstab_params_format(const cylstab_params *p, size_t i, char *buf,
     snprintf(buf, len, "%s",
              cylstab_aero_kind_name(
                  *(const cylstab_aero_kind *)(base + info->offset)));
+    break;
+  case CYLSTAB_PARAM_CHOICE:
+    snprintf(buf, len, "%s",
+             info->choices[*(const int *)(base + info->offset)]);
     break;
   case CYLSTAB_PARAM_METHOD:
     snprintf(buf, len, "%s",

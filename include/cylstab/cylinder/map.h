@@ -139,6 +139,9 @@ typedef struct cylstab_map_point {
   size_t n_unstable;   /* nontrivial |mu| > 1 + floquet_tol */
   char floquet_note[96];
   int restart; /* 0, or CYLSTAB_MAP_RESTART_*: started from y0 */
+  /* diverged where the state left the domain of the model's coordinates:
+   * the code of cylstab_model_domain (the large model), else 0 */
+  int singular;
 } cylstab_map_point;
 
 typedef struct cylstab_map {
@@ -186,7 +189,9 @@ int cylstab_map_differs(const cylstab_map *map, size_t i, double hyst_tol);
  * mod_depth,yaw_freq,roll_freq,valid,max_angle,env_max,env_min,mod_period,
  * settle_tau,tau_integrated (and with floquet: period (of the orbit
  * solved by shooting), mu_max,n_unstable,floquet_note), note (empty, or
- * why a warm sweep restarted the speed from y0) — frequencies as omega/w0
+ * why a warm sweep restarted the speed from y0, and for a motion that
+ * diverged at the coordinate singularity of the large model which one it
+ * reached; no commas) — frequencies as omega/w0
  * (the pendulum is 1), mod_period and times in tau; every number in the
  * shortest form that reads back to the same double, "nan" where it does
  * not apply; up rows, then down rows, then cold rows, each in increasing

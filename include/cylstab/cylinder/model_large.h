@@ -28,47 +28,37 @@
  * The coordinates are singular at cos(theta) = 0 (cable horizontal) and
  * where the sideslip is undefined: gamma' cos theta = 0 and
  * nu cos theta + theta' = 0 (the centre moving along the cable relative
- * to the air). */
+ * to the air). cylstab_model_domain (model.h) says when a state comes
+ * within singular_tol of either; the model's ODE stops integrators there
+ * (diverged). */
 #ifndef CYLSTAB_CYLINDER_MODEL_LARGE_H
 #define CYLSTAB_CYLINDER_MODEL_LARGE_H
 
 #include "cylstab/core/ode.h"
-#include "cylstab/cylinder/aero.h"
 #include "cylstab/cylinder/model.h"
-#include "cylstab/cylinder/params.h"
 
-/* Everything the right-hand side needs; the user data of its callbacks.
- *
- * base holds the parameters with exactly their meaning in system (10):
+/* The model is a cylstab_model (model.h) built by cylstab_model_init, with
+ * kind = CYLSTAB_MODEL_LARGE for cylstab_model_rhs / _ode to select it;
+ * the functions here are the large model's whatever kind says. They read
+ * the parameters with exactly their meaning in system (10):
  * R = rho s l/(2m), R1 = rho s L l^2/(2 Jy), L_over_l, k = L/(2l), czs,
- * mys, mu, delta and the aerodynamic table. Only the fields named here are
- * read. The moments of inertia about the suspension point are taken as
+ * mys, mu, delta and the aerodynamic table, and Jy_ml2 = Jy/(m l^2). The
+ * moments of inertia about the suspension point are taken as
  * Jx = Jz = m l^2 (the body's own inertia about its centre neglected, as in
  * the paper, and as its R and w0 = sqrt(g/l) require) and Jy as given;
- * Jy_ml2 = Jy/(m l^2) enters the gyroscopic terms of Euler's equations.
+ * Jy_ml2 enters the gyroscopic terms of Euler's equations.
  *
  * Stabilizer sign: the stabilizer's crosswind force is -czs*dpsi_s along
  * the crosswind axis z_a, the same axis and sign convention as the body's
  * cza, as the paper defines it below eq. (9). System (10) as printed has
- * the opposite sign in its roll equation (see the document); setting
- * base.czs to -czs reproduces (10)'s roll term for comparisons (czs enters
- * only the roll and pitch equations, mys the yaw equation).
- *
- * Plain data: may be copied (one per thread is fine, it is read-only). */
-typedef struct cylstab_model_large {
-  cylstab_model base;
-  double Jy_ml2;
-} cylstab_model_large;
-
-/* Build the model from a parameter set (validates it). Jy_ml2 comes from
- * the dimensional inputs Jy/(mass l^2) even when R or R1 are given
- * explicitly, so that R = R1 = 0 (no air) keeps the body's inertia; with
- * the similarity numbers derived, Jy_ml2 = R L_over_l / R1. */
-int cylstab_model_large_init(const cylstab_params *p, cylstab_model_large *out,
-                             cylstab_diag *diag);
+ * the opposite sign in its roll equation (see the document; the parameter
+ * stab_roll selects either for system (10)); setting czs to -czs in the
+ * model reproduces (10)'s roll term for comparisons (czs enters only the
+ * roll and pitch equations, mys the yaw equation). czs_roll and rates are
+ * not read. */
 
 /* Right-hand side and Jacobian (column major 6x6, exact derivatives) of
- * the large-angle model. user is a const cylstab_model_large *; p is nu.
+ * the large-angle model. user is a const cylstab_model *; p is nu.
  * Return non-zero for nu <= 0 or a non-finite result (e.g. cos theta = 0,
  * or a state where the flow angle is undefined: gamma' cos theta = 0 and
  * nu cos theta + theta' = 0). */
@@ -76,12 +66,6 @@ int cylstab_model_large_rhs(double t, const double *y, double nu, double *f,
                             void *user);
 int cylstab_model_large_jac(double t, const double *y, double nu, double *jac,
                             void *user);
-
-/* The model as an ODE at speed nu (ode keeps a pointer to model). Same
- * component names, bounded components and switching functions as the
- * system (10) ODE (cylstab_model_ode). */
-void cylstab_model_large_ode(const cylstab_model_large *model, double nu,
-                             cylstab_ode *ode);
 
 /* Angles and rates that follow from the state (dimensionless, tau). */
 typedef struct cylstab_model_large_kin {
@@ -96,14 +80,14 @@ typedef struct cylstab_model_large_kin {
 
 /* kin from the state y at speed nu. Returns CYLSTAB_OK, CYLSTAB_ERR_INPUT
  * for nu <= 0, CYLSTAB_ERR_RHS for a non-finite result. */
-int cylstab_model_large_kinematics(const cylstab_model_large *model, double nu,
+int cylstab_model_large_kinematics(const cylstab_model *model, double nu,
                                    const double y[CYLSTAB_NSTATE],
                                    cylstab_model_large_kin *kin);
 
 /* The state y from Euler angles and their rates
  * q = (theta, theta', gamma, gamma', psi, psi'): the inverse of
  * cylstab_model_large_kinematics. Same returns. */
-int cylstab_model_large_from_euler(const cylstab_model_large *model, double nu,
+int cylstab_model_large_from_euler(const cylstab_model *model, double nu,
                                    const double q[CYLSTAB_NSTATE],
                                    double y[CYLSTAB_NSTATE]);
 
@@ -113,17 +97,17 @@ int cylstab_model_large_from_euler(const cylstab_model_large *model, double nu,
  *   wy = psi' - gamma' sin theta,
  *   wz = theta' cos psi + gamma' sin psi cos theta.
  * Same returns as cylstab_model_large_kinematics. */
-int cylstab_model_large_body_rates(const cylstab_model_large *model, double nu,
+int cylstab_model_large_body_rates(const cylstab_model *model, double nu,
                                    const double y[CYLSTAB_NSTATE], double w[3]);
 
 /* Pitch of the trivial equilibrium gamma = beta = 0: the balance of the
  * horizontal drag and gravity, tan theta = -R nu^2 cxa(0) (exact at any
  * angle; see the document for why it is not transcendental). */
-double cylstab_model_large_trivial_theta(const cylstab_model_large *model,
+double cylstab_model_large_trivial_theta(const cylstab_model *model,
                                          double nu);
 
 /* The trivial equilibrium as a state vector. */
-void cylstab_model_large_trivial_state(const cylstab_model_large *model,
+void cylstab_model_large_trivial_state(const cylstab_model *model,
                                        double nu, double y[CYLSTAB_NSTATE]);
 
 #endif

@@ -15,7 +15,31 @@
 #include <stddef.h>
 #include <stdio.h>
 
+/* The equations of motion (key `model`). */
+typedef enum cylstab_model_kind {
+  CYLSTAB_MODEL_SMALL = 0, /* system (10) of the paper (the default) */
+  CYLSTAB_MODEL_LARGE = 1  /* the large-angle model of docs/large-angle-model.md */
+} cylstab_model_kind;
+
+/* The body rates of system (10) (key `rates`; docs/large-angle-model.md
+ * section 3). */
+typedef enum cylstab_rates_kind {
+  CYLSTAB_RATES_SPEC = 0,    /* docs/model.md: eq. (2) as printed, - in wz */
+  CYLSTAB_RATES_ROTATION = 1 /* the rotation order: - in wx, + in wz */
+} cylstab_rates_kind;
+
+/* The sign of system (10)'s stabilizer term in the roll equation (key
+ * `stab_roll`; docs/large-angle-model.md section 6). */
+typedef enum cylstab_stab_roll_kind {
+  CYLSTAB_STAB_ROLL_SPEC = 0,   /* -R nu czs k s_b, as (10) prints it */
+  CYLSTAB_STAB_ROLL_DERIVED = 1 /* +R nu czs k s_b, from c_s = -czs dpsi */
+} cylstab_stab_roll_kind;
+
 typedef struct cylstab_params {
+  /* [model]: a cylstab_model_kind, cylstab_rates_kind,
+   * cylstab_stab_roll_kind (stored as int, CYLSTAB_PARAM_CHOICE) */
+  int model, rates, stab_roll;
+  double singular_tol;
   /* [body] */
   double l, L, D, mass, Jy;
   /* [air] */
@@ -61,7 +85,8 @@ typedef enum cylstab_param_type {
   CYLSTAB_PARAM_DOUBLE,
   CYLSTAB_PARAM_LONG,
   CYLSTAB_PARAM_AERO,
-  CYLSTAB_PARAM_METHOD
+  CYLSTAB_PARAM_METHOD,
+  CYLSTAB_PARAM_CHOICE /* an int, the index of one of info->choices */
 } cylstab_param_type;
 
 /* Description of one key, for tools that list or document them. */
@@ -74,6 +99,7 @@ typedef struct cylstab_param_info {
   int lo_open, hi_open; /* 1 = bound excluded */
   int optional;         /* 1 = NaN allowed, meaning "derive" */
   const char *doc;      /* one line: meaning, unit, where the default is from */
+  const char *const *choices; /* CYLSTAB_PARAM_CHOICE: the names, NULL-ended */
 } cylstab_param_info;
 
 /* Fill p with the docs/model.md defaults. */
@@ -96,7 +122,8 @@ int cylstab_params_set(cylstab_params *p, const char *key, const char *value,
  * CYLSTAB_OK if key is one; otherwise CYLSTAB_ERR_INPUT with the reason in
  * diag->message: `nu` (or `velocity`) is the flow speed, the axis every such
  * computation already has, not a parameter; an unknown key; a key that is
- * not a number (aero, method) or an integer setting (max_steps, ...). */
+ * not a number (aero, method, model, ...) or an integer setting (max_steps,
+ * ...). */
 int cylstab_params_check_numeric(const char *key, cylstab_diag *diag);
 
 /* Set numeric key to v: the checks of cylstab_params_check_numeric, then v

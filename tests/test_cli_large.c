@@ -1,0 +1,328 @@
+/* The parameter `model = small|large` through the tool: an unknown value is
+ * refused by every verb with exit 2, naming the key and the accepted
+ * values, no file written; model = small (the default, spelled out or not)
+ * gives exactly the output of the tool before the large model existed
+ * (rows recorded from that build); on model = large a map and a
+ * continuation run to completion on short ranges, and a motion that
+ * reaches the singularity of the large model's coordinates is reported,
+ * not continued. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include "support.h"
+
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+static char out_text[1 << 18];
+static char err_text[1 << 14];
+
+/* Run `cylstab ARGS`, stdout into out_text, stderr into err_text. */
+static int run(const char *fmt, ...) {
+  char args[1024], cmd[1200];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(args, sizeof args, fmt, ap);
+  va_end(ap);
+  snprintf(cmd, sizeof cmd, "%s %s", support_tool(), args);
+  char out_path[512], err_path[512];
+  return support_run_captured(
+      cmd, support_tmp_path(out_path, sizeof out_path, "out"),
+      support_tmp_path(err_path, sizeof err_path, "err"), out_text,
+      sizeof out_text, err_text, sizeof err_text);
+}
+
+static int exists(const char *path) {
+  struct stat st;
+  return stat(path, &st) == 0;
+}
+
+static void read_file(const char *path, char *buf, size_t cap) {
+  support_slurp(path, buf, cap);
+  assert_true(buf[0] != '\0');
+}
+
+/* Every verb that builds a model, with arguments it would otherwise
+ * accept, and with an output file where it writes one. */
+static void bad_model_should_exit_2_naming_the_key(void **state) {
+  (void)state;
+  char path[512];
+  support_tmp_path(path, sizeof path, "bad.csv");
+  const char *verbs[] = {
+      "params",
+      "simulate --nu 1 --t-end 1 --out %s",
+      "map --nu 1:1.1:0.1 --out %s",
+      "equilibria --nu 1",
+      "stability --nu 1",
+      "hopf --nu 1:2",
+      "spectrum --nu 1:2:0.5 --out %s",
+      "orbit --nu 1",
+      "continue --from sim --nu0 1 --nu 0.9:1.1 --out %s",
+      "regime --nu 1",
+  };
+  const char *values[] = {"medium", "Large", "", "small,large"};
+  for (size_t i = 0; i < sizeof verbs / sizeof verbs[0]; i++)
+    for (size_t k = 0; k < sizeof values / sizeof values[0]; k++) {
+      char args[600];
+      snprintf(args, sizeof args, verbs[i], path);
+      remove(path);
+      int rc = run("%s --set 'model=%s'", args, values[k]);
+      if (rc != 2)
+        print_error("cylstab %s --set model=%s: exit %d\n", args, values[k],
+                    rc);
+      assert_int_equal(rc, 2);
+      assert_non_null(strstr(err_text, "model: unknown value"));
+      assert_non_null(strstr(err_text, "(accepted: small, large)"));
+      assert_int_equal(strchr(err_text, '\n') - err_text + 1,
+                       (long)strlen(err_text)); /* one line */
+      assert_string_equal(out_text, "");
+      assert_false(exists(path));
+    }
+  /* with --json: the error object on stdout */
+  assert_int_equal(run("stability --nu 1 --set model=medium --json"), 2);
+  cJSON *j = cJSON_Parse(out_text);
+  assert_non_null(j);
+  assert_non_null(strstr(cJSON_GetObjectItem(j, "error")->valuestring,
+                         "model: unknown value 'medium'"));
+  assert_true(cJSON_GetObjectItem(j, "exit")->valuedouble == 2.0);
+  cJSON_Delete(j);
+  /* and from a parameter file, with its line */
+  char ini[512];
+  FILE *f = fopen(support_tmp_path(ini, sizeof ini, "bad.ini"), "w");
+  assert_non_null(f);
+  fputs("[model]\nmodel = tiny\n", f);
+  fclose(f);
+  assert_int_equal(run("equilibria --nu 1 --params %s", ini), 2);
+  assert_non_null(strstr(err_text, "bad.ini:2: model: unknown value 'tiny'"));
+}
+
+/* The rows of `map --nu 2.2:2.3:0.05`, `simulate --nu 2.28 --t-end 3
+ * --dt-out 1` and three rows (first, 11th, last) of `continue --from hopf
+ * --nu0 2.8 --nu 2.7:2.9` as the tool printed them before the parameter
+ * model existed (the build of the layered layout, main at f37294b). The
+ * default, model = small spelled out, and the options at their defaults
+ * spelled out (rates = spec, stab_roll = spec) all print exactly these. */
+static const char *const MAP_ROWS =
+    "2.2,7.094309268702628,up,constant-roll,0.7848006038969099,"
+    "0.3191947124977891,2.0884243327138996e-06,0.9630134485917639,"
+    "0.9630128880535167,1,0.7848006048814603,0.7848006048814603,"
+    "0.7847973268947478,nan,1200,1602.4,\n"
+    "2.25,7.2555435702640505,up,constant-roll,0.8506030905581605,"
+    "0.31777706065807976,2.74824717034267e-06,0.9652620348707988,"
+    "0.9652627693553784,1,0.8506031155642503,0.8506031155642503,"
+    "0.8505984402369987,nan,300,501.20000000000005,\n"
+    "2.3,7.416777871825474,up,constant-roll,0.9200140550206901,"
+    "0.31582255798279646,2.7628204142497144e-06,0.9674300264219428,"
+    "0.967428133413389,1,0.9200140564308602,0.92001405361052,"
+    "0.9200089700710218,nan,200,305.3,\n";
+static const char *const SIM_ROWS =
+    "0,0,0,0,0,0.01,0,0,0,0.004531208931905591,0\n"
+    "1,-0.03512061333209132,-0.06351818076397224,0.0011833680593037043,"
+    "0.0013685014938928308,-0.004039818344225417,-0.021105661197203026,"
+    "0.3287141723984166,0.0048252440293435825,-0.06708762043491112,"
+    "-0.19321680103034863\n"
+    "2,-0.10612797928232963,-0.0664530256013248,0.00039465915521547356,"
+    "-0.0033594645949884144,-0.011773154426986085,0.012156057477791339,"
+    "0.6574283447968332,-0.0074837632090343055,0.029944543428328082,"
+    "-0.20227739098010833\n"
+    "3,-0.14758262764892646,-0.010090435852671425,-0.003447656595967907,"
+    "-0.0022661565084824502,0.011982719145577464,0.021982791211080707,"
+    "0.9861425171952498,-0.007155962322784935,0.07550953665230284,"
+    "-0.030619901282586483\n";
+static const char *const CONT_ROWS[3] = {
+    "2.7,6.331534352334945,2.081265074639926,0.17351507430740248,"
+    "1.4965149010773067,-0.14940941303520283,0.9535139716023825,0,1,EP,nan,"
+    "1,3.270717030545711e-12,2.2447321779139884e-15,3,1.0000000000032707,0,"
+    "0.9535139716023825,0,0.7391355393651542,0.026987899172179277,"
+    "0.7391355393651542,-0.026987899172179277,0.1064758010076508,"
+    "0.22221529074240276,0.1064758010076508,-0.22221529074240276",
+    "2.8477532340170115,6.317368125114171,2.0766084349830414,"
+    "0.05703159893509398,0.6810572202081546,-0.12780169575969885,"
+    "2.9045944707418525,2,0,,nan,1,2.4799939879471822e-11,"
+    "1.235474396399372e-13,2,-0.27146941829806615,2.891880598225496,"
+    "-0.27146941829806615,-2.891880598225496,1.0000000000248,0,"
+    "0.9933493291295379,0,0.7588019704584035,0.02127985230824224,"
+    "0.7588019704584035,-0.02127985230824224",
+    "2.8760564457548066,6.3163535369204755,2.0762749254646256,0,0,"
+    "-0.12421295718820469,3.910596512106731,2,0,H,nan,1,"
+    "3.4271741393104994e-14,0,0,-1.5434458685094345,3.5931239794199263,"
+    "-1.5434458685094345,-3.5931239794199263,1.0000000000000226,"
+    "2.572149790536903e-14,1.0000000000000226,-2.572149790536903e-14,"
+    "0.7609659252096364,0.020760238554335224,0.7609659252096364,"
+    "-0.020760238554335224"};
+
+/* The n-th line (0 = the header) of text into buf. */
+static const char *line_of(const char *text, int n, char *buf, size_t cap) {
+  const char *p = text;
+  for (int i = 0; i < n && p != NULL; i++) {
+    p = strchr(p, '\n');
+    if (p != NULL)
+      p++;
+  }
+  assert_non_null(p);
+  size_t len = strcspn(p, "\n");
+  assert_true(len < cap);
+  memcpy(buf, p, len);
+  buf[len] = '\0';
+  return buf;
+}
+
+static void
+model_small_should_print_what_the_tool_printed_before(void **state) {
+  (void)state;
+  const char *all_spec =
+      "--set model=small --set rates=spec --set stab_roll=spec";
+  const char *sets[3] = {"", "--set model=small", all_spec};
+  static char text[1 << 16];
+  char path[512], line[2048];
+  support_tmp_path(path, sizeof path, "small.csv");
+  for (int k = 0; k < 3; k++) {
+    assert_int_equal(run("map --nu 2.2:2.3:0.05 --out %s %s", path, sets[k]),
+                     0);
+    read_file(path, text, sizeof text);
+    assert_string_equal(strchr(text, '\n') + 1, MAP_ROWS);
+    assert_int_equal(run("simulate --nu 2.28 --t-end 3 --dt-out 1 --out %s %s",
+                         path, sets[k]),
+                     0);
+    read_file(path, text, sizeof text);
+    assert_string_equal(strchr(text, '\n') + 1, SIM_ROWS);
+    assert_int_equal(
+        run("continue --from hopf --nu0 2.8 --nu 2.7:2.9 --out %s %s", path,
+            sets[k]),
+        0);
+    read_file(path, text, sizeof text);
+    assert_string_equal(line_of(text, 1, line, sizeof line), CONT_ROWS[0]);
+    assert_string_equal(line_of(text, 11, line, sizeof line), CONT_ROWS[1]);
+    assert_string_equal(line_of(text, 21, line, sizeof line), CONT_ROWS[2]);
+  }
+}
+
+/* Field k (0-based) of a CSV line. */
+static const char *field(const char *line, int k, char *buf, size_t cap) {
+  const char *p = line;
+  for (int i = 0; i < k && p != NULL; i++) {
+    p = strchr(p, ',');
+    if (p != NULL)
+      p++;
+  }
+  assert_non_null(p);
+  size_t n = strcspn(p, ",\n");
+  assert_true(n < cap);
+  memcpy(buf, p, n);
+  buf[n] = '\0';
+  return buf;
+}
+
+/* model = large: a map over 2.2:2.3:0.05 runs to completion, every row a
+ * settled verdict with a roll in the pendulum band (roll_freq 0.8-1.25)
+ * and validity below 2 (no angle past pi/2; the small-angle level does not
+ * apply to this model), none diverged; the rows differ from (10)'s. A
+ * continuation from the large model's roll Hopf point (nu = 2.9547, found
+ * by hopf on the same model) runs over 2.85:2.96 and ends on it. */
+static void map_and_continue_should_run_on_the_large_model(void **state) {
+  (void)state;
+  static char text[1 << 16];
+  char path[512], line[2048], b[64];
+  support_tmp_path(path, sizeof path, "large.csv");
+  assert_int_equal(
+      run("map --nu 2.2:2.3:0.05 --set model=large --out %s", path), 0);
+  read_file(path, text, sizeof text);
+  assert_string_not_equal(strchr(text, '\n') + 1, MAP_ROWS);
+  for (int r = 1; r <= 3; r++) {
+    line_of(text, r, line, sizeof line);
+    const char *regime = field(line, 3, b, sizeof b);
+    assert_true(strcmp(regime, "constant-roll") == 0 ||
+                strcmp(regime, "beating") == 0);
+    double roll_freq = atof(field(line, 8, b, sizeof b));
+    assert_true(roll_freq > 0.8 && roll_freq < 1.25);
+    assert_int_equal(atoi(field(line, 9, b, sizeof b)), 0);
+    assert_string_equal(field(line, 16, b, sizeof b), "");
+  }
+  assert_int_equal(run("hopf --nu 2.8:3.1 --set model=large --json"), 0);
+  cJSON *h = cJSON_Parse(out_text);
+  assert_non_null(h);
+  assert_int_equal(cJSON_GetArraySize(h), 1);
+  double nu_h =
+      cJSON_GetObjectItem(cJSON_GetArrayItem(h, 0), "nu")->valuedouble;
+  cJSON_Delete(h);
+  assert_true(fabs(nu_h - 2.9547) < 1e-3);
+  assert_int_equal(run("continue --from hopf --nu0 2.9 --nu 2.85:2.96 --set "
+                       "model=large --out %s --json",
+                       path),
+                   0);
+  cJSON *j = cJSON_Parse(out_text);
+  assert_non_null(j);
+  assert_true(cJSON_GetObjectItem(j, "rows")->valuedouble >= 3);
+  const cJSON *sp = cJSON_GetObjectItem(j, "special_points");
+  int n_h = 0;
+  for (int i = 0; i < cJSON_GetArraySize(sp); i++) {
+    const cJSON *o = cJSON_GetArrayItem(sp, i);
+    if (strcmp(cJSON_GetObjectItem(o, "type")->valuestring, "H") == 0) {
+      assert_true(fabs(cJSON_GetObjectItem(o, "nu")->valuedouble - nu_h) <
+                  1e-9);
+      n_h++;
+    }
+  }
+  assert_int_equal(n_h, 1);
+  const cJSON *ends = cJSON_GetObjectItem(j, "ends");
+  for (int i = 0; i < cJSON_GetArraySize(ends); i++)
+    assert_true(
+        cJSON_IsTrue(cJSON_GetObjectItem(cJSON_GetArrayItem(ends, i), "ok")));
+  cJSON_Delete(j);
+}
+
+/* Without air a pitch swing started at theta' = 2.1 goes over the top and
+ * reaches the singularity of the Euler angles at theta = pi/2: simulate
+ * stops there (exit 0, the file ends there) and says so on stderr and in
+ * the JSON ("singular": true); the last row is past cos theta = 0.01. */
+static void simulate_should_stop_at_the_coordinate_singularity(void **state) {
+  (void)state;
+  char path[512];
+  support_tmp_path(path, sizeof path, "over.csv");
+  assert_int_equal(run("simulate --nu 1 --set model=large --set R=0 --set "
+                       "R1=0 --y0 0,2.1,0,0,0,0 --t-end 10 --out %s --json",
+                       path),
+                   0);
+  assert_non_null(strstr(err_text, "singularity of the large model's "
+                                   "coordinates (cos theta below "
+                                   "singular_tol"));
+  cJSON *j = cJSON_Parse(out_text);
+  assert_non_null(j);
+  assert_true(cJSON_IsTrue(cJSON_GetObjectItem(j, "diverged")));
+  assert_true(cJSON_IsTrue(cJSON_GetObjectItem(j, "singular")));
+  double th =
+      cJSON_GetObjectItem(cJSON_GetObjectItem(j, "final_state"), "theta")
+          ->valuedouble;
+  assert_true(cos(th) < 0.01);
+  double tau = cJSON_GetObjectItem(j, "tau_end")->valuedouble;
+  assert_true(tau > 0.5 && tau < 2.0); /* pi/2 is reached in ~0.84 tau */
+  cJSON_Delete(j);
+  /* (10) has no such singularity: the same start runs to the end */
+  assert_int_equal(run("simulate --nu 1 --set R=0 --set R1=0 --y0 "
+                       "0,2.1,0,0,0,0 --t-end 10 --out %s --json",
+                       path),
+                   0);
+  j = cJSON_Parse(out_text);
+  assert_non_null(j);
+  assert_true(cJSON_IsFalse(cJSON_GetObjectItem(j, "diverged")));
+  assert_null(cJSON_GetObjectItem(j, "singular"));
+  cJSON_Delete(j);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(bad_model_should_exit_2_naming_the_key),
+      cmocka_unit_test(model_small_should_print_what_the_tool_printed_before),
+      cmocka_unit_test(map_and_continue_should_run_on_the_large_model),
+      cmocka_unit_test(simulate_should_stop_at_the_coordinate_singularity),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
