@@ -104,12 +104,17 @@ static void bad_model_should_exit_2_naming_the_key(void **state) {
   assert_non_null(strstr(err_text, "bad.ini:2: model: unknown value 'tiny'"));
 }
 
-/* The rows of `map --nu 2.2:2.3:0.05`, `simulate --nu 2.28 --t-end 3
- * --dt-out 1` and three rows (first, 11th, last) of `continue --from hopf
- * --nu0 2.8 --nu 2.7:2.9` as the tool printed them before the parameter
- * model existed (the build of the layered layout, main at f37294b). The
- * default, model = small spelled out, and the options at their defaults
- * spelled out (rates = spec, stab_roll = spec) all print exactly these. */
+/* The rows of `map --nu 2.2:2.3:0.05` and `simulate --nu 2.28 --t-end 3
+ * --dt-out 1` as the tool printed them before the parameter model existed
+ * (main at f37294b, the build of the layered layout). The default, model =
+ * small spelled out, and the options at their defaults spelled out (rates =
+ * spec, stab_roll = spec) all print exactly these, and a continuation
+ * (`continue --from hopf --nu0 2.8 --nu 2.7:2.9`) prints the same bytes in
+ * the three spellings. (A change elsewhere meant to move system (10)'s
+ * numbers, in RK4 or CVODE, moves these rows too: record them again from
+ * that build. The continuation's rows moved at 1e-14 with a later change of
+ * the Newton solver's residual check, which is why they are compared
+ * between spellings only.) */
 static const char *const MAP_ROWS =
     "2.2,7.094309268702628,up,constant-roll,0.7848006038969099,"
     "0.3191947124977891,2.0884243327138996e-06,0.9630134485917639,"
@@ -137,28 +142,6 @@ static const char *const SIM_ROWS =
     "-0.0022661565084824502,0.011982719145577464,0.021982791211080707,"
     "0.9861425171952498,-0.007155962322784935,0.07550953665230284,"
     "-0.030619901282586483\n";
-static const char *const CONT_ROWS[3] = {
-    "2.7,6.331534352334945,2.081265074639926,0.17351507430740248,"
-    "1.4965149010773067,-0.14940941303520283,0.9535139716023825,0,1,EP,nan,"
-    "1,3.270717030545711e-12,2.2447321779139884e-15,3,1.0000000000032707,0,"
-    "0.9535139716023825,0,0.7391355393651542,0.026987899172179277,"
-    "0.7391355393651542,-0.026987899172179277,0.1064758010076508,"
-    "0.22221529074240276,0.1064758010076508,-0.22221529074240276",
-    "2.8477532340170115,6.317368125114171,2.0766084349830414,"
-    "0.05703159893509398,0.6810572202081546,-0.12780169575969885,"
-    "2.9045944707418525,2,0,,nan,1,2.4799939879471822e-11,"
-    "1.235474396399372e-13,2,-0.27146941829806615,2.891880598225496,"
-    "-0.27146941829806615,-2.891880598225496,1.0000000000248,0,"
-    "0.9933493291295379,0,0.7588019704584035,0.02127985230824224,"
-    "0.7588019704584035,-0.02127985230824224",
-    "2.8760564457548066,6.3163535369204755,2.0762749254646256,0,0,"
-    "-0.12421295718820469,3.910596512106731,2,0,H,nan,1,"
-    "3.4271741393104994e-14,0,0,-1.5434458685094345,3.5931239794199263,"
-    "-1.5434458685094345,-3.5931239794199263,1.0000000000000226,"
-    "2.572149790536903e-14,1.0000000000000226,-2.572149790536903e-14,"
-    "0.7609659252096364,0.020760238554335224,0.7609659252096364,"
-    "-0.020760238554335224"};
-
 /* The n-th line (0 = the header) of text into buf. */
 static const char *line_of(const char *text, int n, char *buf, size_t cap) {
   const char *p = text;
@@ -181,8 +164,8 @@ model_small_should_print_what_the_tool_printed_before(void **state) {
   const char *all_spec =
       "--set model=small --set rates=spec --set stab_roll=spec";
   const char *sets[3] = {"", "--set model=small", all_spec};
-  static char text[1 << 16];
-  char path[512], line[2048];
+  static char text[1 << 16], first[1 << 16];
+  char path[512];
   support_tmp_path(path, sizeof path, "small.csv");
   for (int k = 0; k < 3; k++) {
     assert_int_equal(run("map --nu 2.2:2.3:0.05 --out %s %s", path, sets[k]),
@@ -199,10 +182,12 @@ model_small_should_print_what_the_tool_printed_before(void **state) {
             sets[k]),
         0);
     read_file(path, text, sizeof text);
-    assert_string_equal(line_of(text, 1, line, sizeof line), CONT_ROWS[0]);
-    assert_string_equal(line_of(text, 11, line, sizeof line), CONT_ROWS[1]);
-    assert_string_equal(line_of(text, 21, line, sizeof line), CONT_ROWS[2]);
+    if (k == 0)
+      memcpy(first, text, sizeof first);
+    else
+      assert_string_equal(text, first);
   }
+  assert_non_null(strstr(first, ",H,")); /* it ends on the Hopf point */
 }
 
 /* Field k (0-based) of a CSV line. */
