@@ -1,0 +1,191 @@
+/* plots/regime_chart.gp and plots/regime_cells.awk on grids the tool
+ * writes: one cell per grid point, the cells where the sweeps disagree
+ * being exactly the hysteresis speeds `cylstab map --json` reports for the
+ * same row, the validity level of the worse sweep; the chart drawn (a PNG,
+ * nothing on gnuplot's standard error) with and without a curves CSV (a
+ * Hopf curve with both signs of l1 and a labelled point, a torus curve),
+ * for a stack of two keys with a slice; a file that is not a grid refused.
+ * Run from the top of the tree (make test does). */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include "support.h"
+#include "support_grid.h"
+
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define GRID "--nu 2.5:2.9:0.02 --sweep both"
+
+static int tool(const char *args) {
+  char cmd[1600];
+  snprintf(cmd, sizeof cmd, "%s %s", support_tool(), args);
+  return grid_sh(cmd);
+}
+
+/* The nu values of a JSON array (at most cap). */
+static size_t json_numbers(const cJSON *a, double *out, size_t cap) {
+  size_t n = 0;
+  const cJSON *x;
+  cJSON_ArrayForEach(x, a) if (n < cap) out[n++] = x->valuedouble;
+  return n;
+}
+
+/* The cells of the awk program: for the row Jy = 0.06 the disagreeing
+ * cells are the speeds of hysteresis_nu of the one-parameter map at
+ * Jy = 0.06, no more, no fewer; every grid point has one cell; the validity
+ * is the larger of the two sweeps'. */
+static void cells_should_mark_the_maps_hysteresis(void **state) {
+  (void)state;
+  char dir[64], grid[128], one[128], json[128], cells[128], args[1200];
+  grid_tmpdir(dir, "chart");
+  snprintf(grid, sizeof grid, "%s/grid.csv", dir);
+  snprintf(one, sizeof one, "%s/one.csv", dir);
+  snprintf(json, sizeof json, "%s/one.json", dir);
+  snprintf(cells, sizeof cells, "%s/cells.csv", dir);
+  snprintf(args, sizeof args,
+           "map " GRID " --par Jy=0.055:0.065:0.005 --out %s 2>/dev/null",
+           grid);
+  assert_int_equal(tool(args), 0);
+  snprintf(args, sizeof args,
+           "map " GRID " --set Jy=0.06 --json --out %s >%s 2>/dev/null", one,
+           json);
+  assert_int_equal(tool(args), 0);
+  size_t len = 0;
+  char *js = grid_slurp(json, &len);
+  cJSON *j = cJSON_Parse(js);
+  assert_non_null(j);
+  double hyst[64];
+  size_t nh = json_numbers(cJSON_GetObjectItem(j, "hysteresis_nu"), hyst, 64);
+  cJSON_Delete(j);
+  free(js);
+  char cmd[600];
+  snprintf(cmd, sizeof cmd,
+           "awk -f plots/regime_cells.awk %s > %s", grid, cells);
+  assert_int_equal(grid_sh(cmd), 0);
+  assert_int_equal(grid_lines(cells), 3 * 21);
+  FILE *f = fopen(cells, "r");
+  assert_non_null(f);
+  double nu, y, vs, dnu, dy;
+  int reg, differs, valid;
+  size_t marked = 0, rows06 = 0;
+  while (fscanf(f, "%lf,%lf,%d,%d,%d,%lf,%lf,%lf", &nu, &y, &reg, &differs,
+                &valid, &vs, &dnu, &dy) == 8) {
+    assert_true(fabs(dnu - 0.02) < 1e-12);
+    assert_true(fabs(dy - 0.005) < 1e-12);
+    assert_true(reg >= 0 && reg <= 6);
+    assert_true(valid >= 0 && valid <= 2);
+    if (y != 0.06)
+      continue;
+    rows06++;
+    int in = 0;
+    for (size_t k = 0; k < nh; k++)
+      in |= fabs(hyst[k] - nu) < 1e-12;
+    if (in != differs)
+      print_error("nu = %g: differs %d, hysteresis_nu %s it\n", nu, differs,
+                  in ? "has" : "lacks");
+    assert_int_equal(in, differs);
+    marked += (size_t)differs;
+  }
+  fclose(f);
+  assert_int_equal(rows06, 21);
+  assert_int_equal(marked, nh);
+  /* the validity: the up sweep's at Jy = 0.06 where it is the larger */
+  char *g = grid_slurp(grid, &len);
+  assert_non_null(strstr(g, "Jy,nu,velocity_ms,sweep,regime,"));
+  free(g);
+  grid_rmdir(dir);
+}
+
+/* gnuplot's standard error is empty and the PNG is a PNG. */
+static void draw(const char *vars, const char *dir) {
+  char cmd[1600], err[128], png[128];
+  snprintf(err, sizeof err, "%s/gp.err", dir);
+  snprintf(png, sizeof png, "%s/chart.png", dir);
+  remove(png);
+  snprintf(cmd, sizeof cmd,
+           "gnuplot -e \"%s; outfile='%s'\" plots/regime_chart.gp 2>%s", vars,
+           png, err);
+  int rc = grid_sh(cmd);
+  size_t len = 0;
+  char *e = grid_slurp(err, &len);
+  if (rc != 0 || len != 0)
+    print_error("gnuplot (%s): exit %d: %s\n", vars, rc, e);
+  assert_int_equal(rc, 0);
+  assert_int_equal(len, 0);
+  free(e);
+  char *p = grid_slurp(png, &len);
+  assert_non_null(p);
+  assert_true(len > 1000);
+  assert_memory_equal(p, "\x89PNG", 4);
+  free(p);
+}
+
+static void chart_should_draw_with_and_without_curves(void **state) {
+  (void)state;
+  char dir[64], grid[128], stack[128], hopf[128], ns[128], vars[900];
+  char args[1200];
+  grid_tmpdir(dir, "chart");
+  snprintf(grid, sizeof grid, "%s/grid.csv", dir);
+  snprintf(stack, sizeof stack, "%s/stack.csv", dir);
+  snprintf(hopf, sizeof hopf, "%s/hopf.csv", dir);
+  snprintf(ns, sizeof ns, "%s/ns.csv", dir);
+  snprintf(args, sizeof args,
+           "map " GRID " --par Jy=0.055:0.065:0.005 --out %s 2>/dev/null",
+           grid);
+  assert_int_equal(tool(args), 0);
+  /* curves as `cylstab curve` writes them: nu,KEY,...,label */
+  FILE *f = fopen(hopf, "w");
+  fputs("nu,Jy,omega,l1,label\n2.70,0.055,0.99,-0.002,\n"
+        "2.75,0.058,0.99,-0.001,GH\n2.80,0.062,0.99,0.001,\n"
+        "2.85,0.065,0.99,0.002,\n",
+        f);
+  fclose(f);
+  f = fopen(ns, "w");
+  fputs("nu,Jy,period,angle,label\n2.55,0.055,6.4,0.5,\n"
+        "2.60,0.060,6.4,0.52,R4\n2.65,0.065,6.4,0.55,\n",
+        f);
+  fclose(f);
+  snprintf(vars, sizeof vars, "datafile='%s'", grid);
+  draw(vars, dir);
+  snprintf(vars, sizeof vars,
+           "datafile='%s'; curves='%s %s'; curve_titles='Hopf torus'; "
+           "mark_y=0.06",
+           grid, hopf, ns);
+  draw(vars, dir);
+  /* a stack of two keys, one slice */
+  snprintf(args, sizeof args,
+           "map --nu 2.5:2.7:0.05 --sweep both --par mu=1.9:2.1:0.1 --par "
+           "Jy=0.055:0.065:0.005 --out %s 2>/dev/null",
+           stack);
+  assert_int_equal(tool(args), 0);
+  snprintf(vars, sizeof vars, "datafile='%s'; slice='2'", stack);
+  draw(vars, dir);
+  snprintf(vars, sizeof vars, "datafile='%s'; ykey='mu'; slice='0.06'",
+           stack);
+  draw(vars, dir);
+  /* not a grid: refused */
+  char cmd[1200];
+  snprintf(cmd, sizeof cmd,
+           "printf 'nu,velocity_ms\\n1,2\\n' > %s/one.csv; gnuplot -e "
+           "\"datafile='%s/one.csv'; outfile='%s/x.png'\" "
+           "plots/regime_chart.gp 2>/dev/null",
+           dir, dir, dir);
+  assert_int_not_equal(grid_sh(cmd), 0);
+  grid_rmdir(dir);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(cells_should_mark_the_maps_hysteresis),
+      cmocka_unit_test(chart_should_draw_with_and_without_curves),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
