@@ -1,0 +1,50 @@
+#!/bin/sh
+# The regime charts over (nu, KEY) for KEY = Jy, mu, delta and mass at the
+# defaults (params.ini): `cylstab map --par KEY=A:B:STEP --sweep both` over
+# nu 1.0-3.5 step 0.01, each drawn by plots/regime_chart.gp with a line at
+# the default value of KEY. Run from the top of the tree:
+#   sh analyses/regime_chart/run.sh
+# Writes results/regime_chart/{Jy,mu,delta,mass}.csv and .png, and
+# results/regime_chart/bands.txt (for each chart the rows' one-line
+# summaries: where each sweep beats, the hysteresis speeds). Interrupted, it
+# continues where it stopped (--resume: the rows done are in the journals).
+# THREADS (default 2) threads; MPI="mpirun -n K" runs the grids on
+# bin/cylstab-mpi instead (make mpi).
+# CURVES_DIR: a folder of curve CSVs of `cylstab curve` named KEY_*.csv
+# (e.g. Jy_hopf.csv, Jy_ns.csv), drawn on the charts of their KEY when
+# present.
+set -eu
+make -s bin/cylstab
+out=results/regime_chart
+mkdir -p "$out"
+P=analyses/regime_chart/params.ini
+NU=1.0:3.5:0.01
+THREADS=${THREADS:-2}
+: > "$out/bands.txt"
+chart() { # KEY RANGE DEFAULT UNIT
+  key=$1 range=$2 default=$3 unit=$4
+  if [ -n "${MPI:-}" ]; then
+    make -s mpi
+    # shellcheck disable=SC2086
+    $MPI bin/cylstab-mpi map --params "$P" --nu $NU --par "$key=$range" \
+      --sweep both --threads "$THREADS" --resume --quiet \
+      --out "$out/$key.csv" 2>"$out/$key.err"
+  else
+    bin/cylstab map --params "$P" --nu $NU --par "$key=$range" --sweep both \
+      --threads "$THREADS" --resume --quiet --out "$out/$key.csv" \
+      2>"$out/$key.err"
+  fi
+  { echo "== $key ($range$unit; default $default)"; grep "^$key=" "$out/$key.err"; } \
+    >>"$out/bands.txt"
+  curves=""
+  for c in "${CURVES_DIR:-/nonexistent}/${key}"_*.csv; do
+    [ -f "$c" ] && curves="$curves $c"
+  done
+  gnuplot -e "datafile='$out/$key.csv'; outfile='$out/$key.png'; curves='${curves# }'; mark_y=$default; mark_label='default $key = $default'" \
+    plots/regime_chart.gp
+}
+chart Jy 0.03:0.10:0.001 0.06 " kg m^2"
+chart mu 1.0:3.0:0.02 2 ""
+chart delta 10:300:4 88 " 1/rad^2"
+chart mass 1.0:4.0:0.04 2 " kg"
+echo "cylstab: wrote $out/{Jy,mu,delta,mass}.csv, .png and bands.txt"
