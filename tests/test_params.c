@@ -520,6 +520,107 @@ static void load_should_read_whole_lines(void **state) {
   assert_true(p.mass == 3.0);
 }
 
+/* Derived groups are checked like given keys, naming the inputs they come
+ * from: D = 1e200 gave R = inf (params printed it, exit 0; stability said
+ * "non-finite matrix entry 7"; equilibria found "0 distinct equilibria",
+ * exit 0), l = 1e-300 gives R1 = 0 by underflow. A given R = 0 (the van
+ * der Pol limit) stays accepted. */
+static void validate_should_check_derived_groups(void **state) {
+  (void)state;
+  const struct {
+    const char *set[3], *want;
+  } bad[] = {
+      {{"D=1e200"}, "R = rho s l/(2 m) = inf from rho, D, l, mass"},
+      {{"l=1e-300"}, "R1 = rho s L l^2/(2 Jy) = 0 from rho, D, L, l, Jy"},
+      {{"mass=1e-300", "D=1e10"}, "R = rho s l/(2 m) = inf"},
+      {{"Jy=1e-300", "L=1e10"}, "R1 = rho s L l^2/(2 Jy) = inf"},
+      {{"R1=0.25", "g=1e-300", "l=1e300"}, "w0 = sqrt(g/l) = 0 from g, l"},
+  };
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+    cylstab_params p;
+    cylstab_params_default(&p);
+    for (size_t k = 0; k < 3 && bad[i].set[k] != NULL; k++)
+      assert_int_equal(cylstab_params_assign(&p, bad[i].set[k], NULL),
+                       CYLSTAB_OK);
+    cylstab_diag d;
+    cylstab_diag_clear(&d);
+    assert_int_equal(cylstab_params_validate(&p, &d), CYLSTAB_ERR_INPUT);
+    if (strstr(d.message, bad[i].want) == NULL ||
+        strstr(d.message, "must be finite and > 0") == NULL)
+      fail_msg("%s: %s", bad[i].set[0], d.message);
+    cylstab_derived dv;
+    assert_int_equal(cylstab_params_derive(&p, &dv, NULL), CYLSTAB_ERR_INPUT);
+  }
+  /* given similarity numbers win over the inputs they replace */
+  cylstab_params p;
+  cylstab_params_default(&p);
+  assert_int_equal(cylstab_params_assign(&p, "R=0", NULL), CYLSTAB_OK);
+  assert_int_equal(cylstab_params_validate(&p, NULL), CYLSTAB_OK);
+  assert_int_equal(cylstab_params_assign(&p, "D=1e200", NULL), CYLSTAB_OK);
+  assert_int_equal(cylstab_params_assign(&p, "R1=0.25", NULL), CYLSTAB_OK);
+  /* s itself is inf: still refused (it is reported by `params`) */
+  assert_int_equal(cylstab_params_validate(&p, NULL), CYLSTAB_ERR_INPUT);
+  /* continuation steps below the corrector's accuracy */
+  cylstab_params_default(&p);
+  assert_int_equal(cylstab_params_assign(&p, "cont_ds=1e-300", NULL),
+                   CYLSTAB_OK);
+  assert_int_equal(cylstab_params_assign(&p, "cont_ds_min=1e-300", NULL),
+                   CYLSTAB_OK);
+  cylstab_diag d;
+  assert_int_equal(cylstab_params_validate(&p, &d), CYLSTAB_ERR_INPUT);
+  assert_non_null(strstr(d.message, "newton_tol"));
+}
+
+/* Numbers are whole, finite and normal; names are whole: trailing junk
+ * after a name ("piecewise junk", "bdf xyz") was accepted as the name, a
+ * subnormal 1e-320 was refused as "not a finite number" (it is finite: it
+ * is refused now for what it is, a value a double holds to fewer digits
+ * than given). */
+static void values_should_be_read_whole(void **state) {
+  (void)state;
+  double v;
+  const char *why;
+  assert_int_equal(cylstab_parse_number("2.5", &v, &why), 0);
+  assert_true(v == 2.5);
+  assert_int_equal(cylstab_parse_number("0", &v, &why), 0);
+  assert_int_equal(cylstab_parse_number("2.2250738585072014e-308", &v, &why),
+                   0);
+  const struct {
+    const char *text, *why;
+  } bad[] = {{"", "empty"},
+             {"1e-320", "subnormal"},
+             {"-4e-310", "subnormal"},
+             {"1e-400", "underflows to 0"},
+             {"1e999", "out of the range"},
+             {"-1e999", "out of the range"},
+             {"nan", "nan"},
+             {"inf", "inf"},
+             {"1x", "not a number"},
+             {" 1", "not a number"},
+             {"1 ", "not a number"},
+             {"0x", "not a number"}};
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+    assert_int_equal(cylstab_parse_number(bad[i].text, &v, &why), -1);
+    if (strstr(why, bad[i].why) == NULL)
+      fail_msg("'%s': %s", bad[i].text, why);
+  }
+  cylstab_params p;
+  cylstab_params_default(&p);
+  cylstab_diag d;
+  const char *sets[] = {"aero=piecewise junk", "method=bdf xyz",
+                        "aero=", "mass=1e-320", "delta=8 8"};
+  for (size_t i = 0; i < sizeof sets / sizeof sets[0]; i++)
+    if (cylstab_params_assign(&p, sets[i], &d) != CYLSTAB_ERR_INPUT)
+      fail_msg("accepted: %s", sets[i]);
+  assert_int_equal(cylstab_params_assign(&p, "aero =  linear ", &d),
+                   CYLSTAB_OK);
+  assert_int_equal(p.aero, CYLSTAB_AERO_LINEAR);
+  assert_int_equal(cylstab_params_assign(&p, "method= bdf", &d), CYLSTAB_OK);
+  assert_int_equal(p.method, CYLSTAB_METHOD_BDF);
+  assert_int_equal(cylstab_params_assign(&p, "mass = 3 ", &d), CYLSTAB_OK);
+  assert_true(p.mass == 3.0);
+}
+
 static void validate_should_check_key_pairs(void **state) {
   (void)state;
   cylstab_params p;
@@ -592,6 +693,8 @@ int main(void) {
       cmocka_unit_test(load_should_read_sections_and_keys),
       cmocka_unit_test(load_should_report_bad_files),
       cmocka_unit_test(load_should_read_whole_lines),
+      cmocka_unit_test(validate_should_check_derived_groups),
+      cmocka_unit_test(values_should_be_read_whole),
       cmocka_unit_test(validate_should_check_key_pairs),
       cmocka_unit_test(speed_should_convert_and_reject_non_positive),
   };

@@ -3,7 +3,9 @@
 
 #include "cylstab/cylinder/options.h"
 
+#include <ctype.h>
 #include <errno.h>
+#include <float.h>
 #include <ini.h>
 #include <math.h>
 #include <stdio.h>
@@ -182,6 +184,10 @@ static const cylstab_param_info table[] = {
        "Hopf scan: grid step in nu before refinement (0.005)"),
     D_(hopf_tol, "solver", 0, 1, 1, 1,
        "Hopf refinement: bracket width in nu (1e-10)"),
+    L_(hopf_max_points, "solver", 2, 1e9,
+       "most grid points of a Hopf scan in nu, (B - A)/hopf_step (100000: "
+       "nu up to 250 at the default step, about 2 s; stops a tiny step or "
+       "a huge speed before it runs for minutes)"),
     D_(map_step, "solver", 0, 1, 1, 0,
        "fixed step of the map's sweeps, tau units (see "
        "analyses/section4/README.md for the convergence study)"),
@@ -195,6 +201,10 @@ static const cylstab_param_info table[] = {
        "most rows (values, or pairs of values, of the --par parameters) in "
        "one map grid (100000: ~5 CPU hours of default rows; stops a typo "
        "in a step before it runs)"),
+    L_(series_max_rows, "solver", 2, 1e10,
+       "most rows of a time series written (simulate) or read (classify) "
+       "(10000000: 2.3 GB of simulate CSV, 0.6 GB of classify columns; "
+       "raise it, or --dt-out, for longer records)"),
     D_(cont_ds, "continuation", 0, INF, 1, 1, "initial pseudo-arclength step"),
     D_(cont_ds_min, "continuation", 0, INF, 1, 1,
        "smallest step before continuation gives up"),
@@ -294,10 +304,12 @@ void cylstab_params_default(cylstab_params *p) {
   p->routh_zero_tol = 1e-10;
   p->hopf_step = 0.005;
   p->hopf_tol = 1e-10;
+  p->hopf_max_points = 100000;
   p->map_step = 0.1;
   p->map_order = 0;
   p->map_predict = 1;
   p->map_max_rows = 100000;
+  p->series_max_rows = 10000000;
   p->cont_ds = 0.02;
   p->cont_ds_min = 1e-6;
   p->cont_ds_max = 0.1;
@@ -363,20 +375,77 @@ static void choice_names(const cylstab_param_info *info, char *buf,
   }
 }
 
-/* Parse a whole string as a finite double. */
-static int parse_double(const char *s, double *out) {
+int cylstab_parse_number(const char *s, double *out, const char **why) {
+  const char *dummy;
+  if (why == NULL)
+    why = &dummy;
+  *why = "";
+  if (s == NULL || *s == '\0') {
+    *why = "empty (a number is required)";
+    return -1;
+  }
   char *end = NULL;
   errno = 0;
+  double v = strtod(s, &end);
+  int e = errno;
+  /* strtod skips leading white space: the whole string must be the number */
+  if (end == s || *end != '\0' || isspace((unsigned char)s[0])) {
+    *why = "not a number";
+    return -1;
+  }
+  if (isnan(v) || isinf(v)) {
+    *why = isnan(v) ? "not a finite number (nan)"
+                    : (e == ERANGE ? "out of the range of a double "
+                                     "(magnitude above 1.7976931348623157e308)"
+                                   : "not a finite number (inf)");
+    return -1;
+  }
+  /* strtod sets ERANGE on underflow too: a value below the smallest
+   * normal double is held to fewer digits than were given (1e-320 is
+   * 9.99989e-321), or not at all (1e-400 is 0). Refused rather than
+   * changed silently; no parameter has a use for such a value. */
+  if (e == ERANGE || (v != 0.0 && fabs(v) < DBL_MIN)) {
+    *why = v == 0.0 ? "too small for a double (it underflows to 0)"
+                    : "subnormal: below the smallest normal double "
+                      "2.2250738585072014e-308, held to fewer digits than "
+                      "given";
+    return -1;
+  }
+  *out = v;
+  return 0;
+}
+
+/* cylstab_parse_number with spaces and tabs around the number allowed
+ * (INI values and --set KEY = VALUE). */
+static int parse_double(const char *s, double *out, const char **why) {
   while (*s == ' ' || *s == '\t')
     s++;
-  if (*s == '\0')
+  char buf[128];
+  size_t n = strlen(s);
+  while (n > 0 && (s[n - 1] == ' ' || s[n - 1] == '\t'))
+    n--;
+  if (n >= sizeof buf) {
+    *why = "not a number (too long)";
     return -1;
-  double v = strtod(s, &end);
-  while (*end == ' ' || *end == '\t')
-    end++;
-  if (*end != '\0' || errno == ERANGE || !isfinite(v))
+  }
+  memcpy(buf, s, n);
+  buf[n] = '\0';
+  return cylstab_parse_number(buf, out, why);
+}
+
+/* A name value (aero, method): the whole value, spaces around it allowed,
+ * into name (cap bytes); -1 if it is empty, too long or holds a space. */
+static int parse_name(const char *value, char *name, size_t cap) {
+  while (*value == ' ' || *value == '\t')
+    value++;
+  size_t n = strlen(value);
+  while (n > 0 && (value[n - 1] == ' ' || value[n - 1] == '\t'))
+    n--;
+  if (n == 0 || n >= cap || memchr(value, ' ', n) != NULL ||
+      memchr(value, '\t', n) != NULL)
     return -1;
-  *out = v;
+  memcpy(name, value, n);
+  name[n] = '\0';
   return 0;
 }
 
@@ -401,10 +470,11 @@ int cylstab_params_set(cylstab_params *p, const char *key, const char *value,
       *(double *)(base + info->offset) = NAN;
       return CYLSTAB_OK;
     }
-    if (parse_double(value, &v) != 0)
+    const char *why;
+    if (parse_double(value, &v, &why) != 0)
       return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
-                              "%s: '%s' is not a finite number (accepted: %s)",
-                              key, value, range);
+                              "%s: '%s' is %s (accepted: %s)", key, value,
+                              why, range);
     if (!in_range(info, v))
       return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
                               "%s = %g is out of range (accepted: %s)", key, v,
@@ -414,7 +484,8 @@ int cylstab_params_set(cylstab_params *p, const char *key, const char *value,
   }
   case CYLSTAB_PARAM_LONG: {
     double v;
-    if (parse_double(value, &v) != 0 || v != floor(v))
+    const char *why;
+    if (parse_double(value, &v, &why) != 0 || v != floor(v))
       return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
                               "%s: '%s' is not an integer (accepted: %s)", key,
                               value, range);
@@ -428,7 +499,7 @@ int cylstab_params_set(cylstab_params *p, const char *key, const char *value,
   case CYLSTAB_PARAM_AERO: {
     cylstab_aero_kind k;
     char name[32];
-    if (sscanf(value, " %31s", name) != 1 ||
+    if (parse_name(value, name, sizeof name) != 0 ||
         cylstab_aero_kind_parse(name, &k) != CYLSTAB_OK)
       return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
                               "aero: unknown table '%s' (accepted: piecewise, "
@@ -439,7 +510,7 @@ int cylstab_params_set(cylstab_params *p, const char *key, const char *value,
   }
   case CYLSTAB_PARAM_CHOICE: {
     char name[32];
-    if (sscanf(value, " %31s", name) == 1)
+    if (parse_name(value, name, sizeof name) == 0)
       for (int i = 0; info->choices[i] != NULL; i++)
         if (strcmp(name, info->choices[i]) == 0) {
           *(int *)(base + info->offset) = i;
@@ -453,9 +524,10 @@ int cylstab_params_set(cylstab_params *p, const char *key, const char *value,
   }
   case CYLSTAB_PARAM_METHOD: {
     char name[32];
-    if (sscanf(value, " %31s", name) == 1 && strcmp(name, "adams") == 0)
+    int ok = parse_name(value, name, sizeof name) == 0;
+    if (ok && strcmp(name, "adams") == 0)
       *(cylstab_ode_method *)(base + info->offset) = CYLSTAB_METHOD_ADAMS;
-    else if (sscanf(value, " %31s", name) == 1 && strcmp(name, "bdf") == 0)
+    else if (ok && strcmp(name, "bdf") == 0)
       *(cylstab_ode_method *)(base + info->offset) = CYLSTAB_METHOD_BDF;
     else
       return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
@@ -743,6 +815,66 @@ int cylstab_params_load(cylstab_params *p, const char *path,
   return st;
 }
 
+/* The derived groups, unchecked. */
+static void compute_derived(const cylstab_params *p, cylstab_derived *out) {
+  memset(out, 0, sizeof *out);
+  out->s = PI * p->D * p->D / 4.0;
+  out->R_given = !isnan(p->R);
+  out->R1_given = !isnan(p->R1);
+  out->L_over_l_given = !isnan(p->L_over_l);
+  out->R = out->R_given ? p->R : p->rho * out->s * p->l / (2.0 * p->mass);
+  out->R1 = out->R1_given
+                ? p->R1
+                : p->rho * out->s * p->L * p->l * p->l / (2.0 * p->Jy);
+  out->L_over_l = out->L_over_l_given ? p->L_over_l : p->L / p->l;
+  out->k = out->L_over_l / 2.0;
+  out->w0 = sqrt(p->g / p->l);
+  out->v_scale = sqrt(p->g * p->l);
+  out->Jy_ml2 = p->Jy / (p->mass * p->l * p->l);
+  out->rho_sl_m = p->rho * out->s * p->l / p->mass;
+  double damp = p->mu * out->L_over_l;
+  double net = damp - p->mys * out->k;
+  out->delta_eff =
+      (net != 0.0 && damp / net > 0.0) ? p->delta * damp / net : NAN;
+  out->eps_vdp = p->my_b != 0.0 ? damp * sqrt(out->R1 / fabs(p->my_b)) : NAN;
+}
+
+/* Derived groups are checked like given keys: each comes from positive
+ * finite inputs, so a result that is not finite and > 0 is an overflow or
+ * an underflow of the inputs (D = 1e200 gives R = inf, l = 1e-300 gives
+ * R1 = 0), refused naming the inputs it comes from. A given R, R1 or
+ * L_over_l was checked against its own range when it was set (R = 0 is a
+ * legitimate limit) and is not checked again. */
+static int check_derived(const cylstab_derived *d, cylstab_diag *diag) {
+  const struct {
+    const char *what;
+    double v;
+    int given;
+  } g[] = {
+      {"R = rho s l/(2 m) = %s from rho, D, l, mass", d->R, d->R_given},
+      {"R1 = rho s L l^2/(2 Jy) = %s from rho, D, L, l, Jy", d->R1,
+       d->R1_given},
+      {"L_over_l = L/l = %s from L, l", d->L_over_l, d->L_over_l_given},
+      {"w0 = sqrt(g/l) = %s from g, l", d->w0, 0},
+      {"v_scale = sqrt(g l) = %s from g, l", d->v_scale, 0},
+      {"s = pi D^2/4 = %s from D", d->s, 0},
+      {"Jy/(m l^2) = %s from Jy, mass, l", d->Jy_ml2, 0},
+      {"rho s l/m = %s from rho, D, l, mass", d->rho_sl_m, 0},
+  };
+  for (size_t i = 0; i < sizeof g / sizeof g[0]; i++) {
+    if (g[i].given || (isfinite(g[i].v) && g[i].v > 0.0))
+      continue;
+    char num[40], what[160];
+    cylstab_format_double(g[i].v, num, sizeof num);
+    snprintf(what, sizeof what, g[i].what, num);
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
+                            "%s: must be finite and > 0 (the inputs "
+                            "overflow or underflow a double)",
+                            what);
+  }
+  return CYLSTAB_OK;
+}
+
 int cylstab_params_validate(const cylstab_params *p, cylstab_diag *diag) {
   if (p->valid_angle > p->valid_angle_max)
     return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
@@ -775,7 +907,17 @@ int cylstab_params_validate(const cylstab_params *p, cylstab_diag *diag) {
                             "continuation steps must satisfy cont_ds_min <= "
                             "cont_ds <= cont_ds_max (got %g, %g, %g)",
                             p->cont_ds_min, p->cont_ds, p->cont_ds_max);
-  return CYLSTAB_OK;
+  /* a step shorter than the accuracy of each corrected point cannot be
+   * told from no step: the branch would make no progress */
+  if (p->cont_ds_min < p->newton_tol)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
+                            "cont_ds_min = %g must be at least newton_tol = "
+                            "%g (a shorter step is below the accuracy of the "
+                            "points it joins)",
+                            p->cont_ds_min, p->newton_tol);
+  cylstab_derived d;
+  compute_derived(p, &d);
+  return check_derived(&d, diag);
 }
 
 void cylstab_format_double(double v, char *buf, size_t len) {
@@ -831,26 +973,7 @@ int cylstab_params_derive(const cylstab_params *p, cylstab_derived *out,
   int st = cylstab_params_validate(p, diag);
   if (st != CYLSTAB_OK)
     return st;
-  memset(out, 0, sizeof *out);
-  out->s = PI * p->D * p->D / 4.0;
-  out->R_given = !isnan(p->R);
-  out->R1_given = !isnan(p->R1);
-  out->L_over_l_given = !isnan(p->L_over_l);
-  out->R = out->R_given ? p->R : p->rho * out->s * p->l / (2.0 * p->mass);
-  out->R1 = out->R1_given
-                ? p->R1
-                : p->rho * out->s * p->L * p->l * p->l / (2.0 * p->Jy);
-  out->L_over_l = out->L_over_l_given ? p->L_over_l : p->L / p->l;
-  out->k = out->L_over_l / 2.0;
-  out->w0 = sqrt(p->g / p->l);
-  out->v_scale = sqrt(p->g * p->l);
-  out->Jy_ml2 = p->Jy / (p->mass * p->l * p->l);
-  out->rho_sl_m = p->rho * out->s * p->l / p->mass;
-  double damp = p->mu * out->L_over_l;
-  double net = damp - p->mys * out->k;
-  out->delta_eff =
-      (net != 0.0 && damp / net > 0.0) ? p->delta * damp / net : NAN;
-  out->eps_vdp = p->my_b != 0.0 ? damp * sqrt(out->R1 / fabs(p->my_b)) : NAN;
+  compute_derived(p, out);
   return CYLSTAB_OK;
 }
 
@@ -871,5 +994,11 @@ int cylstab_params_speed(const cylstab_params *p, double nu, double velocity,
   out->velocity = nu * vs;
   out->Re = out->velocity * p->D / p->nu_air;
   out->Sh = 1.0 / (2.0 * PI * nu);
+  if (!(isfinite(out->velocity) && out->velocity > 0.0 &&
+        isfinite(out->Re) && out->Re > 0.0 && out->Sh > 0.0))
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "speed", 0,
+                            "nu = %g: the speed %g m/s or the Reynolds number "
+                            "v D/nu_air = %g is not finite and > 0",
+                            nu, out->velocity, out->Re);
   return CYLSTAB_OK;
 }

@@ -68,10 +68,12 @@ typedef struct cylstab_params {
   double eq_tol, eq_dedup_tol, eq_beta_lo, eq_beta_hi;
   long eq_max_iter, eq_starts;
   double routh_zero_tol, hopf_step, hopf_tol;
+  long hopf_max_points; /* most grid points of one Hopf scan */
   double map_step;  /* fixed step of the map's sweeps, tau units */
   long map_order;   /* map sweeps: 0 RK4, k Adams-Bashforth-Moulton order k */
   long map_predict; /* 1: secant predictor along branches of orbits */
   long map_max_rows; /* most rows (--par values) of one map grid */
+  long series_max_rows; /* most rows of a time series written or read */
   /* [continuation] */
   double cont_ds, cont_ds_min, cont_ds_max;
   long cont_max_points, shoot_segments;
@@ -101,6 +103,14 @@ typedef struct cylstab_param_info {
   const char *doc;      /* one line: meaning, unit, where the default is from */
   const char *const *choices; /* CYLSTAB_PARAM_CHOICE: the names, NULL-ended */
 } cylstab_param_info;
+
+/* A whole string as a finite, normal double (or 0): -1 with *why (may be
+ * NULL; a static phrase: "not a number", "empty ...", "not a finite
+ * number (nan)", "out of the range of a double ...", "subnormal: ...",
+ * "too small for a double ...") for anything else, 0 and *out otherwise.
+ * No spaces allowed. Subnormal values are refused, not rounded: a double
+ * holds them to fewer digits than given (1e-320 reads as 9.99989e-321). */
+int cylstab_parse_number(const char *s, double *out, const char **why);
 
 /* Fill p with the docs/model.md defaults. */
 void cylstab_params_default(cylstab_params *p);
