@@ -10,6 +10,7 @@
 #include "cylstab/cylinder/stability.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 /* The model's Jacobian at the trivial equilibrium, nu = 0.2 .. 4: the Routh
@@ -137,8 +138,86 @@ static void spectrum_should_give_one_row_per_grid_speed(void **state) {
       CYLSTAB_ERR_INPUT);
 }
 
+/* The stability query at R = 0 (the van der Pol limit's roll: an undamped
+ * pendulum, Re lambda = 0 exactly) and at a tiny R (mass = 1e20: damping
+ * 1e-21, below rounding): the scan does not take the rounding of the
+ * on-axis pairs for Hopf crossings (it stopped with "Re lambda does not
+ * change sign on [0.07, 0.075]", exit 2), and the pairs are reported on
+ * the axis, neither stable nor unstable. A grid step too coarse to track
+ * the pairs (hopf_step = 1) is a solver failure naming the step
+ * (CYLSTAB_ERR_NOCONV: exit 1), not bad input. */
+static cylstab_stability_query *query(const char *set, double step, int *st,
+                                      cylstab_diag *d) {
+  cylstab_params p;
+  cylstab_params_default(&p);
+  if (set != NULL)
+    assert_int_equal(cylstab_params_assign(&p, set, NULL), CYLSTAB_OK);
+  cylstab_model m;
+  assert_int_equal(cylstab_model_init(&p, &m, NULL), CYLSTAB_OK);
+  cylstab_eigen_work *w = NULL;
+  assert_int_equal(cylstab_eigen_work_create(CYLSTAB_NSTATE, &w, NULL),
+                   CYLSTAB_OK);
+  cylstab_stability_query *q = malloc(sizeof *q);
+  assert_non_null(q);
+  cylstab_hopf_opts ho;
+  cylstab_hopf_opts_default(&ho);
+  *st = cylstab_stability_query_run(&m, 2.28, 0.05, 5.0, step, 1e-10, &ho, w,
+                                    q, d);
+  cylstab_eigen_work_free(w);
+  return q;
+}
+
+static void query_should_report_undamped_pairs_on_the_axis(void **state) {
+  (void)state;
+  const char *sets[] = {"R=0", "mass=1e20"};
+  for (size_t k = 0; k < 2; k++) {
+    int st;
+    cylstab_diag d;
+    cylstab_diag_clear(&d);
+    cylstab_stability_query *q = query(sets[k], 0.005, &st, &d);
+    if (st != CYLSTAB_OK)
+      fail_msg("%s: %s", sets[k], d.message);
+    /* the yaw pair: unstable (Re 0.188 at 2.28), the pitch and roll pairs
+     * undamped */
+    size_t axis = 0;
+    for (size_t i = 0; i < q->n_pairs; i++) {
+      if (q->pair[i].mode == CYLSTAB_MODE_YAW)
+        assert_true(q->pair[i].re > 0.1 && !q->pair[i].on_axis);
+      else {
+        assert_true(q->pair[i].on_axis);
+        axis++;
+      }
+    }
+    assert_int_equal(axis, 2);
+    assert_int_equal(q->n_hopf, 0);
+    assert_non_null(strstr(q->verdict, "imaginary axis"));
+    free(q);
+  }
+  /* the default parameters: no pair on the axis */
+  int st;
+  cylstab_stability_query *q = query(NULL, 0.005, &st, NULL);
+  assert_int_equal(st, CYLSTAB_OK);
+  for (size_t i = 0; i < q->n_pairs; i++)
+    assert_false(q->pair[i].on_axis);
+  free(q);
+}
+
+static void coarse_hopf_grid_should_be_a_solver_failure(void **state) {
+  (void)state;
+  int st;
+  cylstab_diag d;
+  cylstab_diag_clear(&d);
+  cylstab_stability_query *q = query(NULL, 1.0, &st, &d);
+  free(q);
+  assert_int_equal(st, CYLSTAB_ERR_NOCONV);
+  if (strstr(d.message, "too coarse") == NULL)
+    fail_msg("%s", d.message);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(query_should_report_undamped_pairs_on_the_axis),
+      cmocka_unit_test(coarse_hopf_grid_should_be_a_solver_failure),
       cmocka_unit_test(routh_should_match_the_eigenvalues_of_the_model),
       cmocka_unit_test(mode_should_label_the_decoupled_pitch_pair),
       cmocka_unit_test(spectrum_should_give_one_row_per_grid_speed),

@@ -109,7 +109,13 @@ static int stability_parse(cli_ctx *ctx, int argc, char **argv,
                        "--hopf-range %s must contain nu = %s strictly inside",
                        range_arg, cli_n(nu).s);
   }
-  return CLI_OK;
+  /* the scan over [lo, hi] and the follows of each pair from nu to either
+   * end: all on that grid */
+  char what[300];
+  snprintf(what, sizeof what, "%s%s (nu = %s)",
+           range_arg != NULL ? "--hopf-range " : "the default range",
+           range_arg != NULL ? range_arg : "", cli_n(nu).s);
+  return cli_check_hopf_grid(ctx, what, a->lo, a->hi, ctx->params.hopf_step);
 }
 
 static int stability_run(const cli_ctx *ctx, const stability_args *a,
@@ -203,6 +209,7 @@ static cJSON *stability_json(const stability_args *a,
     const cylstab_stability_pair *p = &q->pair[k];
     cJSON *o = cJSON_CreateObject();
     cJSON_AddStringToObject(o, "mode", cylstab_mode_name(p->mode));
+    cJSON_AddBoolToObject(o, "on_axis", p->on_axis);
     cJSON_AddNumberToObject(o, "re", p->re);
     cJSON_AddNumberToObject(o, "im", p->im);
     cJSON_AddItemToObject(o, "hopf_below",

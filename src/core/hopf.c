@@ -9,6 +9,7 @@
 #include "cylstab/core/linalg.h"
 
 #include <complex.h>
+#include <stdio.h>
 #include <float.h>
 #include <math.h>
 #include <stdlib.h>
@@ -604,6 +605,32 @@ int cylstab_hopf_refine(const cylstab_ode *ode_template, double p_a, double p_b,
   return st;
 }
 
+/* Re lambda is zero to round-off: |re| <= re_zero max(1, |lambda|). A
+ * pair that sits on the imaginary axis at both ends of a step (a
+ * conservative, undamped oscillator: the roll pendulum at R = 0) changes
+ * the sign of its real part by rounding alone; that is not a crossing. */
+static int on_axis(const cylstab_hopf_opts *o, double re, double im) {
+  return fabs(re) <= o->re_zero * fmax(1.0, hypot(re, im));
+}
+
+/* A refinement inside a scan or a follow that fails for want of a sign
+ * change (or of a pair) is not the caller's bad input: the grid saw a
+ * crossing that the direct tracking does not, so the grid step is too
+ * coarse to tell the pairs apart. Reported as CYLSTAB_ERR_NOCONV with the
+ * step's ends. */
+static int refine_failed(cylstab_diag *diag, int st, double pa, double pb) {
+  if (st != CYLSTAB_ERR_INPUT)
+    return st;
+  char inner[sizeof diag->message];
+  snprintf(inner, sizeof inner, "%s", diag != NULL ? diag->message : "");
+  return cylstab_diag_set(
+      diag, CYLSTAB_ERR_NOCONV, "cylstab_hopf_scan", 0,
+      "a pair's real part changes sign between p = %.10g and %.10g on the "
+      "grid, but refining it failed (%s): the grid step %.3g is too coarse to "
+      "track the pairs",
+      pa, pb, inner, fabs(pb - pa));
+}
+
 /* ---- scan
  * -------------------------------------------------------------------- */
 
@@ -672,13 +699,17 @@ int cylstab_hopf_scan(const cylstab_ode *ode_template, double p_lo, double p_hi,
         if (!used_prev[i])
           continue;
         size_t j = match[i];
-        if ((prev_wr[i] > 0.0) == (cwr[j] > 0.0))
+        if ((prev_wr[i] > 0.0) == (cwr[j] > 0.0) ||
+            (on_axis(opts, prev_wr[i], prev_wi[i]) &&
+             on_axis(opts, cwr[j], cwi[j])))
           continue;
         cylstab_hopf_point hp;
         memcpy(b.x, prev_x, n * sizeof *prev_x);
         st = refine_in(&b, p_prev, p, prev_wr[i] + I * prev_wi[i], &hp);
-        if (st != CYLSTAB_OK)
+        if (st != CYLSTAB_OK) {
+          st = refine_failed(diag, st, p_prev, p);
           break;
+        }
         hp.hurwitz_lo = prev_h;
         hp.hurwitz_hi = h;
         hp.hurwitz_sign_change = (prev_h > 0.0) != (h > 0.0);
@@ -749,7 +780,8 @@ int cylstab_hopf_follow(const cylstab_ode *ode_template, double p_from,
     double re = b.wr[j];
     out->re_lambda = re;
     out->omega = b.wi[j];
-    if ((re > 0.0) != (re_prev > 0.0)) {
+    if ((re > 0.0) != (re_prev > 0.0) &&
+        !(on_axis(opts, re, b.wi[j]) && on_axis(opts, re_prev, cimag(ref)))) {
       double xc[NMAX];
       memcpy(xc, b.x, b.n * sizeof *xc);
       memcpy(b.x, x_prev, b.n * sizeof *x_prev);
@@ -762,6 +794,8 @@ int cylstab_hopf_follow(const cylstab_ode *ode_template, double p_from,
       st = refine_in(&b, pa, pb, ra, out);
       if (st == CYLSTAB_OK)
         *found = 1;
+      else
+        st = refine_failed(diag, st, pa, pb);
       break;
     }
     ref = b.wr[j] + I * b.wi[j];

@@ -179,6 +179,7 @@ int cylstab_stability_query_run(
     p->mode = r->mode[i];
     p->re = r->wr[i];
     p->im = r->wi[i];
+    p->on_axis = fabs(p->re) <= opts->re_zero * mag;
     int found = 0;
     st = cylstab_hopf_follow(&ode, nu, nu_lo, follow_steps(nu, nu_lo, nu_step),
                              cylstab_equilibria_model_trivial, (void *)model, x,

@@ -67,7 +67,19 @@ void cylstab_stability_build_verdict(cylstab_stability_query *q) {
     const cylstab_stability_pair *p = &q->pair[k];
     const char *m = cylstab_mode_name(p->mode);
     double f_hz = q->rep.freq_hz[p->index];
-    if (p->re > 0.0) {
+    if (p->on_axis) {
+      cat(v, len,
+          " The %s pair (%.4g Hz) lies on the imaginary axis (Re lambda = "
+          "%.3g, zero to rounding): undamped at linear order, neither "
+          "stable nor unstable, so the linearization does not decide its "
+          "fate (at R = 0 the aerodynamic damping of the pendulum "
+          "vanishes)",
+          m, f_hz, p->re);
+      if (p->has_above)
+        cat(v, len, "; it crosses at nu = %.6g (%s Hopf, l1 = %.3g)",
+            p->above.p, crit(&p->above), p->above.l1);
+      cat(v, len, ".");
+    } else if (p->re > 0.0) {
       cat(v, len, " The %s pair (%.4g Hz) is unstable, Re lambda = %.3g", m,
           f_hz, p->re);
       if (p->has_below) {

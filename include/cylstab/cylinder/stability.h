@@ -66,6 +66,9 @@ typedef struct cylstab_stability_pair {
   size_t index; /* into report.wr/wi (the member with Im > 0) */
   int mode;
   double re, im; /* at the queried nu */
+  int on_axis;   /* |re| <= opts->re_zero max(1, |lambda|): zero to
+                    rounding (an undamped pair: roll and pitch at R = 0),
+                    neither stable nor unstable at linear order */
   int has_below, has_above;
   cylstab_hopf_point below; /* its crossing followed down in nu; if none,
                                below.p is where the follow stopped and
