@@ -36,6 +36,15 @@
  * largest orbit of the branch, it is taken as a Hopf point (not located). */
 #define HOPF_SMALL 0.3
 
+/* A branch whose p stays within cont_locate_tol (relative to max(1, |p|))
+ * over this many accepted points, with no fold (dp/ds changing sign) among
+ * them, is not being followed: its steps are at the round-off of the
+ * points (cont_ds = 1e-300 gave 4001 points all at the start's p). It
+ * stops and says so. 50 points at the default smallest step 1e-6 cover an
+ * arclength of 5e-5, which moves p by far more than 1e-8 anywhere but at
+ * a fold. */
+#define STALL_POINTS 50
+
 const char *cylstab_point_type_name(int type) {
   switch (type) {
   case CYLSTAB_PT_START:
@@ -341,6 +350,9 @@ typedef struct direction {
   double ds;
   size_t count;    /* accepted points */
   double size_max; /* largest orbit so far */
+  double stall_p;   /* p at the start of the current stall window */
+  size_t stall_n;   /* points accepted since then */
+  int stall_turn;   /* a fold (dp/ds sign change) since then */
 } direction;
 
 /* Append pt to the direction's points and report it to the progress
@@ -386,6 +398,9 @@ static int start_direction(run *r, const cylstab_cont_point *start, int dir,
   dn->ds = r->opts->ds;
   dn->count = 0;
   dn->size_max = orbit_size(&dn->prev);
+  dn->stall_p = dn->prev.p;
+  dn->stall_n = 0;
+  dn->stall_turn = 0;
   *dn->end_status = CYLSTAB_OK;
   dn->reason[0] = '\0';
   return CYLSTAB_OK;
@@ -532,10 +547,30 @@ static int accept_point(run *r, direction *dn, const cylstab_orbit *o,
   if (st != CYLSTAB_OK)
     return st;
   dn->count++;
-  memcpy(r->u, r->unew, N * sizeof *r->u);
+  if ((r->t[N - 1] > 0.0) != (r->tnew[N - 1] > 0.0))
+    dn->stall_turn = 1;
+  dn->stall_n++;
   memcpy(r->t, r->tnew, N * sizeof *r->t);
+  memcpy(r->u, r->unew, N * sizeof *r->u);
   dn->prev = *o;
   *stop = 0;
+  if (dn->stall_n >= STALL_POINTS) {
+    double tol = r->opts->locate_tol * fmax(1.0, fabs(o->p));
+    if (!dn->stall_turn && fabs(o->p - dn->stall_p) <= tol) {
+      (*dn->pts)[*dn->np - 1].type = CYLSTAB_PT_MX;
+      finish(dn, CYLSTAB_NOT_CONVERGED,
+             "no progress in p: the last %d points stay within %.3g of p = "
+             "%.10g (step %.3g, cont_ds_min %.3g): the branch is not being "
+             "followed",
+             STALL_POINTS, fabs(o->p - dn->stall_p), o->p, dn->ds,
+             r->opts->ds_min);
+      *stop = 1;
+      return CYLSTAB_OK;
+    }
+    dn->stall_p = o->p;
+    dn->stall_n = 0;
+    dn->stall_turn = 0;
+  }
   if (collapsed(o)) {
     (*dn->pts)[*dn->np - 1].type = CYLSTAB_PT_MX;
     finish(dn, CYLSTAB_NOT_CONVERGED,

@@ -334,6 +334,47 @@ impossible_tolerance_should_stop_the_branch_with_a_failure(void **state) {
   cylstab_shooter_free(s);
 }
 
+/* A branch that makes no progress in p stops and says so: steps of 1e-10
+ * (cont_ds = cont_ds_min = cont_ds_max) on the normal form's branch
+ * r = sqrt(p) move p by about 1e-10 each, so 50 points stay within
+ * cont_locate_tol = 1e-8 of the start with no fold among them. Before, the
+ * direction ran to cont_max_points (4001 points all at the start's p in
+ * the cylinder case of the issue: 223 s). */
+static void stalled_branch_should_stop_and_say_so(void **state) {
+  (void)state;
+  double w = 1.0;
+  cylstab_ode ode = support_ode(2, support_hopf_nf_rhs, &w);
+  cylstab_periodic_opts par = popts();
+  cylstab_shooter *s = make_shooter(&ode, &par);
+  cylstab_hopf_point h = hnf_hopf(&w);
+  cylstab_orbit o;
+  cylstab_diag d;
+  assert_int_equal(cylstab_periodic_guess_hopf(&h, 0.25, 4, &o, &d),
+                   CYLSTAB_OK);
+  assert_int_equal(cylstab_periodic_solve(s, &o, &d), CYLSTAB_OK);
+  cylstab_cont_opts co;
+  cylstab_cont_opts_default(0.1, 0.5, &co);
+  co.ds = co.ds_min = co.ds_max = 1e-10;
+  co.direction = 1;
+  cylstab_branch br;
+  assert_int_equal(cylstab_continue(s, &o, &co, &br, &d), CYLSTAB_OK);
+  fprintf(stderr, "stalled branch: %zu points: %s\n", br.n, br.end_reason[1]);
+  assert_int_equal(br.end_status[1], CYLSTAB_NOT_CONVERGED);
+  assert_non_null(strstr(br.end_reason[1], "no progress in p"));
+  assert_true(br.n <= 1 + 50);
+  assert_int_equal(br.pts[br.n - 1].type, CYLSTAB_PT_MX);
+  assert_true(fabs(br.pts[br.n - 1].orbit.p - 0.25) < 1e-8);
+  cylstab_branch_free(&br);
+  /* the default steps on the same branch do progress (no false stop) */
+  cylstab_cont_opts_default(0.1, 0.5, &co);
+  co.direction = 1;
+  assert_int_equal(cylstab_continue(s, &o, &co, &br, &d), CYLSTAB_OK);
+  assert_null(strstr(br.end_reason[1], "no progress"));
+  assert_true(br.pts[br.n - 1].orbit.p > 0.5 - 1e-9);
+  cylstab_branch_free(&br);
+  cylstab_shooter_free(s);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(hopf_normal_form_branch_should_start_at_the_hopf_point),
@@ -342,6 +383,7 @@ int main(void) {
           rossler_first_pd_should_be_confirmed_by_a_period_two_orbit),
       cmocka_unit_test(
           impossible_tolerance_should_stop_the_branch_with_a_failure),
+      cmocka_unit_test(stalled_branch_should_stop_and_say_so),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

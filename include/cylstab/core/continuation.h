@@ -12,7 +12,9 @@
  * correction of <= 2 Newton iterations grows ds by 1.5, >= 6 iterations
  * shrinks it by 0.7, within [cont_ds_min, cont_ds_max]; a corrected point
  * further than 2 ds from the predictor is rejected like a failure (branch
- * jumping).
+ * jumping). A branch whose p stays within cont_locate_tol over 50
+ * accepted points with no fold among them makes no progress and stops
+ * (end status CYLSTAB_NOT_CONVERGED, the reason says so).
  *
  * Test functions between consecutive points (the trivial multiplier left
  * out; counts use floquet_tol):
