@@ -1,6 +1,7 @@
 /* cylstab classify: the regime of a recorded time series of roll and
  * sideslip (simulated or measured), read from a CSV with a header. */
 #include "cli.h"
+#include "series_csv.h"
 #include "verbs.h"
 
 #include "cylstab/core/classify.h"
@@ -47,123 +48,16 @@ static const char *help =
     "thresholds are\nthe [classify] parameters. Frequencies are printed in "
     "rad per tau and in Hz.\n";
 
-/* The columns read, in this order; the first three are required (one of
- * tau and t_s). */
-enum { COL_TAU, COL_TS, COL_GAMMA, COL_BETA, COL_DGAMMA, COL_DBETA, COL_THETA };
-#define N_COLS 7
-static const char *const col_names[N_COLS] = {
-    "tau", "t_s", "gamma", "beta", "dgamma", "dbeta", "theta"};
-
-typedef struct record {
-  size_t n, cap;
-  double *v[N_COLS]; /* v[c] NULL when column c is not read */
-} record;
-
-static void record_free(record *r) {
-  for (int c = 0; c < N_COLS; c++)
-    free(r->v[c]);
-}
-
-/* The field of line (comma separated, '\r' and spaces trimmed) at index k
- * into buf; 0 if the line has fewer fields. */
-static int field(const char *line, size_t k, char *buf, size_t len) {
-  const char *p = line;
-  for (size_t i = 0; i < k; i++) {
-    p = strchr(p, ',');
-    if (p == NULL)
-      return 0;
-    p++;
-  }
-  while (*p == ' ' || *p == '\t')
-    p++;
-  size_t m = strcspn(p, ",\r\n");
-  while (m > 0 && (p[m - 1] == ' ' || p[m - 1] == '\t'))
-    m--;
-  if (m >= len)
-    m = len - 1;
-  memcpy(buf, p, m);
-  buf[m] = '\0';
-  return 1;
-}
-
-/* Room for one more row in the columns the header has (idx[c] >= 0). */
-static int grow(const cli_ctx *ctx, record *r, const long idx[N_COLS]) {
-  if (r->n < r->cap)
-    return CLI_OK;
-  size_t cap = r->cap ? 2 * r->cap : 4096;
-  for (int c = 0; c < N_COLS; c++) {
-    if (idx[c] < 0)
-      continue;
-    double *b = realloc(r->v[c], cap * sizeof *b);
-    if (b == NULL)
-      return cli_error(ctx, CLI_FAIL, "out of memory (%zu rows)", r->n);
-    r->v[c] = b;
-  }
-  r->cap = cap;
-  return CLI_OK;
-}
-
-/* Read the columns of the header into r; idx[c] the field index of column
- * c, -1 if absent (r->v[c] then stays NULL). */
-static int read_csv(const cli_ctx *ctx, const char *path, FILE *f, record *r,
-                    long idx[N_COLS]) {
-  char *line = NULL;
-  size_t len = 0;
-  ssize_t got = getline(&line, &len, f);
-  if (got <= 0) {
-    free(line);
-    return cli_error(ctx, CLI_USAGE, "--in %s: empty file (need a header)",
-                     path);
-  }
-  for (int c = 0; c < N_COLS; c++)
-    idx[c] = -1;
-  /* a spreadsheet's UTF-8 byte order mark before the first name */
-  const char *hdr = strncmp(line, "\xEF\xBB\xBF", 3) == 0 ? line + 3 : line;
-  char name[64];
-  for (size_t k = 0; field(hdr, k, name, sizeof name); k++)
-    for (int c = 0; c < N_COLS; c++)
-      if (strcmp(name, col_names[c]) == 0 && idx[c] < 0)
-        idx[c] = (long)k;
-  int rc = CLI_OK;
-  if (idx[COL_TAU] < 0 && idx[COL_TS] < 0)
-    rc = cli_error(ctx, CLI_USAGE,
-                   "--in %s: no time column (need 'tau' or 't_s' in the "
-                   "header)",
-                   path);
-  else if (idx[COL_GAMMA] < 0 || idx[COL_BETA] < 0)
-    rc = cli_error(ctx, CLI_USAGE,
-                   "--in %s: no '%s' column in the header (need gamma and "
-                   "beta, rad)",
-                   path, idx[COL_GAMMA] < 0 ? "gamma" : "beta");
-  long lineno = 1;
-  while (rc == CLI_OK && (got = getline(&line, &len, f)) > 0) {
-    lineno++;
-    if (strspn(line, " \t\r\n") == (size_t)got)
-      continue; /* blank line */
-    if ((rc = grow(ctx, r, idx)) != CLI_OK)
-      break;
-    for (int c = 0; c < N_COLS && rc == CLI_OK; c++) {
-      if (idx[c] < 0)
-        continue;
-      char cell[128];
-      if (!field(line, (size_t)idx[c], cell, sizeof cell)) {
-        rc = cli_error(ctx, CLI_USAGE, "%s:%ld: no '%s' field (line too short)",
-                       path, lineno, col_names[c]);
-        break;
-      }
-      char where[512];
-      snprintf(where, sizeof where, "%s:%ld: column '%s'", path, lineno,
-               col_names[c]);
-      rc = cli_parse_double(ctx, where, cell, &r->v[c][r->n]);
-    }
-    if (rc == CLI_OK)
-      r->n++;
-  }
-  free(line);
-  if (rc == CLI_OK && ferror(f))
-    rc = cli_error(ctx, CLI_USAGE, "--in %s: read error", path);
-  return rc;
-}
+/* The columns (series_csv.h). */
+enum {
+  COL_TAU = CSV_COL_TAU,
+  COL_TS = CSV_COL_TS,
+  COL_GAMMA = CSV_COL_GAMMA,
+  COL_BETA = CSV_COL_BETA,
+  COL_DGAMMA = CSV_COL_DGAMMA,
+  COL_DBETA = CSV_COL_DBETA,
+  COL_THETA = CSV_COL_THETA
+};
 
 static cJSON *verdict_json(const cylstab_classification *c, double w0,
                            const char *time_col, size_t n) {
@@ -243,7 +137,7 @@ typedef struct classify_args {
 } classify_args;
 
 typedef struct classify_data {
-  record r;
+  cli_series_csv r;
   const char *time_col;
   double *t; /* the time column, in tau */
   double w0;
@@ -284,12 +178,13 @@ static int classify_load(const cli_ctx *ctx, const classify_args *a,
   if (f == NULL)
     return cli_error(ctx, CLI_USAGE, "--in %s: cannot open: %s", a->in_path,
                      strerror(errno));
-  long idx[N_COLS];
-  rc = read_csv(ctx, a->in_path, f, &d->r, idx);
+  rc = cli_series_csv_read(ctx, a->in_path, f, ctx->params.series_max_rows,
+                           &d->r);
   if (f != stdin)
     fclose(f);
   if (rc != CLI_OK)
     return rc;
+  const long *idx = d->r.idx;
   int use_ts = a->time_arg != NULL ? strcmp(a->time_arg, "t_s") == 0
                                    : idx[COL_TAU] < 0;
   d->time_col = use_ts ? "t_s" : "tau";
@@ -314,7 +209,7 @@ static int classify_load(const cli_ctx *ctx, const classify_args *a,
 
 static int classify_run(const cli_ctx *ctx, const classify_args *a,
                         classify_data *d) {
-  const record *r = &d->r;
+  const cli_series_csv *r = &d->r;
   cylstab_series s = {r->n,          d->t,          r->v[COL_GAMMA],
                       r->v[COL_BETA], r->v[COL_DGAMMA], r->v[COL_DBETA],
                       r->v[COL_THETA]};
@@ -352,6 +247,6 @@ int cli_cmd_classify(int argc, char **argv) {
     else
       verdict_text(&d.c, d.w0, a.in_path, d.r.n, d.t[0], d.t[d.r.n - 1]);
   }
-  record_free(&d.r);
+  cli_series_csv_free(&d.r);
   return cli_finish(&ctx, rc);
 }
