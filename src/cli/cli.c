@@ -30,12 +30,36 @@ void cli_init(cli_ctx *ctx, const char *verb, int argc) {
 
 /* ---- errors and notes ---- */
 
+/* Control bytes (below 0x20, and 0x7f) of s rewritten as \xNN in place,
+ * cut to fit cap: a message quotes what the user gave (a value, a cell of
+ * a file, a file name), and raw escape sequences must not reach the
+ * terminal, nor a newline split the one-line message. */
+void cli_escape_controls(char *s, size_t cap) {
+  char out[2048];
+  size_t n = 0;
+  for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
+    if (*p < 0x20 || *p == 0x7f) {
+      if (n + 5 >= sizeof out || n + 5 >= cap)
+        break;
+      snprintf(out + n, sizeof out - n, "\\x%02x", *p);
+      n += 4;
+    } else {
+      if (n + 2 >= sizeof out || n + 2 >= cap)
+        break;
+      out[n++] = (char)*p;
+    }
+  }
+  out[n] = '\0';
+  memcpy(s, out, n + 1);
+}
+
 int cli_error(const cli_ctx *ctx, int code, const char *fmt, ...) {
   char msg[sizeof ctx->rep->err_msg];
   va_list ap;
   va_start(ap, fmt);
   vsnprintf(msg, sizeof msg, fmt, ap);
   va_end(ap);
+  cli_escape_controls(msg, sizeof msg);
   fprintf(stderr, "cylstab: %s: %s\n", ctx->verb, msg);
   if (code != CLI_OK && ctx->rep != NULL && ctx->rep->err_code == 0) {
     ctx->rep->err_code = code;
@@ -62,6 +86,7 @@ void cli_note(const cli_ctx *ctx, const char *fmt, ...) {
     notes[pos] = '\0';
     return;
   }
+  cli_escape_controls(notes + pos + (size_t)k, cap - pos - (size_t)k - 1);
   strcat(notes, "\n");
 }
 

@@ -188,6 +188,12 @@ int cli_error(const cli_ctx *ctx, int code, const char *fmt, ...)
 #endif
     ;
 
+/* Control bytes (below 0x20, and 0x7f) of the string s (cap bytes of
+ * room) rewritten as \xNN in place, cut to fit: what cli_error and
+ * cli_note do to every message, so that input quoted in a message never
+ * reaches the terminal raw. */
+void cli_escape_controls(char *s, size_t cap);
+
 /* A note kept until cli_finish (printed on stderr unless the input turns
  * out bad): "cylstab: <verb>: note: <text>". */
 void cli_note(const cli_ctx *ctx, const char *fmt, ...)
@@ -218,7 +224,9 @@ int cli_parse_range(const cli_ctx *ctx, const char *name, const char *arg,
  * --starts)"). */
 int cli_parse_interval(const cli_ctx *ctx, const char *name, const char *arg,
                        int positive, double *a, double *b, const char *no_step);
-/* Comma-separated list of exactly n numbers. */
+/* Comma-separated list of exactly n numbers (n <= CLI_MAX_VECTOR); an
+ * empty item ("0,,0") is refused, not skipped. */
+#define CLI_MAX_VECTOR 64
 int cli_parse_vector(const cli_ctx *ctx, const char *name, const char *arg,
                      size_t n, double *out);
 
@@ -271,6 +279,12 @@ int cli_check_out(const cli_ctx *ctx, const char *path);
 
 /* Standard error is a terminal (for progress bars). */
 int cli_stderr_is_tty(void);
+
+/* A Hopf scan of nu over [lo, hi] at step: refused (printed, CLI_USAGE)
+ * when it needs more than hopf_max_points grid points. what names the
+ * argument that set the range (e.g. "--nu 24000"). */
+int cli_check_hopf_grid(const cli_ctx *ctx, const char *what, double lo,
+                        double hi, double step);
 
 /* ---- numbers as text ---- */
 

@@ -6,23 +6,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-static int to_double(const char *s, double *out) {
-  char *end = NULL;
-  if (s == NULL || *s == '\0')
-    return -1;
-  errno = 0;
-  double v = strtod(s, &end);
-  if (*end != '\0' || errno == ERANGE || !isfinite(v))
-    return -1;
-  *out = v;
-  return 0;
-}
-
 int cli_parse_double(const cli_ctx *ctx, const char *name, const char *arg,
                      double *out) {
-  if (to_double(arg, out) != 0)
-    return cli_error(ctx, CLI_USAGE, "%s: '%s' is not a finite number", name,
-                     arg != NULL ? arg : "");
+  const char *why;
+  if (cylstab_parse_number(arg, out, &why) != 0)
+    return cli_error(ctx, CLI_USAGE, "%s: '%s' is %s", name,
+                     arg != NULL ? arg : "", why);
   return CLI_OK;
 }
 
@@ -35,24 +24,44 @@ int cli_parse_positive(const cli_ctx *ctx, const char *name, const char *arg,
   return CLI_OK;
 }
 
+/* Split buf in place at every sep, the first max parts into parts (empty
+ * parts kept: "1::2" is three parts, the middle one empty); returns the
+ * number of parts. */
+static size_t split(char *buf, char sep, char **parts, size_t max) {
+  size_t n = 0;
+  for (char *p = buf;; n++) {
+    char *q = strchr(p, sep);
+    if (n < max)
+      parts[n] = p;
+    if (q == NULL)
+      return n + 1;
+    *q = '\0';
+    p = q + 1;
+  }
+}
+
 int cli_parse_range(const cli_ctx *ctx, const char *name, const char *arg,
                     int positive, double *a, double *b, double *step) {
   char buf[256];
   if (arg == NULL || strlen(arg) >= sizeof buf)
     return cli_error(ctx, CLI_USAGE, "%s: expected A:B or A:B:STEP", name);
   strcpy(buf, arg);
-  char *parts[4] = {NULL, NULL, NULL, NULL};
-  size_t np = 0;
-  char *save = NULL;
-  for (char *tok = strtok_r(buf, ":", &save); tok != NULL && np < 4;
-       tok = strtok_r(NULL, ":", &save))
-    parts[np++] = tok;
-  if (np < 2 || np > 3 || to_double(parts[0], a) != 0 ||
-      to_double(parts[1], b) != 0 ||
-      (np == 3 && to_double(parts[2], step) != 0))
+  char *parts[3];
+  size_t np = split(buf, ':', parts, 3);
+  const char *what[3] = {"A", "B", "STEP"};
+  if (np < 2 || np > 3)
     return cli_error(ctx, CLI_USAGE,
                      "%s '%s': expected A:B or A:B:STEP with finite numbers",
                      name, arg);
+  double *dst[3] = {a, b, step};
+  for (size_t i = 0; i < np; i++) {
+    const char *why;
+    if (cylstab_parse_number(parts[i], dst[i], &why) != 0)
+      return cli_error(ctx, CLI_USAGE,
+                       "%s '%s': %s '%s' is %s (expected A:B or A:B:STEP "
+                       "with finite numbers)",
+                       name, arg, what[i], parts[i], why);
+  }
   if (np == 2)
     *step = NAN;
   if (positive && !(*a > 0.0))
@@ -81,28 +90,26 @@ int cli_parse_interval(const cli_ctx *ctx, const char *name, const char *arg,
 
 int cli_parse_vector(const cli_ctx *ctx, const char *name, const char *arg,
                      size_t n, double *out) {
-  char buf[1024];
-  if (arg == NULL || strlen(arg) >= sizeof buf)
+  char buf[1024], *parts[CLI_MAX_VECTOR];
+  if (arg == NULL || strlen(arg) >= sizeof buf || n > CLI_MAX_VECTOR)
     return cli_error(ctx, CLI_USAGE, "%s: expected %zu comma-separated numbers",
                      name, n);
   strcpy(buf, arg);
-  size_t k = 0;
-  char *save = NULL;
-  for (char *tok = strtok_r(buf, ",", &save); tok != NULL;
-       tok = strtok_r(NULL, ",", &save)) {
-    if (k >= n || to_double(tok, &out[k]) != 0)
-      return cli_error(ctx, CLI_USAGE,
-                       "%s '%s': expected %zu comma-separated finite numbers",
-                       name, arg, n);
-    k++;
-  }
+  size_t k = split(buf, ',', parts, n);
   if (k != n)
     return cli_error(ctx, CLI_USAGE,
                      "%s '%s': expected %zu comma-separated numbers, got %zu",
                      name, arg, n, k);
+  for (size_t i = 0; i < n; i++) {
+    const char *why;
+    if (cylstab_parse_number(parts[i], &out[i], &why) != 0)
+      return cli_error(ctx, CLI_USAGE,
+                       "%s '%s': number %zu '%s' is %s (expected %zu "
+                       "comma-separated finite numbers)",
+                       name, arg, i + 1, parts[i], why, n);
+  }
   return CLI_OK;
 }
-
 
 /* "... ; on the paper's scale (v / 3.114 m/s) nu = ..." for a note. */
 static double paper_nu(double v) { return v / CLI_PAPER_V_SCALE; }
@@ -219,4 +226,17 @@ int cli_resolve_speed_range(const cli_ctx *ctx, const char *nu_name,
   out->b = b;
   out->step = step;
   return CLI_OK;
+}
+
+int cli_check_hopf_grid(const cli_ctx *ctx, const char *what, double lo,
+                        double hi, double step) {
+  double n = (hi - lo) / step + 1.0;
+  if (n <= (double)ctx->params.hopf_max_points)
+    return CLI_OK;
+  return cli_error(ctx, CLI_USAGE,
+                   "%s: the Hopf scan of nu in [%s, %s] at step %s needs %.3g "
+                   "grid points, more than hopf_max_points = %ld (narrow the "
+                   "range, or raise hopf_step or hopf_max_points)",
+                   what, cli_n(lo).s, cli_n(hi).s, cli_n(step).s, n,
+                   ctx->params.hopf_max_points);
 }

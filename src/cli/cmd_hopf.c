@@ -77,10 +77,9 @@ static int hopf_parse(cli_ctx *ctx, int argc, char **argv, hopf_args *a) {
   a->a = r.a;
   a->b = r.b;
   a->step = isnan(r.step) ? ctx->params.hopf_step : r.step;
-  if ((a->b - a->a) / a->step > 1e7)
-    return cli_error(ctx, CLI_USAGE, "%s %s: %.3g grid points, too many",
-                     r.option, r.text, (a->b - a->a) / a->step);
-  return CLI_OK;
+  char what[300];
+  snprintf(what, sizeof what, "%s %s", r.option, r.text);
+  return cli_check_hopf_grid(ctx, what, a->a, a->b, a->step);
 }
 
 static int hopf_run(const cli_ctx *ctx, const hopf_args *a, hopf_result *r) {

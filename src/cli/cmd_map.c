@@ -306,6 +306,15 @@ static int map_parse(cli_ctx *ctx, int argc, char **argv, map_args *a) {
       (rc = cli_parse_positive(ctx, "--brute-force", tfixed_arg,
                                &mo->t_fixed)) != CLI_OK)
     return rc;
+  /* the brute force keeps the whole series of each speed in memory */
+  if (tfixed_arg != NULL &&
+      mo->t_fixed / mo->h + 1.0 > (double)ctx->params.series_max_rows)
+    return cli_error(ctx, CLI_USAGE,
+                     "--brute-force %s: %.3g samples of step map_step = %s "
+                     "per speed, more than series_max_rows = %ld (48 bytes "
+                     "each, per thread)",
+                     tfixed_arg, mo->t_fixed / mo->h + 1.0, cli_n(mo->h).s,
+                     ctx->params.series_max_rows);
   for (size_t i = 0; i < n_pars; i++)
     if ((rc = parse_par(ctx, pars[i], &a->grid)) != CLI_OK)
       return rc;

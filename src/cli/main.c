@@ -83,6 +83,7 @@ int main(int argc, char **argv) {
                             verbs[i].name);
   if (pos < sizeof msg)
     snprintf(msg + pos, sizeof msg - pos, ")");
+  cli_escape_controls(msg, sizeof msg);
   fprintf(stderr, "cylstab: %s\n", msg);
   for (int i = 1; i < argc; i++)
     if (strcmp(argv[i], "--json") == 0) {

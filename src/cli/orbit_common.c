@@ -82,6 +82,14 @@ int cli_orbit_from_hopf_quiet(const cli_ctx *ctx, cli_orbit_env *env,
   cylstab_hopf_opts ho;
   cylstab_hopf_opts_default(&ho);
   ho.p_tol = ctx->params.hopf_tol;
+  double n_grid = (b - a) / ctx->params.hopf_step + 1.0;
+  if (n_grid > (double)ctx->params.hopf_max_points)
+    return why_set(CLI_USAGE, why, why_len,
+                   "the Hopf scan of nu in [%s, %s] at hopf_step = %s needs "
+                   "%.3g grid points, more than hopf_max_points = %ld (narrow "
+                   "the range, or raise hopf_step or hopf_max_points)",
+                   cli_n(a).s, cli_n(b).s, cli_n(ctx->params.hopf_step).s,
+                   n_grid, ctx->params.hopf_max_points);
   cylstab_hopf_point *hp = calloc(MAX_HOPF, sizeof *hp);
   if (hp == NULL)
     return why_set(CLI_FAIL, why, why_len, "out of memory");

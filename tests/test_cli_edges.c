@@ -1,0 +1,277 @@
+/* The tool at the edges of its input, run as a program ($CYLSTAB_BIN,
+ * default bin/cylstab): each case is a command that misbehaved (what it
+ * did is in the comment) and now either is refused up front (exit 2, one
+ * line naming the key or argument and the accepted range) or reports the
+ * solver failure it is (exit 1, where and why), within a bounded time.
+ * Commands that ran unboundedly are run under `timeout`, so that a
+ * regression fails the test instead of hanging it. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include "support.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+static char dir[64];
+static char out_text[1 << 16], err_text[1 << 13];
+
+/* Run "timeout SECONDS TOOL ARGS" (printf format) and return its exit
+ * status (124: timed out); stdout and stderr in out_text, err_text. */
+static int run_for(int seconds, const char *fmt, ...) {
+  char args[2048], cmd[2300], out_path[96], err_path[96];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(args, sizeof args, fmt, ap);
+  va_end(ap);
+  snprintf(cmd, sizeof cmd, "timeout %d %s %s", seconds, support_tool(),
+           args);
+  snprintf(out_path, sizeof out_path, "%s/stdout", dir);
+  snprintf(err_path, sizeof err_path, "%s/stderr", dir);
+  int rc = support_run_captured(cmd, out_path, err_path, out_text,
+                                sizeof out_text, err_text, sizeof err_text);
+  assert_true(rc >= 0);
+  return rc;
+}
+
+static const char *in_dir(const char *name) {
+  static char path[4][128];
+  static int k;
+  k = (k + 1) % 4;
+  snprintf(path[k], sizeof path[k], "%s/%s", dir, name);
+  return path[k];
+}
+
+static int setup_dir(void **state) {
+  (void)state;
+  snprintf(dir, sizeof dir, "/tmp/cylstab-test-edges-XXXXXX");
+  return mkdtemp(dir) == NULL ? -1 : 0;
+}
+
+static int remove_dir(void **state) {
+  (void)state;
+  char cmd[128];
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+  return system(cmd) == 0 ? 0 : -1;
+}
+
+/* Exit code want, one line on stderr holding every word (NULL-terminated
+ * list), for the command (printf format, run for at most 60 s). */
+static void expect(int want, const char *const *words, const char *fmt, ...) {
+  char args[2048];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(args, sizeof args, fmt, ap);
+  va_end(ap);
+  int rc = run_for(60, "%s", args);
+  if (rc != want)
+    fail_msg("exit %d (want %d) for: %s\nstderr: %s", rc, want, args,
+             err_text);
+  for (size_t i = 0; words != NULL && words[i] != NULL; i++)
+    if (strstr(err_text, words[i]) == NULL)
+      fail_msg("no '%s' in the message of: %s\nstderr: %s", words[i], args,
+               err_text);
+  const char *nl = strchr(err_text, '\n');
+  if (want != 0 && (nl == NULL || nl[1] != '\0'))
+    fail_msg("not one line on stderr for: %s\nstderr: %s", args, err_text);
+}
+
+#define W(...)                                                                 \
+  (const char *const[]) { __VA_ARGS__, NULL }
+
+/* The map prefixed a callee's message by formatting diag->message into
+ * itself: "at nu = 2.2: at nu = 2.2: de failed in the step from t = 39". */
+static void map_failure_should_name_the_speed_once(void **state) {
+  (void)state;
+  expect(1,
+         W("at nu = 2.2: right-hand side failed in the step from t = 39"),
+         "map --nu 2.2:2.3:0.05 --set delta=1e-12 --set diverge_bound=1e300 "
+         "--quiet --out %s",
+         in_dir("m.csv"));
+  assert_null(strstr(strstr(err_text, "at nu =") + 1, "at nu ="));
+}
+
+/* Derived groups that overflow or underflow are refused naming their
+ * inputs (D = 1e200: params printed R = inf, exit 0; stability exited 2
+ * with "non-finite matrix entry 7"; equilibria exited 0 with "0 distinct
+ * equilibria"). R = 0 and a tiny R (mass = 1e20) stay accepted and the
+ * undamped pairs are reported on the axis (stability exited 2 with "Re
+ * lambda does not change sign on [0.07, 0.075]"); a grid too coarse to
+ * track the pairs is a solver failure (exit 1), not bad input (exit 2). */
+static void derived_and_degenerate_parameters_should_be_reported_honestly(
+    void **state) {
+  (void)state;
+  const char *verbs[] = {"params", "stability --nu 2.28",
+                         "equilibria --nu 2.28", "simulate --nu 2 --t-end 1 "
+                                                 "--out -"};
+  for (size_t i = 0; i < sizeof verbs / sizeof verbs[0]; i++) {
+    expect(2, W("R = rho s l/(2 m) = inf from rho, D, l, mass",
+                "must be finite and > 0"),
+           "%s --set D=1e200", verbs[i]);
+    expect(2, W("R1 = rho s L l^2/(2 Jy) = 0"), "%s --set l=1e-300",
+           verbs[i]);
+  }
+  const char *undamped[] = {"R=0", "mass=1e20"};
+  for (size_t i = 0; i < 2; i++) {
+    int rc = run_for(60, "stability --nu 2.28 --set %s", undamped[i]);
+    if (rc != 0)
+      fail_msg("stability --set %s: exit %d: %s", undamped[i], rc, err_text);
+    assert_non_null(strstr(out_text, "roll pair (0.4842 Hz) lies on the "
+                                     "imaginary axis"));
+    rc = run_for(60, "hopf --nu 0.05:5 --set %s", undamped[i]);
+    assert_int_equal(rc, 0);
+  }
+  expect(1, W("between p = 1.04 and 2.03", "too coarse"),
+         "stability --nu 2.28 --set hopf_step=1");
+}
+
+/* Small requests that ran unboundedly are refused before any work, each
+ * naming its limit: stability --nu 24000 (82 s), hopf_step = 1e-6 (58 s),
+ * cont_ds = cont_ds_min = 1e-300 (223 s, 4001 points at one p),
+ * continue --from hopf over a huge range (no cap), params --params
+ * /dev/zero (never ended), simulate with 1e8 rows (~22 GB), a brute-force
+ * map holding 1e9 samples per speed. */
+static void unbounded_requests_should_be_refused_up_front(void **state) {
+  (void)state;
+  expect(2, W("hopf_max_points = 100000", "9.6e+06 grid points"),
+         "stability --nu 24000");
+  expect(2, W("hopf_max_points"), "stability --nu 2.28 --set hopf_step=1e-6");
+  expect(2, W("hopf_max_points"), "hopf --nu 0.05:5 --set hopf_step=1e-6");
+  expect(2, W("cont_ds_min = 1e-300", "newton_tol"),
+         "continue --from sim --nu0 2.28 --range 2.2:2.4 --set cont_ds=1e-300 "
+         "--set cont_ds_min=1e-300 --out %s",
+         in_dir("c.csv"));
+  expect(2, W("hopf_max_points"),
+         "continue --from hopf --nu0 2 --nu 0.001:1000 --set hopf_step=0.001 "
+         "--out %s",
+         in_dir("c.csv"));
+  expect(2, W("/dev/zero:1: a NUL byte"), "params --params /dev/zero");
+  expect(2, W("series_max_rows = 10000000"),
+         "simulate --nu 1 --t-end 1e7 --out %s", in_dir("s.csv"));
+  expect(2, W("series_max_rows"),
+         "map --nu 1:1.1:0.1 --brute-force 1e8 --out %s", in_dir("m.csv"));
+  struct stat st;
+  assert_int_not_equal(stat(in_dir("c.csv"), &st), 0);
+  assert_int_not_equal(stat(in_dir("s.csv"), &st), 0);
+}
+
+/* Input that was silently accepted: empty parts of a range or a list
+ * (strtok collapsed them: "1::2" was 1:2, "0,,0,0,0,0,0" six numbers),
+ * trailing junk after a name, a subnormal number (refused as "not a
+ * finite number": it is finite, and refused now for what it is). */
+static void silently_accepted_input_should_be_refused(void **state) {
+  (void)state;
+  expect(2, W("--nu '1::2'", "B '' is empty"), "hopf --nu 1::2");
+  expect(2, W("--nu ':1:2'", "A '' is empty"), "hopf --nu :1:2");
+  expect(2, W("--nu '1:2:'", "STEP '' is empty"), "hopf --nu 1:2:");
+  expect(2, W("--beta-range"), "equilibria --nu 1 --beta-range -1::1");
+  expect(2, W("--nu"), "map --nu 1:2:0.5: --quiet --out %s", in_dir("m.csv"));
+  expect(2, W("--y0", "got 7"),
+         "simulate --nu 1 --t-end 1 --y0 0,,0,0,0,0,0 --out %s",
+         in_dir("s.csv"));
+  expect(2, W("--y0", "number 2 '' is empty"),
+         "simulate --nu 1 --t-end 1 --y0 0,,0,0,0,0 --out %s",
+         in_dir("s.csv"));
+  expect(2, W("aero", "piecewise junk"), "params --set 'aero=piecewise junk'");
+  expect(2, W("method", "bdf xyz"), "params --set 'method=bdf xyz'");
+  expect(2, W("--nu: '1e-320' is subnormal"), "params --nu 1e-320");
+  expect(2, W("mass: '1e-320' is subnormal"), "params --set mass=1e-320");
+  expect(2, W("out of the range of a double"), "params --nu 1e999");
+  expect(0, NULL, "params --set 'aero = linear '");
+}
+
+/* A header of N commas was parsed in O(N^2) (100 000 commas: 40 s); a file
+ * with CR-only line ends was one line and took minutes. Both read in
+ * linear time now; a line past 1 MiB is refused. */
+static void classify_should_read_in_linear_time(void **state) {
+  (void)state;
+  FILE *f = fopen(in_dir("wide.csv"), "w");
+  assert_non_null(f);
+  fputs("tau,gamma,beta", f);
+  for (int i = 0; i < 300000; i++)
+    fputc(',', f);
+  fputs("\n0,0,0\n1,0,0\n", f);
+  fclose(f);
+  expect(2, W("2 rows (need at least 3)"), "classify --in %s",
+         in_dir("wide.csv"));
+  f = fopen(in_dir("cr.csv"), "w");
+  assert_non_null(f);
+  fputs("tau,gamma,beta\r", f);
+  for (int i = 0; i < 400000; i++)
+    fprintf(f, "%d,0.1,0.2\r", i);
+  fclose(f);
+  int rc = run_for(60, "classify --in %s --json", in_dir("cr.csv"));
+  if (rc != 0)
+    fail_msg("exit %d: %s", rc, err_text);
+  assert_non_null(strstr(out_text, "\"samples\":\t400000"));
+  f = fopen(in_dir("long.csv"), "w");
+  assert_non_null(f);
+  fputs("tau,gamma,beta", f);
+  for (int i = 0; i < (1 << 20); i++)
+    fputc(',', f);
+  fputs("\n", f);
+  fclose(f);
+  expect(2, W("long.csv:1: line longer than"), "classify --in %s",
+         in_dir("long.csv"));
+}
+
+/* A record at rest (constant gamma and beta, here off zero) is the
+ * regime of a motion at rest, not "unsettled" (its modulation depth was
+ * NaN and never agreed); a directory is named as such, not "empty file";
+ * a NUL byte is refused on its line. */
+static void classify_should_handle_rest_directories_and_nul(void **state) {
+  (void)state;
+  FILE *f = fopen(in_dir("rest.csv"), "w");
+  assert_non_null(f);
+  fputs("tau,gamma,beta\n", f);
+  for (int i = 0; i < 5000; i++)
+    fprintf(f, "%g,0.01,-0.02\n", 0.1 * i);
+  fclose(f);
+  int rc = run_for(60, "classify --in %s --json", in_dir("rest.csv"));
+  assert_int_equal(rc, 0);
+  assert_non_null(strstr(out_text, "\"regime\":\t\"rest\""));
+  expect(2, W("is a directory"), "classify --in %s", dir);
+  f = fopen(in_dir("nul.csv"), "wb");
+  assert_non_null(f);
+  fwrite("tau,gamma,beta\n0,1,2\n1,1\0,2\n", 1, 27, f);
+  fclose(f);
+  expect(2, W("nul.csv:3: a NUL byte"), "classify --in %s", in_dir("nul.csv"));
+}
+
+/* Raw control bytes from the input are not echoed to the terminal: a
+ * message quoting them shows \xNN. */
+static void messages_should_escape_control_bytes(void **state) {
+  (void)state;
+  FILE *f = fopen(in_dir("ctl.csv"), "w");
+  assert_non_null(f);
+  fputs("tau,gamma,beta\n0,1\x1b[2J,2\n", f);
+  fclose(f);
+  expect(2, W("'1\\x1b[2J' is not a number"), "classify --in %s",
+         in_dir("ctl.csv"));
+  assert_null(strchr(err_text, '\x1b'));
+  expect(2, W("\\x1b[31m"), "params --set \"$(printf 'delta=1\\033[31m')\"");
+  assert_null(strchr(err_text, '\x1b'));
+  /* a newline inside a value stays on the message's one line */
+  expect(2, W("\\x0a"), "params --set \"$(printf 'delta=1\\nx')\"");
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(map_failure_should_name_the_speed_once),
+      cmocka_unit_test(
+          derived_and_degenerate_parameters_should_be_reported_honestly),
+      cmocka_unit_test(unbounded_requests_should_be_refused_up_front),
+      cmocka_unit_test(silently_accepted_input_should_be_refused),
+      cmocka_unit_test(classify_should_read_in_linear_time),
+      cmocka_unit_test(classify_should_handle_rest_directories_and_nul),
+      cmocka_unit_test(messages_should_escape_control_bytes),
+  };
+  return cmocka_run_group_tests(tests, setup_dir, remove_dir);
+}
