@@ -4,9 +4,11 @@
 # nu 1.0-3.5 step 0.01, each drawn by plots/regime_chart.gp with a line at
 # the default value of KEY. Run from the top of the tree:
 #   sh analyses/regime_chart/run.sh
-# Writes results/regime_chart/{Jy,mu,delta,mass}.csv and .png, and
-# results/regime_chart/bands.txt (for each chart the rows' one-line
-# summaries: where each sweep beats, the hysteresis speeds). Interrupted, it
+# Writes results/regime_chart/{Jy,mu,delta,mass}.csv and .png,
+# results/regime_chart/KEY_table.txt (per row: the main beating band of each
+# sweep and its speeds, the roll onset, where yaw-only returns, the speeds
+# where the sweeps disagree: table.awk) and results/regime_chart/bands.txt
+# (for each chart the rows' one-line summaries of the tool). Interrupted, it
 # continues where it stopped (--resume: the rows done are in the journals).
 # THREADS (default 2) threads; MPI="mpirun -n K" runs the grids on
 # bin/cylstab-mpi instead (make mpi).
@@ -42,9 +44,10 @@ chart() { # KEY RANGE DEFAULT UNIT
   done
   gnuplot -e "datafile='$out/$key.csv'; outfile='$out/$key.png'; curves='${curves# }'; mark_y=$default; mark_label='default $key = $default'" \
     plots/regime_chart.gp
+  awk -f analyses/regime_chart/table.awk "$out/$key.csv" >"$out/${key}_table.txt"
 }
 chart Jy 0.03:0.10:0.001 0.06 " kg m^2"
 chart mu 1.0:3.0:0.02 2 ""
 chart delta 10:300:4 88 " 1/rad^2"
 chart mass 1.0:4.0:0.04 2 " kg"
-echo "cylstab: wrote $out/{Jy,mu,delta,mass}.csv, .png and bands.txt"
+echo "cylstab: wrote $out/{Jy,mu,delta,mass}.csv, .png, _table.txt and bands.txt"
