@@ -263,6 +263,7 @@ install: all man $(PC_FILES)
 	  $(DESTDIR)$(INCLUDEDIR)/cylstab/core $(DESTDIR)$(INCLUDEDIR)/cylstab/cylinder \
 	  $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(DOCDIR)/docs
 	install -m 755 $(BIN) $(DESTDIR)$(BINDIR)/cylstab
+	$(if $(wildcard $(MPI_BIN)),install -m 755 $(MPI_BIN) $(DESTDIR)$(BINDIR)/cylstab-mpi)
 	install -m 644 $(LIB) $(CORE_LIB) $(DESTDIR)$(LIBDIR)/
 	for l in libcylstab libcylstab_core; do \
 	  install -m 755 $(BUILD)/$$l.so.$(VERSION) $(DESTDIR)$(LIBDIR)/ && \
@@ -281,7 +282,7 @@ install: all man $(PC_FILES)
 # Removes what install put there (the man pages by the names in build/man,
 # or every cylstab*.1 when that is gone) and the folders left empty.
 uninstall:
-	rm -f $(DESTDIR)$(BINDIR)/cylstab
+	rm -f $(DESTDIR)$(BINDIR)/cylstab $(DESTDIR)$(BINDIR)/cylstab-mpi
 	rm -f $(DESTDIR)$(LIBDIR)/libcylstab.a $(DESTDIR)$(LIBDIR)/libcylstab_core.a
 	rm -f $(DESTDIR)$(LIBDIR)/libcylstab.so* $(DESTDIR)$(LIBDIR)/libcylstab_core.so*
 	rm -f $(DESTDIR)$(PCDIR)/cylstab.pc $(DESTDIR)$(PCDIR)/cylstab_core.pc
