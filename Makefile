@@ -19,6 +19,11 @@
 #                   there)
 #   make bench      benchmarks
 #   make asan       the test suite under AddressSanitizer/UBSan (build-asan/)
+#   make fuzz       every input reader under libFuzzer with ASan/UBSan, FUZZ_S
+#                   seconds each (default 60), from its committed corpus
+#   make fuzz-regress  the committed fuzz corpus once (crashes found stay fixed)
+#   make tsan       the threaded verbs under ThreadSanitizer (build-tsan/)
+#   make valgrind   the CLI tests with the tool under memcheck, zero errors
 #
 # CC, CFLAGS, CPPFLAGS and LDFLAGS on the command line are the user's: the
 # flags the build needs (-std=c11, -Iinclude, -fopenmp, the warnings) are
@@ -322,13 +327,61 @@ asan:
 	  MPI_BIN=build-asan/cylstab-mpi CFLAGS="-O1 -g" \
 	  SANITIZE="-fsanitize=address,undefined -fno-omit-frame-pointer" test
 
+# ---- fuzzing: clang's libFuzzer with ASan and UBSan (build-fuzz/) ----
+# One harness per reader of outside input: tests/fuzz/fuzz_NAME.c and its
+# seed corpus tests/fuzz/corpus/NAME/ (committed). A reader added later (a
+# fit's target file, a new record format) gets a harness by adding its
+# NAME here and those two files; a harness may use the CLI objects in
+# FUZZ_CLI (the tool's own code for options, ranges and the CSV series).
+# `make fuzz` runs each FUZZ_S seconds; a crash fails the target and its
+# input is left in build-fuzz/crash-NAME-*: add it to the corpus (a test:
+# `make fuzz-regress` runs the corpus once), then fix it.
+FUZZ_TARGETS := params_ini series_csv cli_args record
+FUZZ_S    ?= 60
+FUZZ_CC   ?= clang
+FUZZ_DIR  := build-fuzz
+FUZZ_SAN  := -fsanitize=address,undefined -fno-sanitize-recover=undefined \
+             -fno-omit-frame-pointer
+FUZZ_CLI  := $(patsubst %,$(BUILD)/src/cli/%.o,cli cli_args cli_options series_csv)
+FUZZ_BINS := $(FUZZ_TARGETS:%=$(BUILD)/fuzz_%)
+
+fuzz-build: | $(DEPS_FIRST)
+	@sh mk/deps.sh fuzz
+	$(MAKE) --no-print-directory BUILD=$(FUZZ_DIR) CC=$(FUZZ_CC) CFLAGS="-O1 -g" \
+	  SANITIZE="$(FUZZ_SAN) -fsanitize=fuzzer-no-link" \
+	  $(FUZZ_TARGETS:%=$(FUZZ_DIR)/fuzz_%)
+
+$(BUILD)/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_common.h $(LIB) $(FUZZ_CLI)
+	$(CC) $(ALL_CPPFLAGS) -Isrc/cli $(ALL_CFLAGS) -fsanitize=fuzzer $< \
+	  $(FUZZ_CLI) $(LIB) $(LDLIBS) $(ALL_LDFLAGS) -fsanitize=fuzzer -o $@
+
+fuzz: fuzz-build
+	@sh tests/fuzz/run.sh $(FUZZ_DIR) $(FUZZ_S) $(FUZZ_TARGETS)
+
+fuzz-regress: fuzz-build
+	@sh tests/fuzz/run.sh $(FUZZ_DIR) 0 $(FUZZ_TARGETS)
+
+# ---- ThreadSanitizer: the verbs that take --threads (the commands are in
+# tests/tsan.sh), the tool built by clang -fsanitize=thread in build-tsan/
+tsan: | $(DEPS_FIRST)
+	@sh mk/deps.sh tsan
+	$(MAKE) --no-print-directory BUILD=build-tsan BIN=build-tsan/cylstab \
+	  CC=clang CFLAGS="-O1 -g" SANITIZE="-fsanitize=thread" build-tsan/cylstab
+	sh tests/tsan.sh build-tsan/cylstab
+
+# ---- valgrind's memcheck: the CLI tests (tests/test_cli*.c) with the tool
+# run under it; any memcheck error fails (tests/valgrind.sh)
+valgrind: $(BIN) $(TESTS)
+	@sh mk/deps.sh valgrind
+	sh tests/valgrind.sh $(BUILD) $(BIN)
+
 format:
 	clang-format -i $(CORE_SRC) $(CYL_SRC) $(CLI_SRC) $(MPI_SRC) $(CORE_TEST_SRC) $(TEST_SRC) \
 	  $(BENCH_SRC) include/cylstab.h include/cylstab/*.h include/cylstab/*/*.h \
 	  src/*/*.h tests/*.h tests/core/*.h examples/*.c 2>/dev/null || true
 
 clean:
-	rm -rf build build-asan bin
+	rm -rf build build-asan build-fuzz build-tsan bin
 
 -include $(CORE_OBJ:.o=.d) $(CYL_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(CORE_PIC:.o=.d) \
   $(CYL_PIC:.o=.d) $(CORE_TESTS:=.d) $(TESTS:=.d) $(BENCHES:=.d) \

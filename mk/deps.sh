@@ -10,9 +10,17 @@
 #   sh mk/deps.sh ci   also clang (CI builds with gcc and clang)
 #   sh mk/deps.sh mpi  Open MPI alone, for `make mpi` (bin/cylstab-mpi): the
 #                      library and bin/cylstab do not need it
+#   sh mk/deps.sh fuzz      clang and its runtime libraries (libFuzzer, ASan,
+#                           UBSan), for `make fuzz`
+#   sh mk/deps.sh tsan      clang, its runtime (TSan) and LLVM's OpenMP with
+#                           its Archer tool, for `make tsan`
+#   sh mk/deps.sh valgrind  valgrind, for `make valgrind`
 set -u
 PKGS="libsundials-dev liblapacke-dev libopenblas-dev libinih-dev libcmocka-dev libcjson-dev libfftw3-dev gnuplot-nox help2man groff-base pkgconf python3"
-[ "${1:-}" = ci ] && PKGS="$PKGS clang"
+[ "${1:-}" = ci ] && PKGS="$PKGS clang libclang-rt-dev libomp-dev valgrind"
+[ "${1:-}" = fuzz ] && PKGS="clang libclang-rt-dev"
+[ "${1:-}" = tsan ] && PKGS="clang libclang-rt-dev libomp-dev"
+[ "${1:-}" = valgrind ] && PKGS="valgrind"
 [ "${1:-}" = mpi ] && PKGS="libopenmpi-dev openmpi-bin"
 missing=""
 for p in $PKGS; do

@@ -324,13 +324,21 @@ static int interrupt(const char *const *args, int sig) {
     sigemptyset(&none);
     sigprocmask(SIG_SETMASK, &none, NULL);
     freopen("/dev/null", "w", stderr);
-    char *argv[32];
+    /* through sh -c 'exec TOOL "$@"', TOOL split as a shell splits it
+     * (CYLSTAB_BIN may be "valgrind ... bin/cylstab"); exec: the signal
+     * goes to the tool itself */
+    char script[1024];
+    snprintf(script, sizeof script, "exec %s \"$@\"", support_tool());
+    char *argv[40];
     size_t n = 0;
-    argv[n++] = (char *)support_tool();
-    for (; args[n - 1] != NULL && n < 31; n++)
-      argv[n] = (char *)args[n - 1];
+    argv[n++] = (char *)"sh";
+    argv[n++] = (char *)"-c";
+    argv[n++] = script;
+    argv[n++] = (char *)"sh";
+    for (size_t i = 0; args[i] != NULL && n < 39; i++)
+      argv[n++] = (char *)args[i];
     argv[n] = NULL;
-    execv(argv[0], argv);
+    execv("/bin/sh", argv);
     _exit(127);
   }
   /* up to 20 s for the temporary to appear (a loaded machine) */

@@ -339,7 +339,7 @@ impossible_tolerance_should_stop_the_branch_with_a_failure(void **state) {
  * r = sqrt(p) move p by about 1e-10 each, so 50 points stay within
  * cont_locate_tol = 1e-8 of the start with no fold among them. Before, the
  * direction ran to cont_max_points (4001 points all at the start's p in
- * the cylinder case of the issue: 223 s). */
+ * the cylinder at cont_ds = 1e-300: 223 s). */
 static void stalled_branch_should_stop_and_say_so(void **state) {
   (void)state;
   double w = 1.0;
