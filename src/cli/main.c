@@ -11,7 +11,7 @@ static const cli_verb verbs[] = {
     {"params", cli_cmd_params,
      "print every parameter, the derived similarity numbers and a speed"},
     {"simulate", cli_cmd_simulate,
-     "integrate system (10) in time and write the trajectory as CSV"},
+     "integrate the model in time and write the trajectory as CSV"},
     {"classify", cli_cmd_classify,
      "regime of a recorded roll/sideslip time series (CSV, simulated or "
      "measured)"},
