@@ -21,9 +21,10 @@
 /* A grid small enough for a test, wide enough to hold every regime of the
  * band edges: 7 speeds x 2 sweeps per row. */
 #define SMALL "--nu 2.4:2.7:0.05 --sweep both"
-/* A grid that takes about a second on one thread (9 rows of 151 speeds x
- * 2 sweeps), to be interrupted part-way. */
-#define LONG "--nu 1.5:3.0:0.01 --sweep both --par Jy=0.05:0.066:0.002"
+/* A grid that takes a second or two on one thread (15 rows of 151 speeds x
+ * 2 sweeps), to be interrupted part-way (after two rows: the other 13 leave
+ * the test ample time to send its signal). */
+#define LONG "--nu 1.5:3.0:0.01 --sweep both --par Jy=0.05:0.064:0.001"
 
 /* The CSV of LONG run without interruption, computed once for the tests
  * that compare with it. */
@@ -356,7 +357,7 @@ static void progress_should_be_throttled_with_time_left(void **state) {
   assert_true(draws >= 2);
   assert_true((double)draws <= 2.0 + wall / 0.25);
   assert_non_null(strstr(out, " left"));
-  assert_non_null(strstr(out, "rows 9/9, speeds 2718/2718"));
+  assert_non_null(strstr(out, "rows 15/15, speeds 4530/4530"));
   free(out);
   remove(csv);
   snprintf(cmd, sizeof cmd,

@@ -29,7 +29,9 @@
 #define SMALL                                                                  \
   "--nu 2.4:2.7:0.05 --sweep both --par Jy=0.05:0.07:0.005 --par "            \
   "mu=1.9:2.1:0.1"
-#define LONG "--nu 1.5:3.0:0.01 --sweep both --par Jy=0.05:0.066:0.002"
+/* Long enough to be stopped part-way on 2 ranks (21 rows of 151 speeds x
+ * 2 sweeps). */
+#define LONG "--nu 1.5:3.0:0.01 --sweep both --par Jy=0.05:0.07:0.001"
 /* No test job may hang the suite. */
 #define TIMEOUT "timeout -k 5 180 "
 
@@ -219,7 +221,8 @@ static void mpi_job_stopped_should_resume_to_the_same_csv(void **state) {
 }
 
 /* Bad input: rank 0 says it once, every rank stops, exit 2, no file; an
- * existing journal (which only rank 0 looks at) the same, without a hang. */
+ * existing journal (which only rank 0 looks at) the same, without a hang;
+ * a rank without a thread to compute on (OMP_THREAD_LIMIT=1) likewise. */
 static void mpi_bad_input_should_exit_2_once(void **state) {
   (void)state;
   if (!have_mpi())
@@ -243,6 +246,21 @@ static void mpi_bad_input_should_exit_2_once(void **state) {
     snprintf(cmd, sizeof cmd, "test $(grep -c '^cylstab' %s) = 1", errp);
     assert_int_equal(grid_sh(cmd), 0);
   }
+  /* no thread to compute with (rank 0 talks on one, computes on the
+   * others): refused, and the journal of a run that did nothing removed */
+  char cmd[1400], journal0[160];
+  snprintf(journal0, sizeof journal0, "%s.journal", out);
+  snprintf(cmd, sizeof cmd,
+           "OMP_THREAD_LIMIT=1 " TIMEOUT "mpirun -n 2 --oversubscribe %s map "
+           SMALL " --out %s 2>%s",
+           mpi_tool(), out, errp);
+  assert_int_equal(grid_sh(cmd), 2);
+  assert_false(grid_exists(out));
+  assert_false(grid_exists(journal0));
+  size_t len0 = 0;
+  char *err0 = grid_slurp(errp, &len0);
+  assert_non_null(strstr(err0, "OMP_THREAD_LIMIT"));
+  free(err0);
   /* a journal in the way */
   char journal[160];
   snprintf(journal, sizeof journal, "%s.journal", out);

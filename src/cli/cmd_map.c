@@ -649,7 +649,10 @@ static int grid_run(cli_ctx *ctx, map_args *a, const cli_map_driver *drv) {
   }
   if (rc == CLI_OK)
     print_summaries(g, j);
-  cylstab_journal_free(j, rc == CLI_OK);
+  /* kept for --resume, unless complete or holding nothing this run did not
+   * create (an interruption before the first row) */
+  cylstab_journal_free(j, rc == CLI_OK || (cylstab_journal_count(j) == 0 &&
+                                           !scan.existed && a->signal == 0));
   free(jpath);
   if (rc == CLI_OK && ctx->json)
     rc = cli_print_json(ctx, grid_summary_json(a));

@@ -415,13 +415,29 @@ int grid_mpi_run(const cylstab_mapgrid *g, const cylstab_params *base,
   if (ro->progress != NULL)
     ro->progress(&rt.pr, ro->progress_user);
   int st = CYLSTAB_OK;
+  int team = 0;
 #pragma omp parallel num_threads(ro->threads + 1)
   {
-    if (omp_get_thread_num() == 0)
+    /* the team the runtime gave (OMP_THREAD_LIMIT may give fewer) */
+#pragma omp single
+    {
+      team = omp_get_num_threads();
+      p.alive = team - 1;
+    }
+    if (team < 2) {
+      if (omp_get_thread_num() == 0)
+        st = cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "mpi", 0,
+                              "rank 0 got %d thread(s) of the %d asked for "
+                              "(OMP_THREAD_LIMIT?): one talks, the others "
+                              "compute",
+                              team, ro->threads + 1);
+    } else if (omp_get_thread_num() == 0)
       st = root_loop(&rt, &p, m, todo, n_todo);
     else
       compute(&p);
   }
+  if (team < 2)
+    grid_mpi_release(user);
   /* rows in progress when the run stopped, with their ranks */
   if (st != CYLSTAB_OK && rt.n_running > 0) {
     rep->running = malloc(rt.n_running * sizeof *rep->running);
@@ -566,9 +582,21 @@ int grid_mpi_serve(const cylstab_mapgrid *g, const cylstab_params *base,
   if (pool_init(&p, g, base, tmpl, threads) != CYLSTAB_OK)
     return EXIT_MPI_FAILED;
   int rc = 0;
+  int team = 0;
 #pragma omp parallel num_threads(threads + 1)
   {
-    if (omp_get_thread_num() == 0)
+#pragma omp single
+    {
+      team = omp_get_num_threads();
+      p.alive = team - 1;
+    }
+    if (team < 2) {
+      /* nobody to compute here: say done at once, the others carry on */
+      if (omp_get_thread_num() == 0 &&
+          MPI_Send(NULL, 0, MPI_BYTE, 0, TAG_DONE, MPI_COMM_WORLD) !=
+              MPI_SUCCESS)
+        rc = EXIT_MPI_FAILED;
+    } else if (omp_get_thread_num() == 0)
       rc = worker_loop(&p);
     else
       compute(&p);
