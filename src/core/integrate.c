@@ -118,6 +118,9 @@ void cylstab_integrate_opts_default(cylstab_integrate_opts *out) {
   /* Newton: safe on any problem (a caller that knows its system is not
    * stiff may choose the cheaper fixed-point iteration) */
   out->iteration = CYLSTAB_ITER_NEWTON;
+  /* SUNDIALS' own: every integration bit for bit as before; the shooter's
+   * variational integrations choose cylstab's */
+  out->vector_ops = CYLSTAB_VECOPS_SUNDIALS;
 }
 
 void cylstab_integrator_free(cylstab_integrator *it) {
@@ -200,6 +203,9 @@ int cylstab_integrator_create(const cylstab_ode *ode,
                             "out of memory");
   }
   memcpy(N_VGetArrayPointer(it->y), y0, ode->n * sizeof(double));
+  /* before CVodeInit, whose clones of y copy the operations */
+  if (opts->vector_ops == CYLSTAB_VECOPS_OWN)
+    cylstab_nvector_own_ops(it->y);
   it->mem = CVodeCreate(opts->method == CYLSTAB_METHOD_BDF ? CV_BDF : CV_ADAMS,
                         it->ctx);
   if (it->mem == NULL) {

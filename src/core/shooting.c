@@ -269,6 +269,8 @@ static int create_variational(struct cylstab_shooter *s, cylstab_diag *diag) {
   cylstab_integrate_opts io = s->opts.integ;
   if (io.method == CYLSTAB_METHOD_ADAMS)
     io.iteration = s->opts.var_iteration;
+  /* n (n + 2) components: CVODE's steps are mostly vector operations */
+  io.vector_ops = CYLSTAB_VECOPS_OWN;
   int st = cylstab_integrator_create(&s->var, &io, 0.0, s->yv, &s->itv, diag);
   if (st != CYLSTAB_OK || !(s->opts.jac_rtol > io.rtol))
     return st;

@@ -230,6 +230,67 @@ static void advance_should_stop_on_divergence(void **state) {
                    CYLSTAB_OK);
 }
 
+/* cylstab's vector operations (CYLSTAB_VECOPS_OWN) integrate as
+ * accurately as SUNDIALS': 12 uncoupled oscillators x'' = -w^2 x (24
+ * components, past the norm's unrolled part), fixed-point and Newton
+ * iterations, rtol 1e-10 over t = 10. The norms differ in the last bit,
+ * and CVODE's step and order choices react to that (224 against 182 steps
+ * with Newton here), so the two runs differ by their global errors: each
+ * within 3e-8 of the exact solution, and of each other (rtol 1e-10 per
+ * step over ~300 steps; measured 3e-9 .. 1.2e-8). */
+static int oscillators_rhs(double t, const double *y, double p, double *f,
+                           void *user) {
+  (void)t;
+  (void)p;
+  (void)user;
+  for (size_t k = 0; k < 12; k++) {
+    double w = 0.5 + 0.1 * (double)k;
+    f[2 * k] = y[2 * k + 1];
+    f[2 * k + 1] = -w * w * y[2 * k];
+  }
+  return 0;
+}
+
+static void own_vector_ops_should_match_sundials(void **state) {
+  (void)state;
+  cylstab_ode ode = support_ode(24, oscillators_rhs, NULL);
+  double y0[24], ys[24], yo[24];
+  for (size_t k = 0; k < 12; k++) {
+    y0[2 * k] = 1.0 + 0.1 * (double)k;
+    y0[2 * k + 1] = -0.3;
+  }
+  cylstab_diag diag;
+  for (int fp = 0; fp < 2; fp++) {
+    cylstab_integrate_opts o = tight(1e-10, 1e-12);
+    o.iteration = fp ? CYLSTAB_ITER_FIXED_POINT : CYLSTAB_ITER_NEWTON;
+    cylstab_integrate_stats st_s, st_o;
+    cylstab_integrator *it = start(&ode, &o, y0);
+    assert_int_equal(cylstab_integrator_advance(it, 10.0, ys, &diag), 0);
+    cylstab_integrator_stats(it, &st_s);
+    cylstab_integrator_free(it);
+    o.vector_ops = CYLSTAB_VECOPS_OWN;
+    it = start(&ode, &o, y0);
+    assert_int_equal(cylstab_integrator_advance(it, 10.0, yo, &diag), 0);
+    cylstab_integrator_stats(it, &st_o);
+    cylstab_integrator_free(it);
+    double err_o = 0.0, err_s = 0.0;
+    for (size_t k = 0; k < 12; k++) {
+      double w = 0.5 + 0.1 * (double)k;
+      double x = y0[2 * k] * cos(w * 10.0) + y0[2 * k + 1] / w * sin(w * 10.0);
+      err_o = fmax(err_o, fabs(yo[2 * k] - x));
+      err_s = fmax(err_s, fabs(ys[2 * k] - x));
+    }
+    fprintf(stderr,
+            "own vector ops (%s): error %.3g (SUNDIALS' %.3g), |own - "
+            "sundials| = %.3g, steps %ld (%ld)\n",
+            fp ? "fixed point" : "Newton", err_o, err_s,
+            support_max_diff(yo, ys, 24), st_o.steps, st_s.steps);
+    assert_true(err_o < 3e-8);
+    assert_true(err_s < 3e-8);
+    assert_true(support_max_diff(yo, ys, 24) < 3e-8);
+  }
+}
+
 /* Fixed-point iteration (no Jacobian, no linear solver) on a non-stiff
  * system: x'' = -x over ~3 periods at rtol 1e-10 gives cos t to 1e-8 (the
  * global error of that tolerance, as with Newton's iteration; the two
@@ -506,6 +567,7 @@ int main(void) {
       cmocka_unit_test(advance_should_stop_where_the_state_leaves_the_domain),
       cmocka_unit_test(advance_should_report_a_failing_rhs),
       cmocka_unit_test(fixed_point_should_integrate_a_non_stiff_system),
+      cmocka_unit_test(own_vector_ops_should_match_sundials),
       cmocka_unit_test(create_should_reject_bad_input),
       cmocka_unit_test(grid_should_give_the_decimal_points),
       cmocka_unit_test(integrate_grid_should_sample_the_solution),

@@ -41,6 +41,19 @@ typedef enum cylstab_ode_iteration {
   CYLSTAB_ITER_FIXED_POINT = 1
 } cylstab_ode_iteration;
 
+/* The vector operations CVODE's steps are made of. */
+typedef enum cylstab_vector_ops {
+  /* SUNDIALS' serial N_Vector as it is */
+  CYLSTAB_VECOPS_SUNDIALS = 0,
+  /* cylstab's loops for the linear sum, scaling, absolute value, inverse,
+   * constant shift and weighted RMS norm: the same results but for the
+   * norm's last bit (four partial sums, not one chain of additions), to
+   * which CVODE's step and order choices may react (another step
+   * sequence, the same accuracy); on the 48 components of a 6-state
+   * variational system about a third less wall time per step */
+  CYLSTAB_VECOPS_OWN = 1
+} cylstab_vector_ops;
+
 typedef struct cylstab_integrate_opts {
   double rtol, atol;
   long max_steps; /* per call of _advance */
@@ -48,10 +61,12 @@ typedef struct cylstab_integrate_opts {
   double bound; /* divergence bound; <= 0 disables the check */
   double h_max; /* largest step, 0 = no limit */
   cylstab_ode_iteration iteration;
+  cylstab_vector_ops vector_ops;
 } cylstab_integrate_opts;
 
 /* rtol 1e-8, atol 1e-10, max_steps 1e5, Adams, no divergence bound, no
- * step limit, Newton iteration (the reasons beside each in integrate.c). */
+ * step limit, Newton iteration, SUNDIALS' vector operations (the reasons
+ * beside each in integrate.c). */
 void cylstab_integrate_opts_default(cylstab_integrate_opts *out);
 
 typedef struct cylstab_integrate_stats {

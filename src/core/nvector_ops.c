@@ -1,0 +1,94 @@
+/* cylstab's own loops for the hottest operations of SUNDIALS' serial
+ * N_Vector (see sundials_impl.h). */
+#include "sundials_impl.h"
+
+#include <math.h>
+#include <nvector/nvector_serial.h>
+
+/* z = a x + b y; in the two cases where the serial implementation factors
+ * the coefficient out (a = b, a = -b) the same factored form, so that the
+ * result is the same to the last bit. */
+static void own_linearsum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y,
+                          N_Vector z) {
+  sunindextype n = NV_LENGTH_S(x);
+  const sunrealtype *xd = NV_DATA_S(x), *yd = NV_DATA_S(y);
+  sunrealtype *zd = NV_DATA_S(z);
+  if (a == b && a != 1.0 && a != -1.0) {
+    for (sunindextype i = 0; i < n; i++)
+      zd[i] = a * (xd[i] + yd[i]);
+  } else if (a == -b && a != 1.0 && a != -1.0) {
+    for (sunindextype i = 0; i < n; i++)
+      zd[i] = a * (xd[i] - yd[i]);
+  } else {
+    for (sunindextype i = 0; i < n; i++)
+      zd[i] = a * xd[i] + b * yd[i];
+  }
+}
+
+/* z = c x */
+static void own_scale(sunrealtype c, N_Vector x, N_Vector z) {
+  sunindextype n = NV_LENGTH_S(x);
+  const sunrealtype *xd = NV_DATA_S(x);
+  sunrealtype *zd = NV_DATA_S(z);
+  for (sunindextype i = 0; i < n; i++)
+    zd[i] = c * xd[i];
+}
+
+/* z = |x| */
+static void own_abs(N_Vector x, N_Vector z) {
+  sunindextype n = NV_LENGTH_S(x);
+  const sunrealtype *xd = NV_DATA_S(x);
+  sunrealtype *zd = NV_DATA_S(z);
+  for (sunindextype i = 0; i < n; i++)
+    zd[i] = fabs(xd[i]);
+}
+
+/* z = 1 / x */
+static void own_inv(N_Vector x, N_Vector z) {
+  sunindextype n = NV_LENGTH_S(x);
+  const sunrealtype *xd = NV_DATA_S(x);
+  sunrealtype *zd = NV_DATA_S(z);
+  for (sunindextype i = 0; i < n; i++)
+    zd[i] = 1.0 / xd[i];
+}
+
+/* z = x + b */
+static void own_addconst(N_Vector x, sunrealtype b, N_Vector z) {
+  sunindextype n = NV_LENGTH_S(x);
+  const sunrealtype *xd = NV_DATA_S(x);
+  sunrealtype *zd = NV_DATA_S(z);
+  for (sunindextype i = 0; i < n; i++)
+    zd[i] = xd[i] + b;
+}
+
+/* sqrt(sum (x_i w_i)^2 / n) with four partial sums: a single running sum
+ * is a chain of dependent additions, one addition latency per component
+ * (the sum is rounded in another order than the serial implementation's,
+ * so the norm may differ from it in the last bits) */
+static sunrealtype own_wrmsnorm(N_Vector x, N_Vector w) {
+  sunindextype n = NV_LENGTH_S(x), i = 0;
+  const sunrealtype *xd = NV_DATA_S(x), *wd = NV_DATA_S(w);
+  sunrealtype s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+  for (; i + 4 <= n; i += 4) {
+    sunrealtype p0 = xd[i] * wd[i], p1 = xd[i + 1] * wd[i + 1];
+    sunrealtype p2 = xd[i + 2] * wd[i + 2], p3 = xd[i + 3] * wd[i + 3];
+    s0 += p0 * p0;
+    s1 += p1 * p1;
+    s2 += p2 * p2;
+    s3 += p3 * p3;
+  }
+  for (; i < n; i++) {
+    sunrealtype p = xd[i] * wd[i];
+    s0 += p * p;
+  }
+  return sqrt(((s0 + s1) + (s2 + s3)) / (sunrealtype)n);
+}
+
+void cylstab_nvector_own_ops(N_Vector v) {
+  v->ops->nvlinearsum = own_linearsum;
+  v->ops->nvscale = own_scale;
+  v->ops->nvabs = own_abs;
+  v->ops->nvinv = own_inv;
+  v->ops->nvaddconst = own_addconst;
+  v->ops->nvwrmsnorm = own_wrmsnorm;
+}
