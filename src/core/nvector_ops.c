@@ -5,9 +5,39 @@
 #include <math.h>
 #include <nvector/nvector_serial.h>
 
+/* z = a x + b y over n components, z distinct from x and y, or z = a z +
+ * b y (x = z): four components per pass (the compiler does not vectorize
+ * these loops at -O2; the unrolled form halves the loop overhead). */
+static void lsum_into(sunindextype n, sunrealtype a,
+                      const sunrealtype *restrict x, sunrealtype b,
+                      const sunrealtype *restrict y, sunrealtype *restrict z) {
+  sunindextype i = 0;
+  for (; i + 4 <= n; i += 4) {
+    z[i] = a * x[i] + b * y[i];
+    z[i + 1] = a * x[i + 1] + b * y[i + 1];
+    z[i + 2] = a * x[i + 2] + b * y[i + 2];
+    z[i + 3] = a * x[i + 3] + b * y[i + 3];
+  }
+  for (; i < n; i++)
+    z[i] = a * x[i] + b * y[i];
+}
+
+static void lsum_inplace(sunindextype n, sunrealtype a, sunrealtype *restrict z,
+                         sunrealtype b, const sunrealtype *restrict y) {
+  sunindextype i = 0;
+  for (; i + 4 <= n; i += 4) {
+    z[i] = a * z[i] + b * y[i];
+    z[i + 1] = a * z[i + 1] + b * y[i + 1];
+    z[i + 2] = a * z[i + 2] + b * y[i + 2];
+    z[i + 3] = a * z[i + 3] + b * y[i + 3];
+  }
+  for (; i < n; i++)
+    z[i] = a * z[i] + b * y[i];
+}
+
 /* z = a x + b y; in the two cases where the serial implementation factors
- * the coefficient out (a = b, a = -b) the same factored form, so that the
- * result is the same to the last bit. */
+ * the coefficient out (a = b, a = -b, other than +-1) the same factored
+ * form, so that the result is the same to the last bit. */
 static void own_linearsum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y,
                           N_Vector z) {
   sunindextype n = NV_LENGTH_S(x);
@@ -19,18 +49,31 @@ static void own_linearsum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y,
   } else if (a == -b && a != 1.0 && a != -1.0) {
     for (sunindextype i = 0; i < n; i++)
       zd[i] = a * (xd[i] - yd[i]);
+  } else if (zd == xd && zd != yd) {
+    lsum_inplace(n, a, zd, b, yd);
+  } else if (zd == yd && zd != xd) {
+    lsum_inplace(n, b, zd, a, xd);
+  } else if (zd != xd && zd != yd && xd != yd) {
+    lsum_into(n, a, xd, b, yd, zd);
   } else {
     for (sunindextype i = 0; i < n; i++)
       zd[i] = a * xd[i] + b * yd[i];
   }
 }
 
-/* z = c x */
+/* z = c x (in place or not), four components per pass */
 static void own_scale(sunrealtype c, N_Vector x, N_Vector z) {
-  sunindextype n = NV_LENGTH_S(x);
+  sunindextype n = NV_LENGTH_S(x), i = 0;
   const sunrealtype *xd = NV_DATA_S(x);
   sunrealtype *zd = NV_DATA_S(z);
-  for (sunindextype i = 0; i < n; i++)
+  for (; i + 4 <= n; i += 4) {
+    sunrealtype x0 = xd[i], x1 = xd[i + 1], x2 = xd[i + 2], x3 = xd[i + 3];
+    zd[i] = c * x0;
+    zd[i + 1] = c * x1;
+    zd[i + 2] = c * x2;
+    zd[i + 3] = c * x3;
+  }
+  for (; i < n; i++)
     zd[i] = c * xd[i];
 }
 

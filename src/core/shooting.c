@@ -300,7 +300,12 @@ int cylstab_shooter_create(const cylstab_ode *ode,
     st = alloc_geev(s, diag);
   if (st == CYLSTAB_OK) {
     cylstab_shoot_variational_ode(s);
-    st = cylstab_integrator_create(ode, &opts->integ, 0.0, s->yv, &s->it, diag);
+    /* cylstab's vector loops here too (integrate.h): the shooter makes
+     * thousands of short integrations, each step mostly vector
+     * operations */
+    cylstab_integrate_opts io = opts->integ;
+    io.vector_ops = CYLSTAB_VECOPS_OWN;
+    st = cylstab_integrator_create(ode, &io, 0.0, s->yv, &s->it, diag);
   }
   if (st == CYLSTAB_OK)
     st = create_variational(s, diag);
