@@ -263,6 +263,40 @@ static void damaged_journal_line_should_be_found_and_redone(void **state) {
   grid_rmdir(dir);
 }
 
+/* A full disk (here the file size limit of the shell, with SIGXFSZ
+ * ignored so that the write fails with EFBIG as on ENOSPC): the run stops
+ * with exit 1 saying the journal could not be written, no CSV, the rows
+ * written before kept; --resume (without the limit) redoes the cut row and
+ * the rest and writes the uninterrupted CSV. */
+static void full_disk_should_keep_the_rows_written(void **state) {
+  (void)state;
+  char dir[64], csv[128], journal[160], cmd[1600], args[1400], errp[128];
+  const char *ref = reference();
+  grid_tmpdir(dir, "cli_grid_full");
+  snprintf(csv, sizeof csv, "%s/full.csv", dir);
+  snprintf(journal, sizeof journal, "%s.journal", csv);
+  snprintf(errp, sizeof errp, "%s/full.err", dir);
+  /* room for the header and a few rows (a row is ~70 kB) */
+  snprintf(cmd, sizeof cmd,
+           "sh -c \"trap '' XFSZ; ulimit -f 600; exec %s map " LONG
+           " --out %s\" 2>%s",
+           support_tool(), csv, errp);
+  assert_int_equal(grid_sh(cmd), 1);
+  assert_false(grid_exists(csv));
+  size_t kept = grid_lines(journal);
+  size_t len = 0;
+  char *err = grid_slurp(errp, &len);
+  if (strstr(err, "writing failed") == NULL)
+    print_error("stderr: %s\n", err);
+  assert_non_null(strstr(err, "writing failed"));
+  free(err);
+  assert_true(kept >= 2); /* the header and at least one row */
+  snprintf(args, sizeof args, LONG " --resume --out %s 2>%s", csv, errp);
+  assert_int_equal(map(args), 0);
+  grid_assert_same_file(ref, csv);
+  grid_rmdir(dir);
+}
+
 /* Bad input: exit 2, one line naming the option, neither a CSV nor a
  * journal. */
 static void bad_par_should_exit_2_without_a_file(void **state) {
@@ -377,6 +411,7 @@ int main(void) {
       cmocka_unit_test(par_threads_should_give_identical_csv),
       cmocka_unit_test(resume_should_finish_an_interrupted_run),
       cmocka_unit_test(damaged_journal_line_should_be_found_and_redone),
+      cmocka_unit_test(full_disk_should_keep_the_rows_written),
       cmocka_unit_test(bad_par_should_exit_2_without_a_file),
       cmocka_unit_test(progress_should_be_throttled_with_time_left),
   };
