@@ -5,7 +5,8 @@
  * (rows recorded from that build); on model = large a map and a
  * continuation run to completion on short ranges, and a motion that
  * reaches the singularity of the large model's coordinates is reported,
- * not continued. */
+ * not continued; a gyroscope record is analysed with the kinematics of the
+ * selected model. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -305,12 +306,55 @@ static void simulate_should_stop_at_the_coordinate_singularity(void **state) {
   cJSON_Delete(j);
 }
 
+/* A gyroscope record of the large model (simulate --format gy521, no
+ * noise, no bias, not quantized, 8000 read-outs = 136 s) analysed by
+ * `record` with the kinematics of the model it came from: with --set
+ * model=large (the rotation rates and the exact flow angle of eq. (6)) the
+ * roll and yaw amplitudes come out within 1 % and 10 % of the settled
+ * motion `regime` reports for the large model at nu = 2.0 (measured 0.4 %
+ * and 4.9 %: the inversion takes theta' = 0, which the large model's pitch
+ * does not quite keep); with system (10)'s kinematics (the default) the
+ * same record gives a roll 17 % low and a yaw 41 % high. */
+static double json_num(const char *key) {
+  cJSON *j = cJSON_Parse(out_text);
+  assert_non_null(j);
+  const cJSON *v = cJSON_GetObjectItem(j, key);
+  assert_true(cJSON_IsNumber(v));
+  double x = v->valuedouble;
+  cJSON_Delete(j);
+  return x;
+}
+
+static void record_should_invert_the_kinematics_of_the_model(void **state) {
+  (void)state;
+  char rec[512];
+  support_tmp_path(rec, sizeof rec, "large.gy521");
+  assert_int_equal(run("simulate --format gy521 --nu 2 --set model=large "
+                       "--samples 8000 --noise 0 --no-quantize --bias 0 "
+                       "--out %s",
+                       rec),
+                   0);
+  assert_int_equal(run("regime --nu 2 --set model=large --json"), 0);
+  double roll = json_num("roll_amp"), yaw = json_num("yaw_amp");
+  assert_int_equal(run("record %s --nu 2 --set model=large --json", rec), 0);
+  double rl = json_num("roll_amp"), yl = json_num("yaw_amp");
+  assert_int_equal(run("record %s --nu 2 --json", rec), 0);
+  double rs = json_num("roll_amp"), ys = json_num("yaw_amp");
+  print_message("model roll %.4f yaw %.4f; record as large %.4f %.4f, as "
+                "(10) %.4f %.4f\n",
+                roll, yaw, rl, yl, rs, ys);
+  assert_true(fabs(rl - roll) < 0.01 * roll);
+  assert_true(fabs(yl - yaw) < 0.10 * yaw);
+  assert_true(fabs(rs - roll) > 0.10 * roll); /* the check tells them apart */
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(bad_model_should_exit_2_naming_the_key),
       cmocka_unit_test(model_small_should_print_what_the_tool_printed_before),
       cmocka_unit_test(map_and_continue_should_run_on_the_large_model),
       cmocka_unit_test(simulate_should_stop_at_the_coordinate_singularity),
+      cmocka_unit_test(record_should_invert_the_kinematics_of_the_model),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -189,6 +189,10 @@ int record_run(const cli_ctx *ctx, const record_args *a, record_result *r) {
   ro.nu = a->speed.nu;
   ro.w0 = r->model.derived.w0;
   ro.theta_eq = cylstab_model_trivial_theta(&r->model, a->speed.nu);
+  /* the kinematics of the selected model */
+  ro.rotation_rates = r->model.kind == CYLSTAB_MODEL_LARGE ||
+                      r->model.rates == CYLSTAB_RATES_ROTATION;
+  ro.exact_flow_angle = r->model.kind == CYLSTAB_MODEL_LARGE;
   int st = cylstab_record_analyse(&r->rec, &ro, &r->an, &d);
   return st != CYLSTAB_OK ? cli_lib_error(ctx, st, &d) : CLI_OK;
 }

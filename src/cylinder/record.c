@@ -457,6 +457,8 @@ int cylstab_record_analyse(const cylstab_record *r,
                           n, fr, fy);
   if (st == CYLSTAB_OK) {
     double ct = cos(o->theta_eq), stt = sin(o->theta_eq);
+    /* the sign of wz's gamma' sin(psi) cos(theta) term */
+    double sg = o->rotation_rates ? 1.0 : -1.0;
     int still = !isnan(o->still_t0);
     double bz = out->bias[2];
     size_t l2 = 0, h2 = n;
@@ -473,11 +475,12 @@ int cylstab_record_analyse(const cylstab_record *r,
       if (!still) {
         double sum = 0.0;
         for (size_t i = l2; i < h2; i++)
-          sum += r->w[3 * i + 2] + gd[i] * sin(b[i]) * ct;
+          sum += r->w[3 * i + 2] - sg * gd[i] * sin(b[i]) * ct;
         bz = sum / (double)(h2 - l2);
       }
       for (size_t i = l2; i < h2; i++)
-        gd[i] = (wr[i] * cos(b[i]) - (r->w[3 * i + 2] - bz) * sin(b[i])) / ct;
+        gd[i] = (wr[i] * cos(b[i]) + sg * (r->w[3 * i + 2] - bz) * sin(b[i])) /
+                ct;
     }
     out->bias[2] = bz;
     double gam = 0.0;
@@ -495,7 +498,8 @@ int cylstab_record_analyse(const cylstab_record *r,
   if (st == CYLSTAB_OK) {
     /* 4. beta = psi - gamma_t / (w0 nu) (eq. 8) */
     for (size_t i = lo; i < hi; i++) {
-      b[i] = b[i] - gd[i] / (o->w0 * o->nu);
+      b[i] = o->exact_flow_angle ? b[i] - atan(gd[i] / (o->w0 * o->nu))
+                                 : b[i] - gd[i] / (o->w0 * o->nu);
       dg[i] = gd[i] / o->w0; /* gamma' in tau */
       tau[i] = (r->t[i] - r->t[0]) * o->w0;
     }

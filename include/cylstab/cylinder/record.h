@@ -30,12 +30,14 @@
  *     is not defined, are not analysed;
  *  3. angles: the kinematics of eq. (2) inverted with the pitch at its
  *     equilibrium theta_eq (theta' ~ 0): psi' = wy + gamma_t sin(theta),
- *     gamma_t cos(theta) = wx cos(psi) - wz sin(psi), by fixed-point
+ *     gamma_t cos(theta) = wx cos(psi) - wz sin(psi) (with
+ *     opts.rotation_rates: + wz sin(psi)), by fixed-point
  *     iteration from gamma_t = wx (each integral's trend removed), the
  *     bias of wz from the still segment or the mean of wz + gamma_t
  *     sin(psi) cos(theta) (the body rate wz has a mean of its own);
  *  4. sideslip from eq. (8), psi = beta + gamma'/nu: beta = psi -
- *     gamma_t / (w0 nu) at the record's speed nu;
+ *     gamma_t / (w0 nu) at the record's speed nu (with
+ *     opts.exact_flow_angle: psi - atan(gamma_t / (w0 nu)), eq. (6));
  *  5. classification: the window statistics of the classifier
  *     (classify.h, the same thresholds) over the whole record, in tau =
  *     t w0; a record too short for the verdict is undetermined, with the
@@ -128,6 +130,15 @@ typedef struct cylstab_record_opts {
   double nu;                 /* the record's speed (eq. 8), > 0 */
   double theta_eq;           /* the pitch of the equilibrium at nu, rad */
   double w0;                 /* sqrt(g/l), 1/s */
+  /* The kinematics inverted in steps 3-4, those of the model the record
+   * is compared with (0 for both: system (10) as docs/model.md writes
+   * it): rotation_rates 1 = the angular velocity of the rotation order,
+   * wz = theta' cos psi + gamma' sin psi cos theta (rates = rotation, and
+   * the large model; docs/large-angle-model.md section 3), so that
+   * gamma_t cos(theta) = wx cos(psi) + wz sin(psi); exact_flow_angle 1 =
+   * the flow angle of eq. (6), beta = psi - atan(gamma_t / (w0 nu)) (the
+   * large model), instead of eq. (8). */
+  int rotation_rates, exact_flow_angle;
   cylstab_classify_opts classify;
   cylstab_spectrum_opts spectrum;
 } cylstab_record_opts;
