@@ -108,9 +108,9 @@ static void map_failure_should_name_the_speed_once(void **state) {
 static void derived_and_degenerate_parameters_should_be_reported_honestly(
     void **state) {
   (void)state;
+  const char *simulate = "simulate --nu 2 --t-end 1 --out -";
   const char *verbs[] = {"params", "stability --nu 2.28",
-                         "equilibria --nu 2.28", "simulate --nu 2 --t-end 1 "
-                                                 "--out -"};
+                         "equilibria --nu 2.28", simulate};
   for (size_t i = 0; i < sizeof verbs / sizeof verbs[0]; i++) {
     expect(2, W("R = rho s l/(2 m) = inf from rho, D, l, mass",
                 "must be finite and > 0"),
