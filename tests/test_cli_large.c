@@ -306,6 +306,52 @@ static void simulate_should_stop_at_the_coordinate_singularity(void **state) {
   cJSON_Delete(j);
 }
 
+/* equilibria and stability on model = large: the search (Newton on the
+ * large model from (10)'s start relations) finds the trivial equilibrium
+ * at the closed-form pitch tan theta0 = -R nu^2 cxa(0) (to 1e-12; with the
+ * default R = 0.0156098 and cxa(0) = 0.962 at nu = 2, theta0 = -0.059994,
+ * (10)'s -0.060066), and the eigenvalue labelled yaw at nu = 2.28 is the
+ * large model's, Re 0.0790 (docs/large-angle-model.md section 8), not
+ * (10)'s 0.1569. */
+static void equilibria_and_stability_should_use_the_large_model(
+    void **state) {
+  (void)state;
+  assert_int_equal(run("equilibria --nu 2 --set model=large --json"), 0);
+  cJSON *j = cJSON_Parse(out_text);
+  assert_non_null(j);
+  const cJSON *eq = cJSON_GetObjectItem(j, "equilibria");
+  int trivial = 0;
+  const double R = 1.2 * 3.14159265358979323846 * 0.25 * 0.25 / 4.0 * 1.06 /
+                   (2.0 * 2.0);
+  for (int i = 0; i < cJSON_GetArraySize(eq); i++) {
+    const cJSON *e = cJSON_GetArrayItem(eq, i);
+    if (!cJSON_IsTrue(cJSON_GetObjectItem(e, "trivial")))
+      continue;
+    double th = cJSON_GetObjectItem(e, "theta")->valuedouble;
+    assert_true(fabs(th - atan(-R * 4.0 * 0.962)) < 1e-12);
+    trivial++;
+  }
+  assert_int_equal(trivial, 1);
+  cJSON_Delete(j);
+  for (int k = 0; k < 2; k++) {
+    assert_int_equal(
+        run("stability --nu 2.28 --json%s", k ? " --set model=large" : ""),
+        0);
+    j = cJSON_Parse(out_text);
+    assert_non_null(j);
+    const cJSON *ev = cJSON_GetObjectItem(j, "eigenvalues");
+    double yaw_re = NAN;
+    for (int i = 0; i < cJSON_GetArraySize(ev); i++) {
+      const cJSON *e = cJSON_GetArrayItem(ev, i);
+      if (strcmp(cJSON_GetObjectItem(e, "mode")->valuestring, "yaw") == 0 &&
+          cJSON_GetObjectItem(e, "im")->valuedouble > 0.0)
+        yaw_re = cJSON_GetObjectItem(e, "re")->valuedouble;
+    }
+    cJSON_Delete(j);
+    assert_true(fabs(yaw_re - (k ? 0.07902 : 0.15688)) < 1e-4);
+  }
+}
+
 /* A gyroscope record of the large model (simulate --format gy521, no
  * noise, no bias, not quantized, 8000 read-outs = 136 s) analysed by
  * `record` with the kinematics of the model it came from: with --set
@@ -355,6 +401,7 @@ int main(void) {
       cmocka_unit_test(map_and_continue_should_run_on_the_large_model),
       cmocka_unit_test(simulate_should_stop_at_the_coordinate_singularity),
       cmocka_unit_test(record_should_invert_the_kinematics_of_the_model),
+      cmocka_unit_test(equilibria_and_stability_should_use_the_large_model),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
