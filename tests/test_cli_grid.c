@@ -391,6 +391,11 @@ static void progress_should_be_throttled_with_time_left(void **state) {
   assert_true(draws >= 2);
   assert_true((double)draws <= 2.0 + wall / 0.25);
   assert_non_null(strstr(out, " left"));
+  /* the last draw once, with every row counted (the last speed used to be
+   * drawn as final before its row was: two final bars) */
+  const char *last = strstr(out, "speeds 4530/4530");
+  assert_non_null(last);
+  assert_null(strstr(last + 1, "speeds 4530/4530"));
   assert_non_null(strstr(out, "rows 15/15, speeds 4530/4530"));
   free(out);
   remove(csv);

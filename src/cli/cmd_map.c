@@ -140,7 +140,9 @@ static void format_left(double s, char *buf, size_t len) {
 static void draw(bar *b, size_t done, size_t total, size_t base,
                  size_t rows_done) {
   double t = now_s();
-  int final = done >= total;
+  /* a grid's last speed is counted before its row is: the bar is final
+   * (drawn once, with its newline) when both are */
+  int final = done >= total && rows_done >= b->rows_total;
   if (!final && b->drawn && t - b->last < PROGRESS_MIN_INTERVAL)
     return;
   b->last = t;
