@@ -152,6 +152,8 @@ static void unbounded_requests_should_be_refused_up_front(void **state) {
          "continue --from hopf --nu0 2 --nu 0.001:1000 --set hopf_step=0.001 "
          "--out %s",
          in_dir("c.csv"));
+  expect(2, W("hopf_max_points"), "spectrum --nu 0.1:5:1e-6 --out %s",
+         in_dir("s.csv"));
   expect(2, W("/dev/zero:1: a NUL byte"), "params --params /dev/zero");
   expect(2, W("series_max_rows = 10000000"),
          "simulate --nu 1 --t-end 1e7 --out %s", in_dir("s.csv"));

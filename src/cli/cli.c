@@ -450,8 +450,8 @@ static int refuse_input(const cli_ctx *ctx, const char *path,
     if (stat(in[i], &si) == 0 && si.st_dev == st->st_dev &&
         si.st_ino == st->st_ino)
       return cli_error(ctx, CLI_USAGE,
-                       "--out %s is the same file as %s %s (it would be "
-                       "overwritten): write the output elsewhere",
+                       "the output %s is the same file as %s %s (it would "
+                       "be overwritten): write the output elsewhere",
                        path, opt[i], in[i]);
   }
   return CLI_OK;

@@ -79,9 +79,14 @@ static int spectrum_parse(cli_ctx *ctx, int argc, char **argv,
   a->b = r.b;
   a->step = r.step;
   a->n = cylstab_grid_count(a->a, a->b, a->step);
-  if ((a->b - a->a) / a->step > 1e7 || a->n == 0)
-    return cli_error(ctx, CLI_USAGE, "%s %s: %.3g rows, too many", r.option,
-                     r.text, (a->b - a->a) / a->step);
+  if ((a->b - a->a) / a->step + 1.0 > (double)ctx->params.hopf_max_points ||
+      a->n == 0)
+    return cli_error(ctx, CLI_USAGE,
+                     "%s %s: %.3g rows, more than hopf_max_points = %ld (the "
+                     "bound on a scan in nu; raise the step or "
+                     "hopf_max_points)",
+                     r.option, r.text, (a->b - a->a) / a->step + 1.0,
+                     ctx->params.hopf_max_points);
   if (ctx->json && a->out_path == NULL)
     return CLI_OK; /* the rows go into the JSON only */
   return cli_check_out(ctx, a->out_path);

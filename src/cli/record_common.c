@@ -61,6 +61,9 @@ int record_parse_opts(cli_ctx *ctx, int argc, char **argv, const char *help,
                                        "FILE)");
     a->file = in;
   }
+  /* inputs: no --out (--rates-out) may overwrite them */
+  cli_note_input(ctx, "--record", a->file);
+  cli_note_input(ctx, "--calibrate", a->calibrate);
   cylstab_record_format_default(&a->fmt);
   cylstab_record_opts_default(&a->ro);
   cylstab_classify_opts_from_params(&ctx->params, &a->ro.classify);

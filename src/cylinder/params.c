@@ -185,9 +185,9 @@ static const cylstab_param_info table[] = {
     D_(hopf_tol, "solver", 0, 1, 1, 1,
        "Hopf refinement: bracket width in nu (1e-10)"),
     L_(hopf_max_points, "solver", 2, 1e9,
-       "most grid points of a Hopf scan in nu, (B - A)/hopf_step (100000: "
-       "nu up to 250 at the default step, about 2 s; stops a tiny step or "
-       "a huge speed before it runs for minutes)"),
+       "most grid points of a scan in nu, (B - A)/step + 1: a Hopf scan, "
+       "spectrum rows (100000: nu up to 250 at the default hopf_step, about "
+       "2 s; stops a tiny step or a huge speed before it runs for minutes)"),
     D_(map_step, "solver", 0, 1, 1, 0,
        "fixed step of the map's sweeps, tau units (see "
        "analyses/section4/README.md for the convergence study)"),
