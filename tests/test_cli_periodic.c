@@ -12,7 +12,6 @@
 #include "support.h"
 
 #include <cjson/cJSON.h>
-#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -219,11 +218,9 @@ static void continue_json_should_list_special_points(void **state) {
   while (fgets(line, sizeof line, f) != NULL)
     if (strstr(line, ",NS,") != NULL) {
       char b[64];
-      /* cJSON prints 15 digits when they read back to within a relative
-       * DBL_EPSILON (its print_number), so the JSON nu may differ from the
-       * CSV's round-trip value in the last bit */
-      if (!(fabs(atof(field(line, 0, b, sizeof b)) - ns_nu) <=
-            4.0 * DBL_EPSILON * fabs(ns_nu)))
+      /* the JSON's numbers are shortest round-trip, like the CSV's: the
+       * same double */
+      if (atof(field(line, 0, b, sizeof b)) != ns_nu)
         continue;
       double maxmu = atof(field(line, 6, b, sizeof b));
       assert_true(fabs(maxmu - 1.0) < 1e-6);
