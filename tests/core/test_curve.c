@@ -1,0 +1,920 @@
+/* Two-parameter bifurcation curves (curve.h) against closed forms: a
+ * closed Hopf curve (an ellipse) with l1 along it, the Bautin, Bogdanov-
+ * Takens, double-Hopf and zero-Hopf points of textbook systems, an NS
+ * curve with its angle and strong resonances, an LPC curve and a PD curve
+ * of systems whose cycles are known exactly; and the error paths. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include "cylstab/core/continuation.h"
+#include "cylstab/core/curve.h"
+#include "cylstab/core/hopf.h"
+#include "cylstab/core/periodic.h"
+#include "support_core.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#define PI 3.14159265358979323846
+
+/* The second parameter, set by the curve through set_q. */
+typedef struct qpar {
+  double q;
+  double q_refuse; /* set_q refuses q above this (HUGE_VAL: never) */
+  size_t calls;
+} qpar;
+
+static int set_q(void *user, double q) {
+  qpar *u = user;
+  u->calls++;
+  if (q > u->q_refuse)
+    return 1;
+  u->q = q;
+  return 0;
+}
+
+static cylstab_curve_problem problem(cylstab_ode ode, double q) {
+  cylstab_curve_problem pb;
+  memset(&pb, 0, sizeof pb);
+  pb.ode = ode;
+  pb.set_q = set_q;
+  pb.q = q;
+  return pb;
+}
+
+/* The single Hopf point of ode along p in [a, b] at the current q (the
+ * one-parameter scan of hopf.h). */
+static cylstab_hopf_point hopf_start(const cylstab_ode *ode, double a, double b,
+                                     const double *x0) {
+  cylstab_hopf_opts ho;
+  cylstab_hopf_opts_default(&ho);
+  cylstab_hopf_point h[4];
+  size_t nf = 0;
+  cylstab_diag d;
+  int st = cylstab_hopf_scan(ode, a, b, 21, NULL, NULL, x0, &ho, h, 4, &nf, &d);
+  if (st != CYLSTAB_OK)
+    fprintf(stderr, "hopf scan: %s\n", d.message);
+  assert_int_equal(st, CYLSTAB_OK);
+  assert_int_equal(nf, 1);
+  return h[0];
+}
+
+static void run_hopf(const cylstab_curve_problem *pb,
+                     const cylstab_hopf_point *h, const cylstab_curve_opts *co,
+                     cylstab_curve *c) {
+  cylstab_diag d;
+  int st = cylstab_curve_hopf(pb, h, co, c, &d);
+  if (st != CYLSTAB_OK)
+    fprintf(stderr, "hopf curve: %s\n", d.message);
+  assert_int_equal(st, CYLSTAB_OK);
+}
+
+static const cylstab_curve_point *find_label(const cylstab_curve *c, int label,
+                                             size_t nth) {
+  for (size_t i = 0; i < c->n; i++)
+    if (c->pts[i].label == label && nth-- == 0)
+      return &c->pts[i];
+  return NULL;
+}
+
+static size_t count_label(const cylstab_curve *c, int label) {
+  size_t k = 0;
+  for (size_t i = 0; i < c->n; i++)
+    k += c->pts[i].label == label;
+  return k;
+}
+
+/* Every point the curve reports meets newton_tol (the library's own
+ * check, asserted for every curve of this file). */
+static void assert_residuals(const cylstab_curve *c, double tol) {
+  for (size_t i = 0; i < c->n; i++)
+    assert_true(c->pts[i].residual <= tol);
+}
+
+static void print_ends(const char *name, const cylstab_curve *c) {
+  for (int k = 0; k < 2; k++)
+    fprintf(stderr, "%s: direction %d ended %s: %s\n", name, k ? 1 : -1,
+            cylstab_curve_end_name(c->end[k]), c->end_reason[k]);
+}
+
+/* ---- a closed Hopf curve: an ellipse -------------------------------------
+ * With u = x - c(p, q), c = (0.3 sin q, 0.2 p q) (an equilibrium that
+ * moves), and r^2 = |u|^2,
+ *   u' = (a + b r^2 - r^4) u + w J u,   a = p^2 + q^2/4 - 1,
+ *   w = 1 + 0.3 q,  b = 3 + q:
+ * the Jacobian at x = c is [[a, -w], [w, a]], so the Hopf set is the
+ * ellipse p^2 + q^2/4 = 1, the equilibrium is c, omega = w, and (hopf.h's
+ * normalization, z' = (a + i w) z + b z|z|^2) l1 = 2 b / w; the quintic
+ * term does not enter l1 but does the finite differences' truncation. */
+static int ellipse_rhs(double t, const double *y, double p, double *f,
+                       void *user) {
+  (void)t;
+  double q = ((const qpar *)user)->q;
+  double u = y[0] - 0.3 * sin(q), v = y[1] - 0.2 * p * q, r2 = u * u + v * v;
+  double a = p * p + q * q / 4.0 - 1.0, w = 1.0 + 0.3 * q, b = 3.0 + q;
+  double g = a + b * r2 - r2 * r2;
+  f[0] = g * u - w * v;
+  f[1] = w * u + g * v;
+  return 0;
+}
+
+static cylstab_hopf_point ellipse_start(qpar *u, cylstab_ode *ode) {
+  *ode = support_ode(2, ellipse_rhs, u);
+  const double x0[2] = {0.3 * sin(u->q), 0.2 * 0.5 * u->q};
+  return hopf_start(ode, 0.5, 1.5, x0);
+}
+
+/* Tolerances: the curve, 1e-8 (the issue's; Newton stops at a residual of
+ * 1e-10 on O(1) quantities); the equilibrium likewise; l1 1e-6 relative
+ * (the issue's: with Richardson extrapolation the finite differences of
+ * hopf.h leave ~1e-8 here, without it the quintic term's h^2 truncation
+ * alone is ~1e-5, which the second test checks); the folds of the ellipse
+ * in q at (0, +-2) to 1e-7 (located to locate_tol = 1e-8 in arclength, dq/ds
+ * linear there); closed, both folds, nothing else. */
+static void ellipse_hopf_curve_should_follow_the_closed_form(void **state) {
+  (void)state;
+  qpar u = {0.5, HUGE_VAL, 0};
+  cylstab_ode ode;
+  cylstab_hopf_point h = ellipse_start(&u, &ode);
+  cylstab_curve_problem pb = problem(ode, 0.5);
+  cylstab_curve_opts co;
+  cylstab_curve_opts_default(-2.0, 2.0, -3.0, 3.0, &co);
+  cylstab_curve c;
+  run_hopf(&pb, &h, &co, &c);
+  double e_set = 0.0, e_x = 0.0, e_w = 0.0, e_l1 = 0.0;
+  for (size_t i = 0; i < c.n; i++) {
+    const cylstab_curve_point *pt = &c.pts[i];
+    double p = pt->p, q = pt->q;
+    e_set = fmax(e_set, fabs(p * p + q * q / 4.0 - 1.0));
+    e_x = fmax(e_x, fmax(fabs(pt->orbit.x[0] - 0.3 * sin(q)),
+                         fabs(pt->orbit.x[1] - 0.2 * p * q)));
+    e_w = fmax(e_w, fabs(pt->omega - (1.0 + 0.3 * q)));
+    double l1 = 2.0 * (3.0 + q) / (1.0 + 0.3 * q);
+    e_l1 = fmax(e_l1, fabs(pt->l1 - l1) / fabs(l1));
+  }
+  fprintf(stderr,
+          "ellipse: %zu points, max |p^2 + q^2/4 - 1| %.3g, equilibrium "
+          "%.3g, omega %.3g, l1 rel %.3g; %ld Newton iterations, %zu "
+          "corrections\n",
+          c.n, e_set, e_x, e_w, e_l1, c.newton_iters, c.corrections);
+  print_ends("ellipse", &c);
+  assert_true(e_set < 1e-8);
+  assert_true(e_x < 1e-8);
+  assert_true(e_w < 1e-8);
+  assert_true(e_l1 < 1e-6);
+  assert_true(c.n > 20);
+  /* one direction went round and closed; the other was not needed */
+  int closed = c.end[0] == CYLSTAB_CURVE_END_CLOSED ||
+               c.end[1] == CYLSTAB_CURVE_END_CLOSED;
+  assert_true(closed);
+  assert_int_equal(count_label(&c, CYLSTAB_CL_FOLD), 2);
+  assert_int_equal(c.n_special, 2);
+  for (size_t k = 0; k < 2; k++) {
+    const cylstab_curve_point *f = find_label(&c, CYLSTAB_CL_FOLD, k);
+    assert_non_null(f);
+    fprintf(stderr, "ellipse fold: p = %.3g, q = %.12f\n", f->p, f->q);
+    assert_true(f->located);
+    assert_true(fabs(f->p) < 1e-7);
+    assert_true(fabs(fabs(f->q) - 2.0) < 1e-7);
+  }
+  assert_residuals(&c, co.newton_tol);
+  /* q set back to the start's value */
+  assert_true(u.q == 0.5);
+  cylstab_curve_free(&c);
+}
+
+/* l1 once, without the extrapolation: the quintic term's truncation is
+ * seen (the extrapolation is what the 1e-6 above rests on). */
+static void ellipse_l1_without_richardson_should_be_less_accurate(void **s) {
+  (void)s;
+  qpar u = {0.5, HUGE_VAL, 0};
+  cylstab_ode ode;
+  cylstab_hopf_point h = ellipse_start(&u, &ode);
+  cylstab_curve_problem pb = problem(ode, 0.5);
+  cylstab_curve_opts co;
+  cylstab_curve_opts_default(-2.0, 2.0, -3.0, 3.0, &co);
+  co.l1_richardson = 0;
+  co.max_points = 5;
+  cylstab_curve c;
+  run_hopf(&pb, &h, &co, &c);
+  double e = 0.0;
+  for (size_t i = 0; i < c.n; i++) {
+    double q = c.pts[i].q, l1 = 2.0 * (3.0 + q) / (1.0 + 0.3 * q);
+    e = fmax(e, fabs(c.pts[i].l1 - l1) / l1);
+  }
+  fprintf(stderr, "ellipse l1 without Richardson: rel err %.3g\n", e);
+  assert_true(e > 1e-6);
+  assert_int_equal(c.end[0], CYLSTAB_CURVE_END_MAX_POINTS);
+  assert_int_equal(c.pts[0].label, CYLSTAB_CL_MX);
+  cylstab_curve_free(&c);
+}
+
+/* ---- Bautin: z' = (p + i) z + q z|z|^2 - z|z|^4 ---------------------------
+ * Hopf curve p = 0, l1 = 2 q (omega = 1): GH at (0, 0). Located to 1e-7
+ * (the issue's figure; l1 is linear in q there and known to ~1e-9). */
+static int bautin_rhs(double t, const double *y, double p, double *f,
+                      void *user) {
+  (void)t;
+  double q = ((const qpar *)user)->q, r2 = y[0] * y[0] + y[1] * y[1];
+  double g = p + q * r2 - r2 * r2;
+  f[0] = g * y[0] - y[1];
+  f[1] = y[0] + g * y[1];
+  return 0;
+}
+
+static void bautin_gh_should_be_at_the_origin(void **state) {
+  (void)state;
+  qpar u = {-1.0, HUGE_VAL, 0};
+  cylstab_ode ode = support_ode(2, bautin_rhs, &u);
+  const double x0[2] = {0.0, 0.0};
+  cylstab_hopf_point h = hopf_start(&ode, -0.5, 0.5, x0);
+  cylstab_curve_problem pb = problem(ode, -1.0);
+  cylstab_curve_opts co;
+  cylstab_curve_opts_default(-1.0, 1.0, -1.5, 1.0, &co);
+  cylstab_curve c;
+  run_hopf(&pb, &h, &co, &c);
+  const cylstab_curve_point *gh = find_label(&c, CYLSTAB_CL_GH, 0);
+  assert_non_null(gh);
+  fprintf(stderr, "Bautin: GH at p = %.3g, q = %.3g, l1 = %.3g\n", gh->p, gh->q,
+          gh->l1);
+  print_ends("Bautin", &c);
+  assert_true(gh->located);
+  assert_true(fabs(gh->q) < 1e-7);
+  assert_true(fabs(gh->p) < 1e-7);
+  assert_int_equal(count_label(&c, CYLSTAB_CL_GH), 1);
+  for (size_t i = 0; i < c.n; i++) /* l1 = 2 q */
+    assert_true(fabs(c.pts[i].l1 - 2.0 * c.pts[i].q) < 1e-6);
+  assert_int_equal(c.end[0], CYLSTAB_CURVE_END_RANGE);
+  assert_int_equal(c.end[1], CYLSTAB_CURVE_END_RANGE);
+  assert_residuals(&c, co.newton_tol);
+  cylstab_curve_free(&c);
+}
+
+/* ---- Bogdanov-Takens: x' = y, y' = p + q^2/2 + q x + x^2 - x y -----------
+ * Equilibria x^2 + q x + p + q^2/2 = 0; trace -x, so Hopf at x = 0: p =
+ * -q^2/2 with det -q > 0, omega^2 = -q; BT at (0, 0). kappa is an unknown
+ * crossing zero linearly, located to locate_tol: the issue's 1e-6 holds
+ * with room. With stop_at_neutral = 0 the curve goes on as neutral saddles,
+ * kappa = -q for q > 0 (eigenvalues +-sqrt(q)). */
+static int bt_rhs(double t, const double *y, double p, double *f, void *user) {
+  (void)t;
+  double q = ((const qpar *)user)->q;
+  f[0] = y[1];
+  f[1] = p + 0.5 * q * q + q * y[0] + y[0] * y[0] - y[0] * y[1];
+  return 0;
+}
+
+static void bt_point_should_be_at_the_origin(void **state) {
+  (void)state;
+  qpar u = {-1.0, HUGE_VAL, 0};
+  cylstab_ode ode = support_ode(2, bt_rhs, &u);
+  const double x0[2] = {0.5 * (1.0 - sqrt(3.0)), 0.0};
+  cylstab_hopf_point h = hopf_start(&ode, -1.0, -0.3, x0);
+  assert_true(fabs(h.p + 0.5) < 1e-8);
+  cylstab_curve_problem pb = problem(ode, -1.0);
+  cylstab_curve_opts co;
+  cylstab_curve_opts_default(-3.0, 1.0, -2.0, 1.0, &co);
+  cylstab_curve c;
+  run_hopf(&pb, &h, &co, &c);
+  print_ends("BT", &c);
+  const cylstab_curve_point *bt = find_label(&c, CYLSTAB_CL_BT, 0);
+  assert_non_null(bt);
+  fprintf(stderr, "BT at p = %.3g, q = %.3g (kappa %.3g)\n", bt->p, bt->q,
+          bt->kappa);
+  assert_true(bt->located);
+  assert_true(fabs(bt->p) < 1e-6 && fabs(bt->q) < 1e-6);
+  assert_int_equal(c.end[1], CYLSTAB_CURVE_END_NEUTRAL);
+  assert_non_null(strstr(c.end_reason[1], "BT"));
+  assert_int_equal(c.end[0], CYLSTAB_CURVE_END_RANGE);
+  for (size_t i = 0; i < c.n; i++) {
+    assert_true(fabs(c.pts[i].p + 0.5 * c.pts[i].q * c.pts[i].q) < 1e-8);
+    if (c.pts[i].label == CYLSTAB_CL_REGULAR)
+      assert_true(fabs(c.pts[i].omega - sqrt(-c.pts[i].q)) < 1e-8);
+  }
+  assert_residuals(&c, co.newton_tol);
+  cylstab_curve_free(&c);
+  /* through BT into neutral saddles */
+  co.stop_at_neutral = 0;
+  co.direction = 1;
+  run_hopf(&pb, &h, &co, &c);
+  print_ends("BT, stop_at_neutral = 0", &c);
+  assert_int_equal(c.end[1], CYLSTAB_CURVE_END_RANGE);
+  size_t nsad = 0;
+  for (size_t i = 0; i < c.n; i++)
+    if (c.pts[i].q > 1e-3) {
+      nsad++;
+      assert_true(fabs(c.pts[i].kappa + c.pts[i].q) < 1e-8);
+      assert_true(isnan(c.pts[i].omega));
+    }
+  assert_true(nsad > 3);
+  assert_int_equal(count_label(&c, CYLSTAB_CL_BT), 1);
+  cylstab_curve_free(&c);
+}
+
+/* ---- double Hopf: two uncoupled oscillators ------------------------------
+ * (x1, y1): a1 = p - q^2, omega 1; (x2, y2): a2 = p + q - 2, omega sqrt 2;
+ * each with -r_i^2. The first one's Hopf curve p = q^2 meets a2 = 0 at
+ * q^2 + q - 2 = 0: (1, 1) and (4, -2). To 1e-7 (located on lambda + lambda
+ * bar = 2 a2, linear in the arclength, to 1e-8). */
+static int hh_rhs(double t, const double *y, double p, double *f, void *user) {
+  (void)t;
+  double q = ((const qpar *)user)->q, w2 = sqrt(2.0);
+  double a1 = p - q * q, a2 = p + q - 2.0;
+  double r1 = y[0] * y[0] + y[1] * y[1], r2 = y[2] * y[2] + y[3] * y[3];
+  f[0] = (a1 - r1) * y[0] - y[1];
+  f[1] = y[0] + (a1 - r1) * y[1];
+  f[2] = (a2 - r2) * y[2] - w2 * y[3];
+  f[3] = w2 * y[2] + (a2 - r2) * y[3];
+  return 0;
+}
+
+static void double_hopf_should_be_where_the_curves_cross(void **state) {
+  (void)state;
+  qpar u = {0.0, HUGE_VAL, 0};
+  cylstab_ode ode = support_ode(4, hh_rhs, &u);
+  const double x0[4] = {0, 0, 0, 0};
+  cylstab_hopf_point h = hopf_start(&ode, -0.5, 0.5, x0);
+  cylstab_curve_problem pb = problem(ode, 0.0);
+  cylstab_curve_opts co;
+  cylstab_curve_opts_default(-1.0, 5.0, -2.5, 1.5, &co);
+  cylstab_curve c;
+  run_hopf(&pb, &h, &co, &c);
+  print_ends("HH", &c);
+  assert_int_equal(count_label(&c, CYLSTAB_CL_HH), 2);
+  const double want[2][2] = {{4.0, -2.0}, {1.0, 1.0}}; /* in curve order */
+  for (size_t k = 0; k < 2; k++) {
+    const cylstab_curve_point *hh = find_label(&c, CYLSTAB_CL_HH, k);
+    fprintf(stderr, "HH at p = %.12f, q = %.12f\n", hh->p, hh->q);
+    assert_true(hh->located);
+    assert_true(fabs(hh->p - want[k][0]) < 1e-7);
+    assert_true(fabs(hh->q - want[k][1]) < 1e-7);
+  }
+  for (size_t i = 0; i < c.n; i++)
+    assert_true(fabs(c.pts[i].p - c.pts[i].q * c.pts[i].q) < 1e-8);
+  assert_null(find_label(&c, CYLSTAB_CL_ZH, 0));
+  assert_null(find_label(&c, CYLSTAB_CL_GH, 0));
+  assert_residuals(&c, co.newton_tol);
+  cylstab_curve_free(&c);
+}
+
+/* ---- zero-Hopf: a real eigenvalue through 0 ------------------------------
+ * x' = (p - z/2) x - y - x r^2, y' = x + (p - z/2) y - y r^2, z' = q - 1 -
+ * z^2: equilibria (0, 0, +-sqrt(q - 1)), eigenvalues p - z/2 +- i and -2z.
+ * Hopf curve p = z/2, i.e. q = 1 + 4 p^2, through the fold of the
+ * equilibria at (0, 1) where -2z crosses 0: ZH there, and q's extremum
+ * (fold) at the same point. To 1e-7. */
+static int zh_rhs(double t, const double *y, double p, double *f, void *user) {
+  (void)t;
+  double q = ((const qpar *)user)->q;
+  double a = p - 0.5 * y[2], r2 = y[0] * y[0] + y[1] * y[1];
+  f[0] = (a - r2) * y[0] - y[1];
+  f[1] = y[0] + (a - r2) * y[1];
+  f[2] = q - 1.0 - y[2] * y[2];
+  return 0;
+}
+
+static void zero_hopf_should_be_at_the_fold_of_equilibria(void **state) {
+  (void)state;
+  qpar u = {2.0, HUGE_VAL, 0};
+  cylstab_ode ode = support_ode(3, zh_rhs, &u);
+  const double x0[3] = {0, 0, 1.0};
+  cylstab_hopf_point h = hopf_start(&ode, 0.0, 1.0, x0);
+  cylstab_curve_problem pb = problem(ode, 2.0);
+  cylstab_curve_opts co;
+  cylstab_curve_opts_default(-1.0, 1.0, 0.0, 3.0, &co);
+  cylstab_curve c;
+  run_hopf(&pb, &h, &co, &c);
+  print_ends("ZH", &c);
+  const cylstab_curve_point *zh = find_label(&c, CYLSTAB_CL_ZH, 0);
+  const cylstab_curve_point *fo = find_label(&c, CYLSTAB_CL_FOLD, 0);
+  assert_non_null(zh);
+  assert_non_null(fo);
+  fprintf(stderr, "ZH at p = %.3g, q = %.12f; fold at p = %.3g, q = %.12f\n",
+          zh->p, zh->q, fo->p, fo->q);
+  assert_true(fabs(zh->p) < 1e-7 && fabs(zh->q - 1.0) < 1e-7);
+  assert_true(fabs(fo->p) < 1e-7 && fabs(fo->q - 1.0) < 1e-7);
+  assert_int_equal(count_label(&c, CYLSTAB_CL_ZH), 1);
+  for (size_t i = 0; i < c.n; i++)
+    assert_true(fabs(c.pts[i].q - 1.0 - 4.0 * c.pts[i].p * c.pts[i].p) < 1e-8);
+  assert_residuals(&c, co.newton_tol);
+  cylstab_curve_free(&c);
+}
+
+/* ---- cycles
+ * ------------------------------------------------------------------ */
+
+static cylstab_shooter *shooter(const cylstab_ode *ode) {
+  cylstab_periodic_opts po;
+  cylstab_periodic_opts_default(&po);
+  cylstab_shooter *s = NULL;
+  cylstab_diag d;
+  assert_int_equal(cylstab_shooter_create(ode, &po, &s, &d), CYLSTAB_OK);
+  return s;
+}
+
+/* The first special point of the given type on the branch through the
+ * orbit found from a simulation at p0, continued over [a, b] in dir. */
+static cylstab_cont_point branch_point(const cylstab_ode *ode, double p0,
+                                       const double *y0, double a, double b,
+                                       int dir, int type) {
+  cylstab_shooter *s = shooter(ode);
+  cylstab_orbit o;
+  cylstab_diag d;
+  memset(&o, 0, sizeof o);
+  int st = cylstab_periodic_guess_sim(s, p0, y0, &o, &d);
+  if (st == CYLSTAB_OK)
+    st = cylstab_periodic_solve(s, &o, &d);
+  if (st != CYLSTAB_OK)
+    fprintf(stderr, "orbit: %s\n", d.message);
+  assert_int_equal(st, CYLSTAB_OK);
+  cylstab_cont_opts cop;
+  cylstab_cont_opts_default(a, b, &cop);
+  cop.direction = dir;
+  cylstab_branch br;
+  assert_int_equal(cylstab_continue(s, &o, &cop, &br, &d), CYLSTAB_OK);
+  cylstab_cont_point pt;
+  memset(&pt, 0, sizeof pt);
+  int found = 0;
+  for (size_t i = 0; i < br.n && !found; i++)
+    if (br.pts[i].type == type) {
+      pt = br.pts[i];
+      found = 1;
+    }
+  assert_true(found);
+  assert_true(pt.located);
+  cylstab_branch_free(&br);
+  cylstab_shooter_free(s);
+  return pt;
+}
+
+static void run_cycle(const cylstab_curve_problem *pb, int kind,
+                      const cylstab_cont_point *start,
+                      const cylstab_curve_opts *co, cylstab_curve *c) {
+  cylstab_diag d;
+  int st = cylstab_curve_cycle(pb, kind, start, co, c, &d);
+  if (st != CYLSTAB_OK)
+    fprintf(stderr, "cycle curve: %s\n", d.message);
+  assert_int_equal(st, CYLSTAB_OK);
+}
+
+/* ---- Neimark-Sacker: two Hopf normal forms, made two-parameter -----------
+ * r' = r (p - r^2), th1' = 1;  rho' = rho (r^2 - a - rho^2), th2' = w2,
+ * a = p + q + (p - 1)^2 - 3/2, w2 = 1.05 + 0.15 p. The cycle r = sqrt(p),
+ * rho = 0 (period 2 pi) has multipliers 1, e^{-4 pi p} and
+ * e^{2 pi (p - a)} e^{+-2 pi i w2}: NS where p = a, i.e. on the parabola
+ * q = 3/2 - (p - 1)^2, with the angle 2 pi (0.05 + 0.15 p); q has its
+ * maximum (fold) at p = 1, the angle passes pi/2 (R4) at p = 4/3 and
+ * 2 pi/3 (R3) at p = 17/9. */
+static int ns_rhs(double t, const double *y, double p, double *f, void *user) {
+  (void)t;
+  double q = ((const qpar *)user)->q;
+  double a = p + q + (p - 1.0) * (p - 1.0) - 1.5, w2 = 1.05 + 0.15 * p;
+  double r2 = y[0] * y[0] + y[1] * y[1];
+  double g = r2 - a - (y[2] * y[2] + y[3] * y[3]);
+  f[0] = y[0] * (p - r2) - y[1];
+  f[1] = y[1] * (p - r2) + y[0];
+  f[2] = y[2] * g - w2 * y[3];
+  f[3] = y[3] * g + w2 * y[2];
+  return 0;
+}
+
+static cylstab_cont_point ns_start(qpar *u, cylstab_ode *ode) {
+  *ode = support_ode(4, ns_rhs, u);
+  const double y0[4] = {1.0, 0.0, 0.01, 0.0};
+  return branch_point(ode, 1.7, y0, 1.3, 1.7, -1, CYLSTAB_PT_NS);
+}
+
+/* Tolerances: the curve 1e-7 and the angle 1e-8 (the issue's; Newton's
+ * residual 1e-10 with multipliers from CVODE at rtol 1e-12 leave ~5e-11);
+ * R4 at (4/3, 25/18) and R3 at (17/9, 1.5 - (8/9)^2) to 1e-7 (kappa is an
+ * unknown, located to 1e-8 in arclength); the fold at (1, 3/2) to 1e-6 in
+ * p (its test is the tangent, from central differences of flows, ~1e-8
+ * relative, over d(dq/ds)/ds ~ 2) and 1e-8 in q (quadratic there). */
+static void ns_curve_should_follow_the_closed_form(void **state) {
+  (void)state;
+  qpar u = {1.25, HUGE_VAL, 0};
+  cylstab_ode ode;
+  cylstab_cont_point ns = ns_start(&u, &ode);
+  fprintf(stderr, "NS start: p = %.12f, angle %.12f\n", ns.orbit.p, ns.angle);
+  cylstab_curve_problem pb = problem(ode, 1.25);
+  cylstab_curve_opts co;
+  cylstab_curve_opts_default(0.9, 2.0, 0.0, 2.0, &co);
+  cylstab_curve c;
+  run_cycle(&pb, CYLSTAB_CURVE_NS, &ns, &co, &c);
+  print_ends("NS", &c);
+  double e_c = 0.0, e_a = 0.0, e_T = 0.0, e_mu = 0.0;
+  for (size_t i = 0; i < c.n; i++) {
+    const cylstab_curve_point *pt = &c.pts[i];
+    double p = pt->p, q = pt->q;
+    e_c = fmax(e_c, fabs(q - (1.5 - (p - 1.0) * (p - 1.0))));
+    e_a = fmax(e_a, fabs(pt->angle - 2.0 * PI * (0.05 + 0.15 * p)));
+    e_T = fmax(e_T, fabs(pt->orbit.period - 2.0 * PI));
+    /* an independent check: a pair of the multipliers is e^{+-i angle} */
+    double best = HUGE_VAL;
+    for (size_t k = 0; k < 4; k++)
+      best = fmin(best, hypot(pt->orbit.mult_re[k] - cos(pt->angle),
+                              fabs(pt->orbit.mult_im[k]) - sin(pt->angle)));
+    e_mu = fmax(e_mu, best);
+  }
+  fprintf(stderr,
+          "NS curve: %zu points, max |q - (3/2 - (p-1)^2)| %.3g, angle %.3g, "
+          "period %.3g, multiplier %.3g; %ld Newton iterations, %zu "
+          "corrections, flows: %zu variational, %zu tangent, %zu state\n",
+          c.n, e_c, e_a, e_T, e_mu, c.newton_iters, c.corrections, c.flows_var,
+          c.flows_tan, c.flows_state);
+  assert_true(e_c < 1e-7);
+  assert_true(e_a < 1e-8);
+  assert_true(e_T < 1e-8);
+  assert_true(e_mu < 1e-8);
+  const cylstab_curve_point *r4 = find_label(&c, CYLSTAB_CL_R4, 0);
+  const cylstab_curve_point *r3 = find_label(&c, CYLSTAB_CL_R3, 0);
+  const cylstab_curve_point *fo = find_label(&c, CYLSTAB_CL_FOLD, 0);
+  assert_non_null(r4);
+  assert_non_null(r3);
+  assert_non_null(fo);
+  fprintf(stderr,
+          "R4 at p = %.12f, q = %.12f (angle %.12f); R3 at p = %.12f; fold "
+          "at p = %.12f, q = %.12f\n",
+          r4->p, r4->q, r4->angle, r3->p, fo->p, fo->q);
+  assert_true(fabs(r4->p - 4.0 / 3.0) < 1e-7);
+  assert_true(fabs(r4->q - 25.0 / 18.0) < 1e-7);
+  assert_true(fabs(r4->angle - PI / 2.0) < 1e-7);
+  assert_true(fabs(r3->p - 17.0 / 9.0) < 1e-7);
+  assert_true(fabs(r3->q - (1.5 - 64.0 / 81.0)) < 1e-7);
+  assert_true(fabs(fo->p - 1.0) < 1e-6);
+  assert_true(fabs(fo->q - 1.5) < 1e-8);
+  assert_int_equal(c.n_special, 5); /* R4, R3, fold and the two ends */
+  assert_int_equal(c.end[0], CYLSTAB_CURVE_END_RANGE);
+  assert_int_equal(c.end[1], CYLSTAB_CURVE_END_RANGE);
+  assert_residuals(&c, co.newton_tol);
+  assert_true(u.q == 1.25);
+  cylstab_curve_free(&c);
+}
+
+/* The same curve with cycle_jac = BROYDEN and single-stepped through set /
+ * iterate / test: the same points to the same tolerances. */
+static void ns_curve_should_single_step_with_broyden(void **state) {
+  (void)state;
+  qpar u = {1.25, HUGE_VAL, 0};
+  cylstab_ode ode;
+  cylstab_cont_point ns = ns_start(&u, &ode);
+  cylstab_curve_problem pb = problem(ode, 1.25);
+  cylstab_curve_opts co;
+  cylstab_curve_opts_default(0.9, 1.6, 1.0, 2.0, &co);
+  co.cycle_jac = CYLSTAB_CURVE_JAC_BROYDEN;
+  cylstab_curve_run *r = NULL;
+  cylstab_diag d;
+  assert_int_equal(
+      cylstab_curve_cycle_set(&pb, CYLSTAB_CURVE_NS, &ns, &co, &r, &d),
+      CYLSTAB_OK);
+  assert_int_equal(cylstab_curve_last(r)->label, CYLSTAB_CL_START);
+  size_t steps = 0;
+  while (cylstab_curve_test(r) == CYLSTAB_NOT_CONVERGED) {
+    assert_int_equal(cylstab_curve_iterate(r, &d), CYLSTAB_OK);
+    const cylstab_curve_point *l = cylstab_curve_last(r);
+    assert_true(fabs(l->q - (1.5 - (l->p - 1.0) * (l->p - 1.0))) < 1e-7);
+    assert_true(++steps < 1000);
+  }
+  cylstab_curve c;
+  assert_int_equal(cylstab_curve_finish(r, &c, &d), CYLSTAB_OK);
+  cylstab_curve_run_free(r);
+  fprintf(stderr, "NS, Broyden: %zu points in %zu steps, %ld iterations\n", c.n,
+          steps, c.newton_iters);
+  const cylstab_curve_point *r4 = find_label(&c, CYLSTAB_CL_R4, 0);
+  assert_non_null(r4);
+  assert_true(fabs(r4->p - 4.0 / 3.0) < 1e-7);
+  assert_non_null(find_label(&c, CYLSTAB_CL_FOLD, 0));
+  assert_residuals(&c, co.newton_tol);
+  cylstab_curve_free(&c);
+}
+
+/* ---- fold of cycles: r' = r (a + b r^2 - r^4), th' = 1 + r^2/2 -------------
+ * p = a, q = b. Cycles r^2 = (b +- sqrt(b^2 + 4a))/2: they meet in a fold
+ * on the parabola b^2 + 4a = 0 (b > 0), at r^2 = b/2 with the period
+ * 2 pi / (1 + b/4) (the phase speed depends on r, so the double multiplier
+ * 1 has a Jordan block, the generic LPC). To 1e-7 (the issue's), the
+ * period and radius to 1e-8. */
+static int lpc_rhs(double t, const double *y, double p, double *f, void *user) {
+  (void)t;
+  double q = ((const qpar *)user)->q, r2 = y[0] * y[0] + y[1] * y[1];
+  double g = p + q * r2 - r2 * r2, w = 1.0 + 0.5 * r2;
+  f[0] = g * y[0] - w * y[1];
+  f[1] = w * y[0] + g * y[1];
+  return 0;
+}
+
+static void lpc_curve_should_follow_the_parabola(void **state) {
+  (void)state;
+  qpar u = {1.0, HUGE_VAL, 0};
+  cylstab_ode ode = support_ode(2, lpc_rhs, &u);
+  const double y0[2] = {1.0, 0.0};
+  cylstab_cont_point lpc =
+      branch_point(&ode, -0.1, y0, -0.4, -0.1, -1, CYLSTAB_PT_LPC);
+  fprintf(stderr, "LPC start: p = %.12f\n", lpc.orbit.p);
+  cylstab_curve_problem pb = problem(ode, 1.0);
+  cylstab_curve_opts co;
+  cylstab_curve_opts_default(-1.0, 0.0, 0.5, 1.5, &co);
+  cylstab_curve c;
+  run_cycle(&pb, CYLSTAB_CURVE_LPC, &lpc, &co, &c);
+  print_ends("LPC", &c);
+  double e_c = 0.0, e_T = 0.0, e_r = 0.0;
+  for (size_t i = 0; i < c.n; i++) {
+    const cylstab_curve_point *pt = &c.pts[i];
+    double p = pt->p, q = pt->q;
+    e_c = fmax(e_c, fabs(q * q + 4.0 * p));
+    e_T = fmax(e_T, fabs(pt->orbit.period - 2.0 * PI / (1.0 + q / 4.0)));
+    for (size_t k = 0; k < pt->orbit.m; k++) {
+      const double *x = pt->orbit.x + 2 * k;
+      e_r = fmax(e_r, fabs(x[0] * x[0] + x[1] * x[1] - q / 2.0));
+    }
+  }
+  fprintf(stderr,
+          "LPC curve: %zu points, max |b^2 + 4a| %.3g, period %.3g, r^2 %.3g; "
+          "%ld iterations\n",
+          c.n, e_c, e_T, e_r, c.newton_iters);
+  assert_true(e_c < 1e-7);
+  assert_true(e_T < 1e-8);
+  assert_true(e_r < 1e-8);
+  assert_true(c.n > 10);
+  assert_int_equal(c.end[0], CYLSTAB_CURVE_END_RANGE);
+  assert_int_equal(c.end[1], CYLSTAB_CURVE_END_RANGE);
+  assert_int_equal(c.n_special, 2); /* the two ends only */
+  assert_residuals(&c, co.newton_tol);
+  cylstab_curve_free(&c);
+}
+
+/* ---- period doubling on a Moebius band ------------------------------------
+ * Cycle r = 1, z = 0 of theta' = 1 (cylindrical coordinates), with the
+ * deviation d = (r - 1, z) driven by
+ *   d' = (J/2 + R(theta/2) diag(a, b) R(theta/2)^T) d - |d|^2 d,
+ * J the rotation generator: in the frame e = R(theta/2)^T d that turns by
+ * half a revolution per period, e' = diag(a, b) e - |e|^2 e, so after one
+ * period d returns rotated by pi: multipliers -e^{2 pi a}, -e^{2 pi b} (and
+ * 1). R D R^T = (a+b)/2 I + (a-b)/2 [[cos, sin], [sin, -cos]] (theta) is
+ * smooth. With a = p + q^2/2 - 1, b = -1: PD on p = 1 - q^2/2. To 1e-7. */
+static int pd_rhs(double t, const double *y, double p, double *f, void *user) {
+  (void)t;
+  double q = ((const qpar *)user)->q;
+  double a = p + 0.5 * q * q - 1.0, b = -1.0;
+  double r = hypot(y[0], y[1]), c = y[0] / r, s = y[1] / r;
+  double d1 = r - 1.0, d2 = y[2], dd = d1 * d1 + d2 * d2;
+  double h = 0.5 * (a + b), k = 0.5 * (a - b);
+  double rp = (h + k * c) * d1 + (-0.5 + k * s) * d2 - dd * d1;
+  double zp = (0.5 + k * s) * d1 + (h - k * c) * d2 - dd * d2;
+  f[0] = rp * c - y[1];
+  f[1] = rp * s + y[0];
+  f[2] = zp;
+  return 0;
+}
+
+static void pd_curve_should_follow_the_closed_form(void **state) {
+  (void)state;
+  qpar u = {0.5, HUGE_VAL, 0};
+  cylstab_ode ode = support_ode(3, pd_rhs, &u);
+  const double y0[3] = {1.1, 0.0, 0.05};
+  cylstab_cont_point pd =
+      branch_point(&ode, 0.8, y0, 0.8, 0.95, 1, CYLSTAB_PT_PD);
+  fprintf(stderr, "PD start: p = %.12f\n", pd.orbit.p);
+  assert_true(fabs(pd.orbit.p - 0.875) < 1e-6);
+  cylstab_curve_problem pb = problem(ode, 0.5);
+  cylstab_curve_opts co;
+  cylstab_curve_opts_default(0.0, 1.5, -1.0, 1.2, &co);
+  cylstab_curve c;
+  run_cycle(&pb, CYLSTAB_CURVE_PD, &pd, &co, &c);
+  print_ends("PD", &c);
+  double e_c = 0.0, e_mu = 0.0, e_T = 0.0;
+  for (size_t i = 0; i < c.n; i++) {
+    const cylstab_curve_point *pt = &c.pts[i];
+    e_c = fmax(e_c, fabs(pt->p - (1.0 - 0.5 * pt->q * pt->q)));
+    e_T = fmax(e_T, fabs(pt->orbit.period - 2.0 * PI));
+    double best = HUGE_VAL;
+    for (size_t k = 0; k < 3; k++)
+      best =
+          fmin(best, hypot(pt->orbit.mult_re[k] + 1.0, pt->orbit.mult_im[k]));
+    e_mu = fmax(e_mu, best);
+  }
+  fprintf(stderr,
+          "PD curve: %zu points, max |p - (1 - q^2/2)| %.3g, |mu + 1| %.3g, "
+          "period %.3g\n",
+          c.n, e_c, e_mu, e_T);
+  assert_true(e_c < 1e-7);
+  assert_true(e_mu < 1e-7);
+  assert_true(e_T < 1e-8);
+  assert_int_equal(c.end[0], CYLSTAB_CURVE_END_RANGE);
+  assert_int_equal(c.end[1], CYLSTAB_CURVE_END_RANGE);
+  assert_int_equal(c.n_special, 2);
+  assert_residuals(&c, co.newton_tol);
+  cylstab_curve_free(&c);
+}
+
+/* ---- error paths ------------------------------------------------------------
+ */
+
+/* A start that is not a Hopf point (p moved by 0.3 off the ellipse): the
+ * correction at fixed q finds the true one 0.3 away and the start is
+ * refused; nothing is returned and q is back at its start value. */
+static void hopf_start_off_the_curve_should_be_refused(void **state) {
+  (void)state;
+  qpar u = {0.5, HUGE_VAL, 0};
+  cylstab_ode ode;
+  cylstab_hopf_point h = ellipse_start(&u, &ode);
+  h.p += 0.3;
+  cylstab_curve_problem pb = problem(ode, 0.5);
+  cylstab_curve_opts co;
+  cylstab_curve_opts_default(-2.0, 2.0, -3.0, 3.0, &co);
+  cylstab_curve_run *r = (cylstab_curve_run *)&co; /* must become NULL */
+  cylstab_diag d;
+  cylstab_diag_clear(&d);
+  int st = cylstab_curve_hopf_set(&pb, &h, &co, &r, &d);
+  fprintf(stderr, "off the curve: %s\n", d.message);
+  assert_int_equal(st, CYLSTAB_ERR_INPUT);
+  assert_null(r);
+  assert_non_null(strstr(d.message, "not a hopf point"));
+  assert_true(u.q == 0.5);
+  /* omega <= 0: not a Hopf point either */
+  h.p -= 0.3;
+  h.omega = 0.0;
+  cylstab_curve c;
+  assert_int_equal(cylstab_curve_hopf(&pb, &h, &co, &c, &d), CYLSTAB_ERR_INPUT);
+  assert_int_equal(c.n, 0);
+  assert_null(c.pts);
+}
+
+/* A regular orbit passed off as an NS point (the branch's start at p =
+ * 1.7, 0.2 from the NS point), and an NS point passed as a PD start. */
+static void cycle_start_that_is_not_special_should_be_refused(void **state) {
+  (void)state;
+  qpar u = {1.25, HUGE_VAL, 0};
+  cylstab_ode ode;
+  cylstab_cont_point ns = ns_start(&u, &ode);
+  cylstab_curve_problem pb = problem(ode, 1.25);
+  cylstab_curve_opts co;
+  cylstab_curve_opts_default(0.4, 2.2, 0.0, 2.0, &co);
+  cylstab_curve_run *r = NULL;
+  cylstab_diag d;
+  assert_int_equal(
+      cylstab_curve_cycle_set(&pb, CYLSTAB_CURVE_PD, &ns, &co, &r, &d),
+      CYLSTAB_ERR_INPUT);
+  fprintf(stderr, "NS as PD: %s\n", d.message);
+  assert_null(r);
+  /* the regular orbit at p = 1.7 on the same cycle branch */
+  cylstab_cont_point reg = ns;
+  cylstab_shooter *s = shooter(&ode);
+  const double y0[4] = {1.0, 0.0, 0.01, 0.0};
+  memset(&reg.orbit, 0, sizeof reg.orbit);
+  assert_int_equal(cylstab_periodic_guess_sim(s, 1.7, y0, &reg.orbit, &d),
+                   CYLSTAB_OK);
+  assert_int_equal(cylstab_periodic_solve(s, &reg.orbit, &d), CYLSTAB_OK);
+  cylstab_shooter_free(s);
+  int st = cylstab_curve_cycle_set(&pb, CYLSTAB_CURVE_NS, &reg, &co, &r, &d);
+  fprintf(stderr, "regular orbit as NS: %s\n", d.message);
+  assert_true(st == CYLSTAB_ERR_INPUT || st == CYLSTAB_ERR_NOCONV);
+  assert_null(r);
+  assert_true(u.q == 1.25);
+}
+
+/* Newton that cannot converge: newton_tol below what the arithmetic (Hopf)
+ * or the integration (cycles) can deliver. */
+static void impossible_newton_tol_should_fail_the_start(void **state) {
+  (void)state;
+  qpar u = {0.5, HUGE_VAL, 0};
+  cylstab_ode ode;
+  cylstab_hopf_point h = ellipse_start(&u, &ode);
+  cylstab_curve_problem pb = problem(ode, 0.5);
+  cylstab_curve_opts co;
+  cylstab_curve_opts_default(-2.0, 2.0, -3.0, 3.0, &co);
+  co.newton_tol = 1e-30;
+  cylstab_curve c;
+  cylstab_diag d;
+  assert_int_equal(cylstab_curve_hopf(&pb, &h, &co, &c, &d),
+                   CYLSTAB_ERR_NOCONV);
+  fprintf(stderr, "Hopf, newton_tol 1e-30: %s\n", d.message);
+  assert_non_null(strstr(d.message, "could not be corrected"));
+  assert_int_equal(c.n, 0);
+  qpar v = {1.25, HUGE_VAL, 0};
+  cylstab_cont_point ns = ns_start(&v, &ode);
+  pb = problem(ode, 1.25);
+  cylstab_curve_opts_default(0.4, 2.2, 0.0, 2.0, &co);
+  co.newton_tol = 1e-20;
+  co.newton_max_iter = 3;
+  assert_int_equal(cylstab_curve_cycle(&pb, CYLSTAB_CURVE_NS, &ns, &co, &c, &d),
+                   CYLSTAB_ERR_NOCONV);
+  fprintf(stderr, "NS, newton_tol 1e-20: %s\n", d.message);
+  assert_non_null(strstr(d.message, "did not converge"));
+  assert_int_equal(c.n, 0);
+}
+
+/* A problem that refuses q > 1.5: the direction that gets there fails,
+ * and says where and why; the points up to there are kept, the last one
+ * marked MX; the other direction is unaffected. */
+static void refused_q_should_end_the_direction_with_a_failure(void **state) {
+  (void)state;
+  qpar u = {0.5, HUGE_VAL, 0};
+  cylstab_ode ode;
+  cylstab_hopf_point h = ellipse_start(&u, &ode);
+  u.q_refuse = 1.5;
+  cylstab_curve_problem pb = problem(ode, 0.5);
+  cylstab_curve_opts co;
+  cylstab_curve_opts_default(-2.0, 2.0, -3.0, 3.0, &co);
+  co.direction = 1;
+  cylstab_curve c;
+  run_hopf(&pb, &h, &co, &c);
+  print_ends("refused q", &c);
+  assert_int_equal(c.end[1], CYLSTAB_CURVE_END_FAILURE);
+  assert_true(c.end_status[1] < 0);
+  assert_non_null(strstr(c.end_reason[1], "refused q"));
+  assert_non_null(strstr(c.end_reason[1], "(p, q)"));
+  assert_int_equal(c.end[0], CYLSTAB_CURVE_END_NONE);
+  assert_int_equal(c.pts[c.n - 1].label, CYLSTAB_CL_MX);
+  assert_true(c.pts[c.n - 1].q <= 1.5 && c.pts[c.n - 1].q > 1.4);
+  assert_true(c.failed_steps > 0);
+  assert_residuals(&c, co.newton_tol);
+  cylstab_curve_free(&c);
+}
+
+static void bad_options_should_be_refused(void **state) {
+  (void)state;
+  qpar u = {0.5, HUGE_VAL, 0};
+  cylstab_ode ode;
+  cylstab_hopf_point h = ellipse_start(&u, &ode);
+  cylstab_curve_problem pb = problem(ode, 0.5);
+  cylstab_curve_opts good, co;
+  cylstab_curve_opts_default(-2.0, 2.0, -3.0, 3.0, &good);
+  cylstab_curve c;
+  cylstab_diag d;
+  co = good;
+  co.ds_min = 1.0; /* above ds */
+  assert_int_equal(cylstab_curve_hopf(&pb, &h, &co, &c, &d), CYLSTAB_ERR_INPUT);
+  assert_non_null(strstr(d.message, "ds_min"));
+  co = good;
+  co.q_min = 3.0; /* empty box */
+  assert_int_equal(cylstab_curve_hopf(&pb, &h, &co, &c, &d), CYLSTAB_ERR_INPUT);
+  assert_non_null(strstr(d.message, "box"));
+  co = good;
+  co.p_max = 0.5; /* start outside the box */
+  assert_int_equal(cylstab_curve_hopf(&pb, &h, &co, &c, &d), CYLSTAB_ERR_INPUT);
+  assert_non_null(strstr(d.message, "outside"));
+  co = good;
+  co.locate_tol = NAN;
+  assert_int_equal(cylstab_curve_hopf(&pb, &h, &co, &c, &d), CYLSTAB_ERR_INPUT);
+  co = good;
+  co.cycle_jac = 7;
+  assert_int_equal(cylstab_curve_hopf(&pb, &h, &co, &c, &d), CYLSTAB_ERR_INPUT);
+  co = good;
+  co.q_scale = 0.0;
+  assert_int_equal(cylstab_curve_hopf(&pb, &h, &co, &c, &d), CYLSTAB_ERR_INPUT);
+  cylstab_curve_problem bad = pb;
+  bad.set_q = NULL;
+  assert_int_equal(cylstab_curve_hopf(&bad, &h, &good, &c, &d),
+                   CYLSTAB_ERR_INPUT);
+  bad = pb;
+  bad.q = NAN;
+  assert_int_equal(cylstab_curve_hopf(&bad, &h, &good, &c, &d),
+                   CYLSTAB_ERR_INPUT);
+  cylstab_cont_point cp;
+  memset(&cp, 0, sizeof cp);
+  cylstab_curve_run *r = NULL;
+  assert_int_equal(
+      cylstab_curve_cycle_set(&pb, CYLSTAB_CURVE_HOPF, &cp, &good, &r, &d),
+      CYLSTAB_ERR_INPUT);
+  assert_null(r);
+  assert_int_equal(c.n, 0);
+  assert_true(u.q == 0.5);
+}
+
+static void names_should_be_stable(void **state) {
+  (void)state;
+  assert_string_equal(cylstab_curve_label_name(CYLSTAB_CL_FOLD), "fold");
+  assert_string_equal(cylstab_curve_label_name(CYLSTAB_CL_NSNS), "NSNS");
+  assert_string_equal(cylstab_curve_label_name(99), "");
+  assert_string_equal(cylstab_curve_end_name(CYLSTAB_CURVE_END_CLOSED),
+                      "closed");
+  assert_string_equal(cylstab_curve_kind_name(CYLSTAB_CURVE_NS), "ns");
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(ellipse_hopf_curve_should_follow_the_closed_form),
+      cmocka_unit_test(ellipse_l1_without_richardson_should_be_less_accurate),
+      cmocka_unit_test(bautin_gh_should_be_at_the_origin),
+      cmocka_unit_test(bt_point_should_be_at_the_origin),
+      cmocka_unit_test(double_hopf_should_be_where_the_curves_cross),
+      cmocka_unit_test(zero_hopf_should_be_at_the_fold_of_equilibria),
+      cmocka_unit_test(ns_curve_should_follow_the_closed_form),
+      cmocka_unit_test(ns_curve_should_single_step_with_broyden),
+      cmocka_unit_test(lpc_curve_should_follow_the_parabola),
+      cmocka_unit_test(pd_curve_should_follow_the_closed_form),
+      cmocka_unit_test(hopf_start_off_the_curve_should_be_refused),
+      cmocka_unit_test(cycle_start_that_is_not_special_should_be_refused),
+      cmocka_unit_test(impossible_newton_tol_should_fail_the_start),
+      cmocka_unit_test(refused_q_should_end_the_direction_with_a_failure),
+      cmocka_unit_test(bad_options_should_be_refused),
+      cmocka_unit_test(names_should_be_stable),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
