@@ -362,6 +362,45 @@ static void double_hopf_should_be_where_the_curves_cross(void **state) {
   cylstab_curve_free(&c);
 }
 
+/* ---- a neutral saddle among the other eigenvalues is no double Hopf ------
+ * The Hopf normal form (p + i) z - z|z|^2 beside two real modes with
+ * eigenvalues q - 1/2 and -1/5: along the Hopf curve p = 0 the first passes
+ * 0 at q = 1/2 (ZH there) and the two sum to zero at q = 7/10, which zeroes
+ * the double-Hopf product without a pair on the axis: no HH. */
+static int ns_rest_rhs(double t, const double *y, double p, double *f,
+                       void *user) {
+  (void)t;
+  double q = ((const qpar *)user)->q, r2 = y[0] * y[0] + y[1] * y[1];
+  f[0] = (p - r2) * y[0] - y[1];
+  f[1] = y[0] + (p - r2) * y[1];
+  f[2] = (q - 0.5) * y[2];
+  f[3] = -0.2 * y[3];
+  return 0;
+}
+
+static void neutral_saddle_of_the_rest_should_not_be_double_hopf(void **s) {
+  (void)s;
+  qpar u = {0.0, HUGE_VAL, 0};
+  cylstab_ode ode = support_ode(4, ns_rest_rhs, &u);
+  const double x0[4] = {0, 0, 0, 0};
+  cylstab_hopf_point h = hopf_start(&ode, -0.5, 0.5, x0);
+  cylstab_curve_problem pb = problem(ode, 0.0);
+  cylstab_curve_opts co;
+  cylstab_curve_opts_default(-1.0, 1.0, -0.5, 1.0, &co);
+  cylstab_curve c;
+  run_hopf(&pb, &h, &co, &c);
+  const cylstab_curve_point *zh = find_label(&c, CYLSTAB_CL_ZH, 0);
+  assert_non_null(zh);
+  fprintf(stderr, "rest: ZH at q = %.12f, %zu HH\n", zh->q,
+          count_label(&c, CYLSTAB_CL_HH));
+  assert_true(fabs(zh->q - 0.5) < 1e-7);
+  assert_int_equal(count_label(&c, CYLSTAB_CL_HH), 0);
+  /* the product did change sign between q = 0.5 and 1 */
+  double g0 = c.pts[0].tests[2], g1 = c.pts[c.n - 1].tests[2];
+  assert_true((g0 < 0.0) != (g1 < 0.0));
+  cylstab_curve_free(&c);
+}
+
 /* ---- zero-Hopf: a real eigenvalue through 0 ------------------------------
  * x' = (p - z/2) x - y - x r^2, y' = x + (p - z/2) y - y r^2, z' = q - 1 -
  * z^2: equilibria (0, 0, +-sqrt(q - 1)), eigenvalues p - z/2 +- i and -2z.
@@ -904,6 +943,7 @@ int main(void) {
       cmocka_unit_test(bautin_gh_should_be_at_the_origin),
       cmocka_unit_test(bt_point_should_be_at_the_origin),
       cmocka_unit_test(double_hopf_should_be_where_the_curves_cross),
+      cmocka_unit_test(neutral_saddle_of_the_rest_should_not_be_double_hopf),
       cmocka_unit_test(zero_hopf_should_be_at_the_fold_of_equilibria),
       cmocka_unit_test(ns_curve_should_follow_the_closed_form),
       cmocka_unit_test(ns_curve_should_single_step_with_broyden),
