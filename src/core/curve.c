@@ -314,8 +314,9 @@ static int locate(cylstab_curve_run *r, event *e, double v0, double v1) {
     if (!(sm > fmin(a, b) && sm < fmax(a, b)))
       sm = 0.5 * (a + b);
     long iters = 0;
-    int st = corrected(r, r->z, r->t, sm, 1, r->zl, r->tl, r->gl, &e->pt,
-                       &iters, &d);
+    /* the tangent is the fold's test function: precise there only */
+    int st = corrected(r, r->z, r->t, sm, e->kind == EV_FOLD, r->zl, r->tl,
+                       r->gl, &e->pt, &iters, &d);
     if (st == CYLSTAB_ERR_NOMEM)
       return st;
     double v = st == CYLSTAB_OK ? event_value(r, e, r->zl, r->tl, r->gl) : NAN;
