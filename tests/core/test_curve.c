@@ -751,6 +751,55 @@ static void pd_curve_should_follow_the_closed_form(void **state) {
   cylstab_curve_free(&c);
 }
 
+/* The same Moebius cycle with a decoupled oscillator (u, v), u' = c u -
+ * 0.3 v, v' = 0.3 u + c v, c = q - 4/5 (multipliers e^{2 pi c} e^{+-0.6 pi
+ * i}), and a decoupled real mode e' = (q - 1) e (multiplier e^{2 pi (q -
+ * 1)}): on the PD curve p = 1 - q^2/2 the pair crosses the unit circle at
+ * q = 4/5 (PDNS at (0.68, 0.8)) and the real multiplier crosses +1 at q = 1
+ * (LPPD at (0.5, 1)). To 1e-7 (products of multipliers through zero,
+ * linear in the arclength). */
+static int pd_meet_rhs(double t, const double *y, double p, double *f,
+                       void *user) {
+  double q = ((const qpar *)user)->q, c = q - 0.8;
+  pd_rhs(t, y, p, f, user);
+  f[3] = c * y[3] - 0.3 * y[4];
+  f[4] = 0.3 * y[3] + c * y[4];
+  f[5] = (q - 1.0) * y[5];
+  return 0;
+}
+
+static void pd_curve_should_meet_ns_and_a_fold_of_cycles(void **state) {
+  (void)state;
+  qpar u = {0.5, HUGE_VAL, 0};
+  cylstab_ode ode = support_ode(6, pd_meet_rhs, &u);
+  const double y0[6] = {1.1, 0.0, 0.05, 0.01, 0.0, 0.01};
+  cylstab_cont_point pd =
+      branch_point(&ode, 0.8, y0, 0.8, 0.95, 1, CYLSTAB_PT_PD);
+  cylstab_curve_problem pb = problem(ode, 0.5);
+  cylstab_curve_opts co;
+  cylstab_curve_opts_default(0.0, 1.5, 0.4, 1.2, &co);
+  co.direction = 1;
+  cylstab_curve c;
+  run_cycle(&pb, CYLSTAB_CURVE_PD, &pd, &co, &c);
+  print_ends("PD meeting NS", &c);
+  const cylstab_curve_point *pdns = find_label(&c, CYLSTAB_CL_PDNS, 0);
+  const cylstab_curve_point *lppd = find_label(&c, CYLSTAB_CL_LPPD, 0);
+  assert_non_null(pdns);
+  assert_non_null(lppd);
+  fprintf(stderr,
+          "PDNS at p = %.12f, q = %.12f; LPPD at p = %.12f, q = %.12f\n",
+          pdns->p, pdns->q, lppd->p, lppd->q);
+  assert_true(fabs(pdns->q - 0.8) < 1e-7 && fabs(pdns->p - 0.68) < 1e-7);
+  assert_true(fabs(lppd->q - 1.0) < 1e-7 && fabs(lppd->p - 0.5) < 1e-7);
+  assert_int_equal(count_label(&c, CYLSTAB_CL_PDNS), 1);
+  assert_int_equal(count_label(&c, CYLSTAB_CL_LPPD), 1);
+  for (size_t i = 0; i < c.n; i++)
+    assert_true(fabs(c.pts[i].p - (1.0 - 0.5 * c.pts[i].q * c.pts[i].q)) <
+                1e-7);
+  assert_residuals(&c, co.newton_tol);
+  cylstab_curve_free(&c);
+}
+
 /* ---- error paths ------------------------------------------------------------
  */
 
@@ -949,6 +998,7 @@ int main(void) {
       cmocka_unit_test(ns_curve_should_single_step_with_broyden),
       cmocka_unit_test(lpc_curve_should_follow_the_parabola),
       cmocka_unit_test(pd_curve_should_follow_the_closed_form),
+      cmocka_unit_test(pd_curve_should_meet_ns_and_a_fold_of_cycles),
       cmocka_unit_test(hopf_start_off_the_curve_should_be_refused),
       cmocka_unit_test(cycle_start_that_is_not_special_should_be_refused),
       cmocka_unit_test(impossible_newton_tol_should_fail_the_start),
