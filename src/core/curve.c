@@ -1,7 +1,20 @@
 /* The continuation driver of the two-parameter curves: options, the start,
  * pseudo-arclength steps with step control, detection and location of the
  * special points, the ends of a direction, the curve as plain data. The
- * defining systems are behind the curve_sys interface (curve_impl.h). */
+ * defining systems are behind the curve_sys interface (curve_impl.h).
+ *
+ * The method is Keller's pseudo-arclength continuation as AUTO uses it
+ * (E. Doedel, Lecture notes on numerical analysis of nonlinear equations,
+ * and the AUTO-07p manual, ch. on two-parameter continuation): a predictor
+ * along the unit tangent, a corrector on the defining system plus the
+ * arclength row sum_k w_k t_k (z_k - z_pred,k) = 0 with weights that make
+ * the state, the period and the parameters comparable, and test functions
+ * evaluated at every point, a sign change located by secant steps on
+ * corrected points (MatCont's scheme, Dhooge, Govaerts and Kuznetsov, ACM
+ * TOMS 29 (2003)). The defining systems are the minimally augmented ones
+ * of Govaerts (2000) rather than AUTO's fully extended ones: a scalar or
+ * 2-vector condition in place of n or 2n eigenvector unknowns, which for a
+ * cycle would each cost a monodromy to differentiate. */
 #include "curve_impl.h"
 
 #include <math.h>
