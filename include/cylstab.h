@@ -6,7 +6,8 @@
  *  - cylstab/core/: generic numerics for any ODE y' = f(t, y; p) given as a
  *    cylstab_ode (integrators, equilibria, linear stability, Hopf points
  *    and l1, periodic orbits by shooting with their Floquet multipliers,
- *    continuation of periodic branches, classification of time series);
+ *    continuation of periodic branches, two-parameter curves of Hopf, fold,
+ *    period-doubling and torus points, classification of time series);
  *    library libcylstab_core, pkg-config package cylstab_core;
  *  - cylstab/cylinder/: the suspended cylinder with stabilizer built on the
  *    core (aerodynamic tables, parameters, system (10), its equilibria,
@@ -22,6 +23,7 @@
 #include "cylstab/core/abm.h"
 #include "cylstab/core/classify.h"
 #include "cylstab/core/continuation.h"
+#include "cylstab/core/curve.h"
 #include "cylstab/core/equilibria.h"
 #include "cylstab/core/errors.h"
 #include "cylstab/core/hopf.h"

@@ -129,9 +129,9 @@ static cylstab_hopf_point ellipse_start(qpar *u, cylstab_ode *ode) {
   return hopf_start(ode, 0.5, 1.5, x0);
 }
 
-/* Tolerances: the curve, 1e-8 (the issue's; Newton stops at a residual of
+/* Tolerances: the curve, 1e-8 (required; Newton stops at a residual of
  * 1e-10 on O(1) quantities); the equilibrium likewise; l1 1e-6 relative
- * (the issue's: with Richardson extrapolation the finite differences of
+ * (required: with Richardson extrapolation the finite differences of
  * hopf.h leave ~1e-8 here, without it the quintic term's h^2 truncation
  * alone is ~1e-5, which the second test checks); the folds of the ellipse
  * in q at (0, +-2) to 1e-7 (located to locate_tol = 1e-8 in arclength, dq/ds
@@ -216,7 +216,7 @@ static void ellipse_l1_without_richardson_should_be_less_accurate(void **s) {
 
 /* ---- Bautin: z' = (p + i) z + q z|z|^2 - z|z|^4 ---------------------------
  * Hopf curve p = 0, l1 = 2 q (omega = 1): GH at (0, 0). Located to 1e-7
- * (the issue's figure; l1 is linear in q there and known to ~1e-9). */
+ * (the required figure; l1 is linear in q there and known to ~1e-9). */
 static int bautin_rhs(double t, const double *y, double p, double *f,
                       void *user) {
   (void)t;
@@ -258,7 +258,7 @@ static void bautin_gh_should_be_at_the_origin(void **state) {
 /* ---- Bogdanov-Takens: x' = y, y' = p + q^2/2 + q x + x^2 - x y -----------
  * Equilibria x^2 + q x + p + q^2/2 = 0; trace -x, so Hopf at x = 0: p =
  * -q^2/2 with det -q > 0, omega^2 = -q; BT at (0, 0). kappa is an unknown
- * crossing zero linearly, located to locate_tol: the issue's 1e-6 holds
+ * crossing zero linearly, located to locate_tol: the required 1e-6 holds
  * with room. With stop_at_neutral = 0 the curve goes on as neutral saddles,
  * kappa = -q for q > 0 (eigenvalues +-sqrt(q)). */
 static int bt_rhs(double t, const double *y, double p, double *f, void *user) {
@@ -528,7 +528,7 @@ static cylstab_cont_point ns_start(qpar *u, cylstab_ode *ode) {
   return branch_point(ode, 1.7, y0, 1.3, 1.7, -1, CYLSTAB_PT_NS);
 }
 
-/* Tolerances: the curve 1e-7 and the angle 1e-8 (the issue's; Newton's
+/* Tolerances: the curve 1e-7 and the angle 1e-8 (required; Newton's
  * residual 1e-10 with multipliers from CVODE at rtol 1e-12 leave ~5e-11);
  * R4 at (4/3, 25/18) and R3 at (17/9, 1.5 - (8/9)^2) to 1e-7 (kappa is an
  * unknown, located to 1e-8 in arclength); the fold at (1, 3/2) to 1e-6 in
@@ -636,7 +636,7 @@ static void ns_curve_should_single_step_with_broyden(void **state) {
  * p = a, q = b. Cycles r^2 = (b +- sqrt(b^2 + 4a))/2: they meet in a fold
  * on the parabola b^2 + 4a = 0 (b > 0), at r^2 = b/2 with the period
  * 2 pi / (1 + b/4) (the phase speed depends on r, so the double multiplier
- * 1 has a Jordan block, the generic LPC). To 1e-7 (the issue's), the
+ * 1 has a Jordan block, the generic LPC). To 1e-7 (required), the
  * period and radius to 1e-8. */
 static int lpc_rhs(double t, const double *y, double p, double *f, void *user) {
   (void)t;
