@@ -44,8 +44,9 @@ ALL_LDFLAGS  = -fopenmp $(SANITIZE) $(LDFLAGS)
 LDLIBS_CORE := -lsundials_kinsol -lsundials_cvode \
            -lsundials_sunnonlinsolfixedpoint -lsundials_sunlinsoldense \
            -lsundials_sunmatrixdense -lsundials_nvecserial -llapacke -lopenblas -lfftw3 -lm
-# the cylinder reads INI files (inih); cJSON is the tool's (and the tests')
-LDLIBS_CYL  := -linih
+# the cylinder reads INI files (inih) and fits with NLopt; cJSON is the
+# tool's (and the tests')
+LDLIBS_CYL  := -linih -lnlopt
 LDLIBS  := $(LDLIBS_CORE) $(LDLIBS_CYL) -lcjson
 
 # The version: include/cylstab/version.h is its only source.
@@ -94,7 +95,7 @@ mpi-deps:
 # `make map` need nothing typed before them.
 NEEDED := /usr/include/cvode/cvode.h /usr/include/kinsol/kinsol.h \
           /usr/include/lapacke.h /usr/include/ini.h /usr/include/cmocka.h \
-          /usr/include/cjson/cJSON.h /usr/include/fftw3.h /usr/bin/gnuplot /usr/bin/help2man \
+          /usr/include/cjson/cJSON.h /usr/include/fftw3.h /usr/include/nlopt.h /usr/bin/gnuplot /usr/bin/help2man \
           /usr/bin/groff /usr/bin/pkg-config /usr/bin/python3
 MISSING := $(filter-out $(wildcard $(NEEDED)),$(NEEDED))
 ifneq ($(MISSING),)

@@ -3,7 +3,7 @@
 # nothing when they are all there. Not root: prints the apt-get line and
 # fails, so that the user can run it.
 #   sh mk/deps.sh      what make, make test, make install and make map need:
-#                      the libraries, cmocka, gnuplot, help2man (man pages
+#                      the libraries (NLopt for fit), cmocka, gnuplot, help2man (man pages
 #                      from the --help texts), groff (the man-page test),
 #                      pkg-config (the example built against the install),
 #                      python3 (the tests' strict CSV and JSON reader)
@@ -16,7 +16,7 @@
 #                           its Archer tool, for `make tsan`
 #   sh mk/deps.sh valgrind  valgrind, for `make valgrind`
 set -u
-PKGS="libsundials-dev liblapacke-dev libopenblas-dev libinih-dev libcmocka-dev libcjson-dev libfftw3-dev gnuplot-nox help2man groff-base pkgconf python3"
+PKGS="libsundials-dev liblapacke-dev libopenblas-dev libinih-dev libnlopt-dev libcmocka-dev libcjson-dev libfftw3-dev gnuplot-nox help2man groff-base pkgconf python3"
 [ "${1:-}" = ci ] && PKGS="$PKGS clang libclang-rt-dev libomp-dev valgrind"
 [ "${1:-}" = fuzz ] && PKGS="clang libclang-rt-dev"
 [ "${1:-}" = tsan ] && PKGS="clang libclang-rt-dev libomp-dev"

@@ -41,7 +41,7 @@ static const char *help =
     "yaw\n"
     "frequencies in Hz and as omega/w0 (the roll frequency beside the "
     "verdict, with\n"
-    "whether it lies in the pendulum band 0.8-1.25 w0 where the paper's "
+    "whether it lies in the pendulum band pendulum_lo-pendulum_hi (0.8-1.25 w0)\nwhere the paper's "
     "roll\n"
     "regimes live); modulation depth and period (s) for beating; the "
     "validity flag\n"
@@ -87,9 +87,6 @@ static const char *help =
 
 #define PI 3.14159265358979323846
 #define RAD2DEG (180.0 / PI)
-/* the pendulum band of docs/model.md section 7 (roll frequency / w0) */
-#define BAND_LO 0.8
-#define BAND_HI 1.25
 /* sample interval of the rates: the paper's GY-521 read-out */
 #define RATE_DT 0.017
 
@@ -314,9 +311,11 @@ static int regime_run(const cli_ctx *ctx, const regime_args *a,
 typedef struct regime_figures {
   int beating, real, band;
   double mod_period_s, roll_hz, yaw_hz, roll_rel;
+  double band_lo, band_hi; /* the pendulum band (docs/model.md section 7) */
 } regime_figures;
 
-static regime_figures figures_of(const regime_result *r) {
+static regime_figures figures_of(const cli_ctx *ctx,
+                                 const regime_result *r) {
   const cylstab_classification *c = &r->pt.c;
   const cylstab_window_stats *ws = &c->stats;
   regime_figures f;
@@ -328,8 +327,10 @@ static regime_figures figures_of(const regime_result *r) {
   f.roll_hz = ws->roll_freq * r->w0;
   f.yaw_hz = ws->yaw_freq * r->w0;
   f.roll_rel = ws->roll_freq * 2.0 * PI;
-  f.band = isfinite(f.roll_rel) && f.roll_rel >= BAND_LO &&
-           f.roll_rel <= BAND_HI;
+  f.band_lo = ctx->params.pendulum_lo;
+  f.band_hi = ctx->params.pendulum_hi;
+  f.band = isfinite(f.roll_rel) && f.roll_rel >= f.band_lo &&
+           f.roll_rel <= f.band_hi;
   return f;
 }
 
@@ -506,8 +507,8 @@ static void regime_text(const cli_ctx *ctx, const regime_args *a,
            r->rl.yaw_rate_amp, r->rl.yaw_rate_peak);
     printf("roll frequency: %.6g Hz = %.4g w0 (%s the pendulum band %.2f-%.2f "
            "w0)\n",
-           f->roll_hz, f->roll_rel, f->band ? "inside" : "outside", BAND_LO,
-           BAND_HI);
+           f->roll_hz, f->roll_rel, f->band ? "inside" : "outside", f->band_lo,
+           f->band_hi);
     printf("yaw frequency:  %.6g Hz = %.4g w0\n", f->yaw_hz,
            ws->yaw_freq * 2.0 * PI);
     if (f->beating)
@@ -545,7 +546,7 @@ static void regime_text(const cli_ctx *ctx, const regime_args *a,
 
 static int regime_print(const cli_ctx *ctx, const regime_args *a,
                         const regime_result *r) {
-  regime_figures f = figures_of(r);
+  regime_figures f = figures_of(ctx, r);
   char verdict[1024];
   regime_verdict(ctx, a, r, &f, verdict, sizeof verdict);
   if (ctx->json)

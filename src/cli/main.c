@@ -38,6 +38,9 @@ static const cli_verb verbs[] = {
      "the periodic orbit at one speed and its Floquet multipliers"},
     {"continue", cli_cmd_continue,
      "continue a branch of periodic orbits in nu, cycle bifurcations"},
+    {"fit", cli_cmd_fit,
+     "fit unmeasured parameters to observed regimes, band edges, "
+     "amplitudes"},
 };
 
 #define N_VERBS (sizeof verbs / sizeof verbs[0])

@@ -21,5 +21,6 @@ int cli_cmd_continue(int argc, char **argv);
 int cli_cmd_regime(int argc, char **argv);
 int cli_cmd_record(int argc, char **argv);
 int cli_cmd_compare(int argc, char **argv);
+int cli_cmd_fit(int argc, char **argv);
 
 #endif

@@ -1,6 +1,8 @@
 /* Parameter set, key table, INI reading (libinih) and derived groups. */
 #include "cylstab/cylinder/params.h"
 
+#include "ini_impl.h"
+
 #include "cylstab/cylinder/options.h"
 
 #include <ctype.h>
@@ -103,6 +105,12 @@ static const cylstab_param_info table[] = {
     OPT_(L_over_l, "similarity", 0, INF, 1, "L/l; empty = derived"),
     D_(roll_amp_min, "classify", 0, INF, 1, 1,
        "roll amplitude below which the motion is yaw-only, rad (0.05)"),
+    D_(pendulum_lo, "classify", 0, INF, 1, 1,
+       "lower end of the pendulum band, roll frequency / w0 (0.8): a "
+       "constant roll or beating compared with the paper's regimes swings "
+       "in the band"),
+    D_(pendulum_hi, "classify", 0, INF, 1, 1,
+       "upper end of the pendulum band, roll frequency / w0 (1.25)"),
     D_(mod_depth_min, "classify", 0, 1, 1, 1,
        "envelope modulation depth from which roll is beating (0.01)"),
     D_(rest_amp, "classify", 0, INF, 1, 1,
@@ -273,6 +281,8 @@ void cylstab_params_default(cylstab_params *p) {
   p->L_over_l = NAN;
   p->roll_amp_min = 0.05;
   p->mod_depth_min = 0.01;
+  p->pendulum_lo = 0.8;
+  p->pendulum_hi = 1.25;
   p->rest_amp = 1e-6;
   p->valid_angle = 0.35;
   p->valid_angle_max = PI / 2.0;
@@ -651,73 +661,10 @@ struct load_ctx {
   cylstab_params *p;
   int status;
   char msg[200]; /* the first error, without file and line */
-  FILE *f;
-  int line;                   /* lines read so far (the line being handled) */
   int err_line;               /* line of the first handler error */
   unsigned char seen[N_KEYS]; /* keys already given in this file */
-  size_t bytes;               /* read so far */
-  int read_status;            /* the reader's own refusal, and its line */
-  int read_line;
-  char read_msg[120];
+  cylstab_ini_lines rd;       /* the whole-line reader (ini_impl.h) */
 };
-
-static char *refuse_read(struct load_ctx *ctx, const char *fmt, size_t v) {
-  ctx->read_status = CYLSTAB_ERR_INPUT;
-  ctx->read_line = ctx->line;
-  snprintf(ctx->read_msg, sizeof ctx->read_msg, fmt, v);
-  return NULL; /* ends the parse */
-}
-
-/* libinih's reader: one whole line per call (its buffer, num bytes, must
- * hold the line, its newline and a NUL), so that libinih never sees a line
- * cut in two (it would read the tail of a long comment as a live key) and
- * the line count is the file's. A comment line too long for the buffer is
- * handed over cut (it is a comment either way); any other line that long,
- * a NUL byte (fgets would end the value there), and a file past
- * CYLSTAB_PARAMS_MAX_BYTES are refused with the line's number. */
-static char *line_reader(char *str, int num, void *stream) {
-  struct load_ctx *ctx = stream;
-  if (ctx->read_status != CYLSTAB_OK || num < 4)
-    return NULL;
-  size_t cap = (size_t)num - 2, len = 0; /* room for '\n' and NUL */
-  int c, first = 0, comment = 0, any = 0;
-  while ((c = getc(ctx->f)) != EOF) {
-    any = 1;
-    if (++ctx->bytes > CYLSTAB_PARAMS_MAX_BYTES) {
-      ctx->line++;
-      return refuse_read(ctx,
-                         "the file is longer than %zu bytes (a parameter "
-                         "file is a few kB)",
-                         (size_t)CYLSTAB_PARAMS_MAX_BYTES);
-    }
-    if (c == '\n')
-      break;
-    if (c == '\0') {
-      ctx->line++;
-      return refuse_read(ctx, "a NUL byte (at byte %zu): not a text file",
-                         ctx->bytes);
-    }
-    if (!first && c != ' ' && c != '\t') {
-      first = 1;
-      comment = c == '#' || c == ';';
-    }
-    if (len < cap)
-      str[len++] = (char)c;
-    else if (!comment) {
-      ctx->line++;
-      return refuse_read(ctx,
-                         "line longer than %zu bytes (the INI reader's "
-                         "limit; split the value or shorten the comment)",
-                         cap);
-    }
-  }
-  if (!any)
-    return NULL; /* end of file (or a read error: ferror says) */
-  ctx->line++;
-  str[len++] = '\n';
-  str[len] = '\0';
-  return str;
-}
 
 static int load_handler(void *user, const char *section, const char *name,
                         const char *value) {
@@ -730,7 +677,7 @@ static int load_handler(void *user, const char *section, const char *name,
   if (info != NULL && section[0] != '\0' &&
       strcmp(section, info->section) != 0) {
     ctx->status = CYLSTAB_ERR_INPUT;
-    ctx->err_line = ctx->line;
+    ctx->err_line = ctx->rd.line;
     snprintf(ctx->msg, sizeof ctx->msg,
              "key '%.40s' belongs in section [%s], not [%.40s]", name,
              info->section, section);
@@ -741,7 +688,7 @@ static int load_handler(void *user, const char *section, const char *name,
    * than letting the last one win silently. */
   if (info != NULL && ctx->seen[info - table]++) {
     ctx->status = CYLSTAB_ERR_INPUT;
-    ctx->err_line = ctx->line;
+    ctx->err_line = ctx->rd.line;
     snprintf(ctx->msg, sizeof ctx->msg,
              "key '%.40s' given twice (or an indented line continues its "
              "value)",
@@ -753,7 +700,7 @@ static int load_handler(void *user, const char *section, const char *name,
   int st = cylstab_params_set(ctx->p, name, value, &inner);
   if (st != CYLSTAB_OK) {
     ctx->status = st;
-    ctx->err_line = ctx->line;
+    ctx->err_line = ctx->rd.line;
     snprintf(ctx->msg, sizeof ctx->msg, "%.180s", inner.message);
     return 0;
   }
@@ -767,8 +714,11 @@ int cylstab_params_load_file(cylstab_params *p, FILE *f, const char *name,
   memset(&ctx, 0, sizeof ctx);
   ctx.p = &work;
   ctx.status = CYLSTAB_OK;
-  ctx.f = f;
-  int rc = ini_parse_stream(line_reader, &ctx, load_handler, &ctx);
+  ctx.rd.f = f;
+  ctx.rd.max_bytes = CYLSTAB_PARAMS_MAX_BYTES;
+  ctx.rd.what = "a parameter file";
+  int rc = ini_parse_stream(cylstab_ini_lines_read, &ctx.rd, load_handler,
+                            &ctx);
   /* fopen succeeds on a directory, reading then fails (EISDIR) */
   if (ferror(f))
     rc = -1;
@@ -790,11 +740,11 @@ int cylstab_params_load_file(cylstab_params *p, FILE *f, const char *name,
     status = CYLSTAB_ERR_INPUT;
     msg = "not a 'key = value' line or section";
   }
-  if (ctx.read_status != CYLSTAB_OK &&
-      (status == CYLSTAB_OK || ctx.read_line < line)) {
-    line = ctx.read_line;
-    status = ctx.read_status;
-    msg = ctx.read_msg;
+  if (ctx.rd.read_status != CYLSTAB_OK &&
+      (status == CYLSTAB_OK || ctx.rd.read_line < line)) {
+    line = ctx.rd.read_line;
+    status = ctx.rd.read_status;
+    msg = ctx.rd.read_msg;
   }
   if (status != CYLSTAB_OK)
     return cylstab_diag_set(diag, status, "params", line, "%.100s:%d: %s",
@@ -881,6 +831,12 @@ int cylstab_params_validate(const cylstab_params *p, cylstab_diag *diag) {
                             "valid_angle = %g must not exceed valid_angle_max "
                             "= %g",
                             p->valid_angle, p->valid_angle_max);
+  if (!(p->pendulum_lo < 1.0 && 1.0 < p->pendulum_hi))
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
+                            "the pendulum band pendulum_lo = %g .. "
+                            "pendulum_hi = %g must contain the pendulum "
+                            "frequency 1",
+                            p->pendulum_lo, p->pendulum_hi);
   if (!(p->rest_amp < p->roll_amp_min))
     return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
                             "rest_amp = %g must be below roll_amp_min = %g "

@@ -53,6 +53,7 @@ typedef struct cylstab_params {
   double R, R1, L_over_l;
   /* [classify] */
   double roll_amp_min, mod_depth_min, rest_amp, valid_angle, valid_angle_max;
+  double pendulum_lo, pendulum_hi; /* the pendulum band, roll freq. / w0 */
   double settle_window, settle_tol, settle_t_max, settle_t_min;
   double settle_atol, settle_depth_tol, settle_depth_floor, env_repeat_tol;
   double settle_window_max;

@@ -1,0 +1,650 @@
+/* The calibration driver (fit.h): NLopt's global stage and Sbplx polish on
+ * the free parameters scaled to [0, 1], the identifiability profiles and
+ * the Latin-hypercube comparison.
+ *
+ * Methods: CRS2 with local mutation (Kaelo and Ali, J. Optim. Theory
+ * Appl. 130, 2006), DIRECT-L (Gablonsky and Kelley, J. Global Optim. 21,
+ * 2001), MLSL on a low-discrepancy sequence (Rinnooy Kan and Timmer, Math.
+ * Programming 39, 1987), Sbplx (Rowan's subplex, thesis, U. Texas 1990), all
+ * as NLopt implements them; profiles as in profile likelihood (the others
+ * re-optimized with one parameter held). */
+#include "cylstab/cylinder/fit.h"
+
+#include <math.h>
+#include <nlopt.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+static double now_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+const char *cylstab_fit_global_name(int g) {
+  switch (g) {
+  case CYLSTAB_FIT_DIRECT_L:
+    return "direct-l";
+  case CYLSTAB_FIT_MLSL:
+    return "mlsl";
+  default:
+    return "crs2";
+  }
+}
+
+int cylstab_fit_global_parse(const char *name, int *out) {
+  for (int g = CYLSTAB_FIT_CRS2; g <= CYLSTAB_FIT_MLSL; g++)
+    if (strcmp(name, cylstab_fit_global_name(g)) == 0) {
+      *out = g;
+      return CYLSTAB_OK;
+    }
+  return CYLSTAB_ERR_INPUT;
+}
+
+const char *cylstab_fit_verdict_name(int v) {
+  switch (v) {
+  case CYLSTAB_FIT_DETERMINED:
+    return "determined";
+  case CYLSTAB_FIT_BOUNDED_BELOW:
+    return "bounded below";
+  case CYLSTAB_FIT_BOUNDED_ABOVE:
+    return "bounded above";
+  case CYLSTAB_FIT_UNDETERMINED:
+    return "not determined";
+  default:
+    return "none consistent";
+  }
+}
+
+void cylstab_fit_opts_default(cylstab_fit_opts *o) {
+  memset(o, 0, sizeof *o);
+  o->seed = 1;
+  o->max_evals = 0; /* 50 per free parameter, at least 40 */
+  /* 0.7: most of the budget explores; the polish needs a few dozen
+   * evaluations per parameter to settle */
+  o->global_share = 0.7;
+  /* 0.05 of each parameter's (scaled) range: the polish starts inside the
+   * basin the global stage found */
+  o->local_step = 0.05;
+  /* 1e-4 of the scaled range: below the resolution the observations give */
+  o->xtol = 1e-4;
+  o->global = CYLSTAB_FIT_CRS2;
+  o->threads = 1;
+  o->profiles = 2;
+  o->profile_points = 15;
+  o->profile_evals = 0; /* 20 per other free parameter */
+}
+
+/* One optimization over some of the scaled coordinates. */
+typedef struct fit_ctx {
+  const cylstab_fit_target *t;
+  const cylstab_params *base;
+  int threads;
+  size_t n_opt;
+  size_t idx[CYLSTAB_FIT_MAX_FREE]; /* optimized coordinate -> free index */
+  double u[CYLSTAB_FIT_MAX_FREE];   /* the full scaled point (held ones) */
+  size_t evals, budget;
+  int stage;
+  double best_f;
+  double best_u[CYLSTAB_FIT_MAX_FREE];
+  cylstab_fit_eval best;
+  int status;
+  cylstab_diag diag;
+  const cylstab_fit_opts *opts;
+  size_t *shared_done; /* progress across parallel fits (NULL: evals) */
+  size_t shared_total;
+  double *shared_best;
+} fit_ctx;
+
+static void report(fit_ctx *c, double f) {
+  if (c->opts == NULL || c->opts->progress == NULL)
+    return;
+  if (c->shared_done == NULL) {
+    c->opts->progress(c->stage, c->evals, c->budget, c->best_f,
+                      c->opts->progress_user);
+    return;
+  }
+#pragma omp critical(cylstab_fit_progress)
+  {
+    (*c->shared_done)++;
+    if (f < *c->shared_best)
+      *c->shared_best = f;
+    c->opts->progress(c->stage, *c->shared_done, c->shared_total,
+                      *c->shared_best, c->opts->progress_user);
+  }
+}
+
+static double evaluate_u(fit_ctx *c, const double *u_full,
+                         cylstab_fit_eval *ev) {
+  double x[CYLSTAB_FIT_MAX_FREE];
+  for (size_t i = 0; i < c->t->n_free; i++)
+    x[i] = cylstab_fit_unscale(&c->t->free[i], u_full[i]);
+  cylstab_diag d;
+  cylstab_diag_clear(&d);
+  int st = cylstab_fit_evaluate(c->t, c->base, x, c->threads, ev, &d);
+  if (st != CYLSTAB_OK) {
+    if (c->status == CYLSTAB_OK) {
+      c->status = st;
+      c->diag = d;
+    }
+    return HUGE_VAL;
+  }
+  return ev->misfit;
+}
+
+static double objective(unsigned n, const double *v, double *grad,
+                        void *data) {
+  (void)grad;
+  fit_ctx *c = data;
+  double u[CYLSTAB_FIT_MAX_FREE];
+  memcpy(u, c->u, sizeof u);
+  for (unsigned k = 0; k < n; k++)
+    u[c->idx[k]] = fmin(1.0, fmax(0.0, v[k]));
+  cylstab_fit_eval *ev = malloc(sizeof *ev);
+  if (ev == NULL) {
+    c->status = CYLSTAB_ERR_NOMEM;
+    return HUGE_VAL;
+  }
+  double f = evaluate_u(c, u, ev);
+  c->evals++;
+  if (f < c->best_f) { /* strictly: the first of equal misfits stays */
+    c->best_f = f;
+    memcpy(c->best_u, u, sizeof u);
+    c->best = *ev;
+  }
+  free(ev);
+  report(c, f);
+  return f;
+}
+
+static void ctx_init(fit_ctx *c, const cylstab_fit_target *t,
+                     const cylstab_params *base, const cylstab_fit_opts *o,
+                     int threads) {
+  memset(c, 0, sizeof *c);
+  c->t = t;
+  c->base = base;
+  c->threads = threads;
+  c->best_f = HUGE_VAL;
+  c->status = CYLSTAB_OK;
+  c->opts = o;
+  cylstab_diag_clear(&c->diag);
+}
+
+/* Run NLopt algorithm alg over the coordinates c->idx from v0 with
+ * budget evaluations; the best point is in c. */
+static int run_nlopt(fit_ctx *c, nlopt_algorithm alg, const double *v0,
+                     size_t budget, double step, double xtol, int *code) {
+  unsigned n = (unsigned)c->n_opt;
+  nlopt_opt opt = nlopt_create(alg, n);
+  if (opt == NULL)
+    return CYLSTAB_ERR_NOMEM;
+  double lo[CYLSTAB_FIT_MAX_FREE], hi[CYLSTAB_FIT_MAX_FREE],
+      v[CYLSTAB_FIT_MAX_FREE];
+  for (unsigned k = 0; k < n; k++) {
+    lo[k] = 0.0;
+    hi[k] = 1.0;
+    v[k] = v0[k];
+  }
+  nlopt_opt local = NULL;
+  int ok = nlopt_set_lower_bounds(opt, lo) > 0 &&
+           nlopt_set_upper_bounds(opt, hi) > 0 &&
+           nlopt_set_min_objective(opt, objective, c) > 0 &&
+           nlopt_set_maxeval(opt, (int)budget) > 0;
+  if (ok && alg == NLOPT_LN_SBPLX)
+    ok = nlopt_set_initial_step1(opt, step) > 0 &&
+         nlopt_set_xtol_abs1(opt, xtol) > 0;
+  if (ok && alg == NLOPT_G_MLSL_LDS) {
+    local = nlopt_create(NLOPT_LN_SBPLX, n);
+    ok = local != NULL && nlopt_set_xtol_abs1(local, 1e-3) > 0 &&
+         nlopt_set_initial_step1(local, step) > 0 &&
+         nlopt_set_local_optimizer(opt, local) > 0;
+  }
+  c->budget = budget;
+  c->evals = 0;
+  int st = CYLSTAB_OK;
+  if (!ok)
+    st = CYLSTAB_ERR_SOLVER;
+  else {
+    double f;
+    nlopt_result r = nlopt_optimize(opt, v, &f);
+    *code = (int)r;
+    /* running out of evaluations or being stopped is the normal end;
+     * NLopt's own failures (bad arguments, out of memory) are errors,
+     * "roundoff limited" is a result */
+    if (r == NLOPT_OUT_OF_MEMORY)
+      st = CYLSTAB_ERR_NOMEM;
+    else if (r == NLOPT_INVALID_ARGS)
+      st = CYLSTAB_ERR_SOLVER;
+  }
+  nlopt_destroy(local);
+  nlopt_destroy(opt);
+  if (c->status != CYLSTAB_OK)
+    return c->status;
+  return st;
+}
+
+static nlopt_algorithm global_alg(int g) {
+  switch (g) {
+  case CYLSTAB_FIT_DIRECT_L:
+    return NLOPT_GN_DIRECT_L;
+  case CYLSTAB_FIT_MLSL:
+    return NLOPT_G_MLSL_LDS;
+  default:
+    return NLOPT_GN_CRS2_LM;
+  }
+}
+
+/* ---- profiles ---- */
+
+typedef struct profile_job {
+  size_t par, k;
+  double value, misfit;
+  unsigned long long met;
+  double u[CYLSTAB_FIT_MAX_FREE];
+  cylstab_fit_eval ev;
+  size_t evals;
+  int status;
+  cylstab_diag diag;
+} profile_job;
+
+static void profile_run(const cylstab_fit_target *t, const cylstab_params *base,
+                        const cylstab_fit_opts *o, const double *best_u,
+                        int threads, size_t *done, size_t total,
+                        double *shared_best, profile_job *jb) {
+  fit_ctx *c = malloc(sizeof *c);
+  if (c == NULL) {
+    jb->status = CYLSTAB_ERR_NOMEM;
+    return;
+  }
+  ctx_init(c, t, base, o, threads);
+  c->stage = CYLSTAB_FIT_STAGE_PROFILE;
+  c->shared_done = done;
+  c->shared_total = total;
+  c->shared_best = shared_best;
+  memcpy(c->u, best_u, sizeof c->u);
+  c->u[jb->par] = cylstab_fit_scale(&t->free[jb->par], jb->value);
+  size_t n_other = t->n_free - 1;
+  if (o->profiles == 1 || n_other == 0) {
+    c->n_opt = 0;
+    cylstab_fit_eval *ev = malloc(sizeof *ev);
+    if (ev == NULL) {
+      jb->status = CYLSTAB_ERR_NOMEM;
+      free(c);
+      return;
+    }
+    double f = evaluate_u(c, c->u, ev);
+    c->evals = 1;
+    c->best_f = f;
+    c->best = *ev;
+    memcpy(c->best_u, c->u, sizeof c->u);
+    free(ev);
+    report(c, f);
+  } else {
+    double v0[CYLSTAB_FIT_MAX_FREE];
+    for (size_t i = 0, k = 0; i < t->n_free; i++)
+      if (i != jb->par) {
+        c->idx[k] = i;
+        v0[k++] = best_u[i];
+      }
+    c->n_opt = n_other;
+    size_t budget = o->profile_evals > 0 ? o->profile_evals : 20 * n_other;
+    int code = 0;
+    int st = run_nlopt(c, NLOPT_LN_SBPLX, v0, budget, o->local_step, o->xtol,
+                       &code);
+    if (st != CYLSTAB_OK) {
+      jb->status = st;
+      jb->diag = c->diag;
+    }
+  }
+  if (c->status != CYLSTAB_OK && jb->status == CYLSTAB_OK) {
+    jb->status = c->status;
+    jb->diag = c->diag;
+  }
+  jb->misfit = c->best_f;
+  jb->met = c->best.met;
+  jb->ev = c->best;
+  memcpy(jb->u, c->best_u, sizeof jb->u);
+  jb->evals = c->evals;
+  free(c);
+}
+
+static void profile_verdict(cylstab_fit_profile *pr,
+                            const cylstab_fit_free *f) {
+  size_t kmin = pr->n, kmax = 0;
+  for (size_t k = 0; k < pr->n; k++)
+    if (pr->consistent[k]) {
+      if (kmin == pr->n)
+        kmin = k;
+      kmax = k;
+    }
+  if (kmin == pr->n) {
+    pr->verdict = CYLSTAB_FIT_NO_CONSISTENT;
+    pr->lo = pr->hi = NAN;
+    return;
+  }
+  int c0 = pr->consistent[0], c1 = pr->consistent[pr->n - 1];
+  pr->verdict = c0 && c1 ? CYLSTAB_FIT_UNDETERMINED
+                : c0     ? CYLSTAB_FIT_BOUNDED_ABOVE
+                : c1     ? CYLSTAB_FIT_BOUNDED_BELOW
+                         : CYLSTAB_FIT_DETERMINED;
+  pr->lo = kmin > 0 ? pr->value[kmin - 1] : f->lo;
+  pr->hi = kmax + 1 < pr->n ? pr->value[kmax + 1] : f->hi;
+}
+
+static int profiles(const cylstab_fit_target *t, const cylstab_params *base,
+                    const cylstab_fit_opts *o, cylstab_fit_result *out,
+                    double *best_u, cylstab_diag *diag) {
+  size_t P = o->profile_points, nj = t->n_free * P;
+  profile_job *jobs = calloc(nj, sizeof *jobs);
+  if (jobs == NULL)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "fit", 0,
+                            "out of memory");
+  for (size_t i = 0; i < t->n_free; i++)
+    for (size_t k = 0; k < P; k++) {
+      profile_job *jb = &jobs[i * P + k];
+      jb->par = i;
+      jb->k = k;
+      jb->value =
+          cylstab_fit_unscale(&t->free[i], (double)k / (double)(P - 1));
+      jb->status = CYLSTAB_OK;
+      cylstab_diag_clear(&jb->diag);
+    }
+  size_t done = 0;
+  double shared_best = out->best.misfit;
+  size_t total = o->profiles == 1 || t->n_free == 1
+                     ? nj
+                     : nj * (o->profile_evals > 0 ? o->profile_evals
+                                                  : 20 * (t->n_free - 1));
+  int par = o->threads > 1;
+  long nj_l = (long)nj;
+  /* parallel over the independent fits, each evaluation on one thread;
+   * with one thread, the same fits one after the other: the same work and
+   * results either way */
+#pragma omp parallel for schedule(dynamic, 1) num_threads(o->threads) if (par)
+  for (long j = 0; j < nj_l; j++)
+    profile_run(t, base, o, best_u, 1, &done, total, &shared_best, &jobs[j]);
+  int st = CYLSTAB_OK;
+  for (size_t j = 0; j < nj; j++) {
+    out->evaluations += jobs[j].evals;
+    if (st == CYLSTAB_OK && jobs[j].status != CYLSTAB_OK) {
+      st = jobs[j].status;
+      if (diag != NULL)
+        *diag = jobs[j].diag;
+    }
+  }
+  if (st != CYLSTAB_OK) {
+    free(jobs);
+    return st;
+  }
+  /* a profile point better than the best replaces it (the first of equal
+   * ones, in job order) */
+  size_t better = nj;
+  for (size_t j = 0; j < nj; j++)
+    if (jobs[j].misfit < out->best.misfit &&
+        (better == nj || jobs[j].misfit < jobs[better].misfit))
+      better = j;
+  if (better < nj) {
+    out->best = jobs[better].ev;
+    memcpy(best_u, jobs[better].u, CYLSTAB_FIT_MAX_FREE * sizeof *best_u);
+    for (size_t i = 0; i < t->n_free; i++)
+      out->x[i] = cylstab_fit_unscale(&t->free[i], best_u[i]);
+    out->improved_by_profile = 1;
+  }
+  out->n_profiles = t->n_free;
+  for (size_t i = 0; i < t->n_free; i++) {
+    cylstab_fit_profile *pr = &out->profile[i];
+    memset(pr, 0, sizeof *pr);
+    snprintf(pr->key, sizeof pr->key, "%s", t->free[i].key);
+    /* the grid values and the best point itself, in increasing value
+     * (a grid value equal to the best one is the best point) */
+    pr->value[0] = out->x[i];
+    pr->misfit[0] = out->best.misfit;
+    pr->met[0] = out->best.met;
+    pr->n = 1;
+    for (size_t k = 0; k < P; k++) {
+      const profile_job *jb = &jobs[i * P + k];
+      if (jb->value == out->x[i])
+        continue;
+      size_t pos = pr->n;
+      while (pos > 0 && pr->value[pos - 1] > jb->value) {
+        pr->value[pos] = pr->value[pos - 1];
+        pr->misfit[pos] = pr->misfit[pos - 1];
+        pr->met[pos] = pr->met[pos - 1];
+        pos--;
+      }
+      pr->value[pos] = jb->value;
+      pr->misfit[pos] = jb->misfit;
+      pr->met[pos] = jb->met;
+      pr->n++;
+    }
+    for (size_t k = 0; k < pr->n; k++)
+      pr->consistent[k] = (pr->met[k] & out->best.met) == out->best.met;
+    profile_verdict(pr, &t->free[i]);
+  }
+  free(jobs);
+  return CYLSTAB_OK;
+}
+
+static int check_opts(const cylstab_fit_target *t, const cylstab_fit_opts *o,
+                      cylstab_diag *diag) {
+  if (o->threads < 1)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "fit", 0,
+                            "threads must be >= 1 (got %d)", o->threads);
+  if (!(o->global_share >= 0.0 && o->global_share <= 1.0))
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "fit", 0,
+                            "global_share must be in [0, 1] (got %g)",
+                            o->global_share);
+  if (o->profiles && (o->profile_points < 3 ||
+                      o->profile_points + 1 > CYLSTAB_FIT_MAX_PROFILE))
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "fit", 0,
+                            "profile_points must be in [3, %d] (got %zu)",
+                            CYLSTAB_FIT_MAX_PROFILE - 1, o->profile_points);
+  if (t->n_free < 1 || t->n_free > CYLSTAB_FIT_MAX_FREE || t->n_obs < 1 ||
+      t->n_obs > CYLSTAB_FIT_MAX_OBS)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "fit", 0,
+                            "a target needs 1..%d free parameters and 1..%d "
+                            "observations",
+                            CYLSTAB_FIT_MAX_FREE, CYLSTAB_FIT_MAX_OBS);
+  return CYLSTAB_OK;
+}
+
+int cylstab_fit_run(const cylstab_fit_target *t, const cylstab_params *base,
+                    const cylstab_fit_opts *o, cylstab_fit_result *out,
+                    cylstab_diag *diag) {
+  memset(out, 0, sizeof *out);
+  int st = check_opts(t, o, diag);
+  if (st != CYLSTAB_OK)
+    return st;
+  double t0 = now_s();
+  size_t n = t->n_free;
+  size_t budget = o->max_evals > 0 ? o->max_evals : 50 * n;
+  if (o->max_evals == 0 && budget < 40)
+    budget = 40;
+  size_t b_global = (size_t)floor(o->global_share * (double)budget + 0.5);
+  size_t b_local = budget - b_global;
+  fit_ctx *c = malloc(sizeof *c);
+  if (c == NULL)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "fit", 0,
+                            "out of memory");
+  ctx_init(c, t, base, o, o->threads);
+  c->n_opt = n;
+  double v0[CYLSTAB_FIT_MAX_FREE];
+  for (size_t i = 0; i < n; i++) {
+    c->idx[i] = i;
+    /* the start: the value of the parameter set, inside the bounds */
+    double v = NAN;
+    cylstab_params_get_number(base, t->free[i].key, &v, NULL);
+    v0[i] = isfinite(v) ? cylstab_fit_scale(&t->free[i], v) : 0.5;
+    c->u[i] = v0[i];
+  }
+  nlopt_srand(o->seed);
+  size_t used = 0;
+  if (b_global > 0) {
+    c->stage = CYLSTAB_FIT_STAGE_GLOBAL;
+    st = run_nlopt(c, global_alg(o->global), v0, b_global, o->local_step,
+                   o->xtol, &out->nlopt_global);
+    used += c->evals;
+  }
+  if (st == CYLSTAB_OK && b_global == 0) {
+    /* no global stage: the polish starts from the start itself */
+    memcpy(c->best_u, v0, sizeof v0);
+  }
+  if (st == CYLSTAB_OK && b_local > 0) {
+    double vb[CYLSTAB_FIT_MAX_FREE];
+    memcpy(vb, c->best_u, sizeof vb);
+    c->stage = CYLSTAB_FIT_STAGE_LOCAL;
+    st = run_nlopt(c, NLOPT_LN_SBPLX, vb, b_local, o->local_step, o->xtol,
+                   &out->nlopt_local);
+    used += c->evals;
+  }
+  if (st != CYLSTAB_OK) {
+    if (diag != NULL && c->status != CYLSTAB_OK)
+      *diag = c->diag;
+    else if (st != CYLSTAB_OK)
+      cylstab_diag_set(diag, st, "fit", 0, "NLopt failed (code %d, %d)",
+                       out->nlopt_global, out->nlopt_local);
+    free(c);
+    return st;
+  }
+  out->n_free = n;
+  double best_u[CYLSTAB_FIT_MAX_FREE];
+  memcpy(best_u, c->best_u, sizeof best_u);
+  for (size_t i = 0; i < n; i++)
+    out->x[i] = cylstab_fit_unscale(&t->free[i], best_u[i]);
+  out->best = c->best;
+  out->evaluations = out->evaluations_fit = used;
+  free(c);
+  /* the best set once more with every edge solved, however far off (the
+   * optimizer's evaluations skip the solve beyond edge_exact) */
+  cylstab_fit_target *exact = malloc(sizeof *exact);
+  cylstab_fit_eval *ev = malloc(sizeof *ev);
+  if (exact == NULL || ev == NULL) {
+    free(exact);
+    free(ev);
+    return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "fit", 0,
+                            "out of memory");
+  }
+  *exact = *t;
+  exact->edge_exact = INFINITY;
+  st = cylstab_fit_evaluate(exact, base, out->x, o->threads, ev, diag);
+  if (st == CYLSTAB_OK)
+    out->best = *ev;
+  free(exact);
+  free(ev);
+  if (st != CYLSTAB_OK)
+    return st;
+  out->seconds_fit = now_s() - t0;
+  out->profiles = o->profiles;
+  if (o->profiles)
+    st = profiles(t, base, o, out, best_u, diag);
+  out->seconds = now_s() - t0;
+  return st;
+}
+
+/* ---- Latin hypercube ---- */
+
+/* splitmix64 (Steele, Lea and Flood, OOPSLA 2014): a seeded generator of
+ * our own, so that the sample does not depend on NLopt's state. */
+static unsigned long long splitmix(unsigned long long *s) {
+  unsigned long long z = (*s += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+static double uniform01(unsigned long long *s) {
+  return (double)(splitmix(s) >> 11) * (1.0 / 9007199254740992.0);
+}
+
+int cylstab_fit_sample(const cylstab_fit_target *t, const cylstab_params *base,
+                       size_t n, unsigned long seed, int threads,
+                       cylstab_fit_progress_fn progress, void *progress_user,
+                       cylstab_fit_result *out, cylstab_diag *diag) {
+  memset(out, 0, sizeof *out);
+  if (n < 1 || threads < 1)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "fit", 0,
+                            "a sample needs n >= 1 and threads >= 1");
+  double t0 = now_s();
+  size_t d = t->n_free;
+  double *u = malloc(n * d * sizeof *u);
+  size_t *perm = malloc(n * sizeof *perm);
+  double *f = malloc(n * sizeof *f);
+  cylstab_fit_eval *best = malloc(sizeof *best);
+  if (u == NULL || perm == NULL || f == NULL || best == NULL) {
+    free(u);
+    free(perm);
+    free(f);
+    free(best);
+    return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "fit", 0,
+                            "out of memory");
+  }
+  unsigned long long s = (unsigned long long)seed;
+  for (size_t j = 0; j < d; j++) {
+    for (size_t i = 0; i < n; i++)
+      perm[i] = i;
+    for (size_t i = n - 1; i > 0; i--) { /* Fisher-Yates */
+      size_t k = (size_t)(splitmix(&s) % (unsigned long long)(i + 1));
+      size_t tmp = perm[i];
+      perm[i] = perm[k];
+      perm[k] = tmp;
+    }
+    for (size_t i = 0; i < n; i++)
+      u[i * d + j] = ((double)perm[i] + uniform01(&s)) / (double)n;
+  }
+  size_t done = 0;
+  double shared_best = HUGE_VAL;
+  int status = CYLSTAB_OK;
+  cylstab_diag first;
+  cylstab_diag_clear(&first);
+  long n_l = (long)n;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (long i = 0; i < n_l; i++) {
+    double x[CYLSTAB_FIT_MAX_FREE];
+    for (size_t j = 0; j < d; j++)
+      x[j] = cylstab_fit_unscale(&t->free[j], u[(size_t)i * d + j]);
+    cylstab_fit_eval *ev = malloc(sizeof *ev);
+    cylstab_diag dd;
+    cylstab_diag_clear(&dd);
+    int st = ev == NULL ? CYLSTAB_ERR_NOMEM
+                        : cylstab_fit_evaluate(t, base, x, 1, ev, &dd);
+    f[i] = st == CYLSTAB_OK ? ev->misfit : HUGE_VAL;
+#pragma omp critical(cylstab_fit_sample)
+    {
+      if (st != CYLSTAB_OK && status == CYLSTAB_OK) {
+        status = st;
+        first = dd;
+      }
+      done++;
+      if (f[i] < shared_best)
+        shared_best = f[i];
+      if (progress != NULL)
+        progress(CYLSTAB_FIT_STAGE_SAMPLE, done, n, shared_best,
+                 progress_user);
+    }
+    free(ev);
+  }
+  size_t ib = 0;
+  for (size_t i = 1; i < n; i++)
+    if (f[i] < f[ib])
+      ib = i;
+  int st = status;
+  if (st == CYLSTAB_OK) {
+    out->n_free = d;
+    for (size_t j = 0; j < d; j++)
+      out->x[j] = cylstab_fit_unscale(&t->free[j], u[ib * d + j]);
+    /* the best point evaluated again for its observations (the same
+     * numbers: the evaluation is deterministic) */
+    st = cylstab_fit_evaluate(t, base, out->x, threads, best, diag);
+    if (st == CYLSTAB_OK)
+      out->best = *best;
+    out->evaluations = out->evaluations_fit = n;
+  } else if (diag != NULL)
+    *diag = first;
+  out->seconds = out->seconds_fit = now_s() - t0;
+  free(u);
+  free(perm);
+  free(f);
+  free(best);
+  return st;
+}
