@@ -190,6 +190,16 @@ static void json_errors_should_be_one_object_on_every_verb(void **state) {
 static void json_results_should_be_one_value_on_every_verb(void **state) {
   (void)state;
   assert_int_equal(run("simulate --nu 1 --t-end 1500 --out @/long.csv"), 0);
+  {
+    char tpath[128];
+    snprintf(tpath, sizeof tpath, "%s/target.ini", dir);
+    FILE *tf = fopen(tpath, "w");
+    assert_non_null(tf);
+    fputs("[free]\nJy = 0.05:0.07\n[observed]\nconstant-roll = 2.2\n"
+          "[fit]\nsweep = up\n",
+          tf);
+    fclose(tf);
+  }
   assert_int_equal(run("simulate --format gy521 --nu 2.28 --samples 800 "
                        "--out @/rec.txt"),
                    0);
@@ -214,6 +224,10 @@ static void json_results_should_be_one_value_on_every_verb(void **state) {
       {"regime", "regime --nu 1 --json", NULL},
       {"record", "record @/rec.txt --nu 2.28 --json", NULL},
       {"compare", "compare --record @/rec.txt --nu 2.28 --json", NULL},
+      {"fit",
+       "fit --target @/target.ini --max-evals 3 --no-profiles --json "
+       "--out @/best.ini",
+       NULL},
   };
   const size_t n_cases = sizeof cases / sizeof cases[0];
   char verbs[64][32];
@@ -288,7 +302,10 @@ static void csv_output_should_read_strictly(void **state) {
   size_t n = list_verbs(verbs, 64);
   for (size_t i = 0; i < n; i++) {
     assert_int_equal(run("%s --help", verbs[i]), 0);
-    int writes = strstr(out_text, "--out") != NULL ||
+    /* fit's --out is a parameter file (INI), not a CSV */
+    int writes = (strstr(out_text, "--out") != NULL &&
+                  strstr(out_text, "as a parameter file for --params") ==
+                      NULL) ||
                  strstr(out_text, "CSV on standard output") != NULL;
     size_t c = 0;
     while (c < n_cases && strcmp(cases[c].verb, verbs[i]) != 0)

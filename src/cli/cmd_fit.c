@@ -16,7 +16,8 @@ static const char *help =
     "                   [--json] [--seed N] [--max-evals N] [--threads N] "
     "[--quick]\n"
     "                   [--no-profiles] [--global crs2|direct-l|mlsl] "
-    "[--quiet]\n\n"
+    "[--quiet]\n"
+    "                   [--sample N]\n\n"
     "Fit the free parameters of a target file to what was observed; every "
     "other\nparameter comes from --params and --set. The target (INI; "
     "docs/fit.md):\n"
@@ -69,6 +70,9 @@ static const char *help =
     "set\n"
     "  --no-profiles     no profiles\n"
     "  --global G        crs2 (default), direct-l or mlsl\n"
+    "  --sample N        instead of the fit: the best of N Latin-hypercube "
+    "sets\n"
+    "                    within the bounds (seeded), no profiles\n"
     "  --quiet           no progress on a terminal\n"
     "  --json            {best: {KEY: value}, misfit, reproduced, "
     "observations:\n"
@@ -82,8 +86,9 @@ static const char *help =
     "exit 0, reproduced false.\n";
 
 typedef struct fit_args {
-  const char *target, *out, *seed, *max_evals, *threads, *global;
+  const char *target, *out, *seed, *max_evals, *threads, *global, *sample;
   int quick, no_profiles, quiet;
+  unsigned long n_sample;
   cylstab_fit_target t;
   cylstab_fit_opts o;
 } fit_args;
@@ -112,6 +117,7 @@ static int fit_parse(cli_ctx *ctx, int argc, char **argv, fit_args *a) {
                     CLI_ARG("max-evals", &a->max_evals),
                     CLI_ARG("threads", &a->threads),
                     CLI_ARG("global", &a->global),
+                    CLI_ARG("sample", &a->sample),
                     CLI_FLAG("quick", &a->quick),
                     CLI_FLAG("no-profiles", &a->no_profiles),
                     CLI_FLAG("quiet", &a->quiet),
@@ -151,6 +157,13 @@ static int fit_parse(cli_ctx *ctx, int argc, char **argv, fit_args *a) {
     return cli_error(ctx, CLI_USAGE, "--quick and --no-profiles exclude each "
                                      "other");
   a->o.profiles = a->no_profiles ? 0 : a->quick ? 1 : 2;
+  a->n_sample = 0;
+  if (a->sample != NULL) {
+    if ((rc = parse_count(ctx, "--sample", a->sample, 1, 10000000ul, &v)) !=
+        CLI_OK)
+      return rc;
+    a->n_sample = v;
+  }
   if (a->out != NULL && strcmp(a->out, "-") == 0 && ctx->json)
     return cli_error(ctx, CLI_USAGE,
                      "--out -: standard output carries the JSON object; "
@@ -330,7 +343,11 @@ static cJSON *fit_json(const cli_ctx *ctx, const fit_args *a,
   cJSON_AddNumberToObject(j, "seconds_fit", r->seconds_fit);
   cJSON_AddNumberToObject(j, "seed", (double)a->o.seed);
   cJSON_AddNumberToObject(j, "threads", a->o.threads);
-  cJSON_AddStringToObject(j, "global", cylstab_fit_global_name(a->o.global));
+  if (a->n_sample > 0)
+    cJSON_AddNumberToObject(j, "sample", (double)a->n_sample);
+  else
+    cJSON_AddStringToObject(j, "global",
+                            cylstab_fit_global_name(a->o.global));
   cJSON_AddStringToObject(j, "profiles_kind",
                           a->o.profiles == 2   ? "refitted"
                           : a->o.profiles == 1 ? "one-at-a-time"
@@ -453,7 +470,11 @@ int cli_cmd_fit(int argc, char **argv) {
     }
     cylstab_diag d;
     cylstab_diag_clear(&d);
-    int st = cylstab_fit_run(&a.t, &ctx.params, &a.o, r, &d);
+    int st = a.n_sample > 0
+                 ? cylstab_fit_sample(&a.t, &ctx.params, a.n_sample, a.o.seed,
+                                      a.o.threads, a.o.progress,
+                                      a.o.progress_user, r, &d)
+                 : cylstab_fit_run(&a.t, &ctx.params, &a.o, r, &d);
     if (st != CYLSTAB_OK)
       rc = cli_lib_error(&ctx, st, &d);
   }

@@ -419,7 +419,9 @@ static int profiles(const cylstab_fit_target *t, const cylstab_params *base,
       pr->n++;
     }
     for (size_t k = 0; k < pr->n; k++)
-      pr->consistent[k] = (pr->met[k] & out->best.met) == out->best.met;
+      pr->consistent[k] =
+          (pr->met[k] & out->best.met) == out->best.met &&
+          pr->misfit[k] <= out->best.misfit + CYLSTAB_FIT_PROFILE_DELTA;
     profile_verdict(pr, &t->free[i]);
   }
   free(jobs);

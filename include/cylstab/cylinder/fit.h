@@ -93,7 +93,10 @@
  * point (profile_evals evaluations; quick: not re-fitted, a one-at-a-time
  * scan through the best point). A value is consistent with the
  * observations when its (re-fitted) set meets every observation the best
- * set meets. Verdict: determined (the consistent values lie strictly
+ * set meets and its misfit exceeds the best one by at most
+ * CYLSTAB_FIT_PROFILE_DELTA = 1 (one unit of residual squared: one
+ * observation a further nu_scale off; the usual rise of 1 in a profile of
+ * one parameter). The best point itself is one of the profile's points. Verdict: determined (the consistent values lie strictly
  * inside the bounds: both ends refused), bounded below / bounded above
  * (one end refused), not determined (both ends consistent); none (no
  * value consistent, e.g. the best point lies between grid values). The
@@ -113,6 +116,8 @@
 #define CYLSTAB_FIT_MAX_OBS 32
 #define CYLSTAB_FIT_MAX_PROFILE 64
 #define CYLSTAB_FIT_KEY_LEN 48
+/* the rise of a profile over the best misfit still consistent */
+#define CYLSTAB_FIT_PROFILE_DELTA 1.0
 
 typedef enum cylstab_fit_obs_kind {
   CYLSTAB_FIT_REGIME = 0,

@@ -1,0 +1,183 @@
+/* The fit verb run as a program: bad targets (exit 2, nothing written),
+ * the one line that says what no set reproduces, the best set as a
+ * parameter file, the same result for --threads 1 and 2. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include "support_cli.h"
+
+#include <cjson/cJSON.h>
+
+static support_cli cli;
+
+static void write_file(const char *path, const char *text) {
+  FILE *f = fopen(path, "w");
+  assert_non_null(f);
+  fputs(text, f);
+  fclose(f);
+}
+
+static void cli_fit_should_refuse_bad_targets_writing_nothing(void **state) {
+  (void)state;
+  static const struct {
+    const char *text, *line;
+  } bad[] = {
+      {"[free]\nmu = 0.2:10\n[observed]\nbeating = 2.6\nwobble = 3\n", ":5:"},
+      {"[free]\nmu = 0.2:10\n[observed]\nswaying = 2.6\n", ":4:"},
+      {"[free]\ndelta = -1:400\n[observed]\nbeating = 2.6\n", ":2:"},
+      {"[free]\nmu = 0.2:10\n[observed]\nbeating = 0\n", ":4:"},
+      {"[free]\nmu = 0.2:10\n[observed]\nedge.yaw-only.beating = 2.3\n",
+       ":4:"},
+  };
+  const char *target = support_cli_path(&cli, "bad.ini");
+  const char *out = support_cli_path(&cli, "never.ini");
+  char t[256], o[256];
+  snprintf(t, sizeof t, "%s", target);
+  snprintf(o, sizeof o, "%s", out);
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+    write_file(t, bad[i].text);
+    assert_int_equal(support_cli_run(&cli, "fit --target %s --out %s", t, o),
+                     2);
+    assert_non_null(strstr(cli.err, "cylstab: fit: "));
+    assert_non_null(strstr(cli.err, bad[i].line));
+    assert_int_equal(access(o, F_OK), -1); /* nothing written */
+    assert_int_equal(
+        support_cli_run(&cli, "fit --target %s --out %s --json", t, o), 2);
+    cJSON *j = cJSON_Parse(cli.out);
+    assert_non_null(j);
+    assert_true(support_json_num(j, "exit") == 2.0);
+    cJSON_Delete(j);
+    assert_int_equal(access(o, F_OK), -1);
+  }
+  /* a missing file, a bad option value */
+  assert_int_equal(support_cli_run(&cli, "fit --target %s/none.ini", cli.dir),
+                   2);
+  write_file(t, "[free]\nmu = 0.2:10\n[observed]\nbeating = 2.6\n");
+  assert_int_equal(support_cli_run(&cli, "fit --target %s --global nope", t),
+                   2);
+  assert_int_equal(support_cli_run(&cli, "fit --target %s --threads 0", t), 2);
+  assert_int_equal(support_cli_run(&cli, "fit --out %s", o), 2);
+}
+
+/* Beating at 1.0 cannot be had with Jy in 0.05-0.07 (the band lies at
+ * 2.1-3.1): the first line says so, exit 0, reproduced false. */
+static void cli_fit_should_say_first_what_no_set_reproduces(void **state) {
+  (void)state;
+  char t[256];
+  snprintf(t, sizeof t, "%s", support_cli_path(&cli, "unmeetable.ini"));
+  write_file(t, "[free]\nJy = 0.05:0.07\n[observed]\nbeating = 1.0\n"
+                "yaw-only = 0.9\n[fit]\nsweep = up\n");
+  assert_int_equal(support_cli_run(&cli,
+                                   "fit --target %s --max-evals 8 "
+                                   "--no-profiles",
+                                   t),
+                   0);
+  const char *want = "no parameter set within the bounds reproduces: "
+                     "beating at 1; closest: Jy = ";
+  if (strncmp(cli.out, want, strlen(want)) != 0)
+    print_error("stdout: %s\n", cli.out);
+  assert_true(strncmp(cli.out, want, strlen(want)) == 0);
+  assert_int_equal(support_cli_run(&cli,
+                                   "fit --target %s --max-evals 8 "
+                                   "--no-profiles --json",
+                                   t),
+                   0);
+  cJSON *j = cJSON_Parse(cli.out);
+  assert_non_null(j);
+  assert_true(cJSON_IsFalse(cJSON_GetObjectItem(j, "reproduced")));
+  const cJSON *unmet = cJSON_GetObjectItem(j, "unmet");
+  assert_int_equal(cJSON_GetArraySize(unmet), 1);
+  assert_string_equal(cJSON_GetArrayItem(unmet, 0)->valuestring, "beating");
+  const cJSON *obs = cJSON_GetObjectItem(j, "observations");
+  assert_int_equal(cJSON_GetArraySize(obs), 2);
+  const cJSON *o0 = cJSON_GetArrayItem(obs, 0);
+  assert_string_equal(cJSON_GetObjectItem(o0, "key")->valuestring, "beating");
+  assert_true(support_json_num(o0, "nu") == 1.0);
+  assert_string_equal(cJSON_GetObjectItem(o0, "want")->valuestring, "beating");
+  assert_true(cJSON_IsFalse(cJSON_GetObjectItem(o0, "ok")));
+  assert_true(support_json_num(j, "evaluations") == 8.0);
+  cJSON_Delete(j);
+}
+
+/* --out: a parameter file that --params reads back to the best set. */
+static void cli_fit_should_write_the_best_set_as_a_parameter_file(
+    void **state) {
+  (void)state;
+  char t[256], o[256];
+  snprintf(t, sizeof t, "%s", support_cli_path(&cli, "best_target.ini"));
+  snprintf(o, sizeof o, "%s", support_cli_path(&cli, "best.ini"));
+  write_file(t, "[free]\nJy = 0.04:0.08\n[observed]\nconstant-roll = 2.2\n"
+                "[fit]\nsweep = up\n");
+  assert_int_equal(support_cli_run(&cli,
+                                   "fit --target %s --max-evals 6 "
+                                   "--no-profiles --json --out %s "
+                                   "--set mass=2.5",
+                                   t, o),
+                   0);
+  cJSON *j = cJSON_Parse(cli.out);
+  assert_non_null(j);
+  double jy = support_json_num(cJSON_GetObjectItem(j, "best"), "Jy");
+  assert_true(jy >= 0.04 && jy <= 0.08);
+  cJSON_Delete(j);
+  assert_int_equal(support_cli_run(&cli, "params --params %s --json", o), 0);
+  j = cJSON_Parse(cli.out);
+  assert_non_null(j);
+  const cJSON *body =
+      cJSON_GetObjectItem(cJSON_GetObjectItem(j, "parameters"), "body");
+  assert_true(support_json_num(body, "Jy") == jy);
+  assert_true(support_json_num(body, "mass") == 2.5); /* --set kept */
+  cJSON_Delete(j);
+}
+
+static void cli_fit_should_give_the_same_result_on_one_and_two_threads(
+    void **state) {
+  (void)state;
+  char t[256];
+  snprintf(t, sizeof t, "%s", support_cli_path(&cli, "threads.ini"));
+  write_file(t, "[free]\nJy = 0.04:0.08\nmu = 0.5:4\n[observed]\n"
+                "beating = 2.36\nconstant-roll = 2.2\n");
+  char best[2][512];
+  for (int k = 0; k < 2; k++) {
+    assert_int_equal(support_cli_run(&cli,
+                                     "fit --target %s --max-evals 8 --quick "
+                                     "--seed 3 --threads %d --json",
+                                     t, k + 1),
+                     0);
+    cJSON *j = cJSON_Parse(cli.out);
+    assert_non_null(j);
+    char *b = cJSON_PrintUnformatted(cJSON_GetObjectItem(j, "best"));
+    char *pr = cJSON_PrintUnformatted(cJSON_GetObjectItem(j, "profiles"));
+    snprintf(best[k], sizeof best[k], "%s %.17g %s", b,
+             support_json_num(j, "misfit"), pr);
+    free(b);
+    free(pr);
+    cJSON_Delete(j);
+  }
+  assert_string_equal(best[0], best[1]);
+}
+
+static void cli_fit_help_should_name_the_edge_definition(void **state) {
+  (void)state;
+  assert_int_equal(support_cli_run(&cli, "fit --help"), 0);
+  assert_non_null(strstr(cli.out, "Neimark-Sacker"));
+  assert_non_null(strstr(cli.out, "pendulum band"));
+}
+
+int main(void) {
+  support_cli_init(&cli);
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(cli_fit_should_refuse_bad_targets_writing_nothing),
+      cmocka_unit_test(cli_fit_should_say_first_what_no_set_reproduces),
+      cmocka_unit_test(cli_fit_should_write_the_best_set_as_a_parameter_file),
+      cmocka_unit_test(
+          cli_fit_should_give_the_same_result_on_one_and_two_threads),
+      cmocka_unit_test(cli_fit_help_should_name_the_edge_definition),
+  };
+  int rc = cmocka_run_group_tests(tests, NULL, NULL);
+  support_cli_done(&cli);
+  return rc;
+}

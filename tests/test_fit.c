@@ -1,0 +1,437 @@
+/* Tests of the calibration (cylinder/fit.h): the target reader, the
+ * misfit's rules (pendulum band, rest, edges at the NS and Hopf points),
+ * recovery of known parameter sets, an unmeetable target, and the same
+ * result on one and two threads. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include "support.h"
+
+#include "cylstab/core/continuation.h"
+#include "cylstab/core/periodic.h"
+#include "cylstab/cylinder/fit.h"
+#include "cylstab/cylinder/map.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+/* Write text to a temporary file and read it as a target. */
+static int load_text(const char *name, const char *text,
+                     const cylstab_params *base, cylstab_fit_target *t,
+                     cylstab_diag *d) {
+  char path[512];
+  support_tmp_path(path, sizeof path, name);
+  FILE *f = fopen(path, "w");
+  assert_non_null(f);
+  fputs(text, f);
+  fclose(f);
+  cylstab_diag_clear(d);
+  return cylstab_fit_target_load(t, path, base, d);
+}
+
+static void target_should_read_every_section(void **state) {
+  (void)state;
+  cylstab_params p;
+  cylstab_params_default(&p);
+  cylstab_fit_target t;
+  cylstab_diag d;
+  assert_int_equal(
+      load_text("all.ini",
+                "[free]\nmu = 0.2:10\ndelta = 10:400:linear\nJy = "
+                "0.02:0.15\n[observed]\nyaw-only = 0.5:1.0\n"
+                "constant-roll = 2.28\nbeating = 2.3:2.6\n"
+                "edge.constant-roll.beating = 2.30\nroll_amp = 2.28:0.35\n"
+                "roll_rate_amp = 2.28:2.0\n[weights]\nbeating = 2\n"
+                "[fit]\nstep = 0.01\nsweep = up\n",
+                &p, &t, &d),
+      CYLSTAB_OK);
+  assert_int_equal(t.n_free, 3);
+  assert_true(t.free[0].log_scale);  /* 0.2:10 spans decades */
+  assert_false(t.free[1].log_scale); /* said linear */
+  assert_false(t.free[2].log_scale); /* 0.02:0.15: less than a decade */
+  assert_int_equal(t.n_obs, 6);
+  assert_int_equal(t.obs[0].kind, CYLSTAB_FIT_REGIME);
+  assert_int_equal(t.obs[0].regime, CYLSTAB_REGIME_YAW_ONLY);
+  assert_true(t.obs[0].nu_a == 0.5 && t.obs[0].nu_b == 1.0);
+  assert_int_equal(t.obs[2].kind, CYLSTAB_FIT_REGIME);
+  assert_true(t.obs[2].weight == 2.0);
+  assert_int_equal(t.obs[3].kind, CYLSTAB_FIT_EDGE);
+  assert_int_equal(t.obs[3].regime, CYLSTAB_REGIME_CONSTANT_ROLL);
+  assert_int_equal(t.obs[3].regime_hi, CYLSTAB_REGIME_BEATING);
+  assert_int_equal(t.obs[5].kind, CYLSTAB_FIT_AMP);
+  assert_int_equal(t.obs[5].amp, CYLSTAB_FIT_ROLL_RATE_AMP);
+  assert_true(t.obs[5].value == 2.0);
+  assert_true(t.step == 0.01 && t.sweep_both == 0);
+  /* the grid passes through the lowest speed */
+  double lo, hi;
+  cylstab_fit_target_span(&t, &lo, &hi);
+  assert_true(fabs(lo - 0.5) < 1e-12);
+  assert_true(hi >= 2.8 - 1e-9); /* the edge's search reaches 2.3 + 0.5 */
+}
+
+/* Each bad file: refused, with its line in the message. */
+static void target_should_refuse_bad_files_naming_the_line(void **state) {
+  (void)state;
+  cylstab_params p;
+  cylstab_params_default(&p);
+  static const struct {
+    const char *text;
+    int line;
+    const char *words;
+  } bad[] = {
+      {"[free]\nmu = 0.2:10\n[observed]\nbeating = 2.6\nwobble = 1\n", 5,
+       "unknown key"},
+      {"[free]\nmu = 0.2:10\n[observed]\nswaying = 2.6\n", 4, "unknown key"},
+      {"[free]\nmu = 0.2:10\n[observed]\nedge.yaw-only.beating = 2.3\n", 4,
+       "not neighbours"},
+      {"[free]\nmu = 0.2:10\n[observed]\nedge.yaw-only.wobble = 2.3\n", 4,
+       "edge.R1.R2"},
+      {"[free]\ndelta = -5:400\n[observed]\nbeating = 2.6\n", 2, "delta"},
+      {"[free]\nmass = 1:6\n[observed]\nbeating = 0\n", 4, "> 0"},
+      {"[free]\nmass = 1:6\n[observed]\nbeating = -2:3\n", 4, "> 0"},
+      {"[free]\nmass = 1:6\n[observed]\nbeating = 2.6\nbeating = 2.7\n", 5,
+       "twice"},
+      {"[free]\nmass = 1:6\nmass = 2:3\n[observed]\nbeating = 2.6\n", 3,
+       "twice"},
+      {"[free]\nnu = 1:2\n[observed]\nbeating = 2.6\n", 2, "nu"},
+      {"[free]\nmax_steps = 1:2\n[observed]\nbeating = 2.6\n", 2, "integer"},
+      {"[free]\nmass = 6:1\n[observed]\nbeating = 2.6\n", 2, "below"},
+      {"[free]\nmass = 1:6\n[observed]\nroll_amp = 2.28\n", 4, "NU:VALUE"},
+      {"[free]\nmass = 1:6\n[observed]\nbeating = 2.6\n[weights]\nyaw-only = "
+       "2\n",
+       6, "no such observation"},
+      {"[free]\nmass = 1:6\n[observed]\nbeating = 2.6\n[wind]\nx = 1\n", 6,
+       "unknown section"},
+      {"[free]\nmass = 1:6\n[observed]\nbeating = 2.6\nthis line\n", 5,
+       "not a 'key = value'"},
+      {"[free]\nmass = 1:6\n", 2, "nothing observed"},
+  };
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+    cylstab_fit_target t;
+    cylstab_fit_target_default(&t);
+    t.n_free = 7; /* unchanged on failure */
+    cylstab_diag d;
+    int st = load_text("bad.ini", bad[i].text, &p, &t, &d);
+    char want[32];
+    snprintf(want, sizeof want, "bad.ini:%d:", bad[i].line);
+    if (st != CYLSTAB_ERR_INPUT || strstr(d.message, want) == NULL ||
+        strstr(d.message, bad[i].words) == NULL)
+      print_error("case %zu: status %d, message '%s' (want line %d, '%s')\n",
+                  i, st, d.message, bad[i].line, bad[i].words);
+    assert_int_equal(st, CYLSTAB_ERR_INPUT);
+    assert_non_null(strstr(d.message, want));
+    assert_non_null(strstr(d.message, bad[i].words));
+    assert_int_equal(t.n_free, 7);
+  }
+}
+
+static void scale_should_round_trip_in_log_and_linear(void **state) {
+  (void)state;
+  cylstab_fit_free f = {"delta", 10.0, 400.0, 1, 0};
+  assert_true(fabs(cylstab_fit_unscale(&f, 0.5) - 63.245553203367585) <
+              1e-12);
+  assert_true(cylstab_fit_unscale(&f, 0.0) == 10.0);
+  assert_true(cylstab_fit_unscale(&f, 1.0) == 400.0);
+  assert_true(fabs(cylstab_fit_scale(&f, 88.0) -
+                   log(8.8) / log(40.0)) < 1e-15);
+  f.log_scale = 0;
+  assert_true(fabs(cylstab_fit_unscale(&f, 0.25) - 107.5) < 1e-12);
+}
+
+/* One evaluation of a target given as text at free values x. */
+static void eval_text(const char *text, const cylstab_params *p,
+                      const double *x, cylstab_fit_target *t,
+                      cylstab_fit_eval *ev) {
+  cylstab_diag d;
+  assert_int_equal(load_text("ev.ini", text, p, t, &d), CYLSTAB_OK);
+  cylstab_diag_clear(&d);
+  assert_int_equal(cylstab_fit_evaluate(t, p, x, 1, ev, &d), CYLSTAB_OK);
+  assert_false(ev->failed);
+}
+
+/* The default model's beating band 2.55-2.63 lies between the NS points
+ * 2.5476792939 and 2.6364725457 of the branch from nu = 1 (`cylstab
+ * continue --from sim --nu0 1`, located to cont_locate_tol = 1e-8): the
+ * edges come out at those points, by Newton, not at the grid. */
+static void edge_should_be_the_ns_point_of_the_branch(void **state) {
+  (void)state;
+  cylstab_params p;
+  cylstab_params_default(&p);
+  cylstab_fit_target t;
+  cylstab_fit_eval ev;
+  double x[1] = {88.0};
+  eval_text("[free]\ndelta = 10:400\n[observed]\n"
+            "edge.constant-roll.beating = 2.55\n"
+            "edge.beating.constant-roll = 2.64\n[fit]\nedge_search = 0.1\n",
+            &p, x, &t, &ev);
+  assert_int_equal(ev.obs[0].how, CYLSTAB_FIT_HOW_NS);
+  assert_int_equal(ev.obs[1].how, CYLSTAB_FIT_HOW_NS);
+  /* twice the location tolerance: two locations of one point */
+  assert_true(fabs(ev.obs[0].got - 2.5476792939) < 2e-8);
+  assert_true(fabs(ev.obs[1].got - 2.6364725457) < 2e-8);
+  assert_true(ev.obs[0].ok && ev.obs[1].ok); /* within edge_tol 0.01 */
+  assert_true(fabs(ev.obs[0].residual - (ev.obs[0].got - 2.55) / 0.05) <
+              1e-12);
+}
+
+/* A roll regime off the pendulum band is the yaw's forced roll: with
+ * roll_amp_min lowered to 0.02 the default model's small roll at nu = 2.9
+ * (0.023 rad at about 2.2 w0) is classified constant-roll, and the fit
+ * counts it as yaw-only. */
+static void forced_roll_should_count_as_yaw_only(void **state) {
+  (void)state;
+  cylstab_params p;
+  cylstab_params_default(&p);
+  p.roll_amp_min = 0.02;
+  cylstab_fit_target t;
+  cylstab_fit_eval ev;
+  double x[1] = {88.0};
+  eval_text("[free]\ndelta = 10:400\n[observed]\nconstant-roll = 2.9\n"
+            "yaw-only = 2.9:2.94\n[fit]\nsweep = up\n",
+            &p, x, &t, &ev);
+  assert_false(ev.obs[0].ok);
+  assert_non_null(strstr(ev.obs[0].text, "forced"));
+  assert_true(ev.obs[1].ok);
+}
+
+/* rest is never yaw-only: the set mu = 0.35, delta = 256, mass = 6, czs =
+ * 4, mys = 2 decays to the equilibrium up to nu = 1.04 (the map's test),
+ * and oscillates in yaw above; the rest -> yaw-only edge is the Hopf
+ * point of the equilibrium. */
+static void rest_should_never_count_as_yaw_only(void **state) {
+  (void)state;
+  cylstab_params p;
+  cylstab_params_default(&p);
+  p.mu = 0.35;
+  p.delta = 256;
+  p.mass = 6;
+  p.czs = 4;
+  p.mys = 2;
+  cylstab_fit_target t;
+  cylstab_fit_eval ev;
+  double x[1] = {256.0};
+  eval_text("[free]\ndelta = 10:400\n[observed]\nyaw-only = 0.95\n"
+            "rest = 0.96\nedge.rest.yaw-only = 1.05\n[fit]\nsweep = up\n"
+            "edge_search = 0.1\n",
+            &p, x, &t, &ev);
+  assert_false(ev.obs[0].ok);
+  assert_non_null(strstr(ev.obs[0].text, "rest"));
+  assert_true(ev.obs[1].ok);
+  assert_int_equal(ev.obs[2].how, CYLSTAB_FIT_HOW_HOPF);
+  /* the Hopf point lies between the last rest and the first yaw-only
+   * speed of the sweep */
+  assert_true(ev.obs[2].got > 1.0 && ev.obs[2].got < 1.1);
+}
+
+/* ---- recovery ---- */
+
+/* The observations of a known parameter set, computed here by the map
+ * and the continuation: the first constant-roll -> beating change of the
+ * up sweep over [1.6, 3.2] (roll frequency in the band), its NS point
+ * located by cylstab_continue from the settled orbit, constant roll two
+ * grid speeds below the bracket, beating just above it. */
+typedef struct known_obs {
+  double nu_cr, nu_beat, nu_ns;
+} known_obs;
+
+static void observe(const cylstab_params *p, known_obs *k) {
+  cylstab_model m;
+  assert_int_equal(cylstab_model_init(p, &m, NULL), CYLSTAB_OK);
+  cylstab_map_opts mo;
+  cylstab_map_opts_from_params(p, &mo);
+  mo.nu_a = 1.6;
+  mo.nu_b = 3.2;
+  mo.nu_step = 0.02;
+  mo.sweep = CYLSTAB_SWEEP_UP;
+  cylstab_map map;
+  assert_int_equal(cylstab_map_run(&m, &mo, &map, NULL), CYLSTAB_OK);
+  size_t i = 0;
+  while (i + 1 < map.n_nu &&
+         !(map.up[i].c.regime == CYLSTAB_REGIME_CONSTANT_ROLL &&
+           map.up[i + 1].c.regime == CYLSTAB_REGIME_BEATING))
+    i++;
+  assert_true(i + 1 < map.n_nu && i >= 2);
+  double f = map.up[i + 1].c.stats.roll_freq * 2.0 * 3.14159265358979;
+  assert_true(f >= p->pendulum_lo && f <= p->pendulum_hi);
+  k->nu_cr = map.up[i - 2].nu;
+  k->nu_beat = map.up[i + 1].nu;
+  /* the orbit at the constant-roll end, continued upwards across */
+  cylstab_periodic_opts po;
+  cylstab_periodic_opts_from_params(p, &po);
+  cylstab_ode ode;
+  cylstab_model_ode(&m, map.up[i].nu, &ode);
+  cylstab_shooter *sh;
+  assert_int_equal(cylstab_shooter_create(&ode, &po, &sh, NULL), CYLSTAB_OK);
+  cylstab_orbit *o = malloc(sizeof *o);
+  assert_non_null(o);
+  assert_int_equal(cylstab_periodic_guess_sim(sh, map.up[i].nu, map.up[i].y_end,
+                                              o, NULL),
+                   CYLSTAB_OK);
+  assert_int_equal(cylstab_periodic_solve(sh, o, NULL), CYLSTAB_OK);
+  cylstab_cont_opts co;
+  cylstab_cont_opts_from_params(p, map.up[i].nu - 0.06, map.up[i + 1].nu + 0.02,
+                                &co);
+  co.direction = 0;
+  cylstab_branch br;
+  assert_int_equal(cylstab_continue(sh, o, &co, &br, NULL), CYLSTAB_OK);
+  k->nu_ns = NAN;
+  for (size_t j = 0; j < br.n; j++)
+    if (br.pts[j].type == CYLSTAB_PT_NS && br.pts[j].located &&
+        !isfinite(k->nu_ns))
+      k->nu_ns = br.pts[j].orbit.p;
+  assert_true(isfinite(k->nu_ns));
+  cylstab_branch_free(&br);
+  free(o);
+  cylstab_shooter_free(sh);
+  cylstab_map_free(&map);
+}
+
+static void recover(const char *name, cylstab_params truth, double jy_true) {
+  truth.Jy = jy_true;
+  known_obs k;
+  observe(&truth, &k);
+  char text[512];
+  snprintf(text, sizeof text,
+           "[free]\nJy = 0.02:0.15\n[observed]\nconstant-roll = %.17g\n"
+           "beating = %.17g\nedge.constant-roll.beating = %.17g\n",
+           k.nu_cr, k.nu_beat, k.nu_ns);
+  cylstab_params start = truth;
+  start.Jy = 0.06; /* the default start */
+  cylstab_fit_target t;
+  cylstab_diag d;
+  assert_int_equal(load_text("recover.ini", text, &start, &t, &d), CYLSTAB_OK);
+  cylstab_fit_opts o;
+  cylstab_fit_opts_default(&o);
+  o.threads = 2;
+  cylstab_fit_result *r = malloc(sizeof *r);
+  assert_non_null(r);
+  cylstab_diag_clear(&d);
+  int st = cylstab_fit_run(&t, &start, &o, r, &d);
+  if (st != CYLSTAB_OK)
+    print_error("%s: %s\n", name, d.message);
+  assert_int_equal(st, CYLSTAB_OK);
+  const cylstab_fit_profile *pr = &r->profile[0];
+  print_message("%s: Jy %.6g (true %.6g, error %.3g = %.3g %%), edge %.10g "
+                "(true NS %.10g), misfit %.3g, %zu evaluations; profile: %s "
+                "within %.6g .. %.6g\n",
+                name, r->x[0], jy_true, r->x[0] - jy_true,
+                100.0 * (r->x[0] - jy_true) / jy_true, r->best.obs[2].got,
+                k.nu_ns, r->best.misfit, r->evaluations,
+                cylstab_fit_verdict_name(pr->verdict), pr->lo, pr->hi);
+  assert_true(r->best.reproduced);
+  /* Jy moves the resonance and with it the whole band: the profile
+   * determines it, and the truth lies within its consistent interval */
+  assert_int_equal(pr->verdict, CYLSTAB_FIT_DETERMINED);
+  assert_true(pr->lo <= jy_true && jy_true <= pr->hi);
+  free(r);
+}
+
+static void fit_should_recover_known_sets(void **state) {
+  (void)state;
+  support_slow();
+  cylstab_params p;
+  cylstab_params_default(&p);
+  recover("Jy = 0.05", p, 0.05);
+  recover("Jy = 0.07", p, 0.07);
+  p.mass = 3.0;
+  recover("Jy = 0.065, mass = 3", p, 0.065);
+}
+
+/* Beating at nu = 1.0 with Jy within 0.05-0.07: the band then lies at
+ * 2.1-3.1 (section "recovery" above), so no set meets it; the best
+ * compromise comes back, not reproduced, the observation unmet. */
+static void fit_should_report_an_unmeetable_target(void **state) {
+  (void)state;
+  cylstab_params p;
+  cylstab_params_default(&p);
+  cylstab_fit_target t;
+  cylstab_diag d;
+  assert_int_equal(load_text("unmeetable.ini",
+                             "[free]\nJy = 0.05:0.07\n[observed]\n"
+                             "beating = 1.0\nyaw-only = 0.9\n"
+                             "[fit]\nsweep = up\n",
+                             &p, &t, &d),
+                   CYLSTAB_OK);
+  cylstab_fit_opts o;
+  cylstab_fit_opts_default(&o);
+  o.max_evals = 12;
+  o.profiles = 0;
+  cylstab_fit_result *r = malloc(sizeof *r);
+  assert_non_null(r);
+  assert_int_equal(cylstab_fit_run(&t, &p, &o, r, &d), CYLSTAB_OK);
+  assert_false(r->best.reproduced);
+  assert_false(r->best.obs[0].ok);
+  assert_true(r->best.obs[1].ok);
+  assert_true(r->best.misfit > 0.0);
+  assert_true(r->x[0] >= 0.05 && r->x[0] <= 0.07);
+  assert_int_equal(r->evaluations, 12);
+  free(r);
+}
+
+/* The same seed: the same best set, misfit, evaluations and profiles on
+ * one and on two threads (the profiles' fits run side by side on two). */
+static void fit_should_not_depend_on_the_threads(void **state) {
+  (void)state;
+  cylstab_params p;
+  cylstab_params_default(&p);
+  cylstab_fit_target t;
+  cylstab_diag d;
+  assert_int_equal(load_text("threads.ini",
+                             "[free]\nJy = 0.04:0.08\nmu = 0.5:4\n"
+                             "[observed]\nbeating = 2.36\n"
+                             "constant-roll = 2.2\n[fit]\nsweep = both\n",
+                             &p, &t, &d),
+                   CYLSTAB_OK);
+  cylstab_fit_opts o;
+  cylstab_fit_opts_default(&o);
+  o.max_evals = 10;
+  o.profiles = 2;
+  o.profile_points = 3;
+  o.profile_evals = 3;
+  o.seed = 7;
+  cylstab_fit_result *r[2];
+  for (int k = 0; k < 2; k++) {
+    r[k] = malloc(sizeof *r[k]);
+    assert_non_null(r[k]);
+    o.threads = k + 1;
+    assert_int_equal(cylstab_fit_run(&t, &p, &o, r[k], &d), CYLSTAB_OK);
+  }
+  assert_int_equal(r[0]->evaluations, r[1]->evaluations);
+  assert_true(r[0]->best.misfit == r[1]->best.misfit);
+  for (size_t i = 0; i < t.n_free; i++) {
+    assert_true(r[0]->x[i] == r[1]->x[i]);
+    assert_int_equal(r[0]->profile[i].n, r[1]->profile[i].n);
+    for (size_t k = 0; k < r[0]->profile[i].n; k++)
+      assert_true(r[0]->profile[i].misfit[k] == r[1]->profile[i].misfit[k]);
+  }
+  /* and another seed explores other points */
+  o.seed = 8;
+  o.threads = 1;
+  cylstab_fit_result *r2 = malloc(sizeof *r2);
+  assert_non_null(r2);
+  assert_int_equal(cylstab_fit_run(&t, &p, &o, r2, &d), CYLSTAB_OK);
+  assert_true(r2->x[0] != r[0]->x[0] || r2->x[1] != r[0]->x[1]);
+  free(r2);
+  free(r[0]);
+  free(r[1]);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(target_should_read_every_section),
+      cmocka_unit_test(target_should_refuse_bad_files_naming_the_line),
+      cmocka_unit_test(scale_should_round_trip_in_log_and_linear),
+      cmocka_unit_test(edge_should_be_the_ns_point_of_the_branch),
+      cmocka_unit_test(forced_roll_should_count_as_yaw_only),
+      cmocka_unit_test(rest_should_never_count_as_yaw_only),
+      cmocka_unit_test(fit_should_report_an_unmeetable_target),
+      cmocka_unit_test(fit_should_not_depend_on_the_threads),
+      cmocka_unit_test(fit_should_recover_known_sets),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
