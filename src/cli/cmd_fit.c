@@ -304,6 +304,8 @@ static cJSON *fit_json(const cli_ctx *ctx, const fit_args *a,
   for (size_t i = 0; i < a->t.n_free; i++)
     cJSON_AddNumberToObject(best, a->t.free[i].key, r->x[i]);
   cJSON_AddNumberToObject(j, "misfit", r->best.misfit);
+  if (a->n_sample == 0)
+    cJSON_AddNumberToObject(j, "misfit_search", r->misfit_search);
   cJSON_AddBoolToObject(j, "reproduced", r->best.reproduced);
   cJSON *obs = cJSON_AddArrayToObject(j, "observations");
   cJSON *unmet = cJSON_AddArrayToObject(j, "unmet");
@@ -436,9 +438,14 @@ static void print_text(const fit_args *a, const cylstab_fit_result *r) {
       size_t l = strlen(dst);
       snprintf(dst + l, 256 - l, "%s%s", l ? ", " : "", p->key);
     }
-    printf("the observations determine: %s; they do not determine (within "
-           "the bounds): %s\n",
-           det[0] ? det : "none", und[0] ? und : "none");
+    if (r->best.reproduced)
+      printf("the observations determine: %s; they do not determine (within "
+             "the bounds): %s\n",
+             det[0] ? det : "none", und[0] ? und : "none");
+    else
+      printf("no set reproduces the target; the best compromise is "
+             "determined in: %s; not in: %s\n",
+             det[0] ? det : "none", und[0] ? und : "none");
     if (r->improved_by_profile)
       printf("(a profile point was better than the fit's best and "
              "replaced it)\n");

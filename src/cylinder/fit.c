@@ -235,6 +235,31 @@ static nlopt_algorithm global_alg(int g) {
   }
 }
 
+/* The set x once more with every edge solved, however far off (the
+ * optimizer's evaluations skip the solve beyond edge_exact): what is
+ * reported. */
+static int evaluate_exact(const cylstab_fit_target *t,
+                          const cylstab_params *base, const double *x,
+                          int threads, cylstab_fit_eval *out,
+                          cylstab_diag *diag) {
+  cylstab_fit_target *exact = malloc(sizeof *exact);
+  cylstab_fit_eval *ev = malloc(sizeof *ev);
+  if (exact == NULL || ev == NULL) {
+    free(exact);
+    free(ev);
+    return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "fit", 0,
+                            "out of memory");
+  }
+  *exact = *t;
+  exact->edge_exact = INFINITY;
+  int st = cylstab_fit_evaluate(exact, base, x, threads, ev, diag);
+  if (st == CYLSTAB_OK)
+    *out = *ev;
+  free(exact);
+  free(ev);
+  return st;
+}
+
 /* ---- profiles ---- */
 
 typedef struct profile_job {
@@ -351,7 +376,7 @@ static int profiles(const cylstab_fit_target *t, const cylstab_params *base,
       cylstab_diag_clear(&jb->diag);
     }
   size_t done = 0;
-  double shared_best = out->best.misfit;
+  double shared_best = out->misfit_search;
   size_t total = o->profiles == 1 || t->n_free == 1
                      ? nj
                      : nj * (o->profile_evals > 0 ? o->profile_evals
@@ -381,15 +406,20 @@ static int profiles(const cylstab_fit_target *t, const cylstab_params *base,
    * ones, in job order) */
   size_t better = nj;
   for (size_t j = 0; j < nj; j++)
-    if (jobs[j].misfit < out->best.misfit &&
+    if (jobs[j].misfit < out->misfit_search &&
         (better == nj || jobs[j].misfit < jobs[better].misfit))
       better = j;
   if (better < nj) {
-    out->best = jobs[better].ev;
+    out->misfit_search = jobs[better].misfit;
     memcpy(best_u, jobs[better].u, CYLSTAB_FIT_MAX_FREE * sizeof *best_u);
     for (size_t i = 0; i < t->n_free; i++)
       out->x[i] = cylstab_fit_unscale(&t->free[i], best_u[i]);
     out->improved_by_profile = 1;
+    int est = evaluate_exact(t, base, out->x, o->threads, &out->best, diag);
+    if (est != CYLSTAB_OK) {
+      free(jobs);
+      return est;
+    }
   }
   out->n_profiles = t->n_free;
   for (size_t i = 0; i < t->n_free; i++) {
@@ -399,7 +429,7 @@ static int profiles(const cylstab_fit_target *t, const cylstab_params *base,
     /* the grid values and the best point itself, in increasing value
      * (a grid value equal to the best one is the best point) */
     pr->value[0] = out->x[i];
-    pr->misfit[0] = out->best.misfit;
+    pr->misfit[0] = out->misfit_search;
     pr->met[0] = out->best.met;
     pr->n = 1;
     for (size_t k = 0; k < P; k++) {
@@ -421,7 +451,7 @@ static int profiles(const cylstab_fit_target *t, const cylstab_params *base,
     for (size_t k = 0; k < pr->n; k++)
       pr->consistent[k] =
           (pr->met[k] & out->best.met) == out->best.met &&
-          pr->misfit[k] <= out->best.misfit + CYLSTAB_FIT_PROFILE_DELTA;
+          pr->misfit[k] <= out->misfit_search + CYLSTAB_FIT_PROFILE_DELTA;
     profile_verdict(pr, &t->free[i]);
   }
   free(jobs);
@@ -515,25 +545,10 @@ int cylstab_fit_run(const cylstab_fit_target *t, const cylstab_params *base,
   for (size_t i = 0; i < n; i++)
     out->x[i] = cylstab_fit_unscale(&t->free[i], best_u[i]);
   out->best = c->best;
+  out->misfit_search = c->best_f;
   out->evaluations = out->evaluations_fit = used;
   free(c);
-  /* the best set once more with every edge solved, however far off (the
-   * optimizer's evaluations skip the solve beyond edge_exact) */
-  cylstab_fit_target *exact = malloc(sizeof *exact);
-  cylstab_fit_eval *ev = malloc(sizeof *ev);
-  if (exact == NULL || ev == NULL) {
-    free(exact);
-    free(ev);
-    return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "fit", 0,
-                            "out of memory");
-  }
-  *exact = *t;
-  exact->edge_exact = INFINITY;
-  st = cylstab_fit_evaluate(exact, base, out->x, o->threads, ev, diag);
-  if (st == CYLSTAB_OK)
-    out->best = *ev;
-  free(exact);
-  free(ev);
+  st = evaluate_exact(t, base, out->x, o->threads, &out->best, diag);
   if (st != CYLSTAB_OK)
     return st;
   out->seconds_fit = now_s() - t0;

@@ -298,7 +298,10 @@ typedef struct cylstab_fit_profile {
 typedef struct cylstab_fit_result {
   size_t n_free;
   double x[CYLSTAB_FIT_MAX_FREE]; /* the best set, parameters' units */
-  cylstab_fit_eval best;
+  cylstab_fit_eval best;    /* its observations, every edge solved */
+  double misfit_search;     /* its misfit as the search saw it (edges beyond
+                               edge_exact from the bracket's middle): what
+                               the profiles are compared with */
   size_t evaluations;       /* every misfit evaluated, profiles included */
   size_t evaluations_fit;   /* global + local stages */
   double seconds;           /* wall time, fit and profiles */

@@ -1,0 +1,72 @@
+#!/bin/sh
+# Calibration of the parameters the paper did not measure, with `cylstab fit`
+# (docs/fit.md). Run from the top of the tree:
+#   sh analyses/calibration/run.sh            (THREADS=2 by default)
+# Writes results/calibration/: paper.json, paper_best.ini (the paper's
+# procedure), ns_delta.txt (its edge against delta by continuation),
+# paper_map.csv, paper_mode_map.png (the map at its best delta), paper_mu.json
+# (mu free too), full.json, full_best.ini (the Section-4 fit), full_map.csv,
+# full_mode_map.png, full_floquet.csv, full_branch.csv, full_chart.csv (the
+# map, the Floquet-checked map and the branch's NS points, the regime chart
+# over (nu, Jy) at the best set), lhs.json (the best of 2000 Latin-hypercube
+# sets, same target and misfit). FULL_PROFILES=1: the Section-4 profiles with
+# the others re-fitted (about 9000 evaluations) instead of one at a time.
+set -eu
+make -s bin/cylstab
+A=analyses/calibration
+out=results/calibration
+T=${THREADS:-2}
+mkdir -p "$out"
+sum() { python3 "$A/summary.py" "$1"; }
+
+echo "== the paper's procedure: mu = 2, delta in [10, 400], edge constant-roll -> beating at 2.30"
+bin/cylstab fit --target "$A/paper.ini" --set mu=2 --threads "$T" --quiet \
+  --json --out "$out/paper_best.ini" >"$out/paper.json"
+sum "$out/paper.json"
+# The edge (the NS point where the constant-roll orbit loses stability) as a
+# function of delta at mu = 2, each by `continue` from the orbit at 2.45.
+echo "== the NS point against delta (mu = 2), by continuation"
+: >"$out/ns_delta.txt"
+for d in 62 66 70 75 80 85 88 92 95 98; do
+  bin/cylstab continue --from sim --nu0 2.45 --nu 2.45:2.7 --direction up \
+    --set mu=2 --set delta=$d --json --out /dev/null |
+    python3 -c "import json,sys; j=json.load(sys.stdin); ns=[p['nu'] for p in j['special_points'] if p['type']=='NS']; print('delta = $d: first NS at nu = %s' % (('%.6f' % ns[0]) if ns else 'none in 2.45-2.7'))" |
+    tee -a "$out/ns_delta.txt"
+done
+bin/cylstab map --params "$out/paper_best.ini" --nu 0.5:3.5:0.01 --sweep both \
+  --threads "$T" --quiet --out "$out/paper_map.csv"
+gnuplot -e "datafile='$out/paper_map.csv'; outfile='$out/paper_mode_map.png'" \
+  plots/mode_map.gp
+
+echo "== the paper's procedure with mu free too"
+bin/cylstab fit --target "$A/paper_mu.ini" --threads "$T" --quiet --json \
+  --out "$out/paper_mu_best.ini" >"$out/paper_mu.json"
+sum "$out/paper_mu.json"
+
+echo "== the full fit: mu, delta, mass, Jy, czs, mys; Section 4"
+Q=--quick
+[ "${FULL_PROFILES:-0}" = 1 ] && Q=
+bin/cylstab fit --target "$A/section4.ini" --threads "$T" --quiet $Q --json \
+  --out "$out/full_best.ini" >"$out/full.json"
+sum "$out/full.json"
+bin/cylstab map --params "$out/full_best.ini" --nu 0.5:3.5:0.01 --sweep both \
+  --threads "$T" --quiet --out "$out/full_map.csv"
+gnuplot -e "datafile='$out/full_map.csv'; outfile='$out/full_mode_map.png'" \
+  plots/mode_map.gp
+# the stability of the orbits: the map with the Floquet cross-check around
+# the bands, and the branch of orbits from nu = 1 with its NS points
+bin/cylstab map --params "$out/full_best.ini" --nu 1.8:3.2:0.02 --sweep up \
+  --floquet --quiet --out "$out/full_floquet.csv"
+bin/cylstab continue --params "$out/full_best.ini" --from sim --nu0 1 \
+  --nu 0.5:3.5 --out "$out/full_branch.csv" || true
+# the regime chart over (nu, Jy) around the best Jy
+jy=$(python3 -c "import json; print(json.load(open('$out/full.json'))['best']['Jy'])")
+bin/cylstab map --params "$out/full_best.ini" --nu 1.5:3.2:0.02 --sweep up \
+  --par "Jy=$(python3 -c "j=$jy; print('%.4f:%.4f:%.4f' % (0.8*j, 1.2*j, 0.04*j))")" \
+  --threads "$T" --quiet --out "$out/full_chart.csv" 2>"$out/full_chart.txt"
+
+echo "== brute force: the best of 2000 Latin-hypercube sets, same target and misfit"
+bin/cylstab fit --target "$A/section4.ini" --sample 2000 --threads "$T" \
+  --quiet --json >"$out/lhs.json"
+sum "$out/lhs.json"
+echo "cylstab: wrote $out/"
