@@ -38,6 +38,7 @@
 
 #include "cylstab/cylinder/aero.h"
 #include "cylstab/cylinder/equilibria.h"
+#include "cylstab/cylinder/fit.h"
 #include "cylstab/cylinder/map.h"
 #include "cylstab/cylinder/mapgrid.h"
 #include "cylstab/cylinder/model.h"
