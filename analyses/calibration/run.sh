@@ -8,7 +8,7 @@
 # (mu free too), full.json, full_best.ini (the Section-4 fit), full_map.csv,
 # full_mode_map.png, full_floquet.csv, full_branch.csv, full_chart.csv (the
 # map, the Floquet-checked map and the branch's NS points, the regime chart
-# over (nu, Jy) at the best set), lhs.json (the best of 2000 Latin-hypercube
+# over (nu, Jy) at the best set, full_chart.png), lhs.json (the best of 2000 Latin-hypercube
 # sets, same target and misfit). FULL_PROFILES=1: the Section-4 profiles with
 # the others re-fitted (about 9000 evaluations) instead of one at a time.
 set -eu
@@ -64,6 +64,8 @@ jy=$(python3 -c "import json; print(json.load(open('$out/full.json'))['best']['J
 bin/cylstab map --params "$out/full_best.ini" --nu 1.5:3.2:0.02 --sweep up \
   --par "Jy=$(python3 -c "j=$jy; print('%.4f:%.4f:%.4f' % (0.8*j, 1.2*j, 0.04*j))")" \
   --threads "$T" --quiet --out "$out/full_chart.csv" 2>"$out/full_chart.txt"
+gnuplot -e "datafile='$out/full_chart.csv'; outfile='$out/full_chart.png'; mark_y=$jy; mark_label='best Jy = $jy'" \
+  plots/regime_chart.gp
 
 echo "== brute force: the best of 2000 Latin-hypercube sets, same target and misfit"
 bin/cylstab fit --target "$A/section4.ini" --sample 2000 --threads "$T" \
