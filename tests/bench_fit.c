@@ -91,7 +91,7 @@ int main(void) {
   if (cylstab_fit_run(&t4, &p, &o, r, &d) != CYLSTAB_OK)
     goto fail;
   row("fit-4 (mu, delta, mass, Jy)", r);
-  double fit4 = r->best.misfit;
+  double fit4 = r->misfit_search, fit4_exact = r->best.misfit;
   const char *env = getenv("CYLSTAB_BENCH_LHS");
   size_t n = env != NULL ? (size_t)strtoul(env, NULL, 10) : 2000;
   if (n > 0) {
@@ -101,8 +101,10 @@ int main(void) {
     snprintf(name, sizeof name, "lhs-4 (best of %zu)", n);
     row(name, r);
     printf("bench_fit: fit-4 misfit %.6g %s the best of %zu Latin-hypercube "
-           "sets, %.6g\n",
-           fit4, fit4 <= r->best.misfit ? "<=" : ">", n, r->best.misfit);
+           "sets, %.6g (the search's misfit; every edge solved: %.6g and "
+           "%.6g)\n",
+           fit4, fit4 <= r->misfit_search ? "<=" : ">", n, r->misfit_search,
+           fit4_exact, r->best.misfit);
   }
   load_average();
   free(r);

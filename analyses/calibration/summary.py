@@ -7,8 +7,8 @@ import sys
 j = json.load(open(sys.argv[1]))
 best = ", ".join("%s = %.6g" % kv for kv in j["best"].items())
 print("best: %s" % best)
-print("misfit %.6g, reproduced %s, %d evaluations (fit %d), %.0f s (fit %.0f s, "
-      "%.3g s per evaluation)" % (j["misfit"], j["reproduced"], j["evaluations"],
+print("misfit %.6g (search %.6g), reproduced %s, %d evaluations (fit %d), %.0f s (fit %.0f s, "
+      "%.3g s per evaluation)" % (j["misfit"], j.get("misfit_search", float("nan")), j["reproduced"], j["evaluations"],
                                   j["evaluations_fit"], j["seconds"],
                                   j["seconds_fit"],
                                   j["seconds_fit"] / max(1, j["evaluations_fit"])))

@@ -304,8 +304,7 @@ static cJSON *fit_json(const cli_ctx *ctx, const fit_args *a,
   for (size_t i = 0; i < a->t.n_free; i++)
     cJSON_AddNumberToObject(best, a->t.free[i].key, r->x[i]);
   cJSON_AddNumberToObject(j, "misfit", r->best.misfit);
-  if (a->n_sample == 0)
-    cJSON_AddNumberToObject(j, "misfit_search", r->misfit_search);
+  cJSON_AddNumberToObject(j, "misfit_search", r->misfit_search);
   cJSON_AddBoolToObject(j, "reproduced", r->best.reproduced);
   cJSON *obs = cJSON_AddArrayToObject(j, "observations");
   cJSON *unmet = cJSON_AddArrayToObject(j, "unmet");

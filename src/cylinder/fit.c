@@ -650,9 +650,11 @@ int cylstab_fit_sample(const cylstab_fit_target *t, const cylstab_params *base,
     out->n_free = d;
     for (size_t j = 0; j < d; j++)
       out->x[j] = cylstab_fit_unscale(&t->free[j], u[ib * d + j]);
-    /* the best point evaluated again for its observations (the same
-     * numbers: the evaluation is deterministic) */
-    st = cylstab_fit_evaluate(t, base, out->x, threads, best, diag);
+    /* the best point evaluated again for its observations, every edge
+     * solved, as the fit reports its best; the sample's own misfit is the
+     * search's (compare it with the fit's misfit_search) */
+    out->misfit_search = f[ib];
+    st = evaluate_exact(t, base, out->x, threads, best, diag);
     if (st == CYLSTAB_OK)
       out->best = *best;
     out->evaluations = out->evaluations_fit = n;

@@ -322,8 +322,9 @@ int cylstab_fit_run(const cylstab_fit_target *t, const cylstab_params *base,
 
 /* Brute force for comparison: n Latin-hypercube points of the scaled cube
  * (seeded; the same points for any threads), each evaluated with the same
- * misfit, in parallel over threads; the best into out (out->evaluations =
- * n, no profiles). */
+ * misfit, in parallel over threads; the best into out (its misfit as the
+ * search saw it in misfit_search, its observations with every edge solved
+ * in best; out->evaluations = n, no profiles). */
 int cylstab_fit_sample(const cylstab_fit_target *t, const cylstab_params *base,
                        size_t n, unsigned long seed, int threads,
                        cylstab_fit_progress_fn progress, void *progress_user,
