@@ -421,11 +421,12 @@ static int eval_edge(const cylstab_fit_target *t, const cylstab_fit_obs *o,
   double nu = 0.5 * (pa->nu + pb->nu);
   int how = CYLSTAB_FIT_HOW_GRID;
   char why[240] = "";
-  int lo_r = o->regime, hi_r = o->regime_hi;
+  cylstab_regime lo_r = o->regime, hi_r = o->regime_hi;
   int st = CYLSTAB_OK;
   int exact = fabs(nu - o->value) <= t->edge_exact;
-  int cr = CYLSTAB_REGIME_CONSTANT_ROLL, bt = CYLSTAB_REGIME_BEATING,
-      rs = CYLSTAB_REGIME_REST, yw = CYLSTAB_REGIME_YAW_ONLY;
+  const cylstab_regime cr = CYLSTAB_REGIME_CONSTANT_ROLL,
+                       bt = CYLSTAB_REGIME_BEATING, rs = CYLSTAB_REGIME_REST,
+                       yw = CYLSTAB_REGIME_YAW_ONLY;
   int ns_pair = (lo_r == cr && hi_r == bt) || (lo_r == bt && hi_r == cr);
   int hopf_pair = (lo_r == rs && hi_r == yw) || (lo_r == yw && hi_r == rs);
   int thr_pair = (lo_r == yw && hi_r == cr) || (lo_r == cr && hi_r == yw);
