@@ -337,7 +337,7 @@ asan:
 # `make fuzz` runs each FUZZ_S seconds; a crash fails the target and its
 # input is left in build-fuzz/crash-NAME-*: add it to the corpus (a test:
 # `make fuzz-regress` runs the corpus once), then fix it.
-FUZZ_TARGETS := params_ini series_csv cli_args record
+FUZZ_TARGETS := params_ini series_csv cli_args record fit_target
 FUZZ_S    ?= 60
 FUZZ_CC   ?= clang
 FUZZ_DIR  := build-fuzz

@@ -402,12 +402,18 @@ int cylstab_fit_target_load(cylstab_fit_target *t, const char *path,
     return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "fit", -1,
                             "--target %.200s: cannot open or read the file",
                             path);
+  int st = cylstab_fit_target_load_file(t, f, path, base, diag);
+  fclose(f);
+  return st;
+}
+
+int cylstab_fit_target_load_file(cylstab_fit_target *t, FILE *f,
+                                 const char *path, const cylstab_params *base,
+                                 cylstab_diag *diag) {
   struct target_ctx *c = calloc(1, sizeof *c);
-  if (c == NULL) {
-    fclose(f);
+  if (c == NULL)
     return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "fit", 0,
                             "out of memory");
-  }
   cylstab_fit_target_default(&c->t);
   c->base = base;
   c->status = CYLSTAB_OK;
@@ -417,7 +423,6 @@ int cylstab_fit_target_load(cylstab_fit_target *t, const char *path,
   int rc = ini_parse_stream(cylstab_ini_lines_read, &c->rd, target_handler, c);
   if (ferror(f))
     rc = -1;
-  fclose(f);
   int st = CYLSTAB_OK, line = 0;
   const char *msg = "";
   if (rc < 0) {

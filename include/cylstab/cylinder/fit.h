@@ -111,6 +111,7 @@
 #include "cylstab/cylinder/params.h"
 
 #include <stddef.h>
+#include <stdio.h>
 
 #define CYLSTAB_FIT_MAX_FREE 8
 #define CYLSTAB_FIT_MAX_OBS 32
@@ -191,6 +192,12 @@ void cylstab_fit_target_default(cylstab_fit_target *t);
  * parameter or no observation); t unchanged then. */
 int cylstab_fit_target_load(cylstab_fit_target *t, const char *path,
                             const cylstab_params *base, cylstab_diag *diag);
+
+/* cylstab_fit_target_load from an open stream (path names it in the
+ * messages; f is not closed). */
+int cylstab_fit_target_load_file(cylstab_fit_target *t, FILE *f,
+                                 const char *path, const cylstab_params *base,
+                                 cylstab_diag *diag);
 
 /* The speed grid of a target: lo, hi (grid step t->step, lo a grid
  * point). */
