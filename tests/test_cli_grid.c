@@ -1,9 +1,10 @@
 /* `cylstab map --par` run as a program: the rows of a grid equal separate
  * maps run with --set KEY=value; the CSV is the same on 1, 2 and 3
  * threads; a run stopped by SIGTERM or SIGKILL and resumed writes the CSV
- * of an uninterrupted run; a damaged journal line is found and its row
- * computed again; bad input is refused with exit 2 and no file; the
- * progress bar on a terminal is throttled and says the time left. */
+ * of an uninterrupted run (so does one stopped by SIGINT, Ctrl-C); a
+ * damaged journal line is found and its row computed again; bad input is
+ * refused with exit 2 and no file; the progress bar on a terminal is
+ * throttled and says the time left. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -213,6 +214,46 @@ static void resume_should_finish_an_interrupted_run(void **state) {
   grid_rmdir(dir);
 }
 
+/* Ctrl-C (SIGINT, what a terminal sends to make chart): the run says it
+ * was interrupted by SIGINT, how far it got and that --resume continues,
+ * dies of the signal, keeps its journal; resumed on 1 thread (the
+ * reference ran on 2), it writes the uninterrupted CSV. One interrupted
+ * run and one resume: the reference is shared with the other cases. */
+static void sigint_should_stop_and_resume_to_the_same_csv(void **state) {
+  (void)state;
+  char dir[64], csv[128], journal[160], args[1400], errp[160];
+  const char *ref = reference();
+  grid_tmpdir(dir, "cli_grid_int");
+  snprintf(csv, sizeof csv, "%s/run.csv", dir);
+  snprintf(journal, sizeof journal, "%s.journal", csv);
+  /* a suite started in the background of a shell without job control has
+   * SIGINT ignored, and the tool rightly keeps an ignored signal ignored:
+   * the run under test gets the default disposition */
+  struct sigaction old, dfl;
+  memset(&dfl, 0, sizeof dfl);
+  dfl.sa_handler = SIG_DFL;
+  sigemptyset(&dfl.sa_mask);
+  assert_int_equal(sigaction(SIGINT, &dfl, &old), 0);
+  interrupt(dir, SIGINT, csv);
+  sigaction(SIGINT, &old, NULL);
+  snprintf(errp, sizeof errp, "%s/interrupted.err", dir);
+  size_t len = 0;
+  char *err = grid_slurp(errp, &len);
+  assert_non_null(err);
+  if (strstr(err, "interrupted (SIGINT): ") == NULL)
+    print_error("stderr: %s\n", err);
+  assert_non_null(strstr(err, "interrupted (SIGINT): "));
+  assert_non_null(strstr(err, "--resume continues"));
+  free(err);
+  assert_true(grid_lines(journal) >= 3);
+  snprintf(args, sizeof args, LONG " --resume --out %s 2>%s/resume.err", csv,
+           dir);
+  assert_int_equal(map(args), 0);
+  grid_assert_same_file(ref, csv);
+  assert_false(grid_exists(journal));
+  grid_rmdir(dir);
+}
+
 /* A journal line damaged by hand (one digit changed): the resume names the
  * line and why, computes that row again, and the CSV is still the
  * uninterrupted one. A journal written with other parameters is refused
@@ -415,6 +456,7 @@ int main(void) {
       cmocka_unit_test(par_rows_should_equal_maps_run_with_set),
       cmocka_unit_test(par_threads_should_give_identical_csv),
       cmocka_unit_test(resume_should_finish_an_interrupted_run),
+      cmocka_unit_test(sigint_should_stop_and_resume_to_the_same_csv),
       cmocka_unit_test(damaged_journal_line_should_be_found_and_redone),
       cmocka_unit_test(full_disk_should_keep_the_rows_written),
       cmocka_unit_test(bad_par_should_exit_2_without_a_file),
