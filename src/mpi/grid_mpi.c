@@ -453,8 +453,8 @@ int grid_mpi_run(const cylstab_mapgrid *g, const cylstab_params *base,
   cylstab_mapgrid_report_sort(rep);
   /* where the rows went (the tool's own note, on rank 0's standard error) */
   if (rep->n_computed > 0) {
-    fprintf(stderr, "cylstab-mpi: map: rows computed per rank (%d threads "
-                    "each):", ro->threads);
+    fprintf(stderr, "cylstab-mpi: map: rows computed per rank (%d thread%s "
+                    "each):", ro->threads, ro->threads == 1 ? "" : "s");
     for (int k = 0; k < m->size; k++)
       fprintf(stderr, " %d: %zu%s", k, by_rank[k], k + 1 < m->size ? "," : "\n");
   }
