@@ -26,8 +26,8 @@
  * shared.
  * The engine's fixed cost (mpirun's launch, MPI_Init and MPI_Finalize) is
  * measured apart on a grid of 2 rows of one speed, MPI against threads,
- * and added to that schedule for the MPI ratio on 2 idle cores (the
- * fixed cost measured on the loaded machine: an upper bound).
+ * and added to that schedule for the MPI ratio on 2 idle cores: at most
+ * its wall time on the loaded machine, at least its CPU time over 2 cores.
  * Targets: under 15 s on 2 threads; MPI on 2 ranks within 10 % of 2
  * threads. */
 #include "cylstab/core/journal.h"
@@ -334,14 +334,20 @@ int main(void) {
         ctiny_m = c;
       }
     }
-    double fixed = tiny_m - tiny_t;
+    /* on idle cores the fixed cost takes at most its wall time here and at
+     * least its CPU time over the 2 cores */
+    double fixed = tiny_m - tiny_t, fixed_cpu = ctiny_m - ctiny_t;
+    double hi = (idle2 + fixed) / idle2, lo = (idle2 + 0.5 * fixed_cpu) / idle2;
     printf("bench_mapgrid: MPI's fixed cost (mpirun, MPI_Init, MPI_Finalize: "
            "a 2-row grid of one speed) %.2f s wall at load %.2f, %.2f s CPU "
            "beyond the threaded tool's; added to the 2-idle-core schedule "
-           "(%.2f s): MPI / threads <= %.3f (target <= %.2f: %s)\n",
-           fixed, 0.5 * (l0 + load()), ctiny_m - ctiny_t, idle2,
-           (idle2 + fixed) / idle2, TARGET_MPI_RATIO,
-           (idle2 + fixed) / idle2 <= TARGET_MPI_RATIO ? "met" : "NOT met");
+           "(%.2f s): MPI / threads between %.3f and %.3f (target <= %.2f: "
+           "%s)\n",
+           fixed, 0.5 * (l0 + load()), fixed_cpu, idle2, lo, hi,
+           TARGET_MPI_RATIO,
+           hi <= TARGET_MPI_RATIO   ? "met"
+           : lo <= TARGET_MPI_RATIO ? "met at the low end, not at the high"
+                                    : "NOT met");
   } else
     printf("bench_mapgrid: mpirun row skipped: no MPI (CYLSTAB_MPI_BIN)\n");
   remove(csv_t);
