@@ -935,6 +935,98 @@ small_orbits_should_agree_with_system_10_to_second_order(void **state) {
   }
 }
 
+/* The linear system z' = J z (user: the column-major 6x6 matrix J). */
+static int linear_rhs(double t, const double *y, double nu, double *f,
+                      void *user) {
+  (void)t;
+  (void)nu;
+  const double *J = user;
+  for (int i = 0; i < N; i++) {
+    f[i] = 0.0;
+    for (int j = 0; j < N; j++)
+      f[i] += J[i + j * N] * y[j];
+  }
+  return 0;
+}
+
+/* With the defaults (R > 0) the two linearizations differ by the terms the
+ * reduction drops (linearization_should_match_system_10_up_to_the_dropped_
+ * terms checks that difference against its closed form), so small orbits
+ * differ at first order. This says that this is the only first-order
+ * difference: the difference of the orbits minus amp times the difference
+ * of the two linear flows, z' = J_large z and z' = J_10 z from the same
+ * start v (each Jacobian at its own equilibrium), is second order in the
+ * amplitude. The linear flows are stepped with the same RK4 steps: at an
+ * equilibrium the derivative of an RK4 step of the nonlinear system is the
+ * RK4 step of its linearization, so the discretization cancels at first
+ * order and what remains is the quadratic part of the equations (the
+ * large model's pitch, even under the reflection, is driven at second
+ * order by roll and yaw; (10)'s is not). Amplitudes 1e-3 .. 1e-1, tau in
+ * [0, 2 pi] at nu = 1.5 and 2.28, start on the roll direction plus a
+ * sideslip. The remainder / amp^2 is constant at the small amplitudes
+ * (0.483, 0.483, 0.681, 1.87, 3.01 at nu = 1.5; 0.2023, 0.2023, 0.2021,
+ * 0.396, 1.15 at 2.28: the third order shows at the larger ones, where the
+ * sines and cosines and the flow angles of the large model part from (10)'s
+ * polynomials), so: the slope between the two smallest amplitudes is 2
+ * (measured 1.9988, 1.9999; tolerance 0.05), the slope fitted over all five
+ * is above 1.9 (no first-order part left: measured 2.44, 2.36), and at 1e-3
+ * the remainder is below 1 % of the difference (0.13 %, 0.03 %). Without
+ * the linear flows' difference the same figures are the difference's own,
+ * of slope 1: the test tells the two apart. */
+static void
+small_orbits_should_differ_from_system_10_by_the_linear_terms(void **state) {
+  (void)state;
+  const double amps[5] = {1e-3, 3e-3, 1e-2, 3e-2, 1e-1};
+  const double nus[2] = {1.5, 2.28};
+  const double v[N] = {0.0, 0.0, 1.0, 0.0, 0.3, -0.2};
+  cylstab_params p;
+  cylstab_params_default(&p);
+  cylstab_model m;
+  large_init(&p, &m);
+  cylstab_model m10 = as_small(&m);
+  for (int k = 0; k < 2; k++) {
+    const double nu = nus[k], h = 0.01;
+    double el[N], es[N], Jl[N * N], Js[N * N];
+    cylstab_model_large_trivial_state(&m, nu, el);
+    cylstab_model_trivial_state(&m10, nu, es);
+    assert_int_equal(cylstab_model_large_jac(0.0, el, nu, Jl, &m), 0);
+    assert_int_equal(cylstab_model_jac(0.0, es, nu, Js, &m10), 0);
+    double rem[5], dif[5];
+    for (int a = 0; a < 5; a++) {
+      double yl[N], ys[N], zl[N], zs[N];
+      for (int i = 0; i < N; i++) {
+        yl[i] = el[i] + amps[a] * v[i];
+        ys[i] = es[i] + amps[a] * v[i];
+        zl[i] = zs[i] = v[i];
+      }
+      rem[a] = dif[a] = 0.0;
+      for (int s = 0; s < 628; s++) {
+        rk4_step(&m, nu, h, yl);
+        rk4_step_fn(cylstab_model_rhs, &m10, nu, h, ys);
+        rk4_step_fn(linear_rhs, Jl, nu, h, zl);
+        rk4_step_fn(linear_rhs, Js, nu, h, zs);
+        for (int i = 0; i < N; i++) {
+          double d = (yl[i] - el[i]) - (ys[i] - es[i]);
+          dif[a] = fmax(dif[a], fabs(d));
+          rem[a] = fmax(rem[a], fabs(d - amps[a] * (zl[i] - zs[i])));
+        }
+      }
+    }
+    double slope = log_slope(amps, rem, 5);
+    print_message("nu = %.2f: difference %.3g .. %.3g, remainder %.3g .. "
+                  "%.3g (%.2g %% at 1e-3), slope %.3f\n",
+                  nu, dif[0], dif[4], rem[0], rem[4], 100.0 * rem[0] / dif[0],
+                  slope);
+    double s01 = log(rem[1] / rem[0]) / log(amps[1] / amps[0]);
+    print_message("nu = %.2f: slope of the remainder between the two "
+                  "smallest amplitudes %.4f\n",
+                  nu, s01);
+    assert_true(slope > 1.9);
+    assert_true(fabs(s01 - 2.0) < 0.05);
+    assert_true(rem[0] < 0.01 * dif[0]);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(pendulum_should_have_the_elliptic_period),
@@ -953,6 +1045,8 @@ int main(void) {
       cmocka_unit_test(ode_should_use_the_large_callbacks),
       cmocka_unit_test(
           small_orbits_should_agree_with_system_10_to_second_order),
+      cmocka_unit_test(
+          small_orbits_should_differ_from_system_10_by_the_linear_terms),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
