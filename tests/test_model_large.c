@@ -94,8 +94,7 @@ static void rk4_step_fn(cylstab_rhs_fn fn, void *user, double nu, double h,
     y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
 }
 
-static void rk4_step(const cylstab_model *m, double nu, double h,
-                     double *y) {
+static void rk4_step(const cylstab_model *m, double nu, double h, double *y) {
   rk4_step_fn(cylstab_model_large_rhs, (void *)m, nu, h, y);
 }
 
@@ -450,9 +449,9 @@ typedef struct lin_flags {
   int exact;
 } lin_flags;
 
-static void lin_apply(const cylstab_model *m, double nu, double c0,
-                      double z1, double m1, const lin_flags *fl,
-                      const double *dy, double *out) {
+static void lin_apply(const cylstab_model *m, double nu, double c0, double z1,
+                      double m1, const lin_flags *fl, const double *dy,
+                      double *out) {
   const cylstab_model *b = m;
   double R = b->R, R1 = b->R1, k = b->k, czs = fl->sgn * b->czs;
   double mys = b->mys, ml = b->mu * b->L_over_l, cs = fl->cs, sn = fl->sn;
@@ -490,8 +489,8 @@ static void lin_apply(const cylstab_model *m, double nu, double c0,
   out[5] = pdd - eps2;
 }
 
-static void lin_matrix(const cylstab_model *m, double nu, double c0,
-                       double z1, double m1, const lin_flags *fl, double *jac) {
+static void lin_matrix(const cylstab_model *m, double nu, double c0, double z1,
+                       double m1, const lin_flags *fl, double *jac) {
   for (int j = 0; j < N; j++) {
     double e[N] = {0}, col[N];
     e[j] = 1.0;
@@ -657,6 +656,164 @@ static void body_rates_should_match_rotation_matrix_rates(void **state) {
   print_message("body rates: worst %.2g; printed wx off by up to %.3g\n", worst,
                 printed_off);
   assert_true(printed_off > 0.1);
+}
+
+/* ---- the aerodynamic loads as vectors ---------------------------------- */
+
+static void mat_vec(double a[3][3], const double *x, double *r) {
+  for (int i = 0; i < 3; i++)
+    r[i] = a[i][0] * x[0] + a[i][1] * x[1] + a[i][2] * x[2];
+}
+
+static void cross(const double *a, const double *b, double *r) {
+  r[0] = a[1] * b[2] - a[2] * b[1];
+  r[1] = a[2] * b[0] - a[0] * b[2];
+  r[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static double dot(const double *a, const double *b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+/* The aerodynamic loads computed as vectors in the normal axes, without the
+ * derivation of the document's sections 4-6 (which the model implements):
+ * the body axes are the columns of B = Rx(gamma) Rz(theta) Ry(psi), the
+ * angular velocity is gamma' x_g + theta' z1 + psi' y (z1 = Rx(gamma) e_z),
+ * the centre is at r = -y, its velocity relative to the air
+ * V = nu x_g + omega x r (lengths per l, speeds per l w0). The flow angles
+ * are those of V in body axes, the velocity axes the columns of B M with M
+ * the paper's printed matrix (body components from velocity-axes ones),
+ * the force R |V|^2 (-cxa x_a + cz z_a) per m g (q s / (m g) = R |V|^2),
+ * cz = cza - czs dpsi_s with the tail plate's extra sideslip dpsi_s the
+ * first-order change of atan2(V.z, V.x) by the tail's extra velocity
+ * omega x (-k x) = (0, -k wz, k wy) (body components), and the moment about
+ * the suspension point r x F per m g l, read in the axes x1, z1 of the first
+ * two rotations. The model gives the same loads as the change of its
+ * accelerations when the air is switched off at the same Euler-angle state
+ * (the gyroscopic and gravity terms do not depend on the air):
+ *   cos(theta) (gamma''_air - gamma''_0) = (r x F).x1,
+ *   theta''_air - theta''_0 = (r x F).z1,
+ *   psi''_air - psi''_0 = sin(theta) (gamma''_air - gamma''_0)
+ *       + R1 |V|^2 (my - mys dpsi_s) + R1 |V| mu (L/l)(1 - delta beta^2) beta'
+ *     (the yaw moment (5) about y; the force at the centre has none).
+ * Also: x_a is the direction of V (eq. (6) exact), and beta and alpha of
+ * the state are V's. Large angles and rates, the three tables, strong
+ * coupling (R = 0.3, R1 = 1.5) so that every term counts; tolerance 1e-12
+ * relative to the size of the loads (sums of terms of order one; measured
+ * ~1e-15). A sign error in any load (the cxa of the printed (4), the
+ * stabilizer's roll term of (10), the arm of the force) is of the size of
+ * the load itself. */
+static void
+aero_loads_should_be_the_moments_of_the_force_vectors(void **state) {
+  (void)state;
+  uint64_t s = 4242;
+  double worst = 0.0;
+  for (int t = 0; t < 3; t++) {
+    cylstab_params p;
+    cylstab_params_default(&p);
+    p.aero = kinds[t];
+    p.R = 0.3;
+    p.R1 = 1.5;
+    cylstab_model m, m0;
+    large_init(&p, &m);
+    p.R = 0.0;
+    p.R1 = 0.0;
+    large_init(&p, &m0);
+    assert_true(m0.Jy_ml2 == m.Jy_ml2);
+    for (int rep = 0; rep < 40; rep++) {
+      double q[N], nu;
+      q[0] = uniform(&s, -0.6, 0.6);
+      q[1] = uniform(&s, -0.6, 0.6);
+      q[2] = uniform(&s, -1.2, 1.2);
+      q[3] = uniform(&s, -1.0, 1.0);
+      q[4] = uniform(&s, -0.8, 0.8);
+      q[5] = uniform(&s, -1.5, 1.5);
+      nu = uniform(&s, 0.8, 3.0);
+      /* the model, with and without air, at the same Euler-angle state */
+      double y[N], y0[N], f[N], f0[N];
+      from_euler(&m, nu, q, y);
+      from_euler(&m0, nu, q, y0);
+      rhs_ok(&m, nu, y, f);
+      assert_int_equal(cylstab_model_large_rhs(0.0, y0, nu, f0, &m0), 0);
+      cylstab_model_large_kin kin, kin0;
+      kinematics(&m, nu, y, &kin);
+      assert_int_equal(cylstab_model_large_kinematics(&m0, nu, y0, &kin0),
+                       CYLSTAB_OK);
+      double th = q[0], ga = q[2];
+      double got_x = cos(th) * (f[CYLSTAB_DGAMMA] - f0[CYLSTAB_DGAMMA]);
+      double got_z = f[CYLSTAB_DTHETA] - f0[CYLSTAB_DTHETA];
+      double got_y = kin.ddpsi - kin0.ddpsi;
+      /* the vectors */
+      double B[3][3], Bt[3][3], R1m[3][3], Rz1[3][3], Rx1[3][3];
+      rotation(ga, th, q[4], B);
+      for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+          Bt[i][j] = B[j][i];
+      double ex[3] = {1, 0, 0}, ey[3] = {0, 1, 0}, ez[3] = {0, 0, 1};
+      double xb[3], yb[3], zb[3], x1[3], z1[3];
+      mat_vec(B, ex, xb);
+      mat_vec(B, ey, yb);
+      mat_vec(B, ez, zb);
+      double rx[3][3] = {
+          {1, 0, 0}, {0, cos(ga), -sin(ga)}, {0, sin(ga), cos(ga)}};
+      double rz[3][3] = {
+          {cos(th), -sin(th), 0}, {sin(th), cos(th), 0}, {0, 0, 1}};
+      memcpy(Rx1, rx, sizeof rx);
+      memcpy(Rz1, rz, sizeof rz);
+      mat_mul(Rx1, Rz1, R1m);
+      mat_vec(R1m, ex, x1);
+      mat_vec(R1m, ez, z1);
+      double om[3], r[3] = {-yb[0], -yb[1], -yb[2]}, V[3], oxr[3];
+      for (int i = 0; i < 3; i++)
+        om[i] = q[3] * ex[i] + q[1] * z1[i] + q[5] * yb[i];
+      cross(om, r, oxr);
+      for (int i = 0; i < 3; i++)
+        V[i] = nu * ex[i] + oxr[i];
+      double Vb[3], wb[3], speed = sqrt(dot(V, V));
+      mat_vec(Bt, V, Vb);
+      mat_vec(Bt, om, wb);
+      double beta = atan2(Vb[2], Vb[0]), alpha = asin(-Vb[1] / speed);
+      assert_true(fabs(beta - y[CYLSTAB_BETA]) < 1e-13);
+      assert_true(fabs(alpha - kin.alpha) < 1e-13);
+      assert_true(fabs(speed - kin.u) < 1e-13 * speed);
+      double cb = cos(beta), sb = sin(beta), ca = cos(alpha), sa = sin(alpha);
+      double M[3][3] = {
+          {cb * ca, cb * sa, -sb}, {-sa, ca, 0}, {sb * ca, sb * sa, cb}};
+      double BM[3][3], xa[3], za[3];
+      mat_mul(B, M, BM);
+      mat_vec(BM, ex, xa);
+      mat_vec(BM, ez, za);
+      for (int i = 0; i < 3; i++)
+        assert_true(fabs(xa[i] - V[i] / speed) < 1e-13);
+      /* the tail's extra sideslip: d atan2(Vz, Vx) for dVz = k wy, dVx = 0 */
+      double rho_b = hypot(Vb[0], Vb[2]);
+      double dpsi_s = m.k * wb[1] * Vb[0] / (rho_b * rho_b);
+      double c[3];
+      cylstab_aero_coeffs(&m.aero, beta, c);
+      double cz = c[CYLSTAB_AERO_CZA] - m.czs * dpsi_s;
+      double F[3], mom[3];
+      for (int i = 0; i < 3; i++)
+        F[i] =
+            m.R * speed * speed * (-c[CYLSTAB_AERO_CXA] * xa[i] + cz * za[i]);
+      cross(r, F, mom);
+      assert_true(fabs(dot(mom, yb)) < 1e-13 * (1.0 + sqrt(dot(mom, mom))));
+      double want_x = dot(mom, x1), want_z = dot(mom, z1);
+      double want_y =
+          sin(th) * got_x / cos(th) +
+          m.R1 * speed * speed * (c[CYLSTAB_AERO_MY] - m.mys * dpsi_s) +
+          m.R1 * speed * m.mu * m.L_over_l * (1.0 - m.delta * beta * beta) *
+              y[CYLSTAB_DBETA];
+      double size = 1.0 + fabs(want_x) + fabs(want_z) + fabs(want_y);
+      double e = fmax(fabs(got_x - want_x),
+                      fmax(fabs(got_z - want_z), fabs(got_y - want_y))) /
+                 size;
+      worst = fmax(worst, e);
+      if (!(e < 1e-12))
+        fail_msg("table %d: loads (%g %g %g), vectors (%g %g %g)", t, got_x,
+                 got_z, got_y, want_x, want_z, want_y);
+    }
+  }
+  print_message("aerodynamic loads against r x F: worst %.2g\n", worst);
 }
 
 /* ---- equilibrium, errors, round trips, reference values ---------------- */
@@ -836,9 +993,8 @@ static void ode_should_use_the_large_callbacks(void **state) {
  * tau in [0, 2 pi] (RK4, h = 0.01, the same steps for both) from the
  * equilibrium of each plus amp * v; per block: pitch (0, 1) and
  * roll-yaw (2..5). */
-static void orbit_difference(const cylstab_model *m, double nu,
-                             const double *v, double amp, double *d_pitch,
-                             double *d_rollyaw) {
+static void orbit_difference(const cylstab_model *m, double nu, const double *v,
+                             double amp, double *d_pitch, double *d_rollyaw) {
   double yl[N], ys[N], el[N], es[N];
   cylstab_model m10 = as_small(m);
   cylstab_model_large_trivial_state(m, nu, el);
@@ -1038,6 +1194,7 @@ int main(void) {
       cmocka_unit_test(
           linearization_should_match_system_10_up_to_the_dropped_terms),
       cmocka_unit_test(body_rates_should_match_rotation_matrix_rates),
+      cmocka_unit_test(aero_loads_should_be_the_moments_of_the_force_vectors),
       cmocka_unit_test(trivial_state_should_be_an_equilibrium),
       cmocka_unit_test(rhs_should_reject_bad_speed_and_non_finite_state),
       cmocka_unit_test(kinematics_should_round_trip_through_euler_angles),
