@@ -23,6 +23,8 @@
 #                             (delta, mu) pairs, and its per-row summary
 #   large_angle_timing.txt    wall and CPU seconds of each run, with the load
 #   large_angle_summary.txt   the figures side by side (needs python3)
+#   large_angle_maps.txt      the two maps as a text figure (text_figure.py;
+#                             docs/large-angle-model.md section 13 shows it)
 #   large_angle_maps.png      the two mode maps on one figure (gnuplot)
 #   large_angle_branches.png  the branches of both models (gnuplot)
 #   large_angle_fit_{piecewise,printed,linear}.{json,ini}  with `fit`
@@ -114,7 +116,9 @@ rm -f "$times_file"
 
 if command -v python3 >/dev/null 2>&1; then
   python3 "$here/summary.py" "$out" >"$out/large_angle_summary.txt"
-  echo "cylstab: wrote $out/large_angle_summary.txt"
+  python3 "$here/text_figure.py" "$out/large_angle_map_small.csv" \
+    "$out/large_angle_map_large.csv" >"$out/large_angle_maps.txt"
+  echo "cylstab: wrote $out/large_angle_summary.txt and $out/large_angle_maps.txt"
 else
   echo "cylstab: python3 not found; no summary" >&2
 fi
