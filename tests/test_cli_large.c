@@ -313,16 +313,15 @@ static void simulate_should_stop_at_the_coordinate_singularity(void **state) {
  * (10)'s -0.060066), and the eigenvalue labelled yaw at nu = 2.28 is the
  * large model's, Re 0.0790 (docs/large-angle-model.md section 8), not
  * (10)'s 0.1569. */
-static void equilibria_and_stability_should_use_the_large_model(
-    void **state) {
+static void equilibria_and_stability_should_use_the_large_model(void **state) {
   (void)state;
   assert_int_equal(run("equilibria --nu 2 --set model=large --json"), 0);
   cJSON *j = cJSON_Parse(out_text);
   assert_non_null(j);
   const cJSON *eq = cJSON_GetObjectItem(j, "equilibria");
   int trivial = 0;
-  const double R = 1.2 * 3.14159265358979323846 * 0.25 * 0.25 / 4.0 * 1.06 /
-                   (2.0 * 2.0);
+  const double R =
+      1.2 * 3.14159265358979323846 * 0.25 * 0.25 / 4.0 * 1.06 / (2.0 * 2.0);
   for (int i = 0; i < cJSON_GetArraySize(eq); i++) {
     const cJSON *e = cJSON_GetArrayItem(eq, i);
     if (!cJSON_IsTrue(cJSON_GetObjectItem(e, "trivial")))
@@ -335,8 +334,7 @@ static void equilibria_and_stability_should_use_the_large_model(
   cJSON_Delete(j);
   for (int k = 0; k < 2; k++) {
     assert_int_equal(
-        run("stability --nu 2.28 --json%s", k ? " --set model=large" : ""),
-        0);
+        run("stability --nu 2.28 --json%s", k ? " --set model=large" : ""), 0);
     j = cJSON_Parse(out_text);
     assert_non_null(j);
     const cJSON *ev = cJSON_GetObjectItem(j, "eigenvalues");
@@ -394,6 +392,61 @@ static void record_should_invert_the_kinematics_of_the_model(void **state) {
   assert_true(fabs(rs - roll) > 0.10 * roll); /* the check tells them apart */
 }
 
+/* fit evaluates the model the parameter set selects: beating at nu = 2.4
+ * is inside the large model's band (2.27-2.86 with the defaults; its warm
+ * up sweep on the fit's grid beats at 2.36-2.64, unsettled at 2.32-2.34)
+ * and below (10)'s (2.55-2.63, constant roll at 2.4). With Jy free in a
+ * narrow range around its default (0.059-0.061; (10)'s band moves by 0.021
+ * in nu per 0.001 kg m^2, analyses/regime_chart; 2.4 is 0.15 below it and
+ * 0.06 above the large model's unsettled island), two evaluations: model =
+ * large reproduces the observation, the default does not and says it saw
+ * constant-roll; the best set written by --out keeps model = large, so
+ * --params reads back the model that was fitted. Cost 0.35 s of CPU (the
+ * large model's sweep up to 2.4). */
+static void fit_should_evaluate_the_selected_model(void **state) {
+  (void)state;
+  char t[512], o[512];
+  support_tmp_path(t, sizeof t, "fit_target.ini");
+  support_tmp_path(o, sizeof o, "fit_best.ini");
+  FILE *f = fopen(t, "w");
+  assert_non_null(f);
+  fputs("[free]\nJy = 0.059:0.061\n[observed]\nbeating = 2.4\n"
+        "[fit]\nsweep = up\n",
+        f);
+  fclose(f);
+  const char *models[2] = {"small", "large"};
+  for (int k = 0; k < 2; k++) {
+    remove(o);
+    assert_int_equal(run("fit --target %s --set model=%s --max-evals 2 "
+                         "--no-profiles --json --out %s",
+                         t, models[k], o),
+                     0);
+    cJSON *j = cJSON_Parse(out_text);
+    assert_non_null(j);
+    const cJSON *obs =
+        cJSON_GetArrayItem(cJSON_GetObjectItem(j, "observations"), 0);
+    const char *got = cJSON_GetObjectItem(obs, "got")->valuestring;
+    print_message("model = %s: beating at 2.4 -> %s\n", models[k], got);
+    if (k == 1) {
+      assert_true(cJSON_IsTrue(cJSON_GetObjectItem(j, "reproduced")));
+      assert_string_equal(got, "beating");
+    } else {
+      assert_true(cJSON_IsFalse(cJSON_GetObjectItem(j, "reproduced")));
+      assert_string_equal(got, "constant-roll");
+    }
+    cJSON_Delete(j);
+    assert_int_equal(run("params --params %s --json", o), 0);
+    j = cJSON_Parse(out_text);
+    assert_non_null(j);
+    char *text = cJSON_PrintUnformatted(j);
+    char want[64];
+    snprintf(want, sizeof want, "\"model\":\"%s\"", models[k]);
+    assert_non_null(strstr(text, want));
+    free(text);
+    cJSON_Delete(j);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(bad_model_should_exit_2_naming_the_key),
@@ -402,6 +455,7 @@ int main(void) {
       cmocka_unit_test(simulate_should_stop_at_the_coordinate_singularity),
       cmocka_unit_test(record_should_invert_the_kinematics_of_the_model),
       cmocka_unit_test(equilibria_and_stability_should_use_the_large_model),
+      cmocka_unit_test(fit_should_evaluate_the_selected_model),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
