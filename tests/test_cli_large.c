@@ -87,6 +87,28 @@ static void bad_model_should_exit_2_naming_the_key(void **state) {
       assert_string_equal(out_text, "");
       assert_false(exists(path));
     }
+  /* the verbs that read a file first: the model is checked all the same,
+   * nothing written (fit's --out) */
+  char in[512], tgt[512];
+  FILE *g = fopen(support_tmp_path(in, sizeof in, "in.csv"), "w");
+  assert_non_null(g);
+  fputs("t,ax,ay,az,wx,wy,wz\n", g);
+  fclose(g);
+  g = fopen(support_tmp_path(tgt, sizeof tgt, "target.ini"), "w");
+  assert_non_null(g);
+  fputs("[free]\nJy = 0.05:0.07\n[observed]\nbeating = 2.4\n", g);
+  fclose(g);
+  remove(path);
+  assert_int_equal(
+      run("fit --target %s --out %s --set model=medium", tgt, path), 2);
+  assert_non_null(strstr(err_text, "model: unknown value 'medium'"));
+  assert_false(exists(path));
+  assert_int_equal(run("record %s --nu 2 --set model=medium", in), 2);
+  assert_non_null(strstr(err_text, "model: unknown value 'medium'"));
+  assert_int_equal(run("compare --record %s --nu 2 --set model=medium", in), 2);
+  assert_non_null(strstr(err_text, "model: unknown value 'medium'"));
+  assert_int_equal(run("classify --in %s --set model=medium", in), 2);
+  assert_non_null(strstr(err_text, "model: unknown value 'medium'"));
   /* the names are matched exactly, whole */
   assert_int_equal(run("equilibria --nu 1 --set model=Large"), 2);
   assert_int_equal(run("equilibria --nu 1 --set model=small,large"), 2);
