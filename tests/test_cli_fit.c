@@ -1,6 +1,7 @@
 /* The fit verb run as a program: bad targets (exit 2, nothing written),
  * the one line that says what no set reproduces, the best set as a
- * parameter file, the same result for --threads 1 and 2. */
+ * parameter file, the same result for --threads 1 and 2, progress on a
+ * terminal only, --sample and --params. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -160,6 +161,92 @@ static void cli_fit_should_give_the_same_result_on_one_and_two_threads(
   assert_string_equal(best[0], best[1]);
 }
 
+/* On a terminal (script(1) gives the run one) the progress line names the
+ * stage, the evaluations, the best misfit and the time left, on stderr;
+ * with --quiet, and off a terminal, there is none. */
+static void cli_fit_should_show_progress_on_a_terminal_only(void **state) {
+  (void)state;
+  if (system("command -v script >/dev/null 2>&1") != 0) {
+    print_message("skipped: no script(1) to give the run a terminal\n");
+    return;
+  }
+  char t[256], log[256], cmd[1400];
+  snprintf(t, sizeof t, "%s", support_cli_path(&cli, "progress.ini"));
+  snprintf(log, sizeof log, "%s", support_cli_path(&cli, "tty.log"));
+  write_file(t, "[free]\nJy = 0.05:0.07\n[observed]\nconstant-roll = 2.2\n"
+                "[fit]\nsweep = up\n");
+  static const char *const extra[] = {"", " --quiet"};
+  for (int k = 0; k < 2; k++) {
+    snprintf(cmd, sizeof cmd,
+             "script -qefc \"%s fit --target %s --max-evals 4 --no-profiles"
+             "%s 2>&1 >/dev/null\" %s >/dev/null 2>&1",
+             support_tool(), t, extra[k], log);
+    assert_int_equal(system(cmd), 0);
+    FILE *f = fopen(log, "r");
+    assert_non_null(f);
+    char buf[8192];
+    size_t n = fread(buf, 1, sizeof buf - 1, f);
+    fclose(f);
+    buf[n] = '\0';
+    const char *bar = strstr(buf, "cylstab: fit: global");
+    if (k == 0) {
+      if (bar == NULL)
+        print_error("terminal: %s\n", buf);
+      assert_non_null(bar);
+      assert_non_null(strstr(bar, "/3")); /* 70 % of 4: the global stage */
+      assert_non_null(strstr(bar, "evaluations"));
+      assert_non_null(strstr(bar, "best misfit"));
+      assert_non_null(strstr(bar, " left"));
+    } else {
+      assert_null(bar);
+    }
+  }
+  /* off a terminal: stderr holds no progress */
+  assert_int_equal(support_cli_run(&cli, "fit --target %s --max-evals 4 "
+                                         "--no-profiles",
+                                   t),
+                   0);
+  assert_null(strstr(cli.err, "evaluations"));
+}
+
+/* --sample N: N Latin-hypercube sets within the bounds, the best reported
+ * like a fit (no profiles); --params gives the parameters not free. */
+static void cli_fit_should_sample_and_read_params(void **state) {
+  (void)state;
+  char t[256], p[256];
+  snprintf(t, sizeof t, "%s", support_cli_path(&cli, "sample.ini"));
+  snprintf(p, sizeof p, "%s", support_cli_path(&cli, "base.ini"));
+  write_file(t, "[free]\nJy = 0.05:0.07\n[observed]\nconstant-roll = 2.2\n"
+                "[fit]\nsweep = up\n");
+  write_file(p, "[body]\nmass = 2.5\n");
+  assert_int_equal(
+      support_cli_run(&cli, "fit --target %s --params %s --sample 5 --json "
+                            "--out %s",
+                      t, p, support_cli_path(&cli, "sampled.ini")),
+      0);
+  cJSON *j = cJSON_Parse(cli.out);
+  assert_non_null(j);
+  assert_true(support_json_num(j, "evaluations") == 5.0);
+  assert_true(support_json_num(j, "sample") == 5.0);
+  assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(j, "profiles")), 0);
+  double jy = support_json_num(cJSON_GetObjectItem(j, "best"), "Jy");
+  assert_true(jy >= 0.05 && jy <= 0.07);
+  cJSON_Delete(j);
+  assert_int_equal(support_cli_run(&cli, "params --params %s --json",
+                                   support_cli_path(&cli, "sampled.ini")),
+                   0);
+  j = cJSON_Parse(cli.out);
+  assert_non_null(j);
+  const cJSON *body =
+      cJSON_GetObjectItem(cJSON_GetObjectItem(j, "parameters"), "body");
+  assert_true(support_json_num(body, "mass") == 2.5); /* from --params */
+  assert_true(support_json_num(body, "Jy") == jy);
+  cJSON_Delete(j);
+  assert_int_equal(support_cli_run(&cli, "fit --target %s --sample 0", t), 2);
+  assert_int_equal(
+      support_cli_run(&cli, "fit --target %s --quick --no-profiles", t), 2);
+}
+
 static void cli_fit_help_should_name_the_edge_definition(void **state) {
   (void)state;
   assert_int_equal(support_cli_run(&cli, "fit --help"), 0);
@@ -175,6 +262,8 @@ int main(void) {
       cmocka_unit_test(cli_fit_should_write_the_best_set_as_a_parameter_file),
       cmocka_unit_test(
           cli_fit_should_give_the_same_result_on_one_and_two_threads),
+      cmocka_unit_test(cli_fit_should_show_progress_on_a_terminal_only),
+      cmocka_unit_test(cli_fit_should_sample_and_read_params),
       cmocka_unit_test(cli_fit_help_should_name_the_edge_definition),
   };
   int rc = cmocka_run_group_tests(tests, NULL, NULL);
