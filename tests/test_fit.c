@@ -325,7 +325,12 @@ static void recover(const char *name, cylstab_params truth, double jy_true) {
                 cylstab_fit_verdict_name(pr->verdict), pr->lo, pr->hi);
   assert_true(r->best.reproduced);
   /* Jy moves the resonance and with it the whole band: the profile
-   * determines it, and the truth lies within its consistent interval */
+   * determines it, and the truth lies within its consistent interval, the
+   * tolerance the profile implies: one step of its 15-point grid, 0.0093
+   * kg m^2 (0.0479-0.0571 for Jy = 0.05); edge_tol 0.01 over the edge's
+   * slope, about 22 in nu per kg m^2, would allow 4.6e-4. Measured (slow
+   * run, 2 threads): Jy 0.0500319, 0.0701287, 0.0649229 against 0.05,
+   * 0.07, 0.065 (errors 0.06 %, 0.18 %, 0.12 %), 65 evaluations each. */
   assert_int_equal(pr->verdict, CYLSTAB_FIT_DETERMINED);
   assert_true(pr->lo <= jy_true && jy_true <= pr->hi);
   free(r);

@@ -9,7 +9,8 @@
 # full_mode_map.png, full_floquet.csv, full_branch.csv, full_chart.csv (the
 # map, the Floquet-checked map and the branch's NS points, the regime chart
 # over (nu, Jy) at the best set, full_chart.png), lhs.json (the best of 2000 Latin-hypercube
-# sets, same target and misfit). FULL_PROFILES=1: the Section-4 profiles with
+# sets, same target and misfit), times.txt (wall and CPU seconds of each
+# fit). OBSERVED=1: also section4_observed.ini. FULL_PROFILES=1: the Section-4 profiles with
 # the others re-fitted (about 9000 evaluations) instead of one at a time.
 set -eu
 make -s bin/cylstab
@@ -18,9 +19,22 @@ out=results/calibration
 T=${THREADS:-2}
 mkdir -p "$out"
 sum() { python3 "$A/summary.py" "$1"; }
+# cpu NAME CMD...: runs CMD, appends its wall and CPU seconds (user + system,
+# its threads included) and the load average to times.txt (and stderr:
+# standard output is the command's)
+cpu() {
+  n=$1
+  shift
+  /usr/bin/time -o "$out/.time" -f "%e %U %S" "$@"
+  read -r w u s <"$out/.time"
+  echo "$n: wall $w s, cpu $(awk "BEGIN{print $u + $s}") s, load $(cut -d' ' -f1-3 /proc/loadavg)" |
+    tee -a "$out/times.txt" >&2
+  rm -f "$out/.time"
+}
+: >"$out/times.txt"
 
 echo "== the paper's procedure: mu = 2, delta in [10, 400], edge constant-roll -> beating at 2.30"
-bin/cylstab fit --target "$A/paper.ini" --set mu=2 --threads "$T" --quiet \
+cpu paper bin/cylstab fit --target "$A/paper.ini" --set mu=2 --threads "$T" --quiet \
   --json --out "$out/paper_best.ini" >"$out/paper.json"
 sum "$out/paper.json"
 # The edge (the NS point where the constant-roll orbit loses stability) as a
@@ -39,14 +53,14 @@ gnuplot -e "datafile='$out/paper_map.csv'; outfile='$out/paper_mode_map.png'" \
   plots/mode_map.gp
 
 echo "== the paper's procedure with mu free too"
-bin/cylstab fit --target "$A/paper_mu.ini" --threads "$T" --quiet --json \
+cpu paper_mu bin/cylstab fit --target "$A/paper_mu.ini" --threads "$T" --quiet --json \
   --out "$out/paper_mu_best.ini" >"$out/paper_mu.json"
 sum "$out/paper_mu.json"
 
 echo "== the full fit: mu, delta, mass, Jy, czs, mys; Section 4"
 Q=--quick
 [ "${FULL_PROFILES:-0}" = 1 ] && Q=
-bin/cylstab fit --target "$A/section4.ini" --threads "$T" --quiet $Q --json \
+cpu full bin/cylstab fit --target "$A/section4.ini" --threads "$T" --quiet $Q --json \
   --out "$out/full_best.ini" >"$out/full.json"
 sum "$out/full.json"
 bin/cylstab map --params "$out/full_best.ini" --nu 0.5:3.5:0.01 --sweep both \
@@ -68,7 +82,13 @@ gnuplot -e "datafile='$out/full_chart.csv'; outfile='$out/full_chart.png'; mark_
   plots/regime_chart.gp
 
 echo "== brute force: the best of 2000 Latin-hypercube sets, same target and misfit"
-bin/cylstab fit --target "$A/section4.ini" --sample 2000 --threads "$T" \
+cpu lhs bin/cylstab fit --target "$A/section4.ini" --sample 2000 --threads "$T" \
   --quiet --json >"$out/lhs.json"
 sum "$out/lhs.json"
+if [ "${OBSERVED:-0}" = 1 ]; then
+  echo "== the observations alone (without beating persisting)"
+  cpu observed bin/cylstab fit --target "$A/section4_observed.ini" --threads "$T" \
+    --quiet --quick --json --out "$out/observed_best.ini" >"$out/observed.json"
+  sum "$out/observed.json"
+fi
 echo "cylstab: wrote $out/"
