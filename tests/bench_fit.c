@@ -58,6 +58,9 @@ static void load_average(void) {
 }
 
 int main(void) {
+  /* rows as they come: the whole bench takes many minutes on a shared
+   * machine, and a redirected stdout would hold them all to the end */
+  setvbuf(stdout, NULL, _IOLBF, 0);
   cylstab_params p;
   cylstab_params_default(&p);
   cylstab_fit_target t2, t4;

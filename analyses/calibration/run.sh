@@ -9,7 +9,8 @@
 # full_mode_map.png, full_floquet.csv, full_branch.csv, full_chart.csv (the
 # map, the Floquet-checked map and the branch's NS points, the regime chart
 # over (nu, Jy) at the best set, full_chart.png), lhs.json (the best of 2000 Latin-hypercube
-# sets, same target and misfit), times.txt (wall and CPU seconds of each
+# sets, same target and misfit; LHS=N for another count, LHS=0 to skip),
+# paper_map.txt, full_map.txt, full_branch.txt (the summaries), times.txt (wall and CPU seconds of each
 # fit). OBSERVED=1: also section4_observed.ini. FULL_PROFILES=1: the Section-4 profiles with
 # the others re-fitted (about 9000 evaluations) instead of one at a time.
 set -eu
@@ -48,7 +49,8 @@ for d in 62 66 70 75 80 85 88 92 95 98; do
     tee -a "$out/ns_delta.txt"
 done
 bin/cylstab map --params "$out/paper_best.ini" --nu 0.5:3.5:0.01 --sweep both \
-  --threads "$T" --quiet --out "$out/paper_map.csv"
+  --threads "$T" --quiet --out "$out/paper_map.csv" 2>"$out/paper_map.txt"
+cat "$out/paper_map.txt"
 gnuplot -e "datafile='$out/paper_map.csv'; outfile='$out/paper_mode_map.png'" \
   plots/mode_map.gp
 
@@ -64,7 +66,8 @@ cpu full bin/cylstab fit --target "$A/section4.ini" --threads "$T" --quiet $Q --
   --out "$out/full_best.ini" >"$out/full.json"
 sum "$out/full.json"
 bin/cylstab map --params "$out/full_best.ini" --nu 0.5:3.5:0.01 --sweep both \
-  --threads "$T" --quiet --out "$out/full_map.csv"
+  --threads "$T" --quiet --out "$out/full_map.csv" 2>"$out/full_map.txt"
+cat "$out/full_map.txt"
 gnuplot -e "datafile='$out/full_map.csv'; outfile='$out/full_mode_map.png'" \
   plots/mode_map.gp
 # the stability of the orbits: the map with the Floquet cross-check around
@@ -72,7 +75,8 @@ gnuplot -e "datafile='$out/full_map.csv'; outfile='$out/full_mode_map.png'" \
 bin/cylstab map --params "$out/full_best.ini" --nu 1.8:3.2:0.02 --sweep up \
   --floquet --quiet --out "$out/full_floquet.csv"
 bin/cylstab continue --params "$out/full_best.ini" --from sim --nu0 1 \
-  --nu 0.5:3.5 --out "$out/full_branch.csv" || true
+  --nu 0.5:3.5 --out "$out/full_branch.csv" >"$out/full_branch.txt" 2>&1 || true
+cat "$out/full_branch.txt"
 # the regime chart over (nu, Jy) around the best Jy
 jy=$(python3 -c "import json; print(json.load(open('$out/full.json'))['best']['Jy'])")
 bin/cylstab map --params "$out/full_best.ini" --nu 1.5:3.2:0.02 --sweep up \
@@ -81,10 +85,13 @@ bin/cylstab map --params "$out/full_best.ini" --nu 1.5:3.2:0.02 --sweep up \
 gnuplot -e "datafile='$out/full_chart.csv'; outfile='$out/full_chart.png'; mark_y=$jy; mark_label='best Jy = $jy'" \
   plots/regime_chart.gp
 
-echo "== brute force: the best of 2000 Latin-hypercube sets, same target and misfit"
-cpu lhs bin/cylstab fit --target "$A/section4.ini" --sample 2000 --threads "$T" \
-  --quiet --json >"$out/lhs.json"
-sum "$out/lhs.json"
+N=${LHS:-2000}
+if [ "$N" -gt 0 ]; then
+  echo "== brute force: the best of $N Latin-hypercube sets, same target and misfit"
+  cpu lhs bin/cylstab fit --target "$A/section4.ini" --sample "$N" --threads "$T" \
+    --quiet --json >"$out/lhs.json"
+  sum "$out/lhs.json"
+fi
 if [ "${OBSERVED:-0}" = 1 ]; then
   echo "== the observations alone (without beating persisting)"
   cpu observed bin/cylstab fit --target "$A/section4_observed.ini" --threads "$T" \
