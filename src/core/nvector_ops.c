@@ -1,5 +1,24 @@
 /* cylstab's own loops for the hottest operations of SUNDIALS' serial
- * N_Vector (see sundials_impl.h). */
+ * N_Vector (see sundials_impl.h).
+ *
+ * Why not SUNDIALS' own: the SUNDIALS this project builds against (the
+ * Debian packages libsundials-* 6.4.1+dfsg1-3, what mk/deps.sh installs)
+ * is compiled without optimization: objdump -d of N_VLinearSum_Serial in
+ * libsundials_nvecserial.so.6.4.1 shows every operand loaded from and
+ * stored to the stack, about 20 instructions per component of a linear
+ * sum where these loops take 2 to 5. SUNDIALS' facility for fewer passes
+ * over the data, its fused operations (N_VEnableFusedOps_Serial), runs in
+ * the same unoptimized code and does not recover it. Measured on the
+ * default branch of tests/bench_continuation.c (callgrind, instructions
+ * of cylstab_continue alone, every vector of the shooter's integrators):
+ * SUNDIALS' serial operations 14.86e9, with its fused operations enabled
+ * 14.68e9, cylstab's loops 7.16e9, cylstab's loops with SUNDIALS' fused
+ * operations 8.41e9 (its fused loops replace the generic fallbacks that
+ * call the linear sum here). So the shooter uses these loops
+ * (CYLSTAB_VECOPS_OWN) and every other integration keeps SUNDIALS'
+ * (CYLSTAB_VECOPS_SUNDIALS, the default). Against an optimized SUNDIALS
+ * build the measurement should be repeated: the gain would be the
+ * four-way unrolling and partial sums alone. */
 #include "sundials_impl.h"
 
 #include <math.h>

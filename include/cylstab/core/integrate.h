@@ -50,7 +50,11 @@ typedef enum cylstab_vector_ops {
    * norm's last bit (four partial sums, not one chain of additions), to
    * which CVODE's step and order choices may react (another step
    * sequence, the same accuracy); on the 48 components of a 6-state
-   * variational system about a third less wall time per step */
+   * variational system about a third less wall time per step. Why
+   * cylstab has loops of its own: the SUNDIALS packages it is built
+   * against are compiled without optimization, and SUNDIALS' fused
+   * operations do not make up for it (the measurements are beside the
+   * loops, in the sources' nvector_ops.c) */
   CYLSTAB_VECOPS_OWN = 1
 } cylstab_vector_ops;
 
