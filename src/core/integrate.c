@@ -21,6 +21,9 @@ struct cylstab_integrator {
   SUNContext ctx;
   void *mem;
   N_Vector y;
+  /* wraps the caller's array of a dense output (N_VSetArrayPointer), so
+   * that an interpolation allocates nothing */
+  N_Vector yout;
   SUNMatrix A;
   SUNLinearSolver LS;
   SUNNonlinearSolver NLS; /* fixed-point iteration only */
@@ -136,6 +139,8 @@ void cylstab_integrator_free(cylstab_integrator *it) {
     SUNMatDestroy(it->A);
   if (it->y != NULL)
     N_VDestroy(it->y);
+  if (it->yout != NULL)
+    N_VDestroy(it->yout);
   if (it->ctx != NULL)
     SUNContext_Free(&it->ctx);
   free(it);
@@ -203,9 +208,19 @@ int cylstab_integrator_create(const cylstab_ode *ode,
                             "out of memory");
   }
   memcpy(N_VGetArrayPointer(it->y), y0, ode->n * sizeof(double));
+  it->yout = N_VMake_Serial(n, N_VGetArrayPointer(it->y), it->ctx);
+  if (it->yout == NULL) {
+    cylstab_integrator_free(it);
+    return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "N_VMake_Serial", 0,
+                            "out of memory");
+  }
   /* before CVodeInit, whose clones of y copy the operations */
-  if (opts->vector_ops == CYLSTAB_VECOPS_OWN)
+  if (opts->vector_ops == CYLSTAB_VECOPS_OWN) {
     cylstab_nvector_own_ops(it->y);
+    /* CVodeGetDky computes the dense output with the output vector's
+     * operations */
+    cylstab_nvector_own_ops(it->yout);
+  }
   it->mem = CVodeCreate(opts->method == CYLSTAB_METHOD_BDF ? CV_BDF : CV_ADAMS,
                         it->ctx);
   if (it->mem == NULL) {
@@ -389,13 +404,9 @@ int cylstab_integrator_interpolate(cylstab_integrator *it, double t, double *y,
     memcpy(y, N_VGetArrayPointer(it->y), it->ode.n * sizeof *y);
     return CYLSTAB_OK;
   }
-  N_Vector v = N_VMake_Serial((sunindextype)it->ode.n, y, it->ctx);
-  if (v == NULL)
-    return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "N_VMake_Serial", 0,
-                            "out of memory");
-  int flag = CVodeGetDky(it->mem, t, 0, v);
-  N_VDestroy(v);
-  return check_cv(it, flag, "CVodeGetDky", diag);
+  N_VSetArrayPointer(y, it->yout);
+  return check_cv(it, CVodeGetDky(it->mem, t, 0, it->yout), "CVodeGetDky",
+                  diag);
 }
 
 void cylstab_integrator_stats(const cylstab_integrator *it,
