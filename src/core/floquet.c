@@ -26,6 +26,13 @@ int cylstab_periodic_floquet(cylstab_shooter *s, cylstab_orbit *o, double *mono,
       return cylstab_diag_set(diag, st, "floquet", 0, "%s",
                               s->fail_diag.message);
   }
+  if (!cached) {
+    /* this orbit's monodromies (and profile) are in phi now */
+    memcpy(s->phi_u, o->x, m * n * sizeof *o->x);
+    s->phi_u[m * n] = o->period;
+    s->phi_u[m * n + 1] = o->p;
+    s->phi_valid = 1;
+  }
   /* M = Phi_{m-1} ... Phi_0 */
   memcpy(s->mono, s->phi, n * n * sizeof *s->mono);
   for (size_t i = 1; i < m; i++) {

@@ -119,8 +119,8 @@ static int sim_crossings(cylstab_shooter *s, size_t ks, double level,
     double ga = yp[ks] - level, gb = y[ks] - level;
     if (ga < 0.0 && gb >= 0.0) {
       double tz;
-      st = cylstab_shoot_locate_on_step(s, ks, 0, level, tp, ga, *t, gb, &tz,
-                                        cy + *nc * n, diag);
+      st = cylstab_shoot_locate_on_step(s, s->it, s->ode.p, ks, 0, level, tp,
+                                        ga, *t, gb, &tz, cy + *nc * n, diag);
       ct[(*nc)++] = tz;
     }
     memcpy(yp, y, n * sizeof *y);

@@ -56,6 +56,13 @@ struct cylstab_shooter {
   double *xend;   /* m blocks of n */
   double *phi_u;  /* (x, T, p) the monodromies in phi belong to */
   int phi_valid;  /* phi holds integ.rtol monodromies of phi_u */
+  /* The profile of the orbit phi_u (cylstab_periodic_profile) gathered
+   * along the same integrations as the monodromies in phi (the state is
+   * the first n components of the variational system): extrema, the
+   * integral of the state over the period; valid with phi_valid. */
+  double prof_min[CYLSTAB_ORBIT_MAX_N], prof_max[CYLSTAB_ORBIT_MAX_N];
+  double prof_sum[CYLSTAB_ORBIT_MAX_N];
+  double *yv_loc;        /* nv: dense output of the variational integrator */
   double *ubuf;          /* N: the Newton iterate */
   double *tan_a;         /* N*N */
   double **tan_cols;     /* N column pointers into tan_a (LU workspace) */
@@ -89,11 +96,26 @@ int cylstab_shoot_jacobian(struct cylstab_shooter *s, const double *u, size_t N,
                            int exact, double *J);
 
 /* orbit_profile.c: a zero of component k of f (use_f) or of y_k - level
- * along the last internal step [ta, tb] of the state integrator, by the
- * Illinois method on the dense output; the state there into y. */
-int cylstab_shoot_locate_on_step(struct cylstab_shooter *s, size_t k, int use_f,
-                                 double level, double ta, double ga, double tb,
-                                 double gb, double *tz, double *y,
+ * along the last internal step [ta, tb] of the integrator it at p (the state
+ * integrator s->it, or a variational one: the state is the first n
+ * components of its vector), by the Illinois method on the dense output;
+ * its whole vector there into y (the integrator's length). */
+int cylstab_shoot_locate_on_step(struct cylstab_shooter *s,
+                                 cylstab_integrator *it, double p, size_t k,
+                                 int use_f, double level, double ta, double ga,
+                                 double tb, double gb, double *tz, double *y,
                                  cylstab_diag *diag);
+/* One internal step [ta, tb] of the integrator it (the state integrator,
+ * or a variational one) added to a profile: y its vector at tb, xa the
+ * state at ta and fa its derivative there; fb gets the derivative at tb.
+ * The state at tb and at the extrema inside the step (zeros of a
+ * component of f, located on the dense output into ybuf, the
+ * integrator's length) update xmin / xmax; the integral over the step by
+ * Simpson's rule (the midpoint from the dense output) is added to sum. */
+int cylstab_profile_step(struct cylstab_shooter *s, cylstab_integrator *it,
+                         double p, double ta, const double *xa,
+                         const double *fa, double tb, const double *y,
+                         double *fb, double *ybuf, double *xmin, double *xmax,
+                         double *sum, cylstab_diag *diag);
 
 #endif

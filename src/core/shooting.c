@@ -164,6 +164,7 @@ void cylstab_shooter_free(cylstab_shooter *s) {
   cylstab_integrator_free(s->itj);
   free(s->var_bounded);
   free(s->yv);
+  free(s->yv_loc);
   free(s->phi);
   free(s->dphidp);
   free(s->xend);
@@ -205,6 +206,7 @@ static int alloc_workspaces(struct cylstab_shooter *s, cylstab_diag *diag) {
   size_t n = s->n, m = s->m, N = m * n + 2;
   s->var_bounded = calloc(s->nv, 1);
   s->yv = calloc(s->nv, sizeof *s->yv);
+  s->yv_loc = calloc(s->nv, sizeof *s->yv_loc);
   s->phi = calloc(m * n * n, sizeof *s->phi);
   s->dphidp = calloc(m * n, sizeof *s->dphidp);
   s->xend = calloc(m * n, sizeof *s->xend);
@@ -216,8 +218,9 @@ static int alloc_workspaces(struct cylstab_shooter *s, cylstab_diag *diag) {
   s->mono = calloc(n * n, sizeof *s->mono);
   s->mono_tmp = calloc(n * n, sizeof *s->mono_tmp);
   s->geev_a = calloc(n * n, sizeof *s->geev_a);
-  if (s->var_bounded == NULL || s->yv == NULL || s->phi == NULL ||
-      s->dphidp == NULL || s->xend == NULL || s->phi_u == NULL ||
+  if (s->var_bounded == NULL || s->yv == NULL || s->yv_loc == NULL ||
+      s->phi == NULL || s->dphidp == NULL || s->xend == NULL ||
+      s->phi_u == NULL ||
       s->ubuf == NULL || s->tan_a == NULL || s->tan_cols == NULL ||
       s->tan_piv == NULL || s->mono == NULL || s->mono_tmp == NULL ||
       s->geev_a == NULL)

@@ -98,7 +98,52 @@ int cylstab_shoot_flow(struct cylstab_shooter *s, const double *x0, double dt,
   return st == CYLSTAB_OK ? CYLSTAB_OK : cylstab_shoot_fail(s, st);
 }
 
-/* Variational flow of segment i from x0: Phi_i, d phi/dp, end state. */
+/* The exact variational flow of segment i (s->itv) from the state in
+ * s->yv to dt, step by step, each step added to the profile of the orbit
+ * (s->prof_*, begun at segment 0): the steps are those of
+ * cylstab_integrator_advance (the same calls of CVODE; the dense output
+ * read between them changes nothing), so the monodromies are the same. */
+static int var_advance_profile(struct cylstab_shooter *s, size_t i, double dt,
+                               double p, cylstab_diag *d) {
+  size_t n = s->n;
+  double xa[CYLSTAB_ORBIT_MAX_N], fa[CYLSTAB_ORBIT_MAX_N],
+      fb[CYLSTAB_ORBIT_MAX_N];
+  memcpy(xa, s->yv, n * sizeof *xa);
+  if (s->ode.rhs(0.0, xa, p, fa, s->ode.user) != 0)
+    return cylstab_diag_set(d, CYLSTAB_ERR_RHS, "profile", 0,
+                            "right-hand side failed");
+  for (size_t k = 0; k < n; k++) {
+    if (i == 0) {
+      s->prof_min[k] = s->prof_max[k] = xa[k];
+      s->prof_sum[k] = 0.0;
+    }
+    s->prof_min[k] = fmin(s->prof_min[k], xa[k]);
+    s->prof_max[k] = fmax(s->prof_max[k], xa[k]);
+  }
+  double t = 0.0;
+  long steps = 0;
+  while (t < dt) {
+    double ta = t;
+    if (++steps > s->opts.integ.max_steps)
+      return cylstab_diag_set(d, CYLSTAB_ERR_SOLVER, "CVode", 0,
+                              "more than max_steps = %ld steps over a "
+                              "segment",
+                              s->opts.integ.max_steps);
+    int st = cylstab_integrator_step(s->itv, dt, &t, s->yv, d);
+    if (st != CYLSTAB_OK)
+      return st;
+    st = cylstab_profile_step(s, s->itv, p, ta, xa, fa, t, s->yv, fb, s->yv_loc,
+                              s->prof_min, s->prof_max, s->prof_sum, d);
+    if (st != CYLSTAB_OK)
+      return st;
+    memcpy(xa, s->yv, n * sizeof *xa);
+    memcpy(fa, fb, n * sizeof *fa);
+  }
+  return CYLSTAB_OK;
+}
+
+/* Variational flow of segment i from x0: Phi_i, d phi/dp, end state; with
+ * the exact integrator also the segment's part of the profile. */
 int cylstab_shoot_var_flow(struct cylstab_shooter *s, cylstab_integrator *iv,
                            size_t i, const double *x0, double dt, double p) {
   size_t n = s->n;
@@ -112,7 +157,9 @@ int cylstab_shoot_var_flow(struct cylstab_shooter *s, cylstab_integrator *iv,
   for (size_t j = 0; j < n; j++)
     s->yv[n + j * n + j] = 1.0;
   int st = cylstab_integrator_reset(iv, 0.0, s->yv, p, d);
-  if (st == CYLSTAB_OK)
+  if (st == CYLSTAB_OK && iv == s->itv)
+    st = var_advance_profile(s, i, dt, p, d);
+  else if (st == CYLSTAB_OK)
     st = cylstab_integrator_advance(iv, dt, s->yv, d);
   if (st == CYLSTAB_DIVERGED)
     st =

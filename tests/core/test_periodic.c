@@ -90,6 +90,57 @@ static void vdp_should_match_published_period_and_amplitude_eps1(void **st) {
   assert_int_equal(o.stable, 1);
 }
 
+/* The profile of a solved orbit is gathered along the integrations of its
+ * monodromies (the state is part of the variational system, over the M
+ * segments); the same orbit's profile from an integration of its own
+ * over the period (the shooter's monodromies then belong to another
+ * orbit) must agree with it to the shooting residual (each segment's end
+ * misses the next start by at most newton_tol = 1e-10) carried along the
+ * period. The mean of x' is (x(T) - x(0)) / T, exactly 0: gathered over
+ * the segments it is the sum of the misses over T, from one integration
+ * the end's distance from its start; measured 6e-12 and -4.3e-10, the
+ * extrema within 6e-12 of each other: 1e-9. Both must match the published
+ * amplitude of van der Pol at eps = 1 to 1e-8 and a mean of x of zero
+ * (the cycle is symmetric under x -> -x). */
+static void profile_should_not_depend_on_where_it_is_gathered(void **st) {
+  (void)st;
+  cylstab_ode ode = vdp_ode(1.0);
+  cylstab_periodic_opts op = test_opts();
+  cylstab_shooter *s = NULL;
+  cylstab_diag d;
+  assert_int_equal(cylstab_shooter_create(&ode, &op, &s, &d), CYLSTAB_OK);
+  const double y0[2] = {0.5, 0.0};
+  cylstab_orbit o, other, own;
+  assert_int_equal(cylstab_periodic_guess_sim(s, 1.0, y0, &o, &d), CYLSTAB_OK);
+  assert_int_equal(cylstab_periodic_solve(s, &o, &d), CYLSTAB_OK);
+  other = o;
+  other.p = 1.1;
+  assert_int_equal(cylstab_periodic_floquet(s, &other, NULL, &d), CYLSTAB_OK);
+  own = o;
+  memset(own.xmin, 0, sizeof own.xmin);
+  memset(own.xmax, 0, sizeof own.xmax);
+  memset(own.xmean, 0, sizeof own.xmean);
+  assert_int_equal(cylstab_periodic_profile(s, &own, &d), CYLSTAB_OK);
+  double A = 2.0086198608748431, worst = 0.0;
+  for (size_t k = 0; k < 2; k++) {
+    double dmin = fabs(own.xmin[k] - o.xmin[k]) / (1.0 + fabs(o.xmin[k]));
+    double dmax = fabs(own.xmax[k] - o.xmax[k]) / (1.0 + fabs(o.xmax[k]));
+    worst = fmax(worst, fmax(dmin, dmax));
+    worst = fmax(worst, fabs(own.xmean[k] - o.xmean[k]));
+  }
+  fprintf(stderr,
+          "vdp profile: monodromy integrations vs its own %.3g; amplitude "
+          "rel err %.3g / %.3g\n",
+          worst, fabs(o.xmax[0] - A) / A, fabs(own.xmax[0] - A) / A);
+  assert_true(worst < 1e-9);
+  assert_true(fabs(o.xmax[0] - A) / A < 1e-8);
+  assert_true(fabs(own.xmax[0] - A) / A < 1e-8);
+  assert_true(fabs(-o.xmin[0] - A) / A < 1e-8);
+  assert_true(fabs(o.xmean[0]) < 1e-8);
+  assert_true(fabs(own.xmean[0]) < 1e-8);
+  cylstab_shooter_free(s);
+}
+
 /* eps = 5: period 11.6122306677 (published to 12 digits); the relaxation
  * oscillation has fast jumps, 1e-6 relative as the issue asks. */
 static void vdp_should_match_published_period_eps5(void **st) {
@@ -333,6 +384,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(vdp_should_match_published_period_and_amplitude_eps1),
       cmocka_unit_test(vdp_should_match_published_period_eps5),
+      cmocka_unit_test(profile_should_not_depend_on_where_it_is_gathered),
       cmocka_unit_test(variational_options_should_not_change_the_orbit),
       cmocka_unit_test(hopf_normal_form_should_converge_from_a_poor_guess),
       cmocka_unit_test(guess_point_should_reach_the_cycle_from_a_point),

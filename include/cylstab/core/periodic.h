@@ -121,7 +121,17 @@ int cylstab_periodic_solve(cylstab_shooter *s, cylstab_orbit *orbit,
 int cylstab_periodic_floquet(cylstab_shooter *s, cylstab_orbit *orbit,
                              double *mono, cylstab_diag *diag);
 
-/* Extrema and mean of each component over one period. */
+/* Extrema and mean of each component over one period: extrema located on
+ * the dense output where a component of f changes sign, the mean by
+ * Simpson's rule on each step. Right after the multipliers of the same
+ * orbit (cylstab_periodic_floquet, or the tangent of a branch), these
+ * come from the integrations of its monodromies, which carry the state
+ * along the M segments from the orbit's x_i (to integ.rtol, with the
+ * variational components in the error test): no integration of its own;
+ * otherwise one integration over the period from x_0. The two differ by
+ * the shooting residual carried along the period (measured <= 2e-10
+ * relative on the default branch, 4e-10 in the mean of x' of van der
+ * Pol). */
 int cylstab_periodic_profile(cylstab_shooter *s, cylstab_orbit *orbit,
                              cylstab_diag *diag);
 
