@@ -6,7 +6,8 @@
 #                   other targets too)
 #   make test       build and run the test suite (`make -j2 test`: the test
 #                   binaries in parallel, one log each in build/tests/)
-#   make test-slow  the long cases `make test` skips (CI runs both)
+#   make test-slow  the long cases, tests/slow/test_*.c, which `make test`
+#                   does not run (CI runs both)
 #   make man        the man pages build/man/cylstab.1, cylstab-VERB.1
 #   make install    PREFIX=/usr/local DESTDIR= : bin, lib, include, pkg-config
 #                   files, man pages, docs;  make uninstall  removes them
@@ -63,6 +64,7 @@ CYL_SRC := $(wildcard src/cylinder/*.c)
 CLI_SRC := $(wildcard src/cli/*.c)
 CORE_TEST_SRC := $(wildcard tests/core/test_*.c)
 TEST_SRC:= $(wildcard tests/test_*.c)
+SLOW_SRC:= $(wildcard tests/slow/test_*.c)
 BENCH_SRC:= $(wildcard tests/bench_*.c)
 CORE_OBJ:= $(CORE_SRC:%.c=$(BUILD)/%.o)
 CYL_OBJ := $(CYL_SRC:%.c=$(BUILD)/%.o)
@@ -71,6 +73,7 @@ CORE_PIC:= $(CORE_SRC:%.c=$(BUILD)/pic/%.o)
 CYL_PIC := $(CYL_SRC:%.c=$(BUILD)/pic/%.o)
 CORE_TESTS := $(CORE_TEST_SRC:tests/core/%.c=$(BUILD)/tests/core/%)
 TESTS   := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
+SLOW_TESTS := $(SLOW_SRC:tests/%.c=$(BUILD)/tests/%)
 BENCHES := $(BENCH_SRC:tests/%.c=$(BUILD)/tests/%)
 CORE_LIB:= $(BUILD)/libcylstab_core.a
 LIB     := $(BUILD)/libcylstab.a
@@ -170,7 +173,8 @@ mpi: $(MPI_BIN)
 
 # With Open MPI on the machine the suite builds the MPI tool too and runs
 # its tests (tests/test_cli_mpi.c, told where it is by CYLSTAB_MPI_BIN);
-# without it they say "skipped: no MPI".
+# without it they are skipped, saying "no MPI" (under CI=true they fail:
+# .ci/run installs Open MPI).
 ifeq ($(HAVE_MPI),yes)
 TEST_MPI := $(MPI_BIN)
 endif
@@ -189,22 +193,31 @@ $(BUILD)/tests/%: $(BUILD)/tests/%.o $(LIB)
 # status is in the log), tests/summary.sh prints a line per log, the log of
 # every failure, and "N passed, N failed" over all of them. The CLI tests
 # run the tool under test, $(BIN) (CYLSTAB_BIN). make starts the logs in
-# this order: the cylinder's and the tool's (the long ones) first.
+# this order: the longest (LONG_LOGS: most wall time, the MPI jobs wait on
+# mpirun more than they compute) first, then the cylinder's and the tool's,
+# then the core's. PYTHON is the interpreter of the strict CSV and JSON
+# reader (tests/check_output.py): the system's, which `make deps` installs
+# (a python3 found first on PATH may be a wrapper costing half a second a
+# start).
 TEST_BINS := $(TESTS) $(CORE_TESTS)
 CHECK_LOGS := $(BUILD)/tests/layers.log $(BUILD)/tests/tree.log \
               $(BUILD)/tests/man.log $(BUILD)/tests/example.log
-TEST_LOGS := $(TEST_BINS:=.log) $(CHECK_LOGS)
-RUN_ONE = CYLSTAB_BIN=$(BIN) CYLSTAB_MPI_BIN=$(TEST_MPI) sh tests/run_one.sh
+LONG_LOGS := $(BUILD)/tests/test_cli_mpi.log $(BUILD)/tests/test_cli_grid.log
+TEST_LOGS := $(filter $(LONG_LOGS),$(TEST_BINS:=.log)) \
+             $(filter-out $(LONG_LOGS),$(TEST_BINS:=.log)) $(CHECK_LOGS)
+PYTHON  ?= /usr/bin/python3
+RUN_ONE = CYLSTAB_BIN=$(BIN) CYLSTAB_MPI_BIN=$(TEST_MPI) \
+          CYLSTAB_PYTHON=$(PYTHON) sh tests/run_one.sh
 
 test: $(TEST_LOGS)
 	@sh tests/summary.sh $^
 
-tests-build: $(BIN) $(TEST_MPI) $(TEST_BINS)
+tests-build: $(BIN) $(TEST_MPI) $(TEST_BINS) $(SLOW_TESTS)
 
 $(BUILD)/tests/%.log: $(BUILD)/tests/% $(BIN) FORCE
 	@$(RUN_ONE) $@ $<
 
-$(BUILD)/tests/test_cli_mpi.log: $(TEST_MPI)
+$(BUILD)/tests/test_cli_mpi.log $(BUILD)/tests/slow/test_cli_mpi.log: $(TEST_MPI)
 
 $(BUILD)/tests/layers.log: FORCE
 	@mkdir -p $(dir $@)
@@ -230,14 +243,11 @@ $(BUILD)/stage/.stamp: all $(BUILD)/man/.stamp
 	$(MAKE) --no-print-directory install DESTDIR=$(STAGE) PREFIX=/usr >/dev/null
 	@touch $@
 
-# The cases that call support_slow() are skipped by `make test` and run
-# here (every case of their binaries, with CYLSTAB_TEST_SLOW=1).
-SLOW_BINS := $(patsubst tests/%.c,$(BUILD)/tests/%,$(shell grep -l 'support_slow()' $(TEST_SRC) $(CORE_TEST_SRC) 2>/dev/null))
-test-slow: $(SLOW_BINS:=.slow-log)
+# The slow cases: each tests/slow/test_X.c is a binary of its own (the
+# long cases of tests/test_X.c, with the same helpers), run here and never
+# by `make test`, so that no case of either reports itself skipped.
+test-slow: $(SLOW_TESTS:=.log)
 	@sh tests/summary.sh $^
-
-$(BUILD)/tests/%.slow-log: $(BUILD)/tests/% $(BIN) FORCE
-	@CYLSTAB_TEST_SLOW=1 $(RUN_ONE) $@ $<
 
 FORCE:
 
@@ -385,5 +395,5 @@ clean:
 	rm -rf build build-asan build-fuzz build-tsan bin
 
 -include $(CORE_OBJ:.o=.d) $(CYL_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(CORE_PIC:.o=.d) \
-  $(CYL_PIC:.o=.d) $(CORE_TESTS:=.d) $(TESTS:=.d) $(BENCHES:=.d) \
+  $(CYL_PIC:.o=.d) $(CORE_TESTS:=.d) $(TESTS:=.d) $(SLOW_TESTS:=.d) $(BENCHES:=.d) \
   $(MPI_OBJ:.o=.d)

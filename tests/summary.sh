@@ -12,7 +12,6 @@ skipped=0
 bad=""
 for log in "$@"; do
   name=${log%.log}
-  name=${name%.slow-log}
   if [ ! -f "$log" ]; then
     echo "FAIL $name: no log" >&2
     failed=$((failed + 1))

@@ -12,7 +12,9 @@
  *  - long options are matched exactly, an abbreviation or a typo refused
  *    naming the options meant;
  *  - --velocity ranges give the rows of the --nu ranges they convert to.
- * Run from the top of the tree (make test does); needs python3. */
+ * Run from the top of the tree (make test does); needs python3: the one
+ * CYLSTAB_PYTHON names (make test: the system's /usr/bin/python3), else
+ * the first python3 on PATH. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -64,13 +66,19 @@ static int run(const char *fmt, ...) {
   return rc;
 }
 
+/* The Python interpreter of the strict readers. */
+static const char *python(void) {
+  const char *p = getenv("CYLSTAB_PYTHON");
+  return p != NULL && *p != '\0' ? p : "python3";
+}
+
 /* tests/check_output.py MODE FILE...: 0 when the files pass; its complaints
  * printed otherwise. */
 static int check(const char *mode, const char *files) {
   char cmd[2048], log[96], text[8192];
   snprintf(log, sizeof log, "%s/check.log", dir);
-  snprintf(cmd, sizeof cmd, "python3 tests/check_output.py %s %s 2>%s", mode,
-           files, log);
+  snprintf(cmd, sizeof cmd, "%s tests/check_output.py %s %s 2>%s", python(),
+           mode, files, log);
   int rc = system(cmd);
   support_slurp(log, text, sizeof text);
   if (rc != 0)
@@ -84,7 +92,9 @@ static int setup_dir(void **state) {
   if (mkdtemp(dir) == NULL)
     return -1;
   /* python3 is needed by the strict readers */
-  return system("python3 -c 'import csv, json' 2>/dev/null") == 0 ? 0 : -1;
+  char cmd[300];
+  snprintf(cmd, sizeof cmd, "%s -c 'import csv, json' 2>/dev/null", python());
+  return system(cmd) == 0 ? 0 : -1;
 }
 
 static int remove_dir(void **state) {
@@ -359,9 +369,9 @@ static void csv_output_should_read_strictly(void **state) {
   char cmd[1400], log[96], text[8192];
   snprintf(log, sizeof log, "%s/wrong.log", dir);
   snprintf(cmd, sizeof cmd,
-           "python3 tests/check_output.py csv %s 2>%s; "
-           "python3 tests/check_output.py json %s 2>>%s",
-           wcsv, log, wjson, log);
+           "%s tests/check_output.py csv %s 2>%s; "
+           "%s tests/check_output.py json %s 2>>%s",
+           python(), wcsv, log, python(), wjson, log);
   assert_int_equal(system(cmd), 256); /* the json check's exit 1 */
   support_slurp(log, text, sizeof text);
   for (size_t k = 0; k < sizeof wrong / sizeof wrong[0]; k++)

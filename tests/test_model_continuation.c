@@ -155,9 +155,10 @@ static void model_vdp_branch_should_have_period_tvdp_over_w(void **state) {
 /* ---- the default cylinder branch ----
  * The branch of `make bench` (tests/bench_continuation.c): from a
  * simulation at nu = 0.5 (beta = 0.01), continued over [0.5, 3.5] (73
- * orbits, each shot with its variational equations): the cases below are
- * slow ones, run by make test-slow (CI runs it); the first computes the
- * branch, the others reuse it (freed by the group teardown). */
+ * orbits, each shot with its variational equations; 0.7 s of CPU for all
+ * five cases since the shooter's vector loops, so they run in `make test`):
+ * the first computes the branch, the others reuse it (freed by the group
+ * teardown). */
 static struct {
   int done;
   cylstab_params par;
@@ -191,7 +192,6 @@ static int default_branch_teardown(void **state) {
 
 static void default_branch_should_have_trivial_multiplier_one(void **st_) {
   (void)st_;
-  support_slow();
   default_branch();
   const cylstab_branch *br = &dflt.br;
   cylstab_diag d;
@@ -247,7 +247,6 @@ static void default_branch_should_have_trivial_multiplier_one(void **st_) {
 static void default_branch_should_have_accurate_multipliers_everywhere(
     void **st_) {
   (void)st_;
-  support_slow();
   default_branch();
   for (size_t i = 0; i < dflt.br.n; i++)
     if (!(dflt.br.pts[i].orbit.trivial_error < 1e-8))
@@ -278,7 +277,6 @@ static const struct {
 static void default_branch_should_locate_the_special_points_as_before(
     void **st_) {
   (void)st_;
-  support_slow();
   default_branch();
   const cylstab_branch *br = &dflt.br;
   size_t k = 0;
@@ -345,7 +343,6 @@ static double critical_pair(const cylstab_orbit *o) {
  * multipliers' error (|mu_triv - 1| ~ 1e-10 there). */
 static void default_branch_ns_points_should_sit_on_a_crossing(void **st_) {
   (void)st_;
-  support_slow();
   default_branch();
   size_t found = 0;
   for (size_t i = 0; i < dflt.br.n; i++) {
@@ -408,7 +405,6 @@ static const struct {
 
 static void default_branch_should_keep_its_orbits(void **st_) {
   (void)st_;
-  support_slow();
   default_branch();
   double worst_T = 0.0, worst_mu = 0.0;
   for (size_t k = 0; k < sizeof default_orbits / sizeof *default_orbits;

@@ -15,8 +15,8 @@ CYLSTAB_BIN="valgrind -q --error-exitcode=99 --leak-check=full \
 --errors-for-leak-kinds=definite --show-leak-kinds=definite \
 --log-file=$vlog/%p.log $tool"
 export CYLSTAB_BIN
-# the long cases under a 20-50x slowdown: only what `make test` runs
-unset CYLSTAB_TEST_SLOW
+# under a 20-50x slowdown only what `make test` runs: the slow cases are
+# the binaries of tests/slow/, which the loop below does not see
 status=0
 for t in "$build"/tests/test_cli*; do
   case $t in *.log | *.o | *.d | *.vg-log) continue ;; esac

@@ -13,13 +13,21 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* A slow case, run by `make test-slow` (which sets CYLSTAB_TEST_SLOW) and
- * skipped by `make test`; CI runs both. Call first in the case. */
-#define support_slow()                                                         \
-  do {                                                                         \
-    if (getenv("CYLSTAB_TEST_SLOW") == NULL)                                   \
-      skip();                                                                  \
-  } while (0)
+/* A case that cannot run on this machine because it lacks what the case
+ * needs (what: "no MPI (mpicc, mpirun)", ...). Under CI (CI=true, where
+ * .ci/run installs everything the suite uses) a failure; elsewhere the
+ * case says why and is skipped (counted as skipped by tests/summary.sh).
+ * Slow cases are not skipped: they live in tests/slow/ (make test-slow).
+ * Call first in the case. */
+static inline void support_unavailable(const char *what) {
+  const char *ci = getenv("CI");
+  if (ci != NULL && strcmp(ci, "true") == 0)
+    fail_msg("%s: CI installs what every case needs (.ci/run), so this case "
+             "may not be skipped there",
+             what);
+  print_message("skipped: %s\n", what);
+  skip();
+}
 
 /* An ode of dimension n with right-hand side rhs and user data user; every
  * other field zero (no Jacobian, p = 0, no switches, every component
