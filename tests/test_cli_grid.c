@@ -23,26 +23,77 @@
  * band edges: 7 speeds x 2 sweeps per row. */
 #define SMALL "--nu 2.4:2.7:0.05 --sweep both"
 /* A grid that takes a second or two on one thread (15 rows of 151 speeds x
- * 2 sweeps), to be interrupted part-way (after two rows: the other 13 leave
- * the test ample time to send its signal). */
+ * 2 sweeps), to be interrupted by a signal part-way (after two rows: the
+ * other 13 leave the test ample time to send its signal). */
 #define LONG "--nu 1.5:3.0:0.01 --sweep both --par Jy=0.05:0.064:0.001"
+/* A grid of 5 short rows (7 speeds x 2 sweeps, ~3.3 kB a row in the
+ * journal), cut part-way by a limit on its size (a count of bytes, not a
+ * race with the clock: no window to leave), then resumed. */
+#define MID SMALL " --par Jy=0.05:0.058:0.002"
 
-/* The CSV of LONG run without interruption, computed once for the tests
- * that compare with it. */
-static char ref_dir[64], ref_csv[128];
+/* The CSVs of LONG and MID run without interruption, each computed once
+ * for the tests that compare with it. LONG's runs on a terminal when
+ * script(1) is there (the progress test reads what it drew, in ref_tty,
+ * and its wall time, ref_wall; 0 without a terminal). */
+static char ref_dir[64], ref_csv[128], ref_tty[128], mid_csv[128];
+static double ref_wall;
 
 static int map(const char *args);
 
+static int have_script(void) {
+  return grid_sh("command -v script >/dev/null 2>&1") == 0;
+}
+
+static const char *reference_dir(void) {
+  if (ref_dir[0] == '\0')
+    grid_tmpdir(ref_dir, "cli_grid_ref");
+  return ref_dir;
+}
+
 static const char *reference(void) {
   if (ref_csv[0] == '\0') {
-    grid_tmpdir(ref_dir, "cli_grid_ref");
-    snprintf(ref_csv, sizeof ref_csv, "%s/ref.csv", ref_dir);
-    char args[400];
-    snprintf(args, sizeof args, LONG " --threads 2 --out %s 2>/dev/null",
-             ref_csv);
-    assert_int_equal(map(args), 0);
+    snprintf(ref_csv, sizeof ref_csv, "%s/ref.csv", reference_dir());
+    char cmd[1600];
+    if (have_script()) {
+      snprintf(ref_tty, sizeof ref_tty, "%s/tty.log", ref_dir);
+      snprintf(cmd, sizeof cmd,
+               "script -qefc \"%s map " LONG " --threads 2 --out %s\" %s "
+               ">/dev/null 2>&1",
+               support_tool(), ref_csv, ref_tty);
+    } else
+      snprintf(cmd, sizeof cmd,
+               "%s map " LONG " --threads 2 --out %s 2>/dev/null",
+               support_tool(), ref_csv);
+    struct timespec t0, t1;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    assert_int_equal(grid_sh(cmd), 0);
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    ref_wall = (double)(t1.tv_sec - t0.tv_sec) +
+               1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
   }
   return ref_csv;
+}
+
+static const char *mid_reference(void) {
+  if (mid_csv[0] == '\0') {
+    snprintf(mid_csv, sizeof mid_csv, "%s/mid.csv", reference_dir());
+    char args[400];
+    snprintf(args, sizeof args, MID " --out %s 2>/dev/null", mid_csv);
+    assert_int_equal(map(args), 0);
+  }
+  return mid_csv;
+}
+
+/* Run MID into csv with the shell's file size limit at `blocks` (512
+ * bytes each) and SIGXFSZ ignored, so that the journal's write fails
+ * with EFBIG as on a full disk (ENOSPC); stderr to errp. The exit status. */
+static int map_on_full_disk(const char *csv, int blocks, const char *errp) {
+  char cmd[1600];
+  snprintf(cmd, sizeof cmd,
+           "sh -c \"trap '' XFSZ; ulimit -f %d; exec %s map " MID
+           " --out %s\" 2>%s",
+           blocks, support_tool(), csv, errp);
+  return grid_sh(cmd);
 }
 
 static int map(const char *args) {
@@ -257,15 +308,19 @@ static void sigint_should_stop_and_resume_to_the_same_csv(void **state) {
 /* A journal line damaged by hand (one digit changed): the resume names the
  * line and why, computes that row again, and the CSV is still the
  * uninterrupted one. A journal written with other parameters is refused
- * (exit 2), naming the difference, and left alone. */
+ * (exit 2), naming the difference, and left alone. (The journal is one
+ * cut by a full disk after three rows: lines 1-3, the header and two
+ * rows, are whole.) */
 static void damaged_journal_line_should_be_found_and_redone(void **state) {
   (void)state;
-  char dir[64], csv[128], journal[160], args[1400];
-  const char *ref = reference();
+  char dir[64], csv[128], journal[160], args[1400], errp[160];
+  const char *ref = mid_reference();
   grid_tmpdir(dir, "cli_grid");
   snprintf(csv, sizeof csv, "%s/run.csv", dir);
   snprintf(journal, sizeof journal, "%s.journal", csv);
-  interrupt(dir, SIGTERM, csv);
+  snprintf(errp, sizeof errp, "%s/cut.err", dir);
+  assert_int_equal(map_on_full_disk(csv, 24, errp), 1);
+  assert_true(grid_lines(journal) >= 3);
   /* change one digit of the second record (line 3) */
   size_t len = 0;
   char *j = grid_slurp(journal, &len);
@@ -280,16 +335,15 @@ static void damaged_journal_line_should_be_found_and_redone(void **state) {
   free(j);
   /* another run's journal */
   snprintf(args, sizeof args,
-           LONG " --set delta=90 --resume --out %s 2>%s/other.err", csv, dir);
+           MID " --set delta=90 --resume --out %s 2>%s/other.err", csv, dir);
   assert_int_equal(map(args), 2);
   assert_false(grid_exists(csv));
-  char errp[160];
   snprintf(errp, sizeof errp, "%s/other.err", dir);
   char *err = grid_slurp(errp, &len);
   assert_non_null(strstr(err, "another run ('delta=88' there, 'delta=90' "
                               "here)"));
   free(err);
-  snprintf(args, sizeof args, LONG " --resume --out %s 2>%s/resume.err", csv,
+  snprintf(args, sizeof args, MID " --resume --out %s 2>%s/resume.err", csv,
            dir);
   assert_int_equal(map(args), 0);
   grid_assert_same_file(ref, csv);
@@ -311,18 +365,14 @@ static void damaged_journal_line_should_be_found_and_redone(void **state) {
  * the rest and writes the uninterrupted CSV. */
 static void full_disk_should_keep_the_rows_written(void **state) {
   (void)state;
-  char dir[64], csv[128], journal[160], cmd[1600], args[1400], errp[128];
-  const char *ref = reference();
+  char dir[64], csv[128], journal[160], args[1400], errp[128];
+  const char *ref = mid_reference();
   grid_tmpdir(dir, "cli_grid_full");
   snprintf(csv, sizeof csv, "%s/full.csv", dir);
   snprintf(journal, sizeof journal, "%s.journal", csv);
   snprintf(errp, sizeof errp, "%s/full.err", dir);
-  /* room for the header and a few rows (a row is ~70 kB) */
-  snprintf(cmd, sizeof cmd,
-           "sh -c \"trap '' XFSZ; ulimit -f 600; exec %s map " LONG
-           " --out %s\" 2>%s",
-           support_tool(), csv, errp);
-  assert_int_equal(grid_sh(cmd), 1);
+  /* room for the header and a few rows: 12 kB, a row is ~3.3 kB */
+  assert_int_equal(map_on_full_disk(csv, 24, errp), 1);
   assert_false(grid_exists(csv));
   size_t kept = grid_lines(journal);
   size_t len = 0;
@@ -332,7 +382,7 @@ static void full_disk_should_keep_the_rows_written(void **state) {
   assert_non_null(strstr(err, "writing failed"));
   free(err);
   assert_true(kept >= 2); /* the header and at least one row */
-  snprintf(args, sizeof args, LONG " --resume --out %s 2>%s", csv, errp);
+  snprintf(args, sizeof args, MID " --resume --out %s 2>%s", csv, errp);
   assert_int_equal(map(args), 0);
   grid_assert_same_file(ref, csv);
   grid_rmdir(dir);
@@ -401,29 +451,21 @@ static void bad_par_should_exit_2_without_a_file(void **state) {
 /* On a terminal (script(1) gives the run one), the bar is redrawn at most
  * 4 times a second (the first draw, then one per 0.25 s, and the last)
  * and says the time left; with --quiet there is none; off a terminal
- * neither. */
+ * neither. The run on a terminal is LONG's reference run (reference()):
+ * its bar drawn over 4530 speeds and its wall time. */
 static void progress_should_be_throttled_with_time_left(void **state) {
   (void)state;
-  if (grid_sh("command -v script >/dev/null 2>&1") != 0) {
-    print_message("skipped: no script(1) to give the run a terminal\n");
-    return;
-  }
+  if (!have_script())
+    support_unavailable("no script(1) (util-linux) to give the run a "
+                        "terminal");
   char dir[64], cmd[1600], log[128], csv[128];
+  reference();
   grid_tmpdir(dir, "cli_grid_tty");
   snprintf(log, sizeof log, "%s/tty.log", dir);
   snprintf(csv, sizeof csv, "%s/p.csv", dir);
-  snprintf(cmd, sizeof cmd,
-           "script -qefc \"%s map " LONG " --threads 2 --out %s\" %s "
-           ">/dev/null 2>&1",
-           support_tool(), csv, log);
-  struct timespec t0, t1;
-  clock_gettime(CLOCK_MONOTONIC, &t0);
-  assert_int_equal(grid_sh(cmd), 0);
-  clock_gettime(CLOCK_MONOTONIC, &t1);
-  double wall = (double)(t1.tv_sec - t0.tv_sec) +
-                1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+  double wall = ref_wall;
   size_t len = 0;
-  char *out = grid_slurp(log, &len);
+  char *out = grid_slurp(ref_tty, &len);
   assert_non_null(out);
   size_t draws = 0;
   for (size_t i = 0; i < len; i++)
@@ -439,7 +481,6 @@ static void progress_should_be_throttled_with_time_left(void **state) {
   assert_null(strstr(last + 1, "speeds 4530/4530"));
   assert_non_null(strstr(out, "rows 15/15, speeds 4530/4530"));
   free(out);
-  remove(csv);
   snprintf(cmd, sizeof cmd,
            "script -qefc \"%s map " SMALL " --par Jy=0.05:0.06:0.01 --quiet "
            "--out %s\" %s >/dev/null 2>&1",
