@@ -95,36 +95,44 @@ static int remove_dir(void **state) {
 
 /* A character device is written through, never replaced by a file: a
  * private null device first (as root: mknod; the old code replaced it
- * with a 23 KB CSV), then the system's /dev/null and /dev/stdout. */
+ * with a 23 KB CSV), then the system's /dev/null and /dev/stdout. Where
+ * mknod is refused (not root), the private device is not checked and the
+ * case, after its other steps, says so and is skipped (a failure under
+ * CI, which runs as root). */
 static void out_should_write_through_a_character_device(void **state) {
   (void)state;
   struct stat st;
+  int private_done = 0;
+  char why[128] = "";
   if (mknod(in_dir("null"), S_IFCHR | 0666, makedev(1, 3)) == 0) {
     assert_int_equal(run(SIM " --out %s", in_dir("null")), 0);
     assert_int_equal(stat(in_dir("null"), &st), 0);
     assert_true(S_ISCHR(st.st_mode));
     assert_int_equal(temporaries_in(dir), 0);
-  } else {
-    print_message("mknod refused (%s): private device case skipped\n",
-                  strerror(errno));
-  }
-  /* only after the private device passed: the old code, as root, would
-   * have replaced the system's /dev/null */
-  if (stat("/dev/null", &st) == 0 && S_ISCHR(st.st_mode)) {
-    assert_int_equal(run(SIM " --out /dev/null"), 0);
-    assert_int_equal(stat("/dev/null", &st), 0);
-    assert_true(S_ISCHR(st.st_mode));
-    assert_int_equal(temporaries_in("/dev"), 0);
-  } else {
-    /* not ours to judge: something else replaced it (as root: rm
-     * /dev/null; mknod -m 666 /dev/null c 1 3) */
-    print_message("/dev/null is not a character device: step skipped\n");
-  }
+    private_done = 1;
+  } else
+    snprintf(why, sizeof why, "mknod refused (%s): no private device",
+             strerror(errno));
+  /* the system's /dev/null, which the old code, as root, would have
+   * replaced: a machine without one cannot run the step; one that is not
+   * a character device was replaced by something before the test */
+  if (stat("/dev/null", &st) != 0 && errno == ENOENT)
+    support_unavailable("no /dev/null");
+  if (stat("/dev/null", &st) != 0 || !S_ISCHR(st.st_mode))
+    fail_msg("/dev/null is not a character device before the test: "
+             "something replaced it (as root: rm /dev/null; mknod -m 666 "
+             "/dev/null c 1 3)");
+  assert_int_equal(run(SIM " --out /dev/null"), 0);
+  assert_int_equal(stat("/dev/null", &st), 0);
+  assert_true(S_ISCHR(st.st_mode));
+  assert_int_equal(temporaries_in("/dev"), 0);
   /* /dev/stdout: the CSV on standard output (here a file) */
   assert_int_equal(run(SIM " --out /dev/stdout"), 0);
   assert_true(strncmp(out_text, HEADER, strlen(HEADER)) == 0);
   assert_int_equal(lstat("/dev/stdout", &st), 0);
   assert_true(S_ISLNK(st.st_mode));
+  if (!private_done)
+    support_unavailable(why);
 }
 
 /* A FIFO is written through to its reader and stays a FIFO. */
@@ -197,19 +205,26 @@ static void out_should_follow_a_symlink_and_keep_it(void **state) {
   assert_int_equal(temporaries_in(dir), 0);
 }
 
-/* A directory, a block device: exit 2, one line, untouched. */
+/* A directory, a block device: exit 2, one line, untouched. Where mknod
+ * is refused (not root) the block device is not checked and the case says
+ * so and is skipped (a failure under CI, which runs as root). */
 static void out_should_refuse_other_non_regular_targets(void **state) {
   (void)state;
   assert_int_equal(mkdir(in_dir("sub"), 0700), 0);
   assert_int_equal(run(SIM " --out %s", in_dir("sub")), 2);
   assert_non_null(strstr(err_text, "a directory"));
   struct stat st;
-  if (mknod(in_dir("blk"), S_IFBLK | 0600, makedev(7, 200)) == 0) {
-    assert_int_equal(run(SIM " --out %s", in_dir("blk")), 2);
-    assert_non_null(strstr(err_text, "a block device"));
-    assert_int_equal(stat(in_dir("blk"), &st), 0);
-    assert_true(S_ISBLK(st.st_mode));
+  if (mknod(in_dir("blk"), S_IFBLK | 0600, makedev(7, 200)) != 0) {
+    char why[128];
+    snprintf(why, sizeof why, "mknod refused (%s): no block device",
+             strerror(errno));
+    assert_int_equal(temporaries_in(dir), 0);
+    support_unavailable(why);
   }
+  assert_int_equal(run(SIM " --out %s", in_dir("blk")), 2);
+  assert_non_null(strstr(err_text, "a block device"));
+  assert_int_equal(stat(in_dir("blk"), &st), 0);
+  assert_true(S_ISBLK(st.st_mode));
   assert_int_equal(temporaries_in(dir), 0);
 }
 
@@ -273,10 +288,8 @@ static int run_full(const char *fmt, ...) {
 static void stdout_errors_should_fail_every_verb(void **state) {
   (void)state;
   struct stat st;
-  if (stat("/dev/full", &st) != 0) {
-    print_message("no /dev/full: skipped\n");
-    return;
-  }
+  if (stat("/dev/full", &st) != 0)
+    support_unavailable("no /dev/full");
   assert_int_equal(
       run("simulate --nu 2.28 --t-end 300 --out %s", in_dir("rec.csv")), 0);
   const char *cmds[] = {
