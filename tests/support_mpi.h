@@ -112,6 +112,39 @@ static inline pid_t rank_pid(pid_t mpirun_pid, int rank) {
   return found;
 }
 
+/* Jobs of SMALL on ranks[k] ranks of threads[k] threads each (k < n):
+ * each writes the serial tool's file, with the rows-per-rank note and the
+ * summary once (rank 0's), not once per rank. */
+static inline void mpi_ranks_should_match_serial(const int *ranks,
+                                                 const int *threads, size_t n) {
+  char dir[64], ref[128], out[128], args[1200];
+  grid_tmpdir(dir, "cli_mpi");
+  snprintf(ref, sizeof ref, "%s/serial.csv", dir);
+  snprintf(args, sizeof args, SMALL " --out %s 2>/dev/null", ref);
+  assert_int_equal(serial(args), 0);
+  for (size_t k = 0; k < n; k++) {
+    snprintf(out, sizeof out, "%s/n%d_t%d.csv", dir, ranks[k], threads[k]);
+    snprintf(args, sizeof args, SMALL " --threads %d --out %s 2>%s/err",
+             threads[k], out, dir);
+    int rc = mpirun(ranks[k], args);
+    if (rc != 0)
+      print_error("mpirun -n %d: exit %d\n", ranks[k], rc);
+    assert_int_equal(rc, 0);
+    grid_assert_same_file(ref, out);
+    char errp[128];
+    snprintf(errp, sizeof errp, "%s/err", dir);
+    size_t len = 0;
+    char *err = grid_slurp(errp, &len);
+    assert_non_null(strstr(err, "rows computed per rank"));
+    /* the summary once (rank 0), not once per rank */
+    const char *first = strstr(err, "Jy=0.05, mu=1.9: ");
+    assert_non_null(first);
+    assert_null(strstr(first + 1, "Jy=0.05, mu=1.9: "));
+    free(err);
+  }
+  grid_rmdir(dir);
+}
+
 /* The serial tool's CSV of LONG (2 threads) into ref, in dir. */
 static inline void mpi_long_reference(const char *dir, char *ref, size_t cap) {
   char args[1200];

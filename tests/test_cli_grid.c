@@ -14,6 +14,7 @@
 
 #include "support.h"
 #include "support_grid.h"
+#include "support_grid_stop.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -22,10 +23,6 @@
 /* A grid small enough for a test, wide enough to hold every regime of the
  * band edges: 7 speeds x 2 sweeps per row. */
 #define SMALL "--nu 2.4:2.7:0.05 --sweep both"
-/* A grid that takes a second or two on one thread (15 rows of 151 speeds x
- * 2 sweeps), to be interrupted by a signal part-way (after two rows: the
- * other 13 leave the test ample time to send its signal). */
-#define LONG "--nu 1.5:3.0:0.01 --sweep both --par Jy=0.05:0.064:0.001"
 /* A grid of 5 short rows (7 speeds x 2 sweeps, ~3.3 kB a row in the
  * journal), cut part-way by a limit on its size (a count of bytes, not a
  * race with the clock: no window to leave), then resumed. */
@@ -37,8 +34,6 @@
  * and its wall time, ref_wall; 0 without a terminal). */
 static char ref_dir[64], ref_csv[128], ref_tty[128], mid_csv[128];
 static double ref_wall;
-
-static int map(const char *args);
 
 static int have_script(void) {
   return grid_sh("command -v script >/dev/null 2>&1") == 0;
@@ -93,12 +88,6 @@ static int map_on_full_disk(const char *csv, int blocks, const char *errp) {
            "sh -c \"trap '' XFSZ; ulimit -f %d; exec %s map " MID
            " --out %s\" 2>%s",
            blocks, support_tool(), csv, errp);
-  return grid_sh(cmd);
-}
-
-static int map(const char *args) {
-  char cmd[1600];
-  snprintf(cmd, sizeof cmd, "%s map %s", support_tool(), args);
   return grid_sh(cmd);
 }
 
@@ -200,68 +189,16 @@ static void par_threads_should_give_identical_csv(void **state) {
   grid_rmdir(dir);
 }
 
-/* Stop a run of LONG with sig once its journal holds two rows; the run
- * dies of the signal (SIGTERM: after saying how far it got), leaves no
- * CSV, and keeps its journal. */
-static void interrupt(const char *dir, int sig, const char *csv) {
-  char cmd[1400], journal[160];
-  snprintf(journal, sizeof journal, "%s.journal", csv);
-  snprintf(cmd, sizeof cmd, "%s map " LONG " --out %s 2>%s/interrupted.err",
-           support_tool(), csv, dir);
-  pid_t pid = grid_spawn(cmd);
-  int ok = grid_wait_lines(journal, 3, pid, 60.0);
-  if (!ok)
-    print_error("the run ended before its journal had two rows\n");
-  assert_true(ok);
-  assert_int_equal(kill(pid, sig), 0);
-  int status = grid_wait(pid);
-  assert_true(WIFSIGNALED(status));
-  assert_int_equal(WTERMSIG(status), sig);
-  assert_false(grid_exists(csv));
-  assert_true(grid_exists(journal));
-  if (sig == SIGTERM) {
-    char errp[160];
-    snprintf(errp, sizeof errp, "%s/interrupted.err", dir);
-    size_t len = 0;
-    char *err = grid_slurp(errp, &len);
-    assert_non_null(strstr(err, "interrupted (SIGTERM): "));
-    assert_non_null(strstr(err, "--resume"));
-    free(err);
-  }
-}
-
-/* Interrupted (SIGTERM: the tool's handler; SIGKILL: no chance to do
- * anything, the journal may end in a cut line) and resumed: the CSV is
- * the one of an uninterrupted run, byte for byte, and the journal is gone.
- * Without --resume the journal is not overwritten. */
+/* Interrupted by SIGTERM (the tool's handler) and resumed: the CSV of an
+ * uninterrupted run (grid_interrupt_and_resume). The same by SIGKILL is
+ * in slow/test_cli_grid.c (make test-slow); a journal ending in a cut
+ * line, which SIGKILL may leave, is resumed below too (a full disk). */
 static void resume_should_finish_an_interrupted_run(void **state) {
   (void)state;
-  char dir[64], csv[128], journal[160], args[1400];
+  char dir[64];
   const char *ref = reference();
   grid_tmpdir(dir, "cli_grid");
-  snprintf(csv, sizeof csv, "%s/run.csv", dir);
-  snprintf(journal, sizeof journal, "%s.journal", csv);
-  const int sigs[] = {SIGTERM, SIGKILL};
-  for (int k = 0; k < 2; k++) {
-    interrupt(dir, sigs[k], csv);
-    size_t kept = grid_lines(journal) - 1;
-    snprintf(args, sizeof args, LONG " --out %s 2>%s/again.err", csv, dir);
-    assert_int_equal(map(args), 2);
-    assert_false(grid_exists(csv));
-    assert_int_equal(grid_lines(journal) - 1, kept);
-    snprintf(args, sizeof args,
-             LONG " --resume --threads 2 --out %s 2>%s/resume.err", csv, dir);
-    assert_int_equal(map(args), 0);
-    grid_assert_same_file(ref, csv);
-    assert_false(grid_exists(journal));
-    char errp[160];
-    snprintf(errp, sizeof errp, "%s/resume.err", dir);
-    size_t len = 0;
-    char *err = grid_slurp(errp, &len);
-    assert_non_null(strstr(err, "resuming"));
-    free(err);
-    remove(csv);
-  }
+  grid_interrupt_and_resume(dir, ref, SIGTERM);
   grid_rmdir(dir);
 }
 

@@ -1,16 +1,13 @@
 /* bin/cylstab-mpi under mpirun (Open MPI), run as programs: rank 0 writes
- * the CSV of the serial tool byte for byte on 1, 2 and 3 ranks (3 on two
- * cores: --oversubscribe), threads per rank included; a job whose rank 1 is
- * killed (SIGKILL) or which is stopped (SIGTERM to mpirun) leaves the rows
- * done in its journal and a resume, under MPI or not, writes the CSV of an
- * uninterrupted run; bad input is refused by rank 0 alone, once, with exit
- * 2 and no file, also when only rank 0 can see it (an existing journal);
- * a row whose solver fails is reported with its rank, the others kept.
- *
- * Of the stopped jobs, the SIGKILL of rank 1 (resumed on 3 ranks) is here;
- * SIGTERM to rank 0 and to mpirun (each a job of LONG and its resume) are
- * in slow/test_cli_mpi.c, run by `make test-slow`. Needs Open MPI
- * (support_mpi.h). */
+ * the CSV of the serial tool byte for byte on 2 and 3 ranks (3 on two
+ * cores: --oversubscribe); bad input is refused by rank 0 alone, once,
+ * with exit 2 and no file, also when only rank 0 can see it (an existing
+ * journal); a row whose solver fails is reported with its rank, the
+ * others kept. The slow cases, in slow/test_cli_mpi.c (make test-slow):
+ * 1 rank, 2 ranks of 2 threads, and the jobs stopped part-way (SIGKILL of
+ * rank 1, SIGTERM to rank 0, SIGTERM to mpirun: each a run of LONG long
+ * enough for the signal to arrive part-way, and its resume). Needs Open
+ * MPI (support_mpi.h). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -26,50 +23,13 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* 1, 2, 3 ranks (and 2 ranks of 2 threads): the serial tool's file. */
+/* 2 and 3 ranks (3 on two cores: --oversubscribe): the serial tool's
+ * file (1 rank and 2 ranks of 2 threads: slow/test_cli_mpi.c). */
 static void mpi_ranks_should_write_the_serial_csv(void **state) {
   (void)state;
   need_mpi();
-  char dir[64], ref[128], out[128], args[1200];
-  grid_tmpdir(dir, "cli_mpi");
-  snprintf(ref, sizeof ref, "%s/serial.csv", dir);
-  snprintf(args, sizeof args, SMALL " --out %s 2>/dev/null", ref);
-  assert_int_equal(serial(args), 0);
-  const int ranks[] = {1, 2, 3, 2}, threads[] = {1, 1, 1, 2};
-  for (int k = 0; k < 4; k++) {
-    snprintf(out, sizeof out, "%s/n%d_t%d.csv", dir, ranks[k], threads[k]);
-    snprintf(args, sizeof args, SMALL " --threads %d --out %s 2>%s/err",
-             threads[k], out, dir);
-    int rc = mpirun(ranks[k], args);
-    if (rc != 0)
-      print_error("mpirun -n %d: exit %d\n", ranks[k], rc);
-    assert_int_equal(rc, 0);
-    grid_assert_same_file(ref, out);
-    char errp[128];
-    snprintf(errp, sizeof errp, "%s/err", dir);
-    size_t len = 0;
-    char *err = grid_slurp(errp, &len);
-    assert_non_null(strstr(err, "rows computed per rank"));
-    /* the summary once (rank 0), not once per rank */
-    const char *first = strstr(err, "Jy=0.05, mu=1.9: ");
-    assert_non_null(first);
-    assert_null(strstr(first + 1, "Jy=0.05, mu=1.9: "));
-    free(err);
-  }
-  grid_rmdir(dir);
-}
-
-/* A job stopped part-way by the SIGKILL of rank 1 (mpirun then ends the
- * job; rank 0 keeps what it journaled), resumed on 3 ranks: the serial
- * file. */
-static void mpi_job_stopped_should_resume_to_the_same_csv(void **state) {
-  (void)state;
-  need_mpi();
-  char dir[64], ref[128];
-  grid_tmpdir(dir, "cli_mpi");
-  mpi_long_reference(dir, ref, sizeof ref);
-  mpi_stop_and_resume(dir, ref, MPI_KILL_RANK1);
-  grid_rmdir(dir);
+  const int ranks[] = {2, 3}, threads[] = {1, 1};
+  mpi_ranks_should_match_serial(ranks, threads, 2);
 }
 
 /* Bad input: rank 0 says it once, every rank stops, exit 2, no file; an
@@ -163,7 +123,6 @@ static void mpi_failing_row_should_be_reported_with_its_rank(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(mpi_ranks_should_write_the_serial_csv),
-      cmocka_unit_test(mpi_job_stopped_should_resume_to_the_same_csv),
       cmocka_unit_test(mpi_bad_input_should_exit_2_once),
       cmocka_unit_test(mpi_failing_row_should_be_reported_with_its_rank),
   };
