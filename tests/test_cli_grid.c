@@ -1,10 +1,11 @@
 /* `cylstab map --par` run as a program: the rows of a grid equal separate
  * maps run with --set KEY=value; the CSV is the same on 1, 2 and 3
- * threads; a run stopped by SIGTERM or SIGKILL and resumed writes the CSV
- * of an uninterrupted run (so does one stopped by SIGINT, Ctrl-C); a
- * damaged journal line is found and its row computed again; bad input is
- * refused with exit 2 and no file; the progress bar on a terminal is
- * throttled and says the time left. */
+ * threads; a run stopped by SIGINT (Ctrl-C) or by a full disk and
+ * resumed writes the CSV of an uninterrupted run (stopped by SIGTERM or
+ * SIGKILL: slow/test_cli_grid.c, make test-slow); a damaged journal line
+ * is found and its row computed again; bad input is refused with exit 2
+ * and no file; the progress bar on a terminal is throttled and says the
+ * time left. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -189,24 +190,14 @@ static void par_threads_should_give_identical_csv(void **state) {
   grid_rmdir(dir);
 }
 
-/* Interrupted by SIGTERM (the tool's handler) and resumed: the CSV of an
- * uninterrupted run (grid_interrupt_and_resume). The same by SIGKILL is
- * in slow/test_cli_grid.c (make test-slow); a journal ending in a cut
- * line, which SIGKILL may leave, is resumed below too (a full disk). */
-static void resume_should_finish_an_interrupted_run(void **state) {
-  (void)state;
-  char dir[64];
-  const char *ref = reference();
-  grid_tmpdir(dir, "cli_grid");
-  grid_interrupt_and_resume(dir, ref, SIGTERM);
-  grid_rmdir(dir);
-}
-
 /* Ctrl-C (SIGINT, what a terminal sends to make chart): the run says it
  * was interrupted by SIGINT, how far it got and that --resume continues,
  * dies of the signal, keeps its journal; resumed on 1 thread (the
  * reference ran on 2), it writes the uninterrupted CSV. One interrupted
- * run and one resume: the reference is shared with the other cases. */
+ * run and one resume: the reference is shared with the other cases. The
+ * same stopped by SIGTERM and by SIGKILL: slow/test_cli_grid.c (make
+ * test-slow); a journal ending in a cut line, which SIGKILL may leave, is
+ * resumed here too (a full disk). */
 static void sigint_should_stop_and_resume_to_the_same_csv(void **state) {
   (void)state;
   char dir[64], csv[128], journal[160], args[1400], errp[160];
@@ -222,7 +213,7 @@ static void sigint_should_stop_and_resume_to_the_same_csv(void **state) {
   dfl.sa_handler = SIG_DFL;
   sigemptyset(&dfl.sa_mask);
   assert_int_equal(sigaction(SIGINT, &dfl, &old), 0);
-  interrupt(dir, SIGINT, csv);
+  grid_interrupt(dir, SIGINT, csv);
   sigaction(SIGINT, &old, NULL);
   snprintf(errp, sizeof errp, "%s/interrupted.err", dir);
   size_t len = 0;
@@ -319,6 +310,14 @@ static void full_disk_should_keep_the_rows_written(void **state) {
   assert_non_null(strstr(err, "writing failed"));
   free(err);
   assert_true(kept >= 2); /* the header and at least one row */
+  /* without --resume the journal is refused, not overwritten */
+  snprintf(args, sizeof args, MID " --out %s 2>%s", csv, errp);
+  assert_int_equal(map(args), 2);
+  assert_false(grid_exists(csv));
+  assert_int_equal(grid_lines(journal), kept);
+  err = grid_slurp(errp, &len);
+  assert_non_null(strstr(err, "--resume"));
+  free(err);
   snprintf(args, sizeof args, MID " --resume --out %s 2>%s", csv, errp);
   assert_int_equal(map(args), 0);
   grid_assert_same_file(ref, csv);
@@ -433,7 +432,6 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(par_rows_should_equal_maps_run_with_set),
       cmocka_unit_test(par_threads_should_give_identical_csv),
-      cmocka_unit_test(resume_should_finish_an_interrupted_run),
       cmocka_unit_test(sigint_should_stop_and_resume_to_the_same_csv),
       cmocka_unit_test(damaged_journal_line_should_be_found_and_redone),
       cmocka_unit_test(full_disk_should_keep_the_rows_written),
