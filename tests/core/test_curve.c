@@ -2,7 +2,10 @@
  * closed Hopf curve (an ellipse) with l1 along it, the Bautin, Bogdanov-
  * Takens, double-Hopf and zero-Hopf points of textbook systems, an NS
  * curve with its angle and strong resonances, an LPC curve and a PD curve
- * of systems whose cycles are known exactly; and the error paths. */
+ * of systems whose cycles are known exactly; and the error paths. The NS
+ * curve single-stepped with Broyden's Jacobian and the PD curve meeting an
+ * NS and a fold of cycles (seconds each) are in ../slow/test_curve.c, run
+ * by `make test-slow`; the helpers both use are in support_curve.h. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -15,92 +18,11 @@
 #include "cylstab/core/hopf.h"
 #include "cylstab/core/periodic.h"
 #include "support_core.h"
+#include "support_curve.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
-
-#define PI 3.14159265358979323846
-
-/* The second parameter, set by the curve through set_q. */
-typedef struct qpar {
-  double q;
-  double q_refuse; /* set_q refuses q above this (HUGE_VAL: never) */
-  size_t calls;
-} qpar;
-
-static int set_q(void *user, double q) {
-  qpar *u = user;
-  u->calls++;
-  if (q > u->q_refuse)
-    return 1;
-  u->q = q;
-  return 0;
-}
-
-static cylstab_curve_problem problem(cylstab_ode ode, double q) {
-  cylstab_curve_problem pb;
-  memset(&pb, 0, sizeof pb);
-  pb.ode = ode;
-  pb.set_q = set_q;
-  pb.q = q;
-  return pb;
-}
-
-/* The single Hopf point of ode along p in [a, b] at the current q (the
- * one-parameter scan of hopf.h). */
-static cylstab_hopf_point hopf_start(const cylstab_ode *ode, double a, double b,
-                                     const double *x0) {
-  cylstab_hopf_opts ho;
-  cylstab_hopf_opts_default(&ho);
-  cylstab_hopf_point h[4];
-  size_t nf = 0;
-  cylstab_diag d;
-  int st = cylstab_hopf_scan(ode, a, b, 21, NULL, NULL, x0, &ho, h, 4, &nf, &d);
-  if (st != CYLSTAB_OK)
-    fprintf(stderr, "hopf scan: %s\n", d.message);
-  assert_int_equal(st, CYLSTAB_OK);
-  assert_int_equal(nf, 1);
-  return h[0];
-}
-
-static void run_hopf(const cylstab_curve_problem *pb,
-                     const cylstab_hopf_point *h, const cylstab_curve_opts *co,
-                     cylstab_curve *c) {
-  cylstab_diag d;
-  int st = cylstab_curve_hopf(pb, h, co, c, &d);
-  if (st != CYLSTAB_OK)
-    fprintf(stderr, "hopf curve: %s\n", d.message);
-  assert_int_equal(st, CYLSTAB_OK);
-}
-
-static const cylstab_curve_point *find_label(const cylstab_curve *c, int label,
-                                             size_t nth) {
-  for (size_t i = 0; i < c->n; i++)
-    if (c->pts[i].label == label && nth-- == 0)
-      return &c->pts[i];
-  return NULL;
-}
-
-static size_t count_label(const cylstab_curve *c, int label) {
-  size_t k = 0;
-  for (size_t i = 0; i < c->n; i++)
-    k += c->pts[i].label == label;
-  return k;
-}
-
-/* Every point the curve reports meets newton_tol (the library's own
- * check, asserted for every curve of this file). */
-static void assert_residuals(const cylstab_curve *c, double tol) {
-  for (size_t i = 0; i < c->n; i++)
-    assert_true(c->pts[i].residual <= tol);
-}
-
-static void print_ends(const char *name, const cylstab_curve *c) {
-  for (int k = 0; k < 2; k++)
-    fprintf(stderr, "%s: direction %d ended %s: %s\n", name, k ? 1 : -1,
-            cylstab_curve_end_name(c->end[k]), c->end_reason[k]);
-}
 
 /* ---- a closed Hopf curve: an ellipse -------------------------------------
  * With u = x - c(p, q), c = (0.3 sin q, 0.2 p q) (an equilibrium that
@@ -444,90 +366,6 @@ static void zero_hopf_should_be_at_the_fold_of_equilibria(void **state) {
   cylstab_curve_free(&c);
 }
 
-/* ---- cycles
- * ------------------------------------------------------------------ */
-
-static cylstab_shooter *shooter(const cylstab_ode *ode) {
-  cylstab_periodic_opts po;
-  cylstab_periodic_opts_default(&po);
-  cylstab_shooter *s = NULL;
-  cylstab_diag d;
-  assert_int_equal(cylstab_shooter_create(ode, &po, &s, &d), CYLSTAB_OK);
-  return s;
-}
-
-/* The first special point of the given type on the branch through the
- * orbit found from a simulation at p0, continued over [a, b] in dir. */
-static cylstab_cont_point branch_point(const cylstab_ode *ode, double p0,
-                                       const double *y0, double a, double b,
-                                       int dir, int type) {
-  cylstab_shooter *s = shooter(ode);
-  cylstab_orbit o;
-  cylstab_diag d;
-  memset(&o, 0, sizeof o);
-  int st = cylstab_periodic_guess_sim(s, p0, y0, &o, &d);
-  if (st == CYLSTAB_OK)
-    st = cylstab_periodic_solve(s, &o, &d);
-  if (st != CYLSTAB_OK)
-    fprintf(stderr, "orbit: %s\n", d.message);
-  assert_int_equal(st, CYLSTAB_OK);
-  cylstab_cont_opts cop;
-  cylstab_cont_opts_default(a, b, &cop);
-  cop.direction = dir;
-  cylstab_branch br;
-  assert_int_equal(cylstab_continue(s, &o, &cop, &br, &d), CYLSTAB_OK);
-  cylstab_cont_point pt;
-  memset(&pt, 0, sizeof pt);
-  int found = 0;
-  for (size_t i = 0; i < br.n && !found; i++)
-    if (br.pts[i].type == type) {
-      pt = br.pts[i];
-      found = 1;
-    }
-  assert_true(found);
-  assert_true(pt.located);
-  cylstab_branch_free(&br);
-  cylstab_shooter_free(s);
-  return pt;
-}
-
-static void run_cycle(const cylstab_curve_problem *pb, int kind,
-                      const cylstab_cont_point *start,
-                      const cylstab_curve_opts *co, cylstab_curve *c) {
-  cylstab_diag d;
-  int st = cylstab_curve_cycle(pb, kind, start, co, c, &d);
-  if (st != CYLSTAB_OK)
-    fprintf(stderr, "cycle curve: %s\n", d.message);
-  assert_int_equal(st, CYLSTAB_OK);
-}
-
-/* ---- Neimark-Sacker: two Hopf normal forms, made two-parameter -----------
- * r' = r (p - r^2), th1' = 1;  rho' = rho (r^2 - a - rho^2), th2' = w2,
- * a = p + q + (p - 1)^2 - 3/2, w2 = 1.05 + 0.15 p. The cycle r = sqrt(p),
- * rho = 0 (period 2 pi) has multipliers 1, e^{-4 pi p} and
- * e^{2 pi (p - a)} e^{+-2 pi i w2}: NS where p = a, i.e. on the parabola
- * q = 3/2 - (p - 1)^2, with the angle 2 pi (0.05 + 0.15 p); q has its
- * maximum (fold) at p = 1, the angle passes pi/2 (R4) at p = 4/3 and
- * 2 pi/3 (R3) at p = 17/9. */
-static int ns_rhs(double t, const double *y, double p, double *f, void *user) {
-  (void)t;
-  double q = ((const qpar *)user)->q;
-  double a = p + q + (p - 1.0) * (p - 1.0) - 1.5, w2 = 1.05 + 0.15 * p;
-  double r2 = y[0] * y[0] + y[1] * y[1];
-  double g = r2 - a - (y[2] * y[2] + y[3] * y[3]);
-  f[0] = y[0] * (p - r2) - y[1];
-  f[1] = y[1] * (p - r2) + y[0];
-  f[2] = y[2] * g - w2 * y[3];
-  f[3] = y[3] * g + w2 * y[2];
-  return 0;
-}
-
-static cylstab_cont_point ns_start(qpar *u, cylstab_ode *ode) {
-  *ode = support_ode(4, ns_rhs, u);
-  const double y0[4] = {1.0, 0.0, 0.01, 0.0};
-  return branch_point(ode, 1.7, y0, 1.3, 1.7, -1, CYLSTAB_PT_NS);
-}
-
 /* Tolerances: the curve 1e-7 and the angle 1e-8 (required; Newton's
  * residual 1e-10 with multipliers from CVODE at rtol 1e-12 leave ~5e-11);
  * R4 at (4/3, 25/18) and R3 at (17/9, 1.5 - (8/9)^2) to 1e-7 (kappa is an
@@ -595,43 +433,6 @@ static void ns_curve_should_follow_the_closed_form(void **state) {
   cylstab_curve_free(&c);
 }
 
-/* The same curve with cycle_jac = BROYDEN and single-stepped through set /
- * iterate / test: the same points to the same tolerances. */
-static void ns_curve_should_single_step_with_broyden(void **state) {
-  (void)state;
-  qpar u = {1.25, HUGE_VAL, 0};
-  cylstab_ode ode;
-  cylstab_cont_point ns = ns_start(&u, &ode);
-  cylstab_curve_problem pb = problem(ode, 1.25);
-  cylstab_curve_opts co;
-  cylstab_curve_opts_default(0.9, 1.6, 1.0, 2.0, &co);
-  co.cycle_jac = CYLSTAB_CURVE_JAC_BROYDEN;
-  cylstab_curve_run *r = NULL;
-  cylstab_diag d;
-  assert_int_equal(
-      cylstab_curve_cycle_set(&pb, CYLSTAB_CURVE_NS, &ns, &co, &r, &d),
-      CYLSTAB_OK);
-  assert_int_equal(cylstab_curve_last(r)->label, CYLSTAB_CL_START);
-  size_t steps = 0;
-  while (cylstab_curve_test(r) == CYLSTAB_NOT_CONVERGED) {
-    assert_int_equal(cylstab_curve_iterate(r, &d), CYLSTAB_OK);
-    const cylstab_curve_point *l = cylstab_curve_last(r);
-    assert_true(fabs(l->q - (1.5 - (l->p - 1.0) * (l->p - 1.0))) < 1e-7);
-    assert_true(++steps < 1000);
-  }
-  cylstab_curve c;
-  assert_int_equal(cylstab_curve_finish(r, &c, &d), CYLSTAB_OK);
-  cylstab_curve_run_free(r);
-  fprintf(stderr, "NS, Broyden: %zu points in %zu steps, %ld iterations\n", c.n,
-          steps, c.newton_iters);
-  const cylstab_curve_point *r4 = find_label(&c, CYLSTAB_CL_R4, 0);
-  assert_non_null(r4);
-  assert_true(fabs(r4->p - 4.0 / 3.0) < 1e-7);
-  assert_non_null(find_label(&c, CYLSTAB_CL_FOLD, 0));
-  assert_residuals(&c, co.newton_tol);
-  cylstab_curve_free(&c);
-}
-
 /* ---- fold of cycles: r' = r (a + b r^2 - r^4), th' = 1 + r^2/2 -------------
  * p = a, q = b. Cycles r^2 = (b +- sqrt(b^2 + 4a))/2: they meet in a fold
  * on the parabola b^2 + 4a = 0 (b > 0), at r^2 = b/2 with the period
@@ -687,30 +488,6 @@ static void lpc_curve_should_follow_the_parabola(void **state) {
   cylstab_curve_free(&c);
 }
 
-/* ---- period doubling on a Moebius band ------------------------------------
- * Cycle r = 1, z = 0 of theta' = 1 (cylindrical coordinates), with the
- * deviation d = (r - 1, z) driven by
- *   d' = (J/2 + R(theta/2) diag(a, b) R(theta/2)^T) d - |d|^2 d,
- * J the rotation generator: in the frame e = R(theta/2)^T d that turns by
- * half a revolution per period, e' = diag(a, b) e - |e|^2 e, so after one
- * period d returns rotated by pi: multipliers -e^{2 pi a}, -e^{2 pi b} (and
- * 1). R D R^T = (a+b)/2 I + (a-b)/2 [[cos, sin], [sin, -cos]] (theta) is
- * smooth. With a = p + q^2/2 - 1, b = -1: PD on p = 1 - q^2/2. To 1e-7. */
-static int pd_rhs(double t, const double *y, double p, double *f, void *user) {
-  (void)t;
-  double q = ((const qpar *)user)->q;
-  double a = p + 0.5 * q * q - 1.0, b = -1.0;
-  double r = hypot(y[0], y[1]), c = y[0] / r, s = y[1] / r;
-  double d1 = r - 1.0, d2 = y[2], dd = d1 * d1 + d2 * d2;
-  double h = 0.5 * (a + b), k = 0.5 * (a - b);
-  double rp = (h + k * c) * d1 + (-0.5 + k * s) * d2 - dd * d1;
-  double zp = (0.5 + k * s) * d1 + (h - k * c) * d2 - dd * d2;
-  f[0] = rp * c - y[1];
-  f[1] = rp * s + y[0];
-  f[2] = zp;
-  return 0;
-}
-
 static void pd_curve_should_follow_the_closed_form(void **state) {
   (void)state;
   qpar u = {0.5, HUGE_VAL, 0};
@@ -747,55 +524,6 @@ static void pd_curve_should_follow_the_closed_form(void **state) {
   assert_int_equal(c.end[0], CYLSTAB_CURVE_END_RANGE);
   assert_int_equal(c.end[1], CYLSTAB_CURVE_END_RANGE);
   assert_int_equal(c.n_special, 2);
-  assert_residuals(&c, co.newton_tol);
-  cylstab_curve_free(&c);
-}
-
-/* The same Moebius cycle with a decoupled oscillator (u, v), u' = c u -
- * 0.3 v, v' = 0.3 u + c v, c = q - 4/5 (multipliers e^{2 pi c} e^{+-0.6 pi
- * i}), and a decoupled real mode e' = (q - 1) e (multiplier e^{2 pi (q -
- * 1)}): on the PD curve p = 1 - q^2/2 the pair crosses the unit circle at
- * q = 4/5 (PDNS at (0.68, 0.8)) and the real multiplier crosses +1 at q = 1
- * (LPPD at (0.5, 1)). To 1e-7 (products of multipliers through zero,
- * linear in the arclength). */
-static int pd_meet_rhs(double t, const double *y, double p, double *f,
-                       void *user) {
-  double q = ((const qpar *)user)->q, c = q - 0.8;
-  pd_rhs(t, y, p, f, user);
-  f[3] = c * y[3] - 0.3 * y[4];
-  f[4] = 0.3 * y[3] + c * y[4];
-  f[5] = (q - 1.0) * y[5];
-  return 0;
-}
-
-static void pd_curve_should_meet_ns_and_a_fold_of_cycles(void **state) {
-  (void)state;
-  qpar u = {0.5, HUGE_VAL, 0};
-  cylstab_ode ode = support_ode(6, pd_meet_rhs, &u);
-  const double y0[6] = {1.1, 0.0, 0.05, 0.01, 0.0, 0.01};
-  cylstab_cont_point pd =
-      branch_point(&ode, 0.8, y0, 0.8, 0.95, 1, CYLSTAB_PT_PD);
-  cylstab_curve_problem pb = problem(ode, 0.5);
-  cylstab_curve_opts co;
-  cylstab_curve_opts_default(0.0, 1.5, 0.4, 1.2, &co);
-  co.direction = 1;
-  cylstab_curve c;
-  run_cycle(&pb, CYLSTAB_CURVE_PD, &pd, &co, &c);
-  print_ends("PD meeting NS", &c);
-  const cylstab_curve_point *pdns = find_label(&c, CYLSTAB_CL_PDNS, 0);
-  const cylstab_curve_point *lppd = find_label(&c, CYLSTAB_CL_LPPD, 0);
-  assert_non_null(pdns);
-  assert_non_null(lppd);
-  fprintf(stderr,
-          "PDNS at p = %.12f, q = %.12f; LPPD at p = %.12f, q = %.12f\n",
-          pdns->p, pdns->q, lppd->p, lppd->q);
-  assert_true(fabs(pdns->q - 0.8) < 1e-7 && fabs(pdns->p - 0.68) < 1e-7);
-  assert_true(fabs(lppd->q - 1.0) < 1e-7 && fabs(lppd->p - 0.5) < 1e-7);
-  assert_int_equal(count_label(&c, CYLSTAB_CL_PDNS), 1);
-  assert_int_equal(count_label(&c, CYLSTAB_CL_LPPD), 1);
-  for (size_t i = 0; i < c.n; i++)
-    assert_true(fabs(c.pts[i].p - (1.0 - 0.5 * c.pts[i].q * c.pts[i].q)) <
-                1e-7);
   assert_residuals(&c, co.newton_tol);
   cylstab_curve_free(&c);
 }
@@ -995,10 +723,8 @@ int main(void) {
       cmocka_unit_test(neutral_saddle_of_the_rest_should_not_be_double_hopf),
       cmocka_unit_test(zero_hopf_should_be_at_the_fold_of_equilibria),
       cmocka_unit_test(ns_curve_should_follow_the_closed_form),
-      cmocka_unit_test(ns_curve_should_single_step_with_broyden),
       cmocka_unit_test(lpc_curve_should_follow_the_parabola),
       cmocka_unit_test(pd_curve_should_follow_the_closed_form),
-      cmocka_unit_test(pd_curve_should_meet_ns_and_a_fold_of_cycles),
       cmocka_unit_test(hopf_start_off_the_curve_should_be_refused),
       cmocka_unit_test(cycle_start_that_is_not_special_should_be_refused),
       cmocka_unit_test(impossible_newton_tol_should_fail_the_start),
