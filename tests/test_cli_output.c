@@ -322,6 +322,56 @@ static void stdout_errors_should_fail_every_verb(void **state) {
   assert_non_null(strstr(err_text, "writing failed: No space left"));
 }
 
+/* Occurrences of needle in hay. */
+static int count_of(const char *hay, const char *needle) {
+  int n = 0;
+  for (const char *p = strstr(hay, needle); p != NULL;
+       p = strstr(p + 1, needle))
+    n++;
+  return n;
+}
+
+/* --version and the unknown-verb line on a full or closed standard output
+ * fail too (they exited 0 / 2 with the output lost), and a failure of
+ * --out - is said once (the final check of standard output said it a
+ * second time, as "Input/output error"). */
+static void stdout_errors_should_be_reported_once(void **state) {
+  (void)state;
+  struct stat st;
+  if (stat("/dev/full", &st) != 0) {
+    print_message("no /dev/full: skipped\n");
+    return;
+  }
+  const struct {
+    const char *args;
+    int rc;
+  } cases[] = {
+      {"--version", 1},
+      {"no-such-verb --json", 2},
+      {SIM " --out -", 1},
+      {"map --nu 1:1.1:0.1 --quiet --out -", 1},
+  };
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    int rc = run_full("%s", cases[i].args);
+    if (rc != cases[i].rc || count_of(err_text, "writing failed") != 1 ||
+        strstr(err_text, "No space left") == NULL)
+      fail_msg("%s > /dev/full: exit %d, stderr: %s", cases[i].args, rc,
+               err_text);
+  }
+  /* a closed standard output: EBADF, said once */
+  const char *closed[] = {"--version", "params", SIM " --out -"};
+  for (size_t i = 0; i < sizeof closed / sizeof closed[0]; i++) {
+    char cmd[1400];
+    snprintf(cmd, sizeof cmd, "%s %s >&- 2>%s", support_tool(), closed[i],
+             in_dir("stderr"));
+    int rc = system(cmd);
+    support_slurp(in_dir("stderr"), err_text, sizeof err_text);
+    if (!WIFEXITED(rc) || WEXITSTATUS(rc) != 1 ||
+        count_of(err_text, "writing failed") != 1)
+      fail_msg("%s >&-: status %#x, stderr: %s", closed[i], rc, err_text);
+  }
+}
+
 /* Start the tool with args (argv, NULL-terminated) and the fatal signals
  * at their default action (a shell's background job would ignore SIGINT);
  * wait until a temporary exists in dir, send sig, and return the wait
@@ -416,6 +466,7 @@ int main(void) {
       cmocka_unit_test(out_should_keep_the_mode_of_a_replaced_file),
       cmocka_unit_test(out_should_refuse_an_input_as_the_output),
       cmocka_unit_test(stdout_errors_should_fail_every_verb),
+      cmocka_unit_test(stdout_errors_should_be_reported_once),
       cmocka_unit_test(interrupted_runs_should_leave_the_previous_file),
   };
   return cmocka_run_group_tests(tests, setup_dir, remove_dir);

@@ -19,6 +19,9 @@
 /* The reason of a failed write to standard output seen before the end
  * (cli_json_write), for cli_close_stdout's message; 0 if none. */
 static int stdout_errno;
+/* a failed write on standard output already reported (by cli_out_commit
+ * for --out -): cli_close_stdout does not report it a second time */
+static int stdout_reported;
 
 void cli_init(cli_ctx *ctx, const char *verb, int argc) {
   memset(ctx, 0, sizeof *ctx);
@@ -609,9 +612,11 @@ static int stream_error(FILE *f) {
 int cli_out_commit(const cli_ctx *ctx, cli_out *out) {
   if (out->is_stdout) {
     int e = stream_error(stdout);
-    if (e != 0)
+    if (e != 0) {
+      stdout_reported = 1;
       return cli_error(ctx, CLI_FAIL, "--out -: writing failed: %s",
                        strerror(e));
+    }
     return CLI_OK;
   }
   int e = stream_error(out->f);
@@ -640,6 +645,8 @@ int cli_out_commit(const cli_ctx *ctx, cli_out *out) {
 
 int cli_out_fail(const cli_ctx *ctx, cli_out *out) {
   int e = out->f != NULL ? stream_error(out->f) : 0;
+  if (out->is_stdout)
+    stdout_reported = 1;
   int rc = cli_error(ctx, CLI_FAIL, "--out %s: writing failed: %s",
                      out->path != NULL ? out->path : "-",
                      strerror(e != 0 ? e : EIO));
@@ -665,6 +672,8 @@ int cli_close_stdout(const char *verb, int rc) {
     e = errno;
   if (e == 0 && stdout_errno == 0)
     return rc;
+  if (stdout_reported)
+    return rc != CLI_OK ? rc : CLI_FAIL;
   /* the reason seen at the failed write, when the stream only remembers
    * that one failed */
   if (stdout_errno != 0 && (e == 0 || e == EIO))

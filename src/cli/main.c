@@ -72,7 +72,7 @@ int main(int argc, char **argv) {
   }
   if (strcmp(argv[1], "--version") == 0) {
     printf("cylstab %s\n", cylstab_version());
-    return CLI_OK;
+    return cli_close_stdout("version", CLI_OK);
   }
   for (size_t i = 0; i < N_VERBS; i++)
     if (strcmp(argv[1], verbs[i].name) == 0)
@@ -93,5 +93,5 @@ int main(int argc, char **argv) {
       cli_json_error_write(stdout, msg, CLI_USAGE);
       break;
     }
-  return CLI_USAGE;
+  return cli_close_stdout("usage", CLI_USAGE);
 }
