@@ -166,8 +166,9 @@ static void unbounded_requests_should_be_refused_up_front(void **state) {
 
 /* Input that was silently accepted: empty parts of a range or a list
  * (strtok collapsed them: "1::2" was 1:2, "0,,0,0,0,0,0" six numbers),
- * trailing junk after a name, a subnormal number (refused as "not a
- * finite number": it is finite, and refused now for what it is). */
+ * trailing junk after a name. A subnormal number (refused as "not a
+ * finite number") is a number: mass = 1e-320 is refused for the R it
+ * makes, a number that underflows to 0 for that. */
 static void silently_accepted_input_should_be_refused(void **state) {
   (void)state;
   expect(2, W("--nu '1::2'", "B '' is empty"), "hopf --nu 1::2");
@@ -183,8 +184,9 @@ static void silently_accepted_input_should_be_refused(void **state) {
          in_dir("s.csv"));
   expect(2, W("aero", "piecewise junk"), "params --set 'aero=piecewise junk'");
   expect(2, W("method", "bdf xyz"), "params --set 'method=bdf xyz'");
-  expect(2, W("--nu: '1e-320' is subnormal"), "params --nu 1e-320");
-  expect(2, W("mass: '1e-320' is subnormal"), "params --set mass=1e-320");
+  expect(2, W("R = rho s l/(2 m) = inf", "mass"), "params --set mass=1e-320");
+  expect(2, W("--nu: '1e-400' is too small for a double"),
+         "params --nu 1e-400");
   expect(2, W("out of the range of a double"), "params --nu 1e999");
   expect(0, NULL, "params --set 'aero = linear '");
 }
@@ -247,6 +249,55 @@ static void classify_should_handle_rest_directories_and_nul(void **state) {
   expect(2, W("nul.csv:3: a NUL byte"), "classify --in %s", in_dir("nul.csv"));
 }
 
+/* simulate writes the values of a motion decayed below the smallest
+ * normal double in the shortest form that reads back (-2.84e-309), and
+ * classify refused its own output as "subnormal"; a gyroscope record
+ * refused 1e-320 as "not a finite number". Both read them now. */
+static void readers_should_read_subnormal_numbers(void **state) {
+  (void)state;
+  expect(0, NULL,
+         "simulate --nu 0.8 --t-end 200 --y0 0,0,3e-308,0,3e-308,0 --out %s",
+         in_dir("decay.csv"));
+  char text[1 << 16];
+  support_slurp(in_dir("decay.csv"), text, sizeof text);
+  assert_non_null(strstr(text, "e-309")); /* the case is in the file */
+  expect(0, NULL, "classify --in %s", in_dir("decay.csv"));
+  expect(0, NULL, "simulate --format gy521 --nu 2.28 --samples 4000 --out %s",
+         in_dir("rec.txt"));
+  char cmd[256];
+  snprintf(cmd, sizeof cmd, "sed -i '5s/[^ ]*$/1e-320/' %s", in_dir("rec.txt"));
+  assert_int_equal(system(cmd), 0);
+  support_slurp(in_dir("rec.txt"), text, sizeof text);
+  assert_non_null(strstr(text, " 1e-320\n"));
+  expect(0, NULL, "record %s --nu 2.28", in_dir("rec.txt"));
+}
+
+/* The gyroscope record reader: a directory was "read error after line 0"
+ * (exit 1); /dev/zero (NUL bytes, no newline) and an endless stream of
+ * comment lines were read forever; the samples were bounded by a fixed
+ * 10 million, not by series_max_rows. */
+static void record_reader_should_refuse_what_is_not_a_record(void **state) {
+  (void)state;
+  expect(2, W("is a directory"), "record %s --nu 2.28", dir);
+  expect(2, W("/dev/zero: line 1: a NUL byte"), "record /dev/zero --nu 2.28");
+  FILE *f = fopen(in_dir("comments.txt"), "w");
+  assert_non_null(f);
+  for (int i = 0; i < 1001; i++)
+    fputs("# a comment\n\n", f);
+  fclose(f);
+  expect(2, W("more than 1000 blank or comment lines", "series_max_rows"),
+         "record %s --nu 2.28 --set series_max_rows=1000",
+         in_dir("comments.txt"));
+  f = fopen(in_dir("long.txt"), "w");
+  assert_non_null(f);
+  fputs("t ax ay az wx wy wz\n", f);
+  for (int i = 0; i < 1001; i++)
+    fprintf(f, "%d 0 0 16384 %d 0 0\n", 17 * i, (i % 40) - 20);
+  fclose(f);
+  expect(2, W("more than 1000 samples", "series_max_rows"),
+         "record %s --nu 2.28 --set series_max_rows=1000", in_dir("long.txt"));
+}
+
 /* Raw control bytes from the input are not echoed to the terminal: a
  * message quoting them shows \xNN. */
 static void messages_should_escape_control_bytes(void **state) {
@@ -274,6 +325,8 @@ int main(void) {
       cmocka_unit_test(classify_should_read_in_linear_time),
       cmocka_unit_test(classify_should_handle_rest_directories_and_nul),
       cmocka_unit_test(messages_should_escape_control_bytes),
+      cmocka_unit_test(readers_should_read_subnormal_numbers),
+      cmocka_unit_test(record_reader_should_refuse_what_is_not_a_record),
   };
   return cmocka_run_group_tests(tests, setup_dir, remove_dir);
 }

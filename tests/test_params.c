@@ -13,6 +13,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <float.h>
 #include <string.h>
 #include <unistd.h>
 
@@ -571,11 +572,11 @@ static void validate_should_check_derived_groups(void **state) {
   assert_non_null(strstr(d.message, "newton_tol"));
 }
 
-/* Numbers are whole, finite and normal; names are whole: trailing junk
- * after a name ("piecewise junk", "bdf xyz") was accepted as the name, a
- * subnormal 1e-320 was refused as "not a finite number" (it is finite: it
- * is refused now for what it is, a value a double holds to fewer digits
- * than given). */
+/* Numbers are whole and finite; names are whole: trailing junk after a
+ * name ("piecewise junk", "bdf xyz") was accepted as the name, a
+ * subnormal 1e-320 was refused as "not a finite number" (it is finite,
+ * and read as the nearest double: the tool's own CSV holds such values);
+ * a nonzero number that underflows to 0 is refused. */
 static void values_should_be_read_whole(void **state) {
   (void)state;
   double v;
@@ -585,11 +586,13 @@ static void values_should_be_read_whole(void **state) {
   assert_int_equal(cylstab_parse_number("0", &v, &why), 0);
   assert_int_equal(cylstab_parse_number("2.2250738585072014e-308", &v, &why),
                    0);
+  assert_int_equal(cylstab_parse_number("1e-320", &v, &why), 0);
+  assert_true(v == 1e-320);
+  assert_int_equal(cylstab_parse_number("-5e-324", &v, &why), 0);
+  assert_true(v < 0.0 && v > -DBL_MIN);
   const struct {
     const char *text, *why;
   } bad[] = {{"", "empty"},
-             {"1e-320", "subnormal"},
-             {"-4e-310", "subnormal"},
              {"1e-400", "underflows to 0"},
              {"1e999", "out of the range"},
              {"-1e999", "out of the range"},
@@ -608,7 +611,7 @@ static void values_should_be_read_whole(void **state) {
   cylstab_params_default(&p);
   cylstab_diag d;
   const char *sets[] = {"aero=piecewise junk", "method=bdf xyz",
-                        "aero=", "mass=1e-320", "delta=8 8"};
+                        "aero=", "mass=1e-400", "delta=8 8"};
   for (size_t i = 0; i < sizeof sets / sizeof sets[0]; i++)
     if (cylstab_params_assign(&p, sets[i], &d) != CYLSTAB_ERR_INPUT)
       fail_msg("accepted: %s", sets[i]);

@@ -1,5 +1,7 @@
 /* Options, run and print of the gyroscope-record verbs. */
 #include "record_impl.h"
+#include <errno.h>
+#include <sys/stat.h>
 
 #include <math.h>
 #include <stdlib.h>
@@ -158,11 +160,24 @@ static int read_file(const cli_ctx *ctx, const char *path,
                      const cylstab_record_format *fmt, cylstab_record *rec) {
   FILE *f = strcmp(path, "-") == 0 ? stdin : fopen(path, "r");
   if (f == NULL)
-    return cli_error(ctx, CLI_USAGE, "%s: cannot open the record", path);
+    return cli_error(ctx, CLI_USAGE, "%s: cannot open the record: %s", path,
+                     strerror(errno));
+  /* fopen opens a directory; reading it fails (was 'read error after
+   * line 0', exit 1) */
+  struct stat st_in;
+  if (fstat(fileno(f), &st_in) == 0 && S_ISDIR(st_in.st_mode)) {
+    if (f != stdin)
+      fclose(f);
+    return cli_error(ctx, CLI_USAGE, "%s: is a directory (need a record file)",
+                     path);
+  }
+  /* the bound on every time series the tool reads or writes */
+  cylstab_record_format bounded = *fmt;
+  bounded.max_lines = (size_t)ctx->params.series_max_rows;
   cylstab_diag d;
   cylstab_diag_clear(&d);
   int st = cylstab_record_read(f, strcmp(path, "-") == 0 ? "stdin" : path,
-                               fmt, rec, &d);
+                               &bounded, rec, &d);
   if (f != stdin)
     fclose(f);
   if (st != CYLSTAB_OK)

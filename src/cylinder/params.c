@@ -410,15 +410,14 @@ int cylstab_parse_number(const char *s, double *out, const char **why) {
                                    : "not a finite number (inf)");
     return -1;
   }
-  /* strtod sets ERANGE on underflow too: a value below the smallest
-   * normal double is held to fewer digits than were given (1e-320 is
-   * 9.99989e-321), or not at all (1e-400 is 0). Refused rather than
-   * changed silently; no parameter has a use for such a value. */
-  if (e == ERANGE || (v != 0.0 && fabs(v) < DBL_MIN)) {
-    *why = v == 0.0 ? "too small for a double (it underflows to 0)"
-                    : "subnormal: below the smallest normal double "
-                      "2.2250738585072014e-308, held to fewer digits than "
-                      "given";
+  /* strtod sets ERANGE on underflow too. A subnormal value (1e-320,
+   * 5e-324) is a finite double like any other and is kept: the tool's own
+   * CSV holds such values (a motion decayed below 2.2e-308, printed in the
+   * shortest form that reads back to the same double), and classify must
+   * read what simulate writes. Only a nonzero number that underflows to 0
+   * is refused: it would be read as another value than given. */
+  if (e == ERANGE && v == 0.0) {
+    *why = "too small for a double (it underflows to 0)";
     return -1;
   }
   *out = v;

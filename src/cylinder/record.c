@@ -1,6 +1,7 @@
 /* Gyroscope records (GY-521 / MPU-6050 logs): reading, processing,
  * calibration from a zero-flow swing, synthetic records. */
 #include "cylstab/cylinder/record.h"
+#include "cylstab/cylinder/params.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -141,11 +142,28 @@ static size_t split(char *line, char **fields, size_t cap) {
   return n;
 }
 
-static int number(const char *s, double *v) {
-  char *end = NULL;
-  errno = 0;
-  *v = strtod(s, &end);
-  return end != s && *end == '\0' && errno != ERANGE && isfinite(*v) ? 0 : -1;
+/* A whole field as a finite double (subnormal values included, as the
+ * tool's other readers): 0, or -1 with *why. */
+static int number(const char *s, double *v, const char **why) {
+  return cylstab_parse_number(s, v, why);
+}
+
+/* One line of in into line (cap bytes, NUL-terminated, the newline kept):
+ * 1 and its length in *len (NUL bytes counted: strlen would stop at the
+ * first), 0 at the end of the input, -1 when the line does not fit. */
+static int read_line(FILE *in, char *line, size_t cap, size_t *len) {
+  size_t n = 0;
+  int c = EOF;
+  while (n + 1 < cap && (c = getc(in)) != EOF) {
+    line[n++] = (char)c;
+    if (c == '\n')
+      break;
+  }
+  line[n] = '\0';
+  *len = n;
+  if (n == 0 && c == EOF)
+    return 0;
+  return n + 1 >= cap && c != '\n' ? -1 : 1;
 }
 
 static int grow(cylstab_record *r, size_t *cap) {
@@ -191,31 +209,49 @@ int cylstab_record_read(FILE *in, const char *name,
     out->full_scale = CYLSTAB_REC_COUNT_MAX * to_rad;
   char line[4096];
   char *fields[CYLSTAB_REC_MAX_COLUMNS + 1];
-  size_t lineno = 0, cap = 0, data_lines = 0;
-  int st = CYLSTAB_OK;
+  size_t lineno = 0, cap = 0, data_lines = 0, skipped = 0, len;
+  int st = CYLSTAB_OK, got;
   const char *nm = name != NULL ? name : "record";
-  while (st == CYLSTAB_OK && fgets(line, sizeof line, in) != NULL) {
+  while (st == CYLSTAB_OK && (got = read_line(in, line, sizeof line, &len))) {
     lineno++;
-    size_t len = strlen(line);
-    if (len == sizeof line - 1 && line[len - 1] != '\n') {
+    if (got < 0 && memchr(line, '\0', len) == NULL) {
       st = cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "record", 0,
                             "%s: line %zu: longer than %zu characters", nm,
                             lineno, sizeof line - 2);
       break;
     }
+    /* a NUL byte: not text (/dev/zero was read as endless empty lines) */
+    if (memchr(line, '\0', len) != NULL) {
+      st = cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "record", 0,
+                            "%s: line %zu: a NUL byte: not a text file", nm,
+                            lineno);
+      break;
+    }
     char *p = line;
     while (isspace((unsigned char)*p))
       p++;
-    if (*p == '\0' || *p == '#')
+    if (*p == '\0' || *p == '#') {
+      /* blank and comment lines are bounded like samples (an endless
+       * stream of them never ended) */
+      if (++skipped > fmt->max_lines) {
+        st = cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "record", 0,
+                              "%s: line %zu: more than %zu blank or comment "
+                              "lines (series_max_rows)",
+                              nm, lineno, fmt->max_lines);
+        break;
+      }
       continue;
+    }
     size_t nf = split(p, fields, CYLSTAB_REC_MAX_COLUMNS + 1);
     double v[CYLSTAB_REC_MAX_COLUMNS];
+    const char *why = "";
     int numeric = nf >= fmt->n_columns;
     for (size_t i = 0; numeric && i < fmt->n_columns; i++)
-      if (fmt->columns[i] != CYLSTAB_REC_SKIP && number(fields[i], &v[i]) != 0)
+      if (fmt->columns[i] != CYLSTAB_REC_SKIP &&
+          number(fields[i], &v[i], &why) != 0)
         numeric = 0;
     if (!numeric && data_lines == 0 && out->n == 0 && lineno == 1 &&
-        nf > 0 && number(fields[0], &v[0]) != 0)
+        nf > 0 && number(fields[0], &v[0], &why) != 0)
       continue; /* a header line */
     data_lines++;
     if (nf < fmt->n_columns) {
@@ -227,20 +263,20 @@ int cylstab_record_read(FILE *in, const char *name,
     }
     for (size_t i = 0; i < fmt->n_columns; i++)
       if (fmt->columns[i] != CYLSTAB_REC_SKIP &&
-          number(fields[i], &v[i]) != 0) {
+          number(fields[i], &v[i], &why) != 0) {
         st = cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "record", 0,
-                              "%s: line %zu: field %zu (%s) '%.40s' is not a "
-                              "finite number",
-                              nm, lineno, i + 1,
-                              channel_names[fmt->columns[i]], fields[i]);
+                              "%s: line %zu: field %zu (%s) '%.40s': %s", nm,
+                              lineno, i + 1, channel_names[fmt->columns[i]],
+                              fields[i], why);
         break;
       }
     if (st != CYLSTAB_OK)
       break;
     if (out->n >= fmt->max_lines) {
       st = cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "record", 0,
-                            "%s: line %zu: more than %zu samples", nm, lineno,
-                            fmt->max_lines);
+                            "%s: line %zu: more than %zu samples "
+                            "(series_max_rows)",
+                            nm, lineno, fmt->max_lines);
       break;
     }
     if (out->n >= cap && grow(out, &cap) != 0) {

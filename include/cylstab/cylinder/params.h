@@ -105,12 +105,13 @@ typedef struct cylstab_param_info {
   const char *const *choices; /* CYLSTAB_PARAM_CHOICE: the names, NULL-ended */
 } cylstab_param_info;
 
-/* A whole string as a finite, normal double (or 0): -1 with *why (may be
- * NULL; a static phrase: "not a number", "empty ...", "not a finite
- * number (nan)", "out of the range of a double ...", "subnormal: ...",
- * "too small for a double ...") for anything else, 0 and *out otherwise.
- * No spaces allowed. Subnormal values are refused, not rounded: a double
- * holds them to fewer digits than given (1e-320 reads as 9.99989e-321). */
+/* A whole string as a finite double: -1 with *why (may be NULL; a static
+ * phrase: "not a number", "empty ...", "not a finite number (nan)", "out
+ * of the range of a double ...", "too small for a double ...") for
+ * anything else, 0 and *out otherwise. No spaces allowed. Subnormal values
+ * (1e-320, 5e-324) are finite and read as the nearest double, as any
+ * other decimal; a nonzero number that underflows to 0 (1e-400) is
+ * refused. */
 int cylstab_parse_number(const char *s, double *out, const char **why);
 
 /* Fill p with the docs/model.md defaults. */

@@ -85,7 +85,9 @@ typedef struct cylstab_record_format {
   double gyro_scale;  /* counts per deg/s */
   double accel_scale; /* counts per g */
   int axis_index[3], axis_sign[3];
-  size_t max_lines;   /* the longest record read */
+  size_t max_lines;   /* the longest record read, samples (and, apart,
+                       * blank or comment lines); the tool sets it to
+                       * series_max_rows */
 } cylstab_record_format;
 
 /* t,ax,ay,az,wx,wy,wz; ms; counts at 131 per deg/s and 16384 per g;
