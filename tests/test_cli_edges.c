@@ -164,6 +164,39 @@ static void unbounded_requests_should_be_refused_up_front(void **state) {
   assert_int_not_equal(stat(in_dir("s.csv"), &st), 0);
 }
 
+/* A bound raised to its largest accepted value still names itself: the
+ * keys accepted values past the library's own limits (a scan of 1e7
+ * points, 1e8 samples of an integration or points of a grid), which then
+ * refused with a message naming no key ("7.5e+07 grid points: too many",
+ * "integration failed ... at most 1e8 samples") or a wrong one ("9e+08
+ * rows, more than map_max_rows = 1000000000"). */
+static void raised_bounds_should_still_be_named(void **state) {
+  (void)state;
+  expect(2, W("hopf_max_points", "[2, 1e+07]"),
+         "params --set hopf_max_points=1e9");
+  expect(2, W("series_max_rows", "[2, 1e+08]"),
+         "params --set series_max_rows=1e10");
+  expect(2, W("map_max_rows", "[1, 1e+08]"), "params --set map_max_rows=1e9");
+  expect(2, W("cont_max_points", "[1, 1e+07]"),
+         "params --set cont_max_points=1e300");
+  expect(2, W("more than hopf_max_points = 10000000"),
+         "continue --from hopf --set hopf_max_points=1e7 --nu0 2.28 --range "
+         "0.5:8 --set hopf_step=1e-7 --out %s",
+         in_dir("c.csv"));
+  expect(2, W("more than hopf_max_points = 10000000"),
+         "orbit --from hopf --set hopf_max_points=1e7 --nu 2.9 --set "
+         "hopf_step=1e-7");
+  expect(2, W("1000000001 rows", "series_max_rows = 100000000"),
+         "simulate --nu 2.28 --set series_max_rows=1e8 --t-end 1e8 --out %s",
+         in_dir("s.csv"));
+  expect(2, W("900000001 rows, more than map_max_rows = 100000000"),
+         "map --set map_max_rows=1e8 --nu 2.2:2.3:0.05 --par "
+         "Jy=0.01:0.1:1e-10 --out %s",
+         in_dir("m.csv"));
+  struct stat st;
+  assert_int_not_equal(stat(in_dir("s.csv"), &st), 0);
+}
+
 /* Input that was silently accepted: empty parts of a range or a list
  * (strtok collapsed them: "1::2" was 1:2, "0,,0,0,0,0,0" six numbers),
  * trailing junk after a name. A subnormal number (refused as "not a
@@ -321,6 +354,7 @@ int main(void) {
       cmocka_unit_test(
           derived_and_degenerate_parameters_should_be_reported_honestly),
       cmocka_unit_test(unbounded_requests_should_be_refused_up_front),
+      cmocka_unit_test(raised_bounds_should_still_be_named),
       cmocka_unit_test(silently_accepted_input_should_be_refused),
       cmocka_unit_test(classify_should_read_in_linear_time),
       cmocka_unit_test(classify_should_handle_rest_directories_and_nul),

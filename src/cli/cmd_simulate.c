@@ -98,12 +98,13 @@ static int simulate_parse(cli_ctx *ctx, int argc, char **argv,
   if (dt_arg != NULL &&
       (rc = cli_parse_positive(ctx, "--dt-out", dt_arg, &a->dt)) != CLI_OK)
     return rc;
-  if (a->t_end / a->dt + 1.0 > (double)ctx->params.series_max_rows)
+  if (floor(a->t_end / a->dt) + 1.0 > (double)ctx->params.series_max_rows)
     return cli_error(ctx, CLI_USAGE,
-                     "--t-end/--dt-out = %.3g rows: more than "
+                     "--t-end/--dt-out = %.0f rows: more than "
                      "series_max_rows = %ld (about 230 bytes a row; raise "
                      "--dt-out or series_max_rows)",
-                     a->t_end / a->dt + 1.0, ctx->params.series_max_rows);
+                     floor(a->t_end / a->dt) + 1.0,
+                     ctx->params.series_max_rows);
   if ((rc = cli_parse_y0(ctx, y0_arg, a->y0)) != CLI_OK)
     return rc;
   return cli_check_out(ctx, a->out_path);

@@ -192,10 +192,11 @@ static const cylstab_param_info table[] = {
        "Hopf scan: grid step in nu before refinement (0.005)"),
     D_(hopf_tol, "solver", 0, 1, 1, 1,
        "Hopf refinement: bracket width in nu (1e-10)"),
-    L_(hopf_max_points, "solver", 2, 1e9,
+    L_(hopf_max_points, "solver", 2, 1e7,
        "most grid points of a scan in nu, (B - A)/step + 1: a Hopf scan, "
        "spectrum rows (100000: nu up to 250 at the default hopf_step, about "
-       "2 s; stops a tiny step or a huge speed before it runs for minutes)"),
+       "2 s; stops a tiny step or a huge speed before it runs for minutes; "
+       "at most 1e7, the scan's own limit)"),
     D_(map_step, "solver", 0, 1, 1, 0,
        "fixed step of the map's sweeps, tau units (see "
        "analyses/section4/README.md for the convergence study)"),
@@ -205,14 +206,15 @@ static const cylstab_param_info table[] = {
     L_(map_predict, "solver", 0, 1,
        "map sweeps: 1 = start each speed from the secant prediction of the "
        "orbit on the roll section, 0 = from the last state (1)"),
-    L_(map_max_rows, "solver", 1, 1e9,
+    L_(map_max_rows, "solver", 1, 1e8,
        "most rows (values, or pairs of values, of the --par parameters) in "
        "one map grid (100000: ~5 CPU hours of default rows; stops a typo "
-       "in a step before it runs)"),
-    L_(series_max_rows, "solver", 2, 1e10,
-       "most rows of a time series written (simulate) or read (classify) "
-       "(10000000: 2.3 GB of simulate CSV, 0.6 GB of classify columns; "
-       "raise it, or --dt-out, for longer records)"),
+       "in a step before it runs; at most 1e8, the points of one grid)"),
+    L_(series_max_rows, "solver", 2, 1e8,
+       "most rows of a time series written (simulate) or read (classify, "
+       "record) (10000000: 2.3 GB of simulate CSV, 0.6 GB of classify "
+       "columns; raise it, or --dt-out, for longer records; at most 1e8, "
+       "the samples of one integration)"),
     D_(cont_ds, "continuation", 0, INF, 1, 1, "initial pseudo-arclength step"),
     D_(cont_ds_min, "continuation", 0, INF, 1, 1,
        "smallest step before continuation gives up"),
