@@ -23,35 +23,64 @@
 
 #include <math.h>
 #include <nvector/nvector_serial.h>
+#include <string.h>
 
-/* z = a x + b y over n components, z distinct from x and y, or z = a z +
- * b y (x = z): four components per pass (the compiler does not vectorize
- * these loops at -O2; the unrolled form halves the loop overhead). */
-static void lsum_into(sunindextype n, sunrealtype a,
-                      const sunrealtype *restrict x, sunrealtype b,
-                      const sunrealtype *restrict y, sunrealtype *restrict z) {
+/* Two components at a time in the vector extension of GCC and Clang (on
+ * x86-64 the SSE2 registers every such processor has; elsewhere what the
+ * compiler makes of it): the compiler does not vectorize these loops at
+ * -O2. Each lane does the scalar code's IEEE operations in the same order,
+ * so the results are bit for bit those of the scalar loops. */
+typedef double v2 __attribute__((vector_size(2 * sizeof(double))));
+static inline v2 ld2(const double *p) {
+  v2 v;
+  memcpy(&v, p, sizeof v);
+  return v;
+}
+static inline void st2(double *p, v2 v) { memcpy(p, &v, sizeof v); }
+
+/* z = a x + b y over n components, z distinct from x and y; four
+ * components per pass */
+static void lsum_into(sunindextype n, double a, const double *restrict x,
+                      double b, const double *restrict y, double *restrict z) {
+  const v2 va = {a, a}, vb = {b, b};
   sunindextype i = 0;
   for (; i + 4 <= n; i += 4) {
-    z[i] = a * x[i] + b * y[i];
-    z[i + 1] = a * x[i + 1] + b * y[i + 1];
-    z[i + 2] = a * x[i + 2] + b * y[i + 2];
-    z[i + 3] = a * x[i + 3] + b * y[i + 3];
+    st2(z + i, va * ld2(x + i) + vb * ld2(y + i));
+    st2(z + i + 2, va * ld2(x + i + 2) + vb * ld2(y + i + 2));
   }
   for (; i < n; i++)
     z[i] = a * x[i] + b * y[i];
 }
 
-static void lsum_inplace(sunindextype n, sunrealtype a, sunrealtype *restrict z,
-                         sunrealtype b, const sunrealtype *restrict y) {
+/* z = a z + b y */
+static void lsum_inplace(sunindextype n, double a, double *restrict z, double b,
+                         const double *restrict y) {
+  const v2 va = {a, a}, vb = {b, b};
   sunindextype i = 0;
   for (; i + 4 <= n; i += 4) {
-    z[i] = a * z[i] + b * y[i];
-    z[i + 1] = a * z[i + 1] + b * y[i + 1];
-    z[i + 2] = a * z[i + 2] + b * y[i + 2];
-    z[i + 3] = a * z[i + 3] + b * y[i + 3];
+    st2(z + i, va * ld2(z + i) + vb * ld2(y + i));
+    st2(z + i + 2, va * ld2(z + i + 2) + vb * ld2(y + i + 2));
   }
   for (; i < n; i++)
     z[i] = a * z[i] + b * y[i];
+}
+
+/* z = z + y: what 1 z + 1 y gives exactly (multiplying by 1 is exact), in
+ * fewer operations; CVODE's predictor (the Nordsieck array's Pascal
+ * triangle, q (q + 1) / 2 sums per step at order q) is made of these */
+static void sum_inplace(sunindextype n, double *restrict z,
+                        const double *restrict y) {
+  sunindextype i = 0;
+  for (; i + 8 <= n; i += 8) {
+    st2(z + i, ld2(z + i) + ld2(y + i));
+    st2(z + i + 2, ld2(z + i + 2) + ld2(y + i + 2));
+    st2(z + i + 4, ld2(z + i + 4) + ld2(y + i + 4));
+    st2(z + i + 6, ld2(z + i + 6) + ld2(y + i + 6));
+  }
+  for (; i + 2 <= n; i += 2)
+    st2(z + i, ld2(z + i) + ld2(y + i));
+  for (; i < n; i++)
+    z[i] = z[i] + y[i];
 }
 
 /* z = a x + b y; in the two cases where the serial implementation factors
@@ -62,7 +91,12 @@ static void own_linearsum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y,
   sunindextype n = NV_LENGTH_S(x);
   const sunrealtype *xd = NV_DATA_S(x), *yd = NV_DATA_S(y);
   sunrealtype *zd = NV_DATA_S(z);
-  if (a == b && a != 1.0 && a != -1.0) {
+  /* the predictor's case first (neither factored form applies to it) */
+  if (a == 1.0 && b == 1.0 && zd == xd && zd != yd) {
+    sum_inplace(n, zd, yd);
+  } else if (a == 1.0 && b == 1.0 && zd == yd && zd != xd) {
+    sum_inplace(n, zd, xd);
+  } else if (a == b && a != 1.0 && a != -1.0) {
     for (sunindextype i = 0; i < n; i++)
       zd[i] = a * (xd[i] + yd[i]);
   } else if (a == -b && a != 1.0 && a != -1.0) {
@@ -85,15 +119,22 @@ static void own_scale(sunrealtype c, N_Vector x, N_Vector z) {
   sunindextype n = NV_LENGTH_S(x), i = 0;
   const sunrealtype *xd = NV_DATA_S(x);
   sunrealtype *zd = NV_DATA_S(z);
+  const v2 vc = {c, c};
   for (; i + 4 <= n; i += 4) {
-    sunrealtype x0 = xd[i], x1 = xd[i + 1], x2 = xd[i + 2], x3 = xd[i + 3];
-    zd[i] = c * x0;
-    zd[i + 1] = c * x1;
-    zd[i + 2] = c * x2;
-    zd[i + 3] = c * x3;
+    v2 x0 = ld2(xd + i), x1 = ld2(xd + i + 2);
+    st2(zd + i, vc * x0);
+    st2(zd + i + 2, vc * x1);
   }
   for (; i < n; i++)
     zd[i] = c * xd[i];
+}
+
+/* z_i = c */
+static void own_const(sunrealtype c, N_Vector z) {
+  sunindextype n = NV_LENGTH_S(z);
+  sunrealtype *zd = NV_DATA_S(z);
+  for (sunindextype i = 0; i < n; i++)
+    zd[i] = c;
 }
 
 /* z = |x| */
@@ -130,15 +171,14 @@ static void own_addconst(N_Vector x, sunrealtype b, N_Vector z) {
 static sunrealtype own_wrmsnorm(N_Vector x, N_Vector w) {
   sunindextype n = NV_LENGTH_S(x), i = 0;
   const sunrealtype *xd = NV_DATA_S(x), *wd = NV_DATA_S(w);
-  sunrealtype s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+  /* lanes (s0, s1) and (s2, s3) */
+  v2 s01 = {0.0, 0.0}, s23 = {0.0, 0.0};
   for (; i + 4 <= n; i += 4) {
-    sunrealtype p0 = xd[i] * wd[i], p1 = xd[i + 1] * wd[i + 1];
-    sunrealtype p2 = xd[i + 2] * wd[i + 2], p3 = xd[i + 3] * wd[i + 3];
-    s0 += p0 * p0;
-    s1 += p1 * p1;
-    s2 += p2 * p2;
-    s3 += p3 * p3;
+    v2 p01 = ld2(xd + i) * ld2(wd + i), p23 = ld2(xd + i + 2) * ld2(wd + i + 2);
+    s01 += p01 * p01;
+    s23 += p23 * p23;
   }
+  sunrealtype s0 = s01[0], s1 = s01[1], s2 = s23[0], s3 = s23[1];
   for (; i < n; i++) {
     sunrealtype p = xd[i] * wd[i];
     s0 += p * p;
@@ -153,4 +193,5 @@ void cylstab_nvector_own_ops(N_Vector v) {
   v->ops->nvinv = own_inv;
   v->ops->nvaddconst = own_addconst;
   v->ops->nvwrmsnorm = own_wrmsnorm;
+  v->ops->nvconst = own_const;
 }

@@ -23,12 +23,13 @@ void cylstab_sundials_keep_error(int error_code, const char *module,
 int cylstab_sundials_check(int flag, const char *fn, cylstab_diag *diag);
 
 /* nvector_ops.c: replace, in the operations of the serial vector v (its
- * clones copy them), the linear sum, scaling, absolute value, inverse,
- * constant shift and weighted RMS norm by cylstab's loops written for the
- * short vectors here: the same results but for the norm's last bits (its
- * sum rounded in another order, in four partial sums instead of one chain
- * of dependent additions). CVODE's steps on a system of tens of
- * components spend most of their time in these operations. */
+ * clones copy them), the linear sum, scaling, constant fill, absolute
+ * value, inverse, constant shift and weighted RMS norm by cylstab's loops
+ * written for the short vectors here: the same results but for the norm's
+ * last bits (its sum rounded in another order, in four partial sums
+ * instead of one chain of dependent additions). CVODE's steps on a
+ * system of tens of components spend most of their time in these
+ * operations. */
 void cylstab_nvector_own_ops(N_Vector v);
 
 #endif

@@ -45,12 +45,14 @@ typedef enum cylstab_ode_iteration {
 typedef enum cylstab_vector_ops {
   /* SUNDIALS' serial N_Vector as it is */
   CYLSTAB_VECOPS_SUNDIALS = 0,
-  /* cylstab's loops for the linear sum, scaling, absolute value, inverse,
-   * constant shift and weighted RMS norm: the same results but for the
-   * norm's last bit (four partial sums, not one chain of additions), to
-   * which CVODE's step and order choices may react (another step
-   * sequence, the same accuracy); on the 48 components of a 6-state
-   * variational system about a third less wall time per step. Why
+  /* cylstab's loops for the linear sum, scaling, constant fill, absolute
+   * value, inverse, constant shift and weighted RMS norm (two components
+   * at a time, in the vector extension of GCC and Clang): the same
+   * results but for the norm's last bit (four partial sums, not one chain
+   * of additions), to which CVODE's step and order choices may react
+   * (another step sequence, the same accuracy); on the 48 components of
+   * a 6-state variational system about a third less wall time per step.
+   * Why
    * cylstab has loops of its own: the SUNDIALS packages it is built
    * against are compiled without optimization, and SUNDIALS' fused
    * operations do not make up for it (the measurements are beside the
