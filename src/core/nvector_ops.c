@@ -14,11 +14,13 @@
  * SUNDIALS' serial operations 14.86e9, with its fused operations enabled
  * 14.68e9, cylstab's loops 7.16e9, cylstab's loops with SUNDIALS' fused
  * operations 8.41e9 (its fused loops replace the generic fallbacks that
- * call the linear sum here). So the shooter uses these loops
+ * call the linear sum here); these four with the scalar loops cylstab had
+ * first: with the two-lane loops below and the shooter's later changes
+ * the branch takes 5.87e9. So the shooter uses these loops
  * (CYLSTAB_VECOPS_OWN) and every other integration keeps SUNDIALS'
  * (CYLSTAB_VECOPS_SUNDIALS, the default). Against an optimized SUNDIALS
  * build the measurement should be repeated: the gain would be the
- * four-way unrolling and partial sums alone. */
+ * unrolling, the two lanes and the partial sums alone. */
 #include "sundials_impl.h"
 
 #include <math.h>
