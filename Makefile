@@ -340,14 +340,16 @@ asan:
 
 # ---- fuzzing: clang's libFuzzer with ASan and UBSan (build-fuzz/) ----
 # One harness per reader of outside input: tests/fuzz/fuzz_NAME.c and its
-# seed corpus tests/fuzz/corpus/NAME/ (committed). A reader added later (a
+# seed corpus tests/fuzz/corpus/NAME/ (committed): the parameter file, the
+# classify CSV, options and ranges, the gyroscope record, the fit's target
+# file, the map grid's journal (read back by --resume). A reader added later (a
 # fit's target file, a new record format) gets a harness by adding its
 # NAME here and those two files; a harness may use the CLI objects in
 # FUZZ_CLI (the tool's own code for options, ranges and the CSV series).
 # `make fuzz` runs each FUZZ_S seconds; a crash fails the target and its
 # input is left in build-fuzz/crash-NAME-*: add it to the corpus (a test:
 # `make fuzz-regress` runs the corpus once), then fix it.
-FUZZ_TARGETS := params_ini series_csv cli_args record fit_target
+FUZZ_TARGETS := params_ini series_csv cli_args record fit_target journal
 FUZZ_S    ?= 60
 FUZZ_CC   ?= clang
 FUZZ_DIR  := build-fuzz
