@@ -43,6 +43,11 @@ run "map --brute-force, 2 threads" map --nu 1:1.3:0.1 --brute-force 600 \
   --threads 2 --quiet --out "$tmp/b.csv"
 run "map --par grid, 2 threads" map --nu 2.4:2.6:0.1 --par mu=1.9:2.1:0.1 \
   --threads 2 --quiet --out "$tmp/g.csv"
+# fit evaluates its candidates on --threads threads
+printf '[free]\nJy = 0.04:0.08\nmu = 0.5:4\n[observed]\nbeating = 2.36\nconstant-roll = 2.2\n' \
+  >"$tmp/target.ini"
+run "fit, 2 threads" fit --target "$tmp/target.ini" --max-evals 4 --quick \
+  --seed 3 --threads 2 --quiet --out "$tmp/best.ini"
 # the CSV is the same for any number of threads (the map's promise)
 if "$tool" map --nu 2.2:2.7:0.1 --sweep both --threads 1 --quiet \
   --out "$tmp/m1.csv" 2>/dev/null && ! cmp -s "$tmp/m.csv" "$tmp/m1.csv"; then
