@@ -306,12 +306,16 @@ static void readers_should_read_subnormal_numbers(void **state) {
 }
 
 /* The gyroscope record reader: a directory was "read error after line 0"
- * (exit 1); /dev/zero (NUL bytes, no newline) and an endless stream of
+ * (exit 1; a directory as --params was "cannot open or read the file"); /dev/zero (NUL bytes, no newline) and an endless stream of
  * comment lines were read forever; the samples were bounded by a fixed
  * 10 million, not by series_max_rows. */
 static void record_reader_should_refuse_what_is_not_a_record(void **state) {
   (void)state;
   expect(2, W("is a directory"), "record %s --nu 2.28", dir);
+  /* the parameter file likewise ('cannot open or read the file' for both) */
+  expect(2, W("--params", "a directory"), "params --params %s", dir);
+  expect(2, W("cannot open the file: No such file or directory"),
+         "params --params %s", in_dir("none.ini"));
   expect(2, W("/dev/zero: line 1: a NUL byte"), "record /dev/zero --nu 2.28");
   FILE *f = fopen(in_dir("comments.txt"), "w");
   assert_non_null(f);

@@ -13,6 +13,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #define INF HUGE_VAL
 #define PI 3.14159265358979323846
@@ -758,9 +759,18 @@ int cylstab_params_load(cylstab_params *p, const char *path,
                         cylstab_diag *diag) {
   FILE *f = fopen(path, "r");
   if (f == NULL)
-    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", -1,
-                            "--params %.100s: cannot open or read the file",
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", errno,
+                            "--params %.100s: cannot open the file: %s", path,
+                            strerror(errno));
+  /* fopen opens a directory (reading it then fails): say what it is */
+  struct stat st_in;
+  if (fstat(fileno(f), &st_in) == 0 && S_ISDIR(st_in.st_mode)) {
+    fclose(f);
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", EISDIR,
+                            "--params %.100s: a directory (need a parameter "
+                            "file)",
                             path);
+  }
   int st = cylstab_params_load_file(p, f, path, diag);
   fclose(f);
   return st;
