@@ -45,6 +45,7 @@
 #include "cylstab/cylinder/model_large.h"
 #include "cylstab/cylinder/options.h"
 #include "cylstab/cylinder/params.h"
+#include "cylstab/cylinder/parmodel.h"
 #include "cylstab/cylinder/rates.h"
 #include "cylstab/cylinder/record.h"
 #include "cylstab/cylinder/stability.h"

@@ -15,7 +15,10 @@ static const char *help =
     "                        (--nu A:B | --velocity A:B) --out FILE.csv\n"
     "                        [--direction both|up|down] [--y0 LIST] "
     "[--json]\n"
-    "                        [--params FILE] [--set K=V]...\n\n"
+    "                        [--params FILE] [--set K=V]...\n"
+    "       cylstab continue --par KEY --range A:B (--nu X | --velocity V)\n"
+    "                        --from sim|hopf [--par0 Q] --out FILE.csv "
+    "[...]\n\n"
     "Continue the branch of periodic orbits through the orbit at nu0 in "
     "both\n"
     "directions to the ends of the range A:B (0 < A <= nu0 <= B), by "
@@ -49,6 +52,15 @@ static const char *help =
     "                    the Hopf point, which then ends the branch as H)\n"
     "  --y0 LIST         initial state of the simulation (default beta = "
     "0.01)\n"
+    "  --par KEY         continue in the numeric key KEY of `cylstab params` "
+    "(delta,\n"
+    "                    mu, Jy, R1, ...; not nu) at the speed --nu X; "
+    "--range A:B\n"
+    "                    is then KEY's, the steps cont_ds... are in its "
+    "units, the CSV\n"
+    "                    starts with a column KEY\n"
+    "  --par0 Q          the start KEY = Q (default: its value in the "
+    "parameters)\n"
     "  --out FILE        branch CSV, one row per orbit in branch order "
     "('-' for\n"
     "                    standard output; not with --json):\n"
@@ -97,6 +109,8 @@ typedef struct continue_args {
   double nu0, a, b; /* start and range, nu */
   double y0[CYLSTAB_NSTATE];
   const char *out_path;
+  const char *par; /* --par KEY: the ODE's parameter is KEY at nu = nu_fixed */
+  double nu_fixed;
 } continue_args;
 
 typedef struct continue_result {
@@ -107,12 +121,61 @@ typedef struct continue_result {
   int direction; /* as run (from a Hopf point: away from it) */
 } continue_result;
 
+/* --par KEY --range A:B --nu X [--par0 Q] */
+static int continue_parse_par(cli_ctx *ctx, continue_args *a,
+                              const char *nu_arg, const char *vel_arg,
+                              const char *range_arg, const char *par0_arg,
+                              const char *start_opt, const char *y0_arg) {
+  cylstab_diag diag;
+  cylstab_diag_clear(&diag);
+  if (cylstab_params_check_numeric(a->par, &diag) != CYLSTAB_OK)
+    return cli_error(ctx, CLI_USAGE, "--par %s: %s", a->par, diag.message);
+  if (start_opt != NULL)
+    return cli_error(ctx, CLI_USAGE,
+                     "%s: with --par the speed is --nu X and the start "
+                     "--par0 Q",
+                     start_opt);
+  if (range_arg == NULL)
+    return cli_error(ctx, CLI_USAGE, "--par %s needs --range A:B (the range "
+                     "of %s)", a->par, a->par);
+  int rc = cli_parse_interval(ctx, "--range", range_arg, 0, &a->a, &a->b,
+                              "expected A:B (the step is adaptive: cont_ds, "
+                              "cont_ds_min, cont_ds_max)");
+  if (rc != CLI_OK)
+    return rc;
+  cylstab_params tmp = ctx->params;
+  if (cylstab_params_set_number(&tmp, a->par, a->a, &diag) != CYLSTAB_OK ||
+      cylstab_params_set_number(&tmp, a->par, a->b, &diag) != CYLSTAB_OK)
+    return cli_error(ctx, CLI_USAGE, "--range %s: %s", range_arg,
+                     diag.message);
+  cylstab_speed s;
+  if ((rc = cli_resolve_speed(ctx, nu_arg, vel_arg, 1, &s, NULL)) != CLI_OK)
+    return rc;
+  a->nu_fixed = s.nu;
+  if (par0_arg != NULL) {
+    if ((rc = cli_parse_double(ctx, "--par0", par0_arg, &a->nu0)) != CLI_OK)
+      return rc;
+  } else if (cylstab_params_get_number(&ctx->params, a->par, &a->nu0,
+                                       &diag) != CYLSTAB_OK) {
+    return cli_error(ctx, CLI_USAGE, "--par %s: %s", a->par, diag.message);
+  }
+  if (!(a->nu0 >= a->a && a->nu0 <= a->b))
+    return cli_error(ctx, CLI_USAGE,
+                     "the start %s = %s lies outside --range %s%s", a->par,
+                     cli_n(a->nu0).s, range_arg,
+                     par0_arg == NULL ? " (give --par0 Q)" : "");
+  if ((rc = cli_parse_y0(ctx, y0_arg, a->y0)) != CLI_OK)
+    return rc;
+  return cli_check_out(ctx, a->out_path);
+}
+
 static int continue_parse(cli_ctx *ctx, int argc, char **argv,
                           continue_args *a) {
   const char *from = NULL, *nu0_arg = NULL, *vel0_arg = NULL,
              *nu_arg = NULL, *range_arg = NULL, *vel_arg = NULL,
-             *y0_arg = NULL, *dir_arg = NULL;
+             *y0_arg = NULL, *dir_arg = NULL, *par0_arg = NULL;
   const cli_opt opts[] = {
+      CLI_ARG("par", &a->par),        CLI_ARG("par0", &par0_arg),
       CLI_ARG("out", &a->out_path),   CLI_ARG("from", &from),
       CLI_ARG("nu0", &nu0_arg),       CLI_ARG("velocity0", &vel0_arg),
       CLI_ARG("nu", &nu_arg),         CLI_ARG("range", &range_arg),
@@ -140,6 +203,14 @@ static int continue_parse(cli_ctx *ctx, int argc, char **argv,
                      "--direction '%s': accepted: both, up, down", dir_arg);
   if ((rc = cli_load_params(ctx)) != CLI_OK)
     return rc;
+  if (a->par != NULL)
+    return continue_parse_par(ctx, a, nu_arg, vel_arg, range_arg, par0_arg,
+                              nu0_arg != NULL ? "--nu0" : vel0_arg != NULL
+                                                               ? "--velocity0"
+                                                               : NULL,
+                              y0_arg);
+  if (par0_arg != NULL)
+    return cli_error(ctx, CLI_USAGE, "--par0 is the start of --par KEY");
   cylstab_speed s0;
   if ((rc = cli_resolve_speed_named(ctx, "--nu0", nu0_arg, "--velocity0",
                                     vel0_arg, 1, &s0, NULL)) != CLI_OK)
@@ -172,7 +243,9 @@ static int continue_parse(cli_ctx *ctx, int argc, char **argv,
  * added as the branch's end). */
 static int continue_run(const cli_ctx *ctx, const continue_args *a,
                         continue_result *r) {
-  int rc = cli_orbit_setup(ctx, a->nu0, &r->env);
+  int rc = a->par != NULL
+               ? cli_orbit_setup_par(ctx, a->par, a->nu_fixed, a->nu0, &r->env)
+               : cli_orbit_setup(ctx, a->nu0, &r->env);
   if (rc != CLI_OK)
     return rc;
   if (a->from_hopf)
@@ -214,12 +287,23 @@ static int continue_write_csv(const cli_ctx *ctx, const continue_args *a,
   int rc = cli_out_open(ctx, a->out_path, &out);
   if (rc != CLI_OK)
     return rc;
+  if (a->par != NULL)
+    fprintf(out.f, "%s,", a->par);
   cli_orbit_csv_header(out.f);
   fputc('\n', out.f);
   for (size_t i = 0; i < r->br.n; i++) {
     const cylstab_cont_point *pt = &r->br.pts[i];
-    cli_orbit_csv_row(out.f, &r->env.model, &pt->orbit,
-                      cylstab_point_type_name(pt->type),
+    cylstab_orbit o = pt->orbit;
+    const cylstab_model *m = &r->env.model;
+    if (a->par != NULL) {
+      /* KEY, then the orbit's row at its speed, with the model of its
+       * KEY (the period in seconds depends on l and g) */
+      fprintf(out.f, "%s,", cli_n(o.p).s);
+      if (cylstab_parmodel_set(r->env.pm, o.p, NULL) == CYLSTAB_OK)
+        m = &r->env.pm->model;
+      o.p = a->nu_fixed;
+    }
+    cli_orbit_csv_row(out.f, m, &o, cylstab_point_type_name(pt->type),
                       pt->type == CYLSTAB_PT_NS ? pt->angle : NAN, pt->located);
     fputc('\n', out.f);
   }
@@ -243,7 +327,12 @@ static cJSON *continue_json(const continue_args *a, const continue_result *r) {
       continue;
     cJSON *o = cJSON_CreateObject();
     cJSON_AddStringToObject(o, "type", cylstab_point_type_name(pt->type));
-    cJSON_AddNumberToObject(o, "nu", pt->orbit.p);
+    if (a->par != NULL) {
+      cJSON_AddNumberToObject(o, "nu", a->nu_fixed);
+      cJSON_AddNumberToObject(o, a->par, pt->orbit.p);
+    } else {
+      cJSON_AddNumberToObject(o, "nu", pt->orbit.p);
+    }
     cJSON_AddNumberToObject(o, "period", pt->orbit.period);
     if (pt->type == CYLSTAB_PT_NS)
       cJSON_AddNumberToObject(o, "angle", pt->angle);
@@ -269,13 +358,24 @@ static cJSON *continue_json(const continue_args *a, const continue_result *r) {
   }
   if (a->from_hopf) {
     cJSON *hj = cJSON_AddObjectToObject(j, "hopf");
-    cJSON_AddNumberToObject(hj, "nu", r->hopf.p);
+    if (a->par != NULL) {
+      cJSON_AddStringToObject(j, "par", a->par);
+      cJSON_AddNumberToObject(hj, "nu", a->nu_fixed);
+      cJSON_AddNumberToObject(hj, a->par, r->hopf.p);
+    } else
+      cJSON_AddNumberToObject(hj, "nu", r->hopf.p);
     cJSON_AddNumberToObject(hj, "omega", r->hopf.omega);
     cJSON_AddNumberToObject(hj, "period", 6.283185307179586 / r->hopf.omega);
     cJSON_AddNumberToObject(hj, "l1", r->hopf.l1);
     cJSON_AddNumberToObject(hj, "dre_dnu", r->hopf.dre_dp);
     cJSON_AddNumberToObject(hj, "start_nu", r->start.p);
   }
+  if (a->par != NULL && !a->from_hopf) {
+    cJSON_AddStringToObject(j, "par", a->par);
+    cJSON_AddNumberToObject(j, "nu", a->nu_fixed);
+  }
+  if (a->par != NULL && a->from_hopf)
+    cJSON_AddNumberToObject(j, "nu", a->nu_fixed);
   cJSON_AddNumberToObject(j, "points", (double)br->n);
   cJSON_AddNumberToObject(j, "newton_iters", (double)br->newton_iters);
   cJSON_AddNumberToObject(j, "failed_steps", (double)br->failed_steps);
@@ -285,17 +385,18 @@ static cJSON *continue_json(const continue_args *a, const continue_result *r) {
 static void continue_text(const continue_args *a, const continue_result *r) {
   const cylstab_branch *br = &r->br;
   if (a->from_hopf)
-    printf("start: Hopf point nu = %s (omega %s, period %s, l1 %s); first "
-           "orbit at nu = %s\n",
-           cli_n(r->hopf.p).s, cli_n(r->hopf.omega).s,
+    printf("start: Hopf point %s = %s (omega %s, period %s, l1 %s); first "
+           "orbit at %s = %s\n",
+           a->par != NULL ? a->par : "nu", cli_n(r->hopf.p).s, cli_n(r->hopf.omega).s,
            cli_n(6.283185307179586 / r->hopf.omega).s, cli_n(r->hopf.l1).s,
-           cli_n(r->start.p).s);
+           a->par != NULL ? a->par : "nu", cli_n(r->start.p).s);
   for (size_t i = 0; i < br->n; i++) {
     const cylstab_cont_point *pt = &br->pts[i];
     if (pt->type == CYLSTAB_PT_REGULAR)
       continue;
-    printf("%-5s nu = %s  period = %s", cylstab_point_type_name(pt->type),
-           cli_n(pt->orbit.p).s, cli_n(pt->orbit.period).s);
+    printf("%-5s %s = %s  period = %s", cylstab_point_type_name(pt->type),
+           a->par != NULL ? a->par : "nu", cli_n(pt->orbit.p).s,
+           cli_n(pt->orbit.period).s);
     if (pt->type == CYLSTAB_PT_NS)
       printf("  angle = %s rad", cli_n(pt->angle).s);
     printf("  yaw_amp = %s  roll_amp = %s  %s%s\n",

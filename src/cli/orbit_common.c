@@ -9,6 +9,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* The name of the ODE's parameter: nu, or the --par KEY. */
+#define PNAME(env) ((env)->pm != NULL ? (env)->pm->key : "nu")
+
 int cli_orbit_setup(const cli_ctx *ctx, double nu, cli_orbit_env *env) {
   memset(env, 0, sizeof *env);
   cylstab_diag diag;
@@ -33,6 +36,33 @@ int cli_orbit_setup(const cli_ctx *ctx, double nu, cli_orbit_env *env) {
 void cli_orbit_teardown(cli_orbit_env *env) {
   cylstab_shooter_free(env->s);
   env->s = NULL;
+  free(env->pm);
+  env->pm = NULL;
+}
+
+int cli_orbit_setup_par(const cli_ctx *ctx, const char *key, double nu,
+                        double q, cli_orbit_env *env) {
+  int rc = cli_orbit_setup(ctx, nu, env);
+  if (rc != CLI_OK)
+    return rc;
+  cylstab_shooter_free(env->s);
+  env->s = NULL;
+  cylstab_diag diag;
+  cylstab_diag_clear(&diag);
+  env->pm = malloc(sizeof *env->pm);
+  if (env->pm == NULL)
+    return cli_error(ctx, CLI_FAIL, "out of memory");
+  int st = cylstab_parmodel_init(&ctx->params, key, nu, env->pm, &diag);
+  if (st == CYLSTAB_OK)
+    st = cylstab_parmodel_set(env->pm, q, &diag);
+  if (st != CYLSTAB_OK)
+    return cli_lib_error(ctx, st, &diag);
+  cylstab_parmodel_ode(env->pm, q, &env->ode);
+  st = cylstab_shooter_create(&env->ode, &env->popts, &env->s, &diag);
+  if (st != CYLSTAB_OK)
+    return cli_lib_error(ctx, st, &diag);
+  env->model = env->pm->model;
+  return CLI_OK;
 }
 
 int cli_orbit_from_sim(const cli_ctx *ctx, cli_orbit_env *env, double nu,
@@ -43,20 +73,21 @@ int cli_orbit_from_sim(const cli_ctx *ctx, cli_orbit_env *env, double nu,
   int st = cylstab_periodic_guess_sim(env->s, nu, y0, o, &diag);
   if (st == CYLSTAB_DIVERGED)
     return cli_error(ctx, CLI_FAIL,
-                     "--from sim at nu = %.10g: the simulation left the "
+                     "--from sim at %s = %.10g: the simulation left the "
                      "divergence bound (%g rad): no bounded orbit to start "
                      "from",
-                     nu, env->popts.integ.bound);
+                     PNAME(env), nu, env->popts.integ.bound);
   if (st != CYLSTAB_OK)
     return cli_error(ctx, st == CYLSTAB_ERR_INPUT ? CLI_USAGE : CLI_FAIL,
-                     "--from sim at nu = %.10g: %s", nu, diag.message);
+                     "--from sim at %s = %.10g: %s", PNAME(env), nu,
+                     diag.message);
   double T0 = o->period;
   st = cylstab_periodic_solve(env->s, o, &diag);
   if (st != CYLSTAB_OK)
     return cli_error(ctx, CLI_FAIL,
-                     "no periodic orbit at nu = %.10g from the simulation's "
+                     "no periodic orbit at %s = %.10g from the simulation's "
                      "period %.10g: %s",
-                     nu, T0, diag.message);
+                     PNAME(env), nu, T0, diag.message);
   return CLI_OK;
 }
 
@@ -82,8 +113,11 @@ int cli_orbit_from_hopf_quiet(const cli_ctx *ctx, cli_orbit_env *env,
   cylstab_hopf_opts ho;
   cylstab_hopf_opts_default(&ho);
   ho.p_tol = ctx->params.hopf_tol;
-  double n_grid = (b - a) / ctx->params.hopf_step + 1.0;
-  if (n_grid > (double)ctx->params.hopf_max_points)
+  double step = env->pm != NULL
+                    ? (b - a) / (double)ctx->params.hopf_par_grid
+                    : ctx->params.hopf_step;
+  double n_grid = (b - a) / step + 1.0;
+  if (env->pm == NULL && n_grid > (double)ctx->params.hopf_max_points)
     return why_set(CLI_USAGE, why, why_len,
                    "the Hopf scan of nu in [%s, %s] at hopf_step = %s needs "
                    "%.3g grid points, more than hopf_max_points = %ld (narrow "
@@ -94,8 +128,11 @@ int cli_orbit_from_hopf_quiet(const cli_ctx *ctx, cli_orbit_env *env,
   if (hp == NULL)
     return why_set(CLI_FAIL, why, why_len, "out of memory");
   size_t nf = 0;
-  int st = cylstab_stability_hopf_model(
-      &env->model, a, b, ctx->params.hopf_step, &ho, hp, MAX_HOPF, &nf, &diag);
+  int st = env->pm != NULL
+               ? cylstab_parmodel_hopf(env->pm, a, b, step, &ho, hp, MAX_HOPF,
+                                       &nf, &diag)
+               : cylstab_stability_hopf_model(&env->model, a, b, step, &ho, hp,
+                                              MAX_HOPF, &nf, &diag);
   if (st != CYLSTAB_OK) {
     free(hp);
     return why_set(st == CYLSTAB_ERR_INPUT ? CLI_USAGE : CLI_FAIL, why,
@@ -111,8 +148,8 @@ int cli_orbit_from_hopf_quiet(const cli_ctx *ctx, cli_orbit_env *env,
     free(hp);
     return why_set(CLI_FAIL, why, why_len,
                      "--from hopf: no Hopf point of the trivial equilibrium "
-                     "with l1 != 0 for nu in [%g, %g] (%zu crossings found)",
-                     a, b, nf);
+                     "with l1 != 0 for %s in [%g, %g] (%zu crossings found)",
+                     env->pm != NULL ? env->pm->key : "nu", a, b, nf);
   }
   *h = hp[best];
   free(hp);

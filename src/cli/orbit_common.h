@@ -7,6 +7,7 @@
 #include "cli.h"
 
 #include "cylstab/cylinder/model.h"
+#include "cylstab/cylinder/parmodel.h"
 #include "cylstab/core/periodic.h"
 
 #include <cjson/cJSON.h>
@@ -17,12 +18,22 @@ typedef struct cli_orbit_env {
   cylstab_ode ode;
   cylstab_periodic_opts popts;
   cylstab_shooter *s;
+  /* --par KEY (cli_orbit_setup_par): the ODE's parameter is KEY at the
+   * fixed speed pm->nu (owned, freed by teardown); NULL: it is nu */
+  cylstab_parmodel *pm;
 } cli_orbit_env;
 
 /* Model and shooter from ctx->params (rejects the printed table: its jumps
  * make shooting ill-posed). Prints the error; returns a CLI exit code. */
 int cli_orbit_setup(const cli_ctx *ctx, double nu, cli_orbit_env *env);
 void cli_orbit_teardown(cli_orbit_env *env);
+
+/* The same with the ODE's parameter the numeric key `key` at the fixed
+ * speed nu (cylstab_parmodel_ode), started at KEY = q. Then --from sim and
+ * --from hopf below take their p (nu0, a, b) in KEY, and env->model is the
+ * model at the KEY last set. */
+int cli_orbit_setup_par(const cli_ctx *ctx, const char *key, double nu,
+                        double q, cli_orbit_env *env);
 
 /* Simulate from y0 at nu, take the period from the section crossings and
  * solve; prints the error (exit code 1) on failure. */

@@ -253,6 +253,30 @@ static const cylstab_param_info table[] = {
     D_(hopf_start_amp, "continuation", 0, INF, 1, 1,
        "--from hopf: amplitude of the first cycle (max-norm of x - x_H), "
        "rad (0.02)"),
+    L_(hopf_par_grid, "curve", 1, 1e7,
+       "hopf --par KEY --range A:B: the grid of the scan in KEY has this "
+       "many intervals when no STEP is given (500: the nu scan's hopf_step "
+       "0.005 over a typical range of 2.5)"),
+    D_(curve_ds, "curve", 0, INF, 1, 1,
+       "two-parameter curves: initial pseudo-arclength step, in the norm "
+       "where nu counts 1 and KEY counts 1/curve_q_scale (0.02)"),
+    D_(curve_ds_min, "curve", 0, INF, 1, 1,
+       "smallest step before a curve gives up (1e-6)"),
+    D_(curve_ds_max, "curve", 0, INF, 1, 1,
+       "largest step of a curve (0.1)"),
+    L_(curve_max_points, "curve", 1, 1e7,
+       "most points of a curve per direction (500)"),
+    D_(curve_q_scale, "curve", 0, INF, 0, 1,
+       "typical size of KEY in the arclength of a curve: KEY moves by "
+       "curve_q_scale where nu moves by 1; 0 = |KEY| at the start (a "
+       "relative step in KEY), 1 if that is 0 (0)"),
+    D_(curve_newton_tol, "curve", 0, 1, 1, 1,
+       "max-norm of every equation of a curve's defining system accepted "
+       "by its Newton corrector (1e-10, as newton_tol)"),
+    D_(curve_nu_min, "curve", 0, INF, 1, 1,
+       "curves without --nu-range: the smallest nu (0.5)"),
+    D_(curve_nu_max, "curve", 0, INF, 1, 1,
+       "curves without --nu-range: the largest nu (3.5)"),
 };
 
 #define N_KEYS (sizeof table / sizeof table[0])
@@ -338,6 +362,15 @@ void cylstab_params_default(cylstab_params *p) {
   p->orbit_window = 300.0;
   p->orbit_recur_tol = 1e-3;
   p->hopf_start_amp = 0.02;
+  p->hopf_par_grid = 500;
+  p->curve_ds = 0.02;
+  p->curve_ds_min = 1e-6;
+  p->curve_ds_max = 0.1;
+  p->curve_max_points = 500;
+  p->curve_q_scale = 0.0;
+  p->curve_newton_tol = 1e-10;
+  p->curve_nu_min = 0.5;
+  p->curve_nu_max = 3.5;
 }
 
 size_t cylstab_params_count(void) { return N_KEYS; }
@@ -882,6 +915,16 @@ int cylstab_params_validate(const cylstab_params *p, cylstab_diag *diag) {
                             "%g (a shorter step is below the accuracy of the "
                             "points it joins)",
                             p->cont_ds_min, p->newton_tol);
+  if (p->curve_ds_min > p->curve_ds || p->curve_ds > p->curve_ds_max)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
+                            "curve steps must satisfy curve_ds_min <= "
+                            "curve_ds <= curve_ds_max (got %g, %g, %g)",
+                            p->curve_ds_min, p->curve_ds, p->curve_ds_max);
+  if (!(p->curve_nu_min < p->curve_nu_max))
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
+                            "curve_nu_min = %g must be below curve_nu_max = "
+                            "%g",
+                            p->curve_nu_min, p->curve_nu_max);
   cylstab_derived d;
   compute_derived(p, &d);
   return check_derived(&d, diag);

@@ -82,6 +82,13 @@ typedef struct cylstab_params {
   long newton_max_iter;
   double floquet_tol, shoot_rtol, shoot_atol, cont_locate_tol;
   double orbit_transient, orbit_window, orbit_recur_tol, hopf_start_amp;
+  /* [curve]: --par and two-parameter curves (cylstab/core/curve.h) */
+  long hopf_par_grid; /* hopf --par: grid intervals over the KEY range */
+  double curve_ds, curve_ds_min, curve_ds_max;
+  long curve_max_points;
+  double curve_q_scale; /* 0: |KEY| at the start */
+  double curve_newton_tol;
+  double curve_nu_min, curve_nu_max; /* the nu box without --nu-range */
 } cylstab_params;
 
 typedef enum cylstab_param_type {
