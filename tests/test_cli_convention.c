@@ -231,6 +231,10 @@ static void json_results_should_be_one_value_on_every_verb(void **state) {
       {"continue",
        "continue --from sim --nu0 1 --nu 0.9:1.1 --out @/cont.csv --json",
        "cont.csv"},
+      {"curve",
+       "curve hopf --nu0 2.87 --par mu --range 1.9:2.1 --out @/curve.csv "
+       "--json",
+       "curve.csv"},
       {"regime", "regime --nu 1 --json", NULL},
       {"record", "record @/rec.txt --nu 2.28 --json", NULL},
       {"compare", "compare --record @/rec.txt --nu 2.28 --json", NULL},
@@ -306,6 +310,8 @@ static void csv_output_should_read_strictly(void **state) {
        "f.csv"},
       {"compare", "compare --record @/rec2.txt --nu 2.28 --rates-out @/g.csv",
        "g.csv"},
+      {"curve", "curve hopf --nu0 2.87 --par mu --range 1.9:2.1 --out @/h.csv",
+       "h.csv"},
   };
   const size_t n_cases = sizeof cases / sizeof cases[0];
   char verbs[64][32];

@@ -178,6 +178,201 @@ static void continue_par_should_start_on_the_orbit_in_nu(void **state) {
   assert_true(fabs(T - T_nu) < 1e-8);
 }
 
+
+/* ---- curve --------------------------------------------------------------- */
+
+static cJSON *json_out(void) {
+  cJSON *j = cJSON_Parse(C.out);
+  if (j == NULL)
+    fail_msg("not JSON: %.200s", C.out);
+  return j;
+}
+
+/* The Hopf curve in (nu, mu) through the highest Hopf point: each of three
+ * interior points, mu held fixed, is the Hopf point `hopf --nu` finds at
+ * that mu (--set mu=...) to 1e-8 in nu (the curve's points solve the
+ * minimally augmented system to curve_newton_tol = 1e-10, the scan refines
+ * to hopf_tol = 1e-10), with the same omega to 1e-8; the CSV on stdout has
+ * the columns of the help. */
+static void curve_hopf_should_agree_with_hopf_at_fixed_key(void **state) {
+  (void)state;
+  assert_int_equal(
+      support_cli_run(&C, "curve hopf --nu0 2.87 --par mu --range 1.5:2.5"), 0);
+  assert_true(strncmp(C.out, "nu,mu,omega,l1,label\n", 21) == 0);
+  assert_int_equal(
+      support_cli_run(&C, "curve hopf --nu0 2.87 --par mu --range 1.5:2.5 "
+                          "--json"),
+      0);
+  cJSON *j = json_out();
+  assert_string_equal(cJSON_GetObjectItem(j, "type")->valuestring, "hopf");
+  assert_string_equal(cJSON_GetObjectItem(j, "par")->valuestring, "mu");
+  const cJSON *pts = cJSON_GetObjectItem(j, "points");
+  int n = cJSON_GetArraySize(pts);
+  assert_true(n >= 5);
+  const cJSON *end = cJSON_GetObjectItem(j, "end");
+  assert_int_equal(cJSON_GetArraySize(end), 2);
+  for (int k = 0; k < 2; k++)
+    assert_string_equal(
+        cJSON_GetObjectItem(cJSON_GetArrayItem(end, k), "type")->valuestring,
+        "range");
+  double worst = 0.0, worst_w = 0.0;
+  for (int i = 1; i < n - 1; i += (n - 2) / 3 > 0 ? (n - 2) / 3 : 1) {
+    const cJSON *pt = cJSON_GetArrayItem(pts, i);
+    double nu = support_json_num(pt, "nu"), mu = support_json_num(pt, "mu");
+    double w = support_json_num(pt, "omega");
+    assert_int_equal(
+        support_cli_run(&C, "hopf --nu 2.8:2.95 --set mu=%.17g", mu), 0);
+    size_t rows = csv_rows(C.out), best = rows;
+    for (size_t r = 0; r < rows; r++)
+      if (best == rows || fabs(csv_num(C.out, r, "nu") - nu) <
+                              fabs(csv_num(C.out, best, "nu") - nu))
+        best = r;
+    assert_true(best < rows);
+    worst = fmax(worst, fabs(csv_num(C.out, best, "nu") - nu));
+    worst_w = fmax(worst_w, fabs(csv_num(C.out, best, "omega") - w));
+  }
+  cJSON_Delete(j);
+  fprintf(stderr, "curve hopf vs hopf at fixed mu: nu %.3g, omega %.3g\n",
+          worst, worst_w);
+  assert_true(worst < 1e-8);
+  assert_true(worst_w < 1e-8);
+}
+
+/* delta enters system (10) only through beta^2 beta' (the yaw damping
+ * mu (1 - delta beta^2)), which vanishes to second order at beta = 0: the
+ * linearization at the trivial equilibrium, hence every Hopf point, does
+ * not depend on delta. The Hopf curves in (nu, delta) are the lines
+ * nu = nu_H: every point within 1e-9 of the start's nu, the curve crossing
+ * the whole range. */
+static void curve_hopf_in_delta_should_be_a_vertical_line(void **state) {
+  (void)state;
+  const char *csv = support_cli_path(&C, "hopf_delta.csv");
+  assert_int_equal(support_cli_run(&C,
+                                   "curve hopf --nu0 2.87 --par delta --range "
+                                   "10:300 --out %s --json",
+                                   csv),
+                   0);
+  cJSON *j = json_out();
+  const cJSON *pts = cJSON_GetObjectItem(j, "points");
+  int n = cJSON_GetArraySize(pts);
+  assert_true(n >= 3);
+  double nu0 = support_json_num(cJSON_GetArrayItem(pts, 0), "nu"), dev = 0.0;
+  for (int i = 0; i < n; i++)
+    dev = fmax(dev, fabs(support_json_num(cJSON_GetArrayItem(pts, i), "nu") -
+                         nu0));
+  assert_true(fabs(support_json_num(cJSON_GetArrayItem(pts, 0), "delta") -
+                   10.0) < 1e-9);
+  assert_true(fabs(support_json_num(cJSON_GetArrayItem(pts, n - 1), "delta") -
+                   300.0) < 1e-9);
+  assert_true(support_json_num(j, "rows") == n);
+  cJSON_Delete(j);
+  fprintf(stderr, "Hopf curve in (nu, delta): %d points, max |nu - nu0| %.3g\n",
+          n, dev);
+  assert_true(dev < 1e-9);
+  static char text[1 << 16];
+  support_slurp(csv, text, sizeof text);
+  assert_int_equal(csv_rows(text), (size_t)n);
+}
+
+/* The NS curve in (nu, delta) from the default branch: a point of it with
+ * delta held fixed is the NS point `continue` locates on the branch at
+ * that delta (--set delta=...) to 1e-6 in nu (continue locates to
+ * cont_locate_tol = 1e-8; the curve's point solves the torus condition to
+ * 1e-10). Slow: two branches and a curve. */
+static void curve_ns_should_agree_with_continue_at_fixed_key(void **state) {
+  (void)state;
+  support_slow();
+  assert_int_equal(support_cli_run(&C, "curve ns --nu0 2.77 --par delta "
+                                       "--range 80:100 --json"),
+                   0);
+  cJSON *j = json_out();
+  const cJSON *pts = cJSON_GetObjectItem(j, "points");
+  int n = cJSON_GetArraySize(pts);
+  assert_true(n >= 3);
+  double worst = 0.0;
+  for (int i = 0; i < n; i += n - 1) {
+    const cJSON *pt = cJSON_GetArrayItem(pts, i);
+    double nu = support_json_num(pt, "nu"), q = support_json_num(pt, "delta");
+    const char *csv = support_cli_path(&C, "ns_branch.csv");
+    assert_int_equal(support_cli_run(&C,
+                                     "continue --from sim --nu0 1 --nu "
+                                     "0.9:2.9 --set delta=%.17g --out %s "
+                                     "--json",
+                                     q, csv),
+                     0);
+    cJSON *b = json_out();
+    const cJSON *sp = cJSON_GetObjectItem(b, "special_points");
+    double best = HUGE_VAL;
+    for (int k = 0; k < cJSON_GetArraySize(sp); k++) {
+      const cJSON *s = cJSON_GetArrayItem(sp, k);
+      if (strcmp(cJSON_GetObjectItem(s, "type")->valuestring, "NS") == 0)
+        best = fmin(best, fabs(support_json_num(s, "nu") - nu));
+    }
+    cJSON_Delete(b);
+    fprintf(stderr, "NS curve point (%.10f, %.6f): continue's NS %.3g away\n",
+            nu, q, best);
+    worst = fmax(worst, best);
+  }
+  cJSON_Delete(j);
+  assert_true(worst < 1e-6);
+}
+
+/* Bad input: exit 2, one line naming the argument, no file; a start that
+ * cannot be had: exit 1, one line saying where and why, no file. */
+static void curve_bad_input_should_exit_2_and_failures_1(void **state) {
+  (void)state;
+  const char *cases[][3] = {
+      {"2", "curve hopf --nu0 2.87 --par nu --range 1:2 --out @", "--par nu"},
+      {"2", "curve hopf --nu0 2.87 --par no_such_key --range 1:2 --out @",
+       "no_such_key"},
+      {"2", "curve hopf --nu0 2.87 --par aero --range 1:2 --out @",
+       "--par aero"},
+      {"2", "curve hopf --nu0 2.87 --par mu --range 2:2 --out @", "--range"},
+      {"2", "curve hopf --nu0 2.87 --par mu --range 3:4 --out @", "--range"},
+      {"2", "curve hopf --nu0 2.87 --par mu --out @", "--range"},
+      {"2", "curve hopf --par mu --range 1:3 --out @", "--nu0"},
+      {"2", "curve hopf --nu0 -1 --par mu --range 1:3 --out @", "--nu0"},
+      {"2", "curve torus --nu0 2.87 --par mu --range 1:3 --out @", "torus"},
+      {"2", "curve --nu0 2.87 --par mu --range 1:3 --out @", "TYPE"},
+      {"2", "curve hopf --nu0 2.87 --par mu --range 1:3 --from sim --out @",
+       "--from"},
+      {"2", "curve ns --nu0 2.87 --par mu --range 1:3 --from x --out @",
+       "--from"},
+      {"2", "curve hopf --nu0 5 --par mu --range 1:3 --out @", "--nu0"},
+      {"2", "curve hopf --nu0 2.87 --par mu --range 1:3 --nu-range 3:2 --out @",
+       "--nu-range"},
+      {"1",
+       "curve ns --nu0 1 --nu-range 0.9:1.1 --par mu --range 1.9:2.1 --out @",
+       "no ns point on the branch"},
+      {"1",
+       "curve hopf --nu0 2.87 --par mu --range 1.9:2.1 --set "
+       "curve_newton_tol=1e-30 --out @",
+       "could not be corrected"},
+      {"1", "curve hopf --nu0 1 --nu-range 0.9:1.1 --par mu --range 1.9:2.1 "
+            "--out @",
+       "no Hopf point"},
+  };
+  const char *out = support_cli_path(&C, "bad.csv");
+  for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+    char args[512];
+    snprintf(args, sizeof args, "%s", cases[k][1]);
+    char *at = strstr(args, "--out @");
+    assert_non_null(at);
+    snprintf(at, sizeof args - (size_t)(at - args), "--out %s", out);
+    int rc = support_cli_run(&C, "%s", args);
+    const char *nl = strchr(C.err, '\n');
+    if (rc != atoi(cases[k][0]) || strstr(C.err, cases[k][2]) == NULL ||
+        nl == NULL || nl[1] != '\0' || C.out[0] != '\0' || exists(out))
+      fail_msg("%s: exit %d (want %s), stderr '%s', stdout '%.80s'", args, rc,
+               cases[k][0], C.err, C.out);
+    /* with --json: the error object, the same exit code */
+    rc = support_cli_run(&C, "%s --json", args);
+    if (rc != atoi(cases[k][0]) || strstr(C.out, "\"error\"") == NULL ||
+        exists(out))
+      fail_msg("%s --json: exit %d, stdout '%.200s'", args, rc, C.out);
+  }
+}
+
 static int setup(void **state) {
   (void)state;
   support_cli_init(&C);
@@ -196,6 +391,10 @@ int main(void) {
       cmocka_unit_test(hopf_par_delta_should_find_no_crossing),
       cmocka_unit_test(par_bad_input_should_exit_2),
       cmocka_unit_test(continue_par_should_start_on_the_orbit_in_nu),
+      cmocka_unit_test(curve_hopf_should_agree_with_hopf_at_fixed_key),
+      cmocka_unit_test(curve_hopf_in_delta_should_be_a_vertical_line),
+      cmocka_unit_test(curve_ns_should_agree_with_continue_at_fixed_key),
+      cmocka_unit_test(curve_bad_input_should_exit_2_and_failures_1),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -41,6 +41,8 @@ static const cli_verb verbs[] = {
     {"fit", cli_cmd_fit,
      "fit unmeasured parameters to observed regimes, band edges, "
      "amplitudes"},
+    {"curve", cli_cmd_curve,
+     "a curve of Hopf, torus (NS), fold or flip points in (nu, KEY)"},
 };
 
 #define N_VERBS (sizeof verbs / sizeof verbs[0])

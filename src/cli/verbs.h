@@ -18,6 +18,7 @@ int cli_cmd_hopf(int argc, char **argv);
 int cli_cmd_spectrum(int argc, char **argv);
 int cli_cmd_orbit(int argc, char **argv);
 int cli_cmd_continue(int argc, char **argv);
+int cli_cmd_curve(int argc, char **argv);
 int cli_cmd_regime(int argc, char **argv);
 int cli_cmd_record(int argc, char **argv);
 int cli_cmd_compare(int argc, char **argv);

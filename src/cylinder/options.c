@@ -1,6 +1,8 @@
 /* The core's options from a parameter set; see options.h. */
 #include "cylstab/cylinder/options.h"
 
+#include <math.h>
+
 void cylstab_integrate_opts_from_params(const cylstab_params *p,
                                         cylstab_integrate_opts *out) {
   cylstab_integrate_opts_default(out);
@@ -75,4 +77,21 @@ void cylstab_classify_opts_from_params(const cylstab_params *p,
   out->irregular_cv = p->irregular_cv;
   out->min_maxima = p->min_maxima;
   out->diverge_bound = p->diverge_bound;
+}
+
+void cylstab_curve_opts_from_params(const cylstab_params *p, double nu_min,
+                                    double nu_max, double q_min, double q_max,
+                                    double q0, cylstab_curve_opts *out) {
+  cylstab_curve_opts_default(nu_min, nu_max, q_min, q_max, out);
+  out->ds = p->curve_ds;
+  out->ds_min = p->curve_ds_min;
+  out->ds_max = p->curve_ds_max;
+  out->max_points = (size_t)p->curve_max_points;
+  out->newton_tol = p->curve_newton_tol;
+  out->locate_tol = p->cont_locate_tol;
+  out->p_scale = 1.0;
+  out->q_scale = p->curve_q_scale > 0.0 ? p->curve_q_scale
+                 : fabs(q0) > 0.0       ? fabs(q0)
+                                        : 1.0;
+  cylstab_periodic_opts_from_params(p, &out->shoot);
 }

@@ -7,6 +7,7 @@
 
 #include "cylstab/core/classify.h"
 #include "cylstab/core/continuation.h"
+#include "cylstab/core/curve.h"
 #include "cylstab/core/equilibria.h"
 #include "cylstab/core/hopf.h"
 #include "cylstab/core/integrate.h"
@@ -35,6 +36,16 @@ void cylstab_periodic_opts_from_params(const cylstab_params *p,
  * [continuation]; the range and direction are the caller's. */
 void cylstab_cont_opts_from_params(const cylstab_params *p, double p_min,
                                    double p_max, cylstab_cont_opts *out);
+
+/* A two-parameter curve in (nu, KEY) over the box [nu_min, nu_max] x
+ * [q_min, q_max] (cylstab/core/curve.h): curve_ds, curve_ds_min,
+ * curve_ds_max, curve_max_points, curve_newton_tol of [curve]; q_scale =
+ * curve_q_scale, or |q0| (KEY at the start) when that is 0, or 1 when both
+ * are; locate_tol = cont_locate_tol; the shooting (integ, floquet_tol) as
+ * cylstab_periodic_opts_from_params. p_scale is 1 (nu). */
+void cylstab_curve_opts_from_params(const cylstab_params *p, double nu_min,
+                                    double nu_max, double q_min, double q_max,
+                                    double q0, cylstab_curve_opts *out);
 
 /* The thresholds of [classify] and diverge_bound of [solver]. */
 void cylstab_classify_opts_from_params(const cylstab_params *p,
