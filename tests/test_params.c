@@ -109,7 +109,8 @@ static void keys_should_be_unique_with_known_sections(void **state) {
   (void)state;
   const char *sections[] = {"model",    "body",    "air",
                             "aero",     "damping", "similarity",
-                            "classify", "solver",  "continuation"};
+                            "classify", "solver",  "continuation",
+                            "curve"};
   size_t n = cylstab_params_count();
   assert_true(n > 20);
   for (size_t i = 0; i < n; i++) {
