@@ -13,6 +13,7 @@
 # THREADS (default 2) threads; MPI="mpirun -n K" runs the grids on
 # bin/cylstab-mpi instead (make mpi).
 # CURVES_DIR: a folder of curve CSVs of `cylstab curve` named KEY_*.csv
+# (analyses/stability_chart/run.sh writes them to results/stability_chart)
 # (e.g. Jy_hopf.csv, Jy_ns.csv), drawn on the charts of their KEY when
 # present.
 set -eu
