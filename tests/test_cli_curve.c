@@ -1,7 +1,8 @@
 /* Any parameter free, through the tool: `hopf --par KEY`, `continue --par
  * KEY` and `curve hopf|ns|lpc|pd`, each checked against the one-parameter
  * result in nu at the same point, and their bad input (exit 2, one line
- * naming the argument, no file) and solver failures (exit 1). */
+ * naming the argument, no file) and solver failures (exit 1). The NS
+ * curve against `continue` is slow: tests/slow/test_cli_curve.c. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -274,49 +275,6 @@ static void curve_hopf_in_delta_should_be_a_vertical_line(void **state) {
   assert_int_equal(csv_rows(text), (size_t)n);
 }
 
-/* The NS curve in (nu, delta) from the default branch: a point of it with
- * delta held fixed is the NS point `continue` locates on the branch at
- * that delta (--set delta=...) to 1e-6 in nu (continue locates to
- * cont_locate_tol = 1e-8; the curve's point solves the torus condition to
- * 1e-10). Slow: two branches and a curve. */
-static void curve_ns_should_agree_with_continue_at_fixed_key(void **state) {
-  (void)state;
-  support_slow();
-  assert_int_equal(support_cli_run(&C, "curve ns --nu0 2.77 --par delta "
-                                       "--range 80:100 --json"),
-                   0);
-  cJSON *j = json_out();
-  const cJSON *pts = cJSON_GetObjectItem(j, "points");
-  int n = cJSON_GetArraySize(pts);
-  assert_true(n >= 3);
-  double worst = 0.0;
-  for (int i = 0; i < n; i += n - 1) {
-    const cJSON *pt = cJSON_GetArrayItem(pts, i);
-    double nu = support_json_num(pt, "nu"), q = support_json_num(pt, "delta");
-    const char *csv = support_cli_path(&C, "ns_branch.csv");
-    assert_int_equal(support_cli_run(&C,
-                                     "continue --from sim --nu0 1 --nu "
-                                     "0.9:2.9 --set delta=%.17g --out %s "
-                                     "--json",
-                                     q, csv),
-                     0);
-    cJSON *b = json_out();
-    const cJSON *sp = cJSON_GetObjectItem(b, "special_points");
-    double best = HUGE_VAL;
-    for (int k = 0; k < cJSON_GetArraySize(sp); k++) {
-      const cJSON *s = cJSON_GetArrayItem(sp, k);
-      if (strcmp(cJSON_GetObjectItem(s, "type")->valuestring, "NS") == 0)
-        best = fmin(best, fabs(support_json_num(s, "nu") - nu));
-    }
-    cJSON_Delete(b);
-    fprintf(stderr, "NS curve point (%.10f, %.6f): continue's NS %.3g away\n",
-            nu, q, best);
-    worst = fmax(worst, best);
-  }
-  cJSON_Delete(j);
-  assert_true(worst < 1e-6);
-}
-
 /* Bad input: exit 2, one line naming the argument, no file; a start that
  * cannot be had: exit 1, one line saying where and why, no file. */
 static void curve_bad_input_should_exit_2_and_failures_1(void **state) {
@@ -393,7 +351,6 @@ int main(void) {
       cmocka_unit_test(continue_par_should_start_on_the_orbit_in_nu),
       cmocka_unit_test(curve_hopf_should_agree_with_hopf_at_fixed_key),
       cmocka_unit_test(curve_hopf_in_delta_should_be_a_vertical_line),
-      cmocka_unit_test(curve_ns_should_agree_with_continue_at_fixed_key),
       cmocka_unit_test(curve_bad_input_should_exit_2_and_failures_1),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
