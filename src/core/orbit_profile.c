@@ -19,11 +19,15 @@ int cylstab_shoot_locate_on_step(struct cylstab_shooter *s,
     double tn = (ta * gb - tb * ga) / (gb - ga);
     if (!(tn > ta && tn < tb))
       tn = 0.5 * (ta + tb);
-    /* no double left strictly inside the bracket: the zero is located to
-     * the resolution of t, and the last iterate (an end of the bracket,
-     * its state in y) is the answer; further iterations would only
-     * evaluate the ends again */
-    if (iter > 0 && !(tn > ta && tn < tb))
+    /* an extremum (use_f): no double left strictly inside the bracket,
+     * the zero is located to the resolution of t, and the last iterate (an
+     * end of the bracket, its state in y) is the answer; further
+     * iterations would only evaluate the ends again, and the extremal
+     * value is stationary there. A section crossing keeps every
+     * iteration: its time and state seed the start orbit of a branch, and
+     * a change in their last bits changes the branch's step sequence (the
+     * bench's branch from nu = 1: 103 solves, 100 with the early stop) */
+    if (use_f && iter > 0 && !(tn > ta && tn < tb))
       break;
     t = tn;
     int st = cylstab_integrator_interpolate(it, t, y, diag);
