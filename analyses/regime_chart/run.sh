@@ -12,10 +12,11 @@
 # continues where it stopped (--resume: the rows done are in the journals).
 # THREADS (default 2) threads; MPI="mpirun -n K" runs the grids on
 # bin/cylstab-mpi instead (make mpi).
-# CURVES_DIR: a folder of curve CSVs of `cylstab curve` named KEY_*.csv
-# (analyses/stability_chart/run.sh writes them to results/stability_chart)
-# (e.g. Jy_hopf.csv, Jy_ns.csv), drawn on the charts of their KEY when
-# present.
+# CURVES_DIR (default results/stability_chart, where
+# analyses/stability_chart/run.sh writes them): the curves of `cylstab curve`
+# named KEY_hopf_*.csv, KEY_ns_*.csv, KEY_lpc_*.csv, KEY_pd_*.csv, drawn on
+# the chart of their KEY (titled by their names); a KEY without any is drawn
+# without curves, and said.
 set -eu
 make -s bin/cylstab
 out=results/regime_chart
@@ -39,11 +40,16 @@ chart() { # KEY RANGE DEFAULT UNIT
   fi
   { echo "== $key ($range$unit; default $default)"; grep "^$key=" "$out/$key.err"; } \
     >>"$out/bands.txt"
-  curves=""
-  for c in "${CURVES_DIR:-/nonexistent}/${key}"_*.csv; do
-    [ -f "$c" ] && curves="$curves $c"
+  curves="" titles=""
+  cdir=${CURVES_DIR:-results/stability_chart}
+  for c in "$cdir/${key}"_hopf_*.csv "$cdir/${key}"_ns_*.csv \
+           "$cdir/${key}"_lpc_*.csv "$cdir/${key}"_pd_*.csv; do
+    [ -f "$c" ] || continue
+    curves="$curves $c"
+    titles="$titles \"$(basename "$c" .csv | tr _ ' ')\""
   done
-  gnuplot -e "datafile='$out/$key.csv'; outfile='$out/$key.png'; curves='${curves# }'; mark_y=$default; mark_label='default $key = $default'" \
+  [ -n "$curves" ] || echo "cylstab: no curves of $key in $cdir (sh analyses/stability_chart/run.sh computes them): $key.png drawn without" >&2
+  gnuplot -e "datafile='$out/$key.csv'; outfile='$out/$key.png'; curves='${curves# }'; curve_titles='${titles# }'; mark_y=$default; mark_label='default $key = $default'" \
     plots/regime_chart.gp
   awk -f analyses/regime_chart/table.awk "$out/$key.csv" >"$out/${key}_table.txt"
 }
