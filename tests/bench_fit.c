@@ -13,7 +13,14 @@
  *           the same misfit, beside fit-4's best misfit (skipped when
  *           CYLSTAB_BENCH_LHS=0).
  * Each row: evaluations, seconds per evaluation, wall time. The machine is
- * shared: the load average is printed with the rows. */
+ * shared: the load average is printed with the rows.
+ *
+ * One run (2 threads, nice 10, load 8-18, 491 s of CPU in all): fit-2 100
+ * evaluations in 15.3 s, misfit 12.11 (the target: under 30 s); fit-4 201
+ * in 465 s (under 10 minutes), misfit 25.24, search 24.52; lhs-4 the best
+ * of 2000 at 17.82, so at its default budget fit-4 does NOT beat the
+ * Latin-hypercube sample on this staircase-shaped misfit
+ * (analyses/calibration/README.md, section 4). */
 #include "cylstab/cylinder/fit.h"
 
 #include <stdio.h>
