@@ -936,7 +936,7 @@ int curve_cycle_sys_create(const cylstab_curve_problem *pb, curve_q *qc,
   z[c->iq] = pb->q;
   if (kind == CYLSTAB_CURVE_NS)
     z[c->ik] = cos(start->angle);
-  int st = curve_flow_create(&pb->ode, &opts->shoot.integ, c->kt, &c->fl, diag);
+  int st = curve_flow_create(&pb->ode, &opts->shoot, c->kt, &c->fl, diag);
   if (st == CYLSTAB_OK)
     st = cylstab_eigen_work_create(n, &c->ew, diag);
   /* references at the start: phase x_0, borders from the SVD of B, the

@@ -16,6 +16,7 @@
  * through the problem's callback, which must not be called inside a
  * right-hand side). */
 #include "curve_impl.h"
+#include "vecloop_impl.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -35,7 +36,10 @@ struct curve_flow {
   size_t count_var, count_tan, count_state;
 };
 
-/* y = (x, Phi (n x n), z_p): x' = f, Phi' = J Phi, z_p' = J z_p + f_p. */
+/* y = (x, Phi (n x n), z_p): x' = f, Phi' = J Phi, z_p' = J z_p + f_p,
+ * each component of J z summed over j in increasing order, column by
+ * column of J, as the shooter's (variational.c). A non-finite component is
+ * caught by the integrator, which checks every one (integrate.c). */
 static int var_rhs(double t, const double *y, double p, double *f, void *user) {
   curve_flow *fl = user;
   size_t n = fl->n;
@@ -52,20 +56,15 @@ static int var_rhs(double t, const double *y, double p, double *f, void *user) {
   for (size_t c = 0; c <= n; c++) {
     const double *z = y + n + c * n;
     double *dz = f + n + c * n;
-    for (size_t i = 0; i < n; i++) {
-      double acc = c == n ? (fl->f1[i] - fl->f2[i]) / (2.0 * h) : 0.0;
-      for (size_t j = 0; j < n; j++)
-        acc += fl->jx[i + j * n] * z[j];
-      dz[i] = acc;
-    }
+    for (size_t i = 0; i < n; i++)
+      dz[i] = c == n ? (fl->f1[i] - fl->f2[i]) / (2.0 * h) : 0.0;
+    for (size_t j = 0; j < n; j++)
+      cylstab_axpy_column(n, fl->jx + j * n, z[j], dz);
   }
-  for (size_t i = 0; i < fl->nv; i++)
-    if (!isfinite(f[i]))
-      return 1;
   return 0;
 }
 
-/* y = (x, U (n x kt)): x' = f, U' = J U. */
+/* y = (x, U (n x kt)): x' = f, U' = J U, summed as var_rhs. */
 static int tan_rhs(double t, const double *y, double p, double *f, void *user) {
   curve_flow *fl = user;
   size_t n = fl->n;
@@ -78,16 +77,10 @@ static int tan_rhs(double t, const double *y, double p, double *f, void *user) {
   for (size_t c = 0; c < fl->kt; c++) {
     const double *z = y + n + c * n;
     double *dz = f + n + c * n;
-    for (size_t i = 0; i < n; i++) {
-      double acc = 0.0;
-      for (size_t j = 0; j < n; j++)
-        acc += fl->jx[i + j * n] * z[j];
-      dz[i] = acc;
-    }
+    memset(dz, 0, n * sizeof *dz);
+    for (size_t j = 0; j < n; j++)
+      cylstab_axpy_column(n, fl->jx + j * n, z[j], dz);
   }
-  for (size_t i = 0; i < fl->nt; i++)
-    if (!isfinite(f[i]))
-      return 1;
   return 0;
 }
 
@@ -137,7 +130,7 @@ void curve_flow_free(curve_flow *fl) {
 }
 
 int curve_flow_create(const cylstab_ode *ode,
-                      const cylstab_integrate_opts *integ, size_t kt,
+                      const cylstab_periodic_opts *shoot, size_t kt,
                       curve_flow **out, cylstab_diag *diag) {
   *out = NULL;
   curve_flow *fl = calloc(1, sizeof *fl);
@@ -183,11 +176,20 @@ int curve_flow_create(const cylstab_ode *ode,
   cylstab_ode st = *ode;
   st.n_switch = 0;
   st.switches = NULL;
-  int s = cylstab_integrator_create(&st, integ, 0.0, fl->y, &fl->it, diag);
+  /* the shooter's integrators (shooting.c): its tolerances, cylstab's
+   * vector loops (integrate.h: thousands of short integrations, each step
+   * mostly vector operations), and for the extended systems, as non-stiff
+   * as the ODE, its var_iteration (fixed-point with Adams: no dense LU of
+   * n (n + 2) or n (kt + 1) unknowns at every CVODE setup) */
+  cylstab_integrate_opts io = shoot->integ;
+  io.vector_ops = CYLSTAB_VECOPS_OWN;
+  int s = cylstab_integrator_create(&st, &io, 0.0, fl->y, &fl->it, diag);
+  if (io.method == CYLSTAB_METHOD_ADAMS)
+    io.iteration = shoot->var_iteration;
   if (s == CYLSTAB_OK)
-    s = cylstab_integrator_create(&fl->var, integ, 0.0, fl->y, &fl->itv, diag);
+    s = cylstab_integrator_create(&fl->var, &io, 0.0, fl->y, &fl->itv, diag);
   if (s == CYLSTAB_OK)
-    s = cylstab_integrator_create(&fl->tan, integ, 0.0, fl->y, &fl->itt, diag);
+    s = cylstab_integrator_create(&fl->tan, &io, 0.0, fl->y, &fl->itt, diag);
   if (s != CYLSTAB_OK) {
     curve_flow_free(fl);
     return s;

@@ -108,10 +108,11 @@ void curve_small_null(const double *S, size_t rows, double *v);
 /* ---- segment flows of the cycle curves (curve_flow.c) ------------------ */
 typedef struct curve_flow curve_flow;
 
-/* Integrators for ode (copied, user shared): the state, the variational
- * system (state, Phi, d phi/dp) and the state with kt tangent vectors. */
+/* Integrators for ode (copied, user shared) to the shooter's options
+ * shoot (integ, var_iteration): the state, the variational system (state,
+ * Phi, d phi/dp) and the state with kt tangent vectors. */
 int curve_flow_create(const cylstab_ode *ode,
-                      const cylstab_integrate_opts *integ, size_t kt,
+                      const cylstab_periodic_opts *shoot, size_t kt,
                       curve_flow **out, cylstab_diag *diag);
 void curve_flow_free(curve_flow *fl);
 

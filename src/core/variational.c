@@ -2,33 +2,12 @@
  * monodromy of a segment and the derivative of the flow in p, integrated
  * together; and the flows of one segment. */
 #include "periodic_impl.h"
+#include "vecloop_impl.h"
 
 #include <math.h>
 #include <string.h>
 
 /* --------------------------------------------------- variational system */
-
-/* Two components at a time (GCC's and Clang's vector extension): the
- * compiler does not vectorize the product below at -O2; each lane does
- * the scalar operations in the same order, so the results are bit for bit
- * those of the scalar loop. */
-typedef double v2 __attribute__((vector_size(2 * sizeof(double))));
-
-/* dz += J[:, j] zj over the n rows of column j of J (jc, contiguous). */
-static void axpy_column(size_t n, const double *restrict jc, double zj,
-                        double *restrict dz) {
-  const v2 vz = {zj, zj};
-  size_t i = 0;
-  for (; i + 2 <= n; i += 2) {
-    v2 a, d;
-    memcpy(&a, jc + i, sizeof a);
-    memcpy(&d, dz + i, sizeof d);
-    d += a * vz;
-    memcpy(dz + i, &d, sizeof d);
-  }
-  for (; i < n; i++)
-    dz[i] += jc[i] * zj;
-}
 
 /* y = (x, Z (n x n, column major), z_p): x' = f, Z' = J Z, z_p' = J z_p +
  * f_p. Each component of J z is summed over j in increasing order from
@@ -53,7 +32,7 @@ static int var_rhs(double t, const double *y, double p, double *f, void *user) {
     for (size_t i = 0; i < n; i++)
       dz[i] = c == n ? (s->f1[i] - s->f2[i]) / (2.0 * h) : 0.0;
     for (size_t j = 0; j < n; j++)
-      axpy_column(n, s->jx + j * n, z[j], dz);
+      cylstab_axpy_column(n, s->jx + j * n, z[j], dz);
   }
   return 0;
 }
