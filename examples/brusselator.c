@@ -20,7 +20,8 @@
  * within 1e-4 (relative) of the closed form, or if a solver fails.
  *
  * Build against an installed cylstab:
- *   cc -std=c11 brusselator.c $(pkg-config --cflags --libs cylstab) -lm -o brusselator
+ *   cc -std=c11 brusselator.c $(pkg-config --cflags --libs cylstab) -lm -o
+ * brusselator
  */
 #include <cylstab.h>
 

@@ -112,8 +112,8 @@ static int bench_row(const char *name, const cylstab_params *par,
   printf("%-22s %8.3f %7zu %7zu %7zu %7ld %7.2f %9ld %9ld %6zu %14.3g   "
          "nu %.4f..%.4f\n",
          name, best, br.n, n_special, br.solves, br.newton_iters,
-         br.solves > 0 ? (double)br.newton_iters / (double)br.solves : 0.0,
-         rhs, jac, br.failed_steps, worst, nu_lo, nu_hi);
+         br.solves > 0 ? (double)br.newton_iters / (double)br.solves : 0.0, rhs,
+         jac, br.failed_steps, worst, nu_lo, nu_hi);
   cylstab_branch_free(&br);
   cylstab_shooter_free(s);
   return 0;

@@ -40,8 +40,7 @@ static double now(clockid_t id) {
 
 /* The default branch of `continue --from sim --nu0 1 --nu 0.5:3.5` with
  * the parameter set par; the number of NS points into *n_ns. */
-static int branch(const cylstab_params *par, cylstab_branch *br,
-                  size_t *n_ns) {
+static int branch(const cylstab_params *par, cylstab_branch *br, size_t *n_ns) {
   cylstab_model model;
   cylstab_diag d;
   if (cylstab_model_init(par, &model, &d) != CYLSTAB_OK)
@@ -85,8 +84,8 @@ static int curve_row(const cylstab_params *par, const cylstab_branch *br,
   const cylstab_cont_point *ns = NULL;
   for (size_t i = 0; i < br->n; i++)
     if (br->pts[i].type == CYLSTAB_PT_NS &&
-        (ns == NULL || fabs(br->pts[i].orbit.p - 2.548) <
-                           fabs(ns->orbit.p - 2.548)))
+        (ns == NULL ||
+         fabs(br->pts[i].orbit.p - 2.548) < fabs(ns->orbit.p - 2.548)))
       ns = &br->pts[i];
   if (ns == NULL)
     return -1;
@@ -117,7 +116,8 @@ static int curve_row(const cylstab_params *par, const cylstab_branch *br,
   r->failed = c.failed_steps;
   r->iters = c.newton_iters;
   for (int k = 0; k < 2; k++) {
-    snprintf(r->ends[k], sizeof r->ends[k], "%s", cylstab_curve_end_name(c.end[k]));
+    snprintf(r->ends[k], sizeof r->ends[k], "%s",
+             cylstab_curve_end_name(c.end[k]));
     if (c.end[k] == CYLSTAB_CURVE_END_FAILURE)
       fprintf(stderr, "bench_curve: %s direction %d: %s\n", key, k ? 1 : -1,
               c.end_reason[k]);
@@ -202,8 +202,8 @@ int main(void) {
            r.ends[0], r.ends[1], r.wall, r.cpu);
     double nw = 0.0, nc = 0.0;
     size_t ns_total = 0;
-    if (naive_row(&par, rows[i].key, rows[i].lo, rows[i].hi, n_naive, &nw,
-                  &nc, &ns_total) != 0) {
+    if (naive_row(&par, rows[i].key, rows[i].lo, rows[i].hi, n_naive, &nw, &nc,
+                  &ns_total) != 0) {
       printf("  naive_%-10s failed\n", rows[i].key);
       status = 1;
       continue;

@@ -48,9 +48,8 @@ static int load(const char *text, const cylstab_params *p,
 static void row(const char *name, const cylstab_fit_result *r) {
   printf("%-28s %6zu evaluations  %.3f s/evaluation  wall %.1f s  misfit "
          "%.6g  %s\n",
-         name, r->evaluations, r->seconds / (double)r->evaluations,
-         r->seconds, r->best.misfit,
-         r->best.reproduced ? "reproduced" : "not reproduced");
+         name, r->evaluations, r->seconds / (double)r->evaluations, r->seconds,
+         r->best.misfit, r->best.reproduced ? "reproduced" : "not reproduced");
 }
 
 static void load_average(void) {

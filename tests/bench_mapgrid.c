@@ -223,8 +223,8 @@ int main(void) {
       return 1;
     printf("library, %d thread%s     %9.2f %8.2f %12.0f %6.2f %8.2f %10.2f\n",
            threads[k], threads[k] > 1 ? "s" : " ", wall[k],
-           (double)rows / wall[k], (double)points / wall[k],
-           0.5 * (l + load()), cpu[k], cpu[k] / 2.0);
+           (double)rows / wall[k], (double)points / wall[k], 0.5 * (l + load()),
+           cpu[k], cpu[k] / 2.0);
   }
   double sum = 0.0, longest = 0.0;
   for (size_t r = 0; r < rows; r++) {

@@ -71,8 +71,8 @@ static inline double support_json_num(const cJSON *j, const char *key) {
 
 /* The cell of column `col` in the first data row of CSV text whose first
  * cell reads as the number `key` (to 1e-9), copied into buf; 0 if found. */
-static inline int support_csv_cell(const char *csv, double key,
-                                   const char *col, char *buf, size_t len) {
+static inline int support_csv_cell(const char *csv, double key, const char *col,
+                                   char *buf, size_t len) {
   const char *nl = strchr(csv, '\n');
   if (nl == NULL)
     return -1;

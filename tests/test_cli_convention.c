@@ -251,8 +251,7 @@ static void json_results_should_be_one_value_on_every_verb(void **state) {
     while (c < n_cases && strcmp(cases[c].verb, verbs[i]) != 0)
       c++;
     if (c == n_cases)
-      fail_msg("verb '%s' has no --json case in this test: add one",
-               verbs[i]);
+      fail_msg("verb '%s' has no --json case in this test: add one", verbs[i]);
   }
   char files[2048] = ""; /* the outputs, checked together at the end */
   for (size_t c = 0; c < n_cases; c++) {
@@ -304,7 +303,7 @@ static void csv_output_should_read_strictly(void **state) {
        "map --nu 2.2:2.4:0.1 --sweep both --floquet --quiet --out @/b.csv",
        "b.csv"},
       {"spectrum", "spectrum --nu 0.2:4:0.05 --out @/c.csv", "c.csv"},
-      {"hopf", "hopf --nu 0.2:4", "d.csv"},     /* CSV on stdout */
+      {"hopf", "hopf --nu 0.2:4", "d.csv"},         /* CSV on stdout */
       {"equilibria", "equilibria --nu 2", "e.csv"}, /* CSV on stdout */
       {"continue", "continue --from sim --nu0 1 --nu 0.9:1.1 --out @/f.csv",
        "f.csv"},
@@ -319,10 +318,10 @@ static void csv_output_should_read_strictly(void **state) {
   for (size_t i = 0; i < n; i++) {
     assert_int_equal(run("%s --help", verbs[i]), 0);
     /* fit's --out is a parameter file (INI), not a CSV */
-    int writes = (strstr(out_text, "--out") != NULL &&
-                  strstr(out_text, "as a parameter file for --params") ==
-                      NULL) ||
-                 strstr(out_text, "CSV on standard output") != NULL;
+    int writes =
+        (strstr(out_text, "--out") != NULL &&
+         strstr(out_text, "as a parameter file for --params") == NULL) ||
+        strstr(out_text, "CSV on standard output") != NULL;
     size_t c = 0;
     while (c < n_cases && strcmp(cases[c].verb, verbs[i]) != 0)
       c++;
@@ -437,8 +436,7 @@ static void expect_refused(const char *args, ...) {
  * exact names, "--name=value" and a value that starts with '-' work. */
 static void long_options_should_match_exactly(void **state) {
   (void)state;
-  expect_refused("params --par delta", "--par", "did you mean --params?",
-                 NULL);
+  expect_refused("params --par delta", "--par", "did you mean --params?", NULL);
   expect_refused("params --nu 1 --vel 3", "did you mean --velocity?", NULL);
   expect_refused("params --veloctiy 3", "did you mean --velocity?", NULL);
   expect_refused("simulate --nu 1 --t 1 --out @/x.csv", "--t-end", NULL);
@@ -446,11 +444,9 @@ static void long_options_should_match_exactly(void **state) {
                  "did you mean --threads?", NULL);
   expect_refused("continue --from sim --n 1", "--nu", "--nu0", NULL);
   expect_refused("stability -nu 2", "did you mean --nu?", NULL);
-  expect_refused("stability --nu 2 --zzzzzz", "unknown option --zzzzzz",
-                 NULL);
+  expect_refused("stability --nu 2 --zzzzzz", "unknown option --zzzzzz", NULL);
   assert_null(strstr(err_text, "did you mean"));
-  expect_refused("stability --nu 2 --json=yes", "--json takes no value",
-                 NULL);
+  expect_refused("stability --nu 2 --json=yes", "--json takes no value", NULL);
   expect_refused("stability --nu", "--nu needs a value", NULL);
   expect_refused("stability --nu 2 -- extra", "unexpected argument 'extra'",
                  NULL);
@@ -496,8 +492,7 @@ static void expect_same(const char *fmt, const char *vel, const char *nu,
   support_slurp(path, second, sizeof second);
   assert_true(strlen(first) > 40);
   if (strcmp(first, second) != 0)
-    fail_msg("%s and %s differ:\n%.400s\n---\n%.400s", vel, nu, first,
-             second);
+    fail_msg("%s and %s differ:\n%.400s\n---\n%.400s", vel, nu, first, second);
 }
 
 /* --velocity A:B[:STEP] is --nu A/v:B/v[:STEP/v] with v = sqrt(g l): the

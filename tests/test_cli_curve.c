@@ -179,7 +179,6 @@ static void continue_par_should_start_on_the_orbit_in_nu(void **state) {
   assert_true(fabs(T - T_nu) < 1e-8);
 }
 
-
 /* ---- curve --------------------------------------------------------------- */
 
 static cJSON *json_out(void) {
@@ -217,7 +216,7 @@ static void curve_hopf_should_agree_with_hopf_at_fixed_key(void **state) {
         cJSON_GetObjectItem(cJSON_GetArrayItem(end, k), "type")->valuestring,
         "range");
   double worst = 0.0, worst_w = 0.0;
-  for (int i = 1; i < n - 1; i += (n - 2) / 3 > 0 ? (n - 2) / 3 : 1) {
+  for (int i = 1; i<n - 1; i += (n - 2) / 3> 0 ? (n - 2) / 3 : 1) {
     const cJSON *pt = cJSON_GetArrayItem(pts, i);
     double nu = support_json_num(pt, "nu"), mu = support_json_num(pt, "mu");
     double w = support_json_num(pt, "omega");
@@ -259,8 +258,8 @@ static void curve_hopf_in_delta_should_be_a_vertical_line(void **state) {
   assert_true(n >= 3);
   double nu0 = support_json_num(cJSON_GetArrayItem(pts, 0), "nu"), dev = 0.0;
   for (int i = 0; i < n; i++)
-    dev = fmax(dev, fabs(support_json_num(cJSON_GetArrayItem(pts, i), "nu") -
-                         nu0));
+    dev = fmax(dev,
+               fabs(support_json_num(cJSON_GetArrayItem(pts, i), "nu") - nu0));
   assert_true(fabs(support_json_num(cJSON_GetArrayItem(pts, 0), "delta") -
                    10.0) < 1e-9);
   assert_true(fabs(support_json_num(cJSON_GetArrayItem(pts, n - 1), "delta") -
@@ -306,8 +305,9 @@ static void curve_bad_input_should_exit_2_and_failures_1(void **state) {
        "curve hopf --nu0 2.87 --par mu --range 1.9:2.1 --set "
        "curve_newton_tol=1e-30 --out @",
        "could not be corrected"},
-      {"1", "curve hopf --nu0 1 --nu-range 0.9:1.1 --par mu --range 1.9:2.1 "
-            "--out @",
+      {"1",
+       "curve hopf --nu0 1 --nu-range 0.9:1.1 --par mu --range 1.9:2.1 "
+       "--out @",
        "no Hopf point"},
   };
   const char *out = support_cli_path(&C, "bad.csv");

@@ -31,8 +31,7 @@ static int run_for(int seconds, const char *fmt, ...) {
   va_start(ap, fmt);
   vsnprintf(args, sizeof args, fmt, ap);
   va_end(ap);
-  snprintf(cmd, sizeof cmd, "timeout %d %s %s", seconds, support_tool(),
-           args);
+  snprintf(cmd, sizeof cmd, "timeout %d %s %s", seconds, support_tool(), args);
   snprintf(out_path, sizeof out_path, "%s/stdout", dir);
   snprintf(err_path, sizeof err_path, "%s/stderr", dir);
   int rc = support_run_captured(cmd, out_path, err_path, out_text,
@@ -72,8 +71,7 @@ static void expect(int want, const char *const *words, const char *fmt, ...) {
   va_end(ap);
   int rc = run_for(60, "%s", args);
   if (rc != want)
-    fail_msg("exit %d (want %d) for: %s\nstderr: %s", rc, want, args,
-             err_text);
+    fail_msg("exit %d (want %d) for: %s\nstderr: %s", rc, want, args, err_text);
   for (size_t i = 0; words != NULL && words[i] != NULL; i++)
     if (strstr(err_text, words[i]) == NULL)
       fail_msg("no '%s' in the message of: %s\nstderr: %s", words[i], args,
@@ -90,8 +88,7 @@ static void expect(int want, const char *const *words, const char *fmt, ...) {
  * itself: "at nu = 2.2: at nu = 2.2: de failed in the step from t = 39". */
 static void map_failure_should_name_the_speed_once(void **state) {
   (void)state;
-  expect(1,
-         W("at nu = 2.2: right-hand side failed in the step from t = 39"),
+  expect(1, W("at nu = 2.2: right-hand side failed in the step from t = 39"),
          "map --nu 2.2:2.3:0.05 --set delta=1e-12 --set diverge_bound=1e300 "
          "--quiet --out %s",
          in_dir("m.csv"));
@@ -105,18 +102,18 @@ static void map_failure_should_name_the_speed_once(void **state) {
  * undamped pairs are reported on the axis (stability exited 2 with "Re
  * lambda does not change sign on [0.07, 0.075]"); a grid too coarse to
  * track the pairs is a solver failure (exit 1), not bad input (exit 2). */
-static void derived_and_degenerate_parameters_should_be_reported_honestly(
-    void **state) {
+static void
+derived_and_degenerate_parameters_should_be_reported_honestly(void **state) {
   (void)state;
   const char *simulate = "simulate --nu 2 --t-end 1 --out -";
   const char *verbs[] = {"params", "stability --nu 2.28",
                          "equilibria --nu 2.28", simulate};
   for (size_t i = 0; i < sizeof verbs / sizeof verbs[0]; i++) {
-    expect(2, W("R = rho s l/(2 m) = inf from rho, D, l, mass",
-                "must be finite and > 0"),
+    expect(2,
+           W("R = rho s l/(2 m) = inf from rho, D, l, mass",
+             "must be finite and > 0"),
            "%s --set D=1e200", verbs[i]);
-    expect(2, W("R1 = rho s L l^2/(2 Jy) = 0"), "%s --set l=1e-300",
-           verbs[i]);
+    expect(2, W("R1 = rho s L l^2/(2 Jy) = 0"), "%s --set l=1e-300", verbs[i]);
   }
   const char *undamped[] = {"R=0", "mass=1e20"};
   for (size_t i = 0; i < 2; i++) {
@@ -213,8 +210,7 @@ static void silently_accepted_input_should_be_refused(void **state) {
          "simulate --nu 1 --t-end 1 --y0 0,,0,0,0,0,0 --out %s",
          in_dir("s.csv"));
   expect(2, W("--y0", "number 2 '' is empty"),
-         "simulate --nu 1 --t-end 1 --y0 0,,0,0,0,0 --out %s",
-         in_dir("s.csv"));
+         "simulate --nu 1 --t-end 1 --y0 0,,0,0,0,0 --out %s", in_dir("s.csv"));
   expect(2, W("aero", "piecewise junk"), "params --set 'aero=piecewise junk'");
   expect(2, W("method", "bdf xyz"), "params --set 'method=bdf xyz'");
   expect(2, W("R = rho s l/(2 m) = inf", "mass"), "params --set mass=1e-320");
@@ -306,9 +302,10 @@ static void readers_should_read_subnormal_numbers(void **state) {
 }
 
 /* The gyroscope record reader: a directory was "read error after line 0"
- * (exit 1; a directory as --params was "cannot open or read the file"); /dev/zero (NUL bytes, no newline) and an endless stream of
- * comment lines were read forever; the samples were bounded by a fixed
- * 10 million, not by series_max_rows. */
+ * (exit 1; a directory as --params was "cannot open or read the file");
+ * /dev/zero (NUL bytes, no newline) and an endless stream of comment lines were
+ * read forever; the samples were bounded by a fixed 10 million, not by
+ * series_max_rows. */
 static void record_reader_should_refuse_what_is_not_a_record(void **state) {
   (void)state;
   expect(2, W("is a directory"), "record %s --nu 2.28", dir);

@@ -31,8 +31,7 @@ static void cli_fit_should_refuse_bad_targets_writing_nothing(void **state) {
       {"[free]\nmu = 0.2:10\n[observed]\nswaying = 2.6\n", ":4:"},
       {"[free]\ndelta = -1:400\n[observed]\nbeating = 2.6\n", ":2:"},
       {"[free]\nmu = 0.2:10\n[observed]\nbeating = 0\n", ":4:"},
-      {"[free]\nmu = 0.2:10\n[observed]\nedge.yaw-only.beating = 2.3\n",
-       ":4:"},
+      {"[free]\nmu = 0.2:10\n[observed]\nedge.yaw-only.beating = 2.3\n", ":4:"},
   };
   const char *target = support_cli_path(&cli, "bad.ini");
   const char *out = support_cli_path(&cli, "never.ini");
@@ -105,8 +104,8 @@ static void cli_fit_should_say_first_what_no_set_reproduces(void **state) {
 }
 
 /* --out: a parameter file that --params reads back to the best set. */
-static void cli_fit_should_write_the_best_set_as_a_parameter_file(
-    void **state) {
+static void
+cli_fit_should_write_the_best_set_as_a_parameter_file(void **state) {
   (void)state;
   char t[256], o[256];
   snprintf(t, sizeof t, "%s", support_cli_path(&cli, "best_target.ini"));
@@ -134,8 +133,8 @@ static void cli_fit_should_write_the_best_set_as_a_parameter_file(
   cJSON_Delete(j);
 }
 
-static void cli_fit_should_give_the_same_result_on_one_and_two_threads(
-    void **state) {
+static void
+cli_fit_should_give_the_same_result_on_one_and_two_threads(void **state) {
   (void)state;
   char t[256];
   snprintf(t, sizeof t, "%s", support_cli_path(&cli, "threads.ini"));
@@ -202,8 +201,9 @@ static void cli_fit_should_show_progress_on_a_terminal_only(void **state) {
     }
   }
   /* off a terminal: stderr holds no progress */
-  assert_int_equal(support_cli_run(&cli, "fit --target %s --max-evals 4 "
-                                         "--no-profiles",
+  assert_int_equal(support_cli_run(&cli,
+                                   "fit --target %s --max-evals 4 "
+                                   "--no-profiles",
                                    t),
                    0);
   assert_null(strstr(cli.err, "evaluations"));
@@ -220,8 +220,9 @@ static void cli_fit_should_sample_and_read_params(void **state) {
                 "[fit]\nsweep = up\n");
   write_file(p, "[body]\nmass = 2.5\n");
   assert_int_equal(
-      support_cli_run(&cli, "fit --target %s --params %s --sample 5 --json "
-                            "--out %s",
+      support_cli_run(&cli,
+                      "fit --target %s --params %s --sample 5 --json "
+                      "--out %s",
                       t, p, support_cli_path(&cli, "sampled.ini")),
       0);
   cJSON *j = cJSON_Parse(cli.out);

@@ -329,25 +329,25 @@ static void full_disk_should_keep_the_rows_written(void **state) {
 static void bad_par_should_exit_2_without_a_file(void **state) {
   (void)state;
   const char *bad[] = {
-      "--par delta",                         /* no range */
-      "--par =1:2:1",                        /* no key */
-      "--par aero=1:2:1",                    /* not numeric */
-      "--par max_steps=100:200:10",          /* an integer setting */
-      "--par nu=2:3:0.1",                    /* the speed */
-      "--par velocity=7:9:0.5",              /* the speed again */
-      "--par deltaa=1:2:1",                  /* unknown */
-      "--par Jy=0.1:0.05:0.01",              /* empty: reversed */
-      "--par Jy=0.05:0.05:0.01",             /* empty: A = B */
-      "--par Jy=0.05:0.1",                   /* no step */
-      "--par Jy=0.05:0.1:0",                 /* step 0 */
-      "--par Jy=x:0.1:0.01",                 /* not a number */
+      "--par delta",                                   /* no range */
+      "--par =1:2:1",                                  /* no key */
+      "--par aero=1:2:1",                              /* not numeric */
+      "--par max_steps=100:200:10",                    /* an integer setting */
+      "--par nu=2:3:0.1",                              /* the speed */
+      "--par velocity=7:9:0.5",                        /* the speed again */
+      "--par deltaa=1:2:1",                            /* unknown */
+      "--par Jy=0.1:0.05:0.01",                        /* empty: reversed */
+      "--par Jy=0.05:0.05:0.01",                       /* empty: A = B */
+      "--par Jy=0.05:0.1",                             /* no step */
+      "--par Jy=0.05:0.1:0",                           /* step 0 */
+      "--par Jy=x:0.1:0.01",                           /* not a number */
       "--par Jy=0.03:0.1:0.001 --set map_max_rows=70", /* 71 rows */
       "--par Jy=0.03:0.1:0.001 --par mu=1:2:0.01",     /* 7171 > 5000 */
       "--par Jy=0.05:0.07:0.01 --par Jy=0.05:0.07:0.01", /* twice */
       "--par Jy=0.05:0.07:0.01 --par mu=1:2:1 --par delta=1:2:1",
-      "--par Jy=-0.01:0.05:0.01",            /* a row out of Jy's range */
-      "--par settle_t_max=150:400:250",      /* a row breaking a rule */
-      "--resume",                            /* without --par */
+      "--par Jy=-0.01:0.05:0.01",       /* a row out of Jy's range */
+      "--par settle_t_max=150:400:250", /* a row breaking a rule */
+      "--resume",                       /* without --par */
   };
   char dir[64];
   grid_tmpdir(dir, "cli_grid_bad");
@@ -362,8 +362,7 @@ static void bad_par_should_exit_2_without_a_file(void **state) {
              errp);
     /* the test's own map_max_rows comes first: a later --set wins */
     if (strstr(bad[i], "map_max_rows") != NULL)
-      snprintf(args, sizeof args, SMALL " %s --out %s 2>%s", bad[i], out,
-               errp);
+      snprintf(args, sizeof args, SMALL " %s --out %s 2>%s", bad[i], out, errp);
     int rc = map(args);
     if (rc != 2)
       print_error("cylstab map %s: exit %d, expected 2\n", bad[i], rc);

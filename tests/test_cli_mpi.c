@@ -62,8 +62,8 @@ static void mpi_bad_input_should_exit_2_once(void **state) {
   char cmd[1400], journal0[160];
   snprintf(journal0, sizeof journal0, "%s.journal", out);
   snprintf(cmd, sizeof cmd,
-           "OMP_THREAD_LIMIT=1 " TIMEOUT "mpirun -n 2 --oversubscribe %s map "
-           SMALL " --out %s 2>%s",
+           "OMP_THREAD_LIMIT=1 " TIMEOUT
+           "mpirun -n 2 --oversubscribe %s map " SMALL " --out %s 2>%s",
            mpi_tool(), out, errp);
   assert_int_equal(grid_sh(cmd), 2);
   assert_false(grid_exists(out));

@@ -22,9 +22,8 @@ static double csv_last(const char *csv, const char *col) {
     last = p + 1;
   assert_non_null(last);
   char buf[64];
-  assert_int_equal(support_csv_cell(csv, strtod(last, NULL), col, buf,
-                                    sizeof buf),
-                   0);
+  assert_int_equal(
+      support_csv_cell(csv, strtod(last, NULL), col, buf, sizeof buf), 0);
   return strtod(buf, NULL);
 }
 
@@ -36,8 +35,8 @@ static void branch_should_give_the_unstable_orbit_of_continue(void **state) {
   (void)state;
   assert_int_equal(support_cli_run(&cli, "orbit --nu 2.6 --from sim"), 1);
   assert_non_null(strstr(cli.err, "recurrence"));
-  assert_int_equal(
-      support_cli_run(&cli, "orbit --nu 2.6 --from branch --json"), 0);
+  assert_int_equal(support_cli_run(&cli, "orbit --nu 2.6 --from branch --json"),
+                   0);
   cJSON *j = cJSON_Parse(cli.out);
   assert_non_null(j);
   assert_true(cJSON_IsFalse(cJSON_GetObjectItem(j, "stable")));

@@ -255,9 +255,9 @@ static void out_should_refuse_an_input_as_the_output(void **state) {
   assert_int_equal(
       run(SIM " --params %s --out %s", in_dir("p.ini"), in_dir("p.ini")), 2);
   assert_non_null(strstr(err_text, "same file as --params"));
-  assert_int_equal(run(SIM " --params %s --out %s", in_dir("p.ini"),
-                       in_dir("p-link.ini")),
-                   2);
+  assert_int_equal(
+      run(SIM " --params %s --out %s", in_dir("p.ini"), in_dir("p-link.ini")),
+      2);
   assert_int_equal(run("map --nu 1:1.1:0.1 --params %s --out %s",
                        in_dir("p.ini"), in_dir("p.ini")),
                    2);
@@ -429,11 +429,10 @@ static int interrupt(const char *const *args, int sig) {
 static void interrupted_runs_should_leave_the_previous_file(void **state) {
   (void)state;
   const char *target = in_dir("run.csv");
-  const char *sim[] = {"simulate", "--nu", "2.28", "--t-end", "50000",
+  const char *sim[] = {"simulate", "--nu", "2.28",  "--t-end", "50000",
                        "--dt-out", "0.01", "--out", target,    NULL};
-  const char *map[] = {"map",     "--nu",    "0.5:3.5:0.0002", "--quiet",
-                       "--sweep", "both",    "--out",          target,
-                       NULL};
+  const char *map[] = {"map",  "--nu",  "0.5:3.5:0.0002", "--quiet", "--sweep",
+                       "both", "--out", target,           NULL};
   const char *const *cmds[] = {sim, map};
   const int sigs[] = {SIGINT, SIGTERM, SIGHUP};
   for (size_t c = 0; c < 2; c++)

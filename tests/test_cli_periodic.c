@@ -92,8 +92,7 @@ static void orbit_json_should_have_the_documented_keys(void **state) {
   assert_true(fabs(num(j, "nu") - 2.0) < 1e-15);
   double T = T_VDP / (W_VDP * 2.0);
   assert_true(fabs(num(j, "period") - T) / T < 1e-8);
-  assert_true(fabs(num(j, "yaw_amp") - 2.0086198608748431 / sqrt(88.0)) <
-              1e-8);
+  assert_true(fabs(num(j, "yaw_amp") - 2.0086198608748431 / sqrt(88.0)) < 1e-8);
   assert_true(fabs(num(j, "roll_amp")) < 1e-9);
   double terr = num(j, "trivial_multiplier_error");
   assert_true(terr < 1e-6);
@@ -134,12 +133,10 @@ static void orbit_json_should_have_the_documented_keys(void **state) {
 static void continue_should_write_the_branch_csv(void **state) {
   (void)state;
   char path_buf[512];
-  const char *path =
-      support_tmp_path(path_buf, sizeof path_buf, "branch.csv");
+  const char *path = support_tmp_path(path_buf, sizeof path_buf, "branch.csv");
   remove(path);
   assert_int_equal(
-      run("continue --from sim --nu0 1 --nu 0.8:1.5 --out %s " VDP_SETS,
-          path),
+      run("continue --from sim --nu0 1 --nu 0.8:1.5 --out %s " VDP_SETS, path),
       0);
   FILE *f = fopen(path, "r");
   assert_non_null(f);
@@ -183,8 +180,7 @@ static void continue_should_write_the_branch_csv(void **state) {
 static void continue_json_should_list_special_points(void **state) {
   (void)state;
   char path_buf[512];
-  const char *path =
-      support_tmp_path(path_buf, sizeof path_buf, "ns.csv");
+  const char *path = support_tmp_path(path_buf, sizeof path_buf, "ns.csv");
   remove(path);
   assert_int_equal(run("continue --from sim --nu0 2.45 --nu 2.4:2.6 "
                        "--direction up --out %s --json",
@@ -235,8 +231,7 @@ static void continue_json_should_list_special_points(void **state) {
 static void bad_input_should_exit_2_without_a_file(void **state) {
   (void)state;
   char path_buf[512];
-  const char *path =
-      support_tmp_path(path_buf, sizeof path_buf, "bad.csv");
+  const char *path = support_tmp_path(path_buf, sizeof path_buf, "bad.csv");
   const char *orbit_bad[] = {
       "orbit --nu 0",
       "orbit --nu -1",
@@ -291,8 +286,7 @@ static void failure_should_exit_1_and_say_why(void **state) {
   assert_non_null(strstr(err_text, "recurrence"));
   assert_int_equal(out_text[0], '\0');
   char path_buf[512];
-  const char *path =
-      support_tmp_path(path_buf, sizeof path_buf, "fail.csv");
+  const char *path = support_tmp_path(path_buf, sizeof path_buf, "fail.csv");
   remove(path);
   assert_int_equal(run("continue --from sim --nu0 1 --range 0.5:2 "
                        "--set orbit_window=1 --out %s",
@@ -342,8 +336,7 @@ static void continue_from_hopf_should_start_at_the_hopf_point(void **state) {
   double T_h = 2.0 * PI / num(cJSON_GetArrayItem(hj, 0), "omega");
   cJSON_Delete(hj);
   char path_buf[512];
-  const char *path =
-      support_tmp_path(path_buf, sizeof path_buf, "hopf.csv");
+  const char *path = support_tmp_path(path_buf, sizeof path_buf, "hopf.csv");
   remove(path);
   assert_int_equal(run("continue --from hopf --nu0 2.8 --nu 2.7:2.9 --out "
                        "%s --json",

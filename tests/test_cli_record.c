@@ -38,8 +38,7 @@ static cJSON *synth(double nu, int n, const char *name, const char *extra) {
   assert_int_equal(support_cli_run(&cli,
                                    "simulate --format gy521 --nu %g --samples "
                                    "%d %s --out %s --json",
-                                   nu, n, extra,
-                                   support_cli_path(&cli, name)),
+                                   nu, n, extra, support_cli_path(&cli, name)),
                    0);
   return json_of_run();
 }
@@ -62,8 +61,10 @@ static void check_lines(const cJSON *rec, const cJSON *truth, double nu) {
   const char *amp[2] = {"roll_rate_amp", "yaw_rate_amp"};
   const char *frq[2] = {"roll_freq_hz", "yaw_freq_hz"};
   for (int k = 0; k < 2; k++) {
-    double a = support_json_num(rec, amp[k]), t = support_json_num(truth, amp[k]);
-    double f = support_json_num(rec, frq[k]), tf = support_json_num(truth, frq[k]);
+    double a = support_json_num(rec, amp[k]),
+           t = support_json_num(truth, amp[k]);
+    double f = support_json_num(rec, frq[k]),
+           tf = support_json_num(truth, frq[k]);
     double stat = 3.0 * 0.044 * sqrt(3.0 / LONG_N) / t;
     double tol = fmax(0.03, stat);
     print_message("nu %g %s: %.5g vs %.5g (%.2e, tol %.3g); %s %.6g vs %.6g "
@@ -87,7 +88,8 @@ static void noisy_records_should_give_the_regime_and_the_lines(void **state) {
     cJSON *rec = analyse(nus[k], name, "");
     print_message("nu %g: record %s (depth %.4g, modulation %.4g s), model "
                   "%s\n",
-                  nus[k], str(rec, "regime"), support_json_num(rec, "mod_depth"),
+                  nus[k], str(rec, "regime"),
+                  support_json_num(rec, "mod_depth"),
                   support_json_num(rec, "mod_period_s"), str(truth, "regime"));
     assert_string_equal(str(rec, "regime"), want[k]);
     check_lines(rec, truth, nus[k]);
@@ -98,14 +100,13 @@ static void noisy_records_should_give_the_regime_and_the_lines(void **state) {
       cJSON *m = json_of_run();
       double tm = support_json_num(m, "mod_period_s");
       double tr = support_json_num(rec, "mod_period_s");
-      print_message("nu 2.6 modulation: record %.5g s, model %.5g s\n", tr,
-                    tm);
+      print_message("nu 2.6 modulation: record %.5g s, model %.5g s\n", tr, tm);
       assert_true(fabs(tr / tm - 1.0) < 0.03);
       cJSON_Delete(m);
     }
     /* the bias removed: 0.05 1/s, to the record's own mean rate */
-    double bx = cJSON_GetArrayItem(cJSON_GetObjectItem(rec, "bias"), 0)
-                    ->valuedouble;
+    double bx =
+        cJSON_GetArrayItem(cJSON_GetObjectItem(rec, "bias"), 0)->valuedouble;
     assert_true(fabs(bx - 0.05) < 0.02);
     cJSON_Delete(rec);
     cJSON_Delete(truth);
@@ -235,9 +236,9 @@ static void bad_records_should_exit_2_naming_the_line(void **state) {
                    2);
   assert_non_null(strstr(cli.err, "no such column 'wq'"));
   /* the speed eq. (8) needs */
-  assert_int_equal(support_cli_run(&cli, "record %s",
-                                   support_cli_path(&cli, "back.txt")),
-                   2);
+  assert_int_equal(
+      support_cli_run(&cli, "record %s", support_cli_path(&cli, "back.txt")),
+      2);
   assert_non_null(strstr(cli.err, "eq. (8)"));
   assert_int_equal(support_cli_run(&cli, "record %s --json",
                                    support_cli_path(&cli, "back.txt")),
@@ -266,9 +267,8 @@ static void compare_should_put_the_record_beside_the_model(void **state) {
   cJSON_Delete(j);
   char head[256];
   support_slurp(support_cli_path(&cli, "rates.csv"), head, sizeof head);
-  assert_int_equal(strncmp(head, "t_s,wx_record,wy_record,wx_model,wy_model\n",
-                           42),
-                   0);
+  assert_int_equal(
+      strncmp(head, "t_s,wx_record,wy_record,wx_model,wy_model\n", 42), 0);
 }
 
 /* The seeded generator: the same record on every run; another seed, another
@@ -283,7 +283,8 @@ static void records_should_be_reproducible(void **state) {
                                      "simulate --format gy521 --nu 2.28 "
                                      "--samples 300 " NOISY " --seed %d "
                                      "--out %s",
-                                     seeds[k], support_cli_path(&cli, names[k])),
+                                     seeds[k],
+                                     support_cli_path(&cli, names[k])),
                      0);
   support_slurp(support_cli_path(&cli, names[0]), a, sizeof a);
   support_slurp(support_cli_path(&cli, names[1]), b, sizeof b);

@@ -66,8 +66,8 @@ static void regime_should_match_the_maps_rows(void **state) {
     snprintf(args, sizeof args, "--nu %g", nus[k]);
     cJSON *j = regime_json(args);
     check_row(j, csv, nus[k]);
-    assert_string_equal(
-        cJSON_GetStringValue(cJSON_GetObjectItem(j, "regime")), want[k]);
+    assert_string_equal(cJSON_GetStringValue(cJSON_GetObjectItem(j, "regime")),
+                        want[k]);
     /* rates present and positive; the beating's modulation period in s */
     assert_true(support_json_num(j, "roll_rate_amp") > 0.0);
     assert_true(support_json_num(j, "yaw_rate_amp") > 0.0);

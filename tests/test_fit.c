@@ -122,8 +122,8 @@ static void target_should_refuse_bad_files_naming_the_line(void **state) {
     snprintf(want, sizeof want, "bad.ini:%d:", bad[i].line);
     if (st != CYLSTAB_ERR_INPUT || strstr(d.message, want) == NULL ||
         strstr(d.message, bad[i].words) == NULL)
-      print_error("case %zu: status %d, message '%s' (want line %d, '%s')\n",
-                  i, st, d.message, bad[i].line, bad[i].words);
+      print_error("case %zu: status %d, message '%s' (want line %d, '%s')\n", i,
+                  st, d.message, bad[i].line, bad[i].words);
     assert_int_equal(st, CYLSTAB_ERR_INPUT);
     assert_non_null(strstr(d.message, want));
     assert_non_null(strstr(d.message, bad[i].words));
@@ -134,12 +134,10 @@ static void target_should_refuse_bad_files_naming_the_line(void **state) {
 static void scale_should_round_trip_in_log_and_linear(void **state) {
   (void)state;
   cylstab_fit_free f = {"delta", 10.0, 400.0, 1, 0};
-  assert_true(fabs(cylstab_fit_unscale(&f, 0.5) - 63.245553203367585) <
-              1e-12);
+  assert_true(fabs(cylstab_fit_unscale(&f, 0.5) - 63.245553203367585) < 1e-12);
   assert_true(cylstab_fit_unscale(&f, 0.0) == 10.0);
   assert_true(cylstab_fit_unscale(&f, 1.0) == 400.0);
-  assert_true(fabs(cylstab_fit_scale(&f, 88.0) -
-                   log(8.8) / log(40.0)) < 1e-15);
+  assert_true(fabs(cylstab_fit_scale(&f, 88.0) - log(8.8) / log(40.0)) < 1e-15);
   f.log_scale = 0;
   assert_true(fabs(cylstab_fit_unscale(&f, 0.25) - 107.5) < 1e-12);
 }
@@ -176,8 +174,7 @@ static void edge_should_be_the_ns_point_of_the_branch(void **state) {
   assert_true(fabs(ev.obs[0].got - 2.5476792939) < 2e-8);
   assert_true(fabs(ev.obs[1].got - 2.6364725457) < 2e-8);
   assert_true(ev.obs[0].ok && ev.obs[1].ok); /* within edge_tol 0.01 */
-  assert_true(fabs(ev.obs[0].residual - (ev.obs[0].got - 2.55) / 0.05) <
-              1e-12);
+  assert_true(fabs(ev.obs[0].residual - (ev.obs[0].got - 2.55) / 0.05) < 1e-12);
 }
 
 /* A roll regime off the pendulum band is the yaw's forced roll: with

@@ -52,9 +52,9 @@ static const cylstab_map_point *at(const cylstab_map *map,
 /* docs/model.md section 7 and the paper's Section 4: yaw-only at low speed,
  * constant-amplitude roll at nu = 2.28 (Fig. 3), beating at nu = 2.6
  * (Fig. 4), on the up sweep from the default start with the default
- * parameters. The regime thresholds are docs/regimes.md's (0.05 rad, depth 0.01);
- * settled beating at the defaults is a few per cent deep, so its depth is
- * asserted between 0.01 and 0.1. */
+ * parameters. The regime thresholds are docs/regimes.md's (0.05 rad, depth
+ * 0.01); settled beating at the defaults is a few per cent deep, so its depth
+ * is asserted between 0.01 and 0.1. */
 static void default_up_sweep_should_give_the_papers_regimes(void **state) {
   (void)state;
   cylstab_params p;
@@ -279,8 +279,8 @@ static void leaving_the_bound_should_be_diverged(void **state) {
  * pi/2 - 0.01 .. pi/2 + 1.55 h (h = 0.1); the sweep restarts from y0.
  * System (10) has no such singularity: the same start is a bounded linear
  * pitch swing there (never diverged, the flag at pi/2). */
-static void the_coordinate_singularity_should_be_diverged_and_named(
-    void **state) {
+static void
+the_coordinate_singularity_should_be_diverged_and_named(void **state) {
   (void)state;
   cylstab_params p;
   cylstab_params_default(&p);
@@ -405,8 +405,8 @@ static void bad_grids_should_be_rejected(void **state) {
  * fix every speed was unsettled) with that amplitude, to the 1% the
  * classifier's amplitude is asked for here (its window accuracy is
  * settle_tol = 1e-3). */
-static void vdp_limit_should_be_yaw_only_with_the_cycles_amplitude(
-    void **state) {
+static void
+vdp_limit_should_be_yaw_only_with_the_cycles_amplitude(void **state) {
   (void)state;
   cylstab_params p;
   cylstab_params_default(&p);
@@ -447,8 +447,8 @@ static void vdp_limit_should_be_yaw_only_with_the_cycles_amplitude(
  * Above the loss of stability the up sweep then reaches the same yaw
  * oscillation as a start from y0 (amplitudes to the settle accuracy,
  * 1e-3, asserted to 1e-2). */
-static void sweep_after_rest_should_restart_from_the_default_start(
-    void **state) {
+static void
+sweep_after_rest_should_restart_from_the_default_start(void **state) {
   (void)state;
   cylstab_params p;
   cylstab_params_default(&p);

@@ -84,8 +84,8 @@ static void grid_axis_should_refuse_bad_ranges(void **state) {
 }
 
 /* The values are the decimals a user types: 0.03 + 5 x 0.001 is the double
- * of "0.035" (in binary arithmetic it is 0.034999999999999996), -0.1 + 0.1 is 0, the first
- * value is a itself, the last b; two axes: the first outer. */
+ * of "0.035" (in binary arithmetic it is 0.034999999999999996), -0.1 + 0.1 is
+ * 0, the first value is a itself, the last b; two axes: the first outer. */
 static void grid_values_should_be_the_typed_decimals(void **state) {
   (void)state;
   cylstab_mapgrid g;
@@ -193,7 +193,8 @@ static char *run_all(const cylstab_mapgrid *g, const cylstab_params *p,
                      const cylstab_map_opts *o, int threads) {
   cylstab_journal *j = NULL;
   assert_int_equal(cylstab_journal_open(NULL, "t", g->n_rows,
-                                        CYLSTAB_MAPGRID_FIELDS, 0, &j, NULL, NULL),
+                                        CYLSTAB_MAPGRID_FIELDS, 0, &j, NULL,
+                                        NULL),
                    CYLSTAB_OK);
   cylstab_mapgrid_run_opts ro = {threads, NULL, NULL, NULL};
   cylstab_mapgrid_report rep;
@@ -257,7 +258,8 @@ static void grid_run_should_not_depend_on_threads_or_resume(void **state) {
   remove(path);
   cylstab_journal *j = NULL;
   assert_int_equal(cylstab_journal_open(path, "t", g.n_rows,
-                                        CYLSTAB_MAPGRID_FIELDS, 0, &j, NULL, NULL),
+                                        CYLSTAB_MAPGRID_FIELDS, 0, &j, NULL,
+                                        NULL),
                    CYLSTAB_OK);
   stopper s = {0, 4, 0};
   cylstab_mapgrid_run_opts ro = {2, stop_after, &s, &s.flag};
@@ -310,7 +312,8 @@ static void grid_run_should_keep_the_rows_that_succeed(void **state) {
   assert_int_equal(g.n_rows, 3);
   cylstab_journal *j = NULL;
   assert_int_equal(cylstab_journal_open(NULL, "t", g.n_rows,
-                                        CYLSTAB_MAPGRID_FIELDS, 0, &j, NULL, NULL),
+                                        CYLSTAB_MAPGRID_FIELDS, 0, &j, NULL,
+                                        NULL),
                    CYLSTAB_OK);
   cylstab_mapgrid_run_opts ro = {2, NULL, NULL, NULL};
   cylstab_mapgrid_report rep;

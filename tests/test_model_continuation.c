@@ -244,8 +244,8 @@ static void default_branch_should_have_trivial_multiplier_one(void **st_) {
  * 1e-8 of it at every point (segments integrated to rtol 1e-12 over a
  * period, residual <= 1e-10: ~1e-9 expected; measured 5.9e-10 before the
  * speedups of the variational integration and after). */
-static void default_branch_should_have_accurate_multipliers_everywhere(
-    void **st_) {
+static void
+default_branch_should_have_accurate_multipliers_everywhere(void **st_) {
   (void)st_;
   default_branch();
   for (size_t i = 0; i < dflt.br.n; i++)
@@ -264,18 +264,16 @@ static const struct {
   double nu, period, angle;
 } default_special[] = {
     {CYLSTAB_PT_START, 0.5, 17.651365935713912, 0.0},
-    {CYLSTAB_PT_NS, 2.5476792942577862, 6.423693143897184,
-     0.69793583986718077},
-    {CYLSTAB_PT_NS, 2.636472545685979, 6.3708280957199621,
-     0.27100556917358265},
+    {CYLSTAB_PT_NS, 2.5476792942577862, 6.423693143897184, 0.69793583986718077},
+    {CYLSTAB_PT_NS, 2.636472545685979, 6.3708280957199621, 0.27100556917358265},
     {CYLSTAB_PT_NS, 2.7667116751721674, 6.3223427100450023,
      0.52231341088846739},
     {CYLSTAB_PT_H, 2.8760563430185564, 6.3163535373304924, 0.0},
 };
 #define N_DEFAULT_SPECIAL (sizeof default_special / sizeof *default_special)
 
-static void default_branch_should_locate_the_special_points_as_before(
-    void **st_) {
+static void
+default_branch_should_locate_the_special_points_as_before(void **st_) {
   (void)st_;
   default_branch();
   const cylstab_branch *br = &dflt.br;
@@ -303,8 +301,7 @@ static void default_branch_should_locate_the_special_points_as_before(
 }
 
 /* The orbit of the branch point nearest to nu. */
-static const cylstab_orbit *nearest_point(const cylstab_branch *br,
-                                          double nu) {
+static const cylstab_orbit *nearest_point(const cylstab_branch *br, double nu) {
   size_t best = 0;
   for (size_t i = 0; i < br->n; i++)
     if (fabs(br->pts[i].orbit.p - nu) < fabs(br->pts[best].orbit.p - nu))
@@ -371,34 +368,44 @@ static void default_branch_ns_points_should_sit_on_a_crossing(void **st_) {
 static const struct {
   double nu, period, mod[6];
 } default_orbits[] = {
-    {0.6, 14.800889889569113,
+    {0.6,
+     14.800889889569113,
      {0.99999999982140375, 0.8472970529020587, 0.8472970529020587,
       0.750747753931305, 0.750747753931305, 0.088882627264547445}},
-    {1.0, 9.1426509145779224,
+    {1.0,
+     9.1426509145779224,
      {1.0000000000678437, 0.84020389239863413, 0.84020389239863413,
       0.77939993794796825, 0.77939993794796825, 0.037489034730947023}},
-    {1.45, 7.1159256936751998,
+    {1.45,
+     7.1159256936751998,
      {0.99999999999541656, 0.81314363489004726, 0.81314363489004726,
       0.6695873177549545, 0.6695873177549545, 0.0020172309367297052}},
-    {2.0, 6.5963616368846241,
+    {2.0,
+     6.5963616368846241,
      {1.0000000000351288, 0.75588110182436641, 0.75588110182436641,
       0.52625453911766829, 0.52625453911766829, 6.6927024153562556e-06}},
-    {2.4, 6.4666823329066201,
+    {2.4,
+     6.4666823329066201,
      {0.99999999998859224, 0.73957612980753229, 0.73957612980753229,
       0.71999700789943333, 0.71999700789943333, 4.4402999226477552e-07}},
-    {2.56, 6.4195512851718721,
+    {2.56,
+     6.4195512851718721,
      {1.0310241048499713, 1.0310241048499713, 1.0000000000918892,
       0.71056287603821944, 0.71056287603821944, 5.8838661269393734e-07}},
-    {2.6, 6.4037816473981479,
+    {2.6,
+     6.4037816473981479,
      {1.142791248499101, 1.142791248499101, 1.0000000000429872,
       0.70963282460187882, 0.70963282460187882, 1.1315304596563685e-06}},
-    {2.7, 6.3315343523333372,
+    {2.7,
+     6.3315343523333372,
      {1.0000000000037388, 0.95351397160393625, 0.73962807697989008,
       0.73962807697989008, 0.24640765341645995, 0.24640765341645995}},
-    {2.8, 6.3198273864234267,
+    {2.8,
+     6.3198273864234267,
      {1.6288666161079783, 1.6288666161079783, 1.0000000000054972,
       0.98171639017462953, 0.75472670017451338, 0.75472670017451338}},
-    {2.87, 6.3165480435975789,
+    {2.87,
+     6.3165480435975789,
      {3.6776649350081749, 3.6776649350081749, 1.0000000000399225,
       0.99859108779645367, 0.76081145616797075, 0.76081145616797075}},
 };
@@ -407,12 +414,11 @@ static void default_branch_should_keep_its_orbits(void **st_) {
   (void)st_;
   default_branch();
   double worst_T = 0.0, worst_mu = 0.0;
-  for (size_t k = 0; k < sizeof default_orbits / sizeof *default_orbits;
-       k++) {
+  for (size_t k = 0; k < sizeof default_orbits / sizeof *default_orbits; k++) {
     cylstab_orbit o;
     solve_at(default_orbits[k].nu, &o);
-    double dT = fabs(o.period - default_orbits[k].period) /
-                default_orbits[k].period;
+    double dT =
+        fabs(o.period - default_orbits[k].period) / default_orbits[k].period;
     worst_T = fmax(worst_T, dT);
     if (!(dT < 1e-9))
       fail_msg("nu %g: period %.17g, before %.17g", default_orbits[k].nu,
@@ -422,9 +428,9 @@ static void default_branch_should_keep_its_orbits(void **st_) {
           fabs(hypot(o.mult_re[i], o.mult_im[i]) - default_orbits[k].mod[i]);
       worst_mu = fmax(worst_mu, dm);
       if (!(dm < 1e-8))
-        fail_msg("nu %g: |mu_%zu| = %.17g, before %.17g",
-                 default_orbits[k].nu, i + 1,
-                 hypot(o.mult_re[i], o.mult_im[i]), default_orbits[k].mod[i]);
+        fail_msg("nu %g: |mu_%zu| = %.17g, before %.17g", default_orbits[k].nu,
+                 i + 1, hypot(o.mult_re[i], o.mult_im[i]),
+                 default_orbits[k].mod[i]);
     }
   }
   fprintf(stderr,

@@ -258,8 +258,8 @@ static double settled_max(const cylstab_ode *ode, const double *y0,
   return a;
 }
 
-/* docs/model.md section 6: stabilizer on (mys = 1), piecewise table, R = 0: roll
- * stays zero and averaging gives the yaw amplitude 2/sqrt(delta_eff),
+/* docs/model.md section 6: stabilizer on (mys = 1), piecewise table, R = 0:
+ * roll stays zero and averaging gives the yaw amplitude 2/sqrt(delta_eff),
  * delta_eff = delta mu (L/l) / (mu (L/l) - mys k) = delta mu / (mu - mys/2)
  * (k = L/(2l)) = 4 delta / 3 with the defaults, within 2% for delta >= 50,
  * the error shrinking as delta grows (the cubic stiffness of my and the

@@ -10,10 +10,10 @@
 
 #include "cylstab/cylinder/params.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <float.h>
 #include <string.h>
 #include <unistd.h>
 
@@ -107,10 +107,9 @@ static void given_similarity_numbers_should_override(void **state) {
 
 static void keys_should_be_unique_with_known_sections(void **state) {
   (void)state;
-  const char *sections[] = {"model",    "body",    "air",
-                            "aero",     "damping", "similarity",
-                            "classify", "solver",  "continuation",
-                            "curve"};
+  const char *sections[] = {"model",        "body",       "air",      "aero",
+                            "damping",      "similarity", "classify", "solver",
+                            "continuation", "curve"};
   size_t n = cylstab_params_count();
   assert_true(n > 20);
   for (size_t i = 0; i < n; i++) {
@@ -240,17 +239,21 @@ static void set_should_accept_good_values(void **state) {
  * key; each refusal says which of these it is. */
 static void check_numeric_should_accept_real_keys_only(void **state) {
   (void)state;
-  const char *good[] = {"delta", "mu", "Jy", "mass", "R", "R1", "L_over_l",
-                        "rtol", "settle_tol"};
+  const char *good[] = {"delta", "mu",       "Jy",   "mass",      "R",
+                        "R1",    "L_over_l", "rtol", "settle_tol"};
   for (size_t i = 0; i < sizeof good / sizeof good[0]; i++)
     assert_int_equal(cylstab_params_check_numeric(good[i], NULL), CYLSTAB_OK);
   struct {
     const char *key, *says;
-  } bad[] = {{"nu", "flow speed"},   {"velocity", "flow speed"},
-             {"aero", "table"},      {"method", "method"},
+  } bad[] = {{"nu", "flow speed"},
+             {"velocity", "flow speed"},
+             {"aero", "table"},
+             {"method", "method"},
              {"model", "one of: small, large"},
-             {"max_steps", "integer"}, {"map_max_rows", "integer"},
-             {"deltaa", "unknown"},  {"", "required"}};
+             {"max_steps", "integer"},
+             {"map_max_rows", "integer"},
+             {"deltaa", "unknown"},
+             {"", "required"}};
   for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
     cylstab_diag diag;
     cylstab_diag_clear(&diag);
@@ -284,8 +287,7 @@ static void set_number_should_set_given_values_in_range(void **state) {
   assert_int_equal(cylstab_params_get_number(&p, "R1", &got, &diag),
                    CYLSTAB_OK);
   assert_true(got == d.R1);
-  assert_int_equal(cylstab_params_set_number(&p, "R1", 0.3, &diag),
-                   CYLSTAB_OK);
+  assert_int_equal(cylstab_params_set_number(&p, "R1", 0.3, &diag), CYLSTAB_OK);
   assert_int_equal(cylstab_params_derive(&p, &d, NULL), CYLSTAB_OK);
   assert_true(d.R1_given && d.R1 == 0.3);
   assert_int_equal(cylstab_params_get_number(&p, "R1", &got, &diag),

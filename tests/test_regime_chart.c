@@ -67,8 +67,8 @@ static void cells_should_mark_the_maps_hysteresis(void **state) {
   cJSON_Delete(j);
   free(js);
   char cmd[600];
-  snprintf(cmd, sizeof cmd,
-           "awk -f plots/regime_cells.awk %s > %s", grid, cells);
+  snprintf(cmd, sizeof cmd, "awk -f plots/regime_cells.awk %s > %s", grid,
+           cells);
   assert_int_equal(grid_sh(cmd), 0);
   assert_int_equal(grid_lines(cells), 3 * 21);
   FILE *f = fopen(cells, "r");
@@ -168,8 +168,7 @@ static void chart_should_draw_with_and_without_curves(void **state) {
   assert_int_equal(tool(args), 0);
   snprintf(vars, sizeof vars, "datafile='%s'; slice='2'", stack);
   draw(vars, dir);
-  snprintf(vars, sizeof vars, "datafile='%s'; ykey='mu'; slice='0.06'",
-           stack);
+  snprintf(vars, sizeof vars, "datafile='%s'; ykey='mu'; slice='0.06'", stack);
   draw(vars, dir);
   /* not a grid: refused */
   char cmd[1200];

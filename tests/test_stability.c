@@ -113,9 +113,9 @@ static void spectrum_should_give_one_row_per_grid_speed(void **state) {
   assert_int_equal(cylstab_model_init(&p, &m, NULL), 0);
   spectrum_rows s;
   memset(&s, 0, sizeof s);
-  assert_int_equal(cylstab_stability_spectrum(&m, 0.5, 0.1, 21, 1e-10,
-                                              keep_row, &s, NULL),
-                   CYLSTAB_OK);
+  assert_int_equal(
+      cylstab_stability_spectrum(&m, 0.5, 0.1, 21, 1e-10, keep_row, &s, NULL),
+      CYLSTAB_OK);
   assert_int_equal(s.n, 21);
   assert_true(s.nu[2] == 0.7 && s.nu[20] == 2.5);
   cylstab_eigen_work *w = NULL;
@@ -161,8 +161,8 @@ static cylstab_stability_query *query(const char *set, double step, int *st,
   assert_non_null(q);
   cylstab_hopf_opts ho;
   cylstab_hopf_opts_default(&ho);
-  *st = cylstab_stability_query_run(&m, 2.28, 0.05, 5.0, step, 1e-10, &ho, w,
-                                    q, d);
+  *st = cylstab_stability_query_run(&m, 2.28, 0.05, 5.0, step, 1e-10, &ho, w, q,
+                                    d);
   cylstab_eigen_work_free(w);
   return q;
 }

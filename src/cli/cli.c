@@ -137,9 +137,8 @@ int cli_finish(cli_ctx *ctx, int rc) {
   if (rc != CLI_OK && ctx->json) {
     char generic[64];
     snprintf(generic, sizeof generic, "failed (exit code %d)", rc);
-    cli_json_error_write(stdout,
-                         r != NULL && r->err_code != 0 ? r->err_msg : generic,
-                         rc);
+    cli_json_error_write(
+        stdout, r != NULL && r->err_code != 0 ? r->err_msg : generic, rc);
   }
   /* a failure here is reported by cli_close_stdout, with its reason */
   errno = 0;
@@ -392,9 +391,8 @@ static char *follow_links(const char *path) {
     if (lstat(cur, &st) != 0 || !S_ISLNK(st.st_mode))
       return cur;
     char link[PATH_MAX];
-    ssize_t n = hop < CLI_OUT_MAX_LINKS
-                    ? readlink(cur, link, sizeof link - 1)
-                    : (errno = ELOOP, -1);
+    ssize_t n = hop < CLI_OUT_MAX_LINKS ? readlink(cur, link, sizeof link - 1)
+                                        : (errno = ELOOP, -1);
     if (n < 0 || (size_t)n >= sizeof link - 1) {
       if (n >= 0)
         errno = ENAMETOOLONG;
@@ -630,8 +628,8 @@ int cli_out_commit(const cli_ctx *ctx, cli_out *out) {
   if (e == 0 && !out->direct && rename(out->tmp, out->target) != 0)
     e = errno;
   if (e != 0) {
-    int rc = cli_error(ctx, CLI_FAIL, "--out %s: writing failed: %s",
-                       out->path, strerror(e));
+    int rc = cli_error(ctx, CLI_FAIL, "--out %s: writing failed: %s", out->path,
+                       strerror(e));
     cli_out_abort(out);
     return rc;
   }

@@ -154,9 +154,8 @@ int cli_resolve_speed_named(const cli_ctx *ctx, const char *nu_name,
     cli_note(ctx,
              "%s %s m/s is nu = %s (v = nu sqrt(g l), sqrt(g l) = %s m/s "
              "here); on the paper's scale (v / %g m/s) nu = %s",
-             velocity_name, arg, cli_n(out->nu).s,
-             cli_n(d.v_scale).s, CLI_PAPER_V_SCALE,
-             cli_n(paper_nu(v)).s);
+             velocity_name, arg, cli_n(out->nu).s, cli_n(d.v_scale).s,
+             CLI_PAPER_V_SCALE, cli_n(paper_nu(v)).s);
   *given = 1;
   return CLI_OK;
 }

@@ -77,9 +77,9 @@ static void suggestions(const char *name, size_t len, const opt_entry *tab,
   size_t pos = (size_t)snprintf(buf, cap, "did you mean ");
   for (size_t k = 0; k < nh && pos < cap; k++)
     pos += (size_t)snprintf(buf + pos, cap - pos, "%s--%s",
-                            k == 0            ? ""
-                            : k + 1 == nh     ? " or "
-                                              : ", ",
+                            k == 0        ? ""
+                            : k + 1 == nh ? " or "
+                                          : ", ",
                             hit[k]->name);
   if (pos < cap)
     snprintf(buf + pos, cap - pos, "?");
@@ -196,8 +196,7 @@ static int scan(cli_ctx *ctx, int argc, char **argv, const opt_entry *tab,
       if (found[k]->common == COMMON_JSON)
         *json = 1;
       const cli_opt *o = found[k]->opt;
-      if (report && o != NULL && o->list != NULL &&
-          *o->n_list >= o->max_list)
+      if (report && o != NULL && o->list != NULL && *o->n_list >= o->max_list)
         return cli_error(ctx, CLI_USAGE, "--%s given more than %zu times",
                          o->name, o->max_list);
       if (report)

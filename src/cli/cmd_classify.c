@@ -15,7 +15,8 @@
 static const char *help =
     "usage: cylstab classify --in FILE.csv [--time tau|t_s] [--json]\n"
     "                        [--params FILE] [--set K=V]...\n\n"
-    "The regime of a recorded motion (docs/model.md section 7): rest, yaw-only, "
+    "The regime of a recorded motion (docs/model.md section 7): rest, "
+    "yaw-only, "
     "constant-roll,\n"
     "beating, irregular, diverged, or unsettled when successive windows "
     "still\n"
@@ -185,8 +186,8 @@ static int classify_load(const cli_ctx *ctx, const classify_args *a,
   if (rc != CLI_OK)
     return rc;
   const long *idx = d->r.idx;
-  int use_ts = a->time_arg != NULL ? strcmp(a->time_arg, "t_s") == 0
-                                   : idx[COL_TAU] < 0;
+  int use_ts =
+      a->time_arg != NULL ? strcmp(a->time_arg, "t_s") == 0 : idx[COL_TAU] < 0;
   d->time_col = use_ts ? "t_s" : "tau";
   if (idx[use_ts ? COL_TS : COL_TAU] < 0)
     return cli_error(ctx, CLI_USAGE, "--time %s: no such column in %s",
@@ -210,8 +211,12 @@ static int classify_load(const cli_ctx *ctx, const classify_args *a,
 static int classify_run(const cli_ctx *ctx, const classify_args *a,
                         classify_data *d) {
   const cli_series_csv *r = &d->r;
-  cylstab_series s = {r->n,          d->t,          r->v[COL_GAMMA],
-                      r->v[COL_BETA], r->v[COL_DGAMMA], r->v[COL_DBETA],
+  cylstab_series s = {r->n,
+                      d->t,
+                      r->v[COL_GAMMA],
+                      r->v[COL_BETA],
+                      r->v[COL_DGAMMA],
+                      r->v[COL_DBETA],
                       r->v[COL_THETA]};
   cylstab_classify_opts co;
   cylstab_classify_opts_from_params(&ctx->params, &co);
@@ -242,8 +247,7 @@ int cli_cmd_classify(int argc, char **argv) {
     rc = classify_run(&ctx, &a, &d);
   if (rc == CLI_OK) {
     if (ctx.json)
-      rc = cli_print_json(&ctx,
-                          verdict_json(&d.c, d.w0, d.time_col, d.r.n));
+      rc = cli_print_json(&ctx, verdict_json(&d.c, d.w0, d.time_col, d.r.n));
     else
       verdict_text(&d.c, d.w0, a.in_path, d.r.n, d.t[0], d.t[d.r.n - 1]);
   }

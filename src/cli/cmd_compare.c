@@ -59,13 +59,13 @@ static int model_run(const cli_ctx *ctx, const record_args *a,
                      cli_n(a->speed.nu).s);
   cylstab_integrate_opts io;
   cylstab_integrate_opts_from_params(&ctx->params, &io);
-  st = cylstab_trajectory_sample(&r->model, a->speed.nu, m->pt.y_end,
-                                 r->rec.n, r->an.dt_s, &io, &m->tr, &d);
+  st = cylstab_trajectory_sample(&r->model, a->speed.nu, m->pt.y_end, r->rec.n,
+                                 r->an.dt_s, &io, &m->tr, &d);
   cylstab_spectrum_opts so;
   cylstab_spectrum_opts_default(&so);
   if (st == CYLSTAB_OK)
-    st = cylstab_rate_lines_of(m->tr.w, m->tr.n, m->tr.dt_s, &so, &m->lines,
-                               &d);
+    st =
+        cylstab_rate_lines_of(m->tr.w, m->tr.n, m->tr.dt_s, &so, &m->lines, &d);
   if (st != CYLSTAB_OK)
     return cli_lib_error(ctx, st, &d);
   m->mod_period_s = m->pt.c.stats.mod_period > 0.0
@@ -113,8 +113,9 @@ int cli_cmd_compare(int argc, char **argv) {
   int rc = record_parse_opts(&ctx, argc, argv, help, &a, extra, 0);
   if (rc == CLI_OK && rates_out != NULL && ctx.json &&
       strcmp(rates_out, "-") == 0)
-    rc = cli_error(&ctx, CLI_USAGE, "--rates-out -: standard output carries "
-                                    "the JSON");
+    rc = cli_error(&ctx, CLI_USAGE,
+                   "--rates-out -: standard output carries "
+                   "the JSON");
   if (rc == CLI_OK)
     rc = record_run(&ctx, &a, &r);
   if (rc == CLI_OK)
@@ -157,9 +158,9 @@ int cli_cmd_compare(int argc, char **argv) {
       cJSON_AddStringToObject(jr, "reason", an->reason);
     cJSON_AddStringToObject(jm, "regime", mreg);
     cJSON_AddNumberToObject(jr, "duration_s", an->duration_s);
-    cJSON_AddNumberToObject(jr, "clipped",
-                            (double)(an->clipped[0] + an->clipped[1] +
-                                     an->clipped[2]));
+    cJSON_AddNumberToObject(
+        jr, "clipped",
+        (double)(an->clipped[0] + an->clipped[1] + an->clipped[2]));
     for (size_t i = 0; i < nrows; i++) {
       const row *q = &rows[i];
       double ratio = q->rec / q->mod;
@@ -188,8 +189,8 @@ int cli_cmd_compare(int argc, char **argv) {
     for (size_t i = 0; i < nrows; i++) {
       const row *q = &rows[i];
       char u[32];
-      snprintf(u, sizeof u, "%s%s%s%s", q->key, q->unit[0] ? " (" : "",
-               q->unit, q->unit[0] ? ")" : "");
+      snprintf(u, sizeof u, "%s%s%s%s", q->key, q->unit[0] ? " (" : "", q->unit,
+               q->unit[0] ? ")" : "");
       printf("%-22s %-14.5g %-14.5g %.4g\n", u, q->rec, q->mod,
              q->rec / q->mod);
     }

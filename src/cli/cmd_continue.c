@@ -136,8 +136,10 @@ static int continue_parse_par(cli_ctx *ctx, continue_args *a,
                      "--par0 Q",
                      start_opt);
   if (range_arg == NULL)
-    return cli_error(ctx, CLI_USAGE, "--par %s needs --range A:B (the range "
-                     "of %s)", a->par, a->par);
+    return cli_error(ctx, CLI_USAGE,
+                     "--par %s needs --range A:B (the range "
+                     "of %s)",
+                     a->par, a->par);
   int rc = cli_parse_interval(ctx, "--range", range_arg, 0, &a->a, &a->b,
                               "expected A:B (the step is adaptive: cont_ds, "
                               "cont_ds_min, cont_ds_max)");
@@ -146,8 +148,7 @@ static int continue_parse_par(cli_ctx *ctx, continue_args *a,
   cylstab_params tmp = ctx->params;
   if (cylstab_params_set_number(&tmp, a->par, a->a, &diag) != CYLSTAB_OK ||
       cylstab_params_set_number(&tmp, a->par, a->b, &diag) != CYLSTAB_OK)
-    return cli_error(ctx, CLI_USAGE, "--range %s: %s", range_arg,
-                     diag.message);
+    return cli_error(ctx, CLI_USAGE, "--range %s: %s", range_arg, diag.message);
   cylstab_speed s;
   if ((rc = cli_resolve_speed(ctx, nu_arg, vel_arg, 1, &s, NULL)) != CLI_OK)
     return rc;
@@ -155,15 +156,14 @@ static int continue_parse_par(cli_ctx *ctx, continue_args *a,
   if (par0_arg != NULL) {
     if ((rc = cli_parse_double(ctx, "--par0", par0_arg, &a->nu0)) != CLI_OK)
       return rc;
-  } else if (cylstab_params_get_number(&ctx->params, a->par, &a->nu0,
-                                       &diag) != CYLSTAB_OK) {
+  } else if (cylstab_params_get_number(&ctx->params, a->par, &a->nu0, &diag) !=
+             CYLSTAB_OK) {
     return cli_error(ctx, CLI_USAGE, "--par %s: %s", a->par, diag.message);
   }
   if (!(a->nu0 >= a->a && a->nu0 <= a->b))
-    return cli_error(ctx, CLI_USAGE,
-                     "the start %s = %s lies outside --range %s%s", a->par,
-                     cli_n(a->nu0).s, range_arg,
-                     par0_arg == NULL ? " (give --par0 Q)" : "");
+    return cli_error(
+        ctx, CLI_USAGE, "the start %s = %s lies outside --range %s%s", a->par,
+        cli_n(a->nu0).s, range_arg, par0_arg == NULL ? " (give --par0 Q)" : "");
   if ((rc = cli_parse_y0(ctx, y0_arg, a->y0)) != CLI_OK)
     return rc;
   return cli_check_out(ctx, a->out_path);
@@ -171,9 +171,9 @@ static int continue_parse_par(cli_ctx *ctx, continue_args *a,
 
 static int continue_parse(cli_ctx *ctx, int argc, char **argv,
                           continue_args *a) {
-  const char *from = NULL, *nu0_arg = NULL, *vel0_arg = NULL,
-             *nu_arg = NULL, *range_arg = NULL, *vel_arg = NULL,
-             *y0_arg = NULL, *dir_arg = NULL, *par0_arg = NULL;
+  const char *from = NULL, *nu0_arg = NULL, *vel0_arg = NULL, *nu_arg = NULL,
+             *range_arg = NULL, *vel_arg = NULL, *y0_arg = NULL,
+             *dir_arg = NULL, *par0_arg = NULL;
   const cli_opt opts[] = {
       CLI_ARG("par", &a->par),        CLI_ARG("par0", &par0_arg),
       CLI_ARG("out", &a->out_path),   CLI_ARG("from", &from),
@@ -205,9 +205,9 @@ static int continue_parse(cli_ctx *ctx, int argc, char **argv,
     return rc;
   if (a->par != NULL)
     return continue_parse_par(ctx, a, nu_arg, vel_arg, range_arg, par0_arg,
-                              nu0_arg != NULL ? "--nu0" : vel0_arg != NULL
-                                                               ? "--velocity0"
-                                                               : NULL,
+                              nu0_arg != NULL    ? "--nu0"
+                              : vel0_arg != NULL ? "--velocity0"
+                                                 : NULL,
                               y0_arg);
   if (par0_arg != NULL)
     return cli_error(ctx, CLI_USAGE, "--par0 is the start of --par KEY");
@@ -387,9 +387,10 @@ static void continue_text(const continue_args *a, const continue_result *r) {
   if (a->from_hopf)
     printf("start: Hopf point %s = %s (omega %s, period %s, l1 %s); first "
            "orbit at %s = %s\n",
-           a->par != NULL ? a->par : "nu", cli_n(r->hopf.p).s, cli_n(r->hopf.omega).s,
-           cli_n(6.283185307179586 / r->hopf.omega).s, cli_n(r->hopf.l1).s,
-           a->par != NULL ? a->par : "nu", cli_n(r->start.p).s);
+           a->par != NULL ? a->par : "nu", cli_n(r->hopf.p).s,
+           cli_n(r->hopf.omega).s, cli_n(6.283185307179586 / r->hopf.omega).s,
+           cli_n(r->hopf.l1).s, a->par != NULL ? a->par : "nu",
+           cli_n(r->start.p).s);
   for (size_t i = 0; i < br->n; i++) {
     const cylstab_cont_point *pt = &br->pts[i];
     if (pt->type == CYLSTAB_PT_REGULAR)
@@ -405,8 +406,8 @@ static void continue_text(const continue_args *a, const continue_result *r) {
            pt->orbit.stable ? "stable" : "unstable",
            pt->located ? "" : "  (detected, not located)");
   }
-  printf("%zu points, %ld Newton iterations, %zu failed steps retried\n",
-         br->n, br->newton_iters, br->failed_steps);
+  printf("%zu points, %ld Newton iterations, %zu failed steps retried\n", br->n,
+         br->newton_iters, br->failed_steps);
 }
 
 /* The file (written also when an end failed: up to there), the summary,

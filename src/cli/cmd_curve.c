@@ -134,18 +134,17 @@ static int parse_kind(const cli_ctx *ctx, const char *s, int *kind) {
   if (s == NULL)
     return cli_error(ctx, CLI_USAGE,
                      "the curve's TYPE is required: hopf, ns, lpc or pd");
-  return cli_error(ctx, CLI_USAGE,
-                   "TYPE '%s': accepted: hopf, ns, lpc, pd", s);
+  return cli_error(ctx, CLI_USAGE, "TYPE '%s': accepted: hopf, ns, lpc, pd", s);
 }
 
 static int curve_parse(cli_ctx *ctx, int argc, char **argv, curve_args *a) {
   const char *nu0_arg = NULL, *range_arg = NULL, *nu_range_arg = NULL,
              *from = NULL, *bnu0_arg = NULL;
   const cli_opt opts[] = {
-      CLI_ARG("nu0", &nu0_arg),         CLI_ARG("par", &a->key),
-      CLI_ARG("range", &range_arg),     CLI_ARG("nu-range", &nu_range_arg),
-      CLI_ARG("from", &from),           CLI_ARG("branch-nu0", &bnu0_arg),
-      CLI_ARG("out", &a->out_path),     CLI_OPTS_END,
+      CLI_ARG("nu0", &nu0_arg),     CLI_ARG("par", &a->key),
+      CLI_ARG("range", &range_arg), CLI_ARG("nu-range", &nu_range_arg),
+      CLI_ARG("from", &from),       CLI_ARG("branch-nu0", &bnu0_arg),
+      CLI_ARG("out", &a->out_path), CLI_OPTS_END,
   };
   /* TYPE is the first argument (before the options); --help alone is
    * handled by the option loop */
@@ -162,8 +161,9 @@ static int curve_parse(cli_ctx *ctx, int argc, char **argv, curve_args *a) {
     return rc;
   cylstab_diag diag;
   cylstab_diag_clear(&diag);
-  if ((rc = cli_require(ctx, a->key, "--par KEY is required (the second "
-                                     "parameter)")) != CLI_OK)
+  if ((rc = cli_require(ctx, a->key,
+                        "--par KEY is required (the second "
+                        "parameter)")) != CLI_OK)
     return rc;
   if (cylstab_params_check_numeric(a->key, &diag) != CYLSTAB_OK)
     return cli_error(ctx, CLI_USAGE, "--par %s: %s", a->key, diag.message);
@@ -172,19 +172,19 @@ static int curve_parse(cli_ctx *ctx, int argc, char **argv, curve_args *a) {
     return rc;
   if ((rc = cli_parse_positive(ctx, "--nu0", nu0_arg, &a->nu0)) != CLI_OK)
     return rc;
-  if ((rc = cli_require(ctx, range_arg, "--range A:B is required (the range "
-                                        "of --par KEY)")) != CLI_OK)
+  if ((rc = cli_require(ctx, range_arg,
+                        "--range A:B is required (the range "
+                        "of --par KEY)")) != CLI_OK)
     return rc;
   if ((rc = cli_parse_interval(ctx, "--range", range_arg, 0, &a->q_min,
-                               &a->q_max, "expected A:B (the step is "
-                                          "adaptive: curve_ds ...)")) !=
-      CLI_OK)
+                               &a->q_max,
+                               "expected A:B (the step is "
+                               "adaptive: curve_ds ...)")) != CLI_OK)
     return rc;
   cylstab_params tmp = ctx->params;
   if (cylstab_params_set_number(&tmp, a->key, a->q_min, &diag) != CYLSTAB_OK ||
       cylstab_params_set_number(&tmp, a->key, a->q_max, &diag) != CYLSTAB_OK)
-    return cli_error(ctx, CLI_USAGE, "--range %s: %s", range_arg,
-                     diag.message);
+    return cli_error(ctx, CLI_USAGE, "--range %s: %s", range_arg, diag.message);
   if (cylstab_params_get_number(&ctx->params, a->key, &a->q0, &diag) !=
       CYLSTAB_OK)
     return cli_error(ctx, CLI_USAGE, "--par %s: %s", a->key, diag.message);
@@ -200,14 +200,17 @@ static int curve_parse(cli_ctx *ctx, int argc, char **argv, curve_args *a) {
                                &a->nu_max, "expected A:B")) != CLI_OK)
     return rc;
   if (!(a->nu0 >= a->nu_min && a->nu0 <= a->nu_max))
-    return cli_error(ctx, CLI_USAGE, "--nu0 %s lies outside the nu range "
-                     "[%s, %s] (--nu-range)", nu0_arg, cli_n(a->nu_min).s,
-                     cli_n(a->nu_max).s);
+    return cli_error(ctx, CLI_USAGE,
+                     "--nu0 %s lies outside the nu range "
+                     "[%s, %s] (--nu-range)",
+                     nu0_arg, cli_n(a->nu_min).s, cli_n(a->nu_max).s);
   a->branch_nu0 = 1.0;
   if (a->kind == CYLSTAB_CURVE_HOPF) {
     if (from != NULL || bnu0_arg != NULL)
-      return cli_error(ctx, CLI_USAGE, "%s: only for the cycle curves (ns, "
-                       "lpc, pd)", from != NULL ? "--from" : "--branch-nu0");
+      return cli_error(ctx, CLI_USAGE,
+                       "%s: only for the cycle curves (ns, "
+                       "lpc, pd)",
+                       from != NULL ? "--from" : "--branch-nu0");
   } else {
     if (from != NULL && strcmp(from, "sim") != 0 && strcmp(from, "hopf") != 0)
       return cli_error(ctx, CLI_USAGE, "--from '%s': accepted: sim, hopf",
@@ -218,13 +221,15 @@ static int curve_parse(cli_ctx *ctx, int argc, char **argv, curve_args *a) {
                                  &a->branch_nu0)) != CLI_OK)
       return rc;
     if (!(a->branch_nu0 >= a->nu_min && a->branch_nu0 <= a->nu_max))
-      return cli_error(ctx, CLI_USAGE, "--branch-nu0 %s lies outside the nu "
+      return cli_error(ctx, CLI_USAGE,
+                       "--branch-nu0 %s lies outside the nu "
                        "range [%s, %s] (--nu-range)",
                        cli_n(a->branch_nu0).s, cli_n(a->nu_min).s,
                        cli_n(a->nu_max).s);
   }
   if (a->out_path != NULL && ctx->json && strcmp(a->out_path, "-") == 0)
-    return cli_error(ctx, CLI_USAGE, "--out -: standard output carries the "
+    return cli_error(ctx, CLI_USAGE,
+                     "--out -: standard output carries the "
                      "JSON object with --json (give a file)");
   return CLI_OK;
 }
@@ -373,8 +378,7 @@ static int run_curve(const cli_ctx *ctx, cylstab_curve_run *run,
   return st == CYLSTAB_OK ? CLI_OK : cli_lib_error(ctx, st, &diag);
 }
 
-static int curve_run(const cli_ctx *ctx, const curve_args *a,
-                     curve_result *r) {
+static int curve_run(const cli_ctx *ctx, const curve_args *a, curve_result *r) {
   r->pm = malloc(sizeof *r->pm);
   if (r->pm == NULL)
     return cli_error(ctx, CLI_FAIL, "out of memory");
@@ -543,7 +547,8 @@ static cJSON *curve_json(const curve_args *a, const curve_result *r) {
 
 static int curve_print(const cli_ctx *ctx, const curve_args *a,
                        const curve_result *r) {
-  cli_error(ctx, CLI_OK, "note: %s curve in (nu, %s) from the %s: %zu points, "
+  cli_error(ctx, CLI_OK,
+            "note: %s curve in (nu, %s) from the %s: %zu points, "
             "%ld Newton iterations",
             cylstab_curve_kind_name(a->kind), a->key, r->start_note, r->c.n,
             r->c.newton_iters);
@@ -556,11 +561,11 @@ static int curve_print(const cli_ctx *ctx, const curve_args *a,
     rc = cli_print_json(ctx, curve_json(a, r));
   for (int k = 0; k < 2 && rc == CLI_OK; k++) {
     if (r->c.end[k] == CYLSTAB_CURVE_END_FAILURE)
-      rc = cli_error(ctx, CLI_FAIL, "direction %s: %s%s%s%s",
-                     k == 0 ? "-" : "+", r->c.end_reason[k],
-                     a->out_path != NULL ? " (" : "",
-                     a->out_path != NULL ? a->out_path : "",
-                     a->out_path != NULL ? " written up to there)" : "");
+      rc =
+          cli_error(ctx, CLI_FAIL, "direction %s: %s%s%s%s", k == 0 ? "-" : "+",
+                    r->c.end_reason[k], a->out_path != NULL ? " (" : "",
+                    a->out_path != NULL ? a->out_path : "",
+                    a->out_path != NULL ? " written up to there)" : "");
     else if (r->c.end[k] != CYLSTAB_CURVE_END_NONE)
       cli_error(ctx, CLI_OK, "note: direction %s ended %s: %s",
                 k == 0 ? "-" : "+", cylstab_curve_end_name(r->c.end[k]),

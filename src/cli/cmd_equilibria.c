@@ -14,7 +14,8 @@ static const char *help =
     "usage: cylstab equilibria (--nu X | --velocity V) [--beta-range A:B]\n"
     "                          [--starts N] [--json] [--params FILE] "
     "[--set K=V]...\n\n"
-    "Every equilibrium of the equations of motion (system 10, or the large-angle\n"
+    "Every equilibrium of the equations of motion (system 10, or the "
+    "large-angle\n"
     "model with --set model=large) at one speed with\n"
     "the sideslip beta in [A, B]: KINSOL (Newton, analytic Jacobian) from N\n"
     "starting points on that range, plus the trivial state; roots closer "
@@ -71,10 +72,9 @@ static int equilibria_parse(cli_ctx *ctx, int argc, char **argv,
   a->beta_lo = ctx->params.eq_beta_lo;
   a->beta_hi = ctx->params.eq_beta_hi;
   if (beta_arg != NULL &&
-      (rc = cli_parse_interval(ctx, "--beta-range", beta_arg, 0, &a->beta_lo,
-                               &a->beta_hi,
-                               "expected A:B (the grid is --starts)")) !=
-          CLI_OK)
+      (rc = cli_parse_interval(
+           ctx, "--beta-range", beta_arg, 0, &a->beta_lo, &a->beta_hi,
+           "expected A:B (the grid is --starts)")) != CLI_OK)
     return rc;
   a->n_starts = ctx->params.eq_starts;
   if (starts_arg != NULL) {
@@ -119,8 +119,8 @@ static int equilibria_print(const cli_ctx *ctx, const equilibria_args *a,
             "note: equilibria at nu = %s (v = %s m/s): beta in [%s, %s], %ld "
             "starts + the trivial state, %zu did not converge; %zu distinct",
             cli_n(a->speed.nu).s, cli_n(a->speed.velocity).s,
-            cli_n(a->beta_lo).s, cli_n(a->beta_hi).s, a->n_starts,
-            r->n_failed, r->n);
+            cli_n(a->beta_lo).s, cli_n(a->beta_hi).s, a->n_starts, r->n_failed,
+            r->n);
   if (ctx->json) {
     cJSON *j = cJSON_CreateObject();
     cJSON_AddNumberToObject(j, "nu", a->speed.nu);

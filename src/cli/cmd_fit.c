@@ -94,8 +94,7 @@ typedef struct fit_args {
 } fit_args;
 
 static int parse_count(const cli_ctx *ctx, const char *name, const char *arg,
-                       unsigned long lo, unsigned long hi,
-                       unsigned long *out) {
+                       unsigned long lo, unsigned long hi, unsigned long *out) {
   char *end;
   if (arg[0] == '-' || arg[0] == '\0') {
     return cli_error(ctx, CLI_USAGE, "%s '%s': a whole number in [%lu, %lu]",
@@ -125,8 +124,7 @@ static int fit_parse(cli_ctx *ctx, int argc, char **argv, fit_args *a) {
   int rc = cli_parse_status(ctx, argc, argv, opts, help);
   if (rc != CLI_OK)
     return rc;
-  if ((rc = cli_require(ctx, a->target, "--target FILE is required")) !=
-      CLI_OK)
+  if ((rc = cli_require(ctx, a->target, "--target FILE is required")) != CLI_OK)
     return rc;
   cli_note_input(ctx, "--target", a->target);
   cylstab_fit_opts_default(&a->o);
@@ -144,18 +142,18 @@ static int fit_parse(cli_ctx *ctx, int argc, char **argv, fit_args *a) {
     a->o.max_evals = v;
   }
   if (a->threads != NULL) {
-    if ((rc = parse_count(ctx, "--threads", a->threads, 1, 1024, &v)) !=
-        CLI_OK)
+    if ((rc = parse_count(ctx, "--threads", a->threads, 1, 1024, &v)) != CLI_OK)
       return rc;
     a->o.threads = (int)v;
   }
-  if (a->global != NULL && cylstab_fit_global_parse(a->global, &a->o.global) !=
-                               CYLSTAB_OK)
-    return cli_error(ctx, CLI_USAGE,
-                     "--global '%s': crs2, direct-l or mlsl", a->global);
+  if (a->global != NULL &&
+      cylstab_fit_global_parse(a->global, &a->o.global) != CYLSTAB_OK)
+    return cli_error(ctx, CLI_USAGE, "--global '%s': crs2, direct-l or mlsl",
+                     a->global);
   if (a->quick && a->no_profiles)
-    return cli_error(ctx, CLI_USAGE, "--quick and --no-profiles exclude each "
-                                     "other");
+    return cli_error(ctx, CLI_USAGE,
+                     "--quick and --no-profiles exclude each "
+                     "other");
   a->o.profiles = a->no_profiles ? 0 : a->quick ? 1 : 2;
   a->n_sample = 0;
   if (a->sample != NULL) {
@@ -200,8 +198,7 @@ static void progress(int stage, size_t done, size_t total, double best,
   if (t - ps->last < 0.25 && done < total)
     return;
   ps->last = t;
-  static const char *const names[] = {"global", "polish", "profiles",
-                                      "sample"};
+  static const char *const names[] = {"global", "polish", "profiles", "sample"};
   double el = t - ps->stage_t0;
   double left = done > 0 && total > done
                     ? el / (double)done * (double)(total - done)
@@ -256,10 +253,9 @@ static void unmet_text(const fit_args *a, const cylstab_fit_result *r,
       snprintf(w, sizeof w, "%s = %s at %s", o->key, cli_n(o->value).s,
                cli_n(o->nu_a).s);
     if (o->kind == CYLSTAB_FIT_REGIME && o->nu_a == o->nu_b)
-      snprintf(w + strlen(w), sizeof w - strlen(w), " at %s",
-               cli_n(o->nu_a).s);
-    pos += (size_t)snprintf(buf + pos, len - pos, "%s%s", first ? "" : " and ",
-                            w);
+      snprintf(w + strlen(w), sizeof w - strlen(w), " at %s", cli_n(o->nu_a).s);
+    pos +=
+        (size_t)snprintf(buf + pos, len - pos, "%s%s", first ? "" : " and ", w);
     first = 0;
   }
 }
@@ -278,8 +274,8 @@ static int write_best(const cli_ctx *ctx, const fit_args *a,
     return rc;
   char fv[512];
   free_values(a, r, fv, sizeof fv);
-  fprintf(out.f, "# cylstab fit --target %s: %s\n# misfit %s, %s\n",
-          a->target, fv, cli_n(r->best.misfit).s,
+  fprintf(out.f, "# cylstab fit --target %s: %s\n# misfit %s, %s\n", a->target,
+          fv, cli_n(r->best.misfit).s,
           r->best.reproduced ? "every observation met"
                              : "not every observation met");
   const char *section = "";
@@ -347,8 +343,7 @@ static cJSON *fit_json(const cli_ctx *ctx, const fit_args *a,
   if (a->n_sample > 0)
     cJSON_AddNumberToObject(j, "sample", (double)a->n_sample);
   else
-    cJSON_AddStringToObject(j, "global",
-                            cylstab_fit_global_name(a->o.global));
+    cJSON_AddStringToObject(j, "global", cylstab_fit_global_name(a->o.global));
   cJSON_AddStringToObject(j, "profiles_kind",
                           a->o.profiles == 2   ? "refitted"
                           : a->o.profiles == 1 ? "one-at-a-time"
@@ -410,8 +405,8 @@ static void print_text(const fit_args *a, const cylstab_fit_result *r) {
              o->key, cli_n(o->nu_a).s, g->text, g->residual);
     else
       printf("  %-4s %s over %s-%s: got %s (residual %.3g)\n",
-             g->ok ? "ok" : "NOT", o->key, cli_n(o->nu_a).s,
-             cli_n(o->nu_b).s, g->text, g->residual);
+             g->ok ? "ok" : "NOT", o->key, cli_n(o->nu_a).s, cli_n(o->nu_b).s,
+             g->text, g->residual);
   }
   if (r->n_profiles > 0) {
     printf("profiles (%s; consistent = meets every observation the best "
@@ -422,12 +417,11 @@ static void print_text(const fit_args *a, const cylstab_fit_result *r) {
       const cylstab_fit_profile *p = &r->profile[i];
       printf("  %s: %s", p->key, cylstab_fit_verdict_name(p->verdict));
       if (isfinite(p->lo))
-        printf(", consistent within %s .. %s", cli_n(p->lo).s,
-               cli_n(p->hi).s);
+        printf(", consistent within %s .. %s", cli_n(p->lo).s, cli_n(p->hi).s);
       printf("\n    ");
       for (size_t k = 0; k < p->n; k++)
-        printf("%s%s:%.3g%s", k ? " " : "", cli_n(p->value[k]).s,
-               p->misfit[k], p->consistent[k] ? "*" : "");
+        printf("%s%s:%.3g%s", k ? " " : "", cli_n(p->value[k]).s, p->misfit[k],
+               p->consistent[k] ? "*" : "");
       printf("\n");
     }
     char det[256] = "", und[256] = "";

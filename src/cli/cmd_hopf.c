@@ -98,10 +98,9 @@ static int hopf_parse_par(cli_ctx *ctx, const char *range_arg,
   cylstab_params tmp = ctx->params;
   if (cylstab_params_set_number(&tmp, a->par, a->a, &diag) != CYLSTAB_OK ||
       cylstab_params_set_number(&tmp, a->par, a->b, &diag) != CYLSTAB_OK)
-    return cli_error(ctx, CLI_USAGE, "--range %s: %s", range_arg,
-                     diag.message);
-  a->step = isnan(step) ? (a->b - a->a) / (double)ctx->params.hopf_par_grid
-                        : step;
+    return cli_error(ctx, CLI_USAGE, "--range %s: %s", range_arg, diag.message);
+  a->step =
+      isnan(step) ? (a->b - a->a) / (double)ctx->params.hopf_par_grid : step;
   if ((a->b - a->a) / a->step + 1.0 > (double)ctx->params.hopf_max_points)
     return cli_error(ctx, CLI_USAGE,
                      "--range %s: %.3g grid points, more than "
@@ -118,8 +117,10 @@ static int hopf_parse_par(cli_ctx *ctx, const char *range_arg,
 static int hopf_parse(cli_ctx *ctx, int argc, char **argv, hopf_args *a) {
   const char *nu_arg = NULL, *vel_arg = NULL, *range_arg = NULL;
   const cli_opt opts[] = {
-      CLI_ARG("nu", &nu_arg),       CLI_ARG("velocity", &vel_arg),
-      CLI_ARG("par", &a->par),      CLI_ARG("range", &range_arg),
+      CLI_ARG("nu", &nu_arg),
+      CLI_ARG("velocity", &vel_arg),
+      CLI_ARG("par", &a->par),
+      CLI_ARG("range", &range_arg),
       CLI_OPTS_END,
   };
   int rc = cli_parse_status(ctx, argc, argv, opts, help);
@@ -270,8 +271,8 @@ static int hopf_print(const cli_ctx *ctx, const hopf_args *a,
     cli_error(ctx, CLI_OK,
               "note: Hopf points of the trivial equilibrium, nu in [%s, %s], "
               "grid step %s, refined to %s: %zu found",
-              cli_n(a->a).s, cli_n(a->b).s, cli_n(a->step).s,
-              cli_n(r->p_tol).s, r->n_found);
+              cli_n(a->a).s, cli_n(a->b).s, cli_n(a->step).s, cli_n(r->p_tol).s,
+              r->n_found);
   if (r->n_found > r->n_kept)
     cli_error(ctx, CLI_OK, "note: %zu Hopf points, only the first %zu shown",
               r->n_found, r->n_kept);

@@ -84,8 +84,8 @@ static const char *help_options =
     "sweeps)};\n"
     "                    with --par: file, rows, nu, par [{key, from, to, "
     "step,\n"
-    "                    values}], grid_rows, resumed_rows, computed_rows\n"
-    CLI_COMMON_HELP;
+    "                    values}], grid_rows, resumed_rows, "
+    "computed_rows\n" CLI_COMMON_HELP;
 
 /* The rest of the help (one string would pass the 4095 characters C
  * compilers must support). */
@@ -334,8 +334,7 @@ static int map_parse(cli_ctx *ctx, int argc, char **argv, map_args *a) {
     mo->threads = 1; /* a row's sweeps; the rows go on the threads */
     cylstab_diag diag;
     cylstab_diag_clear(&diag);
-    if (cylstab_mapgrid_check(&a->grid, &ctx->params, mo, &diag) !=
-        CYLSTAB_OK)
+    if (cylstab_mapgrid_check(&a->grid, &ctx->params, mo, &diag) != CYLSTAB_OK)
       return cli_error(ctx, CLI_USAGE, "%s", diag.message);
   }
   return CLI_OK;
@@ -379,7 +378,6 @@ static int floquet_unstable(const cylstab_map_point *p) {
   return p->floquet == 1 && p->n_unstable > 0 &&
          cylstab_regime_is_periodic(p->c.regime);
 }
-
 
 static cJSON *map_summary_json(const map_args *a, const cylstab_map *map) {
   cJSON *j = cJSON_CreateObject();
@@ -429,7 +427,6 @@ static cJSON *map_summary_json(const map_args *a, const cylstab_map *map) {
   }
   return j;
 }
-
 
 static cJSON *grid_summary_json(const map_args *a) {
   const cylstab_mapgrid *g = &a->grid;
@@ -610,15 +607,14 @@ static int grid_run(cli_ctx *ctx, map_args *a, const cli_map_driver *drv) {
   if (st == CYLSTAB_INTERRUPTED) {
     int sig = stop_signal;
     print_running(ctx, g, &rep);
-    rc = cli_error(ctx, CLI_FAIL,
-                   "interrupted%s: %zu of %zu rows done, kept in %s%s",
-                   sig == SIGINT    ? " (SIGINT)"
-                   : sig == SIGTERM ? " (SIGTERM)"
-                   : sig == SIGHUP  ? " (SIGHUP)"
-                                    : "",
-                   cylstab_journal_count(j), g->n_rows, kept,
-                   jpath != NULL ? "; the same command with --resume continues"
-                                 : "");
+    rc = cli_error(
+        ctx, CLI_FAIL, "interrupted%s: %zu of %zu rows done, kept in %s%s",
+        sig == SIGINT    ? " (SIGINT)"
+        : sig == SIGTERM ? " (SIGTERM)"
+        : sig == SIGHUP  ? " (SIGHUP)"
+                         : "",
+        cylstab_journal_count(j), g->n_rows, kept,
+        jpath != NULL ? "; the same command with --resume continues" : "");
     a->signal = sig;
   } else {
     for (size_t i = 0; i < rep.n_failed; i++) {
@@ -694,9 +690,9 @@ int cli_map_main(int argc, char **argv, const cli_map_driver *drv) {
                    "another process of the job refused these arguments (a "
                    "file it cannot read?)");
   if (rc == CLI_OK && a.grid.n_axes > 0)
-    rc = drv->root ? grid_run(&ctx, &a, drv)
-                   : drv->serve(&a.grid, &ctx.params, &a.mo, a.threads,
-                                drv->user);
+    rc = drv->root
+             ? grid_run(&ctx, &a, drv)
+             : drv->serve(&a.grid, &ctx.params, &a.mo, a.threads, drv->user);
   else if (rc == CLI_OK && drv->root) {
     bar b = {now_s(), 0.0, 0, 0};
     rc = map_run(&ctx, &a, &out, &map, &b);

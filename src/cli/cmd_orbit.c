@@ -70,7 +70,8 @@ static const char *help =
     "                    with --all {\"nu\", \"orbits\": [...], "
     "\"failed\": [{from, reason}]}\n" CLI_COMMON_HELP
     "\nPrinted: nu, the period in tau and in s, the yaw and roll "
-    "amplitudes (half\npeak-to-peak of beta and gamma, rad), the mean pitch, the multipliers, "
+    "amplitudes (half\npeak-to-peak of beta and gamma, rad), the mean pitch, "
+    "the multipliers, "
     "|mu - 1| of the trivial one\nand the stability (all nontrivial |mu| <= "
     "1 + floquet_tol). Exit code 1 when no\norbit is found (the message says "
     "why: the simulation diverged or did not recur,\nthe branch turned back "
@@ -128,8 +129,7 @@ static int continue_to(const cli_ctx *ctx, cli_orbit_env *env,
       if (pos < sizeof f->passed)
         pos += (size_t)snprintf(f->passed + pos, sizeof f->passed - pos,
                                 "%s%s %.6g", pos ? ", " : "",
-                                cylstab_point_type_name(pt->type),
-                                pt->orbit.p);
+                                cylstab_point_type_name(pt->type), pt->orbit.p);
       cJSON *o = cJSON_CreateObject();
       cJSON_AddStringToObject(o, "type", cylstab_point_type_name(pt->type));
       cJSON_AddNumberToObject(o, "nu", pt->orbit.p);
@@ -144,8 +144,8 @@ static int continue_to(const cli_ctx *ctx, cli_orbit_env *env,
                "the branch from nu = %.10g did not reach nu = %.10g (%s)",
                start->p, nu,
                br.end_reason[k][0] != '\0' ? br.end_reason[k]
-               : last != NULL ? "it ended elsewhere"
-                              : "no point");
+               : last != NULL              ? "it ended elsewhere"
+                                           : "no point");
   }
   cylstab_branch_free(&br);
   return rc;
@@ -193,8 +193,10 @@ static int from_branch(const cli_ctx *ctx, cli_orbit_env *env, double nu,
       snprintf(why, why_len,
                "no stable orbit found by simulation at nu %s %g +- %g k, k "
                "<= %d",
-               side < 0 ? "below" : side > 0 ? "above" : "around", nu,
-               BRANCH_SEARCH_STEP, BRANCH_SEARCH_MAX);
+               side < 0   ? "below"
+               : side > 0 ? "above"
+                          : "around",
+               nu, BRANCH_SEARCH_STEP, BRANCH_SEARCH_MAX);
   }
   int rc = CLI_FAIL;
   if (ok) {
@@ -212,8 +214,8 @@ static int from_hopf(const cli_ctx *ctx, cli_orbit_env *env, double nu,
     return cli_error(ctx, CLI_FAIL, "out of memory");
   cylstab_hopf_point h;
   double a = fmin(0.05, nu / 2.0), b = fmax(5.0, 2.0 * nu);
-  int rc = cli_orbit_from_hopf_quiet(ctx, env, nu, a, b, start, &h, why,
-                                     why_len);
+  int rc =
+      cli_orbit_from_hopf_quiet(ctx, env, nu, a, b, start, &h, why, why_len);
   if (rc == CLI_OK) {
     f->start_nu = h.p;
     rc = continue_to(ctx, env, start, nu, f, why, why_len);
@@ -232,9 +234,8 @@ static int from_sim(cli_orbit_env *env, double nu, const double *y0, found *f,
   if (st == CYLSTAB_OK)
     return CLI_OK;
   snprintf(why, why_len, "%s",
-           st == CYLSTAB_DIVERGED
-               ? "the simulation left the divergence bound"
-               : d.message);
+           st == CYLSTAB_DIVERGED ? "the simulation left the divergence bound"
+                                  : d.message);
   return st == CYLSTAB_ERR_INPUT ? CLI_USAGE : CLI_FAIL;
 }
 
@@ -251,8 +252,8 @@ static int same_orbit(const cylstab_orbit *a, const cylstab_orbit *b) {
 
 static void print_orbit(const cli_orbit_env *env, const found *f) {
   const cylstab_orbit *o = &f->o;
-  printf("nu = %s\nperiod = %s tau = %s s\n", cli_n(o->p).s,
-         cli_n(o->period).s, cli_n(o->period / env->model.derived.w0).s);
+  printf("nu = %s\nperiod = %s tau = %s s\n", cli_n(o->p).s, cli_n(o->period).s,
+         cli_n(o->period / env->model.derived.w0).s);
   printf("from: %s", f->from);
   if (f->start_nu > 0.0)
     printf(" (start at nu = %s%s%s)", cli_n(f->start_nu).s,
@@ -274,8 +275,7 @@ static void print_orbit(const cli_orbit_env *env, const found *f) {
          o->n_unstable);
 }
 
-static cJSON *orbit_json(const cli_orbit_env *env, double velocity,
-                         found *f) {
+static cJSON *orbit_json(const cli_orbit_env *env, double velocity, found *f) {
   cJSON *j = cli_orbit_json(&env->model, &f->o);
   if (j == NULL)
     return NULL;
@@ -283,9 +283,9 @@ static cJSON *orbit_json(const cli_orbit_env *env, double velocity,
   cJSON_AddStringToObject(j, "from", f->from);
   if (f->start_nu > 0.0)
     cJSON_AddNumberToObject(j, "start_nu", f->start_nu);
-  cJSON_AddItemToObject(j, "passed", f->passed_json != NULL
-                                         ? f->passed_json
-                                         : cJSON_CreateArray());
+  cJSON_AddItemToObject(j, "passed",
+                        f->passed_json != NULL ? f->passed_json
+                                               : cJSON_CreateArray());
   f->passed_json = NULL;
   return j;
 }
@@ -299,13 +299,15 @@ typedef struct orbit_args {
 } orbit_args;
 
 static int orbit_parse(cli_ctx *ctx, int argc, char **argv, orbit_args *a) {
-  const char *nu_arg = NULL, *vel_arg = NULL, *y0_arg = NULL,
-             *bnu0_arg = NULL;
+  const char *nu_arg = NULL, *vel_arg = NULL, *y0_arg = NULL, *bnu0_arg = NULL;
   a->from = "sim";
   const cli_opt opts[] = {
-      CLI_ARG("nu", &nu_arg),          CLI_ARG("velocity", &vel_arg),
-      CLI_ARG("from", &a->from),       CLI_ARG("y0", &y0_arg),
-      CLI_FLAG("all", &a->all),        CLI_ARG("branch-nu0", &bnu0_arg),
+      CLI_ARG("nu", &nu_arg),
+      CLI_ARG("velocity", &vel_arg),
+      CLI_ARG("from", &a->from),
+      CLI_ARG("y0", &y0_arg),
+      CLI_FLAG("all", &a->all),
+      CLI_ARG("branch-nu0", &bnu0_arg),
       CLI_OPTS_END,
   };
   int rc = CLI_OK;
@@ -314,8 +316,8 @@ static int orbit_parse(cli_ctx *ctx, int argc, char **argv, orbit_args *a) {
     return rc == CLI_OK ? CLI_STOP : rc;
   if (strcmp(a->from, "sim") != 0 && strcmp(a->from, "hopf") != 0 &&
       strcmp(a->from, "branch") != 0)
-    return cli_error(ctx, CLI_USAGE,
-                     "--from '%s': accepted: sim, hopf, branch", a->from);
+    return cli_error(ctx, CLI_USAGE, "--from '%s': accepted: sim, hopf, branch",
+                     a->from);
   if ((rc = cli_load_params(ctx)) != CLI_OK)
     return rc;
   if ((rc = cli_resolve_speed(ctx, nu_arg, vel_arg, 1, &a->speed, NULL)) !=
@@ -346,8 +348,7 @@ static void orbit_result_free(orbit_result *r) {
   cli_orbit_teardown(&r->env);
 }
 
-static int orbit_run(const cli_ctx *ctx, const orbit_args *a,
-                     orbit_result *r) {
+static int orbit_run(const cli_ctx *ctx, const orbit_args *a, orbit_result *r) {
   double nu = a->speed.nu;
   int rc = cli_orbit_setup(ctx, nu, &r->env);
   if (rc != CLI_OK)

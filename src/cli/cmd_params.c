@@ -91,8 +91,8 @@ typedef struct named_value {
 static size_t derived_values(const cylstab_derived *d, named_value *nv) {
   size_t n = 0;
   nv[n++] = (named_value){"s_m2", d->s, "cross-section pi D^2/4, m^2"};
-  nv[n++] = (named_value){"R", d->R,
-                          d->R_given ? "given" : "derived: rho s l/(2 m)"};
+  nv[n++] =
+      (named_value){"R", d->R, d->R_given ? "given" : "derived: rho s l/(2 m)"};
   nv[n++] = (named_value){
       "R1", d->R1, d->R1_given ? "given" : "derived: rho s L l^2/(2 Jy)"};
   nv[n++] = (named_value){"L_over_l", d->L_over_l,
@@ -178,7 +178,8 @@ static cJSON *params_json(const cli_ctx *ctx, const params_args *a,
     }
     char buf[64];
     cylstab_params_format(&ctx->params, i, buf, sizeof buf);
-    if (info->type == CYLSTAB_PARAM_DOUBLE || info->type == CYLSTAB_PARAM_LONG) {
+    if (info->type == CYLSTAB_PARAM_DOUBLE ||
+        info->type == CYLSTAB_PARAM_LONG) {
       if (buf[0] == '\0')
         cJSON_AddNullToObject(sec, info->key);
       else /* the text reads back exactly (cylstab_format_double) */

@@ -41,7 +41,8 @@ static const char *help =
     "yaw\n"
     "frequencies in Hz and as omega/w0 (the roll frequency beside the "
     "verdict, with\n"
-    "whether it lies in the pendulum band pendulum_lo-pendulum_hi (0.8-1.25 w0)\nwhere the paper's "
+    "whether it lies in the pendulum band pendulum_lo-pendulum_hi (0.8-1.25 "
+    "w0)\nwhere the paper's "
     "roll\n"
     "regimes live); modulation depth and period (s) for beating; the "
     "validity flag\n"
@@ -123,8 +124,9 @@ static void find_orbit(const cli_ctx *ctx, double nu,
   }
   cli_orbit_env env;
   if (cli_orbit_setup(ctx, nu, &env) != CLI_OK) {
-    snprintf(r->note, sizeof r->note, "the shooting solver could not be set "
-                                      "up");
+    snprintf(r->note, sizeof r->note,
+             "the shooting solver could not be set "
+             "up");
     return;
   }
   cylstab_orbit *o = malloc(sizeof *o);
@@ -169,13 +171,13 @@ static int equilibrium_line(const cli_ctx *ctx, const cylstab_model *m,
   double x[CYLSTAB_NSTATE];
   cylstab_model_trivial_state(m, nu, x);
   if (st == CYLSTAB_OK)
-    st = cylstab_stability_model(m, nu, x, ctx->params.routh_zero_tol, w, r,
-                                 &d);
+    st =
+        cylstab_stability_model(m, nu, x, ctx->params.routh_zero_tol, w, r, &d);
   if (st == CYLSTAB_OK) {
     *stable = r->n_unstable == 0;
-    size_t pos = (size_t)snprintf(
-        buf, len, "the equilibrium (gamma = beta = 0) is %s",
-        *stable ? "stable" : "unstable");
+    size_t pos =
+        (size_t)snprintf(buf, len, "the equilibrium (gamma = beta = 0) is %s",
+                         *stable ? "stable" : "unstable");
     const char *sep = ": ";
     for (int i = 0; i < CYLSTAB_NSTATE && pos < len; i++)
       if (r->wr[i] > 0.0 && r->wi[i] >= 0.0) {
@@ -185,8 +187,9 @@ static int equilibrium_line(const cli_ctx *ctx, const cylstab_model *m,
         sep = ", ";
       }
     if (pos < len)
-      snprintf(buf + pos, len - pos, " (details: `cylstab stability --nu "
-                                     "%.6g`)",
+      snprintf(buf + pos, len - pos,
+               " (details: `cylstab stability --nu "
+               "%.6g`)",
                nu);
   }
   free(r);
@@ -216,9 +219,12 @@ static int regime_parse(cli_ctx *ctx, int argc, char **argv, regime_args *a) {
   const char *nu_arg = NULL, *vel_arg = NULL, *from_arg = NULL,
              *step_arg = NULL, *span_arg = NULL;
   const cli_opt opts[] = {
-      CLI_ARG("nu", &nu_arg),          CLI_ARG("velocity", &vel_arg),
-      CLI_ARG("sweep-from", &from_arg), CLI_ARG("sweep-step", &step_arg),
-      CLI_ARG("rate-span", &span_arg), CLI_FLAG("floquet", &a->floquet),
+      CLI_ARG("nu", &nu_arg),
+      CLI_ARG("velocity", &vel_arg),
+      CLI_ARG("sweep-from", &from_arg),
+      CLI_ARG("sweep-step", &step_arg),
+      CLI_ARG("rate-span", &span_arg),
+      CLI_FLAG("floquet", &a->floquet),
       CLI_OPTS_END,
   };
   int rc = cli_parse_status(ctx, argc, argv, opts, help);
@@ -239,13 +245,11 @@ static int regime_parse(cli_ctx *ctx, int argc, char **argv, regime_args *a) {
       (rc = cli_parse_positive(ctx, "--sweep-step", step_arg, &a->step)) !=
           CLI_OK)
     return rc;
-  if (span_arg != NULL &&
-      (rc = cli_parse_positive(ctx, "--rate-span", span_arg, &a->span)) !=
-          CLI_OK)
+  if (span_arg != NULL && (rc = cli_parse_positive(ctx, "--rate-span", span_arg,
+                                                   &a->span)) != CLI_OK)
     return rc;
   if (a->span > 1e5)
-    return cli_error(ctx, CLI_USAGE, "--rate-span %s: at most 1e5 s",
-                     span_arg);
+    return cli_error(ctx, CLI_USAGE, "--rate-span %s: at most 1e5 s", span_arg);
   if (ctx->params.aero == CYLSTAB_AERO_PRINTED && a->floquet)
     return cli_error(ctx, CLI_USAGE,
                      "--floquet needs a C^1 right-hand side: aero = printed "
@@ -275,9 +279,8 @@ static int regime_run(const cli_ctx *ctx, const regime_args *a,
   const cylstab_classification *c = &r->pt.c;
   const cylstab_window_stats *ws = &c->stats;
   int beating = c->regime == CYLSTAB_REGIME_BEATING;
-  double mod_period_s = beating && ws->mod_period > 0.0
-                            ? ws->mod_period / r->w0
-                            : NAN;
+  double mod_period_s =
+      beating && ws->mod_period > 0.0 ? ws->mod_period / r->w0 : NAN;
   double span = a->span;
   if (beating && isfinite(mod_period_s) && span < 3.0 * mod_period_s)
     span = 3.0 * mod_period_s;
@@ -303,8 +306,7 @@ static int regime_run(const cli_ctx *ctx, const regime_args *a,
   memset(&r->orb, 0, sizeof r->orb);
   if (a->floquet)
     find_orbit(ctx, nu, &r->pt, &r->orb);
-  return equilibrium_line(ctx, &model, nu, &r->eq_stable, r->eq,
-                          sizeof r->eq);
+  return equilibrium_line(ctx, &model, nu, &r->eq_stable, r->eq, sizeof r->eq);
 }
 
 /* The figures both outputs print, derived from the result. */
@@ -314,8 +316,7 @@ typedef struct regime_figures {
   double band_lo, band_hi; /* the pendulum band (docs/model.md section 7) */
 } regime_figures;
 
-static regime_figures figures_of(const cli_ctx *ctx,
-                                 const regime_result *r) {
+static regime_figures figures_of(const cli_ctx *ctx, const regime_result *r) {
   const cylstab_classification *c = &r->pt.c;
   const cylstab_window_stats *ws = &c->stats;
   regime_figures f;
@@ -378,8 +379,9 @@ static void regime_verdict(const cli_ctx *ctx, const regime_args *a,
              f->beating ? "Beating" : "Constant-amplitude roll", nu,
              ws->roll_amp * RAD2DEG, r->rl.roll_rate_amp, f->roll_hz,
              f->roll_rel, f->band ? "inside" : "outside",
-             f->band ? "" : " (a roll forced by the yaw, not the paper's "
-                            "pendulum swing)",
+             f->band ? ""
+                     : " (a roll forced by the yaw, not the paper's "
+                       "pendulum swing)",
              f->beating ? ", its amplitude modulated" : "",
              ws->yaw_amp * RAD2DEG, (char)(valid_txt[0] - 'a' + 'A'),
              valid_txt + 1);

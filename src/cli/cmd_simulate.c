@@ -72,14 +72,13 @@ typedef struct simulate_result {
 
 static int simulate_parse(cli_ctx *ctx, int argc, char **argv,
                           simulate_args *a) {
-  const char *nu_arg = NULL, *vel_arg = NULL, *tend_arg = NULL,
-             *dt_arg = NULL, *y0_arg = NULL, *format = NULL;
+  const char *nu_arg = NULL, *vel_arg = NULL, *tend_arg = NULL, *dt_arg = NULL,
+             *y0_arg = NULL, *format = NULL;
   const cli_opt opts[] = {
-      CLI_ARG("format", &format),
-      CLI_ARG("nu", &nu_arg),       CLI_ARG("velocity", &vel_arg),
-      CLI_ARG("out", &a->out_path), CLI_ARG("t-end", &tend_arg),
-      CLI_ARG("dt-out", &dt_arg),   CLI_ARG("y0", &y0_arg),
-      CLI_OPTS_END,
+      CLI_ARG("format", &format),    CLI_ARG("nu", &nu_arg),
+      CLI_ARG("velocity", &vel_arg), CLI_ARG("out", &a->out_path),
+      CLI_ARG("t-end", &tend_arg),   CLI_ARG("dt-out", &dt_arg),
+      CLI_ARG("y0", &y0_arg),        CLI_OPTS_END,
   };
   int rc = cli_parse_status(ctx, argc, argv, opts, help);
   if (rc != CLI_OK)
@@ -156,13 +155,14 @@ static int simulate_run(const cli_ctx *ctx, const simulate_args *a,
   if ((rc = cli_out_open(ctx, a->out_path, &out)) != CLI_OK)
     return rc;
   fprintf(out.f, "tau,theta,dtheta,gamma,dgamma,beta,dbeta,t_s,wx,wy,wz\n");
-  row_sink sink = {&model, a->speed.nu, a->t_end, out.f, 0,
-                   cli_stderr_is_tty() && a->t_end / a->dt > 10000};
+  row_sink sink = {&model,   a->speed.nu,
+                   a->t_end, out.f,
+                   0,        cli_stderr_is_tty() && a->t_end / a->dt > 10000};
   cylstab_diag diag;
   cylstab_diag_clear(&diag);
-  int st = cylstab_integrate_grid(&ode, &io, 0.0, a->y0, a->t_end, a->dt,
-                                  write_row, &sink, &r->tau_last, r->y_last,
-                                  &diag);
+  int st =
+      cylstab_integrate_grid(&ode, &io, 0.0, a->y0, a->t_end, a->dt, write_row,
+                             &sink, &r->tau_last, r->y_last, &diag);
   if (sink.progress)
     fputc('\n', stderr);
   r->rows = sink.rows;

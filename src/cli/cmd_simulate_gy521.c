@@ -102,21 +102,21 @@ static int parse_count(const cli_ctx *ctx, const char *name, const char *arg,
 static int gy_parse(cli_ctx *ctx, int argc, char **argv, gy_args *a) {
   const char *nu_arg = NULL, *vel_arg = NULL, *n_arg = NULL, *dt_arg = NULL,
              *bias_arg = NULL, *noise_arg = NULL, *anoise_arg = NULL,
-             *gs_arg = NULL, *as_arg = NULL, *seed_arg = NULL,
-             *tu_arg = NULL, *swing_arg = NULL, *decay_arg = NULL,
-             *y0_arg = NULL, *tr_arg = NULL, *format = NULL;
+             *gs_arg = NULL, *as_arg = NULL, *seed_arg = NULL, *tu_arg = NULL,
+             *swing_arg = NULL, *decay_arg = NULL, *y0_arg = NULL,
+             *tr_arg = NULL, *format = NULL;
   int noq = 0;
   const cli_opt opts[] = {
-      CLI_ARG("format", &format),        CLI_ARG("nu", &nu_arg),
-      CLI_ARG("velocity", &vel_arg),     CLI_ARG("out", &a->out_path),
-      CLI_ARG("samples", &n_arg),        CLI_ARG("dt-s", &dt_arg),
-      CLI_ARG("bias", &bias_arg),        CLI_ARG("noise", &noise_arg),
+      CLI_ARG("format", &format),          CLI_ARG("nu", &nu_arg),
+      CLI_ARG("velocity", &vel_arg),       CLI_ARG("out", &a->out_path),
+      CLI_ARG("samples", &n_arg),          CLI_ARG("dt-s", &dt_arg),
+      CLI_ARG("bias", &bias_arg),          CLI_ARG("noise", &noise_arg),
       CLI_ARG("accel-noise", &anoise_arg), CLI_ARG("gyro-scale", &gs_arg),
-      CLI_ARG("accel-scale", &as_arg),   CLI_FLAG("no-quantize", &noq),
-      CLI_ARG("axes", &a->axes),         CLI_ARG("seed", &seed_arg),
-      CLI_ARG("time-unit", &tu_arg),     CLI_ARG("swing", &swing_arg),
-      CLI_ARG("swing-decay", &decay_arg), CLI_ARG("y0", &y0_arg),
-      CLI_ARG("transient", &tr_arg),     CLI_OPTS_END,
+      CLI_ARG("accel-scale", &as_arg),     CLI_FLAG("no-quantize", &noq),
+      CLI_ARG("axes", &a->axes),           CLI_ARG("seed", &seed_arg),
+      CLI_ARG("time-unit", &tu_arg),       CLI_ARG("swing", &swing_arg),
+      CLI_ARG("swing-decay", &decay_arg),  CLI_ARG("y0", &y0_arg),
+      CLI_ARG("transient", &tr_arg),       CLI_OPTS_END,
   };
   int rc = cli_parse_status(ctx, argc, argv, opts, help);
   if (rc != CLI_OK)
@@ -145,8 +145,7 @@ static int gy_parse(cli_ctx *ctx, int argc, char **argv, gy_args *a) {
          !(a->zeta >= 0.0 && a->zeta < 1.0)))
       return rc != CLI_OK ? rc
                           : cli_error(ctx, CLI_USAGE,
-                                      "--swing-decay %s: in [0, 1)",
-                                      decay_arg);
+                                      "--swing-decay %s: in [0, 1)", decay_arg);
   } else if ((rc = cli_resolve_speed(ctx, nu_arg, vel_arg, 1, &a->speed,
                                      NULL)) != CLI_OK)
     return rc;
@@ -166,10 +165,9 @@ static int gy_parse(cli_ctx *ctx, int argc, char **argv, gy_args *a) {
     if (rc != CLI_OK)
       return rc;
   }
-  if (noise_arg != NULL &&
-      ((rc = cli_parse_double(ctx, "--noise", noise_arg, &a->g.noise)) !=
-           CLI_OK ||
-       !(a->g.noise >= 0.0)))
+  if (noise_arg != NULL && ((rc = cli_parse_double(ctx, "--noise", noise_arg,
+                                                   &a->g.noise)) != CLI_OK ||
+                            !(a->g.noise >= 0.0)))
     return rc != CLI_OK ? rc
                         : cli_error(ctx, CLI_USAGE, "--noise %s: must be >= 0",
                                     noise_arg);
@@ -177,10 +175,10 @@ static int gy_parse(cli_ctx *ctx, int argc, char **argv, gy_args *a) {
       ((rc = cli_parse_double(ctx, "--accel-noise", anoise_arg,
                               &a->g.accel_noise)) != CLI_OK ||
        !(a->g.accel_noise >= 0.0)))
-    return rc != CLI_OK ? rc
-                        : cli_error(ctx, CLI_USAGE,
-                                    "--accel-noise %s: must be >= 0",
-                                    anoise_arg);
+    return rc != CLI_OK
+               ? rc
+               : cli_error(ctx, CLI_USAGE, "--accel-noise %s: must be >= 0",
+                           anoise_arg);
   if (gs_arg != NULL && (rc = cli_parse_positive(ctx, "--gyro-scale", gs_arg,
                                                  &a->g.gyro_scale)) != CLI_OK)
     return rc;
@@ -228,10 +226,10 @@ static int gy_parse(cli_ctx *ctx, int argc, char **argv, gy_args *a) {
     if ((rc = cli_parse_double(ctx, "--transient", tr_arg, &a->transient)) !=
             CLI_OK ||
         !(a->transient >= 0.0 && a->transient <= 1e6))
-      return rc != CLI_OK ? rc
-                          : cli_error(ctx, CLI_USAGE,
-                                      "--transient %s: in [0, 1e6] tau",
-                                      tr_arg);
+      return rc != CLI_OK
+                 ? rc
+                 : cli_error(ctx, CLI_USAGE, "--transient %s: in [0, 1e6] tau",
+                             tr_arg);
   }
   return cli_check_out(ctx, a->out_path);
 }
@@ -282,8 +280,8 @@ int cli_simulate_gy521(int argc, char **argv) {
       }
     }
     if (st == CYLSTAB_OK)
-      st = cylstab_trajectory_sample(&model, a.speed.nu, y, a.samples,
-                                     a.g.dt_s, &io, &tr, &diag);
+      st = cylstab_trajectory_sample(&model, a.speed.nu, y, a.samples, a.g.dt_s,
+                                     &io, &tr, &diag);
     if (st != CYLSTAB_OK)
       rc = cli_lib_error(&ctx, st, &diag);
   }

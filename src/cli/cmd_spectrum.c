@@ -145,8 +145,7 @@ static cJSON *row_json(const cylstab_spectrum_row *row, double vs) {
     snprintf(key, sizeof key, "pair%zu_im", i + 1);
     cJSON_AddNumberToObject(o, key, have ? r->wi[i] : NAN);
     snprintf(key, sizeof key, "pair%zu_mode", i + 1);
-    cJSON_AddStringToObject(o, key,
-                            have ? cylstab_mode_name(r->mode[i]) : "-");
+    cJSON_AddStringToObject(o, key, have ? cylstab_mode_name(r->mode[i]) : "-");
   }
   return o;
 }
@@ -195,8 +194,8 @@ static int spectrum_run(const cli_ctx *ctx, const spectrum_args *a,
   cylstab_diag diag;
   cylstab_diag_clear(&diag);
   int st = cylstab_stability_spectrum(&model, a->a, a->step, a->n,
-                                      ctx->params.routh_zero_tol,
-                                      spectrum_row, &sink, &diag);
+                                      ctx->params.routh_zero_tol, spectrum_row,
+                                      &sink, &diag);
   if (st == CYLSTAB_ERR_IO)
     return cli_out_fail(ctx, &out);
   if (st != CYLSTAB_OK) {

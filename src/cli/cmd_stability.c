@@ -99,10 +99,9 @@ static int stability_parse(cli_ctx *ctx, int argc, char **argv,
   a->lo = fmin(0.05, nu / 2.0);
   a->hi = fmax(5.0, 2.0 * nu);
   if (range_arg != NULL) {
-    if ((rc = cli_parse_interval(ctx, "--hopf-range", range_arg, 1, &a->lo,
-                                 &a->hi,
-                                 "expected A:B (the step is hopf_step)")) !=
-        CLI_OK)
+    if ((rc = cli_parse_interval(
+             ctx, "--hopf-range", range_arg, 1, &a->lo, &a->hi,
+             "expected A:B (the step is hopf_step)")) != CLI_OK)
       return rc;
     if (!(a->lo < nu && nu < a->hi))
       return cli_error(ctx, CLI_USAGE,
@@ -140,10 +139,9 @@ static int stability_run(const cli_ctx *ctx, const stability_args *a,
   cylstab_hopf_opts ho;
   cylstab_hopf_opts_default(&ho);
   ho.p_tol = ctx->params.hopf_tol;
-  st = cylstab_stability_query_run(&model, a->speed.nu, a->lo, a->hi,
-                                   ctx->params.hopf_step,
-                                   ctx->params.routh_zero_tol, &ho, w, r->q,
-                                   &diag);
+  st = cylstab_stability_query_run(
+      &model, a->speed.nu, a->lo, a->hi, ctx->params.hopf_step,
+      ctx->params.routh_zero_tol, &ho, w, r->q, &diag);
   cylstab_eigen_work_free(w);
   if (st != CYLSTAB_OK)
     return cli_lib_error(ctx, st, &diag);

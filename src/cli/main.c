@@ -78,8 +78,7 @@ int main(int argc, char **argv) {
   }
   for (size_t i = 0; i < N_VERBS; i++)
     if (strcmp(argv[1], verbs[i].name) == 0)
-      return cli_close_stdout(verbs[i].name,
-                              verbs[i].run(argc - 1, argv + 1));
+      return cli_close_stdout(verbs[i].name, verbs[i].run(argc - 1, argv + 1));
   char msg[512];
   size_t pos = (size_t)snprintf(msg, sizeof msg,
                                 "unknown verb '%.200s' (accepted: ", argv[1]);

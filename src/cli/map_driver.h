@@ -16,8 +16,8 @@ typedef struct cli_map_driver {
   /* The root: compute every row not in j (as cylstab_mapgrid_run). */
   int (*run)(const cylstab_mapgrid *g, const cylstab_params *base,
              const cylstab_map_opts *tmpl, const cylstab_mapgrid_run_opts *ro,
-             cylstab_journal *j, cylstab_mapgrid_report *rep, cylstab_diag *diag,
-             void *user);
+             cylstab_journal *j, cylstab_mapgrid_report *rep,
+             cylstab_diag *diag, void *user);
   /* Not the root: compute the rows the root hands out until it says stop.
    * Returns a CLI exit code. */
   int (*serve)(const cylstab_mapgrid *g, const cylstab_params *base,

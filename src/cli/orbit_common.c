@@ -96,7 +96,8 @@ int cli_orbit_from_sim(const cli_ctx *ctx, cli_orbit_env *env, double nu,
 #if defined(__GNUC__)
 __attribute__((format(printf, 4, 5)))
 #endif
-static int why_set(int code, char *why, size_t len, const char *fmt, ...) {
+static int
+why_set(int code, char *why, size_t len, const char *fmt, ...) {
   va_list ap;
   va_start(ap, fmt);
   vsnprintf(why, len, fmt, ap);
@@ -113,9 +114,8 @@ int cli_orbit_from_hopf_quiet(const cli_ctx *ctx, cli_orbit_env *env,
   cylstab_hopf_opts ho;
   cylstab_hopf_opts_default(&ho);
   ho.p_tol = ctx->params.hopf_tol;
-  double step = env->pm != NULL
-                    ? (b - a) / (double)ctx->params.hopf_par_grid
-                    : ctx->params.hopf_step;
+  double step = env->pm != NULL ? (b - a) / (double)ctx->params.hopf_par_grid
+                                : ctx->params.hopf_step;
   double n_grid = (b - a) / step + 1.0;
   if (env->pm == NULL && n_grid > (double)ctx->params.hopf_max_points)
     return why_set(CLI_USAGE, why, why_len,
@@ -135,8 +135,8 @@ int cli_orbit_from_hopf_quiet(const cli_ctx *ctx, cli_orbit_env *env,
                                               MAX_HOPF, &nf, &diag);
   if (st != CYLSTAB_OK) {
     free(hp);
-    return why_set(st == CYLSTAB_ERR_INPUT ? CLI_USAGE : CLI_FAIL, why,
-                   why_len, "%s", diag.message);
+    return why_set(st == CYLSTAB_ERR_INPUT ? CLI_USAGE : CLI_FAIL, why, why_len,
+                   "%s", diag.message);
   }
   size_t ns = nf < MAX_HOPF ? nf : MAX_HOPF, best = ns;
   for (size_t i = 0; i < ns; i++)
@@ -147,9 +147,9 @@ int cli_orbit_from_hopf_quiet(const cli_ctx *ctx, cli_orbit_env *env,
   if (best == ns) {
     free(hp);
     return why_set(CLI_FAIL, why, why_len,
-                     "--from hopf: no Hopf point of the trivial equilibrium "
-                     "with l1 != 0 for %s in [%g, %g] (%zu crossings found)",
-                     env->pm != NULL ? env->pm->key : "nu", a, b, nf);
+                   "--from hopf: no Hopf point of the trivial equilibrium "
+                   "with l1 != 0 for %s in [%g, %g] (%zu crossings found)",
+                   env->pm != NULL ? env->pm->key : "nu", a, b, nf);
   }
   *h = hp[best];
   free(hp);
@@ -163,19 +163,19 @@ int cli_orbit_from_hopf_quiet(const cli_ctx *ctx, cli_orbit_env *env,
   double p = h->p + dp;
   if (!(p > a && p < b))
     return why_set(CLI_FAIL, why, why_len,
-                     "--from hopf: the cycle of amplitude hopf_start_amp = "
-                     "%g born at the Hopf point nu = %.10g lies at nu = "
-                     "%.10g, outside the range [%g, %g]",
-                     ctx->params.hopf_start_amp, h->p, p, a, b);
+                   "--from hopf: the cycle of amplitude hopf_start_amp = "
+                   "%g born at the Hopf point nu = %.10g lies at nu = "
+                   "%.10g, outside the range [%g, %g]",
+                   ctx->params.hopf_start_amp, h->p, p, a, b);
   memset(o, 0, sizeof *o);
   st = cylstab_periodic_guess_hopf(h, p, env->popts.segments, o, &diag);
   if (st == CYLSTAB_OK)
     st = cylstab_periodic_solve(env->s, o, &diag);
   if (st != CYLSTAB_OK)
     return why_set(CLI_FAIL, why, why_len,
-                     "--from hopf: no periodic orbit at nu = %.10g next to "
-                     "the Hopf point nu = %.10g (l1 = %.6g): %s",
-                     p, h->p, h->l1, diag.message);
+                   "--from hopf: no periodic orbit at nu = %.10g next to "
+                   "the Hopf point nu = %.10g (l1 = %.6g): %s",
+                   p, h->p, h->l1, diag.message);
   return CLI_OK;
 }
 
@@ -183,8 +183,8 @@ int cli_orbit_from_hopf(const cli_ctx *ctx, cli_orbit_env *env, double nu0,
                         double a, double b, cylstab_orbit *o,
                         cylstab_hopf_point *h) {
   char why[1024];
-  int rc = cli_orbit_from_hopf_quiet(ctx, env, nu0, a, b, o, h, why,
-                                     sizeof why);
+  int rc =
+      cli_orbit_from_hopf_quiet(ctx, env, nu0, a, b, o, h, why, sizeof why);
   if (rc != CLI_OK)
     return cli_error(ctx, rc, "%s", why);
   return CLI_OK;

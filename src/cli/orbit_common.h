@@ -6,9 +6,9 @@
 
 #include "cli.h"
 
+#include "cylstab/core/periodic.h"
 #include "cylstab/cylinder/model.h"
 #include "cylstab/cylinder/parmodel.h"
-#include "cylstab/core/periodic.h"
 
 #include <cjson/cJSON.h>
 #include <stdio.h>
@@ -53,8 +53,7 @@ int cli_orbit_from_hopf(const cli_ctx *ctx, cli_orbit_env *env, double nu0,
 /* The same, the reason of a failure written into why (nothing printed). */
 int cli_orbit_from_hopf_quiet(const cli_ctx *ctx, cli_orbit_env *env,
                               double nu0, double a, double b, cylstab_orbit *o,
-                              cylstab_hopf_point *h, char *why,
-                              size_t why_len);
+                              cylstab_hopf_point *h, char *why, size_t why_len);
 
 /* The CSV columns of one orbit (no newline at the end of the header or the
  * row): nu, period (tau), period_s, yaw_amp and roll_amp (half

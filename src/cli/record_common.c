@@ -59,8 +59,9 @@ int record_parse_opts(cli_ctx *ctx, int argc, char **argv, const char *help,
     return rc;
   if (in != NULL) {
     if (a->file != NULL)
-      return cli_error(ctx, CLI_USAGE, "give the record once (FILE or --in "
-                                       "FILE)");
+      return cli_error(ctx, CLI_USAGE,
+                       "give the record once (FILE or --in "
+                       "FILE)");
     a->file = in;
   }
   /* inputs: no --out (--rates-out) may overwrite them */
@@ -84,8 +85,7 @@ int record_parse_opts(cli_ctx *ctx, int argc, char **argv, const char *help,
     else if (strcmp(tu, "s") == 0)
       a->fmt.time_scale = 1.0;
     else
-      return cli_error(ctx, CLI_USAGE, "--time-unit '%s': accepted: ms, s",
-                       tu);
+      return cli_error(ctx, CLI_USAGE, "--time-unit '%s': accepted: ms, s", tu);
   }
   if (gu != NULL) {
     if (strcmp(gu, "counts") == 0)
@@ -118,8 +118,7 @@ int record_parse_opts(cli_ctx *ctx, int argc, char **argv, const char *help,
                                  &a->calib_periods)) != CLI_OK)
       return rc;
     if (!(a->calib_periods >= 1.0 && a->calib_periods <= 1000.0))
-      return cli_error(ctx, CLI_USAGE, "--calib-periods %s: in [1, 1000]",
-                       cp);
+      return cli_error(ctx, CLI_USAGE, "--calib-periods %s: in [1, 1000]", cp);
   }
   if (a->calibrate != NULL) {
     if (a->file != NULL)
@@ -196,9 +195,9 @@ int record_run(const cli_ctx *ctx, const record_args *a, record_result *r) {
     f.gyro_units = CYLSTAB_GYRO_COUNTS;
     if ((rc = read_file(ctx, a->calibrate, &f, &r->rec)) != CLI_OK)
       return rc;
-    int st = cylstab_record_calibrate(&r->rec, ctx->params.l, ctx->params.g,
-                                      f.gyro_scale, a->calib_periods, &r->cal,
-                                      &d);
+    int st =
+        cylstab_record_calibrate(&r->rec, ctx->params.l, ctx->params.g,
+                                 f.gyro_scale, a->calib_periods, &r->cal, &d);
     return st != CYLSTAB_OK ? cli_lib_error(ctx, st, &d) : CLI_OK;
   }
   if ((rc = read_file(ctx, a->file, &a->fmt, &r->rec)) != CLI_OK)

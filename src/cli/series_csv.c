@@ -178,16 +178,17 @@ int cli_series_csv_read(const cli_ctx *ctx, const char *name, FILE *f,
   memset(r, 0, sizeof *r);
   struct stat st;
   if (fstat(fileno(f), &st) == 0 && S_ISDIR(st.st_mode))
-    return cli_error(ctx, CLI_USAGE, "--in %s: is a directory (need a CSV "
-                                     "file)", name);
+    return cli_error(ctx, CLI_USAGE,
+                     "--in %s: is a directory (need a CSV "
+                     "file)",
+                     name);
   char *line = NULL;
   size_t cap = 0, len = 0;
   const char *why = "";
   long lineno = 1;
   int got = read_line(f, &line, &cap, &len, &why), rc = CLI_OK;
   if (got == 0 && !ferror(f))
-    rc = cli_error(ctx, CLI_USAGE, "--in %s: empty file (need a header)",
-                   name);
+    rc = cli_error(ctx, CLI_USAGE, "--in %s: empty file (need a header)", name);
   else if (got > 0)
     rc = read_header(ctx, name, line, r);
   while (rc == CLI_OK && got > 0) {

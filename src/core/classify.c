@@ -1,4 +1,5 @@
-/* Regime classification of a roll/sideslip time series (docs/model.md section 7). */
+/* Regime classification of a roll/sideslip time series (docs/model.md section
+ * 7). */
 #include "cylstab/core/classify.h"
 
 #include "hermite_impl.h"
@@ -8,8 +9,8 @@
 #include <string.h>
 
 static const char *const regime_names[CYLSTAB_REGIME_COUNT] = {
-    "yaw-only",  "constant-roll", "beating",
-    "irregular", "diverged",      "unsettled", "rest"};
+    "yaw-only", "constant-roll", "beating", "irregular",
+    "diverged", "unsettled",     "rest"};
 
 const char *cylstab_regime_name(cylstab_regime r) {
   return (int)r >= 0 && r < CYLSTAB_REGIME_COUNT ? regime_names[r] : "?";
@@ -29,7 +30,7 @@ void cylstab_classify_opts_default(cylstab_classify_opts *out) {
    * integration error (1e-9), far below any physical oscillation (the
    * paper's gyroscope resolves ~1e-3 rad of swing) */
   out->rest_amp = 1e-6;
-  out->valid_angle = 0.35;   /* 20 degrees: small-angle models fail */
+  out->valid_angle = 0.35; /* 20 degrees: small-angle models fail */
   out->valid_angle_max = 1.57079632679489661923; /* pi/2 */
   out->settle_window = 100.0;     /* ~15 periods of a ~6.5-unit oscillation */
   out->settle_tol = 1e-3;         /* the accuracy asked of amplitudes */

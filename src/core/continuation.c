@@ -267,9 +267,8 @@ static int locate(run *r, int kind, size_t cidx, const double *u,
     for (size_t k = 0; k < N; k++)
       r->uguess[k] = r->ua[k] + th * (r->ub[k] - r->ua[k]);
     long iters = 0;
-    int st =
-        correct(r, u, t, sm, r->uguess, r->uloc,
-                kind == CYLSTAB_PT_LPC ? r->tloc : NULL, &o, &iters, diag);
+    int st = correct(r, u, t, sm, r->uguess, r->uloc,
+                     kind == CYLSTAB_PT_LPC ? r->tloc : NULL, &o, &iters, diag);
     if (st != CYLSTAB_OK)
       return st;
     double angle = 0.0, g;
@@ -350,9 +349,9 @@ typedef struct direction {
   double ds;
   size_t count;    /* accepted points */
   double size_max; /* largest orbit so far */
-  double stall_p;   /* p at the start of the current stall window */
-  size_t stall_n;   /* points accepted since then */
-  int stall_turn;   /* a fold (dp/ds sign change) since then */
+  double stall_p;  /* p at the start of the current stall window */
+  size_t stall_n;  /* points accepted since then */
+  int stall_turn;  /* a fold (dp/ds sign change) since then */
 } direction;
 
 /* Append pt to the direction's points and report it to the progress
@@ -482,8 +481,8 @@ static int step_events(run *r, direction *dn, const cylstab_orbit *o,
       continue;
     cylstab_diag dl;
     cylstab_diag_clear(&dl);
-    int st = locate(r, kinds[e], cm, r->u, r->t, dn->ds, r->unew, g0, g1, lp,
-                    &dl);
+    int st =
+        locate(r, kinds[e], cm, r->u, r->t, dn->ds, r->unew, g0, g1, lp, &dl);
     if (st == CYLSTAB_ERR_NOMEM)
       return cylstab_diag_set(diag, st, "continuation", 0, "out of memory");
     if (st != CYLSTAB_OK) {

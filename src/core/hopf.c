@@ -9,9 +9,9 @@
 #include "cylstab/core/linalg.h"
 
 #include <complex.h>
-#include <stdio.h>
 #include <float.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 

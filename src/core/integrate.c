@@ -27,7 +27,7 @@ struct cylstab_integrator {
   SUNMatrix A;
   SUNLinearSolver LS;
   SUNNonlinearSolver NLS; /* fixed-point iteration only */
-  double t;  /* time of the last returned state */
+  double t;               /* time of the last returned state */
   double tn; /* end of the last step, or the switch crossing it hit */
   long restarts;
   /* A switch crossing was returned at tn: CVODE is restarted there at the
@@ -463,8 +463,8 @@ size_t cylstab_grid_count(double a, double b, double step) {
 int cylstab_integrate_grid(const cylstab_ode *ode,
                            const cylstab_integrate_opts *opts, double t0,
                            const double *y0, double t1, double dt,
-                           cylstab_sample_fn sample, void *user,
-                           double *t_last, double *y_last, cylstab_diag *diag) {
+                           cylstab_sample_fn sample, void *user, double *t_last,
+                           double *y_last, cylstab_diag *diag) {
   size_t n = cylstab_grid_count(t0, t1, dt);
   if (!(t1 > t0) || n == 0 || sample == NULL)
     return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "cylstab_integrate_grid",

@@ -93,8 +93,9 @@ static int hex8(const char *s, uint32_t *out) {
   uint32_t v = 0;
   for (int i = 0; i < 8; i++) {
     char c = s[i];
-    int d = c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10
-                                                                    : -1;
+    int d = c >= '0' && c <= '9'   ? c - '0'
+            : c >= 'a' && c <= 'f' ? c - 'a' + 10
+                                   : -1;
     if (d < 0)
       return -1;
     v = (v << 4) | (uint32_t)d;
@@ -172,8 +173,8 @@ static int check_record(const cylstab_journal *j, const char *line, size_t len,
     *why = "item index out of range";
     return -1;
   }
-  if (split_fields(body + used + 1, n - used - 1, j->fields, scratch,
-                   fields) != 0) {
+  if (split_fields(body + used + 1, n - used - 1, j->fields, scratch, fields) !=
+      0) {
     *why = "bad fields";
     return -1;
   }
@@ -245,8 +246,8 @@ static int write_header(cylstab_journal *j, const char *run,
     return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "journal", 0,
                             "out of memory");
   }
-  int k = snprintf(line, n + 32, MAGIC "%08" PRIx32 " ",
-                   cylstab_crc32(0, body, n));
+  int k =
+      snprintf(line, n + 32, MAGIC "%08" PRIx32 " ", cylstab_crc32(0, body, n));
   memcpy(line + k, body, n);
   line[(size_t)k + n] = '\n';
   int st = write_all(j, line, (size_t)k + n + 1, diag);
@@ -298,8 +299,7 @@ static int check_header(const cylstab_journal *j, const char *line, size_t len,
                           path, msg);
 }
 
-static void note_bad(cylstab_journal_scan *scan, size_t line,
-                     const char *why) {
+static void note_bad(cylstab_journal_scan *scan, size_t line, const char *why) {
   scan->n_corrupt++;
   if (scan->n_listed < CYLSTAB_JOURNAL_REPORT_MAX) {
     scan->bad[scan->n_listed].line = line;
@@ -527,8 +527,8 @@ int cylstab_journal_get(const cylstab_journal *j, size_t index, char **block,
   }
   size_t done = 0;
   while (done < len) {
-    ssize_t r = pread(j->fd, line + done, len - done,
-                      j->offset[index] + (off_t)done);
+    ssize_t r =
+        pread(j->fd, line + done, len - done, j->offset[index] + (off_t)done);
     if (r < 0 && errno == EINTR)
       continue;
     if (r <= 0)

@@ -24,7 +24,7 @@ struct cylstab_newton {
   N_Vector u, scale;
   SUNMatrix J;
   SUNLinearSolver LS;
-  double *F;                       /* n: the residual recomputed here */
+  double *F; /* n: the residual recomputed here */
   /* the last residual KINSOL had evaluated (at F_u), so that the check
    * after KINSOL returns needs no second evaluation at the same point */
   double *F_u, *F_last;

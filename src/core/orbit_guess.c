@@ -73,9 +73,8 @@ static int sim_ranges(cylstab_shooter *s, double *t, double *y, double *lo,
 /* The section: the component *ks with the largest range (*scale), cut at
  * mid-range *level. A simulation that varies too little has settled on an
  * equilibrium: CYLSTAB_ERR_NOCONV. */
-static int sim_section(size_t n, const double *lo, const double *hi,
-                       size_t *ks, double *scale, double *level,
-                       cylstab_diag *diag) {
+static int sim_section(size_t n, const double *lo, const double *hi, size_t *ks,
+                       double *scale, double *level, cylstab_diag *diag) {
   *ks = 0;
   *scale = 0.0;
   for (size_t k = 0; k < n; k++)
@@ -97,9 +96,9 @@ static int sim_section(size_t n, const double *lo, const double *hi,
 /* Pass 2: the upward crossings of x_ks = level over the window from (*t,
  * y), times into ct and states into cy (at most SIM_MAX_CROSSINGS), their
  * number into *nc. */
-static int sim_crossings(cylstab_shooter *s, size_t ks, double level,
-                         double *t, double *y, double *ct, double *cy,
-                         size_t *nc, cylstab_diag *diag) {
+static int sim_crossings(cylstab_shooter *s, size_t ks, double level, double *t,
+                         double *y, double *ct, double *cy, size_t *nc,
+                         cylstab_diag *diag) {
   size_t n = s->n;
   const cylstab_periodic_opts *op = &s->opts;
   double yp[CYLSTAB_ORBIT_MAX_N];

@@ -140,7 +140,7 @@ static int res_fixed(const double *u, double *F, void *user) {
 static int jac_fixed(const double *u, double *J, void *user) {
   struct cylstab_shooter *s = user;
   return cylstab_shoot_jacobian(s, u, s->m * s->n + 1, 0, J) == CYLSTAB_OK ? 0
-                                                                         : 1;
+                                                                           : 1;
 }
 static int res_arc(const double *u, double *F, void *user) {
   struct cylstab_shooter *s = user;
@@ -149,7 +149,7 @@ static int res_arc(const double *u, double *F, void *user) {
 static int jac_arc(const double *u, double *J, void *user) {
   struct cylstab_shooter *s = user;
   return cylstab_shoot_jacobian(s, u, s->m * s->n + 2, 0, J) == CYLSTAB_OK ? 0
-                                                                         : 1;
+                                                                           : 1;
 }
 
 /* ------------------------------------------------------------- create */
@@ -220,10 +220,9 @@ static int alloc_workspaces(struct cylstab_shooter *s, cylstab_diag *diag) {
   s->geev_a = calloc(n * n, sizeof *s->geev_a);
   if (s->var_bounded == NULL || s->yv == NULL || s->yv_loc == NULL ||
       s->phi == NULL || s->dphidp == NULL || s->xend == NULL ||
-      s->phi_u == NULL ||
-      s->ubuf == NULL || s->tan_a == NULL || s->tan_cols == NULL ||
-      s->tan_piv == NULL || s->mono == NULL || s->mono_tmp == NULL ||
-      s->geev_a == NULL)
+      s->phi_u == NULL || s->ubuf == NULL || s->tan_a == NULL ||
+      s->tan_cols == NULL || s->tan_piv == NULL || s->mono == NULL ||
+      s->mono_tmp == NULL || s->geev_a == NULL)
     return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "shooter", 0,
                             "out of memory");
   for (size_t i = 0; i < n; i++)
@@ -382,13 +381,10 @@ int cylstab_shooter_solve_arclength(cylstab_shooter *s, const double *u_pred,
                                               u_pred, u, iters, res, diag);
 }
 
-int cylstab_shooter_solve_arclength_from(cylstab_shooter *s,
-                                         const double *u_pred,
-                                         const double *tangent,
-                                         const double *weights,
-                                         const double *u_guess, double *u,
-                                         long *iters, double *res,
-                                         cylstab_diag *diag) {
+int cylstab_shooter_solve_arclength_from(
+    cylstab_shooter *s, const double *u_pred, const double *tangent,
+    const double *weights, const double *u_guess, double *u, long *iters,
+    double *res, cylstab_diag *diag) {
   size_t N = cylstab_shooter_size(s);
   s->u_pred = u_pred;
   s->tangent = tangent;

@@ -9,7 +9,7 @@
 
 void cylstab_spectrum_opts_default(cylstab_spectrum_opts *out) {
   memset(out, 0, sizeof *out);
-  out->pad = 16;   /* parabola error < 1e-4 bin (Hann lobe 64 bins wide) */
+  out->pad = 16;    /* parabola error < 1e-4 bin (Hann lobe 64 bins wide) */
   out->f_min = 0.0; /* every bin above DC */
   out->f_max = 0.0; /* up to Nyquist */
 }

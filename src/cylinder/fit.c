@@ -133,8 +133,7 @@ static double evaluate_u(fit_ctx *c, const double *u_full,
   return ev->misfit;
 }
 
-static double objective(unsigned n, const double *v, double *grad,
-                        void *data) {
+static double objective(unsigned n, const double *v, double *grad, void *data) {
   (void)grad;
   fit_ctx *c = data;
   double u[CYLSTAB_FIT_MAX_FREE];
@@ -247,8 +246,7 @@ static int evaluate_exact(const cylstab_fit_target *t,
   if (exact == NULL || ev == NULL) {
     free(exact);
     free(ev);
-    return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "fit", 0,
-                            "out of memory");
+    return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "fit", 0, "out of memory");
   }
   *exact = *t;
   exact->edge_exact = INFINITY;
@@ -315,8 +313,8 @@ static void profile_run(const cylstab_fit_target *t, const cylstab_params *base,
     c->n_opt = n_other;
     size_t budget = o->profile_evals > 0 ? o->profile_evals : 20 * n_other;
     int code = 0;
-    int st = run_nlopt(c, NLOPT_LN_SBPLX, v0, budget, o->local_step, o->xtol,
-                       &code);
+    int st =
+        run_nlopt(c, NLOPT_LN_SBPLX, v0, budget, o->local_step, o->xtol, &code);
     if (st != CYLSTAB_OK) {
       jb->status = st;
       jb->diag = c->diag;
@@ -363,15 +361,13 @@ static int profiles(const cylstab_fit_target *t, const cylstab_params *base,
   size_t P = o->profile_points, nj = t->n_free * P;
   profile_job *jobs = calloc(nj, sizeof *jobs);
   if (jobs == NULL)
-    return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "fit", 0,
-                            "out of memory");
+    return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "fit", 0, "out of memory");
   for (size_t i = 0; i < t->n_free; i++)
     for (size_t k = 0; k < P; k++) {
       profile_job *jb = &jobs[i * P + k];
       jb->par = i;
       jb->k = k;
-      jb->value =
-          cylstab_fit_unscale(&t->free[i], (double)k / (double)(P - 1));
+      jb->value = cylstab_fit_unscale(&t->free[i], (double)k / (double)(P - 1));
       jb->status = CYLSTAB_OK;
       cylstab_diag_clear(&jb->diag);
     }
@@ -497,8 +493,7 @@ int cylstab_fit_run(const cylstab_fit_target *t, const cylstab_params *base,
   size_t b_local = budget - b_global;
   fit_ctx *c = malloc(sizeof *c);
   if (c == NULL)
-    return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "fit", 0,
-                            "out of memory");
+    return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "fit", 0, "out of memory");
   ctx_init(c, t, base, o, o->threads);
   c->n_opt = n;
   double v0[CYLSTAB_FIT_MAX_FREE];
@@ -593,8 +588,7 @@ int cylstab_fit_sample(const cylstab_fit_target *t, const cylstab_params *base,
     free(perm);
     free(f);
     free(best);
-    return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "fit", 0,
-                            "out of memory");
+    return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "fit", 0, "out of memory");
   }
   unsigned long long s = (unsigned long long)seed;
   for (size_t j = 0; j < d; j++) {
@@ -636,8 +630,7 @@ int cylstab_fit_sample(const cylstab_fit_target *t, const cylstab_params *base,
       if (f[i] < shared_best)
         shared_best = f[i];
       if (progress != NULL)
-        progress(CYLSTAB_FIT_STAGE_SAMPLE, done, n, shared_best,
-                 progress_user);
+        progress(CYLSTAB_FIT_STAGE_SAMPLE, done, n, shared_best, progress_user);
     }
     free(ev);
   }

@@ -121,8 +121,7 @@ static void appendf(char *buf, size_t len, const char *fmt, ...) {
 }
 
 /* "constant-roll" or "yaw-only (constant-roll at 2.1 w0: forced)" */
-static void regime_words(const sweep_view *v, size_t i, char *buf,
-                         size_t len) {
+static void regime_words(const sweep_view *v, size_t i, char *buf, size_t len) {
   const cylstab_map_point *pt = &v->pts[i];
   if (v->forced[i])
     snprintf(buf, len, "yaw-only (%s, roll %.3g rad at %.3g w0: forced)",
@@ -255,8 +254,8 @@ static int locate_hopf(const cylstab_model *m, const cylstab_params *p,
   size_t found = 0;
   cylstab_diag d;
   cylstab_diag_clear(&d);
-  int st = cylstab_hopf_scan(&ode, a, b, 3, NULL, NULL, x0, &ho, h, 4, &found,
-                             &d);
+  int st =
+      cylstab_hopf_scan(&ode, a, b, 3, NULL, NULL, x0, &ho, h, 4, &found, &d);
   if (st != CYLSTAB_OK || found == 0) {
     snprintf(why, why_len, "no Hopf point in %.6g-%.6g%s%.120s", a, b,
              st != CYLSTAB_OK ? ": " : "", st != CYLSTAB_OK ? d.message : "");
@@ -466,13 +465,12 @@ static int eval_edge(const cylstab_fit_target *t, const cylstab_fit_obs *o,
   cylstab_format_double(pa->nu, a, sizeof a);
   cylstab_format_double(pb->nu, b, sizeof b);
   snprintf(g->text, sizeof g->text, "%s at %s (%s; map %s %s, %s %s)",
-           how == CYLSTAB_FIT_HOW_NS     ? "NS point"
-           : how == CYLSTAB_FIT_HOW_HOPF ? "Hopf point"
+           how == CYLSTAB_FIT_HOW_NS          ? "NS point"
+           : how == CYLSTAB_FIT_HOW_HOPF      ? "Hopf point"
            : how == CYLSTAB_FIT_HOW_THRESHOLD ? "threshold"
                                               : "bracket middle",
            c,
-           how == CYLSTAB_FIT_HOW_NS || how == CYLSTAB_FIT_HOW_HOPF
-               ? "Newton"
+           how == CYLSTAB_FIT_HOW_NS || how == CYLSTAB_FIT_HOW_HOPF ? "Newton"
            : how == CYLSTAB_FIT_HOW_THRESHOLD ? "interpolated"
                                               : "grid",
            cylstab_regime_name(o->regime), a, cylstab_regime_name(o->regime_hi),
@@ -503,8 +501,8 @@ static int eval_amp(const cylstab_fit_target *t, const cylstab_fit_obs *o,
     cylstab_trajectory tr;
     cylstab_diag d;
     cylstab_diag_clear(&d);
-    int st = cylstab_trajectory_sample(m, pt->nu, pt->y_end, ns, RATE_DT_S,
-                                       &io, &tr, &d);
+    int st = cylstab_trajectory_sample(m, pt->nu, pt->y_end, ns, RATE_DT_S, &io,
+                                       &tr, &d);
     cylstab_rate_lines rl;
     cylstab_spectrum_opts so;
     cylstab_spectrum_opts_default(&so);
@@ -593,8 +591,7 @@ int cylstab_fit_evaluate(const cylstab_fit_target *t,
     free(eff);
     free(forced);
     cylstab_map_free(&map);
-    return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "fit", 0,
-                            "out of memory");
+    return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "fit", 0, "out of memory");
   }
   sweep_view up = {map.up, eff, forced}, dn = {map.down, eff + n, forced + n};
   for (size_t i = 0; i < n; i++) {

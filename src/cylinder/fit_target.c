@@ -38,8 +38,8 @@ void cylstab_fit_target_default(cylstab_fit_target *t) {
   t->sweep_both = 1;
 }
 
-static const char *const regime_names[] = {
-    "rest", "yaw-only", "constant-roll", "beating", "irregular"};
+static const char *const regime_names[] = {"rest", "yaw-only", "constant-roll",
+                                           "beating", "irregular"};
 static const cylstab_regime regime_values[] = {
     CYLSTAB_REGIME_REST, CYLSTAB_REGIME_YAW_ONLY, CYLSTAB_REGIME_CONSTANT_ROLL,
     CYLSTAB_REGIME_BEATING, CYLSTAB_REGIME_IRREGULAR};
@@ -55,7 +55,8 @@ static int regime_rank(cylstab_regime r) {
 
 static int parse_regime(const char *s, size_t len, cylstab_regime *out) {
   for (size_t i = 0; i < N_REGIMES; i++)
-    if (strlen(regime_names[i]) == len && strncmp(s, regime_names[i], len) == 0) {
+    if (strlen(regime_names[i]) == len &&
+        strncmp(s, regime_names[i], len) == 0) {
       *out = regime_values[i];
       return 1;
     }
@@ -236,18 +237,19 @@ static int observed_key(struct target_ctx *c, const char *name,
   cylstab_regime r;
   if (parse_regime(name, strlen(name), &r)) {
     if (!split(value, &a, &b, &n, &tail) || tail != NULL)
-      return fail(c, "[observed] %s = '%.60s': expected a speed NU or an "
-                     "interval A:B",
+      return fail(c,
+                  "[observed] %s = '%.60s': expected a speed NU or an "
+                  "interval A:B",
                   name, value);
     if (n == 1)
       b = a;
     if (!(a > 0.0))
-      return fail(c, "[observed] %s = %.60s: a speed must be > 0 (the model "
-                     "is singular at nu = 0)",
+      return fail(c,
+                  "[observed] %s = %.60s: a speed must be > 0 (the model "
+                  "is singular at nu = 0)",
                   name, value);
     if (!(a <= b))
-      return fail(c, "[observed] %s = %.60s: A must not exceed B", name,
-                  value);
+      return fail(c, "[observed] %s = %.60s: A must not exceed B", name, value);
     cylstab_fit_obs *o = new_obs(c, name);
     if (o == NULL)
       return 0;
@@ -264,21 +266,22 @@ static int observed_key(struct target_ctx *c, const char *name,
     cylstab_regime lo_r, hi_r;
     if (dot == NULL || !parse_regime(r1, (size_t)(dot - r1), &lo_r) ||
         !parse_regime(dot + 1, strlen(dot + 1), &hi_r))
-      return fail(c, "[observed] %s: an edge is edge.R1.R2 with R1, R2 among "
-                     "rest, yaw-only, constant-roll, beating, irregular",
+      return fail(c,
+                  "[observed] %s: an edge is edge.R1.R2 with R1, R2 among "
+                  "rest, yaw-only, constant-roll, beating, irregular",
                   name);
     int d = regime_rank(lo_r) - regime_rank(hi_r);
     if (d != 1 && d != -1)
-      return fail(c, "[observed] %s: %s and %s are not neighbours (an edge "
-                     "joins adjacent regimes of rest, yaw-only, "
-                     "constant-roll, beating, irregular)",
+      return fail(c,
+                  "[observed] %s: %s and %s are not neighbours (an edge "
+                  "joins adjacent regimes of rest, yaw-only, "
+                  "constant-roll, beating, irregular)",
                   name, cylstab_regime_name(lo_r), cylstab_regime_name(hi_r));
     if (!split(value, &a, &b, &n, &tail) || n != 1)
       return fail(c, "[observed] %s = '%.60s': expected one speed NU", name,
                   value);
     if (!(a > 0.0))
-      return fail(c, "[observed] %s = %.60s: a speed must be > 0", name,
-                  value);
+      return fail(c, "[observed] %s = %.60s: a speed must be > 0", name, value);
     cylstab_fit_obs *o = new_obs(c, name);
     if (o == NULL)
       return 0;
@@ -298,8 +301,8 @@ static int observed_key(struct target_ctx *c, const char *name,
         return fail(c, "[observed] %s = %.60s: a speed must be > 0", name,
                     value);
       if (!(b > 0.0))
-        return fail(c, "[observed] %s = %.60s: the amplitude must be > 0",
-                    name, value);
+        return fail(c, "[observed] %s = %.60s: the amplitude must be > 0", name,
+                    value);
       cylstab_fit_obs *o = new_obs(c, name);
       if (o == NULL)
         return 0;
@@ -310,9 +313,10 @@ static int observed_key(struct target_ctx *c, const char *name,
       c->t.n_obs++;
       return 1;
     }
-  return fail(c, "[observed] unknown key '%.60s' (a regime: rest, yaw-only, "
-                 "constant-roll, beating, irregular; edge.R1.R2; roll_amp, "
-                 "yaw_amp, roll_rate_amp, yaw_rate_amp)",
+  return fail(c,
+              "[observed] unknown key '%.60s' (a regime: rest, yaw-only, "
+              "constant-roll, beating, irregular; edge.R1.R2; roll_amp, "
+              "yaw_amp, roll_rate_amp, yaw_rate_amp)",
               name);
 }
 
@@ -344,8 +348,9 @@ static int fit_key(struct target_ctx *c, const char *name, const char *value) {
   while (k < sizeof keys / sizeof keys[0] && strcmp(keys[k], name) != 0)
     k++;
   if (k == sizeof keys / sizeof keys[0])
-    return fail(c, "[fit] unknown key '%.60s' (step, nu_scale, edge_tol, "
-                   "amp_tol, edge_search, edge_exact, sweep)",
+    return fail(c,
+                "[fit] unknown key '%.60s' (step, nu_scale, edge_tol, "
+                "amp_tol, edge_search, edge_exact, sweep)",
                 name);
   if (c->seen_fit & (1u << k))
     return fail(c, "[fit] %s given twice", name);
@@ -365,7 +370,7 @@ static int fit_key(struct target_ctx *c, const char *name, const char *value) {
     return fail(c, "[fit] step = %g: at most 0.5 (a grid in nu)", v);
   if (k == 3 && v >= 1.0)
     return fail(c, "[fit] amp_tol = %g: a relative tolerance below 1", v);
-  double *dst[] = {&c->t.step, &c->t.nu_scale, &c->t.edge_tol,
+  double *dst[] = {&c->t.step,    &c->t.nu_scale,    &c->t.edge_tol,
                    &c->t.amp_tol, &c->t.edge_search, &c->t.edge_exact};
   *dst[k] = v;
   return 1;
@@ -387,11 +392,13 @@ static int target_handler(void *user, const char *section, const char *name,
   if (strcmp(section, "fit") == 0)
     return fit_key(c, name, value);
   if (section[0] == '\0')
-    return fail(c, "'%.60s' outside a section ([free], [observed], "
-                   "[weights], [fit])",
+    return fail(c,
+                "'%.60s' outside a section ([free], [observed], "
+                "[weights], [fit])",
                 name);
-  return fail(c, "unknown section [%.40s] ([free], [observed], [weights], "
-                 "[fit])",
+  return fail(c,
+              "unknown section [%.40s] ([free], [observed], [weights], "
+              "[fit])",
               section);
 }
 
@@ -412,8 +419,7 @@ int cylstab_fit_target_load_file(cylstab_fit_target *t, FILE *f,
                                  cylstab_diag *diag) {
   struct target_ctx *c = calloc(1, sizeof *c);
   if (c == NULL)
-    return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "fit", 0,
-                            "out of memory");
+    return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "fit", 0, "out of memory");
   cylstab_fit_target_default(&c->t);
   c->base = base;
   c->status = CYLSTAB_OK;

@@ -21,8 +21,9 @@ char *cylstab_ini_lines_read(char *str, int num, void *stream) {
     any = 1;
     if (++rd->bytes > rd->max_bytes) {
       rd->line++;
-      return refuse_read(rd, "the file is longer than %zu bytes (%s is a few "
-                             "kB)",
+      return refuse_read(rd,
+                         "the file is longer than %zu bytes (%s is a few "
+                         "kB)",
                          rd->max_bytes, rd->what);
     }
     if (c == '\n')

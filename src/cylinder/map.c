@@ -29,8 +29,7 @@ int cylstab_sweep_parse(const char *name, cylstab_sweep *out) {
   return CYLSTAB_ERR_INPUT;
 }
 
-void cylstab_map_opts_set_params(const cylstab_params *p,
-                                 cylstab_map_opts *o) {
+void cylstab_map_opts_set_params(const cylstab_params *p, cylstab_map_opts *o) {
   o->h = p->map_step;
   o->order = (int)p->map_order;
   o->hyst_tol = p->hyst_tol;
@@ -444,8 +443,7 @@ static int restart_reason(const cylstab_map_point *prev) {
 static int cancelled(const cylstab_map_opts *o, cylstab_diag *diag) {
   if (o->cancel == NULL || *o->cancel == 0)
     return 0;
-  cylstab_diag_set(diag, CYLSTAB_INTERRUPTED, "map", 0,
-                   "stopped on request");
+  cylstab_diag_set(diag, CYLSTAB_INTERRUPTED, "map", 0, "stopped on request");
   return 1;
 }
 
@@ -499,13 +497,12 @@ static int run_job_inner(worker *w, const job *jb, cylstab_map *map, shared *sh,
   }
   double *nus = malloc(n * sizeof *nus);
   if (nus == NULL)
-    return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "map", 0,
-                            "out of memory");
+    return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "map", 0, "out of memory");
   for (size_t i = 0; i < n; i++)
     nus[i] = grid_nu(o, i);
   int down = jb->kind == CYLSTAB_SWEEP_DOWN;
-  int st = warm_sweep(w, nus, n, down, jb->kind, down ? map->down : map->up,
-                      sh, diag);
+  int st = warm_sweep(w, nus, n, down, jb->kind, down ? map->down : map->up, sh,
+                      diag);
   free(nus);
   return st;
 }
@@ -518,8 +515,8 @@ static int worker_open(worker *w, const cylstab_model *model,
   w->o = o;
   cylstab_ode ode;
   cylstab_model_ode(model, o->nu_a > 0.0 ? o->nu_a : 1.0, &ode);
-  int st = cylstab_rk4_create(&ode, o->h, o->classify.diverge_bound, &w->rk,
-                              diag);
+  int st =
+      cylstab_rk4_create(&ode, o->h, o->classify.diverge_bound, &w->rk, diag);
   if (st == CYLSTAB_OK && o->order > 0 && !(o->t_fixed > 0.0))
     st = cylstab_abm_create(&ode, o->h, o->order, o->classify.diverge_bound,
                             &w->ab, diag);
@@ -568,16 +565,18 @@ int cylstab_map_speed(const cylstab_model *model, const cylstab_map_opts *o,
   double *nus = malloc(n * sizeof *nus);
   cylstab_map_point *pts = calloc(n, sizeof *pts);
   worker w;
-  int st = nus == NULL || pts == NULL
-               ? cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "map", 0,
-                                  "out of memory")
-               : worker_open(&w, model, o, diag);
+  int st =
+      nus == NULL || pts == NULL
+          ? cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "map", 0, "out of memory")
+          : worker_open(&w, model, o, diag);
   if (st == CYLSTAB_OK) {
     /* increasing grid: lo + i (hi - lo)/k, the end points exact */
-    double lo = sweep ? fmin(nu, nu_from) : nu, hi = sweep ? fmax(nu, nu_from)
-                                                            : nu;
+    double lo = sweep ? fmin(nu, nu_from) : nu,
+           hi = sweep ? fmax(nu, nu_from) : nu;
     for (size_t i = 0; i < n; i++)
-      nus[i] = i == 0 ? lo : i == k ? hi : lo + (double)i * (hi - lo) / (double)k;
+      nus[i] = i == 0   ? lo
+               : i == k ? hi
+                        : lo + (double)i * (hi - lo) / (double)k;
     int down = sweep && nu_from > nu;
     w.warm = 1;
     cylstab_sweep kind = down ? CYLSTAB_SWEEP_DOWN : CYLSTAB_SWEEP_UP;
@@ -839,7 +838,8 @@ int cylstab_map_write_csv_rows(const cylstab_map *map, const char *prefix,
       fprintf(f, ",%s", rn);
       if (p->singular != 0)
         fprintf(f, "%sreached the coordinate singularity: %s",
-                rn[0] != '\0' ? "; " : "", cylstab_model_domain_name(p->singular));
+                rn[0] != '\0' ? "; " : "",
+                cylstab_model_domain_name(p->singular));
       fputc('\n', f);
     }
   }
@@ -1012,20 +1012,20 @@ int cylstab_map_write_summary(const cylstab_map *map, double hyst_tol,
 
 /* "NAME: up RUNS, down RUNS" over the sweeps the map has; with optional,
  * nothing when no sweep has the regime. */
-static void regime_part(const cylstab_map *map, cylstab_regime r,
-                        int optional, char *line, FILE *f) {
+static void regime_part(const cylstab_map *map, cylstab_regime r, int optional,
+                        char *line, FILE *f) {
   int any = 0, first = 1;
   for (int k = 0; k < 3; k++)
-    if (cylstab_map_regime_runs(map, summary_kinds[k], r, line,
-                                SUMMARY_LINE) == CYLSTAB_OK &&
+    if (cylstab_map_regime_runs(map, summary_kinds[k], r, line, SUMMARY_LINE) ==
+            CYLSTAB_OK &&
         strcmp(line, "none") != 0)
       any = 1;
   if (optional && !any)
     return;
   fprintf(f, "%s%s:", optional ? " | " : "", cylstab_regime_name(r));
   for (int k = 0; k < 3; k++)
-    if (cylstab_map_regime_runs(map, summary_kinds[k], r, line,
-                                SUMMARY_LINE) == CYLSTAB_OK) {
+    if (cylstab_map_regime_runs(map, summary_kinds[k], r, line, SUMMARY_LINE) ==
+        CYLSTAB_OK) {
       fprintf(f, "%s %s %s", first ? "" : ",",
               cylstab_sweep_name(summary_kinds[k]), line);
       first = 0;

@@ -20,8 +20,9 @@ void cylstab_mapgrid_init(cylstab_mapgrid *g) {
   g->n_rows = 1;
 }
 
-int cylstab_mapgrid_add_axis(cylstab_mapgrid *g, const char *key, double a, double b,
-                          double step, size_t max_rows, cylstab_diag *diag) {
+int cylstab_mapgrid_add_axis(cylstab_mapgrid *g, const char *key, double a,
+                             double b, double step, size_t max_rows,
+                             cylstab_diag *diag) {
   int st = cylstab_params_check_numeric(key, diag);
   if (st != CYLSTAB_OK)
     return st;
@@ -50,13 +51,12 @@ int cylstab_mapgrid_add_axis(cylstab_mapgrid *g, const char *key, double a, doub
   size_t n = cylstab_grid_count(a, b, step);
   double rows = (double)n * (double)g->n_rows;
   if (n == 0 || !(rows <= (double)max_rows))
-    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "grid", 0,
-                            "%s=%g:%g:%g: %.0f rows, more than map_max_rows "
-                            "= %zu (raise it with --set map_max_rows=N to "
-                            "mean it)",
-                            key, a, b, step,
-                            n == 0 ? floor((b - a) / step) + 1.0 : rows,
-                            max_rows);
+    return cylstab_diag_set(
+        diag, CYLSTAB_ERR_INPUT, "grid", 0,
+        "%s=%g:%g:%g: %.0f rows, more than map_max_rows "
+        "= %zu (raise it with --set map_max_rows=N to "
+        "mean it)",
+        key, a, b, step, n == 0 ? floor((b - a) / step) + 1.0 : rows, max_rows);
   cylstab_mapgrid_axis *ax = &g->axis[g->n_axes++];
   snprintf(ax->key, sizeof ax->key, "%s", key);
   ax->a = a;
@@ -99,14 +99,14 @@ static void join_values(const cylstab_mapgrid *g, size_t row, int named,
 }
 
 void cylstab_mapgrid_row_label(const cylstab_mapgrid *g, size_t row, char *buf,
-                            size_t len) {
+                               size_t len) {
   if (len > 0)
     join_values(g, row, 1, ", ", buf, len);
 }
 
-int cylstab_mapgrid_row_params(const cylstab_mapgrid *g, const cylstab_params *base,
-                            size_t row, cylstab_params *out,
-                            cylstab_diag *diag) {
+int cylstab_mapgrid_row_params(const cylstab_mapgrid *g,
+                               const cylstab_params *base, size_t row,
+                               cylstab_params *out, cylstab_diag *diag) {
   *out = *base;
   char label[128];
   cylstab_mapgrid_row_label(g, row, label, sizeof label);
@@ -148,7 +148,7 @@ static int row_setup(const cylstab_mapgrid *g, const cylstab_params *base,
 }
 
 int cylstab_mapgrid_check(const cylstab_mapgrid *g, const cylstab_params *base,
-                       const cylstab_map_opts *tmpl, cylstab_diag *diag) {
+                          const cylstab_map_opts *tmpl, cylstab_diag *diag) {
   for (size_t r = 0; r < g->n_rows; r++) {
     cylstab_params p;
     cylstab_model m;
@@ -164,8 +164,9 @@ int cylstab_mapgrid_check(const cylstab_mapgrid *g, const cylstab_params *base,
  * an older build is not mixed into a new CSV. */
 #define ROW_FORMAT 1
 
-int cylstab_mapgrid_describe(const cylstab_mapgrid *g, const cylstab_params *base,
-                          const cylstab_map_opts *tmpl, char **out) {
+int cylstab_mapgrid_describe(const cylstab_mapgrid *g,
+                             const cylstab_params *base,
+                             const cylstab_map_opts *tmpl, char **out) {
   *out = NULL;
   size_t size = 0;
   FILE *f = open_memstream(out, &size);
@@ -251,10 +252,11 @@ static int compact_writer(const cylstab_map *map, const void *arg, FILE *f) {
   return cylstab_map_write_compact(map, *(const double *)arg, f);
 }
 
-int cylstab_mapgrid_run_row(const cylstab_mapgrid *g, const cylstab_params *base,
-                         const cylstab_map_opts *tmpl, size_t row, int threads,
-                         char *fields[CYLSTAB_MAPGRID_FIELDS],
-                         cylstab_diag *diag) {
+int cylstab_mapgrid_run_row(const cylstab_mapgrid *g,
+                            const cylstab_params *base,
+                            const cylstab_map_opts *tmpl, size_t row,
+                            int threads, char *fields[CYLSTAB_MAPGRID_FIELDS],
+                            cylstab_diag *diag) {
   for (int k = 0; k < CYLSTAB_MAPGRID_FIELDS; k++)
     fields[k] = NULL;
   cylstab_params p;
@@ -278,7 +280,8 @@ int cylstab_mapgrid_run_row(const cylstab_mapgrid *g, const cylstab_params *base
   join_values(g, row, 0, ",", prefix, sizeof prefix);
   if (g->n_axes > 0)
     strncat(prefix, ",", sizeof prefix - strlen(prefix) - 1);
-  st = write_field(&map, csv_writer, prefix, &fields[CYLSTAB_MAPGRID_FIELD_CSV]);
+  st =
+      write_field(&map, csv_writer, prefix, &fields[CYLSTAB_MAPGRID_FIELD_CSV]);
   if (st == CYLSTAB_OK)
     st = write_field(&map, bands_writer, &o.hyst_tol,
                      &fields[CYLSTAB_MAPGRID_FIELD_BANDS]);
@@ -288,8 +291,7 @@ int cylstab_mapgrid_run_row(const cylstab_mapgrid *g, const cylstab_params *base
   cylstab_map_free(&map);
   if (st != CYLSTAB_OK) {
     cylstab_mapgrid_fields_free(fields);
-    return cylstab_diag_set(diag, st, "grid", 0,
-                            "out of memory writing a row");
+    return cylstab_diag_set(diag, st, "grid", 0, "out of memory writing a row");
   }
   return CYLSTAB_OK;
 }
@@ -303,8 +305,8 @@ void cylstab_mapgrid_report_free(cylstab_mapgrid_report *rep) {
   memset(rep, 0, sizeof *rep);
 }
 
-int cylstab_mapgrid_report_fail(cylstab_mapgrid_report *rep, size_t row, int rank,
-                             int status, const char *message) {
+int cylstab_mapgrid_report_fail(cylstab_mapgrid_report *rep, size_t row,
+                                int rank, int status, const char *message) {
   cylstab_mapgrid_failure *f =
       realloc(rep->failed, (rep->n_failed + 1) * sizeof *f);
   if (f == NULL)
@@ -359,9 +361,9 @@ static void point_done(size_t done, size_t total, void *user) {
 }
 
 int cylstab_mapgrid_run(const cylstab_mapgrid *g, const cylstab_params *base,
-                     const cylstab_map_opts *tmpl,
-                     const cylstab_mapgrid_run_opts *ro, cylstab_journal *j,
-                     cylstab_mapgrid_report *rep, cylstab_diag *diag) {
+                        const cylstab_map_opts *tmpl,
+                        const cylstab_mapgrid_run_opts *ro, cylstab_journal *j,
+                        cylstab_mapgrid_report *rep, cylstab_diag *diag) {
   memset(rep, 0, sizeof *rep);
   if (ro->threads < 1)
     return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "grid", 0,
@@ -413,8 +415,8 @@ int cylstab_mapgrid_run(const cylstab_mapgrid *g, const cylstab_params *base,
 #pragma omp critical(cylstab_mapgrid_journal)
     {
       if (st == CYLSTAB_OK) {
-        int sj = cylstab_journal_append(j, row, (const char *const *)fields,
-                                        &d_io);
+        int sj =
+            cylstab_journal_append(j, row, (const char *const *)fields, &d_io);
         if (sj != CYLSTAB_OK) {
           st_io = sj;
 #pragma omp atomic write
@@ -447,21 +449,19 @@ int cylstab_mapgrid_run(const cylstab_mapgrid *g, const cylstab_params *base,
                ? cylstab_diag_set(diag, st_io, "grid", 0, "out of memory")
                : st_io;
   }
-  if (ro->cancel != NULL && *ro->cancel &&
-      cylstab_journal_count(j) < g->n_rows)
+  if (ro->cancel != NULL && *ro->cancel && cylstab_journal_count(j) < g->n_rows)
     return cylstab_diag_set(diag, CYLSTAB_INTERRUPTED, "grid", 0,
                             "stopped on request: %zu of %zu rows done",
                             cylstab_journal_count(j), g->n_rows);
   if (rep->n_failed > 0)
     return cylstab_diag_set(diag, CYLSTAB_ERR_SOLVER, "grid", 0,
-                            "%zu of %zu rows failed", rep->n_failed,
-                            g->n_rows);
+                            "%zu of %zu rows failed", rep->n_failed, g->n_rows);
   return CYLSTAB_OK;
 }
 
 int cylstab_mapgrid_write_csv(const cylstab_mapgrid *g, int floquet,
-                           const cylstab_journal *j, FILE *f,
-                           cylstab_diag *diag) {
+                              const cylstab_journal *j, FILE *f,
+                              cylstab_diag *diag) {
   for (size_t k = 0; k < g->n_axes; k++)
     fprintf(f, "%s,", g->axis[k].key);
   cylstab_map_write_csv_header(floquet, f);

@@ -480,8 +480,8 @@ double cylstab_model_large_trivial_theta(const cylstab_model *model,
   return atan(-model->R * nu * nu * c[CYLSTAB_AERO_CXA]);
 }
 
-void cylstab_model_large_trivial_state(const cylstab_model *model,
-                                       double nu, double y[CYLSTAB_NSTATE]) {
+void cylstab_model_large_trivial_state(const cylstab_model *model, double nu,
+                                       double y[CYLSTAB_NSTATE]) {
   memset(y, 0, CYLSTAB_NSTATE * sizeof *y);
   y[CYLSTAB_THETA] = cylstab_model_large_trivial_theta(model, nu);
 }

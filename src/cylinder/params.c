@@ -49,7 +49,8 @@ static const cylstab_param_info table[] = {
        "equations of motion: small = system (10) of the paper (default), "
        "large = the large-angle model (docs/large-angle-model.md)"),
     C_(rates, "model", rates_names,
-       "body rates of system (10): spec = docs/model.md section 7 (wx = theta' sin psi + "
+       "body rates of system (10): spec = docs/model.md section 7 (wx = theta' "
+       "sin psi + "
        "gamma' cos psi cos theta, wz = theta' cos psi - gamma' sin psi cos "
        "theta; default), rotation = the angular velocity of the rotation "
        "order of Section 2 (wx with -theta' sin psi, wz with +); the large "
@@ -168,12 +169,12 @@ static const cylstab_param_info table[] = {
     D_(rtol, "solver", 0, 1e-2, 1, 0, "relative tolerance of CVODE (1e-8)"),
     D_(atol, "solver", 0, 1, 1, 0, "absolute tolerance of CVODE (1e-10)"),
     D_(diverge_bound, "solver", 0, INF, 1, 1,
-       "an angle past this bound counts as diverged, rad (docs/regimes.md: 10)"),
+       "an angle past this bound counts as diverged, rad (docs/regimes.md: "
+       "10)"),
     L_(max_steps, "solver", 1, 1e9, "CVODE step limit per output interval"),
     {"method", "solver", CYLSTAB_PARAM_METHOD, offsetof(cylstab_params, method),
      0, 0, 0, 0, 0,
-     "CVODE linear multistep method: adams (non-stiff, default) or bdf",
-     NULL},
+     "CVODE linear multistep method: adams (non-stiff, default) or bdf", NULL},
     D_(eq_tol, "solver", 0, 1, 1, 1,
        "equilibria: residual max-norm accepted from KINSOL (1e-12)"),
     L_(eq_max_iter, "solver", 1, 1e6,
@@ -262,8 +263,7 @@ static const cylstab_param_info table[] = {
        "where nu counts 1 and KEY counts 1/curve_q_scale (0.02)"),
     D_(curve_ds_min, "curve", 0, INF, 1, 1,
        "smallest step before a curve gives up (1e-6)"),
-    D_(curve_ds_max, "curve", 0, INF, 1, 1,
-       "largest step of a curve (0.1)"),
+    D_(curve_ds_max, "curve", 0, INF, 1, 1, "largest step of a curve (0.1)"),
     L_(curve_max_points, "curve", 1, 1e7,
        "most points of a curve per direction (500)"),
     D_(curve_q_scale, "curve", 0, INF, 0, 1,
@@ -518,8 +518,8 @@ int cylstab_params_set(cylstab_params *p, const char *key, const char *value,
     const char *why;
     if (parse_double(value, &v, &why) != 0)
       return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
-                              "%s: '%s' is %s (accepted: %s)", key, value,
-                              why, range);
+                              "%s: '%s' is %s (accepted: %s)", key, value, why,
+                              range);
     if (!in_range(info, v))
       return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
                               "%s = %g is out of range (accepted: %s)", key, v,
@@ -564,8 +564,8 @@ int cylstab_params_set(cylstab_params *p, const char *key, const char *value,
     char names[96];
     choice_names(info, names, sizeof names);
     return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
-                            "%s: unknown value '%s' (accepted: %s)", key,
-                            value, names);
+                            "%s: unknown value '%s' (accepted: %s)", key, value,
+                            names);
   }
   case CYLSTAB_PARAM_METHOD: {
     char name[32];
@@ -627,12 +627,11 @@ int cylstab_params_check_numeric(const char *key, cylstab_diag *diag) {
   case CYLSTAB_PARAM_METHOD:
     break;
   }
-  return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
-                          "'%s' is not a numeric parameter (it names a %s)",
-                          key,
-                          info->type == CYLSTAB_PARAM_AERO
-                              ? "table: piecewise, printed or linear"
-                              : "method: adams or bdf");
+  return cylstab_diag_set(
+      diag, CYLSTAB_ERR_INPUT, "params", 0,
+      "'%s' is not a numeric parameter (it names a %s)", key,
+      info->type == CYLSTAB_PARAM_AERO ? "table: piecewise, printed or linear"
+                                       : "method: adams or bdf");
 }
 
 int cylstab_params_set_number(cylstab_params *p, const char *key, double v,
@@ -695,7 +694,7 @@ int cylstab_params_assign(cylstab_params *p, const char *assignment,
 struct load_ctx {
   cylstab_params *p;
   int status;
-  char msg[200]; /* the first error, without file and line */
+  char msg[200];              /* the first error, without file and line */
   int err_line;               /* line of the first handler error */
   unsigned char seen[N_KEYS]; /* keys already given in this file */
   cylstab_ini_lines rd;       /* the whole-line reader (ini_impl.h) */
@@ -752,8 +751,8 @@ int cylstab_params_load_file(cylstab_params *p, FILE *f, const char *name,
   ctx.rd.f = f;
   ctx.rd.max_bytes = CYLSTAB_PARAMS_MAX_BYTES;
   ctx.rd.what = "a parameter file";
-  int rc = ini_parse_stream(cylstab_ini_lines_read, &ctx.rd, load_handler,
-                            &ctx);
+  int rc =
+      ini_parse_stream(cylstab_ini_lines_read, &ctx.rd, load_handler, &ctx);
   /* fopen succeeds on a directory, reading then fails (EISDIR) */
   if (ferror(f))
     rc = -1;
@@ -782,8 +781,8 @@ int cylstab_params_load_file(cylstab_params *p, FILE *f, const char *name,
     msg = ctx.rd.read_msg;
   }
   if (status != CYLSTAB_OK)
-    return cylstab_diag_set(diag, status, "params", line, "%.100s:%d: %s",
-                            name, line, msg);
+    return cylstab_diag_set(diag, status, "params", line, "%.100s:%d: %s", name,
+                            line, msg);
   *p = work;
   return CYLSTAB_OK;
 }
@@ -1004,8 +1003,8 @@ int cylstab_params_speed(const cylstab_params *p, double nu, double velocity,
   out->velocity = nu * vs;
   out->Re = out->velocity * p->D / p->nu_air;
   out->Sh = 1.0 / (2.0 * PI * nu);
-  if (!(isfinite(out->velocity) && out->velocity > 0.0 &&
-        isfinite(out->Re) && out->Re > 0.0 && out->Sh > 0.0))
+  if (!(isfinite(out->velocity) && out->velocity > 0.0 && isfinite(out->Re) &&
+        out->Re > 0.0 && out->Sh > 0.0))
     return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "speed", 0,
                             "nu = %g: the speed %g m/s or the Reynolds number "
                             "v D/nu_air = %g is not finite and > 0",

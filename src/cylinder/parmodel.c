@@ -56,8 +56,7 @@ int cylstab_parmodel_set_q(void *user, double q) {
   return cylstab_parmodel_set(user, q, NULL) == CYLSTAB_OK ? 0 : 1;
 }
 
-static int par_rhs(double t, const double *y, double q, double *f,
-                   void *user) {
+static int par_rhs(double t, const double *y, double q, double *f, void *user) {
   cylstab_parmodel *pm = user;
   if (cylstab_parmodel_set(pm, q, NULL) != CYLSTAB_OK)
     return 1;
@@ -135,8 +134,8 @@ int cylstab_parmodel_hopf(cylstab_parmodel *pm, double lo, double hi,
   cylstab_parmodel_ode(pm, lo, &ode);
   double x0[CYLSTAB_NSTATE];
   cylstab_model_trivial_state(&pm->model, pm->nu, x0);
-  st = cylstab_hopf_scan(&ode, lo, hi, n_grid, cylstab_parmodel_trivial, pm,
-                         x0, opts, out, max, n_found, diag);
+  st = cylstab_hopf_scan(&ode, lo, hi, n_grid, cylstab_parmodel_trivial, pm, x0,
+                         opts, out, max, n_found, diag);
   size_t ns = *n_found < max ? *n_found : max;
   for (size_t i = 0; i < ns; i++)
     out[i].mode = cylstab_stability_mode(out[i].q_re, out[i].q_im, NULL);

@@ -71,8 +71,8 @@ int cylstab_record_parse_columns(const char *spec, cylstab_record_format *f,
   for (int k = 0; k < 4; k++)
     if (!seen[need[k]])
       return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "record", 0,
-                              "--columns '%s': the column %s is required",
-                              spec, channel_names[need[k]]);
+                              "--columns '%s': the column %s is required", spec,
+                              channel_names[need[k]]);
   f->n_columns = n;
   return CYLSTAB_OK;
 }
@@ -201,8 +201,7 @@ int cylstab_record_read(FILE *in, const char *name,
       col_of[fmt->columns[i]] = (int)i;
   out->has_acc = col_of[CYLSTAB_REC_AX] >= 0 && col_of[CYLSTAB_REC_AY] >= 0 &&
                  col_of[CYLSTAB_REC_AZ] >= 0;
-  double to_rad = fmt->gyro_units == CYLSTAB_GYRO_COUNTS
-                      ? DEG / fmt->gyro_scale
+  double to_rad = fmt->gyro_units == CYLSTAB_GYRO_COUNTS ? DEG / fmt->gyro_scale
                   : fmt->gyro_units == CYLSTAB_GYRO_DEG_S ? DEG
                                                           : 1.0;
   if (fmt->gyro_units == CYLSTAB_GYRO_COUNTS)
@@ -250,8 +249,8 @@ int cylstab_record_read(FILE *in, const char *name,
       if (fmt->columns[i] != CYLSTAB_REC_SKIP &&
           number(fields[i], &v[i], &why) != 0)
         numeric = 0;
-    if (!numeric && data_lines == 0 && out->n == 0 && lineno == 1 &&
-        nf > 0 && number(fields[0], &v[0], &why) != 0)
+    if (!numeric && data_lines == 0 && out->n == 0 && lineno == 1 && nf > 0 &&
+        number(fields[0], &v[0], &why) != 0)
       continue; /* a header line */
     data_lines++;
     if (nf < fmt->n_columns) {
@@ -313,11 +312,11 @@ int cylstab_record_read(FILE *in, const char *name,
     st = cylstab_diag_set(diag, CYLSTAB_ERR_IO, "record", 0,
                           "%s: read error after line %zu", nm, lineno);
   if (st == CYLSTAB_OK && out->n < 16)
-    st = cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "record", 0,
-                          "%s: %zu samples (lines %zu-%zu): a record needs "
-                          "at least 16",
-                          nm, out->n, out->n ? out->first_line : lineno,
-                          lineno);
+    st =
+        cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "record", 0,
+                         "%s: %zu samples (lines %zu-%zu): a record needs "
+                         "at least 16",
+                         nm, out->n, out->n ? out->first_line : lineno, lineno);
   if (st == CYLSTAB_OK) {
     int moves = 0;
     for (size_t i = 1; i < out->n && !moves; i++)
@@ -362,8 +361,8 @@ static void moving_average(const double *x, size_t n, size_t p, double *m,
     work[i + 1] = work[i] + x[i];
   size_t h = p / 2;
   for (size_t i = 0; i < n; i++)
-    m[i] = i >= h && i + h < n ? (work[i + h + 1] - work[i - h]) / (double)p
-                               : NAN;
+    m[i] =
+        i >= h && i + h < n ? (work[i + h + 1] - work[i - h]) / (double)p : NAN;
 }
 
 /* x minus its trend, the twice-repeated moving average over one period of
@@ -371,8 +370,8 @@ static void moving_average(const double *x, size_t n, size_t p, double *m,
  * period's frequency and its harmonics, and at f0 (1 +- 0.07), the
  * sidebands of the paper's beating, a response of sinc^2 < 0.005). Valid
  * on [p, n - p): the range into *lo, *hi. */
-static void remove_trend(double *x, size_t n, size_t p, double *m1,
-                         double *m2, double *work, size_t *lo, size_t *hi) {
+static void remove_trend(double *x, size_t n, size_t p, double *m1, double *m2,
+                         double *work, size_t *lo, size_t *hi) {
   if (p % 2 == 0)
     p++;
   moving_average(x, n, p, m1, work);
@@ -431,9 +430,9 @@ int cylstab_record_analyse(const cylstab_record *r,
     double sum = 0.0;
     size_t cnt = 0;
     for (size_t i = 0; i < n; i++) {
-      int in_still = !isnan(o->still_t0) ? r->t[i] >= o->still_t0 &&
-                                               r->t[i] <= o->still_t1
-                                         : 1;
+      int in_still = !isnan(o->still_t0)
+                         ? r->t[i] >= o->still_t0 && r->t[i] <= o->still_t1
+                         : 1;
       if (in_still) {
         sum += r->w[3 * i + (size_t)s];
         cnt++;
@@ -515,8 +514,8 @@ int cylstab_record_analyse(const cylstab_record *r,
         bz = sum / (double)(h2 - l2);
       }
       for (size_t i = l2; i < h2; i++)
-        gd[i] = (wr[i] * cos(b[i]) + sg * (r->w[3 * i + 2] - bz) * sin(b[i])) /
-                ct;
+        gd[i] =
+            (wr[i] * cos(b[i]) + sg * (r->w[3 * i + 2] - bz) * sin(b[i])) / ct;
     }
     out->bias[2] = bz;
     double gam = 0.0;
@@ -541,8 +540,8 @@ int cylstab_record_analyse(const cylstab_record *r,
     }
     out->analysed_s = r->t[hi - 1] - r->t[lo];
     /* 5. the window statistics over the analysed part */
-    cylstab_series ser = {hi - lo, tau + lo, g + lo, b + lo, dg + lo, NULL,
-                          NULL};
+    cylstab_series ser = {hi - lo, tau + lo, g + lo, b + lo,
+                          dg + lo, NULL,     NULL};
     st = cylstab_classify_window(&ser, 0, hi - lo, &o->classify, &out->stats,
                                  diag);
   }
@@ -588,14 +587,15 @@ int cylstab_record_analyse(const cylstab_record *r,
              span_tau < need_tau * (1.0 - 1e-9)) {
     out->regime = CYLSTAB_REGIME_UNDETERMINED;
     out->needed_s = need_tau / o->w0;
-    snprintf(out->reason, sizeof out->reason,
-             "a roll of %.3g rad, envelope depth %.3g, but the record is "
-             "%.4g s, %.4g tau analysed: telling constant roll from beating takes "
-             "the two windows of settle_window = %g tau the classifier "
-             "compares (two modulation periods of the slowest beating it "
-             "resolves), %.4g tau = %.4g s at this w0",
-             ws->roll_amp, ws->mod_depth, out->duration_s, span_tau,
-             co->settle_window, need_tau, out->needed_s);
+    snprintf(
+        out->reason, sizeof out->reason,
+        "a roll of %.3g rad, envelope depth %.3g, but the record is "
+        "%.4g s, %.4g tau analysed: telling constant roll from beating takes "
+        "the two windows of settle_window = %g tau the classifier "
+        "compares (two modulation periods of the slowest beating it "
+        "resolves), %.4g tau = %.4g s at this w0",
+        ws->roll_amp, ws->mod_depth, out->duration_s, span_tau,
+        co->settle_window, need_tau, out->needed_s);
   }
   return CYLSTAB_OK;
 }
@@ -845,10 +845,11 @@ int cylstab_gy521_write(FILE *f, const cylstab_model *model, double nu,
       for (int k = 0; k < 3; k++) {
         int b = o->axis_index[k];
         double sg = (double)o->axis_sign[k];
-        double v = pass == 0 ? (sg * acc[b] + o->accel_noise * gauss(&R)) *
-                                   o->accel_scale
-                             : (sg * wb[b] + o->bias[k] + o->noise * gauss(&R)) /
-                                   DEG * o->gyro_scale;
+        double v =
+            pass == 0
+                ? (sg * acc[b] + o->accel_noise * gauss(&R)) * o->accel_scale
+                : (sg * wb[b] + o->bias[k] + o->noise * gauss(&R)) / DEG *
+                      o->gyro_scale;
         size_t accel_clip = 0;
         if (o->quantize)
           fprintf(f, " %ld", to_counts(v, 1, pass ? &clip : &accel_clip));
@@ -859,14 +860,14 @@ int cylstab_gy521_write(FILE *f, const cylstab_model *model, double nu,
   }
   if (clipped != NULL)
     *clipped = clip;
-  return ferror(f) ? cylstab_diag_set(diag, CYLSTAB_ERR_IO, "gy521", 0,
-                                      "write error")
-                   : CYLSTAB_OK;
+  return ferror(f)
+             ? cylstab_diag_set(diag, CYLSTAB_ERR_IO, "gy521", 0, "write error")
+             : CYLSTAB_OK;
 }
 
-int cylstab_swing_sample(const cylstab_model *model, double theta0,
-                         double zeta, size_t n, double dt_s,
-                         cylstab_trajectory *out, cylstab_diag *diag) {
+int cylstab_swing_sample(const cylstab_model *model, double theta0, double zeta,
+                         size_t n, double dt_s, cylstab_trajectory *out,
+                         cylstab_diag *diag) {
   memset(out, 0, sizeof *out);
   if (n < 3 || !(dt_s > 0.0) || !(fabs(theta0) < 1.5) || !(zeta >= 0.0))
     return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "swing", 0,

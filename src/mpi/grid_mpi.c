@@ -47,10 +47,10 @@ typedef struct pool {
   pthread_cond_t work;
   size_t *queue; /* rows handed to this rank, not yet taken */
   size_t q_head, q_len, q_cap;
-  size_t need;  /* threads waiting for a row, not yet asked for */
-  int stop;     /* no more rows will come */
-  int alive;    /* computing threads not yet finished */
-  result *done; /* finished rows, newest first */
+  size_t need;                /* threads waiting for a row, not yet asked for */
+  int stop;                   /* no more rows will come */
+  int alive;                  /* computing threads not yet finished */
+  result *done;               /* finished rows, newest first */
   volatile sig_atomic_t halt; /* stop computing (rank 0 gave up) */
   const cylstab_mapgrid *g;
   const cylstab_params *base;
@@ -128,8 +128,8 @@ static void compute(pool *p) {
     cylstab_diag d;
     cylstab_diag_clear(&d);
     int st = r == NULL ? CYLSTAB_ERR_NOMEM
-                       : cylstab_mapgrid_run_row(p->g, p->base, &p->tmpl, row, 1,
-                                              r->fields, &d);
+                       : cylstab_mapgrid_run_row(p->g, p->base, &p->tmpl, row,
+                                                 1, r->fields, &d);
     if (r == NULL) /* nothing to report it with: stop this rank */
       st = CYLSTAB_ERR_NOMEM;
     pthread_mutex_lock(&p->mu);
@@ -159,8 +159,8 @@ static void idle(void) {
 /* ---- packing ---- */
 
 static int send_result(const result *r) {
-  uint64_t h[HEADER_WORDS] = {(uint64_t)r->row, (uint64_t)(int64_t)r->status,
-                              0, 0, 0};
+  uint64_t h[HEADER_WORDS] = {(uint64_t)r->row, (uint64_t)(int64_t)r->status, 0,
+                              0, 0};
   const char *parts[CYLSTAB_MAPGRID_FIELDS] = {NULL, NULL, NULL};
   if (r->status == CYLSTAB_OK)
     for (int k = 0; k < CYLSTAB_MAPGRID_FIELDS; k++)
@@ -273,7 +273,7 @@ static void settle(root *rt, result *r, int src) {
   } else if (r->status == CYLSTAB_INTERRUPTED) {
     /* counted among the rows in progress when the run stops */
   } else if (cylstab_mapgrid_report_fail(rt->rep, r->row, src, r->status,
-                                      r->message) != CYLSTAB_OK)
+                                         r->message) != CYLSTAB_OK)
     rt->failed = 1;
   result_free(r);
 }
@@ -338,15 +338,15 @@ static int root_loop(root *rt, pool *p, grid_mpi *m, const size_t *todo,
           rt->n_running++;
         }
         if (send_row(src, row) != CYLSTAB_OK)
-          rt->failed = cylstab_diag_set(rt->diag, CYLSTAB_ERR_IO, "mpi", 0,
-                                        "sending a row to rank %d failed",
-                                        src) != 0;
+          rt->failed =
+              cylstab_diag_set(rt->diag, CYLSTAB_ERR_IO, "mpi", 0,
+                               "sending a row to rank %d failed", src) != 0;
       } else if (st.MPI_TAG == TAG_RESULT) {
         result *r = recv_result(&st, rt->g->n_rows);
         if (r == NULL)
-          rt->failed = cylstab_diag_set(rt->diag, CYLSTAB_ERR_IO, "mpi", 0,
-                                        "a malformed result from rank %d",
-                                        src) != 0;
+          rt->failed =
+              cylstab_diag_set(rt->diag, CYLSTAB_ERR_IO, "mpi", 0,
+                               "a malformed result from rank %d", src) != 0;
         else
           settle(rt, r, src);
       } else if (st.MPI_TAG == TAG_DONE) {
@@ -372,9 +372,9 @@ static int root_loop(root *rt, pool *p, grid_mpi *m, const size_t *todo,
 }
 
 int grid_mpi_run(const cylstab_mapgrid *g, const cylstab_params *base,
-                 const cylstab_map_opts *tmpl, const cylstab_mapgrid_run_opts *ro,
-                 cylstab_journal *j, cylstab_mapgrid_report *rep,
-                 cylstab_diag *diag, void *user) {
+                 const cylstab_map_opts *tmpl,
+                 const cylstab_mapgrid_run_opts *ro, cylstab_journal *j,
+                 cylstab_mapgrid_report *rep, cylstab_diag *diag, void *user) {
   grid_mpi *m = user;
   m->clean = 0;
   memset(rep, 0, sizeof *rep);
@@ -386,8 +386,7 @@ int grid_mpi_run(const cylstab_mapgrid *g, const cylstab_params *base,
     free(todo);
     free(where);
     grid_mpi_release(user);
-    return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "mpi", 0,
-                            "out of memory");
+    return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "mpi", 0, "out of memory");
   }
   size_t n_todo = 0;
   for (size_t r = 0; r < g->n_rows; r++) {
@@ -402,11 +401,9 @@ int grid_mpi_run(const cylstab_mapgrid *g, const cylstab_params *base,
     free(where);
     pool_free(&p);
     grid_mpi_release(user);
-    return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "mpi", 0,
-                            "out of memory");
+    return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "mpi", 0, "out of memory");
   }
-  root rt = {by_rank, g,    ro, j, rep, where, 0, {0, 0, 0, 0, 0, 0},
-             0,       0,    diag};
+  root rt = {by_rank, g, ro, j, rep, where, 0, {0, 0, 0, 0, 0, 0}, 0, 0, diag};
   rt.per_row = cylstab_map_points(tmpl);
   rt.pr.rows_total = g->n_rows;
   rt.pr.rows_done = rt.pr.rows_resumed = rep->n_resumed;
@@ -442,8 +439,8 @@ int grid_mpi_run(const cylstab_mapgrid *g, const cylstab_params *base,
   if (st != CYLSTAB_OK && rt.n_running > 0) {
     rep->running = malloc(rt.n_running * sizeof *rep->running);
     rep->running_rank = malloc(rt.n_running * sizeof *rep->running_rank);
-    for (size_t r = 0; rep->running != NULL && rep->running_rank != NULL &&
-                       r < g->n_rows;
+    for (size_t r = 0;
+         rep->running != NULL && rep->running_rank != NULL && r < g->n_rows;
          r++)
       if (where[r] >= 0) {
         rep->running[rep->n_running] = r;
@@ -453,10 +450,13 @@ int grid_mpi_run(const cylstab_mapgrid *g, const cylstab_params *base,
   cylstab_mapgrid_report_sort(rep);
   /* where the rows went (the tool's own note, on rank 0's standard error) */
   if (rep->n_computed > 0) {
-    fprintf(stderr, "cylstab-mpi: map: rows computed per rank (%d thread%s "
-                    "each):", ro->threads, ro->threads == 1 ? "" : "s");
+    fprintf(stderr,
+            "cylstab-mpi: map: rows computed per rank (%d thread%s "
+            "each):",
+            ro->threads, ro->threads == 1 ? "" : "s");
     for (int k = 0; k < m->size; k++)
-      fprintf(stderr, " %d: %zu%s", k, by_rank[k], k + 1 < m->size ? "," : "\n");
+      fprintf(stderr, " %d: %zu%s", k, by_rank[k],
+              k + 1 < m->size ? "," : "\n");
   }
   free(by_rank);
   /* results that came back after the stop are not needed */
@@ -473,8 +473,7 @@ int grid_mpi_run(const cylstab_mapgrid *g, const cylstab_params *base,
                             cylstab_journal_count(j), g->n_rows);
   if (st == CYLSTAB_OK && rep->n_failed > 0)
     return cylstab_diag_set(diag, CYLSTAB_ERR_SOLVER, "mpi", 0,
-                            "%zu of %zu rows failed", rep->n_failed,
-                            g->n_rows);
+                            "%zu of %zu rows failed", rep->n_failed, g->n_rows);
   return st;
 }
 
@@ -592,9 +591,8 @@ int grid_mpi_serve(const cylstab_mapgrid *g, const cylstab_params *base,
     }
     if (team < 2) {
       /* nobody to compute here: say done at once, the others carry on */
-      if (omp_get_thread_num() == 0 &&
-          MPI_Send(NULL, 0, MPI_BYTE, 0, TAG_DONE, MPI_COMM_WORLD) !=
-              MPI_SUCCESS)
+      if (omp_get_thread_num() == 0 && MPI_Send(NULL, 0, MPI_BYTE, 0, TAG_DONE,
+                                                MPI_COMM_WORLD) != MPI_SUCCESS)
         rc = EXIT_MPI_FAILED;
     } else if (omp_get_thread_num() == 0)
       rc = worker_loop(&p);

@@ -24,9 +24,9 @@ typedef struct grid_mpi {
 
 /* The engines of cli_map_driver (user: a grid_mpi). */
 int grid_mpi_run(const cylstab_mapgrid *g, const cylstab_params *base,
-                 const cylstab_map_opts *tmpl, const cylstab_mapgrid_run_opts *ro,
-                 cylstab_journal *j, cylstab_mapgrid_report *rep,
-                 cylstab_diag *diag, void *user);
+                 const cylstab_map_opts *tmpl,
+                 const cylstab_mapgrid_run_opts *ro, cylstab_journal *j,
+                 cylstab_mapgrid_report *rep, cylstab_diag *diag, void *user);
 int grid_mpi_serve(const cylstab_mapgrid *g, const cylstab_params *base,
                    const cylstab_map_opts *tmpl, int threads, void *user);
 void grid_mpi_release(void *user);

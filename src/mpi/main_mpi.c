@@ -42,16 +42,17 @@ int main(int argc, char **argv) {
     rc = CLI_FAIL;
   } else if (argc < 2 || strcmp(argv[1], "map") != 0) {
     if (m.rank == 0) {
-      int help = argc >= 2 && (strcmp(argv[1], "--help") == 0 ||
-                               strcmp(argv[1], "-h") == 0);
+      int help = argc >= 2 &&
+                 (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0);
       usage(help ? stdout : stderr);
       if (!help && argc >= 2)
-        fprintf(stderr, "cylstab-mpi: only the verb map (got '%s'); "
-                        "the other verbs are in cylstab\n",
+        fprintf(stderr,
+                "cylstab-mpi: only the verb map (got '%s'); "
+                "the other verbs are in cylstab\n",
                 argv[1]);
     }
-    rc = argc >= 2 && (strcmp(argv[1], "--help") == 0 ||
-                       strcmp(argv[1], "-h") == 0)
+    rc = argc >= 2 &&
+                 (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)
              ? CLI_OK
              : CLI_USAGE;
     m.clean = 1;
@@ -67,9 +68,9 @@ int main(int argc, char **argv) {
       }
     }
     m.clean = 1; /* until a grid run says otherwise */
-    const cli_map_driver drv = {m.rank == 0,      grid_mpi_run,
-                                grid_mpi_serve,   grid_mpi_release,
-                                grid_mpi_agree,   &m};
+    const cli_map_driver drv = {m.rank == 0,    grid_mpi_run,
+                                grid_mpi_serve, grid_mpi_release,
+                                grid_mpi_agree, &m};
     rc = cli_map_main(argc - 1, argv + 1, &drv);
   }
   fflush(stdout);

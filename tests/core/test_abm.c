@@ -99,7 +99,8 @@ static void abm_should_stop_where_the_state_leaves_the_domain(void **state) {
   double y[2] = {1.0, 0.0}, t_stop = 0.0;
   assert_int_equal(cylstab_abm_integrate(it, 0.0, 200, y, &t_stop, NULL),
                    CYLSTAB_DIVERGED);
-  assert_true(t_stop >= 0.5 * SUPPORT_PI && t_stop < 0.5 * SUPPORT_PI + 0.01 + 1e-12);
+  assert_true(t_stop >= 0.5 * SUPPORT_PI &&
+              t_stop < 0.5 * SUPPORT_PI + 0.01 + 1e-12);
   assert_true(y[0] <= 0.0);
   cylstab_abm_free(it);
 }

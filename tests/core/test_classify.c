@@ -341,7 +341,8 @@ static void zero_roll_should_be_yaw_only(void **state) {
 static void decay_to_equilibrium_should_be_rest(void **state) {
   (void)state;
   const double g[4] = {0.01, 1.0, 0.0, 40.0}, b[4] = {0.02, 1.3, 0.0, 40.0};
-  cylstab_classification c = classify_clean(decaying_to_zero, g, decaying_to_zero, b, 2000.0);
+  cylstab_classification c =
+      classify_clean(decaying_to_zero, g, decaying_to_zero, b, 2000.0);
   assert_int_equal(c.regime, CYLSTAB_REGIME_REST);
   assert_true(c.stats.roll_amp < 1e-6 && c.stats.yaw_amp < 1e-6);
   c = classify_clean(zero, NULL, zero, NULL, 1000.0);

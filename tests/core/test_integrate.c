@@ -510,26 +510,26 @@ static void integrate_grid_should_sample_the_solution(void **state) {
   assert_true(fabs(y_last[0] - cos(1.1)) < 1e-7);
   /* an end on the grid is sampled once */
   memset(&s, 0, sizeof s);
-  assert_int_equal(cylstab_integrate_grid(&ode, &o, 0.0, y0, 1.0, 0.1, keep,
-                                          &s, NULL, NULL, NULL),
+  assert_int_equal(cylstab_integrate_grid(&ode, &o, 0.0, y0, 1.0, 0.1, keep, &s,
+                                          NULL, NULL, NULL),
                    CYLSTAB_OK);
   assert_int_equal(s.n, 11);
   assert_true(s.t[3] == 0.3 && s.t[10] == 1.0);
   /* a sink that stops: its status, the samples before it stand */
   memset(&s, 0, sizeof s);
   s.stop_at = 3;
-  assert_int_equal(cylstab_integrate_grid(&ode, &o, 0.0, y0, 1.0, 0.1, keep,
-                                          &s, &t_last, NULL, NULL),
+  assert_int_equal(cylstab_integrate_grid(&ode, &o, 0.0, y0, 1.0, 0.1, keep, &s,
+                                          &t_last, NULL, NULL),
                    CYLSTAB_ERR_IO);
   assert_int_equal(s.n, 3);
   assert_true(t_last == 0.2);
   /* bad input */
   cylstab_diag diag;
-  assert_int_equal(cylstab_integrate_grid(&ode, &o, 1.0, y0, 1.0, 0.1, keep,
-                                          &s, NULL, NULL, &diag),
+  assert_int_equal(cylstab_integrate_grid(&ode, &o, 1.0, y0, 1.0, 0.1, keep, &s,
+                                          NULL, NULL, &diag),
                    CYLSTAB_ERR_INPUT);
-  assert_int_equal(cylstab_integrate_grid(&ode, &o, 0.0, y0, 1.0, 0.0, keep,
-                                          &s, NULL, NULL, &diag),
+  assert_int_equal(cylstab_integrate_grid(&ode, &o, 0.0, y0, 1.0, 0.0, keep, &s,
+                                          NULL, NULL, &diag),
                    CYLSTAB_ERR_INPUT);
 }
 
@@ -554,8 +554,8 @@ static void integrate_grid_should_end_at_divergence(void **state) {
   cylstab_ode bad = support_ode(2, nan_rhs, NULL);
   cylstab_diag diag;
   memset(&s, 0, sizeof s);
-  assert_int_equal(cylstab_integrate_grid(&bad, &o, 0.0, y0, 1.0, 0.1, keep,
-                                          &s, NULL, NULL, &diag),
+  assert_int_equal(cylstab_integrate_grid(&bad, &o, 0.0, y0, 1.0, 0.1, keep, &s,
+                                          NULL, NULL, &diag),
                    CYLSTAB_ERR_RHS);
 }
 

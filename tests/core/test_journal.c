@@ -59,8 +59,8 @@ static void spit(const char *path, const char *b, size_t len) {
   fclose(f);
 }
 
-static void expect_fields(const cylstab_journal *j, size_t index,
-                          const char *a, const char *b) {
+static void expect_fields(const cylstab_journal *j, size_t index, const char *a,
+                          const char *b) {
   char *block = NULL;
   const char *f[2];
   assert_int_equal(cylstab_journal_get(j, index, &block, f, NULL), CYLSTAB_OK);
@@ -166,9 +166,9 @@ static void journal_should_not_overwrite_without_resume(void **state) {
   free(block);
   cylstab_journal_free(j, 1);
   /* not a regular file */
-  assert_int_equal(cylstab_journal_open("/dev/null", RUN, 3, 1, 1, &j, NULL,
-                                        &d),
-                   CYLSTAB_ERR_INPUT);
+  assert_int_equal(
+      cylstab_journal_open("/dev/null", RUN, 3, 1, 1, &j, NULL, &d),
+      CYLSTAB_ERR_INPUT);
 }
 
 /* Damage: one byte of record 2 flipped, record 3 cut short (a kill in the
@@ -253,8 +253,8 @@ static void journal_should_refuse_another_run(void **state) {
   cylstab_journal_free(j, 0);
   cylstab_diag d;
   cylstab_diag_clear(&d);
-  assert_int_equal(cylstab_journal_open(t.path, "grid=a:b\nsweep=up\n", 4, 1,
-                                        1, &j, NULL, &d),
+  assert_int_equal(cylstab_journal_open(t.path, "grid=a:b\nsweep=up\n", 4, 1, 1,
+                                        &j, NULL, &d),
                    CYLSTAB_ERR_INPUT);
   assert_null(j);
   assert_non_null(strstr(d.message, "another run"));

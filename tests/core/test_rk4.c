@@ -77,7 +77,8 @@ static void rk4_should_stop_where_the_state_leaves_the_domain(void **state) {
   double y[2] = {1.0, 0.0}, t_stop = 0.0;
   assert_int_equal(cylstab_rk4_integrate(rk, 0.0, 2.0, y, &t_stop, NULL),
                    CYLSTAB_DIVERGED);
-  assert_true(t_stop >= 0.5 * SUPPORT_PI && t_stop < 0.5 * SUPPORT_PI + 0.01 + 1e-12);
+  assert_true(t_stop >= 0.5 * SUPPORT_PI &&
+              t_stop < 0.5 * SUPPORT_PI + 0.01 + 1e-12);
   assert_true(y[0] <= 0.0);
   cylstab_rk4_free(rk);
   ode.domain = NULL;

@@ -73,9 +73,9 @@ static void observe(const cylstab_params *p, known_obs *k) {
   assert_int_equal(cylstab_shooter_create(&ode, &po, &sh, NULL), CYLSTAB_OK);
   cylstab_orbit *o = malloc(sizeof *o);
   assert_non_null(o);
-  assert_int_equal(cylstab_periodic_guess_sim(sh, map.up[i].nu, map.up[i].y_end,
-                                              o, NULL),
-                   CYLSTAB_OK);
+  assert_int_equal(
+      cylstab_periodic_guess_sim(sh, map.up[i].nu, map.up[i].y_end, o, NULL),
+      CYLSTAB_OK);
   assert_int_equal(cylstab_periodic_solve(sh, o, NULL), CYLSTAB_OK);
   cylstab_cont_opts co;
   cylstab_cont_opts_from_params(p, map.up[i].nu - 0.06, map.up[i + 1].nu + 0.02,

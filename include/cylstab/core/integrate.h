@@ -163,7 +163,7 @@ typedef int (*cylstab_sample_fn)(double t, const double *y, void *user);
 int cylstab_integrate_grid(const cylstab_ode *ode,
                            const cylstab_integrate_opts *opts, double t0,
                            const double *y0, double t1, double dt,
-                           cylstab_sample_fn sample, void *user,
-                           double *t_last, double *y_last, cylstab_diag *diag);
+                           cylstab_sample_fn sample, void *user, double *t_last,
+                           double *y_last, cylstab_diag *diag);
 
 #endif

@@ -51,8 +51,8 @@ typedef struct cylstab_journal_scan {
   size_t n_duplicate; /* intact records of an item already found */
   size_t n_listed;    /* of the rejected lines, the first n_listed: */
   struct {
-    size_t line;   /* 1-based line number */
-    char why[64];  /* e.g. "checksum mismatch" */
+    size_t line;  /* 1-based line number */
+    char why[64]; /* e.g. "checksum mismatch" */
   } bad[CYLSTAB_JOURNAL_REPORT_MAX];
 } cylstab_journal_scan;
 

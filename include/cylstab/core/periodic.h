@@ -187,13 +187,10 @@ int cylstab_shooter_solve_arclength(cylstab_shooter *s, const double *u_pred,
 /* The same from the initial guess u_guess instead of u_pred (a point
  * already near the solution, e.g. interpolated between two solutions on
  * the branch: fewer Newton iterations). */
-int cylstab_shooter_solve_arclength_from(cylstab_shooter *s,
-                                         const double *u_pred,
-                                         const double *tangent,
-                                         const double *weights,
-                                         const double *u_guess, double *u,
-                                         long *iters, double *residual,
-                                         cylstab_diag *diag);
+int cylstab_shooter_solve_arclength_from(
+    cylstab_shooter *s, const double *u_pred, const double *tangent,
+    const double *weights, const double *u_guess, double *u, long *iters,
+    double *residual, cylstab_diag *diag);
 /* Tangent at a solution u: the null vector of the (N-1) x N Jacobian,
  * normalized in the weighted norm and oriented along t_prev (which must
  * not be orthogonal to it). */

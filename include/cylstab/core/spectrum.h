@@ -34,9 +34,9 @@ typedef struct cylstab_spectrum_opts {
 void cylstab_spectrum_opts_default(cylstab_spectrum_opts *out);
 
 typedef struct cylstab_spectrum_peak {
-  double freq; /* cycles per unit of dt */
-  double amp;  /* amplitude of the sinusoid */
-  double rms;  /* rms of the signal about its mean */
+  double freq;       /* cycles per unit of dt */
+  double amp;        /* amplitude of the sinusoid */
+  double rms;        /* rms of the signal about its mean */
   double resolution; /* 1 / (n dt): the unpadded bin width */
 } cylstab_spectrum_peak;
 

@@ -63,8 +63,8 @@
  *     bracket's middle, within a grid step or two of the exact one (each
  *     NS solve costs some ten shooting solves, the whole map a fraction of
  *     that). A bracket whose NS or Hopf point cannot be located falls back
- *     to its middle too (got says "grid" and why). Met when |got - NU| <= edge_tol;
- *     residual (got - NU) / nu_scale; no such change on the sweep: the
+ *     to its middle too (got says "grid" and why). Met when |got - NU| <=
+ * edge_tol; residual (got - NU) / nu_scale; no such change on the sweep: the
  *     span over nu_scale, plus 1.
  *   amplitudes at NU: of the up sweep's settled motion at the grid speed
  *     nearest NU (roll_amp, yaw_amp: half the peak-to-peak of gamma,
@@ -96,13 +96,14 @@
  * set meets and its misfit exceeds the best one by at most
  * CYLSTAB_FIT_PROFILE_DELTA = 1 (one unit of residual squared: one
  * observation a further nu_scale off; the usual rise of 1 in a profile of
- * one parameter). The best point itself is one of the profile's points. Verdict: determined (the consistent values lie strictly
- * inside the bounds: both ends refused), bounded below / bounded above
- * (one end refused), not determined (both ends consistent); none (no
- * value consistent, e.g. the best point lies between grid values). The
- * interval [lo, hi] is that of the consistent values widened by one grid
- * spacing on each side where it does not reach a bound: the resolution the
- * profile gives. A profile point better than the best replaces it. */
+ * one parameter). The best point itself is one of the profile's points.
+ * Verdict: determined (the consistent values lie strictly inside the bounds:
+ * both ends refused), bounded below / bounded above (one end refused), not
+ * determined (both ends consistent); none (no value consistent, e.g. the best
+ * point lies between grid values). The interval [lo, hi] is that of the
+ * consistent values widened by one grid spacing on each side where it does not
+ * reach a bound: the resolution the profile gives. A profile point better than
+ * the best replaces it. */
 #ifndef CYLSTAB_CYLINDER_FIT_H
 #define CYLSTAB_CYLINDER_FIT_H
 
@@ -135,11 +136,11 @@ typedef enum cylstab_fit_amp {
 
 /* How an edge was located (cylstab_fit_got.how). */
 typedef enum cylstab_fit_how {
-  CYLSTAB_FIT_HOW_NONE = 0, /* no such change on the sweep */
-  CYLSTAB_FIT_HOW_NS,       /* Neimark-Sacker point, Newton */
-  CYLSTAB_FIT_HOW_HOPF,     /* Hopf point of the equilibrium */
-  CYLSTAB_FIT_HOW_THRESHOLD,/* roll_amp_min / band, interpolated */
-  CYLSTAB_FIT_HOW_GRID      /* the bracket's midpoint */
+  CYLSTAB_FIT_HOW_NONE = 0,  /* no such change on the sweep */
+  CYLSTAB_FIT_HOW_NS,        /* Neimark-Sacker point, Newton */
+  CYLSTAB_FIT_HOW_HOPF,      /* Hopf point of the equilibrium */
+  CYLSTAB_FIT_HOW_THRESHOLD, /* roll_amp_min / band, interpolated */
+  CYLSTAB_FIT_HOW_GRID       /* the bracket's midpoint */
 } cylstab_fit_how;
 
 /* "none", "ns", "hopf", "threshold", "grid" */
@@ -241,9 +242,9 @@ int cylstab_fit_params(const cylstab_fit_target *t, const cylstab_params *base,
                        cylstab_diag *diag);
 
 typedef enum cylstab_fit_global {
-  CYLSTAB_FIT_CRS2 = 0,   /* "crs2": NLopt GN_CRS2_LM, seeded */
-  CYLSTAB_FIT_DIRECT_L,   /* "direct-l": NLopt GN_DIRECT_L */
-  CYLSTAB_FIT_MLSL        /* "mlsl": NLopt G_MLSL_LDS with Sbplx */
+  CYLSTAB_FIT_CRS2 = 0, /* "crs2": NLopt GN_CRS2_LM, seeded */
+  CYLSTAB_FIT_DIRECT_L, /* "direct-l": NLopt GN_DIRECT_L */
+  CYLSTAB_FIT_MLSL      /* "mlsl": NLopt G_MLSL_LDS with Sbplx */
 } cylstab_fit_global;
 
 const char *cylstab_fit_global_name(int g);
@@ -263,18 +264,18 @@ typedef void (*cylstab_fit_progress_fn)(int stage, size_t done, size_t total,
                                         double best, void *user);
 
 typedef struct cylstab_fit_opts {
-  unsigned long seed;   /* NLopt's random numbers (CRS2, MLSL) */
-  size_t max_evals;     /* global + local (0: 50 per free parameter, at
-                           least 40) */
-  double global_share;  /* of max_evals for the global stage (0.7) */
-  double local_step;    /* Sbplx's initial step in the scaled cube (0.05) */
-  double xtol;          /* Sbplx's stop: change in the scaled cube (1e-4) */
-  int global;           /* cylstab_fit_global */
-  int threads;          /* >= 1 */
-  int profiles;         /* 0 none, 1 quick (one at a time), 2 re-fitted */
-  size_t profile_points;/* values per parameter (15) */
-  size_t profile_evals; /* Sbplx evaluations per re-fitted value (0: 20 per
-                           other free parameter) */
+  unsigned long seed;    /* NLopt's random numbers (CRS2, MLSL) */
+  size_t max_evals;      /* global + local (0: 50 per free parameter, at
+                            least 40) */
+  double global_share;   /* of max_evals for the global stage (0.7) */
+  double local_step;     /* Sbplx's initial step in the scaled cube (0.05) */
+  double xtol;           /* Sbplx's stop: change in the scaled cube (1e-4) */
+  int global;            /* cylstab_fit_global */
+  int threads;           /* >= 1 */
+  int profiles;          /* 0 none, 1 quick (one at a time), 2 re-fitted */
+  size_t profile_points; /* values per parameter (15) */
+  size_t profile_evals;  /* Sbplx evaluations per re-fitted value (0: 20 per
+                            other free parameter) */
   cylstab_fit_progress_fn progress;
   void *progress_user;
 } cylstab_fit_opts;
@@ -282,11 +283,11 @@ typedef struct cylstab_fit_opts {
 void cylstab_fit_opts_default(cylstab_fit_opts *o);
 
 typedef enum cylstab_fit_verdict {
-  CYLSTAB_FIT_DETERMINED = 0,  /* "determined" */
-  CYLSTAB_FIT_BOUNDED_BELOW,   /* "bounded below" */
-  CYLSTAB_FIT_BOUNDED_ABOVE,   /* "bounded above" */
-  CYLSTAB_FIT_UNDETERMINED,    /* "not determined" */
-  CYLSTAB_FIT_NO_CONSISTENT    /* "none consistent" */
+  CYLSTAB_FIT_DETERMINED = 0, /* "determined" */
+  CYLSTAB_FIT_BOUNDED_BELOW,  /* "bounded below" */
+  CYLSTAB_FIT_BOUNDED_ABOVE,  /* "bounded above" */
+  CYLSTAB_FIT_UNDETERMINED,   /* "not determined" */
+  CYLSTAB_FIT_NO_CONSISTENT   /* "none consistent" */
 } cylstab_fit_verdict;
 
 const char *cylstab_fit_verdict_name(int v);
@@ -305,19 +306,19 @@ typedef struct cylstab_fit_profile {
 typedef struct cylstab_fit_result {
   size_t n_free;
   double x[CYLSTAB_FIT_MAX_FREE]; /* the best set, parameters' units */
-  cylstab_fit_eval best;    /* its observations, every edge solved */
-  double misfit_search;     /* its misfit as the search saw it (edges beyond
-                               edge_exact from the bracket's middle): what
-                               the profiles are compared with */
-  size_t evaluations;       /* every misfit evaluated, profiles included */
-  size_t evaluations_fit;   /* global + local stages */
-  double seconds;           /* wall time, fit and profiles */
+  cylstab_fit_eval best;          /* its observations, every edge solved */
+  double misfit_search;   /* its misfit as the search saw it (edges beyond
+                             edge_exact from the bracket's middle): what
+                             the profiles are compared with */
+  size_t evaluations;     /* every misfit evaluated, profiles included */
+  size_t evaluations_fit; /* global + local stages */
+  double seconds;         /* wall time, fit and profiles */
   double seconds_fit;
   int nlopt_global, nlopt_local; /* NLopt's return codes */
-  int profiles;             /* as opts->profiles */
+  int profiles;                  /* as opts->profiles */
   size_t n_profiles;
   cylstab_fit_profile profile[CYLSTAB_FIT_MAX_FREE];
-  int improved_by_profile;  /* a profile point replaced the best */
+  int improved_by_profile; /* a profile point replaced the best */
 } cylstab_fit_result;
 
 /* The fit. CYLSTAB_ERR_INPUT for bad options; CYLSTAB_ERR_NOMEM; a

@@ -110,8 +110,7 @@ void cylstab_map_opts_from_params(const cylstab_params *p,
  * predict, periodic, classify) from p, the others (grid, sweep, threads,
  * t_fixed, floquet, y0, progress, cancel) left as they are: the options of
  * one row of a grid whose parameter may be a setting of the map. */
-void cylstab_map_opts_set_params(const cylstab_params *p,
-                                 cylstab_map_opts *o);
+void cylstab_map_opts_set_params(const cylstab_params *p, cylstab_map_opts *o);
 
 /* Why a warm sweep started a speed from y0 (cylstab_map_point.restart). */
 enum {
@@ -237,15 +236,13 @@ int cylstab_map_floquet_unstable(const cylstab_map *map, cylstab_sweep which,
  * sweep ("up:   yaw-only 0.50-1.18 | ..."), the hysteresis speeds with both
  * sweeps, and with the cross-check the speeds of a periodic verdict next to
  * an unstable orbit; one line each. CYLSTAB_ERR_IO if the stream failed. */
-int cylstab_map_write_summary(const cylstab_map *map, double hyst_tol,
-                              FILE *f);
+int cylstab_map_write_summary(const cylstab_map *map, double hyst_tol, FILE *f);
 
 /* The same in one line, for a grid of many rows: where each sweep beats,
  * the hysteresis speeds, and the speeds of any irregular, unsettled or
  * diverged verdict, e.g.
  * "beating: up 2.55-2.63, down 2.55-2.63 | hysteresis 2.76-2.79 |
  *  unsettled: up 2.79, down 2.76-2.77". */
-int cylstab_map_write_compact(const cylstab_map *map, double hyst_tol,
-                              FILE *f);
+int cylstab_map_write_compact(const cylstab_map *map, double hyst_tol, FILE *f);
 
 #endif

@@ -56,8 +56,9 @@ void cylstab_mapgrid_init(cylstab_mapgrid *g);
  * already an axis, a third axis, a, b or step not finite, b <= a (an empty
  * range), step <= 0, or more than max_rows rows with this axis (the
  * map_max_rows key). g is unchanged on failure. */
-int cylstab_mapgrid_add_axis(cylstab_mapgrid *g, const char *key, double a, double b,
-                          double step, size_t max_rows, cylstab_diag *diag);
+int cylstab_mapgrid_add_axis(cylstab_mapgrid *g, const char *key, double a,
+                             double b, double step, size_t max_rows,
+                             cylstab_diag *diag);
 
 /* The value of axis k at row r (rounded as above). */
 double cylstab_mapgrid_value(const cylstab_mapgrid *g, size_t row, size_t k);
@@ -65,27 +66,28 @@ double cylstab_mapgrid_value(const cylstab_mapgrid *g, size_t row, size_t k);
 /* "Jy=0.033" or "mu=1.5, delta=100" (shortest round-trip numbers); "" for
  * a grid without axes. */
 void cylstab_mapgrid_row_label(const cylstab_mapgrid *g, size_t row, char *buf,
-                            size_t len);
+                               size_t len);
 
 /* The parameters of a row: base with the row's values set. A value outside
  * its key's range, or a set that fails cylstab_params_validate:
  * CYLSTAB_ERR_INPUT naming the row. */
-int cylstab_mapgrid_row_params(const cylstab_mapgrid *g, const cylstab_params *base,
-                            size_t row, cylstab_params *out,
-                            cylstab_diag *diag);
+int cylstab_mapgrid_row_params(const cylstab_mapgrid *g,
+                               const cylstab_params *base, size_t row,
+                               cylstab_params *out, cylstab_diag *diag);
 
 /* Every row checked before any is computed: its parameters, its model and
  * its map options (cylstab_map_opts_check), so that bad input is refused
  * before any work, naming the first bad row. */
 int cylstab_mapgrid_check(const cylstab_mapgrid *g, const cylstab_params *base,
-                       const cylstab_map_opts *tmpl, cylstab_diag *diag);
+                          const cylstab_map_opts *tmpl, cylstab_diag *diag);
 
 /* The description of a run (grid, speeds, sweep, options, every
  * parameter but the axes' own), one `key=value` per line: the journal's
  * run description, so that a journal is resumed only by the same run (any
  * number of threads or processes). *out: malloc'd text. */
-int cylstab_mapgrid_describe(const cylstab_mapgrid *g, const cylstab_params *base,
-                          const cylstab_map_opts *tmpl, char **out);
+int cylstab_mapgrid_describe(const cylstab_mapgrid *g,
+                             const cylstab_params *base,
+                             const cylstab_map_opts *tmpl, char **out);
 
 /* The fields of a row's record. */
 enum {
@@ -99,9 +101,11 @@ enum {
  * fields (malloc'd; free with cylstab_mapgrid_fields_free). tmpl's progress
  * and cancel are used as they are. A failure of its map is returned with
  * the row's label in diag; fields are then NULL. */
-int cylstab_mapgrid_run_row(const cylstab_mapgrid *g, const cylstab_params *base,
-                         const cylstab_map_opts *tmpl, size_t row, int threads,
-                         char *fields[CYLSTAB_MAPGRID_FIELDS], cylstab_diag *diag);
+int cylstab_mapgrid_run_row(const cylstab_mapgrid *g,
+                            const cylstab_params *base,
+                            const cylstab_map_opts *tmpl, size_t row,
+                            int threads, char *fields[CYLSTAB_MAPGRID_FIELDS],
+                            cylstab_diag *diag);
 void cylstab_mapgrid_fields_free(char *fields[CYLSTAB_MAPGRID_FIELDS]);
 
 /* Progress of a grid run: rows and speed runs done of the total, those
@@ -114,7 +118,7 @@ typedef struct cylstab_mapgrid_progress {
 
 /* Called from one thread at a time, after every speed run. */
 typedef void (*cylstab_mapgrid_progress_fn)(const cylstab_mapgrid_progress *pr,
-                                         void *user);
+                                            void *user);
 
 /* A row that failed: which, where it ran (its MPI rank; -1 for the threads
  * of one process), why (the message names the row). */
@@ -130,22 +134,22 @@ typedef struct cylstab_mapgrid_report {
   size_t n_computed; /* rows computed and journaled by this run */
   size_t n_failed;
   cylstab_mapgrid_failure *failed; /* n_failed, in row order (malloc'd) */
-  size_t n_running;             /* interrupted: rows in progress then */
-  size_t *running;              /* their indices (malloc'd) */
-  int *running_rank;            /* and ranks (MPI), or NULL */
+  size_t n_running;                /* interrupted: rows in progress then */
+  size_t *running;                 /* their indices (malloc'd) */
+  int *running_rank;               /* and ranks (MPI), or NULL */
 } cylstab_mapgrid_report;
 
 void cylstab_mapgrid_report_free(cylstab_mapgrid_report *rep);
 
 /* Append a failure to rep (for drivers); CYLSTAB_ERR_NOMEM if it cannot. */
-int cylstab_mapgrid_report_fail(cylstab_mapgrid_report *rep, size_t row, int rank,
-                             int status, const char *message);
+int cylstab_mapgrid_report_fail(cylstab_mapgrid_report *rep, size_t row,
+                                int rank, int status, const char *message);
 
 /* Sort the failures by row. */
 void cylstab_mapgrid_report_sort(cylstab_mapgrid_report *rep);
 
 typedef struct cylstab_mapgrid_run_opts {
-  int threads; /* rows in parallel (>= 1) */
+  int threads;                          /* rows in parallel (>= 1) */
   cylstab_mapgrid_progress_fn progress; /* may be NULL */
   void *progress_user;
   const volatile sig_atomic_t *cancel; /* may be NULL */
@@ -162,16 +166,16 @@ typedef struct cylstab_mapgrid_run_opts {
  * cannot be written (the run stops). rep: free with
  * cylstab_mapgrid_report_free. */
 int cylstab_mapgrid_run(const cylstab_mapgrid *g, const cylstab_params *base,
-                     const cylstab_map_opts *tmpl,
-                     const cylstab_mapgrid_run_opts *ro, cylstab_journal *j,
-                     cylstab_mapgrid_report *rep, cylstab_diag *diag);
+                        const cylstab_map_opts *tmpl,
+                        const cylstab_mapgrid_run_opts *ro, cylstab_journal *j,
+                        cylstab_mapgrid_report *rep, cylstab_diag *diag);
 
 /* The CSV of the grid from a journal holding every row: a header line of
  * the axes' keys and the map's columns, then the rows' lines in row order.
  * CYLSTAB_ERR_INPUT if a row is missing, CYLSTAB_ERR_IO if the journal or
  * the stream fails. */
 int cylstab_mapgrid_write_csv(const cylstab_mapgrid *g, int floquet,
-                           const cylstab_journal *j, FILE *f,
-                           cylstab_diag *diag);
+                              const cylstab_journal *j, FILE *f,
+                              cylstab_diag *diag);
 
 #endif

@@ -103,11 +103,10 @@ int cylstab_model_large_body_rates(const cylstab_model *model, double nu,
 /* Pitch of the trivial equilibrium gamma = beta = 0: the balance of the
  * horizontal drag and gravity, tan theta = -R nu^2 cxa(0) (exact at any
  * angle; see the document for why it is not transcendental). */
-double cylstab_model_large_trivial_theta(const cylstab_model *model,
-                                         double nu);
+double cylstab_model_large_trivial_theta(const cylstab_model *model, double nu);
 
 /* The trivial equilibrium as a state vector. */
-void cylstab_model_large_trivial_state(const cylstab_model *model,
-                                       double nu, double y[CYLSTAB_NSTATE]);
+void cylstab_model_large_trivial_state(const cylstab_model *model, double nu,
+                                       double y[CYLSTAB_NSTATE]);
 
 #endif

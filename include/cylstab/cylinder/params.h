@@ -1,5 +1,5 @@
-/* cylstab/cylinder/params.h — the parameter set (docs/model.md section 4) and the
- * settings of the solvers, read from INI files and `key=value` overrides.
+/* cylstab/cylinder/params.h — the parameter set (docs/model.md section 4) and
+ * the settings of the solvers, read from INI files and `key=value` overrides.
  *
  * Every key is optional and has the docs/model.md default. Key names are unique
  * across sections, so an override names only the key (`delta=120`). The
@@ -18,7 +18,8 @@
 /* The equations of motion (key `model`). */
 typedef enum cylstab_model_kind {
   CYLSTAB_MODEL_SMALL = 0, /* system (10) of the paper (the default) */
-  CYLSTAB_MODEL_LARGE = 1  /* the large-angle model of docs/large-angle-model.md */
+  CYLSTAB_MODEL_LARGE =
+      1 /* the large-angle model of docs/large-angle-model.md */
 } cylstab_model_kind;
 
 /* The body rates of system (10) (key `rates`; docs/large-angle-model.md
@@ -70,9 +71,9 @@ typedef struct cylstab_params {
   long eq_max_iter, eq_starts;
   double routh_zero_tol, hopf_step, hopf_tol;
   long hopf_max_points; /* most grid points of one Hopf scan */
-  double map_step;  /* fixed step of the map's sweeps, tau units */
-  long map_order;   /* map sweeps: 0 RK4, k Adams-Bashforth-Moulton order k */
-  long map_predict; /* 1: secant predictor along branches of orbits */
+  double map_step;      /* fixed step of the map's sweeps, tau units */
+  long map_order;    /* map sweeps: 0 RK4, k Adams-Bashforth-Moulton order k */
+  long map_predict;  /* 1: secant predictor along branches of orbits */
   long map_max_rows; /* most rows (--par values) of one map grid */
   long series_max_rows; /* most rows of a time series written or read */
   /* [continuation] */

@@ -85,9 +85,9 @@ typedef struct cylstab_record_format {
   double gyro_scale;  /* counts per deg/s */
   double accel_scale; /* counts per g */
   int axis_index[3], axis_sign[3];
-  size_t max_lines;   /* the longest record read, samples (and, apart,
-                       * blank or comment lines); the tool sets it to
-                       * series_max_rows */
+  size_t max_lines; /* the longest record read, samples (and, apart,
+                     * blank or comment lines); the tool sets it to
+                     * series_max_rows */
 } cylstab_record_format;
 
 /* t,ax,ay,az,wx,wy,wz; ms; counts at 131 per deg/s and 16384 per g;
@@ -108,10 +108,10 @@ int cylstab_record_parse_axes(const char *spec, cylstab_record_format *f,
 typedef struct cylstab_record {
   size_t n;
   double *t, *w, *acc;
-  size_t clipped[3];   /* gyroscope samples at the count limits, per body
-                          axis (counts only) */
-  double full_scale;   /* 1/s of the count limit (counts only), else NaN */
-  size_t first_line;   /* line of the first sample */
+  size_t clipped[3]; /* gyroscope samples at the count limits, per body
+                        axis (counts only) */
+  double full_scale; /* 1/s of the count limit (counts only), else NaN */
+  size_t first_line; /* line of the first sample */
   int has_acc;
 } cylstab_record;
 
@@ -154,14 +154,14 @@ void cylstab_record_opts_default(cylstab_record_opts *out);
 typedef struct cylstab_record_analysis {
   double duration_s, dt_s;
   double analysed_s; /* the part classified (the drift removal's ends cut) */
-  double bias[3]; /* 1/s, body axes, removed */
+  double bias[3];    /* 1/s, body axes, removed */
   cylstab_rate_lines lines;
-  int regime;          /* a cylstab_regime, or CYLSTAB_REGIME_UNDETERMINED */
-  int window_regime;   /* what the window statistics alone say */
-  char reason[512];    /* why undetermined */
-  double needed_s;     /* record length a verdict would need (NaN: none) */
+  int regime;        /* a cylstab_regime, or CYLSTAB_REGIME_UNDETERMINED */
+  int window_regime; /* what the window statistics alone say */
+  char reason[512];  /* why undetermined */
+  double needed_s;   /* record length a verdict would need (NaN: none) */
   cylstab_window_stats stats; /* of the angles (rad; times in tau) */
-  double mod_period_s; /* NaN where none */
+  double mod_period_s;        /* NaN where none */
   size_t clipped[3];
   double full_scale;
 } cylstab_record_analysis;
@@ -204,16 +204,16 @@ int cylstab_record_calibrate(const cylstab_record *r, double l, double g,
 
 /* ---- synthetic records (simulate --format gy521) ---- */
 typedef struct cylstab_gy521_opts {
-  double dt_s;          /* 0.017 */
-  double gyro_scale;    /* counts per deg/s, 131 */
-  double accel_scale;   /* counts per g, 16384 */
-  double bias[3];       /* 1/s, added to the sensor's channels */
-  double noise;         /* gyroscope noise sigma, 1/s */
-  double accel_noise;   /* accelerometer noise sigma, g */
-  int quantize;         /* 1: integer counts clipped to 16 bits */
+  double dt_s;        /* 0.017 */
+  double gyro_scale;  /* counts per deg/s, 131 */
+  double accel_scale; /* counts per g, 16384 */
+  double bias[3];     /* 1/s, added to the sensor's channels */
+  double noise;       /* gyroscope noise sigma, 1/s */
+  double accel_noise; /* accelerometer noise sigma, g */
+  int quantize;       /* 1: integer counts clipped to 16 bits */
   int axis_index[3], axis_sign[3];
-  uint64_t seed;        /* of the Gaussian noise (xorshift64*, Box-Muller) */
-  int time_ms;          /* 1: time in ms (integers), 0: in s */
+  uint64_t seed; /* of the Gaussian noise (xorshift64*, Box-Muller) */
+  int time_ms;   /* 1: time in ms (integers), 0: in s */
 } cylstab_gy521_opts;
 
 void cylstab_gy521_opts_default(cylstab_gy521_opts *out);
@@ -235,8 +235,8 @@ int cylstab_gy521_write(FILE *f, const cylstab_model *model, double nu,
 /* A zero-flow swing: theta'' = -sin theta - 2 zeta theta' from theta(0) =
  * theta0 at rest, n samples every dt_s, into a trajectory (state and
  * rates: wz = theta_t). */
-int cylstab_swing_sample(const cylstab_model *model, double theta0,
-                         double zeta, size_t n, double dt_s,
-                         cylstab_trajectory *out, cylstab_diag *diag);
+int cylstab_swing_sample(const cylstab_model *model, double theta0, double zeta,
+                         size_t n, double dt_s, cylstab_trajectory *out,
+                         cylstab_diag *diag);
 
 #endif

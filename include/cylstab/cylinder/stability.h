@@ -116,8 +116,7 @@ typedef struct cylstab_spectrum_row {
 
 /* Called with each row in increasing nu; a return other than CYLSTAB_OK
  * stops cylstab_stability_spectrum, which returns that value. */
-typedef int (*cylstab_spectrum_fn)(const cylstab_spectrum_row *row,
-                                   void *user);
+typedef int (*cylstab_spectrum_fn)(const cylstab_spectrum_row *row, void *user);
 
 /* The spectrum of the trivial equilibrium on the grid nu_k =
  * cylstab_grid_point(a, step, k), k < n (integrate.h), each row handed to
