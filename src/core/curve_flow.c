@@ -42,26 +42,8 @@ struct curve_flow {
  * caught by the integrator, which checks every one (integrate.c). */
 static int var_rhs(double t, const double *y, double p, double *f, void *user) {
   curve_flow *fl = user;
-  size_t n = fl->n;
-  cylstab_ode o = fl->ode;
-  o.p = p;
-  if (o.rhs(t, y, p, f, o.user) != 0)
-    return 1;
-  if (cylstab_ode_jacobian(&o, t, y, fl->jx) != CYLSTAB_OK)
-    return 1;
-  double h = FLOW_FD_STEP_P * fmax(1.0, fabs(p));
-  if (o.rhs(t, y, p + h, fl->f1, o.user) != 0 ||
-      o.rhs(t, y, p - h, fl->f2, o.user) != 0)
-    return 1;
-  for (size_t c = 0; c <= n; c++) {
-    const double *z = y + n + c * n;
-    double *dz = f + n + c * n;
-    for (size_t i = 0; i < n; i++)
-      dz[i] = c == n ? (fl->f1[i] - fl->f2[i]) / (2.0 * h) : 0.0;
-    for (size_t j = 0; j < n; j++)
-      cylstab_axpy_column(n, fl->jx + j * n, z[j], dz);
-  }
-  return 0;
+  return cylstab_var_rhs_eval(fl->ode, fl->n, t, y, p, f, fl->jx, fl->f1,
+                              fl->f2, FLOW_FD_STEP_P);
 }
 
 /* y = (x, U (n x kt)): x' = f, U' = J U, summed as var_rhs. */

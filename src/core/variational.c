@@ -15,26 +15,8 @@
  * integrator (integrate.c checks every component). */
 static int var_rhs(double t, const double *y, double p, double *f, void *user) {
   struct cylstab_shooter *s = user;
-  size_t n = s->n;
-  cylstab_ode o = s->ode;
-  o.p = p;
-  if (o.rhs(t, y, p, f, o.user) != 0)
-    return 1;
-  if (cylstab_ode_jacobian(&o, t, y, s->jx) != CYLSTAB_OK)
-    return 1;
-  double h = FD_STEP_P * fmax(1.0, fabs(p));
-  if (o.rhs(t, y, p + h, s->f1, o.user) != 0 ||
-      o.rhs(t, y, p - h, s->f2, o.user) != 0)
-    return 1;
-  for (size_t c = 0; c <= n; c++) {
-    const double *z = y + n + c * n;
-    double *dz = f + n + c * n;
-    for (size_t i = 0; i < n; i++)
-      dz[i] = c == n ? (s->f1[i] - s->f2[i]) / (2.0 * h) : 0.0;
-    for (size_t j = 0; j < n; j++)
-      cylstab_axpy_column(n, s->jx + j * n, z[j], dz);
-  }
-  return 0;
+  return cylstab_var_rhs_eval(s->ode, s->n, t, y, p, f, s->jx, s->f1, s->f2,
+                              FD_STEP_P);
 }
 
 /* The domain of the state x, the first n components. */
