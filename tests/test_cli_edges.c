@@ -349,6 +349,53 @@ static void messages_should_escape_control_bytes(void **state) {
   expect(2, W("\\x0a"), "params --set \"$(printf 'delta=1\\nx')\"");
 }
 
+/* Speeds below CYLSTAB_NU_MIN = 1e-4 were accepted when > 0: stability
+ * --nu 1e-160 exited 2 with "non-finite coefficient c[0]" naming no key;
+ * params --nu 1e-320 printed Sh = inf and exited 0; equilibria --nu 1e-5
+ * found 97 "distinct" equilibria (the residual test was absolute where the
+ * yaw equation scales like nu^2). Every speed, single or a range's end, in
+ * nu or in m/s (1e-4 m/s is nu = 3.1e-5 here), is refused in one line
+ * naming its option and the bound, exit 2, no output file. */
+static void tiny_speeds_should_be_refused_naming_the_option(void **state) {
+  (void)state;
+  const char *const cases[][2] = {
+      {"stability --nu 1e-160", "--nu 1e-160"},
+      {"stability --nu 5e-5", "--nu 5e-5"},
+      {"stability --velocity 1e-4", "--velocity 1e-4 m/s is nu = "},
+      {"params --nu 1e-320", "--nu 1e-320"},
+      {"equilibria --nu 1e-5", "--nu 1e-5"},
+      {"simulate --nu 1e-300 --t-end 1 --out OUT", "--nu 1e-300"},
+      {"hopf --nu 1e-5:1", "--nu 1e-5:1"},
+      {"map --nu 1e-6:1:0.1 --out OUT", "--nu 1e-6:1:0.1"},
+      {"spectrum --velocity 1e-5:1:0.1", "--velocity 1e-5:1:0.1 m/s"},
+      {"continue --from sim --nu0 1e-5 --nu 1e-6:1 --out OUT", "--nu0 1e-5"},
+      {"stability --nu 1 --hopf-range 1e-6:2", "--hopf-range 1e-6:2"},
+      {"curve hopf --par mu --range 1:3 --nu0 1e-5", "--nu0 1e-5"},
+      {"curve hopf --par mu --range 1:3 --nu0 1 --nu-range 1e-9:2",
+       "--nu-range 1e-9:2"},
+      {"orbit --nu 1 --branch-nu0 1e-9", "--branch-nu0 1e-9"},
+      {"regime --nu 1 --sweep-from 1e-7", "--sweep-from 1e-7"},
+      {"params --set curve_nu_min=1e-5", "curve_nu_min"},
+  };
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    char cmd[512];
+    snprintf(cmd, sizeof cmd, "%s", cases[i][0]);
+    char *o = strstr(cmd, "OUT");
+    if (o != NULL)
+      snprintf(o, sizeof cmd - (size_t)(o - cmd), "%s", in_dir("tiny.csv"));
+    expect(2, W(cases[i][1], "0.0001"), "%s", cmd);
+    assert_int_equal(access(in_dir("tiny.csv"), F_OK), -1);
+    assert_int_equal(out_text[0], '\0');
+  }
+  FILE *f = fopen(in_dir("tiny.ini"), "w");
+  assert_non_null(f);
+  fputs("[free]\nmu = 0.2:10\n[observed]\nbeating = 1e-5\n", f);
+  fclose(f);
+  expect(2, W(":4:", "a speed must be >= 0.0001"), "fit --target %s --out %s",
+         in_dir("tiny.ini"), in_dir("tiny.csv"));
+  assert_int_equal(access(in_dir("tiny.csv"), F_OK), -1);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(map_failure_should_name_the_speed_once),
@@ -362,6 +409,7 @@ int main(void) {
       cmocka_unit_test(messages_should_escape_control_bytes),
       cmocka_unit_test(readers_should_read_subnormal_numbers),
       cmocka_unit_test(record_reader_should_refuse_what_is_not_a_record),
+      cmocka_unit_test(tiny_speeds_should_be_refused_naming_the_option),
   };
   return cmocka_run_group_tests(tests, setup_dir, remove_dir);
 }

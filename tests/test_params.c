@@ -682,6 +682,16 @@ static void speed_should_convert_and_reject_non_positive(void **state) {
                    CYLSTAB_ERR_INPUT);
   assert_int_equal(cylstab_params_speed(&p, INFINITY, 0.0, &s, &diag),
                    CYLSTAB_ERR_INPUT);
+  /* below CYLSTAB_NU_MIN (1e-320 gave Sh = inf and was accepted) */
+  assert_int_equal(cylstab_params_speed(&p, CYLSTAB_NU_MIN, 0.0, &s, &diag), 0);
+  const double tiny[] = {0.99 * CYLSTAB_NU_MIN, 1e-160, 1e-320};
+  for (int i = 0; i < 3; i++) {
+    assert_int_equal(cylstab_params_speed(&p, tiny[i], 0.0, &s, &diag),
+                     CYLSTAB_ERR_INPUT);
+    assert_non_null(strstr(diag.message, "nu >= 0.0001"));
+  }
+  assert_int_equal(cylstab_params_speed(&p, 0.0, 1e-4, &s, &diag),
+                   CYLSTAB_ERR_INPUT);
 }
 
 int main(void) {

@@ -325,6 +325,19 @@ int cli_resolve_speed(const cli_ctx *ctx, const char *nu_arg,
                       const char *velocity_arg, int required,
                       cylstab_speed *out, int *given);
 
+/* A speed nu read from option `name` (argument text arg) or, with
+ * velocity != 0, from a speed in m/s converted to nu: refused unless nu >=
+ * CYLSTAB_NU_MIN (cylinder/params.h says why), with one line naming the
+ * option and the accepted range (in m/s too for a velocity). Every speed
+ * the CLI takes, single or the ends of a range, goes through here. */
+int cli_check_nu(const cli_ctx *ctx, const char *name, const char *arg,
+                 double nu, int velocity);
+
+/* A single nu given as a number (e.g. --nu0, --branch-nu0): a finite
+ * number, then cli_check_nu. */
+int cli_parse_nu(const cli_ctx *ctx, const char *name, const char *arg,
+                 double *out);
+
 /* cli_resolve_speed with the option names given (e.g. "--nu0",
  * "--velocity0"). */
 int cli_resolve_speed_named(const cli_ctx *ctx, const char *nu_name,

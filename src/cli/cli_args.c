@@ -111,6 +111,33 @@ int cli_parse_vector(const cli_ctx *ctx, const char *name, const char *arg,
   return CLI_OK;
 }
 
+int cli_check_nu(const cli_ctx *ctx, const char *name, const char *arg,
+                 double nu, int velocity) {
+  if (nu >= CYLSTAB_NU_MIN && isfinite(nu))
+    return CLI_OK;
+  if (!velocity)
+    return cli_error(ctx, CLI_USAGE,
+                     "%s %s: accepted nu >= %g (the smallest speed: the "
+                     "aerodynamic terms scale like nu^2, and below ~2e-5 "
+                     "the linearization's tests fail in double precision)",
+                     name, arg, CYLSTAB_NU_MIN);
+  double vs = sqrt(ctx->params.g * ctx->params.l);
+  return cli_error(ctx, CLI_USAGE,
+                   "%s %s m/s is nu = %s: accepted %s >= %s m/s (nu >= %g, "
+                   "the smallest speed: the aerodynamic terms scale like "
+                   "nu^2, and below ~2e-5 the linearization's tests fail "
+                   "in double precision)",
+                   name, arg, cli_n(nu).s, name, cli_n(CYLSTAB_NU_MIN * vs).s,
+                   CYLSTAB_NU_MIN);
+}
+
+int cli_parse_nu(const cli_ctx *ctx, const char *name, const char *arg,
+                 double *out) {
+  if (cli_parse_positive(ctx, name, arg, out) != CLI_OK)
+    return CLI_USAGE;
+  return cli_check_nu(ctx, name, arg, *out, 0);
+}
+
 /* "... ; on the paper's scale (v / 3.114 m/s) nu = ..." for a note. */
 static double paper_nu(double v) { return v / CLI_PAPER_V_SCALE; }
 
@@ -142,6 +169,10 @@ int cli_resolve_speed_named(const cli_ctx *ctx, const char *nu_name,
     return cli_error(ctx, CLI_USAGE,
                      "%s = %s: must be > 0 (the model is singular at nu = 0)",
                      name, arg);
+  if (cli_check_nu(ctx, name, arg,
+                   nu_arg != NULL ? v : v / sqrt(ctx->params.g * ctx->params.l),
+                   nu_arg == NULL) != CLI_OK)
+    return CLI_USAGE;
   cylstab_diag diag;
   cylstab_diag_clear(&diag);
   int st = cylstab_params_speed(&ctx->params, nu_arg != NULL ? v : 0.0,
@@ -221,6 +252,9 @@ int cli_resolve_speed_range(const cli_ctx *ctx, const char *nu_name,
     b /= vs;
     step /= vs; /* NaN stays NaN */
   }
+  if (cli_check_nu(ctx, out->option, out->text, a, out->from_velocity) !=
+      CLI_OK)
+    return CLI_USAGE;
   out->a = a;
   out->b = b;
   out->step = step;

@@ -170,7 +170,7 @@ static int curve_parse(cli_ctx *ctx, int argc, char **argv, curve_args *a) {
   if ((rc = cli_require(ctx, nu0_arg, "--nu0 X is required (the start)")) !=
       CLI_OK)
     return rc;
-  if ((rc = cli_parse_positive(ctx, "--nu0", nu0_arg, &a->nu0)) != CLI_OK)
+  if ((rc = cli_parse_nu(ctx, "--nu0", nu0_arg, &a->nu0)) != CLI_OK)
     return rc;
   if ((rc = cli_require(ctx, range_arg,
                         "--range A:B is required (the range "
@@ -196,8 +196,10 @@ static int curve_parse(cli_ctx *ctx, int argc, char **argv, curve_args *a) {
   a->nu_min = ctx->params.curve_nu_min;
   a->nu_max = ctx->params.curve_nu_max;
   if (nu_range_arg != NULL &&
-      (rc = cli_parse_interval(ctx, "--nu-range", nu_range_arg, 1, &a->nu_min,
-                               &a->nu_max, "expected A:B")) != CLI_OK)
+      ((rc = cli_parse_interval(ctx, "--nu-range", nu_range_arg, 1, &a->nu_min,
+                                &a->nu_max, "expected A:B")) != CLI_OK ||
+       (rc = cli_check_nu(ctx, "--nu-range", nu_range_arg, a->nu_min, 0)) !=
+           CLI_OK))
     return rc;
   if (!(a->nu0 >= a->nu_min && a->nu0 <= a->nu_max))
     return cli_error(ctx, CLI_USAGE,
@@ -216,9 +218,8 @@ static int curve_parse(cli_ctx *ctx, int argc, char **argv, curve_args *a) {
       return cli_error(ctx, CLI_USAGE, "--from '%s': accepted: sim, hopf",
                        from);
     a->from_hopf = from != NULL && strcmp(from, "hopf") == 0;
-    if (bnu0_arg != NULL &&
-        (rc = cli_parse_positive(ctx, "--branch-nu0", bnu0_arg,
-                                 &a->branch_nu0)) != CLI_OK)
+    if (bnu0_arg != NULL && (rc = cli_parse_nu(ctx, "--branch-nu0", bnu0_arg,
+                                               &a->branch_nu0)) != CLI_OK)
       return rc;
     if (!(a->branch_nu0 >= a->nu_min && a->branch_nu0 <= a->nu_max))
       return cli_error(ctx, CLI_USAGE,

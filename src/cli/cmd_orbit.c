@@ -324,9 +324,8 @@ static int orbit_parse(cli_ctx *ctx, int argc, char **argv, orbit_args *a) {
       CLI_OK)
     return rc;
   a->branch_nu0 = 0.0;
-  if (bnu0_arg != NULL &&
-      (rc = cli_parse_positive(ctx, "--branch-nu0", bnu0_arg,
-                               &a->branch_nu0)) != CLI_OK)
+  if (bnu0_arg != NULL && (rc = cli_parse_nu(ctx, "--branch-nu0", bnu0_arg,
+                                             &a->branch_nu0)) != CLI_OK)
     return rc;
   return cli_parse_y0(ctx, y0_arg, a->y0);
 }

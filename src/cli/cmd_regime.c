@@ -238,8 +238,7 @@ static int regime_parse(cli_ctx *ctx, int argc, char **argv, regime_args *a) {
   a->step = 0.01;
   a->span = 120.0;
   if (from_arg != NULL &&
-      (rc = cli_parse_positive(ctx, "--sweep-from", from_arg, &a->nu_from)) !=
-          CLI_OK)
+      (rc = cli_parse_nu(ctx, "--sweep-from", from_arg, &a->nu_from)) != CLI_OK)
     return rc;
   if (step_arg != NULL &&
       (rc = cli_parse_positive(ctx, "--sweep-step", step_arg, &a->step)) !=

@@ -101,7 +101,8 @@ static int stability_parse(cli_ctx *ctx, int argc, char **argv,
   if (range_arg != NULL) {
     if ((rc = cli_parse_interval(
              ctx, "--hopf-range", range_arg, 1, &a->lo, &a->hi,
-             "expected A:B (the step is hopf_step)")) != CLI_OK)
+             "expected A:B (the step is hopf_step)")) != CLI_OK ||
+        (rc = cli_check_nu(ctx, "--hopf-range", range_arg, a->lo, 0)) != CLI_OK)
       return rc;
     if (!(a->lo < nu && nu < a->hi))
       return cli_error(ctx, CLI_USAGE,

@@ -243,11 +243,11 @@ static int observed_key(struct target_ctx *c, const char *name,
                   name, value);
     if (n == 1)
       b = a;
-    if (!(a > 0.0))
+    if (!(a >= CYLSTAB_NU_MIN))
       return fail(c,
-                  "[observed] %s = %.60s: a speed must be > 0 (the model "
-                  "is singular at nu = 0)",
-                  name, value);
+                  "[observed] %s = %.60s: a speed must be >= %g (the model "
+                  "is singular at nu = 0; CYLSTAB_NU_MIN)",
+                  name, value, CYLSTAB_NU_MIN);
     if (!(a <= b))
       return fail(c, "[observed] %s = %.60s: A must not exceed B", name, value);
     cylstab_fit_obs *o = new_obs(c, name);
@@ -280,8 +280,9 @@ static int observed_key(struct target_ctx *c, const char *name,
     if (!split(value, &a, &b, &n, &tail) || n != 1)
       return fail(c, "[observed] %s = '%.60s': expected one speed NU", name,
                   value);
-    if (!(a > 0.0))
-      return fail(c, "[observed] %s = %.60s: a speed must be > 0", name, value);
+    if (!(a >= CYLSTAB_NU_MIN))
+      return fail(c, "[observed] %s = %.60s: a speed must be >= %g", name,
+                  value, CYLSTAB_NU_MIN);
     cylstab_fit_obs *o = new_obs(c, name);
     if (o == NULL)
       return 0;
@@ -297,9 +298,9 @@ static int observed_key(struct target_ctx *c, const char *name,
       if (!split(value, &a, &b, &n, &tail) || n != 2 || tail != NULL)
         return fail(c, "[observed] %s = '%.60s': expected NU:VALUE", name,
                     value);
-      if (!(a > 0.0))
-        return fail(c, "[observed] %s = %.60s: a speed must be > 0", name,
-                    value);
+      if (!(a >= CYLSTAB_NU_MIN))
+        return fail(c, "[observed] %s = %.60s: a speed must be >= %g", name,
+                    value, CYLSTAB_NU_MIN);
       if (!(b > 0.0))
         return fail(c, "[observed] %s = %.60s: the amplitude must be > 0", name,
                     value);
@@ -500,10 +501,10 @@ void cylstab_fit_target_span(const cylstab_fit_target *t, double *lo,
     anchor = fmin(anchor, o->nu_a);
   }
   /* the grid through the lowest observed speed, reaching down to a (but
-   * not to 0) and up to b */
+   * not to 0, nor below CYLSTAB_NU_MIN) and up to b */
   double k = floor((anchor - a) / t->step + 1e-9);
   double first = anchor - k * t->step;
-  while (first <= 0.5 * t->step)
+  while (first <= 0.5 * t->step || first < CYLSTAB_NU_MIN)
     first += t->step;
   double m = ceil((b - first) / t->step - 1e-9);
   *lo = first;

@@ -273,9 +273,9 @@ static const cylstab_param_info table[] = {
     D_(curve_newton_tol, "curve", 0, 1, 1, 1,
        "max-norm of every equation of a curve's defining system accepted "
        "by its Newton corrector (1e-10, as newton_tol)"),
-    D_(curve_nu_min, "curve", 0, INF, 1, 1,
+    D_(curve_nu_min, "curve", CYLSTAB_NU_MIN, INF, 0, 1,
        "curves without --nu-range: the smallest nu (0.5)"),
-    D_(curve_nu_max, "curve", 0, INF, 1, 1,
+    D_(curve_nu_max, "curve", CYLSTAB_NU_MIN, INF, 0, 1,
        "curves without --nu-range: the largest nu (3.5)"),
 };
 
@@ -999,6 +999,13 @@ int cylstab_params_speed(const cylstab_params *p, double nu, double velocity,
   if (!isfinite(nu))
     return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "speed", 0,
                             "the flow speed must be a finite number");
+  if (!(nu >= CYLSTAB_NU_MIN))
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "speed", 0,
+                            "nu = %g: below the smallest accepted speed, nu "
+                            ">= %g (CYLSTAB_NU_MIN: the aerodynamic terms "
+                            "scale like nu^2 and the linearization's tests "
+                            "fail below ~2e-5)",
+                            nu, CYLSTAB_NU_MIN);
   out->nu = nu;
   out->velocity = nu * vs;
   out->Re = out->velocity * p->D / p->nu_air;

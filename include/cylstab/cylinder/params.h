@@ -214,6 +214,26 @@ typedef struct cylstab_derived {
 int cylstab_params_derive(const cylstab_params *p, cylstab_derived *out,
                           cylstab_diag *diag);
 
+/* The smallest accepted flow speed nu. The model is singular at nu = 0
+ * (terms 1/nu), and the aerodynamic terms, R nu^2 and R1 nu^2 beside the
+ * O(1) gravity terms, shrink like nu^2 towards it. Where each derived
+ * quantity breaks with the defaults (measured with cylstab stability and
+ * equilibria): the Routh-Hurwitz count of the linearization agrees with the
+ * eigenvalues down to nu = 2e-5 and not at 1e-5 (the determinant c[6] ~
+ * 0.32 nu^2 of the characteristic polynomial falls below routh_zero_tol =
+ * 1e-10 times its scale: 3 roots in the right half-plane and one on the
+ * axis instead of 2); at 1e-8 the coefficients of the Hessenberg
+ * characteristic polynomial (a matrix with entries 1/nu) are wrong in their
+ * leading digit (c[6] = -1.1e-10 for 6.4e-17); below 1.5e-8 = sqrt(eps) the
+ * aerodynamic terms are lost to rounding beside the gravity terms; from
+ * 1e-50 down the stability query's Hopf scan fails (1e-45 passes);
+ * below 1.2e-153 the pitch attitude R nu^2 cxa and nu^2 itself are subnormal
+ * (the characteristic polynomial "non-finite"), and below 8.9e-310 Sh = 1/(2 pi
+ * nu) is infinite. 1e-4 keeps a factor 5 above the first failure (v = 0.32 mm/s
+ * with l = 1.06 m, Re = 5: far below any speed where the wind-tunnel
+ * coefficients of the model apply). */
+#define CYLSTAB_NU_MIN 1e-4
+
 /* Speed in both forms. */
 typedef struct cylstab_speed {
   double nu, velocity; /* dimensionless, m/s */
@@ -222,7 +242,7 @@ typedef struct cylstab_speed {
 
 /* From nu (velocity <= 0 ignored) or from velocity in m/s (nu <= 0 then).
  * Exactly one must be positive; nu <= 0 is rejected (the model is singular
- * there). */
+ * there), and so is nu < CYLSTAB_NU_MIN (CYLSTAB_ERR_INPUT). */
 int cylstab_params_speed(const cylstab_params *p, double nu, double velocity,
                          cylstab_speed *out, cylstab_diag *diag);
 
