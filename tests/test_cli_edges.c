@@ -355,7 +355,9 @@ static void messages_should_escape_control_bytes(void **state) {
  * found 97 "distinct" equilibria (the residual test was absolute where the
  * yaw equation scales like nu^2). Every speed, single or a range's end, in
  * nu or in m/s (1e-4 m/s is nu = 3.1e-5 here), is refused in one line
- * naming its option and the bound, exit 2, no output file. */
+ * naming its option and the bound, exit 2, no output file; at the bound the
+ * equilibria are the one of every nu (the trivial one: docs/model.md
+ * section 5). */
 static void tiny_speeds_should_be_refused_naming_the_option(void **state) {
   (void)state;
   const char *const cases[][2] = {
@@ -394,6 +396,7 @@ static void tiny_speeds_should_be_refused_naming_the_option(void **state) {
   expect(2, W(":4:", "a speed must be >= 0.0001"), "fit --target %s --out %s",
          in_dir("tiny.ini"), in_dir("tiny.csv"));
   assert_int_equal(access(in_dir("tiny.csv"), F_OK), -1);
+  expect(0, W("1 distinct"), "equilibria --nu 1e-4");
 }
 
 int main(void) {

@@ -112,6 +112,55 @@ static void find_should_match_the_bracketed_roots(void **state) {
   }
 }
 
+/* At equilibrium the yaw row reads R1 nu^2 (my(beta) + mys k gamma/nu^2)
+ * = 0 and the roll row gamma (1 - R czs k) = -R nu^2 cza(beta): the
+ * sideslips are the zeros of a function of beta alone, the same at every
+ * nu, and gamma = -nu^2 my(beta)/(mys k). So the search must find the same
+ * set as nu -> 0 (down to CYLSTAB_NU_MIN), where the yaw row is 1e-8 of its
+ * size at nu ~ 1 and an absolute residual test let 35 of 97 starts through
+ * as distinct roots at nu = 1e-4. Tolerances: the bracket's half spacing
+ * 5e-5 for beta against the grid; 1e-9 for beta between speeds (each a
+ * Newton root to a scaled residual 1e-12 with an O(1) slope of the scaled
+ * yaw row, ~1e-11); gamma within 1e-11 of the closed form (the roll row's
+ * residual 1e-12 with its O(1) restoring coefficient). */
+static void find_should_give_the_same_set_as_nu_tends_to_zero(void **state) {
+  (void)state;
+  const char *sets[2] = {NULL, "mys=200"};
+  const double nus[3] = {CYLSTAB_NU_MIN, 1e-3, 1.7};
+  for (int k = 0; k < 2; k++) {
+    cylstab_model m;
+    model_at(&m, sets[k]);
+    double roots[16];
+    size_t nb = bracket_roots(&m, 1.0, -1.2, 1.2, roots, 16);
+    assert_true(nb == (k == 0 ? 1u : 3u));
+    cylstab_equilibria_opts o;
+    cylstab_equilibria_opts_default(&o);
+    double beta_ref[16];
+    for (int j = 0; j < 3; j++) {
+      double nu = nus[j];
+      cylstab_equilibrium eq[128];
+      size_t nf = 0, nfail = 0;
+      assert_int_equal(cylstab_equilibria_model_find(&m, nu, -1.2, 1.2, 97, &o,
+                                                     eq, 128, &nf, &nfail,
+                                                     NULL),
+                       CYLSTAB_OK);
+      assert_int_equal(nf, nb);
+      for (size_t i = 0; i < nf; i++) {
+        double b = eq[i].x[CYLSTAB_BETA], c[3];
+        assert_true(fabs(b - roots[i]) < 5e-5 + 1e-12);
+        if (j == 0)
+          beta_ref[i] = b;
+        else
+          assert_true(fabs(b - beta_ref[i]) <= 1e-9);
+        cylstab_aero_coeffs(&m.aero, b, c);
+        double gamma = -nu * nu * c[2] / (m.mys * m.k);
+        assert_true(fabs(eq[i].x[CYLSTAB_GAMMA] - gamma) <= 1e-11);
+        assert_true(eq[i].residual <= 1e-12);
+      }
+    }
+  }
+}
+
 static void find_should_reject_bad_input(void **state) {
   (void)state;
   cylstab_model m;
@@ -133,6 +182,7 @@ int main(void) {
       cmocka_unit_test(
           solve_should_find_the_trivial_equilibrium_from_a_perturbed_start),
       cmocka_unit_test(find_should_match_the_bracketed_roots),
+      cmocka_unit_test(find_should_give_the_same_set_as_nu_tends_to_zero),
       cmocka_unit_test(find_should_reject_bad_input),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

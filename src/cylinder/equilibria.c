@@ -36,6 +36,54 @@ static void start_for_beta(const cylstab_model *m, double nu, double beta,
   x[CYLSTAB_BETA] = beta;
 }
 
+/* The search solves the equations of motion with the yaw row divided by
+ * its natural scale, the aerodynamic yaw moment R1 nu^2 (every term of
+ * that row at an equilibrium, R1 nu^2 my(beta) and R1 mys k gamma with
+ * gamma ~ nu^2, has that factor). The roots are the same; what changes is
+ * what eq_tol bounds: the yaw moment relative to its own size instead of in
+ * absolute units. Without it, near nu -> 0 where the row vanishes like
+ * nu^2 (2.5e-11 at nu = 1e-5), any sideslip passed eq_tol = 1e-12 within a
+ * few hundredths of a rad: 97 starts gave 97 "distinct" equilibria at nu =
+ * 1e-5 (35 at 1e-4, 7 at 5e-4) where the model has the nu-independent set
+ * of zeros of my(beta) (1 - R czs k) - R mys k cza(beta) (1, the trivial
+ * one, with the defaults). The other rows (kinematics, and the pitch and
+ * roll equations with their O(1) restoring term -theta, -gamma) keep
+ * scale 1. */
+typedef struct scaled_ode {
+  cylstab_ode base;
+  double inv_yaw; /* 1 / (R1 nu^2), or 1 where that is not a normal number */
+} scaled_ode;
+
+static int scaled_rhs(double t, const double *y, double p, double *f,
+                      void *user) {
+  const scaled_ode *s = user;
+  int rc = s->base.rhs(t, y, p, f, s->base.user);
+  f[CYLSTAB_DBETA] *= s->inv_yaw;
+  return rc;
+}
+
+static int scaled_jac(double t, const double *y, double p, double *jac,
+                      void *user) {
+  const scaled_ode *s = user;
+  (void)p;
+  if (cylstab_ode_jacobian(&s->base, t, y, jac) != CYLSTAB_OK)
+    return 1;
+  for (size_t j = 0; j < CYLSTAB_NSTATE; j++)
+    jac[CYLSTAB_DBETA + j * CYLSTAB_NSTATE] *= s->inv_yaw;
+  return 0;
+}
+
+static void scaled_ode_init(const cylstab_model *model, double nu,
+                            scaled_ode *s, cylstab_ode *ode) {
+  cylstab_model_ode(model, nu, &s->base);
+  double scale = model->R1 * nu * nu;
+  s->inv_yaw = isnormal(scale) && isnormal(1.0 / scale) ? 1.0 / scale : 1.0;
+  *ode = s->base;
+  ode->rhs = scaled_rhs;
+  ode->jac = scaled_jac;
+  ode->user = s;
+}
+
 static double dist_inf(const double *a, const double *b, size_t n) {
   double d = 0.0;
   for (size_t i = 0; i < n; i++)
@@ -69,8 +117,9 @@ int cylstab_equilibria_model_find(const cylstab_model *model, double nu,
   int st = cylstab_equilibria_solver_create(CYLSTAB_NSTATE, opts, &s, diag);
   if (st != CYLSTAB_OK)
     return st;
+  scaled_ode sc;
   cylstab_ode ode;
-  cylstab_model_ode(model, nu, &ode);
+  scaled_ode_init(model, nu, &sc, &ode);
   /* Collected roots (kept locally so that dedup sees all of them). */
   size_t cap = n_starts + 1, nr = 0;
   cylstab_equilibrium *roots = calloc(cap, sizeof *roots);

@@ -176,7 +176,9 @@ static const cylstab_param_info table[] = {
      0, 0, 0, 0, 0,
      "CVODE linear multistep method: adams (non-stiff, default) or bdf", NULL},
     D_(eq_tol, "solver", 0, 1, 1, 1,
-       "equilibria: residual max-norm accepted from KINSOL (1e-12)"),
+       "equilibria: residual max-norm accepted from KINSOL, the yaw "
+       "equation in units of its aerodynamic moment R1 nu^2, which vanishes "
+       "like nu^2 (1e-12)"),
     L_(eq_max_iter, "solver", 1, 1e6,
        "equilibria: Newton iterations per start (100)"),
     D_(eq_dedup_tol, "solver", 0, 1, 1, 1,

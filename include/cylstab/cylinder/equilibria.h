@@ -15,12 +15,17 @@
 /* One equilibrium of the cylinder. */
 typedef struct cylstab_equilibrium {
   double x[CYLSTAB_NSTATE];
-  double residual; /* max-norm of the right-hand side at x */
+  double residual; /* max-norm of the right-hand side at x, the yaw row
+                      in units of its aerodynamic moment R1 nu^2: the
+                      number compared with ftol (eq_tol) */
   int trivial;     /* gamma = beta = 0 (to dedup_tol) */
   size_t n_starts; /* starts that converged to it */
 } cylstab_equilibrium;
 
 /* Every equilibrium of the model at nu with beta in [beta_lo, beta_hi]:
+ * the equations with the yaw row divided by R1 nu^2 (so that opts->ftol
+ * bounds the yaw moment relative to its size, which vanishes like nu^2;
+ * the roots are those of the equations), by
  * KINSOL from n_starts starting points (beta on an equally spaced grid,
  * theta and gamma from the equilibrium relations of system (10) for that
  * beta, rates 0), plus the trivial state; roots outside the beta range
