@@ -93,8 +93,23 @@ static void target_should_refuse_bad_files_naming_the_line(void **state) {
       {"[free]\nmu = 0.2:10\n[observed]\nedge.yaw-only.wobble = 2.3\n", 4,
        "edge.R1.R2"},
       {"[free]\ndelta = -5:400\n[observed]\nbeating = 2.6\n", 2, "delta"},
-      {"[free]\nmass = 1:6\n[observed]\nbeating = 0\n", 4, "> 0"},
-      {"[free]\nmass = 1:6\n[observed]\nbeating = -2:3\n", 4, "> 0"},
+      {"[free]\nmass = 1:6\n[observed]\nbeating = 0\n", 4, ">= 0.0001"},
+      {"[free]\nmass = 1:6\n[observed]\nbeating = -2:3\n", 4, ">= 0.0001"},
+      /* below CYLSTAB_NU_MIN; sweeps beyond map_max_rows (each evaluation
+       * failed with "bad speed grid 2.6:inf", exit 0; a step of 1e-300
+       * looped for ever placing the grid's first speed) */
+      {"[free]\nmass = 1:6\n[observed]\nbeating = 5e-5\n", 4, ">= 0.0001"},
+      {"[free]\nmass = 1:6\n[observed]\nbeating = 2.6:1e308\n", 4,
+       "more than map_max_rows = 100000"},
+      {"[free]\nmass = 1:6\n[observed]\nedge.yaw-only.constant-roll = "
+       "1e300\n",
+       4, "below the resolution of a double"},
+      {"[free]\nmass = 1:6\n[fit]\nstep = 1e-300\n[observed]\nbeating = "
+       "0.3:0.5\n",
+       6, "more than map_max_rows"},
+      {"[free]\nmass = 1:6\n[fit]\nstep = 1e-300\n[observed]\nbeating = "
+       "0.3\n",
+       6, "below the resolution of a double"},
       {"[free]\nmass = 1:6\n[observed]\nbeating = 2.6\nbeating = 2.7\n", 5,
        "twice"},
       {"[free]\nmass = 1:6\nmass = 2:3\n[observed]\nbeating = 2.6\n", 3,

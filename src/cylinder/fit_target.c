@@ -479,6 +479,33 @@ int cylstab_fit_target_load_file(cylstab_fit_target *t, FILE *f,
     line = c->rd.line;
     msg = "nothing observed: an [observed] section is required";
   }
+  /* the sweep of every evaluation covers the observed speeds at [fit] step:
+   * bounded like any map grid (beating = 2.6:1e308 was accepted and each
+   * evaluation failed with "bad speed grid 2.6:inf", exit 0) */
+  if (st == CYLSTAB_OK) {
+    double lo, hi;
+    cylstab_fit_target_span(&c->t, &lo, &hi);
+    double rows = (hi - lo) / c->t.step + 1.0;
+    if (!(isfinite(rows) && rows <= (double)base->map_max_rows)) {
+      st = CYLSTAB_ERR_INPUT;
+      line = c->rd.line;
+      snprintf(c->msg, sizeof c->msg,
+               "the observed speeds need a sweep of nu over [%g, %g] at "
+               "[fit] step = %g: %.3g speeds, more than map_max_rows = %ld "
+               "(narrow the speeds or raise the step)",
+               lo, hi, c->t.step, rows, base->map_max_rows);
+      msg = c->msg;
+    } else if (!(lo + c->t.step > lo && hi > lo)) {
+      st = CYLSTAB_ERR_INPUT;
+      line = c->rd.line;
+      snprintf(c->msg, sizeof c->msg,
+               "the observed speeds reach nu = %g, where [fit] step = %g is "
+               "below the resolution of a double: no sweep (accepted: "
+               "speeds with speed + step > speed)",
+               hi, c->t.step);
+      msg = c->msg;
+    }
+  }
   if (st != CYLSTAB_OK) {
     st = cylstab_diag_set(diag, st, "fit", line, "%.200s:%d: %s", path, line,
                           msg);
@@ -504,8 +531,9 @@ void cylstab_fit_target_span(const cylstab_fit_target *t, double *lo,
    * not to 0, nor below CYLSTAB_NU_MIN) and up to b */
   double k = floor((anchor - a) / t->step + 1e-9);
   double first = anchor - k * t->step;
-  while (first <= 0.5 * t->step || first < CYLSTAB_NU_MIN)
-    first += t->step;
+  double floor_nu = fmax(0.5 * t->step, CYLSTAB_NU_MIN);
+  if (first <= floor_nu) /* in one go: a loop of steps of 1e-300 never ends */
+    first += (floor((floor_nu - first) / t->step) + 1.0) * t->step;
   double m = ceil((b - first) / t->step - 1e-9);
   *lo = first;
   *hi = first + (m < 1.0 ? 1.0 : m) * t->step;

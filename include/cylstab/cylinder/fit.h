@@ -188,9 +188,11 @@ void cylstab_fit_target_default(cylstab_fit_target *t);
  * bounds are checked against each key's accepted range, and the key must
  * be numeric: cylstab_params_check_numeric). Bad input: CYLSTAB_ERR_INPUT
  * with "FILE:LINE: message" in diag (unknown key, section or regime, a
- * malformed value, a bound outside the key's range, a speed <= 0, an edge
- * between regimes that are not neighbours, a key given twice, no free
- * parameter or no observation); t unchanged then. */
+ * malformed value, a bound outside the key's range, a speed below
+ * CYLSTAB_NU_MIN, an edge between regimes that are not neighbours, a key
+ * given twice, no free parameter or no observation, observed speeds whose
+ * sweep at [fit] step needs more than base->map_max_rows speeds or a step
+ * below their resolution); t unchanged then. */
 int cylstab_fit_target_load(cylstab_fit_target *t, const char *path,
                             const cylstab_params *base, cylstab_diag *diag);
 
