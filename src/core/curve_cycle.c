@@ -36,6 +36,25 @@
  * g_kappa]. LPC curves need the kernel form: there F_XT alone is singular,
  * so eliminating the orbit at fixed (p, q) would not work.
  *
+ * Convergence, on the residual or on the correction (as AUTO judges it on
+ * the corrections, MatCont on both). The shooting, phase and arclength
+ * rows reach newton_tol like the shooter's; the condition's rows need not:
+ * they are a function of the monodromy, whose entries carry the
+ * integration noise of the variational flows (CVODE re-chooses its steps
+ * when x_0 moves), and that noise grows along some curves far beyond
+ * rtol. On the NS curve of the cylinder in (nu, delta) at rtol 1e-12:
+ * perturbing x_0 by 1e-13 relative moves entries of M by 1.5e-10 at
+ * delta = 88 and 2.2e-9 at delta = 17 (|M| ~ 1.8; 4e-10 at rtol 1e-13,
+ * 1.6e-11 at 1e-14), and G by 1e-10 and 3e-9: the condition's residual
+ * stayed at 1e-10..7e-9 while the Newton corrections were 1e-11..5e-11,
+ * each correction step failed after newton_max_iter iterations and the
+ * curve stopped at delta = 17.3. So an iterate is also converged when the
+ * correction that produced it was at most newton_tol in the arclength
+ * norm and the noise-free rows are within newton_tol: the point is then
+ * fixed to newton_tol, the condition's residual being its noise (the same
+ * points corrected with flows at rtol 1e-14 move by < 4.1e-11 in nu and
+ * reach residuals ~1e-12; tests/slow/test_model_curve.c checks one).
+ *
  * References (phase x_ref, K_ref, the borders) are those of an earlier
  * point: x_ref is updated at every accepted point, K_ref and the borders
  * only when they have drifted (the columns of K, Phi, Psi grow beyond
@@ -94,6 +113,9 @@ typedef struct cyc_sys {
   int valid, kvalid;
   double *xend, *Phi, *zp, *zq, *F, *Fz, *M, *f0, *K, *D0;
   double res;
+  /* the weighted norm of the last Newton correction of the last
+   * correction (0 when none was needed) */
+  double step;
   double mre[NMAX], mim[NMAX];
   /* work */
   double *Q, *xa, *xb, *U, *MU0, *MU1, *zt, *mt, *rhs;
@@ -381,9 +403,11 @@ static int c_correct(void *self, const double *z_pred, const double *t,
   double *u = c->rhs; /* the iterate, nz values */
   memcpy(u, z_pred, nz * sizeof *u);
   double gpred[2] = {0, 0}, a_prev[3] = {0, 0, 0};
+  double step_last = HUGE_VAL; /* weighted norm of the last correction */
   int have_pred = 0, fresh_last = 0;
   long it = 0;
   c->S_recent = 0;
+  c->step = 0.0;
   cylstab_diag d;
   cylstab_diag_clear(&d);
   for (;; it++) {
@@ -401,7 +425,14 @@ static int c_correct(void *self, const double *z_pred, const double *t,
       r += w[k] * t[k] * (u[k] - z_pred[k]);
     double rF = max_abs(c->F, c->mn + 1), rg = max_abs(g, ng);
     c->res = fmax(fmax(rF, rg), fabs(r));
-    if (c->res <= c->opts->newton_tol) {
+    /* converged: every row within newton_tol, or (the condition's rows at
+     * their noise floor) the last correction moved the point by at most
+     * newton_tol in the weighted norm while the rows free of that noise
+     * (shooting, phase, arclength) are within newton_tol */
+    int conv = c->res <= c->opts->newton_tol ||
+               (step_last <= c->opts->newton_tol &&
+                fmax(rF, fabs(r)) <= c->opts->newton_tol);
+    if (conv) {
       *iters = it;
       *res = c->res;
       memcpy(z, u, nz * sizeof *z);
@@ -496,10 +527,16 @@ static int c_correct(void *self, const double *z_pred, const double *t,
                               it, cylstab_curve_kind_name(c->kind));
     }
     curve_lu_solve(A, nr, piv, b, 0);
-    for (size_t k = 0; k < N; k++)
-      u[k] += c->D0[k] + c->K[k] * b[0] + c->K[k + N] * b[1];
+    double du2 = ns ? w[c->ik] * b[2] * b[2] : 0.0;
+    for (size_t k = 0; k < N; k++) {
+      double dk = c->D0[k] + c->K[k] * b[0] + c->K[k + N] * b[1];
+      u[k] += dk;
+      du2 += w[k] * dk * dk;
+    }
     if (ns)
       u[c->ik] += b[2];
+    step_last = sqrt(du2);
+    c->step = step_last;
     for (size_t rr = 0; rr < ng; rr++) {
       size_t e = sel_entry(c, rr);
       gpred[rr] = g[rr] + (use_d0 ? dG[e] : 0.0) + c->S[e * 3] * b[0] +
@@ -711,6 +748,7 @@ static int c_fill(void *self, const double *z, cylstab_curve_point *pt,
   o->period = z[c->iT];
   memcpy(o->x, z, mn * sizeof *z);
   o->residual = c->res;
+  pt->correction = c->step;
   o->trivial = sorted_multipliers(c, o->mult_re, o->mult_im);
   o->trivial_error =
       hypot(o->mult_re[o->trivial] - 1.0, o->mult_im[o->trivial]);

@@ -139,7 +139,13 @@ typedef struct cylstab_curve_opts {
   int direction;           /* +1: the way q grows at the start (p if the curve
                               starts parallel to the p axis), -1, 0 both */
   double locate_tol;       /* special points: bracket width in arclength */
-  double newton_tol;       /* max-norm of every equation accepted */
+  double newton_tol;       /* max-norm of every equation accepted; cycle
+                              curves also accept a point whose last Newton
+                              correction was at most newton_tol in the
+                              arclength norm with the shooting, phase and
+                              arclength rows within newton_tol (the
+                              monodromy's condition at its integration
+                              noise: see curve_cycle.c) */
   long newton_max_iter;
   double start_tol;       /* correcting the start at fixed q may move p by at
                              most start_tol max(1, |p|) */
@@ -185,6 +191,9 @@ typedef struct cylstab_curve_point {
   double dp_ds, dq_ds; /* tangent, in the weighted norm of the curve */
   long newton_iters;   /* iterations of the correction that gave it */
   double residual;     /* max-norm of the defining system there */
+  double correction;   /* cycle curves: weighted norm of the last Newton
+                          correction of that solve (0: none needed); 0 on
+                          Hopf curves */
   /* The state: the equilibrium (m = 1, period 2 pi / omega) on a Hopf
    * curve, the orbit (its m segment starts, period, Floquet multipliers
    * sorted by decreasing modulus, trivial, n_unstable, stable) on a cycle
