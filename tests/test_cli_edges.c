@@ -399,6 +399,35 @@ static void tiny_speeds_should_be_refused_naming_the_option(void **state) {
   expect(0, W("1 distinct"), "equilibria --nu 1e-4");
 }
 
+/* Hostile values for the newer verbs' options (map --par, record): a
+ * step of 1e-300 was refused with its row count printed in 301 digits; a
+ * gyroscope or accelerometer scale of 1e-320 made every sample infinite
+ * ("sample 0 is not finite", naming no option). */
+static void hostile_values_should_be_named_in_one_short_line(void **state) {
+  (void)state;
+  expect(2, W("--par mu=1:2:1e-300", "1e+300 rows, more than map_max_rows"),
+         "map --nu 2.2:2.3:0.05 --par mu=1:2:1e-300 --out %s",
+         in_dir("hostile.csv"));
+  assert_true(strlen(err_text) < 300);
+  assert_int_equal(access(in_dir("hostile.csv"), F_OK), -1);
+  expect(0, NULL, "simulate --format gy521 --nu 2.28 --samples 400 --out %s",
+         in_dir("rec2.txt"));
+  expect(2, W("--gyro-scale", "is inf rad/s", "accepted"),
+         "record %s --nu 2.28 --gyro-scale 1e-320", in_dir("rec2.txt"));
+  expect(2, W("--accel-scale", "is inf g", "accepted"),
+         "record %s --nu 2.28 --accel-scale 1e-320", in_dir("rec2.txt"));
+  assert_int_equal(out_text[0], '\0');
+  /* the sample spacing of a simulated record: 1e-320 s and 1e300 s were
+   * taken and the integration failed (exit 1, "at t = -nan") */
+  const char *dts[] = {"1e-320", "1e-4", "1e300", "2"};
+  for (size_t i = 0; i < 4; i++) {
+    expect(2, W("--dt-s", "accepted [0.001, 1.0326"),
+           "simulate --format gy521 --nu 2.28 --samples 100 --dt-s %s --out %s",
+           dts[i], in_dir("hostile.txt"));
+    assert_int_equal(access(in_dir("hostile.txt"), F_OK), -1);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(map_failure_should_name_the_speed_once),
@@ -413,6 +442,7 @@ int main(void) {
       cmocka_unit_test(readers_should_read_subnormal_numbers),
       cmocka_unit_test(record_reader_should_refuse_what_is_not_a_record),
       cmocka_unit_test(tiny_speeds_should_be_refused_naming_the_option),
+      cmocka_unit_test(hostile_values_should_be_named_in_one_short_line),
   };
   return cmocka_run_group_tests(tests, setup_dir, remove_dir);
 }

@@ -201,6 +201,18 @@ static int gy_parse(cli_ctx *ctx, int argc, char **argv, gy_args *a) {
       return cli_error(ctx, CLI_USAGE, "--time-unit '%s': accepted: ms, s",
                        tu_arg);
   }
+  /* the sample spacing: at least the resolution of the time column (1 ms
+   * as millis(), 1 us in s), at most half the pendulum period pi/w0 (a
+   * slower record aliases the swing); 1e-320 and 1e300 were taken and the
+   * integration failed, exit 1, "at t = -nan" */
+  double dt_min = a->g.time_ms ? 1e-3 : 1e-6;
+  double dt_max = 3.14159265358979323846 / sqrt(ctx->params.g / ctx->params.l);
+  if (!(a->g.dt_s >= dt_min && a->g.dt_s <= dt_max))
+    return cli_error(ctx, CLI_USAGE,
+                     "--dt-s %s: accepted [%g, %s] s (the resolution of the "
+                     "time column in %s; half the pendulum period pi/w0)",
+                     cli_n(a->g.dt_s).s, dt_min, cli_n(dt_max).s,
+                     a->g.time_ms ? "ms" : "s");
   if (a->axes != NULL) {
     cylstab_record_format f;
     cylstab_record_format_default(&f);

@@ -53,7 +53,7 @@ int cylstab_mapgrid_add_axis(cylstab_mapgrid *g, const char *key, double a,
   if (n == 0 || !(rows <= (double)max_rows))
     return cylstab_diag_set(
         diag, CYLSTAB_ERR_INPUT, "grid", 0,
-        "%s=%g:%g:%g: %.0f rows, more than map_max_rows "
+        "%s=%g:%g:%g: %.10g rows, more than map_max_rows "
         "= %zu (raise it with --set map_max_rows=N to "
         "mean it)",
         key, a, b, step, n == 0 ? floor((b - a) / step) + 1.0 : rows, max_rows);

@@ -206,6 +206,22 @@ int cylstab_record_read(FILE *in, const char *name,
                                                           : 1.0;
   if (fmt->gyro_units == CYLSTAB_GYRO_COUNTS)
     out->full_scale = CYLSTAB_REC_COUNT_MAX * to_rad;
+  /* scales whose full scale is not a normal number (gyro_scale = 1e-320:
+   * every rate infinite, "sample 0 is not finite", naming no option) */
+  if (fmt->gyro_units == CYLSTAB_GYRO_COUNTS && !isnormal(out->full_scale))
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "record", 0,
+                            "--gyro-scale %g: the full scale of %d counts is "
+                            "%g rad/s (accepted: a scale whose full scale is "
+                            "a finite, normal number)",
+                            fmt->gyro_scale, CYLSTAB_REC_COUNT_MAX,
+                            out->full_scale);
+  if (out->has_acc && !isnormal(CYLSTAB_REC_COUNT_MAX / fmt->accel_scale))
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "record", 0,
+                            "--accel-scale %g: the full scale of %d counts is "
+                            "%g g (accepted: a scale whose full scale is a "
+                            "finite, normal number)",
+                            fmt->accel_scale, CYLSTAB_REC_COUNT_MAX,
+                            CYLSTAB_REC_COUNT_MAX / fmt->accel_scale);
   char line[4096];
   char *fields[CYLSTAB_REC_MAX_COLUMNS + 1];
   size_t lineno = 0, cap = 0, data_lines = 0, skipped = 0, len;
