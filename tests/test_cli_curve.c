@@ -276,6 +276,84 @@ static void curve_hopf_in_delta_should_be_a_vertical_line(void **state) {
 
 /* Bad input: exit 2, one line naming the argument, no file; a start that
  * cannot be had: exit 1, one line saying where and why, no file. */
+/* continue --par KEY --from hopf: a failure names the parameter the Hopf
+ * point and the cycle are counted in (mu here, the speed fixed at nu =
+ * 2.87), never "nu =" for a value of mu. The roll Hopf point in mu at nu =
+ * 2.87 is mu_H = 2.9119 (hopf --par); the normal form puts the cycle of
+ * amplitude hopf_start_amp on the side of smaller mu (l1 < 0, dRe/dmu < 0),
+ * outside --range 2.911:2.95: exit 1, one line. */
+static void continue_par_from_hopf_should_name_the_parameter(void **state) {
+  (void)state;
+  const char *out = support_cli_path(&C, "hopf_par.csv");
+  int rc = support_cli_run(&C,
+                           "continue --par mu --range 2.911:2.95 --nu 2.87 "
+                           "--from hopf --par0 2.92 --out %s",
+                           out);
+  const char *nl = strchr(C.err, '\n');
+  if (rc != 1 || strstr(C.err, "the Hopf point mu = 2.91") == NULL ||
+      strstr(C.err, "lies at mu = 2.91") == NULL ||
+      strstr(C.err, "(at nu = 2.87)") == NULL ||
+      strstr(C.err, "nu = 2.91") != NULL || nl == NULL || nl[1] != '\0' ||
+      exists(out))
+    fail_msg("exit %d, stderr '%s'", rc, C.err);
+}
+
+/* The NS angle is the argument of the critical multipliers, never a NaN:
+ * the NS curve in (nu, delta) through the default branch's NS point nu =
+ * 2.767 ends at a 1:1 resonance R1 at delta ~ 66.8 (docs/curves.md), where
+ * the pair reaches +1 and turns real (kappa = cos(angle) > 1 past it). Every
+ * row's angle is a number in [0, pi]; the R1 row's is 0 to 1e-3 (0 where
+ * its kappa >= 1: a real positive pair; else the location in arclength to
+ * cont_locate_tol leaves it within sqrt(2 |kappa - 1|) of 0); the JSON
+ * points carry kappa, consistent with the angle (cos(angle) = kappa to
+ * 1e-12 where |kappa| <= 1). */
+static void curve_ns_angle_should_be_a_number_at_r1(void **state) {
+  (void)state;
+  const char *csv = support_cli_path(&C, "ns_r1.csv");
+  assert_int_equal(support_cli_run(&C,
+                                   "curve ns --nu0 2.767 --par delta --range "
+                                   "60:90 --out %s --json",
+                                   csv),
+                   0);
+  cJSON *j = json_out();
+  cJSON *pts = cJSON_GetObjectItem(j, "points");
+  assert_true(cJSON_GetArraySize(pts) > 2);
+  int n_r1 = 0;
+  cJSON *sp;
+  cJSON_ArrayForEach(sp, cJSON_GetObjectItem(j, "special_points")) {
+    if (strcmp(cJSON_GetObjectItem(sp, "type")->valuestring, "R1") != 0)
+      continue;
+    n_r1++;
+    double ang = support_json_num(sp, "angle"),
+           kappa = support_json_num(sp, "kappa");
+    fprintf(stderr, "R1 at delta %.10g: angle %.3g, kappa - 1 = %.3g\n",
+            support_json_num(sp, "delta"), ang, kappa - 1.0);
+    assert_true(isfinite(ang) && isfinite(kappa));
+    assert_true(ang >= 0.0 && ang < 1e-3);
+    if (kappa >= 1.0)
+      assert_true(ang == 0.0);
+  }
+  assert_int_equal(n_r1, 1);
+  cJSON *pt;
+  cJSON_ArrayForEach(pt, pts) {
+    double ang = support_json_num(pt, "angle"),
+           kappa = support_json_num(pt, "kappa");
+    assert_true(ang >= 0.0 && ang <= acos(-1.0));
+    if (fabs(kappa) <= 1.0)
+      assert_true(fabs(cos(ang) - kappa) < 1e-12);
+  }
+  cJSON_Delete(j);
+  static char text[1 << 16];
+  support_slurp(csv, text, sizeof text);
+  assert_null(strstr(text, "nan"));
+  size_t n = csv_rows(text);
+  assert_true(n > 2);
+  for (size_t i = 0; i < n; i++) {
+    double ang = csv_num(text, i, "angle");
+    assert_true(ang >= 0.0 && ang <= acos(-1.0));
+  }
+}
+
 static void curve_bad_input_should_exit_2_and_failures_1(void **state) {
   (void)state;
   const char *cases[][3] = {
@@ -352,6 +430,8 @@ int main(void) {
       cmocka_unit_test(curve_hopf_should_agree_with_hopf_at_fixed_key),
       cmocka_unit_test(curve_hopf_in_delta_should_be_a_vertical_line),
       cmocka_unit_test(curve_bad_input_should_exit_2_and_failures_1),
+      cmocka_unit_test(continue_par_from_hopf_should_name_the_parameter),
+      cmocka_unit_test(curve_ns_angle_should_be_a_number_at_r1),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

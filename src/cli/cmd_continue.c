@@ -93,13 +93,14 @@ static const char *help =
 
 typedef struct progress_ctx {
   size_t count;
+  const char *name; /* the branch's parameter: nu, or the --par KEY */
 } progress_ctx;
 
 static void progress(const cylstab_cont_point *pt, void *data) {
   progress_ctx *pc = data;
   pc->count++;
-  fprintf(stderr, "\rcylstab: continue: %zu points, nu = %.6f, period %.6f  ",
-          pc->count, pt->orbit.p, pt->orbit.period);
+  fprintf(stderr, "\rcylstab: continue: %zu points, %s = %.6g, period %.6f  ",
+          pc->count, pc->name, pt->orbit.p, pt->orbit.period);
 }
 
 typedef struct continue_args {
@@ -265,7 +266,7 @@ static int continue_run(const cli_ctx *ctx, const continue_args *a,
   cylstab_cont_opts co;
   cylstab_cont_opts_from_params(&ctx->params, a->a, a->b, &co);
   co.direction = r->direction;
-  progress_ctx pc = {0};
+  progress_ctx pc = {0, a->par != NULL ? a->par : "nu"};
   int show = cli_stderr_is_tty();
   if (show) {
     co.progress = progress;

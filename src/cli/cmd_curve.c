@@ -73,8 +73,9 @@ static const char *help =
     "first\n"
     "                    Lyapunov coefficient: < 0 supercritical); ns: "
     "period,angle\n"
-    "                    (tau; the multipliers' angle, rad); lpc, pd: "
-    "period; then\n"
+    "                    (tau; the multipliers' argument, rad: 0 or pi "
+    "past R1/R2);\n"
+    "                    lpc, pd: period; then\n"
     "                    label: empty, or the codimension-two point: "
     "hopf: GH (l1 =\n"
     "                    0), BT (omega -> 0), HH (a second pair on the "
@@ -88,11 +89,11 @@ static const char *help =
     "                    closes), located to cont_locate_tol in arclength\n"
     "  --json            {\"type\", \"par\", \"nu_range\", \"range\", "
     "\"points\": [{\"nu\", KEY,\n"
-    "                    ...}], \"special_points\": [{\"type\", \"nu\", "
-    "KEY, ...,\n"
-    "                    \"located\"}], \"end\": [{\"direction\", "
-    "\"type\" (range, closed,\n"
-    "                    neutral, max_points, failure), \"reason\"}], "
+    "                    ..., ns: \"kappa\"}], \"special_points\": "
+    "[{\"type\", \"nu\", KEY,\n"
+    "                    ..., \"located\"}], \"end\": [{\"direction\", "
+    "\"type\" (range,\n"
+    "                    closed, neutral, max_points, failure), \"reason\"}], "
     "\"newton_iters\"}\n"
     "Steps, tolerances: curve_ds, curve_ds_min, curve_ds_max, "
     "curve_max_points,\n"
@@ -447,6 +448,18 @@ static const char *csv_label(const cylstab_curve_point *pt) {
   }
 }
 
+/* The NS angle printed: the argument of the critical multipliers, in
+ * [0, pi], from the defining system's kappa = cos(angle). Where the pair
+ * has turned real (|kappa| > 1, a neutral saddle mu, 1/mu: past an R1 or
+ * R2, as the step end of one detected but not located is) the argument of
+ * that real pair: 0 (kappa > 1) or pi (kappa < -1), never a NaN for a
+ * point that has a kappa. Inside [-1, 1] the core's angle, bit for bit. */
+static double ns_angle(const cylstab_curve_point *pt) {
+  if (!isfinite(pt->kappa))
+    return pt->angle;
+  return acos(fmax(-1.0, fmin(1.0, pt->kappa)));
+}
+
 static void row(cli_csv *c, int kind, const cylstab_curve_point *pt) {
   cli_csv_num(c, pt->p);
   cli_csv_num(c, pt->q);
@@ -456,7 +469,7 @@ static void row(cli_csv *c, int kind, const cylstab_curve_point *pt) {
   } else {
     cli_csv_num(c, pt->orbit.period);
     if (kind == CYLSTAB_CURVE_NS)
-      cli_csv_num(c, pt->angle);
+      cli_csv_num(c, ns_angle(pt));
   }
 }
 
@@ -493,8 +506,10 @@ static void add_values(cJSON *o, int kind, const char *key,
     cJSON_AddNumberToObject(o, "l1", pt->l1);
   } else {
     cJSON_AddNumberToObject(o, "period", pt->orbit.period);
-    if (kind == CYLSTAB_CURVE_NS)
-      cJSON_AddNumberToObject(o, "angle", pt->angle);
+    if (kind == CYLSTAB_CURVE_NS) {
+      cJSON_AddNumberToObject(o, "angle", ns_angle(pt));
+      cJSON_AddNumberToObject(o, "kappa", pt->kappa);
+    }
   }
 }
 

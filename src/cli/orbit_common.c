@@ -153,6 +153,11 @@ int cli_orbit_from_hopf_quiet(const cli_ctx *ctx, cli_orbit_env *env,
   }
   *h = hp[best];
   free(hp);
+  /* under --par the points are in KEY at the fixed speed: say which */
+  const char *pn = PNAME(env);
+  char at[64] = "";
+  if (env->pm != NULL)
+    snprintf(at, sizeof at, " (at nu = %s)", cli_n(env->pm->nu).s);
   /* amplitude: x - x_H = 2 r Re(q e^{i phi}) has max-norm 2 r max|q_k| */
   double qmax = 0.0;
   for (size_t k = 0; k < h->n; k++)
@@ -164,18 +169,18 @@ int cli_orbit_from_hopf_quiet(const cli_ctx *ctx, cli_orbit_env *env,
   if (!(p > a && p < b))
     return why_set(CLI_FAIL, why, why_len,
                    "--from hopf: the cycle of amplitude hopf_start_amp = "
-                   "%g born at the Hopf point nu = %.10g lies at nu = "
-                   "%.10g, outside the range [%g, %g]",
-                   ctx->params.hopf_start_amp, h->p, p, a, b);
+                   "%g born at the Hopf point %s = %.10g lies at %s = "
+                   "%.10g, outside the range [%g, %g]%s",
+                   ctx->params.hopf_start_amp, pn, h->p, pn, p, a, b, at);
   memset(o, 0, sizeof *o);
   st = cylstab_periodic_guess_hopf(h, p, env->popts.segments, o, &diag);
   if (st == CYLSTAB_OK)
     st = cylstab_periodic_solve(env->s, o, &diag);
   if (st != CYLSTAB_OK)
     return why_set(CLI_FAIL, why, why_len,
-                   "--from hopf: no periodic orbit at nu = %.10g next to "
-                   "the Hopf point nu = %.10g (l1 = %.6g): %s",
-                   p, h->p, h->l1, diag.message);
+                   "--from hopf: no periodic orbit at %s = %.10g next to "
+                   "the Hopf point %s = %.10g (l1 = %.6g)%s: %s",
+                   pn, p, pn, h->p, h->l1, at, diag.message);
   return CLI_OK;
 }
 
