@@ -7,25 +7,33 @@
  *           profiles), then with the one-at-a-time profiles (--quick);
  *   fit-4   mu, delta, mass, Jy free, the Section-4 target of
  *           analyses/calibration (yaw-only 0.5-1.0, constant roll at
- *           2.28, the edge at 2.30, beating 2.32-3.0), the fit alone;
- *   lhs-4   the best of CYLSTAB_BENCH_LHS (default 2000) Latin-hypercube
- *           sets of the same four within the same bounds, evaluated with
- *           the same misfit, beside fit-4's best misfit (skipped when
- *           CYLSTAB_BENCH_LHS=0).
- * Each row: evaluations, seconds per evaluation, wall time. The machine is
- * shared: the load average is printed with the rows.
- *
- * One run (2 threads, nice 10, load 8-18, 491 s of CPU in all): fit-2 100
- * evaluations in 15.3 s, misfit 12.11 (the target: under 30 s); fit-4 201
- * in 465 s (under 10 minutes), misfit 25.24, search 24.52; lhs-4 the best
- * of 2000 at 17.82, so at its default budget fit-4 does NOT beat the
- * Latin-hypercube sample on this staircase-shaped misfit
- * (analyses/calibration/README.md, section 4). */
+ *           2.28, the edge at 2.30, beating 2.32-3.0), the fit alone at
+ *           the default budget;
+ * and, opt-in (CYLSTAB_BENCH_LHS=N, N > 0: they take tens of minutes), the
+ * brute-force comparison:
+ *   lhs-4   the best of N Latin-hypercube sets of the same four within the
+ *           same bounds, evaluated with the same misfit, beside fit-4;
+ *   fit-6   the full Section-4 fit: czs in [1, 4] and mys in [0.5, 2] free
+ *           too (analyses/calibration/section4.ini);
+ *   lhs-6   the best of N Latin-hypercube sets of those six, beside fit-6.
+ * Each row: evaluations, seconds per evaluation, wall and CPU time (of the
+ * process: user + system of every thread), misfit. The comparison is of
+ * the misfits as the search saw them (misfit_search; the rows show the
+ * best set's misfit with every edge solved). The machine is shared: the
+ * load average is printed with the rows. Measured figures:
+ * analyses/calibration/README.md, section 4. */
 #include "cylstab/cylinder/fit.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
+
+static double cpu_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
 
 static int load(const char *text, const cylstab_params *p,
                 cylstab_fit_target *t) {
@@ -45,11 +53,30 @@ static int load(const char *text, const cylstab_params *p,
   return st;
 }
 
-static void row(const char *name, const cylstab_fit_result *r) {
-  printf("%-28s %6zu evaluations  %.3f s/evaluation  wall %.1f s  misfit "
-         "%.6g  %s\n",
+static void row(const char *name, const cylstab_fit_result *r, double cpu) {
+  printf("%-28s %6zu evaluations  %.3f s/evaluation  wall %.1f s  cpu %.1f "
+         "s  misfit %.6g (search %.6g)  %s\n",
          name, r->evaluations, r->seconds / (double)r->evaluations, r->seconds,
-         r->best.misfit, r->best.reproduced ? "reproduced" : "not reproduced");
+         cpu, r->best.misfit, r->misfit_search,
+         r->best.reproduced ? "reproduced" : "not reproduced");
+}
+
+/* The fit of t beside the best of n Latin-hypercube sets of the same
+ * bounds (seed 1, 2 threads); returns 0 or 1 on failure. */
+static int compare(const char *what, const cylstab_fit_target *t,
+                   const cylstab_params *p, double fit_search, size_t n,
+                   cylstab_fit_result *r, cylstab_diag *d) {
+  double c0 = cpu_s();
+  if (cylstab_fit_sample(t, p, n, 1, 2, NULL, NULL, r, d) != CYLSTAB_OK)
+    return 1;
+  char name[64];
+  snprintf(name, sizeof name, "lhs-%s (best of %zu)", what, n);
+  row(name, r, cpu_s() - c0);
+  printf("bench_fit: fit-%s misfit %.6g %s the best of %zu Latin-hypercube "
+         "sets, %.6g (as the searches saw them)\n",
+         what, fit_search, fit_search <= r->misfit_search ? "<=" : ">", n,
+         r->misfit_search);
+  return 0;
 }
 
 static void load_average(void) {
@@ -69,14 +96,23 @@ int main(void) {
   setvbuf(stdout, NULL, _IOLBF, 0);
   cylstab_params p;
   cylstab_params_default(&p);
-  cylstab_fit_target t2, t4;
+  cylstab_fit_target t2, t4, t6;
+  const char *section4 = "[observed]\nyaw-only = 0.5:1.0\nconstant-roll = "
+                         "2.28\nedge.constant-roll.beating = 2.30\nbeating = "
+                         "2.32:3.0\n";
+  char text4[512], text6[512];
+  snprintf(text4, sizeof text4,
+           "[free]\nmu = 0.2:10\ndelta = 10:400\nmass = 1:6\nJy = "
+           "0.02:0.15\n%s",
+           section4);
+  snprintf(text6, sizeof text6,
+           "[free]\nmu = 0.2:10\ndelta = 10:400\nmass = 1:6\nJy = "
+           "0.02:0.15\nczs = 1:4\nmys = 0.5:2\n%s",
+           section4);
   if (load("[free]\nmu = 0.2:10\ndelta = 10:400\n[observed]\n"
            "edge.constant-roll.beating = 2.30\n",
            &p, &t2) != CYLSTAB_OK ||
-      load("[free]\nmu = 0.2:10\ndelta = 10:400\nmass = 1:6\nJy = "
-           "0.02:0.15\n[observed]\nyaw-only = 0.5:1.0\nconstant-roll = "
-           "2.28\nedge.constant-roll.beating = 2.30\nbeating = 2.32:3.0\n",
-           &p, &t4) != CYLSTAB_OK)
+      load(text4, &p, &t4) != CYLSTAB_OK || load(text6, &p, &t6) != CYLSTAB_OK)
     return 1;
   cylstab_fit_result *r = malloc(sizeof *r);
   if (r == NULL)
@@ -88,33 +124,37 @@ int main(void) {
   cylstab_diag_clear(&d);
   load_average();
   o.profiles = 0;
+  double c0 = cpu_s();
   if (cylstab_fit_run(&t2, &p, &o, r, &d) != CYLSTAB_OK)
     goto fail;
-  row("fit-2 (mu, delta)", r);
+  row("fit-2 (mu, delta)", r, cpu_s() - c0);
   o.profiles = 1;
+  c0 = cpu_s();
   if (cylstab_fit_run(&t2, &p, &o, r, &d) != CYLSTAB_OK)
     goto fail;
-  row("fit-2 with --quick profiles", r);
+  row("fit-2 with --quick profiles", r, cpu_s() - c0);
   load_average();
   o.profiles = 0;
+  c0 = cpu_s();
   if (cylstab_fit_run(&t4, &p, &o, r, &d) != CYLSTAB_OK)
     goto fail;
-  row("fit-4 (mu, delta, mass, Jy)", r);
-  double fit4 = r->misfit_search, fit4_exact = r->best.misfit;
+  row("fit-4 (mu, delta, mass, Jy)", r, cpu_s() - c0);
+  double fit4 = r->misfit_search;
   const char *env = getenv("CYLSTAB_BENCH_LHS");
-  size_t n = env != NULL ? (size_t)strtoul(env, NULL, 10) : 2000;
+  size_t n = env != NULL ? (size_t)strtoul(env, NULL, 10) : 0;
   if (n > 0) {
-    if (cylstab_fit_sample(&t4, &p, n, 1, 2, NULL, NULL, r, &d) != CYLSTAB_OK)
+    if (compare("4", &t4, &p, fit4, n, r, &d) != 0)
       goto fail;
-    char name[64];
-    snprintf(name, sizeof name, "lhs-4 (best of %zu)", n);
-    row(name, r);
-    printf("bench_fit: fit-4 misfit %.6g %s the best of %zu Latin-hypercube "
-           "sets, %.6g (the search's misfit; every edge solved: %.6g and "
-           "%.6g)\n",
-           fit4, fit4 <= r->misfit_search ? "<=" : ">", n, r->misfit_search,
-           fit4_exact, r->best.misfit);
-  }
+    load_average();
+    c0 = cpu_s();
+    if (cylstab_fit_run(&t6, &p, &o, r, &d) != CYLSTAB_OK)
+      goto fail;
+    row("fit-6 (and czs, mys)", r, cpu_s() - c0);
+    if (compare("6", &t6, &p, r->misfit_search, n, r, &d) != 0)
+      goto fail;
+  } else
+    printf("bench_fit: the brute-force rows (lhs-4, fit-6, lhs-6) with "
+           "CYLSTAB_BENCH_LHS=2000\n");
   load_average();
   free(r);
   return 0;

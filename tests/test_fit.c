@@ -273,7 +273,8 @@ static void fit_should_report_an_unmeetable_target(void **state) {
 }
 
 /* The same seed: the same best set, misfit, evaluations and profiles on
- * one and on two threads (the profiles' fits run side by side on two). */
+ * one and on two threads (the population, the polish starts and the
+ * profiles' fits run side by side on two). */
 static void fit_should_not_depend_on_the_threads(void **state) {
   (void)state;
   cylstab_params p;
@@ -288,7 +289,11 @@ static void fit_should_not_depend_on_the_threads(void **state) {
                    CYLSTAB_OK);
   cylstab_fit_opts o;
   cylstab_fit_opts_default(&o);
-  o.max_evals = 10;
+  /* a population of 5 and 20 evaluations: the Latin hypercube, CRS2's
+   * trials (14 in the global stage) and three polish starts side by side
+   * on two threads (2 evaluations each) */
+  o.max_evals = 20;
+  o.population = 5;
   o.profiles = 2;
   o.profile_points = 3;
   o.profile_evals = 3;

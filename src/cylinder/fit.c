@@ -1,13 +1,15 @@
-/* The calibration driver (fit.h): NLopt's global stage and Sbplx polish on
- * the free parameters scaled to [0, 1], the identifiability profiles and
- * the Latin-hypercube comparison.
+/* The calibration driver (fit.h): the global stage and NLopt's Sbplx
+ * polish on the free parameters scaled to [0, 1], the identifiability
+ * profiles and the Latin-hypercube comparison.
  *
  * Methods: CRS2 with local mutation (Kaelo and Ali, J. Optim. Theory
- * Appl. 130, 2006), DIRECT-L (Gablonsky and Kelley, J. Global Optim. 21,
+ * Appl. 130, 2006, after Price's CRS2, J. Optim. Theory Appl. 40,
+ * 1983) on a Latin-hypercube population (McKay, Beckman and Conover,
+ * Technometrics 21, 1979), DIRECT-L (Gablonsky and Kelley, J. Global Optim. 21,
  * 2001), MLSL on a low-discrepancy sequence (Rinnooy Kan and Timmer, Math.
- * Programming 39, 1987), Sbplx (Rowan's subplex, thesis, U. Texas 1990), all
- * as NLopt implements them; profiles as in profile likelihood (the others
- * re-optimized with one parameter held). */
+ * Programming 39, 1987), Sbplx (Rowan's subplex, thesis, U. Texas 1990), the
+ * last three as NLopt implements them; profiles as in profile likelihood (the
+ * others re-optimized with one parameter held). */
 #include "cylstab/cylinder/fit.h"
 
 #include <math.h>
@@ -60,7 +62,7 @@ const char *cylstab_fit_verdict_name(int v) {
 void cylstab_fit_opts_default(cylstab_fit_opts *o) {
   memset(o, 0, sizeof *o);
   o->seed = 1;
-  o->max_evals = 0; /* 50 per free parameter, at least 40 */
+  o->max_evals = 0; /* 250 per free parameter (docs/fit.md) */
   /* 0.7: most of the budget explores; the polish needs a few dozen
    * evaluations per parameter to settle */
   o->global_share = 0.7;
@@ -74,6 +76,44 @@ void cylstab_fit_opts_default(cylstab_fit_opts *o) {
   o->profiles = 2;
   o->profile_points = 15;
   o->profile_evals = 0; /* 20 per other free parameter */
+  o->population = 0;    /* 10 (n + 1) */
+  /* 3: the best point and two others apart from it, each polished */
+  o->local_starts = 3;
+}
+
+/* ---- Latin hypercube ---- */
+
+/* splitmix64 (Steele, Lea and Flood, OOPSLA 2014): a seeded generator of
+ * our own, so that the sample does not depend on NLopt's state. */
+static unsigned long long splitmix(unsigned long long *s) {
+  unsigned long long z = (*s += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+static double uniform01(unsigned long long *s) {
+  return (double)(splitmix(s) >> 11) * (1.0 / 9007199254740992.0);
+}
+
+/* n Latin-hypercube points of the d-dimensional unit cube (McKay, Beckman
+ * and Conover, Technometrics 21, 1979) into u (n x d, row-major): in each
+ * coordinate one point per stratum [i/n, (i+1)/n), uniformly within it,
+ * the strata paired at random across coordinates. */
+static void lhs_fill(size_t n, size_t d, unsigned long long *s, size_t *perm,
+                     double *u) {
+  for (size_t j = 0; j < d; j++) {
+    for (size_t i = 0; i < n; i++)
+      perm[i] = i;
+    for (size_t i = n - 1; i > 0; i--) { /* Fisher-Yates */
+      size_t k = (size_t)(splitmix(s) % (unsigned long long)(i + 1));
+      size_t tmp = perm[i];
+      perm[i] = perm[k];
+      perm[k] = tmp;
+    }
+    for (size_t i = 0; i < n; i++)
+      u[i * d + j] = ((double)perm[i] + uniform01(s)) / (double)n;
+  }
 }
 
 /* One optimization over some of the scaled coordinates. */
@@ -95,6 +135,10 @@ typedef struct fit_ctx {
   size_t *shared_done; /* progress across parallel fits (NULL: evals) */
   size_t shared_total;
   double *shared_best;
+  /* every point evaluated (scaled, n_free each) and its misfit, when
+   * arch_u != NULL: where the polish's starts are chosen */
+  double *arch_u, *arch_f;
+  size_t n_arch, cap_arch;
 } fit_ctx;
 
 static void report(fit_ctx *c, double f) {
@@ -133,6 +177,25 @@ static double evaluate_u(fit_ctx *c, const double *u_full,
   return ev->misfit;
 }
 
+/* One evaluated point u (full, scaled) with misfit f into the context:
+ * the count, the best (strictly: the first of equal misfits stays), the
+ * archive, the progress. */
+static void record(fit_ctx *c, const double *u, double f,
+                   const cylstab_fit_eval *ev) {
+  c->evals++;
+  if (f < c->best_f) {
+    c->best_f = f;
+    memcpy(c->best_u, u, sizeof c->best_u);
+    if (ev != NULL)
+      c->best = *ev;
+  }
+  if (c->arch_u != NULL && c->n_arch < c->cap_arch) {
+    memcpy(c->arch_u + c->n_arch * c->t->n_free, u, c->t->n_free * sizeof *u);
+    c->arch_f[c->n_arch++] = f;
+  }
+  report(c, f);
+}
+
 static double objective(unsigned n, const double *v, double *grad, void *data) {
   (void)grad;
   fit_ctx *c = data;
@@ -146,14 +209,8 @@ static double objective(unsigned n, const double *v, double *grad, void *data) {
     return HUGE_VAL;
   }
   double f = evaluate_u(c, u, ev);
-  c->evals++;
-  if (f < c->best_f) { /* strictly: the first of equal misfits stays */
-    c->best_f = f;
-    memcpy(c->best_u, u, sizeof u);
-    c->best = *ev;
-  }
+  record(c, u, f, ev);
   free(ev);
-  report(c, f);
   return f;
 }
 
@@ -232,6 +289,238 @@ static nlopt_algorithm global_alg(int g) {
   default:
     return NLOPT_GN_CRS2_LM;
   }
+}
+
+/* ---- the global stage: CRS2 with local mutation ---- */
+
+/* Evaluate the m full scaled points U (m x n_free) into f, side by side
+ * over c->threads (each evaluation on one thread), then record them in
+ * index order: the same counts, best and archive for any threads. */
+static int eval_points(fit_ctx *c, const double *U, size_t m, double *f) {
+  size_t d = c->t->n_free;
+  int *st = malloc(m * sizeof *st);
+  cylstab_diag *dg = malloc(m * sizeof *dg);
+  if (st == NULL || dg == NULL) {
+    free(st);
+    free(dg);
+    return CYLSTAB_ERR_NOMEM;
+  }
+  long m_l = (long)m;
+  int par = c->threads > 1 && m > 1;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(c->threads) if (par)
+  for (long i = 0; i < m_l; i++) {
+    double x[CYLSTAB_FIT_MAX_FREE];
+    for (size_t j = 0; j < d; j++)
+      x[j] = cylstab_fit_unscale(&c->t->free[j], U[(size_t)i * d + j]);
+    cylstab_diag_clear(&dg[i]);
+    cylstab_fit_eval *ev = malloc(sizeof *ev);
+    st[i] = ev == NULL ? CYLSTAB_ERR_NOMEM
+                       : cylstab_fit_evaluate(c->t, c->base, x,
+                                              par ? 1 : c->threads, ev, &dg[i]);
+    f[i] = st[i] == CYLSTAB_OK ? ev->misfit : HUGE_VAL;
+    free(ev);
+  }
+  for (size_t i = 0; i < m; i++) {
+    if (st[i] != CYLSTAB_OK && c->status == CYLSTAB_OK) {
+      c->status = st[i];
+      c->diag = dg[i];
+    }
+    record(c, U + i * d, f[i], NULL);
+  }
+  free(st);
+  free(dg);
+  return c->status;
+}
+
+/* One point u (full, scaled) evaluated on c->threads and recorded. */
+static double eval_one(fit_ctx *c, const double *u) {
+  cylstab_fit_eval *ev = malloc(sizeof *ev);
+  if (ev == NULL) {
+    c->status = CYLSTAB_ERR_NOMEM;
+    return HUGE_VAL;
+  }
+  double f = evaluate_u(c, u, ev);
+  record(c, u, f, ev);
+  free(ev);
+  return f;
+}
+
+/* CRS2 with local mutation (Kaelo and Ali 2006, after Price's controlled
+ * random search, 1983) over all free coordinates, budget evaluations,
+ * from a population of pop points: u0 (the start) and a Latin hypercube
+ * for the rest, evaluated side by side. Each step: the best point x_l and
+ * n others drawn from the population; the trial is the reflection
+ * 2 G - x_n of the last through the centroid G of x_l and the n - 1 others;
+ * when it leaves the cube or is no better than the worst point, the local
+ * mutation x_l + w (x_l - trial) (w uniform in [0, 1] per coordinate,
+ * clipped to the cube) is tried instead; a trial better than the worst
+ * point replaces it. Trials are sequential (each evaluation on
+ * c->threads). */
+static int crs2_lm(fit_ctx *c, const double *u0, size_t pop, size_t budget,
+                   unsigned long long *rng) {
+  size_t n = c->t->n_free;
+  if (pop > budget)
+    pop = budget;
+  double *U = malloc(pop * n * sizeof *U);
+  double *F = malloc(pop * sizeof *F);
+  size_t *perm = malloc(pop * sizeof *perm);
+  if (U == NULL || F == NULL || perm == NULL) {
+    free(U);
+    free(F);
+    free(perm);
+    return CYLSTAB_ERR_NOMEM;
+  }
+  c->budget = budget;
+  lhs_fill(pop, n, rng, perm, U);
+  memcpy(U, u0, n * sizeof *U);
+  int st = eval_points(c, U, pop, F);
+  while (st == CYLSTAB_OK && pop > n && c->evals < budget) {
+    size_t l = 0, h = 0;
+    for (size_t i = 1; i < pop; i++) {
+      if (F[i] < F[l])
+        l = i;
+      if (F[i] >= F[h])
+        h = i;
+    }
+    /* n distinct others (a partial Fisher-Yates over the rest) */
+    size_t m = 0;
+    for (size_t i = 0; i < pop; i++)
+      if (i != l)
+        perm[m++] = i;
+    for (size_t k = 0; k < n; k++) {
+      size_t r = k + (size_t)(splitmix(rng) % (unsigned long long)(m - k));
+      size_t tmp = perm[k];
+      perm[k] = perm[r];
+      perm[r] = tmp;
+    }
+    double g[CYLSTAB_FIT_MAX_FREE], trial[CYLSTAB_FIT_MAX_FREE];
+    int inside = 1;
+    for (size_t j = 0; j < n; j++) {
+      double sum = U[l * n + j];
+      for (size_t k = 0; k + 1 < n; k++)
+        sum += U[perm[k] * n + j];
+      g[j] = sum / (double)n;
+      trial[j] = 2.0 * g[j] - U[perm[n - 1] * n + j];
+      inside = inside && trial[j] >= 0.0 && trial[j] <= 1.0;
+    }
+    double f = HUGE_VAL;
+    if (inside)
+      f = eval_one(c, trial);
+    if (!(f < F[h]) && c->status == CYLSTAB_OK && c->evals < budget) {
+      for (size_t j = 0; j < n; j++) {
+        double w = uniform01(rng);
+        double v = U[l * n + j] + w * (U[l * n + j] - trial[j]);
+        trial[j] = fmin(1.0, fmax(0.0, v));
+      }
+      f = eval_one(c, trial);
+    }
+    if (f < F[h]) {
+      memcpy(U + h * n, trial, n * sizeof *U);
+      F[h] = f;
+    }
+    st = c->status;
+  }
+  free(U);
+  free(F);
+  free(perm);
+  return st;
+}
+
+/* ---- the polish: Sbplx from several starts, restarted ---- */
+
+typedef struct polish_job {
+  double u0[CYLSTAB_FIT_MAX_FREE], f0;
+  size_t budget, evals;
+  double best_f, best_u[CYLSTAB_FIT_MAX_FREE];
+  int code, status;
+  cylstab_diag diag;
+} polish_job;
+
+/* Sbplx from u0 until its budget is spent: each time it stops (its steps
+ * below xtol on a flat step of the misfit) it is started again from its
+ * best point, with the initial step local_step after an improvement and
+ * twice the last step after none, until a step of half the cube finds
+ * nothing better. */
+static void polish_run(const cylstab_fit_target *t, const cylstab_params *base,
+                       const cylstab_fit_opts *o, int threads, size_t *done,
+                       size_t total, double *shared_best, polish_job *jb) {
+  fit_ctx *c = malloc(sizeof *c);
+  if (c == NULL) {
+    jb->status = CYLSTAB_ERR_NOMEM;
+    return;
+  }
+  ctx_init(c, t, base, o, threads);
+  c->stage = CYLSTAB_FIT_STAGE_LOCAL;
+  c->shared_done = done;
+  c->shared_total = total;
+  c->shared_best = shared_best;
+  c->n_opt = t->n_free;
+  for (size_t i = 0; i < t->n_free; i++)
+    c->idx[i] = i;
+  memcpy(c->u, jb->u0, sizeof c->u);
+  c->best_f = jb->f0;
+  memcpy(c->best_u, jb->u0, sizeof c->best_u);
+  double step = o->local_step;
+  size_t used = 0;
+  while (used < jb->budget) {
+    double from = c->best_f, v[CYLSTAB_FIT_MAX_FREE];
+    memcpy(v, c->best_u, sizeof v);
+    int st = run_nlopt(c, NLOPT_LN_SBPLX, v, jb->budget - used, step, o->xtol,
+                       &jb->code);
+    used += c->evals;
+    if (st != CYLSTAB_OK) {
+      jb->status = st;
+      jb->diag = c->diag;
+      break;
+    }
+    if (c->evals == 0)
+      break;
+    if (c->best_f < from)
+      step = o->local_step;
+    else if ((step *= 2.0) > 0.5)
+      break;
+  }
+  jb->evals = used;
+  jb->best_f = c->best_f;
+  memcpy(jb->best_u, c->best_u, sizeof jb->best_u);
+  free(c);
+}
+
+/* The polish's starts: the best points of the archive (f, u: n points of
+ * d coordinates), in increasing misfit (the first of equal ones first),
+ * each farther than sep (max norm) from those chosen before; at most k. */
+static size_t polish_starts(const double *u, const double *f, size_t n,
+                            size_t d, size_t k, double sep, polish_job *jobs) {
+  size_t got = 0;
+  unsigned char *used = calloc(n, 1);
+  if (used == NULL)
+    return 0;
+  while (got < k) {
+    size_t b = n;
+    for (size_t i = 0; i < n; i++)
+      if (!used[i] && isfinite(f[i]) && (b == n || f[i] < f[b]))
+        b = i;
+    if (b == n)
+      break;
+    used[b] = 1;
+    int far = 1;
+    for (size_t g = 0; g < got && far; g++) {
+      double dist = 0.0;
+      for (size_t j = 0; j < d; j++)
+        dist = fmax(dist, fabs(u[b * d + j] - jobs[g].u0[j]));
+      far = dist > sep;
+    }
+    if (!far)
+      continue;
+    memset(&jobs[got], 0, sizeof jobs[got]);
+    memcpy(jobs[got].u0, u + b * d, d * sizeof *u);
+    jobs[got].f0 = f[b];
+    jobs[got].status = CYLSTAB_OK;
+    cylstab_diag_clear(&jobs[got].diag);
+    got++;
+  }
+  free(used);
+  return got;
 }
 
 /* The set x once more with every edge solved, however far off (the
@@ -486,9 +775,7 @@ int cylstab_fit_run(const cylstab_fit_target *t, const cylstab_params *base,
     return st;
   double t0 = now_s();
   size_t n = t->n_free;
-  size_t budget = o->max_evals > 0 ? o->max_evals : 50 * n;
-  if (o->max_evals == 0 && budget < 40)
-    budget = 40;
+  size_t budget = o->max_evals > 0 ? o->max_evals : 250 * n;
   size_t b_global = (size_t)floor(o->global_share * (double)budget + 0.5);
   size_t b_local = budget - b_global;
   fit_ctx *c = malloc(sizeof *c);
@@ -506,25 +793,75 @@ int cylstab_fit_run(const cylstab_fit_target *t, const cylstab_params *base,
     c->u[i] = v0[i];
   }
   nlopt_srand(o->seed);
+  unsigned long long rng = (unsigned long long)o->seed;
   size_t used = 0;
-  if (b_global > 0) {
+  c->cap_arch = b_global > 0 ? b_global : 1;
+  c->arch_u = malloc(c->cap_arch * n * sizeof *c->arch_u);
+  c->arch_f = malloc(c->cap_arch * sizeof *c->arch_f);
+  if (c->arch_u == NULL || c->arch_f == NULL)
+    st = CYLSTAB_ERR_NOMEM;
+  if (st == CYLSTAB_OK && b_global > 0) {
     c->stage = CYLSTAB_FIT_STAGE_GLOBAL;
-    st = run_nlopt(c, global_alg(o->global), v0, b_global, o->local_step,
-                   o->xtol, &out->nlopt_global);
+    if (o->global == CYLSTAB_FIT_CRS2) {
+      size_t pop = o->population > 0 ? o->population : 10 * (n + 1);
+      st = crs2_lm(c, v0, pop, b_global, &rng);
+    } else
+      st = run_nlopt(c, global_alg(o->global), v0, b_global, o->local_step,
+                     o->xtol, &out->nlopt_global);
     used += c->evals;
   }
   if (st == CYLSTAB_OK && b_global == 0) {
     /* no global stage: the polish starts from the start itself */
     memcpy(c->best_u, v0, sizeof v0);
+    memcpy(c->arch_u, v0, n * sizeof *v0);
+    c->arch_f[0] = 0.0;
+    c->n_arch = 1;
   }
+  polish_job *jobs = NULL;
+  size_t nj = 0;
   if (st == CYLSTAB_OK && b_local > 0) {
-    double vb[CYLSTAB_FIT_MAX_FREE];
-    memcpy(vb, c->best_u, sizeof vb);
-    c->stage = CYLSTAB_FIT_STAGE_LOCAL;
-    st = run_nlopt(c, NLOPT_LN_SBPLX, vb, b_local, o->local_step, o->xtol,
-                   &out->nlopt_local);
-    used += c->evals;
+    size_t k = o->local_starts > 0 ? o->local_starts : 1;
+    jobs = malloc(k * sizeof *jobs);
+    if (jobs == NULL)
+      st = CYLSTAB_ERR_NOMEM;
+    else
+      nj = polish_starts(c->arch_u, c->arch_f, c->n_arch, n, k,
+                         2.0 * o->local_step, jobs);
+    if (st == CYLSTAB_OK && b_global == 0 && nj == 1)
+      jobs[0].f0 = HUGE_VAL; /* not evaluated yet */
   }
+  if (st == CYLSTAB_OK && nj > 0) {
+    for (size_t j = 0; j < nj; j++)
+      jobs[j].budget = b_local / nj + (j == 0 ? b_local % nj : 0);
+    size_t done = 0;
+    double shared_best = c->best_f;
+    int par = o->threads > 1 && nj > 1;
+    int inner = !par                   ? o->threads
+                : o->threads > (int)nj ? o->threads / (int)nj
+                                       : 1;
+    long nj_l = (long)nj;
+    /* the starts side by side, each its own fit, stored by index: the
+     * same results for any threads */
+#pragma omp parallel for schedule(dynamic, 1) num_threads(o->threads) if (par)
+    for (long j = 0; j < nj_l; j++)
+      polish_run(t, base, o, inner, &done, b_local, &shared_best, &jobs[j]);
+    for (size_t j = 0; j < nj; j++) {
+      used += jobs[j].evals;
+      if (st == CYLSTAB_OK && jobs[j].status != CYLSTAB_OK) {
+        st = jobs[j].status;
+        c->status = st;
+        c->diag = jobs[j].diag;
+      }
+      if (jobs[j].best_f < c->best_f) {
+        c->best_f = jobs[j].best_f;
+        memcpy(c->best_u, jobs[j].best_u, sizeof c->best_u);
+      }
+    }
+    out->nlopt_local = jobs[0].code;
+  }
+  free(jobs);
+  free(c->arch_u);
+  free(c->arch_f);
   if (st != CYLSTAB_OK) {
     if (diag != NULL && c->status != CYLSTAB_OK)
       *diag = c->diag;
@@ -554,21 +891,6 @@ int cylstab_fit_run(const cylstab_fit_target *t, const cylstab_params *base,
   return st;
 }
 
-/* ---- Latin hypercube ---- */
-
-/* splitmix64 (Steele, Lea and Flood, OOPSLA 2014): a seeded generator of
- * our own, so that the sample does not depend on NLopt's state. */
-static unsigned long long splitmix(unsigned long long *s) {
-  unsigned long long z = (*s += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
-static double uniform01(unsigned long long *s) {
-  return (double)(splitmix(s) >> 11) * (1.0 / 9007199254740992.0);
-}
-
 int cylstab_fit_sample(const cylstab_fit_target *t, const cylstab_params *base,
                        size_t n, unsigned long seed, int threads,
                        cylstab_fit_progress_fn progress, void *progress_user,
@@ -591,18 +913,7 @@ int cylstab_fit_sample(const cylstab_fit_target *t, const cylstab_params *base,
     return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "fit", 0, "out of memory");
   }
   unsigned long long s = (unsigned long long)seed;
-  for (size_t j = 0; j < d; j++) {
-    for (size_t i = 0; i < n; i++)
-      perm[i] = i;
-    for (size_t i = n - 1; i > 0; i--) { /* Fisher-Yates */
-      size_t k = (size_t)(splitmix(&s) % (unsigned long long)(i + 1));
-      size_t tmp = perm[i];
-      perm[i] = perm[k];
-      perm[k] = tmp;
-    }
-    for (size_t i = 0; i < n; i++)
-      u[i * d + j] = ((double)perm[i] + uniform01(&s)) / (double)n;
-  }
+  lhs_fill(n, d, &s, perm, u);
   size_t done = 0;
   double shared_best = HUGE_VAL;
   int status = CYLSTAB_OK;

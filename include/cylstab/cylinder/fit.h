@@ -78,14 +78,20 @@
  * nu_scale, plus 1; amplitudes 1 / amp_tol) and the reason in note.
  *
  * The fit (cylstab_fit_run): the free parameters scaled to [0, 1] (log
- * scale where marked or where LO > 0 and HI / LO >= 10), a global stage of
- * NLopt (CRS2 with local mutation, seeded; or DIRECT-L, deterministic)
- * over global_share of max_evals, then NLopt's Sbplx polish from the best
- * point (initial step local_step in the scaled cube) over the rest.
- * NLopt calls the misfit one candidate at a time; threads are used inside
- * one evaluation (the up and down sweeps side by side) and across the
- * independent fits of the profiles, whose results are stored by index:
- * the result is the same for any number of threads.
+ * scale where marked or where LO > 0 and HI / LO >= 10), a global stage
+ * over global_share of max_evals (default 250 per free parameter): CRS2
+ * with local mutation (our own, seeded) on a population of population
+ * points, the start and a Latin hypercube, or NLopt's DIRECT-L or MLSL;
+ * then NLopt's Sbplx polish from the local_starts best points of the
+ * global stage that lie more than 2 local_step apart (initial step
+ * local_step in the scaled cube), each restarted from its best point when
+ * it stops (the initial step again after an improvement, twice the last
+ * one after none, until a step of half the cube finds nothing), the rest
+ * of the budget shared among them. Threads are used inside one
+ * evaluation (the up and down sweeps side by side) and across the
+ * population's points, the polish starts and the independent fits of
+ * the profiles, whose results are stored by index: the result is the
+ * same for any number of threads.
  *
  * Profiles (identifiability): for each free parameter, profile_points
  * values across its bounds (in its scale, the ends included), each with
@@ -266,9 +272,8 @@ typedef void (*cylstab_fit_progress_fn)(int stage, size_t done, size_t total,
                                         double best, void *user);
 
 typedef struct cylstab_fit_opts {
-  unsigned long seed;    /* NLopt's random numbers (CRS2, MLSL) */
-  size_t max_evals;      /* global + local (0: 50 per free parameter, at
-                            least 40) */
+  unsigned long seed;    /* the random numbers (CRS2; NLopt's for MLSL) */
+  size_t max_evals;      /* global + local (0: 250 per free parameter) */
   double global_share;   /* of max_evals for the global stage (0.7) */
   double local_step;     /* Sbplx's initial step in the scaled cube (0.05) */
   double xtol;           /* Sbplx's stop: change in the scaled cube (1e-4) */
@@ -278,6 +283,8 @@ typedef struct cylstab_fit_opts {
   size_t profile_points; /* values per parameter (15) */
   size_t profile_evals;  /* Sbplx evaluations per re-fitted value (0: 20 per
                             other free parameter) */
+  size_t population;     /* CRS2's population (0: 10 (n + 1)) */
+  size_t local_starts;   /* polish starts (3) */
   cylstab_fit_progress_fn progress;
   void *progress_user;
 } cylstab_fit_opts;
