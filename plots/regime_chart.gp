@@ -22,7 +22,8 @@
 #                      (codim-2: GH, BT, HH, ZH, R1-R4, fold) are marked and
 #                      named.
 #   curve_titles       their legend titles, in the same order (default the
-#                      file names)
+#                      file names); curves of one kind with the same title
+#                      share one legend entry
 #   ykey               the key on the y axis (default: the column before nu)
 #   slice              for a stack of two keys: the value of the other key
 #                      to draw (default its first value)
@@ -128,6 +129,9 @@ if (ncurves > 0) {
   }
 }
 curve_dt(i) = ckind[i] == 1 ? 1 : ckind[i] == 2 ? 2 : 3
+# a legend entry once per (title, kind): curves given the same title (e.g.
+# one per kind, as analyses/regime_chart/run.sh does) share one entry
+first(i) = (sum [j = 1:i-1] ((curve_title(j) eq curve_title(i) && ckind[j] == ckind[i]) ? 1 : 0)) == 0
 # a curve's points without its header, an empty label as "-" (gnuplot 5.4
 # hands the first line's empty last field the text of a line before)
 cdata(i) = sprintf("< awk -F, -v OFS=, 'NR > 1 { if ($NF == \"\") $NF = \"-\"; print }' '%s'", word(curves, i))
@@ -148,12 +152,15 @@ if (ncurves == 0) {
        using 1:(ckind[i] != 1 || column(cl1[i]) < 0 ? $2 : NaN) \
        with lines lw 2.5 dt curve_dt(i) \
        lc rgb (ckind[i] == 2 ? "#ff9900" : "#000000") \
-       title (curve_title(i) . (ckind[i] == 1 ? " (Hopf, supercritical)" : \
+       title (!first(i) ? "" : \
+              curve_title(i) . (ckind[i] == 1 ? " (Hopf, supercritical)" : \
                                 ckind[i] == 2 ? " (torus, NS)" : "")), \
      for [i = 1:ncurves] cdata(i) \
        using 1:(ckind[i] == 1 && column(cl1[i]) >= 0 ? $2 : NaN) \
        with lines lw 2.5 dt 2 lc rgb "#000000" \
-       title (ckind[i] == 1 && csub[i] ? curve_title(i) . " (Hopf, subcritical)" : ""), \
+       title (ckind[i] == 1 && csub[i] && \
+              (sum [j = 1:i-1] ((curve_title(j) eq curve_title(i) && ckind[j] == 1 && csub[j]) ? 1 : 0)) == 0 ? \
+              curve_title(i) . " (Hopf, subcritical)" : ""), \
      for [i = 1:ncurves] cdata(i) \
        using 1:(strcol(cncol[i]) ne "-" ? $2 : NaN):(strcol(cncol[i])) \
        with labels point pt 7 ps 1.2 lc rgb "#000000" offset 1.2,0.6 font ",10" \

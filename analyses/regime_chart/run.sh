@@ -15,7 +15,7 @@
 # CURVES_DIR (default results/stability_chart, where
 # analyses/stability_chart/run.sh writes them): the curves of `cylstab curve`
 # named KEY_hopf_*.csv, KEY_ns_*.csv, KEY_lpc_*.csv, KEY_pd_*.csv, drawn on
-# the chart of their KEY (titled by their names); a KEY without any is drawn
+# the chart of their KEY (one legend entry per kind); a KEY without any is drawn
 # without curves, and said.
 set -eu
 make -s bin/cylstab
@@ -46,7 +46,14 @@ chart() { # KEY RANGE DEFAULT UNIT
            "$cdir/${key}"_lpc_*.csv "$cdir/${key}"_pd_*.csv; do
     [ -f "$c" ] || continue
     curves="$curves $c"
-    titles="$titles \"$(basename "$c" .csv | tr _ ' ')\""
+    # one legend entry per kind of curve (the file's name says which)
+    case $(basename "$c") in
+      *_hopf_*) t="cylstab curve hopf" ;;
+      *_ns_*) t="cylstab curve ns" ;;
+      *_lpc_*) t="cylstab curve lpc (fold of cycles)" ;;
+      *) t="cylstab curve pd (flip)" ;;
+    esac
+    titles="$titles \"$t\""
   done
   [ -n "$curves" ] || echo "cylstab: no curves of $key in $cdir (sh analyses/stability_chart/run.sh computes them): $key.png drawn without" >&2
   gnuplot -e "datafile='$out/$key.csv'; outfile='$out/$key.png'; curves='${curves# }'; curve_titles='${titles# }'; mark_y=$default; mark_label='default $key = $default'" \
