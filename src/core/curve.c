@@ -181,6 +181,7 @@ struct cylstab_curve_run {
   double *zn, *tn, *gn; /* the new point */
   double *zl, *tl, *gl; /* location */
   double *zp, *w;
+  double *za, *zb, *zi; /* location: the bracket's ends, the first iterate */
   cylstab_curve_point start_pt, last_pt, new_pt;
   pt_list dir[2]; /* 0: direction -1, 1: direction +1 */
   int run_dir[2]; /* which directions are to be run */
@@ -232,16 +233,19 @@ static double wdist(const double *w, const double *a, const double *b,
 }
 
 /* Corrected point at distance s along (zb, tb) into (zo, to, go) and its
- * record; the record is filled only when pt != NULL. */
+ * record; the record is filled only when pt != NULL. Newton starts from zi
+ * (NULL: the predictor zb + s tb). */
 static int corrected(cylstab_curve_run *r, const double *zb, const double *tb,
-                     double s, int precise, double *zo, double *to, double *go,
-                     cylstab_curve_point *pt, long *iters, cylstab_diag *diag) {
+                     double s, const double *zi, int precise, double *zo,
+                     double *to, double *go, cylstab_curve_point *pt,
+                     long *iters, cylstab_diag *diag) {
   size_t nz = r->nz;
   for (size_t k = 0; k < nz; k++)
     r->zp[k] = zb[k] + s * tb[k];
   double res = 0.0;
   long it = 0;
-  int st = r->sys.correct(r->sys.self, r->zp, tb, r->w, zo, &it, &res, diag);
+  int st =
+      r->sys.correct(r->sys.self, r->zp, zi, tb, r->w, zo, &it, &res, diag);
   r->st.solves++;
   r->st.newton_iters += it;
   *iters = it;
@@ -314,10 +318,18 @@ static double event_value(const cylstab_curve_run *r, const event *e,
 /* Locate the zero of e's function on the step of length ds from the base
  * (values v0 at 0 and v1 at ds) by the Illinois method; the last
  * evaluation is the located point. On a Newton failure inside the step
- * the event is kept at the step's end (the new point), located = 0. */
+ * the event is kept at the step's end (the new point), located = 0. Each
+ * evaluation solves the equations of the step's predictor at sm (the
+ * arclength row from the base) but starts Newton from the chord between
+ * the corrected points at the bracket's ends, which lies O(h^2) from the
+ * curve for a bracket of width h, where the predictor lies O(sm^2) off:
+ * fewer iterations, the same solution. */
 static int locate(cylstab_curve_run *r, event *e, double v0, double v1) {
   double a = 0.0, b = r->ds, va = v0, vb = v1;
   int side = 0, have = 0;
+  size_t nz = r->nz;
+  memcpy(r->za, r->z, nz * sizeof *r->za);
+  memcpy(r->zb, r->zn, nz * sizeof *r->zb);
   cylstab_diag d;
   cylstab_diag_clear(&d);
   for (int it = 0; it < LOCATE_MAX; it++) {
@@ -327,9 +339,12 @@ static int locate(cylstab_curve_run *r, event *e, double v0, double v1) {
     if (!(sm > fmin(a, b) && sm < fmax(a, b)))
       sm = 0.5 * (a + b);
     long iters = 0;
+    double f = (sm - a) / (b - a);
+    for (size_t k = 0; k < nz; k++)
+      r->zi[k] = r->za[k] + f * (r->zb[k] - r->za[k]);
     /* the tangent is the fold's test function: precise there only */
-    int st = corrected(r, r->z, r->t, sm, e->kind == EV_FOLD, r->zl, r->tl,
-                       r->gl, &e->pt, &iters, &d);
+    int st = corrected(r, r->z, r->t, sm, r->zi, e->kind == EV_FOLD, r->zl,
+                       r->tl, r->gl, &e->pt, &iters, &d);
     if (st == CYLSTAB_ERR_NOMEM)
       return st;
     double v = st == CYLSTAB_OK ? event_value(r, e, r->zl, r->tl, r->gl) : NAN;
@@ -351,12 +366,14 @@ static int locate(cylstab_curve_run *r, event *e, double v0, double v1) {
     if ((v < 0.0) == (va < 0.0)) {
       a = sm;
       va = v;
+      memcpy(r->za, r->zl, nz * sizeof *r->za);
       if (side == -1)
         vb *= 0.5;
       side = -1;
     } else {
       b = sm;
       vb = v;
+      memcpy(r->zb, r->zl, nz * sizeof *r->zb);
       if (side == 1)
         va *= 0.5;
       side = 1;
@@ -453,8 +470,8 @@ int cylstab_curve_iterate(cylstab_curve_run *r, cylstab_diag *diag) {
   }
   r->sys.weights(r->sys.self, r->z, r->w);
   long iters = 0;
-  int st = corrected(r, r->z, r->t, r->ds, 0, r->zn, r->tn, r->gn, &r->new_pt,
-                     &iters, &d);
+  int st = corrected(r, r->z, r->t, r->ds, NULL, 0, r->zn, r->tn, r->gn,
+                     &r->new_pt, &iters, &d);
   if (st == CYLSTAB_ERR_NOMEM)
     return cylstab_diag_set(diag, st, "curve", 0, "out of memory");
   if (st != CYLSTAB_OK) {
@@ -666,7 +683,7 @@ int cylstab_curve_finish(cylstab_curve_run *r, cylstab_curve *out,
 static int run_alloc(cylstab_curve_run *r, cylstab_diag *diag) {
   size_t nz = r->sys.nz, nt = CYLSTAB_CURVE_MAX_TESTS;
   r->nz = nz;
-  r->buf = calloc(14 * nz + 4 * nt, sizeof *r->buf);
+  r->buf = calloc(17 * nz + 4 * nt, sizeof *r->buf);
   if (r->buf == NULL)
     return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "curve", 0,
                             "out of memory");
@@ -681,6 +698,9 @@ static int run_alloc(cylstab_curve_run *r, cylstab_diag *diag) {
   r->tl = (b += nz);
   r->zp = (b += nz);
   r->w = (b += nz);
+  r->za = (b += nz);
+  r->zb = (b += nz);
+  r->zi = (b += nz);
   r->g0 = (b += nz);
   r->g = (b += nt);
   r->gn = (b += nt);
@@ -703,7 +723,8 @@ static int start_run(cylstab_curve_run *r, const double *zs,
   long it = 0;
   cylstab_diag d;
   cylstab_diag_clear(&d);
-  int st = r->sys.correct(r->sys.self, zs, eq, r->w, r->z0, &it, &res, &d);
+  int st =
+      r->sys.correct(r->sys.self, zs, NULL, eq, r->w, r->z0, &it, &res, &d);
   r->st.solves++;
   r->st.newton_iters += it;
   if (st != CYLSTAB_OK)

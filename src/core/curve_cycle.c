@@ -394,14 +394,14 @@ static size_t sel_entry(const cyc_sys *c, size_t r) {
 /* ---- the interface --------------------------------------------------------
  */
 
-static int c_correct(void *self, const double *z_pred, const double *t,
-                     const double *w, double *z, long *iters, double *res,
-                     cylstab_diag *diag) {
+static int c_correct(void *self, const double *z_pred, const double *z_init,
+                     const double *t, const double *w, double *z, long *iters,
+                     double *res, cylstab_diag *diag) {
   cyc_sys *c = self;
   size_t N = c->N, nz = c->nz, ng = c->kind == CYLSTAB_CURVE_NS ? 2 : 1;
   int ns = c->kind == CYLSTAB_CURVE_NS;
   double *u = c->rhs; /* the iterate, nz values */
-  memcpy(u, z_pred, nz * sizeof *u);
+  memcpy(u, z_init != NULL ? z_init : z_pred, nz * sizeof *u);
   double gpred[2] = {0, 0}, a_prev[3] = {0, 0, 0};
   double step_last = HUGE_VAL; /* weighted norm of the last correction */
   int have_pred = 0, fresh_last = 0;

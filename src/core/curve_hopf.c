@@ -377,15 +377,15 @@ static int kin_jac(const double *u, double *J, void *user) {
 /* ---- the interface --------------------------------------------------------
  */
 
-static int h_correct(void *self, const double *z_pred, const double *t,
-                     const double *w, double *z, long *iters, double *res,
-                     cylstab_diag *diag) {
+static int h_correct(void *self, const double *z_pred, const double *z_init,
+                     const double *t, const double *w, double *z, long *iters,
+                     double *res, cylstab_diag *diag) {
   hopf_sys *h = self;
   h->zpred = z_pred;
   h->tang = t;
   h->wts = w;
   double u[ZMAX];
-  memcpy(u, z_pred, h->nz * sizeof *u);
+  memcpy(u, z_init != NULL ? z_init : z_pred, h->nz * sizeof *u);
   cylstab_diag_clear(&h->fail);
   int st = cylstab_newton_solve(h->newton, u, &h->fail, res, iters, diag);
   if (st != CYLSTAB_OK)

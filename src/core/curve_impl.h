@@ -35,9 +35,11 @@ typedef struct curve_sys {
   size_t nz, ip, iq;
   size_t ntest;
   int test_label[CYLSTAB_CURVE_MAX_TESTS];
-  int (*correct)(void *self, const double *z_pred, const double *t,
-                 const double *w, double *z, long *iters, double *res,
-                 cylstab_diag *diag);
+  /* z_init: the first iterate (NULL: z_pred); the equations are those of
+   * z_pred and t whatever it is */
+  int (*correct)(void *self, const double *z_pred, const double *z_init,
+                 const double *t, const double *w, double *z, long *iters,
+                 double *res, cylstab_diag *diag);
   /* precise: at the start and while locating (central differences where
    * the system would otherwise reuse or take forward differences) */
   int (*tangent)(void *self, const double *z, const double *t_ref,
