@@ -81,6 +81,11 @@ if (regions ne '') {
   set bmargin 5
 }
 
+# the regions' letters, last (a macro: without regions no file is named,
+# which gnuplot would warn about)
+region_plot = regions eq '' ? '' : \
+  ", regions using 1:2:(region(strcol(3), strcol(4), strcol(5))) with labels boxed tc rgb \"#444444\" font \",13\" notitle"
+
 # curves without titles; the legend from keyentry, one per kind present
 plot for [i=1:n] word(curves, i) \
        using 1:((K[i] eq "hopf" && column(4) <= 0) ? column(2) : NaN) \
@@ -99,9 +104,6 @@ plot for [i=1:n] word(curves, i) \
        with lines lw 2 lc rgb "#2ca02c" dt 4 notitle, \
      labelled using 1:2:3 with labels point pt 7 ps 1.2 lc rgb "#9467bd" \
        offset 1, 0.6 notitle, \
-     (regions ne '' ? regions : '/dev/null') \
-       using 1:2:(region(strcol(3), strcol(4), strcol(5))) \
-       with labels boxed tc rgb "#444444" font ",13" notitle, \
      keyentry with lines lw 2 lc rgb "black" dt 1 \
        title (n_sup > 0 ? "Hopf, supercritical (l1 < 0)" : ""), \
      keyentry with lines lw 2 lc rgb "black" dt 2 \
@@ -113,4 +115,4 @@ plot for [i=1:n] word(curves, i) \
      keyentry with lines lw 2 lc rgb "#2ca02c" dt 4 \
        title (has("pd") > 0 ? "period doubling (PD)" : ""), \
      keyentry with points pt 7 ps 1.2 lc rgb "#9467bd" \
-       title "codimension-two point"
+       title "codimension-two point" @region_plot

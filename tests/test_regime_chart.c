@@ -4,7 +4,9 @@
  * same row, the validity level of the worse sweep; the chart drawn (a PNG,
  * nothing on gnuplot's standard error) with and without a curves CSV (a
  * Hopf curve with both signs of l1 and a labelled point, a torus curve),
- * for a stack of two keys with a slice; a file that is not a grid refused.
+ * for a stack of two keys with a slice; a file that is not a grid refused;
+ * plots/stability_chart.gp's kinds of curves and codimension-two points,
+ * each once.
  * Run from the top of the tree (make test does). */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -181,10 +183,68 @@ static void chart_should_draw_with_and_without_curves(void **state) {
   grid_rmdir(dir);
 }
 
+/* plots/stability_chart.gp: what it draws is decided from the files before
+ * plotting, and it says so in variables read back here (gnuplot runs a
+ * second -e after the script; its print goes to standard error): a Hopf
+ * curve with both signs of l1 (n_sup = 2, n_sub = 1 rows), one NS curve
+ * given as two files (as run.sh starts it from two of its points) holding
+ * the same R1 located apart in the 4th digit, an LPC and a PD curve told
+ * apart by their names; has(kind) counts the files of a kind (one legend
+ * entry each), the R1 is drawn once (with the fold: two labels), gnuplot
+ * prints nothing else (no warning) and writes a PNG. */
+static void stability_chart_should_name_each_kind_once(void **state) {
+  (void)state;
+  char dir[64], f1[128], f2[128], f3[128], f4[128], f5[128], png[128];
+  char out[128], err[128], cmd[2400];
+  grid_tmpdir(dir, "stab");
+  snprintf(f1, sizeof f1, "%s/mu_hopf_roll.csv", dir);
+  snprintf(f2, sizeof f2, "%s/mu_ns_a.csv", dir);
+  snprintf(f3, sizeof f3, "%s/mu_ns_b.csv", dir);
+  snprintf(f4, sizeof f4, "%s/mu_lpc_x.csv", dir);
+  snprintf(f5, sizeof f5, "%s/mu_pd_x.csv", dir);
+  snprintf(png, sizeof png, "%s/c.png", dir);
+  snprintf(out, sizeof out, "%s/gp.out", dir);
+  snprintf(err, sizeof err, "%s/gp.err", dir);
+  const char *text[] = {
+      "nu,mu,omega,l1,label\n2.86,1,0.99,-0.002,\n2.87,2,0.99,-0.001,\n"
+      "2.88,3,0.99,0.001,\n",
+      "nu,mu,period,angle,label\n2.55,1.5,6.4,0.5,\n2.6404,1.36172,6.36,"
+      "0.0001,R1\n",
+      "nu,mu,period,angle,label\n2.64057,1.36198,6.36,0.0002,R1\n2.60,2,"
+      "6.4,0.45,\n",
+      "nu,mu,period,label\n2.64,1,6.35,\n2.639,1.546,6.37,fold\n",
+      "nu,mu,period,label\n2.70,1,6.3,\n2.71,2,6.3,\n"};
+  const char *files[] = {f1, f2, f3, f4, f5};
+  for (int k = 0; k < 5; k++) {
+    FILE *f = fopen(files[k], "w");
+    assert_non_null(f);
+    fputs(text[k], f);
+    fclose(f);
+  }
+  snprintf(cmd, sizeof cmd,
+           "gnuplot -e \"curves='%s %s %s %s %s'; outfile='%s'\" "
+           "plots/stability_chart.gp -e \"print n_sup, n_sub, has('hopf'), "
+           "has('ns'), has('lpc'), has('pd'); print system(labelled[2:] . "
+           "' | wc -l')\" >%s 2>%s",
+           f1, f2, f3, f4, f5, png, out, err);
+  int rc = grid_sh(cmd);
+  size_t len = 0;
+  char *e = grid_slurp(err, &len);
+  if (rc != 0 || e == NULL || strcmp(e, "2 1 1 2 1 1\n2\n") != 0)
+    fail_msg("gnuplot: exit %d, stderr '%s'", rc, e != NULL ? e : "");
+  free(e);
+  char *p = grid_slurp(png, &len);
+  assert_non_null(p);
+  assert_memory_equal(p, "\x89PNG", 4);
+  free(p);
+  grid_rmdir(dir);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(cells_should_mark_the_maps_hysteresis),
       cmocka_unit_test(chart_should_draw_with_and_without_curves),
+      cmocka_unit_test(stability_chart_should_name_each_kind_once),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
