@@ -77,11 +77,14 @@ bin/cylstab map --params "$out/full_best.ini" --nu 1.8:3.2:0.02 --sweep up \
 bin/cylstab continue --params "$out/full_best.ini" --from sim --nu0 1 \
   --nu 0.5:3.5 --out "$out/full_branch.csv" >"$out/full_branch.txt" 2>&1 || true
 cat "$out/full_branch.txt"
-# the NS curve of the band's onset in (nu, Jy) at the best set's others
-bin/cylstab curve ns --params "$out/full_best.ini" --nu0 2.34 --par Jy \
-  --range 0.042:0.062 --nu-range 1.0:2.9 --out "$out/full_ns_curve.csv" || true
-# the regime chart over (nu, Jy) around the best Jy
+# the NS curve of the band's onset in (nu, Jy) at the best set's others,
+# from the fit's onset (rounded to 0.01), over 0.8-1.2 of the best Jy
 jy=$(python3 -c "import json; print(json.load(open('$out/full.json'))['best']['Jy'])")
+nu_ns=$(python3 -c "import json; print(['%.2f' % o['got'] for o in json.load(open('$out/full.json'))['observations'] if o['key'] == 'edge.constant-roll.beating'][0])")
+bin/cylstab curve ns --params "$out/full_best.ini" --nu0 "$nu_ns" --par Jy \
+  --range "$(python3 -c "j=$jy; print('%.4f:%.4f' % (0.8*j, 1.2*j))")" \
+  --nu-range 1.0:2.9 --out "$out/full_ns_curve.csv" || true
+# the regime chart over (nu, Jy) around the best Jy
 bin/cylstab map --params "$out/full_best.ini" --nu 1.5:3.2:0.02 --sweep up \
   --par "Jy=$(python3 -c "j=$jy; print('%.4f:%.4f:%.4f' % (0.8*j, 1.2*j, 0.04*j))")" \
   --threads "$T" --quiet --out "$out/full_chart.csv" 2>"$out/full_chart.txt"

@@ -133,8 +133,11 @@ static void recover(const char *name, cylstab_params truth, double jy_true) {
    * tolerance the profile implies: one step of its 15-point grid, 0.0093
    * kg m^2 (0.0479-0.0571 for Jy = 0.05); edge_tol 0.01 over the edge's
    * slope, about 22 in nu per kg m^2, would allow 4.6e-4. Measured (slow
-   * run, 2 threads): Jy 0.0500319, 0.0701287, 0.0649229 against 0.05,
-   * 0.07, 0.065 (errors 0.06 %, 0.18 %, 0.12 %), 65 evaluations each. */
+   * run, 2 threads, the default budget of 250 and the 15 of the profile):
+   * Jy 0.0500035, 0.0700013, 0.0650051 against 0.05, 0.07, 0.065 (errors
+   * 0.007 %, 0.002 %, 0.008 %), 265 evaluations each, 130 s CPU in all;
+   * with the previous optimizer (NLopt's CRS2, 50 evaluations) 0.06 %,
+   * 0.18 %, 0.12 %. */
   assert_int_equal(pr->verdict, CYLSTAB_FIT_DETERMINED);
   assert_true(pr->lo <= jy_true && jy_true <= pr->hi);
   free(r);
