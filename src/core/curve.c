@@ -547,10 +547,16 @@ int cylstab_curve_iterate(cylstab_curve_run *r, cylstab_diag *diag) {
     end = CYLSTAB_CURVE_END_RANGE;
   }
   /* closed: the start lies on this step (in the components the system
-   * compares) */
+   * compares), and the curve arrives there travelling the way it left it
+   * in this direction (the start's tangent, signed as setup_direction
+   * does). A curve that turns back (round a cusp, onto the other fold of
+   * a pair, or retracing itself from a degenerate end) can pass near the
+   * start in these few components the other way; that is not a closed
+   * curve. */
   if (r->count + 1 >= CLOSE_MIN_POINTS) {
     const unsigned char *mk = r->sys.close_mask;
-    double tt = 0.0, td = 0.0, dd = 0.0;
+    double sg = r->cur == 0 ? -1.0 : 1.0;
+    double tt = 0.0, td = 0.0, dd = 0.0, t0t = 0.0;
     for (size_t k = 0; k < nz; k++) {
       if (mk != NULL && !mk[k])
         continue;
@@ -558,12 +564,13 @@ int cylstab_curve_iterate(cylstab_curve_run *r, cylstab_diag *diag) {
       tt += r->w[k] * r->t[k] * r->t[k];
       td += r->w[k] * r->t[k] * dk;
       dd += r->w[k] * dk * dk;
+      t0t += r->w[k] * sg * r->t0[k] * r->t[k];
     }
     double tl = sqrt(tt), proj = tl > 0.0 ? td / tl : 0.0;
     double step = r->ds * tl;
     double perp = sqrt(fmax(0.0, dd - proj * proj));
     if (proj > 0.0 && proj <= step && perp <= op->close_tol * step &&
-        proj / tl < s_end) {
+        t0t > 0.0 && proj / tl < s_end) {
       s_end = proj / tl;
       end = CYLSTAB_CURVE_END_CLOSED;
     }

@@ -713,6 +713,74 @@ static void names_should_be_stable(void **state) {
   assert_string_equal(cylstab_curve_kind_name(CYLSTAB_CURVE_NS), "ns");
 }
 
+/* ---- a cusp of folds of cycles: r' = r f(r^2), th' = 1 + r^2/20 ----------
+ * f(u) = a + b u + 3 u^2 - u^3, p = a, q = b. Cycles are the roots u = r^2
+ * > 0 of f; two of them meet in a fold where also f'(u) = b + 6 u - 3 u^2
+ * = 0, so for -3 < b < 0 the branch has two folds, at u = 1 +- sqrt(1 +
+ * b/3). With u = 1 + v the fold set is b + 3 = 3 v^2, a - 1 = -3 v^2 -
+ * 2 v^3: the two LPC curves meet in a cusp at (a, b) = (1, -3), the
+ * curve's extremum in q. Started near the cusp (b = -2.99, the inner
+ * fold), the curve turns there and comes back along the outer fold, which
+ * at the start's b lies 7e-4 away in a with a period 0.03 shorter: it
+ * passes within a step of the start, travelling the other way, so it must
+ * go on to the box, not end "closed". The points to 1e-7 of f = f' = 0 (as
+ * the parabola above); the cusp to 1e-7 in a and b (v is located to
+ * locate_tol = 1e-8 in arclength, and a, b are quadratic in v there). */
+static int cusp_rhs(double t, const double *y, double p, double *f,
+                    void *user) {
+  (void)t;
+  double q = ((const qpar *)user)->q, u = y[0] * y[0] + y[1] * y[1];
+  double g = p + q * u + 3.0 * u * u - u * u * u, w = 1.0 + 0.05 * u;
+  f[0] = g * y[0] - w * y[1];
+  f[1] = w * y[0] + g * y[1];
+  return 0;
+}
+
+static void lpc_curve_past_a_cusp_should_not_close(void **state) {
+  (void)state;
+  const double b0 = -2.99;
+  qpar u = {b0, HUGE_VAL, 0};
+  cylstab_ode ode = support_ode(2, cusp_rhs, &u);
+  const double y0[2] = {1.2, 0.0};
+  /* a = 1.2: one cycle (u ~ 2.2); down in a to the first fold */
+  cylstab_cont_point lpc =
+      branch_point(&ode, 1.2, y0, 0.8, 1.2, -1, CYLSTAB_PT_LPC);
+  double uf = 1.0 - sqrt(1.0 + b0 / 3.0); /* the inner fold */
+  fprintf(stderr, "cusp LPC start: p = %.12f (closed form %.12f)\n",
+          lpc.orbit.p, -(b0 * uf + 3.0 * uf * uf - uf * uf * uf));
+  cylstab_curve_problem pb = problem(ode, b0);
+  cylstab_curve_opts co;
+  cylstab_curve_opts_default(0.0, 2.0, -3.5, -2.0, &co);
+  cylstab_curve c;
+  run_cycle(&pb, CYLSTAB_CURVE_LPC, &lpc, &co, &c);
+  print_ends("cusp LPC", &c);
+  double e_f = 0.0, e_d = 0.0;
+  for (size_t i = 0; i < c.n; i++) {
+    const cylstab_curve_point *pt = &c.pts[i];
+    double a = pt->p, b = pt->q;
+    for (size_t k = 0; k < pt->orbit.m; k++) {
+      const double *x = pt->orbit.x + 2 * k;
+      double r2 = x[0] * x[0] + x[1] * x[1];
+      e_f = fmax(e_f, fabs(a + b * r2 + 3.0 * r2 * r2 - r2 * r2 * r2));
+      e_d = fmax(e_d, fabs(b + 6.0 * r2 - 3.0 * r2 * r2));
+    }
+  }
+  fprintf(stderr, "cusp LPC curve: %zu points, max |f| %.3g, |f'| %.3g\n", c.n,
+          e_f, e_d);
+  assert_true(e_f < 1e-7);
+  assert_true(e_d < 1e-7);
+  assert_int_equal(c.end[0], CYLSTAB_CURVE_END_RANGE);
+  assert_int_equal(c.end[1], CYLSTAB_CURVE_END_RANGE);
+  const cylstab_curve_point *cusp = find_label(&c, CYLSTAB_CL_FOLD, 0);
+  assert_non_null(cusp);
+  fprintf(stderr, "cusp: (%.12f, %.12f)\n", cusp->p, cusp->q);
+  assert_true(fabs(cusp->q + 3.0) < 1e-7);
+  assert_true(fabs(cusp->p - 1.0) < 1e-7);
+  assert_int_equal(count_label(&c, CYLSTAB_CL_FOLD), 1);
+  assert_residuals(&c, co.newton_tol);
+  cylstab_curve_free(&c);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(ellipse_hopf_curve_should_follow_the_closed_form),
@@ -724,6 +792,7 @@ int main(void) {
       cmocka_unit_test(zero_hopf_should_be_at_the_fold_of_equilibria),
       cmocka_unit_test(ns_curve_should_follow_the_closed_form),
       cmocka_unit_test(lpc_curve_should_follow_the_parabola),
+      cmocka_unit_test(lpc_curve_past_a_cusp_should_not_close),
       cmocka_unit_test(pd_curve_should_follow_the_closed_form),
       cmocka_unit_test(hopf_start_off_the_curve_should_be_refused),
       cmocka_unit_test(cycle_start_that_is_not_special_should_be_refused),
