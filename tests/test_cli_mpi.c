@@ -121,6 +121,13 @@ static void mpi_failing_row_should_be_reported_with_its_rank(void **state) {
 }
 
 int main(void) {
+  /* Every job here ends by itself, and five of them with a nonzero exit
+   * (bad input, a failed row): mpirun then terminates the job and waits
+   * odls_base_sigkill_timeout (1 s by default) before it kills ranks that
+   * are still there, which none is. Without the wait: 12.5 -> 4.5 s
+   * wall. Not for the slow cases (slow/test_cli_mpi.c), whose ranks are
+   * stopped by signals and need the grace to remove their files. */
+  setenv("OMPI_MCA_odls_base_sigkill_timeout", "0", 1);
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(mpi_ranks_should_write_the_serial_csv),
       cmocka_unit_test(mpi_bad_input_should_exit_2_once),
