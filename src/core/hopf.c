@@ -653,6 +653,14 @@ int cylstab_hopf_scan(const cylstab_ode *ode_template, double p_lo, double p_hi,
   double prev_wr[NMAX], prev_wi[NMAX], prev_x[NMAX], prev_h = NAN;
   size_t n_prev = 0;
   double p_prev = p_lo;
+  /* Each pair's last sign off the axis (0: none yet), with where it was:
+   * a crossing whose neighbouring grid points both lie within re_zero of
+   * the axis (a grid step below re_zero / |dRe/dp|) is skipped by the
+   * step-by-step test below, which must skip a pair that stays on the
+   * axis; it is counted when the pair leaves the axis on the other side. */
+  int rec_sg[NMAX] = {0};
+  double rec_p[NMAX], rec_wr[NMAX], rec_wi[NMAX], rec_h[NMAX];
+  double rec_x[NMAX][NMAX];
   for (size_t k = 0; k < n_grid && st == CYLSTAB_OK; k++) {
     double p = k + 1 == n_grid
                    ? p_hi
@@ -695,29 +703,81 @@ int cylstab_hopf_scan(const cylstab_ode *ode_template, double p_lo, double p_hi,
         match[bi] = bj;
       }
       /* Crossings, in increasing order of the previous index. */
+      int cur_sg[NMAX] = {0};
+      double cur_rp[NMAX], cur_rwr[NMAX], cur_rwi[NMAX], cur_rh[NMAX];
+      double cur_rx[NMAX][NMAX];
       for (size_t i = 0; i < n_prev && st == CYLSTAB_OK; i++) {
         if (!used_prev[i])
           continue;
         size_t j = match[i];
-        if ((prev_wr[i] > 0.0) == (cwr[j] > 0.0) ||
-            (on_axis(opts, prev_wr[i], prev_wi[i]) &&
-             on_axis(opts, cwr[j], cwi[j])))
+        int off = !on_axis(opts, cwr[j], cwi[j]);
+        int sg = cwr[j] > 0.0 ? 1 : -1;
+        double pa = p_prev, ha = prev_h;
+        const double *xa = prev_x;
+        double complex la = prev_wr[i] + I * prev_wi[i];
+        int cross = (prev_wr[i] > 0.0) != (cwr[j] > 0.0) &&
+                    !(on_axis(opts, prev_wr[i], prev_wi[i]) && !off);
+        if (!cross && off && rec_sg[i] != 0 && rec_sg[i] != sg) {
+          /* off the axis again, on the other side: from the last point
+           * off it */
+          cross = 1;
+          pa = rec_p[i];
+          ha = rec_h[i];
+          xa = rec_x[i];
+          la = rec_wr[i] + I * rec_wi[i];
+        }
+        /* the record: this point if off the axis, else carried */
+        if (off || cross) {
+          cur_sg[j] = sg;
+          cur_rp[j] = p;
+          cur_rwr[j] = cwr[j];
+          cur_rwi[j] = cwi[j];
+          cur_rh[j] = h;
+          memcpy(cur_rx[j], cur_x, n * sizeof *cur_x);
+        } else if (rec_sg[i] != 0) {
+          cur_sg[j] = rec_sg[i];
+          cur_rp[j] = rec_p[i];
+          cur_rwr[j] = rec_wr[i];
+          cur_rwi[j] = rec_wi[i];
+          cur_rh[j] = rec_h[i];
+          memcpy(cur_rx[j], rec_x[i], n * sizeof *cur_x);
+        }
+        if (!cross)
           continue;
         cylstab_hopf_point hp;
-        memcpy(b.x, prev_x, n * sizeof *prev_x);
-        st = refine_in(&b, p_prev, p, prev_wr[i] + I * prev_wi[i], &hp);
+        memcpy(b.x, xa, n * sizeof *xa);
+        st = refine_in(&b, pa, p, la, &hp);
         if (st != CYLSTAB_OK) {
-          st = refine_failed(diag, st, p_prev, p);
+          st = refine_failed(diag, st, pa, p);
           break;
         }
-        hp.hurwitz_lo = prev_h;
+        hp.hurwitz_lo = ha;
         hp.hurwitz_hi = h;
-        hp.hurwitz_sign_change = (prev_h > 0.0) != (h > 0.0);
+        hp.hurwitz_sign_change = (ha > 0.0) != (h > 0.0);
         if (found < max)
           out[found] = hp;
         found++;
       }
+      for (size_t j = 0; j < n_cur; j++) {
+        rec_sg[j] = cur_sg[j];
+        if (cur_sg[j] != 0) {
+          rec_p[j] = cur_rp[j];
+          rec_wr[j] = cur_rwr[j];
+          rec_wi[j] = cur_rwi[j];
+          rec_h[j] = cur_rh[j];
+          memcpy(rec_x[j], cur_rx[j], n * sizeof *cur_x);
+        }
+      }
       memcpy(b.x, cur_x, n * sizeof *cur_x);
+    } else {
+      for (size_t j = 0; j < n_cur; j++) {
+        rec_sg[j] = on_axis(opts, cwr[j], cwi[j]) ? 0 : (cwr[j] > 0.0 ? 1 : -1);
+        rec_p[j] = p;
+        rec_wr[j] = cwr[j];
+        rec_wi[j] = cwi[j];
+        rec_h[j] = h;
+        memcpy(rec_x[j], cur_x, n * sizeof *cur_x);
+      }
     }
     memcpy(prev_wr, cwr, n_cur * sizeof *cwr);
     memcpy(prev_wi, cwi, n_cur * sizeof *cwi);

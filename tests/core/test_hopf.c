@@ -259,6 +259,71 @@ static void refine_should_reject_a_bracket_without_crossing(void **state) {
                    CYLSTAB_ERR_INPUT);
 }
 
+/* ---- a slow crossing: the normal form with mu = c (p - p0) ----
+ * With c = 1e-4 and a grid step of 4e-6 the real part at the grid points
+ * next to p0 is at most 4e-10, within re_zero max(1, |lambda|) = 1.5e-9 of
+ * the axis on both sides, as for a pair that stays on the axis; it leaves
+ * the axis 1.5e-5 from p0. The crossing is found from the last points off
+ * the axis, at p0 to 1e-10 (hopf_tol; Re is linear in p, rounded to
+ * ~1e-16, i.e. 1e-12 in p), dRe/dp = c to 1e-6 relative (the refinement's
+ * finite difference of a linear function). With c = 0 the pair sits on the
+ * axis over the whole range (an undamped oscillator): no crossing. */
+typedef struct slow_par {
+  double c, p0;
+} slow_par;
+
+static int slow_rhs(double t, const double *y, double p, double *f,
+                    void *user) {
+  (void)t;
+  const slow_par *q = user;
+  double mu = q->c * (p - q->p0), r2 = y[0] * y[0] + y[1] * y[1];
+  f[0] = mu * y[0] - 1.5 * y[1] - 0.5 * y[0] * r2;
+  f[1] = 1.5 * y[0] + mu * y[1] - 0.5 * y[1] * r2;
+  return 0;
+}
+
+/* analytic: a Jacobian by differences carries ~1e-11 in Re lambda, 1e-7
+ * in p at this slope */
+static int slow_jac(double t, const double *y, double p, double *J,
+                    void *user) {
+  (void)t;
+  const slow_par *q = user;
+  double mu = q->c * (p - q->p0), x = y[0], z = y[1], r2 = x * x + z * z;
+  J[0] = mu - 0.5 * (r2 + 2 * x * x);
+  J[1] = 1.5 - x * z;
+  J[2] = -1.5 - x * z;
+  J[3] = mu - 0.5 * (r2 + 2 * z * z);
+  return 0;
+}
+
+static void scan_should_find_a_crossing_slower_than_re_zero(void **state) {
+  (void)state;
+  const double cs[2] = {1e-4, 0.0};
+  for (int k = 0; k < 2; k++) {
+    slow_par par = {cs[k], 2.9118};
+    cylstab_ode ode = support_ode(2, slow_rhs, &par);
+    ode.jac = slow_jac;
+    cylstab_hopf_opts o;
+    cylstab_hopf_opts_default(&o);
+    double x0[2] = {1e-3, -2e-3};
+    cylstab_hopf_point hp[4];
+    size_t nf = 0;
+    cylstab_diag d;
+    cylstab_diag_clear(&d);
+    assert_int_equal(cylstab_hopf_scan(&ode, par.p0 - 1e-3, par.p0 + 1e-3, 501,
+                                       NULL, NULL, x0, &o, hp, 4, &nf, &d),
+                     CYLSTAB_OK);
+    if (cs[k] == 0.0) {
+      assert_int_equal(nf, 0);
+      continue;
+    }
+    assert_int_equal(nf, 1);
+            assert_true(fabs(hp[0].p - par.p0) < 1e-10);
+            assert_true(rel(hp[0].dre_dp, cs[k]) < 1e-6);
+            assert_true(fabs(hp[0].omega - 1.5) < 1e-9);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(scan_should_find_the_normal_form_hopf),
@@ -266,6 +331,7 @@ int main(void) {
       cmocka_unit_test(scan_should_find_the_3d_hopf_with_centre_manifold_term),
       cmocka_unit_test(scan_should_flag_a_secondary_hopf),
       cmocka_unit_test(refine_should_reject_a_bracket_without_crossing),
+      cmocka_unit_test(scan_should_find_a_crossing_slower_than_re_zero),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
