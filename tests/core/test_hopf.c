@@ -318,9 +318,9 @@ static void scan_should_find_a_crossing_slower_than_re_zero(void **state) {
       continue;
     }
     assert_int_equal(nf, 1);
-            assert_true(fabs(hp[0].p - par.p0) < 1e-10);
-            assert_true(rel(hp[0].dre_dp, cs[k]) < 1e-6);
-            assert_true(fabs(hp[0].omega - 1.5) < 1e-9);
+    assert_true(fabs(hp[0].p - par.p0) < 1e-10);
+    assert_true(rel(hp[0].dre_dp, cs[k]) < 1e-6);
+    assert_true(fabs(hp[0].omega - 1.5) < 1e-9);
   }
 }
 
