@@ -227,6 +227,24 @@ static void ctx_init(fit_ctx *c, const cylstab_fit_target *t,
   cylstab_diag_clear(&c->diag);
 }
 
+/* A context of its own for one job of a parallel stage (a polish start, a
+ * profile value), counting into the stage's shared progress and best; NULL
+ * when out of memory. */
+static fit_ctx *job_ctx_new(const cylstab_fit_target *t,
+                            const cylstab_params *base,
+                            const cylstab_fit_opts *o, int threads, int stage,
+                            size_t *done, size_t total, double *shared_best) {
+  fit_ctx *c = malloc(sizeof *c);
+  if (c == NULL)
+    return NULL;
+  ctx_init(c, t, base, o, threads);
+  c->stage = stage;
+  c->shared_done = done;
+  c->shared_total = total;
+  c->shared_best = shared_best;
+  return c;
+}
+
 /* Run NLopt algorithm alg over the coordinates c->idx from v0 with
  * budget evaluations; the best point is in c. */
 static int run_nlopt(fit_ctx *c, nlopt_algorithm alg, const double *v0,
@@ -444,16 +462,12 @@ typedef struct polish_job {
 static void polish_run(const cylstab_fit_target *t, const cylstab_params *base,
                        const cylstab_fit_opts *o, int threads, size_t *done,
                        size_t total, double *shared_best, polish_job *jb) {
-  fit_ctx *c = malloc(sizeof *c);
+  fit_ctx *c = job_ctx_new(t, base, o, threads, CYLSTAB_FIT_STAGE_LOCAL, done,
+                           total, shared_best);
   if (c == NULL) {
     jb->status = CYLSTAB_ERR_NOMEM;
     return;
   }
-  ctx_init(c, t, base, o, threads);
-  c->stage = CYLSTAB_FIT_STAGE_LOCAL;
-  c->shared_done = done;
-  c->shared_total = total;
-  c->shared_best = shared_best;
   c->n_opt = t->n_free;
   for (size_t i = 0; i < t->n_free; i++)
     c->idx[i] = i;
@@ -564,16 +578,12 @@ static void profile_run(const cylstab_fit_target *t, const cylstab_params *base,
                         const cylstab_fit_opts *o, const double *best_u,
                         int threads, size_t *done, size_t total,
                         double *shared_best, profile_job *jb) {
-  fit_ctx *c = malloc(sizeof *c);
+  fit_ctx *c = job_ctx_new(t, base, o, threads, CYLSTAB_FIT_STAGE_PROFILE, done,
+                           total, shared_best);
   if (c == NULL) {
     jb->status = CYLSTAB_ERR_NOMEM;
     return;
   }
-  ctx_init(c, t, base, o, threads);
-  c->stage = CYLSTAB_FIT_STAGE_PROFILE;
-  c->shared_done = done;
-  c->shared_total = total;
-  c->shared_best = shared_best;
   memcpy(c->u, best_u, sizeof c->u);
   c->u[jb->par] = cylstab_fit_scale(&t->free[jb->par], jb->value);
   size_t n_other = t->n_free - 1;
