@@ -373,7 +373,10 @@ static double eval_one(fit_ctx *c, const double *u) {
  * mutation x_l + w (x_l - trial) (w uniform in [0, 1] per coordinate,
  * clipped to the cube) is tried instead; a trial better than the worst
  * point replaces it. Trials are sequential (each evaluation on
- * c->threads). */
+ * c->threads). Written here, not NLopt's NLOPT_GN_CRS2_LM: that one draws
+ * its population at random inside the optimizer and takes none from the
+ * caller, so it can neither start from the Latin hypercube nor evaluate
+ * the population side by side on the threads. */
 static int crs2_lm(fit_ctx *c, const double *u0, size_t pop, size_t budget,
                    unsigned long long *rng) {
   size_t n = c->t->n_free;
