@@ -185,7 +185,7 @@ static void record(fit_ctx *c, const double *u, double f,
   c->evals++;
   if (f < c->best_f) {
     c->best_f = f;
-    memcpy(c->best_u, u, sizeof c->best_u);
+    memcpy(c->best_u, u, c->t->n_free * sizeof *u);
     if (ev != NULL)
       c->best = *ev;
   }
