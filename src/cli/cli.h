@@ -224,6 +224,11 @@ int cli_parse_range(const cli_ctx *ctx, const char *name, const char *arg,
  * --starts)"). */
 int cli_parse_interval(const cli_ctx *ctx, const char *name, const char *arg,
                        int positive, double *a, double *b, const char *no_step);
+/* --range A:B of the numeric parameter KEY (--par): both ends must be
+ * values KEY accepts (as --set would); refused with "--range ARG: why"
+ * (CLI_USAGE). */
+int cli_check_par_range(const cli_ctx *ctx, const char *key, double a, double b,
+                        const char *range_arg);
 /* Comma-separated list of exactly n numbers (n <= CLI_MAX_VECTOR); an
  * empty item ("0,,0") is refused, not skipped. */
 #define CLI_MAX_VECTOR 64

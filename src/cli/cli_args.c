@@ -78,6 +78,17 @@ int cli_parse_range(const cli_ctx *ctx, const char *name, const char *arg,
   return CLI_OK;
 }
 
+int cli_check_par_range(const cli_ctx *ctx, const char *key, double a, double b,
+                        const char *range_arg) {
+  cylstab_params tmp = ctx->params;
+  cylstab_diag diag;
+  cylstab_diag_clear(&diag);
+  if (cylstab_params_set_number(&tmp, key, a, &diag) != CYLSTAB_OK ||
+      cylstab_params_set_number(&tmp, key, b, &diag) != CYLSTAB_OK)
+    return cli_error(ctx, CLI_USAGE, "--range %s: %s", range_arg, diag.message);
+  return CLI_OK;
+}
+
 int cli_parse_interval(const cli_ctx *ctx, const char *name, const char *arg,
                        int positive, double *a, double *b,
                        const char *no_step) {

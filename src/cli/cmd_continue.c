@@ -146,10 +146,8 @@ static int continue_parse_par(cli_ctx *ctx, continue_args *a,
                               "cont_ds_min, cont_ds_max)");
   if (rc != CLI_OK)
     return rc;
-  cylstab_params tmp = ctx->params;
-  if (cylstab_params_set_number(&tmp, a->par, a->a, &diag) != CYLSTAB_OK ||
-      cylstab_params_set_number(&tmp, a->par, a->b, &diag) != CYLSTAB_OK)
-    return cli_error(ctx, CLI_USAGE, "--range %s: %s", range_arg, diag.message);
+  if ((rc = cli_check_par_range(ctx, a->par, a->a, a->b, range_arg)) != CLI_OK)
+    return rc;
   cylstab_speed s;
   if ((rc = cli_resolve_speed(ctx, nu_arg, vel_arg, 1, &s, NULL)) != CLI_OK)
     return rc;

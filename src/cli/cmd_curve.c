@@ -182,10 +182,9 @@ static int curve_parse(cli_ctx *ctx, int argc, char **argv, curve_args *a) {
                                "expected A:B (the step is "
                                "adaptive: curve_ds ...)")) != CLI_OK)
     return rc;
-  cylstab_params tmp = ctx->params;
-  if (cylstab_params_set_number(&tmp, a->key, a->q_min, &diag) != CYLSTAB_OK ||
-      cylstab_params_set_number(&tmp, a->key, a->q_max, &diag) != CYLSTAB_OK)
-    return cli_error(ctx, CLI_USAGE, "--range %s: %s", range_arg, diag.message);
+  if ((rc = cli_check_par_range(ctx, a->key, a->q_min, a->q_max, range_arg)) !=
+      CLI_OK)
+    return rc;
   if (cylstab_params_get_number(&ctx->params, a->key, &a->q0, &diag) !=
       CYLSTAB_OK)
     return cli_error(ctx, CLI_USAGE, "--par %s: %s", a->key, diag.message);

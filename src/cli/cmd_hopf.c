@@ -95,10 +95,8 @@ static int hopf_parse_par(cli_ctx *ctx, const char *range_arg,
   int rc = cli_parse_range(ctx, "--range", range_arg, 0, &a->a, &a->b, &step);
   if (rc != CLI_OK)
     return rc;
-  cylstab_params tmp = ctx->params;
-  if (cylstab_params_set_number(&tmp, a->par, a->a, &diag) != CYLSTAB_OK ||
-      cylstab_params_set_number(&tmp, a->par, a->b, &diag) != CYLSTAB_OK)
-    return cli_error(ctx, CLI_USAGE, "--range %s: %s", range_arg, diag.message);
+  if ((rc = cli_check_par_range(ctx, a->par, a->a, a->b, range_arg)) != CLI_OK)
+    return rc;
   a->step =
       isnan(step) ? (a->b - a->a) / (double)ctx->params.hopf_par_grid : step;
   if ((a->b - a->a) / a->step + 1.0 > (double)ctx->params.hopf_max_points)

@@ -196,13 +196,8 @@ static void record(fit_ctx *c, const double *u, double f,
   report(c, f);
 }
 
-static double objective(unsigned n, const double *v, double *grad, void *data) {
-  (void)grad;
-  fit_ctx *c = data;
-  double u[CYLSTAB_FIT_MAX_FREE];
-  memcpy(u, c->u, sizeof u);
-  for (unsigned k = 0; k < n; k++)
-    u[c->idx[k]] = fmin(1.0, fmax(0.0, v[k]));
+/* One point u (full, scaled) evaluated on c->threads and recorded. */
+static double eval_one(fit_ctx *c, const double *u) {
   cylstab_fit_eval *ev = malloc(sizeof *ev);
   if (ev == NULL) {
     c->status = CYLSTAB_ERR_NOMEM;
@@ -212,6 +207,16 @@ static double objective(unsigned n, const double *v, double *grad, void *data) {
   record(c, u, f, ev);
   free(ev);
   return f;
+}
+
+static double objective(unsigned n, const double *v, double *grad, void *data) {
+  (void)grad;
+  fit_ctx *c = data;
+  double u[CYLSTAB_FIT_MAX_FREE];
+  memcpy(u, c->u, sizeof u);
+  for (unsigned k = 0; k < n; k++)
+    u[c->idx[k]] = fmin(1.0, fmax(0.0, v[k]));
+  return eval_one(c, u);
 }
 
 static void ctx_init(fit_ctx *c, const cylstab_fit_target *t,
@@ -348,19 +353,6 @@ static int eval_points(fit_ctx *c, const double *U, size_t m, double *f) {
   free(st);
   free(dg);
   return c->status;
-}
-
-/* One point u (full, scaled) evaluated on c->threads and recorded. */
-static double eval_one(fit_ctx *c, const double *u) {
-  cylstab_fit_eval *ev = malloc(sizeof *ev);
-  if (ev == NULL) {
-    c->status = CYLSTAB_ERR_NOMEM;
-    return HUGE_VAL;
-  }
-  double f = evaluate_u(c, u, ev);
-  record(c, u, f, ev);
-  free(ev);
-  return f;
 }
 
 /* CRS2 with local mutation (Kaelo and Ali 2006, after Price's controlled
