@@ -306,6 +306,41 @@ static void rhs_should_commute_with_the_roll_yaw_reflection(void **state) {
   print_message("reflection: worst relative mismatch %.2g\n", worst);
 }
 
+/* The right-hand side evaluates the equations in duals (value and one
+ * derivative), the Jacobian in jets (value, derivative, gradients): the
+ * same text of the equations, two kinds of number. At 10^4 random states
+ * (every table, every sub-range of beta, both signs) the two right-hand
+ * sides agree to 1e-12 relative to max(1, |f|): the duals' operations are
+ * those of the jets' value and t parts, so the difference is expected to
+ * be 0 (measured: 0); a wrong operation in either would differ at O(1). */
+static void rhs_should_match_the_jacobian_passes(void **state) {
+  (void)state;
+  uint64_t s = 77;
+  double worst = 0.0;
+  int n = 0;
+  for (int t = 0; t < 3; t++) {
+    cylstab_model m;
+    make_model(kinds[t], &m);
+    for (int k = 0; n < 10000 && k < 3334; k++, n++) {
+      double y[N], f[N], g[N], jac[N * N], nu;
+      random_state(&s, ranges[k % 3][0], ranges[k % 3][1],
+                   k % 2 == 0 ? 1.0 : -1.0, y, &nu);
+      rhs_ok(&m, nu, y, f);
+      assert_int_equal(
+          cylstab_model_large_rhs_jac(0.0, y, nu, g, jac, (void *)&m), 0);
+      for (int i = 0; i < N; i++) {
+        double e = fabs(f[i] - g[i]) / fmax(1.0, fabs(g[i]));
+        worst = fmax(worst, e);
+        assert_true(e <= 1e-12);
+      }
+    }
+  }
+  assert_int_equal(n, 10000);
+  print_message("duals against jets at %d states: worst relative difference "
+                "%.2g\n",
+                n, worst);
+}
+
 /* Central differences, step h = 1e-5 max(1, |y_j|): truncation h^2/6 |f'''|
  * and rounding eps |f|/h. |f'''| is larger than for system (10): beta''
  * contains the time derivative of the roll force, so the aerodynamic
@@ -1188,6 +1223,7 @@ int main(void) {
       cmocka_unit_test(pendulum_should_have_the_elliptic_period),
       cmocka_unit_test(energy_should_be_conserved_without_air),
       cmocka_unit_test(rhs_should_commute_with_the_roll_yaw_reflection),
+      cmocka_unit_test(rhs_should_match_the_jacobian_passes),
       cmocka_unit_test(jac_should_match_central_differences),
       cmocka_unit_test(
           rhs_should_give_the_flow_derivative_of_the_sideslip_rate),

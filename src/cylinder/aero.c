@@ -137,6 +137,23 @@ void cylstab_aero_coeffs(const cylstab_aero *aero, double beta, double out[3]) {
   out[CYLSTAB_AERO_MY] = sg * poly_value(pm->c, ab - pm->shift);
 }
 
+void cylstab_aero_eval1(const cylstab_aero *aero, double beta, double v[3],
+                        double d1[3]) {
+  double ab = fabs(beta);
+  double sg = beta < 0.0 ? -1.0 : 1.0;
+  int seg = segment_of(ab);
+  for (int c = 0; c < 3; c++) {
+    const cylstab_aero_poly *p = &aero->seg[c][seg];
+    const double *k = p->c;
+    double s = ab - p->shift;
+    /* poly_deriv(c, s, 0) and (c, s, 1), the same operations unrolled */
+    double f0 = poly_value(k, s);
+    double f1 = ((4.0 * k[4] * s + 3.0 * k[3]) * s + 2.0 * k[2]) * s + k[1];
+    v[c] = parity[c] == 1 ? sg * f0 : f0;
+    d1[c] = parity[c] == 0 ? sg * f1 : f1;
+  }
+}
+
 const char *cylstab_aero_kind_name(cylstab_aero_kind kind) {
   switch (kind) {
   case CYLSTAB_AERO_PIECEWISE:

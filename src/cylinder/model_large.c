@@ -9,10 +9,11 @@
  * its last component only; psi' is recovered from beta' by solving
  * beta'(w) = y[5], which is affine in psi' (psi' enters the accelerations
  * only through the body yaw rate, linearly). beta'' is d/dtau of beta'(w)
- * along the flow. evaluate() runs core() up to three times: at psi' = 0
- * with the psi' direction seeded (psi' and the accelerations, by the
- * affinity), with the gradients seeded (Jacobian only), and with the flow
- * direction seeded (beta'').
+ * along the flow. The right-hand side runs core() twice in duals (value
+ * and one derivative): at psi' = 0 with the psi' direction seeded (psi'
+ * and the accelerations, by the affinity), then with the flow direction
+ * seeded (beta''). The Jacobian adds two passes in jets: with the
+ * gradients seeded, then with the flow direction and its gradient.
  *
  * The coordinates are singular where beta is undefined: rho = 0, the
  * centre moving along the cable relative to the air (gamma' cos theta = 0
@@ -20,10 +21,15 @@
  *
  * Derivatives are exact, by forward-mode automatic differentiation
  * (truncated Taylor arithmetic, Griewank & Walther, "Evaluating
- * Derivatives", 2nd ed., SIAM 2008, ch. 3 and 13): every quantity of core()
- * is a `jet` carrying its value, its derivative along the flow (t), its
- * gradient in w (g) and the gradient of its flow derivative (gt). beta''
- * is then the t-part of beta'(w), and the Jacobian of beta'' the gt-part.
+ * Derivatives", 2nd ed., SIAM 2008, ch. 3 and 13): for the Jacobian every
+ * quantity of core() is a `jet` carrying its value, its derivative along
+ * the flow (t), its gradient in w (g) and the gradient of its flow
+ * derivative (gt). beta'' is then the t-part of beta'(w), and the
+ * Jacobian of beta'' the gt-part. The right-hand side needs the t-part
+ * only: a `dual`, the same operations on two numbers instead of fourteen
+ * (4760 -> see docs/large-angle-model.md for the cost per call). The
+ * equations themselves are one text, model_large_core.inc, compiled for
+ * both kinds of number.
  * A hand-written Jacobian would need the second derivatives of the
  * accelerations (beta'' contains their time derivatives); the jets give
  * them from the one implementation of the equations. */
@@ -40,10 +46,9 @@
 enum { W_TH = 0, W_DTH = 1, W_GA = 2, W_DGA = 3, W_BE = 4, W_DPS = 5 };
 
 typedef struct jet {
-  int n;         /* number of active w-directions in g, gt: 0 or NW */
   double v;      /* value */
-  double t;      /* derivative along one seeded direction: d/dpsi' or
-                    d/dtau along the flow, see evaluate() */
+  double t;      /* derivative along one seeded direction (d/dtau along
+                    the flow, see evaluate_jet()) */
   double g[NW];  /* d/dw_i */
   double gt[NW]; /* d/dw_i of t */
 } jet;
@@ -51,103 +56,165 @@ typedef struct jet {
 /* The operations write *r; r may be one of the operands (each reads its
  * operands' components before writing the same components of r). */
 
-/* A constant with n active directions (all derivatives zero). */
-static void jconst(jet *r, double c, int n) {
+static inline void jone(jet *r) {
   memset(r, 0, sizeof *r);
-  r->n = n;
-  r->v = c;
+  r->v = 1.0;
 }
 
-static void jadd(jet *r, const jet *a, const jet *b) {
-  r->n = a->n;
+static inline void jadd(jet *r, const jet *a, const jet *b) {
   r->v = a->v + b->v;
   r->t = a->t + b->t;
-  for (int i = 0; i < a->n; i++) {
+  for (int i = 0; i < NW; i++) {
     r->g[i] = a->g[i] + b->g[i];
     r->gt[i] = a->gt[i] + b->gt[i];
   }
 }
 
-static void jsub(jet *r, const jet *a, const jet *b) {
-  r->n = a->n;
+static inline void jsub(jet *r, const jet *a, const jet *b) {
   r->v = a->v - b->v;
   r->t = a->t - b->t;
-  for (int i = 0; i < a->n; i++) {
+  for (int i = 0; i < NW; i++) {
     r->g[i] = a->g[i] - b->g[i];
     r->gt[i] = a->gt[i] - b->gt[i];
   }
 }
 
-static void jscale(jet *r, const jet *a, double c) {
-  r->n = a->n;
+static inline void jscale(jet *r, const jet *a, double c) {
   r->v = c * a->v;
   r->t = c * a->t;
-  for (int i = 0; i < a->n; i++) {
+  for (int i = 0; i < NW; i++) {
     r->g[i] = c * a->g[i];
     r->gt[i] = c * a->gt[i];
   }
 }
 
-static void jmul(jet *r, const jet *a, const jet *b) {
+static inline void jmul(jet *r, const jet *a, const jet *b) {
   double av = a->v, at = a->t, bv = b->v, bt = b->t;
-  for (int i = 0; i < a->n; i++) {
+  for (int i = 0; i < NW; i++) {
     double ag = a->g[i], agt = a->gt[i], bg = b->g[i], bgt = b->gt[i];
     r->g[i] = ag * bv + av * bg;
     r->gt[i] = agt * bv + ag * bt + at * bg + av * bgt;
   }
-  r->n = a->n;
   r->v = av * bv;
   r->t = at * bv + av * bt;
 }
 
 /* f(a) from f(a.v), f'(a.v), f''(a.v) (the chain rule to the order kept:
  * d/dw_i of f'(a) a.t = f''(a) a.g_i a.t + f'(a) a.gt_i). */
-static void jchain(jet *r, const jet *a, double f0, double f1, double f2) {
+static inline void jchain(jet *r, const jet *a, double f0, double f1,
+                          double f2) {
   double at = a->t;
-  for (int i = 0; i < a->n; i++) {
+  for (int i = 0; i < NW; i++) {
     double ag = a->g[i];
     r->g[i] = f1 * ag;
     r->gt[i] = f2 * ag * at + f1 * a->gt[i];
   }
-  r->n = a->n;
   r->v = f0;
   r->t = f1 * at;
 }
 
-static void jsqrt(jet *r, const jet *a) {
+static inline void jsqrt(jet *r, const jet *a) {
   double s = sqrt(a->v);
   jchain(r, a, s, 0.5 / s, -0.25 / (s * a->v));
 }
 
-static void jdiv(jet *r, const jet *a, const jet *b) {
+static inline void jdiv(jet *r, const jet *a, const jet *b) {
   double q = 1.0 / b->v;
   jet rb;
   jchain(&rb, b, q, -q * q, 2.0 * q * q * q);
   jmul(r, a, &rb);
 }
 
-/* What core() computes at w. */
-typedef struct core_out {
-  jet tdd, gdd, dbe, pdd; /* theta'', gamma'', beta', psi'' */
-  jet N, D;               /* gamma' cos theta, nu cos theta + theta' */
-  jet deps, u, wy;        /* eps', relative speed, body yaw rate */
-} core_out;
+/* The same arithmetic on (value, one directional derivative) pairs: the
+ * v and t parts of the jet operations above, operation for operation (so
+ * the two kinds of number give the same values and t-parts to the last
+ * bit). The right-hand side needs no more: its passes seed one direction
+ * each. */
+typedef struct dual {
+  double v, t;
+} dual;
+
+static inline void done(dual *r) {
+  r->v = 1.0;
+  r->t = 0.0;
+}
+
+static inline void dadd(dual *r, const dual *a, const dual *b) {
+  r->v = a->v + b->v;
+  r->t = a->t + b->t;
+}
+
+static inline void dsub(dual *r, const dual *a, const dual *b) {
+  r->v = a->v - b->v;
+  r->t = a->t - b->t;
+}
+
+static inline void dscale(dual *r, const dual *a, double c) {
+  r->v = c * a->v;
+  r->t = c * a->t;
+}
+
+static inline void dmul(dual *r, const dual *a, const dual *b) {
+  double av = a->v, at = a->t, bv = b->v, bt = b->t;
+  r->v = av * bv;
+  r->t = at * bv + av * bt;
+}
+
+/* f2 is that of jchain's signature, unused at this order */
+static inline void dchain(dual *r, const dual *a, double f0, double f1,
+                          double f2) {
+  (void)f2;
+  r->t = f1 * a->t;
+  r->v = f0;
+}
+
+static inline void dsqrt(dual *r, const dual *a) {
+  double s = sqrt(a->v);
+  dchain(r, a, s, 0.5 / s, 0.0);
+}
+
+static inline void ddiv(dual *r, const dual *a, const dual *b) {
+  double q = 1.0 / b->v;
+  dual rb;
+  dchain(&rb, b, q, -q * q, 0.0);
+  dmul(r, a, &rb);
+}
+
+/* What core() computes at w, in either kind of number. */
+#define CORE_OUT_FIELDS(T)                                                     \
+  T tdd, gdd, dbe, pdd; /* theta'', gamma'', beta', psi'' */                   \
+  T N, D;               /* gamma' cos theta, nu cos theta + theta' */          \
+  T deps, u, wy;        /* eps', relative speed, body yaw rate */
+typedef struct core_out_jet {
+  CORE_OUT_FIELDS(jet)
+} core_out_jet;
+typedef struct core_out_dual {
+  CORE_OUT_FIELDS(dual)
+} core_out_dual;
+#undef CORE_OUT_FIELDS
 
 /* What every pass of core() at the same state shares: the aerodynamic
- * tables and their first two derivatives at beta, and the sines and
- * cosines of theta, gamma, beta (the passes differ in the seeded
- * derivatives only). Computed once per evaluation instead of once per
- * pass: the same numbers (the same calls on the same arguments) for 26 %
- * fewer instructions per right-hand side (6452 -> 4760, Jacobian 26146 ->
- * 22999; callgrind, the default parameters at nu = 2.28). */
+ * tables and their derivatives at beta (to the order the passes use: 1
+ * for duals, 2 for jets), and the sines and cosines of theta, gamma, beta
+ * (the passes differ in the seeded derivatives only). */
 typedef struct core_pre {
   double d[3][CYLSTAB_AERO_MAX_ORDER + 1];
   double sth, cth, sga, cga, sbe, cbe;
 } core_pre;
 
 static void core_prepare(const cylstab_model *m, double th, double ga,
-                         double be, core_pre *pc) {
-  cylstab_aero_eval(&m->aero, be, 2, pc->d);
+                         double be, int order, core_pre *pc) {
+  if (order > 1) {
+    cylstab_aero_eval(&m->aero, be, order, pc->d);
+  } else {
+    double v[3], d1[3];
+    cylstab_aero_eval1(&m->aero, be, v, d1);
+    for (int c = 0; c < 3; c++) {
+      pc->d[c][0] = v[c];
+      pc->d[c][1] = d1[c];
+      pc->d[c][2] = 0.0;
+    }
+  }
   pc->sth = sin(th);
   pc->cth = cos(th);
   pc->sga = sin(ga);
@@ -156,171 +223,67 @@ static void core_prepare(const cylstab_model *m, double th, double ga,
   pc->cbe = cos(be);
 }
 
-/* The equations of motion in w (docs/large-angle-model.md, section 6).
- * The comment above each block gives the formula it evaluates. Every
- * output is affine in psi' = w[5] (evaluate() relies on it: a change that
- * makes psi' enter non-linearly must replace its one-step solve by an
- * iteration). pc: core_prepare at the values of w. */
-static void core(const cylstab_model *m, double nu, const jet w[NW],
-                 const core_pre *pc, core_out *o) {
-  const cylstab_model *b = m;
-  const jet *th = &w[W_TH], *dth = &w[W_DTH], *ga = &w[W_GA];
-  const jet *dga = &w[W_DGA], *be = &w[W_BE], *dps = &w[W_DPS];
-  const double(*d)[CYLSTAB_AERO_MAX_ORDER + 1] = pc->d;
-  jet cxa, cza, my, sth, cth, sga, cga, cbe, x, y;
-  jchain(&cxa, be, d[CYLSTAB_AERO_CXA][0], d[CYLSTAB_AERO_CXA][1],
-         d[CYLSTAB_AERO_CXA][2]);
-  jchain(&cza, be, d[CYLSTAB_AERO_CZA][0], d[CYLSTAB_AERO_CZA][1],
-         d[CYLSTAB_AERO_CZA][2]);
-  jchain(&my, be, d[CYLSTAB_AERO_MY][0], d[CYLSTAB_AERO_MY][1],
-         d[CYLSTAB_AERO_MY][2]);
-  /* sin and cos with their derivatives */
-  jchain(&sth, th, pc->sth, pc->cth, -pc->sth);
-  jchain(&cth, th, pc->cth, -pc->sth, -pc->cth);
-  jchain(&sga, ga, pc->sga, pc->cga, -pc->sga);
-  jchain(&cga, ga, pc->cga, -pc->sga, -pc->cga);
-  jchain(&cbe, be, pc->cbe, -pc->sbe, -pc->cbe);
+#define T jet
+#define T_OUT core_out_jet
+#define CORE_NAME core_jet
+#define CORE_INLINE
+#define OP(name) j##name
+#include "model_large_core.inc"
+#undef T
+#undef T_OUT
+#undef CORE_NAME
+#undef CORE_INLINE
+#undef OP
 
-  /* relative velocity of the centre in the axes after the first two
-   * rotations: (D, -nu sin theta, -N); rho = its part normal to y:
-   * N = gamma' cos theta, D = nu cos theta + theta', rho^2 = N^2 + D^2,
-   * u^2 = rho^2 + nu^2 sin^2 theta */
-  jet *N = &o->N, *D = &o->D, *u = &o->u, rho2, rho, u2;
-  jmul(N, dga, &cth);
-  jscale(D, &cth, nu);
-  jadd(D, D, dth);
-  jmul(&rho2, N, N);
-  jmul(&x, D, D);
-  jadd(&rho2, &rho2, &x);
-  jsqrt(&rho, &rho2);
-  jmul(&x, &sth, &sth);
-  jscale(&x, &x, nu * nu);
-  jadd(&u2, &rho2, &x);
-  jsqrt(u, &u2);
+#define T dual
+#define T_OUT core_out_dual
+#define CORE_NAME core_dual
+/* inlined at both calls, so that the compiler drops what a pass does not
+ * use (the flow pass needs beta'' only) */
+#if defined(__GNUC__)
+#define CORE_INLINE inline __attribute__((always_inline))
+#else
+#define CORE_INLINE inline
+#endif
+#define OP(name) d##name
+#include "model_large_core.inc"
+#undef T
+#undef T_OUT
+#undef CORE_NAME
+#undef CORE_INLINE
+#undef OP
 
-  /* body yaw rate wy = psi' - gamma' sin theta; the stabilizer's extra
-   * sideslip dpsi_s = k wy cos(beta) / rho (k = L/(2l), rho = u cos alpha);
-   * its crosswind force adds to the body's: cz = cza - czs dpsi_s */
-  jet *wy = &o->wy, dpsi_s, cz;
-  jmul(&x, dga, &sth);
-  jsub(wy, dps, &x);
-  jmul(&x, wy, &cbe);
-  jdiv(&dpsi_s, &x, &rho);
-  jscale(&dpsi_s, &dpsi_s, b->k);
-  jscale(&x, &dpsi_s, b->czs);
-  jsub(&cz, &cza, &x);
-
-  /* aerodynamic moments about the suspension point / (m g l) in the axes
-   * x1, z1: roll -R (cxa u N + cz u^2 D / rho),
-   * pitch R (cz u^2 N / rho - cxa u D) */
-  jet czr, cxu, aero_x, aero_z;
-  jmul(&x, &cz, &u2);
-  jdiv(&czr, &x, &rho);
-  jmul(&cxu, &cxa, u);
-  jmul(&x, &cxu, N);
-  jmul(&y, &czr, D);
-  jadd(&aero_x, &x, &y);
-  jscale(&aero_x, &aero_x, -b->R);
-  jmul(&x, &czr, N);
-  jmul(&y, &cxu, D);
-  jsub(&aero_z, &x, &y);
-  jscale(&aero_z, &aero_z, b->R);
-
-  /* Euler's equations (1) with Jx = Jz = m l^2, in the axes x1, y, z1
-   * (j = Jy/(m l^2)):
-   * gamma'' cos theta = 2 gamma' theta' sin theta + j wy theta' - sin gamma
-   *                     + aero_x
-   * theta'' = -gamma'^2 sin theta cos theta - j wy gamma' cos theta
-   *           - sin theta cos gamma + aero_z */
-  jet jwy, gdt, acc;
-  jscale(&jwy, wy, m->Jy_ml2);
-  jmul(&gdt, dga, dth);
-  jmul(&acc, &gdt, &sth);
-  jscale(&acc, &acc, 2.0);
-  jmul(&x, &jwy, dth);
-  jadd(&acc, &acc, &x);
-  jsub(&acc, &acc, &sga);
-  jadd(&acc, &acc, &aero_x);
-  jdiv(&o->gdd, &acc, &cth);
-  jmul(&x, dga, dga);
-  jmul(&y, &sth, &cth);
-  jmul(&acc, &x, &y);
-  jmul(&x, &jwy, dga);
-  jmul(&x, &x, &cth);
-  jadd(&acc, &acc, &x);
-  jsub(&acc, &aero_z, &acc);
-  jmul(&x, &sth, &cga);
-  jsub(&o->tdd, &acc, &x);
-
-  /* eps' from tan eps = N / D: eps' = (D N' - N D') / rho^2 with
-   * N' = gamma'' cos theta - gamma' theta' sin theta,
-   * D' = theta'' - nu theta' sin theta; beta' = psi' - eps' */
-  jet dN, dD;
-  jmul(&dN, &o->gdd, &cth);
-  jmul(&x, &gdt, &sth);
-  jsub(&dN, &dN, &x);
-  jmul(&x, dth, &sth);
-  jscale(&x, &x, nu);
-  jsub(&dD, &o->tdd, &x);
-  jmul(&x, D, &dN);
-  jmul(&y, N, &dD);
-  jsub(&x, &x, &y);
-  jdiv(&o->deps, &x, &rho2);
-  jsub(&o->dbe, dps, &o->deps);
-
-  /* yaw, Jy wy' = L'_y:
-   * psi'' = gamma'' sin theta + gamma' theta' cos theta + R1 u^2 mom,
-   * mom = my - mys dpsi_s + mu (L/l) (1 - delta beta^2) beta' / u
-   * (the rotational derivative (5) at the reduced rate (L/l) beta' / u) */
-  jet mom;
-  jmul(&x, be, be);
-  jscale(&x, &x, -b->delta);
-  jconst(&y, 1.0, x.n);
-  jadd(&x, &x, &y);
-  jmul(&x, &x, &o->dbe);
-  jdiv(&mom, &x, u);
-  jscale(&mom, &mom, b->mu * b->L_over_l);
-  jadd(&mom, &mom, &my);
-  jscale(&x, &dpsi_s, b->mys);
-  jsub(&mom, &mom, &x);
-  jmul(&mom, &mom, &u2);
-  jscale(&mom, &mom, b->R1);
-  jmul(&x, &o->gdd, &sth);
-  jmul(&y, &gdt, &cth);
-  jadd(&x, &x, &y);
-  jadd(&o->pdd, &x, &mom);
-}
-
-/* w from y with psi' given, n active w-directions, nothing seeded. */
-static void w_values(const double *y, double dpsi, int n, jet w[NW]) {
-  for (int i = 0; i < W_DPS; i++)
-    jconst(&w[i], y[i], n);
-  jconst(&w[W_DPS], dpsi, n);
+/* w from y with psi' given, nothing seeded. */
+static void w_dual(const double *y, double dpsi, dual w[NW]) {
+  for (int i = 0; i < W_DPS; i++) {
+    w[i].v = y[i];
+    w[i].t = 0.0;
+  }
+  w[W_DPS].v = dpsi;
+  w[W_DPS].t = 0.0;
 }
 
 /* Everything at y: psi', the flow derivative of w, and the last pass of
- * core() (seeded with that derivative along t, so that o.dbe.t = beta''),
- * with want_gradients also the gradients in w (o.*.g, o.dbe.gt). */
+ * core() (seeded with that derivative along t, so that o.dbe.t = beta'').
+ * pc: core_prepare at y (order 1 suffices). */
 typedef struct eval {
   double dpsi;
   double wdot[NW]; /* theta', theta'', gamma', gamma'', beta', psi'' */
-  core_out o;
+  core_out_dual o;
 } eval;
 
 static int evaluate(const cylstab_model *m, double nu, const double *y,
-                    int want_gradients, eval *e) {
+                    const core_pre *pc, eval *e) {
   if (!(nu > 0.0))
     return CYLSTAB_ERR_INPUT;
   /* pass 1 at psi' = 0 with t along psi': every output of core() is
    * affine in psi', out(psi') = out.v + psi' out.t, so this pass gives
    * psi' from beta'(w) = y[5] and the accelerations there */
-  jet w[NW];
-  core_out o;
-  core_pre pc;
-  core_prepare(m, y[CYLSTAB_THETA], y[CYLSTAB_GAMMA], y[CYLSTAB_BETA], &pc);
-  w_values(y, 0.0, 0, w);
+  dual w[NW];
+  core_out_dual o;
+  w_dual(y, 0.0, w);
   w[W_DPS].t = 1.0;
-  core(m, nu, w, &pc, &o);
+  core_dual(m, nu, w, pc, &o);
   double dpsi = (y[CYLSTAB_DBETA] - o.dbe.v) / o.dbe.t;
   e->dpsi = dpsi;
   e->wdot[W_TH] = y[CYLSTAB_DTHETA];
@@ -329,34 +292,55 @@ static int evaluate(const cylstab_model *m, double nu, const double *y,
   e->wdot[W_DGA] = o.gdd.v + dpsi * o.gdd.t;
   e->wdot[W_BE] = y[CYLSTAB_DBETA];
   e->wdot[W_DPS] = o.pdd.v + dpsi * o.pdd.t;
-  int n = want_gradients ? NW : 0;
-  if (want_gradients) {
-    /* pass 2: gradients in w of the accelerations and of beta' */
-    w_values(y, dpsi, n, w);
-    for (int i = 0; i < NW; i++)
-      w[i].g[i] = 1.0;
-    core(m, nu, w, &pc, &o);
-  }
-  /* pass 3: d/dtau along the flow, w' = wdot (and its gradient, from
-   * pass 2, when the Jacobian is wanted) */
-  w_values(y, dpsi, n, w);
+  /* pass 2: d/dtau along the flow, w' = wdot */
+  w_dual(y, dpsi, w);
   for (int i = 0; i < NW; i++)
     w[i].t = e->wdot[i];
-  if (want_gradients) {
-    for (int i = 0; i < NW; i++)
-      w[i].g[i] = 1.0;
-    w[W_TH].gt[W_DTH] = 1.0;
-    w[W_GA].gt[W_DGA] = 1.0;
-    memcpy(w[W_DTH].gt, o.tdd.g, sizeof o.tdd.g);
-    memcpy(w[W_DGA].gt, o.gdd.g, sizeof o.gdd.g);
-    memcpy(w[W_BE].gt, o.dbe.g, sizeof o.dbe.g);
-    memcpy(w[W_DPS].gt, o.pdd.g, sizeof o.pdd.g);
-  }
-  core(m, nu, w, &pc, &e->o);
+  core_dual(m, nu, w, pc, &e->o);
   double sum = dpsi + e->o.dbe.t;
   for (int i = 0; i < NW; i++)
     sum += e->wdot[i];
   return isfinite(sum) ? CYLSTAB_OK : CYLSTAB_ERR_RHS;
+}
+
+static int evaluate_at(const cylstab_model *m, double nu, const double *y,
+                       eval *e) {
+  core_pre pc;
+  core_prepare(m, y[CYLSTAB_THETA], y[CYLSTAB_GAMMA], y[CYLSTAB_BETA], 1, &pc);
+  return evaluate(m, nu, y, &pc, e);
+}
+
+/* w from y with psi' given, every w-direction active, nothing seeded
+ * but the identity gradient. */
+static void w_jet(const double *y, double dpsi, jet w[NW]) {
+  memset(w, 0, NW * sizeof *w);
+  for (int i = 0; i < W_DPS; i++)
+    w[i].v = y[i];
+  w[W_DPS].v = dpsi;
+  for (int i = 0; i < NW; i++)
+    w[i].g[i] = 1.0;
+}
+
+/* The Jacobian's passes after evaluate(): the gradients in w of the
+ * accelerations and of beta' (o2), then the flow derivative with its
+ * gradient (o3: o3.dbe.gt is the gradient of beta''). pc: core_prepare at
+ * y to order 2. */
+static void evaluate_jet(const cylstab_model *m, double nu, const double *y,
+                         const eval *e, const core_pre *pc, core_out_jet *o3) {
+  jet w[NW];
+  core_out_jet o2;
+  w_jet(y, e->dpsi, w);
+  core_jet(m, nu, w, pc, &o2);
+  w_jet(y, e->dpsi, w);
+  for (int i = 0; i < NW; i++)
+    w[i].t = e->wdot[i];
+  w[W_TH].gt[W_DTH] = 1.0;
+  w[W_GA].gt[W_DGA] = 1.0;
+  memcpy(w[W_DTH].gt, o2.tdd.g, sizeof o2.tdd.g);
+  memcpy(w[W_DGA].gt, o2.gdd.g, sizeof o2.gdd.g);
+  memcpy(w[W_BE].gt, o2.dbe.g, sizeof o2.dbe.g);
+  memcpy(w[W_DPS].gt, o2.pdd.g, sizeof o2.pdd.g);
+  core_jet(m, nu, w, pc, o3);
 }
 
 int cylstab_model_large_rhs(double t, const double *y, double nu, double *f,
@@ -364,7 +348,7 @@ int cylstab_model_large_rhs(double t, const double *y, double nu, double *f,
   (void)t;
   const cylstab_model *m = user;
   eval e;
-  if (evaluate(m, nu, y, 0, &e) != CYLSTAB_OK)
+  if (evaluate_at(m, nu, y, &e) != CYLSTAB_OK)
     return 1;
   f[CYLSTAB_THETA] = y[CYLSTAB_DTHETA];
   f[CYLSTAB_DTHETA] = e.wdot[W_DTH];
@@ -375,14 +359,28 @@ int cylstab_model_large_rhs(double t, const double *y, double nu, double *f,
   return 0;
 }
 
-int cylstab_model_large_jac(double t, const double *y, double nu, double *jac,
-                            void *user) {
+int cylstab_model_large_rhs_jac(double t, const double *y, double nu,
+                                double *f, double *jac, void *user) {
   (void)t;
   const cylstab_model *m = user;
+  core_pre pc;
+  core_prepare(m, y[CYLSTAB_THETA], y[CYLSTAB_GAMMA], y[CYLSTAB_BETA], 2, &pc);
   eval e;
-  if (evaluate(m, nu, y, 1, &e) != CYLSTAB_OK)
+  if (evaluate(m, nu, y, &pc, &e) != CYLSTAB_OK)
     return 1;
-  const core_out *o = &e.o;
+  core_out_jet oj;
+  evaluate_jet(m, nu, y, &e, &pc, &oj);
+  const core_out_jet *o = &oj;
+  if (f != NULL) {
+    /* the flow pass in jets carries the right-hand side in its value and
+     * t parts, the same operations as the duals' */
+    f[CYLSTAB_THETA] = y[CYLSTAB_DTHETA];
+    f[CYLSTAB_DTHETA] = e.wdot[W_DTH];
+    f[CYLSTAB_GAMMA] = y[CYLSTAB_DGAMMA];
+    f[CYLSTAB_DGAMMA] = e.wdot[W_DGA];
+    f[CYLSTAB_BETA] = y[CYLSTAB_DBETA];
+    f[CYLSTAB_DBETA] = o->dbe.t;
+  }
   /* df/dw, rows f = (theta', theta'', gamma', gamma'', beta', beta'') */
   double fw[NW][NW];
   memset(fw, 0, sizeof fw);
@@ -413,14 +411,19 @@ int cylstab_model_large_jac(double t, const double *y, double nu, double *jac,
   return isfinite(sum) ? 0 : 1;
 }
 
+int cylstab_model_large_jac(double t, const double *y, double nu, double *jac,
+                            void *user) {
+  return cylstab_model_large_rhs_jac(t, y, nu, NULL, jac, user);
+}
+
 int cylstab_model_large_kinematics(const cylstab_model *model, double nu,
                                    const double y[CYLSTAB_NSTATE],
                                    cylstab_model_large_kin *kin) {
   eval e;
-  int st = evaluate(model, nu, y, 0, &e);
+  int st = evaluate_at(model, nu, y, &e);
   if (st != CYLSTAB_OK)
     return st;
-  const core_out *o = &e.o;
+  const core_out_dual *o = &e.o;
   kin->beta = y[CYLSTAB_BETA];
   kin->dbeta = y[CYLSTAB_DBETA];
   kin->eps = atan2(o->N.v, o->D.v);
@@ -441,13 +444,13 @@ int cylstab_model_large_from_euler(const cylstab_model *model, double nu,
     return CYLSTAB_ERR_INPUT;
   double th = q[0], dth = q[1], dga = q[3];
   double eps = atan2(dga * cos(th), nu * cos(th) + dth);
-  jet w[NW];
+  dual w[NW];
   double ys[NW] = {q[0], q[1], q[2], q[3], q[4] - eps, 0.0};
-  w_values(ys, q[5], 0, w);
-  core_out o;
+  w_dual(ys, q[5], w);
+  core_out_dual o;
   core_pre pc;
-  core_prepare(model, ys[W_TH], ys[W_GA], ys[W_BE], &pc);
-  core(model, nu, w, &pc, &o);
+  core_prepare(model, ys[W_TH], ys[W_GA], ys[W_BE], 1, &pc);
+  core_dual(model, nu, w, &pc, &o);
   memcpy(y, ys, sizeof ys);
   y[CYLSTAB_DBETA] = o.dbe.v;
   double sum = 0.0;

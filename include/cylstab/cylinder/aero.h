@@ -61,6 +61,12 @@ void cylstab_aero_coeffs(const cylstab_aero *aero, double beta, double out[3]);
 void cylstab_aero_eval(const cylstab_aero *aero, double beta, int order,
                        double d[3][CYLSTAB_AERO_MAX_ORDER + 1]);
 
+/* The same to order 1 without the general loops (the right-hand side of
+ * the large-angle model): v[c] = d[c][0], d1[c] = d[c][1] of
+ * cylstab_aero_eval, bit for bit. */
+void cylstab_aero_eval1(const cylstab_aero *aero, double beta, double v[3],
+                        double d1[3]);
+
 /* Name <-> kind, for parameter files ("piecewise", "printed", "linear").
  * cylstab_aero_kind_parse returns CYLSTAB_ERR_INPUT on an unknown name. */
 const char *cylstab_aero_kind_name(cylstab_aero_kind kind);

@@ -67,6 +67,13 @@ int cylstab_model_large_rhs(double t, const double *y, double nu, double *f,
 int cylstab_model_large_jac(double t, const double *y, double nu, double *jac,
                             void *user);
 
+/* Both at once, from the Jacobian's passes (which carry the right-hand
+ * side in their value and flow parts): f as cylstab_model_large_rhs gives
+ * it, the same operations in the other kind of number; f may be NULL.
+ * Returns 0, or nonzero where either is not finite. */
+int cylstab_model_large_rhs_jac(double t, const double *y, double nu,
+                                double *f, double *jac, void *user);
+
 /* Angles and rates that follow from the state (dimensionless, tau). */
 typedef struct cylstab_model_large_kin {
   double beta, dbeta; /* sideslip and its rate: y[4], y[5] */
