@@ -51,6 +51,30 @@ static void read_file(const char *path, char *buf, size_t cap) {
   assert_true(buf[0] != '\0');
 }
 
+/* The large model's modelling options: an unknown value is refused with
+ * exit 2 naming the key and the accepted values, one line, nothing on
+ * standard output; `params` lists both with their defaults. */
+static void model_options_should_be_checked_and_listed(void **state) {
+  (void)state;
+  const char *keys[][2] = {{"stab_rate", "(accepted: wy, psi_dot)"},
+                           {"rel_speed", "(accepted: exact, printed)"}};
+  for (size_t i = 0; i < 2; i++) {
+    int rc = run("regime --nu 2.28 --set model=large --set %s=bogus",
+                 keys[i][0]);
+    assert_int_equal(rc, 2);
+    char want[64];
+    snprintf(want, sizeof want, "%s: unknown value 'bogus'", keys[i][0]);
+    assert_non_null(strstr(err_text, want));
+    assert_non_null(strstr(err_text, keys[i][1]));
+    assert_int_equal(strchr(err_text, '\n') - err_text + 1,
+                     (long)strlen(err_text));
+    assert_string_equal(out_text, "");
+  }
+  assert_int_equal(run("params --set model=large"), 0);
+  assert_non_null(strstr(out_text, "stab_rate = wy\n"));
+  assert_non_null(strstr(out_text, "rel_speed = exact\n"));
+}
+
 /* Every verb that builds a model, with arguments it would otherwise
  * accept, and with an output file where it writes one. */
 static void bad_model_should_exit_2_naming_the_key(void **state) {
@@ -472,6 +496,7 @@ static void fit_should_evaluate_the_selected_model(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(bad_model_should_exit_2_naming_the_key),
+      cmocka_unit_test(model_options_should_be_checked_and_listed),
       cmocka_unit_test(model_small_should_print_what_the_tool_printed_before),
       cmocka_unit_test(map_and_continue_should_run_on_the_large_model),
       cmocka_unit_test(simulate_should_stop_at_the_coordinate_singularity),

@@ -423,6 +423,55 @@ static void jac_should_match_central_differences(void **state) {
   print_message("Jacobian: worst norm-relative error %.3g\n", worst);
 }
 
+/* The modelling options of the large model, each against what it means:
+ * - rel_speed = printed: the relative speed u of the kinematics is (7)'s,
+ *   sqrt(nu^2 + 2 nu theta' cos theta), to rounding (1e-14 relative);
+ * - stab_rate = psi_dot: the stabilizer's rate is psi' instead of the body
+ *   yaw rate wy = psi' - gamma' sin theta, so at theta = gamma' = 0 (wy =
+ *   psi', and so are their time derivatives, which beta'' contains)
+ *   every component of f equals the default's to rounding, and at
+ *   gamma' sin theta != 0 the roll acceleration differs (by O(R czs k
+ *   gamma' sin theta), > 1e-6 at the states drawn);
+ * - both: the Jacobian matches central differences as the default's does
+ *   (JAC_REL_TOL, the argument above). */
+static void options_should_change_only_their_terms(void **state) {
+  (void)state;
+  uint64_t s = 4242;
+  for (int t = 0; t < 3; t++) {
+    cylstab_model def, pr, pd;
+    make_model(kinds[t], &def);
+    pr = def;
+    pr.rel_speed = CYLSTAB_REL_SPEED_PRINTED;
+    pd = def;
+    pd.stab_rate = CYLSTAB_STAB_RATE_PSI_DOT;
+    for (int rep = 0; rep < 30; rep++) {
+      double y[N], nu, f0[N], f1[N];
+      random_state(&s, ranges[rep % 3][0], ranges[rep % 3][1],
+                   rep % 2 ? -1.0 : 1.0, y, &nu);
+      /* keep (7)'s u^2 positive: |theta'| < nu / 2 */
+      y[1] = fmin(fmax(y[1], -0.4 * nu), 0.4 * nu);
+      cylstab_model_large_kin k;
+      kinematics(&pr, nu, y, &k);
+      double want = sqrt(nu * nu + 2.0 * nu * y[1] * cos(y[0]));
+      assert_true(fabs(k.u - want) <= 1e-14 * want);
+      assert_true(jac_rel_error(&pr, y, nu) < JAC_REL_TOL);
+      assert_true(jac_rel_error(&pd, y, nu) < JAC_REL_TOL);
+      /* stab_rate at sin theta != 0, gamma' != 0: the roll differs */
+      rhs_ok(&def, nu, y, f0);
+      rhs_ok(&pd, nu, y, f1);
+      if (fabs(y[3] * sin(y[0])) > 0.05)
+        assert_true(fabs(f1[3] - f0[3]) > 1e-6);
+      /* at theta = gamma' = 0 the two rates are one */
+      y[0] = 0.0;
+      y[3] = 0.0;
+      rhs_ok(&def, nu, y, f0);
+      rhs_ok(&pd, nu, y, f1);
+      for (int c = 0; c < N; c++)
+        assert_true(fabs(f1[c] - f0[c]) <= 1e-14 * fmax(1.0, fabs(f0[c])));
+    }
+  }
+}
+
 /* beta'' (f[5]) is the derivative of beta' along the flow: along the Euler
  * angles q = (theta, theta', gamma, gamma', psi, psi') and their rates
  * q' = (theta', theta'', gamma', gamma'', psi', psi''), beta'(q +- hq')
@@ -1225,6 +1274,7 @@ int main(void) {
       cmocka_unit_test(rhs_should_commute_with_the_roll_yaw_reflection),
       cmocka_unit_test(rhs_should_match_the_jacobian_passes),
       cmocka_unit_test(jac_should_match_central_differences),
+      cmocka_unit_test(options_should_change_only_their_terms),
       cmocka_unit_test(
           rhs_should_give_the_flow_derivative_of_the_sideslip_rate),
       cmocka_unit_test(

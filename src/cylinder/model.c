@@ -39,6 +39,12 @@ int cylstab_model_init(const cylstab_params *p, cylstab_model *out,
   out->czs_roll = p->stab_roll == CYLSTAB_STAB_ROLL_DERIVED ? -p->czs : p->czs;
   out->Jy_ml2 = out->derived.Jy_ml2;
   out->singular_tol = p->singular_tol;
+  out->stab_rate = p->stab_rate == CYLSTAB_STAB_RATE_PSI_DOT
+                       ? CYLSTAB_STAB_RATE_PSI_DOT
+                       : CYLSTAB_STAB_RATE_WY;
+  out->rel_speed = p->rel_speed == CYLSTAB_REL_SPEED_PRINTED
+                       ? CYLSTAB_REL_SPEED_PRINTED
+                       : CYLSTAB_REL_SPEED_EXACT;
   return CYLSTAB_OK;
 }
 

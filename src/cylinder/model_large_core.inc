@@ -50,9 +50,19 @@ static CORE_INLINE void CORE_NAME(const cylstab_model *restrict m, double nu,
   OP(mul)(&x, D, D);
   OP(add)(&rho2, &rho2, &x);
   OP(sqrt)(&rho, &rho2);
-  OP(mul)(&x, &sth, &sth);
-  OP(scale)(&x, &x, nu * nu);
-  OP(add)(&u2, &rho2, &x);
+  if (b->rel_speed == CYLSTAB_REL_SPEED_PRINTED) {
+    /* (7): u^2 = nu^2 (1 + 2 cos theta theta' / nu), the last two terms of
+     * the exact u^2 dropped (rel_speed = printed) */
+    OP(mul)(&x, &cth, dth);
+    OP(scale)(&x, &x, 2.0 * nu);
+    OP(one)(&y);
+    OP(scale)(&y, &y, nu * nu);
+    OP(add)(&u2, &y, &x);
+  } else {
+    OP(mul)(&x, &sth, &sth);
+    OP(scale)(&x, &x, nu * nu);
+    OP(add)(&u2, &rho2, &x);
+  }
   OP(sqrt)(u, &u2);
 
   /* body yaw rate wy = psi' - gamma' sin theta; the stabilizer's extra
@@ -61,7 +71,8 @@ static CORE_INLINE void CORE_NAME(const cylstab_model *restrict m, double nu,
   T *wy = &o->wy, dpsi_s, cz;
   OP(mul)(&x, dga, &sth);
   OP(sub)(wy, dps, &x);
-  OP(mul)(&x, wy, &cbe);
+  /* stab_rate = psi_dot: the paper's literal psi' of (9) in place of wy */
+  OP(mul)(&x, b->stab_rate == CYLSTAB_STAB_RATE_PSI_DOT ? dps : wy, &cbe);
   OP(div)(&dpsi_s, &x, &rho);
   OP(scale)(&dpsi_s, &dpsi_s, b->k);
   OP(scale)(&x, &dpsi_s, b->czs);

@@ -43,6 +43,8 @@
 static const char *const model_names[] = {"small", "large", NULL};
 static const char *const rates_names[] = {"spec", "rotation", NULL};
 static const char *const stab_roll_names[] = {"spec", "derived", NULL};
+static const char *const stab_rate_names[] = {"wy", "psi_dot", NULL};
+static const char *const rel_speed_names[] = {"exact", "printed", NULL};
 
 static const cylstab_param_info table[] = {
     C_(model, "model", model_names,
@@ -60,6 +62,17 @@ static const cylstab_param_info table[] = {
        "-R nu czs k s_b as printed (default), derived = +R nu czs k s_b, the "
        "sign of the paper's own c_s = -czs dpsi, m_s = -mys dpsi; the large "
        "model always uses derived"),
+    C_(stab_rate, "model", stab_rate_names,
+       "large model: the yaw rate of the stabilizer's extra sideslip "
+       "dpsi_s = k rate cos(beta) / rho: wy = the body's yaw rate psi' - "
+       "gamma' sin theta (default), psi_dot = the paper's literal psi' of "
+       "eq. (9); system (10) is not affected"),
+    C_(rel_speed, "model", rel_speed_names,
+       "large model: the speed of the centre relative to the air in the "
+       "forces, moments and reduced rate: exact = u^2 = rho^2 + nu^2 sin^2 "
+       "theta (default), printed = the paper's approximation (7), u^2 = "
+       "nu^2 + 2 nu theta' cos theta (the flow angles stay exact); system "
+       "(10) is not affected"),
     D_(singular_tol, "model", 0, 1, 1, 1,
        "large model: the motion has reached the singularity of its "
        "coordinates (Euler angles at cos theta = 0, sideslip undefined at "
@@ -288,6 +301,8 @@ void cylstab_params_default(cylstab_params *p) {
   p->model = CYLSTAB_MODEL_SMALL;
   p->rates = CYLSTAB_RATES_SPEC;
   p->stab_roll = CYLSTAB_STAB_ROLL_SPEC;
+  p->stab_rate = CYLSTAB_STAB_RATE_WY;
+  p->rel_speed = CYLSTAB_REL_SPEED_EXACT;
   p->singular_tol = 0.01;
   p->l = 1.06;
   p->L = 0.46;

@@ -41,6 +41,9 @@ typedef struct cylstab_model {
    * or R1 are given, so that R = R1 = 0 keeps the body's inertia), and
    * the guard of its coordinates' singularity (cylstab_model_domain). */
   double Jy_ml2;
+  /* the large model's stabilizer rate and relative speed
+   * (cylstab_stab_rate_kind, cylstab_rel_speed_kind) */
+  int stab_rate, rel_speed;
   double singular_tol;
 } cylstab_model;
 

@@ -36,10 +36,25 @@ typedef enum cylstab_stab_roll_kind {
   CYLSTAB_STAB_ROLL_DERIVED = 1 /* +R nu czs k s_b, from c_s = -czs dpsi */
 } cylstab_stab_roll_kind;
 
+/* The large model's stabilizer rate (key `stab_rate`;
+ * docs/large-angle-model.md section 6): the extra sideslip of the plate
+ * from the body's yaw rate, or from the paper's literal psi' of (9). */
+typedef enum cylstab_stab_rate_kind {
+  CYLSTAB_STAB_RATE_WY = 0,     /* dpsi_s = k wy cos(beta) / rho (default) */
+  CYLSTAB_STAB_RATE_PSI_DOT = 1 /* dpsi_s = k psi' cos(beta) / rho */
+} cylstab_stab_rate_kind;
+
+/* The large model's relative speed (key `rel_speed`). */
+typedef enum cylstab_rel_speed_kind {
+  CYLSTAB_REL_SPEED_EXACT = 0,  /* u^2 = rho^2 + nu^2 sin^2 theta (default) */
+  CYLSTAB_REL_SPEED_PRINTED = 1 /* (7): u^2 = nu^2 + 2 nu theta' cos theta */
+} cylstab_rel_speed_kind;
+
 typedef struct cylstab_params {
   /* [model]: a cylstab_model_kind, cylstab_rates_kind,
-   * cylstab_stab_roll_kind (stored as int, CYLSTAB_PARAM_CHOICE) */
-  int model, rates, stab_roll;
+   * cylstab_stab_roll_kind, cylstab_stab_rate_kind, cylstab_rel_speed_kind
+   * (stored as int, CYLSTAB_PARAM_CHOICE) */
+  int model, rates, stab_roll, stab_rate, rel_speed;
   double singular_tol;
   /* [body] */
   double l, L, D, mass, Jy;
