@@ -340,12 +340,38 @@ static void summaries_should_list_runs_of_equal_regime(void **state) {
     up[i].c.stats.roll_amp = down[i].c.stats.roll_amp = 0.5;
   }
   down[0].c.stats.roll_amp = 0.6; /* same regime, other amplitude */
+  /* the beating speeds' windows, as the classifier leaves them: settled
+   * on a beating window of depth 0.05 and 0.02 (regular modulation) */
+  for (int i = 3; i < 5; i++) {
+    up[i].c.stats.regime = CYLSTAB_REGIME_BEATING;
+    up[i].c.stats.mod_depth = i == 3 ? 0.05 : 0.02;
+    up[i].c.stats.mod_period = 90.0;
+    up[i].c.stats.n_roll_max = 100;
+    up[i].c.stats.yaw_amp = 0.2;
+  }
   cylstab_map map = {5, up, down, NULL, 1.0, 0};
   char buf[256];
   assert_int_equal(cylstab_map_bands(&map, CYLSTAB_SWEEP_UP, buf, sizeof buf),
                    CYLSTAB_OK);
   assert_string_equal(buf, "yaw-only 1.00-1.10 | constant-roll 1.20-1.20 | "
-                           "beating 1.30-1.40");
+                           "beating 1.30-1.40 (depth 0.02-0.05)");
+  /* judged again: at 0.03 the shallower speed is constant roll, at 0.06
+   * both are; the others do not depend on the threshold */
+  cylstab_classify_opts co;
+  cylstab_classify_opts_default(&co);
+  assert_int_equal(cylstab_map_bands_at_depth(&map, CYLSTAB_SWEEP_UP, &co,
+                                              0.03, buf, sizeof buf),
+                   CYLSTAB_OK);
+  assert_string_equal(buf, "yaw-only 1.00-1.10 | constant-roll 1.20-1.20 | "
+                           "beating 1.30-1.30 (depth 0.05-0.05) | "
+                           "constant-roll 1.40-1.40");
+  assert_int_equal(cylstab_map_bands_at_depth(&map, CYLSTAB_SWEEP_UP, &co,
+                                              0.06, buf, sizeof buf),
+                   CYLSTAB_OK);
+  assert_string_equal(buf, "yaw-only 1.00-1.10 | constant-roll 1.20-1.40");
+  assert_int_equal(cylstab_map_bands_at_depth(&map, CYLSTAB_SWEEP_UP, &co,
+                                              1.0, buf, sizeof buf),
+                   CYLSTAB_ERR_INPUT);
   assert_int_equal(cylstab_map_hysteresis(&map, 0.01, buf, sizeof buf),
                    CYLSTAB_OK);
   assert_string_equal(buf, "1.00, 1.30");

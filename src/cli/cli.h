@@ -234,6 +234,12 @@ int cli_check_par_range(const cli_ctx *ctx, const char *key, double a, double b,
 #define CLI_MAX_VECTOR 64
 int cli_parse_vector(const cli_ctx *ctx, const char *name, const char *arg,
                      size_t n, double *out);
+/* Comma-separated list of 1 to max numbers (max <= CLI_MAX_VECTOR), each
+ * finite, in the open interval (lo, hi), increasing; *n the count. Refused
+ * naming the option and the accepted range (CLI_USAGE). */
+int cli_parse_increasing(const cli_ctx *ctx, const char *name, const char *arg,
+                         double lo, double hi, size_t max, double *out,
+                         size_t *n);
 
 /* An output file (--out PATH), every verb's way to write one:
  * - "-" (refused with --json, whose object standard output carries), or a

@@ -122,6 +122,44 @@ int cli_parse_vector(const cli_ctx *ctx, const char *name, const char *arg,
   return CLI_OK;
 }
 
+int cli_parse_increasing(const cli_ctx *ctx, const char *name, const char *arg,
+                         double lo, double hi, size_t max, double *out,
+                         size_t *n) {
+  char buf[1024], *parts[CLI_MAX_VECTOR];
+  if (max > CLI_MAX_VECTOR)
+    max = CLI_MAX_VECTOR;
+  if (arg == NULL || arg[0] == '\0' || strlen(arg) >= sizeof buf)
+    return cli_error(ctx, CLI_USAGE,
+                     "%s: expected 1 to %zu comma-separated numbers in "
+                     "(%g, %g), increasing",
+                     name, max, lo, hi);
+  strcpy(buf, arg);
+  size_t k = split(buf, ',', parts, max);
+  if (k > max)
+    return cli_error(ctx, CLI_USAGE,
+                     "%s '%s': %zu numbers, at most %zu accepted", name, arg,
+                     k, max);
+  for (size_t i = 0; i < k; i++) {
+    const char *why;
+    if (cylstab_parse_number(parts[i], &out[i], &why) != 0)
+      return cli_error(ctx, CLI_USAGE,
+                       "%s '%s': number %zu '%s' is %s (expected "
+                       "comma-separated numbers in (%g, %g), increasing)",
+                       name, arg, i + 1, parts[i], why, lo, hi);
+    if (!(out[i] > lo && out[i] < hi))
+      return cli_error(ctx, CLI_USAGE,
+                       "%s '%s': number %zu, %s, is outside the accepted "
+                       "(%g, %g)",
+                       name, arg, i + 1, parts[i], lo, hi);
+    if (i > 0 && !(out[i] > out[i - 1]))
+      return cli_error(ctx, CLI_USAGE,
+                       "%s '%s': the numbers must increase (%s after %s)",
+                       name, arg, parts[i], parts[i - 1]);
+  }
+  *n = k;
+  return CLI_OK;
+}
+
 int cli_check_nu(const cli_ctx *ctx, const char *name, const char *arg,
                  double nu, int velocity) {
   if (nu >= CYLSTAB_NU_MIN && isfinite(nu))

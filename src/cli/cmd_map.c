@@ -26,7 +26,8 @@ static const char *help_options =
     "[--brute-force T]\n"
     "                   [--par KEY=A:B:STEP [--par KEY2=A:B:STEP]] "
     "[--resume]\n"
-    "                   [--floquet] [--quiet] [--json] [--params FILE] "
+    "                   [--floquet] [--depths D1,D2,...] [--quiet] [--json]\n"
+    "                   [--params FILE] "
     "[--set K=V]...\n\n"
     "For each speed nu = A, A+STEP, ... <= B integrate the model (system 10,\n"
     "or with --set model=large the large-angle model) past its transient "
@@ -71,6 +72,15 @@ static const char *help_options =
     "                    error names the speeds where a periodic verdict "
     "sits\n"
     "                    next to an unstable orbit\n"
+    ;
+
+/* The help's options, continued (one string would pass the 4095
+ * characters C compilers must support). */
+static const char *help_options2 =
+    "  --depths D1,D2,...  the bands each envelope threshold mod_depth_min =\n"
+    "                    D (0 < D < 1, increasing) would give, judged again\n"
+    "                    from the motions of this run (no second\n"
+    "                    integration), after the summary; not with --par\n"
     "  --quiet           no progress bar\n"
     "  --out FILE        output CSV ('-' for standard output; not with "
     "--json)\n"
@@ -78,10 +88,12 @@ static const char *help_options =
     "{from, to,\n"
     "                    step, points}, \"sweeps\": [{\"sweep\", \"bands\": "
     "[{regime,\n"
-    "                    nu_from, nu_to, points}], \"floquet_unstable_nu\" "
-    "(with\n"
+    "                    nu_from, nu_to, points, depth_min and depth_max\n"
+    "                    for beating}], \"floquet_unstable_nu\" (with\n"
     "                    --floquet)}], \"hysteresis_nu\": [...] (both "
-    "sweeps)};\n"
+    "sweeps),\n"
+    "                    \"mod_depth_min\", with --depths \"depths\":\n"
+    "                    [{mod_depth_min, sweeps: [{sweep, bands}]}]};\n"
     "                    with --par: file, rows, nu, par [{key, from, to, "
     "step,\n"
     "                    values}], grid_rows, resumed_rows, "
@@ -209,6 +221,8 @@ static void restore_signals(const struct sigaction old[N_STOP_SIGNALS]) {
 /* ---- arguments ---- */
 
 #define MAX_PARS CYLSTAB_MAPGRID_MAX_AXES
+/* --depths: at most this many thresholds */
+#define MAX_DEPTHS 16
 /* Rows up to which the summary gives each row's bands in full. */
 #define FULL_SUMMARY_ROWS 8
 
@@ -220,6 +234,8 @@ typedef struct map_args {
   cylstab_mapgrid grid;
   size_t resumed, computed; /* grid rows, for the JSON summary */
   int signal;               /* the run was stopped by this signal */
+  double depths[MAX_DEPTHS]; /* --depths: thresholds to judge again at */
+  size_t n_depths;
 } map_args;
 
 /* --par KEY=A:B:STEP into g. */
@@ -255,7 +271,7 @@ static int parse_par(const cli_ctx *ctx, const char *arg, cylstab_mapgrid *g) {
 
 static int map_parse(cli_ctx *ctx, int argc, char **argv, map_args *a) {
   const char *nu_arg = NULL, *vel_arg = NULL, *sweep_arg = NULL;
-  const char *threads_arg = NULL, *tfixed_arg = NULL;
+  const char *threads_arg = NULL, *tfixed_arg = NULL, *depths_arg = NULL;
   const char *pars[MAX_PARS];
   size_t n_pars = 0;
   int floquet = 0;
@@ -266,6 +282,7 @@ static int map_parse(cli_ctx *ctx, int argc, char **argv, map_args *a) {
       CLI_ARG("sweep", &sweep_arg),
       CLI_ARG("threads", &threads_arg),
       CLI_ARG("brute-force", &tfixed_arg),
+      CLI_ARG("depths", &depths_arg),
       CLI_LIST("par", pars, &n_pars, MAX_PARS),
       CLI_FLAG("resume", &a->resume),
       CLI_FLAG("quiet", &a->quiet),
@@ -274,7 +291,8 @@ static int map_parse(cli_ctx *ctx, int argc, char **argv, map_args *a) {
   };
   cylstab_mapgrid_init(&a->grid);
   char help[8192];
-  snprintf(help, sizeof help, "%s%s", help_options, help_csv);
+  snprintf(help, sizeof help, "%s%s%s", help_options, help_options2,
+           help_csv);
   int rc = cli_parse_status(ctx, argc, argv, opts, help);
   if (rc != CLI_OK)
     return rc;
@@ -323,6 +341,16 @@ static int map_parse(cli_ctx *ctx, int argc, char **argv, map_args *a) {
   for (size_t i = 0; i < n_pars; i++)
     if ((rc = parse_par(ctx, pars[i], &a->grid)) != CLI_OK)
       return rc;
+  if (depths_arg != NULL) {
+    if (n_pars > 0)
+      return cli_error(ctx, CLI_USAGE,
+                       "--depths applies to a map over the speeds alone, "
+                       "not with --par");
+    if ((rc = cli_parse_increasing(ctx, "--depths", depths_arg, 0.0, 1.0,
+                                   MAX_DEPTHS, a->depths, &a->n_depths)) !=
+        CLI_OK)
+      return rc;
+  }
   if (a->resume && n_pars == 0)
     return cli_error(ctx, CLI_USAGE,
                      "--resume continues a grid run (--par); a map over the "
@@ -379,6 +407,44 @@ static int floquet_unstable(const cylstab_map_point *p) {
          cylstab_regime_is_periodic(p->c.regime);
 }
 
+/* The verdict of p, or judged again at depth_min (NaN: as computed). */
+static cylstab_regime verdict(const map_args *a, const cylstab_map_point *p,
+                              double depth_min) {
+  return isnan(depth_min)
+             ? p->c.regime
+             : cylstab_classify_rejudge(&p->c, &a->mo.classify, depth_min);
+}
+
+/* [{regime, nu_from, nu_to, points[, depth_min, depth_max]}] of a sweep:
+ * runs of equal verdict; a beating run with the smallest and largest
+ * envelope modulation depth of its speeds. */
+static cJSON *bands_json(const map_args *a, const cylstab_map *map,
+                         const cylstab_map_point *p, double depth_min) {
+  cJSON *bands = cJSON_CreateArray();
+  for (size_t i = 0; i < map->n_nu;) {
+    cylstab_regime r = verdict(a, &p[i], depth_min);
+    size_t e = i;
+    double dlo = p[i].c.stats.mod_depth, dhi = dlo;
+    while (e + 1 < map->n_nu && verdict(a, &p[e + 1], depth_min) == r) {
+      e++;
+      dlo = fmin(dlo, p[e].c.stats.mod_depth);
+      dhi = fmax(dhi, p[e].c.stats.mod_depth);
+    }
+    cJSON *b = cJSON_CreateObject();
+    cJSON_AddStringToObject(b, "regime", cylstab_regime_name(r));
+    cJSON_AddNumberToObject(b, "nu_from", p[i].nu);
+    cJSON_AddNumberToObject(b, "nu_to", p[e].nu);
+    cJSON_AddNumberToObject(b, "points", (double)(e - i + 1));
+    if (r == CYLSTAB_REGIME_BEATING) {
+      cJSON_AddNumberToObject(b, "depth_min", dlo);
+      cJSON_AddNumberToObject(b, "depth_max", dhi);
+    }
+    cJSON_AddItemToArray(bands, b);
+    i = e + 1;
+  }
+  return bands;
+}
+
 static cJSON *map_summary_json(const map_args *a, const cylstab_map *map) {
   cJSON *j = cJSON_CreateObject();
   cJSON_AddStringToObject(j, "file", a->out_path);
@@ -399,19 +465,7 @@ static cJSON *map_summary_json(const map_args *a, const cylstab_map *map) {
     cJSON *o = cJSON_CreateObject();
     cJSON_AddItemToArray(sw, o);
     cJSON_AddStringToObject(o, "sweep", cylstab_sweep_name(kinds[k]));
-    cJSON *bands = cJSON_AddArrayToObject(o, "bands");
-    for (size_t i = 0; i < map->n_nu;) {
-      size_t e = i;
-      while (e + 1 < map->n_nu && p[e + 1].c.regime == p[i].c.regime)
-        e++;
-      cJSON *b = cJSON_CreateObject();
-      cJSON_AddStringToObject(b, "regime", cylstab_regime_name(p[i].c.regime));
-      cJSON_AddNumberToObject(b, "nu_from", p[i].nu);
-      cJSON_AddNumberToObject(b, "nu_to", p[e].nu);
-      cJSON_AddNumberToObject(b, "points", (double)(e - i + 1));
-      cJSON_AddItemToArray(bands, b);
-      i = e + 1;
-    }
+    cJSON_AddItemToObject(o, "bands", bands_json(a, map, p, NAN));
     if (map->floquet) {
       cJSON *fu = cJSON_AddArrayToObject(o, "floquet_unstable_nu");
       for (size_t i = 0; i < map->n_nu; i++)
@@ -425,7 +479,47 @@ static cJSON *map_summary_json(const map_args *a, const cylstab_map *map) {
       if (cylstab_map_differs(map, i, a->mo.hyst_tol))
         cJSON_AddItemToArray(h, cJSON_CreateNumber(map->up[i].nu));
   }
+  cJSON_AddNumberToObject(j, "mod_depth_min", a->mo.classify.mod_depth_min);
+  if (a->n_depths > 0) {
+    cJSON *ds = cJSON_AddArrayToObject(j, "depths");
+    for (size_t d = 0; d < a->n_depths; d++) {
+      cJSON *o = cJSON_CreateObject();
+      cJSON_AddItemToArray(ds, o);
+      cJSON_AddNumberToObject(o, "mod_depth_min", a->depths[d]);
+      cJSON *sws = cJSON_AddArrayToObject(o, "sweeps");
+      for (int k = 0; k < 3; k++) {
+        const cylstab_map_point *p = sweep_points(map, k);
+        if (p == NULL)
+          continue;
+        cJSON *s = cJSON_CreateObject();
+        cJSON_AddItemToArray(sws, s);
+        cJSON_AddStringToObject(s, "sweep", cylstab_sweep_name(kinds[k]));
+        cJSON_AddItemToObject(s, "bands", bands_json(a, map, p, a->depths[d]));
+      }
+    }
+  }
   return j;
+}
+
+/* --depths: the bands each threshold gives from the same run, on standard
+ * error after the summary. */
+static void print_depths(const map_args *a, const cylstab_map *map) {
+  char *line = malloc(16384);
+  if (line == NULL)
+    return;
+  for (size_t d = 0; d < a->n_depths; d++) {
+    fprintf(stderr, "at mod_depth_min = %g:\n", a->depths[d]);
+    for (int k = 0; k < 3; k++)
+      if (cylstab_map_bands_at_depth(map, kinds[k], &a->mo.classify,
+                                     a->depths[d], line,
+                                     16384) == CYLSTAB_OK)
+        fprintf(stderr, "  %-5s %s\n",
+                k == 0   ? "up:"
+                : k == 1 ? "down:"
+                         : "cold:",
+                line);
+  }
+  free(line);
 }
 
 static cJSON *grid_summary_json(const map_args *a) {
@@ -464,6 +558,7 @@ static int map_print(const cli_ctx *ctx, const map_args *a, cli_out *out,
   if (rc != CLI_OK)
     return rc;
   cylstab_map_write_summary(map, a->mo.hyst_tol, stderr);
+  print_depths(a, map);
   if (ctx->json)
     rc = cli_print_json(ctx, map_summary_json(a, map));
   return rc;

@@ -269,6 +269,19 @@ static void envelope(const double *te, const double *ve, size_t n, double mid,
   }
 }
 
+/* The steps of the decision of cylstab_classify_window that read
+ * mod_depth_min. */
+static cylstab_regime depth_verdict(const cylstab_window_stats *w,
+                                    const cylstab_classify_opts *opts,
+                                    double depth_min) {
+  if (w->env_period != 0 || w->mod_depth < depth_min)
+    return CYLSTAB_REGIME_CONSTANT_ROLL;
+  if (w->mod_period == 0.0)
+    return CYLSTAB_REGIME_UNSETTLED;
+  return w->mod_cv < opts->irregular_cv ? CYLSTAB_REGIME_BEATING
+                                        : CYLSTAB_REGIME_IRREGULAR;
+}
+
 int cylstab_classify_window(const cylstab_series *s, size_t i0, size_t i1,
                             const cylstab_classify_opts *opts,
                             cylstab_window_stats *out, cylstab_diag *diag) {
@@ -347,14 +360,29 @@ int cylstab_classify_window(const cylstab_series *s, size_t i0, size_t i1,
     out->regime = CYLSTAB_REGIME_YAW_ONLY;
   else if (ng < (size_t)opts->min_maxima)
     out->regime = CYLSTAB_REGIME_UNSETTLED; /* undecided: too few maxima */
-  else if (out->env_period != 0 || out->mod_depth < opts->mod_depth_min)
-    out->regime = CYLSTAB_REGIME_CONSTANT_ROLL;
-  else if (out->mod_period == 0.0)
-    out->regime = CYLSTAB_REGIME_UNSETTLED; /* too few modulation periods */
-  else
-    out->regime = out->mod_cv < opts->irregular_cv ? CYLSTAB_REGIME_BEATING
-                                                   : CYLSTAB_REGIME_IRREGULAR;
+  else /* unsettled there: too few modulation periods */
+    out->regime = depth_verdict(out, opts, opts->mod_depth_min);
   return CYLSTAB_OK;
+}
+
+cylstab_regime cylstab_classify_rejudge(const cylstab_classification *c,
+                                        const cylstab_classify_opts *opts,
+                                        double depth_min) {
+  cylstab_regime r = c->regime;
+  const cylstab_window_stats *w = &c->stats;
+  /* a settled verdict reached through the depth steps: the deciding
+   * window's own provisional verdict is that verdict (an unsettled one
+   * there is "too few modulation periods", not the time limit) */
+  int from_depth =
+      (r == CYLSTAB_REGIME_CONSTANT_ROLL || r == CYLSTAB_REGIME_BEATING ||
+       r == CYLSTAB_REGIME_IRREGULAR) &&
+      w->regime == r &&
+      !(w->roll_amp < opts->rest_amp && w->yaw_amp < opts->rest_amp) &&
+      !(w->roll_amp < opts->roll_amp_min) &&
+      !(w->n_roll_max < (size_t)opts->min_maxima);
+  if (!from_depth)
+    return r;
+  return depth_verdict(w, opts, depth_min);
 }
 
 static int close_to(double a, double b, const cylstab_classify_opts *o) {

@@ -874,8 +874,19 @@ static const cylstab_map_point *sweep_points(const cylstab_map *map,
                                        : NULL;
 }
 
-int cylstab_map_bands(const cylstab_map *map, cylstab_sweep which, char *buf,
-                      size_t len) {
+/* The verdict of p: as computed (depth_min NaN), or judged again with the
+ * envelope threshold depth_min. */
+static cylstab_regime verdict_at(const cylstab_map_point *p,
+                                 const cylstab_classify_opts *opts,
+                                 double depth_min) {
+  return isnan(depth_min) ? p->c.regime
+                          : cylstab_classify_rejudge(&p->c, opts, depth_min);
+}
+
+/* Runs of equal verdict, a beating run with the range of its depths. */
+static int bands_of(const cylstab_map *map, cylstab_sweep which,
+                    const cylstab_classify_opts *opts, double depth_min,
+                    char *buf, size_t len) {
   const cylstab_map_point *p = sweep_points(map, which);
   if (len > 0)
     buf[0] = '\0';
@@ -884,14 +895,37 @@ int cylstab_map_bands(const cylstab_map *map, cylstab_sweep which, char *buf,
   size_t pos = 0;
   int st = CYLSTAB_OK;
   for (size_t i = 0; i < map->n_nu && st == CYLSTAB_OK;) {
+    cylstab_regime r = verdict_at(&p[i], opts, depth_min);
     size_t j = i;
-    while (j + 1 < map->n_nu && p[j + 1].c.regime == p[i].c.regime)
+    double dlo = p[i].c.stats.mod_depth, dhi = dlo;
+    while (j + 1 < map->n_nu && verdict_at(&p[j + 1], opts, depth_min) == r) {
       j++;
+      dlo = fmin(dlo, p[j].c.stats.mod_depth);
+      dhi = fmax(dhi, p[j].c.stats.mod_depth);
+    }
     st = append(buf, len, &pos, "%s%s %.2f-%.2f", i ? " | " : "",
-                cylstab_regime_name(p[i].c.regime), p[i].nu, p[j].nu);
+                cylstab_regime_name(r), p[i].nu, p[j].nu);
+    if (st == CYLSTAB_OK && r == CYLSTAB_REGIME_BEATING)
+      st = append(buf, len, &pos, " (depth %.3g-%.3g)", dlo, dhi);
     i = j + 1;
   }
   return st;
+}
+
+int cylstab_map_bands(const cylstab_map *map, cylstab_sweep which, char *buf,
+                      size_t len) {
+  return bands_of(map, which, NULL, NAN, buf, len);
+}
+
+int cylstab_map_bands_at_depth(const cylstab_map *map, cylstab_sweep which,
+                               const cylstab_classify_opts *opts,
+                               double depth_min, char *buf, size_t len) {
+  if (opts == NULL || !(depth_min > 0.0 && depth_min < 1.0)) {
+    if (len > 0)
+      buf[0] = '\0';
+    return CYLSTAB_ERR_INPUT;
+  }
+  return bands_of(map, which, opts, depth_min, buf, len);
 }
 
 /* The grid speeds where marked(map, i, arg) holds, as runs "a-b, c";

@@ -153,6 +153,40 @@ static void am_sine_should_be_beating_with_its_depth(void **state) {
   }
 }
 
+/* Judged again at other thresholds, an envelope of exact depth m (the
+ * signal above, m = 0.03, measured to 1 %) is beating below m and constant
+ * roll above it: at 0.01, 0.02 and 0.0295 beating, at 0.0305, 0.05 and 0.1
+ * constant roll (each 1 % or more from m, outside the depth's error); the
+ * threshold of the run itself (0.01) gives its own verdict back. A
+ * verdict that no threshold decides (a pure sine, depth ~0 but an exact
+ * repeat of its maxima; yaw-only) is returned as it is. */
+static void rejudge_should_compare_the_measured_depth(void **state) {
+  (void)state;
+  const double g[5] = {0.8, 1.0, 0.0, 0.03, 2.0 * PI / (93.0 + PI / 7)};
+  cylstab_classification c = classify_clean(am, g, sine, yaw, 4000.0);
+  cylstab_classify_opts o = defaults();
+  assert_int_equal(c.regime, CYLSTAB_REGIME_BEATING);
+  assert_true(fabs(c.stats.mod_depth - 0.03) < 0.01 * 0.03);
+  assert_int_equal(cylstab_classify_rejudge(&c, &o, o.mod_depth_min), c.regime);
+  const double below[3] = {0.01, 0.02, 0.0295}, above[3] = {0.0305, 0.05, 0.1};
+  for (int k = 0; k < 3; k++) {
+    assert_int_equal(cylstab_classify_rejudge(&c, &o, below[k]),
+                     CYLSTAB_REGIME_BEATING);
+    assert_int_equal(cylstab_classify_rejudge(&c, &o, above[k]),
+                     CYLSTAB_REGIME_CONSTANT_ROLL);
+  }
+  const double p[3] = {0.3, 1.0, 0.0};
+  cylstab_classification cs = classify_clean(sine, p, sine, yaw, 2000.0);
+  assert_int_equal(cs.regime, CYLSTAB_REGIME_CONSTANT_ROLL);
+  assert_int_equal(cylstab_classify_rejudge(&cs, &o, 1e-9),
+                   CYLSTAB_REGIME_CONSTANT_ROLL);
+  const double q[3] = {0.01, 1.0, 0.0};
+  cylstab_classification cy = classify_clean(sine, q, sine, yaw, 1000.0);
+  assert_int_equal(cy.regime, CYLSTAB_REGIME_YAW_ONLY);
+  assert_int_equal(cylstab_classify_rejudge(&cy, &o, 0.5),
+                   CYLSTAB_REGIME_YAW_ONLY);
+}
+
 /* sin t (1 + 0.1 cos(t/2)): the envelope alternates between two values and
  * repeats after two maxima. Depth 0.1 but periodic: not beating. */
 static void unequal_maxima_should_not_be_beating(void **state) {
@@ -376,6 +410,7 @@ int main(void) {
       cmocka_unit_test(zero_roll_should_be_yaw_only),
       cmocka_unit_test(decay_to_equilibrium_should_be_rest),
       cmocka_unit_test(am_sine_should_be_beating_with_its_depth),
+      cmocka_unit_test(rejudge_should_compare_the_measured_depth),
       cmocka_unit_test(unequal_maxima_should_not_be_beating),
       cmocka_unit_test(growing_signal_should_diverge_or_stay_unsettled),
       cmocka_unit_test(decaying_transient_should_settle_after_it),

@@ -149,6 +149,19 @@ typedef struct cylstab_classification {
   int valid;                  /* 0, 1, 2 (see above) */
 } cylstab_classification;
 
+/* The verdict c's deciding window gives with the envelope threshold
+ * mod_depth_min = depth_min and the rest of opts: the last steps of the
+ * decision (constant roll, beating, irregular, or unsettled for too few
+ * modulation periods) re-run on the measured depth. A verdict that does
+ * not depend on the threshold (rest, yaw-only, diverged, too few roll
+ * maxima, not settled at the time limit) is returned as it is. The same
+ * settled motion judged again, without integrating: a run with
+ * mod_depth_min = depth_min may settle in another window (its windows'
+ * provisional verdicts use the threshold too). */
+cylstab_regime cylstab_classify_rejudge(const cylstab_classification *c,
+                                        const cylstab_classify_opts *opts,
+                                        double depth_min);
+
 /* Validity level of an angle magnitude. */
 int cylstab_classify_validity(double max_angle,
                               const cylstab_classify_opts *opts);

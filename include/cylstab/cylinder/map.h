@@ -205,11 +205,22 @@ int cylstab_map_write_csv_rows(const cylstab_map *map, const char *prefix,
                                FILE *f);
 
 /* One line of bands for a sweep, e.g.
- * "yaw-only 0.50-2.20 | constant-roll 2.21-2.29 | beating 2.30-3.50"
- * (runs of equal regime, from the first to the last grid speed of the
- * run; validity levels do not split runs). */
+ * "yaw-only 0.50-2.20 | constant-roll 2.21-2.29 | beating 2.30-3.50
+ * (depth 0.0112-0.093)" (runs of equal regime, from the first to the last
+ * grid speed of the run; validity levels do not split runs; a beating run
+ * gives the smallest and largest envelope modulation depth of its speeds,
+ * the margin over mod_depth_min). */
 int cylstab_map_bands(const cylstab_map *map, cylstab_sweep which, char *buf,
                       size_t len);
+
+/* The same bands with every verdict judged again at the envelope threshold
+ * mod_depth_min = depth_min in (0, 1) (cylstab_classify_rejudge: the
+ * settled motions of this run, not a new integration); opts: the
+ * classification options of the run. CYLSTAB_ERR_INPUT without the sweep,
+ * opts NULL, depth_min outside (0, 1), or buf too small. */
+int cylstab_map_bands_at_depth(const cylstab_map *map, cylstab_sweep which,
+                               const cylstab_classify_opts *opts,
+                               double depth_min, char *buf, size_t len);
 
 /* The speeds of a sweep whose verdict is regime, as runs "2.55-2.63, 2.70";
  * "none" if there are none. CYLSTAB_ERR_INPUT without the sweep, or if buf
