@@ -59,8 +59,8 @@ static void model_options_should_be_checked_and_listed(void **state) {
   const char *keys[][2] = {{"stab_rate", "(accepted: wy, psi_dot)"},
                            {"rel_speed", "(accepted: exact, printed)"}};
   for (size_t i = 0; i < 2; i++) {
-    int rc = run("regime --nu 2.28 --set model=large --set %s=bogus",
-                 keys[i][0]);
+    int rc =
+        run("regime --nu 2.28 --set model=large --set %s=bogus", keys[i][0]);
     assert_int_equal(rc, 2);
     char want[64];
     snprintf(want, sizeof want, "%s: unknown value 'bogus'", keys[i][0]);

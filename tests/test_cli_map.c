@@ -174,11 +174,12 @@ static void depths_should_judge_the_same_run_again(void **state) {
     }
   }
   assert_true(beating > 0);
-  cJSON_ArrayForEach(band, cJSON_GetObjectItem(cJSON_GetArrayItem(
-                               cJSON_GetObjectItem(at05, "sweeps"), 0),
-                           "bands")) {
-    assert_string_not_equal(
-        cJSON_GetObjectItem(band, "regime")->valuestring, "beating");
+  cJSON_ArrayForEach(
+      band, cJSON_GetObjectItem(
+                cJSON_GetArrayItem(cJSON_GetObjectItem(at05, "sweeps"), 0),
+                "bands")) {
+    assert_string_not_equal(cJSON_GetObjectItem(band, "regime")->valuestring,
+                            "beating");
   }
   cJSON_Delete(j);
   free(text);
@@ -190,8 +191,13 @@ static void depths_should_judge_the_same_run_again(void **state) {
 /* --depths refused with exit 2 naming the option, one line, no file. */
 static void bad_depths_should_exit_2_naming_the_option(void **state) {
   (void)state;
-  const char *bad[] = {"''", "0.05,0.01", "0,0.1", "1", "0.1,nan",
-                       "0.1,,0.2", "0.1 --par Jy=0.05:0.06:0.01"};
+  const char *bad[] = {"''",
+                       "0.05,0.01",
+                       "0,0.1",
+                       "1",
+                       "0.1,nan",
+                       "0.1,,0.2",
+                       "0.1 --par Jy=0.05:0.06:0.01"};
   char out[256], err[256], cmd[1400];
   support_tmp_path(out, sizeof out, "bad_depths.csv");
   support_tmp_path(err, sizeof err, "bad_depths.err");

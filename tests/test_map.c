@@ -359,18 +359,18 @@ static void summaries_should_list_runs_of_equal_regime(void **state) {
    * both are; the others do not depend on the threshold */
   cylstab_classify_opts co;
   cylstab_classify_opts_default(&co);
-  assert_int_equal(cylstab_map_bands_at_depth(&map, CYLSTAB_SWEEP_UP, &co,
-                                              0.03, buf, sizeof buf),
+  assert_int_equal(cylstab_map_bands_at_depth(&map, CYLSTAB_SWEEP_UP, &co, 0.03,
+                                              buf, sizeof buf),
                    CYLSTAB_OK);
   assert_string_equal(buf, "yaw-only 1.00-1.10 | constant-roll 1.20-1.20 | "
                            "beating 1.30-1.30 (depth 0.05-0.05) | "
                            "constant-roll 1.40-1.40");
-  assert_int_equal(cylstab_map_bands_at_depth(&map, CYLSTAB_SWEEP_UP, &co,
-                                              0.06, buf, sizeof buf),
+  assert_int_equal(cylstab_map_bands_at_depth(&map, CYLSTAB_SWEEP_UP, &co, 0.06,
+                                              buf, sizeof buf),
                    CYLSTAB_OK);
   assert_string_equal(buf, "yaw-only 1.00-1.10 | constant-roll 1.20-1.40");
-  assert_int_equal(cylstab_map_bands_at_depth(&map, CYLSTAB_SWEEP_UP, &co,
-                                              1.0, buf, sizeof buf),
+  assert_int_equal(cylstab_map_bands_at_depth(&map, CYLSTAB_SWEEP_UP, &co, 1.0,
+                                              buf, sizeof buf),
                    CYLSTAB_ERR_INPUT);
   assert_int_equal(cylstab_map_hysteresis(&map, 0.01, buf, sizeof buf),
                    CYLSTAB_OK);

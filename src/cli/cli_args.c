@@ -137,8 +137,8 @@ int cli_parse_increasing(const cli_ctx *ctx, const char *name, const char *arg,
   size_t k = split(buf, ',', parts, max);
   if (k > max)
     return cli_error(ctx, CLI_USAGE,
-                     "%s '%s': %zu numbers, at most %zu accepted", name, arg,
-                     k, max);
+                     "%s '%s': %zu numbers, at most %zu accepted", name, arg, k,
+                     max);
   for (size_t i = 0; i < k; i++) {
     const char *why;
     if (cylstab_parse_number(parts[i], &out[i], &why) != 0)
@@ -153,8 +153,8 @@ int cli_parse_increasing(const cli_ctx *ctx, const char *name, const char *arg,
                        name, arg, i + 1, parts[i], lo, hi);
     if (i > 0 && !(out[i] > out[i - 1]))
       return cli_error(ctx, CLI_USAGE,
-                       "%s '%s': the numbers must increase (%s after %s)",
-                       name, arg, parts[i], parts[i - 1]);
+                       "%s '%s': the numbers must increase (%s after %s)", name,
+                       arg, parts[i], parts[i - 1]);
   }
   *n = k;
   return CLI_OK;

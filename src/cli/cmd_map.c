@@ -71,8 +71,7 @@ static const char *help_options =
     "standard\n"
     "                    error names the speeds where a periodic verdict "
     "sits\n"
-    "                    next to an unstable orbit\n"
-    ;
+    "                    next to an unstable orbit\n";
 
 /* The help's options, continued (one string would pass the 4095
  * characters C compilers must support). */
@@ -232,8 +231,8 @@ typedef struct map_args {
   int quiet, resume;
   int threads; /* with --par: rows in parallel (mo.threads is then 1) */
   cylstab_mapgrid grid;
-  size_t resumed, computed; /* grid rows, for the JSON summary */
-  int signal;               /* the run was stopped by this signal */
+  size_t resumed, computed;  /* grid rows, for the JSON summary */
+  int signal;                /* the run was stopped by this signal */
   double depths[MAX_DEPTHS]; /* --depths: thresholds to judge again at */
   size_t n_depths;
 } map_args;
@@ -291,8 +290,7 @@ static int map_parse(cli_ctx *ctx, int argc, char **argv, map_args *a) {
   };
   cylstab_mapgrid_init(&a->grid);
   char help[8192];
-  snprintf(help, sizeof help, "%s%s%s", help_options, help_options2,
-           help_csv);
+  snprintf(help, sizeof help, "%s%s%s", help_options, help_options2, help_csv);
   int rc = cli_parse_status(ctx, argc, argv, opts, help);
   if (rc != CLI_OK)
     return rc;
@@ -511,8 +509,7 @@ static void print_depths(const map_args *a, const cylstab_map *map) {
     fprintf(stderr, "at mod_depth_min = %g:\n", a->depths[d]);
     for (int k = 0; k < 3; k++)
       if (cylstab_map_bands_at_depth(map, kinds[k], &a->mo.classify,
-                                     a->depths[d], line,
-                                     16384) == CYLSTAB_OK)
+                                     a->depths[d], line, 16384) == CYLSTAB_OK)
         fprintf(stderr, "  %-5s %s\n",
                 k == 0   ? "up:"
                 : k == 1 ? "down:"

@@ -71,8 +71,8 @@ int cylstab_model_large_jac(double t, const double *y, double nu, double *jac,
  * side in their value and flow parts): f as cylstab_model_large_rhs gives
  * it, the same operations in the other kind of number; f may be NULL.
  * Returns 0, or nonzero where either is not finite. */
-int cylstab_model_large_rhs_jac(double t, const double *y, double nu,
-                                double *f, double *jac, void *user);
+int cylstab_model_large_rhs_jac(double t, const double *y, double nu, double *f,
+                                double *jac, void *user);
 
 /* Angles and rates that follow from the state (dimensionless, tau). */
 typedef struct cylstab_model_large_kin {
