@@ -118,6 +118,8 @@ static void target_should_refuse_bad_files_naming_the_line(void **state) {
       {"[free]\nmax_steps = 1:2\n[observed]\nbeating = 2.6\n", 2, "integer"},
       {"[free]\nmass = 6:1\n[observed]\nbeating = 2.6\n", 2, "below"},
       {"[free]\nmass = 1:6\n[observed]\nroll_amp = 2.28\n", 4, "NU:VALUE"},
+      {"[free]\nmass = 1:6\n[observed]\nmod_depth = 2.6:1.5\n", 4, "(0, 1)"},
+      {"[free]\nmass = 1:6\n[observed]\nmod_depth = 2.6\n", 4, "NU:VALUE"},
       {"[free]\nmass = 1:6\n[observed]\nbeating = 2.6\n[weights]\nyaw-only = "
        "2\n",
        6, "no such observation"},
@@ -190,6 +192,29 @@ static void edge_should_be_the_ns_point_of_the_branch(void **state) {
   assert_true(fabs(ev.obs[1].got - 2.6364725457) < 2e-8);
   assert_true(ev.obs[0].ok && ev.obs[1].ok); /* within edge_tol 0.01 */
   assert_true(fabs(ev.obs[0].residual - (ev.obs[0].got - 2.55) / 0.05) < 1e-12);
+}
+
+/* mod_depth = NU:D reads the roll envelope's depth at the grid speed
+ * nearest NU: (10) beats at 2.6 (the band 2.55-2.63), so the depth read is
+ * that of a beating motion, above mod_depth_min = 0.01 and below 1, and
+ * its residual and verdict follow amp_tol (0.1, relative) exactly. */
+static void mod_depth_should_be_read_at_the_speed(void **state) {
+  (void)state;
+  cylstab_params p;
+  cylstab_params_default(&p);
+  cylstab_fit_target t;
+  cylstab_fit_eval ev;
+  double x[1] = {88.0};
+  eval_text("[free]\ndelta = 10:400\n[observed]\nmod_depth = 2.6:0.05\n", &p, x,
+            &t, &ev);
+  assert_int_equal(t.obs[0].kind, CYLSTAB_FIT_AMP);
+  assert_int_equal(t.obs[0].amp, CYLSTAB_FIT_MOD_DEPTH);
+  double got = ev.obs[0].got;
+  assert_true(got >= 0.01 && got < 1.0);
+  assert_true(fabs(ev.obs[0].residual - (got - 0.05) / (0.1 * 0.05)) < 1e-12);
+  assert_int_equal(ev.obs[0].ok, fabs(got - 0.05) <= 0.1 * 0.05);
+  assert_non_null(strstr(ev.obs[0].text, "depth at nu = 2.6"));
+  assert_non_null(strstr(ev.obs[0].text, "(beating)"));
 }
 
 /* A roll regime off the pendulum band is the yaw's forced roll: with
@@ -331,6 +356,7 @@ int main(void) {
       cmocka_unit_test(target_should_refuse_bad_files_naming_the_line),
       cmocka_unit_test(scale_should_round_trip_in_log_and_linear),
       cmocka_unit_test(edge_should_be_the_ns_point_of_the_branch),
+      cmocka_unit_test(mod_depth_should_be_read_at_the_speed),
       cmocka_unit_test(forced_roll_should_count_as_yaw_only),
       cmocka_unit_test(rest_should_never_count_as_yaw_only),
       cmocka_unit_test(fit_should_report_an_unmeetable_target),

@@ -31,6 +31,8 @@ static const char *help =
     "rises (neighbours)\n"
     "              roll_amp | yaw_amp = NU:RAD, roll_rate_amp | "
     "yaw_rate_amp = NU:1/S\n"
+    "              mod_depth = NU:D            the roll envelope's depth, "
+    "0 < D < 1\n"
     "  [weights]   KEY = W                     per observation (1)\n"
     "  [fit]       step 0.02, nu_scale 0.05, edge_tol 0.01, amp_tol 0.1, "
     "edge_search\n"

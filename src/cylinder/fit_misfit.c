@@ -494,7 +494,12 @@ static int eval_amp(const cylstab_fit_target *t, const cylstab_fit_obs *o,
     v = pt->c.stats.roll_amp;
   else if (o->amp == CYLSTAB_FIT_YAW_AMP)
     v = pt->c.stats.yaw_amp;
-  else {
+  else if (o->amp == CYLSTAB_FIT_MOD_DEPTH) {
+    v = pt->c.stats.mod_depth;
+    if (!isfinite(v))
+      snprintf(why, sizeof why, "the roll has no envelope (%s)",
+               cylstab_regime_name(pt->c.regime));
+  } else {
     cylstab_integrate_opts io;
     cylstab_integrate_opts_from_params(p, &io);
     size_t ns = (size_t)ceil(RATE_SPAN_S / RATE_DT_S) + 1;
@@ -526,10 +531,11 @@ static int eval_amp(const cylstab_fit_target *t, const cylstab_fit_obs *o,
     char a[32], b[32];
     cylstab_format_double(v, a, sizeof a);
     cylstab_format_double(pt->nu, b, sizeof b);
-    snprintf(g->text, sizeof g->text, "%s %s at nu = %s (%s)", a,
-             o->amp == CYLSTAB_FIT_ROLL_AMP || o->amp == CYLSTAB_FIT_YAW_AMP
-                 ? "rad"
-                 : "1/s",
+    snprintf(g->text, sizeof g->text, "%s%s at nu = %s (%s)", a,
+             o->amp == CYLSTAB_FIT_MOD_DEPTH ? " depth"
+             : o->amp == CYLSTAB_FIT_ROLL_AMP || o->amp == CYLSTAB_FIT_YAW_AMP
+                 ? " rad"
+                 : " 1/s",
              b, cylstab_regime_name(pt->c.regime));
   } else {
     g->residual = 1.0 / t->amp_tol;

@@ -63,8 +63,9 @@ static int parse_regime(const char *s, size_t len, cylstab_regime *out) {
   return 0;
 }
 
+/* in the order of cylstab_fit_amp */
 static const char *const amp_names[] = {"roll_amp", "yaw_amp", "roll_rate_amp",
-                                        "yaw_rate_amp"};
+                                        "yaw_rate_amp", "mod_depth"};
 
 struct target_ctx {
   cylstab_fit_target t;
@@ -304,6 +305,9 @@ static int observed_key(struct target_ctx *c, const char *name,
       if (!(b > 0.0))
         return fail(c, "[observed] %s = %.60s: the amplitude must be > 0", name,
                     value);
+      if (k == CYLSTAB_FIT_MOD_DEPTH && !(b < 1.0))
+        return fail(c, "[observed] %s = %.60s: a modulation depth is in (0, 1)",
+                    name, value);
       cylstab_fit_obs *o = new_obs(c, name);
       if (o == NULL)
         return 0;
@@ -317,7 +321,7 @@ static int observed_key(struct target_ctx *c, const char *name,
   return fail(c,
               "[observed] unknown key '%.60s' (a regime: rest, yaw-only, "
               "constant-roll, beating, irregular; edge.R1.R2; roll_amp, "
-              "yaw_amp, roll_rate_amp, yaw_rate_amp)",
+              "yaw_amp, roll_rate_amp, yaw_rate_amp, mod_depth)",
               name);
 }
 

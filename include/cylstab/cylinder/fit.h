@@ -12,6 +12,9 @@
  *                                            speed rises (neighbours only)
  *                roll_amp | yaw_amp | roll_rate_amp | yaw_rate_amp
  *                             = NU:VALUE     rad, rad, 1/s, 1/s
+ *                mod_depth = NU:VALUE        the roll envelope's depth
+ *                             (env_max - env_min)/(env_max + env_min),
+ *                             0 < VALUE < 1, met within amp_tol
  *   [weights]    OBSERVATION-KEY = W > 0     (default 1)
  *   [fit]        step, nu_scale, edge_tol, amp_tol, edge_search,
  *                edge_exact, sweep
@@ -137,7 +140,8 @@ typedef enum cylstab_fit_amp {
   CYLSTAB_FIT_ROLL_AMP = 0,
   CYLSTAB_FIT_YAW_AMP,
   CYLSTAB_FIT_ROLL_RATE_AMP,
-  CYLSTAB_FIT_YAW_RATE_AMP
+  CYLSTAB_FIT_YAW_RATE_AMP,
+  CYLSTAB_FIT_MOD_DEPTH /* the roll envelope's modulation depth, 0..1 */
 } cylstab_fit_amp;
 
 /* How an edge was located (cylstab_fit_got.how). */
