@@ -10,7 +10,9 @@
 #                   does not run (CI runs both)
 #   make man        the man pages build/man/cylstab.1, cylstab-VERB.1
 #   make install    PREFIX=/usr/local DESTDIR= : bin, lib, include, pkg-config
-#                   files, man pages, docs;  make uninstall  removes them
+#                   files, man pages, docs and their figures, share/cylstab
+#                   (default.ini, the gnuplot scripts);  make uninstall
+#                   removes them
 #   make map        the default regime map: results/map.csv, results/mode_map.png
 #   make chart      the default regime chart over (nu, Jy): results/chart.csv,
 #                   results/regime_chart.png
@@ -85,7 +87,7 @@ BIN     := bin/cylstab
 .PHONY: all deps mpi-deps mpi test test-slow tests-build man install uninstall \
         map chart bench asan clean format FORCE
 .SECONDARY:
-all: $(BIN) $(CORE_SO) $(SO)
+all: $(BIN) $(CORE_LIB) $(LIB) $(CORE_SO) $(SO)
 
 deps:
 	@sh mk/deps.sh
@@ -259,6 +261,8 @@ $(BUILD)/man/.stamp: $(BIN) mk/man.sh | $(DEPS_FIRST)
 	@touch $@
 
 # ---- install ----
+# DATADIR holds what a user copies and edits: default.ini (every parameter
+# with its default) and the gnuplot scripts of plots/.
 PREFIX     ?= /usr/local
 DESTDIR    ?=
 BINDIR     ?= $(PREFIX)/bin
@@ -266,18 +270,30 @@ LIBDIR     ?= $(PREFIX)/lib
 INCLUDEDIR ?= $(PREFIX)/include
 MANDIR     ?= $(PREFIX)/share/man
 DOCDIR     ?= $(PREFIX)/share/doc/cylstab
+DATADIR    ?= $(PREFIX)/share/cylstab
 PCDIR      ?= $(LIBDIR)/pkgconfig
 PC_FILES   := $(BUILD)/cylstab.pc $(BUILD)/cylstab_core.pc
 
+# The .pc files find the tree from where they lie (${pcfiledir}) when
+# PCDIR, LIBDIR and INCLUDEDIR are under PREFIX (the defaults), so that a
+# staged install (DESTDIR) or a copied tree needs no more than
+# PKG_CONFIG_PATH; a folder outside PREFIX is written as it is.
+pc_space  := $(eval) $(eval)
+pc_up      = $(subst $(pc_space),/,$(patsubst %,..,$(subst /, ,$(patsubst $(PREFIX)/%,%,$(PCDIR)))))
+PC_PREFIX  = $(if $(filter $(PREFIX)/%,$(PCDIR)),$${pcfiledir}/$(pc_up),$(PREFIX))
+pc_dir     = $(if $(filter $(PREFIX)/%,$(1)),$${prefix}/$(patsubst $(PREFIX)/%,%,$(1)),$(1))
+
 $(BUILD)/%.pc: mk/%.pc.in $(VERSION_H) FORCE
 	@mkdir -p $(dir $@)
-	@sed -e 's|@PREFIX@|$(PREFIX)|; s|@LIBDIR@|$(LIBDIR)|; s|@INCLUDEDIR@|$(INCLUDEDIR)|' \
-	  -e 's|@VERSION@|$(VERSION)|' $< > $@.tmp && mv $@.tmp $@
+	@sed -e 's|@PREFIX@|$(PC_PREFIX)|; s|@LIBDIR@|$(call pc_dir,$(LIBDIR))|' \
+	  -e 's|@INCLUDEDIR@|$(call pc_dir,$(INCLUDEDIR))|; s|@VERSION@|$(VERSION)|' \
+	  $< > $@.tmp && mv $@.tmp $@
 
 install: all man $(PC_FILES)
 	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(LIBDIR) $(DESTDIR)$(PCDIR) \
 	  $(DESTDIR)$(INCLUDEDIR)/cylstab/core $(DESTDIR)$(INCLUDEDIR)/cylstab/cylinder \
-	  $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(DOCDIR)/docs
+	  $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(DOCDIR)/docs/figures \
+	  $(DESTDIR)$(DATADIR)/plots
 	install -m 755 $(BIN) $(DESTDIR)$(BINDIR)/cylstab
 	$(if $(wildcard $(MPI_BIN)),install -m 755 $(MPI_BIN) $(DESTDIR)$(BINDIR)/cylstab-mpi)
 	install -m 644 $(LIB) $(CORE_LIB) $(DESTDIR)$(LIBDIR)/
@@ -293,10 +309,14 @@ install: all man $(PC_FILES)
 	install -m 644 $(PC_FILES) $(DESTDIR)$(PCDIR)/
 	install -m 644 $(BUILD)/man/*.1 $(DESTDIR)$(MANDIR)/man1/
 	install -m 644 LICENSE README.md $(DESTDIR)$(DOCDIR)/
-	$(if $(wildcard docs/*.md),install -m 644 docs/*.md $(DESTDIR)$(DOCDIR)/docs/)
+	install -m 644 docs/*.md $(DESTDIR)$(DOCDIR)/docs/
+	install -m 644 docs/figures/* $(DESTDIR)$(DOCDIR)/docs/figures/
+	install -m 644 analyses/default.ini $(DESTDIR)$(DATADIR)/
+	install -m 644 plots/*.gp plots/*.awk $(DESTDIR)$(DATADIR)/plots/
 
-# Removes what install put there (the man pages by the names in build/man,
-# or every cylstab*.1 when that is gone) and the folders left empty.
+# Removes what install put there (the man pages: cylstab.1 and every
+# cylstab-*.1), then the folders left empty (rmdir -p: a folder that still
+# holds something stays, which is no error).
 uninstall:
 	rm -f $(DESTDIR)$(BINDIR)/cylstab $(DESTDIR)$(BINDIR)/cylstab-mpi
 	rm -f $(DESTDIR)$(LIBDIR)/libcylstab.a $(DESTDIR)$(LIBDIR)/libcylstab_core.a
@@ -305,9 +325,11 @@ uninstall:
 	rm -f $(DESTDIR)$(INCLUDEDIR)/cylstab.h
 	rm -rf $(DESTDIR)$(INCLUDEDIR)/cylstab
 	rm -f $(DESTDIR)$(MANDIR)/man1/cylstab.1 $(DESTDIR)$(MANDIR)/man1/cylstab-*.1
-	rm -rf $(DESTDIR)$(DOCDIR)
-	-rmdir -p $(DESTDIR)$(PCDIR) $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(BINDIR) \
-	  $(DESTDIR)$(INCLUDEDIR) 2>/dev/null
+	rm -rf $(DESTDIR)$(DOCDIR) $(DESTDIR)$(DATADIR)
+	@for d in $(DESTDIR)$(PCDIR) $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(BINDIR) \
+	  $(DESTDIR)$(INCLUDEDIR); do \
+	  rmdir -p $$d 2>/dev/null || :; \
+	done
 
 bench: $(BIN) $(TEST_MPI) $(BENCHES)
 	@CYLSTAB_MPI_BIN=$(TEST_MPI) sh tests/bench.sh $(BENCHES)

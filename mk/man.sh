@@ -28,18 +28,31 @@ inu { print u; inu = 0 }
 { print }
 END { if (inu) print u }
 AWK
-# wrap NAME ARGS...: a script $out/wrap/NAME running "$bin ARGS"
+# wrap NAME ARGS...: a script $out/wrap/NAME running "$bin ARGS". A verb
+# whose help points to the help of a format of its own (`cylstab VERB
+# --format F --help`: simulate's gy521 record) gets that text too, after
+# its own, so that the page lists every option of the verb.
 wrap() {
   name=$1
   shift
-  cat >"$out/wrap/$name" <<WRAP
-#!/bin/sh
-case "\${1:-}" in
---version) echo "$name $version" ;;
---help) "$bin" $* --help | awk -f "$out/wrap/usage.awk" ;;
-*) exec "$bin" $* "\$@" ;;
-esac
-WRAP
+  sub=""
+  if [ $# -gt 0 ]; then
+    sub=$("$bin" "$@" --help | grep -o "cylstab $1 --format [a-z0-9_-]* --help" |
+          sed 's/.* --format \([^ ]*\) --help/\1/' | sort -u)
+  fi
+  {
+    echo '#!/bin/sh'
+    echo 'case "${1:-}" in'
+    echo "--version) echo \"$name $version\" ;;"
+    echo "--help) \"$bin\" $* --help | awk -f \"$out/wrap/usage.awk\""
+    for f in $sub; do
+      printf '%s\n' "  echo; echo 'With --format $f:'; echo" \
+        "  \"$bin\" $* --format $f --help | sed '1,/^\$/s/^usage: */  /; 1,/^\$/s/^  */  /'"
+    done
+    echo '  ;;'
+    echo "*) exec \"$bin\" $* \"\$@\" ;;"
+    echo 'esac'
+  } >"$out/wrap/$name"
   chmod +x "$out/wrap/$name"
 }
 
@@ -52,7 +65,9 @@ $see.
 .PP
 The model, the regimes and the library are described in docs/model.md,
 docs/regimes.md and docs/library.md of the source tree, installed under
-share/doc/cylstab/docs.
+share/doc/cylstab/docs; every parameter with its default is in
+share/cylstab/default.ini (analyses/default.ini of the source tree), the
+gnuplot scripts in share/cylstab/plots.
 H2M
 page() { # page NAME SUMMARY
   help2man --no-info --section=1 --source="cylstab $version" --name="$2" \

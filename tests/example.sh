@@ -1,13 +1,20 @@
 #!/bin/sh
 # The installed tree, used as a user uses it: tests/example.sh STAGE PREFIX
 # OUT, STAGE holding `make install DESTDIR=STAGE PREFIX=PREFIX`.
-#  - the files install put there (listed into the log);
+#  - `make all` in a fresh build folder (a fresh clone) builds every file
+#    `make install` copies from it;
+#  - the files install put there (listed into the log): the tool, libraries,
+#    headers, .pc files, man pages, docs with every file their links name
+#    (figures), share/cylstab/default.ini and the gnuplot scripts;
+#  - with PKG_CONFIG_PATH alone (as README says), pkg-config finds the
+#    staged .pc files and points into the stage;
 #  - `pkg-config --modversion cylstab` equals `cylstab --version`;
 #  - examples/brusselator.c builds with `pkg-config --cflags --libs cylstab`
 #    (examples/Makefile) against the staged headers and shared library,
 #    runs with that library (ldd says so) and exits 0: its Hopf point and
 #    l1 agree with the closed forms;
-#  - `make uninstall` removes every file it installed.
+#  - `make uninstall` removes every file it installed, and says nothing of
+#    an error (no "Error ... (ignored)" for a folder left in place).
 set -u
 # the makes below are not part of the calling make (no jobserver here)
 unset MAKEFLAGS MFLAGS MAKELEVEL
@@ -18,22 +25,62 @@ case $out in /*) ;; *) out=$(pwd)/$out ;; esac
 status=0
 fail() { echo "example: $*"; status=1; }
 
+# What `make all` does in a fresh build folder (make -n: nothing is built)
+# must make each file that install takes from the build folder.
+fresh=$(mktemp -d)
+dry=$(make --no-print-directory -n all BUILD="$fresh" BIN="$fresh/cylstab" 2>&1)
+version=$("$stage$prefix/bin/cylstab" --version | sed -n '1s/^cylstab //p')
+for f in cylstab libcylstab.a libcylstab_core.a libcylstab.so.$version \
+         libcylstab_core.so.$version; do
+  echo "$dry" | grep -q -- "$fresh/$f\( \|\$\)" ||
+    fail "make all on a fresh clone does not build $f, which make install needs"
+done
+rmdir "$fresh"
+
 echo "installed files (DESTDIR=$stage, PREFIX=$prefix):"
 (cd "$stage" && find . \( -type f -o -type l \) ! -name .stamp | sort)
 for f in bin/cylstab lib/libcylstab.a lib/libcylstab_core.a \
          lib/libcylstab.so lib/libcylstab_core.so lib/pkgconfig/cylstab.pc \
          lib/pkgconfig/cylstab_core.pc include/cylstab.h \
          include/cylstab/version.h share/man/man1/cylstab.1 \
-         share/doc/cylstab/LICENSE; do
+         share/man/man1/cylstab-simulate.1 share/doc/cylstab/LICENSE \
+         share/doc/cylstab/README.md share/doc/cylstab/docs/README.md \
+         share/cylstab/default.ini; do
   [ -e "$stage$prefix/$f" ] || fail "not installed: $prefix/$f"
 done
+for f in include/cylstab/*.h include/cylstab/*/*.h docs/*.md plots/*.gp \
+         plots/*.awk; do
+  case $f in
+    include/*) to=$f ;;
+    docs/*) to=share/doc/cylstab/$f ;;
+    plots/*) to=share/cylstab/$f ;;
+  esac
+  [ -e "$stage$prefix/$to" ] || fail "not installed: $prefix/$to (from $f)"
+done
+# every relative link of the installed docs (figures, other docs) is there
+for md in "$stage$prefix"/share/doc/cylstab/*.md \
+          "$stage$prefix"/share/doc/cylstab/docs/*.md; do
+  for link in $(grep -o '](\([^)#:]*\))' "$md" | sed 's/^](\(.*\))$/\1/'); do
+    [ -e "$(dirname "$md")/$link" ] ||
+      fail "${md#"$stage"} links $link, which is not installed"
+  done
+done
 
-# pkg-config finds the staged .pc files and prefixes their paths with the
-# stage (sysroot); the loader finds the staged library.
+# pkg-config finds the staged .pc files with PKG_CONFIG_PATH alone (the
+# .pc files find their tree from where they lie), and points into the
+# stage; the loader finds the staged library.
 PKG_CONFIG_PATH=$stage$prefix/lib/pkgconfig
-PKG_CONFIG_SYSROOT_DIR=$stage
 LD_LIBRARY_PATH=$stage$prefix/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
-export PKG_CONFIG_PATH PKG_CONFIG_SYSROOT_DIR LD_LIBRARY_PATH
+export PKG_CONFIG_PATH LD_LIBRARY_PATH
+unset PKG_CONFIG_SYSROOT_DIR
+for m in cylstab cylstab_core; do
+  inc=$(pkg-config --variable=includedir $m)
+  [ "$(cd "$inc" 2>/dev/null && pwd -P)" = "$(cd "$stage$prefix/include" && pwd -P)" ] ||
+    fail "pkg-config's includedir of $m is '$inc', not the stage's $stage$prefix/include"
+  lib=$(pkg-config --variable=libdir $m)
+  [ "$(cd "$lib" 2>/dev/null && pwd -P)" = "$(cd "$stage$prefix/lib" && pwd -P)" ] ||
+    fail "pkg-config's libdir of $m is '$lib', not the stage's $stage$prefix/lib"
+done
 
 pcv=$(pkg-config --modversion cylstab) || fail "pkg-config does not find cylstab"
 pcc=$(pkg-config --modversion cylstab_core) || fail "pkg-config does not find cylstab_core"
@@ -60,8 +107,11 @@ else
   fail "examples/brusselator.c does not build against the installed tree"
 fi
 
-make --no-print-directory -s uninstall DESTDIR="$stage" PREFIX="$prefix" ||
-  fail "make uninstall failed"
+un=$(make --no-print-directory uninstall DESTDIR="$stage" PREFIX="$prefix" 2>&1) ||
+  fail "make uninstall failed: $un"
+case $un in
+  *rror*) fail "make uninstall reports an error: $un" ;;
+esac
 left=$(cd "$stage" && find . \( -type f -o -type l \) ! -name .stamp)
 [ -z "$left" ] || fail "make uninstall left: $left"
 rm -f "$stage/.stamp"

@@ -101,8 +101,11 @@ static const char *help =
     "curve_newton_tol,\n"
     "cont_locate_tol; see `cylstab params`. Progress on standard error when "
     "it is a\n"
-    "terminal.\n" CLI_COMMON_HELP
-    "\nA direction that fails (Newton below curve_ds_min) is reported with "
+    "terminal.\n";
+/* The rest of the help (one string would pass the 4095 characters C
+ * compilers must support). */
+static const char *help_tail =
+    CLI_COMMON_HELP "\nA direction that fails (Newton below curve_ds_min) is reported with "
     "where and why\n(exit 1; --out is written up to there).\n";
 
 typedef struct curve_args {
@@ -155,7 +158,9 @@ static int curve_parse(cli_ctx *ctx, int argc, char **argv, curve_args *a) {
     argv++;
     argc--;
   }
-  int rc = cli_parse_status(ctx, argc, argv, opts, help);
+  char help_all[8192];
+  snprintf(help_all, sizeof help_all, "%s%s", help, help_tail);
+  int rc = cli_parse_status(ctx, argc, argv, opts, help_all);
   if (rc != CLI_OK)
     return rc;
   if ((rc = parse_kind(ctx, type, &a->kind)) != CLI_OK)

@@ -114,7 +114,10 @@ static const char *help_csv =
     "A grid run journals each finished row in FILE.csv.journal (not with "
     "--out -).\nInterrupted, the same command with --resume computes only "
     "the rows missing\nor damaged there and writes the CSV of an "
-    "uninterrupted run.\n";
+    "uninterrupted run.\n\n"
+    "The gnuplot scripts in share/cylstab/plots where cylstab is installed "
+    "draw\nthe CSV: mode_map.gp a map, regime_chart.gp a grid (--par); "
+    "each says\nhow at its top.\n";
 
 /* ---- progress ---- */
 
