@@ -1,5 +1,5 @@
 /* The documentation cannot rot: every example command in README.md runs and
- * succeeds, and analyses/default.ini lists every parameter key with exactly
+ * succeeds (into a scratch folder, leaving results/ alone), and analyses/default.ini lists every parameter key with exactly
  * the library's default. Run from the top of the tree (make test does). */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -17,16 +17,78 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <dirent.h>
 #include <sys/stat.h>
+
+/* What results/ holds, one line per entry (name, size, modification
+ * time), into buf; "absent" when there is no such folder. */
+static void results_listing(char *buf, size_t cap) {
+  buf[0] = '\0';
+  DIR *d = opendir("results");
+  if (d == NULL) {
+    snprintf(buf, cap, "absent");
+    return;
+  }
+  size_t len = 0;
+  const struct dirent *e;
+  while ((e = readdir(d)) != NULL) {
+    char path[600];
+    struct stat st;
+    snprintf(path, sizeof path, "results/%s", e->d_name);
+    if (stat(path, &st) != 0)
+      continue;
+    int n = snprintf(buf + len, cap - len, "%s %lld %lld.%09ld\n", e->d_name,
+                     (long long)st.st_size, (long long)st.st_mtim.tv_sec,
+                     st.st_mtim.tv_nsec);
+    if (n < 0 || (size_t)n >= cap - len)
+      break;
+    len += (size_t)n;
+  }
+  closedir(d);
+}
+
+/* args with every path under results/ (a word that begins with it) moved
+ * into dir/results/, into out. */
+static void into_scratch(const char *args, const char *dir, char *out,
+                         size_t cap) {
+  size_t len = 0;
+  out[0] = '\0';
+  for (const char *a = args; *a != '\0'; a++) {
+    int word_start = a == args || a[-1] == ' ' || a[-1] == '=';
+    const char *add = NULL;
+    char one[2] = {*a, '\0'};
+    char moved[320];
+    if (word_start && strncmp(a, "results/", 8) == 0) {
+      snprintf(moved, sizeof moved, "%s/results/", dir);
+      add = moved;
+      a += 7;
+    } else {
+      add = one;
+    }
+    size_t n = strlen(add);
+    assert_true(len + n < cap);
+    memcpy(out + len, add, n + 1);
+    len += n;
+  }
+}
 
 /* Lines of README.md of the form "$ bin/cylstab ARGS": run each with the
  * tool under test and expect exit status 0 and, where --out names a file,
- * that file. */
+ * that file. The files the README writes to results/ go to a scratch
+ * folder instead: results/ (the user's maps and charts) is left as it was,
+ * entry for entry. */
 static void readme_examples_should_run(void **state) {
   (void)state;
   FILE *f = fopen("README.md", "r");
   assert_non_null(f);
-  mkdir("results", 0755);
+  static char before[65536], after[65536];
+  results_listing(before, sizeof before);
+  char scratch[300];
+  support_tmp_path(scratch, sizeof scratch, "readme");
+  char sub[320];
+  snprintf(sub, sizeof sub, "%s/results", scratch);
+  assert_int_equal(mkdir(scratch, 0755), 0);
+  assert_int_equal(mkdir(sub, 0755), 0);
   char line[1024];
   int n = 0;
   while (fgets(line, sizeof line, f) != NULL) {
@@ -34,13 +96,14 @@ static void readme_examples_should_run(void **state) {
     if (strncmp(line, prefix, strlen(prefix)) != 0)
       continue;
     line[strcspn(line, "\n")] = '\0';
-    const char *args = line + strlen(prefix);
-    char cmd[1400];
+    char args[2048];
+    into_scratch(line + strlen(prefix), scratch, args, sizeof args);
+    char cmd[2400];
     snprintf(cmd, sizeof cmd, "%s %s > /dev/null", support_tool(), args);
     const char *out = strstr(args, "--out ");
-    char path[256] = "";
+    char path[512] = "";
     if (out != NULL) {
-      sscanf(out + 6, "%255s", path);
+      sscanf(out + 6, "%511s", path);
       remove(path);
     }
     int rc = system(cmd);
@@ -56,6 +119,11 @@ static void readme_examples_should_run(void **state) {
   }
   fclose(f);
   assert_true(n >= 2); /* the README does show examples */
+  results_listing(after, sizeof after);
+  if (strcmp(before, after) != 0)
+    print_error("the README examples changed results/:\nbefore:\n%s\nafter:\n%s\n",
+                before, after);
+  assert_string_equal(before, after);
 }
 
 struct seen {
