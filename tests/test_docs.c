@@ -1,5 +1,7 @@
 /* The documentation cannot rot: every example command in README.md runs and
- * succeeds (into a scratch folder, leaving results/ alone), and analyses/default.ini lists every parameter key with exactly
+ * succeeds (into a scratch folder, leaving results/ alone); README names
+ * every package mk/deps.sh installs, docs/README.md every doc, library.md
+ * every installed header, regimes.md the --floquet columns; and analyses/default.ini lists every parameter key with exactly
  * the library's default. Run from the top of the tree (make test does). */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -184,10 +186,179 @@ static void default_ini_should_list_every_key_with_its_default(void **state) {
   }
 }
 
+/* The whole of a text file, malloc'd (NULL if it cannot be read). */
+static char *slurp_all(const char *path) {
+  FILE *f = fopen(path, "rb");
+  if (f == NULL)
+    return NULL;
+  size_t cap = 1 << 16, n = 0;
+  char *buf = malloc(cap);
+  assert_non_null(buf);
+  size_t got;
+  while ((got = fread(buf + n, 1, cap - n - 1, f)) > 0) {
+    n += got;
+    if (n + 1 == cap) {
+      cap *= 2;
+      buf = realloc(buf, cap);
+      assert_non_null(buf);
+    }
+  }
+  buf[n] = '\0';
+  fclose(f);
+  return buf;
+}
+
+/* README's list of the Debian packages `make deps` installs is the list
+ * mk/deps.sh installs (its PKGS line), every one named. */
+static void readme_should_name_every_package_of_deps(void **state) {
+  (void)state;
+  char *deps = slurp_all("mk/deps.sh");
+  char *readme = slurp_all("README.md");
+  assert_non_null(deps);
+  assert_non_null(readme);
+  const char *p = strstr(deps, "\nPKGS=\"");
+  assert_non_null(p);
+  p += strlen("\nPKGS=\"");
+  const char *end = strchr(p, '"');
+  assert_non_null(end);
+  int n = 0;
+  while (p < end) {
+    size_t len = strcspn(p, " \"");
+    if (len > 0) {
+      char pkg[64];
+      assert_true(len < sizeof pkg);
+      memcpy(pkg, p, len);
+      pkg[len] = '\0';
+      if (strstr(readme, pkg) == NULL)
+        print_error("README.md does not name the package %s of mk/deps.sh\n",
+                    pkg);
+      assert_non_null(strstr(readme, pkg));
+      n++;
+    }
+    p += len + (p[len] == ' ');
+  }
+  assert_true(n >= 10);
+  free(deps);
+  free(readme);
+}
+
+/* docs/README.md, the index, links every other doc of docs/. */
+static void docs_index_should_list_every_doc(void **state) {
+  (void)state;
+  char *index = slurp_all("docs/README.md");
+  assert_non_null(index);
+  DIR *d = opendir("docs");
+  assert_non_null(d);
+  const struct dirent *e;
+  int n = 0;
+  while ((e = readdir(d)) != NULL) {
+    size_t len = strlen(e->d_name);
+    if (len < 4 || strcmp(e->d_name + len - 3, ".md") != 0 ||
+        strcmp(e->d_name, "README.md") == 0)
+      continue;
+    char link[300];
+    snprintf(link, sizeof link, "](%s)", e->d_name);
+    if (strstr(index, link) == NULL)
+      print_error("docs/README.md does not list docs/%s\n", e->d_name);
+    assert_non_null(strstr(index, link));
+    n++;
+  }
+  closedir(d);
+  assert_true(n >= 8);
+  free(index);
+}
+
+/* docs/library.md gives every installed header of a layer its line in
+ * that layer's list ("- `NAME.h` — ..." after "The core," or "The
+ * cylinder,"). */
+static void library_md_should_describe_every_header(void **state) {
+  (void)state;
+  char *doc = slurp_all("docs/library.md");
+  assert_non_null(doc);
+  const char *layers[] = {"core", "cylinder"};
+  const char *starts[] = {"\nThe core, ", "\nThe cylinder, "};
+  for (int l = 0; l < 2; l++) {
+    const char *sec = strstr(doc, starts[l]);
+    assert_non_null(sec);
+    const char *sec_end = strstr(sec + 1, "\n\n");
+    sec_end = sec_end != NULL ? strstr(sec_end + 2, "\n\n") : NULL;
+    assert_non_null(sec_end);
+    char dir[64];
+    snprintf(dir, sizeof dir, "include/cylstab/%s", layers[l]);
+    DIR *d = opendir(dir);
+    assert_non_null(d);
+    const struct dirent *e;
+    int n = 0;
+    while ((e = readdir(d)) != NULL) {
+      size_t len = strlen(e->d_name);
+      if (len < 3 || strcmp(e->d_name + len - 2, ".h") != 0)
+        continue;
+      char item[300];
+      snprintf(item, sizeof item, "`%s`", e->d_name);
+      const char *at = strstr(sec, item);
+      int found = at != NULL && at < sec_end;
+      if (!found)
+        print_error("docs/library.md does not describe %s/%s\n", dir,
+                    e->d_name);
+      assert_true(found);
+      n++;
+    }
+    closedir(d);
+    assert_true(n >= 10);
+  }
+  assert_non_null(strstr(doc, "`<cylstab.h>`"));
+  assert_non_null(strstr(doc, "`<cylstab/version.h>`"));
+  free(doc);
+}
+
+/* docs/regimes.md names the columns the map's --floquet cross-check
+ * writes (those between tau_integrated and note of the CSV's header) as
+ * the tool writes them. */
+static void regimes_md_should_name_the_floquet_columns(void **state) {
+  (void)state;
+  char csv[300], cmd[800];
+  support_tmp_path(csv, sizeof csv, "floquet.csv");
+  snprintf(cmd, sizeof cmd,
+           "%s map --nu 1:1.02:0.01 --floquet --quiet --out %s 2>/dev/null",
+           support_tool(), csv);
+  assert_int_equal(system(cmd), 0);
+  char head[2048];
+  FILE *f = fopen(csv, "r");
+  assert_non_null(f);
+  assert_non_null(fgets(head, sizeof head, f));
+  fclose(f);
+  head[strcspn(head, "\n")] = '\0';
+  char *doc = slurp_all("docs/regimes.md");
+  assert_non_null(doc);
+  const char *p = strstr(head, "tau_integrated,");
+  const char *end = strstr(head, ",note");
+  assert_non_null(p);
+  assert_non_null(end);
+  p += strlen("tau_integrated,");
+  int n = 0;
+  while (p < end) {
+    size_t len = strcspn(p, ",");
+    char name[80];
+    assert_true(len + 3 < sizeof name);
+    snprintf(name, sizeof name, "`%.*s`", (int)len, p);
+    if (strstr(doc, name) == NULL)
+      print_error("docs/regimes.md does not name the column %s\n", name);
+    assert_non_null(strstr(doc, name));
+    n++;
+    p += len + 1;
+  }
+  assert_int_equal(n, 4);
+  free(doc);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(readme_examples_should_run),
       cmocka_unit_test(default_ini_should_list_every_key_with_its_default),
+      cmocka_unit_test(readme_should_name_every_package_of_deps),
+      cmocka_unit_test(docs_index_should_list_every_doc),
+      cmocka_unit_test(library_md_should_describe_every_header),
+      cmocka_unit_test(regimes_md_should_name_the_floquet_columns),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

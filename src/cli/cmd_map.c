@@ -67,11 +67,10 @@ static const char *help_options =
     "(largest\n"
     "                    nontrivial |multiplier|), n_unstable, floquet_note\n"
     "                    (stable, unstable, no-recurrence, newton-failed,\n"
-    "                    diverged, not-periodic); ~0.1-0.2 s per speed; "
-    "standard\n"
-    "                    error names the speeds where a periodic verdict "
-    "sits\n"
-    "                    next to an unstable orbit\n";
+    "                    diverged, not-periodic); about 4 ms of CPU per\n"
+    "                    periodic speed; standard error names the speeds\n"
+    "                    where a periodic verdict sits next to an unstable\n"
+    "                    orbit\n";
 
 /* The help's options, continued (one string would pass the 4095
  * characters C compilers must support). */
