@@ -2,14 +2,16 @@
 # a heat map over (nu, KEY) coloured by the settled regime of the up sweep
 # in the colours of plots/mode_map.gp; cells where the up and down sweeps
 # disagree (another regime, or roll amplitudes apart by more than hyst_tol:
-# hysteresis, coexisting attractors) hatched; cells past the small-angle
-# validity shaded (light: an angle past valid_angle = 20 deg, dark: past
-# valid_angle_max = 90 deg); nu along the bottom and the speed in m/s along
-# the top (v = nu sqrt(g l), read from the CSV: drawn when it is the same on
-# every row, i.e. KEY is not l or g).
+# hysteresis, coexisting attractors) hatched in black (\\\); cells past the
+# small-angle validity hatched in white over their regime's colour (///: an
+# angle past valid_angle = 20 deg; crossed: past valid_angle_max = 90 deg),
+# so that the regime stays readable; nu along the bottom and the speed in
+# m/s along the top (v = nu sqrt(g l), read from the CSV: drawn when it is
+# the same on every row, i.e. KEY is not l or g).
 #   gnuplot -e "datafile='results/chart.csv'; outfile='results/regime_chart.png'" \
 #           plots/regime_chart.gp
-# Variables (-e "name='value'; ..."):
+# Variables (-e "name='value'; ...", a number also unquoted: mark_y=88 and
+# mark_y='88' are the same):
 #   datafile, outfile  the CSV and the PNG (defaults results/chart.csv and
 #                      results/regime_chart.png)
 #   curves             optional: one or more CSV files (separated by spaces)
@@ -23,7 +25,8 @@
 #                      named.
 #   curve_titles       their legend titles, in the same order (default the
 #                      file names); curves of one kind with the same title
-#                      share one legend entry
+#                      share one legend entry; the kind is added to a title
+#                      that does not name it (Hopf, torus / NS)
 #   ykey               the key on the y axis (default: the column before nu)
 #   slice              for a stack of two keys: the value of the other key
 #                      to draw (default its first value)
@@ -32,16 +35,27 @@
 #   mark_y             optional: a value of KEY to mark with a dashed line
 #                      (e.g. its default), labelled mark_label
 #   title              the chart's title
-#   plotdir            the folder of regime_cells.awk (default plots)
+#   plotdir            the folder of regime_cells.awk (default: this
+#                      script's folder, so that the installed copy in
+#                      share/cylstab/plots runs from anywhere)
 # Needs awk (POSIX), which turns the CSV into one line per cell.
 if (!exists("datafile")) datafile = 'results/chart.csv'
 if (!exists("outfile")) outfile = 'results/regime_chart.png'
 if (!exists("curves")) curves = ''
 if (!exists("curve_titles")) curve_titles = ''
 if (!exists("ykey")) ykey = ''
-if (!exists("slice")) slice = ''
+# (slice as a number or a numeric string, written back as the number)
+if (exists("slice")) { slice = sprintf("%.15g", slice + 0) } else { slice = '' }
 if (!exists("hyst_tol")) hyst_tol = 0.01
-if (!exists("plotdir")) plotdir = 'plots'
+# numbers given as strings or as numbers alike
+hyst_tol = hyst_tol + 0
+if (exists("mark_y")) mark_y = mark_y + 0
+if (!exists("plotdir")) {
+  plotdir = '.'
+  do for [k = strlen(ARG0):1:-1] {
+    if (plotdir eq '.' && ARG0[k:k] eq '/') { plotdir = k > 1 ? ARG0[1:k-1] : '/' }
+  }
+}
 
 # the cells, computed once into a temporary file (removed at the end)
 cells = system("mktemp")
@@ -104,9 +118,9 @@ if (exists("mark_y")) {
   set label 2 mark_label at graph 0.01, first mark_y offset 0,0.7 front \
       tc rgb "#ffffff" font ",9"
 }
-# the cell colour, darkened past the small-angle validity (the shading)
-shade(v) = v >= 2 ? 0.35 : v >= 1 ? 0.62 : 1.0
-chan(c, k, v) = int(((c >> (8 * k)) & 255) * shade(v))
+# a channel of the cell colour (the regime's, never darkened: the validity
+# is hatched on top)
+chan(c, k) = (c >> (8 * k)) & 255
 
 # the curves' files and titles; what each file is, read from its header
 # before plotting (system() must not run while gnuplot reads a data file)
@@ -119,6 +133,7 @@ if (ncurves > 0) {
   array cncol[ncurves]
   array cl1[ncurves]
   array csub[ncurves]
+  array cname[ncurves]
   do for [i = 1:ncurves] {
     h = head1(word(curves, i))
     ckind[i] = strstrt(h, ",l1") > 0 ? 1 : strstrt(h, ",angle") > 0 ? 2 : 3
@@ -126,6 +141,14 @@ if (ncurves > 0) {
     cl1[i] = ckind[i] == 1 ? col_of(word(curves, i), "l1") : 0
     csub[i] = ckind[i] == 1 ? \
       int(system(sprintf("awk -F, -v c=%d 'NR > 1 && $c + 0 > 0' '%s' | wc -l", cl1[i], word(curves, i)))) > 0 : 0
+    # whether the title names the kind already (case aside): then the
+    # legend does not add it again ("cylstab curve hopf (Hopf, ...)")
+    t = system(sprintf("printf '%%s' '%s' | tr A-Z a-z", curve_title(i)))
+    named = ckind[i] == 1 ? strstrt(t, "hopf") > 0 : \
+            ckind[i] == 2 ? strstrt(t, "torus") > 0 || strstrt(t, "neimark") > 0 || \
+                            strstrt(" " . t . " ", " ns ") > 0 : 1
+    cname[i] = named ? curve_title(i) : \
+               curve_title(i) . (ckind[i] == 1 ? " (Hopf)" : " (torus, NS)")
   }
 }
 curve_dt(i) = ckind[i] == 1 ? 1 : ckind[i] == 2 ? 2 : 3
@@ -138,11 +161,13 @@ cdata(i) = sprintf("< awk -F, -v OFS=, 'NR > 1 { if ($NF == \"\") $NF = \"-\"; p
 
 # the heat map, its key and the hatching (a macro: with no curves the plot
 # must not name a curve file at all, even in an empty iteration)
-base = 'cells using 1:2:(chan(col($3), 2, $5)):(chan(col($3), 1, $5)):(chan(col($3), 0, $5)) with rgbimage notitle, ' . \
+base = 'cells using 1:2:(chan(col($3), 2)):(chan(col($3), 1)):(chan(col($3), 0)) with rgbimage notitle, ' . \
   'for [r in "yaw-only constant-roll beating irregular unsettled rest diverged"] 1/0 with boxes lc rgb col(ri(r)) fs solid 1.0 title r, ' . \
-  '1/0 with boxes lc rgb "#9e9e9e" fs solid 1.0 title "darker: past 20° (valid\\_angle)", ' . \
-  '1/0 with boxes lc rgb "#595959" fs solid 1.0 title "darkest: past 90° (valid\\_angle\\_max)", ' . \
-  'cells using 1:($4 > 0 ? $2 : NaN):(dnu / 2.0):(dy / 2.0) with boxxyerror fs transparent pattern 4 noborder lc rgb "#000000" title "up and down sweeps disagree"'
+  'cells using 1:($5 == 1 ? $2 : NaN):(dnu / 2.0):(dy / 2.0) with boxxyerror fs transparent pattern 7 noborder lc rgb "#ffffff" notitle, ' . \
+  'cells using 1:($5 >= 2 ? $2 : NaN):(dnu / 2.0):(dy / 2.0) with boxxyerror fs transparent pattern 1 noborder lc rgb "#ffffff" notitle, ' . \
+  '1/0 with boxes lc rgb "#707070" fs transparent pattern 7 title "hatched white: an angle past 20°", ' . \
+  '1/0 with boxes lc rgb "#707070" fs transparent pattern 1 title "cross-hatched white: past 90°", ' . \
+  'cells using 1:($4 > 0 ? $2 : NaN):(dnu / 2.0):(dy / 2.0) with boxxyerror fs transparent pattern 4 noborder lc rgb "#000000" title "hatched black: the sweeps disagree"'
 
 if (ncurves == 0) {
   plot @base
@@ -153,14 +178,13 @@ if (ncurves == 0) {
        with lines lw 2.5 dt curve_dt(i) \
        lc rgb (ckind[i] == 2 ? "#ff9900" : "#000000") \
        title (!first(i) ? "" : \
-              curve_title(i) . (ckind[i] == 1 ? " (Hopf, supercritical)" : \
-                                ckind[i] == 2 ? " (torus, NS)" : "")), \
+              cname[i] . (ckind[i] == 1 ? ", supercritical" : "")), \
      for [i = 1:ncurves] cdata(i) \
        using 1:(ckind[i] == 1 && column(cl1[i]) >= 0 ? $2 : NaN) \
        with lines lw 2.5 dt 2 lc rgb "#000000" \
        title (ckind[i] == 1 && csub[i] && \
               (sum [j = 1:i-1] ((curve_title(j) eq curve_title(i) && ckind[j] == 1 && csub[j]) ? 1 : 0)) == 0 ? \
-              curve_title(i) . " (Hopf, subcritical)" : ""), \
+              cname[i] . ", subcritical" : ""), \
      for [i = 1:ncurves] cdata(i) \
        using 1:(strcol(cncol[i]) ne "-" ? $2 : NaN):(strcol(cncol[i])) \
        with labels point pt 7 ps 1.2 lc rgb "#000000" offset 1.2,0.6 font ",10" \

@@ -6,7 +6,9 @@
  * Hopf curve with both signs of l1 and a labelled point, a torus curve),
  * for a stack of two keys with a slice; a file that is not a grid refused;
  * plots/stability_chart.gp's kinds of curves and codimension-two points,
- * each once.
+ * each once; the validity hatched over the regime colours (no darkened
+ * colour), the legend without a doubled name, numbers quoted or not, the
+ * script run from another folder.
  * Run from the top of the tree (make test does). */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -23,6 +25,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #define GRID "--nu 2.5:2.9:0.02 --sweep both"
 
@@ -183,6 +186,196 @@ static void chart_should_draw_with_and_without_curves(void **state) {
   grid_rmdir(dir);
 }
 
+/* The chart's plot written as a table (gnuplot's `set table`, given before
+ * the script: the plot goes to the table instead of the PNG) into path;
+ * gnuplot's exit status, its standard error empty. */
+static void draw_table(const char *vars, const char *dir, const char *path) {
+  char cmd[2000], err[128];
+  snprintf(err, sizeof err, "%s/gp.err", dir);
+  snprintf(cmd, sizeof cmd,
+           "gnuplot -e \"%s; outfile='%s/t.png'; set table '%s'\" "
+           "plots/regime_chart.gp 2>%s",
+           vars, dir, path, err);
+  int rc = grid_sh(cmd);
+  size_t len = 0;
+  char *e = grid_slurp(err, &len);
+  if (rc != 0 || len != 0)
+    fail_msg("gnuplot (%s): exit %d: %s", vars, rc, e != NULL ? e : "");
+  free(e);
+}
+
+/* The validity is hatched over the regime's colour, not darkened (a
+ * darkened green reads as another regime, or as "diverged"): every cell of
+ * the heat map (the table's first curve, x y red green blue) has exactly a
+ * regime's colour of plots/mode_map.gp, and the untitled layers after it
+ * (the white hatching of the cells past 20 and past 90 deg) hold cells:
+ * the grid 2.5-2.9 x Jy 0.055-0.065 has constant roll past 20 deg (the
+ * roll amplitude passes 0.35 rad at nu 1.79). */
+static void chart_should_hatch_validity_over_the_regime_colour(void **state) {
+  (void)state;
+  char dir[64], grid[128], table[128], vars[600], args[1200];
+  grid_tmpdir(dir, "chart");
+  snprintf(grid, sizeof grid, "%s/grid.csv", dir);
+  snprintf(table, sizeof table, "%s/table.txt", dir);
+  snprintf(args, sizeof args,
+           "map " GRID " --par Jy=0.055:0.065:0.005 --out %s 2>/dev/null",
+           grid);
+  assert_int_equal(tool(args), 0);
+  snprintf(vars, sizeof vars, "datafile='%s'", grid);
+  draw_table(vars, dir, table);
+  /* the colours of plots/mode_map.gp: yaw-only, constant-roll, beating,
+   * irregular, diverged, unsettled, rest */
+  const unsigned palette[] = {0x4a90d9, 0x2ca02c, 0xd62728, 0x9467bd,
+                              0x000000, 0xaaaaaa, 0xe8d8a0};
+  FILE *f = fopen(table, "r");
+  assert_non_null(f);
+  char line[512];
+  int curve = -1, titled = 0;
+  size_t cells = 0, hatched = 0;
+  while (fgets(line, sizeof line, f) != NULL) {
+    int k;
+    if (sscanf(line, "# Curve %d of", &k) == 1) {
+      curve = k;
+      titled = 0;
+      continue;
+    }
+    if (strncmp(line, "# Curve title:", 14) == 0) {
+      titled = 1;
+      continue;
+    }
+    if (line[0] == '#' || line[0] == '\n')
+      continue;
+    if (curve == 0) {
+      double x, y;
+      unsigned r, g, b;
+      assert_int_equal(sscanf(line, "%lf %lf %u %u %u", &x, &y, &r, &g, &b), 5);
+      unsigned c = (r << 16) | (g << 8) | b;
+      int known = 0;
+      for (size_t i = 0; i < sizeof palette / sizeof palette[0]; i++)
+        known |= c == palette[i];
+      if (!known)
+        fail_msg("cell (%g, %g) has the colour #%06x, not a regime's", x, y, c);
+      cells++;
+    } else if (curve > 0 && !titled && strstr(line, " i") != NULL) {
+      hatched++;
+    }
+  }
+  fclose(f);
+  assert_int_equal(cells, 3 * 21);
+  assert_true(hatched > 0 && hatched <= cells);
+  grid_rmdir(dir);
+}
+
+/* The legend names each curve once, with its kind once: a title that
+ * names the kind ("cylstab curve hopf", as analyses/regime_chart/run.sh
+ * gives) is not followed by "(Hopf, ...)" again; one that does not gets
+ * it. The titles read from the plot's table ("# Curve title:"). */
+static void chart_legend_should_not_double_names(void **state) {
+  (void)state;
+  char dir[64], grid[128], hopf[128], ns[128], table[128], vars[900];
+  char args[1200];
+  grid_tmpdir(dir, "chart");
+  snprintf(grid, sizeof grid, "%s/grid.csv", dir);
+  snprintf(hopf, sizeof hopf, "%s/h.csv", dir);
+  snprintf(ns, sizeof ns, "%s/t.csv", dir);
+  snprintf(table, sizeof table, "%s/table.txt", dir);
+  snprintf(args, sizeof args,
+           "map " GRID " --par Jy=0.055:0.065:0.005 --out %s 2>/dev/null",
+           grid);
+  assert_int_equal(tool(args), 0);
+  FILE *f = fopen(hopf, "w");
+  fputs("nu,Jy,omega,l1,label\n2.70,0.055,0.99,-0.002,\n"
+        "2.80,0.062,0.99,0.001,\n",
+        f);
+  fclose(f);
+  f = fopen(ns, "w");
+  fputs("nu,Jy,period,angle,label\n2.55,0.055,6.4,0.5,\n2.65,0.065,6.4,0.55,\n",
+        f);
+  fclose(f);
+  const char *titles[] = {"\\\"cylstab curve hopf\\\" \\\"cylstab curve ns\\\"",
+                          "A B"};
+  const char *want[2][3] = {
+      {"cylstab curve hopf, supercritical", "cylstab curve ns",
+       "cylstab curve hopf, subcritical"},
+      {"A (Hopf), supercritical", "B (torus, NS)", "A (Hopf), subcritical"}};
+  for (int t = 0; t < 2; t++) {
+    snprintf(vars, sizeof vars,
+             "datafile='%s'; curves='%s %s'; curve_titles='%s'", grid, hopf, ns,
+             titles[t]);
+    draw_table(vars, dir, table);
+    char *text = grid_slurp(table, &(size_t){0});
+    assert_non_null(text);
+    /* every title once */
+    char seen[32][96];
+    size_t n = 0;
+    for (const char *p = strstr(text, "# Curve title: \""); p != NULL;
+         p = strstr(p + 1, "# Curve title: \"")) {
+      const char *a = p + strlen("# Curve title: \"");
+      size_t len = strcspn(a, "\"");
+      assert_true(len < sizeof seen[0] && n < 32);
+      memcpy(seen[n], a, len);
+      seen[n][len] = '\0';
+      for (size_t j = 0; j < n; j++)
+        if (strcmp(seen[j], seen[n]) == 0)
+          fail_msg("the legend names '%s' twice", seen[n]);
+      n++;
+    }
+    for (int w = 0; w < 3; w++) {
+      int found = 0;
+      for (size_t j = 0; j < n; j++)
+        found |= strcmp(seen[j], want[t][w]) == 0;
+      if (!found)
+        fail_msg("no legend entry '%s' (titles %s)", want[t][w], titles[t]);
+    }
+    free(text);
+  }
+  grid_rmdir(dir);
+}
+
+/* The documented variable syntax, -e "name='value'": a number quoted
+ * (mark_y='0.06', hyst_tol='0.02', slice='2') or not (slice=2) draws the
+ * same; and the script finds regime_cells.awk beside itself, run from
+ * another folder (as the installed copy is). */
+static void chart_should_take_numbers_quoted_or_not(void **state) {
+  (void)state;
+  char dir[64], grid[128], stack[128], vars[900], args[1200], cmd[1600];
+  grid_tmpdir(dir, "chart");
+  snprintf(grid, sizeof grid, "%s/grid.csv", dir);
+  snprintf(stack, sizeof stack, "%s/stack.csv", dir);
+  snprintf(args, sizeof args,
+           "map " GRID " --par Jy=0.055:0.065:0.005 --out %s 2>/dev/null",
+           grid);
+  assert_int_equal(tool(args), 0);
+  snprintf(vars, sizeof vars,
+           "datafile='%s'; mark_y='0.06'; mark_label='default'; "
+           "hyst_tol='0.02'",
+           grid);
+  draw(vars, dir);
+  snprintf(args, sizeof args,
+           "map --nu 2.5:2.7:0.05 --sweep both --par mu=1.9:2.1:0.1 --par "
+           "Jy=0.055:0.065:0.005 --out %s 2>/dev/null",
+           stack);
+  assert_int_equal(tool(args), 0);
+  snprintf(vars, sizeof vars, "datafile='%s'; slice=2", stack);
+  draw(vars, dir);
+  /* from another folder: the awk program found beside the script */
+  char here[512];
+  assert_non_null(getcwd(here, sizeof here));
+  snprintf(cmd, sizeof cmd,
+           "cd %s && gnuplot -e \"datafile='%s'; outfile='%s/o.png'\" "
+           "'%s/plots/regime_chart.gp' 2>%s/o.err",
+           dir, grid, dir, here, dir);
+  int rc = grid_sh(cmd);
+  char err[128];
+  snprintf(err, sizeof err, "%s/o.err", dir);
+  size_t len = 0;
+  char *e = grid_slurp(err, &len);
+  if (rc != 0 || len != 0)
+    fail_msg("gnuplot from %s: exit %d: %s", dir, rc, e != NULL ? e : "");
+  free(e);
+  grid_rmdir(dir);
+}
+
 /* plots/stability_chart.gp: what it draws is decided from the files before
  * plotting, and it says so in variables read back here (gnuplot runs a
  * second -e after the script; its print goes to standard error): a Hopf
@@ -245,6 +438,9 @@ int main(void) {
       cmocka_unit_test(cells_should_mark_the_maps_hysteresis),
       cmocka_unit_test(chart_should_draw_with_and_without_curves),
       cmocka_unit_test(stability_chart_should_name_each_kind_once),
+      cmocka_unit_test(chart_should_hatch_validity_over_the_regime_colour),
+      cmocka_unit_test(chart_legend_should_not_double_names),
+      cmocka_unit_test(chart_should_take_numbers_quoted_or_not),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
