@@ -17,7 +17,7 @@
 # reads as well.
 #   gnuplot -e "datafile='results/map.csv'; outfile='results/mode_map.png'" \
 #           plots/mode_map.gp
-# Variables (-e "name='value'; ..."):
+# Variables (-e "name='value'; ..."; a number quoted or not):
 #   datafile, outfile  the CSV and the PNG (defaults results/map.csv and
 #                      results/mode_map.png)
 #   models             for a CSV whose first column is `model` (several
@@ -33,6 +33,9 @@ if (!exists("outfile")) outfile = 'results/mode_map.png'
 if (!exists("title")) title = "cylstab regime map: settled motion against the flow speed"
 if (!exists("valid_angle")) valid_angle = 20 * pi / 180
 if (!exists("valid_angle_max")) valid_angle_max = pi / 2
+# (numbers given quoted or not: valid_angle='0.35' as valid_angle=0.35)
+valid_angle = valid_angle + 0
+valid_angle_max = valid_angle_max + 0
 
 set encoding utf8
 set datafile separator ","

@@ -1,8 +1,9 @@
 /* The documentation cannot rot: every example command in README.md runs and
  * succeeds (into a scratch folder, leaving results/ alone); README names
  * every package mk/deps.sh installs, docs/README.md every doc, library.md
- * every installed header, regimes.md the --floquet columns; and analyses/default.ini lists every parameter key with exactly
- * the library's default. Run from the top of the tree (make test does). */
+ * every installed header, regimes.md the --floquet columns; and
+ * analyses/default.ini lists every parameter key with exactly the library's
+ * default. Run from the top of the tree (make test does). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -14,12 +15,12 @@
 
 #include "cylstab/cylinder/params.h"
 
+#include <dirent.h>
 #include <ini.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <dirent.h>
 #include <sys/stat.h>
 
 /* What results/ holds, one line per entry (name, size, modification
@@ -123,8 +124,9 @@ static void readme_examples_should_run(void **state) {
   assert_true(n >= 2); /* the README does show examples */
   results_listing(after, sizeof after);
   if (strcmp(before, after) != 0)
-    print_error("the README examples changed results/:\nbefore:\n%s\nafter:\n%s\n",
-                before, after);
+    print_error(
+        "the README examples changed results/:\nbefore:\n%s\nafter:\n%s\n",
+        before, after);
   assert_string_equal(before, after);
 }
 

@@ -93,8 +93,8 @@ static void mode_map_should_fit_the_maps_range_and_step(void **state) {
   int nstrips, tall;
   char s1[32], s2[32];
   if (e == NULL ||
-      sscanf(e, "%lf %lf %lf %lf %lf %lf %d %31s %31s %d", &lo, &hi, &step,
-             &ms, &xmin, &xmax, &nstrips, s1, s2, &tall) != 10)
+      sscanf(e, "%lf %lf %lf %lf %lf %lf %d %31s %31s %d", &lo, &hi, &step, &ms,
+             &xmin, &xmax, &nstrips, s1, s2, &tall) != 10)
     fail_msg("gnuplot printed '%s'", e != NULL ? e : "");
   free(e);
   /* the grid: 1.0 to 1.4 in steps of 0.1 (to the rounding of the decimal
@@ -140,7 +140,8 @@ static void mode_map_should_draw_each_model_of_a_file(void **state) {
   assert_true(fabs(st1 - 0.1) < 1e-12 && fabs(st2 - 0.05) < 1e-12);
   assert_string_equal(names, "small up,large down");
   /* one model of the two, chosen */
-  e = draw(dir, csv, "; models='large'", "print sprintf('%d ', nstrips) . strip_name(1, 1)");
+  e = draw(dir, csv, "; models='large'",
+           "print sprintf('%d ', nstrips) . strip_name(1, 1)");
   assert_non_null(e);
   assert_string_equal(e, "2 up\n");
   free(e);

@@ -54,7 +54,8 @@ enum { CLI_OK = 0, CLI_FAIL = 1, CLI_USAGE = 2, CLI_STOP = -1 };
 
 #define CLI_COMMON_HELP                                                        \
   "  --params FILE     parameter file (INI; every key with its default in\n"   \
-  "                    share/cylstab/default.ini where cylstab is installed)\n" \
+  "                    share/cylstab/default.ini where cylstab is "            \
+  "installed)\n"                                                               \
   "  --set KEY=VALUE   override one parameter (repeatable), e.g. delta=120\n"  \
   "  --json            the result as JSON on standard output; a failure as\n"  \
   "                    {\"error\": \"<message>\", \"exit\": N} (and the "      \

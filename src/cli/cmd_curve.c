@@ -104,8 +104,8 @@ static const char *help =
     "terminal.\n";
 /* The rest of the help (one string would pass the 4095 characters C
  * compilers must support). */
-static const char *help_tail =
-    CLI_COMMON_HELP "\nA direction that fails (Newton below curve_ds_min) is reported with "
+static const char *help_tail = CLI_COMMON_HELP
+    "\nA direction that fails (Newton below curve_ds_min) is reported with "
     "where and why\n(exit 1; --out is written up to there).\n";
 
 typedef struct curve_args {
