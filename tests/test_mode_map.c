@@ -89,9 +89,9 @@ static void mode_map_should_fit_the_maps_range_and_step(void **state) {
                  "nu_lo, nu_hi, step, ms_per_nu, GPVAL_X_MIN, GPVAL_X_MAX); "
                  "print nstrips, ' ', strip_name(1, 1), ' ', strip_name(1, 2); "
                  "print roll_ymax * data_frac >= 1.5");
-  double lo, hi, step, ms, xmin, xmax;
-  int nstrips, tall;
-  char s1[32], s2[32];
+  double lo = 0, hi = 0, step = 0, ms = 0, xmin = 0, xmax = 0;
+  int nstrips = 0, tall = 0;
+  char s1[32] = "", s2[32] = "";
   if (e == NULL ||
       sscanf(e, "%lf %lf %lf %lf %lf %lf %d %31s %31s %d", &lo, &hi, &step, &ms,
              &xmin, &xmax, &nstrips, s1, s2, &tall) != 10)
@@ -130,9 +130,9 @@ static void mode_map_should_draw_each_model_of_a_file(void **state) {
   char *e = draw(dir, csv, "",
                  "print sprintf('%d %.12g %.12g ', nstrips, steps[1], "
                  "steps[2]) . strip_name(1, 1) . ',' . strip_name(2, 2)");
-  int n;
-  double st1, st2;
-  char names[64];
+  int n = 0;
+  double st1 = 0, st2 = 0;
+  char names[64] = "";
   if (e == NULL || sscanf(e, "%d %lf %lf %63[^\n]", &n, &st1, &st2, names) != 4)
     fail_msg("gnuplot printed '%s'", e != NULL ? e : "");
   free(e);
