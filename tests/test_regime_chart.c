@@ -333,13 +333,16 @@ static void chart_legend_should_not_double_names(void **state) {
 }
 
 /* The documented variable syntax, -e "name='value'": a number quoted
- * (mark_y='0.06', hyst_tol='0.02', slice='2') or not (slice=2) draws the
- * same; and the script finds regime_cells.awk beside itself, run from
- * another folder (as the installed copy is). */
+ * (mark_y='0.06', hyst_tol='0.02') or not (slice=2) is taken, the plot
+ * made (as a table: the PNG is draw()'s test); and the script finds
+ * regime_cells.awk beside itself, run from another folder (as the installed
+ * copy is). */
 static void chart_should_take_numbers_quoted_or_not(void **state) {
   (void)state;
-  char dir[64], grid[128], stack[128], vars[900], args[1200], cmd[1600];
+  char dir[64], grid[128], stack[128], table[128], vars[900], args[1200];
+  char cmd[1600];
   grid_tmpdir(dir, "chart");
+  snprintf(table, sizeof table, "%s/table.txt", dir);
   snprintf(grid, sizeof grid, "%s/grid.csv", dir);
   snprintf(stack, sizeof stack, "%s/stack.csv", dir);
   snprintf(args, sizeof args,
@@ -350,21 +353,21 @@ static void chart_should_take_numbers_quoted_or_not(void **state) {
            "datafile='%s'; mark_y='0.06'; mark_label='default'; "
            "hyst_tol='0.02'",
            grid);
-  draw(vars, dir);
+  draw_table(vars, dir, table);
   snprintf(args, sizeof args,
            "map --nu 2.5:2.7:0.05 --sweep both --par mu=1.9:2.1:0.1 --par "
            "Jy=0.055:0.065:0.005 --out %s 2>/dev/null",
            stack);
   assert_int_equal(tool(args), 0);
   snprintf(vars, sizeof vars, "datafile='%s'; slice=2", stack);
-  draw(vars, dir);
+  draw_table(vars, dir, table);
   /* from another folder: the awk program found beside the script */
   char here[512];
   assert_non_null(getcwd(here, sizeof here));
   snprintf(cmd, sizeof cmd,
-           "cd %s && gnuplot -e \"datafile='%s'; outfile='%s/o.png'\" "
-           "'%s/plots/regime_chart.gp' 2>%s/o.err",
-           dir, grid, dir, here, dir);
+           "cd %s && gnuplot -e \"datafile='%s'; outfile='%s/o.png'; set "
+           "table '%s'\" '%s/plots/regime_chart.gp' 2>%s/o.err",
+           dir, grid, dir, table, here, dir);
   int rc = grid_sh(cmd);
   char err[128];
   snprintf(err, sizeof err, "%s/o.err", dir);
