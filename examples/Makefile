@@ -1,6 +1,7 @@
 # The examples, built as a user builds a program of their own: against an
-# installed cylstab found by pkg-config (make install; PKG_CONFIG_PATH if
-# the prefix is not one pkg-config searches).
+# installed cylstab found by pkg-config (make install; PKG_CONFIG_PATH at
+# its lib/pkgconfig if the prefix is not one pkg-config searches, or for a
+# staged install: DESTDIR's .pc files find their tree from where they lie).
 #   make            ./brusselator
 #   make OUT=DIR    DIR/brusselator
 PKG_CONFIG ?= pkg-config
