@@ -82,7 +82,12 @@ static const char *help =
     "unmet,\n"
     "                    evaluations, seconds, profiles: [{key, verdict, "
     "lo, hi,\n"
-    "                    points}], determined}\n" CLI_COMMON_HELP
+    "                    points}], determined}\n";
+
+/* The rest of the help (one string would pass the 4095 characters C
+ * compilers must support). */
+static const char *help_tail =
+    CLI_COMMON_HELP
     "\nAn unmet observation at the best set: the first line says \"no "
     "parameter set\nwithin the bounds reproduces: ...; closest: ...\", "
     "exit 0, reproduced false.\n";
@@ -123,7 +128,9 @@ static int fit_parse(cli_ctx *ctx, int argc, char **argv, fit_args *a) {
                     CLI_FLAG("no-profiles", &a->no_profiles),
                     CLI_FLAG("quiet", &a->quiet),
                     CLI_OPTS_END};
-  int rc = cli_parse_status(ctx, argc, argv, opts, help);
+  char full[8192];
+  snprintf(full, sizeof full, "%s%s", help, help_tail);
+  int rc = cli_parse_status(ctx, argc, argv, opts, full);
   if (rc != CLI_OK)
     return rc;
   if ((rc = cli_require(ctx, a->target, "--target FILE is required")) != CLI_OK)
