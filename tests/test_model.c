@@ -292,6 +292,55 @@ static void body_rates_should_follow_section_7(void **state) {
   assert_int_not_equal(cylstab_model_body_rates(&m, 0.0, y, w), 0);
 }
 
+/* cylstab_model_from_euler on system (10) inverts (10)'s own kinematics
+ * (eq. (8), docs/model.md section 7): the yaw angle and rate recovered
+ * from the body rates cylstab_model_body_rates gives at the converted
+ * state (rates = spec: with a = gamma' cos theta, wx = theta' sin psi +
+ * a cos psi and wz = theta' cos psi - a sin psi give psi = atan2(theta' wx
+ * - a wz, a wx + theta' wz); wy = w0 (psi' - gamma' sin theta)) are q's,
+ * with either sign of the stabilizer's roll term (which makes gamma''
+ * depend on beta': the affine solve of the conversion). Rounding only:
+ * 1e-12 (measured 3.3e-16). theta, theta', gamma, gamma' are kept. */
+static void from_euler_should_invert_the_kinematics_of_eq_8(void **state) {
+  (void)state;
+  uint64_t s = 1618;
+  double worst = 0.0;
+  for (int sr = 0; sr < 2; sr++) {
+    cylstab_params p;
+    cylstab_params_default(&p);
+    p.stab_roll = sr ? CYLSTAB_STAB_ROLL_DERIVED : CYLSTAB_STAB_ROLL_SPEC;
+    cylstab_model m;
+    assert_int_equal(cylstab_model_init(&p, &m, NULL), CYLSTAB_OK);
+    assert_true(m.czs_roll != 0.0);
+    double w0 = m.derived.w0;
+    for (int rep = 0; rep < 50; rep++) {
+      double q[N], y[N], w[3], nu = uniform(&s, 0.5, 3.0);
+      q[0] = uniform(&s, -0.3, 0.3);
+      q[1] = uniform(&s, 0.2, 0.8) * (rep % 2 ? 1.0 : -1.0);
+      q[2] = uniform(&s, -0.5, 0.5);
+      q[3] = uniform(&s, 0.2, 0.8) * (rep % 3 ? 1.0 : -1.0);
+      q[4] = uniform(&s, -0.4, 0.4);
+      q[5] = uniform(&s, -1.0, 1.0);
+      assert_int_equal(cylstab_model_from_euler(&m, nu, q, y), CYLSTAB_OK);
+      for (int c = 0; c < 4; c++)
+        assert_true(y[c] == q[c]);
+      assert_int_equal(cylstab_model_body_rates(&m, nu, y, w), CYLSTAB_OK);
+      double a = q[3] * cos(q[0]);
+      double psi = atan2(q[1] * w[0] - a * w[2], a * w[0] + q[1] * w[2]);
+      double dpsi = w[1] / w0 + q[3] * sin(q[0]);
+      worst = fmax(worst, fmax(fabs(psi - q[4]), fabs(dpsi - q[5])));
+      assert_true(fabs(psi - q[4]) < 1e-12);
+      assert_true(fabs(dpsi - q[5]) < 1e-12);
+    }
+    double q[N] = {0, 0, 0.1, 0, 0, 0}, y[N];
+    assert_int_equal(cylstab_model_from_euler(&m, 0.0, q, y),
+                     CYLSTAB_ERR_INPUT);
+    q[5] = NAN;
+    assert_int_equal(cylstab_model_from_euler(&m, 1.0, q, y), CYLSTAB_ERR_RHS);
+  }
+  print_message("(10) from Euler angles: worst %.2g\n", worst);
+}
+
 /* The model takes the derived numbers of the parameter set. */
 static void init_should_take_the_derived_numbers(void **state) {
   (void)state;
@@ -589,6 +638,7 @@ int main(void) {
       cmocka_unit_test(rhs_should_reject_bad_speed_and_non_finite_state),
       cmocka_unit_test(ode_should_carry_switches_for_the_printed_table_only),
       cmocka_unit_test(body_rates_should_follow_section_7),
+      cmocka_unit_test(from_euler_should_invert_the_kinematics_of_eq_8),
       cmocka_unit_test(init_should_take_the_derived_numbers),
       cmocka_unit_test(rates_option_should_select_the_rotation_rates),
       cmocka_unit_test(stab_roll_should_have_the_sign_of_the_plate_force),

@@ -4,7 +4,9 @@
  * linearization against system (10) and the terms the paper's reduction
  * drops, the body rates against the rates of the rotation matrices, the
  * trivial equilibrium, reference values of an independent symbolic
- * evaluation, and the agreement of small orbits with system (10). */
+ * evaluation, the agreement of small orbits with system (10), the state
+ * from Euler angles against the rotation matrices, and the default start
+ * without yaw spin. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -999,6 +1001,165 @@ static void kinematics_should_round_trip_through_euler_angles(void **state) {
   print_message("Euler round trip: worst %.2g\n", worst);
 }
 
+/* The conversion cylstab_model_from_euler (the dispatching function) on
+ * the large model against the rotation matrices, nothing of the model's
+ * flow-angle formulas used: with B = Rx(gamma) Rz(theta) Ry(psi) of q's
+ * angles,
+ *   - the body angular velocity, the axial vector of B^T dB/dtau along
+ *     q's rates (dB/dtau by the product rule from the derivatives of the
+ *     elementary rotations: exact to rounding), is what
+ *     cylstab_model_body_rates gives at the converted state (1e-12);
+ *   - the velocity of the centre (at -y, lengths per l) relative to the
+ *     air in body axes, u = B^T (nu, 0, 0) + w x (0, -1, 0), has the
+ *     sideslip of the state: beta = atan2(u_z, u_x) (the body axes are the
+ *     velocity axes rotated by alpha about z_a, then by beta about y), and
+ *     its length is the model's u;
+ *   - beta' is the time derivative of that atan2 along the motion: q taken
+ *     to tau +- h by its Taylor polynomial with the accelerations the
+ *     model gives at the state (theta'', gamma'', psi''), and the central
+ *     difference of beta: error O(h^2) (the omitted third derivatives
+ *     enter both sides alike) plus rounding 1e-16/h; measured 1.4e-8 at
+ *     h = 1e-4 and 1.5e-10 at h = 1e-5 (order 2), which is used, against
+ *     a tolerance of 1e-8.
+ * theta, theta', gamma, gamma' are the state's as given (exactly). */
+static double sideslip_of(double nu, const double *q, double *u_len,
+                          double *om) {
+  /* dB/dtau = Rx' gamma' Rz Ry + Rx Rz' theta' Ry + Rx Rz Ry' psi', the
+   * derivatives of the elementary rotations exact */
+  double ga = q[2], th = q[0], ps = q[4];
+  double rx[3][3] = {{1, 0, 0}, {0, cos(ga), -sin(ga)}, {0, sin(ga), cos(ga)}};
+  double rz[3][3] = {{cos(th), -sin(th), 0}, {sin(th), cos(th), 0}, {0, 0, 1}};
+  double ry[3][3] = {{cos(ps), 0, sin(ps)}, {0, 1, 0}, {-sin(ps), 0, cos(ps)}};
+  double drx[3][3] = {
+      {0, 0, 0}, {0, -sin(ga), -cos(ga)}, {0, cos(ga), -sin(ga)}};
+  double drz[3][3] = {
+      {-sin(th), -cos(th), 0}, {cos(th), -sin(th), 0}, {0, 0, 0}};
+  double dry[3][3] = {
+      {-sin(ps), 0, cos(ps)}, {0, 0, 0}, {-cos(ps), 0, -sin(ps)}};
+  double B[3][3], t[3][3], a[3][3], b[3][3], c[3][3], dB[3][3], Bt[3][3],
+      Om[3][3];
+  rotation(ga, th, ps, B);
+  mat_mul(drx, rz, t);
+  mat_mul(t, ry, a);
+  mat_mul(rx, drz, t);
+  mat_mul(t, ry, b);
+  mat_mul(rx, rz, t);
+  mat_mul(t, dry, c);
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) {
+      dB[i][j] = a[i][j] * q[3] + b[i][j] * q[1] + c[i][j] * q[5];
+      Bt[i][j] = B[j][i];
+    }
+  mat_mul(Bt, dB, Om);
+  double w[3] = {Om[2][1], Om[0][2], Om[1][0]};
+  /* u = B^T (nu e_x) + w x (0, -1, 0) = B^T (nu e_x) + (w_z, 0, -w_x) */
+  double u[3] = {nu * B[0][0] + w[2], nu * B[0][1], nu * B[0][2] - w[0]};
+  if (u_len != NULL)
+    *u_len = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+  if (om != NULL)
+    memcpy(om, w, sizeof w);
+  return atan2(u[2], u[0]);
+}
+
+static void from_euler_should_agree_with_the_rotation_matrices(void **state) {
+  (void)state;
+  uint64_t s = 2718;
+  double worst_w = 0.0, worst_b = 0.0, worst_db = 0.0;
+  for (int t = 0; t < 3; t++) {
+    cylstab_model m;
+    make_model(kinds[t], &m);
+    double w0 = m.derived.w0;
+    for (int rep = 0; rep < 40; rep++) {
+      double q[N], y[N], nu;
+      q[0] = uniform(&s, -0.6, 0.6);
+      q[1] = uniform(&s, -0.6, 0.6);
+      q[2] = uniform(&s, -1.2, 1.2);
+      q[3] = uniform(&s, -1.0, 1.0);
+      q[4] = uniform(&s, -0.8, 0.8);
+      q[5] = uniform(&s, -1.5, 1.5);
+      nu = uniform(&s, 0.8, 3.0);
+      assert_int_equal(cylstab_model_from_euler(&m, nu, q, y), CYLSTAB_OK);
+      for (int c = 0; c < 4; c++)
+        assert_true(y[c] == q[c]);
+      double u_len, om[3], w[3];
+      double beta = sideslip_of(nu, q, &u_len, om);
+      assert_int_equal(cylstab_model_body_rates(&m, nu, y, w), CYLSTAB_OK);
+      for (int i = 0; i < 3; i++) {
+        worst_w = fmax(worst_w, fabs(w[i] / w0 - om[i]));
+        assert_true(fabs(w[i] / w0 - om[i]) < 1e-12);
+      }
+      worst_b = fmax(worst_b, fabs(y[CYLSTAB_BETA] - beta));
+      assert_true(fabs(y[CYLSTAB_BETA] - beta) < 1e-12);
+      cylstab_model_large_kin kin;
+      kinematics(&m, nu, y, &kin);
+      assert_true(fabs(kin.u - u_len) < 1e-12);
+      /* beta' along the motion */
+      double f[N];
+      rhs_ok(&m, nu, y, f);
+      double acc[3] = {f[CYLSTAB_DTHETA], f[CYLSTAB_DGAMMA], kin.ddpsi};
+      const double h = 1e-5;
+      double qp[N], qm[N];
+      for (int k = 0; k < 3; k++) {
+        int a = 2 * k, r = 2 * k + 1;
+        qp[a] = q[a] + h * q[r] + 0.5 * h * h * acc[k];
+        qm[a] = q[a] - h * q[r] + 0.5 * h * h * acc[k];
+        qp[r] = q[r] + h * acc[k];
+        qm[r] = q[r] - h * acc[k];
+      }
+      double dbeta =
+          (sideslip_of(nu, qp, NULL, NULL) - sideslip_of(nu, qm, NULL, NULL)) /
+          (2.0 * h);
+      worst_db = fmax(worst_db, fabs(y[CYLSTAB_DBETA] - dbeta));
+      assert_true(fabs(y[CYLSTAB_DBETA] - dbeta) < 1e-8);
+    }
+  }
+  print_message("from Euler angles against the rotation matrices: rates "
+                "%.2g, beta %.2g, beta' %.2g\n",
+                worst_w, worst_b, worst_db);
+}
+
+/* The large model's default start is the body at rest in yaw: psi = 0.01,
+ * psi' = 0 (kinematics of the converted state), all else zero, so
+ * beta = 0.01 and beta' = -eps' = -gamma''/nu (eps' = N'/D at gamma' =
+ * theta = theta' = 0, N' = gamma''); the old start, the state with
+ * beta' = 0, spins at psi' = eps' = gamma''/nu != 0. System (10)'s default
+ * start stays the state all zero but beta = 0.01. */
+static void
+default_start_should_release_the_body_without_yaw_spin(void **state) {
+  (void)state;
+  cylstab_model m;
+  make_model(CYLSTAB_AERO_PIECEWISE, &m);
+  cylstab_model_start st;
+  cylstab_model_start_default(CYLSTAB_MODEL_LARGE, &st);
+  assert_int_equal(st.euler, 1);
+  const double nus[] = {0.5, 1.5, 2.28, 3.5};
+  for (size_t i = 0; i < sizeof nus / sizeof nus[0]; i++) {
+    double nu = nus[i], y[N], f[N];
+    assert_int_equal(cylstab_model_start_state(&m, nu, &st, y), CYLSTAB_OK);
+    cylstab_model_large_kin kin;
+    kinematics(&m, nu, y, &kin);
+    assert_true(fabs(kin.psi - 0.01) < 1e-15);
+    assert_true(fabs(kin.dpsi) < 1e-15);
+    for (int c = 0; c < 4; c++)
+      assert_true(y[c] == 0.0);
+    assert_true(y[CYLSTAB_BETA] == 0.01);
+    rhs_ok(&m, nu, y, f);
+    assert_true(f[CYLSTAB_DGAMMA] != 0.0);
+    assert_true(fabs(y[CYLSTAB_DBETA] + f[CYLSTAB_DGAMMA] / nu) <
+                1e-14 * fabs(f[CYLSTAB_DGAMMA] / nu));
+    double old[N] = {0, 0, 0, 0, 0.01, 0};
+    kinematics(&m, nu, old, &kin);
+    assert_true(fabs(kin.dpsi) > 1e-4);
+  }
+  cylstab_model_start_default(CYLSTAB_MODEL_SMALL, &st);
+  assert_int_equal(st.euler, 0);
+  cylstab_model m10 = as_small(&m);
+  double y[N];
+  assert_int_equal(cylstab_model_start_state(&m10, 2.28, &st, y), CYLSTAB_OK);
+  for (int c = 0; c < N; c++)
+    assert_true(y[c] == (c == CYLSTAB_BETA ? 0.01 : 0.0));
+}
+
 /* Reference values of the right-hand side from an independent evaluation
  * of the equations of the document (sympy, exact rationals, the psi'
  * equation solved to 40 digits, beta'' as the gradient of beta'(w) along
@@ -1284,6 +1445,8 @@ int main(void) {
       cmocka_unit_test(trivial_state_should_be_an_equilibrium),
       cmocka_unit_test(rhs_should_reject_bad_speed_and_non_finite_state),
       cmocka_unit_test(kinematics_should_round_trip_through_euler_angles),
+      cmocka_unit_test(from_euler_should_agree_with_the_rotation_matrices),
+      cmocka_unit_test(default_start_should_release_the_body_without_yaw_spin),
       cmocka_unit_test(rhs_should_match_symbolic_reference_values),
       cmocka_unit_test(ode_should_use_the_large_callbacks),
       cmocka_unit_test(

@@ -203,6 +203,47 @@ int cylstab_model_body_rates(const cylstab_model *model, double nu,
   return CYLSTAB_OK;
 }
 
+int cylstab_model_from_euler(const cylstab_model *model, double nu,
+                             const double q[CYLSTAB_NSTATE],
+                             double y[CYLSTAB_NSTATE]) {
+  if (model->kind == CYLSTAB_MODEL_LARGE)
+    return cylstab_model_large_from_euler(model, nu, q, y);
+  if (!(nu > 0.0))
+    return CYLSTAB_ERR_INPUT;
+  /* psi = beta + gamma'/nu, psi' = beta' + gamma''/nu (body_rates above);
+   * gamma'' = g0 + b beta' with b = d gamma''/d beta', the Jacobian's
+   * entry (3, 5) */
+  memcpy(y, q, CYLSTAB_NSTATE * sizeof *y);
+  y[CYLSTAB_BETA] = q[4] - q[CYLSTAB_DGAMMA] / nu;
+  y[CYLSTAB_DBETA] = 0.0;
+  double f[CYLSTAB_NSTATE], jac[CYLSTAB_NSTATE * CYLSTAB_NSTATE];
+  if (cylstab_model_small_rhs(0.0, y, nu, f, (void *)model) != 0 ||
+      cylstab_model_small_jac(0.0, y, nu, jac, (void *)model) != 0)
+    return CYLSTAB_ERR_RHS;
+  double b = jac[CYLSTAB_DGAMMA + CYLSTAB_DBETA * CYLSTAB_NSTATE];
+  y[CYLSTAB_DBETA] = (q[5] - f[CYLSTAB_DGAMMA] / nu) / (1.0 + b / nu);
+  double sum = 0.0;
+  for (int i = 0; i < CYLSTAB_NSTATE; i++)
+    sum += y[i];
+  return isfinite(sum) ? CYLSTAB_OK : CYLSTAB_ERR_RHS;
+}
+
+void cylstab_model_start_default(cylstab_model_kind kind,
+                                 cylstab_model_start *out) {
+  memset(out, 0, sizeof *out);
+  out->euler = kind == CYLSTAB_MODEL_LARGE;
+  out->q[CYLSTAB_BETA] = 0.01; /* beta, or psi */
+}
+
+int cylstab_model_start_state(const cylstab_model *model, double nu,
+                              const cylstab_model_start *s,
+                              double y[CYLSTAB_NSTATE]) {
+  if (s->euler)
+    return cylstab_model_from_euler(model, nu, s->q, y);
+  memcpy(y, s->q, CYLSTAB_NSTATE * sizeof *y);
+  return CYLSTAB_OK;
+}
+
 int cylstab_model_domain(const double *y, double nu, void *user) {
   const cylstab_model *m = user;
   if (m->kind != CYLSTAB_MODEL_LARGE)

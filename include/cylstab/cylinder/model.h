@@ -83,6 +83,47 @@ double cylstab_model_trivial_theta(const cylstab_model *model, double nu);
 void cylstab_model_trivial_state(const cylstab_model *model, double nu,
                                  double y[CYLSTAB_NSTATE]);
 
+/* The state y at speed nu from the body's Euler angles and their rates
+ * q = (theta, theta', gamma, gamma', psi, psi'): pitch, roll and yaw of the
+ * rotation order of Section 2 (docs/large-angle-model.md section 2).
+ *   Large model: the inverse of its kinematics, psi = beta + eps (the flow
+ *   angle of eq. (6)) and beta' = psi' - eps' (cylstab_model_large_from_euler).
+ *   System (10): psi is the yaw angle of (10)'s own kinematics, eq. (8)
+ *   (docs/model.md section 7; cylstab_model_body_rates):
+ *   psi = beta + gamma'/nu, psi' = beta' + gamma''/nu, so beta = psi -
+ *   gamma'/nu, and beta' solves beta' + gamma''(beta')/nu = psi' (gamma''
+ *   is affine in beta' through the stabilizer's roll term: solved exactly).
+ * theta, theta', gamma, gamma' are taken as they are. Returns CYLSTAB_OK,
+ * CYLSTAB_ERR_INPUT for nu <= 0, CYLSTAB_ERR_RHS for a non-finite result
+ * (y then undefined). */
+int cylstab_model_from_euler(const cylstab_model *model, double nu,
+                             const double q[CYLSTAB_NSTATE],
+                             double y[CYLSTAB_NSTATE]);
+
+/* The start of a motion: the state itself, or the body's Euler angles and
+ * rates, converted (cylstab_model_from_euler) at the speed of each motion
+ * started from it. Plain data. */
+typedef struct cylstab_model_start {
+  int euler; /* 0: q is the state; 1: q = (theta, theta', gamma, gamma',
+              * psi, psi') */
+  double q[CYLSTAB_NSTATE];
+} cylstab_model_start;
+
+/* The default start of simulations and maps for a model kind: all zero
+ * but the yaw 0.01. For system (10) the state beta = 0.01 (euler = 0, as
+ * it always was); for the large model the Euler angles theta = gamma = 0,
+ * psi = 0.01 with all rates zero (euler = 1): a body released without yaw
+ * spin (beta = 0.01, beta' = -eps'; the state with beta' = 0 would spin
+ * at psi' = eps'). */
+void cylstab_model_start_default(cylstab_model_kind kind,
+                                 cylstab_model_start *out);
+
+/* The state of start s at speed nu: s->q, or its conversion. Returns as
+ * cylstab_model_from_euler (always CYLSTAB_OK for euler = 0). */
+int cylstab_model_start_state(const cylstab_model *model, double nu,
+                              const cylstab_model_start *s,
+                              double y[CYLSTAB_NSTATE]);
+
 /* Body-axis angular rates in 1/s at state y, each dimensionless rate
  * multiplied by w0. System (10) (docs/model.md section 7): psi = beta +
  * gamma'/nu, psi' = beta' + gamma''/nu, wy = psi' - gamma' sin theta and
