@@ -523,6 +523,53 @@ sweep_after_rest_should_restart_from_the_default_start(void **state) {
   cylstab_map_free(&cold);
 }
 
+/* The large model's default start is in Euler angles (psi = 0.01, all
+ * rates zero: no yaw spin), converted at each speed it starts: a speed
+ * mapped from it (brute force over [0, 1], which shows the start) ends
+ * exactly where the same speed from the converted state ends, at two
+ * speeds whose conversions differ; the state itself (beta' = 0) ends
+ * elsewhere. System (10)'s default start is the state beta = 0.01. */
+static void
+large_default_start_should_be_converted_at_each_speed(void **state) {
+  (void)state;
+  cylstab_params p;
+  cylstab_params_default(&p);
+  cylstab_map_opts o;
+  cylstab_map_opts_from_params(&p, &o);
+  assert_int_equal(o.y0_euler, 0);
+  for (int k = 0; k < CYLSTAB_NSTATE; k++)
+    assert_true(o.y0[k] == (k == CYLSTAB_BETA ? 0.01 : 0.0));
+  p.model = CYLSTAB_MODEL_LARGE;
+  cylstab_model m;
+  assert_int_equal(cylstab_model_init(&p, &m, NULL), CYLSTAB_OK);
+  cylstab_map_opts_from_params(&p, &o);
+  assert_int_equal(o.y0_euler, 1);
+  o.t_fixed = 1.0;
+  const double nus[2] = {1.0, 2.5};
+  double dbeta[2];
+  for (int i = 0; i < 2; i++) {
+    cylstab_diag d;
+    cylstab_diag_clear(&d);
+    cylstab_map_point a, b, c;
+    assert_int_equal(cylstab_map_speed(&m, &o, nus[i], 0.0, &a, &d),
+                     CYLSTAB_OK);
+    cylstab_map_opts s = o;
+    assert_int_equal(cylstab_model_from_euler(&m, nus[i], o.y0, s.y0),
+                     CYLSTAB_OK);
+    dbeta[i] = s.y0[CYLSTAB_DBETA];
+    s.y0_euler = 0;
+    assert_int_equal(cylstab_map_speed(&m, &s, nus[i], 0.0, &b, &d),
+                     CYLSTAB_OK);
+    memcpy(s.y0, o.y0, sizeof s.y0);
+    assert_int_equal(cylstab_map_speed(&m, &s, nus[i], 0.0, &c, &d),
+                     CYLSTAB_OK);
+    for (int k = 0; k < CYLSTAB_NSTATE; k++)
+      assert_true(a.y_end[k] == b.y_end[k]);
+    assert_true(a.y_end[CYLSTAB_DBETA] != c.y_end[CYLSTAB_DBETA]);
+  }
+  assert_true(dbeta[0] != 0.0 && dbeta[1] != 0.0 && dbeta[0] != dbeta[1]);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(default_up_sweep_should_give_the_papers_regimes),
@@ -536,6 +583,7 @@ int main(void) {
       cmocka_unit_test(bad_grids_should_be_rejected),
       cmocka_unit_test(vdp_limit_should_be_yaw_only_with_the_cycles_amplitude),
       cmocka_unit_test(sweep_after_rest_should_restart_from_the_default_start),
+      cmocka_unit_test(large_default_start_should_be_converted_at_each_speed),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -47,7 +47,10 @@ void cylstab_map_opts_from_params(const cylstab_params *p,
   out->t_fixed = 0.0;
   out->floquet = 0;
   out->floquet_from_sim = 0;
-  out->y0[CYLSTAB_BETA] = 0.01;
+  cylstab_model_start s;
+  cylstab_model_start_default((cylstab_model_kind)p->model, &s);
+  memcpy(out->y0, s.q, sizeof out->y0);
+  out->y0_euler = s.euler;
   out->cancel = NULL;
   cylstab_map_opts_set_params(p, out);
 }
@@ -361,6 +364,7 @@ static void cross_check(worker *w, double nu, cylstab_map_point *pt) {
   free(orb);
 }
 
+/* One speed from start (NULL: the map's start o->y0 at nu). */
 static int run_speed(worker *w, double nu, const double *start, int cold,
                      cylstab_sweep which, cylstab_map_point *pt,
                      cylstab_diag *diag) {
@@ -369,7 +373,19 @@ static int run_speed(worker *w, double nu, const double *start, int cold,
   pt->velocity = nu * w->model->derived.v_scale;
   pt->sweep = which;
   double y[CYLSTAB_NSTATE];
-  memcpy(y, start, sizeof y);
+  if (start != NULL)
+    memcpy(y, start, sizeof y);
+  else {
+    /* the map's start y0, converted at nu when it is in Euler angles */
+    cylstab_model_start s = {w->o->y0_euler, {0}};
+    memcpy(s.q, w->o->y0, sizeof s.q);
+    int st = cylstab_model_start_state(w->model, nu, &s, y);
+    if (st != CYLSTAB_OK)
+      return cylstab_diag_set(diag, st, "map", 0,
+                              "at nu = %.10g: the start y0 (Euler angles) "
+                              "has no state: %s",
+                              nu, cylstab_strerror(st));
+  }
   cylstab_rk4_set_param(w->rk, nu);
   if (w->ab != NULL)
     cylstab_abm_set_param(w->ab, nu);
@@ -453,7 +469,7 @@ static int warm_sweep(worker *w, const double *nus, size_t n, int down,
                       cylstab_sweep kind, cylstab_map_point *pts, shared *sh,
                       cylstab_diag *diag) {
   const cylstab_map_opts *o = w->o;
-  const double *start = o->y0;
+  const double *start = NULL;
   double pred[CYLSTAB_NSTATE];
   int cold = 1, restart = 0;
   for (size_t k = 0; k < n; k++) {
@@ -468,7 +484,7 @@ static int warm_sweep(worker *w, const double *nus, size_t n, int down,
       tick(sh);
     restart = restart_reason(&pts[i]);
     cold = restart != 0;
-    start = cold ? o->y0 : pts[i].y_end;
+    start = cold ? NULL : pts[i].y_end;
     /* secant predictor along a branch of periodic orbits: both previous
      * speeds ended on the section with the same regime */
     size_t ip = down ? i + 1 : i - 1;
@@ -489,7 +505,7 @@ static int run_job_inner(worker *w, const job *jb, cylstab_map *map, shared *sh,
   if (cancelled(o, diag))
     return CYLSTAB_INTERRUPTED;
   if (jb->kind == CYLSTAB_SWEEP_COLD) {
-    int st = run_speed(w, grid_nu(o, jb->index), o->y0, 1, CYLSTAB_SWEEP_COLD,
+    int st = run_speed(w, grid_nu(o, jb->index), NULL, 1, CYLSTAB_SWEEP_COLD,
                        &map->cold[jb->index], diag);
     if (st == CYLSTAB_OK)
       tick(sh);
@@ -582,7 +598,7 @@ int cylstab_map_speed(const cylstab_model *model, const cylstab_map_opts *o,
     cylstab_sweep kind = down ? CYLSTAB_SWEEP_DOWN : CYLSTAB_SWEEP_UP;
     if (!sweep) {
       w.warm = 0;
-      st = run_speed(&w, nu, o->y0, 1, CYLSTAB_SWEEP_COLD, &pts[0], diag);
+      st = run_speed(&w, nu, NULL, 1, CYLSTAB_SWEEP_COLD, &pts[0], diag);
     } else
       st = warm_sweep(&w, nus, n, down, kind, pts, NULL, diag);
     cylstab_map_point *last = &pts[down || !sweep ? 0 : n - 1];

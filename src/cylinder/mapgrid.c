@@ -187,6 +187,8 @@ int cylstab_mapgrid_describe(const cylstab_mapgrid *g,
     fprintf(f, "%s%s", k ? "," : "", a);
   }
   fputc('\n', f);
+  if (tmpl->y0_euler) /* (written only when set: older journals unchanged) */
+    fprintf(f, "y0_euler=1\n");
   for (size_t k = 0; k < g->n_axes; k++) {
     cylstab_format_double(g->axis[k].a, a, sizeof a);
     cylstab_format_double(g->axis[k].b, b, sizeof b);

@@ -92,6 +92,8 @@ typedef struct cylstab_map_opts {
                                    * unambiguous */
   cylstab_periodic_opts periodic; /* its settings */
   double y0[CYLSTAB_NSTATE];
+  int y0_euler; /* 1: y0 holds the body's Euler angles and rates, converted
+                 * to the state at each speed (cylstab_model_from_euler) */
   cylstab_classify_opts classify;
   cylstab_map_progress_fn progress; /* may be NULL */
   void *progress_user;
@@ -101,15 +103,17 @@ typedef struct cylstab_map_opts {
 } cylstab_map_opts;
 
 /* Defaults from a parameter set: up sweep, 1 thread, y0 = the default start
- * of `simulate` (all zero but beta = 0.01); the grid is left to the
- * caller. */
+ * of `simulate` for the model p selects (cylstab_model_start_default: for
+ * system (10) the state all zero but beta = 0.01; for the large model the
+ * Euler angles all zero but psi = 0.01, y0_euler = 1); the grid is left
+ * to the caller. */
 void cylstab_map_opts_from_params(const cylstab_params *p,
                                   cylstab_map_opts *out);
 
 /* The members of o that come from a parameter set (h, order, hyst_tol,
  * predict, periodic, classify) from p, the others (grid, sweep, threads,
- * t_fixed, floquet, y0, progress, cancel) left as they are: the options of
- * one row of a grid whose parameter may be a setting of the map. */
+ * t_fixed, floquet, y0, y0_euler, progress, cancel) left as they are: the
+ * options of one row of a grid whose parameter may be a setting of the map. */
 void cylstab_map_opts_set_params(const cylstab_params *p, cylstab_map_opts *o);
 
 /* Why a warm sweep started a speed from y0 (cylstab_map_point.restart). */
