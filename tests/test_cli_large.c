@@ -6,7 +6,9 @@
  * continuation run to completion on short ranges, and a motion that
  * reaches the singularity of the large model's coordinates is reported,
  * not continued; a gyroscope record is analysed with the kinematics of the
- * selected model. */
+ * selected model; a start in the body's Euler angles (--y0-euler) releases
+ * the airless pendulum with its elliptic period, converts with (10)'s own
+ * kinematics on system (10), and bad ones are refused. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -493,6 +495,216 @@ static void fit_should_evaluate_the_selected_model(void **state) {
   }
 }
 
+/* ---- starts in the body's angles (--y0-euler) ------------------------- */
+
+/* A CSV written by simulate, parsed by its header. */
+#define SIM_MAX_ROWS 4096
+#define SIM_MAX_COLS 16
+typedef struct sim_csv {
+  char names[SIM_MAX_COLS][16];
+  int n_cols;
+  size_t n;
+  double v[SIM_MAX_COLS][SIM_MAX_ROWS];
+} sim_csv;
+
+static void sim_csv_read(const char *path, sim_csv *c) {
+  static char text[1 << 21];
+  read_file(path, text, sizeof text);
+  char *save = NULL, *line = strtok_r(text, "\n", &save);
+  assert_non_null(line);
+  c->n_cols = 0;
+  for (char *f = line; f != NULL && c->n_cols < SIM_MAX_COLS;) {
+    char *comma = strchr(f, ',');
+    size_t len = comma != NULL ? (size_t)(comma - f) : strlen(f);
+    assert_true(len < sizeof c->names[0]);
+    memcpy(c->names[c->n_cols], f, len);
+    c->names[c->n_cols++][len] = '\0';
+    f = comma != NULL ? comma + 1 : NULL;
+  }
+  c->n = 0;
+  while ((line = strtok_r(NULL, "\n", &save)) != NULL) {
+    assert_true(c->n < SIM_MAX_ROWS);
+    char *p = line;
+    for (int k = 0; k < c->n_cols; k++) {
+      char *end;
+      c->v[k][c->n] = strtod(p, &end);
+      assert_true(end != p);
+      p = *end == ',' ? end + 1 : end;
+    }
+    c->n++;
+  }
+}
+
+static const double *sim_col(const sim_csv *c, const char *name) {
+  for (int k = 0; k < c->n_cols; k++)
+    if (strcmp(c->names[k], name) == 0)
+      return c->v[k];
+  fail_msg("no column %s", name);
+  return NULL;
+}
+
+/* K(k) = pi / (2 AGM(1, k')) (Abramowitz & Stegun 17.6); 8 rounds of the
+ * quadratically converging AGM are far more than double precision needs. */
+static double ellip_k(double k) {
+  double a = 1.0, b = sqrt(1.0 - k * k);
+  for (int i = 0; i < 8; i++) {
+    double an = 0.5 * (a + b);
+    b = sqrt(a * b);
+    a = an;
+  }
+  return 3.14159265358979323846 / (2.0 * a);
+}
+
+/* The times of the downward zero crossings of gamma: in each bracketing
+ * output interval, the root of the cubic Hermite interpolant of gamma and
+ * gamma' (both in the file) by bisection. */
+static size_t down_crossings(const sim_csv *c, double *t, size_t max) {
+  const double *tau = sim_col(c, "tau"), *g = sim_col(c, "gamma"),
+               *dg = sim_col(c, "dgamma");
+  size_t n = 0;
+  for (size_t i = 0; i + 1 < c->n && n < max; i++) {
+    if (!(g[i] > 0.0 && g[i + 1] <= 0.0))
+      continue;
+    double h = tau[i + 1] - tau[i], lo = 0.0, hi = 1.0;
+    for (int it = 0; it < 60; it++) {
+      double m = 0.5 * (lo + hi), m2 = m * m, m3 = m2 * m;
+      double v = (2 * m3 - 3 * m2 + 1) * g[i] + (m3 - 2 * m2 + m) * h * dg[i] +
+                 (-2 * m3 + 3 * m2) * g[i + 1] + (m3 - m2) * h * dg[i + 1];
+      if (v > 0.0)
+        lo = m;
+      else
+        hi = m;
+    }
+    t[n++] = tau[i] + h * lo;
+  }
+  return n;
+}
+
+/* Without air (R = R1 = 0) the large model released from the Euler angles
+ * theta = psi = 0, gamma = gamma0, all rates zero (--y0-euler) is the
+ * plane pendulum gamma'' = -sin gamma: wy stays 0 (Jy wy' = 0 without an
+ * aerodynamic moment), theta and psi stay 0, and the period is
+ * 4 K(sin(gamma0/2)) in tau. The conversion's beta'(0) is sin(gamma0)/nu
+ * (beta' = -eps' = -gamma''/nu at rest, gamma'' = -sin gamma0). Error
+ * budget of the period: CVODE at rtol = 1e-12, atol = 1e-14 over two
+ * periods, and the crossings from the cubic Hermite interpolant on output
+ * steps of 0.01 (error h^4/384 max|gamma''''| ~ 3e-11); measured
+ * 2.4e-12 (gamma0 = 1) and 7.4e-12 (gamma0 = 2) against 1e-8. The same
+ * numbers as the state (--y0 0,0,gamma0,0,0,0, beta' = 0) are a body
+ * spinning in yaw at psi' = -sin(gamma0)/nu, which leaves the plane
+ * (|theta| > 0.03) and winds beta past the divergence bound. */
+static void y0_euler_should_release_the_airless_pendulum(void **state) {
+  (void)state;
+  static sim_csv c;
+  char path[512];
+  support_tmp_path(path, sizeof path, "pendulum.csv");
+  const char *common = "simulate --nu 1 --set model=large --set R=0 --set "
+                       "R1=0 --set rtol=1e-12 --set atol=1e-14 --t-end 20 "
+                       "--dt-out 0.01";
+  const double g0s[2] = {1.0, 2.0};
+  for (int i = 0; i < 2; i++) {
+    double g0 = g0s[i];
+    assert_int_equal(
+        run("%s --y0-euler 0,0,%.17g,0,0,0 --out %s", common, g0, path), 0);
+    sim_csv_read(path, &c);
+    assert_true(c.n == 2001);
+    assert_true(fabs(sim_col(&c, "dbeta")[0] - sin(g0)) < 1e-15);
+    assert_true(sim_col(&c, "beta")[0] == 0.0);
+    const double *th = sim_col(&c, "theta"), *ps = sim_col(&c, "psi"),
+                 *dps = sim_col(&c, "dpsi");
+    double off = 0.0;
+    for (size_t r = 0; r < c.n; r++)
+      off = fmax(off, fmax(fabs(th[r]), fmax(fabs(ps[r]), fabs(dps[r]))));
+    double t[3];
+    assert_int_equal(down_crossings(&c, t, 3), 3);
+    double per = 0.5 * (t[2] - t[0]), want = 4.0 * ellip_k(sin(0.5 * g0));
+    print_message("gamma0 = %g: period %.15f, theory %.15f, error %.2g; "
+                  "theta, psi, psi' within %.2g of 0\n",
+                  g0, per, want, per - want, off);
+    assert_true(fabs(per - want) < 1e-8);
+    assert_true(off < 1e-8);
+    /* the state with beta' = 0 spins */
+    assert_int_equal(run("%s --y0 0,0,%.17g,0,0,0 --out %s", common, g0, path),
+                     0);
+    sim_csv_read(path, &c);
+    assert_true(fabs(sim_col(&c, "dpsi")[0] + sin(g0)) < 1e-15);
+    th = sim_col(&c, "theta");
+    off = 0.0;
+    for (size_t r = 0; r < c.n; r++)
+      off = fmax(off, fabs(th[r]));
+    assert_true(off > 0.03);
+  }
+}
+
+/* System (10): its CSV keeps its columns (no psi), and --y0-euler takes
+ * psi as (10)'s yaw of eq. (8): beta = psi - gamma'/nu, and the yaw rate
+ * psi' = wy/w0 + gamma' sin theta read back from the file's gyroscope
+ * column wy (cylstab_model_body_rates) is the one given, here 0 and 0.3
+ * (rounding: 1e-14); w0 = tau/t_s of the file. */
+static void
+y0_euler_should_convert_with_the_kinematics_of_system_10(void **state) {
+  (void)state;
+  static sim_csv c;
+  char path[512];
+  support_tmp_path(path, sizeof path, "small_euler.csv");
+  const double dps[2] = {0.0, 0.3};
+  for (int i = 0; i < 2; i++) {
+    assert_int_equal(run("simulate --nu 2.28 --t-end 1 --dt-out 1 --y0-euler "
+                         "0.05,-0.1,0.3,0.2,0.1,%g --out %s",
+                         dps[i], path),
+                     0);
+    sim_csv_read(path, &c);
+    assert_int_equal(c.n_cols, 11);
+    assert_string_equal(c.names[10], "wz");
+    double w0 = sim_col(&c, "tau")[1] / sim_col(&c, "t_s")[1];
+    assert_true(sim_col(&c, "gamma")[0] == 0.3);
+    assert_true(fabs(sim_col(&c, "beta")[0] - (0.1 - 0.2 / 2.28)) < 1e-16);
+    double dpsi = sim_col(&c, "wy")[0] / w0 + 0.2 * sin(0.05);
+    assert_true(fabs(dpsi - dps[i]) < 1e-14);
+  }
+}
+
+/* Bad --y0-euler on every verb that takes --y0: the wrong count, a
+ * non-finite value, together with --y0, and a start with no state (the
+ * large model at rho = 0: nu cos theta + theta' = 0 and gamma' = 0, where
+ * the sideslip is undefined): exit 2, the option named, no file. */
+static void y0_euler_should_refuse_bad_input_naming_the_option(void **state) {
+  (void)state;
+  char path[512];
+  support_tmp_path(path, sizeof path, "bad_euler.out");
+  const char *verbs[4] = {
+      "simulate --nu 1 --t-end 1 --out %s",
+      "simulate --format gy521 --nu 1 --samples 16 --out %s",
+      "continue --from sim --nu0 1 --nu 0.9:1.1 --out %s",
+      "orbit --nu 1 --json",
+  };
+  struct {
+    const char *args, *says;
+  } bad[4] = {
+      {"--y0-euler 0,0,0.1,0,0", "--y0-euler '0,0,0.1,0,0': expected 6"},
+      {"--y0-euler 0,0,0.1,0,0,inf", "--y0-euler '0,0,0.1,0,0,inf': number 6"},
+      {"--y0 0,0,0,0,0.01,0 --y0-euler 0,0,0,0,0.01,0",
+       "--y0 and --y0-euler do not go together"},
+      {"--set model=large --y0-euler 0,-1,0,0,0,0",
+       "--y0-euler 0,-1,0,0,0,0: no state of the large model"},
+  };
+  for (int v = 0; v < 4; v++)
+    for (int b = 0; b < 4; b++) {
+      remove(path);
+      char cmd[512];
+      snprintf(cmd, sizeof cmd, verbs[v], path);
+      assert_int_equal(run("%s %s", cmd, bad[b].args), 2);
+      const char *says = bad[b].says;
+      if (v == 3 && b == 3) /* orbit names the start in its failure */
+        says = "--from sim at nu = 1: --y0-euler: no state of the large "
+               "model";
+      if (strstr(err_text, says) == NULL)
+        fail_msg("%s %s: stderr '%s' lacks '%s'", cmd, bad[b].args, err_text,
+                 says);
+      assert_false(exists(path));
+    }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(bad_model_should_exit_2_naming_the_key),
@@ -503,6 +715,10 @@ int main(void) {
       cmocka_unit_test(record_should_invert_the_kinematics_of_the_model),
       cmocka_unit_test(equilibria_and_stability_should_use_the_large_model),
       cmocka_unit_test(fit_should_evaluate_the_selected_model),
+      cmocka_unit_test(y0_euler_should_release_the_airless_pendulum),
+      cmocka_unit_test(
+          y0_euler_should_convert_with_the_kinematics_of_system_10),
+      cmocka_unit_test(y0_euler_should_refuse_bad_input_naming_the_option),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -295,6 +295,40 @@ int cli_parse_y0(const cli_ctx *ctx, const char *arg,
   return cli_parse_vector(ctx, "--y0", arg, CYLSTAB_NSTATE, y0);
 }
 
+int cli_parse_start(const cli_ctx *ctx, const char *y0_arg,
+                    const char *euler_arg, cli_start *out) {
+  cylstab_model_start_default((cylstab_model_kind)ctx->params.model, &out->s);
+  out->option = NULL;
+  if (y0_arg != NULL && euler_arg != NULL)
+    return cli_error(ctx, CLI_USAGE,
+                     "--y0 and --y0-euler do not go together (the state, or "
+                     "the Euler angles and rates)");
+  if (y0_arg == NULL && euler_arg == NULL)
+    return CLI_OK;
+  out->option = y0_arg != NULL ? "--y0" : "--y0-euler";
+  out->s.euler = euler_arg != NULL;
+  return cli_parse_vector(ctx, out->option, y0_arg != NULL ? y0_arg : euler_arg,
+                          CYLSTAB_NSTATE, out->s.q);
+}
+
+int cli_start_state(const cli_ctx *ctx, const cylstab_model *model, double nu,
+                    const cli_start *st, double y[CYLSTAB_NSTATE]) {
+  int s = cylstab_model_start_state(model, nu, &st->s, y);
+  if (s == CYLSTAB_OK)
+    return CLI_OK;
+  char q[256];
+  size_t len = 0;
+  for (int k = 0; k < CYLSTAB_NSTATE && len < sizeof q; k++)
+    len += (size_t)snprintf(q + len, sizeof q - len, "%s%s", k ? "," : "",
+                            cli_n(st->s.q[k]).s);
+  return cli_error(ctx, st->option != NULL ? CLI_USAGE : CLI_FAIL,
+                   "%s %s: no state of the %s model at nu = %s (%s: cos theta "
+                   "= 0, or the sideslip undefined)",
+                   st->option != NULL ? st->option : "the default start", q,
+                   cylstab_model_kind_name(model->kind), cli_n(nu).s,
+                   cylstab_strerror(s));
+}
+
 int cli_load_params(cli_ctx *ctx) {
   cylstab_diag diag;
   cylstab_diag_clear(&diag);

@@ -165,6 +165,28 @@ int cli_require(const cli_ctx *ctx, const char *arg, const char *message);
 int cli_parse_y0(const cli_ctx *ctx, const char *arg,
                  double y0[CYLSTAB_NSTATE]);
 
+/* The start of a motion on the command line: --y0 LIST (the state),
+ * --y0-euler LIST (the body's Euler angles and rates theta, theta', gamma,
+ * gamma', psi, psi', converted to the state at each speed it starts, by
+ * cylstab_model_from_euler), or neither: the default start of the model
+ * ctx->params selects (cylstab_model_start_default). option is the option
+ * given ("--y0", "--y0-euler") or NULL. */
+typedef struct cli_start {
+  cylstab_model_start s;
+  const char *option;
+} cli_start;
+
+/* Parse it; both options at once are refused. Prints the error and
+ * returns CLI_USAGE on bad input. */
+int cli_parse_start(const cli_ctx *ctx, const char *y0_arg,
+                    const char *euler_arg, cli_start *out);
+
+/* The state of the start at speed nu of model (cylstab_model_start_state);
+ * a conversion with no finite state is refused naming the option (exit 2;
+ * the default start: exit 1). */
+int cli_start_state(const cli_ctx *ctx, const cylstab_model *model, double nu,
+                    const cli_start *st, double y[CYLSTAB_NSTATE]);
+
 /* Hand the JSON result j to ctx (it is printed by cli_finish when the verb
  * succeeds, deleted otherwise; a result held before is replaced). j NULL:
  * out of memory, CLI_FAIL with the error reported. Returns CLI_OK. */

@@ -13,9 +13,9 @@
 static const char *help =
     "usage: cylstab continue --from sim|hopf (--nu0 X | --velocity0 V)\n"
     "                        (--nu A:B | --velocity A:B) --out FILE.csv\n"
-    "                        [--direction both|up|down] [--y0 LIST] "
-    "[--json]\n"
-    "                        [--params FILE] [--set K=V]...\n"
+    "                        [--direction both|up|down] [--y0 LIST | "
+    "--y0-euler LIST]\n"
+    "                        [--json] [--params FILE] [--set K=V]...\n"
     "       cylstab continue --par KEY --range A:B (--nu X | --velocity V)\n"
     "                        --from sim|hopf [--par0 Q] --out FILE.csv "
     "[...]\n\n"
@@ -50,8 +50,13 @@ static const char *help =
     "  --direction D     both, up or down (default: both; --from hopf: "
     "away from\n"
     "                    the Hopf point, which then ends the branch as H)\n"
-    "  --y0 LIST         initial state of the simulation (default beta = "
-    "0.01)\n"
+    "  --y0 LIST         initial state of the simulation (default: the "
+    "model's\n"
+    "                    default start, see `cylstab simulate --help`)\n"
+    "  --y0-euler LIST   instead, the body's Euler angles and rates "
+    "theta,theta',\n"
+    "                    gamma,gamma',psi,psi' (see `cylstab simulate "
+    "--help`)\n"
     "  --par KEY         continue in the numeric key KEY of `cylstab params` "
     "(delta,\n"
     "                    mu, Jy, R1, ...; not nu) at the speed --nu X; "
@@ -108,7 +113,7 @@ typedef struct continue_args {
   int direction;    /* 0 both, 1 up, -1 down */
   int dir_given;    /* --direction was given */
   double nu0, a, b; /* start and range, nu */
-  double y0[CYLSTAB_NSTATE];
+  cli_start start;
   const char *out_path;
   const char *par; /* --par KEY: the ODE's parameter is KEY at nu = nu_fixed */
   double nu_fixed;
@@ -126,7 +131,8 @@ typedef struct continue_result {
 static int continue_parse_par(cli_ctx *ctx, continue_args *a,
                               const char *nu_arg, const char *vel_arg,
                               const char *range_arg, const char *par0_arg,
-                              const char *start_opt, const char *y0_arg) {
+                              const char *start_opt, const char *y0_arg,
+                              const char *euler_arg) {
   cylstab_diag diag;
   cylstab_diag_clear(&diag);
   if (cylstab_params_check_numeric(a->par, &diag) != CYLSTAB_OK)
@@ -163,7 +169,7 @@ static int continue_parse_par(cli_ctx *ctx, continue_args *a,
     return cli_error(
         ctx, CLI_USAGE, "the start %s = %s lies outside --range %s%s", a->par,
         cli_n(a->nu0).s, range_arg, par0_arg == NULL ? " (give --par0 Q)" : "");
-  if ((rc = cli_parse_y0(ctx, y0_arg, a->y0)) != CLI_OK)
+  if ((rc = cli_parse_start(ctx, y0_arg, euler_arg, &a->start)) != CLI_OK)
     return rc;
   return cli_check_out(ctx, a->out_path);
 }
@@ -172,14 +178,21 @@ static int continue_parse(cli_ctx *ctx, int argc, char **argv,
                           continue_args *a) {
   const char *from = NULL, *nu0_arg = NULL, *vel0_arg = NULL, *nu_arg = NULL,
              *range_arg = NULL, *vel_arg = NULL, *y0_arg = NULL,
-             *dir_arg = NULL, *par0_arg = NULL;
+             *dir_arg = NULL, *par0_arg = NULL, *euler_arg = NULL;
   const cli_opt opts[] = {
-      CLI_ARG("par", &a->par),        CLI_ARG("par0", &par0_arg),
-      CLI_ARG("out", &a->out_path),   CLI_ARG("from", &from),
-      CLI_ARG("nu0", &nu0_arg),       CLI_ARG("velocity0", &vel0_arg),
-      CLI_ARG("nu", &nu_arg),         CLI_ARG("range", &range_arg),
-      CLI_ARG("velocity", &vel_arg),  CLI_ARG("y0", &y0_arg),
-      CLI_ARG("direction", &dir_arg), CLI_OPTS_END,
+      CLI_ARG("par", &a->par),
+      CLI_ARG("par0", &par0_arg),
+      CLI_ARG("out", &a->out_path),
+      CLI_ARG("from", &from),
+      CLI_ARG("nu0", &nu0_arg),
+      CLI_ARG("velocity0", &vel0_arg),
+      CLI_ARG("nu", &nu_arg),
+      CLI_ARG("range", &range_arg),
+      CLI_ARG("velocity", &vel_arg),
+      CLI_ARG("y0", &y0_arg),
+      CLI_ARG("direction", &dir_arg),
+      CLI_ARG("y0-euler", &euler_arg),
+      CLI_OPTS_END,
   };
   int rc = CLI_OK;
   /* --from and --direction are checked before the parameters are loaded */
@@ -207,7 +220,7 @@ static int continue_parse(cli_ctx *ctx, int argc, char **argv,
                               nu0_arg != NULL    ? "--nu0"
                               : vel0_arg != NULL ? "--velocity0"
                                                  : NULL,
-                              y0_arg);
+                              y0_arg, euler_arg);
   if (par0_arg != NULL)
     return cli_error(ctx, CLI_USAGE, "--par0 is the start of --par KEY");
   cylstab_speed s0;
@@ -232,7 +245,7 @@ static int continue_parse(cli_ctx *ctx, int argc, char **argv,
   if (!(a->nu0 >= a->a && a->nu0 <= a->b))
     return cli_error(ctx, CLI_USAGE, "the start nu0 = %s lies outside %s %s",
                      cli_n(a->nu0).s, r.option, r.text);
-  if ((rc = cli_parse_y0(ctx, y0_arg, a->y0)) != CLI_OK)
+  if ((rc = cli_parse_start(ctx, y0_arg, euler_arg, &a->start)) != CLI_OK)
     return rc;
   return cli_check_out(ctx, a->out_path);
 }
@@ -251,7 +264,7 @@ static int continue_run(const cli_ctx *ctx, const continue_args *a,
     rc = cli_orbit_from_hopf(ctx, &r->env, a->nu0, a->a, a->b, &r->start,
                              &r->hopf);
   else
-    rc = cli_orbit_from_sim(ctx, &r->env, a->nu0, a->y0, &r->start);
+    rc = cli_orbit_from_sim(ctx, &r->env, a->nu0, &a->start, &r->start);
   if (rc != CLI_OK)
     return rc;
   /* from a Hopf point, by default continue away from it and end the

@@ -305,10 +305,12 @@ static int start_cycle(const cli_ctx *ctx, const curve_args *a,
     return rc;
   cylstab_orbit o;
   cylstab_hopf_point h;
-  double y0[CYLSTAB_NSTATE] = {0, 0, 0, 0, 0.01, 0};
+  cli_start y0; /* the model's default start */
+  cylstab_model_start_default((cylstab_model_kind)ctx->params.model, &y0.s);
+  y0.option = NULL;
   rc = a->from_hopf ? cli_orbit_from_hopf(ctx, env, a->branch_nu0, a->nu_min,
                                           a->nu_max, &o, &h)
-                    : cli_orbit_from_sim(ctx, env, a->branch_nu0, y0, &o);
+                    : cli_orbit_from_sim(ctx, env, a->branch_nu0, &y0, &o);
   if (rc != CLI_OK)
     return rc;
   cylstab_cont_opts co;

@@ -15,8 +15,9 @@
 static const char *help =
     "usage: cylstab orbit (--nu X | --velocity V) [--from sim|hopf|branch] "
     "[--all]\n"
-    "                     [--branch-nu0 Y] [--y0 LIST] [--json] [--params "
-    "FILE] [--set K=V]...\n\n"
+    "                     [--branch-nu0 Y] [--y0 LIST | --y0-euler LIST] "
+    "[--json]\n"
+    "                     [--params FILE] [--set K=V]...\n\n"
     "The periodic orbit at one speed, solved by multiple shooting "
     "(shoot_segments\n"
     "segments, Newton by KINSOL to newton_tol), with the Floquet multipliers "
@@ -55,8 +56,14 @@ static const char *help =
     "from\n"
     "  --nu X            dimensionless flow speed v/sqrt(g l), > 0\n"
     "  --velocity V      flow speed in m/s, > 0\n"
-    "  --y0 LIST         initial state of the simulations (default beta = "
-    "0.01)\n"
+    "  --y0 LIST         initial state of the simulations (default: the "
+    "model's\n"
+    "                    default start, see `cylstab simulate --help`)\n"
+    "  --y0-euler LIST   instead, the body's Euler angles and rates "
+    "theta,theta',\n"
+    "                    gamma,gamma',psi,psi', converted at the speed of "
+    "each\n"
+    "                    simulation (see `cylstab simulate --help`)\n"
     "  --json            JSON object with the keys nu, velocity_ms, period, "
     "period_s,\n"
     "                    yaw_amp, roll_amp, theta_mean, multipliers ([re, "
@@ -152,10 +159,13 @@ static int continue_to(const cli_ctx *ctx, cli_orbit_env *env,
 }
 
 /* A stable orbit from a simulation at nu0 (0: none, *o untouched). */
-static int stable_from_sim(cli_orbit_env *env, double nu0, const double *y0,
-                           cylstab_orbit *o) {
+static int stable_from_sim(cli_orbit_env *env, double nu0,
+                           const cli_start *start, cylstab_orbit *o) {
   cylstab_diag d;
   cylstab_diag_clear(&d);
+  double y0[CYLSTAB_NSTATE];
+  if (cylstab_model_start_state(&env->model, nu0, &start->s, y0) != CYLSTAB_OK)
+    return 0;
   if (cylstab_periodic_guess_sim(env->s, nu0, y0, o, &d) != CYLSTAB_OK)
     return 0;
   if (cylstab_periodic_solve(env->s, o, &d) != CYLSTAB_OK)
@@ -166,7 +176,7 @@ static int stable_from_sim(cli_orbit_env *env, double nu0, const double *y0,
 /* --from branch: the start at nu0, or (nu0 <= 0) the nearest speed
  * nu + side * k * step with a stable orbit (side 0: both, below first). */
 static int from_branch(const cli_ctx *ctx, cli_orbit_env *env, double nu,
-                       double nu0, int side, const double *y0, found *f,
+                       double nu0, int side, const cli_start *y0, found *f,
                        char *why, size_t why_len) {
   cylstab_orbit *start = malloc(sizeof *start);
   if (start == NULL)
@@ -224,11 +234,19 @@ static int from_hopf(const cli_ctx *ctx, cli_orbit_env *env, double nu,
   return rc;
 }
 
-static int from_sim(cli_orbit_env *env, double nu, const double *y0, found *f,
-                    char *why, size_t why_len) {
+static int from_sim(cli_orbit_env *env, double nu, const cli_start *start,
+                    found *f, char *why, size_t why_len) {
   cylstab_diag d;
   cylstab_diag_clear(&d);
-  int st = cylstab_periodic_guess_sim(env->s, nu, y0, &f->o, &d);
+  double y0[CYLSTAB_NSTATE];
+  int st = cylstab_model_start_state(&env->model, nu, &start->s, y0);
+  if (st != CYLSTAB_OK) {
+    snprintf(why, why_len, "%s: no state of the %s model at this speed (%s)",
+             start->option != NULL ? start->option : "the default start",
+             cylstab_model_kind_name(env->model.kind), cylstab_strerror(st));
+    return start->option != NULL ? CLI_USAGE : CLI_FAIL;
+  }
+  st = cylstab_periodic_guess_sim(env->s, nu, y0, &f->o, &d);
   if (st == CYLSTAB_OK)
     st = cylstab_periodic_solve(env->s, &f->o, &d);
   if (st == CYLSTAB_OK)
@@ -292,23 +310,21 @@ static cJSON *orbit_json(const cli_orbit_env *env, double velocity, found *f) {
 
 typedef struct orbit_args {
   cylstab_speed speed;
-  double y0[CYLSTAB_NSTATE];
+  cli_start start;
   const char *from;
   double branch_nu0;
   int all;
 } orbit_args;
 
 static int orbit_parse(cli_ctx *ctx, int argc, char **argv, orbit_args *a) {
-  const char *nu_arg = NULL, *vel_arg = NULL, *y0_arg = NULL, *bnu0_arg = NULL;
+  const char *nu_arg = NULL, *vel_arg = NULL, *y0_arg = NULL, *bnu0_arg = NULL,
+             *euler_arg = NULL;
   a->from = "sim";
   const cli_opt opts[] = {
-      CLI_ARG("nu", &nu_arg),
-      CLI_ARG("velocity", &vel_arg),
-      CLI_ARG("from", &a->from),
-      CLI_ARG("y0", &y0_arg),
-      CLI_FLAG("all", &a->all),
-      CLI_ARG("branch-nu0", &bnu0_arg),
-      CLI_OPTS_END,
+      CLI_ARG("nu", &nu_arg),           CLI_ARG("velocity", &vel_arg),
+      CLI_ARG("from", &a->from),        CLI_ARG("y0", &y0_arg),
+      CLI_ARG("y0-euler", &euler_arg),  CLI_FLAG("all", &a->all),
+      CLI_ARG("branch-nu0", &bnu0_arg), CLI_OPTS_END,
   };
   int rc = CLI_OK;
   /* --from is checked before the parameters are loaded */
@@ -327,7 +343,7 @@ static int orbit_parse(cli_ctx *ctx, int argc, char **argv, orbit_args *a) {
   if (bnu0_arg != NULL && (rc = cli_parse_nu(ctx, "--branch-nu0", bnu0_arg,
                                              &a->branch_nu0)) != CLI_OK)
     return rc;
-  return cli_parse_y0(ctx, y0_arg, a->y0);
+  return cli_parse_start(ctx, y0_arg, euler_arg, &a->start);
 }
 
 #define MAX_STARTS 4
@@ -369,7 +385,7 @@ static int orbit_run(const cli_ctx *ctx, const orbit_args *a, orbit_result *r) {
     size_t wl = sizeof r->why[i];
     why[0] = '\0';
     if (strcmp(starts[i], "sim") == 0)
-      rc = from_sim(&r->env, nu, a->y0, f, why, wl);
+      rc = from_sim(&r->env, nu, &a->start, f, why, wl);
     else if (strcmp(starts[i], "hopf") == 0)
       rc = from_hopf(ctx, &r->env, nu, f, why, wl);
     else
@@ -377,7 +393,7 @@ static int orbit_run(const cli_ctx *ctx, const orbit_args *a, orbit_result *r) {
                        strcmp(starts[i], "branch-below") == 0   ? -1
                        : strcmp(starts[i], "branch-above") == 0 ? 1
                                                                 : 0,
-                       a->y0, f, why, wl);
+                       &a->start, f, why, wl);
     r->ok[i] = rc == CLI_OK;
     if (!a->all && rc != CLI_OK)
       return cli_error(ctx, rc, "--from %s at nu = %s: %s", a->from,

@@ -22,7 +22,9 @@ static const char *help =
     "computes\n"
     "it (fixed-step integration window by window until two windows agree, "
     "docs/model.md\n"
-    "section 7), from the default start (beta = 0.01), or with --sweep-from "
+    "section 7), from the default start (beta = 0.01; model = large: psi = "
+    "0.01, all\n"
+    "rates zero, see `cylstab simulate --help`), or with --sweep-from "
     "A at the\n"
     "end of a warm-started sweep from nu = A to the speed (the branch a "
     "slowly\n"
@@ -495,7 +497,10 @@ static void regime_text(const cli_ctx *ctx, const regime_args *a,
            a->nu_from, a->step,
            r->pt.restart ? " (the last speed restarted from y0)" : "");
   else
-    printf("start: y0 (beta = 0.01), as the first speed of a map\n");
+    printf("start: y0 (%s), as the first speed of a map\n",
+           ctx->params.model == CYLSTAB_MODEL_LARGE
+               ? "psi = 0.01, all rates zero"
+               : "beta = 0.01");
   printf("regime: %s\n", cylstab_regime_name(c->regime));
   if (f->real) {
     printf("roll amplitude: %.6g rad = %.4g deg\n", ws->roll_amp,

@@ -7,6 +7,7 @@
 
 #include "cylstab/core/integrate.h"
 #include "cylstab/cylinder/model.h"
+#include "cylstab/cylinder/model_large.h"
 
 #include <math.h>
 #include <string.h>
@@ -14,9 +15,9 @@
 static const char *help =
     "usage: cylstab simulate (--nu X | --velocity V) --t-end T --out "
     "FILE.csv\n"
-    "                        [--dt-out H] [--y0 a,b,c,d,e,f] [--json] "
-    "[--params FILE]\n"
-    "                        [--set K=V]...\n"
+    "                        [--dt-out H] [--y0 LIST | --y0-euler LIST] "
+    "[--json]\n"
+    "                        [--params FILE] [--set K=V]...\n"
     "       cylstab simulate --format gy521 ...   (a GY-521 gyroscope "
     "record;\n"
     "                        `cylstab simulate --format gy521 --help`)\n\n"
@@ -27,14 +28,27 @@ static const char *help =
     "  tau,theta,dtheta,gamma,dgamma,beta,dbeta,t_s,wx,wy,wz\n"
     "(tau = t w0 dimensionless, angles in rad, t_s in s, wx wy wz the "
     "body-axis\n"
-    "angular rates in 1/s that the paper's gyroscope records). Output times\n"
-    "are k H rounded to 15 digits (the decimal meant), and T.\n\n"
+    "angular rates in 1/s that the paper's gyroscope records); with model = "
+    "large\n"
+    "also psi,dpsi, the yaw angle psi = beta + eps of eq. (2) and its rate.\n"
+    "Output times are k H rounded to 15 digits (the decimal meant), and T.\n\n"
     "  --nu X            dimensionless flow speed v/sqrt(g l), > 0\n"
     "  --velocity V      flow speed in m/s, > 0\n"
     "  --t-end T         end time in tau units, > 0\n"
     "  --dt-out H        output interval in tau units (default 0.1)\n"
     "  --y0 LIST         initial state theta,theta',gamma,gamma',beta,beta'\n"
-    "                    (default all zero but beta = 0.01)\n"
+    "  --y0-euler LIST   instead, the body's Euler angles and rates\n"
+    "                    theta,theta',gamma,gamma',psi,psi' (pitch, roll, "
+    "yaw),\n"
+    "                    converted exactly to the state at the speed of the\n"
+    "                    motion: with model = large psi = beta + eps, eps the\n"
+    "                    flow angle of eq. (6); for system (10) psi is its "
+    "yaw\n"
+    "                    of eq. (8), psi = beta + gamma'/nu, psi' = beta' +\n"
+    "                    gamma''/nu (docs/model.md section 7). Not with --y0.\n"
+    "                    Default start: system (10) the state all zero but\n"
+    "                    beta = 0.01; model = large the Euler angles all zero\n"
+    "                    but psi = 0.01, all rates zero (no yaw spin)\n"
     "  --format F        csv (default) or gy521 (a record of the paper's "
     "gyroscope)\n"
     "  --out FILE        output CSV ('-' for standard output; not with "
@@ -56,7 +70,7 @@ static const char *help =
 typedef struct simulate_args {
   cylstab_speed speed;
   double t_end, dt;
-  double y0[CYLSTAB_NSTATE];
+  cli_start start;
   const char *out_path;
 } simulate_args;
 
@@ -73,12 +87,17 @@ typedef struct simulate_result {
 static int simulate_parse(cli_ctx *ctx, int argc, char **argv,
                           simulate_args *a) {
   const char *nu_arg = NULL, *vel_arg = NULL, *tend_arg = NULL, *dt_arg = NULL,
-             *y0_arg = NULL, *format = NULL;
+             *y0_arg = NULL, *euler_arg = NULL, *format = NULL;
   const cli_opt opts[] = {
-      CLI_ARG("format", &format),    CLI_ARG("nu", &nu_arg),
-      CLI_ARG("velocity", &vel_arg), CLI_ARG("out", &a->out_path),
-      CLI_ARG("t-end", &tend_arg),   CLI_ARG("dt-out", &dt_arg),
-      CLI_ARG("y0", &y0_arg),        CLI_OPTS_END,
+      CLI_ARG("format", &format),
+      CLI_ARG("nu", &nu_arg),
+      CLI_ARG("velocity", &vel_arg),
+      CLI_ARG("out", &a->out_path),
+      CLI_ARG("t-end", &tend_arg),
+      CLI_ARG("dt-out", &dt_arg),
+      CLI_ARG("y0", &y0_arg),
+      CLI_ARG("y0-euler", &euler_arg),
+      CLI_OPTS_END,
   };
   int rc = cli_parse_status(ctx, argc, argv, opts, help);
   if (rc != CLI_OK)
@@ -104,7 +123,7 @@ static int simulate_parse(cli_ctx *ctx, int argc, char **argv,
                      "--dt-out or series_max_rows)",
                      floor(a->t_end / a->dt) + 1.0,
                      ctx->params.series_max_rows);
-  if ((rc = cli_parse_y0(ctx, y0_arg, a->y0)) != CLI_OK)
+  if ((rc = cli_parse_start(ctx, y0_arg, euler_arg, &a->start)) != CLI_OK)
     return rc;
   return cli_check_out(ctx, a->out_path);
 }
@@ -131,6 +150,13 @@ static int write_row(double tau, const double *y, void *user) {
   cli_csv_num(&c, tau / s->model->derived.w0);
   for (int k = 0; k < 3; k++)
     cli_csv_num(&c, w[k]);
+  if (s->model->kind == CYLSTAB_MODEL_LARGE) {
+    cylstab_model_large_kin kin;
+    if (cylstab_model_large_kinematics(s->model, s->nu, y, &kin) != CYLSTAB_OK)
+      kin.psi = kin.dpsi = NAN;
+    cli_csv_num(&c, kin.psi);
+    cli_csv_num(&c, kin.dpsi);
+  }
   cli_csv_end(&c);
   if (s->progress && s->rows % 2000 == 0)
     fprintf(stderr, "\rcylstab: simulate: tau %.0f of %.0f", tau, s->t_end);
@@ -146,6 +172,9 @@ static int simulate_run(const cli_ctx *ctx, const simulate_args *a,
   int rc = cli_model_init(ctx, &model);
   if (rc != CLI_OK)
     return rc;
+  double y0[CYLSTAB_NSTATE];
+  if ((rc = cli_start_state(ctx, &model, a->speed.nu, &a->start, y0)) != CLI_OK)
+    return rc;
   cylstab_ode ode;
   cylstab_model_ode(&model, a->speed.nu, &ode);
   cylstab_integrate_opts io;
@@ -154,14 +183,15 @@ static int simulate_run(const cli_ctx *ctx, const simulate_args *a,
   cli_out out;
   if ((rc = cli_out_open(ctx, a->out_path, &out)) != CLI_OK)
     return rc;
-  fprintf(out.f, "tau,theta,dtheta,gamma,dgamma,beta,dbeta,t_s,wx,wy,wz\n");
+  fprintf(out.f, "tau,theta,dtheta,gamma,dgamma,beta,dbeta,t_s,wx,wy,wz%s\n",
+          model.kind == CYLSTAB_MODEL_LARGE ? ",psi,dpsi" : "");
   row_sink sink = {&model,   a->speed.nu,
                    a->t_end, out.f,
                    0,        cli_stderr_is_tty() && a->t_end / a->dt > 10000};
   cylstab_diag diag;
   cylstab_diag_clear(&diag);
   int st =
-      cylstab_integrate_grid(&ode, &io, 0.0, a->y0, a->t_end, a->dt, write_row,
+      cylstab_integrate_grid(&ode, &io, 0.0, y0, a->t_end, a->dt, write_row,
                              &sink, &r->tau_last, r->y_last, &diag);
   if (sink.progress)
     fputc('\n', stderr);

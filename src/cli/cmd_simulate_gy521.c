@@ -22,8 +22,8 @@ static const char *help =
     "[--accel-scale C]\n"
     "                        [--no-quantize] [--axes LIST] [--seed N] "
     "[--time-unit ms|s]\n"
-    "                        [--y0 LIST --transient T] [--swing-decay Z] "
-    "[--json] ...\n\n"
+    "                        [--y0 LIST | --y0-euler LIST] [--transient T]\n"
+    "                        [--swing-decay Z] [--json] ...\n\n"
     "The model's motion written as a GY-521 (MPU-6050) record of the "
     "paper's set-up:\n"
     "a header line \"t ax ay az wx wy wz\" and one line per sample: the "
@@ -43,9 +43,13 @@ static const char *help =
     "full scale is 250 deg/s = 4.36 1/s, the paper's 4.4 1/s).\n\n"
     "The motion: by default the settled motion at the speed as `cylstab "
     "regime`\n"
-    "computes it (from y0 until two windows agree); with --y0 (and "
-    "--transient T\n"
-    "tau) from that state instead. With --swing THETA0 (rad) the zero-flow "
+    "computes it (from y0 until two windows agree); with --y0 or "
+    "--y0-euler (and\n"
+    "--transient T tau) from that start instead (the state, or the body's "
+    "Euler\n"
+    "angles and rates theta,theta',gamma,gamma',psi,psi': see `cylstab "
+    "simulate\n"
+    "--help`). With --swing THETA0 (rad) the zero-flow "
     "swing of\n"
     "the paper's calibration instead: theta'' = -sin theta - 2 Z theta' in "
     "the plane\n"
@@ -85,7 +89,7 @@ typedef struct gy_args {
   int have_speed, swing, have_y0;
   double theta0, zeta, transient;
   size_t samples;
-  double y0[CYLSTAB_NSTATE];
+  cli_start start;
   cylstab_gy521_opts g;
   const char *out_path, *axes;
 } gy_args;
@@ -104,19 +108,30 @@ static int gy_parse(cli_ctx *ctx, int argc, char **argv, gy_args *a) {
              *bias_arg = NULL, *noise_arg = NULL, *anoise_arg = NULL,
              *gs_arg = NULL, *as_arg = NULL, *seed_arg = NULL, *tu_arg = NULL,
              *swing_arg = NULL, *decay_arg = NULL, *y0_arg = NULL,
-             *tr_arg = NULL, *format = NULL;
+             *tr_arg = NULL, *format = NULL, *euler_arg = NULL;
   int noq = 0;
   const cli_opt opts[] = {
-      CLI_ARG("format", &format),          CLI_ARG("nu", &nu_arg),
-      CLI_ARG("velocity", &vel_arg),       CLI_ARG("out", &a->out_path),
-      CLI_ARG("samples", &n_arg),          CLI_ARG("dt-s", &dt_arg),
-      CLI_ARG("bias", &bias_arg),          CLI_ARG("noise", &noise_arg),
-      CLI_ARG("accel-noise", &anoise_arg), CLI_ARG("gyro-scale", &gs_arg),
-      CLI_ARG("accel-scale", &as_arg),     CLI_FLAG("no-quantize", &noq),
-      CLI_ARG("axes", &a->axes),           CLI_ARG("seed", &seed_arg),
-      CLI_ARG("time-unit", &tu_arg),       CLI_ARG("swing", &swing_arg),
-      CLI_ARG("swing-decay", &decay_arg),  CLI_ARG("y0", &y0_arg),
-      CLI_ARG("transient", &tr_arg),       CLI_OPTS_END,
+      CLI_ARG("format", &format),
+      CLI_ARG("nu", &nu_arg),
+      CLI_ARG("velocity", &vel_arg),
+      CLI_ARG("out", &a->out_path),
+      CLI_ARG("samples", &n_arg),
+      CLI_ARG("dt-s", &dt_arg),
+      CLI_ARG("bias", &bias_arg),
+      CLI_ARG("noise", &noise_arg),
+      CLI_ARG("accel-noise", &anoise_arg),
+      CLI_ARG("gyro-scale", &gs_arg),
+      CLI_ARG("accel-scale", &as_arg),
+      CLI_FLAG("no-quantize", &noq),
+      CLI_ARG("axes", &a->axes),
+      CLI_ARG("seed", &seed_arg),
+      CLI_ARG("time-unit", &tu_arg),
+      CLI_ARG("swing", &swing_arg),
+      CLI_ARG("swing-decay", &decay_arg),
+      CLI_ARG("y0", &y0_arg),
+      CLI_ARG("transient", &tr_arg),
+      CLI_ARG("y0-euler", &euler_arg),
+      CLI_OPTS_END,
   };
   int rc = cli_parse_status(ctx, argc, argv, opts, help);
   if (rc != CLI_OK)
@@ -223,18 +238,19 @@ static int gy_parse(cli_ctx *ctx, int argc, char **argv, gy_args *a) {
     memcpy(a->g.axis_index, f.axis_index, sizeof f.axis_index);
     memcpy(a->g.axis_sign, f.axis_sign, sizeof f.axis_sign);
   }
-  if (y0_arg != NULL) {
+  if (y0_arg != NULL || euler_arg != NULL) {
     if (a->swing)
-      return cli_error(ctx, CLI_USAGE, "--y0 does not go with --swing");
-    if ((rc = cli_parse_y0(ctx, y0_arg, a->y0)) != CLI_OK)
+      return cli_error(ctx, CLI_USAGE, "%s does not go with --swing",
+                       y0_arg != NULL ? "--y0" : "--y0-euler");
+    if ((rc = cli_parse_start(ctx, y0_arg, euler_arg, &a->start)) != CLI_OK)
       return rc;
     a->have_y0 = 1;
   }
   if (tr_arg != NULL) {
-    if (y0_arg == NULL)
+    if (!a->have_y0)
       return cli_error(ctx, CLI_USAGE,
-                       "--transient goes with --y0 (the default start is "
-                       "the settled motion)");
+                       "--transient goes with --y0 or --y0-euler (the "
+                       "default start is the settled motion)");
     if ((rc = cli_parse_double(ctx, "--transient", tr_arg, &a->transient)) !=
             CLI_OK ||
         !(a->transient >= 0.0 && a->transient <= 1e6))
@@ -271,8 +287,8 @@ int cli_simulate_gy521(int argc, char **argv) {
     cylstab_integrate_opts_from_params(&ctx.params, &io);
     int st = CYLSTAB_OK;
     if (a.have_y0) {
-      memcpy(y, a.y0, sizeof y);
-      if (a.transient > 0.0) {
+      rc = cli_start_state(&ctx, &model, a.speed.nu, &a.start, y);
+      if (rc == CLI_OK && a.transient > 0.0) {
         cylstab_ode ode;
         cylstab_model_ode(&model, a.speed.nu, &ode);
         cylstab_integrator *it = NULL;
@@ -291,10 +307,10 @@ int cli_simulate_gy521(int argc, char **argv) {
         memcpy(y, pt.y_end, sizeof y);
       }
     }
-    if (st == CYLSTAB_OK)
+    if (rc == CLI_OK && st == CYLSTAB_OK)
       st = cylstab_trajectory_sample(&model, a.speed.nu, y, a.samples, a.g.dt_s,
                                      &io, &tr, &diag);
-    if (st != CYLSTAB_OK)
+    if (rc == CLI_OK && st != CYLSTAB_OK)
       rc = cli_lib_error(&ctx, st, &diag);
   }
   size_t clipped = 0;

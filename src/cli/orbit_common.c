@@ -65,11 +65,27 @@ int cli_orbit_setup_par(const cli_ctx *ctx, const char *key, double nu,
   return CLI_OK;
 }
 
+int cli_orbit_start_state(const cli_ctx *ctx, cli_orbit_env *env, double p,
+                          const cli_start *start, double y[CYLSTAB_NSTATE]) {
+  if (env->pm == NULL)
+    return cli_start_state(ctx, &env->model, p, start, y);
+  cylstab_diag diag;
+  cylstab_diag_clear(&diag);
+  if (cylstab_parmodel_set(env->pm, p, &diag) != CYLSTAB_OK)
+    return cli_error(ctx, CLI_USAGE, "%s = %.10g: %s", env->pm->key, p,
+                     diag.message);
+  return cli_start_state(ctx, &env->pm->model, env->pm->nu, start, y);
+}
+
 int cli_orbit_from_sim(const cli_ctx *ctx, cli_orbit_env *env, double nu,
-                       const double *y0, cylstab_orbit *o) {
+                       const cli_start *start, cylstab_orbit *o) {
   cylstab_diag diag;
   cylstab_diag_clear(&diag);
   memset(o, 0, sizeof *o);
+  double y0[CYLSTAB_NSTATE];
+  int rc = cli_orbit_start_state(ctx, env, nu, start, y0);
+  if (rc != CLI_OK)
+    return rc;
   int st = cylstab_periodic_guess_sim(env->s, nu, y0, o, &diag);
   if (st == CYLSTAB_DIVERGED)
     return cli_error(ctx, CLI_FAIL,

@@ -35,10 +35,16 @@ void cli_orbit_teardown(cli_orbit_env *env);
 int cli_orbit_setup_par(const cli_ctx *ctx, const char *key, double nu,
                         double q, cli_orbit_env *env);
 
-/* Simulate from y0 at nu, take the period from the section crossings and
- * solve; prints the error (exit code 1) on failure. */
+/* The state of start at the ODE's parameter p (nu, or with --par the
+ * KEY at the fixed speed: the conversion of Euler angles is made with the
+ * model at KEY = p). Prints the error (cli_start_state). */
+int cli_orbit_start_state(const cli_ctx *ctx, cli_orbit_env *env, double p,
+                          const cli_start *start, double y[CYLSTAB_NSTATE]);
+
+/* Simulate from start at nu, take the period from the section crossings
+ * and solve; prints the error (exit code 1) on failure. */
 int cli_orbit_from_sim(const cli_ctx *ctx, cli_orbit_env *env, double nu,
-                       const double *y0, cylstab_orbit *o);
+                       const cli_start *start, cylstab_orbit *o);
 
 /* Start at the Hopf point of the trivial equilibrium on [a, b] nearest to
  * nu0 (cylstab_stability_hopf_model, grid hopf_step, refined to hopf_tol):
