@@ -286,15 +286,6 @@ int cli_require(const cli_ctx *ctx, const char *arg, const char *message) {
   return CLI_OK;
 }
 
-int cli_parse_y0(const cli_ctx *ctx, const char *arg,
-                 double y0[CYLSTAB_NSTATE]) {
-  for (int k = 0; k < CYLSTAB_NSTATE; k++)
-    y0[k] = k == CYLSTAB_BETA ? 0.01 : 0.0;
-  if (arg == NULL)
-    return CLI_OK;
-  return cli_parse_vector(ctx, "--y0", arg, CYLSTAB_NSTATE, y0);
-}
-
 int cli_parse_start(const cli_ctx *ctx, const char *y0_arg,
                     const char *euler_arg, cli_start *out) {
   cylstab_model_start_default((cylstab_model_kind)ctx->params.model, &out->s);

@@ -159,12 +159,6 @@ int cli_model_init(const cli_ctx *ctx, cylstab_model *model);
  * NULL, CLI_OK otherwise. */
 int cli_require(const cli_ctx *ctx, const char *arg, const char *message);
 
-/* The initial state of a simulation: --y0 LIST (CYLSTAB_NSTATE numbers) when
- * arg is not NULL, else all zero but beta = 0.01. Prints the error and
- * returns CLI_USAGE on bad input. */
-int cli_parse_y0(const cli_ctx *ctx, const char *arg,
-                 double y0[CYLSTAB_NSTATE]);
-
 /* The start of a motion on the command line: --y0 LIST (the state),
  * --y0-euler LIST (the body's Euler angles and rates theta, theta', gamma,
  * gamma', psi, psi', converted to the state at each speed it starts, by

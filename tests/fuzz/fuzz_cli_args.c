@@ -31,14 +31,15 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   cli_init(&ctx, "fuzz", argc);
   int rc = CLI_OK;
   if (mode == 0) {
-    const char *nu = NULL, *out = NULL, *y0 = NULL;
+    const char *nu = NULL, *out = NULL, *y0 = NULL, *y0e = NULL;
     int quiet = 0;
-    const cli_opt opts[] = {CLI_ARG("nu", &nu), CLI_ARG("out", &out),
-                            CLI_ARG("y0", &y0), CLI_FLAG("quiet", &quiet),
-                            CLI_OPTS_END};
+    const cli_opt opts[] = {
+        CLI_ARG("nu", &nu),        CLI_ARG("out", &out),
+        CLI_ARG("y0", &y0),        CLI_ARG("y0-euler", &y0e),
+        CLI_FLAG("quiet", &quiet), CLI_OPTS_END};
     if (!cli_parse(&ctx, argc, argv, opts, "usage: fuzz\n", &rc)) {
-      double y[CYLSTAB_NSTATE];
-      cli_parse_y0(&ctx, y0, y);
+      cli_start start;
+      cli_parse_start(&ctx, y0, y0e, &start);
       cylstab_speed s;
       cli_resolve_speed(&ctx, nu, NULL, 0, &s, NULL);
     }
