@@ -8,11 +8,13 @@
 #                   binaries in parallel, one log each in build/tests/)
 #   make test-slow  the long cases, tests/slow/test_*.c, which `make test`
 #                   does not run (CI runs both)
+#   make python     the Python package build/python/cylstab (import it with
+#                   PYTHONPATH=build/python; docs/python.md)
 #   make man        the man pages build/man/cylstab.1, cylstab-VERB.1
 #   make install    PREFIX=/usr/local DESTDIR= : bin, lib, include, pkg-config
 #                   files, man pages, docs and their figures, share/cylstab
-#                   (default.ini, the gnuplot scripts);  make uninstall
-#                   removes them
+#                   (default.ini, the gnuplot scripts), the Python package
+#                   (PYTHONDIR);  make uninstall  removes them
 #   make map        the default regime map: results/map.csv, results/mode_map.png
 #   make chart      the default regime chart over (nu, Jy): results/chart.csv,
 #                   results/regime_chart.png
@@ -84,7 +86,7 @@ CORE_SO := $(BUILD)/libcylstab_core.so.$(VERSION)
 SO      := $(BUILD)/libcylstab.so.$(VERSION)
 BIN     := bin/cylstab
 
-.PHONY: all deps mpi-deps mpi test test-slow tests-build man install uninstall \
+.PHONY: all deps mpi-deps mpi python test test-slow tests-build man install uninstall \
         map chart bench asan clean format FORCE
 .SECONDARY:
 all: $(BIN) $(CORE_LIB) $(LIB) $(CORE_SO) $(SO)
@@ -101,7 +103,10 @@ mpi-deps:
 NEEDED := /usr/include/cvode/cvode.h /usr/include/kinsol/kinsol.h \
           /usr/include/lapacke.h /usr/include/ini.h /usr/include/cmocka.h \
           /usr/include/cjson/cJSON.h /usr/include/fftw3.h /usr/include/nlopt.h /usr/bin/gnuplot /usr/bin/help2man \
-          /usr/bin/groff /usr/bin/pkg-config /usr/bin/python3
+          /usr/bin/groff /usr/bin/pkg-config /usr/bin/python3 \
+          /usr/lib/python3/dist-packages/numpy/__init__.py \
+          /usr/lib/python3/dist-packages/pytest/__init__.py \
+          /usr/lib/python3/dist-packages/matplotlib/__init__.py
 MISSING := $(filter-out $(wildcard $(NEEDED)),$(NEEDED))
 ifneq ($(MISSING),)
 DEPS_FIRST := deps
@@ -146,6 +151,34 @@ $(SO): SO_LIBS := $(LDLIBS_CORE) $(LDLIBS_CYL)
 $(BIN): $(CLI_OBJ) $(LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_LDFLAGS) $(CLI_OBJ) $(LIB) $(LDLIBS) -o $@
+
+# ---- the Python package (docs/python.md) ----
+# build/python/cylstab: the package (python/cylstab/*.py) and _cylstab.so,
+# the tool's verbs (the CLI's objects, position-independent, but main)
+# behind a flat entry for ctypes (python/cylstab_py.c), linked against
+# libcylstab.so. The build tree's copy finds the library in build/ (its
+# rpath $ORIGIN/../..); `make install` links another for the installed
+# tree (PY_RPATH, from PYTHONDIR to LIBDIR). PYTHONPATH=build/python
+# imports it from the build tree.
+PY_BUILD := $(BUILD)/python/cylstab
+PY_SRC   := $(wildcard python/cylstab/*.py)
+PY_FILES := $(PY_SRC:python/cylstab/%=$(PY_BUILD)/%)
+CLI_PIC  := $(patsubst %.c,$(BUILD)/pic/%.o,$(filter-out src/cli/main.c,$(CLI_SRC))) \
+            $(BUILD)/pic/python/cylstab_py.o
+PY_SO    := $(PY_BUILD)/_cylstab.so
+PY_LINK   = $(CC) -shared $(ALL_LDFLAGS) $(CLI_PIC) -L$(BUILD) -lcylstab -lcjson -lm
+
+$(BUILD)/pic/python/%.o: ALL_CPPFLAGS += -Isrc/cli
+
+python: $(PY_SO) $(PY_FILES)
+
+$(PY_BUILD)/%.py: python/cylstab/%.py
+	@mkdir -p $(dir $@)
+	cp $< $@
+
+$(PY_SO): $(CLI_PIC) $(SO)
+	@mkdir -p $(dir $@)
+	$(PY_LINK) -Wl,-rpath,'$$ORIGIN/../..' -o $@
 
 # ---- the MPI tool ----
 # src/mpi/ compiled with Open MPI's wrapper (told to use $(CC)), linked with
@@ -205,7 +238,10 @@ TEST_BINS := $(TESTS) $(CORE_TESTS)
 CHECK_LOGS := $(BUILD)/tests/layers.log $(BUILD)/tests/tree.log \
               $(BUILD)/tests/man.log $(BUILD)/tests/example.log
 LONG_LOGS := $(BUILD)/tests/test_cli_mpi.log $(BUILD)/tests/test_cli_grid.log
-TEST_LOGS := $(filter $(LONG_LOGS),$(TEST_BINS:=.log)) \
+# the Python package's tests (pytest, tests/python), started first with
+# the longest
+PY_LOG := $(BUILD)/tests/python.log
+TEST_LOGS := $(PY_LOG) $(filter $(LONG_LOGS),$(TEST_BINS:=.log)) \
              $(filter-out $(LONG_LOGS),$(TEST_BINS:=.log)) $(CHECK_LOGS)
 PYTHON  ?= /usr/bin/python3
 RUN_ONE = CYLSTAB_BIN=$(BIN) CYLSTAB_MPI_BIN=$(TEST_MPI) \
@@ -220,6 +256,18 @@ $(BUILD)/tests/%.log: $(BUILD)/tests/% $(BIN) FORCE
 	@$(RUN_ONE) $@ $<
 
 $(BUILD)/tests/test_cli_mpi.log $(BUILD)/tests/slow/test_cli_mpi.log: $(TEST_MPI)
+
+# pytest on the package in the build tree (PYTHONPATH), against the tool
+# (CYLSTAB_BIN); -p no:cacheprovider: nothing written into the tree
+# Under make asan the interpreter, not instrumented, starts with the
+# sanitizer's runtime preloaded (it must come first), without leak reports
+# (the interpreter's own at exit) and without the quarantine of freed
+# memory (which the leak test's resident size would count).
+PY_SAN_ENV = $(if $(findstring address,$(SANITIZE)),LD_PRELOAD=$$($(CC) \
+  -print-file-name=libasan.so) ASAN_OPTIONS=detect_leaks=0:quarantine_size_mb=0)
+$(PY_LOG): python $(BIN) FORCE
+	@$(PY_SAN_ENV) PYTHONPATH=$(abspath $(BUILD)/python) $(RUN_ONE) $@ \
+	  $(PYTHON) -m pytest -q -p no:cacheprovider tests/python
 
 $(BUILD)/tests/layers.log: FORCE
 	@mkdir -p $(dir $@)
@@ -289,7 +337,21 @@ $(BUILD)/%.pc: mk/%.pc.in $(VERSION_H) FORCE
 	  -e 's|@INCLUDEDIR@|$(call pc_dir,$(INCLUDEDIR))|; s|@VERSION@|$(VERSION)|' \
 	  $< > $@.tmp && mv $@.tmp $@
 
-install: all man $(PC_FILES)
+# The Python package's directory for PREFIX: Debian's own for /usr
+# (/usr/lib/python3/dist-packages) and for /usr/local
+# (/usr/local/lib/python3.X/dist-packages), both on Debian's sys.path;
+# PREFIX/lib/python3.X/site-packages otherwise (then PYTHONPATH names it).
+PYTHONDIR ?= $(shell $(PYTHON) mk/pydir.py $(PREFIX))
+PY_INST   := $(BUILD)/python-install/_cylstab.so
+PY_RPATH   = $(shell $(PYTHON) -c 'import os, sys; print(os.path.relpath(sys.argv[1], sys.argv[2]))' $(LIBDIR) $(PYTHONDIR)/cylstab)
+
+# the installed copy finds libcylstab.so in LIBDIR, relative to itself (so
+# that a staged tree, DESTDIR, works where it is)
+$(PY_INST): $(CLI_PIC) $(SO) FORCE
+	@mkdir -p $(dir $@)
+	$(PY_LINK) -Wl,-rpath,'$$ORIGIN/$(PY_RPATH)' -o $@
+
+install: all $(CORE_LIB) man $(PC_FILES) python $(PY_INST)
 	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(LIBDIR) $(DESTDIR)$(PCDIR) \
 	  $(DESTDIR)$(INCLUDEDIR)/cylstab/core $(DESTDIR)$(INCLUDEDIR)/cylstab/cylinder \
 	  $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(DOCDIR)/docs/figures \
@@ -313,6 +375,9 @@ install: all man $(PC_FILES)
 	install -m 644 docs/figures/* $(DESTDIR)$(DOCDIR)/docs/figures/
 	install -m 644 analyses/default.ini $(DESTDIR)$(DATADIR)/
 	install -m 644 plots/*.gp plots/*.awk $(DESTDIR)$(DATADIR)/plots/
+	install -d $(DESTDIR)$(PYTHONDIR)/cylstab
+	install -m 644 $(PY_FILES) $(DESTDIR)$(PYTHONDIR)/cylstab/
+	install -m 755 $(PY_INST) $(DESTDIR)$(PYTHONDIR)/cylstab/_cylstab.so
 
 # Removes what install put there (the man pages: cylstab.1 and every
 # cylstab-*.1), then the folders left empty (rmdir -p: a folder that still
@@ -326,6 +391,7 @@ uninstall:
 	rm -rf $(DESTDIR)$(INCLUDEDIR)/cylstab
 	rm -f $(DESTDIR)$(MANDIR)/man1/cylstab.1 $(DESTDIR)$(MANDIR)/man1/cylstab-*.1
 	rm -rf $(DESTDIR)$(DOCDIR) $(DESTDIR)$(DATADIR)
+	rm -rf $(DESTDIR)$(PYTHONDIR)/cylstab
 	@for d in $(DESTDIR)$(PCDIR) $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(BINDIR) \
 	  $(DESTDIR)$(INCLUDEDIR); do \
 	  rmdir -p $$d 2>/dev/null || :; \

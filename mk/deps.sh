@@ -6,7 +6,9 @@
 #                      the libraries (NLopt for fit), cmocka, gnuplot, help2man (man pages
 #                      from the --help texts), groff (the man-page test),
 #                      pkg-config (the example built against the install),
-#                      python3 (the tests' strict CSV and JSON reader)
+#                      python3 (the tests' strict CSV and JSON reader),
+#                      python3-numpy (the Python package), python3-pytest
+#                      (its tests), python3-matplotlib (its example)
 #   sh mk/deps.sh ci   also clang (CI builds with gcc and clang)
 #   sh mk/deps.sh mpi  Open MPI alone, for `make mpi` (bin/cylstab-mpi): the
 #                      library and bin/cylstab do not need it
@@ -16,7 +18,7 @@
 #                           its Archer tool, for `make tsan`
 #   sh mk/deps.sh valgrind  valgrind, for `make valgrind`
 set -u
-PKGS="libsundials-dev liblapacke-dev libopenblas-dev libinih-dev libnlopt-dev libcmocka-dev libcjson-dev libfftw3-dev gnuplot-nox help2man groff-base pkgconf python3"
+PKGS="libsundials-dev liblapacke-dev libopenblas-dev libinih-dev libnlopt-dev libcmocka-dev libcjson-dev libfftw3-dev gnuplot-nox help2man groff-base pkgconf python3 python3-numpy python3-pytest python3-matplotlib"
 [ "${1:-}" = ci ] && PKGS="$PKGS clang libclang-rt-dev libomp-dev valgrind"
 [ "${1:-}" = fuzz ] && PKGS="clang libclang-rt-dev"
 [ "${1:-}" = tsan ] && PKGS="clang libclang-rt-dev libomp-dev"

@@ -2,8 +2,9 @@
 # Reads the logs tests/run_one.sh wrote and prints one line per log, then
 # the whole log of every one that failed, then the closing line
 # "N passed, N failed" (", N skipped" when cases were skipped) over all of
-# them. A cmocka log counts its cases; any other check counts as one test,
-# passed when it exited 0. A binary that exited non-zero without reporting
+# them. A cmocka log counts its cases, and so does a pytest log (its
+# closing line); any other check counts as one test, passed when it exited
+# 0. A binary that exited non-zero without reporting
 # a failure (a crash, a sanitizer) counts as one failure more. Exit status
 # non-zero on any failure.
 passed=0
@@ -24,6 +25,22 @@ for log in "$@"; do
   p=$(sed -n 's/^\[  PASSED  \] \([0-9]*\) test.*/\1/p' "$log" | tail -n 1)
   f=$(sed -n 's/^\[  FAILED  \] \([0-9]*\) test.*/\1/p' "$log" | tail -n 1)
   s=$(sed -n 's/^\[  SKIPPED \] \([0-9]*\) test.*/\1/p' "$log" | tail -n 1)
+  if [ -z "$p$f$s" ]; then
+    # pytest's closing line: "N failed, N passed, N skipped, N errors in S s"
+    # (each part when not 0), errors (a test that could not run) counted
+    # as failures
+    line=$(grep -E '^=* *[0-9]+ (passed|failed|skipped|errors?|deselected)' \
+             "$log" | grep -E ' in [0-9.]+s' | tail -n 1)
+    if [ -n "$line" ]; then
+      count() { echo " $line" | sed -n "s/.*[^0-9]\([0-9][0-9]*\) $1.*/\1/p"; }
+      p=$(count passed)
+      p=${p:-0}
+      s=$(count skipped)
+      f=$(( $(count failed | grep . || echo 0) + $(count error | grep . || echo 0) ))
+      # none failed: empty, so that a non-zero exit still counts as one
+      [ "$f" = 0 ] && f=""
+    fi
+  fi
   if [ -z "$p$f$s" ]; then
     # a check, not a cmocka binary
     if [ "${rc:-1}" = 0 ]; then p=1; else f=1; fi

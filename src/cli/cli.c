@@ -23,6 +23,20 @@ static int stdout_errno;
  * for --out -): cli_close_stdout does not report it a second time */
 static int stdout_reported;
 
+/* The verb run by cli_embed_run on this thread, or NULL (the tool): what
+ * it would print goes into it instead (each thread of the program that
+ * embeds the tool runs its own verb). */
+static _Thread_local cli_embed *embedded;
+
+void cli_embed_begin(cli_embed *e) { embedded = e; }
+void cli_embed_end(void) { embedded = NULL; }
+
+int cli_embedded(void) { return embedded != NULL; }
+
+const volatile sig_atomic_t *cli_embed_cancel(void) {
+  return embedded != NULL ? embedded->cancel : NULL;
+}
+
 void cli_init(cli_ctx *ctx, const char *verb, int argc) {
   memset(ctx, 0, sizeof *ctx);
   ctx->verb = verb;
@@ -63,7 +77,8 @@ int cli_error(const cli_ctx *ctx, int code, const char *fmt, ...) {
   vsnprintf(msg, sizeof msg, fmt, ap);
   va_end(ap);
   cli_escape_controls(msg, sizeof msg);
-  fprintf(stderr, "cylstab: %s: %s\n", ctx->verb, msg);
+  if (embedded == NULL)
+    fprintf(stderr, "cylstab: %s: %s\n", ctx->verb, msg);
   if (code != CLI_OK && ctx->rep != NULL && ctx->rep->err_code == 0) {
     ctx->rep->err_code = code;
     memcpy(ctx->rep->err_msg, msg, sizeof msg);
@@ -117,6 +132,55 @@ void cli_json_error_write(FILE *f, const char *message, int code) {
   fprintf(f, "\", \"exit\": %d}\n", code);
 }
 
+static void free_ctx(cli_ctx *ctx) {
+  free(ctx->sets);
+  ctx->sets = NULL;
+  free(ctx->rep);
+  ctx->rep = NULL;
+}
+
+/* cli_finish for cli_embed_run: the outcome into the embedder's record,
+ * nothing printed. */
+static int embed_finish(cli_ctx *ctx, int rc) {
+  cli_embed *e = embedded;
+  cli_report *r = ctx->rep;
+  if (r != NULL && rc != CLI_USAGE)
+    snprintf(e->notes, sizeof e->notes, "%s", r->notes);
+  if (r != NULL && r->result != NULL) {
+    cJSON *j = r->result;
+    r->result = NULL;
+    if (rc != CLI_OK)
+      cJSON_Delete(j);
+    else {
+      char *txt = NULL;
+      size_t len = 0;
+      FILE *f = open_memstream(&txt, &len);
+      int bad = f == NULL || cli_json_write(j, f) != 0;
+      if (f == NULL)
+        cJSON_Delete(j);
+      if (f != NULL && fclose(f) != 0)
+        bad = 1;
+      if (bad) {
+        free(txt);
+        txt = NULL;
+        rc = cli_error(ctx, CLI_FAIL, "out of memory (printing the JSON)");
+      }
+      e->json = txt;
+    }
+  }
+  e->code = rc;
+  if (rc != CLI_OK) {
+    if (r != NULL && r->err_code != 0)
+      snprintf(e->message, sizeof e->message, "%s", r->err_msg);
+    else
+      snprintf(e->message, sizeof e->message, "failed (exit code %d)", rc);
+    free(e->json);
+    e->json = NULL;
+  }
+  free_ctx(ctx);
+  return rc;
+}
+
 int cli_finish(cli_ctx *ctx, int rc) {
   if (rc == CLI_STOP)
     rc = CLI_OK;
@@ -124,6 +188,8 @@ int cli_finish(cli_ctx *ctx, int rc) {
     return rc;
   ctx->finished = 1;
   cli_report *r = ctx->rep;
+  if (embedded != NULL)
+    return embed_finish(ctx, rc);
   if (r != NULL && rc != CLI_USAGE && r->notes[0] != '\0')
     fputs(r->notes, stderr);
   if (r != NULL && r->result != NULL) {
@@ -144,10 +210,7 @@ int cli_finish(cli_ctx *ctx, int rc) {
   errno = 0;
   if (fflush(stdout) != 0 && stdout_errno == 0)
     stdout_errno = errno != 0 ? errno : EIO;
-  free(ctx->sets);
-  ctx->sets = NULL;
-  free(ctx->rep);
-  ctx->rep = NULL;
+  free_ctx(ctx);
   return rc;
 }
 
@@ -537,6 +600,54 @@ int cli_check_out(const cli_ctx *ctx, const char *path) {
   return out_kind(ctx, path, &st, &exists) < 0 ? CLI_USAGE : CLI_OK;
 }
 
+/* The new file's mode: the replaced file's (st) and, if allowed, its
+ * owner; 0666 less the umask for a new one (st NULL). */
+static void set_mode(int fd, const struct stat *st) {
+  if (st != NULL) {
+    /* failing to give the file away is normal for a non-root user
+     * (rename's own semantics) */
+    fchmod(fd, st->st_mode & 07777);
+    if ((st->st_uid != geteuid() || st->st_gid != getegid()) &&
+        fchown(fd, st->st_uid, st->st_gid) != 0)
+      fchmod(fd, st->st_mode & 0777);
+  } else {
+    mode_t mask = umask(0);
+    umask(mask);
+    fchmod(fd, 0666 & ~mask);
+  }
+}
+
+/* A regular file's temporary for cli_embed_run: its own name (out->tmp
+ * malloc'd, out->slot 0), no signal handler and no entry in the table of
+ * the tool's process: the embedding program owns the signals, and a
+ * failure removes the temporary (cli_out_abort). */
+static int open_embedded(const cli_ctx *ctx, const char *path,
+                         const struct stat *st, size_t len, cli_out *out) {
+  if (len > PATH_MAX || (out->tmp = malloc(len)) == NULL) {
+    cli_out_abort(out);
+    return cli_error(ctx, CLI_USAGE, "--out %s: %s", path,
+                     len > PATH_MAX ? "the name is too long" : "out of memory");
+  }
+  snprintf(out->tmp, len, "%s.tmp.XXXXXX", out->target);
+  int fd = mkstemp(out->tmp);
+  if (fd < 0) {
+    int e = errno;
+    free(out->tmp);
+    out->tmp = NULL;
+    cli_out_abort(out);
+    return cli_error(ctx, CLI_USAGE, "--out %s: cannot create the file: %s",
+                     path, strerror(e));
+  }
+  set_mode(fd, st);
+  out->f = fdopen(fd, "w");
+  if (out->f == NULL) {
+    close(fd);
+    cli_out_abort(out);
+    return cli_error(ctx, CLI_FAIL, "--out %s: fdopen failed", path);
+  }
+  return CLI_OK;
+}
+
 int cli_out_open(const cli_ctx *ctx, const char *path, cli_out *out) {
   memset(out, 0, sizeof *out);
   struct stat st;
@@ -574,6 +685,8 @@ int cli_out_open(const cli_ctx *ctx, const char *path, cli_out *out) {
     return cli_error(ctx, CLI_USAGE, "--out %s: %s", path, strerror(e));
   }
   size_t len = strlen(out->target) + sizeof ".tmp.XXXXXX";
+  if (embedded != NULL)
+    return open_embedded(ctx, path, exists ? &st : NULL, len, out);
   int slot = 0;
   while (slot < CLI_OUT_MAX_PENDING && pending_armed[slot])
     slot++;
@@ -601,18 +714,7 @@ int cli_out_open(const cli_ctx *ctx, const char *path, cli_out *out) {
   }
   out->slot = slot + 1;
   out->tmp = pending_tmp[slot];
-  if (exists) {
-    /* the replaced file's mode and, if allowed, owner; failing to give the
-     * file away is normal for a non-root user (rename's own semantics) */
-    fchmod(fd, st.st_mode & 07777);
-    if ((st.st_uid != geteuid() || st.st_gid != getegid()) &&
-        fchown(fd, st.st_uid, st.st_gid) != 0)
-      fchmod(fd, st.st_mode & 0777);
-  } else {
-    mode_t mask = umask(0);
-    umask(mask);
-    fchmod(fd, 0666 & ~mask);
-  }
+  set_mode(fd, exists ? &st : NULL);
   out->f = fdopen(fd, "w");
   if (out->f == NULL) {
     close(fd);
@@ -660,6 +762,8 @@ int cli_out_commit(const cli_ctx *ctx, cli_out *out) {
   }
   if (out->slot > 0)
     pending_armed[out->slot - 1] = 0; /* renamed: nothing left to remove */
+  else
+    free(out->tmp); /* cli_embed_run's own name (NULL otherwise) */
   free(out->path);
   free(out->target);
   memset(out, 0, sizeof *out);
@@ -683,6 +787,9 @@ void cli_out_abort(cli_out *out) {
   if (out->slot > 0 && pending_armed[out->slot - 1]) {
     unlink(out->tmp);
     pending_armed[out->slot - 1] = 0;
+  } else if (out->slot == 0 && out->tmp != NULL) {
+    unlink(out->tmp); /* cli_embed_run's own name */
+    free(out->tmp);
   }
   free(out->path);
   free(out->target);
@@ -706,4 +813,6 @@ int cli_close_stdout(const char *verb, int rc) {
   return rc != CLI_OK ? rc : CLI_FAIL;
 }
 
-int cli_stderr_is_tty(void) { return isatty(STDERR_FILENO); }
+int cli_stderr_is_tty(void) {
+  return embedded == NULL && isatty(STDERR_FILENO);
+}

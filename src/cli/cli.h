@@ -45,6 +45,7 @@
 #include "cylstab/cylinder/params.h"
 
 #include <cjson/cJSON.h>
+#include <signal.h>
 #include <stdio.h>
 
 /* Exit codes. CLI_STOP is not one: a parse function returns it when the
@@ -397,5 +398,41 @@ int cli_resolve_speed_range(const cli_ctx *ctx, const char *nu_name,
                             const char *nu_arg, const char *velocity_name,
                             const char *velocity_arg, cli_step_rule rule,
                             const char *why_no_step, cli_speed_range *out);
+
+/* ---- the tool inside another program (the Python package) ----
+ *
+ * cli_embed_run runs a verb as `cylstab VERB ARGS...` would, on the calling
+ * thread, and prints nothing: no error line, no note, no progress bar, no
+ * summary on standard error, no JSON on standard output. What the verb
+ * would have printed is in *e: its exit code (0, 1 solver failure, 2 bad
+ * input), the first failure's message (as after "cylstab: VERB: "), the
+ * notes, and the JSON result of a verb run with --json. Output files are
+ * written as the tool writes them (a temporary renamed over the name),
+ * without the tool's signal handlers: the embedding program owns its
+ * signals. When *cancel (may be NULL) becomes non-zero, a map (over the
+ * speeds or a grid) stops before its next speed or row with exit code 1.
+ * Threads may run verbs side by side, each its own. */
+typedef struct cli_embed {
+  const volatile sig_atomic_t *cancel; /* in */
+  int code;                            /* out: the exit code */
+  char message[1024];                  /* out: "" when code is 0 */
+  char notes[2048]; /* out: "cylstab: VERB: note: ..." lines */
+  char *json;       /* out: malloc'd, or NULL */
+} cli_embed;
+
+/* argv[0] is the verb's name. Returns e->code; an unknown verb is exit
+ * code 2 with the tool's message. */
+int cli_embed_run(int argc, char **argv, cli_embed *e);
+
+/* What cli_embed_run does around the verb: the thread's output goes into
+ * e from begin to end. */
+void cli_embed_begin(cli_embed *e);
+void cli_embed_end(void);
+
+/* The calling thread runs a verb for cli_embed_run. */
+int cli_embedded(void);
+
+/* cli_embed_run's cancel flag on this thread, or NULL. */
+const volatile sig_atomic_t *cli_embed_cancel(void);
 
 #endif

@@ -384,6 +384,7 @@ static int map_run(const cli_ctx *ctx, map_args *a, cli_out *out,
     a->mo.progress = progress_1d;
     a->mo.progress_user = b;
   }
+  a->mo.cancel = cli_embed_cancel(); /* NULL in the tool: a signal kills */
   cylstab_diag diag;
   cylstab_diag_clear(&diag);
   int st = cylstab_map_run(&model, &a->mo, map, &diag);
@@ -556,8 +557,10 @@ static int map_print(const cli_ctx *ctx, const map_args *a, cli_out *out,
   int rc = cli_out_commit(ctx, out);
   if (rc != CLI_OK)
     return rc;
-  cylstab_map_write_summary(map, a->mo.hyst_tol, stderr);
-  print_depths(a, map);
+  if (!cli_embedded()) {
+    cylstab_map_write_summary(map, a->mo.hyst_tol, stderr);
+    print_depths(a, map);
+  }
   if (ctx->json)
     rc = cli_print_json(ctx, map_summary_json(a, map));
   return rc;
@@ -680,17 +683,22 @@ static int grid_run(cli_ctx *ctx, map_args *a, const cli_map_driver *drv) {
   }
   print_scan(ctx, jpath, g->n_rows, &scan);
   bar b = {now_s(), 0.0, 0, g->n_rows};
-  cylstab_mapgrid_run_opts ro = {a->threads, NULL, NULL, &stop_signal};
+  /* embedded, the caller's flag stops the run and the signals are its own */
+  int embedded = cli_embedded();
+  cylstab_mapgrid_run_opts ro = {a->threads, NULL, NULL,
+                                 embedded ? cli_embed_cancel() : &stop_signal};
   if (!a->quiet && cli_stderr_is_tty()) {
     ro.progress = progress_grid;
     ro.progress_user = &b;
   }
   struct sigaction old[N_STOP_SIGNALS];
   stop_signal = 0;
-  catch_signals(old);
+  if (!embedded)
+    catch_signals(old);
   cylstab_mapgrid_report rep;
   st = drv->run(g, &ctx->params, &a->mo, &ro, j, &rep, &diag, drv->user);
-  restore_signals(old);
+  if (!embedded)
+    restore_signals(old);
   if (b.drawn && st != CYLSTAB_OK)
     fputc('\n', stderr);
   a->resumed = rep.n_resumed;
@@ -739,7 +747,7 @@ static int grid_run(cli_ctx *ctx, map_args *a, const cli_map_driver *drv) {
     } else
       rc = cli_out_commit(ctx, &out);
   }
-  if (rc == CLI_OK)
+  if (rc == CLI_OK && !embedded)
     print_summaries(g, j);
   /* kept for --resume, unless complete or holding nothing this run did not
    * create (an interruption before the first row) */

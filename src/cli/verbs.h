@@ -2,6 +2,8 @@
 #ifndef CYLSTAB_CLI_VERBS_H
 #define CYLSTAB_CLI_VERBS_H
 
+#include <stddef.h>
+
 typedef struct cli_verb {
   const char *name;
   int (*run)(int argc, char **argv);
@@ -23,5 +25,13 @@ int cli_cmd_regime(int argc, char **argv);
 int cli_cmd_record(int argc, char **argv);
 int cli_cmd_compare(int argc, char **argv);
 int cli_cmd_fit(int argc, char **argv);
+
+/* Every verb, in the order of `cylstab --help`. */
+extern const cli_verb cli_verbs[];
+extern const size_t cli_n_verbs;
+
+/* "unknown verb 'NAME' (accepted: ...)" into msg (cap bytes), control
+ * bytes escaped. */
+void cli_unknown_verb(const char *name, char *msg, size_t cap);
 
 #endif
