@@ -297,6 +297,36 @@ static void fit_should_report_an_unmeetable_target(void **state) {
   free(r);
 }
 
+/* A stop requested (opts.cancel set, as a signal handler or another
+ * thread would): no point evaluated, CYLSTAB_INTERRUPTED with the reason,
+ * on one thread and on two (the population evaluated side by side). */
+static void fit_should_stop_on_request(void **state) {
+  (void)state;
+  cylstab_params p;
+  cylstab_params_default(&p);
+  cylstab_fit_target t;
+  cylstab_diag d;
+  assert_int_equal(load_text("cancel.ini",
+                             "[free]\nJy = 0.04:0.08\n[observed]\n"
+                             "beating = 2.36\n",
+                             &p, &t, &d),
+                   CYLSTAB_OK);
+  static volatile sig_atomic_t stop = 1;
+  for (int threads = 1; threads <= 2; threads++) {
+    cylstab_fit_opts o;
+    cylstab_fit_opts_default(&o);
+    o.max_evals = 1000;
+    o.threads = threads;
+    o.cancel = &stop;
+    cylstab_fit_result *r = malloc(sizeof *r);
+    assert_non_null(r);
+    cylstab_diag_clear(&d);
+    assert_int_equal(cylstab_fit_run(&t, &p, &o, r, &d), CYLSTAB_INTERRUPTED);
+    assert_string_equal(d.message, "stopped on request");
+    free(r);
+  }
+}
+
 /* The same seed: the same best set, misfit, evaluations and profiles on
  * one and on two threads (the population, the polish starts and the
  * profiles' fits run side by side on two). */
@@ -361,6 +391,7 @@ int main(void) {
       cmocka_unit_test(rest_should_never_count_as_yaw_only),
       cmocka_unit_test(fit_should_report_an_unmeetable_target),
       cmocka_unit_test(fit_should_not_depend_on_the_threads),
+      cmocka_unit_test(fit_should_stop_on_request),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -477,6 +477,7 @@ int cli_cmd_fit(int argc, char **argv) {
       a.o.progress = progress;
       a.o.progress_user = &ps;
     }
+    a.o.cancel = cli_embed_cancel(); /* NULL in the tool: a signal kills */
     cylstab_diag d;
     cylstab_diag_clear(&d);
     int st = a.n_sample > 0

@@ -159,8 +159,23 @@ static void report(fit_ctx *c, double f) {
   }
 }
 
+/* A stop was requested (opts->cancel). */
+static int cancelled(const fit_ctx *c) {
+  return c->opts != NULL && c->opts->cancel != NULL && *c->opts->cancel != 0;
+}
+
+static int stop_requested(cylstab_diag *d) {
+  return cylstab_diag_set(d, CYLSTAB_INTERRUPTED, "fit", 0,
+                          "stopped on request");
+}
+
 static double evaluate_u(fit_ctx *c, const double *u_full,
                          cylstab_fit_eval *ev) {
+  if (cancelled(c)) {
+    if (c->status == CYLSTAB_OK)
+      c->status = stop_requested(&c->diag);
+    return HUGE_VAL;
+  }
   double x[CYLSTAB_FIT_MAX_FREE];
   for (size_t i = 0; i < c->t->n_free; i++)
     x[i] = cylstab_fit_unscale(&c->t->free[i], u_full[i]);
@@ -336,10 +351,13 @@ static int eval_points(fit_ctx *c, const double *U, size_t m, double *f) {
     for (size_t j = 0; j < d; j++)
       x[j] = cylstab_fit_unscale(&c->t->free[j], U[(size_t)i * d + j]);
     cylstab_diag_clear(&dg[i]);
-    cylstab_fit_eval *ev = malloc(sizeof *ev);
-    st[i] = ev == NULL ? CYLSTAB_ERR_NOMEM
-                       : cylstab_fit_evaluate(c->t, c->base, x,
-                                              par ? 1 : c->threads, ev, &dg[i]);
+    int stop = cancelled(c);
+    cylstab_fit_eval *ev = stop ? NULL : malloc(sizeof *ev);
+    st[i] = stop ? stop_requested(&dg[i])
+            : ev == NULL
+                ? CYLSTAB_ERR_NOMEM
+                : cylstab_fit_evaluate(c->t, c->base, x, par ? 1 : c->threads,
+                                       ev, &dg[i]);
     f[i] = st[i] == CYLSTAB_OK ? ev->misfit : HUGE_VAL;
     free(ev);
   }

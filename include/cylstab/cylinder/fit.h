@@ -120,6 +120,7 @@
 #include "cylstab/core/errors.h"
 #include "cylstab/cylinder/params.h"
 
+#include <signal.h>
 #include <stddef.h>
 #include <stdio.h>
 
@@ -291,6 +292,10 @@ typedef struct cylstab_fit_opts {
   size_t local_starts;   /* polish starts (3) */
   cylstab_fit_progress_fn progress;
   void *progress_user;
+  /* may be NULL; when *cancel becomes non-zero (a signal handler, another
+   * thread) no further point is evaluated and the fit returns
+   * CYLSTAB_INTERRUPTED */
+  const volatile sig_atomic_t *cancel;
 } cylstab_fit_opts;
 
 void cylstab_fit_opts_default(cylstab_fit_opts *o);
