@@ -277,9 +277,17 @@ def simulate(nu=None, t_end=None, dt_out=None, y0=None, *, velocity=None,
              set=None, params=None, out=None, summary=False, **options):
     """`cylstab simulate`: the trajectory (columns tau, theta, dtheta, gamma,
     dgamma, beta, dbeta, t_s, wx, wy, wz). dt_out defaults to 0.1 (the
-    tool's), y0 to the default start."""
+    tool's), y0 to the default start.
+
+    With format="gy521" (and its options: samples, dt_s, bias, noise,
+    seed, ...) a synthetic gyroscope record is written to out (required)
+    and the JSON summary returned."""
     argv = _options(params=params, set=set, nu=nu, velocity=velocity,
                     t_end=t_end, dt_out=dt_out, y0=y0, **options)
+    if options.get("format") == "gy521":
+        if out is not None:
+            argv += ["--out", os.fspath(out)]
+        return run("simulate", *argv, "--json")
     return _table("simulate", argv, out, summary)
 
 

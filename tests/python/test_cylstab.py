@@ -114,6 +114,78 @@ def test_simulate_should_have_the_csv_columns():
     assert t["beta"][0] == 0.01
 
 
+def table_should_be_the_csv(table, path):
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    assert list(table.dtype.names) == rows[0]
+    assert len(table) == len(rows) - 1
+    for row, rec in zip(rows[1:], table):
+        for text, name in zip(row, rows[0]):
+            assert same_cell(text, rec[name].item()), (name, text, rec[name])
+
+
+def without(d, *keys):
+    return {k: v for k, v in d.items() if k not in keys}
+
+
+def test_orbit_should_be_the_tools_json():
+    assert cylstab.orbit(2.28) == cli_json("orbit", "--nu", "2.28")
+
+
+def test_continue_branch_should_be_the_tools_csv_and_json(tmp_path):
+    path = tmp_path / "c.csv"
+    want = cli_json("continue", "--from", "hopf", "--nu0", "2.876", "--nu",
+                    "2.8:2.9", "--out", str(path))
+    table, summary = cylstab.continue_branch("hopf", nu0=2.876, nu=(2.8, 2.9),
+                                             summary=True)
+    table_should_be_the_csv(table, path)
+    assert summary == without(want, "file")
+    # the branch starts at the roll pair's Hopf point
+    assert round(summary["hopf"]["nu"], 10) == 2.8760564458
+    assert table.dtype["n_unstable"] == np.int64
+
+
+def test_curve_should_be_the_tools_csv(tmp_path):
+    path = tmp_path / "h.csv"
+    want = cli_json("curve", "hopf", "--nu0", "2.87", "--par", "mu", "--range",
+                    "1.5:2.5", "--out", str(path))
+    table, summary = cylstab.curve("hopf", nu0=2.87, par="mu",
+                                   range=(1.5, 2.5), summary=True)
+    table_should_be_the_csv(table, path)
+    assert summary == without(want, "file")
+
+
+def test_spectrum_should_be_the_tools_csv(tmp_path):
+    path = tmp_path / "s.csv"
+    cli_json("spectrum", "--nu", "1:2:0.25", "--out", str(path))
+    table_should_be_the_csv(cylstab.spectrum((1, 2, 0.25)), path)
+
+
+TARGET = ("[free]\ndelta = 10:400\n[observed]\n"
+          "edge.constant-roll.beating = 2.30\n")
+
+
+def test_fit_should_be_the_tools_json(tmp_path):
+    target = tmp_path / "t.ini"
+    target.write_text(TARGET)
+    got = cylstab.fit(str(target), max_evals=8, no_profiles=True)
+    want = cli_json("fit", "--target", str(target), "--max-evals", "8",
+                    "--no-profiles")
+    # the same fit but for its wall time
+    assert without(got, "seconds", "seconds_fit") == without(
+        want, "seconds", "seconds_fit")
+    assert got["evaluations"] == 8
+
+
+def test_record_should_be_the_tools_json(tmp_path):
+    rec = tmp_path / "r.txt"
+    truth = cylstab.simulate(2.28, format="gy521", samples=3000, seed=1,
+                             out=rec)
+    assert truth["regime"] == "constant-roll"
+    assert cylstab.record(rec, 2.28) == cli_json("record", str(rec), "--nu",
+                                                 "2.28")
+
+
 # ---- errors ----
 
 def test_bad_input_should_raise_input_error_with_the_tools_message(capfd):
@@ -228,6 +300,17 @@ def test_keyboard_interrupt_should_stop_a_long_map(tmp_path, par):
     assert set(os.listdir(tmp_path)) == before
     # and the next call runs as usual
     assert cylstab.regime(1.0)["regime"] == "yaw-only"
+
+
+def test_keyboard_interrupt_should_stop_a_long_fit(tmp_path):
+    target = tmp_path / "t.ini"
+    target.write_text(TARGET)
+    timer = interrupt_soon()
+    with pytest.raises(KeyboardInterrupt) as e:
+        # 5000 evaluations, about 0.1 s each: stopped before the next one
+        cylstab.fit(str(target), max_evals=5000, no_profiles=True)
+    timer.join()
+    assert str(e.value) == "fit: stopped on request"
 
 
 # ---- reference counts, memory ----
