@@ -13,6 +13,8 @@
 #    (examples/Makefile) against the staged headers and shared library,
 #    runs with that library (ldd says so) and exits 0: its Hopf point and
 #    l1 agree with the closed forms;
+#  - the Python package imports from the stage (PYTHONPATH) and computes
+#    with the staged library;
 #  - `make uninstall` removes every file it installed, and says nothing of
 #    an error (no "Error ... (ignored)" for a folder left in place).
 set -u
@@ -106,6 +108,28 @@ if make --no-print-directory -s -C examples OUT="$out" CC="${CC:-cc}" \
 else
   fail "examples/brusselator.c does not build against the installed tree"
 fi
+
+# The Python package: imported from the stage with PYTHONPATH alone (no
+# LD_LIBRARY_PATH: its _cylstab.so finds the staged libcylstab.so.1 by its
+# rpath), the Hopf points of the defaults computed with it. Under make asan
+# the interpreter needs the sanitizer's runtime first.
+py=${CYLSTAB_PYTHON:-/usr/bin/python3}
+pydir=$("$py" mk/pydir.py "$prefix")
+case ${SANITIZE:-} in
+  *address*) preload=$(${CC:-cc} -print-file-name=libasan.so) ;;
+  *) preload= ;;
+esac
+got=$(env -u LD_LIBRARY_PATH PYTHONPATH="$stage$pydir" PYTHONDONTWRITEBYTECODE=1         ${preload:+LD_PRELOAD=$preload ASAN_OPTIONS=detect_leaks=0} "$py" -c '
+import cylstab
+print(cylstab.__file__)
+print(" ".join("%.10f" % p["nu"] for p in cylstab.hopf((0.5, 3.5))))
+print([l.split()[-1] for l in open("/proc/self/maps") if "libcylstab.so" in l][0])
+' 2>&1) || fail "the staged Python package does not import: $got"
+echo "python: $got" | tr '\n' ' '; echo
+case $got in
+  *"$stage$pydir/cylstab/__init__.py"*"1.4513396143 2.8760564458"*"$stage$prefix/lib/libcylstab.so"*) ;;
+  *) fail "the staged Python package: $got" ;;
+esac
 
 un=$(make --no-print-directory uninstall DESTDIR="$stage" PREFIX="$prefix" 2>&1) ||
   fail "make uninstall failed: $un"

@@ -15,10 +15,10 @@ fail() { echo "tree: $*"; status=1; }
 # (git ls-files works in a clone; outside git, find).
 if git rev-parse --git-dir >/dev/null 2>&1; then
   files=$(git ls-files --cached --others --exclude-standard -- README.md LICENSE \
-            Makefile docs src include tests analyses plots examples mk .ci |
+            Makefile docs src include tests analyses plots examples mk .ci python |
           while read -r f; do [ -f "$f" ] && echo "$f"; done)
 else
-  files=$(find README.md LICENSE Makefile docs src include tests analyses plots \
+  files=$(find README.md LICENSE Makefile docs src include tests analyses plots python \
             examples mk .ci -type f 2>/dev/null)
 fi
 # (this file names the patterns it looks for, so it is left out)

@@ -344,3 +344,24 @@ def test_ten_thousand_calls_should_leak_nothing():
     # 40 MiB here; the allocator's own slack stays far below 2 MiB
     assert len(gc.get_objects()) - objects < 100
     assert rss_kib() - rss < 2048
+
+
+# ---- the example ----
+
+def test_section4_example_should_draw_its_figure(tmp_path):
+    # examples/python/section4.py on a coarse grid (31 speeds, both sweeps,
+    # both models): the PNG and the beating bands it reports
+    png = tmp_path / "s4.png"
+    here = os.path.dirname(os.path.abspath(__file__))
+    script = os.path.join(here, "..", "..", "examples", "python", "section4.py")
+    p = subprocess.run([sys.executable, script, "--step", "0.1", "--threads",
+                        "1", "--out", str(png)], capture_output=True,
+                       text=True, check=False)
+    assert p.returncode == 0, p.stderr
+    assert p.stderr == ""
+    lines = p.stdout.splitlines()
+    assert lines[0].startswith("system (10): beating (up sweep) ")
+    assert lines[1].startswith("large-angle model: beating (up sweep) ")
+    assert lines[2] == "wrote " + str(png)
+    with open(png, "rb") as f:
+        assert f.read(8) == b"\x89PNG\r\n\x1a\n"
