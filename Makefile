@@ -166,7 +166,7 @@ PY_FILES := $(PY_SRC:python/cylstab/%=$(PY_BUILD)/%)
 CLI_PIC  := $(patsubst %.c,$(BUILD)/pic/%.o,$(filter-out src/cli/main.c,$(CLI_SRC))) \
             $(BUILD)/pic/python/cylstab_py.o
 PY_SO    := $(PY_BUILD)/_cylstab.so
-PY_LINK   = $(CC) -shared $(ALL_LDFLAGS) $(CLI_PIC) -L$(BUILD) -lcylstab -lcjson -lm
+PY_LINK   = $(CC) -shared -Wl,-z,defs $(ALL_LDFLAGS) $(CLI_PIC) -L$(BUILD) -lcylstab -lcjson -lm
 
 $(BUILD)/pic/python/%.o: ALL_CPPFLAGS += -Isrc/cli
 

@@ -39,7 +39,7 @@ import threading
 import numpy as np
 
 __all__ = [
-    "CylstabError", "InputError", "SolverError", "run",
+    "CylstabError", "InputError", "SolverError", "run", "read_csv",
     "params", "simulate", "stability", "hopf", "equilibria", "regime",
     "orbit", "continue_branch", "curve", "map", "spectrum", "classify",
     "record", "compare", "fit",
