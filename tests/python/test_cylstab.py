@@ -186,6 +186,35 @@ def test_record_should_be_the_tools_json(tmp_path):
                                                  "2.28")
 
 
+def test_velocity_and_lists_should_be_the_tools_options(tmp_path):
+    # a range in m/s (each end and the step divided by sqrt(g l)), a
+    # list of numbers as a,b,c
+    path = tmp_path / "v.csv"
+    cli_json("map", "--velocity", "8.0:8.4:0.2", "--out", str(path))
+    table_should_be_the_csv(cylstab.map(velocity=(8.0, 8.4, 0.2)), path)
+    assert cylstab.hopf(velocity=(2, 10)) == cli_json("hopf", "--velocity",
+                                                      "2:10")
+    path = tmp_path / "s.csv"
+    cli_json("simulate", "--nu", "1", "--t-end", "2", "--y0",
+             "0,0,0,0,0.02,0", "--out", str(path))
+    t = cylstab.simulate(1, 2, y0=[0, 0, 0, 0, 0.02, 0])
+    table_should_be_the_csv(t, path)
+    assert t["beta"][0] == 0.02
+
+
+def test_a_failed_run_should_leave_out_as_it_was(tmp_path):
+    out = tmp_path / "m.csv"
+    out.write_text("the previous file\n")
+    with pytest.raises(cylstab.InputError):
+        cylstab.map((2.5, 2.6, 0.02), sweep="sideways", out=out)
+    timer = interrupt_soon()
+    with pytest.raises(KeyboardInterrupt):
+        cylstab.map((0.5, 3.5, 0.0005), out=out)
+    timer.join()
+    assert out.read_text() == "the previous file\n"
+    assert os.listdir(tmp_path) == ["m.csv"]
+
+
 # ---- errors ----
 
 def test_bad_input_should_raise_input_error_with_the_tools_message(capfd):
