@@ -342,6 +342,19 @@ def test_keyboard_interrupt_should_stop_a_long_fit(tmp_path):
     assert str(e.value) == "fit: stopped on request"
 
 
+def test_an_interrupted_grid_should_resume_to_the_same_table(tmp_path):
+    out = tmp_path / "g.csv"
+    grid = dict(nu=(1.5, 3.0, 0.01), par={"Jy": (0.04, 0.08, 0.01)})
+    timer = interrupt_soon()
+    with pytest.raises(KeyboardInterrupt):
+        cylstab.map(**grid, out=out)
+    timer.join()
+    table, summary = cylstab.map(**grid, out=out, resume=True, summary=True)
+    assert summary["resumed_rows"] + summary["computed_rows"] == 5
+    assert table.tobytes() == cylstab.map(**grid).tobytes()
+    assert os.listdir(tmp_path) == ["g.csv"]
+
+
 # ---- reference counts, memory ----
 
 def rss_kib():
