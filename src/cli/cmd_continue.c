@@ -91,7 +91,12 @@ static const char *help =
     "\"ok\", \"reason\"}],\n"
     "                    \"hopf\" (--from hopf), \"points\", "
     "\"newton_iters\",\n"
-    "                    \"failed_steps\"}\n" CLI_COMMON_HELP
+    "                    \"failed_steps\"}\n";
+
+/* The rest of the help (one string would pass the 4095 characters C
+ * compilers must support). */
+static const char *help_tail =
+    CLI_COMMON_HELP
     "\nWithout --json the special points are printed one a line. A branch "
     "that stops\nbefore the range ends (Newton failure below cont_ds_min) "
     "is written up to there\nand reported as a failure (exit code 1).\n";
@@ -196,7 +201,9 @@ static int continue_parse(cli_ctx *ctx, int argc, char **argv,
   };
   int rc = CLI_OK;
   /* --from and --direction are checked before the parameters are loaded */
-  if (cli_parse_options(ctx, argc, argv, opts, help, &rc))
+  char full[8192];
+  snprintf(full, sizeof full, "%s%s", help, help_tail);
+  if (cli_parse_options(ctx, argc, argv, opts, full, &rc))
     return rc == CLI_OK ? CLI_STOP : rc;
   if (from == NULL || (strcmp(from, "sim") != 0 && strcmp(from, "hopf") != 0))
     return cli_error(ctx, CLI_USAGE, "--from sim|hopf is required%s%s%s",
