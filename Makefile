@@ -486,4 +486,4 @@ clean:
 
 -include $(CORE_OBJ:.o=.d) $(CYL_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(CORE_PIC:.o=.d) \
   $(CYL_PIC:.o=.d) $(CORE_TESTS:=.d) $(TESTS:=.d) $(SLOW_TESTS:=.d) $(BENCHES:=.d) \
-  $(MPI_OBJ:.o=.d)
+  $(MPI_OBJ:.o=.d) $(CLI_PIC:.o=.d)
