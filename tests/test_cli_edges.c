@@ -161,6 +161,40 @@ static void unbounded_requests_should_be_refused_up_front(void **state) {
   assert_int_not_equal(stat(in_dir("s.csv"), &st), 0);
 }
 
+/* The steps of map_step a speed may take were not bounded: regime --set
+ * map_step=1e-6 held 7.5 GB and ran past 120 s (map_step=1e-9: "out of
+ * memory (100000000001 samples)", exit 1); settle_t_max = 1e12 likewise, a
+ * grid whose rows set map_step too. Now settle_t_max / map_step + 1 steps
+ * per speed (2e+10 at the default 20000 tau) are held against
+ * series_max_rows before any work, and the samples of regime's rates and
+ * of a simulated GY-521 record too (--samples 1e6 with series_max_rows =
+ * 1000; --rate-span 120 s at 0.017 s is 7060 samples). */
+static void map_steps_should_be_bounded_up_front(void **state) {
+  (void)state;
+  const char *const *bound =
+      W("settle_t_max = 20000 at map_step = 1e-06", "2e+10 steps per speed",
+        "series_max_rows = 10000000");
+  expect(2, bound, "regime --nu 2.28 --set map_step=1e-6");
+  expect(2, bound, "map --nu 2:2.1:0.1 --set map_step=1e-6 --quiet --out %s",
+         in_dir("m.csv"));
+  expect(2, W("settle_t_max = 1e+12", "series_max_rows"),
+         "map --nu 2:2.1:0.1 --set settle_t_max=1e12 --quiet --out %s",
+         in_dir("m.csv"));
+  expect(2, W("map_step=1e-05: settle_t_max = 20000", "series_max_rows"),
+         "map --nu 2:2.1:0.1 --par map_step=1e-5:0.1:0.05 --quiet --out %s",
+         in_dir("m.csv"));
+  expect(2, W("--samples 1000000", "series_max_rows = 1000"),
+         "simulate --format gy521 --nu 2.28 --samples 1000000 --set "
+         "series_max_rows=1000 --out %s",
+         in_dir("g.txt"));
+  expect(2, W("--rate-span 120 (the default)", "7.06e+03 samples",
+              "series_max_rows = 1000"),
+         "regime --nu 2.28 --set series_max_rows=1000");
+  struct stat st;
+  assert_int_not_equal(stat(in_dir("m.csv"), &st), 0);
+  assert_int_not_equal(stat(in_dir("g.txt"), &st), 0);
+}
+
 /* A bound raised to its largest accepted value still names itself: the
  * keys accepted values past the library's own limits (a scan of 1e7
  * points, 1e8 samples of an integration or points of a grid), which then
@@ -434,6 +468,7 @@ int main(void) {
       cmocka_unit_test(
           derived_and_degenerate_parameters_should_be_reported_honestly),
       cmocka_unit_test(unbounded_requests_should_be_refused_up_front),
+      cmocka_unit_test(map_steps_should_be_bounded_up_front),
       cmocka_unit_test(raised_bounds_should_still_be_named),
       cmocka_unit_test(silently_accepted_input_should_be_refused),
       cmocka_unit_test(classify_should_read_in_linear_time),

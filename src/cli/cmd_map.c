@@ -351,6 +351,13 @@ static int map_parse(cli_ctx *ctx, int argc, char **argv, map_args *a) {
         CLI_OK)
       return rc;
   }
+  if (n_pars == 0) { /* a grid checks every row below */
+    cylstab_diag diag;
+    cylstab_diag_clear(&diag);
+    int st = cylstab_map_opts_check(mo, &diag);
+    if (st != CYLSTAB_OK)
+      return cli_lib_error(ctx, st, &diag);
+  }
   if (a->resume && n_pars == 0)
     return cli_error(ctx, CLI_USAGE,
                      "--resume continues a grid run (--par); a map over the "

@@ -251,6 +251,13 @@ static int regime_parse(cli_ctx *ctx, int argc, char **argv, regime_args *a) {
     return rc;
   if (a->span > 1e5)
     return cli_error(ctx, CLI_USAGE, "--rate-span %s: at most 1e5 s", span_arg);
+  if (ceil(a->span / RATE_DT) + 1.0 > (double)ctx->params.series_max_rows)
+    return cli_error(ctx, CLI_USAGE,
+                     "--rate-span %s: %.3g samples of %g s, more than "
+                     "series_max_rows = %ld",
+                     span_arg != NULL ? span_arg : "120 (the default)",
+                     ceil(a->span / RATE_DT) + 1.0, RATE_DT,
+                     ctx->params.series_max_rows);
   if (ctx->params.aero == CYLSTAB_AERO_PRINTED && a->floquet)
     return cli_error(ctx, CLI_USAGE,
                      "--floquet needs a C^1 right-hand side: aero = printed "

@@ -167,6 +167,10 @@ static int gy_parse(cli_ctx *ctx, int argc, char **argv, gy_args *a) {
   if (n_arg != NULL) {
     if ((rc = parse_count(ctx, "--samples", n_arg, 16, 1e7, &v)) != CLI_OK)
       return rc;
+    if (v > (double)ctx->params.series_max_rows)
+      return cli_error(ctx, CLI_USAGE,
+                       "--samples %s: more than series_max_rows = %ld", n_arg,
+                       ctx->params.series_max_rows);
     a->samples = (size_t)v;
   }
   if (dt_arg != NULL &&

@@ -34,6 +34,7 @@ void cylstab_map_opts_set_params(const cylstab_params *p, cylstab_map_opts *o) {
   o->order = (int)p->map_order;
   o->hyst_tol = p->hyst_tol;
   o->predict = (int)p->map_predict;
+  o->max_samples = p->series_max_rows > 0 ? (size_t)p->series_max_rows : 0;
   cylstab_periodic_opts_from_params(p, &o->periodic);
   o->periodic.sim_transient = 0.0; /* the map hands on a settled state */
   cylstab_classify_opts_from_params(p, &o->classify);
@@ -547,6 +548,25 @@ static void worker_close(worker *w) {
   memset(w, 0, sizeof *w);
 }
 
+/* The steps of map_step one speed may take, bounded up front: the settling
+ * runs up to settle_t_max (the brute force over t_fixed), and its windows
+ * are stored at every step. */
+static int check_samples(const cylstab_map_opts *o, cylstab_diag *diag) {
+  if (o->max_samples == 0)
+    return CYLSTAB_OK;
+  int fixed = o->t_fixed > 0.0;
+  double t = fixed ? o->t_fixed : o->classify.settle_t_max;
+  double n = ceil(t / o->h * (1.0 - 1e-12)) + 1.0;
+  if (!(n <= (double)o->max_samples))
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "map", 0,
+                            "%s = %g at map_step = %g: %.3g steps per speed, "
+                            "more than series_max_rows = %zu (raise map_step "
+                            "or series_max_rows)",
+                            fixed ? "the brute-force window" : "settle_t_max",
+                            t, o->h, n, o->max_samples);
+  return CYLSTAB_OK;
+}
+
 /* Most speeds a warm sweep to one speed may take. */
 #define SPEED_MAX_STEPS 100000
 
@@ -567,6 +587,9 @@ int cylstab_map_speed(const cylstab_model *model, const cylstab_map_opts *o,
                             "settle_window = %g must hold at least 10 steps "
                             "of map_step = %g",
                             o->classify.settle_window, o->h);
+  int chk = check_samples(o, diag);
+  if (chk != CYLSTAB_OK)
+    return chk;
   size_t k = 0;
   if (sweep) {
     double steps = ceil(fabs(nu - nu_from) / o->nu_step - GRID_END_TOL);
@@ -651,6 +674,9 @@ int cylstab_map_opts_check(const cylstab_map_opts *o, cylstab_diag *diag) {
                             "settle_window = %g must hold at least 10 steps "
                             "of map_step = %g",
                             o->classify.settle_window, o->h);
+  int chk = check_samples(o, diag);
+  if (chk != CYLSTAB_OK)
+    return chk;
   double span = cylstab_classify_min_span(&o->classify);
   if (o->t_fixed > 0.0 && o->t_fixed < span)
     return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "map", 0,

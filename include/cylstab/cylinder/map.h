@@ -82,6 +82,10 @@ typedef struct cylstab_map_opts {
   double h;        /* step (map_step) */
   int order;       /* sweeps: 0 RK4, k > 0 Adams-Bashforth-Moulton (abm.h) */
   double t_fixed;  /* > 0: brute force over [0, t_fixed] */
+  size_t max_samples; /* most steps of map_step one speed may take:
+                       * settle_t_max / h (t_fixed / h for the brute force)
+                       * + 1 above it is refused (series_max_rows); 0 = no
+                       * bound */
   double hyst_tol; /* relative roll-amplitude difference */
   int predict;     /* secant predictor on the roll section */
   int floquet;     /* cross-check periodic verdicts with shooting */
@@ -111,9 +115,10 @@ void cylstab_map_opts_from_params(const cylstab_params *p,
                                   cylstab_map_opts *out);
 
 /* The members of o that come from a parameter set (h, order, hyst_tol,
- * predict, periodic, classify) from p, the others (grid, sweep, threads,
- * t_fixed, floquet, y0, y0_euler, progress, cancel) left as they are: the
- * options of one row of a grid whose parameter may be a setting of the map. */
+ * predict, max_samples, periodic, classify) from p, the others (grid,
+ * sweep, threads, t_fixed, floquet, y0, y0_euler, progress, cancel) left as
+ * they are: the options of one row of a grid whose parameter may be a
+ * setting of the map. */
 void cylstab_map_opts_set_params(const cylstab_params *p, cylstab_map_opts *o);
 
 /* Why a warm sweep started a speed from y0 (cylstab_map_point.restart). */
