@@ -103,6 +103,52 @@ static void cli_fit_should_say_first_what_no_set_reproduces(void **state) {
   cJSON_Delete(j);
 }
 
+/* Every candidate failing was presented as a result: with delta = 1e-12
+ * and diverge_bound = 1e300 every map's right-hand side fails at nu = 2.2
+ * (test_cli_edges: map_failure_should_name_the_speed_once), yet fit said
+ * "best: Jy = ...", exit 0, and wrote --out (so with mass = 1e-300, mu =
+ * 1e300, Jy = 1e-300). Now exit 1 with the reason, no --out, also for
+ * --sample; and where only some fail (mass over 1e-300:2 on a log scale:
+ * the light half diverges at once) the JSON counts them. */
+static void cli_fit_should_fail_when_no_candidate_can_be_evaluated(
+    void **state) {
+  (void)state;
+  char t[256], o[256];
+  snprintf(t, sizeof t, "%s", support_cli_path(&cli, "failing.ini"));
+  snprintf(o, sizeof o, "%s", support_cli_path(&cli, "failing_best.ini"));
+  write_file(t, "[free]\nJy = 0.05:0.07\n[observed]\nconstant-roll = 2.2\n"
+                "[fit]\nsweep = up\n");
+  const char *modes[] = {"--max-evals 8 --no-profiles", "--sample 4",
+                         "--max-evals 8 --quick"};
+  for (size_t i = 0; i < 3; i++) {
+    assert_int_equal(support_cli_run(&cli,
+                                     "fit --target %s %s --set delta=1e-12 "
+                                     "--set diverge_bound=1e300 --out %s",
+                                     t, modes[i], o),
+                     1);
+    assert_non_null(strstr(cli.err, "cylstab: fit: no candidate could be "
+                                    "evaluated"));
+    assert_non_null(strstr(cli.err, "right-hand side failed"));
+    assert_string_equal(cli.out, "");
+    assert_int_not_equal(access(o, F_OK), 0);
+  }
+  write_file(t, "[free]\nmass = 1e-300:2\n[observed]\nconstant-roll = "
+                "2.2\n[fit]\nsweep = up\n");
+  assert_int_equal(support_cli_run(&cli,
+                                   "fit --target %s --max-evals 8 "
+                                   "--no-profiles --json",
+                                   t),
+                   0);
+  cJSON *j = cJSON_Parse(cli.out);
+  assert_non_null(j);
+  double failed = support_json_num(j, "evaluations_failed");
+  assert_true(failed >= 1.0 && failed < support_json_num(j, "evaluations"));
+  const cJSON *first = cJSON_GetObjectItem(j, "failed_first");
+  assert_true(cJSON_IsString(first));
+  assert_non_null(strstr(first->valuestring, "failed"));
+  cJSON_Delete(j);
+}
+
 /* --out: a parameter file that --params reads back to the best set. */
 static void
 cli_fit_should_write_the_best_set_as_a_parameter_file(void **state) {
@@ -261,6 +307,7 @@ int main(void) {
       cmocka_unit_test(cli_fit_should_refuse_bad_targets_writing_nothing),
       cmocka_unit_test(cli_fit_should_say_first_what_no_set_reproduces),
       cmocka_unit_test(cli_fit_should_write_the_best_set_as_a_parameter_file),
+      cmocka_unit_test(cli_fit_should_fail_when_no_candidate_can_be_evaluated),
       cmocka_unit_test(
           cli_fit_should_give_the_same_result_on_one_and_two_threads),
       cmocka_unit_test(cli_fit_should_show_progress_on_a_terminal_only),

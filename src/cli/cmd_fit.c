@@ -80,9 +80,10 @@ static const char *help =
     "observations:\n"
     "                    [{key, nu, want, got, ok, residual, how, text}], "
     "unmet,\n"
-    "                    evaluations, seconds, profiles: [{key, verdict, "
-    "lo, hi,\n"
-    "                    points}], determined}\n";
+    "                    evaluations, evaluations_failed, failed_first, "
+    "seconds,\n"
+    "                    profiles: [{key, verdict, lo, hi, points}], "
+    "determined}\n";
 
 /* The rest of the help (one string would pass the 4095 characters C
  * compilers must support). */
@@ -90,7 +91,7 @@ static const char *help_tail =
     CLI_COMMON_HELP
     "\nAn unmet observation at the best set: the first line says \"no "
     "parameter set\nwithin the bounds reproduces: ...; closest: ...\", "
-    "exit 0, reproduced false.\n";
+    "exit 0, reproduced false.\nNo candidate evaluated: exit 1, no --out.\n";
 
 typedef struct fit_args {
   const char *target, *out, *seed, *max_evals, *threads, *global, *sample;
@@ -345,6 +346,10 @@ static cJSON *fit_json(const cli_ctx *ctx, const fit_args *a,
   }
   cJSON_AddNumberToObject(j, "evaluations", (double)r->evaluations);
   cJSON_AddNumberToObject(j, "evaluations_fit", (double)r->evaluations_fit);
+  cJSON_AddNumberToObject(j, "evaluations_failed",
+                          (double)r->evaluations_failed);
+  if (r->evaluations_failed > 0)
+    cJSON_AddStringToObject(j, "failed_first", r->failed_note);
   cJSON_AddNumberToObject(j, "seconds", r->seconds);
   cJSON_AddNumberToObject(j, "seconds_fit", r->seconds_fit);
   cJSON_AddNumberToObject(j, "seed", (double)a->o.seed);
@@ -458,6 +463,9 @@ static void print_text(const fit_args *a, const cylstab_fit_result *r) {
          r->evaluations - r->evaluations_fit, r->seconds, r->seconds_fit,
          r->evaluations_fit > 0 ? r->seconds_fit / (double)r->evaluations_fit
                                 : 0.0);
+  if (r->evaluations_failed > 0)
+    printf("not evaluated: %zu of the %zu candidates (the first: %s)\n",
+           r->evaluations_failed, r->evaluations, r->failed_note);
 }
 
 int cli_cmd_fit(int argc, char **argv) {

@@ -116,6 +116,25 @@ static void lhs_fill(size_t n, size_t d, unsigned long long *s, size_t *perm,
   }
 }
 
+/* The candidates that could not be evaluated (cylstab_fit_eval.failed):
+ * how many, and why the first of them (in the order the evaluations are
+ * recorded, the same for any threads). */
+typedef struct fail_count {
+  size_t n;
+  char note[256];
+} fail_count;
+
+static void fail_add(fail_count *fc, const char *note) {
+  if (fc->n++ == 0)
+    snprintf(fc->note, sizeof fc->note, "%s", note);
+}
+
+static void fail_merge(fail_count *to, const fail_count *from) {
+  if (from->n > 0 && to->n == 0)
+    snprintf(to->note, sizeof to->note, "%s", from->note);
+  to->n += from->n;
+}
+
 /* One optimization over some of the scaled coordinates. */
 typedef struct fit_ctx {
   const cylstab_fit_target *t;
@@ -125,6 +144,7 @@ typedef struct fit_ctx {
   size_t idx[CYLSTAB_FIT_MAX_FREE]; /* optimized coordinate -> free index */
   double u[CYLSTAB_FIT_MAX_FREE];   /* the full scaled point (held ones) */
   size_t evals, budget;
+  fail_count failed; /* over every evaluation of the context */
   int stage;
   double best_f;
   double best_u[CYLSTAB_FIT_MAX_FREE];
@@ -183,6 +203,7 @@ static double evaluate_u(fit_ctx *c, const double *u_full,
   cylstab_diag_clear(&d);
   int st = cylstab_fit_evaluate(c->t, c->base, x, c->threads, ev, &d);
   if (st != CYLSTAB_OK) {
+    ev->failed = 0; /* an error, not a candidate that failed */
     if (c->status == CYLSTAB_OK) {
       c->status = st;
       c->diag = d;
@@ -198,6 +219,8 @@ static double evaluate_u(fit_ctx *c, const double *u_full,
 static void record(fit_ctx *c, const double *u, double f,
                    const cylstab_fit_eval *ev) {
   c->evals++;
+  if (ev != NULL && ev->failed)
+    fail_add(&c->failed, ev->note);
   if (f < c->best_f) {
     c->best_f = f;
     memcpy(c->best_u, u, c->t->n_free * sizeof *u);
@@ -338,9 +361,11 @@ static int eval_points(fit_ctx *c, const double *U, size_t m, double *f) {
   size_t d = c->t->n_free;
   int *st = malloc(m * sizeof *st);
   cylstab_diag *dg = malloc(m * sizeof *dg);
-  if (st == NULL || dg == NULL) {
+  fail_count *fl = calloc(m, sizeof *fl);
+  if (st == NULL || dg == NULL || fl == NULL) {
     free(st);
     free(dg);
+    free(fl);
     return CYLSTAB_ERR_NOMEM;
   }
   long m_l = (long)m;
@@ -359,6 +384,8 @@ static int eval_points(fit_ctx *c, const double *U, size_t m, double *f) {
                 : cylstab_fit_evaluate(c->t, c->base, x, par ? 1 : c->threads,
                                        ev, &dg[i]);
     f[i] = st[i] == CYLSTAB_OK ? ev->misfit : HUGE_VAL;
+    if (st[i] == CYLSTAB_OK && ev->failed)
+      fail_add(&fl[i], ev->note);
     free(ev);
   }
   for (size_t i = 0; i < m; i++) {
@@ -366,10 +393,12 @@ static int eval_points(fit_ctx *c, const double *U, size_t m, double *f) {
       c->status = st[i];
       c->diag = dg[i];
     }
+    fail_merge(&c->failed, &fl[i]);
     record(c, U + i * d, f[i], NULL);
   }
   free(st);
   free(dg);
+  free(fl);
   return c->status;
 }
 
@@ -462,6 +491,7 @@ static int crs2_lm(fit_ctx *c, const double *u0, size_t pop, size_t budget,
 typedef struct polish_job {
   double u0[CYLSTAB_FIT_MAX_FREE], f0;
   size_t budget, evals;
+  fail_count failed;
   double best_f, best_u[CYLSTAB_FIT_MAX_FREE];
   int code, status;
   cylstab_diag diag;
@@ -508,6 +538,7 @@ static void polish_run(const cylstab_fit_target *t, const cylstab_params *base,
       break;
   }
   jb->evals = used;
+  jb->failed = c->failed;
   jb->best_f = c->best_f;
   memcpy(jb->best_u, c->best_u, sizeof jb->best_u);
   free(c);
@@ -583,6 +614,7 @@ typedef struct profile_job {
   double u[CYLSTAB_FIT_MAX_FREE];
   cylstab_fit_eval ev;
   size_t evals;
+  fail_count failed;
   int status;
   cylstab_diag diag;
 } profile_job;
@@ -610,6 +642,8 @@ static void profile_run(const cylstab_fit_target *t, const cylstab_params *base,
     }
     double f = evaluate_u(c, c->u, ev);
     c->evals = 1;
+    if (f < HUGE_VAL && ev->failed)
+      fail_add(&c->failed, ev->note);
     c->best_f = f;
     c->best = *ev;
     memcpy(c->best_u, c->u, sizeof c->u);
@@ -641,6 +675,7 @@ static void profile_run(const cylstab_fit_target *t, const cylstab_params *base,
   jb->ev = c->best;
   memcpy(jb->u, c->best_u, sizeof jb->u);
   jb->evals = c->evals;
+  jb->failed = c->failed;
   free(c);
 }
 
@@ -698,14 +733,19 @@ static int profiles(const cylstab_fit_target *t, const cylstab_params *base,
   for (long j = 0; j < nj_l; j++)
     profile_run(t, base, o, best_u, 1, &done, total, &shared_best, &jobs[j]);
   int st = CYLSTAB_OK;
+  fail_count fc = {out->evaluations_failed, ""};
+  snprintf(fc.note, sizeof fc.note, "%s", out->failed_note);
   for (size_t j = 0; j < nj; j++) {
     out->evaluations += jobs[j].evals;
+    fail_merge(&fc, &jobs[j].failed);
     if (st == CYLSTAB_OK && jobs[j].status != CYLSTAB_OK) {
       st = jobs[j].status;
       if (diag != NULL)
         *diag = jobs[j].diag;
     }
   }
+  out->evaluations_failed = fc.n;
+  snprintf(out->failed_note, sizeof out->failed_note, "%s", fc.note);
   if (st != CYLSTAB_OK) {
     free(jobs);
     return st;
@@ -870,6 +910,7 @@ int cylstab_fit_run(const cylstab_fit_target *t, const cylstab_params *base,
       polish_run(t, base, o, inner, &done, b_local, &shared_best, &jobs[j]);
     for (size_t j = 0; j < nj; j++) {
       used += jobs[j].evals;
+      fail_merge(&c->failed, &jobs[j].failed);
       if (st == CYLSTAB_OK && jobs[j].status != CYLSTAB_OK) {
         st = jobs[j].status;
         c->status = st;
@@ -902,7 +943,14 @@ int cylstab_fit_run(const cylstab_fit_target *t, const cylstab_params *base,
   out->best = c->best;
   out->misfit_search = c->best_f;
   out->evaluations = out->evaluations_fit = used;
+  out->evaluations_failed = out->evaluations_failed_fit = c->failed.n;
+  snprintf(out->failed_note, sizeof out->failed_note, "%s", c->failed.note);
   free(c);
+  if (used > 0 && out->evaluations_failed == used)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_SOLVER, "fit", 0,
+                            "no candidate could be evaluated (all %zu "
+                            "failed; the first: %s)",
+                            used, out->failed_note);
   st = evaluate_exact(t, base, out->x, o->threads, &out->best, diag);
   if (st != CYLSTAB_OK)
     return st;
@@ -935,6 +983,14 @@ int cylstab_fit_sample(const cylstab_fit_target *t, const cylstab_params *base,
     free(best);
     return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "fit", 0, "out of memory");
   }
+  fail_count *fl = calloc(n, sizeof *fl);
+  if (fl == NULL) {
+    free(u);
+    free(perm);
+    free(f);
+    free(best);
+    return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "fit", 0, "out of memory");
+  }
   unsigned long long s = (unsigned long long)seed;
   lhs_fill(n, d, &s, perm, u);
   size_t done = 0;
@@ -954,6 +1010,8 @@ int cylstab_fit_sample(const cylstab_fit_target *t, const cylstab_params *base,
     int st = ev == NULL ? CYLSTAB_ERR_NOMEM
                         : cylstab_fit_evaluate(t, base, x, 1, ev, &dd);
     f[i] = st == CYLSTAB_OK ? ev->misfit : HUGE_VAL;
+    if (st == CYLSTAB_OK && ev->failed)
+      fail_add(&fl[i], ev->note);
 #pragma omp critical(cylstab_fit_sample)
     {
       if (st != CYLSTAB_OK && status == CYLSTAB_OK) {
@@ -972,8 +1030,19 @@ int cylstab_fit_sample(const cylstab_fit_target *t, const cylstab_params *base,
   for (size_t i = 1; i < n; i++)
     if (f[i] < f[ib])
       ib = i;
+  fail_count fc = {0, ""};
+  for (size_t i = 0; i < n; i++)
+    fail_merge(&fc, &fl[i]);
+  free(fl);
+  out->evaluations_failed = out->evaluations_failed_fit = fc.n;
+  snprintf(out->failed_note, sizeof out->failed_note, "%s", fc.note);
   int st = status;
-  if (st == CYLSTAB_OK) {
+  if (st == CYLSTAB_OK && fc.n == n)
+    st = cylstab_diag_set(diag, CYLSTAB_ERR_SOLVER, "fit", 0,
+                          "no candidate could be evaluated (all %zu failed; "
+                          "the first: %s)",
+                          n, fc.note);
+  else if (st == CYLSTAB_OK) {
     out->n_free = d;
     for (size_t j = 0; j < d; j++)
       out->x[j] = cylstab_fit_unscale(&t->free[j], u[ib * d + j]);

@@ -330,6 +330,10 @@ typedef struct cylstab_fit_result {
                              the profiles are compared with */
   size_t evaluations;     /* every misfit evaluated, profiles included */
   size_t evaluations_fit; /* global + local stages */
+  size_t evaluations_failed;     /* of evaluations, the candidates that could
+                                    not be evaluated (cylstab_fit_eval.failed) */
+  size_t evaluations_failed_fit; /* of evaluations_fit */
+  char failed_note[256];         /* why the first of them failed */
   double seconds;         /* wall time, fit and profiles */
   double seconds_fit;
   int nlopt_global, nlopt_local; /* NLopt's return codes */
@@ -340,8 +344,11 @@ typedef struct cylstab_fit_result {
 } cylstab_fit_result;
 
 /* The fit. CYLSTAB_ERR_INPUT for bad options; CYLSTAB_ERR_NOMEM; a
- * failure of NLopt itself as CYLSTAB_ERR_SOLVER. A target that no set
- * reproduces is a result (out->best.reproduced = 0), not an error. */
+ * failure of NLopt itself as CYLSTAB_ERR_SOLVER, and so is a fit none of
+ * whose candidates could be evaluated (the first one's reason in diag; no
+ * best set, no profiles). A target that no set reproduces is a result
+ * (out->best.reproduced = 0), not an error; candidates that failed among
+ * others that did not are counted (evaluations_failed). */
 int cylstab_fit_run(const cylstab_fit_target *t, const cylstab_params *base,
                     const cylstab_fit_opts *opts, cylstab_fit_result *out,
                     cylstab_diag *diag);
@@ -350,7 +357,8 @@ int cylstab_fit_run(const cylstab_fit_target *t, const cylstab_params *base,
  * (seeded; the same points for any threads), each evaluated with the same
  * misfit, in parallel over threads; the best into out (its misfit as the
  * search saw it in misfit_search, its observations with every edge solved
- * in best; out->evaluations = n, no profiles). */
+ * in best; out->evaluations = n, no profiles). Every point failed:
+ * CYLSTAB_ERR_SOLVER, as cylstab_fit_run. */
 int cylstab_fit_sample(const cylstab_fit_target *t, const cylstab_params *base,
                        size_t n, unsigned long seed, int threads,
                        cylstab_fit_progress_fn progress, void *progress_user,
