@@ -312,6 +312,48 @@ static void classify_should_handle_rest_directories_and_nul(void **state) {
   expect(2, W("nul.csv:3: a NUL byte"), "classify --in %s", in_dir("nul.csv"));
 }
 
+/* Files with CR line ends (old Mac) were one line to libinih: a parameter
+ * file '[damping]\rdelta = 120\r' left delta at 88, '[body]\rmass = -1\r'
+ * was exit 0; fit --target said "no free parameter", record "line 1:
+ * longer than 4094 characters". They are read as classify reads its CSV:
+ * LF, CR LF or a CR alone ends a line, the line numbers the file's. */
+static void cr_line_ends_should_end_lines(void **state) {
+  (void)state;
+  FILE *f = fopen(in_dir("cr.ini"), "w");
+  assert_non_null(f);
+  fputs("[damping]\rdelta = 120\r", f);
+  fclose(f);
+  expect(0, NULL, "params --params %s", in_dir("cr.ini"));
+  assert_non_null(strstr(out_text, "delta = 120\n"));
+  f = fopen(in_dir("crbad.ini"), "w");
+  assert_non_null(f);
+  fputs("# a body\r\n[body]\rmass = -1\r", f);
+  fclose(f);
+  expect(2, W("crbad.ini:3: mass = -1 is out of range"), "params --params %s",
+         in_dir("crbad.ini"));
+  f = fopen(in_dir("crtarget.ini"), "w");
+  assert_non_null(f);
+  fputs("[free]\rJy = 0.05:0.07\r[observed]\rconstant-roll = 2.2\r"
+        "[fit]\rsweep = up\rstep = 0\r",
+        f);
+  fclose(f);
+  expect(2, W("crtarget.ini:7", "step"), "fit --target %s",
+         in_dir("crtarget.ini"));
+  expect(0, NULL, "simulate --format gy521 --nu 2.28 --samples 2000 --out %s",
+         in_dir("lf.txt"));
+  char cmd[512], lf[1 << 16];
+  snprintf(cmd, sizeof cmd, "tr '\\n' '\\r' < %s > %s", in_dir("lf.txt"),
+           in_dir("cr.txt"));
+  assert_int_equal(system(cmd), 0);
+  expect(0, NULL, "record %s --nu 2.28", in_dir("lf.txt"));
+  snprintf(lf, sizeof lf, "%s", out_text);
+  expect(0, NULL, "record %s --nu 2.28", in_dir("cr.txt"));
+  /* the same analysis but for the file's name on the first line */
+  assert_non_null(strchr(lf, '\n'));
+  assert_non_null(strchr(out_text, '\n'));
+  assert_string_equal(strchr(out_text, '\n'), strchr(lf, '\n'));
+}
+
 /* simulate writes the values of a motion decayed below the smallest
  * normal double in the shortest form that reads back (-2.84e-309), and
  * classify refused its own output as "subnormal"; a gyroscope record
@@ -475,6 +517,7 @@ int main(void) {
       cmocka_unit_test(classify_should_handle_rest_directories_and_nul),
       cmocka_unit_test(messages_should_escape_control_bytes),
       cmocka_unit_test(readers_should_read_subnormal_numbers),
+      cmocka_unit_test(cr_line_ends_should_end_lines),
       cmocka_unit_test(record_reader_should_refuse_what_is_not_a_record),
       cmocka_unit_test(tiny_speeds_should_be_refused_naming_the_option),
       cmocka_unit_test(hostile_values_should_be_named_in_one_short_line),

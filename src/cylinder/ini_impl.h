@@ -20,7 +20,9 @@ typedef struct cylstab_ini_lines {
 } cylstab_ini_lines;
 
 /* libinih's reader (ini_parse_stream's reader, stream = a
- * cylstab_ini_lines *): one whole line per call (its buffer, num bytes,
+ * cylstab_ini_lines *): one whole line per call, ended by LF, CR LF or a
+ * CR alone (a file saved with old Mac line ends is lines, not one line;
+ * libinih itself ends lines at LF only) (its buffer, num bytes,
  * must hold the line, its newline and a NUL), so that libinih never sees a
  * line cut in two (it would read the tail of a long comment as a live key)
  * and the line count is the file's. A comment line too long for the buffer

@@ -28,6 +28,14 @@ char *cylstab_ini_lines_read(char *str, int num, void *stream) {
     }
     if (c == '\n')
       break;
+    if (c == '\r') { /* CR LF or a CR alone ends the line, as LF */
+      int d = getc(rd->f);
+      if (d == '\n')
+        rd->bytes++;
+      else if (d != EOF)
+        ungetc(d, rd->f);
+      break;
+    }
     if (c == '\0') {
       rd->line++;
       return refuse_read(rd, "a NUL byte (at byte %zu): not a text file%s",

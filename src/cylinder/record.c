@@ -148,13 +148,20 @@ static int number(const char *s, double *v, const char **why) {
   return cylstab_parse_number(s, v, why);
 }
 
-/* One line of in into line (cap bytes, NUL-terminated, the newline kept):
+/* One line of in into line (cap bytes, NUL-terminated, the newline kept;
+ * a line ends at LF, CR LF or a CR alone, each kept as LF):
  * 1 and its length in *len (NUL bytes counted: strlen would stop at the
  * first), 0 at the end of the input, -1 when the line does not fit. */
 static int read_line(FILE *in, char *line, size_t cap, size_t *len) {
   size_t n = 0;
   int c = EOF;
   while (n + 1 < cap && (c = getc(in)) != EOF) {
+    if (c == '\r') { /* CR LF or a CR alone ends the line, as LF */
+      int d = getc(in);
+      if (d != '\n' && d != EOF)
+        ungetc(d, in);
+      c = '\n';
+    }
     line[n++] = (char)c;
     if (c == '\n')
       break;
