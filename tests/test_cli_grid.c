@@ -324,6 +324,62 @@ static void full_disk_should_keep_the_rows_written(void **state) {
   grid_rmdir(dir);
 }
 
+/* An output that is not a regular file gets no journal: --out /dev/null
+ * made /dev/null.journal (as root; otherwise exit 2 "Permission denied",
+ * though devices are written through), /dev/full left /dev/full.journal,
+ * a FIFO got FIFO.journal beside it. Here a grid whose first row fails
+ * (delta = 1e-12: the right-hand side fails at nu = 2.4) and whose second
+ * is done: exit 1, the done row kept nowhere, no journal; --resume with
+ * such an output (or -) is refused, exit 2. */
+static void devices_should_get_no_journal(void **state) {
+  (void)state;
+  char dir[64], fifo[128], args[1400], errp[128], jpath[160];
+  grid_tmpdir(dir, "cli_grid_dev");
+  snprintf(fifo, sizeof fifo, "%s/pipe", dir);
+  snprintf(errp, sizeof errp, "%s/err", dir);
+  char cmd[256];
+  snprintf(cmd, sizeof cmd, "mkfifo %s", fifo);
+  assert_int_equal(grid_sh(cmd), 0);
+  const char *outs[] = {fifo, "/dev/null", "/dev/full"};
+  for (size_t i = 0; i < 3; i++) {
+    snprintf(jpath, sizeof jpath, "%s.journal", outs[i]);
+    int existed = grid_exists(jpath); /* left by an older build */
+    snprintf(args, sizeof args,
+             SMALL " --par delta=1e-12:88:88 --set diverge_bound=1e300 "
+                   "--quiet --out %s 2>%s",
+             outs[i], errp);
+    int rc = map(args);
+    size_t len = 0;
+    char *err = grid_slurp(errp, &len);
+    if (rc != 1 || strstr(err, "kept nowhere") == NULL)
+      print_error("--out %s: exit %d: %s\n", outs[i], rc, err);
+    assert_int_equal(rc, 1);
+    assert_non_null(strstr(err, "the rows done (1) are kept nowhere"));
+    free(err);
+    if (!existed)
+      assert_false(grid_exists(jpath));
+    snprintf(args, sizeof args,
+             SMALL " --par Jy=0.05:0.052:0.002 --resume --quiet --out %s "
+                   "2>%s",
+             outs[i], errp);
+    assert_int_equal(map(args), 2);
+    err = grid_slurp(errp, &len);
+    assert_non_null(strstr(err, "is not a regular file"));
+    free(err);
+  }
+  snprintf(args, sizeof args,
+           SMALL " --par Jy=0.05:0.052:0.002 --resume --quiet --out - "
+                 ">/dev/null 2>%s",
+           errp);
+  assert_int_equal(map(args), 2);
+  /* written through, the CSV in full */
+  snprintf(args, sizeof args,
+           SMALL " --par Jy=0.05:0.052:0.002 --quiet --out /dev/null 2>%s",
+           errp);
+  assert_int_equal(map(args), 0);
+  grid_rmdir(dir);
+}
+
 /* Bad input: exit 2, one line naming the option, neither a CSV nor a
  * journal. */
 static void bad_par_should_exit_2_without_a_file(void **state) {
@@ -434,6 +490,7 @@ int main(void) {
       cmocka_unit_test(sigint_should_stop_and_resume_to_the_same_csv),
       cmocka_unit_test(damaged_journal_line_should_be_found_and_redone),
       cmocka_unit_test(full_disk_should_keep_the_rows_written),
+      cmocka_unit_test(devices_should_get_no_journal),
       cmocka_unit_test(bad_par_should_exit_2_without_a_file),
       cmocka_unit_test(progress_should_be_throttled_with_time_left),
   };

@@ -307,6 +307,11 @@ int cli_close_stdout(const char *verb, int rc);
  * Prints the error and returns CLI_USAGE, or CLI_OK. */
 int cli_check_out(const cli_ctx *ctx, const char *path);
 
+/* --out PATH (checked by cli_check_out) is written as a regular file,
+ * under a temporary name renamed over it: 1; written to standard output or
+ * through a device or FIFO (nothing beside it, e.g. no journal): 0. */
+int cli_out_is_file(const cli_ctx *ctx, const char *path);
+
 /* Standard error is a terminal (for progress bars). */
 int cli_stderr_is_tty(void);
 

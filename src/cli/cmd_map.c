@@ -110,8 +110,8 @@ static const char *help_csv =
     "first. The band summary and the hysteresis\nspeeds go to standard "
     "error (with --par: per row, or one line per row past 8\nrows); a "
     "progress bar with the time left too when it is a terminal.\n\n"
-    "A grid run journals each finished row in FILE.csv.journal (not with "
-    "--out -).\nInterrupted, the same command with --resume computes only "
+    "A grid run journals each finished row in FILE.csv.journal (only beside "
+    "a\nregular file: not with -, /dev/null, a FIFO).\nInterrupted, the same command with --resume computes only "
     "the rows missing\nor damaged there and writes the CSV of an "
     "uninterrupted run.\n\n"
     "The gnuplot scripts in share/cylstab/plots where cylstab is installed "
@@ -231,6 +231,7 @@ typedef struct map_args {
   cylstab_map_opts mo;
   const char *out_path;
   int quiet, resume;
+  int journaled; /* --out is a regular file: a grid run's journal beside it */
   int threads; /* with --par: rows in parallel (mo.threads is then 1) */
   cylstab_mapgrid grid;
   size_t resumed, computed;  /* grid rows, for the JSON summary */
@@ -364,6 +365,12 @@ static int map_parse(cli_ctx *ctx, int argc, char **argv, map_args *a) {
                      "speeds alone is not journaled");
   if ((rc = cli_check_out(ctx, a->out_path)) != CLI_OK)
     return rc;
+  a->journaled = cli_out_is_file(ctx, a->out_path);
+  if (a->resume && !a->journaled)
+    return cli_error(ctx, CLI_USAGE,
+                     "--resume: --out %s is not a regular file, so a grid "
+                     "run keeps no journal beside it to resume from",
+                     a->out_path);
   a->threads = mo->threads;
   if (a->grid.n_axes > 0) {
     mo->threads = 1; /* a row's sweeps; the rows go on the threads */
@@ -641,11 +648,12 @@ static void release(const cli_map_driver *drv) {
     drv->release(drv->user);
 }
 
-/* The journal beside the output ("FILE.journal"), or NULL for "-" (an
- * anonymous one): *path malloc'd. */
-static int journal_path(const char *out_path, char **path) {
+/* The journal beside the output ("FILE.journal") when it is a regular
+ * file, or NULL (an anonymous one) for standard output, a device or a
+ * FIFO (/dev/null.journal is no place for it): *path malloc'd. */
+static int journal_path(const char *out_path, int journaled, char **path) {
   *path = NULL;
-  if (strcmp(out_path, "-") == 0)
+  if (!journaled)
     return 0;
   size_t n = strlen(out_path) + 16;
   *path = malloc(n);
@@ -660,7 +668,7 @@ static int grid_run(cli_ctx *ctx, map_args *a, const cli_map_driver *drv) {
   cylstab_diag diag;
   cylstab_diag_clear(&diag);
   char *jpath = NULL, *run = NULL;
-  if (journal_path(a->out_path, &jpath) != 0 ||
+  if (journal_path(a->out_path, a->journaled, &jpath) != 0 ||
       cylstab_mapgrid_describe(g, &ctx->params, &a->mo, &run) != CYLSTAB_OK) {
     free(jpath);
     release(drv);
@@ -711,13 +719,16 @@ static int grid_run(cli_ctx *ctx, map_args *a, const cli_map_driver *drv) {
   a->resumed = rep.n_resumed;
   a->computed = rep.n_computed;
   int rc = CLI_OK;
-  const char *kept =
-      jpath != NULL ? jpath : "nowhere (no journal with --out -)";
+  char kept[4200];
+  snprintf(kept, sizeof kept, "%s%s", jpath != NULL ? "in " : "",
+           jpath != NULL ? jpath
+                         : "nowhere (no journal beside an --out that is not "
+                           "a regular file)");
   if (st == CYLSTAB_INTERRUPTED) {
     int sig = stop_signal;
     print_running(ctx, g, &rep);
     rc = cli_error(
-        ctx, CLI_FAIL, "interrupted%s: %zu of %zu rows done, kept in %s%s",
+        ctx, CLI_FAIL, "interrupted%s: %zu of %zu rows done, kept %s%s",
         sig == SIGINT    ? " (SIGINT)"
         : sig == SIGTERM ? " (SIGTERM)"
         : sig == SIGHUP  ? " (SIGHUP)"
@@ -733,11 +744,16 @@ static int grid_run(cli_ctx *ctx, map_args *a, const cli_map_driver *drv) {
       cli_error(ctx, CLI_OK, "a row failed%s: %s", where,
                 rep.failed[i].message);
     }
-    if (st == CYLSTAB_ERR_SOLVER)
+    if (st == CYLSTAB_ERR_SOLVER && jpath != NULL)
       rc = cli_error(ctx, CLI_FAIL,
                      "%zu of %zu rows failed (above); the rows done (%zu) "
-                     "are kept in %s, and --resume computes only the "
+                     "are kept %s, and --resume computes only the "
                      "missing rows",
+                     rep.n_failed, g->n_rows, cylstab_journal_count(j), kept);
+    else if (st == CYLSTAB_ERR_SOLVER)
+      rc = cli_error(ctx, CLI_FAIL,
+                     "%zu of %zu rows failed (above); the rows done (%zu) "
+                     "are kept %s",
                      rep.n_failed, g->n_rows, cylstab_journal_count(j), kept);
     else if (st != CYLSTAB_OK) {
       print_running(ctx, g, &rep);
