@@ -129,6 +129,34 @@ derived_and_degenerate_parameters_should_be_reported_honestly(void **state) {
          "stability --nu 2.28 --set hopf_step=1");
 }
 
+/* Absurd values printed as results: equilibria --nu 2 --set mass=1e-300
+ * printed theta = -1.2e299 rad with residual 0 (R = 3.1e298), stability
+ * --set model=large --set mu=1e300 printed -inf and -nan in the Routh
+ * column, exit 0. A group of the equations past CYLSTAB_GROUP_MAX = 1e12
+ * is refused up front naming its inputs (exit 2); an overflow within the
+ * bounds (groups at 9e11, nu = 1e8: the Hurwitz determinant Delta_6 of
+ * products of 21 entries of ~1e25) is a failure where it arose (exit 1),
+ * not a number. */
+static void absurd_values_should_not_be_printed_as_results(void **state) {
+  (void)state;
+  const char *const *r_words =
+      W("R = rho s l/(2 m) = 3.121957699504857e+298 from rho, D, l, mass",
+        "more than the model can represent", "at most 1e+12");
+  expect(2, r_words, "equilibria --nu 2 --set mass=1e-300");
+  expect(2, r_words, "simulate --nu 2 --t-end 1 --set mass=1e-300 --out -");
+  expect(2, W("R1 = rho s L l^2/(2 Jy)", "from rho, D, L, l, Jy"),
+         "stability --nu 2.28 --set Jy=1e-300");
+  expect(2, W("eps = mu (L/l) sqrt(R1/|my_b|)", "from mu, L, l"),
+         "stability --nu 2.28 --set model=large --set mu=1e300");
+  expect(2, W("R = 1e+300 is out of range", "1e+12"),
+         "stability --nu 2.28 --set R=1e300");
+  expect(1, W("stability: at nu = 1e+08: Hurwitz determinant Delta_6 is",
+              "overflow a double"),
+         "stability --nu 1e8 --hopf-range 99999999:100000001 --set R=9e11 "
+         "--set R1=9e11 --set mu=1e6");
+  assert_string_equal(out_text, "");
+}
+
 /* Small requests that ran unboundedly are refused before any work, each
  * naming its limit: stability --nu 24000 (82 s), hopf_step = 1e-6 (58 s),
  * cont_ds = cont_ds_min = 1e-300 (223 s, 4001 points at one p),
@@ -509,6 +537,7 @@ int main(void) {
       cmocka_unit_test(map_failure_should_name_the_speed_once),
       cmocka_unit_test(
           derived_and_degenerate_parameters_should_be_reported_honestly),
+      cmocka_unit_test(absurd_values_should_not_be_printed_as_results),
       cmocka_unit_test(unbounded_requests_should_be_refused_up_front),
       cmocka_unit_test(map_steps_should_be_bounded_up_front),
       cmocka_unit_test(raised_bounds_should_still_be_named),

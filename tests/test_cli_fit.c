@@ -109,7 +109,8 @@ static void cli_fit_should_say_first_what_no_set_reproduces(void **state) {
  * "best: Jy = ...", exit 0, and wrote --out (so with mass = 1e-300, mu =
  * 1e300, Jy = 1e-300). Now exit 1 with the reason, no --out, also for
  * --sample; and where only some fail (mass over 1e-300:2 on a log scale:
- * the light half diverges at once) the JSON counts them. */
+ * the model refuses the light part, whose R passes 1e12) the JSON counts
+ * them. */
 static void cli_fit_should_fail_when_no_candidate_can_be_evaluated(
     void **state) {
   (void)state;
@@ -145,7 +146,7 @@ static void cli_fit_should_fail_when_no_candidate_can_be_evaluated(
   assert_true(failed >= 1.0 && failed < support_json_num(j, "evaluations"));
   const cJSON *first = cJSON_GetObjectItem(j, "failed_first");
   assert_true(cJSON_IsString(first));
-  assert_non_null(strstr(first->valuestring, "failed"));
+  assert_non_null(strstr(first->valuestring, "R = rho s l/(2 m)"));
   cJSON_Delete(j);
 }
 

@@ -532,18 +532,19 @@ static void load_should_read_whole_lines(void **state) {
 static void validate_should_check_derived_groups(void **state) {
   (void)state;
   const struct {
-    const char *set[3], *want;
+    const char *set[4], *want;
   } bad[] = {
       {{"D=1e200"}, "R = rho s l/(2 m) = inf from rho, D, l, mass"},
       {{"l=1e-300"}, "R1 = rho s L l^2/(2 Jy) = 0 from rho, D, L, l, Jy"},
       {{"mass=1e-300", "D=1e10"}, "R = rho s l/(2 m) = inf"},
       {{"Jy=1e-300", "L=1e10"}, "R1 = rho s L l^2/(2 Jy) = inf"},
-      {{"R1=0.25", "g=1e-300", "l=1e300"}, "w0 = sqrt(g/l) = 0 from g, l"},
+      {{"R=0.02", "R1=0.25", "g=1e-300", "l=1e300"},
+       "w0 = sqrt(g/l) = 0 from g, l"},
   };
   for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
     cylstab_params p;
     cylstab_params_default(&p);
-    for (size_t k = 0; k < 3 && bad[i].set[k] != NULL; k++)
+    for (size_t k = 0; k < 4 && bad[i].set[k] != NULL; k++)
       assert_int_equal(cylstab_params_assign(&p, bad[i].set[k], NULL),
                        CYLSTAB_OK);
     cylstab_diag d;

@@ -335,6 +335,23 @@ int cylstab_routh_compute(const double *c_in, size_t n, double zero_tol,
       changes++;
   }
   out->sign_changes = changes;
+  /* products of the coefficients past a double: no sign can be read from
+   * an infinity or a NaN (1, -2.5e299, -inf, -nan ... was printed as a
+   * result) */
+  for (size_t i = 0; i <= deg; i++)
+    if (!isfinite(out->first_col[i]))
+      return cylstab_diag_set(diag, CYLSTAB_ERR_SOLVER, "cylstab_routh", 0,
+                              "Routh array: first-column entry %zu is %g "
+                              "(the products of the coefficients, up to "
+                              "%.3g, overflow a double)",
+                              i, out->first_col[i], cmax);
+  for (size_t k = 0; k < n; k++)
+    if (!isfinite(out->hurwitz[k]))
+      return cylstab_diag_set(diag, CYLSTAB_ERR_SOLVER, "cylstab_routh", 0,
+                              "Hurwitz determinant Delta_%zu is %g (the "
+                              "products of the coefficients, up to %.3g, "
+                              "overflow a double)",
+                              k + 1, out->hurwitz[k], cmax);
   if (!first_aux) {
     /* Roots of the auxiliary polynomial: as many in the right half-plane
      * as sign changes from its row down (k), as many in the left; the rest

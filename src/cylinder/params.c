@@ -113,11 +113,12 @@ static const cylstab_param_info table[] = {
     D_(delta, "damping", 0, INF, 0, 1,
        "its cubic coefficient delta, 1/rad^2 (paper: 88, fitted to the "
        "beating onset)"),
-    OPT_(R, "similarity", 0, INF, 0,
+    OPT_(R, "similarity", 0, CYLSTAB_GROUP_MAX, 0,
          "R = rho s l/(2 m); empty = derived from the dimensional inputs"),
-    OPT_(R1, "similarity", 0, INF, 0,
+    OPT_(R1, "similarity", 0, CYLSTAB_GROUP_MAX, 0,
          "R1 = rho s L l^2/(2 Jy); empty = derived"),
-    OPT_(L_over_l, "similarity", 0, INF, 1, "L/l; empty = derived"),
+    OPT_(L_over_l, "similarity", 0, CYLSTAB_GROUP_MAX, 1,
+         "L/l; empty = derived"),
     D_(roll_amp_min, "classify", 0, INF, 1, 1,
        "roll amplitude below which the motion is yaw-only, rad (0.05)"),
     D_(pendulum_lo, "classify", 0, INF, 1, 1,
@@ -860,27 +861,58 @@ static int check_derived(const cylstab_derived *d, cylstab_diag *diag) {
     const char *what;
     double v;
     int given;
+    int group; /* a group of the equations: at most CYLSTAB_GROUP_MAX */
   } g[] = {
-      {"R = rho s l/(2 m) = %s from rho, D, l, mass", d->R, d->R_given},
+      {"R = rho s l/(2 m) = %s from rho, D, l, mass", d->R, d->R_given, 1},
       {"R1 = rho s L l^2/(2 Jy) = %s from rho, D, L, l, Jy", d->R1,
-       d->R1_given},
-      {"L_over_l = L/l = %s from L, l", d->L_over_l, d->L_over_l_given},
-      {"w0 = sqrt(g/l) = %s from g, l", d->w0, 0},
-      {"v_scale = sqrt(g l) = %s from g, l", d->v_scale, 0},
-      {"s = pi D^2/4 = %s from D", d->s, 0},
-      {"Jy/(m l^2) = %s from Jy, mass, l", d->Jy_ml2, 0},
-      {"rho s l/m = %s from rho, D, l, mass", d->rho_sl_m, 0},
+       d->R1_given, 1},
+      {"L_over_l = L/l = %s from L, l", d->L_over_l, d->L_over_l_given, 1},
+      {"w0 = sqrt(g/l) = %s from g, l", d->w0, 0, 0},
+      {"v_scale = sqrt(g l) = %s from g, l", d->v_scale, 0, 0},
+      {"s = pi D^2/4 = %s from D", d->s, 0, 0},
+      {"Jy/(m l^2) = %s from Jy, mass, l", d->Jy_ml2, 0, 1},
+      {"rho s l/m = %s from rho, D, l, mass", d->rho_sl_m, 0, 1},
   };
   for (size_t i = 0; i < sizeof g / sizeof g[0]; i++) {
-    if (g[i].given || (isfinite(g[i].v) && g[i].v > 0.0))
+    if (g[i].given)
+      continue;
+    int bad = !(isfinite(g[i].v) && g[i].v > 0.0);
+    if (!bad && !(g[i].group && g[i].v > CYLSTAB_GROUP_MAX))
       continue;
     char num[40], what[160];
     cylstab_format_double(g[i].v, num, sizeof num);
     snprintf(what, sizeof what, g[i].what, num);
+    if (bad)
+      return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
+                              "%s: must be finite and > 0 (the inputs "
+                              "overflow or underflow a double)",
+                              what);
     return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
-                            "%s: must be finite and > 0 (the inputs "
-                            "overflow or underflow a double)",
-                            what);
+                            "%s: more than the model can represent (a group "
+                            "of the equations is at most %g)",
+                            what, CYLSTAB_GROUP_MAX);
+  }
+  /* groups of the damping, NaN where they do not apply */
+  const struct {
+    const char *what;
+    double v;
+  } h[] = {
+      {"delta_eff = delta mu(L/l)/(mu(L/l) - mys k) = %s from delta, mu, "
+       "mys, L, l",
+       d->delta_eff},
+      {"eps = mu (L/l) sqrt(R1/|my_b|) = %s from mu, L, l, R1, my_b",
+       d->eps_vdp},
+  };
+  for (size_t i = 0; i < sizeof h / sizeof h[0]; i++) {
+    if (!(fabs(h[i].v) > CYLSTAB_GROUP_MAX))
+      continue;
+    char num[40], what[160];
+    cylstab_format_double(h[i].v, num, sizeof num);
+    snprintf(what, sizeof what, h[i].what, num);
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
+                            "%s: more than the model can represent (a group "
+                            "of the equations is at most %g)",
+                            what, CYLSTAB_GROUP_MAX);
   }
   return CYLSTAB_OK;
 }

@@ -89,10 +89,23 @@ int cylstab_stability_model(const cylstab_model *model, double nu,
       out->n_unstable++;
   }
   st = cylstab_charpoly(out->jac, N, out->charpoly, diag);
+  for (size_t k = 0; st == CYLSTAB_OK && k <= N; k++)
+    if (!isfinite(out->charpoly[k]))
+      return cylstab_diag_set(diag, CYLSTAB_ERR_SOLVER, "stability", 0,
+                              "at nu = %g: the characteristic polynomial's "
+                              "coefficient c[%zu] is %g (the Jacobian's "
+                              "products overflow a double)",
+                              nu, k, out->charpoly[k]);
   if (st != CYLSTAB_OK)
     return st;
-  return cylstab_routh_compute(out->charpoly, N, routh_zero_tol, &out->routh,
-                               diag);
+  cylstab_diag d;
+  cylstab_diag_clear(&d);
+  st = cylstab_routh_compute(out->charpoly, N, routh_zero_tol, &out->routh,
+                             &d);
+  if (st != CYLSTAB_OK)
+    return cylstab_diag_set(diag, st, "stability", 0, "at nu = %g: %s", nu,
+                            d.message);
+  return CYLSTAB_OK;
 }
 
 /* ---- Hopf points and the stability query of the cylinder ------------- */

@@ -65,7 +65,9 @@ typedef struct cylstab_routh {
 /* Routh array of c[0] s^n + ... + c[n] (c[0] != 0) and the Hurwitz
  * determinants. zero_tol: an entry with |a| <= zero_tol * (largest |a| of
  * the two rows it was computed from) counts as zero. Roots at s = 0
- * (trailing zero coefficients) are counted in n_axis. */
+ * (trailing zero coefficients) are counted in n_axis. A first-column
+ * entry or a Hurwitz determinant that is not finite (the coefficients'
+ * products overflow) is CYLSTAB_ERR_SOLVER, naming it. */
 int cylstab_routh_compute(const double *c, size_t n, double zero_tol,
                           cylstab_routh *out, cylstab_diag *diag);
 

@@ -249,6 +249,16 @@ int cylstab_params_derive(const cylstab_params *p, cylstab_derived *out,
  * coefficients of the model apply). */
 #define CYLSTAB_NU_MIN 1e-4
 
+/* Largest value of a dimensionless group of the equations (R, R1, L/l,
+ * Jy/(m l^2), rho s l/m, delta_eff, the van der Pol eps), given or derived:
+ * the terms of the equations are such a group times nu^2 and O(1)
+ * coefficients, and the linearization's Hurwitz determinant Delta_6 is a
+ * sum of products of 21 of its entries, which stay within a double (10^(308
+ * /21) = 4.8e14) for groups up to 1e12 at speeds up to nu ~ 10. A larger
+ * group (mass = 1e-300: R = 3.1e298) is refused naming the inputs it
+ * comes from; the physical groups are O(0.01-1). */
+#define CYLSTAB_GROUP_MAX 1e12
+
 /* Speed in both forms. */
 typedef struct cylstab_speed {
   double nu, velocity; /* dimensionless, m/s */
