@@ -13,6 +13,7 @@
 
 #include <cmocka.h>
 
+#include "cylstab/core/journal.h"
 #include "support.h"
 #include "support_grid.h"
 #include "support_grid_stop.h"
@@ -286,6 +287,103 @@ static void damaged_journal_line_should_be_found_and_redone(void **state) {
   grid_rmdir(dir);
 }
 
+/* A line "CRC BODY\n" with the journal's checksum of BODY appended to f. */
+static void put_record(FILE *f, const char *body) {
+  fprintf(f, "%08x %s\n", (unsigned)cylstab_crc32(0, body, strlen(body)),
+          body);
+}
+
+/* Records with a valid checksum but content that is not their row were
+ * trusted: "1 GARBAGE\nMORE,1,2 x y" went into the CSV as row 1, a record
+ * with an empty CSV field dropped row 2, and a duplicate of row 0's record
+ * was counted but never reported (docs/grids.md says resume reports
+ * duplicates). Now each record's lines are checked against its row (as
+ * many as the row's map has points, each beginning with the row's
+ * values): the forged ones are reported as damaged and their rows
+ * computed again, the duplicate is reported with the line used, and the
+ * CSV is the uninterrupted one. */
+static void forged_journal_records_should_be_redone(void **state) {
+  (void)state;
+  char dir[64], csv[128], journal[160], args[1400], errp[160];
+  const char *ref = mid_reference();
+  grid_tmpdir(dir, "cli_grid_forged");
+  snprintf(csv, sizeof csv, "%s/run.csv", dir);
+  snprintf(journal, sizeof journal, "%s.journal", csv);
+  snprintf(errp, sizeof errp, "%s/cut.err", dir);
+  assert_int_equal(map_on_full_disk(csv, 24, errp), 1);
+  assert_true(grid_lines(journal) >= 3);
+  /* keep the header and row 0's record (lines 1-2), then the forgeries */
+  size_t len = 0;
+  char *j = grid_slurp(journal, &len);
+  char *line3 = strchr(strchr(j, '\n') + 1, '\n') + 1;
+  assert_true(strncmp(strchr(j, '\n') + 1 + 9, "0 ", 2) == 0);
+  FILE *f = fopen(journal, "wb");
+  assert_non_null(f);
+  fwrite(j, 1, (size_t)(line3 - j), f);
+  put_record(f, "1 GARBAGE\\nMORE,1,2 x y");
+  put_record(f, "2  x y");
+  fwrite(strchr(j, '\n') + 1, 1, (size_t)(line3 - strchr(j, '\n') - 1), f);
+  fclose(f);
+  free(j);
+  snprintf(args, sizeof args, MID " --resume --out %s 2>%s/resume.err", csv,
+           dir);
+  assert_int_equal(map(args), 0);
+  grid_assert_same_file(ref, csv);
+  snprintf(errp, sizeof errp, "%s/resume.err", dir);
+  char *err = grid_slurp(errp, &len);
+  char want[3][240];
+  snprintf(want[0], sizeof want[0],
+           "%s:3: a CSV line that is not of the record's row", journal);
+  snprintf(want[1], sizeof want[1], "%s:4: an empty CSV field", journal);
+  snprintf(want[2], sizeof want[2],
+           "%s:5: a duplicate record of row Jy=0.05 (line 2 is the one "
+           "used)",
+           journal);
+  for (int k = 0; k < 3; k++) {
+    if (strstr(err, want[k]) == NULL)
+      print_error("no '%s' in: %s\n", want[k], err);
+    assert_non_null(strstr(err, want[k]));
+  }
+  assert_non_null(strstr(err, "1 of 5 rows done"));
+  free(err);
+  grid_rmdir(dir);
+}
+
+/* Two --resume runs of one grid at the same time both computed every
+ * missing row, then both ended "record of item 11 changed on disk (line
+ * cut short)", exit 1. The journal is locked while a run has it open: here
+ * this test holds the lock (a journal it opened), and the run is refused
+ * at once, exit 2, naming the process that holds it; no CSV. */
+static void concurrent_resume_should_be_refused(void **state) {
+  (void)state;
+  char dir[64], csv[128], journal[160], args[1400], errp[160];
+  grid_tmpdir(dir, "cli_grid_lock");
+  snprintf(csv, sizeof csv, "%s/run.csv", dir);
+  snprintf(journal, sizeof journal, "%s.journal", csv);
+  snprintf(errp, sizeof errp, "%s/err", dir);
+  cylstab_journal *held = NULL;
+  assert_int_equal(cylstab_journal_open(journal, "another run\n", 5, 3, 0,
+                                        &held, NULL, NULL),
+                   CYLSTAB_OK);
+  snprintf(args, sizeof args, MID " --resume --quiet --out %s 2>%s", csv,
+           errp);
+  assert_int_equal(map(args), 2);
+  assert_false(grid_exists(csv));
+  size_t len = 0;
+  char *err = grid_slurp(errp, &len);
+  char want[300];
+  snprintf(want, sizeof want,
+           "%s is in use by another run (process %ld holds its lock)",
+           journal, (long)getpid());
+  if (strstr(err, want) == NULL)
+    print_error("no '%s' in: %s\n", want, err);
+  assert_non_null(strstr(err, want));
+  free(err);
+  assert_int_equal(grid_lines(errp), 1);
+  cylstab_journal_free(held, 1);
+  grid_rmdir(dir);
+}
+
 /* A full disk (here the file size limit of the shell, with SIGXFSZ
  * ignored so that the write fails with EFBIG as on ENOSPC): the run stops
  * with exit 1 saying the journal could not be written, no CSV, the rows
@@ -489,6 +587,8 @@ int main(void) {
       cmocka_unit_test(par_threads_should_give_identical_csv),
       cmocka_unit_test(sigint_should_stop_and_resume_to_the_same_csv),
       cmocka_unit_test(damaged_journal_line_should_be_found_and_redone),
+      cmocka_unit_test(forged_journal_records_should_be_redone),
+      cmocka_unit_test(concurrent_resume_should_be_refused),
       cmocka_unit_test(full_disk_should_keep_the_rows_written),
       cmocka_unit_test(devices_should_get_no_journal),
       cmocka_unit_test(bad_par_should_exit_2_without_a_file),

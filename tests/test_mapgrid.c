@@ -377,8 +377,60 @@ static void grid_check_should_name_the_bad_row(void **state) {
   free(run);
 }
 
+/* A journal record with a valid checksum but not the row's content was
+ * trusted. The check: a row's own fields pass; the same fields under
+ * another row, a line cut out, a line added, an empty field and text that
+ * is no CSV of the row are refused, each with its reason. */
+static void record_check_should_accept_only_the_rows_own(void **state) {
+  (void)state;
+  cylstab_params p;
+  cylstab_params_default(&p);
+  cylstab_map_opts o = small_opts(&p);
+  cylstab_mapgrid g;
+  cylstab_mapgrid_init(&g);
+  add(&g, "Jy", 0.05, 0.06, 0.01);
+  char *fields[CYLSTAB_MAPGRID_FIELDS];
+  cylstab_diag d;
+  cylstab_diag_clear(&d);
+  assert_int_equal(cylstab_mapgrid_run_row(&g, &p, &o, 1, 1, fields, &d),
+                   CYLSTAB_OK);
+  cylstab_mapgrid_checker c;
+  cylstab_mapgrid_checker_init(&c, &g, &o);
+  assert_int_equal(c.lines, 14); /* 7 speeds, both sweeps */
+  const char *why = NULL;
+  const char *f[CYLSTAB_MAPGRID_FIELDS] = {fields[0], fields[1], fields[2]};
+  assert_int_equal(cylstab_mapgrid_check_record(1, f, &c, &why), 0);
+  assert_int_not_equal(cylstab_mapgrid_check_record(0, f, &c, &why), 0);
+  assert_string_equal(why, "a CSV line that is not of the record's row");
+  /* the first line cut out, then the last line twice */
+  const char *second = strchr(fields[0], '\n') + 1;
+  f[0] = second;
+  assert_int_not_equal(cylstab_mapgrid_check_record(1, f, &c, &why), 0);
+  assert_string_equal(why, "not the row's number of lines");
+  size_t n = strlen(fields[0]);
+  char *more = malloc(2 * n + 1);
+  assert_non_null(more);
+  memcpy(more, fields[0], n);
+  memcpy(more + n, second, strlen(second) + 1);
+  f[0] = more;
+  assert_int_not_equal(cylstab_mapgrid_check_record(1, f, &c, &why), 0);
+  assert_string_equal(why, "not the row's number of lines");
+  free(more);
+  f[0] = "";
+  assert_int_not_equal(cylstab_mapgrid_check_record(1, f, &c, &why), 0);
+  assert_string_equal(why, "an empty CSV field");
+  f[0] = "GARBAGE\nMORE,1,2";
+  assert_int_not_equal(cylstab_mapgrid_check_record(1, f, &c, &why), 0);
+  f[0] = fields[0];
+  f[2] = "";
+  assert_int_not_equal(cylstab_mapgrid_check_record(1, f, &c, &why), 0);
+  assert_string_equal(why, "an empty summary field");
+  cylstab_mapgrid_fields_free(fields);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(record_check_should_accept_only_the_rows_own),
       cmocka_unit_test(grid_axis_should_refuse_bad_ranges),
       cmocka_unit_test(grid_values_should_be_the_typed_decimals),
       cmocka_unit_test(grid_row_should_be_the_map_with_the_value_set),

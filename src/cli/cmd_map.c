@@ -606,8 +606,10 @@ static void print_summaries(const cylstab_mapgrid *g,
 }
 
 /* What the journal held on resume. */
-static void print_scan(const cli_ctx *ctx, const char *path, size_t n_rows,
+static void print_scan(const cli_ctx *ctx, const char *path,
+                       const cylstab_mapgrid *g,
                        const cylstab_journal_scan *scan) {
+  size_t n_rows = g->n_rows;
   if (!scan->existed)
     return;
   cli_error(ctx, CLI_OK, "resuming %s: %zu of %zu rows done", path,
@@ -620,6 +622,17 @@ static void print_scan(const cli_ctx *ctx, const char *path, size_t n_rows,
   if (scan->n_corrupt > scan->n_listed)
     cli_error(ctx, CLI_OK, "%s: %zu more damaged lines", path,
               scan->n_corrupt - scan->n_listed);
+  for (size_t i = 0; i < scan->n_dup_listed; i++) {
+    char label[128];
+    cylstab_mapgrid_row_label(g, scan->dup[i].item, label, sizeof label);
+    cli_error(ctx, CLI_OK,
+              "%s:%zu: a duplicate record of row %s (line %zu is the one "
+              "used)",
+              path, scan->dup[i].line, label, scan->dup[i].first);
+  }
+  if (scan->n_duplicate > scan->n_dup_listed)
+    cli_error(ctx, CLI_OK, "%s: %zu more duplicate records", path,
+              scan->n_duplicate - scan->n_dup_listed);
 }
 
 static void print_running(const cli_ctx *ctx, const cylstab_mapgrid *g,
@@ -687,8 +700,11 @@ static int grid_run(cli_ctx *ctx, map_args *a, const cli_map_driver *drv) {
   }
   cylstab_journal *j = NULL;
   cylstab_journal_scan scan;
-  int st = cylstab_journal_open(jpath, run, g->n_rows, CYLSTAB_MAPGRID_FIELDS,
-                                a->resume, &j, &scan, &diag);
+  cylstab_mapgrid_checker chk;
+  cylstab_mapgrid_checker_init(&chk, g, &a->mo);
+  int st = cylstab_journal_open_checked(
+      jpath, run, g->n_rows, CYLSTAB_MAPGRID_FIELDS, a->resume,
+      cylstab_mapgrid_check_record, &chk, &j, &scan, &diag);
   free(run);
   if (st != CYLSTAB_OK) {
     free(jpath);
@@ -696,7 +712,7 @@ static int grid_run(cli_ctx *ctx, map_args *a, const cli_map_driver *drv) {
     return cli_lib_error(ctx, st == CYLSTAB_ERR_IO ? CYLSTAB_ERR_INPUT : st,
                          &diag);
   }
-  print_scan(ctx, jpath, g->n_rows, &scan);
+  print_scan(ctx, jpath, g, &scan);
   bar b = {now_s(), 0.0, 0, g->n_rows};
   /* embedded, the caller's flag stops the run and the signals are its own */
   int embedded = cli_embedded();

@@ -39,6 +39,8 @@ struct cylstab_journal {
   int fd;
   char *path; /* NULL: anonymous (already unlinked) */
   size_t items, fields;
+  cylstab_journal_check_fn check; /* the caller's check of a record, or NULL */
+  void *check_user;
   off_t *offset; /* per item: start of its record, -1 if none */
   size_t *length;
   size_t count;
@@ -126,12 +128,14 @@ static int checked_body(const char *line, size_t len, const char **body,
   return 0;
 }
 
-/* A decimal number of at most 19 digits ending at a space or the end. */
+/* A decimal number of at most 19 digits ending at a space or the end,
+ * written as the journal writes it (%zu): no leading zero but in "0", so
+ * that one number has one spelling ("035" is not item 35). */
 static int parse_count(const char *s, size_t n, size_t *used, size_t *out) {
   size_t i = 0, v = 0;
   while (i < n && s[i] >= '0' && s[i] <= '9' && i < 19)
     v = v * 10 + (size_t)(s[i++] - '0');
-  if (i == 0 || (i < n && s[i] != ' '))
+  if (i == 0 || (i < n && s[i] != ' ') || (i > 1 && s[0] == '0'))
     return -1;
   *used = i;
   *out = v;
@@ -165,6 +169,10 @@ static int check_record(const cylstab_journal *j, const char *line, size_t len,
   size_t n, used;
   if (checked_body(line, len, &body, &n, why) != 0)
     return -1;
+  if (n > 1 && body[0] == '0' && body[1] >= '0' && body[1] <= '9') {
+    *why = "an item index with a leading zero";
+    return -1;
+  }
   if (parse_count(body, n, &used, index) != 0 || used >= n) {
     *why = "no item index";
     return -1;
@@ -178,6 +186,11 @@ static int check_record(const cylstab_journal *j, const char *line, size_t len,
     *why = "bad fields";
     return -1;
   }
+  /* a valid checksum says the line is as written, not that it is the
+   * record of its item: the caller's check of what a record holds */
+  if (j->check != NULL &&
+      j->check(*index, fields, j->check_user, why) != 0)
+    return -1;
   return 0;
 }
 
@@ -309,9 +322,15 @@ static void note_bad(cylstab_journal_scan *scan, size_t line, const char *why) {
   }
 }
 
-/* Read an existing journal: header, then every record. */
+/* What an existing journal needs written once it is locked again. */
+enum { PENDING_NONE, PENDING_HEADER, PENDING_NEWLINE };
+
+/* Read an existing journal: header, then every record; *pending says what
+ * to write (nothing is written here: the read releases the lock). */
 static int scan_file(cylstab_journal *j, const char *run,
-                     cylstab_journal_scan *scan, cylstab_diag *diag) {
+                     cylstab_journal_scan *scan, int *pending,
+                     cylstab_diag *diag) {
+  *pending = PENDING_NONE;
   int fd2 = dup(j->fd);
   FILE *f = fd2 >= 0 ? fdopen(fd2, "r") : NULL;
   if (f == NULL) {
@@ -329,6 +348,10 @@ static int scan_file(cylstab_journal *j, const char *run,
                                              0, "out of memory");
   ssize_t got;
   int last_nl = 1;
+  size_t *first_line = calloc(j->items, sizeof *first_line);
+  if (first_line == NULL && st == CYLSTAB_OK)
+    st = cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "journal", 0,
+                          "out of memory");
   while (st == CYLSTAB_OK && (got = getline(&line, &cap, f)) > 0) {
     size_t len = (size_t)got;
     line_no++;
@@ -352,11 +375,18 @@ static int scan_file(cylstab_journal *j, const char *run,
         note_bad(scan, line_no, "NUL byte");
       else if (check_record(j, line, len, &index, scratch, fields, &why) != 0)
         note_bad(scan, line_no, why);
-      else if (j->offset[index] >= 0)
+      else if (j->offset[index] >= 0) {
+        if (scan->n_dup_listed < CYLSTAB_JOURNAL_REPORT_MAX) {
+          scan->dup[scan->n_dup_listed].line = line_no;
+          scan->dup[scan->n_dup_listed].item = index;
+          scan->dup[scan->n_dup_listed].first = first_line[index];
+          scan->n_dup_listed++;
+        }
         scan->n_duplicate++;
-      else {
+      } else {
         j->offset[index] = off;
         j->length[index] = len;
+        first_line[index] = line_no;
         j->count++;
         scan->n_records++;
       }
@@ -369,19 +399,66 @@ static int scan_file(cylstab_journal *j, const char *run,
   free(line);
   free(scratch);
   free(fields);
-  fclose(f);
+  free(first_line);
+  fclose(f); /* releases this process's fcntl lock: taken again after */
   if (st != CYLSTAB_OK)
     return st;
   j->end = off;
   if (line_no == 0) /* empty: killed before its header; start it */
-    return write_header(j, run, diag);
-  /* continue a line cut short on a line of its own */
-  return last_nl ? CYLSTAB_OK : write_all(j, "\n", 1, diag);
+    *pending = PENDING_HEADER;
+  else if (!last_nl) /* continue a line cut short on a line of its own */
+    *pending = PENDING_NEWLINE;
+  return CYLSTAB_OK;
+}
+
+/* An fcntl lock on the whole journal, held while it is open: a second run
+ * resuming the same journal at the same time is refused naming the
+ * process that holds it (both would compute every missing row, and each
+ * would find the other's records where it expected its own). Released
+ * when the process closes any descriptor of the file, or ends. */
+static int lock_file(const cylstab_journal *j, cylstab_diag *diag) {
+  struct flock fl;
+  memset(&fl, 0, sizeof fl);
+  fl.l_type = F_WRLCK;
+  fl.l_whence = SEEK_SET;
+  if (fcntl(j->fd, F_SETLK, &fl) == 0)
+    return CYLSTAB_OK;
+  int e = errno;
+  if (e != EACCES && e != EAGAIN)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_IO, "journal", e,
+                            "journal %.200s: cannot lock it: %s", j->path,
+                            strerror(e));
+  struct flock who;
+  memset(&who, 0, sizeof who);
+  who.l_type = F_WRLCK;
+  who.l_whence = SEEK_SET;
+  if (fcntl(j->fd, F_GETLK, &who) == 0 && who.l_type != F_UNLCK &&
+      who.l_pid > 0)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "journal", e,
+                            "journal %.200s is in use by another run "
+                            "(process %ld holds its lock): let it finish, or "
+                            "stop it and resume then",
+                            j->path, (long)who.l_pid);
+  return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "journal", e,
+                          "journal %.200s is in use by another run (another "
+                          "process holds its lock): let it finish, or stop "
+                          "it and resume then",
+                          j->path);
 }
 
 int cylstab_journal_open(const char *path, const char *run, size_t items,
                          size_t fields, int resume, cylstab_journal **out,
                          cylstab_journal_scan *scan, cylstab_diag *diag) {
+  return cylstab_journal_open_checked(path, run, items, fields, resume, NULL,
+                                      NULL, out, scan, diag);
+}
+
+int cylstab_journal_open_checked(const char *path, const char *run,
+                                 size_t items, size_t fields, int resume,
+                                 cylstab_journal_check_fn check, void *user,
+                                 cylstab_journal **out,
+                                 cylstab_journal_scan *scan,
+                                 cylstab_diag *diag) {
   *out = NULL;
   cylstab_journal_scan local;
   if (scan == NULL)
@@ -397,6 +474,8 @@ int cylstab_journal_open(const char *path, const char *run, size_t items,
   j->fd = -1;
   j->items = items;
   j->fields = fields;
+  j->check = check;
+  j->check_user = user;
   j->offset = malloc(items * sizeof *j->offset);
   j->length = calloc(items, sizeof *j->length);
   if (path != NULL)
@@ -445,15 +524,25 @@ int cylstab_journal_open(const char *path, const char *run, size_t items,
     return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "journal", 0,
                             "journal %.200s is not a regular file", path);
   }
-  if (created)
+  int locked_out = 0; /* another process holds the lock: not ours to remove */
+  if (path != NULL && (st = lock_file(j, diag)) != CYLSTAB_OK)
+    locked_out = 1;
+  if (st == CYLSTAB_OK && created)
     st = write_header(j, run, diag);
-  else {
+  else if (st == CYLSTAB_OK) {
     scan->existed = 1;
-    st = scan_file(j, run, scan, diag);
+    int pending;
+    st = scan_file(j, run, scan, &pending, diag);
+    if (st == CYLSTAB_OK) /* the read closed a descriptor of it */
+      locked_out = (st = lock_file(j, diag)) != CYLSTAB_OK;
+    if (st == CYLSTAB_OK && pending == PENDING_HEADER)
+      st = write_header(j, run, diag);
+    else if (st == CYLSTAB_OK && pending == PENDING_NEWLINE)
+      st = write_all(j, "\n", 1, diag);
   }
   if (st != CYLSTAB_OK) {
     /* a journal created here goes again; an existing one stays as it was */
-    cylstab_journal_free(j, created);
+    cylstab_journal_free(j, created && !locked_out);
     return st;
   }
   *out = j;

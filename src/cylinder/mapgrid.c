@@ -298,6 +298,51 @@ int cylstab_mapgrid_run_row(const cylstab_mapgrid *g,
   return CYLSTAB_OK;
 }
 
+void cylstab_mapgrid_checker_init(cylstab_mapgrid_checker *c,
+                                  const cylstab_mapgrid *g,
+                                  const cylstab_map_opts *tmpl) {
+  c->g = g;
+  c->lines = cylstab_map_points(tmpl);
+}
+
+int cylstab_mapgrid_check_record(size_t row, const char *const *fields,
+                                 void *user, const char **why) {
+  const cylstab_mapgrid_checker *c = user;
+  if (row >= c->g->n_rows) {
+    *why = "not a row of the grid";
+    return -1;
+  }
+  char prefix[128];
+  join_values(c->g, row, 0, ",", prefix, sizeof prefix);
+  if (c->g->n_axes > 0)
+    strncat(prefix, ",", sizeof prefix - strlen(prefix) - 1);
+  size_t np = strlen(prefix), lines = 0;
+  const char *s = fields[CYLSTAB_MAPGRID_FIELD_CSV];
+  while (*s != '\0') {
+    const char *nl = strchr(s, '\n');
+    if (nl == NULL) {
+      *why = "a CSV line of the record without its newline";
+      return -1;
+    }
+    if (strncmp(s, prefix, np) != 0 || nl == s + np) {
+      *why = "a CSV line that is not of the record's row";
+      return -1;
+    }
+    lines++;
+    s = nl + 1;
+  }
+  if (lines != c->lines) {
+    *why = lines == 0 ? "an empty CSV field" : "not the row's number of lines";
+    return -1;
+  }
+  if (fields[CYLSTAB_MAPGRID_FIELD_BANDS][0] == '\0' ||
+      fields[CYLSTAB_MAPGRID_FIELD_COMPACT][0] == '\0') {
+    *why = "an empty summary field";
+    return -1;
+  }
+  return 0;
+}
+
 void cylstab_mapgrid_report_free(cylstab_mapgrid_report *rep) {
   if (rep == NULL)
     return;

@@ -18,6 +18,7 @@
 #include <string.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 static const char *RUN = "grid=a:b\nsweep=both\n";
@@ -240,6 +241,127 @@ static void journal_should_detect_damaged_lines(void **state) {
   done(&t);
 }
 
+/* A line "CRC BODY\n" with the journal's checksum of BODY, appended. */
+static void put_record(const char *path, const char *body) {
+  FILE *f = fopen(path, "ab");
+  assert_non_null(f);
+  fprintf(f, "%08x %s\n", (unsigned)cylstab_crc32(0, body, strlen(body)),
+          body);
+  fclose(f);
+}
+
+/* The caller's check: a record of item i holds "row=i" in its first field
+ * and something in its second. */
+static int check_row(size_t index, const char *const *fields, void *user,
+                     const char **why) {
+  (void)user;
+  char want[32];
+  snprintf(want, sizeof want, "row=%zu", index);
+  if (strcmp(fields[0], want) != 0) {
+    *why = "not the record of its item";
+    return -1;
+  }
+  if (fields[1][0] == '\0') {
+    *why = "an empty field";
+    return -1;
+  }
+  return 0;
+}
+
+/* Records with a valid checksum were trusted whatever they held: "035"
+ * was item 35, a record of other content or with an empty field counted,
+ * and a duplicate was counted but not located. The index must be written
+ * as the journal writes it, the caller's check sees every record (on
+ * reading and in get), and duplicates are listed with the line used. */
+static void journal_should_check_what_records_hold(void **state) {
+  (void)state;
+  tmp t;
+  fresh(&t);
+  cylstab_journal *j = NULL;
+  assert_int_equal(cylstab_journal_open(t.path, RUN, 40, 2, 0, &j, NULL, NULL),
+                   CYLSTAB_OK);
+  const char *r1[2] = {"row=1", "a"};
+  assert_int_equal(cylstab_journal_append(j, 1, r1, NULL), CYLSTAB_OK);
+  cylstab_journal_free(j, 0);
+  put_record(t.path, "035 row=35 b");          /* line 3: a leading zero */
+  put_record(t.path, "5 GARBAGE\\nMORE,1,2 x"); /* line 4: not row 5's */
+  put_record(t.path, "6 row=6 ");              /* line 5: an empty field */
+  put_record(t.path, "7 row=7 c");             /* line 6: good */
+  put_record(t.path, "1 row=1 a");             /* line 7: a duplicate */
+  cylstab_journal_scan scan;
+  assert_int_equal(cylstab_journal_open_checked(t.path, RUN, 40, 2, 1,
+                                                check_row, NULL, &j, &scan,
+                                                NULL),
+                   CYLSTAB_OK);
+  assert_int_equal(scan.n_records, 2);
+  assert_int_equal(scan.n_corrupt, 3);
+  assert_int_equal(scan.bad[0].line, 3);
+  assert_string_equal(scan.bad[0].why, "an item index with a leading zero");
+  assert_int_equal(scan.bad[1].line, 4);
+  assert_string_equal(scan.bad[1].why, "not the record of its item");
+  assert_int_equal(scan.bad[2].line, 5);
+  assert_string_equal(scan.bad[2].why, "an empty field");
+  assert_false(cylstab_journal_has(j, 35));
+  assert_false(cylstab_journal_has(j, 5));
+  assert_false(cylstab_journal_has(j, 6));
+  assert_true(cylstab_journal_has(j, 7));
+  assert_int_equal(scan.n_duplicate, 1);
+  assert_int_equal(scan.n_dup_listed, 1);
+  assert_int_equal(scan.dup[0].line, 7);
+  assert_int_equal(scan.dup[0].item, 1);
+  assert_int_equal(scan.dup[0].first, 2);
+  expect_fields(j, 7, "row=7", "c");
+  cylstab_journal_free(j, 1);
+  done(&t);
+}
+
+/* Two runs resuming one journal at once both computed every missing item
+ * and then found each other's records: the journal is locked while open,
+ * and another process opening it is refused naming the holder. */
+static void journal_should_be_locked_while_open(void **state) {
+  (void)state;
+  tmp t;
+  fresh(&t);
+  cylstab_journal *j = NULL;
+  assert_int_equal(cylstab_journal_open(t.path, RUN, 4, 1, 0, &j, NULL, NULL),
+                   CYLSTAB_OK);
+  char msg[512] = "";
+  int fds[2];
+  assert_int_equal(pipe(fds), 0);
+  pid_t pid = fork();
+  assert_true(pid >= 0);
+  if (pid == 0) { /* another process */
+    cylstab_journal *k = NULL;
+    cylstab_diag d;
+    cylstab_diag_clear(&d);
+    int st = cylstab_journal_open(t.path, RUN, 4, 1, 1, &k, NULL, &d);
+    char out[600];
+    int n = snprintf(out, sizeof out, "%d %s", st, d.message);
+    ssize_t w = write(fds[1], out, (size_t)n);
+    _exit(w == n ? 0 : 1);
+  }
+  close(fds[1]);
+  ssize_t got = read(fds[0], msg, sizeof msg - 1);
+  close(fds[0]);
+  int status = 0;
+  assert_int_equal(waitpid(pid, &status, 0), pid);
+  assert_true(got > 0);
+  msg[got] = '\0';
+  char want[300];
+  snprintf(want, sizeof want,
+           "%d journal %s is in use by another run (process %ld holds its "
+           "lock)",
+           CYLSTAB_ERR_INPUT, t.path, (long)getpid());
+  if (strstr(msg, want) == NULL)
+    fail_msg("got: %s", msg);
+  /* released when closed: the other process then opens it */
+  cylstab_journal_free(j, 0);
+  assert_int_equal(cylstab_journal_open(t.path, RUN, 4, 1, 1, &j, NULL, NULL),
+                   CYLSTAB_OK);
+  cylstab_journal_free(j, 1);
+  done(&t);
+}
+
 /* Another run's journal (another description, another number of items) is
  * refused naming what differs; a damaged header is refused as such; the
  * file is left as it was. */
@@ -329,6 +451,8 @@ int main(void) {
       cmocka_unit_test(journal_should_round_trip_any_text),
       cmocka_unit_test(journal_should_not_overwrite_without_resume),
       cmocka_unit_test(journal_should_detect_damaged_lines),
+      cmocka_unit_test(journal_should_check_what_records_hold),
+      cmocka_unit_test(journal_should_be_locked_while_open),
       cmocka_unit_test(journal_should_refuse_another_run),
       cmocka_unit_test(journal_should_survive_a_full_disk),
   };

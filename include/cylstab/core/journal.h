@@ -20,7 +20,9 @@
  * spaces: backslash as "\\", newline as "\n", space as "\s".
  *
  * Reading back (resume), a record counts when its line ends in a newline,
- * its CRC matches, its index is in range and it has FIELDS valid fields;
+ * its CRC matches, its index is in range and written as written here (no
+ * leading zero), it has FIELDS valid fields, and the caller's check (if
+ * any) finds them the record of that item;
  * the first such record of an item wins (a later one is a duplicate and
  * ignored). Every other line is corrupt: it is reported, and its item, not
  * being in the journal, is computed again. A line cut short by a kill or a
@@ -52,9 +54,22 @@ typedef struct cylstab_journal_scan {
   size_t n_listed;    /* of the rejected lines, the first n_listed: */
   struct {
     size_t line;  /* 1-based line number */
-    char why[64]; /* e.g. "checksum mismatch" */
+    char why[96]; /* e.g. "checksum mismatch" */
   } bad[CYLSTAB_JOURNAL_REPORT_MAX];
+  size_t n_dup_listed; /* of the duplicates, the first n_dup_listed: */
+  struct {
+    size_t line, item; /* the duplicate's line and its item */
+    size_t first;      /* the line of the record used */
+  } dup[CYLSTAB_JOURNAL_REPORT_MAX];
 } cylstab_journal_scan;
+
+/* A caller's check of what a record holds (a checksum says only that the
+ * line is as it was written): 0 if fields (the journal's number of them)
+ * are a record of item index, else nonzero with *why (a static string) set.
+ * Called on reading every record, and again by cylstab_journal_get. */
+typedef int (*cylstab_journal_check_fn)(size_t index,
+                                        const char *const *fields, void *user,
+                                        const char **why);
 
 /* Open the journal at path for a run of `items` items with `fields` text
  * fields each, described by run (any text; compared on resume).
@@ -66,12 +81,25 @@ typedef struct cylstab_journal_scan {
  *               with CYLSTAB_ERR_INPUT naming the first line of the
  *               description that differs; a missing file is created.
  * path NULL: an anonymous journal in a temporary file (removed when freed),
- * for a run that is not to be resumed. scan may be NULL. On success *out is
- * the journal (free with cylstab_journal_free); on failure *out is NULL and
- * the file is as it was. */
+ * for a run that is not to be resumed. A journal at a path is locked (an
+ * fcntl write lock on the whole file) while it is open: one open by
+ * another process at the same time is refused with CYLSTAB_ERR_INPUT
+ * naming the process that holds the lock. scan may be NULL. On success
+ * *out is the journal (free with cylstab_journal_free); on failure *out is
+ * NULL and the file is as it was. */
 int cylstab_journal_open(const char *path, const char *run, size_t items,
                          size_t fields, int resume, cylstab_journal **out,
                          cylstab_journal_scan *scan, cylstab_diag *diag);
+
+/* The same with the caller's check of every record read (check NULL: none;
+ * user is passed to it and must outlive the journal). A record it rejects
+ * is a damaged line: reported with its why, its item computed again. */
+int cylstab_journal_open_checked(const char *path, const char *run,
+                                 size_t items, size_t fields, int resume,
+                                 cylstab_journal_check_fn check, void *user,
+                                 cylstab_journal **out,
+                                 cylstab_journal_scan *scan,
+                                 cylstab_diag *diag);
 
 /* 1 if item index is in the journal intact, 0 otherwise. */
 int cylstab_journal_has(const cylstab_journal *j, size_t index);

@@ -108,6 +108,25 @@ int cylstab_mapgrid_run_row(const cylstab_mapgrid *g,
                             cylstab_diag *diag);
 void cylstab_mapgrid_fields_free(char *fields[CYLSTAB_MAPGRID_FIELDS]);
 
+/* What a row's journal record must hold, for cylstab_journal_open_checked
+ * (user: a cylstab_mapgrid_checker, outliving the journal): the row's CSV
+ * lines, as many as its map has points (cylstab_map_points of the
+ * template), each ending in a newline and beginning with the row's values
+ * as the row writes them, and both summaries non-empty. A record with a
+ * valid checksum but other content (another row's lines, lines cut out, an
+ * empty field, "035" for row 35) is a damaged line, its row computed
+ * again. */
+typedef struct cylstab_mapgrid_checker {
+  const cylstab_mapgrid *g;
+  size_t lines; /* CSV lines of every row */
+} cylstab_mapgrid_checker;
+
+void cylstab_mapgrid_checker_init(cylstab_mapgrid_checker *c,
+                                  const cylstab_mapgrid *g,
+                                  const cylstab_map_opts *tmpl);
+int cylstab_mapgrid_check_record(size_t row, const char *const *fields,
+                                 void *user, const char **why);
+
 /* Progress of a grid run: rows and speed runs done of the total, those
  * found in the journal at the start among them (not computed by this run,
  * so not counted in a rate). */
