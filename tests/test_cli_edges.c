@@ -150,8 +150,9 @@ static void absurd_values_should_not_be_printed_as_results(void **state) {
          "stability --nu 2.28 --set model=large --set mu=1e300");
   expect(2, W("R = 1e+300 is out of range", "1e+12"),
          "stability --nu 2.28 --set R=1e300");
-  expect(1, W("stability: at nu = 1e+08: Hurwitz determinant Delta_6 is",
-              "overflow a double"),
+  expect(1,
+         W("stability: at nu = 1e+08: Hurwitz determinant Delta_6 is",
+           "overflow a double"),
          "stability --nu 1e8 --hopf-range 99999999:100000001 --set R=9e11 "
          "--set R1=9e11 --set mu=1e6");
   assert_string_equal(out_text, "");
@@ -215,8 +216,9 @@ static void map_steps_should_be_bounded_up_front(void **state) {
          "simulate --format gy521 --nu 2.28 --samples 1000000 --set "
          "series_max_rows=1000 --out %s",
          in_dir("g.txt"));
-  expect(2, W("--rate-span 120 (the default)", "7.06e+03 samples",
-              "series_max_rows = 1000"),
+  expect(2,
+         W("--rate-span 120 (the default)", "7.06e+03 samples",
+           "series_max_rows = 1000"),
          "regime --nu 2.28 --set series_max_rows=1000");
   struct stat st;
   assert_int_not_equal(stat(in_dir("m.csv"), &st), 0);

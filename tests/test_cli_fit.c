@@ -111,8 +111,8 @@ static void cli_fit_should_say_first_what_no_set_reproduces(void **state) {
  * --sample; and where only some fail (mass over 1e-300:2 on a log scale:
  * the model refuses the light part, whose R passes 1e12) the JSON counts
  * them. */
-static void cli_fit_should_fail_when_no_candidate_can_be_evaluated(
-    void **state) {
+static void
+cli_fit_should_fail_when_no_candidate_can_be_evaluated(void **state) {
   (void)state;
   char t[256], o[256];
   snprintf(t, sizeof t, "%s", support_cli_path(&cli, "failing.ini"));

@@ -289,8 +289,7 @@ static void damaged_journal_line_should_be_found_and_redone(void **state) {
 
 /* A line "CRC BODY\n" with the journal's checksum of BODY appended to f. */
 static void put_record(FILE *f, const char *body) {
-  fprintf(f, "%08x %s\n", (unsigned)cylstab_crc32(0, body, strlen(body)),
-          body);
+  fprintf(f, "%08x %s\n", (unsigned)cylstab_crc32(0, body, strlen(body)), body);
 }
 
 /* Records with a valid checksum but content that is not their row were
@@ -365,16 +364,15 @@ static void concurrent_resume_should_be_refused(void **state) {
   assert_int_equal(cylstab_journal_open(journal, "another run\n", 5, 3, 0,
                                         &held, NULL, NULL),
                    CYLSTAB_OK);
-  snprintf(args, sizeof args, MID " --resume --quiet --out %s 2>%s", csv,
-           errp);
+  snprintf(args, sizeof args, MID " --resume --quiet --out %s 2>%s", csv, errp);
   assert_int_equal(map(args), 2);
   assert_false(grid_exists(csv));
   size_t len = 0;
   char *err = grid_slurp(errp, &len);
   char want[300];
   snprintf(want, sizeof want,
-           "%s is in use by another run (process %ld holds its lock)",
-           journal, (long)getpid());
+           "%s is in use by another run (process %ld holds its lock)", journal,
+           (long)getpid());
   if (strstr(err, want) == NULL)
     print_error("no '%s' in: %s\n", want, err);
   assert_non_null(strstr(err, want));

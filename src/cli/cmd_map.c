@@ -111,7 +111,8 @@ static const char *help_csv =
     "error (with --par: per row, or one line per row past 8\nrows); a "
     "progress bar with the time left too when it is a terminal.\n\n"
     "A grid run journals each finished row in FILE.csv.journal (only beside "
-    "a\nregular file: not with -, /dev/null, a FIFO).\nInterrupted, the same command with --resume computes only "
+    "a\nregular file: not with -, /dev/null, a FIFO).\nInterrupted, the same "
+    "command with --resume computes only "
     "the rows missing\nor damaged there and writes the CSV of an "
     "uninterrupted run.\n\n"
     "The gnuplot scripts in share/cylstab/plots where cylstab is installed "
@@ -232,7 +233,7 @@ typedef struct map_args {
   const char *out_path;
   int quiet, resume;
   int journaled; /* --out is a regular file: a grid run's journal beside it */
-  int threads; /* with --par: rows in parallel (mo.threads is then 1) */
+  int threads;   /* with --par: rows in parallel (mo.threads is then 1) */
   cylstab_mapgrid grid;
   size_t resumed, computed;  /* grid rows, for the JSON summary */
   int signal;                /* the run was stopped by this signal */

@@ -188,8 +188,7 @@ static int check_record(const cylstab_journal *j, const char *line, size_t len,
   }
   /* a valid checksum says the line is as written, not that it is the
    * record of its item: the caller's check of what a record holds */
-  if (j->check != NULL &&
-      j->check(*index, fields, j->check_user, why) != 0)
+  if (j->check != NULL && j->check(*index, fields, j->check_user, why) != 0)
     return -1;
   return 0;
 }

@@ -864,8 +864,8 @@ static int check_derived(const cylstab_derived *d, cylstab_diag *diag) {
     int group; /* a group of the equations: at most CYLSTAB_GROUP_MAX */
   } g[] = {
       {"R = rho s l/(2 m) = %s from rho, D, l, mass", d->R, d->R_given, 1},
-      {"R1 = rho s L l^2/(2 Jy) = %s from rho, D, L, l, Jy", d->R1,
-       d->R1_given, 1},
+      {"R1 = rho s L l^2/(2 Jy) = %s from rho, D, L, l, Jy", d->R1, d->R1_given,
+       1},
       {"L_over_l = L/l = %s from L, l", d->L_over_l, d->L_over_l_given, 1},
       {"w0 = sqrt(g/l) = %s from g, l", d->w0, 0, 0},
       {"v_scale = sqrt(g l) = %s from g, l", d->v_scale, 0, 0},

@@ -100,8 +100,7 @@ int cylstab_stability_model(const cylstab_model *model, double nu,
     return st;
   cylstab_diag d;
   cylstab_diag_clear(&d);
-  st = cylstab_routh_compute(out->charpoly, N, routh_zero_tol, &out->routh,
-                             &d);
+  st = cylstab_routh_compute(out->charpoly, N, routh_zero_tol, &out->routh, &d);
   if (st != CYLSTAB_OK)
     return cylstab_diag_set(diag, st, "stability", 0, "at nu = %g: %s", nu,
                             d.message);

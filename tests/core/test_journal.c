@@ -245,8 +245,7 @@ static void journal_should_detect_damaged_lines(void **state) {
 static void put_record(const char *path, const char *body) {
   FILE *f = fopen(path, "ab");
   assert_non_null(f);
-  fprintf(f, "%08x %s\n", (unsigned)cylstab_crc32(0, body, strlen(body)),
-          body);
+  fprintf(f, "%08x %s\n", (unsigned)cylstab_crc32(0, body, strlen(body)), body);
   fclose(f);
 }
 
@@ -283,15 +282,14 @@ static void journal_should_check_what_records_hold(void **state) {
   const char *r1[2] = {"row=1", "a"};
   assert_int_equal(cylstab_journal_append(j, 1, r1, NULL), CYLSTAB_OK);
   cylstab_journal_free(j, 0);
-  put_record(t.path, "035 row=35 b");          /* line 3: a leading zero */
+  put_record(t.path, "035 row=35 b");           /* line 3: a leading zero */
   put_record(t.path, "5 GARBAGE\\nMORE,1,2 x"); /* line 4: not row 5's */
-  put_record(t.path, "6 row=6 ");              /* line 5: an empty field */
-  put_record(t.path, "7 row=7 c");             /* line 6: good */
-  put_record(t.path, "1 row=1 a");             /* line 7: a duplicate */
+  put_record(t.path, "6 row=6 ");               /* line 5: an empty field */
+  put_record(t.path, "7 row=7 c");              /* line 6: good */
+  put_record(t.path, "1 row=1 a");              /* line 7: a duplicate */
   cylstab_journal_scan scan;
-  assert_int_equal(cylstab_journal_open_checked(t.path, RUN, 40, 2, 1,
-                                                check_row, NULL, &j, &scan,
-                                                NULL),
+  assert_int_equal(cylstab_journal_open_checked(
+                       t.path, RUN, 40, 2, 1, check_row, NULL, &j, &scan, NULL),
                    CYLSTAB_OK);
   assert_int_equal(scan.n_records, 2);
   assert_int_equal(scan.n_corrupt, 3);

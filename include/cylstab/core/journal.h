@@ -67,9 +67,8 @@ typedef struct cylstab_journal_scan {
  * line is as it was written): 0 if fields (the journal's number of them)
  * are a record of item index, else nonzero with *why (a static string) set.
  * Called on reading every record, and again by cylstab_journal_get. */
-typedef int (*cylstab_journal_check_fn)(size_t index,
-                                        const char *const *fields, void *user,
-                                        const char **why);
+typedef int (*cylstab_journal_check_fn)(size_t index, const char *const *fields,
+                                        void *user, const char **why);
 
 /* Open the journal at path for a run of `items` items with `fields` text
  * fields each, described by run (any text; compared on resume).

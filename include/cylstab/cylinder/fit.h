@@ -330,11 +330,11 @@ typedef struct cylstab_fit_result {
                              the profiles are compared with */
   size_t evaluations;     /* every misfit evaluated, profiles included */
   size_t evaluations_fit; /* global + local stages */
-  size_t evaluations_failed;     /* of evaluations, the candidates that could
-                                    not be evaluated (cylstab_fit_eval.failed) */
-  size_t evaluations_failed_fit; /* of evaluations_fit */
-  char failed_note[256];         /* why the first of them failed */
-  double seconds;         /* wall time, fit and profiles */
+  /* of evaluations (and of evaluations_fit), the candidates that could not
+   * be evaluated (cylstab_fit_eval.failed), and why the first of them */
+  size_t evaluations_failed, evaluations_failed_fit;
+  char failed_note[256];
+  double seconds; /* wall time, fit and profiles */
   double seconds_fit;
   int nlopt_global, nlopt_local; /* NLopt's return codes */
   int profiles;                  /* as opts->profiles */

@@ -82,10 +82,6 @@ typedef struct cylstab_map_opts {
   double h;        /* step (map_step) */
   int order;       /* sweeps: 0 RK4, k > 0 Adams-Bashforth-Moulton (abm.h) */
   double t_fixed;  /* > 0: brute force over [0, t_fixed] */
-  size_t max_samples; /* most steps of map_step one speed may take:
-                       * settle_t_max / h (t_fixed / h for the brute force)
-                       * + 1 above it is refused (series_max_rows); 0 = no
-                       * bound */
   double hyst_tol; /* relative roll-amplitude difference */
   int predict;     /* secant predictor on the roll section */
   int floquet;     /* cross-check periodic verdicts with shooting */
@@ -104,6 +100,10 @@ typedef struct cylstab_map_opts {
   /* may be NULL; when *cancel becomes non-zero (a signal handler sets it)
    * the map stops before its next speed with CYLSTAB_INTERRUPTED */
   const volatile sig_atomic_t *cancel;
+  /* most steps of map_step one speed may take: settle_t_max / h (t_fixed /
+   * h for the brute force) + 1 above it is refused (series_max_rows); 0 =
+   * no bound */
+  size_t max_samples;
 } cylstab_map_opts;
 
 /* Defaults from a parameter set: up sweep, 1 thread, y0 = the default start
