@@ -197,7 +197,8 @@ static void unbounded_requests_should_be_refused_up_front(void **state) {
  * per speed (2e+10 at the default 20000 tau) are held against
  * series_max_rows before any work, and the samples of regime's rates and
  * of a simulated GY-521 record too (--samples 1e6 with series_max_rows =
- * 1000; --rate-span 120 s at 0.017 s is 7060 samples). */
+ * 1000; --rate-span 120 s at 0.017 s is 7060 samples), and the
+ * speeds of a map against map_max_rows. */
 static void map_steps_should_be_bounded_up_front(void **state) {
   (void)state;
   const char *const *bound =
@@ -220,6 +221,12 @@ static void map_steps_should_be_bounded_up_front(void **state) {
          W("--rate-span 120 (the default)", "7.06e+03 samples",
            "series_max_rows = 1000"),
          "regime --nu 2.28 --set series_max_rows=1000");
+  /* the speeds of a map (2e7 ran on) and of regime's warm sweep (at most
+   * 1e5, the library's own limit, naming no key) against map_max_rows */
+  expect(2, W("--nu '1:3:1e-7': 20000001 speeds", "map_max_rows = 100000"),
+         "map --nu 1:3:1e-7 --quiet --out %s", in_dir("m.csv"));
+  expect(2, W("--sweep-step 0.01: 128 speeds", "map_max_rows = 100"),
+         "regime --nu 2.28 --sweep-from 1 --set map_max_rows=100");
   struct stat st;
   assert_int_not_equal(stat(in_dir("m.csv"), &st), 0);
   assert_int_not_equal(stat(in_dir("g.txt"), &st), 0);

@@ -308,9 +308,17 @@ static int map_parse(cli_ctx *ctx, int argc, char **argv, map_args *a) {
   mo->nu_a = r.a;
   mo->nu_b = r.b;
   mo->nu_step = r.step;
-  if (cylstab_map_grid_size(mo->nu_a, mo->nu_b, mo->nu_step) == 0)
+  size_t n_speeds = cylstab_map_grid_size(mo->nu_a, mo->nu_b, mo->nu_step);
+  if (n_speeds == 0)
     return cli_error(ctx, CLI_USAGE, "%s '%s': too many speeds", r.option,
                      r.text);
+  /* a speed is a map run of its own: a mistyped step is bounded as the
+   * rows of a grid are */
+  if (n_speeds > (size_t)ctx->params.map_max_rows)
+    return cli_error(ctx, CLI_USAGE,
+                     "%s '%s': %zu speeds, more than map_max_rows = %ld "
+                     "(raise STEP or map_max_rows)",
+                     r.option, r.text, n_speeds, ctx->params.map_max_rows);
   if (sweep_arg != NULL &&
       cylstab_sweep_parse(sweep_arg, &mo->sweep) != CYLSTAB_OK)
     return cli_error(ctx, CLI_USAGE,

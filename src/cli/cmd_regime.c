@@ -246,6 +246,15 @@ static int regime_parse(cli_ctx *ctx, int argc, char **argv, regime_args *a) {
       (rc = cli_parse_positive(ctx, "--sweep-step", step_arg, &a->step)) !=
           CLI_OK)
     return rc;
+  if (from_arg != NULL &&
+      ceil(fabs(a->speed.nu - a->nu_from) / a->step) >
+          (double)ctx->params.map_max_rows)
+    return cli_error(ctx, CLI_USAGE,
+                     "--sweep-from %s --sweep-step %s: %.3g speeds, more "
+                     "than map_max_rows = %ld",
+                     from_arg, step_arg != NULL ? step_arg : "0.01",
+                     ceil(fabs(a->speed.nu - a->nu_from) / a->step),
+                     ctx->params.map_max_rows);
   if (span_arg != NULL && (rc = cli_parse_positive(ctx, "--rate-span", span_arg,
                                                    &a->span)) != CLI_OK)
     return rc;
