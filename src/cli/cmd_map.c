@@ -114,7 +114,9 @@ static const char *help_csv =
     "a\nregular file: not with -, /dev/null, a FIFO).\nInterrupted, the same "
     "command with --resume computes only "
     "the rows missing\nor damaged there and writes the CSV of an "
-    "uninterrupted run.\n\n"
+    "uninterrupted run.\nThe journal is locked while a run has it: a "
+    "second run of the same output\nmeanwhile is refused (exit 2), naming "
+    "the process that holds it.\n\n"
     "The gnuplot scripts in share/cylstab/plots where cylstab is installed "
     "draw\nthe CSV: mode_map.gp a map, regime_chart.gp a grid (--par); "
     "each says\nhow at its top.\n";
