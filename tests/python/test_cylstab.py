@@ -344,13 +344,17 @@ def test_keyboard_interrupt_should_stop_a_long_fit(tmp_path):
 
 def test_an_interrupted_grid_should_resume_to_the_same_table(tmp_path):
     out = tmp_path / "g.csv"
-    grid = dict(nu=(1.5, 3.0, 0.01), par={"Jy": (0.04, 0.08, 0.01)})
+    # 9 rows of 301 speeds, about 1.5 s: the interrupt at 0.3 s lands
+    # within the run on a quiet or a loaded machine (5 rows of 151 speeds
+    # could end before it)
+    grid = dict(nu=(1.5, 3.0, 0.005), par={"Jy": (0.04, 0.08, 0.005)})
     timer = interrupt_soon()
     with pytest.raises(KeyboardInterrupt):
         cylstab.map(**grid, out=out)
     timer.join()
     table, summary = cylstab.map(**grid, out=out, resume=True, summary=True)
-    assert summary["resumed_rows"] + summary["computed_rows"] == 5
+    assert summary["resumed_rows"] + summary["computed_rows"] == 9
+    assert summary["computed_rows"] > 0
     assert table.tobytes() == cylstab.map(**grid).tobytes()
     assert os.listdir(tmp_path) == ["g.csv"]
 
