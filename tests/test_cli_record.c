@@ -295,6 +295,233 @@ static void records_should_be_reproducible(void **state) {
   assert_true(strcmp(a, b) != 0);
 }
 
+/* A record the test writes itself: n read-outs every dt_s seconds, the
+ * time in ms (integers) or in s (time_s), a roll rate of a roll
+ * roll_amp sin(2 pi f t) and a yaw rate of 0.1 rad at the same frequency
+ * (counts at 131 per deg/s), the accelerometer at rest (1 g along y), wz
+ * zero. */
+static void write_roll(const char *name, int n, double dt_s, int time_s,
+                       double roll_amp, double f) {
+  FILE *fp = fopen(support_cli_path(&cli, name), "w");
+  assert_non_null(fp);
+  const double pi = 3.14159265358979323846, k = 131.0 * 180.0 / pi;
+  fprintf(fp, "t ax ay az wx wy wz\n");
+  for (int i = 0; i < n; i++) {
+    double t = i * dt_s, w = 2.0 * pi * f;
+    long wx = lround(roll_amp * w * cos(w * t) * k);
+    long wy = lround(0.1 * w * cos(w * t + 0.5) * k);
+    if (time_s)
+      fprintf(fp, "%.6f 0 16384 0 %ld %ld 0\n", t, wx, wy);
+    else
+      fprintf(fp, "%ld 0 16384 0 %ld %ld 0\n", lround(t * 1000.0), wx, wy);
+  }
+  fclose(fp);
+}
+
+/* A 1 Hz roll of 0.6 rad is 2 pi / w0 = 2.065 w0 at l = 1.06 m (w0 =
+ * sqrt(9.81 / 1.06) = 3.0421 1/s): off the pendulum band 0.8-1.25, the
+ * roll the yaw forces, counted as yaw-only as fit counts it; compare at
+ * nu = 2.28, where the model rolls at 0.468 Hz = 0.967 w0, does not
+ * agree. The same roll at 0.468 Hz stays constant-roll. */
+static void roll_off_the_pendulum_band_should_count_as_yaw_only(void **state) {
+  (void)state;
+  const double w0 = sqrt(9.81 / 1.06), pi = 3.14159265358979323846;
+  write_roll("roll2w0.txt", LONG_N, 0.017, 0, 0.6, 1.0);
+  cJSON *rec = analyse(2.28, "roll2w0.txt", "");
+  print_message("1 Hz roll: %s (windows %s), %.5g w0, band %d\n",
+                str(rec, "regime"), str(rec, "window_regime"),
+                support_json_num(rec, "roll_freq_w0"),
+                cJSON_IsTrue(cJSON_GetObjectItem(rec, "pendulum_band")));
+  assert_string_equal(str(rec, "regime"), "yaw-only");
+  assert_string_equal(str(rec, "window_regime"), "constant-roll");
+  assert_true(cJSON_IsFalse(cJSON_GetObjectItem(rec, "pendulum_band")));
+  assert_true(cJSON_IsTrue(cJSON_GetObjectItem(rec, "forced_roll")));
+  /* the roll's frequency to the estimator's 1% */
+  assert_true(fabs(support_json_num(rec, "roll_freq_w0") / (2.0 * pi / w0) -
+                   1.0) < 0.01);
+  cJSON_Delete(rec);
+  assert_int_equal(support_cli_run(&cli, "compare --record %s --nu 2.28 --json",
+                                   support_cli_path(&cli, "roll2w0.txt")),
+                   0);
+  cJSON *j = json_of_run();
+  assert_true(cJSON_IsFalse(cJSON_GetObjectItem(j, "regime_agrees")));
+  assert_string_equal(str(cJSON_GetObjectItem(j, "record"), "regime"),
+                      "yaw-only");
+  assert_string_equal(str(cJSON_GetObjectItem(j, "model"), "regime"),
+                      "constant-roll");
+  cJSON_Delete(j);
+  assert_int_equal(support_cli_run(&cli, "record %s --nu 2.28",
+                                   support_cli_path(&cli, "roll2w0.txt")),
+                   0);
+  assert_non_null(strstr(cli.out, "regime: yaw-only"));
+  assert_non_null(strstr(cli.out, "outside the pendulum band"));
+  write_roll("roll1w0.txt", LONG_N, 0.017, 0, 0.6, 0.468);
+  rec = analyse(2.28, "roll1w0.txt", "");
+  assert_string_equal(str(rec, "regime"), "constant-roll");
+  assert_true(cJSON_IsTrue(cJSON_GetObjectItem(rec, "pendulum_band")));
+  cJSON_Delete(rec);
+}
+
+/* Rewrite a whitespace-separated file with its fields in the order cols
+ * (0-based), the first line replaced by header, or (zero_col >= 0) with
+ * one field of every data line set to 0. */
+static void rewrite(const char *from, const char *to, const int *cols,
+                    int ncols, const char *header, int zero_col) {
+  char src[192], dst[192];
+  snprintf(src, sizeof src, "%s", support_cli_path(&cli, from));
+  snprintf(dst, sizeof dst, "%s", support_cli_path(&cli, to));
+  FILE *in = fopen(src, "r"), *out = fopen(dst, "w");
+  assert_non_null(in);
+  assert_non_null(out);
+  char line[512];
+  int first = 1;
+  while (fgets(line, sizeof line, in) != NULL) {
+    if (first) {
+      fprintf(out, "%s\n", header);
+      first = 0;
+      continue;
+    }
+    char *f[16], *save = NULL;
+    int n = 0;
+    for (char *tok = strtok_r(line, " \n", &save); tok != NULL && n < 16;
+         tok = strtok_r(NULL, " \n", &save))
+      f[n++] = tok;
+    assert_int_equal(n, 7);
+    for (int i = 0; i < ncols; i++)
+      fprintf(out, "%s%s", i ? " " : "",
+              cols[i] == zero_col ? "0" : f[cols[i]]);
+    fprintf(out, "\n");
+  }
+  fclose(in);
+  fclose(out);
+}
+
+/* The header's names give the columns: the record written as t wx wy wz
+ * ax ay az (and as an Arduino sketch's Time GyX GyY GyZ AcX AcY AcZ)
+ * reads the same counts as the original (the same lines, bit for bit);
+ * unknown or repeated names are refused naming them, and --columns
+ * overrides the header. */
+static void header_names_should_give_the_columns(void **state) {
+  (void)state;
+  cJSON_Delete(synth(2.28, 1700, "hdr.txt", NOISY));
+  const int gyro_first[7] = {0, 4, 5, 6, 1, 2, 3};
+  rewrite("hdr.txt", "hdr_w.txt", gyro_first, 7, "t wx wy wz ax ay az", -1);
+  rewrite("hdr.txt", "hdr_a.txt", gyro_first, 7, "Time GyX GyY GyZ AcX AcY AcZ",
+          -1);
+  rewrite("hdr.txt", "hdr_u.txt", gyro_first, 7, "t wx wy wz ax ay temp2", -1);
+  rewrite("hdr.txt", "hdr_r.txt", gyro_first, 7, "t wx wx wz ax ay az", -1);
+  cJSON *a = analyse(2.28, "hdr.txt", "");
+  const char *names[2] = {"hdr_w.txt", "hdr_a.txt"};
+  for (int k = 0; k < 2; k++) {
+    cJSON *b = analyse(2.28, names[k], "");
+    assert_string_equal(str(b, "columns"), "t,wx,wy,wz,ax,ay,az");
+    assert_string_equal(str(b, "columns_from"), "header");
+    const char *keys[3] = {"roll_rate_amp", "yaw_rate_amp", "roll_amp"};
+    for (int q = 0; q < 3; q++)
+      assert_true(support_json_num(a, keys[q]) == support_json_num(b, keys[q]));
+    cJSON_Delete(b);
+  }
+  cJSON_Delete(a);
+  assert_int_equal(support_cli_run(&cli, "record %s --nu 2.28",
+                                   support_cli_path(&cli, "hdr_u.txt")),
+                   2);
+  assert_non_null(strstr(cli.err, "line 1"));
+  assert_non_null(strstr(cli.err, "'temp2'"));
+  assert_int_equal(support_cli_run(&cli, "record %s --nu 2.28",
+                                   support_cli_path(&cli, "hdr_r.txt")),
+                   2);
+  assert_non_null(strstr(cli.err, "twice: 'wx'"));
+  /* --columns overrides the header */
+  assert_int_equal(support_cli_run(&cli,
+                                   "record %s --nu 2.28 --json --columns "
+                                   "t,wx,wy,wz,ax,ay,az",
+                                   support_cli_path(&cli, "hdr_r.txt")),
+                   0);
+  cJSON *c = json_of_run();
+  assert_string_equal(str(c, "columns_from"), "--columns");
+  cJSON_Delete(c);
+}
+
+/* The time unit: the paper's record (0.017 s) written in seconds and read
+ * as ms has a read-out interval of 1.7e-5 s, faster than the MPU-6050's
+ * 1/8000 s; one every 0.2 s read as ms (2e-4 s) puts the 0.468 Hz roll at
+ * 468 Hz, far above 10 max(1, nu) w0; one in ms read as seconds has an
+ * interval of 17 s, longer than half the pendulum period (1.03 s). Each
+ * refused (exit 2) naming the fix; read right, each is analysed. */
+static void a_wrong_time_unit_should_be_refused_naming_the_fix(void **state) {
+  (void)state;
+  write_roll("secs.txt", 1700, 0.017, 1, 0.6, 0.468);
+  assert_int_equal(support_cli_run(&cli, "record %s --nu 2.28",
+                                   support_cli_path(&cli, "secs.txt")),
+                   2);
+  assert_non_null(strstr(cli.err, "1.7e-05 s"));
+  assert_non_null(strstr(cli.err, "--time-unit s"));
+  assert_int_equal(support_cli_run(&cli, "record %s --nu 2.28 --time-unit s",
+                                   support_cli_path(&cli, "secs.txt")),
+                   0);
+  write_roll("secs_slow.txt", 1700, 0.2, 1, 0.6, 0.468);
+  assert_int_equal(support_cli_run(&cli, "record %s --nu 2.28",
+                                   support_cli_path(&cli, "secs_slow.txt")),
+                   2);
+  assert_non_null(strstr(cli.err, "468 Hz"));
+  assert_non_null(strstr(cli.err, "--time-unit s"));
+  assert_int_equal(support_cli_run(&cli, "record %s --nu 2.28 --time-unit s",
+                                   support_cli_path(&cli, "secs_slow.txt")),
+                   0);
+  write_roll("ms.txt", 1700, 0.017, 0, 0.6, 0.468);
+  assert_int_equal(support_cli_run(&cli, "record %s --nu 2.28 --time-unit s",
+                                   support_cli_path(&cli, "ms.txt")),
+                   2);
+  assert_non_null(strstr(cli.err, "--time-unit ms"));
+  assert_int_equal(support_cli_run(&cli, "compare --record %s --nu 2.28",
+                                   support_cli_path(&cli, "secs.txt")),
+                   2);
+}
+
+/* The bias says what it is: wx's and wy's are the plain means (the 0.05
+ * 1/s the generator added, to the noise); wz's is the model's estimate,
+ * the plain mean beside it. With the wz channel dead (every sample 0) its
+ * plain mean is 0, the estimate is not, and wz does not follow the
+ * kinematics: warned; the live channel is not warned. */
+static void a_dead_z_channel_should_be_warned(void **state) {
+  (void)state;
+  cJSON_Delete(synth(2.28, LONG_N, "live.txt", NOISY));
+  const int same[7] = {0, 1, 2, 3, 4, 5, 6};
+  rewrite("live.txt", "dead.txt", same, 7, "t ax ay az wx wy wz", 6);
+  cJSON *live = analyse(2.28, "live.txt", "");
+  cJSON *dead = analyse(2.28, "dead.txt", "");
+  cJSON *removed = cJSON_GetObjectItem(live, "bias_removed");
+  assert_string_equal(cJSON_GetArrayItem(removed, 0)->valuestring, "mean");
+  assert_string_equal(cJSON_GetArrayItem(removed, 2)->valuestring, "model");
+  cJSON *b = cJSON_GetObjectItem(live, "bias"),
+        *m = cJSON_GetObjectItem(live, "bias_mean");
+  assert_true(cJSON_GetArrayItem(b, 0)->valuedouble ==
+              cJSON_GetArrayItem(m, 0)->valuedouble);
+  /* the estimate of wz's bias finds the 0.05 added, to 0.02 as wx's */
+  assert_true(fabs(cJSON_GetArrayItem(b, 2)->valuedouble - 0.05) < 0.02);
+  assert_true(cJSON_IsNull(cJSON_GetObjectItem(live, "bias_warning")));
+  double zd =
+      cJSON_GetArrayItem(cJSON_GetObjectItem(dead, "bias"), 2)->valuedouble;
+  print_message("dead wz: estimate %.4g, mean %.4g, residual %.3g; live "
+                "residual %.3g\n",
+                zd,
+                cJSON_GetArrayItem(cJSON_GetObjectItem(dead, "bias_mean"), 2)
+                    ->valuedouble,
+                support_json_num(dead, "wz_residual"),
+                support_json_num(live, "wz_residual"));
+  assert_true(cJSON_GetArrayItem(cJSON_GetObjectItem(dead, "bias_mean"), 2)
+                  ->valuedouble == 0.0);
+  assert_true(fabs(zd) > 0.1);
+  assert_true(cJSON_IsString(cJSON_GetObjectItem(dead, "bias_warning")));
+  cJSON_Delete(live);
+  cJSON_Delete(dead);
+  assert_int_equal(support_cli_run(&cli, "record %s --nu 2.28",
+                                   support_cli_path(&cli, "dead.txt")),
+                   0);
+  assert_non_null(strstr(cli.out, "WARNING: wz's bias"));
+  assert_non_null(strstr(cli.out, "plain mean 0)"));
+}
+
 static int setup(void **state) {
   (void)state;
   support_cli_init(&cli);
@@ -316,6 +543,10 @@ int main(void) {
       cmocka_unit_test(bad_records_should_exit_2_naming_the_line),
       cmocka_unit_test(compare_should_put_the_record_beside_the_model),
       cmocka_unit_test(records_should_be_reproducible),
+      cmocka_unit_test(roll_off_the_pendulum_band_should_count_as_yaw_only),
+      cmocka_unit_test(header_names_should_give_the_columns),
+      cmocka_unit_test(a_wrong_time_unit_should_be_refused_naming_the_fix),
+      cmocka_unit_test(a_dead_z_channel_should_be_warned),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

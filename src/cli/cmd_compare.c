@@ -10,6 +10,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#define M_PI_VALUE 3.14159265358979323846
+
 static const char *help =
     "usage: cylstab compare --record FILE (--nu X | --velocity V) "
     "[--rates-out FILE.csv]\n"
@@ -25,7 +27,12 @@ static const char *help =
     "frequencies\n"
     "in Hz, modulation depth and period, roll and sideslip amplitudes in "
     "rad) the\n"
-    "measured value, the model's and their ratio.\n\n"
+    "measured value, the model's and their ratio. Both regimes under the "
+    "paper's rules:\n"
+    "a constant roll or beating whose roll frequency lies off the pendulum "
+    "band\n"
+    "pendulum_lo-pendulum_hi w0 is the roll the yaw forces, counted as "
+    "yaw-only.\n\n"
     "  --record FILE     the gyroscope record ('-': standard input)\n"
     "  --rates-out FILE  CSV t_s,wx_record,wy_record,wx_model,wy_model (1/s; "
     "the record's\n"
@@ -36,7 +43,9 @@ static const char *help =
     "                    Figs. 3-4 (measured left, model right)\n"
     "  --json            {nu, velocity_ms, record: {...}, model: {...}, "
     "ratio: {...},\n"
-    "                    regime_agrees}\n" CLI_COMMON_HELP;
+    "                    regime_agrees}; record and model each with regime,\n"
+    "                    roll_freq_w0, pendulum_band, "
+    "forced_roll\n" CLI_COMMON_HELP;
 
 typedef struct compare_model {
   cylstab_map_point pt;
@@ -145,7 +154,16 @@ int cli_cmd_compare(int argc, char **argv) {
   };
   const size_t nrows = sizeof rows / sizeof *rows;
   const char *rreg = cylstab_record_regime_name(an->regime);
-  const char *mreg = cylstab_regime_name(m.pt.c.regime);
+  /* the model's regime under the paper's rules, as the record's: a roll
+   * off the pendulum band is the yaw's forced roll, counted as yaw-only */
+  double m_rel = ms->roll_freq * 2.0 * M_PI_VALUE;
+  int m_band = isfinite(m_rel) && m_rel >= ctx.params.pendulum_lo &&
+               m_rel <= ctx.params.pendulum_hi;
+  int m_forced = (m.pt.c.regime == CYLSTAB_REGIME_CONSTANT_ROLL ||
+                  m.pt.c.regime == CYLSTAB_REGIME_BEATING) &&
+                 !m_band;
+  const char *mreg =
+      cylstab_regime_name(m_forced ? CYLSTAB_REGIME_YAW_ONLY : m.pt.c.regime);
   int agrees = strcmp(rreg, mreg) == 0;
   if (ctx.json) {
     cJSON *j = cJSON_CreateObject();
@@ -158,6 +176,18 @@ int cli_cmd_compare(int argc, char **argv) {
     if (an->regime == CYLSTAB_REGIME_UNDETERMINED)
       cJSON_AddStringToObject(jr, "reason", an->reason);
     cJSON_AddStringToObject(jm, "regime", mreg);
+    cJSON_AddBoolToObject(jr, "pendulum_band", an->pendulum_band);
+    cJSON_AddBoolToObject(jr, "forced_roll", an->forced);
+    if (isfinite(an->roll_freq_w0))
+      cJSON_AddNumberToObject(jr, "roll_freq_w0", an->roll_freq_w0);
+    else
+      cJSON_AddNullToObject(jr, "roll_freq_w0");
+    cJSON_AddBoolToObject(jm, "pendulum_band", m_band);
+    cJSON_AddBoolToObject(jm, "forced_roll", m_forced);
+    if (isfinite(m_rel))
+      cJSON_AddNumberToObject(jm, "roll_freq_w0", m_rel);
+    else
+      cJSON_AddNullToObject(jm, "roll_freq_w0");
     cJSON_AddNumberToObject(jr, "duration_s", an->duration_s);
     cJSON_AddNumberToObject(
         jr, "clipped",
@@ -184,9 +214,11 @@ int cli_cmd_compare(int argc, char **argv) {
     printf("nu = %s: record %s (%s s) beside the model (settled, sampled "
            "like the record)\n",
            cli_n(a.speed.nu).s, a.file, cli_n(an->duration_s).s);
-    printf("%-16s %-14s %-14s %s\n", "", "record", "model", "record/model");
-    printf("%-16s %-14s %-14s %s\n", "regime", rreg, mreg,
+    printf("%-22s %-14s %-14s %s\n", "", "record", "model", "record/model");
+    printf("%-22s %-14s %-14s %s\n", "regime", rreg, mreg,
            agrees ? "agree" : "differ");
+    printf("%-22s %-14.5g %-14.5g %.4g\n", "roll_freq (w0)", an->roll_freq_w0,
+           m_rel, an->roll_freq_w0 / m_rel);
     for (size_t i = 0; i < nrows; i++) {
       const row *q = &rows[i];
       char u[32];
@@ -204,6 +236,13 @@ int cli_cmd_compare(int argc, char **argv) {
                m.mod_period_s, 2.0 * m.mod_period_s,
                2.0 * m.mod_period_s + 4.0 / an->lines.roll_freq_hz);
     }
+    if (an->forced || m_forced)
+      printf("the pendulum band %s-%s w0: %s%s%s counted as yaw-only, the "
+             "roll the yaw forces (as regime and fit read it)\n",
+             cli_n(ctx.params.pendulum_lo).s, cli_n(ctx.params.pendulum_hi).s,
+             an->forced ? "the record's roll off it" : "",
+             an->forced && m_forced ? " and " : "",
+             m_forced ? "the model's roll off it" : "");
     size_t clip = an->clipped[0] + an->clipped[1] + an->clipped[2];
     if (clip > 0)
       printf("CLIPPING: %zu record samples at full scale: its amplitudes are "

@@ -11,7 +11,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const char *help =
+/* The help in two strings (one would pass the 4095 characters C11
+ * compilers must support), joined in cli_cmd_record. */
+static const char *help_options =
     "usage: cylstab record FILE|- (--nu X | --velocity V) [--columns LIST] "
     "[--time-unit ms|s]\n"
     "                      [--gyro-units counts|deg/s|rad/s] [--gyro-scale "
@@ -22,13 +24,25 @@ static const char *help =
     "one line\n"
     "per read-out with the time and six channels (three accelerations, "
     "three angular\n"
-    "rates), whitespace- or comma-separated; '#' lines, blank lines and a "
-    "header line\n"
-    "are skipped. FILE comes first ('-': standard input; or --in FILE).\n\n"
-    "  --columns LIST    the fields in order (default t,ax,ay,az,wx,wy,wz; - "
-    "for a field\n"
-    "                    not used; t and wx, wy, wz required)\n"
-    "  --time-unit U     ms (default: the Arduino's millis()) or s\n"
+    "rates), whitespace- or comma-separated; '#' lines and blank lines are "
+    "skipped.\n"
+    "A header line's names give the columns (t ax ay az wx wy wz in any "
+    "order and\n"
+    "case, or the aliases time, t_ms, millis, gx, gyro_x, GyX, acc_x, AcX, "
+    "...; tmp\n"
+    "not used); a name that is no channel, or a channel named twice, is "
+    "refused.\n"
+    "FILE comes first ('-': standard input; or --in FILE).\n\n"
+    "  --columns LIST    the fields in order (default: the header's names, "
+    "else\n"
+    "                    t,ax,ay,az,wx,wy,wz; - for a field not used; t and "
+    "wx, wy,\n"
+    "                    wz required); overrides the header\n"
+    "  --time-unit U     ms (default: the Arduino's millis()) or s; a "
+    "read-out\n"
+    "                    interval outside [1/8000 s, pi/w0] or a line faster "
+    "than\n"
+    "                    10 max(1, nu) w0 is refused naming the likely fix\n"
     "  --gyro-units U    counts (default), deg/s or rad/s\n"
     "  --gyro-scale C    counts per deg/s (default 131: the MPU-6050 at "
     "+-250 deg/s)\n"
@@ -41,7 +55,14 @@ static const char *help =
     "  --still A:B       seconds of the record when the body was still: the "
     "bias is\n"
     "                    their mean rate (default: the mean of the whole "
-    "record)\n"
+    "record;\n"
+    "                    wz's the model's estimate, the mean of wz + gamma' "
+    "sin(psi)\n"
+    "                    cos(theta), printed beside the plain mean, with a "
+    "warning\n"
+    "                    when they differ by more than the noise and wz does "
+    "not\n"
+    "                    follow the kinematics)\n"
 
     "  --nu X | --velocity V   the record's speed: the sideslip comes from "
     "eq. (8),\n"
@@ -64,20 +85,29 @@ static const char *help =
     "velocity_ms,\n"
     "                    regime (or undetermined, with reason and "
     "needed_s),\n"
-    "                    window_regime, roll_rate_amp, yaw_rate_amp, "
-    "roll_freq_hz,\n"
-    "                    yaw_freq_hz, roll_rate_peak, yaw_rate_peak, "
-    "mod_depth,\n"
-    "                    mod_period_s, roll_amp, yaw_amp, bias, clipped, "
-    "full_scale,\n"
+    "                    window_regime, roll_freq_w0, pendulum_band, "
+    "forced_roll,\n"
+    "                    columns, columns_from, roll_rate_amp, "
+    "yaw_rate_amp,\n"
+    "                    roll_freq_hz, yaw_freq_hz, roll_rate_peak, "
+    "yaw_rate_peak,\n"
+    "                    mod_depth, "
+    "mod_period_s, roll_amp, yaw_amp, bias,\n                    "
+    "bias_mean,\n"
+    "                    bias_removed (mean or model), noise, wz_residual,\n"
+    "                    bias_warning, clipped, full_scale,\n"
     "                    assumptions; with --calibrate: counts_per_rad_s, "
     "gyro_scale,\n"
     "                    swing_amp, period_s, axis, windows, "
-    "spread\n" CLI_COMMON_HELP
+    "spread\n" CLI_COMMON_HELP;
+
+static const char *help_notes =
     "\nThe rate amplitudes and frequencies are those of the dominant "
     "spectral line of\nwx and wy (FFTW: Hann window, padded 16 times, "
     "parabolic peak), the estimator\n`cylstab regime` applies to the model. "
-    "Bad records exit 2 naming the line.\n";
+    "A constant roll or beating whose roll\nfrequency lies off the pendulum "
+    "band pendulum_lo-pendulum_hi w0 is the roll the\nyaw forces, counted "
+    "as yaw-only (as fit counts it). Bad records exit 2 naming\nthe line.\n";
 
 int cli_cmd_record(int argc, char **argv) {
   cli_ctx ctx;
@@ -102,6 +132,8 @@ int cli_cmd_record(int argc, char **argv) {
   a.file = file;
   record_result r;
   memset(&r, 0, sizeof r);
+  char help[8192];
+  snprintf(help, sizeof help, "%s%s", help_options, help_notes);
   int rc = record_parse(&ctx, ac, av, help, &a);
   if (rc == CLI_OK)
     rc = record_run(&ctx, &a, &r);

@@ -11,7 +11,9 @@
 
 const char *const record_assumptions[] = {
     "bias: the mean rate of the still segment, or of the whole record (a "
-    "settled oscillation has a mean rate of about zero)",
+    "settled oscillation has a mean rate of about zero); without a still "
+    "segment wz's is the model's estimate, the mean of wz + gamma' sin(psi) "
+    "cos(theta) (the body rate wz has a mean of its own)",
     "drift: the angles' trend removed, their moving average over one period "
     "of the dominant line taken twice (the first and last two periods not "
     "analysed)",
@@ -23,6 +25,9 @@ const char *const record_assumptions[] = {
     "samples uniform at the mean read-out interval",
     "rates: amplitude and frequency of the dominant spectral line of wx and "
     "wy (Hann window, FFTW)",
+    "regime: a constant roll or beating whose roll frequency lies off the "
+    "pendulum band pendulum_lo-pendulum_hi w0 is the roll the yaw forces, "
+    "counted as yaw-only (as regime's verdict and fit read it)",
     NULL};
 
 int record_parse_opts(cli_ctx *ctx, int argc, char **argv, const char *help,
@@ -70,6 +75,8 @@ int record_parse_opts(cli_ctx *ctx, int argc, char **argv, const char *help,
   cylstab_record_format_default(&a->fmt);
   cylstab_record_opts_default(&a->ro);
   cylstab_classify_opts_from_params(&ctx->params, &a->ro.classify);
+  a->ro.pendulum_lo = ctx->params.pendulum_lo;
+  a->ro.pendulum_hi = ctx->params.pendulum_hi;
   a->calib_periods = 4.0;
   cylstab_diag d;
   cylstab_diag_clear(&d);
@@ -225,6 +232,58 @@ static void num_or_null(cJSON *j, const char *key, double v) {
     cJSON_AddNullToObject(j, key);
 }
 
+/* "t,wx,wy,wz,ax,ay,az" of the columns read ("-" for a field not used) */
+static void columns_text(const cylstab_record *rec, char *buf, size_t len) {
+  static const char *const nm[CYLSTAB_REC_NCHAN + 1] = {"t",  "ax", "ay", "az",
+                                                        "wx", "wy", "wz", "-"};
+  size_t pos = 0;
+  buf[0] = '\0';
+  for (size_t i = 0; i < rec->n_columns && pos + 4 < len; i++)
+    pos += (size_t)snprintf(buf + pos, len - pos, "%s%s", i ? "," : "",
+                            nm[rec->columns[i]]);
+}
+
+static const char *columns_source(const record_args *a,
+                                  const cylstab_record *rec) {
+  return rec->columns_from_header ? "header"
+         : a->columns != NULL     ? "--columns"
+                                  : "default";
+}
+
+/* wz follows the kinematics when what is left of it is at most half the
+ * kinematic term (0.05-0.09 on the synthetic records with 1% noise, 1 for
+ * a dead channel) */
+#define RECORD_WZ_RESIDUAL_MAX 0.5
+
+const char *record_bias_warning(const cylstab_record_analysis *an, char *buf,
+                                size_t len) {
+  static const char axis[3] = {'x', 'y', 'z'};
+  for (int k = 0; k < 3; k++) {
+    double diff = an->bias[k] - an->mean[k];
+    /* the two differ by the kinematic term's mean whenever the body
+     * rolls; that is expected where the channel follows the kinematics,
+     * suspect where it does not (what is left of it is as large as the
+     * term: a dead or misassigned channel) */
+    if (an->bias_model[k] && fabs(diff) > an->noise[k] &&
+        !(an->wz_residual <= RECORD_WZ_RESIDUAL_MAX)) {
+      snprintf(buf, len,
+               "w%c's bias removed, the model's estimate %.4g 1/s, differs "
+               "from the channel's plain mean %.4g 1/s by more than its "
+               "noise (%.3g 1/s), and the channel does not follow the "
+               "kinematics (what is left of it beside the term gamma' "
+               "sin(psi) cos(theta) is %.2f of the term, more than %g): a "
+               "dead or misassigned w%c channel (see --columns, --axes), or "
+               "a motion the kinematics assumed (the pitch at its "
+               "equilibrium) does not describe; a still segment (--still "
+               "A:B) gives the bias without the model",
+               axis[k], an->bias[k], an->mean[k], an->noise[k], an->wz_residual,
+               RECORD_WZ_RESIDUAL_MAX, axis[k]);
+      return buf;
+    }
+  }
+  return NULL;
+}
+
 int record_print(const cli_ctx *ctx, const record_args *a,
                  const record_result *r) {
   if (a->calibrate != NULL) {
@@ -289,9 +348,34 @@ int record_print(const cli_ctx *ctx, const record_args *a,
     num_or_null(j, "mod_period_s", an->mod_period_s);
     num_or_null(j, "roll_amp", ws->roll_amp);
     num_or_null(j, "yaw_amp", ws->yaw_amp);
+    if (isfinite(an->roll_freq_w0))
+      cJSON_AddNumberToObject(j, "roll_freq_w0", an->roll_freq_w0);
+    else
+      cJSON_AddNullToObject(j, "roll_freq_w0");
+    cJSON_AddBoolToObject(j, "pendulum_band", an->pendulum_band);
+    cJSON_AddBoolToObject(j, "forced_roll", an->forced);
+    char cols[256];
+    columns_text(&r->rec, cols, sizeof cols);
+    cJSON_AddStringToObject(j, "columns", cols);
+    cJSON_AddStringToObject(j, "columns_from", columns_source(a, &r->rec));
     cJSON *b = cJSON_AddArrayToObject(j, "bias");
-    for (int k = 0; k < 3; k++)
+    cJSON *bm = cJSON_AddArrayToObject(j, "bias_mean");
+    cJSON *bs = cJSON_AddArrayToObject(j, "bias_removed");
+    cJSON *bn = cJSON_AddArrayToObject(j, "noise");
+    for (int k = 0; k < 3; k++) {
       cJSON_AddItemToArray(b, cJSON_CreateNumber(an->bias[k]));
+      cJSON_AddItemToArray(bm, cJSON_CreateNumber(an->mean[k]));
+      cJSON_AddItemToArray(
+          bs, cJSON_CreateString(an->bias_model[k] ? "model" : "mean"));
+      cJSON_AddItemToArray(bn, cJSON_CreateNumber(an->noise[k]));
+    }
+    num_or_null(j, "wz_residual", an->wz_residual);
+    char warn[768];
+    const char *w = record_bias_warning(an, warn, sizeof warn);
+    if (w != NULL)
+      cJSON_AddStringToObject(j, "bias_warning", w);
+    else
+      cJSON_AddNullToObject(j, "bias_warning");
     cJSON_AddNumberToObject(j, "clipped", (double)clip);
     cJSON *cl = cJSON_AddArrayToObject(j, "clipped_by_axis");
     for (int k = 0; k < 3; k++)
@@ -305,11 +389,28 @@ int record_print(const cli_ctx *ctx, const record_args *a,
   printf("record: %s, %zu samples over %s s (dt %s s), nu = %s\n", a->file,
          r->rec.n, cli_n(an->duration_s).s, cli_n(an->dt_s).s,
          cli_n(a->speed.nu).s);
+  char cols[256];
+  columns_text(&r->rec, cols, sizeof cols);
+  printf("columns: %s (%s)\n", cols,
+         r->rec.columns_from_header ? "from the header"
+         : a->columns != NULL       ? "--columns"
+                                    : "the default order");
   printf("assumptions:\n");
   for (size_t k = 0; record_assumptions[k] != NULL; k++)
     printf("  - %s\n", record_assumptions[k]);
-  printf("bias removed (1/s): wx %.4g, wy %.4g, wz %.4g\n", an->bias[0],
-         an->bias[1], an->bias[2]);
+  printf("bias removed (1/s):");
+  for (int k = 0; k < 3; k++) {
+    printf(" w%c %.4g", "xyz"[k], an -> bias[k]);
+    if (an->bias_model[k])
+      printf(" (the model's estimate; plain mean %.4g)", an->mean[k]);
+    else
+      printf(" (the plain mean)");
+    printf(k < 2 ? "," : "\n");
+  }
+  char warn[768];
+  const char *bw = record_bias_warning(an, warn, sizeof warn);
+  if (bw != NULL)
+    printf("WARNING: %s\n", bw);
   if (clip > 0)
     printf("CLIPPING: %zu samples at the full scale %.4g 1/s (wx %zu, wy %zu, "
            "wz %zu): the amplitudes are lower bounds\n",
@@ -318,6 +419,17 @@ int record_print(const cli_ctx *ctx, const record_args *a,
   else if (isfinite(an->full_scale))
     printf("clipping: none (full scale %.4g 1/s)\n", an->full_scale);
   printf("regime: %s\n", cylstab_record_regime_name(an->regime));
+  if (an->forced)
+    printf("  the window statistics say %s, but the roll (%.3g rad) is at "
+           "%.3g w0, outside the pendulum band %s-%s w0: the roll the yaw "
+           "forces, counted as yaw-only (as fit counts it)\n",
+           cylstab_regime_name((cylstab_regime)an->window_regime), ws->roll_amp,
+           an->roll_freq_w0, cli_n(a->ro.pendulum_lo).s,
+           cli_n(a->ro.pendulum_hi).s);
+  else if (isfinite(an->roll_freq_w0))
+    printf("  roll at %.3g w0, %s the pendulum band %s-%s w0\n",
+           an->roll_freq_w0, an->pendulum_band ? "inside" : "outside",
+           cli_n(a->ro.pendulum_lo).s, cli_n(a->ro.pendulum_hi).s);
   if (undetermined)
     printf("  why: %s\n", an->reason);
   printf("roll rate (wx): amplitude %.4g 1/s at %.5g Hz (peak %.4g 1/s)\n",

@@ -38,6 +38,11 @@ int record_print(const cli_ctx *ctx, const record_args *a,
                  const record_result *r);
 void record_result_free(record_result *r);
 
+/* The warning when a model-based bias differs from its channel's plain
+ * mean by more than the channel's noise (into buf), else NULL. */
+const char *record_bias_warning(const cylstab_record_analysis *an, char *buf,
+                                size_t len);
+
 /* The assumptions of the analysis, one sentence each, NULL-terminated. */
 extern const char *const record_assumptions[];
 

@@ -30,6 +30,48 @@ void cylstab_record_format_default(cylstab_record_format *f) {
     f->axis_sign[k] = 1;
   }
   f->max_lines = 10000000; /* 47 hours at 0.017 s */
+  f->header_names = 1;
+}
+
+static int lower_equal(const char *a, const char *b) {
+  for (; *a != '\0' && *b != '\0'; a++, b++)
+    if (tolower((unsigned char)*a) != tolower((unsigned char)*b))
+      return 0;
+  return *a == *b;
+}
+
+int cylstab_record_channel_of(const char *name) {
+  static const char *const times[] = {"t",       "time",   "t_ms",
+                                      "time_ms", "millis", "ms",
+                                      "t_s",     "time_s", "timestamp"};
+  static const char *const skips[] = {"-", "tmp", "temp"};
+  /* per axis: the prefix before x, y or z */
+  static const char *const acc[] = {"a",     "acc", "acc_", "accel_",
+                                    "accel", "a_",  "ac"};
+  static const char *const gyr[] = {"w",    "g",  "gyro_", "gyro",
+                                    "gyr_", "w_", "gy"};
+  for (size_t i = 0; i < sizeof times / sizeof *times; i++)
+    if (lower_equal(name, times[i]))
+      return CYLSTAB_REC_T;
+  for (size_t i = 0; i < sizeof skips / sizeof *skips; i++)
+    if (lower_equal(name, skips[i]))
+      return CYLSTAB_REC_SKIP;
+  size_t n = strlen(name);
+  if (n < 2 || n > 16)
+    return -1;
+  int axis = tolower((unsigned char)name[n - 1]) - 'x';
+  if (axis < 0 || axis > 2)
+    return -1;
+  char pre[17];
+  memcpy(pre, name, n - 1);
+  pre[n - 1] = '\0';
+  for (size_t i = 0; i < sizeof acc / sizeof *acc; i++)
+    if (lower_equal(pre, acc[i]))
+      return CYLSTAB_REC_AX + axis;
+  for (size_t i = 0; i < sizeof gyr / sizeof *gyr; i++)
+    if (lower_equal(pre, gyr[i]))
+      return CYLSTAB_REC_WX + axis;
+  return -1;
 }
 
 int cylstab_record_parse_columns(const char *spec, cylstab_record_format *f,
@@ -74,6 +116,7 @@ int cylstab_record_parse_columns(const char *spec, cylstab_record_format *f,
                               "--columns '%s': the column %s is required", spec,
                               channel_names[need[k]]);
   f->n_columns = n;
+  f->header_names = 0;
   return CYLSTAB_OK;
 }
 
@@ -190,24 +233,85 @@ static int grow(cylstab_record *r, size_t *cap) {
   return 0;
 }
 
+/* The columns a header's fields name (nf of them) into f: every name a
+ * channel (cylstab_record_channel_of), none twice, t, wx, wy and wz among
+ * them; else an error naming the names. */
+static int header_columns(char **fields, size_t nf, const char *nm,
+                          size_t lineno, cylstab_record_format *f,
+                          cylstab_diag *diag) {
+  char unknown[256] = "", twice[256] = "";
+  int seen[CYLSTAB_REC_NCHAN] = {0};
+  int cols[CYLSTAB_REC_MAX_COLUMNS];
+  if (nf > CYLSTAB_REC_MAX_COLUMNS)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "record", 0,
+                            "%s: line %zu: a header of %zu names: at most %d "
+                            "columns",
+                            nm, lineno, nf, CYLSTAB_REC_MAX_COLUMNS);
+  for (size_t i = 0; i < nf; i++) {
+    int c = cylstab_record_channel_of(fields[i]);
+    cols[i] = c < 0 ? CYLSTAB_REC_SKIP : c;
+    char *into = c < 0 ? unknown : NULL;
+    if (c >= 0 && c != CYLSTAB_REC_SKIP && seen[c]++ == 1)
+      into = twice;
+    if (into != NULL) {
+      size_t pos = strlen(into);
+      if (pos + 48 < sizeof unknown)
+        snprintf(into + pos, sizeof unknown - pos, "%s'%.40s'",
+                 pos > 0 ? ", " : "", fields[i]);
+    }
+  }
+  if (unknown[0] != '\0' || twice[0] != '\0')
+    return cylstab_diag_set(
+        diag, CYLSTAB_ERR_INPUT, "record", 0,
+        "%s: line %zu: the header names %s%s%s%s%s (accepted: t, ax, ay, az, "
+        "wx, wy, wz, case-insensitive, or the aliases time, t_ms, gx, "
+        "gyro_x, acc_x, ...; --columns LIST gives the columns and skips "
+        "the header)",
+        nm, lineno, unknown[0] != '\0' ? "channels it does not know: " : "",
+        unknown, unknown[0] != '\0' && twice[0] != '\0' ? "; " : "",
+        twice[0] != '\0' ? "a channel twice: " : "", twice);
+  const int need[4] = {CYLSTAB_REC_T, CYLSTAB_REC_WX, CYLSTAB_REC_WY,
+                       CYLSTAB_REC_WZ};
+  for (int k = 0; k < 4; k++)
+    if (!seen[need[k]])
+      return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "record", 0,
+                              "%s: line %zu: the header names no %s column "
+                              "(t, wx, wy and wz are required; --columns "
+                              "LIST gives the columns and skips the header)",
+                              nm, lineno, channel_names[need[k]]);
+  memcpy(f->columns, cols, nf * sizeof *cols);
+  f->n_columns = nf;
+  return CYLSTAB_OK;
+}
+
+/* Where each channel is among the fields (-1: absent) and whether the
+ * three accelerometer channels are there. */
+static void layout_of(const cylstab_record_format *f,
+                      int col_of[CYLSTAB_REC_NCHAN], int *has_acc) {
+  for (int k = 0; k < CYLSTAB_REC_NCHAN; k++)
+    col_of[k] = -1;
+  for (size_t i = 0; i < f->n_columns; i++)
+    if (f->columns[i] != CYLSTAB_REC_SKIP)
+      col_of[f->columns[i]] = (int)i;
+  *has_acc = col_of[CYLSTAB_REC_AX] >= 0 && col_of[CYLSTAB_REC_AY] >= 0 &&
+             col_of[CYLSTAB_REC_AZ] >= 0;
+}
+
 int cylstab_record_read(FILE *in, const char *name,
-                        const cylstab_record_format *fmt, cylstab_record *out,
-                        cylstab_diag *diag) {
+                        const cylstab_record_format *fmt_in,
+                        cylstab_record *out, cylstab_diag *diag) {
   memset(out, 0, sizeof *out);
   out->full_scale = NAN;
+  /* the columns, a header's names may change them */
+  cylstab_record_format fmt_local = *fmt_in;
+  cylstab_record_format *fmt = &fmt_local;
   if (!(fmt->time_scale > 0.0) || !(fmt->gyro_scale > 0.0) ||
       !(fmt->accel_scale > 0.0))
     return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "record", 0,
                             "time unit, gyro_scale and accel_scale must be > "
                             "0");
   int col_of[CYLSTAB_REC_NCHAN];
-  for (int k = 0; k < CYLSTAB_REC_NCHAN; k++)
-    col_of[k] = -1;
-  for (size_t i = 0; i < fmt->n_columns; i++)
-    if (fmt->columns[i] != CYLSTAB_REC_SKIP)
-      col_of[fmt->columns[i]] = (int)i;
-  out->has_acc = col_of[CYLSTAB_REC_AX] >= 0 && col_of[CYLSTAB_REC_AY] >= 0 &&
-                 col_of[CYLSTAB_REC_AZ] >= 0;
+  layout_of(fmt, col_of, &out->has_acc);
   double to_rad = fmt->gyro_units == CYLSTAB_GYRO_COUNTS ? DEG / fmt->gyro_scale
                   : fmt->gyro_units == CYLSTAB_GYRO_DEG_S ? DEG
                                                           : 1.0;
@@ -222,7 +326,7 @@ int cylstab_record_read(FILE *in, const char *name,
                             "a finite, normal number)",
                             fmt->gyro_scale, CYLSTAB_REC_COUNT_MAX,
                             out->full_scale);
-  if (out->has_acc && !isnormal(CYLSTAB_REC_COUNT_MAX / fmt->accel_scale))
+  if (!isnormal(CYLSTAB_REC_COUNT_MAX / fmt->accel_scale))
     return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "record", 0,
                             "--accel-scale %g: the full scale of %d counts is "
                             "%g g (accepted: a scale whose full scale is a "
@@ -273,8 +377,17 @@ int cylstab_record_read(FILE *in, const char *name,
           number(fields[i], &v[i], &why) != 0)
         numeric = 0;
     if (!numeric && data_lines == 0 && out->n == 0 && lineno == 1 && nf > 0 &&
-        number(fields[0], &v[0], &why) != 0)
-      continue; /* a header line */
+        number(fields[0], &v[0], &why) != 0) {
+      /* a header line: its names give the columns unless --columns did */
+      if (fmt->header_names) {
+        st = header_columns(fields, nf, nm, lineno, fmt, diag);
+        if (st != CYLSTAB_OK)
+          break;
+        layout_of(fmt, col_of, &out->has_acc);
+        out->columns_from_header = 1;
+      }
+      continue;
+    }
     data_lines++;
     if (nf < fmt->n_columns) {
       st = cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "record", 0,
@@ -331,6 +444,8 @@ int cylstab_record_read(FILE *in, const char *name,
     }
     out->n++;
   }
+  memcpy(out->columns, fmt->columns, sizeof out->columns);
+  out->n_columns = fmt->n_columns;
   if (st == CYLSTAB_OK && ferror(in))
     st = cylstab_diag_set(diag, CYLSTAB_ERR_IO, "record", 0,
                           "%s: read error after line %zu", nm, lineno);
@@ -365,6 +480,10 @@ int cylstab_record_read(FILE *in, const char *name,
 void cylstab_record_opts_default(cylstab_record_opts *o) {
   memset(o, 0, sizeof *o);
   o->still_t0 = o->still_t1 = NAN;
+  o->pendulum_lo = 0.8;
+  o->pendulum_hi = 1.25;
+  o->dt_min_s = 1.0 / 8000.0;
+  o->freq_max_w0 = 10.0;
   cylstab_classify_opts_default(&o->classify);
   cylstab_spectrum_opts_default(&o->spectrum);
 }
@@ -408,6 +527,46 @@ static void remove_trend(double *x, size_t n, size_t p, double *m1, double *m2,
     x[i] -= m2[i];
 }
 
+/* The mean read-out interval against what the sensor and the pendulum
+ * can do, with the likely fix when the time column's unit is wrong. */
+static int record_check_interval(double dt, double w0, double dt_min,
+                                 cylstab_diag *diag) {
+  double dt_max = PI / w0;
+  if (dt < dt_min)
+    return cylstab_diag_set(
+        diag, CYLSTAB_ERR_INPUT, "record", 0,
+        "a mean read-out interval of %.3g s is shorter than the sensor can "
+        "read out (the MPU-6050's fastest, %.3g s): is the time column in "
+        "seconds? (--time-unit s; the default is ms)",
+        dt, dt_min);
+  if (dt > dt_max)
+    return cylstab_diag_set(
+        diag, CYLSTAB_ERR_INPUT, "record", 0,
+        "a mean read-out interval of %.4g s is longer than half the "
+        "pendulum period (pi/w0 = %.4g s), beyond which the swing aliases: "
+        "is the time column in milliseconds? (--time-unit ms)",
+        dt, dt_max);
+  return CYLSTAB_OK;
+}
+
+/* The dominant lines against what a pendulum of this size does at the
+ * record's speed. */
+static int record_check_lines(const cylstab_rate_lines *l,
+                              const cylstab_record_opts *o, double dt,
+                              cylstab_diag *diag) {
+  double fhi = o->freq_max_w0 * fmax(1.0, o->nu) * o->w0 / (2.0 * PI);
+  double f = fmax(l->roll_freq_hz, l->yaw_freq_hz);
+  if (f > fhi)
+    return cylstab_diag_set(
+        diag, CYLSTAB_ERR_INPUT, "record", 0,
+        "the motion's line at %.4g Hz = %.3g w0 is faster than a pendulum "
+        "of this length moves at nu = %.4g (at most %g max(1, nu) w0 = "
+        "%.4g Hz; read-out interval %.3g s): is the time column in "
+        "seconds? (--time-unit s; the default is ms)",
+        f, 2.0 * PI * f / o->w0, o->nu, o->freq_max_w0, fhi, dt);
+  return CYLSTAB_OK;
+}
+
 /* Fixed-point iterations of the kinematic inversion: the correction of
  * each is of the order sin(theta_eq) ~ 0.1 of the previous one's. */
 #define RECORD_KINEMATIC_ITERATIONS 6
@@ -430,7 +589,12 @@ int cylstab_record_analyse(const cylstab_record *r,
   size_t n = r->n;
   out->duration_s = r->t[n - 1] - r->t[0];
   out->dt_s = out->duration_s / (double)(n - 1);
+  out->roll_freq_w0 = NAN;
+  out->wz_residual = NAN;
   double dt = out->dt_s;
+  int st = record_check_interval(dt, o->w0, o->dt_min_s, diag);
+  if (st != CYLSTAB_OK)
+    return st;
   /* the samples are taken as uniform at the mean interval (the Arduino's
    * read-out is); a jitter above 10% of it is refused */
   for (size_t i = 1; i < n; i++) {
@@ -447,7 +611,18 @@ int cylstab_record_analyse(const cylstab_record *r,
                             "out of memory");
   double *wr = buf, *wy = buf + n, *tau = buf + 2 * n, *g = buf + 3 * n,
          *b = buf + 4 * n, *dg = buf + 5 * n;
-  int st = CYLSTAB_OK;
+  /* each channel's sample noise: its second differences, whose variance
+   * is 6 sigma^2 for white noise and (w dt)^4 of a line's for the motion
+   * (2e-5 at 0.5 Hz and 0.017 s) */
+  for (int s = 0; s < 3; s++) {
+    double sum = 0.0;
+    for (size_t i = 1; i + 1 < n; i++) {
+      double d2 = r->w[3 * (i + 1) + (size_t)s] -
+                  2.0 * r->w[3 * i + (size_t)s] + r->w[3 * (i - 1) + (size_t)s];
+      sum += d2 * d2;
+    }
+    out->noise[s] = sqrt(sum / (6.0 * (double)(n - 2)));
+  }
   /* 1. bias */
   for (int s = 0; s < 3; s++) {
     double sum = 0.0;
@@ -468,7 +643,7 @@ int cylstab_record_analyse(const cylstab_record *r,
                               "(the record spans [%g, %g] s)",
                               o->still_t0, o->still_t1, r->t[0], r->t[n - 1]);
     }
-    out->bias[s] = sum / (double)cnt;
+    out->bias[s] = out->mean[s] = sum / (double)cnt;
   }
   for (size_t i = 0; i < n; i++) {
     wr[i] = r->w[3 * i] - out->bias[0];
@@ -486,6 +661,8 @@ int cylstab_record_analyse(const cylstab_record *r,
       w3[3 * i + (size_t)s] = r->w[3 * i + (size_t)s] - out->bias[s];
   st = cylstab_rate_lines_of(w3, n, dt, &o->spectrum, &out->lines, diag);
   free(w3);
+  if (st == CYLSTAB_OK)
+    st = record_check_lines(&out->lines, o, dt, diag);
   /* 2.-3. angles: the kinematics of eq. (2) inverted with the pitch at
    * its equilibrium theta_eq (theta' ~ 0):
    *   psi' = wy + gamma_t sin(theta),
@@ -541,6 +718,21 @@ int cylstab_record_analyse(const cylstab_record *r,
             (wr[i] * cos(b[i]) + sg * (r->w[3 * i + 2] - bz) * sin(b[i])) / ct;
     }
     out->bias[2] = bz;
+    out->bias_model[2] = !still;
+    /* how far wz follows the kinematics: the rms of what is left of it
+     * beside the spread of the kinematic term (a dead channel leaves the
+     * term less its mean: 1) */
+    double se = 0.0, sp = 0.0, sm = 0.0, cnt = (double)(h2 - l2);
+    for (size_t i = l2; i < h2; i++)
+      sm += sg * gd[i] * sin(b[i]) * ct;
+    sm /= cnt;
+    for (size_t i = l2; i < h2; i++) {
+      double pk = sg * gd[i] * sin(b[i]) * ct;
+      double e = r->w[3 * i + 2] - bz - pk;
+      se += e * e;
+      sp += (pk - sm) * (pk - sm);
+    }
+    out->wz_residual = sp > 0.0 ? sqrt(se / sp) : NAN;
     double gam = 0.0;
     g[0] = 0.0;
     for (size_t i = 1; i < n; i++) {
@@ -580,6 +772,18 @@ int cylstab_record_analyse(const cylstab_record *r,
   if (ws->mod_period > 0.0)
     out->mod_period_s = ws->mod_period / o->w0;
   out->regime = (int)ws->regime;
+  /* the paper's rules: a roll off the pendulum band is the yaw's forced
+   * roll, counted as yaw-only (as fit counts it) */
+  if (isfinite(ws->roll_freq) && ws->roll_freq > 0.0)
+    out->roll_freq_w0 = ws->roll_freq * 2.0 * PI;
+  out->pendulum_band = out->roll_freq_w0 >= o->pendulum_lo &&
+                       out->roll_freq_w0 <= o->pendulum_hi;
+  if ((ws->regime == CYLSTAB_REGIME_CONSTANT_ROLL ||
+       ws->regime == CYLSTAB_REGIME_BEATING) &&
+      !out->pendulum_band) {
+    out->forced = 1;
+    out->regime = CYLSTAB_REGIME_YAW_ONLY;
+  }
   if (ws->regime == CYLSTAB_REGIME_UNSETTLED) {
     out->regime = CYLSTAB_REGIME_UNDETERMINED;
     if (ws->n_roll_max < (size_t)co->min_maxima) {
@@ -604,7 +808,8 @@ int cylstab_record_analyse(const cylstab_record *r,
                ws->mod_depth, co->mod_depth_min, out->duration_s,
                0.5 * out->duration_s, out->needed_s);
     }
-  } else if ((ws->regime == CYLSTAB_REGIME_CONSTANT_ROLL ||
+  } else if (!out->forced &&
+             (ws->regime == CYLSTAB_REGIME_CONSTANT_ROLL ||
               ws->regime == CYLSTAB_REGIME_BEATING ||
               ws->regime == CYLSTAB_REGIME_IRREGULAR) &&
              span_tau < need_tau * (1.0 - 1e-9)) {
@@ -691,6 +896,14 @@ int cylstab_record_calibrate(const cylstab_record *r, double l, double g,
                             periods);
   size_t n = r->n;
   double dt = (r->t[n - 1] - r->t[0]) / (double)(n - 1);
+  cylstab_record_opts ro;
+  cylstab_record_opts_default(&ro);
+  if (!(l > 0.0) || !(g > 0.0))
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "calibrate", 0,
+                            "l = %g m, g = %g m/s^2: need both > 0", l, g);
+  int sti = record_check_interval(dt, sqrt(g / l), ro.dt_min_s, diag);
+  if (sti != CYLSTAB_OK)
+    return sti;
   /* the swing's axis: the gyroscope channel with the largest line */
   cylstab_spectrum_opts so;
   cylstab_spectrum_opts_default(&so);

@@ -88,20 +88,32 @@ typedef struct cylstab_record_format {
   size_t max_lines; /* the longest record read, samples (and, apart,
                      * blank or comment lines); the tool sets it to
                      * series_max_rows */
+  int header_names; /* 1: a header line's names give the columns (the
+                     * default); 0: columns as set (--columns), a header
+                     * line skipped */
 } cylstab_record_format;
 
-/* t,ax,ay,az,wx,wy,wz; ms; counts at 131 per deg/s and 16384 per g;
- * identity axes; at most 10 million lines. */
+/* t,ax,ay,az,wx,wy,wz (or the header's names); ms; counts at 131 per
+ * deg/s and 16384 per g; identity axes; at most 10 million lines. */
 void cylstab_record_format_default(cylstab_record_format *out);
 
 /* "t,ax,ay,az,wx,wy,wz" (names t, ax, ay, az, wx, wy, wz, or - for a
- * field not used; t and wx, wy, wz required, each once). */
+ * field not used; t and wx, wy, wz required, each once). Sets
+ * header_names to 0: these columns override a header's names. */
 int cylstab_record_parse_columns(const char *spec, cylstab_record_format *f,
                                  cylstab_diag *diag);
 /* "x,-z,y": for each sensor axis the signed body axis it measures, a
  * permutation. */
 int cylstab_record_parse_axes(const char *spec, cylstab_record_format *f,
                               cylstab_diag *diag);
+
+/* The channel a header's column name denotes, case-insensitive: t (time,
+ * t_ms, time_ms, millis, ms, t_s, time_s, timestamp), ax (acc_x, accel_x,
+ * a_x, accx, acx, the Arduino sketches' AcX), likewise ay, az, and wx
+ * (gx, gyro_x, gyrox, gyr_x, w_x, the sketches' GyX), likewise wy, wz;
+ * the MPU-6050's temperature (tmp, temp) and "-" are CYLSTAB_REC_SKIP.
+ * -1 for any other name. */
+int cylstab_record_channel_of(const char *name);
 
 /* A record in body axes: t in s, w in 1/s and acc in g, 3 per sample
  * (acc all NaN when the file has no accelerometer columns). */
@@ -113,11 +125,18 @@ typedef struct cylstab_record {
   double full_scale; /* 1/s of the count limit (counts only), else NaN */
   size_t first_line; /* line of the first sample */
   int has_acc;
+  int columns[CYLSTAB_REC_MAX_COLUMNS]; /* the channel of each field read */
+  size_t n_columns;
+  int columns_from_header; /* 1: the header's names gave them */
 } cylstab_record;
 
 /* Read a record: whitespace- or comma-separated fields; blank lines and
- * lines starting with '#' skipped, as is a first line that is not numbers
- * (a header). Every error names the file and the line: a line with fewer
+ * lines starting with '#' skipped. A first line that is not numbers is a
+ * header: with fmt->header_names its names give the columns
+ * (cylstab_record_channel_of); a name that is no channel, a channel named
+ * twice, or a header without t, wx, wy and wz is refused naming them
+ * (--columns overrides); without header_names it is skipped. Every error
+ * names the file and the line: a line with fewer
  * fields than the columns, a field that is not a finite number, a time
  * that does not increase, fewer than 16 samples, a gyroscope that is
  * zero (or constant) throughout. CYLSTAB_ERR_INPUT; free with
@@ -129,9 +148,23 @@ void cylstab_record_free(cylstab_record *r);
 
 typedef struct cylstab_record_opts {
   double still_t0, still_t1; /* s; NaN: bias from the whole record */
-  double nu;                 /* the record's speed (eq. 8), > 0 */
-  double theta_eq;           /* the pitch of the equilibrium at nu, rad */
-  double w0;                 /* sqrt(g/l), 1/s */
+  /* The paper's rules (docs/model.md section 7), as `regime` and `fit`
+   * read them: a constant roll or beating whose roll frequency lies off
+   * the pendulum band [pendulum_lo, pendulum_hi] w0 is the roll the yaw
+   * oscillation forces, counted as yaw-only (0.8, 1.25). */
+  double pendulum_lo, pendulum_hi;
+  /* What the sensor and the pendulum can do, checked so that a time
+   * column read in the wrong unit is refused: the mean read-out interval
+   * within [dt_min_s, pi/w0] (1/8000 s: the MPU-6050's fastest
+   * gyroscope output; pi/w0: half the pendulum period, beyond which the
+   * swing aliases), the dominant lines of wx and wy at most freq_max_w0
+   * max(1, nu) w0 (10: the yaw's aerodynamic stiffness grows like nu^2,
+   * its frequency like nu; the model's lines lie below 0.75 max(1, nu)
+   * w0, 0.97 w0 at nu = 2.28, 4.46 w0 at nu = 6). */
+  double dt_min_s, freq_max_w0;
+  double nu;       /* the record's speed (eq. 8), > 0 */
+  double theta_eq; /* the pitch of the equilibrium at nu, rad */
+  double w0;       /* sqrt(g/l), 1/s */
   /* The kinematics inverted in steps 3-4, those of the model the record
    * is compared with (0 for both: system (10) as docs/model.md writes
    * it): rotation_rates 1 = the angular velocity of the rotation order,
@@ -153,8 +186,25 @@ void cylstab_record_opts_default(cylstab_record_opts *out);
 
 typedef struct cylstab_record_analysis {
   double duration_s, dt_s;
-  double analysed_s; /* the part classified (the drift removal's ends cut) */
-  double bias[3];    /* 1/s, body axes, removed */
+  double analysed_s;   /* the part classified (the drift removal's ends cut) */
+  double bias[3];      /* 1/s, body axes, removed */
+  double mean[3];      /* 1/s, the plain mean of each channel over the
+                        * samples the bias is taken from */
+  int bias_model[3];   /* 1: bias[k] is the model-based estimate (wz
+                        * without a still segment: the mean of wz + gamma_t
+                        * sin(psi) cos(theta)), 0: the plain mean */
+  double noise[3];     /* 1/s, each channel's sample noise: the rms of its
+                        * second differences / sqrt(6) */
+  double wz_residual;  /* rms of wz - bias - the kinematic term (-+ gamma_t
+                        * sin(psi) cos(theta)) over the term's standard
+                        * deviation: ~0 when
+                        * wz follows the kinematics (0.05-0.09 with 1% of
+                        * full-scale noise at nu = 2.28-2.6), 1 for a dead
+                        * channel (NaN: no term) */
+  double roll_freq_w0; /* the roll's frequency / w0 (NaN: no roll line) */
+  int pendulum_band;   /* 1 inside [pendulum_lo, pendulum_hi], else 0 */
+  int forced;          /* 1: a roll regime off the band, counted as
+                        * yaw-only (window_regime keeps what it was) */
   cylstab_rate_lines lines;
   int regime;        /* a cylstab_regime, or CYLSTAB_REGIME_UNDETERMINED */
   int window_regime; /* what the window statistics alone say */
