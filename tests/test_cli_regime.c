@@ -131,6 +131,38 @@ static void bad_input_should_exit_2(void **state) {
   assert_non_null(strstr(cli.out, "cylstab regime --nu 2.28"));
 }
 
+/* A printed follow-up command asks the user's question: their --params,
+ * every --set (quoted for the shell where needed) and the speed as they
+ * gave it, to the last digit (2.2800000000000002 is not 2.28: the old hint
+ * printed %.6g, and no --params or --set). */
+static void hints_should_keep_the_question(void **state) {
+  (void)state;
+  FILE *f = fopen(support_cli_path(&cli, "my set.ini"), "w");
+  assert_non_null(f);
+  fprintf(f, "delta = 90\n");
+  fclose(f);
+  char ini[192];
+  snprintf(ini, sizeof ini, "%s", support_cli_path(&cli, "my set.ini"));
+  assert_int_equal(support_cli_run(&cli,
+                                   "regime --params '%s' --set mu=1.5 "
+                                   "--velocity 8.1",
+                                   ini),
+                   0);
+  char want[512];
+  snprintf(want, sizeof want,
+           "`cylstab stability --params '%s' --set mu=1.5 --velocity 8.1`",
+           ini);
+  assert_non_null(strstr(cli.out, want));
+  assert_int_equal(support_cli_run(&cli, "regime --nu 2.2800000000000002"), 0);
+  assert_non_null(
+      strstr(cli.out, "`cylstab stability --nu 2.2800000000000002`"));
+  assert_int_equal(support_cli_run(&cli, "stability --set delta=90 --nu "
+                                         "2.2800000000000002"),
+                   0);
+  assert_non_null(strstr(
+      cli.out, "`cylstab regime --set delta=90 --nu 2.2800000000000002`."));
+}
+
 static int setup(void **state) {
   (void)state;
   support_cli_init(&cli);
@@ -149,6 +181,7 @@ int main(void) {
       cmocka_unit_test(sweep_from_should_match_the_maps_up_sweep),
       cmocka_unit_test(velocity_and_floquet_should_be_reported),
       cmocka_unit_test(bad_input_should_exit_2),
+      cmocka_unit_test(hints_should_keep_the_question),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

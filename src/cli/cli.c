@@ -4,6 +4,7 @@
  * numbers from arguments: cli_args.c. */
 #include "cli.h"
 
+#include <ctype.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <limits.h>
@@ -821,4 +822,47 @@ int cli_close_stdout(const char *verb, int rc) {
 
 int cli_stderr_is_tty(void) {
   return embedded == NULL && isatty(STDERR_FILENO);
+}
+
+/* word, in single quotes unless it is made of characters the shell takes
+ * as they are */
+static size_t shell_word(const char *w, char *buf, size_t len) {
+  int plain = *w != '\0';
+  for (const char *c = w; *c != '\0'; c++)
+    if (!(isalnum((unsigned char)*c) || strchr("_./=:,+-@%", *c) != NULL))
+      plain = 0;
+  if (plain)
+    return (size_t)snprintf(buf, len, " %s", w);
+  size_t pos = (size_t)snprintf(buf, len, " '");
+  for (const char *c = w; *c != '\0' && pos + 5 < len; c++)
+    pos += (size_t)(*c == '\'' ? snprintf(buf + pos, len - pos, "'\\''")
+                               : snprintf(buf + pos, len - pos, "%c", *c));
+  if (pos + 1 < len)
+    pos += (size_t)snprintf(buf + pos, len - pos, "'");
+  return pos;
+}
+
+void cli_followup(const cli_ctx *ctx, const char *verb, const char *rest,
+                  char *buf, size_t len) {
+  size_t pos = (size_t)snprintf(buf, len, "cylstab %s", verb);
+  if (ctx->params_file != NULL && pos < len) {
+    pos += (size_t)snprintf(buf + pos, len - pos, " --params");
+    if (pos < len)
+      pos += shell_word(ctx->params_file, buf + pos, len - pos);
+  }
+  for (size_t i = 0; i < ctx->n_sets && pos < len; i++) {
+    pos += (size_t)snprintf(buf + pos, len - pos, " --set");
+    if (pos < len)
+      pos += shell_word(ctx->sets[i], buf + pos, len - pos);
+  }
+  if (rest != NULL && rest[0] != '\0' && pos < len)
+    snprintf(buf + pos, len - pos, " %s", rest);
+}
+
+void cli_speed_option(const cylstab_speed *speed, int velocity_given, char *buf,
+                      size_t len) {
+  if (velocity_given)
+    snprintf(buf, len, "--velocity %s", cli_n(speed->velocity).s);
+  else
+    snprintf(buf, len, "--nu %s", cli_n(speed->nu).s);
 }

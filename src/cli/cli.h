@@ -331,6 +331,18 @@ typedef struct cli_num {
 } cli_num;
 cli_num cli_n(double v);
 
+/* A follow-up command printed for the user: "cylstab VERB", the user's
+ * --params FILE and every --set KEY=VALUE (shell-quoted where needed),
+ * then rest (options, as given, may be ""), into buf. So that the hint
+ * asks the same question (the same parameters and speed) the user asked. */
+void cli_followup(const cli_ctx *ctx, const char *verb, const char *rest,
+                  char *buf, size_t len);
+
+/* "--nu X" or "--velocity V" (X, V the shortest text that reads back to
+ * the speed) as the user gave the speed, for cli_followup. */
+void cli_speed_option(const cylstab_speed *speed, int velocity_given, char *buf,
+                      size_t len);
+
 /* A CSV row: fields separated by commas, numbers by cli_n ("nan" where a
  * number does not apply), names as they are (a name must hold no comma,
  * quote or line break: CSV on stdout is a header line and rows, nothing

@@ -162,7 +162,8 @@ static void find_orbit(const cli_ctx *ctx, double nu,
 
 /* The equilibrium's verdict in one line. */
 static int equilibrium_line(const cli_ctx *ctx, const cylstab_model *m,
-                            double nu, int *stable, char *buf, size_t len) {
+                            double nu, const char *speed_opt, int *stable,
+                            char *buf, size_t len) {
   cylstab_eigen_work *w = NULL;
   cylstab_diag d;
   cylstab_diag_clear(&d);
@@ -188,11 +189,10 @@ static int equilibrium_line(const cli_ctx *ctx, const cylstab_model *m,
                                 cylstab_mode_name(r->mode[i]), r->wr[i]);
         sep = ", ";
       }
+    char cmd[1024];
+    cli_followup(ctx, "stability", speed_opt, cmd, sizeof cmd);
     if (pos < len)
-      snprintf(buf + pos, len - pos,
-               " (details: `cylstab stability --nu "
-               "%.6g`)",
-               nu);
+      snprintf(buf + pos, len - pos, " (details: `%s`)", cmd);
   }
   free(r);
   cylstab_eigen_work_free(w);
@@ -213,7 +213,7 @@ typedef struct regime_result {
   cylstab_map_point pt;
   cylstab_rate_lines rl;
   orbit_result orb;
-  char eq[512];
+  char eq[2048];
   int eq_stable;
 } regime_result;
 
@@ -323,7 +323,10 @@ static int regime_run(const cli_ctx *ctx, const regime_args *a,
   memset(&r->orb, 0, sizeof r->orb);
   if (a->floquet)
     find_orbit(ctx, nu, &r->pt, &r->orb);
-  return equilibrium_line(ctx, &model, nu, &r->eq_stable, r->eq, sizeof r->eq);
+  char speed_opt[64];
+  cli_speed_option(&a->speed, a->velocity_given, speed_opt, sizeof speed_opt);
+  return equilibrium_line(ctx, &model, nu, speed_opt, &r->eq_stable, r->eq,
+                          sizeof r->eq);
 }
 
 /* The figures both outputs print, derived from the result. */

@@ -71,6 +71,7 @@ static void print_hopf_line(const char *what, const cylstab_hopf_point *h,
 
 typedef struct stability_args {
   cylstab_speed speed;
+  int velocity_given;
   double lo, hi; /* the Hopf search range */
 } stability_args;
 
@@ -95,6 +96,7 @@ static int stability_parse(cli_ctx *ctx, int argc, char **argv,
   if ((rc = cli_resolve_speed(ctx, nu_arg, vel_arg, 1, &a->speed, NULL)) !=
       CLI_OK)
     return rc;
+  a->velocity_given = vel_arg != NULL;
   double nu = a->speed.nu;
   a->lo = fmin(0.05, nu / 2.0);
   a->hi = fmax(5.0, 2.0 * nu);
@@ -146,6 +148,16 @@ static int stability_run(const cli_ctx *ctx, const stability_args *a,
   cylstab_eigen_work_free(w);
   if (st != CYLSTAB_OK)
     return cli_lib_error(ctx, st, &diag);
+  /* the verdict's follow-up (the library names the speed alone) asks
+   * the user's question: their parameters and speed */
+  char *hint = strstr(r->q->verdict, "`cylstab regime ");
+  if (hint != NULL) {
+    char speed_opt[64], cmd[1024];
+    cli_speed_option(&a->speed, a->velocity_given, speed_opt, sizeof speed_opt);
+    cli_followup(ctx, "regime", speed_opt, cmd, sizeof cmd);
+    size_t room = sizeof r->q->verdict - (size_t)(hint - r->q->verdict);
+    snprintf(hint, room, "`%s`.", cmd);
+  }
   cylstab_ode ode;
   cylstab_model_ode(&model, a->speed.nu, &ode);
   r->residual = NAN;
