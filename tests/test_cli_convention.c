@@ -470,8 +470,22 @@ static double v_scale(void) {
   return d.v_scale;
 }
 
+/* The follow-up commands of a text ("`cylstab regime --velocity 8.1`",
+ * which keep the speed as the user gave it) cut to "`cylstab`". */
+static void cut_followups(char *text) {
+  char *p = text;
+  while ((p = strstr(p, "`cylstab ")) != NULL) {
+    char *end = strchr(p + 1, '`');
+    if (end == NULL)
+      break;
+    memmove(p + 8, end, strlen(end) + 1);
+    p += 9;
+  }
+}
+
 /* fmt (with one %s) run with vel and with nu in place of the %s gives
- * byte-identical output (the file DIR/file, or stdout when file is NULL);
+ * byte-identical output (the file DIR/file, or stdout when file is NULL;
+ * follow-up commands apart);
  * the run with vel says on stderr what the velocities are in nu and on
  * the paper's scale. */
 static void expect_same(const char *fmt, const char *vel, const char *nu,
@@ -490,6 +504,9 @@ static void expect_same(const char *fmt, const char *vel, const char *nu,
   if (run("%s", args) != 0)
     fail_msg("%s: %s", args, err_text);
   support_slurp(path, second, sizeof second);
+  /* but for the follow-up commands, which give the speed as asked */
+  cut_followups(first);
+  cut_followups(second);
   assert_true(strlen(first) > 40);
   if (strcmp(first, second) != 0)
     fail_msg("%s and %s differ:\n%.400s\n---\n%.400s", vel, nu, first, second);
@@ -523,6 +540,7 @@ static void velocity_ranges_should_give_the_rows_of_nu_ranges(void **state) {
   snprintf(nu, sizeof nu, "--nu %.17g", 8.1 / vs);
   expect_same("stability %s --json", "--velocity 8.1", nu, NULL);
   assert_int_equal(run("stability --velocity 8.1"), 0);
+  assert_non_null(strstr(out_text, "`cylstab regime --velocity 8.1`"));
   assert_non_null(strstr(err_text, "8.1 m/s is nu = 2.5118"));
   assert_non_null(strstr(err_text, "nu = 2.6011"));
   /* the start of a branch in m/s as well */

@@ -194,6 +194,35 @@ static const char *const SIM_ROWS =
     "-0.0022661565084824502,0.011982719145577464,0.021982791211080707,"
     "0.9861425171952498,-0.007155962322784935,0.07550953665230284,"
     "-0.030619901282586483\n";
+/* The rows as printed since the velocity column is written to 15
+ * significant digits (3 m/s was 3.000000000000001: nu = v / sqrt(g l)
+ * times sqrt(g l)): each row of rows with its second field v replaced by
+ * the shortest text of the double nearest its %.15g text. */
+static void velocity_at_15_digits(const char *rows, char *out, size_t cap) {
+  size_t pos = 0;
+  for (const char *p = rows; *p != '\0';) {
+    const char *c1 = strchr(p, ',');
+    assert_non_null(c1);
+    const char *c2 = strchr(c1 + 1, ',');
+    assert_non_null(c2);
+    const char *nl = strchr(p, '\n');
+    assert_non_null(nl);
+    char v15[40], txt[40];
+    snprintf(v15, sizeof v15, "%.15g", strtod(c1 + 1, NULL));
+    double v = strtod(v15, NULL);
+    for (int prec = 15; prec <= 17; prec++) {
+      snprintf(txt, sizeof txt, "%.*g", prec, v);
+      if (strtod(txt, NULL) == v)
+        break;
+    }
+    int n = snprintf(out + pos, cap - pos, "%.*s%s%.*s",
+                     (int)(c1 + 1 - p), p, txt, (int)(nl + 1 - c2), c2);
+    assert_true(n > 0 && (size_t)n < cap - pos);
+    pos += (size_t)n;
+    p = nl + 1;
+  }
+}
+
 /* The n-th line (0 = the header) of text into buf. */
 static const char *line_of(const char *text, int n, char *buf, size_t cap) {
   const char *p = text;
@@ -216,14 +245,15 @@ model_small_should_print_what_the_tool_printed_before(void **state) {
   const char *all_spec =
       "--set model=small --set rates=spec --set stab_roll=spec";
   const char *sets[3] = {"", "--set model=small", all_spec};
-  static char text[1 << 16], first[1 << 16];
+  static char text[1 << 16], first[1 << 16], map_rows[1 << 12];
+  velocity_at_15_digits(MAP_ROWS, map_rows, sizeof map_rows);
   char path[512];
   support_tmp_path(path, sizeof path, "small.csv");
   for (int k = 0; k < 3; k++) {
     assert_int_equal(run("map --nu 2.2:2.3:0.05 --out %s %s", path, sets[k]),
                      0);
     read_file(path, text, sizeof text);
-    assert_string_equal(strchr(text, '\n') + 1, MAP_ROWS);
+    assert_string_equal(strchr(text, '\n') + 1, map_rows);
     assert_int_equal(run("simulate --nu 2.28 --t-end 3 --dt-out 1 --out %s %s",
                          path, sets[k]),
                      0);

@@ -232,7 +232,7 @@ static void verbs_should_reject_bad_input_with_exit_2(void **state) {
       "hopf --nu 1:2:0",
       "hopf --nu 1:2:-0.1",
       "hopf --nu 1",
-      "hopf",
+      "hopf --set curve_nu_min=3 --set curve_nu_max=2", /* no default */
       "hopf --nu 1:2 --bogus",
       "equilibria --nu 0",
       "equilibria --nu 1 --beta-range 1:-1",

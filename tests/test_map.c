@@ -353,8 +353,10 @@ static void summaries_should_list_runs_of_equal_regime(void **state) {
   char buf[256];
   assert_int_equal(cylstab_map_bands(&map, CYLSTAB_SWEEP_UP, buf, sizeof buf),
                    CYLSTAB_OK);
-  assert_string_equal(buf, "yaw-only 1.00-1.10 | constant-roll 1.20-1.20 | "
-                           "beating 1.30-1.40 (depth 0.02-0.05)");
+  /* a band of one grid speed is that speed (was "1.20-1.20"), the speeds
+   * to 15 digits (1 + 0.1 * 2 = 1.2000000000000002 prints 1.2) */
+  assert_string_equal(buf, "yaw-only 1-1.1 | constant-roll 1.2 | "
+                           "beating 1.3-1.4 (depth 0.02-0.05)");
   /* judged again: at 0.03 the shallower speed is constant roll, at 0.06
    * both are; the others do not depend on the threshold */
   cylstab_classify_opts co;
@@ -362,19 +364,19 @@ static void summaries_should_list_runs_of_equal_regime(void **state) {
   assert_int_equal(cylstab_map_bands_at_depth(&map, CYLSTAB_SWEEP_UP, &co, 0.03,
                                               buf, sizeof buf),
                    CYLSTAB_OK);
-  assert_string_equal(buf, "yaw-only 1.00-1.10 | constant-roll 1.20-1.20 | "
-                           "beating 1.30-1.30 (depth 0.05-0.05) | "
-                           "constant-roll 1.40-1.40");
+  assert_string_equal(buf, "yaw-only 1-1.1 | constant-roll 1.2 | "
+                           "beating 1.3 (depth 0.05-0.05) | "
+                           "constant-roll 1.4");
   assert_int_equal(cylstab_map_bands_at_depth(&map, CYLSTAB_SWEEP_UP, &co, 0.06,
                                               buf, sizeof buf),
                    CYLSTAB_OK);
-  assert_string_equal(buf, "yaw-only 1.00-1.10 | constant-roll 1.20-1.40");
+  assert_string_equal(buf, "yaw-only 1-1.1 | constant-roll 1.2-1.4");
   assert_int_equal(cylstab_map_bands_at_depth(&map, CYLSTAB_SWEEP_UP, &co, 1.0,
                                               buf, sizeof buf),
                    CYLSTAB_ERR_INPUT);
   assert_int_equal(cylstab_map_hysteresis(&map, 0.01, buf, sizeof buf),
                    CYLSTAB_OK);
-  assert_string_equal(buf, "1.00, 1.30");
+  assert_string_equal(buf, "1, 1.3");
   assert_int_equal(cylstab_map_bands(&map, CYLSTAB_SWEEP_UP, buf, 10),
                    CYLSTAB_ERR_INPUT); /* does not fit */
   /* the Floquet summary: only periodic verdicts on unstable orbits */
@@ -394,7 +396,14 @@ static void summaries_should_list_runs_of_equal_regime(void **state) {
   assert_int_equal(
       cylstab_map_floquet_unstable(&map, CYLSTAB_SWEEP_DOWN, buf, sizeof buf),
       CYLSTAB_OK);
-  assert_string_equal(buf, "1.10-1.30");
+  assert_string_equal(buf, "1.1-1.3");
+  /* a grid of 0.005: printed %.2f, 2.785 and 2.79 both read 2.79 */
+  for (int i = 0; i < 5; i++)
+    up[i].nu = 2.775 + 0.005 * i;
+  assert_int_equal(cylstab_map_bands(&map, CYLSTAB_SWEEP_UP, buf, sizeof buf),
+                   CYLSTAB_OK);
+  assert_string_equal(buf, "yaw-only 2.775-2.78 | constant-roll 2.785 | "
+                           "beating 2.79-2.795");
 }
 
 static void bad_grids_should_be_rejected(void **state) {

@@ -284,6 +284,7 @@ static int continue_run(const cli_ctx *ctx, const continue_args *a,
   cylstab_cont_opts co;
   cylstab_cont_opts_from_params(&ctx->params, a->a, a->b, &co);
   co.direction = r->direction;
+  co.p_name = a->par != NULL ? a->par : "nu";
   progress_ctx pc = {0, a->par != NULL ? a->par : "nu"};
   int show = cli_stderr_is_tty();
   if (show) {
@@ -329,6 +330,55 @@ static int continue_write_csv(const cli_ctx *ctx, const continue_args *a,
   return cli_out_commit(ctx, &out);
 }
 
+/* For a bifurcation point i of the branch: how the orbit's stability
+ * changes across it, from the nearest regular points on either side (in
+ * p), into buf ("" when one side has none). */
+static void stability_change(const cylstab_branch *br, size_t i,
+                             const char *pname, char *buf, size_t len) {
+  buf[0] = '\0';
+  const cylstab_cont_point *pt = &br->pts[i];
+  if (pt->type != CYLSTAB_PT_NS && pt->type != CYLSTAB_PT_LPC &&
+      pt->type != CYLSTAB_PT_PD)
+    return;
+  const cylstab_cont_point *before = NULL, *after = NULL;
+  for (size_t j = i; j-- > 0 && before == NULL;)
+    if (br->pts[j].type == CYLSTAB_PT_REGULAR)
+      before = &br->pts[j];
+  for (size_t j = i + 1; j < br->n && after == NULL; j++)
+    if (br->pts[j].type == CYLSTAB_PT_REGULAR)
+      after = &br->pts[j];
+  if (before == NULL || after == NULL)
+    return;
+  const cylstab_orbit *lo = &before->orbit, *hi = &after->orbit;
+  if (lo->p > hi->p) {
+    lo = &after->orbit;
+    hi = &before->orbit;
+  }
+  if (pt->type == CYLSTAB_PT_LPC) {
+    /* at a fold the branch turns back: both sides lie on one side in p */
+    snprintf(
+        buf, len,
+        "the branch folds back here: %s (%zu unstable) on one side, %s "
+        "(%zu) on the other",
+        before->orbit.stable ? "stable" : "unstable", before->orbit.n_unstable,
+        after->orbit.stable ? "stable" : "unstable", after->orbit.n_unstable);
+    return;
+  }
+  if (lo->n_unstable == hi->n_unstable)
+    snprintf(buf, len, "%s on both sides (%zu unstable multipliers)",
+             lo->stable ? "stable" : "unstable", lo->n_unstable);
+  else if (lo->stable != hi->stable)
+    snprintf(buf, len, "%s below, %s above in %s (%zu -> %zu unstable)",
+             lo->stable ? "stable" : "unstable",
+             hi->stable ? "stable" : "unstable", pname, lo->n_unstable,
+             hi->n_unstable);
+  else
+    snprintf(buf, len,
+             "unstable on both sides, %zu -> %zu unstable "
+             "multipliers going up in %s",
+             lo->n_unstable, hi->n_unstable, pname);
+}
+
 /* The ends of the branch that were continued (k = 0 down, 1 up). */
 static int end_run(const continue_result *r, int k) {
   return !((k == 0 && r->direction > 0) || (k == 1 && r->direction < 0));
@@ -363,6 +413,10 @@ static cJSON *continue_json(const continue_args *a, const continue_result *r) {
     cJSON_AddNumberToObject(o, "roll_amp",
                             cli_orbit_amp(&pt->orbit, CYLSTAB_GAMMA));
     cJSON_AddBoolToObject(o, "stable", pt->orbit.stable);
+    char chg[256];
+    stability_change(br, i, a->par != NULL ? a->par : "nu", chg, sizeof chg);
+    if (chg[0] != '\0')
+      cJSON_AddStringToObject(o, "stability_change", chg);
     cJSON_AddItemToArray(sp, o);
   }
   cJSON *ends = cJSON_AddArrayToObject(j, "ends");
@@ -419,10 +473,14 @@ static void continue_text(const continue_args *a, const continue_result *r) {
            cli_n(pt->orbit.period).s);
     if (pt->type == CYLSTAB_PT_NS)
       printf("  angle = %s rad", cli_n(pt->angle).s);
+    char chg[256];
+    stability_change(br, i, a->par != NULL ? a->par : "nu", chg, sizeof chg);
     printf("  yaw_amp = %s  roll_amp = %s  %s%s\n",
            cli_n(cli_orbit_amp(&pt->orbit, CYLSTAB_BETA)).s,
            cli_n(cli_orbit_amp(&pt->orbit, CYLSTAB_GAMMA)).s,
-           pt->orbit.stable ? "stable" : "unstable",
+           chg[0] != '\0'     ? chg
+           : pt->orbit.stable ? "stable"
+                              : "unstable",
            pt->located ? "" : "  (detected, not located)");
   }
   printf("%zu points, %ld Newton iterations, %zu failed steps retried\n", br->n,

@@ -315,6 +315,7 @@ static int start_cycle(const cli_ctx *ctx, const curve_args *a,
     return rc;
   cylstab_cont_opts co;
   cylstab_cont_opts_from_params(&ctx->params, a->nu_min, a->nu_max, &co);
+  co.p_name = "nu";
   co.direction = 0;
   cylstab_diag diag;
   cylstab_diag_clear(&diag);
@@ -409,6 +410,8 @@ static int curve_run(const cli_ctx *ctx, const curve_args *a, curve_result *r) {
   cylstab_curve_opts co;
   cylstab_curve_opts_from_params(&ctx->params, a->nu_min, a->nu_max, a->q_min,
                                  a->q_max, a->q0, &co);
+  co.p_name = "nu";
+  co.q_name = a->key;
   cylstab_curve_run *run = NULL;
   int rc = CLI_OK;
   if (a->kind == CYLSTAB_CURVE_HOPF) {

@@ -11,7 +11,7 @@
 #include <string.h>
 
 static const char *help =
-    "usage: cylstab hopf (--nu A:B[:STEP] | --velocity A:B[:STEP]) [--json]\n"
+    "usage: cylstab hopf [--nu A:B[:STEP] | --velocity A:B[:STEP]] [--json]\n"
     "                    [--params FILE] [--set K=V]...\n"
     "       cylstab hopf --par KEY --range A:B[:STEP] (--nu X | --velocity V)\n"
     "                    [--json] [--params FILE] [--set K=V]...\n\n"
@@ -35,7 +35,9 @@ static const char *help =
     "  hurwitz_sign_change  whether Delta_5 changes sign across the crossing "
     "(the\n"
     "              Routh-Hurwitz view of the same event; 0/1)\n\n"
-    "  --nu A:B[:STEP]   range of the dimensionless speed, 0 < A < B\n"
+    "  --nu A:B[:STEP]   range of the dimensionless speed, 0 < A < B "
+    "(default\n"
+    "                    curve_nu_min:curve_nu_max, 0.5:3.5, at hopf_step)\n"
     "  --velocity A:B[:STEP]  the same in m/s (A, B, STEP divided by "
     "sqrt(g l));\n"
     "                    the output is still in nu and velocity_ms\n"
@@ -131,6 +133,23 @@ static int hopf_parse(cli_ctx *ctx, int argc, char **argv, hopf_args *a) {
                      "--range %s is the range of --par KEY (without --par "
                      "the range is --nu A:B)",
                      range_arg);
+  char what[300];
+  if (nu_arg == NULL && vel_arg == NULL) {
+    /* no range: the default of the two-parameter curves,
+     * curve_nu_min:curve_nu_max */
+    a->a = ctx->params.curve_nu_min;
+    a->b = ctx->params.curve_nu_max;
+    a->step = ctx->params.hopf_step;
+    snprintf(what, sizeof what,
+             "the default range curve_nu_min:curve_nu_max = %s:%s",
+             cli_n(a->a).s, cli_n(a->b).s);
+    if (!(a->a < a->b))
+      return cli_error(ctx, CLI_USAGE,
+                       "%s: curve_nu_min must be below curve_nu_max (or give "
+                       "--nu A:B)",
+                       what);
+    return cli_check_hopf_grid(ctx, what, a->a, a->b, a->step);
+  }
   cli_speed_range r;
   if ((rc = cli_resolve_speed_range(ctx, "--nu", nu_arg, "--velocity", vel_arg,
                                     CLI_STEP_OPTIONAL, NULL, &r)) != CLI_OK)
@@ -138,7 +157,6 @@ static int hopf_parse(cli_ctx *ctx, int argc, char **argv, hopf_args *a) {
   a->a = r.a;
   a->b = r.b;
   a->step = isnan(r.step) ? ctx->params.hopf_step : r.step;
-  char what[300];
   snprintf(what, sizeof what, "%s %s", r.option, r.text);
   return cli_check_hopf_grid(ctx, what, a->a, a->b, a->step);
 }

@@ -111,6 +111,7 @@ static int continue_to(const cli_ctx *ctx, cli_orbit_env *env,
   cylstab_cont_opts co;
   double a = fmin(start->p, nu), b = fmax(start->p, nu);
   cylstab_cont_opts_from_params(&ctx->params, a, b, &co);
+  co.p_name = "nu";
   co.direction = nu > start->p ? 1 : -1;
   cylstab_branch br;
   cylstab_diag d;
@@ -193,7 +194,9 @@ static int from_branch(const cli_ctx *ctx, cli_orbit_env *env, double nu,
       for (int s = -1; s <= 1 && !ok; s += 2) {
         if (side != 0 && s != side)
           continue;
-        double p = nu + (double)s * (double)k * BRANCH_SEARCH_STEP;
+        /* at 15 digits: 2.6 + 0.2 is 2.8, not 2.8000000000000003 */
+        double p =
+            cylstab_round15(nu + (double)s * (double)k * BRANCH_SEARCH_STEP);
         if (p > 0.0 && stable_from_sim(env, p, y0, start)) {
           ok = 1;
           nu0 = p;
@@ -314,6 +317,7 @@ typedef struct orbit_args {
   const char *from;
   double branch_nu0;
   int all;
+  int velocity_given;
 } orbit_args;
 
 static int orbit_parse(cli_ctx *ctx, int argc, char **argv, orbit_args *a) {
@@ -339,6 +343,7 @@ static int orbit_parse(cli_ctx *ctx, int argc, char **argv, orbit_args *a) {
   if ((rc = cli_resolve_speed(ctx, nu_arg, vel_arg, 1, &a->speed, NULL)) !=
       CLI_OK)
     return rc;
+  a->velocity_given = vel_arg != NULL;
   a->branch_nu0 = 0.0;
   if (bnu0_arg != NULL && (rc = cli_parse_nu(ctx, "--branch-nu0", bnu0_arg,
                                              &a->branch_nu0)) != CLI_OK)
@@ -395,6 +400,21 @@ static int orbit_run(const cli_ctx *ctx, const orbit_args *a, orbit_result *r) {
                                                                 : 0,
                        &a->start, f, why, wl);
     r->ok[i] = rc == CLI_OK;
+    if (!a->all && rc == CLI_FAIL && strcmp(a->from, "sim") == 0) {
+      /* no stable orbit to settle on here (beating, a transient): the
+       * orbit continued from a speed where one is stable */
+      char speed_opt[64], rest[128], cmd[1024];
+      cli_speed_option(&a->speed, a->velocity_given, speed_opt,
+                       sizeof speed_opt);
+      snprintf(rest, sizeof rest, "%s --from branch", speed_opt);
+      cli_followup(ctx, "orbit", rest, cmd, sizeof cmd);
+      return cli_error(ctx, rc,
+                       "--from sim at nu = %s: %s; the simulation settles on "
+                       "an orbit only where one is stable: --from branch "
+                       "continues the orbit from the nearest speed with a "
+                       "stable one (`%s`), --all tries every start",
+                       cli_n(nu).s, why, cmd);
+    }
     if (!a->all && rc != CLI_OK)
       return cli_error(ctx, rc, "--from %s at nu = %s: %s", a->from,
                        cli_n(nu).s, why);

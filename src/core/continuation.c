@@ -105,6 +105,10 @@ double cylstab_orbit_max_nontrivial(const cylstab_orbit *o) {
 }
 
 /* Counts of the nontrivial multipliers that define the events. */
+/* the name of p in messages (opts->p_name; "p" when the caller gave
+ * none) */
+#define PN(o) ((o)->p_name != NULL ? (o)->p_name : "p")
+
 static size_t count_pd(const cylstab_orbit *o, double tol) {
   size_t c = 0;
   for (size_t i = 0; i < o->n; i++)
@@ -515,8 +519,8 @@ static int end_at_limit(run *r, direction *dn, cylstab_diag *diag) {
   cylstab_diag_clear(&d);
   int st = end_point(r, r->u, r->unew, plim, &ep.orbit, &d);
   if (st != CYLSTAB_OK) {
-    finish(dn, st, "no orbit at the range limit p = %.10g: %s", plim,
-           d.message);
+    finish(dn, st, "no orbit at the range limit %s = %.10g: %s", PN(r->opts),
+           plim, d.message);
     return CYLSTAB_OK;
   }
   ep.type = CYLSTAB_PT_EP;
@@ -524,7 +528,8 @@ static int end_at_limit(run *r, direction *dn, cylstab_diag *diag) {
   ep.dp_ds = r->tnew[r->N - 1];
   if ((st = emit(r, dn, &ep, diag)) != CYLSTAB_OK)
     return st;
-  finish(dn, CYLSTAB_OK, "reached the range limit p = %.10g", plim);
+  finish(dn, CYLSTAB_OK, "reached the range limit %s = %.10g", PN(r->opts),
+         plim);
   return CYLSTAB_OK;
 }
 
@@ -574,8 +579,8 @@ static int accept_point(run *r, direction *dn, const cylstab_orbit *o,
     (*dn->pts)[*dn->np - 1].type = CYLSTAB_PT_MX;
     finish(dn, CYLSTAB_NOT_CONVERGED,
            "the orbit collapsed onto an equilibrium (a Hopf point) at "
-           "p = %.10g",
-           o->p);
+           "%s = %.10g",
+           PN(r->opts), o->p);
     *stop = 1;
   }
   return CYLSTAB_OK;
@@ -612,8 +617,8 @@ static int direction_step(run *r, direction *dn, int *stop,
     if (dn->ds < op->ds_min)
       finish(dn, st,
              "step size below cont_ds_min = %.3g after Newton failures "
-             "at p = %.10g: %s",
-             op->ds_min, r->u[N - 1], d.message);
+             "at %s = %.10g: %s",
+             op->ds_min, PN(op), r->u[N - 1], d.message);
     else
       *stop = 0;
     return CYLSTAB_OK;
@@ -629,9 +634,9 @@ static int direction_step(run *r, direction *dn, int *stop,
     return st;
   if (hopf_end) {
     finish(dn, CYLSTAB_NOT_CONVERGED,
-           "the orbit shrank onto the equilibrium: Hopf point at p = "
+           "the orbit shrank onto the equilibrium: Hopf point at %s = "
            "%.10g (period %.10g)%s",
-           lp.orbit.p, lp.orbit.period,
+           PN(op), lp.orbit.p, lp.orbit.period,
            lp.located ? ""
                       : ", not located: Newton failed next to the "
                         "equilibrium; p is that of the nearest "
@@ -665,8 +670,8 @@ static int run_direction(run *r, const cylstab_cont_point *start, int dir,
   for (int stop = 0; !stop;) {
     if (dn.count >= r->opts->max_points) {
       finish(&dn, CYLSTAB_NOT_CONVERGED,
-             "stopped after cont_max_points = %zu points at p = %.10g",
-             r->opts->max_points, r->u[r->N - 1]);
+             "stopped after cont_max_points = %zu points at %s = %.10g",
+             r->opts->max_points, PN(r->opts), r->u[r->N - 1]);
       break;
     }
     st = direction_step(r, &dn, &stop, diag);
@@ -686,9 +691,9 @@ int cylstab_continue(cylstab_shooter *s, const cylstab_orbit *start,
   if (!(opts->p_min < opts->p_max) || !(start->p >= opts->p_min) ||
       !(start->p <= opts->p_max))
     return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "continuation", 0,
-                            "the start p = %.10g must lie in the range "
+                            "the start %s = %.10g must lie in the range "
                             "[%.10g, %.10g]",
-                            start->p, opts->p_min, opts->p_max);
+                            PN(opts), start->p, opts->p_min, opts->p_max);
   if (!(opts->ds_min > 0.0) || !(opts->ds_min <= opts->ds) ||
       !(opts->ds <= opts->ds_max) || opts->max_points < 1 ||
       !(opts->locate_tol > 0.0))
@@ -737,13 +742,15 @@ int cylstab_continue(cylstab_shooter *s, const cylstab_orbit *start,
   /* a start on a range limit has nothing to continue towards it */
   if (opts->direction <= 0 && start->p <= opts->p_min)
     snprintf(out->end_reason[0], sizeof out->end_reason[0],
-             "the start lies on the range limit p = %.10g", opts->p_min);
+             "the start lies on the range limit %s = %.10g", PN(opts),
+             opts->p_min);
   else if (opts->direction <= 0)
     st = run_direction(&r, &sp, -1, &down, &nd, &cd, &out->end_status[0],
                        out->end_reason[0], sizeof out->end_reason[0], diag);
   if (st == CYLSTAB_OK && opts->direction >= 0 && start->p >= opts->p_max)
     snprintf(out->end_reason[1], sizeof out->end_reason[1],
-             "the start lies on the range limit p = %.10g", opts->p_max);
+             "the start lies on the range limit %s = %.10g", PN(opts),
+             opts->p_max);
   else if (st == CYLSTAB_OK && opts->direction >= 0)
     st = run_direction(&r, &sp, +1, &up, &nu, &cu, &out->end_status[1],
                        out->end_reason[1], sizeof out->end_reason[1], diag);

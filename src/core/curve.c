@@ -120,6 +120,11 @@ void cylstab_curve_opts_default(double p_min, double p_max, double q_min,
   cylstab_periodic_opts_default(&out->shoot);
 }
 
+/* the names of p and q in messages (opts->p_name, q_name; "p", "q" when
+ * the caller gave none) */
+#define PN(o) ((o)->p_name != NULL ? (o)->p_name : "p")
+#define QN(o) ((o)->q_name != NULL ? (o)->q_name : "q")
+
 static int check_opts(const cylstab_curve_opts *o, cylstab_diag *diag) {
   if (!(o->ds_min > 0.0) || !(o->ds_min <= o->ds) || !(o->ds <= o->ds_max) ||
       !isfinite(o->ds_max))
@@ -449,9 +454,10 @@ int cylstab_curve_iterate(cylstab_curve_run *r, cylstab_diag *diag) {
       return cylstab_diag_set(diag, st, "curve", 0, "out of memory");
     if (st != CYLSTAB_OK) {
       snprintf(reason, sizeof reason,
-               "could not restart from the start (p, q) = (%.10g, %.10g): "
+               "could not restart from the start (%s, %s) = (%.10g, %.10g): "
                "%s",
-               r->z0[r->sys.ip], r->z0[r->sys.iq], d.message);
+               PN(&r->opts), QN(&r->opts), r->z0[r->sys.ip], r->z0[r->sys.iq],
+               d.message);
       end_direction(r, CYLSTAB_CURVE_END_FAILURE, st, reason);
       return CYLSTAB_OK;
     }
@@ -461,9 +467,9 @@ int cylstab_curve_iterate(cylstab_curve_run *r, cylstab_diag *diag) {
   pt_list *l = &r->dir[r->cur];
   if (r->count >= op->max_points) {
     snprintf(reason, sizeof reason,
-             "stopped after max_points = %zu points at (p, q) = (%.10g, "
+             "stopped after max_points = %zu points at (%s, %s) = (%.10g, "
              "%.10g)",
-             op->max_points, r->z[ip], r->z[iq]);
+             op->max_points, PN(op), QN(op), r->z[ip], r->z[iq]);
     end_direction(r, CYLSTAB_CURVE_END_MAX_POINTS, CYLSTAB_NOT_CONVERGED,
                   reason);
     return CYLSTAB_OK;
@@ -479,9 +485,9 @@ int cylstab_curve_iterate(cylstab_curve_run *r, cylstab_diag *diag) {
     r->ds *= 0.5;
     if (r->ds < op->ds_min) {
       snprintf(reason, sizeof reason,
-               "step size below ds_min = %.3g after Newton failures at (p, "
-               "q) = (%.10g, %.10g): %s",
-               op->ds_min, r->z[ip], r->z[iq], d.message);
+               "step size below ds_min = %.3g after Newton failures at (%s, "
+               "%s) = (%.10g, %.10g): %s",
+               op->ds_min, PN(op), QN(op), r->z[ip], r->z[iq], d.message);
       end_direction(r, CYLSTAB_CURVE_END_FAILURE, st, reason);
     }
     return CYLSTAB_OK;
@@ -594,18 +600,21 @@ int cylstab_curve_iterate(cylstab_curve_run *r, cylstab_diag *diag) {
     const cylstab_curve_point *lp = &r->last_pt;
     if (end == CYLSTAB_CURVE_END_RANGE)
       snprintf(reason, sizeof reason,
-               "left the box at (p, q) = (%.10g, %.10g)%s", lp->p, lp->q,
+               "left the box at (%s, %s) = (%.10g, %.10g)%s", PN(&r->opts),
+               QN(&r->opts), lp->p, lp->q,
                lp->located ? "" : " (the crossing not located)");
     else if (end == CYLSTAB_CURVE_END_NEUTRAL)
       snprintf(reason, sizeof reason,
-               "reached %s at (p, q) = (%.10g, %.10g): the curve goes on as "
-               "neutral saddles (stop_at_neutral = 0 follows them)",
-               cylstab_curve_label_name(lp->label), lp->p, lp->q);
+               "reached %s at (%s, %s) = (%.10g, %.10g): past it the curve "
+               "goes on as neutral saddles (no bifurcation of the orbit), "
+               "not followed",
+               cylstab_curve_label_name(lp->label), PN(&r->opts), QN(&r->opts),
+               lp->p, lp->q);
     else
       snprintf(reason, sizeof reason,
-               "closed: back at the start (p, q) = (%.10g, %.10g) after s = "
-               "%.6g",
-               r->z0[ip], r->z0[iq], r->s + s_end);
+               "closed: back at the start (%s, %s) = (%.10g, %.10g) after s "
+               "= %.6g",
+               PN(&r->opts), QN(&r->opts), r->z0[ip], r->z0[iq], r->s + s_end);
     end_direction(r, end, CYLSTAB_OK, reason);
     if (end == CYLSTAB_CURVE_END_CLOSED && r->cur < 2) {
       /* the whole curve is done: the other direction is not run */
@@ -622,9 +631,9 @@ int cylstab_curve_iterate(cylstab_curve_run *r, cylstab_diag *diag) {
   st = r->sys.accept(r->sys.self, r->zn, &d);
   if (st != CYLSTAB_OK) {
     snprintf(reason, sizeof reason,
-             "could not take (p, q) = (%.10g, %.10g) as the base of the "
+             "could not take (%s, %s) = (%.10g, %.10g) as the base of the "
              "next step: %s",
-             r->zn[ip], r->zn[iq], d.message);
+             PN(&r->opts), QN(&r->opts), r->zn[ip], r->zn[iq], d.message);
     end_direction(r, CYLSTAB_CURVE_END_FAILURE, st, reason);
     return CYLSTAB_OK;
   }
@@ -735,19 +744,20 @@ static int start_run(cylstab_curve_run *r, const double *zs,
   r->st.solves++;
   r->st.newton_iters += it;
   if (st != CYLSTAB_OK)
-    return cylstab_diag_set(diag,
-                            st == CYLSTAB_ERR_NOMEM ? st : CYLSTAB_ERR_NOCONV,
-                            "curve start", d.raw_flag,
-                            "the start (p, q) = (%.10g, %.10g) could not be "
-                            "corrected at fixed q: %s",
-                            p0, zs[iq], d.message);
+    return cylstab_diag_set(
+        diag, st == CYLSTAB_ERR_NOMEM ? st : CYLSTAB_ERR_NOCONV, "curve start",
+        d.raw_flag,
+        "the start (%s, %s) = (%.10g, %.10g) could not be "
+        "corrected at fixed %s: %s",
+        PN(&r->opts), QN(&r->opts), p0, zs[iq], QN(&r->opts), d.message);
   if (!(fabs(r->z0[ip] - p0) <= r->opts.start_tol * fmax(1.0, fabs(p0))))
     return cylstab_diag_set(
         diag, CYLSTAB_ERR_INPUT, "curve start", 0,
-        "the start is not a %s point: at fixed q = %.10g the nearest one is "
-        "at p = %.10g, %.3g away from the start's p = %.10g (start_tol %.3g)",
-        cylstab_curve_kind_name(r->kind), zs[iq], r->z0[ip],
-        fabs(r->z0[ip] - p0), p0, r->opts.start_tol);
+        "the start is not a %s point: at fixed %s = %.10g the nearest one is "
+        "at %s = %.10g, %.3g away from the start's %s = %.10g (start_tol "
+        "%.3g)",
+        cylstab_curve_kind_name(r->kind), QN(&r->opts), zs[iq], PN(&r->opts),
+        r->z0[ip], fabs(r->z0[ip] - p0), PN(&r->opts), p0, r->opts.start_tol);
   if (r->sys.check_start != NULL &&
       (st = r->sys.check_start(r->sys.self, r->z0, diag)) != CYLSTAB_OK)
     return st;
@@ -757,9 +767,10 @@ static int start_run(cylstab_curve_run *r, const double *zs,
     st = r->sys.tests(r->sys.self, r->z0, r->g0, &d);
   if (st != CYLSTAB_OK)
     return cylstab_diag_set(diag, st, "curve start", d.raw_flag,
-                            "no tangent at the start (p, q) = (%.10g, "
+                            "no tangent at the start (%s, %s) = (%.10g, "
                             "%.10g): %s",
-                            r->z0[ip], r->z0[iq], d.message);
+                            PN(&r->opts), QN(&r->opts), r->z0[ip], r->z0[iq],
+                            d.message);
   double tn = sqrt(wnorm2(r->w, r->t0, nz));
   double sg = fabs(r->t0[iq]) > 1e-9 * tn ? (r->t0[iq] > 0.0 ? 1.0 : -1.0)
                                           : (r->t0[ip] >= 0.0 ? 1.0 : -1.0);
@@ -830,10 +841,10 @@ static int run_set(const cylstab_curve_problem *pb, int kind, const void *start,
     if (!(p0 >= opts->p_min && p0 <= opts->p_max && pb->q >= opts->q_min &&
           pb->q <= opts->q_max))
       st = cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "curve", 0,
-                            "the start (p, q) = (%.10g, %.10g) lies outside "
+                            "the start (%s, %s) = (%.10g, %.10g) lies outside "
                             "the box [%.10g, %.10g] x [%.10g, %.10g]",
-                            p0, pb->q, opts->p_min, opts->p_max, opts->q_min,
-                            opts->q_max);
+                            PN(opts), QN(opts), p0, pb->q, opts->p_min,
+                            opts->p_max, opts->q_min, opts->q_max);
   }
   if (st == CYLSTAB_OK)
     st = run_alloc(r, diag);

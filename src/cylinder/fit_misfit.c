@@ -47,11 +47,13 @@ const char *cylstab_fit_how_name(int how) {
 
 double cylstab_fit_unscale(const cylstab_fit_free *f, double u) {
   u = fmin(1.0, fmax(0.0, u));
-  if (f->log_scale)
-    return u <= 0.0   ? f->lo
-           : u >= 1.0 ? f->hi
-                      : exp(log(f->lo) + u * (log(f->hi) - log(f->lo)));
-  return u <= 0.0 ? f->lo : u >= 1.0 ? f->hi : f->lo + u * (f->hi - f->lo);
+  if (u <= 0.0 || u >= 1.0)
+    return u <= 0.0 ? f->lo : f->hi;
+  double x = f->log_scale ? exp(log(f->lo) + u * (log(f->hi) - log(f->lo)))
+                          : f->lo + u * (f->hi - f->lo);
+  /* at 15 digits, so that a decimal start comes back as itself (delta =
+   * 88 was evaluated and written as 88.00000000000003) */
+  return fmin(f->hi, fmax(f->lo, cylstab_round15(x)));
 }
 
 double cylstab_fit_scale(const cylstab_fit_free *f, double v) {

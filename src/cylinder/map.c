@@ -371,7 +371,9 @@ static int run_speed(worker *w, double nu, const double *start, int cold,
                      cylstab_diag *diag) {
   memset(pt, 0, sizeof *pt);
   pt->nu = nu;
-  pt->velocity = nu * w->model->derived.v_scale;
+  /* at 15 digits: a speed given in m/s comes back as given (3 m/s was
+   * 3.000000000000001 from nu = 3 / sqrt(g l)) */
+  pt->velocity = cylstab_round15(nu * w->model->derived.v_scale);
   pt->sweep = which;
   double y[CYLSTAB_NSTATE];
   if (start != NULL)
@@ -916,6 +918,19 @@ static const cylstab_map_point *sweep_points(const cylstab_map *map,
                                        : NULL;
 }
 
+/* "a-b", or "a" for a band of one grid speed, the speeds to 15 digits
+ * (printed %.2f, a band of one speed read "2.79-2.79", and 2.785-2.79 on a
+ * grid of 0.005 the same) */
+static void speed_span(double a, double b, int single, char *buf, size_t len) {
+  char ta[40], tb[40];
+  cylstab_format_double(cylstab_round15(a), ta, sizeof ta);
+  cylstab_format_double(cylstab_round15(b), tb, sizeof tb);
+  if (single)
+    snprintf(buf, len, "%s", ta);
+  else
+    snprintf(buf, len, "%s-%s", ta, tb);
+}
+
 /* The verdict of p: as computed (depth_min NaN), or judged again with the
  * envelope threshold depth_min. */
 static cylstab_regime verdict_at(const cylstab_map_point *p,
@@ -945,8 +960,10 @@ static int bands_of(const cylstab_map *map, cylstab_sweep which,
       dlo = fmin(dlo, p[j].c.stats.mod_depth);
       dhi = fmax(dhi, p[j].c.stats.mod_depth);
     }
-    st = append(buf, len, &pos, "%s%s %.2f-%.2f", i ? " | " : "",
-                cylstab_regime_name(r), p[i].nu, p[j].nu);
+    char span[96];
+    speed_span(p[i].nu, p[j].nu, i == j, span, sizeof span);
+    st = append(buf, len, &pos, "%s%s %s", i ? " | " : "",
+                cylstab_regime_name(r), span);
     if (st == CYLSTAB_OK && r == CYLSTAB_REGIME_BEATING)
       st = append(buf, len, &pos, " (depth %.3g-%.3g)", dlo, dhi);
     i = j + 1;
@@ -985,11 +1002,9 @@ static int speed_runs(const cylstab_map *map, speed_mark marked,
     size_t j = i;
     while (j + 1 < map->n_nu && marked(map, j + 1, arg))
       j++;
-    if (j > i)
-      st = append(buf, len, &pos, "%s%.2f-%.2f", any ? ", " : "", grid[i].nu,
-                  grid[j].nu);
-    else
-      st = append(buf, len, &pos, "%s%.2f", any ? ", " : "", grid[i].nu);
+    char span[96];
+    speed_span(grid[i].nu, grid[j].nu, i == j, span, sizeof span);
+    st = append(buf, len, &pos, "%s%s", any ? ", " : "", span);
     any = 1;
     i = j;
   }

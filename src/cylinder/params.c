@@ -512,14 +512,62 @@ static int parse_name(const char *value, char *name, size_t cap) {
   return 0;
 }
 
+/* The key nearest to an unknown name, by the optimal string alignment
+ * distance (insertions, deletions, substitutions and transpositions of
+ * neighbours, case-insensitive), when it is at most 1 + len/4 (dleta ->
+ * delta, Jy -> jy): " (did you mean 'KEY'?)" into buf, else "". */
+static void suggest_key(const char *name, char *buf, size_t len) {
+  buf[0] = '\0';
+  size_t n = strlen(name);
+  if (n == 0 || n > 62)
+    return;
+  size_t best_d = (size_t)-1;
+  const char *best = NULL;
+  for (size_t i = 0; i < cylstab_params_count(); i++) {
+    const char *k = cylstab_params_info(i)->key;
+    size_t m = strlen(k);
+    if (m > 62)
+      continue;
+    size_t d[64][64];
+    for (size_t a = 0; a <= n; a++)
+      d[a][0] = a;
+    for (size_t b = 0; b <= m; b++)
+      d[0][b] = b;
+    for (size_t a = 1; a <= n; a++)
+      for (size_t b = 1; b <= m; b++) {
+        int ca = tolower((unsigned char)name[a - 1]),
+            cb = tolower((unsigned char)k[b - 1]);
+        size_t v = d[a - 1][b - 1] + (ca != cb);
+        if (d[a - 1][b] + 1 < v)
+          v = d[a - 1][b] + 1;
+        if (d[a][b - 1] + 1 < v)
+          v = d[a][b - 1] + 1;
+        if (a > 1 && b > 1 && ca == tolower((unsigned char)k[b - 2]) &&
+            tolower((unsigned char)name[a - 2]) == cb &&
+            d[a - 2][b - 2] + 1 < v)
+          v = d[a - 2][b - 2] + 1;
+        d[a][b] = v;
+      }
+    if (d[n][m] < best_d) {
+      best_d = d[n][m];
+      best = k;
+    }
+  }
+  if (best != NULL && best_d <= 1 + n / 4)
+    snprintf(buf, len, " (did you mean '%s'?)", best);
+}
+
 int cylstab_params_set(cylstab_params *p, const char *key, const char *value,
                        cylstab_diag *diag) {
   const cylstab_param_info *info = cylstab_params_find(key);
-  if (info == NULL)
+  if (info == NULL) {
+    char hint[96];
+    suggest_key(key, hint, sizeof hint);
     return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
-                            "unknown parameter '%s' (see `cylstab params` for "
-                            "the keys)",
-                            key);
+                            "unknown parameter '%s'%s (see `cylstab params` "
+                            "for the keys)",
+                            key, hint);
+  }
   char *base = (char *)p;
   char range[96];
   describe_range(info, range, sizeof range);
@@ -619,11 +667,14 @@ int cylstab_params_check_numeric(const char *key, cylstab_diag *diag) {
                             "speed is given by --nu or --velocity",
                             key);
   const cylstab_param_info *info = cylstab_params_find(key);
-  if (info == NULL)
+  if (info == NULL) {
+    char hint[96];
+    suggest_key(key, hint, sizeof hint);
     return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "params", 0,
-                            "unknown parameter '%s' (see `cylstab params` for "
-                            "the keys)",
-                            key);
+                            "unknown parameter '%s'%s (see `cylstab params` "
+                            "for the keys)",
+                            key, hint);
+  }
   switch (info->type) {
   case CYLSTAB_PARAM_DOUBLE:
     return CYLSTAB_OK;
@@ -984,6 +1035,14 @@ void cylstab_format_double(double v, char *buf, size_t len) {
     if (strtod(buf, NULL) == v)
       return;
   }
+}
+
+double cylstab_round15(double v) {
+  if (!isfinite(v))
+    return v;
+  char buf[40];
+  snprintf(buf, sizeof buf, "%.15g", v);
+  return strtod(buf, NULL);
 }
 
 void cylstab_params_format(const cylstab_params *p, size_t i, char *buf,

@@ -212,6 +212,8 @@ static void bt_point_should_be_at_the_origin(void **state) {
   assert_true(fabs(bt->p) < 1e-6 && fabs(bt->q) < 1e-6);
   assert_int_equal(c.end[1], CYLSTAB_CURVE_END_NEUTRAL);
   assert_non_null(strstr(c.end_reason[1], "BT"));
+  /* the reason suggests no option the tool's --set refuses */
+  assert_null(strstr(c.end_reason[1], "stop_at_neutral"));
   assert_int_equal(c.end[0], CYLSTAB_CURVE_END_RANGE);
   for (size_t i = 0; i < c.n; i++) {
     assert_true(fabs(c.pts[i].p + 0.5 * c.pts[i].q * c.pts[i].q) < 1e-8);
@@ -645,6 +647,13 @@ static void refused_q_should_end_the_direction_with_a_failure(void **state) {
   assert_true(c.end_status[1] < 0);
   assert_non_null(strstr(c.end_reason[1], "refused q"));
   assert_non_null(strstr(c.end_reason[1], "(p, q)"));
+  cylstab_curve_free(&c);
+  /* with names given, the messages use them, not p and q */
+  co.p_name = "nu";
+  co.q_name = "delta";
+  run_hopf(&pb, &h, &co, &c);
+  assert_non_null(strstr(c.end_reason[1], "(nu, delta) = ("));
+  assert_null(strstr(c.end_reason[1], "(p, q)"));
   assert_int_equal(c.end[0], CYLSTAB_CURVE_END_NONE);
   assert_int_equal(c.pts[c.n - 1].label, CYLSTAB_CL_MX);
   assert_true(c.pts[c.n - 1].q <= 1.5 && c.pts[c.n - 1].q > 1.4);

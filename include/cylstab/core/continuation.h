@@ -92,7 +92,9 @@ typedef struct cylstab_cont_opts {
   size_t max_points; /* per direction */
   double p_min, p_max;
   double locate_tol;
-  int direction; /* +1: increasing p, -1: decreasing, 0: both */
+  int direction;      /* +1: increasing p, -1: decreasing, 0: both */
+  const char *p_name; /* p in messages (NULL: "p"; the tool gives "nu" or
+                         the --par KEY) */
   /* called after each accepted point (may be NULL) */
   void (*progress)(const cylstab_cont_point *pt, void *data);
   void *progress_data;

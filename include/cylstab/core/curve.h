@@ -147,18 +147,20 @@ typedef struct cylstab_curve_opts {
                               monodromy's condition at its integration
                               noise: see curve_cycle.c) */
   long newton_max_iter;
-  double start_tol;       /* correcting the start at fixed q may move p by at
-                             most start_tol max(1, |p|) */
-  double close_tol;       /* "closed": the start within close_tol ds of the
-                             step that passes it */
-  int stop_at_neutral;    /* stop at BT (Hopf) and R1/R2 (NS) */
-  double fd_rel;          /* cycles: forward differences of the flow along
-                             a direction of unit weighted norm (Newton) */
-  double fd_par_rel;      /* central differences: Hopf: of the Jacobian in
-                             x (along a direction), p and q; cycles: of the
-                             flow in q and along a direction (the precise
-                             tangent at the start and in location) */
-  int cycle_jac;          /* CYLSTAB_CURVE_JAC_* */
+  double start_tol;    /* correcting the start at fixed q may move p by at
+                          most start_tol max(1, |p|) */
+  double close_tol;    /* "closed": the start within close_tol ds of the
+                          step that passes it */
+  int stop_at_neutral; /* stop at BT (Hopf) and R1/R2 (NS) */
+  const char *p_name, *q_name; /* p and q in messages (NULL: "p", "q";
+                                  the tool gives "nu" and KEY) */
+  double fd_rel;               /* cycles: forward differences of the flow along
+                                  a direction of unit weighted norm (Newton) */
+  double fd_par_rel;           /* central differences: Hopf: of the Jacobian in
+                                  x (along a direction), p and q; cycles: of the
+                                  flow in q and along a direction (the precise
+                                  tangent at the start and in location) */
+  int cycle_jac;               /* CYLSTAB_CURVE_JAC_* */
   double imag_min;        /* |Im| below imag_min max(1, |lambda|) is real */
   int l1_richardson;      /* l1 from hopf.h with its steps and with half its
                              steps, extrapolated (1) or once (0) */

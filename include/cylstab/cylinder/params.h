@@ -207,6 +207,13 @@ int cylstab_params_validate(const cylstab_params *p, cylstab_diag *diag);
  * %.17g), so that 1.06 prints as 1.06 and every value round-trips. */
 void cylstab_format_double(double v, char *buf, size_t len);
 
+/* v at 15 significant digits (the double nearest its %.15g text): a value
+ * computed in a few roundings from decimal inputs (v = nu sqrt(g l) of nu
+ * = v / sqrt(g l); lo + u (hi - lo) of u = (x - lo) / (hi - lo); nu + k
+ * step) comes back to the decimal (3.000000000000001 -> 3), its change at
+ * most 5e-16 relative. Non-finite values unchanged. */
+double cylstab_round15(double v);
+
 /* Value of key i as text (cylstab_format_double for numbers; empty for an
  * optional number that is not given). */
 void cylstab_params_format(const cylstab_params *p, size_t i, char *buf,
