@@ -76,8 +76,9 @@ static void cli_fit_should_say_first_what_no_set_reproduces(void **state) {
                                    "--no-profiles",
                                    t),
                    0);
-  const char *want = "no parameter set within the bounds reproduces: "
-                     "beating at 1; closest: Jy = ";
+  /* what was searched, not a claim about every set within the bounds */
+  const char *want = "no set that reproduces beating at 1: none found in 8 "
+                     "evaluations; closest: Jy = ";
   if (strncmp(cli.out, want, strlen(want)) != 0)
     print_error("stdout: %s\n", cli.out);
   assert_true(strncmp(cli.out, want, strlen(want)) == 0);
@@ -302,6 +303,110 @@ static void cli_fit_help_should_name_the_edge_definition(void **state) {
   assert_non_null(strstr(cli.out, "pendulum band"));
 }
 
+static cJSON *fit_json_of(const char *name, const char *target,
+                          const char *opts) {
+  char t[256];
+  snprintf(t, sizeof t, "%s", support_cli_path(&cli, name));
+  write_file(t, target);
+  assert_int_equal(support_cli_run(&cli, "fit --target %s --json %s", t, opts),
+                   0);
+  cJSON *j = cJSON_Parse(cli.out);
+  if (j == NULL)
+    print_error("stdout: %s\nstderr: %s\n", cli.out, cli.err);
+  assert_non_null(j);
+  return j;
+}
+
+/* A misfit of 0 meets every observation, the least a misfit can be: the
+ * default set (delta = 88) shows constant roll at 2.28, so the fit of
+ * delta ends at its start, one evaluation (it ran its whole budget of
+ * 250); the profiles still run (15 values, one evaluation each). */
+static void cli_fit_should_stop_at_a_misfit_of_0(void **state) {
+  (void)state;
+  cJSON *j = fit_json_of("zero.ini",
+                         "[free]\ndelta = 20:400\n[observed]\n"
+                         "constant-roll = 2.28\n[fit]\nsweep = up\n",
+                         "");
+  assert_true(support_json_num(j, "misfit") == 0.0);
+  assert_true(support_json_num(j, "evaluations_fit") == 1.0);
+  assert_true(support_json_num(j, "evaluations") == 16.0);
+  cJSON_Delete(j);
+}
+
+/* An observation key may repeat: constant roll at 2.28 and at 2.4 (both
+ * shown by the default set, docs/fit.md's band 2.2-2.55). */
+static void cli_fit_should_take_a_repeated_key(void **state) {
+  (void)state;
+  cJSON *j = fit_json_of("rep.ini",
+                         "[free]\ndelta = 20:400\n[observed]\n"
+                         "constant-roll = 2.28\nconstant-roll = 2.4\n"
+                         "[fit]\nsweep = up\n",
+                         "--max-evals 3 --no-profiles");
+  const cJSON *obs = cJSON_GetObjectItem(j, "observations");
+  assert_int_equal(cJSON_GetArraySize(obs), 2);
+  for (int k = 0; k < 2; k++)
+    assert_true(
+        cJSON_IsTrue(cJSON_GetObjectItem(cJSON_GetArrayItem(obs, k), "ok")));
+  cJSON_Delete(j);
+}
+
+/* Quick profiles hold the other parameters at the best set: they can show
+ * that a range is not determined, never that it is bounded. Here delta
+ * and mu free, the default set (delta 88, mu 2) meets every observation:
+ * the one-at-a-time profile of delta is consistent over 58-89 only (it
+ * said "determined"), but re-fitting mu widens it; no profile says
+ * determined or bounded, and "determined" is empty. */
+static void cli_fit_quick_profiles_should_not_claim_determined(void **state) {
+  (void)state;
+  cJSON *j = fit_json_of("quick.ini",
+                         "[free]\ndelta = 20:400\nmu = 0.5:4\n[observed]\n"
+                         "constant-roll = 2.28\nbeating = 2.6\n"
+                         "yaw-only = 1.0\n[fit]\nsweep = up\n",
+                         "--quick --max-evals 10");
+  assert_true(support_json_num(j, "misfit") == 0.0);
+  const cJSON *pr = cJSON_GetObjectItem(j, "profiles");
+  assert_int_equal(cJSON_GetArraySize(pr), 2);
+  for (int k = 0; k < 2; k++) {
+    const char *v = cJSON_GetStringValue(
+        cJSON_GetObjectItem(cJSON_GetArrayItem(pr, k), "verdict"));
+    print_message("quick profile %d: %s\n", k, v);
+    assert_true(strcmp(v, "not profiled") == 0 ||
+                strcmp(v, "not determined") == 0);
+  }
+  assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(j, "determined")), 0);
+  cJSON_Delete(j);
+}
+
+/* An amplitude is read at the observed speed: the grid of this target runs
+ * 2.27, 2.29, ... (from the lowest speed, step 0.02), and roll_amp at 2.28
+ * is the default set's own (0.89179 rad, regime --nu 2.28): interpolated
+ * between 2.27 and 2.29 it is met to 1e-3 rad (linear interpolation over
+ * 0.02: (0.02/2)^2 A''/2 ~ 1e-4 with A'' ~ 1.4 from the map's rows); read
+ * at 2.27 it was 0.8779, a residual of -0.156. */
+static void cli_fit_should_read_an_amplitude_at_its_speed(void **state) {
+  (void)state;
+  assert_int_equal(support_cli_run(&cli, "regime --nu 2.28 --json"), 0);
+  cJSON *r = cJSON_Parse(cli.out);
+  assert_non_null(r);
+  double truth = support_json_num(r, "roll_amp");
+  cJSON_Delete(r);
+  char target[256];
+  snprintf(target, sizeof target,
+           "[free]\ndelta = 20:400\n[observed]\nconstant-roll = 2.27\n"
+           "roll_amp = 2.28:%.17g\n[fit]\nsweep = up\n",
+           truth);
+  cJSON *j = fit_json_of("amp.ini", target, "--max-evals 2 --no-profiles");
+  const cJSON *o =
+      cJSON_GetArrayItem(cJSON_GetObjectItem(j, "observations"), 1);
+  double got = support_json_num(o, "got");
+  print_message("roll_amp at 2.28: %.6g against %.6g (%s)\n", got, truth,
+                cJSON_GetStringValue(cJSON_GetObjectItem(o, "text")));
+  assert_true(fabs(got - truth) < 1e-3);
+  assert_non_null(strstr(cJSON_GetStringValue(cJSON_GetObjectItem(o, "text")),
+                         "interpolated between nu = 2.27 and 2.29"));
+  cJSON_Delete(j);
+}
+
 int main(void) {
   support_cli_init(&cli);
   const struct CMUnitTest tests[] = {
@@ -314,6 +419,10 @@ int main(void) {
       cmocka_unit_test(cli_fit_should_show_progress_on_a_terminal_only),
       cmocka_unit_test(cli_fit_should_sample_and_read_params),
       cmocka_unit_test(cli_fit_help_should_name_the_edge_definition),
+      cmocka_unit_test(cli_fit_should_stop_at_a_misfit_of_0),
+      cmocka_unit_test(cli_fit_should_take_a_repeated_key),
+      cmocka_unit_test(cli_fit_quick_profiles_should_not_claim_determined),
+      cmocka_unit_test(cli_fit_should_read_an_amplitude_at_its_speed),
   };
   int rc = cmocka_run_group_tests(tests, NULL, NULL);
   support_cli_done(&cli);

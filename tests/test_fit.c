@@ -110,8 +110,10 @@ static void target_should_refuse_bad_files_naming_the_line(void **state) {
       {"[free]\nmass = 1:6\n[fit]\nstep = 1e-300\n[observed]\nbeating = "
        "0.3\n",
        6, "below the resolution of a double"},
-      {"[free]\nmass = 1:6\n[observed]\nbeating = 2.6\nbeating = 2.7\n", 5,
-       "twice"},
+      /* (a key of [observed] may repeat: target_keys_should_repeat) */
+      {"[free]\nmass = 1:6\n[observed]\nbeating = 2.6\n[weights]\nbeating "
+       "= 2\nbeating = 3\n",
+       7, "twice"},
       {"[free]\nmass = 1:6\nmass = 2:3\n[observed]\nbeating = 2.6\n", 3,
        "twice"},
       {"[free]\nnu = 1:2\n[observed]\nbeating = 2.6\n", 2, "nu"},
@@ -195,7 +197,7 @@ static void edge_should_be_the_ns_point_of_the_branch(void **state) {
 }
 
 /* mod_depth = NU:D reads the roll envelope's depth at the grid speed
- * nearest NU: (10) beats at 2.6 (the band 2.55-2.63), so the depth read is
+ * (interpolated between the grid speeds around it): (10) beats at 2.6 (the band 2.55-2.63), so the depth read is
  * that of a beating motion, above mod_depth_min = 0.01 and below 1, and
  * its residual and verdict follow amp_tol (0.1, relative) exactly. */
 static void mod_depth_should_be_read_at_the_speed(void **state) {
@@ -213,8 +215,8 @@ static void mod_depth_should_be_read_at_the_speed(void **state) {
   assert_true(got >= 0.01 && got < 1.0);
   assert_true(fabs(ev.obs[0].residual - (got - 0.05) / (0.1 * 0.05)) < 1e-12);
   assert_int_equal(ev.obs[0].ok, fabs(got - 0.05) <= 0.1 * 0.05);
-  assert_non_null(strstr(ev.obs[0].text, "depth at nu = 2.6"));
-  assert_non_null(strstr(ev.obs[0].text, "(beating)"));
+  assert_non_null(strstr(ev.obs[0].text, " depth "));
+  assert_non_null(strstr(ev.obs[0].text, "beating)"));
 }
 
 /* A roll regime off the pendulum band is the yaw's forced roll: with
@@ -380,10 +382,77 @@ static void fit_should_not_depend_on_the_threads(void **state) {
   free(r[1]);
 }
 
+/* A key of [observed] may repeat (constant-roll at 2.28 and at 2.4: two
+ * observations, refused as "given twice" before); a weight applies to
+ * each of them. */
+static void target_keys_should_repeat(void **state) {
+  (void)state;
+  cylstab_params p;
+  cylstab_params_default(&p);
+  cylstab_fit_target t;
+  cylstab_diag d;
+  assert_int_equal(load_text("rep.ini",
+                             "[free]\nmass = 1:6\n[observed]\n"
+                             "constant-roll = 2.28\nconstant-roll = 2.4\n"
+                             "[weights]\nconstant-roll = 3\n",
+                             &p, &t, &d),
+                   CYLSTAB_OK);
+  assert_int_equal(t.n_obs, 2);
+  assert_true(t.obs[0].nu_a == 2.28 && t.obs[1].nu_a == 2.4);
+  assert_true(t.obs[0].weight == 3.0 && t.obs[1].weight == 3.0);
+}
+
+/* The evaluations of each stage, as docs/fit.md states them: 250 per free
+ * parameter, 0.7 of them global, the rest the polish; profiles of 15
+ * values each, re-fitted with 20 evaluations per other free parameter, or
+ * one each when quick (or with one free parameter). */
+static void stage_budgets_should_follow_the_documented_rules(void **state) {
+  (void)state;
+  cylstab_fit_target t;
+  cylstab_fit_target_default(&t);
+  t.n_free = 2;
+  cylstab_fit_opts o;
+  cylstab_fit_opts_default(&o);
+  size_t b[3];
+  cylstab_fit_stage_budgets(&t, &o, b);
+  assert_true(b[0] == 350 && b[1] == 150 && b[2] == 2 * 15 * 20);
+  o.profiles = 1;
+  o.max_evals = 10;
+  cylstab_fit_stage_budgets(&t, &o, b);
+  assert_true(b[0] == 7 && b[1] == 3 && b[2] == 30);
+  t.n_free = 1;
+  o.profiles = 2;
+  cylstab_fit_stage_budgets(&t, &o, b);
+  assert_true(b[2] == 15);
+}
+
+/* The consistent values of a profile as runs, each between its
+ * neighbours that are not consistent (or the bound). */
+static void profile_pieces_should_be_the_runs(void **state) {
+  (void)state;
+  cylstab_fit_profile pr;
+  memset(&pr, 0, sizeof pr);
+  const int c[7] = {1, 0, 1, 1, 0, 0, 1};
+  pr.n = 7;
+  for (size_t k = 0; k < pr.n; k++) {
+    pr.value[k] = (double)k;
+    pr.consistent[k] = c[k];
+  }
+  cylstab_fit_free f = {"mass", -1.0, 6.0, 0, 0};
+  double lo[4], hi[4];
+  assert_int_equal(cylstab_fit_profile_pieces(&pr, &f, lo, hi, 4), 3);
+  assert_true(lo[0] == -1.0 && hi[0] == 1.0);
+  assert_true(lo[1] == 1.0 && hi[1] == 4.0);
+  assert_true(lo[2] == 5.0 && hi[2] == 6.0);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(target_should_read_every_section),
       cmocka_unit_test(target_should_refuse_bad_files_naming_the_line),
+      cmocka_unit_test(target_keys_should_repeat),
+      cmocka_unit_test(stage_budgets_should_follow_the_documented_rules),
+      cmocka_unit_test(profile_pieces_should_be_the_runs),
       cmocka_unit_test(scale_should_round_trip_in_log_and_linear),
       cmocka_unit_test(edge_should_be_the_ns_point_of_the_branch),
       cmocka_unit_test(mod_depth_should_be_read_at_the_speed),

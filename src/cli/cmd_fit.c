@@ -82,15 +82,15 @@ static const char *help =
     "unmet,\n"
     "                    evaluations, evaluations_failed, failed_first, "
     "seconds,\n"
-    "                    profiles: [{key, verdict, lo, hi, points}], "
+    "                    profiles: [{key, verdict, lo, hi, pieces, points}], "
     "determined}\n";
 
 /* The rest of the help (one string would pass the 4095 characters C
  * compilers must support). */
 static const char *help_tail =
     CLI_COMMON_HELP
-    "\nAn unmet observation at the best set: the first line says \"no "
-    "parameter set\nwithin the bounds reproduces: ...; closest: ...\", "
+    "\nAn unmet observation at the best set: the first line says \"no set "
+    "that reproduces\n...: none found in N evaluations; closest: ...\", "
     "exit 0, reproduced false.\nNo candidate evaluated: exit 1, no --out.\n";
 
 typedef struct fit_args {
@@ -189,6 +189,9 @@ typedef struct progress_state {
   double t0, last;
   int stage;
   double stage_t0;
+  size_t budget[3]; /* each stage's evaluations (cylstab_fit_stage_budgets;
+                       all 0 for --sample) */
+  double per_eval;  /* seconds per evaluation of the last stage seen */
 } progress_state;
 
 static double mono_s(void) {
@@ -210,12 +213,18 @@ static void progress(int stage, size_t done, size_t total, double best,
   ps->last = t;
   static const char *const names[] = {"global", "polish", "profiles", "sample"};
   double el = t - ps->stage_t0;
-  double left = done > 0 && total > done
-                    ? el / (double)done * (double)(total - done)
-                    : 0.0;
+  if (done > 0)
+    ps->per_eval = el / (double)done;
+  /* what is left of this stage and every later one (a stage may end
+   * early: a misfit of 0 ends the fit) */
+  double later = 0.0;
+  for (int k = stage + 1; k >= 1 && k < 3; k++)
+    later += (double)ps->budget[k];
+  double left =
+      ps->per_eval * ((double)(total > done ? total - done : 0) + later);
   fprintf(stderr,
           "\rcylstab: fit: %-8s %6zu/%-6zu evaluations  best misfit %-10.4g "
-          " %5.0f s, ~%.0f s left ",
+          " %5.0f s, ~%.0f s left in all ",
           names[stage & 3], done, total, best, t - ps->t0, left);
   if (done >= total)
     fprintf(stderr, "\n");
@@ -371,6 +380,16 @@ static cJSON *fit_json(const cli_ctx *ctx, const fit_args *a,
     cJSON_AddStringToObject(e, "verdict", cylstab_fit_verdict_name(p->verdict));
     cJSON_AddNumberToObject(e, "lo", p->lo);
     cJSON_AddNumberToObject(e, "hi", p->hi);
+    double plo[CYLSTAB_FIT_MAX_PROFILE], phi[CYLSTAB_FIT_MAX_PROFILE];
+    size_t np = cylstab_fit_profile_pieces(p, &a->t.free[i], plo, phi,
+                                           CYLSTAB_FIT_MAX_PROFILE);
+    cJSON *pc = cJSON_AddArrayToObject(e, "pieces");
+    for (size_t k = 0; k < np && k < CYLSTAB_FIT_MAX_PROFILE; k++) {
+      cJSON *ab = cJSON_CreateArray();
+      cJSON_AddItemToArray(ab, cJSON_CreateNumber(plo[k]));
+      cJSON_AddItemToArray(ab, cJSON_CreateNumber(phi[k]));
+      cJSON_AddItemToArray(pc, ab);
+    }
     cJSON *pts = cJSON_AddArrayToObject(e, "points");
     for (size_t k = 0; k < p->n; k++) {
       cJSON *q = cJSON_CreateObject();
@@ -392,9 +411,9 @@ static void print_text(const fit_args *a, const cylstab_fit_result *r) {
   free_values(a, r, fv, sizeof fv);
   if (!r->best.reproduced) {
     unmet_text(a, r, um, sizeof um);
-    printf("no parameter set within the bounds reproduces: %s; closest: %s "
-           "(misfit %s)\n",
-           um, fv, cli_n(r->best.misfit).s);
+    printf("no set that reproduces %s: none found in %zu evaluations; "
+           "closest: %s (misfit %s)\n",
+           um, r->evaluations, fv, cli_n(r->best.misfit).s);
   }
   printf("best: %s\n", fv);
   printf("misfit: %s (%s)\n", cli_n(r->best.misfit).s,
@@ -430,7 +449,19 @@ static void print_text(const fit_args *a, const cylstab_fit_result *r) {
     for (size_t i = 0; i < r->n_profiles; i++) {
       const cylstab_fit_profile *p = &r->profile[i];
       printf("  %s: %s", p->key, cylstab_fit_verdict_name(p->verdict));
-      if (isfinite(p->lo))
+      double plo[CYLSTAB_FIT_MAX_PROFILE], phi[CYLSTAB_FIT_MAX_PROFILE];
+      size_t np = cylstab_fit_profile_pieces(p, &a->t.free[i], plo, phi,
+                                             CYLSTAB_FIT_MAX_PROFILE);
+      if (p->verdict == CYLSTAB_FIT_NOT_PROFILED)
+        printf(" (one at a time, the others held: consistent at least "
+               "within %s .. %s; re-fitted profiles, without --quick, "
+               "bound it)",
+               cli_n(p->lo).s, cli_n(p->hi).s);
+      else if (p->verdict == CYLSTAB_FIT_PIECES) {
+        printf(": consistent within");
+        for (size_t k = 0; k < np && k < CYLSTAB_FIT_MAX_PROFILE; k++)
+          printf("%s %s .. %s", k ? "," : "", cli_n(plo[k]).s, cli_n(phi[k]).s);
+      } else if (isfinite(p->lo))
         printf(", consistent within %s .. %s", cli_n(p->lo).s, cli_n(p->hi).s);
       printf("\n    ");
       for (size_t k = 0; k < p->n; k++)
@@ -438,14 +469,20 @@ static void print_text(const fit_args *a, const cylstab_fit_result *r) {
                p->consistent[k] ? "*" : "");
       printf("\n");
     }
-    char det[256] = "", und[256] = "";
+    char det[256] = "", und[256] = "", unk[256] = "";
     for (size_t i = 0; i < r->n_profiles; i++) {
       const cylstab_fit_profile *p = &r->profile[i];
-      char *dst = p->verdict == CYLSTAB_FIT_DETERMINED ? det : und;
+      char *dst = p->verdict == CYLSTAB_FIT_DETERMINED     ? det
+                  : p->verdict == CYLSTAB_FIT_NOT_PROFILED ? unk
+                                                           : und;
       size_t l = strlen(dst);
       snprintf(dst + l, 256 - l, "%s%s", l ? ", " : "", p->key);
     }
-    if (r->best.reproduced)
+    if (unk[0] != '\0')
+      printf("not profiled (one at a time cannot bound a range): %s; they do "
+             "not determine (within the bounds): %s\n",
+             unk, und[0] ? und : "none");
+    else if (r->best.reproduced)
       printf("the observations determine: %s; they do not determine (within "
              "the bounds): %s\n",
              det[0] ? det : "none", und[0] ? und : "none");
@@ -474,7 +511,7 @@ int cli_cmd_fit(int argc, char **argv) {
   fit_args a;
   int rc = fit_parse(&ctx, argc, argv, &a);
   cylstab_fit_result *r = NULL;
-  progress_state ps = {mono_s(), 0.0, -1, mono_s()};
+  progress_state ps = {mono_s(), 0.0, -1, mono_s(), {0, 0, 0}, 0.0};
   if (rc == CLI_OK) {
     r = calloc(1, sizeof *r);
     if (r == NULL)
@@ -484,6 +521,8 @@ int cli_cmd_fit(int argc, char **argv) {
     if (!a.quiet && cli_stderr_is_tty()) {
       a.o.progress = progress;
       a.o.progress_user = &ps;
+      if (a.n_sample == 0)
+        cylstab_fit_stage_budgets(&a.t, &a.o, ps.budget);
     }
     a.o.cancel = cli_embed_cancel(); /* NULL in the tool: a signal kills */
     cylstab_diag d;

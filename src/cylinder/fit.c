@@ -54,6 +54,10 @@ const char *cylstab_fit_verdict_name(int v) {
     return "bounded above";
   case CYLSTAB_FIT_UNDETERMINED:
     return "not determined";
+  case CYLSTAB_FIT_PIECES:
+    return "consistent in pieces";
+  case CYLSTAB_FIT_NOT_PROFILED:
+    return "not profiled";
   default:
     return "none consistent";
   }
@@ -307,7 +311,9 @@ static int run_nlopt(fit_ctx *c, nlopt_algorithm alg, const double *v0,
   int ok = nlopt_set_lower_bounds(opt, lo) > 0 &&
            nlopt_set_upper_bounds(opt, hi) > 0 &&
            nlopt_set_min_objective(opt, objective, c) > 0 &&
-           nlopt_set_maxeval(opt, (int)budget) > 0;
+           nlopt_set_maxeval(opt, (int)budget) > 0 &&
+           /* a misfit of 0 meets every observation: nothing is better */
+           nlopt_set_stopval(opt, 0.0) > 0;
   if (ok && alg == NLOPT_LN_SBPLX)
     ok = nlopt_set_initial_step1(opt, step) > 0 &&
          nlopt_set_xtol_abs1(opt, xtol) > 0;
@@ -433,8 +439,15 @@ static int crs2_lm(fit_ctx *c, const double *u0, size_t pop, size_t budget,
   c->budget = budget;
   lhs_fill(pop, n, rng, perm, U);
   memcpy(U, u0, n * sizeof *U);
-  int st = eval_points(c, U, pop, F);
-  while (st == CYLSTAB_OK && pop > n && c->evals < budget) {
+  /* the start first: where it meets every observation (misfit 0, the
+   * least there is) the search ends there (it ran its whole budget) */
+  int st = eval_points(c, U, 1, F);
+  if (st == CYLSTAB_OK && !(F[0] <= 0.0))
+    st = eval_points(c, U + n, pop - 1, F + 1);
+  else
+    pop = 0;
+  while (st == CYLSTAB_OK && pop > n && c->evals < budget &&
+         !(c->best_f <= 0.0)) {
     size_t l = 0, h = 0;
     for (size_t i = 1; i < pop; i++) {
       if (F[i] < F[l])
@@ -519,7 +532,7 @@ static void polish_run(const cylstab_fit_target *t, const cylstab_params *base,
   memcpy(c->best_u, jb->u0, sizeof c->best_u);
   double step = o->local_step;
   size_t used = 0;
-  while (used < jb->budget) {
+  while (used < jb->budget && !(c->best_f <= 0.0)) {
     double from = c->best_f, v[CYLSTAB_FIT_MAX_FREE];
     memcpy(v, c->best_u, sizeof v);
     int st = run_nlopt(c, NLOPT_LN_SBPLX, v, jb->budget - used, step, o->xtol,
@@ -679,8 +692,30 @@ static void profile_run(const cylstab_fit_target *t, const cylstab_params *base,
   free(c);
 }
 
-static void profile_verdict(cylstab_fit_profile *pr,
-                            const cylstab_fit_free *f) {
+size_t cylstab_fit_profile_pieces(const cylstab_fit_profile *pr,
+                                  const cylstab_fit_free *f, double *lo,
+                                  double *hi, size_t max) {
+  size_t n = 0;
+  for (size_t k = 0; k < pr->n; k++) {
+    if (!pr->consistent[k])
+      continue;
+    size_t e = k;
+    while (e + 1 < pr->n && pr->consistent[e + 1])
+      e++;
+    if (n < max) {
+      lo[n] = k > 0 ? pr->value[k - 1] : f->lo;
+      hi[n] = e + 1 < pr->n ? pr->value[e + 1] : f->hi;
+    }
+    n++;
+    k = e;
+  }
+  return n;
+}
+
+/* quick: the profile was one at a time (the others held), which can show
+ * a range not determined but cannot bound one */
+static void profile_verdict(cylstab_fit_profile *pr, const cylstab_fit_free *f,
+                            int quick) {
   size_t kmin = pr->n, kmax = 0;
   for (size_t k = 0; k < pr->n; k++)
     if (pr->consistent[k]) {
@@ -700,6 +735,15 @@ static void profile_verdict(cylstab_fit_profile *pr,
                          : CYLSTAB_FIT_DETERMINED;
   pr->lo = kmin > 0 ? pr->value[kmin - 1] : f->lo;
   pr->hi = kmax + 1 < pr->n ? pr->value[kmax + 1] : f->hi;
+  /* "determined" (or bounded) only when the consistent values are one
+   * interval */
+  for (size_t k = kmin; k <= kmax; k++)
+    if (!pr->consistent[k] && pr->verdict != CYLSTAB_FIT_UNDETERMINED) {
+      pr->verdict = CYLSTAB_FIT_PIECES;
+      break;
+    }
+  if (quick && pr->verdict != CYLSTAB_FIT_UNDETERMINED)
+    pr->verdict = CYLSTAB_FIT_NOT_PROFILED;
 }
 
 static int profiles(const cylstab_fit_target *t, const cylstab_params *base,
@@ -720,10 +764,9 @@ static int profiles(const cylstab_fit_target *t, const cylstab_params *base,
     }
   size_t done = 0;
   double shared_best = out->misfit_search;
-  size_t total = o->profiles == 1 || t->n_free == 1
-                     ? nj
-                     : nj * (o->profile_evals > 0 ? o->profile_evals
-                                                  : 20 * (t->n_free - 1));
+  size_t budgets[3];
+  cylstab_fit_stage_budgets(t, o, budgets);
+  size_t total = budgets[2];
   int par = o->threads > 1;
   long nj_l = (long)nj;
   /* parallel over the independent fits, each evaluation on one thread;
@@ -800,7 +843,7 @@ static int profiles(const cylstab_fit_target *t, const cylstab_params *base,
       pr->consistent[k] =
           (pr->met[k] & out->best.met) == out->best.met &&
           pr->misfit[k] <= out->misfit_search + CYLSTAB_FIT_PROFILE_DELTA;
-    profile_verdict(pr, &t->free[i]);
+    profile_verdict(pr, &t->free[i], o->profiles == 1 && t->n_free > 1);
   }
   free(jobs);
   return CYLSTAB_OK;
@@ -829,6 +872,18 @@ static int check_opts(const cylstab_fit_target *t, const cylstab_fit_opts *o,
   return CYLSTAB_OK;
 }
 
+void cylstab_fit_stage_budgets(const cylstab_fit_target *t,
+                               const cylstab_fit_opts *o, size_t out[3]) {
+  size_t n = t->n_free;
+  size_t budget = o->max_evals > 0 ? o->max_evals : 250 * n;
+  out[0] = (size_t)floor(o->global_share * (double)budget + 0.5);
+  out[1] = budget - out[0];
+  size_t per = o->profiles == 1 || n <= 1
+                   ? 1
+                   : (o->profile_evals > 0 ? o->profile_evals : 20 * (n - 1));
+  out[2] = o->profiles ? n * o->profile_points * per : 0;
+}
+
 int cylstab_fit_run(const cylstab_fit_target *t, const cylstab_params *base,
                     const cylstab_fit_opts *o, cylstab_fit_result *out,
                     cylstab_diag *diag) {
@@ -838,9 +893,9 @@ int cylstab_fit_run(const cylstab_fit_target *t, const cylstab_params *base,
     return st;
   double t0 = now_s();
   size_t n = t->n_free;
-  size_t budget = o->max_evals > 0 ? o->max_evals : 250 * n;
-  size_t b_global = (size_t)floor(o->global_share * (double)budget + 0.5);
-  size_t b_local = budget - b_global;
+  size_t stage[3];
+  cylstab_fit_stage_budgets(t, o, stage);
+  size_t b_global = stage[0], b_local = stage[1];
   fit_ctx *c = malloc(sizeof *c);
   if (c == NULL)
     return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "fit", 0, "out of memory");
@@ -893,6 +948,9 @@ int cylstab_fit_run(const cylstab_fit_target *t, const cylstab_params *base,
     if (st == CYLSTAB_OK && b_global == 0 && nj == 1)
       jobs[0].f0 = HUGE_VAL; /* not evaluated yet */
   }
+  /* a global stage that met every observation leaves nothing to polish */
+  if (st == CYLSTAB_OK && b_global > 0 && c->best_f <= 0.0)
+    nj = 0;
   if (st == CYLSTAB_OK && nj > 0) {
     for (size_t j = 0; j < nj; j++)
       jobs[j].budget = b_local / nj + (j == 0 ? b_local % nj : 0);

@@ -482,24 +482,22 @@ static int eval_edge(const cylstab_fit_target *t, const cylstab_fit_obs *o,
   return CYLSTAB_OK;
 }
 
-static int eval_amp(const cylstab_fit_target *t, const cylstab_fit_obs *o,
-                    const cylstab_model *m, const cylstab_params *p,
-                    const cylstab_map *map, const sweep_view *up,
-                    cylstab_fit_got *g) {
-  size_t j = nearest(map, up->pts, o->nu_a);
-  const cylstab_map_point *pt = &up->pts[j];
-  double v = NAN;
-  char why[160] = "";
+/* The amplitude of observation o at one grid point pt into *v (NaN, why
+ * filled, when there is none). */
+static int amp_at(const cylstab_fit_obs *o, const cylstab_model *m,
+                  const cylstab_params *p, const cylstab_map_point *pt,
+                  double *v, char *why, size_t why_len) {
+  *v = NAN;
   if (pt->c.regime == CYLSTAB_REGIME_DIVERGED)
-    snprintf(why, sizeof why, "the motion diverged");
+    snprintf(why, why_len, "the motion diverged");
   else if (o->amp == CYLSTAB_FIT_ROLL_AMP)
-    v = pt->c.stats.roll_amp;
+    *v = pt->c.stats.roll_amp;
   else if (o->amp == CYLSTAB_FIT_YAW_AMP)
-    v = pt->c.stats.yaw_amp;
+    *v = pt->c.stats.yaw_amp;
   else if (o->amp == CYLSTAB_FIT_MOD_DEPTH) {
-    v = pt->c.stats.mod_depth;
-    if (!isfinite(v))
-      snprintf(why, sizeof why, "the roll has no envelope (%s)",
+    *v = pt->c.stats.mod_depth;
+    if (!isfinite(*v))
+      snprintf(why, why_len, "the roll has no envelope (%s)",
                cylstab_regime_name(pt->c.regime));
   } else {
     cylstab_integrate_opts io;
@@ -520,25 +518,69 @@ static int eval_amp(const cylstab_fit_target *t, const cylstab_fit_obs *o,
     if (st == CYLSTAB_ERR_NOMEM)
       return st;
     if (st == CYLSTAB_OK)
-      v = o->amp == CYLSTAB_FIT_ROLL_RATE_AMP ? rl.roll_rate_amp
-                                              : rl.yaw_rate_amp;
+      *v = o->amp == CYLSTAB_FIT_ROLL_RATE_AMP ? rl.roll_rate_amp
+                                               : rl.yaw_rate_amp;
     else
-      snprintf(why, sizeof why, "rates: %.140s", d.message);
+      snprintf(why, why_len, "rates: %.140s", d.message);
   }
+  return CYLSTAB_OK;
+}
+
+/* An amplitude at the observed speed: at the grid speed when it is one,
+ * else interpolated linearly between the two grid speeds around it when
+ * both show the same regime (an amplitude read at the nearest grid speed,
+ * 1.994 for 2.0, put the truth itself at a residual of -0.108); across a
+ * change of regime, or at the sweep's end, the nearest grid speed's. */
+static int eval_amp(const cylstab_fit_target *t, const cylstab_fit_obs *o,
+                    const cylstab_model *m, const cylstab_params *p,
+                    const cylstab_map *map, const sweep_view *up,
+                    cylstab_fit_got *g) {
+  double nu = o->nu_a;
+  size_t j = nearest(map, up->pts, nu);
+  size_t j0 = j, j1 = j;
+  double on_grid = 1e-9 * fmax(1.0, fabs(nu));
+  if (fabs(up->pts[j].nu - nu) > on_grid) {
+    if (up->pts[j].nu > nu && j > 0)
+      j0 = j - 1;
+    else if (up->pts[j].nu < nu && j + 1 < map->n_nu)
+      j1 = j + 1;
+    if (j0 != j1 && up->pts[j0].c.regime != up->pts[j1].c.regime)
+      j0 = j1 = j;
+  }
+  const cylstab_map_point *pt = &up->pts[j];
+  double v = NAN, v1 = NAN;
+  char why[160] = "";
+  int st = amp_at(o, m, p, &up->pts[j0], &v, why, sizeof why);
+  if (st == CYLSTAB_OK && j1 != j0) {
+    st = amp_at(o, m, p, &up->pts[j1], &v1, why, sizeof why);
+    double a = up->pts[j0].nu, b = up->pts[j1].nu;
+    v = isfinite(v) && isfinite(v1) ? v + (v1 - v) * (nu - a) / (b - a) : NAN;
+  }
+  if (st != CYLSTAB_OK)
+    return st;
   g->got = v;
   g->how = CYLSTAB_FIT_HOW_NONE;
   if (isfinite(v)) {
     g->residual = (v - o->value) / (t->amp_tol * o->value);
     g->ok = fabs(v - o->value) <= t->amp_tol * o->value;
-    char a[32], b[32];
+    char a[32], b[32], c[32];
     cylstab_format_double(v, a, sizeof a);
-    cylstab_format_double(pt->nu, b, sizeof b);
-    snprintf(g->text, sizeof g->text, "%s%s at nu = %s (%s)", a,
-             o->amp == CYLSTAB_FIT_MOD_DEPTH ? " depth"
-             : o->amp == CYLSTAB_FIT_ROLL_AMP || o->amp == CYLSTAB_FIT_YAW_AMP
-                 ? " rad"
-                 : " 1/s",
-             b, cylstab_regime_name(pt->c.regime));
+    const char *unit =
+        o->amp == CYLSTAB_FIT_MOD_DEPTH ? "depth"
+        : o->amp == CYLSTAB_FIT_ROLL_AMP || o->amp == CYLSTAB_FIT_YAW_AMP
+            ? "rad"
+            : "1/s";
+    if (j0 != j1) {
+      cylstab_format_double(cylstab_round15(up->pts[j0].nu), b, sizeof b);
+      cylstab_format_double(cylstab_round15(up->pts[j1].nu), c, sizeof c);
+      snprintf(g->text, sizeof g->text,
+               "%s %s (interpolated between nu = %s and %s, %s)", a, unit, b, c,
+               cylstab_regime_name(pt->c.regime));
+    } else {
+      cylstab_format_double(cylstab_round15(up->pts[j0].nu), b, sizeof b);
+      snprintf(g->text, sizeof g->text, "%s %s at nu = %s (%s)", a, unit, b,
+               cylstab_regime_name(up->pts[j0].c.regime));
+    }
   } else {
     g->residual = 1.0 / t->amp_tol;
     g->ok = 0;

@@ -212,12 +212,8 @@ static cylstab_fit_obs *new_obs(struct target_ctx *c, const char *name) {
     fail(c, "[observed] key '%.40s...' is too long", name);
     return NULL;
   }
-  for (size_t i = 0; i < t->n_obs; i++)
-    if (strcmp(t->obs[i].key, name) == 0) {
-      fail(c, "[observed] %s given twice (line %d): each key once", name,
-           t->obs[i].line);
-      return NULL;
-    }
+  /* a key may repeat: constant-roll at 2.28 and at 2.4 are two
+   * observations */
   if (t->n_obs >= CYLSTAB_FIT_MAX_OBS) {
     fail(c, "[observed] at most %d observations", CYLSTAB_FIT_MAX_OBS);
     return NULL;
@@ -458,20 +454,22 @@ int cylstab_fit_target_load_file(cylstab_fit_target *t, FILE *f,
     line = c->rd.read_line;
     msg = c->rd.read_msg;
   }
-  /* weights name observations */
+  /* weights name observations: every observation of the key */
   for (size_t i = 0; st == CYLSTAB_OK && i < c->n_weights; i++) {
-    size_t k = 0;
-    while (k < c->t.n_obs && strcmp(c->t.obs[k].key, c->weights[i].key) != 0)
-      k++;
-    if (k == c->t.n_obs) {
+    size_t found = 0;
+    for (size_t k = 0; k < c->t.n_obs; k++)
+      if (strcmp(c->t.obs[k].key, c->weights[i].key) == 0) {
+        c->t.obs[k].weight = c->weights[i].w;
+        found++;
+      }
+    if (found == 0) {
       st = CYLSTAB_ERR_INPUT;
       line = c->weights[i].line;
       snprintf(c->msg, sizeof c->msg,
                "[weights] %.60s: no such observation in [observed]",
                c->weights[i].key);
       msg = c->msg;
-    } else
-      c->t.obs[k].weight = c->weights[i].w;
+    }
   }
   if (st == CYLSTAB_OK && c->t.n_free == 0) {
     st = CYLSTAB_ERR_INPUT;

@@ -19,8 +19,11 @@
  *   [fit]        step, nu_scale, edge_tol, amp_tol, edge_search,
  *                edge_exact, sweep
  *
- * Every key may be given once. The parameters that are not free come from
- * the parameter set the caller passes (--params / --set).
+ * Every key of [free], [weights] and [fit] may be given once; a key of
+ * [observed] may repeat (constant-roll = 2.28 and constant-roll = 2.4 are
+ * two observations; a weight applies to every observation of its key).
+ * The parameters that are not free come from the parameter set the caller
+ * passes (--params / --set).
  *
  * What a candidate gives (cylstab_fit_evaluate): one warm sweep up in nu
  * over the grid lo, lo + step, ... hi covering every speed of the target
@@ -201,7 +204,8 @@ void cylstab_fit_target_default(cylstab_fit_target *t);
  * with "FILE:LINE: message" in diag (unknown key, section or regime, a
  * malformed value, a bound outside the key's range, a speed below
  * CYLSTAB_NU_MIN, an edge between regimes that are not neighbours, a key
- * given twice, no free parameter or no observation, observed speeds whose
+ * of [free], [weights] or [fit] given twice, no free parameter or no
+ * observation, observed speeds whose
  * sweep at [fit] step needs more than base->map_max_rows speeds or a step
  * below their resolution); t unchanged then. */
 int cylstab_fit_target_load(cylstab_fit_target *t, const char *path,
@@ -305,7 +309,16 @@ typedef enum cylstab_fit_verdict {
   CYLSTAB_FIT_BOUNDED_BELOW,  /* "bounded below" */
   CYLSTAB_FIT_BOUNDED_ABOVE,  /* "bounded above" */
   CYLSTAB_FIT_UNDETERMINED,   /* "not determined" */
-  CYLSTAB_FIT_NO_CONSISTENT   /* "none consistent" */
+  CYLSTAB_FIT_NO_CONSISTENT,  /* "none consistent" */
+  CYLSTAB_FIT_PIECES,         /* "consistent in pieces": the consistent
+                                 values inside the bounds are not one
+                                 interval (cylstab_fit_profile_pieces) */
+  CYLSTAB_FIT_NOT_PROFILED    /* "not profiled": a quick profile (one at a
+                                 time, the others held at the best set)
+                                 that would say determined or bounded; its
+                                 interval is a lower bound on the
+                                 consistent range, which re-fitting the
+                                 others can only widen */
 } cylstab_fit_verdict;
 
 const char *cylstab_fit_verdict_name(int v);
@@ -320,6 +333,19 @@ typedef struct cylstab_fit_profile {
   int verdict;   /* cylstab_fit_verdict */
   double lo, hi; /* the consistent interval with its resolution */
 } cylstab_fit_profile;
+
+/* The runs of consistent values of a profile, each as the interval
+ * [lo, hi] between its neighbours not consistent (or the bound): into
+ * lo[], hi[] (at most max), the number of runs returned. */
+size_t cylstab_fit_profile_pieces(const cylstab_fit_profile *pr,
+                                  const cylstab_fit_free *f, double *lo,
+                                  double *hi, size_t max);
+
+/* The evaluations each stage of cylstab_fit_run may take (global,
+ * polish, profiles), from t's free parameters and opts: what the progress
+ * counts against. A stage may end early (a misfit of 0 ends the fit). */
+void cylstab_fit_stage_budgets(const cylstab_fit_target *t,
+                               const cylstab_fit_opts *o, size_t out[3]);
 
 typedef struct cylstab_fit_result {
   size_t n_free;
