@@ -163,6 +163,65 @@ static void hints_should_keep_the_question(void **state) {
       cli.out, "`cylstab regime --set delta=90 --nu 2.2800000000000002`."));
 }
 
+/* --speed-scale paper: a velocity is nu = v / 3.114 m/s, the scale of the
+ * paper's figures (8.1 m/s = 2.601, where the paper saw beating), on
+ * every verb that takes --velocity; the verdict names the other scale's
+ * regime where it differs (8.1 m/s is nu = 2.512 with sqrt(g l) of l =
+ * 1.06 m: constant roll; docs/fit.md's beating band 2.55-2.63). */
+static void speed_scale_paper_should_convert_with_3114(void **state) {
+  (void)state;
+  cJSON *j = regime_json("--velocity 8.1 --speed-scale paper");
+  assert_true(support_json_num(j, "nu") == 8.1 / 3.114);
+  assert_true(support_json_num(j, "velocity_ms") == 8.1);
+  assert_string_equal(cJSON_GetStringValue(cJSON_GetObjectItem(j, "regime")),
+                      "beating");
+  cJSON *o = cJSON_GetObjectItem(j, "other_scale");
+  assert_string_equal(cJSON_GetStringValue(cJSON_GetObjectItem(o, "regime")),
+                      "constant-roll");
+  assert_true(fabs(support_json_num(o, "nu") - 8.1 / sqrt(9.81 * 1.06)) <
+              1e-12);
+  assert_non_null(
+      strstr(cJSON_GetStringValue(cJSON_GetObjectItem(j, "verdict")),
+             "shows constant-roll at 8.1 m/s instead"));
+  cJSON_Delete(j);
+  j = regime_json("--velocity 8.1");
+  assert_string_equal(cJSON_GetStringValue(cJSON_GetObjectItem(j, "regime")),
+                      "constant-roll");
+  assert_non_null(
+      strstr(cJSON_GetStringValue(cJSON_GetObjectItem(j, "verdict")),
+             "paper's speed scale (v / 3.114 m/s, --speed-scale paper), nu = "
+             "2.601, the model shows beating"));
+  cJSON_Delete(j);
+  /* 7.1 m/s: constant roll on both scales (2.202 and 2.280): no other */
+  j = regime_json("--velocity 7.1");
+  assert_null(strstr(cJSON_GetStringValue(cJSON_GetObjectItem(j, "verdict")),
+                     "instead"));
+  cJSON_Delete(j);
+  /* the other verbs: the same nu */
+  const char *verbs[3] = {"stability --velocity 8.1",
+                          "equilibria --velocity 8.1", "params --velocity 8.1"};
+  for (int k = 0; k < 3; k++) {
+    assert_int_equal(
+        support_cli_run(&cli, "%s --speed-scale paper --json", verbs[k]), 0);
+    cJSON *v = cJSON_Parse(cli.out);
+    assert_non_null(v);
+    cJSON *sp = cJSON_GetObjectItem(v, "speed");
+    assert_true(support_json_num(sp != NULL ? sp : v, "nu") == 8.1 / 3.114);
+    cJSON_Delete(v);
+  }
+  assert_int_equal(support_cli_run(&cli, "hopf --velocity 4:10 --speed-scale "
+                                         "paper --json"),
+                   0);
+  assert_non_null(strstr(cli.err, "--nu 1.2845215157353886:"));
+  assert_int_equal(
+      support_cli_run(&cli, "regime --velocity 8.1 --speed-scale 3.114"), 2);
+  assert_non_null(strstr(cli.err, "--speed-scale '3.114': accepted: model"));
+  /* only on verbs that take a velocity */
+  assert_int_equal(support_cli_run(&cli, "classify --in x --speed-scale paper"),
+                   2);
+  assert_non_null(strstr(cli.err, "unknown option --speed-scale"));
+}
+
 static int setup(void **state) {
   (void)state;
   support_cli_init(&cli);
@@ -182,6 +241,7 @@ int main(void) {
       cmocka_unit_test(velocity_and_floquet_should_be_reported),
       cmocka_unit_test(bad_input_should_exit_2),
       cmocka_unit_test(hints_should_keep_the_question),
+      cmocka_unit_test(speed_scale_paper_should_convert_with_3114),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -859,10 +859,11 @@ void cli_followup(const cli_ctx *ctx, const char *verb, const char *rest,
     snprintf(buf + pos, len - pos, " %s", rest);
 }
 
-void cli_speed_option(const cylstab_speed *speed, int velocity_given, char *buf,
-                      size_t len) {
+void cli_speed_option(const cli_ctx *ctx, const cylstab_speed *speed,
+                      int velocity_given, char *buf, size_t len) {
   if (velocity_given)
-    snprintf(buf, len, "--velocity %s", cli_n(speed->velocity).s);
+    snprintf(buf, len, "--velocity %s%s", cli_n(speed->velocity).s,
+             ctx->speed_scale ? " --speed-scale paper" : "");
   else
     snprintf(buf, len, "--nu %s", cli_n(speed->nu).s);
 }

@@ -85,6 +85,10 @@ typedef struct cli_ctx {
   cylstab_params params;
   int want_help;
   int json; /* --json was given */
+  /* --speed-scale (verbs that take a velocity): 0 model, v = nu sqrt(g l)
+   * (the default); 1 paper, nu = v / CLI_PAPER_V_SCALE */
+  const char *speed_scale_arg;
+  int speed_scale;
   cli_report *rep;
   int finished;
   struct {
@@ -340,8 +344,8 @@ void cli_followup(const cli_ctx *ctx, const char *verb, const char *rest,
 
 /* "--nu X" or "--velocity V" (X, V the shortest text that reads back to
  * the speed) as the user gave the speed, for cli_followup. */
-void cli_speed_option(const cylstab_speed *speed, int velocity_given, char *buf,
-                      size_t len);
+void cli_speed_option(const cli_ctx *ctx, const cylstab_speed *speed,
+                      int velocity_given, char *buf, size_t len);
 
 /* A CSV row: fields separated by commas, numbers by cli_n ("nan" where a
  * number does not apply), names as they are (a name must hold no comma,
@@ -358,6 +362,11 @@ void cli_csv_str(cli_csv *c, const char *s);
 void cli_csv_end(cli_csv *c);
 
 /* ---- speeds ---- */
+
+/* m/s per unit of nu of the scale in effect (--speed-scale): sqrt(g l)
+ * of the parameters, or CLI_PAPER_V_SCALE; the other scale's into *other
+ * (may be NULL). */
+double cli_v_scale(const cli_ctx *ctx, double *other);
 
 /* The nu of the paper's own speed scale: v / 3.114 m/s (the sqrt(g l)
  * implied by its pairs 7.1 m/s = 2.28 and 8.1 m/s = 2.6; docs/model.md

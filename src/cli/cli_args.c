@@ -170,7 +170,7 @@ int cli_check_nu(const cli_ctx *ctx, const char *name, const char *arg,
                      "aerodynamic terms scale like nu^2, and below ~2e-5 "
                      "the linearization's tests fail in double precision)",
                      name, arg, CYLSTAB_NU_MIN);
-  double vs = sqrt(ctx->params.g * ctx->params.l);
+  double vs = cli_v_scale(ctx, NULL);
   return cli_error(ctx, CLI_USAGE,
                    "%s %s m/s is nu = %s: accepted %s >= %s m/s (nu >= %g, "
                    "the smallest speed: the aerodynamic terms scale like "
@@ -189,6 +189,33 @@ int cli_parse_nu(const cli_ctx *ctx, const char *name, const char *arg,
 
 /* "... ; on the paper's scale (v / 3.114 m/s) nu = ..." for a note. */
 static double paper_nu(double v) { return v / CLI_PAPER_V_SCALE; }
+
+double cli_v_scale(const cli_ctx *ctx, double *other) {
+  double model = sqrt(ctx->params.g * ctx->params.l);
+  if (other != NULL)
+    *other = ctx->speed_scale ? model : CLI_PAPER_V_SCALE;
+  return ctx->speed_scale ? CLI_PAPER_V_SCALE : model;
+}
+
+/* The note of a speed given in m/s: v is nu on the scale in effect, and
+ * the nu of the other scale. */
+static void velocity_note(const cli_ctx *ctx, const char *name, const char *arg,
+                          double v) {
+  double other, vs = cli_v_scale(ctx, &other);
+  if (ctx->speed_scale)
+    cli_note(ctx,
+             "%s %s m/s is nu = %s on the paper's scale (--speed-scale "
+             "paper: v / %g m/s); with sqrt(g l) = %s m/s of the parameters "
+             "nu = %s",
+             name, arg, cli_n(v / vs).s, CLI_PAPER_V_SCALE, cli_n(other).s,
+             cli_n(v / other).s);
+  else
+    cli_note(ctx,
+             "%s %s m/s is nu = %s (v = nu sqrt(g l), sqrt(g l) = %s m/s "
+             "here); on the paper's scale (v / %g m/s) nu = %s",
+             name, arg, cli_n(v / vs).s, cli_n(vs).s, CLI_PAPER_V_SCALE,
+             cli_n(paper_nu(v)).s);
+}
 
 int cli_resolve_speed_named(const cli_ctx *ctx, const char *nu_name,
                             const char *nu_arg, const char *velocity_name,
@@ -218,24 +245,26 @@ int cli_resolve_speed_named(const cli_ctx *ctx, const char *nu_name,
     return cli_error(ctx, CLI_USAGE,
                      "%s = %s: must be > 0 (the model is singular at nu = 0)",
                      name, arg);
-  if (cli_check_nu(ctx, name, arg,
-                   nu_arg != NULL ? v : v / sqrt(ctx->params.g * ctx->params.l),
+  double vs = cli_v_scale(ctx, NULL);
+  if (cli_check_nu(ctx, name, arg, nu_arg != NULL ? v : v / vs,
                    nu_arg == NULL) != CLI_OK)
     return CLI_USAGE;
   cylstab_diag diag;
   cylstab_diag_clear(&diag);
-  int st = cylstab_params_speed(&ctx->params, nu_arg != NULL ? v : 0.0,
-                                nu_arg != NULL ? 0.0 : v, out, &diag);
+  /* a velocity on the paper's scale is its nu (the speed in m/s kept as
+   * given) */
+  int paper = velocity_arg != NULL && ctx->speed_scale;
+  int st = cylstab_params_speed(&ctx->params,
+                                nu_arg != NULL ? v
+                                : paper        ? v / vs
+                                               : 0.0,
+                                nu_arg != NULL || paper ? 0.0 : v, out, &diag);
   if (st != CYLSTAB_OK)
     return cli_lib_error(ctx, st, &diag);
-  cylstab_derived d;
-  if (velocity_arg != NULL &&
-      cylstab_params_derive(&ctx->params, &d, NULL) == CYLSTAB_OK)
-    cli_note(ctx,
-             "%s %s m/s is nu = %s (v = nu sqrt(g l), sqrt(g l) = %s m/s "
-             "here); on the paper's scale (v / %g m/s) nu = %s",
-             velocity_name, arg, cli_n(out->nu).s, cli_n(d.v_scale).s,
-             CLI_PAPER_V_SCALE, cli_n(paper_nu(v)).s);
+  if (paper)
+    out->velocity = v;
+  if (velocity_arg != NULL)
+    velocity_note(ctx, velocity_name, arg, v);
   *given = 1;
   return CLI_OK;
 }
@@ -283,7 +312,17 @@ int cli_resolve_speed_range(const cli_ctx *ctx, const char *nu_name,
     if (st != CYLSTAB_OK)
       return cli_lib_error(ctx, st, &diag);
     double vs = d.v_scale;
-    if (isnan(step))
+    if (ctx->speed_scale) {
+      vs = CLI_PAPER_V_SCALE;
+      cli_note(ctx,
+               "%s %s m/s is --nu %s:%s%s%s on the paper's scale "
+               "(--speed-scale paper: v / %g m/s); with sqrt(g l) = %s m/s "
+               "of the parameters nu %s to %s",
+               out->option, out->text, cli_n(a / vs).s, cli_n(b / vs).s,
+               isnan(step) ? "" : ":", isnan(step) ? "" : cli_n(step / vs).s,
+               CLI_PAPER_V_SCALE, cli_n(d.v_scale).s, cli_n(a / d.v_scale).s,
+               cli_n(b / d.v_scale).s);
+    } else if (isnan(step))
       cli_note(ctx,
                "%s %s m/s is --nu %s:%s (v = nu sqrt(g l), sqrt(g l) = %s "
                "m/s here); on the paper's scale (v / %g m/s) nu %s to %s",

@@ -10,7 +10,27 @@
 #include <string.h>
 
 /* The common options; their index in the table built below. */
-enum { COMMON_PARAMS, COMMON_SET, COMMON_HELP, COMMON_JSON, N_COMMON };
+enum {
+  COMMON_PARAMS,
+  COMMON_SET,
+  COMMON_HELP,
+  COMMON_JSON,
+  N_COMMON,
+  COMMON_SPEED_SCALE = N_COMMON /* only for verbs that take a velocity */
+};
+
+/* The help of --speed-scale, printed after a verb's help when the verb
+ * takes a velocity. */
+static const char speed_scale_help[] =
+    "\n  --speed-scale S   how --velocity (m/s) becomes nu: model (the "
+    "default), v = nu\n"
+    "                    sqrt(g l) of the parameters (3.2247 m/s at l = "
+    "1.06 m); paper,\n"
+    "                    nu = v / 3.114 m/s, the scale of the paper's "
+    "figures (7.1 m/s\n"
+    "                    = 2.28, 8.1 m/s = 2.6); a speed in m/s is "
+    "reported as given,\n"
+    "                    a file's velocity_ms column stays nu sqrt(g l)\n";
 
 typedef struct opt_entry {
   const char *name;
@@ -120,6 +140,9 @@ static void apply(cli_ctx *ctx, const opt_entry *e, const char *value) {
   case COMMON_JSON:
     ctx->json = 1;
     break;
+  case COMMON_SPEED_SCALE:
+    ctx->speed_scale_arg = value;
+    break;
   default:
     break;
   }
@@ -211,7 +234,10 @@ int cli_parse_options(cli_ctx *ctx, int argc, char **argv, const cli_opt *opts,
   size_t n_verb = 0;
   while (opts != NULL && opts[n_verb].name != NULL)
     n_verb++;
-  opt_entry *tab = calloc(N_COMMON + n_verb, sizeof *tab);
+  int velocity = 0;
+  for (size_t i = 0; i < n_verb; i++)
+    velocity |= strncmp(opts[i].name, "velocity", 8) == 0;
+  opt_entry *tab = calloc(N_COMMON + 1 + n_verb, sizeof *tab);
   if (tab == NULL) {
     *rc = cli_error(ctx, CLI_FAIL, "out of memory");
     return 1;
@@ -224,6 +250,8 @@ int cli_parse_options(cli_ctx *ctx, int argc, char **argv, const cli_opt *opts,
     tab[N_COMMON + i] =
         (opt_entry){opts[i].name, opts[i].flag == NULL, -1, &opts[i]};
   size_t n = N_COMMON + n_verb;
+  if (velocity)
+    tab[n++] = (opt_entry){"speed-scale", 1, COMMON_SPEED_SCALE, NULL};
   /* first pass: is --json among the options (before any error)? */
   int json = 0;
   (void)scan(ctx, argc, argv, tab, n, 0, &json);
@@ -234,8 +262,23 @@ int cli_parse_options(cli_ctx *ctx, int argc, char **argv, const cli_opt *opts,
     return 1;
   if (ctx->want_help) {
     fputs(help, stdout);
+    if (velocity)
+      fputs(speed_scale_help, stdout);
     *rc = CLI_OK;
     return 1;
+  }
+  if (ctx->speed_scale_arg != NULL) {
+    if (strcmp(ctx->speed_scale_arg, "paper") == 0)
+      ctx->speed_scale = 1;
+    else if (strcmp(ctx->speed_scale_arg, "model") == 0)
+      ctx->speed_scale = 0;
+    else {
+      *rc = cli_error(ctx, CLI_USAGE,
+                      "--speed-scale '%s': accepted: model (v = nu sqrt(g "
+                      "l), the default), paper (nu = v / %g m/s)",
+                      ctx->speed_scale_arg, CLI_PAPER_V_SCALE);
+      return 1;
+    }
   }
   return 0;
 }

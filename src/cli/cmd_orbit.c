@@ -404,7 +404,7 @@ static int orbit_run(const cli_ctx *ctx, const orbit_args *a, orbit_result *r) {
       /* no stable orbit to settle on here (beating, a transient): the
        * orbit continued from a speed where one is stable */
       char speed_opt[64], rest[128], cmd[1024];
-      cli_speed_option(&a->speed, a->velocity_given, speed_opt,
+      cli_speed_option(ctx, &a->speed, a->velocity_given, speed_opt,
                        sizeof speed_opt);
       snprintf(rest, sizeof rest, "%s --from branch", speed_opt);
       cli_followup(ctx, "orbit", rest, cmd, sizeof cmd);

@@ -215,6 +215,11 @@ typedef struct regime_result {
   orbit_result orb;
   char eq[2048];
   int eq_stable;
+  /* a speed given in m/s: the regime at the nu of the other speed scale
+   * (--speed-scale), which the verdict names when it differs */
+  int have_other;
+  double other_nu;
+  cylstab_regime other_regime;
 } regime_result;
 
 static int regime_parse(cli_ctx *ctx, int argc, char **argv, regime_args *a) {
@@ -323,8 +328,28 @@ static int regime_run(const cli_ctx *ctx, const regime_args *a,
   memset(&r->orb, 0, sizeof r->orb);
   if (a->floquet)
     find_orbit(ctx, nu, &r->pt, &r->orb);
+  r->have_other = 0;
+  if (a->velocity_given) {
+    double other;
+    (void)cli_v_scale(ctx, &other);
+    r->other_nu = a->speed.velocity / other;
+    cylstab_map_opts mo2 = mo;
+    mo2.floquet = 0;
+    cylstab_map_point *op = malloc(sizeof *op);
+    if (op == NULL)
+      return cli_error(ctx, CLI_FAIL, "out of memory");
+    st = cylstab_map_speed(&model, &mo2, r->other_nu, a->nu_from, op, &diag);
+    if (st == CYLSTAB_OK) {
+      r->have_other = 1;
+      r->other_regime = op->c.regime;
+    }
+    free(op);
+    if (st != CYLSTAB_OK)
+      return cli_lib_error(ctx, st, &diag);
+  }
   char speed_opt[64];
-  cli_speed_option(&a->speed, a->velocity_given, speed_opt, sizeof speed_opt);
+  cli_speed_option(ctx, &a->speed, a->velocity_given, speed_opt,
+                   sizeof speed_opt);
   return equilibrium_line(ctx, &model, nu, speed_opt, &r->eq_stable, r->eq,
                           sizeof r->eq);
 }
@@ -434,8 +459,9 @@ static void regime_verdict(const cli_ctx *ctx, const regime_args *a,
   }
 }
 
-static cJSON *regime_json(const regime_args *a, const regime_result *r,
-                          const regime_figures *f, const char *verdict) {
+static cJSON *regime_json(const cli_ctx *ctx, const regime_args *a,
+                          const regime_result *r, const regime_figures *f,
+                          const char *verdict) {
   const cylstab_classification *c = &r->pt.c;
   const cylstab_window_stats *ws = &c->stats;
   const orbit_result *orb = &r->orb;
@@ -443,9 +469,20 @@ static cJSON *regime_json(const regime_args *a, const regime_result *r,
   cJSON *j = cJSON_CreateObject();
   cJSON_AddNumberToObject(j, "nu", a->speed.nu);
   cJSON_AddNumberToObject(j, "velocity_ms", a->speed.velocity);
-  if (a->velocity_given)
+  if (a->velocity_given) {
     cJSON_AddNumberToObject(j, "nu_paper_scale",
                             a->speed.velocity / CLI_PAPER_V_SCALE);
+    cJSON_AddStringToObject(j, "speed_scale",
+                            ctx->speed_scale ? "paper" : "model");
+    if (r->have_other) {
+      cJSON *o = cJSON_AddObjectToObject(j, "other_scale");
+      cJSON_AddStringToObject(o, "speed_scale",
+                              ctx->speed_scale ? "model" : "paper");
+      cJSON_AddNumberToObject(o, "nu", r->other_nu);
+      cJSON_AddStringToObject(o, "regime",
+                              cylstab_regime_name(r->other_regime));
+    }
+  }
   if (a->nu_from > 0.0)
     cJSON_AddNumberToObject(j, "sweep_from", a->nu_from);
   cJSON_AddStringToObject(j, "regime", cylstab_regime_name(c->regime));
@@ -504,7 +541,12 @@ static void regime_text(const cli_ctx *ctx, const regime_args *a,
   const cylstab_window_stats *ws = &c->stats;
   const orbit_result *orb = &r->orb;
   double nu = a->speed.nu, w0 = r->w0;
-  if (a->velocity_given)
+  if (a->velocity_given && ctx->speed_scale)
+    printf("velocity = %.6g m/s -> nu = %.6g on the paper's scale (v / %.4g "
+           "m/s); with sqrt(g l) of l = %g m nu = %.6g\n",
+           a->speed.velocity, nu, CLI_PAPER_V_SCALE, ctx->params.l,
+           r->other_nu);
+  else if (a->velocity_given)
     printf("velocity = %.6g m/s -> nu = %.6g (l = %g m); on the paper's "
            "scale (v / %.4g m/s) nu = %.4g\n",
            a->speed.velocity, nu, ctx->params.l, CLI_PAPER_V_SCALE,
@@ -572,10 +614,20 @@ static void regime_text(const cli_ctx *ctx, const regime_args *a,
 static int regime_print(const cli_ctx *ctx, const regime_args *a,
                         const regime_result *r) {
   regime_figures f = figures_of(ctx, r);
-  char verdict[1024];
+  char verdict[1536];
   regime_verdict(ctx, a, r, &f, verdict, sizeof verdict);
+  if (r->have_other && r->other_regime != r->pt.c.regime) {
+    size_t l = strlen(verdict);
+    snprintf(verdict + l, sizeof verdict - l,
+             " %s, nu = %.4g, the model shows %s at %s m/s instead.",
+             ctx->speed_scale ? "With v = nu sqrt(g l) of the parameters"
+                              : "On the paper's speed scale (v / 3.114 m/s, "
+                                "--speed-scale paper)",
+             r->other_nu, cylstab_regime_name(r->other_regime),
+             cli_n(a->speed.velocity).s);
+  }
   if (ctx->json)
-    return cli_print_json(ctx, regime_json(a, r, &f, verdict));
+    return cli_print_json(ctx, regime_json(ctx, a, r, &f, verdict));
   regime_text(ctx, a, r, &f, verdict);
   return CLI_OK;
 }

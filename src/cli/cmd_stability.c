@@ -153,7 +153,8 @@ static int stability_run(const cli_ctx *ctx, const stability_args *a,
   char *hint = strstr(r->q->verdict, "`cylstab regime ");
   if (hint != NULL) {
     char speed_opt[64], cmd[1024];
-    cli_speed_option(&a->speed, a->velocity_given, speed_opt, sizeof speed_opt);
+    cli_speed_option(ctx, &a->speed, a->velocity_given, speed_opt,
+                     sizeof speed_opt);
     cli_followup(ctx, "regime", speed_opt, cmd, sizeof cmd);
     size_t room = sizeof r->q->verdict - (size_t)(hint - r->q->verdict);
     snprintf(hint, room, "`%s`.", cmd);
