@@ -29,6 +29,11 @@ struct cylstab_newton {
    * after KINSOL returns needs no second evaluation at the same point */
   double *F_u, *F_last;
   int F_valid;
+  /* each row's scale, max(1, sum_j |J_ij| |u_j|) at the last Jacobian:
+   * the size of the terms the row sums, to which its residual is held
+   * (have_scale 0: none yet, the residual taken as it is) */
+  double *row_scale;
+  int have_scale;
   cylstab_sundials_msg last_error; /* KINSOL's error handler */
 };
 
@@ -57,7 +62,18 @@ static int kin_jac(N_Vector u, N_Vector fu, SUNMatrix J, void *data,
   (void)t1;
   (void)t2;
   struct cylstab_newton *s = data;
-  int r = s->jac(N_VGetArrayPointer(u), SM_DATA_D(J), s->user);
+  const double *ud = N_VGetArrayPointer(u);
+  const double *Jd = SM_DATA_D(J);
+  int r = s->jac(ud, SM_DATA_D(J), s->user);
+  if (r == 0) {
+    for (size_t i = 0; i < s->n; i++) {
+      double sum = 0.0;
+      for (size_t j = 0; j < s->n; j++)
+        sum += fabs(Jd[i + j * s->n]) * fabs(ud[j]);
+      s->row_scale[i] = isfinite(sum) ? fmax(1.0, sum) : 1.0;
+    }
+    s->have_scale = 1;
+  }
   return r == 0 ? 0 : (r > 0 ? 1 : -1);
 }
 
@@ -79,6 +95,7 @@ void cylstab_newton_free(cylstab_newton *s) {
   free(s->F);
   free(s->F_u);
   free(s->F_last);
+  free(s->row_scale);
   free(s);
 }
 
@@ -133,12 +150,15 @@ int cylstab_newton_create(size_t n, const cylstab_newton_opts *opts,
     s->F = calloc(n, sizeof *s->F);
     s->F_u = calloc(n, sizeof *s->F_u);
     s->F_last = calloc(n, sizeof *s->F_last);
+    s->row_scale = calloc(n, sizeof *s->row_scale);
   }
-  if (s == NULL || s->F == NULL || s->F_u == NULL || s->F_last == NULL) {
+  if (s == NULL || s->F == NULL || s->F_u == NULL || s->F_last == NULL ||
+      s->row_scale == NULL) {
     if (s != NULL) {
       free(s->F);
       free(s->F_u);
       free(s->F_last);
+      free(s->row_scale);
     }
     free(s);
     return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "newton", 0,
@@ -179,15 +199,21 @@ int cylstab_newton_create(size_t n, const cylstab_newton_opts *opts,
 
 size_t cylstab_newton_size(const cylstab_newton *s) { return s->n; }
 
+/* max_i |F_i| / row_scale_i (the scales of the last Jacobian, 1 before
+ * any) */
+static double scaled_norm(const struct cylstab_newton *s, const double *F) {
+  double r = 0.0;
+  for (size_t i = 0; i < s->n; i++)
+    r = fmax(r, fabs(F[i]) / (s->have_scale ? s->row_scale[i] : 1.0));
+  return isfinite(r) ? r : HUGE_VAL;
+}
+
 double cylstab_newton_residual(cylstab_newton *s, const double *u,
                                double *F_out) {
   double *F = F_out != NULL ? F_out : s->F;
   if (s->f(u, F, s->user) != 0)
     return HUGE_VAL;
-  double r = 0.0;
-  for (size_t i = 0; i < s->n; i++)
-    r = fmax(r, fabs(F[i]));
-  return isfinite(r) ? r : HUGE_VAL;
+  return scaled_norm(s, F);
 }
 
 int cylstab_newton_solve(cylstab_newton *s, double *u, const cylstab_diag *why,
@@ -199,6 +225,7 @@ int cylstab_newton_solve(cylstab_newton *s, double *u, const cylstab_diag *why,
   memcpy(N_VGetArrayPointer(s->u), u, s->n * sizeof *u);
   s->last_error.text[0] = '\0';
   s->F_valid = 0;
+  s->have_scale = 0;
   int flag = KINSol(s->mem, s->u, KIN_LINESEARCH, s->scale, s->scale);
   long nni = 0;
   KINGetNumNonlinSolvIters(s->mem, &nni);
@@ -212,11 +239,7 @@ int cylstab_newton_solve(cylstab_newton *s, double *u, const cylstab_diag *why,
    * residual meets ftol */
   double r;
   if (s->F_valid && memcmp(s->F_u, u, s->n * sizeof *u) == 0) {
-    r = 0.0;
-    for (size_t i = 0; i < s->n; i++)
-      r = fmax(r, fabs(s->F_last[i]));
-    if (!isfinite(r))
-      r = HUGE_VAL;
+    r = scaled_norm(s, s->F_last);
   } else {
     r = cylstab_newton_residual(s, u, NULL);
   }
@@ -230,7 +253,8 @@ int cylstab_newton_solve(cylstab_newton *s, double *u, const cylstab_diag *why,
   int st = r == HUGE_VAL && flag >= 0 ? CYLSTAB_ERR_RHS : CYLSTAB_ERR_NOCONV;
   cylstab_diag_set(diag, st, "KINSol", flag,
                    "Newton (KINSOL, %s) stopped after %ld iterations with "
-                   "residual %.3g > %.3g%s%.120s%s%.120s",
+                   "residual %.3g > %.3g (relative to each row's "
+                   "scale)%s%.120s%s%.120s",
                    name != NULL ? name : "?", nni, r, s->opts.ftol,
                    cb[0] ? ": " : "", cb, kin[0] ? ": " : "", kin);
   free(name);

@@ -190,7 +190,8 @@ static const cylstab_param_info table[] = {
      0, 0, 0, 0, 0,
      "CVODE linear multistep method: adams (non-stiff, default) or bdf", NULL},
     D_(eq_tol, "solver", 0, 1, 1, 1,
-       "equilibria: residual max-norm accepted from KINSOL, the yaw "
+       "equilibria: residual max-norm accepted from KINSOL, each row "
+       "relative to its scale max(1, sum |J_ij u_j|), the yaw "
        "equation in units of its aerodynamic moment R1 nu^2, which vanishes "
        "like nu^2 (1e-12)"),
     L_(eq_max_iter, "solver", 1, 1e6,
@@ -243,6 +244,7 @@ static const cylstab_param_info table[] = {
        "monodromies well conditioned; Newton size 4*6+1)"),
     D_(newton_tol, "continuation", 0, 1, 1, 1,
        "max-norm of the shooting residual accepted by Newton (KINSOL), "
+       "each row relative to its scale max(1, sum |J_ij u_j|), "
        "rechecked after KINSOL stops (1e-10)"),
     L_(newton_max_iter, "continuation", 1, 1000,
        "Newton iterations per periodic-orbit solve (20)"),
@@ -288,7 +290,8 @@ static const cylstab_param_info table[] = {
        "relative step in KEY), 1 if that is 0 (0)"),
     D_(curve_newton_tol, "curve", 0, 1, 1, 1,
        "max-norm of every equation of a curve's defining system accepted "
-       "by its Newton corrector (1e-10, as newton_tol)"),
+       "by its Newton corrector, a Hopf curve's rows relative to their "
+       "scale max(1, sum |J_ij u_j|) (1e-10, as newton_tol)"),
     D_(curve_nu_min, "curve", CYLSTAB_NU_MIN, INF, 0, 1,
        "curves without --nu-range: the smallest nu (0.5)"),
     D_(curve_nu_max, "curve", CYLSTAB_NU_MIN, INF, 0, 1,

@@ -790,8 +790,60 @@ static void lpc_curve_past_a_cusp_should_not_close(void **state) {
   cylstab_curve_free(&c);
 }
 
+/* ---- the Lorenz system: x' = s (y - x), y' = x (p - z) - y, z' = x y - q z
+ * with s = 10 and q = beta: the equilibria C+- = (+-sqrt(q (p - 1)),
+ * +-sqrt(q (p - 1)), p - 1) lose stability at the Hopf point p = s (s + q
+ * + 3) / (s - q - 1) (24.7368 at q = 8/3), omega^2 = 2 s (s + 1) / (s - q
+ * - 1) (Sparrow 1982). Its scale is not O(1): z ~ 24, the Jacobian's
+ * entries up to 24, the augmented system's rows of that size and larger,
+ * so a residual of 1e-10 in absolute terms is a few units of rounding of
+ * the terms summed; the tolerances are relative to the problem's scale. */
+static int lorenz_rhs(double t, const double *y, double p, double *f,
+                      void *user) {
+  (void)t;
+  double q = ((const qpar *)user)->q, s = 10.0;
+  f[0] = s * (y[1] - y[0]);
+  f[1] = y[0] * (p - y[2]) - y[1];
+  f[2] = y[0] * y[1] - q * y[2];
+  return 0;
+}
+
+static void lorenz_hopf_curve_should_follow_the_closed_form(void **state) {
+  (void)state;
+  qpar u = {8.0 / 3.0, HUGE_VAL, 0};
+  cylstab_ode ode = support_ode(3, lorenz_rhs, &u);
+  double p0 = 10.0 * (10.0 + u.q + 3.0) / (10.0 - u.q - 1.0);
+  double e = sqrt(u.q * (p0 - 1.0));
+  const double x0[3] = {e, e, p0 - 1.0};
+  cylstab_hopf_point h = hopf_start(&ode, 20.0, 30.0, x0);
+  fprintf(stderr, "Lorenz Hopf at p = %.12g (closed form %.12g)\n", h.p, p0);
+  assert_true(fabs(h.p - p0) < 1e-7 * p0);
+  cylstab_curve_problem pb = problem(ode, u.q);
+  cylstab_curve_opts co;
+  cylstab_curve_opts_default(20.0, 30.0, 2.4, 2.9, &co);
+  cylstab_curve c;
+  run_hopf(&pb, &h, &co, &c);
+  print_ends("Lorenz", &c);
+  assert_true(c.n > 10);
+  double e_set = 0.0;
+  for (size_t i = 0; i < c.n; i++) {
+    double q = c.pts[i].q, p = c.pts[i].p;
+    double ph = 10.0 * (10.0 + q + 3.0) / (10.0 - q - 1.0);
+    e_set = fmax(e_set, fabs(p - ph) / ph);
+  }
+  fprintf(stderr,
+          "Lorenz Hopf curve: %zu points, max |p - p_H(q)| / p_H "
+          "%.3g\n",
+          c.n, e_set);
+  assert_true(e_set < 1e-8);
+  for (int k = 0; k < 2; k++)
+    assert_int_equal(c.end[k], CYLSTAB_CURVE_END_RANGE);
+  cylstab_curve_free(&c);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(lorenz_hopf_curve_should_follow_the_closed_form),
       cmocka_unit_test(ellipse_hopf_curve_should_follow_the_closed_form),
       cmocka_unit_test(ellipse_l1_without_richardson_should_be_less_accurate),
       cmocka_unit_test(bautin_gh_should_be_at_the_origin),

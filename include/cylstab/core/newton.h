@@ -3,10 +3,16 @@
  * Jacobian at every iteration), shared by the equilibrium solver
  * (equilibria.h) and the shooting solver of periodic orbits (periodic.h).
  *
- * A solve is accepted only when the max-norm of F at the final iterate,
- * taken here after KINSOL returns (from the residual callback's own value
- * at that very iterate, or a new evaluation when KINSOL's last one was at
- * another point), is at most ftol: KINSOL's "step below tolerance" return
+ * A solve is accepted only when the residual at the final iterate, taken
+ * here after KINSOL returns (from the residual callback's own value at
+ * that very iterate, or a new evaluation when KINSOL's last one was at
+ * another point), is at most ftol relative to the problem's scale: the
+ * max over the rows of |F_i| / max(1, sum_j |J_ij| |u_j|) (J the last
+ * Jacobian KINSOL asked for, at the iterate before), the size of the
+ * terms row i sums, whose rounding a residual cannot go below (an
+ * absolute 1e-10 is a few units of rounding of the Lorenz system's terms
+ * at z ~ 24, and its Hopf curve failed at its start; for O(1) problems the
+ * test is the absolute one). KINSOL's "step below tolerance" return
  * on its own is not convergence, and a KINSOL failure (line search without
  * decrease at the noise floor of an integration, iteration limit) still
  * counts when the residual meets ftol. KINSOL's messages go into the
@@ -53,7 +59,8 @@ void cylstab_newton_free(cylstab_newton *s);
 size_t cylstab_newton_size(const cylstab_newton *s);
 
 /* Solve from the guess in u (n values); on success u holds the root,
- * *res_norm (may be NULL) its residual max-norm and *iters (may be NULL)
+ * *res_norm (may be NULL) its residual (relative, as accepted) and *iters
+ * (may be NULL)
  * the Newton iterations. On failure (CYLSTAB_ERR_NOCONV) u holds the last
  * iterate and diag says why: KINSOL's flag (raw_flag) and its name and
  * message, or the residual that was too large; `why` (may be NULL) is the
@@ -63,8 +70,10 @@ size_t cylstab_newton_size(const cylstab_newton *s);
 int cylstab_newton_solve(cylstab_newton *s, double *u, const cylstab_diag *why,
                          double *res_norm, long *iters, cylstab_diag *diag);
 
-/* Max-norm of F at u with the solver's residual (HUGE_VAL if it fails or
- * is not finite); F_out (may be NULL) receives F. */
+/* The residual at u as the solve judges it (the max-norm of F relative to
+ * the rows' scales of the last solve's last Jacobian; absolute before any
+ * solve), HUGE_VAL if it fails or is not finite; F_out (may be NULL)
+ * receives F. */
 double cylstab_newton_residual(cylstab_newton *s, const double *u,
                                double *F_out);
 
