@@ -120,11 +120,6 @@ void cylstab_curve_opts_default(double p_min, double p_max, double q_min,
   cylstab_periodic_opts_default(&out->shoot);
 }
 
-/* the names of p and q in messages (opts->p_name, q_name; "p", "q" when
- * the caller gave none) */
-#define PN(o) ((o)->p_name != NULL ? (o)->p_name : "p")
-#define QN(o) ((o)->q_name != NULL ? (o)->q_name : "q")
-
 static int check_opts(const cylstab_curve_opts *o, cylstab_diag *diag) {
   if (!(o->ds_min > 0.0) || !(o->ds_min <= o->ds) || !(o->ds <= o->ds_max) ||
       !isfinite(o->ds_max))

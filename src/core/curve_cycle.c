@@ -139,11 +139,13 @@ static int rhs_at(cyc_sys *c, const double *x, double p, double *f,
                   cylstab_diag *diag) {
   if (c->ode.rhs(0.0, x, p, f, c->ode.user) != 0)
     return cylstab_diag_set(diag, CYLSTAB_ERR_RHS, "cycle curve", 0,
-                            "the right-hand side fails at p = %.10g", p);
+                            "the right-hand side fails at %s = %.10g",
+                            PN(c->opts), p);
   for (size_t i = 0; i < c->n; i++)
     if (!isfinite(f[i]))
       return cylstab_diag_set(diag, CYLSTAB_ERR_RHS, "cycle curve", 0,
-                              "non-finite right-hand side at p = %.10g", p);
+                              "non-finite right-hand side at %s = %.10g",
+                              PN(c->opts), p);
   return CYLSTAB_OK;
 }
 

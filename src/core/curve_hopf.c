@@ -115,12 +115,13 @@ static int jac_at(hopf_sys *h, const double *x, double p, double q, double *A,
     return st;
   if (cylstab_ode_jacobian(&h->ode, 0.0, x, A) != CYLSTAB_OK)
     return cylstab_diag_set(diag, CYLSTAB_ERR_RHS, "hopf curve", 0,
-                            "the Jacobian fails at p = %.10g, q = %.10g", p, q);
+                            "the Jacobian fails at %s = %.10g, %s = %.10g",
+                            PN(h->opts), p, QN(h->opts), q);
   for (size_t i = 0; i < h->n * h->n; i++)
     if (!isfinite(A[i]))
       return cylstab_diag_set(diag, CYLSTAB_ERR_RHS, "hopf curve", 0,
-                              "non-finite Jacobian at p = %.10g, q = %.10g", p,
-                              q);
+                              "non-finite Jacobian at %s = %.10g, %s = %.10g",
+                              PN(h->opts), p, QN(h->opts), q);
   return CYLSTAB_OK;
 }
 
@@ -172,9 +173,9 @@ static int evaluate(hopf_sys *h, const double *z, cylstab_diag *diag) {
     return st;
   if (h->ode.rhs(0.0, z, h->ode.p, h->f0, h->ode.user) != 0)
     return cylstab_diag_set(diag, CYLSTAB_ERR_RHS, "hopf curve", 0,
-                            "the right-hand side fails at p = %.10g, q = "
+                            "the right-hand side fails at %s = %.10g, %s = "
                             "%.10g",
-                            z[h->ip], z[h->iq]);
+                            PN(h->opts), z[h->ip], QN(h->opts), z[h->iq]);
   for (size_t i = 0; i < n; i++)
     if (!isfinite(h->f0[i]))
       return cylstab_diag_set(diag, CYLSTAB_ERR_RHS, "hopf curve", 0,
@@ -267,9 +268,9 @@ static int fpar(hopf_sys *h, const double *z, int which, double *fd,
       return st;
     if (h->ode.rhs(0.0, z, h->ode.p, s == 0 ? fp : fm, h->ode.user) != 0)
       return cylstab_diag_set(diag, CYLSTAB_ERR_RHS, "hopf curve", 0,
-                              "the right-hand side fails near p = %.10g, q = "
+                              "the right-hand side fails near %s = %.10g, %s = "
                               "%.10g",
-                              pp, qq);
+                              PN(h->opts), pp, QN(h->opts), qq);
   }
   for (size_t i = 0; i < n; i++)
     fd[i] = (fp[i] - fm[i]) / (2.0 * hs);

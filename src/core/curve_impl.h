@@ -166,4 +166,9 @@ int curve_cond_borders_update(curve_cond *c);
  * null vectors exactly, growing as they drift apart. */
 double curve_cond_growth(const curve_cond *c);
 
+/* The names of p and q in messages (opts->p_name, q_name of a
+ * cylstab_curve_opts; "p", "q" when the caller gave none). */
+#define PN(o) ((o)->p_name != NULL ? (o)->p_name : "p")
+#define QN(o) ((o)->q_name != NULL ? (o)->q_name : "q")
+
 #endif
