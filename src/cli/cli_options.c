@@ -23,14 +23,15 @@ enum {
  * takes a velocity. */
 static const char speed_scale_help[] =
     "\n  --speed-scale S   how --velocity (m/s) becomes nu: model (the "
-    "default), v = nu\n"
-    "                    sqrt(g l) of the parameters (3.2247 m/s at l = "
-    "1.06 m); paper,\n"
-    "                    nu = v / 3.114 m/s, the scale of the paper's "
-    "figures (7.1 m/s\n"
-    "                    = 2.28, 8.1 m/s = 2.6); a speed in m/s is "
-    "reported as given,\n"
-    "                    a file's velocity_ms column stays nu sqrt(g l)\n";
+    "default),\n"
+    "                    v = nu sqrt(g l) of the parameters (3.2247 m/s at\n"
+    "                    l = 1.06 m); paper, nu = v / 3.114 m/s, the scale of "
+    "the\n"
+    "                    paper's figures (7.1 m/s = 2.28, 8.1 m/s = 2.6); a "
+    "speed\n"
+    "                    in m/s is reported as given, a file's velocity_ms "
+    "column\n"
+    "                    stays nu sqrt(g l)\n";
 
 typedef struct opt_entry {
   const char *name;

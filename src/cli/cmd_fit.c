@@ -90,8 +90,8 @@ static const char *help =
 static const char *help_tail =
     CLI_COMMON_HELP
     "\nAn unmet observation at the best set: the first line says \"no set "
-    "that reproduces\n...: none found in N evaluations; closest: ...\", "
-    "exit 0, reproduced false.\nNo candidate evaluated: exit 1, no --out.\n";
+    "that\nreproduces ...: none found in N evaluations; closest: ...\", "
+    "exit 0, reproduced\nfalse. No candidate evaluated: exit 1, no --out.\n";
 
 typedef struct fit_args {
   const char *target, *out, *seed, *max_evals, *threads, *global, *sample;
