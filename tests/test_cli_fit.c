@@ -407,6 +407,40 @@ static void cli_fit_should_read_an_amplitude_at_its_speed(void **state) {
   cJSON_Delete(j);
 }
 
+/* "determined" or "bounded" only when the consistent values are one
+ * interval: constant roll at 2.6 with delta free is had below and above
+ * the default delta = 88, which beats there (docs/fit.md: the band
+ * 2.55-2.63), so the consistent values are two pieces around 88 (it said
+ * "bounded below"). */
+static void cli_fit_should_list_the_pieces_of_a_profile(void **state) {
+  (void)state;
+  cJSON *j = fit_json_of("pieces.ini",
+                         "[free]\ndelta = 10:400\n[observed]\n"
+                         "constant-roll = 2.6\n[fit]\nsweep = up\n",
+                         "--max-evals 4");
+  assert_true(support_json_num(j, "misfit") == 0.0);
+  const cJSON *p = cJSON_GetArrayItem(cJSON_GetObjectItem(j, "profiles"), 0);
+  assert_string_equal(cJSON_GetStringValue(cJSON_GetObjectItem(p, "verdict")),
+                      "consistent in pieces");
+  /* each piece between its neighbours that are not consistent: the first
+   * ends below 88, the last above it */
+  const cJSON *pc = cJSON_GetObjectItem(p, "pieces");
+  int np = cJSON_GetArraySize(pc);
+  assert_true(np >= 2);
+  for (int k = 0; k < np; k++)
+    print_message(
+        "piece %g .. %g\n",
+        cJSON_GetArrayItem(cJSON_GetArrayItem(pc, k), 0)->valuedouble,
+        cJSON_GetArrayItem(cJSON_GetArrayItem(pc, k), 1)->valuedouble);
+  assert_true(cJSON_GetArrayItem(cJSON_GetArrayItem(pc, 0), 1)->valuedouble <
+              88.0);
+  assert_true(
+      cJSON_GetArrayItem(cJSON_GetArrayItem(pc, np - 1), 1)->valuedouble >
+      88.0);
+  assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(j, "determined")), 0);
+  cJSON_Delete(j);
+}
+
 int main(void) {
   support_cli_init(&cli);
   const struct CMUnitTest tests[] = {
@@ -423,6 +457,7 @@ int main(void) {
       cmocka_unit_test(cli_fit_should_take_a_repeated_key),
       cmocka_unit_test(cli_fit_quick_profiles_should_not_claim_determined),
       cmocka_unit_test(cli_fit_should_read_an_amplitude_at_its_speed),
+      cmocka_unit_test(cli_fit_should_list_the_pieces_of_a_profile),
   };
   int rc = cmocka_run_group_tests(tests, NULL, NULL);
   support_cli_done(&cli);

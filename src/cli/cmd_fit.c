@@ -458,7 +458,7 @@ static void print_text(const fit_args *a, const cylstab_fit_result *r) {
                "bound it)",
                cli_n(p->lo).s, cli_n(p->hi).s);
       else if (p->verdict == CYLSTAB_FIT_PIECES) {
-        printf(": consistent within");
+        printf(":");
         for (size_t k = 0; k < np && k < CYLSTAB_FIT_MAX_PROFILE; k++)
           printf("%s %s .. %s", k ? "," : "", cli_n(plo[k]).s, cli_n(phi[k]).s);
       } else if (isfinite(p->lo))
