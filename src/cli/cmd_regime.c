@@ -84,7 +84,13 @@ static const char *help =
     "period_s,\n"
     "                    mu_max, stable, n_unstable, ns_angle} or null), "
     "equilibrium_stable,\n"
-    "                    equilibrium, verdict\n" CLI_COMMON_HELP
+    "                    equilibrium, verdict; with --velocity also "
+    "nu_paper_scale,\n"
+    "                    speed_scale and other_scale ({speed_scale, nu, "
+    "regime}: the\n"
+    "                    regime at the other scale's nu, which the verdict "
+    "names when\n"
+    "                    it differs)\n" CLI_COMMON_HELP
     "\nExit code 1 when the integration fails (not for a motion that "
     "diverges or\ndoes not settle: those are verdicts).\n";
 
