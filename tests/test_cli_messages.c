@@ -92,6 +92,30 @@ static void numbers_should_come_without_rounding_noise(void **state) {
   cJSON_Delete(j);
   support_slurp(o, text, sizeof text);
   assert_non_null(strstr(text, "\ndelta = 88\n"));
+  /* a misfit in the text to 15 digits (beating at 2.7, not met by the
+   * default set: 1.960000000000001 was printed), every digit in the JSON */
+  write_file("t27.ini", "[free]\ndelta = 20:400\n[observed]\n"
+                        "beating = 2.7\n[fit]\nsweep = up\n");
+  snprintf(t, sizeof t, "%s", support_cli_path(&cli, "t27.ini"));
+  assert_int_equal(support_cli_run(&cli,
+                                   "fit --target %s --max-evals 4 --json "
+                                   "--no-profiles",
+                                   t),
+                   0);
+  j = json_of_run();
+  double m = support_json_num(j, "misfit");
+  cJSON_Delete(j);
+  assert_int_equal(
+      support_cli_run(&cli, "fit --target %s --max-evals 4 --no-profiles", t),
+      0);
+  const char *line = strstr(cli.out, "\nmisfit: ");
+  assert_non_null(line);
+  char num[64];
+  assert_int_equal(sscanf(line + 9, "%63s", num), 1);
+  char m15[64];
+  snprintf(m15, sizeof m15, "%.15g", m);
+  print_message("misfit %.17g printed %s\n", m, num);
+  assert_string_equal(num, m15);
 }
 
 /* The library's curves and branches name their parameters p and q; the

@@ -294,7 +294,7 @@ static int write_best(const cli_ctx *ctx, const fit_args *a,
   char fv[512];
   free_values(a, r, fv, sizeof fv);
   fprintf(out.f, "# cylstab fit --target %s: %s\n# misfit %s, %s\n", a->target,
-          fv, cli_n(r->best.misfit).s,
+          fv, cli_n(cylstab_round15(r->best.misfit)).s,
           r->best.reproduced ? "every observation met"
                              : "not every observation met");
   const char *section = "";
@@ -406,6 +406,8 @@ static cJSON *fit_json(const cli_ctx *ctx, const fit_args *a,
   return j;
 }
 
+/* Text output gives the misfit to 15 digits (a sum of squared residuals
+ * 1.4^2 printed 1.960000000000001); the JSON keeps every digit. */
 static void print_text(const fit_args *a, const cylstab_fit_result *r) {
   char fv[512], um[1024];
   free_values(a, r, fv, sizeof fv);
@@ -413,10 +415,10 @@ static void print_text(const fit_args *a, const cylstab_fit_result *r) {
     unmet_text(a, r, um, sizeof um);
     printf("no set that reproduces %s: none found in %zu evaluations; "
            "closest: %s (misfit %s)\n",
-           um, r->evaluations, fv, cli_n(r->best.misfit).s);
+           um, r->evaluations, fv, cli_n(cylstab_round15(r->best.misfit)).s);
   }
   printf("best: %s\n", fv);
-  printf("misfit: %s (%s)\n", cli_n(r->best.misfit).s,
+  printf("misfit: %s (%s)\n", cli_n(cylstab_round15(r->best.misfit)).s,
          r->best.reproduced ? "every observation met"
                             : "not every observation met");
   printf("observations:\n");
