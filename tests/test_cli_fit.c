@@ -134,7 +134,9 @@ cli_fit_should_fail_when_no_candidate_can_be_evaluated(void **state) {
     assert_string_equal(cli.out, "");
     assert_int_not_equal(access(o, F_OK), 0);
   }
-  write_file(t, "[free]\nmass = 1e-300:2\n[observed]\nconstant-roll = "
+  /* an observation the start (mass 2) does not meet, so that the fit does
+   * not end at a misfit of 0 on its first evaluation */
+  write_file(t, "[free]\nmass = 1e-300:2\n[observed]\nbeating = "
                 "2.2\n[fit]\nsweep = up\n");
   assert_int_equal(support_cli_run(&cli,
                                    "fit --target %s --max-evals 8 "

@@ -403,7 +403,7 @@ static void summaries_should_list_runs_of_equal_regime(void **state) {
   assert_int_equal(cylstab_map_bands(&map, CYLSTAB_SWEEP_UP, buf, sizeof buf),
                    CYLSTAB_OK);
   assert_string_equal(buf, "yaw-only 2.775-2.78 | constant-roll 2.785 | "
-                           "beating 2.79-2.795");
+                           "beating 2.79-2.795 (depth 0.02-0.05)");
 }
 
 static void bad_grids_should_be_rejected(void **state) {

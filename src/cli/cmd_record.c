@@ -99,10 +99,10 @@ static const char *help_options =
     "                    assumptions; with --calibrate: counts_per_rad_s, "
     "gyro_scale,\n"
     "                    swing_amp, period_s, axis, windows, "
-    "spread\n" CLI_COMMON_HELP;
+    "spread\n";
 
 static const char *help_notes =
-    "\nThe rate amplitudes and frequencies are those of the dominant "
+    CLI_COMMON_HELP "\nThe rate amplitudes and frequencies are those of the dominant "
     "spectral line of\nwx and wy (FFTW: Hann window, padded 16 times, "
     "parabolic peak), the estimator\n`cylstab regime` applies to the model. "
     "A constant roll or beating whose roll\nfrequency lies off the pendulum "
