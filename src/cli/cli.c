@@ -554,20 +554,21 @@ static int refuse_input(const cli_ctx *ctx, const char *path,
  * loop of links). */
 enum { CLI_OUT_STDOUT, CLI_OUT_DIRECT, CLI_OUT_FILE };
 
-static int out_kind(const cli_ctx *ctx, const char *path, struct stat *st,
-                    int *exists) {
+static int out_kind(const cli_ctx *ctx, const char *opt, const char *path,
+                    struct stat *st, int *exists) {
   if (path == NULL) {
-    cli_error(ctx, CLI_USAGE, "--out FILE.csv is required");
+    cli_error(ctx, CLI_USAGE, "%s FILE.csv is required", opt);
     return -1;
   }
   if (*path == '\0') {
-    cli_error(ctx, CLI_USAGE, "--out: a file name is required");
+    cli_error(ctx, CLI_USAGE, "%s: a file name is required", opt);
     return -1;
   }
   if (ctx->json && strcmp(path, "-") == 0) {
     cli_error(ctx, CLI_USAGE,
-              "--out -: with --json standard output carries the JSON; give "
-              "the CSV a file name");
+              "%s -: with --json standard output carries the JSON; give "
+              "the CSV a file name",
+              opt);
     return -1;
   }
   struct stat so;
@@ -578,16 +579,16 @@ static int out_kind(const cli_ctx *ctx, const char *path, struct stat *st,
        so.st_ino == st->st_ino && !S_ISDIR(st->st_mode)))
     return CLI_OUT_STDOUT; /* write to it in order with the rest */
   if (!*exists && e == ELOOP) {
-    cli_error(ctx, CLI_USAGE, "--out %s: %s", path, strerror(e));
+    cli_error(ctx, CLI_USAGE, "%s %s: %s", opt, path, strerror(e));
     return -1;
   }
   if (*exists && (S_ISCHR(st->st_mode) || S_ISFIFO(st->st_mode)))
     return CLI_OUT_DIRECT;
   if (*exists && !S_ISREG(st->st_mode)) {
     cli_error(ctx, CLI_USAGE,
-              "--out %s: %s (accepted: a regular file, a character device "
+              "%s %s: %s (accepted: a regular file, a character device "
               "such as /dev/null, a FIFO, or '-')",
-              path, file_kind(st->st_mode));
+              opt, path, file_kind(st->st_mode));
     return -1;
   }
   if (*exists && refuse_input(ctx, path, st) != CLI_OK)
@@ -595,10 +596,15 @@ static int out_kind(const cli_ctx *ctx, const char *path, struct stat *st,
   return CLI_OUT_FILE;
 }
 
-int cli_check_out(const cli_ctx *ctx, const char *path) {
+int cli_check_out_as(const cli_ctx *ctx, const char *option,
+                     const char *path) {
   struct stat st;
   int exists;
-  return out_kind(ctx, path, &st, &exists) < 0 ? CLI_USAGE : CLI_OK;
+  return out_kind(ctx, option, path, &st, &exists) < 0 ? CLI_USAGE : CLI_OK;
+}
+
+int cli_check_out(const cli_ctx *ctx, const char *path) {
+  return cli_check_out_as(ctx, "--out", path);
 }
 
 /* The new file's mode: the replaced file's (st) and, if allowed, its
@@ -656,9 +662,15 @@ int cli_out_is_file(const cli_ctx *ctx, const char *path) {
 }
 
 int cli_out_open(const cli_ctx *ctx, const char *path, cli_out *out) {
+  return cli_out_open_as(ctx, "--out", path, out);
+}
+
+int cli_out_open_as(const cli_ctx *ctx, const char *opt, const char *path,
+                    cli_out *out) {
   memset(out, 0, sizeof *out);
+  out->option = opt;
   struct stat st;
-  int exists, kind = out_kind(ctx, path, &st, &exists);
+  int exists, kind = out_kind(ctx, opt, path, &st, &exists);
   if (kind < 0)
     return CLI_USAGE;
   if (kind == CLI_OUT_STDOUT) {
@@ -673,7 +685,7 @@ int cli_out_open(const cli_ctx *ctx, const char *path, cli_out *out) {
       int e = errno;
       if (fd >= 0)
         close(fd);
-      return cli_error(ctx, CLI_USAGE, "--out %s: cannot open: %s", path,
+      return cli_error(ctx, CLI_USAGE, "%s %s: cannot open: %s", opt, path,
                        strerror(e));
     }
     out->path = strdup(path);
@@ -689,7 +701,7 @@ int cli_out_open(const cli_ctx *ctx, const char *path, cli_out *out) {
   if (out->path == NULL || out->target == NULL) {
     int e = errno;
     cli_out_abort(out);
-    return cli_error(ctx, CLI_USAGE, "--out %s: %s", path, strerror(e));
+    return cli_error(ctx, CLI_USAGE, "%s %s: %s", opt, path, strerror(e));
   }
   size_t len = strlen(out->target) + sizeof ".tmp.XXXXXX";
   if (embedded != NULL)
@@ -699,7 +711,7 @@ int cli_out_open(const cli_ctx *ctx, const char *path, cli_out *out) {
     slot++;
   if (len > PATH_MAX || slot == CLI_OUT_MAX_PENDING) {
     cli_out_abort(out);
-    return cli_error(ctx, CLI_USAGE, "--out %s: %s", path,
+    return cli_error(ctx, CLI_USAGE, "%s %s: %s", opt, path,
                      len > PATH_MAX ? "the name is too long"
                                     : "too many output files at once");
   }
@@ -716,7 +728,7 @@ int cli_out_open(const cli_ctx *ctx, const char *path, cli_out *out) {
   pthread_sigmask(SIG_SETMASK, &old, NULL);
   if (fd < 0) {
     cli_out_abort(out);
-    return cli_error(ctx, CLI_USAGE, "--out %s: cannot create the file: %s",
+    return cli_error(ctx, CLI_USAGE, "%s %s: cannot create the file: %s", opt,
                      path, strerror(e));
   }
   out->slot = slot + 1;
@@ -726,7 +738,7 @@ int cli_out_open(const cli_ctx *ctx, const char *path, cli_out *out) {
   if (out->f == NULL) {
     close(fd);
     cli_out_abort(out);
-    return cli_error(ctx, CLI_FAIL, "--out %s: fdopen failed", path);
+    return cli_error(ctx, CLI_FAIL, "%s %s: fdopen failed", opt, path);
   }
   return CLI_OK;
 }
@@ -741,13 +753,18 @@ static int stream_error(FILE *f) {
   return bad ? (e != 0 ? e : EIO) : 0;
 }
 
+/* The option that named out's file, for messages. */
+static const char *out_option(const cli_out *out) {
+  return out->option != NULL ? out->option : "--out";
+}
+
 int cli_out_commit(const cli_ctx *ctx, cli_out *out) {
   if (out->is_stdout) {
     int e = stream_error(stdout);
     if (e != 0) {
       stdout_reported = 1;
-      return cli_error(ctx, CLI_FAIL, "--out -: writing failed: %s",
-                       strerror(e));
+      return cli_error(ctx, CLI_FAIL, "%s -: writing failed: %s",
+                       out_option(out), strerror(e));
     }
     return CLI_OK;
   }
@@ -762,8 +779,8 @@ int cli_out_commit(const cli_ctx *ctx, cli_out *out) {
   if (e == 0 && !out->direct && rename(out->tmp, out->target) != 0)
     e = errno;
   if (e != 0) {
-    int rc = cli_error(ctx, CLI_FAIL, "--out %s: writing failed: %s", out->path,
-                       strerror(e));
+    int rc = cli_error(ctx, CLI_FAIL, "%s %s: writing failed: %s",
+                       out_option(out), out->path, strerror(e));
     cli_out_abort(out);
     return rc;
   }
@@ -781,8 +798,8 @@ int cli_out_fail(const cli_ctx *ctx, cli_out *out) {
   int e = out->f != NULL ? stream_error(out->f) : 0;
   if (out->is_stdout)
     stdout_reported = 1;
-  int rc = cli_error(ctx, CLI_FAIL, "--out %s: writing failed: %s",
-                     out->path != NULL ? out->path : "-",
+  int rc = cli_error(ctx, CLI_FAIL, "%s %s: writing failed: %s",
+                     out_option(out), out->path != NULL ? out->path : "-",
                      strerror(e != 0 ? e : EIO));
   cli_out_abort(out);
   return rc;

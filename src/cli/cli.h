@@ -288,9 +288,14 @@ typedef struct cli_out {
   int is_stdout;
   int direct; /* written through (device or FIFO) */
   int slot;   /* entry + 1 in the cleanup table, 0 = none */
+  const char *option; /* the option that named it ("--out"), for messages */
 } cli_out;
 
 int cli_out_open(const cli_ctx *ctx, const char *path, cli_out *out);
+/* cli_out_open for a file named by another option than --out (e.g.
+ * "--rates-out", a static string): every message names that option. */
+int cli_out_open_as(const cli_ctx *ctx, const char *option, const char *path,
+                    cli_out *out);
 int cli_out_commit(const cli_ctx *ctx, cli_out *out);
 void cli_out_abort(cli_out *out);
 /* A write to out failed (a writer returned CYLSTAB_ERR_IO): "--out PATH:
@@ -310,6 +315,8 @@ int cli_close_stdout(const char *verb, int rc);
 /* --out PATH checked before any work: required, and not "-" with --json.
  * Prints the error and returns CLI_USAGE, or CLI_OK. */
 int cli_check_out(const cli_ctx *ctx, const char *path);
+/* cli_check_out for the file of another option (e.g. "--rates-out"). */
+int cli_check_out_as(const cli_ctx *ctx, const char *option, const char *path);
 
 /* --out PATH (checked by cli_check_out) is written as a regular file,
  * under a temporary name renamed over it: 1; written to standard output or

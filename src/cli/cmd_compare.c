@@ -87,7 +87,7 @@ static int model_run(const cli_ctx *ctx, const record_args *a,
 static int write_rates(const cli_ctx *ctx, const char *path,
                        const record_result *r, const compare_model *m) {
   cli_out out;
-  int rc = cli_out_open(ctx, path, &out);
+  int rc = cli_out_open_as(ctx, "--rates-out", path, &out);
   if (rc != CLI_OK)
     return rc;
   fprintf(out.f, "t_s,wx_record,wy_record,wx_model,wy_model\n");
@@ -121,11 +121,10 @@ int cli_cmd_compare(int argc, char **argv) {
   const char *rates_out = NULL;
   const cli_opt extra[] = {CLI_ARG("rates-out", &rates_out), CLI_OPTS_END};
   int rc = record_parse_opts(&ctx, argc, argv, help, &a, extra, 0);
-  if (rc == CLI_OK && rates_out != NULL && ctx.json &&
-      strcmp(rates_out, "-") == 0)
-    rc = cli_error(&ctx, CLI_USAGE,
-                   "--rates-out -: standard output carries "
-                   "the JSON");
+  /* the target checked before the work (standard output with --json, a
+   * directory, an input of the verb) */
+  if (rc == CLI_OK && rates_out != NULL)
+    rc = cli_check_out_as(&ctx, "--rates-out", rates_out);
   if (rc == CLI_OK)
     rc = record_run(&ctx, &a, &r);
   if (rc == CLI_OK)

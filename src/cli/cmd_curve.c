@@ -237,7 +237,8 @@ static int curve_parse(cli_ctx *ctx, int argc, char **argv, curve_args *a) {
     return cli_error(ctx, CLI_USAGE,
                      "--out -: standard output carries the "
                      "JSON object with --json (give a file)");
-  return CLI_OK;
+  /* the target before the curve (a long one takes a minute) */
+  return a->out_path != NULL ? cli_check_out(ctx, a->out_path) : CLI_OK;
 }
 
 /* ---- the start -------------------------------------------------------- */

@@ -176,6 +176,9 @@ static int fit_parse(cli_ctx *ctx, int argc, char **argv, fit_args *a) {
     return cli_error(ctx, CLI_USAGE,
                      "--out -: standard output carries the JSON object; "
                      "give a file");
+  /* the target before the fit (minutes of work) */
+  if (a->out != NULL && (rc = cli_check_out(ctx, a->out)) != CLI_OK)
+    return rc;
   cylstab_diag d;
   cylstab_diag_clear(&d);
   int st = cylstab_fit_target_load(&a->t, a->target, &ctx->params, &d);

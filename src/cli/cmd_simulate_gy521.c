@@ -324,7 +324,9 @@ int cli_simulate_gy521(int argc, char **argv) {
     if (rc == CLI_OK) {
       int st = cylstab_gy521_write(out.f, &model, a.speed.nu, &tr, &a.g,
                                    &clipped, &diag);
-      if (st != CYLSTAB_OK) {
+      if (st == CYLSTAB_ERR_IO)
+        rc = cli_out_fail(&ctx, &out); /* --out NAME: writing failed: WHY */
+      else if (st != CYLSTAB_OK) {
         cli_out_abort(&out);
         rc = cli_lib_error(&ctx, st, &diag);
       } else

@@ -1,0 +1,100 @@
+/* The tool misused as a hostile user would: an output checked only after
+ * the work, a write failure that named neither the option nor the reason. Each case is a command that was accepted (or refused
+ * late, or vaguely) and now is refused up front: exit 2, one line on
+ * standard error naming the option and what is accepted; a write that
+ * fails is exit 1 naming the option, the file and the reason, with no
+ * file left. Run as a program ($CYLSTAB_BIN, default bin/cylstab). */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include "support_cli.h"
+
+#include <stdio.h>
+#include <string.h>
+#include <unistd.h>
+
+static support_cli cli;
+
+static int setup(void **state) {
+  (void)state;
+  support_cli_init(&cli);
+  /* a record of 1700 samples (the paper's files) for record and compare */
+  char cmd[512];
+  snprintf(cmd, sizeof cmd,
+           "%s simulate --format gy521 --nu 2.28 --out %s 2>/dev/null",
+           support_tool(), support_cli_path(&cli, "rec.txt"));
+  return system(cmd) == 0 ? 0 : -1;
+}
+
+static int teardown(void **state) {
+  (void)state;
+  support_cli_done(&cli);
+  return 0;
+}
+
+#define W(...)                                                                 \
+  (const char *const[]) { __VA_ARGS__, NULL }
+
+/* Exit code want and exactly one line on stderr holding every word, for
+ * "cylstab ARGS" (printf format); with want != 0 nothing on stdout. */
+static void expect(int want, const char *const *words, const char *fmt, ...) {
+  char args[2048];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(args, sizeof args, fmt, ap);
+  va_end(ap);
+  int rc = support_cli_run(&cli, "%s", args);
+  if (rc != want)
+    fail_msg("exit %d (want %d) for: %s\nstderr: %s", rc, want, args, cli.err);
+  for (size_t i = 0; words[i] != NULL; i++)
+    if (strstr(cli.err, words[i]) == NULL)
+      fail_msg("no '%s' in the message of: %s\nstderr: %s", words[i], args,
+               cli.err);
+  const char *nl = strchr(cli.err, '\n');
+  if (nl == NULL || nl[1] != '\0')
+    fail_msg("not one line on stderr for: %s\nstderr: %s", args, cli.err);
+  if (want != 0 && cli.out[0] != '\0')
+    fail_msg("output on stdout for: %s\nstdout: %s", args, cli.out);
+}
+
+static const char *rec(void) { return support_cli_path(&cli, "rec.txt"); }
+
+/* curve computed the whole curve (53 s for a long NS curve) before it
+ * found that --out names a directory, then exited 2 with two lines (the
+ * curve's note and the refusal); fit did the same after the whole fit.
+ * Now the target is refused before any work: one line. */
+static void outputs_should_be_checked_before_the_work(void **state) {
+  (void)state;
+  expect(2, W("--out", cli.dir, "a directory"),
+         "curve hopf --nu0 2.7 --par delta --range 80:100 --out %s", cli.dir);
+  expect(2, W("--out", cli.dir, "a directory"),
+         "fit --target analyses/calibration/paper.ini --max-evals 3 "
+         "--no-profiles --quiet --out %s",
+         cli.dir);
+  /* compare's second output likewise, and named as itself (was --out) */
+  expect(2, W("--rates-out", cli.dir, "a directory"),
+         "compare --record %s --nu 2.28 --rates-out %s", rec(), cli.dir);
+}
+
+/* simulate --format gy521 on a full device said only "write error";
+ * compare's --rates-out failures said "--out". Now the option, the file
+ * and the reason (ENOSPC: /dev/full). */
+static void write_failures_should_name_the_option_and_the_reason(void **state) {
+  (void)state;
+  expect(1, W("--out /dev/full: writing failed: No space left on device"),
+         "simulate --format gy521 --nu 2.28 --out /dev/full");
+  expect(1, W("--rates-out /dev/full: writing failed: No space left on device"),
+         "compare --record %s --nu 2.28 --rates-out /dev/full", rec());
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(outputs_should_be_checked_before_the_work),
+      cmocka_unit_test(write_failures_should_name_the_option_and_the_reason),
+  };
+  return cmocka_run_group_tests(tests, setup, teardown);
+}
