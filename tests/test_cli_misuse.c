@@ -1,5 +1,8 @@
 /* The tool misused as a hostile user would: an output checked only after
- * the work, a write failure that named neither the option nor the reason. Each case is a command that was accepted (or refused
+ * the work, a write failure that named neither the option nor the reason,
+ * empty parts of a list, options that do not apply or with values out of
+ * range, implausible sensor scales, and a fit setting that reached the
+ * message as NaN. Each case is a command that was accepted (or refused
  * late, or vaguely) and now is refused up front: exit 2, one line on
  * standard error naming the option and what is accepted; a write that
  * fails is exit 1 naming the option, the file and the reason, with no
@@ -91,10 +94,28 @@ static void write_failures_should_name_the_option_and_the_reason(void **state) {
          "compare --record %s --nu 2.28 --rates-out /dev/full", rec());
 }
 
+/* Empty parts of the lists of record (and of simulate --format gy521's
+ * --axes) were skipped (strtok), so 't,,ay,az,wx,wy,wz' read six columns
+ * and 'x,y,z,' three axes; the docs say empty parts are refused. */
+static void list_options_should_refuse_empty_parts(void **state) {
+  (void)state;
+  expect(2, W("--columns 't,,ay,az,wx,wy,wz'", "part 2 is empty"),
+         "record %s --nu 2.28 --columns 't,,ay,az,wx,wy,wz'", rec());
+  expect(2, W("--columns ',t,ax,ay,az,wx,wy,wz'", "part 1 is empty"),
+         "record %s --nu 2.28 --columns ',t,ax,ay,az,wx,wy,wz'", rec());
+  expect(2, W("--axes 'x,y,z,'", "part 4 is empty"),
+         "record %s --nu 2.28 --axes 'x,y,z,'", rec());
+  expect(2, W("--axes 'x,,y,z'", "part 2 is empty"),
+         "simulate --format gy521 --nu 2.28 --axes 'x,,y,z' --out %s",
+         support_cli_path(&cli, "no.txt"));
+  assert_int_equal(access(support_cli_path(&cli, "no.txt"), F_OK), -1);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(outputs_should_be_checked_before_the_work),
       cmocka_unit_test(write_failures_should_name_the_option_and_the_reason),
+      cmocka_unit_test(list_options_should_refuse_empty_parts),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

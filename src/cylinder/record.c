@@ -74,6 +74,20 @@ int cylstab_record_channel_of(const char *name) {
   return -1;
 }
 
+/* The next comma-separated part of the list at *p (split in place, empty
+ * parts kept: "t,,ay" is three parts, the middle one empty), NULL after
+ * the last. strtok_r would skip the empty part. */
+static char *next_part(char **p) {
+  char *part = *p;
+  if (part == NULL)
+    return NULL;
+  char *comma = strchr(part, ',');
+  if (comma != NULL)
+    *comma++ = '\0';
+  *p = comma;
+  return part;
+}
+
 int cylstab_record_parse_columns(const char *spec, cylstab_record_format *f,
                                  cylstab_diag *diag) {
   char buf[512];
@@ -84,9 +98,13 @@ int cylstab_record_parse_columns(const char *spec, cylstab_record_format *f,
   strcpy(buf, spec);
   int seen[CYLSTAB_REC_NCHAN] = {0};
   size_t n = 0;
-  char *save = NULL;
-  for (char *tok = strtok_r(buf, ",", &save); tok != NULL;
-       tok = strtok_r(NULL, ",", &save)) {
+  char *rest = buf;
+  for (char *tok = next_part(&rest); tok != NULL; tok = next_part(&rest)) {
+    if (*tok == '\0')
+      return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "record", 0,
+                              "--columns '%s': part %zu is empty (a field "
+                              "not used is '-')",
+                              spec, n + 1);
     if (n >= CYLSTAB_REC_MAX_COLUMNS)
       return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "record", 0,
                               "--columns: at most %d columns",
@@ -128,9 +146,14 @@ int cylstab_record_parse_axes(const char *spec, cylstab_record_format *f,
                             "--axes: expected three signed axes like x,-z,y");
   strcpy(buf, spec);
   int used[3] = {0, 0, 0}, k = 0;
-  char *save = NULL;
-  for (char *tok = strtok_r(buf, ",", &save); tok != NULL;
-       tok = strtok_r(NULL, ",", &save), k++) {
+  char *rest = buf;
+  for (char *tok = next_part(&rest); tok != NULL;
+       tok = next_part(&rest), k++) {
+    if (*tok == '\0')
+      return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "record", 0,
+                              "--axes '%s': part %d is empty (expected "
+                              "three signed axes like x,-z,y)",
+                              spec, k + 1);
     int sign = 1;
     if (*tok == '-' || *tok == '+') {
       sign = *tok == '-' ? -1 : 1;
