@@ -525,9 +525,9 @@ static void hostile_values_should_be_named_in_one_short_line(void **state) {
   assert_int_equal(access(in_dir("hostile.csv"), F_OK), -1);
   expect(0, NULL, "simulate --format gy521 --nu 2.28 --samples 400 --out %s",
          in_dir("rec2.txt"));
-  expect(2, W("--gyro-scale", "is inf rad/s", "accepted"),
+  expect(2, W("--gyro-scale 1e-320", "accepted"),
          "record %s --nu 2.28 --gyro-scale 1e-320", in_dir("rec2.txt"));
-  expect(2, W("--accel-scale", "is inf g", "accepted"),
+  expect(2, W("--accel-scale 1e-320", "accepted"),
          "record %s --nu 2.28 --accel-scale 1e-320", in_dir("rec2.txt"));
   assert_int_equal(out_text[0], '\0');
   /* the sample spacing of a simulated record: 1e-320 s and 1e300 s were

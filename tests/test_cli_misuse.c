@@ -111,11 +111,68 @@ static void list_options_should_refuse_empty_parts(void **state) {
   assert_int_equal(access(support_cli_path(&cli, "no.txt"), F_OK), -1);
 }
 
+/* Options that do not apply, or out of range, were accepted: a NaN swing
+ * decay without a swing, a negative swing amplitude (the message says
+ * (0, 1)), --resume of a map written to standard output (nothing to
+ * resume from), a count of swing periods of 1.5, calibration options
+ * without --calibrate, the gyroscope's count scale with rates in deg/s. */
+static void options_that_do_not_apply_should_be_refused(void **state) {
+  (void)state;
+  const char *out = support_cli_path(&cli, "no.txt");
+  expect(2, W("--swing-decay", "only with --swing"),
+         "simulate --format gy521 --nu 2.28 --swing-decay nan --out %s", out);
+  expect(2, W("--swing-decay", "only with --swing"),
+         "simulate --format gy521 --nu 2.28 --swing-decay 0.01 --out %s", out);
+  expect(2, W("--swing-decay", "not a finite number"),
+         "simulate --format gy521 --swing 0.1 --swing-decay nan --out %s", out);
+  expect(2, W("--swing -0.1", "(0, 1)"),
+         "simulate --format gy521 --swing -0.1 --out %s", out);
+  assert_int_equal(access(out, F_OK), -1);
+  expect(2, W("--resume", "--out -", "journal"),
+         "map --nu 2.2:2.3:0.05 --par mu=1:2:0.5 --quiet --out - --resume");
+  expect(2, W("--calib-periods 1.5", "whole number", "[1, 1000]"),
+         "record --calibrate %s --calib-periods 1.5", rec());
+  expect(2, W("--calib-periods", "only with --calibrate"),
+         "record %s --nu 2.28 --calib-periods 4", rec());
+  expect(2, W("--still", "not with --calibrate"),
+         "record --calibrate %s --still 0:1", rec());
+  expect(2, W("--gyro-scale", "only with --gyro-units counts"),
+         "record %s --nu 2.28 --gyro-units deg/s --gyro-scale 131", rec());
+}
+
+/* record --gyro-scale 1e-300 printed rates of 4e302 1/s and angles of
+ * 6e301 rad, exit 0. The scales are bounded by the MPU-6050's documented
+ * sensitivities a factor 10 either way: gyroscope 16.4-131 counts per
+ * deg/s, accelerometer 2048-16384 counts per g. */
+static void sensor_scales_should_be_plausible(void **state) {
+  (void)state;
+  const char *const bad_gyro[] = {"1e-300", "1.6", "1311", "1e300"};
+  for (size_t i = 0; i < 4; i++) {
+    expect(2, W("--gyro-scale", "accepted [1.64, 1310] counts per deg/s"),
+           "record %s --nu 2.28 --gyro-scale %s", rec(), bad_gyro[i]);
+    expect(2, W("--gyro-scale", "accepted [1.64, 1310] counts per deg/s"),
+           "simulate --format gy521 --nu 2.28 --gyro-scale %s --out %s",
+           bad_gyro[i], support_cli_path(&cli, "no.txt"));
+  }
+  const char *const bad_accel[] = {"1e-300", "204", "163841"};
+  for (size_t i = 0; i < 3; i++)
+    expect(2, W("--accel-scale", "accepted [204.8, 163840] counts per g"),
+           "compare --record %s --nu 2.28 --accel-scale %s", rec(),
+           bad_accel[i]);
+  /* the ends themselves are accepted */
+  assert_int_equal(support_cli_run(&cli, "record %s --nu 2.28 --gyro-scale "
+                                         "1310 --accel-scale 204.8 --json",
+                                   rec()),
+                   0);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(outputs_should_be_checked_before_the_work),
       cmocka_unit_test(write_failures_should_name_the_option_and_the_reason),
       cmocka_unit_test(list_options_should_refuse_empty_parts),
+      cmocka_unit_test(options_that_do_not_apply_should_be_refused),
+      cmocka_unit_test(sensor_scales_should_be_plausible),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

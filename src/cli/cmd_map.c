@@ -374,6 +374,10 @@ static int map_parse(cli_ctx *ctx, int argc, char **argv, map_args *a) {
     return cli_error(ctx, CLI_USAGE,
                      "--resume continues a grid run (--par); a map over the "
                      "speeds alone is not journaled");
+  if (a->resume && a->out_path != NULL && strcmp(a->out_path, "-") == 0)
+    return cli_error(ctx, CLI_USAGE,
+                     "--resume with --out -: standard output keeps no "
+                     "journal to continue from (give --out a file)");
   if ((rc = cli_check_out(ctx, a->out_path)) != CLI_OK)
     return rc;
   a->journaled = cli_out_is_file(ctx, a->out_path);

@@ -3,6 +3,7 @@
  * truth: counts in the sensor's axes, the read-out interval, gyroscope
  * bias, Gaussian noise, 16-bit quantization and saturation. */
 #include "cli.h"
+#include "record_impl.h"
 #include "simulate_impl.h"
 
 #include "cylstab/cylinder/map.h"
@@ -53,7 +54,8 @@ static const char *help =
     "swing of\n"
     "the paper's calibration instead: theta'' = -sin theta - 2 Z theta' in "
     "the plane\n"
-    "of the suspension and the cylinder's axis, from theta0 at rest (no "
+    "of the suspension and the cylinder's axis, from theta0 in (0, 1) at "
+    "rest (no\n"
     "speed).\n\n"
     "  --samples N       lines of data (default 1700, the paper's files)\n"
     "  --dt-s S          read-out interval in s (default 0.017)\n"
@@ -61,8 +63,11 @@ static const char *help =
     "  --noise SIGMA     gyroscope noise, 1/s (default 0; 1% of full scale "
     "is 0.044)\n"
     "  --accel-noise S   accelerometer noise, g (default 0)\n"
-    "  --gyro-scale C    counts per deg/s (default 131: +-250 deg/s)\n"
-    "  --accel-scale C   counts per g (default 16384: +-2 g)\n"
+    "  --gyro-scale C    counts per deg/s (default 131: +-250 deg/s; accepted\n"
+    "                    1.64 to 1310, the MPU-6050's 131 to 16.4 a factor 10\n"
+    "                    either way)\n"
+    "  --accel-scale C   counts per g (default 16384: +-2 g; accepted 204.8 to\n"
+    "                    163840, its 16384 to 2048 a factor 10 either way)\n"
     "  --no-quantize     counts as real numbers, no 16-bit clipping\n"
     "  --axes LIST       the body axis each sensor axis measures, e.g. "
     "x,-z,y\n"
@@ -70,7 +75,8 @@ static const char *help =
     "  --seed N          the noise generator's seed (default 1)\n"
     "  --time-unit U     ms (default, integers as the Arduino's millis()) or "
     "s\n"
-    "  --swing-decay Z   damping ratio of the swing (default 0.002)\n"
+    "  --swing-decay Z   damping ratio of the swing, in [0, 1) (default 0.002;\n"
+    "                    only with --swing)\n"
     "  --out FILE        the record ('-' for standard output; not with "
     "--json)\n"
     "  --json            the truth on stdout: {file, samples, dt_s, nu, "
@@ -148,7 +154,7 @@ static int gy_parse(cli_ctx *ctx, int argc, char **argv, gy_args *a) {
     if ((rc = cli_parse_double(ctx, "--swing", swing_arg, &a->theta0)) !=
         CLI_OK)
       return rc;
-    if (!(fabs(a->theta0) > 0.0 && fabs(a->theta0) < 1.0))
+    if (!(a->theta0 > 0.0 && a->theta0 < 1.0))
       return cli_error(ctx, CLI_USAGE,
                        "--swing %s: the swing amplitude must be in (0, 1) "
                        "rad",
@@ -161,8 +167,12 @@ static int gy_parse(cli_ctx *ctx, int argc, char **argv, gy_args *a) {
       return rc != CLI_OK ? rc
                           : cli_error(ctx, CLI_USAGE,
                                       "--swing-decay %s: in [0, 1)", decay_arg);
-  } else if ((rc = cli_resolve_speed(ctx, nu_arg, vel_arg, 1, &a->speed,
-                                     NULL)) != CLI_OK)
+  } else if (decay_arg != NULL)
+    return cli_error(ctx, CLI_USAGE,
+                     "--swing-decay: only with --swing (the damping of the "
+                     "zero-flow swing)");
+  else if ((rc = cli_resolve_speed(ctx, nu_arg, vel_arg, 1, &a->speed,
+                                   NULL)) != CLI_OK)
     return rc;
   if (n_arg != NULL) {
     if ((rc = parse_count(ctx, "--samples", n_arg, 16, 1e7, &v)) != CLI_OK)
@@ -198,11 +208,12 @@ static int gy_parse(cli_ctx *ctx, int argc, char **argv, gy_args *a) {
                ? rc
                : cli_error(ctx, CLI_USAGE, "--accel-noise %s: must be >= 0",
                            anoise_arg);
-  if (gs_arg != NULL && (rc = cli_parse_positive(ctx, "--gyro-scale", gs_arg,
-                                                 &a->g.gyro_scale)) != CLI_OK)
+  if (gs_arg != NULL && (rc = record_parse_scale(ctx, "--gyro-scale", gs_arg,
+                                                 0, &a->g.gyro_scale)) != CLI_OK)
     return rc;
-  if (as_arg != NULL && (rc = cli_parse_positive(ctx, "--accel-scale", as_arg,
-                                                 &a->g.accel_scale)) != CLI_OK)
+  if (as_arg != NULL &&
+      (rc = record_parse_scale(ctx, "--accel-scale", as_arg, 1,
+                               &a->g.accel_scale)) != CLI_OK)
     return rc;
   a->g.quantize = !noq;
   if (seed_arg != NULL) {

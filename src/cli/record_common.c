@@ -30,6 +30,24 @@ const char *const record_assumptions[] = {
     "counted as yaw-only (as regime's verdict and fit read it)",
     NULL};
 
+int record_parse_scale(const cli_ctx *ctx, const char *name, const char *arg,
+                       int accel, double *out) {
+  int rc = cli_parse_double(ctx, name, arg, out);
+  if (rc != CLI_OK)
+    return rc;
+  double lo = accel ? CYLSTAB_REC_ACCEL_SCALE_MIN : CYLSTAB_REC_GYRO_SCALE_MIN,
+         hi = accel ? CYLSTAB_REC_ACCEL_SCALE_MAX : CYLSTAB_REC_GYRO_SCALE_MAX;
+  if (!(*out >= lo && *out <= hi))
+    return cli_error(ctx, CLI_USAGE,
+                     "%s %s: accepted [%s, %s] counts per %s: the "
+                     "MPU-6050's %s, a factor 10 either way",
+                     name, arg, cli_n(lo).s, cli_n(hi).s,
+                     accel ? "g" : "deg/s",
+                     accel ? "16384 to 2048 (full scale 2 to 16 g)"
+                           : "131 to 16.4 (full scale 250 to 2000 deg/s)");
+  return CLI_OK;
+}
+
 int record_parse_opts(cli_ctx *ctx, int argc, char **argv, const char *help,
                       record_args *a, const cli_opt *extra,
                       int allow_calibrate) {
@@ -105,10 +123,16 @@ int record_parse_opts(cli_ctx *ctx, int argc, char **argv, const char *help,
       return cli_error(ctx, CLI_USAGE,
                        "--gyro-units '%s': accepted: counts, deg/s, rad/s", gu);
   }
-  if (gs != NULL && (rc = cli_parse_positive(ctx, "--gyro-scale", gs,
+  if (gs != NULL && (rc = record_parse_scale(ctx, "--gyro-scale", gs, 0,
                                              &a->fmt.gyro_scale)) != CLI_OK)
     return rc;
-  if (as != NULL && (rc = cli_parse_positive(ctx, "--accel-scale", as,
+  /* a scale of counts: rates given in deg/s or rad/s have none */
+  if (gs != NULL && a->fmt.gyro_units != CYLSTAB_GYRO_COUNTS)
+    return cli_error(ctx, CLI_USAGE,
+                     "--gyro-scale: only with --gyro-units counts (the rates "
+                     "are given in %s)",
+                     gu);
+  if (as != NULL && (rc = record_parse_scale(ctx, "--accel-scale", as, 1,
                                              &a->fmt.accel_scale)) != CLI_OK)
     return rc;
   if (still != NULL) {
@@ -121,13 +145,27 @@ int record_parse_opts(cli_ctx *ctx, int argc, char **argv, const char *help,
                        still);
   }
   if (cp != NULL) {
-    if ((rc = cli_parse_positive(ctx, "--calib-periods", cp,
-                                 &a->calib_periods)) != CLI_OK)
+    if (a->calibrate == NULL)
+      return cli_error(ctx, CLI_USAGE,
+                       "--calib-periods: only with --calibrate (the windows "
+                       "of the swing)");
+    if ((rc = cli_parse_double(ctx, "--calib-periods", cp,
+                               &a->calib_periods)) != CLI_OK)
       return rc;
-    if (!(a->calib_periods >= 1.0 && a->calib_periods <= 1000.0))
-      return cli_error(ctx, CLI_USAGE, "--calib-periods %s: in [1, 1000]", cp);
+    if (!(a->calib_periods >= 1.0 && a->calib_periods <= 1000.0 &&
+          a->calib_periods == floor(a->calib_periods)))
+      return cli_error(ctx, CLI_USAGE,
+                       "--calib-periods %s: a whole number of swing periods "
+                       "in [1, 1000]",
+                       cp);
   }
   if (a->calibrate != NULL) {
+    /* the swing is read in counts, its bias not removed */
+    if (gu != NULL || still != NULL)
+      return cli_error(ctx, CLI_USAGE,
+                       "%s: not with --calibrate (the swing record is read "
+                       "in counts, as a whole)",
+                       gu != NULL ? "--gyro-units" : "--still");
     if (a->file != NULL)
       return cli_error(ctx, CLI_USAGE,
                        "--calibrate SWING takes the swing record alone (no "

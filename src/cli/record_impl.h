@@ -42,6 +42,11 @@ void record_result_free(record_result *r);
  * mean by more than the channel's noise (into buf), else NULL. */
 const char *record_bias_warning(const cylstab_record_analysis *an, char *buf,
                                 size_t len);
+/* --gyro-scale (accel = 0) or --accel-scale (accel = 1) ARG: a number
+ * within the plausible scales (CYLSTAB_REC_GYRO_SCALE_MIN ...), else
+ * refused naming the option and the range (printed, CLI_USAGE). */
+int record_parse_scale(const cli_ctx *ctx, const char *name, const char *arg,
+                       int accel, double *out);
 
 /* The assumptions of the analysis, one sentence each, NULL-terminated. */
 extern const char *const record_assumptions[];

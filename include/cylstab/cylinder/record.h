@@ -76,6 +76,16 @@ enum { CYLSTAB_GYRO_COUNTS = 0, CYLSTAB_GYRO_DEG_S, CYLSTAB_GYRO_RAD_S };
 #define CYLSTAB_REC_MAX_COLUMNS 32
 #define CYLSTAB_REC_COUNT_MIN (-32768)
 #define CYLSTAB_REC_COUNT_MAX 32767
+/* Plausible scales of a record's counts: the MPU-6050's documented
+ * sensitivities, gyroscope 131, 65.5, 32.8 and 16.4 counts per deg/s
+ * (full scale 250 to 2000 deg/s), accelerometer 16384 to 2048 counts per
+ * g (2 to 16 g), widened by a factor 10 either way for sensors of its
+ * kind. A scale outside reads every sample as a rate or acceleration no
+ * such sensor measures (1e-300 gave rates of 4e302 1/s). */
+#define CYLSTAB_REC_GYRO_SCALE_MIN 1.64
+#define CYLSTAB_REC_GYRO_SCALE_MAX 1310.0
+#define CYLSTAB_REC_ACCEL_SCALE_MIN 204.8
+#define CYLSTAB_REC_ACCEL_SCALE_MAX 163840.0
 
 typedef struct cylstab_record_format {
   int columns[CYLSTAB_REC_MAX_COLUMNS]; /* channel of each field */
