@@ -166,6 +166,35 @@ static void sensor_scales_should_be_plausible(void **state) {
                    0);
 }
 
+/* [fit] edge_search = 1e308 was refused with "a sweep of nu over [-nan,
+ * -nan] ... -nan speeds"; edge_tol = 1e308 met every edge, nu_scale =
+ * 1e-300 gave residuals of 1e300. Each is now refused naming the key and
+ * what is accepted. */
+static void fit_settings_should_be_bounded_by_name(void **state) {
+  (void)state;
+  const char *const cases[][3] = {
+      {"edge_search", "1e308", "accepted (0, 10]"},
+      {"edge_exact", "1e308", "accepted (0, 10]"},
+      {"edge_tol", "1e308", "accepted (0, 10]"},
+      {"nu_scale", "1e-300", "accepted [1e-06, 10]"},
+      {"nu_scale", "1e308", "accepted [1e-06, 10]"},
+      {"amp_tol", "1e-300", "accepted [1e-06, 1)"},
+  };
+  const char *t = support_cli_path(&cli, "target.ini");
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    FILE *f = fopen(t, "w");
+    assert_non_null(f);
+    fprintf(f,
+            "[free]\ndelta = 10:400\n[observed]\n"
+            "edge.constant-roll.beating = 2.30\n[fit]\n%s = %s\n",
+            cases[i][0], cases[i][1]);
+    fclose(f);
+    expect(2, W(cases[i][0], cases[i][2]),
+           "fit --target %s --max-evals 3 --no-profiles --quiet", t);
+    assert_null(strstr(cli.err, "nan"));
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(outputs_should_be_checked_before_the_work),
@@ -173,6 +202,7 @@ int main(void) {
       cmocka_unit_test(list_options_should_refuse_empty_parts),
       cmocka_unit_test(options_that_do_not_apply_should_be_refused),
       cmocka_unit_test(sensor_scales_should_be_plausible),
+      cmocka_unit_test(fit_settings_should_be_bounded_by_name),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

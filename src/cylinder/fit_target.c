@@ -341,6 +341,10 @@ static int weight_key(struct target_ctx *c, const char *name,
   return 1;
 }
 
+/* Bounds of the [fit] settings (fit_key). */
+#define FIT_NU_DIST_MAX 10.0
+#define FIT_TOL_MIN 1e-6
+
 static int fit_key(struct target_ctx *c, const char *name, const char *value) {
   static const char *const keys[] = {"step",    "nu_scale",    "edge_tol",
                                      "amp_tol", "edge_search", "edge_exact",
@@ -369,8 +373,27 @@ static int fit_key(struct target_ctx *c, const char *name, const char *value) {
     return fail(c, "[fit] %s = '%.60s': a number > 0", name, value);
   if (k == 0 && v > 0.5)
     return fail(c, "[fit] step = %g: at most 0.5 (a grid in nu)", v);
-  if (k == 3 && v >= 1.0)
-    return fail(c, "[fit] amp_tol = %g: a relative tolerance below 1", v);
+  /* the distances in nu (nu_scale, edge_tol, edge_search, edge_exact) at
+   * most FIT_NU_DIST_MAX, three times the span of the paper's speeds
+   * (0.5 to 3.5): edge_search = 1e308 swept over [-nan, -nan], edge_tol =
+   * 1e308 met every edge; nu_scale and amp_tol, which divide residuals,
+   * at least FIT_TOL_MIN (nu_scale = 1e-300 gave residuals of 1e300, an
+   * infinite misfit) */
+  if (k == 3 && !(v >= FIT_TOL_MIN && v < 1.0))
+    return fail(c,
+                "[fit] amp_tol = %g: accepted [%g, 1) (a relative "
+                "tolerance)",
+                v, FIT_TOL_MIN);
+  if (k == 1 && !(v >= FIT_TOL_MIN && v <= FIT_NU_DIST_MAX))
+    return fail(c,
+                "[fit] nu_scale = %g: accepted [%g, %g] (a distance in nu; "
+                "the paper's speeds span 0.5 to 3.5)",
+                v, FIT_TOL_MIN, FIT_NU_DIST_MAX);
+  if ((k == 2 || k == 4 || k == 5) && !(v <= FIT_NU_DIST_MAX))
+    return fail(c,
+                "[fit] %s = %g: accepted (0, %g] (a distance in nu; the "
+                "paper's speeds span 0.5 to 3.5)",
+                name, v, FIT_NU_DIST_MAX);
   double *dst[] = {&c->t.step,    &c->t.nu_scale,    &c->t.edge_tol,
                    &c->t.amp_tol, &c->t.edge_search, &c->t.edge_exact};
   *dst[k] = v;
