@@ -380,7 +380,8 @@ static int interrupt(const char *const *args, int sig) {
   pid_t pid = fork();
   assert_true(pid >= 0);
   if (pid == 0) {
-    int sigs[] = {SIGINT, SIGTERM, SIGHUP, SIGPIPE};
+    int sigs[] = {SIGINT,  SIGTERM, SIGHUP,    SIGPIPE, SIGUSR1, SIGUSR2,
+                  SIGALRM, SIGPROF, SIGVTALRM, SIGXCPU, SIGIO};
     for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++)
       signal(sigs[i], SIG_DFL);
     sigset_t none;
@@ -456,6 +457,32 @@ static void interrupted_runs_should_leave_the_previous_file(void **state) {
       }
 }
 
+/* The other signals whose default action ends the process (the user's,
+ * timeout -s ALRM, the profiling timers, the CPU limit, SIGIO, a real-time
+ * one), each sending simulate while it writes over a previous file: the
+ * file kept, no temporary left (the old code cleaned up after six
+ * signals only and left NAME.tmp.XXXXXX after each of these), the tool
+ * dead of the signal. */
+static void other_fatal_signals_should_leave_no_temporary(void **state) {
+  (void)state;
+  const char *target = in_dir("run.csv");
+  const char *sim[] = {"simulate", "--nu", "2.28",  "--t-end", "50000",
+                       "--dt-out", "0.01", "--out", target,    NULL};
+  const int sigs[] = {SIGUSR1, SIGUSR2, SIGALRM, SIGVTALRM,
+                      SIGPROF, SIGXCPU, SIGIO,   SIGRTMIN + 1};
+  for (size_t s = 0; s < sizeof sigs / sizeof sigs[0]; s++) {
+    write_file("run.csv", "previous\n");
+    int status = interrupt(sim, sigs[s]);
+    if (!WIFSIGNALED(status) || WTERMSIG(status) != sigs[s])
+      fail_msg("signal %d: status %#x", sigs[s], status);
+    if (temporaries_in(dir) != 0)
+      fail_msg("signal %d left a temporary", sigs[s]);
+    char text[64];
+    support_slurp(target, text, sizeof text);
+    assert_string_equal(text, "previous\n");
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(out_should_write_through_a_character_device),
@@ -467,6 +494,7 @@ int main(void) {
       cmocka_unit_test(stdout_errors_should_fail_every_verb),
       cmocka_unit_test(stdout_errors_should_be_reported_once),
       cmocka_unit_test(interrupted_runs_should_leave_the_previous_file),
+      cmocka_unit_test(other_fatal_signals_should_leave_no_temporary),
   };
   return cmocka_run_group_tests(tests, setup_dir, remove_dir);
 }

@@ -2,6 +2,9 @@
  * with shortest round-trip numbers, numbers and CSV rows as text, and
  * output files written atomically. Options: cli_options.c; speeds and
  * numbers from arguments: cli_args.c. */
+/* Linux's signals that POSIX does not name (SIGSTKFLT, SIGIO), for the
+ * cleanup of temporaries on every signal that ends the process. */
+#define _DEFAULT_SOURCE
 #include "cli.h"
 
 #include <ctype.h>
@@ -410,8 +413,8 @@ int cli_load_params(cli_ctx *ctx) {
  * refused, and so is a file that is one of the verb's inputs.
  *
  * A temporary being written is listed in a table that a signal handler
- * (SIGINT, SIGTERM, SIGHUP, SIGPIPE, SIGQUIT, SIGXFSZ) and an atexit
- * handler read, so that an interrupted run leaves the final name as it was
+ * (every signal whose default action ends the process: fatal_signals)
+ * and an atexit handler read, so that an interrupted run leaves the final name as it was
  * (the previous file or nothing) and no temporary behind. The table is
  * the one mutable global of the tool: a signal handler has no other way
  * to know what to remove. */
@@ -439,16 +442,61 @@ static void on_fatal_signal(int sig) {
   raise(sig);
 }
 
+/* The signals whose default action ends the process (POSIX's "T" and
+ * "A" signals, Linux's own among them, and the real-time ones), but
+ * SIGKILL, which no handler catches: a run ended by any of them leaves
+ * no temporary. The first CLI_CLASSIC_SIGNALS are taken over from any
+ * handler but SIG_IGN (as always); the others only from the default
+ * action, so that a handler of a sanitizer (ASan's SIGSEGV) or of a
+ * runtime (MPI's) is not replaced. The faults come last (*n_faults of
+ * them): they are not blocked. Returns the count. */
+#define CLI_CLASSIC_SIGNALS 6
+static size_t fatal_signals(int *sigs, size_t cap, size_t *n_faults) {
+  static const int plain[] = {
+      SIGINT,  SIGTERM, SIGHUP,  SIGPIPE,   SIGQUIT, SIGXFSZ, /* classic */
+      SIGALRM, SIGUSR1, SIGUSR2, SIGVTALRM, SIGPROF, SIGXCPU,
+#if defined(SIGPOLL)
+      SIGPOLL,
+#elif defined(SIGIO)
+      SIGIO,
+#endif
+#ifdef SIGSTKFLT
+      SIGSTKFLT,
+#endif
+#ifdef SIGPWR
+      SIGPWR,
+#endif
+  };
+  static const int faults[] = {SIGABRT, SIGBUS, SIGFPE, SIGILL,
+                               SIGSEGV, SIGSYS, SIGTRAP};
+  size_t n = 0;
+  for (size_t i = 0; i < sizeof plain / sizeof plain[0] && n < cap; i++)
+    sigs[n++] = plain[i];
+  for (int s = SIGRTMIN; s <= SIGRTMAX && n < cap; s++)
+    sigs[n++] = s;
+  for (size_t i = 0; i < sizeof faults / sizeof faults[0] && n < cap; i++)
+    sigs[n++] = faults[i];
+  *n_faults = sizeof faults / sizeof faults[0];
+  return n;
+}
+
+/* Room for every signal number of fatal_signals. */
+#define CLI_MAX_SIGNALS 128
+
 static void install_cleanup(void) {
   if (cleanup_installed)
     return;
   cleanup_installed = 1;
   atexit(remove_pending);
-  const int sigs[] = {SIGINT, SIGTERM, SIGHUP, SIGPIPE, SIGQUIT, SIGXFSZ};
-  for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++) {
+  int sigs[CLI_MAX_SIGNALS];
+  size_t n_faults, n = fatal_signals(sigs, CLI_MAX_SIGNALS, &n_faults);
+  for (size_t i = 0; i < n; i++) {
     struct sigaction old, sa;
-    /* a signal the caller ignores (nohup) stays ignored */
-    if (sigaction(sigs[i], NULL, &old) != 0 || old.sa_handler == SIG_IGN)
+    /* a signal the caller ignores (nohup) stays ignored; another's
+     * handler stays, but on the classic ones */
+    if (sigaction(sigs[i], NULL, &old) != 0 || old.sa_handler == SIG_IGN ||
+        (i >= CLI_CLASSIC_SIGNALS &&
+         ((old.sa_flags & SA_SIGINFO) || old.sa_handler != SIG_DFL)))
       continue;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_fatal_signal;
@@ -459,15 +507,14 @@ static void install_cleanup(void) {
 }
 
 /* The signals of install_cleanup, for blocking them around the creation
- * of a temporary and its entry in the table. */
+ * of a temporary and its entry in the table (the faults apart: blocking
+ * a fault the process causes is undefined). */
 static void fatal_signal_set(sigset_t *set) {
+  int sigs[CLI_MAX_SIGNALS];
+  size_t n_faults, n = fatal_signals(sigs, CLI_MAX_SIGNALS, &n_faults);
   sigemptyset(set);
-  sigaddset(set, SIGINT);
-  sigaddset(set, SIGTERM);
-  sigaddset(set, SIGHUP);
-  sigaddset(set, SIGPIPE);
-  sigaddset(set, SIGQUIT);
-  sigaddset(set, SIGXFSZ);
+  for (size_t i = 0; i + n_faults < n; i++)
+    sigaddset(set, sigs[i]);
 }
 
 /* path with its chain of symbolic links followed to the name it ends at,

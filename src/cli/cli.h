@@ -274,8 +274,9 @@ int cli_parse_increasing(const cli_ctx *ctx, const char *name, const char *arg,
  *   file (after following symbolic links, so a link stays a link) and
  *   renamed over it by cli_out_commit, keeping the replaced file's mode
  *   (new files: 0666 less the umask); cli_out_abort removes it, and so do
- *   a fatal signal (SIGINT, SIGTERM, SIGHUP, SIGPIPE, SIGQUIT, SIGXFSZ)
- *   and exit: the final name holds the previous file or nothing;
+ *   a signal whose default action ends the process (SIGINT, SIGTERM,
+ *   SIGALRM, SIGUSR1, ...; not SIGKILL) and exit: the final name holds
+ *   the previous file or nothing;
  * - anything else (a directory, a block device, a socket), or a file that
  *   is an input of the verb (--params, cli_note_input): refused, exit 2.
  * cli_out_commit checks every write (fflush, ferror, fclose) and fails
