@@ -115,10 +115,13 @@ static void list_options_should_refuse_empty_parts(void **state) {
  * decay without a swing, a negative swing amplitude (the message says
  * (0, 1)), --resume of a map written to standard output (nothing to
  * resume from), a count of swing periods of 1.5, calibration options
- * without --calibrate, the gyroscope's count scale with rates in deg/s. */
+ * without --calibrate, the gyroscope's count scale with rates in deg/s,
+ * regime's sweep step without its sweep, orbit's and continue's options
+ * of starts that are not run. */
 static void options_that_do_not_apply_should_be_refused(void **state) {
   (void)state;
-  const char *out = support_cli_path(&cli, "no.txt");
+  char out[192]; /* support_cli_path's buffers are reused */
+  snprintf(out, sizeof out, "%s", support_cli_path(&cli, "no.txt"));
   expect(2, W("--swing-decay", "only with --swing"),
          "simulate --format gy521 --nu 2.28 --swing-decay nan --out %s", out);
   expect(2, W("--swing-decay", "only with --swing"),
@@ -138,6 +141,22 @@ static void options_that_do_not_apply_should_be_refused(void **state) {
          "record --calibrate %s --still 0:1", rec());
   expect(2, W("--gyro-scale", "only with --gyro-units counts"),
          "record %s --nu 2.28 --gyro-units deg/s --gyro-scale 131", rec());
+  /* found by hand beside the fuzzer: a sweep step without the sweep, the
+   * speed of a branch start that is not run (--all searches from below
+   * and above), a simulation's start where none is run */
+  expect(2, W("--sweep-step", "only with --sweep-from"),
+         "regime --nu 2.28 --sweep-step 0.01");
+  expect(2, W("--branch-nu0", "only with --from branch"),
+         "orbit --nu 2.8 --branch-nu0 2.7");
+  expect(2, W("--branch-nu0", "not with --all"),
+         "orbit --nu 2.8 --all --branch-nu0 2.7");
+  expect(2, W("--y0", "not with --from hopf"),
+         "orbit --nu 2.8 --from hopf --y0 0,0,0,0,0,0.01");
+  expect(2, W("--y0", "not with --from hopf"),
+         "continue --from hopf --nu0 2.8 --range 2.7:2.9 --y0 "
+         "0,0,0,0,0,0.01 --out %s",
+         out);
+  assert_int_equal(access(out, F_OK), -1);
 }
 
 /* record --gyro-scale 1e-300 printed rates of 4e302 1/s and angles of

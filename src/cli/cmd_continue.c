@@ -52,7 +52,9 @@ static const char *help =
     "                    the Hopf point, which then ends the branch as H)\n"
     "  --y0 LIST         initial state of the simulation (default: the "
     "model's\n"
-    "                    default start, see `cylstab simulate --help`)\n"
+    "                    default start, see `cylstab simulate --help`; not "
+    "with\n"
+    "                    --from hopf)\n"
     "  --y0-euler LIST   instead, the body's Euler angles and rates "
     "theta,theta',\n"
     "                    gamma,gamma',psi,psi' (see `cylstab simulate "
@@ -214,6 +216,11 @@ static int continue_parse(cli_ctx *ctx, int argc, char **argv,
                      from != NULL ? " (got '" : "", from != NULL ? from : "",
                      from != NULL ? "')" : "");
   a->from_hopf = strcmp(from, "hopf") == 0;
+  if (a->from_hopf && (y0_arg != NULL || euler_arg != NULL))
+    return cli_error(ctx, CLI_USAGE,
+                     "%s: not with --from hopf (the start of the "
+                     "simulation of --from sim)",
+                     y0_arg != NULL ? "--y0" : "--y0-euler");
   a->dir_given = dir_arg != NULL;
   if (dir_arg == NULL || strcmp(dir_arg, "both") == 0)
     a->direction = 0;

@@ -54,11 +54,14 @@ static const char *help =
     "                    found it\n"
     "  --branch-nu0 Y    the speed of the stable orbit --from branch starts "
     "from\n"
+    "                    (only with --from branch, not with --all)\n"
     "  --nu X            dimensionless flow speed v/sqrt(g l), > 0\n"
     "  --velocity V      flow speed in m/s, > 0\n"
     "  --y0 LIST         initial state of the simulations (default: the "
     "model's\n"
-    "                    default start, see `cylstab simulate --help`)\n"
+    "                    default start, see `cylstab simulate --help`; not "
+    "with\n"
+    "                    --from hopf)\n"
     "  --y0-euler LIST   instead, the body's Euler angles and rates "
     "theta,theta',\n"
     "                    gamma,gamma',psi,psi', converted at the speed of "
@@ -348,6 +351,18 @@ static int orbit_parse(cli_ctx *ctx, int argc, char **argv, orbit_args *a) {
   if (bnu0_arg != NULL && (rc = cli_parse_nu(ctx, "--branch-nu0", bnu0_arg,
                                              &a->branch_nu0)) != CLI_OK)
     return rc;
+  /* the options of the starts that are not run (--all searches the
+   * branches from below and from above the speed) */
+  if (bnu0_arg != NULL && (a->all || strcmp(a->from, "branch") != 0))
+    return cli_error(ctx, CLI_USAGE,
+                     "--branch-nu0: only with --from branch (the speed that "
+                     "start continues from), not with --all");
+  if ((y0_arg != NULL || euler_arg != NULL) && !a->all &&
+      strcmp(a->from, "hopf") == 0)
+    return cli_error(ctx, CLI_USAGE,
+                     "%s: not with --from hopf (the start of the "
+                     "simulations of --from sim and branch)",
+                     y0_arg != NULL ? "--y0" : "--y0-euler");
   return cli_parse_start(ctx, y0_arg, euler_arg, &a->start);
 }
 

@@ -59,7 +59,9 @@ static const char *help =
     "                    the nu of the paper's scale v/3.114 m/s)\n"
     "  --sweep-from A    start a warm sweep at nu = A (> 0) and follow it "
     "to the speed\n"
-    "  --sweep-step S    its step in nu (default 0.01, as `make map`)\n"
+    "  --sweep-step S    its step in nu (default 0.01, as `make map`; only "
+    "with\n"
+    "                    --sweep-from)\n"
     "  --floquet         the periodic orbit and its multipliers: for a "
     "periodic\n"
     "                    verdict the orbit the motion settled on; for "
@@ -253,6 +255,10 @@ static int regime_parse(cli_ctx *ctx, int argc, char **argv, regime_args *a) {
   if (from_arg != NULL &&
       (rc = cli_parse_nu(ctx, "--sweep-from", from_arg, &a->nu_from)) != CLI_OK)
     return rc;
+  if (step_arg != NULL && from_arg == NULL)
+    return cli_error(ctx, CLI_USAGE,
+                     "--sweep-step: only with --sweep-from (the step of its "
+                     "sweep)");
   if (step_arg != NULL &&
       (rc = cli_parse_positive(ctx, "--sweep-step", step_arg, &a->step)) !=
           CLI_OK)
