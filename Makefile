@@ -27,6 +27,10 @@
 #   make fuzz       every input reader under libFuzzer with ASan/UBSan, FUZZ_S
 #                   seconds each (default 60), from its committed corpus
 #   make fuzz-regress  the committed fuzz corpus once (crashes found stay fixed)
+#   make fuzz-cli   every verb's argument lists mutated at random (seeded),
+#                   run by the tool and its ASan/UBSan build, FUZZ_CLI_S
+#                   seconds (default 60): signals, exit codes, files left,
+#                   sanitizer reports, runs over FUZZ_CLI_T seconds
 #   make tsan       the threaded verbs under ThreadSanitizer (build-tsan/)
 #   make valgrind   the CLI tests with the tool under memcheck, zero errors
 #
@@ -87,7 +91,7 @@ SO      := $(BUILD)/libcylstab.so.$(VERSION)
 BIN     := bin/cylstab
 
 .PHONY: all deps mpi-deps mpi python test test-slow tests-build man install uninstall \
-        map chart bench asan clean format FORCE
+        map chart bench asan fuzz-cli clean format FORCE
 .SECONDARY:
 all: $(BIN) $(CORE_LIB) $(LIB) $(CORE_SO) $(SO)
 
@@ -236,7 +240,8 @@ $(BUILD)/tests/%: $(BUILD)/tests/%.o $(LIB)
 # start).
 TEST_BINS := $(TESTS) $(CORE_TESTS)
 CHECK_LOGS := $(BUILD)/tests/layers.log $(BUILD)/tests/tree.log \
-              $(BUILD)/tests/man.log $(BUILD)/tests/example.log
+              $(BUILD)/tests/man.log $(BUILD)/tests/example.log \
+              $(BUILD)/tests/fuzz_cli_self.log
 LONG_LOGS := $(BUILD)/tests/test_cli_mpi.log $(BUILD)/tests/test_cli_grid.log
 # the Python package's tests (pytest, tests/python), started first with
 # the longest
@@ -272,6 +277,12 @@ $(PY_LOG): python $(BIN) FORCE
 $(BUILD)/tests/layers.log: FORCE
 	@mkdir -p $(dir $@)
 	@$(RUN_ONE) $@ sh tests/layers.sh
+
+# The detector of make fuzz-cli on stand-ins that misbehave one way each.
+$(BUILD)/tests/fuzz_cli_self.log: FORCE
+	@mkdir -p $(dir $@)
+	@$(RUN_ONE) $@ $(PYTHON) tests/fuzz/cli_fuzz.py --self-test \
+	  --work $(BUILD)/tests/fuzz-cli-self
 
 # The tree points only inside itself (no path outside it, no issue
 # numbers); the umbrella header includes every public header, each compiles
@@ -421,10 +432,11 @@ chart: $(DEPS_FIRST) $(BIN)
 
 # The suite in its own folder with the sanitizers on (the CLI tests run the
 # sanitized tool: BIN).
+ASAN_SAN := -fsanitize=address,undefined -fno-omit-frame-pointer
 asan:
 	$(MAKE) BUILD=build-asan BIN=build-asan/cylstab \
 	  MPI_BIN=build-asan/cylstab-mpi CFLAGS="-O1 -g" \
-	  SANITIZE="-fsanitize=address,undefined -fno-omit-frame-pointer" test
+	  SANITIZE="$(ASAN_SAN)" test
 
 # ---- fuzzing: clang's libFuzzer with ASan and UBSan (build-fuzz/) ----
 # One harness per reader of outside input: tests/fuzz/fuzz_NAME.c and its
@@ -461,6 +473,26 @@ fuzz: fuzz-build
 
 fuzz-regress: fuzz-build
 	@sh tests/fuzz/run.sh $(FUZZ_DIR) 0 $(FUZZ_TARGETS)
+
+# ---- the command line fuzzed: tests/fuzz/cli_fuzz.py mutates a valid quick
+# command of every verb (tokens replaced by hostile values or files of a
+# small corpus of valid and broken inputs, dropped, swapped, repeated;
+# options inserted from the verb's --help) with a seeded generator
+# (FUZZ_CLI_SEED), runs each case on the tool and on its ASan/UBSan build
+# (build-asan/, as make asan builds it), and fails on a signal, an exit code
+# outside {0, 1, 2}, an output or a temporary left after a failure, a
+# sanitizer report, or a run over FUZZ_CLI_T seconds (4 times that under
+# the sanitizers). The findings, with the command that reproduces each, in
+# $(BUILD)/fuzz-cli/findings.txt.
+FUZZ_CLI_S    ?= 60
+FUZZ_CLI_SEED ?= 1
+FUZZ_CLI_T    ?= 30
+fuzz-cli: $(BIN) | $(DEPS_FIRST)
+	$(MAKE) --no-print-directory BUILD=build-asan BIN=build-asan/cylstab \
+	  CFLAGS="-O1 -g" SANITIZE="$(ASAN_SAN)" build-asan/cylstab
+	$(PYTHON) tests/fuzz/cli_fuzz.py --seconds $(FUZZ_CLI_S) \
+	  --seed $(FUZZ_CLI_SEED) --time-bound $(FUZZ_CLI_T) \
+	  --work $(BUILD)/fuzz-cli $(abspath $(BIN)) $(abspath build-asan/cylstab)
 
 # ---- ThreadSanitizer: the verbs that take --threads (the commands are in
 # tests/tsan.sh), the tool built by clang -fsanitize=thread in build-tsan/
