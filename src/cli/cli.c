@@ -705,7 +705,7 @@ static int open_embedded(const cli_ctx *ctx, const char *path,
 int cli_out_is_file(const cli_ctx *ctx, const char *path) {
   struct stat st;
   int exists;
-  return out_kind(ctx, path, &st, &exists) == CLI_OUT_FILE;
+  return out_kind(ctx, "--out", path, &st, &exists) == CLI_OUT_FILE;
 }
 
 int cli_out_open(const cli_ctx *ctx, const char *path, cli_out *out) {
