@@ -24,6 +24,7 @@
 #include "cylstab/core/classify.h"
 #include "cylstab/core/continuation.h"
 #include "cylstab/core/curve.h"
+#include "cylstab/core/eqcont.h"
 #include "cylstab/core/equilibria.h"
 #include "cylstab/core/errors.h"
 #include "cylstab/core/hopf.h"
