@@ -1,6 +1,7 @@
 /* cylstab continue: a branch of periodic orbits continued in nu by
  * pseudo-arclength, with its cycle bifurcations (LPC, PD, NS). */
 #include "cli.h"
+#include "continue_impl.h"
 #include "orbit_common.h"
 #include "verbs.h"
 
@@ -10,7 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const char *help =
+static const char *help_cycle =
     "usage: cylstab continue --from sim|hopf (--nu0 X | --velocity0 V)\n"
     "                        (--nu A:B | --velocity A:B) --out FILE.csv\n"
     "                        [--direction both|up|down] [--y0 LIST | "
@@ -18,7 +19,9 @@ static const char *help =
     "                        [--json] [--params FILE] [--set K=V]...\n"
     "       cylstab continue --par KEY --range A:B (--nu X | --velocity V)\n"
     "                        --from sim|hopf [--par0 Q] --out FILE.csv "
-    "[...]\n\n"
+    "[...]\n"
+    "       cylstab continue --of equilibrium --par KEY --range A:B ... "
+    "(below)\n\n"
     "Continue the branch of periodic orbits through the orbit at nu0 in "
     "both\n"
     "directions to the ends of the range A:B (0 < A <= nu0 <= B), by "
@@ -32,6 +35,9 @@ static const char *help =
     "real multiplier through -1), NS (a complex pair through the unit "
     "circle, with\n"
     "its angle), SC (another change of stability, marked, not located).\n\n"
+    "  --of cycle        branches of periodic orbits (the default; --of "
+    "equilibrium:\n"
+    "                    branches of equilibria, below)\n"
     "  --from sim        start from a simulation at nu0 from y0 "
     "(orbit_transient,\n"
     "                    orbit_window; see `cylstab orbit --help`)\n"
@@ -185,12 +191,14 @@ static int continue_parse_par(cli_ctx *ctx, continue_args *a,
   return cli_check_out(ctx, a->out_path);
 }
 
-static int continue_parse(cli_ctx *ctx, int argc, char **argv,
+static int continue_parse(cli_ctx *ctx, int argc, char **argv, const char *help,
                           continue_args *a) {
   const char *from = NULL, *nu0_arg = NULL, *vel0_arg = NULL, *nu_arg = NULL,
              *range_arg = NULL, *vel_arg = NULL, *y0_arg = NULL,
-             *dir_arg = NULL, *par0_arg = NULL, *euler_arg = NULL;
+             *dir_arg = NULL, *par0_arg = NULL, *euler_arg = NULL,
+             *of = NULL;
   const cli_opt opts[] = {
+      CLI_ARG("of", &of),
       CLI_ARG("par", &a->par),
       CLI_ARG("par0", &par0_arg),
       CLI_ARG("out", &a->out_path),
@@ -211,6 +219,9 @@ static int continue_parse(cli_ctx *ctx, int argc, char **argv,
   snprintf(full, sizeof full, "%s%s", help, help_tail);
   if (cli_parse_options(ctx, argc, argv, opts, full, &rc))
     return rc == CLI_OK ? CLI_STOP : rc;
+  if (of != NULL && strcmp(of, "cycle") != 0)
+    return cli_error(ctx, CLI_USAGE, "--of '%s': accepted: cycle, equilibrium",
+                     of);
   if (from == NULL || (strcmp(from, "sim") != 0 && strcmp(from, "hopf") != 0))
     return cli_error(ctx, CLI_USAGE, "--from sim|hopf is required%s%s%s",
                      from != NULL ? " (got '" : "", from != NULL ? from : "",
@@ -523,19 +534,48 @@ static int continue_print(const cli_ctx *ctx, const continue_args *a,
   return rc;
 }
 
+/* --of equilibrium (or --of=equilibrium) among the arguments. */
+static int wants_equilibrium(int argc, char **argv) {
+  for (int i = 1; i < argc; i++) {
+    if (strcmp(argv[i], "--of=equilibrium") == 0)
+      return 1;
+    if (strcmp(argv[i], "--of") == 0 && i + 1 < argc)
+      return strcmp(argv[i + 1], "equilibrium") == 0;
+  }
+  return 0;
+}
+
 int cli_cmd_continue(int argc, char **argv) {
+  /* the help of both kinds of branch, one text (each part within the
+   * length of a string literal C11 guarantees) */
+  size_t l1 = strlen(help_cycle), l2 = strlen(cli_continue_eq_help);
+  char *help = malloc(l1 + l2 + 1);
+  if (help == NULL) {
+    fputs("cylstab: continue: out of memory\n", stderr);
+    return CLI_FAIL;
+  }
+  memcpy(help, help_cycle, l1);
+  memcpy(help + l1, cli_continue_eq_help, l2 + 1);
+  int rc_eq = -1;
+  if (wants_equilibrium(argc, argv))
+    rc_eq = cli_cmd_continue_eq(argc, argv, help);
+  if (rc_eq >= 0) {
+    free(help);
+    return rc_eq;
+  }
   cli_ctx ctx;
   cli_init(&ctx, "continue", argc);
   continue_args a;
   memset(&a, 0, sizeof a);
   continue_result r;
   memset(&r, 0, sizeof r);
-  int rc = continue_parse(&ctx, argc, argv, &a);
+  int rc = continue_parse(&ctx, argc, argv, help, &a);
   if (rc == CLI_OK)
     rc = continue_run(&ctx, &a, &r);
   if (rc == CLI_OK)
     rc = continue_print(&ctx, &a, &r);
   cylstab_branch_free(&r.br);
   cli_orbit_teardown(&r.env);
+  free(help);
   return cli_finish(&ctx, rc);
 }

@@ -34,7 +34,8 @@ const cli_verb cli_verbs[] = {
     {"orbit", cli_cmd_orbit,
      "the periodic orbit at one speed and its Floquet multipliers"},
     {"continue", cli_cmd_continue,
-     "continue a branch of periodic orbits in nu, cycle bifurcations"},
+     "continue a branch of periodic orbits or (--of equilibrium) of "
+     "equilibria"},
     {"fit", cli_cmd_fit,
      "fit unmeasured parameters to observed regimes, band edges, "
      "amplitudes"},

@@ -1,0 +1,377 @@
+/* cylstab continue --of equilibrium: a branch of equilibria of the
+ * cylinder continued in nu or any numeric key, with its LP, BP and Hopf
+ * points (cylstab/core/eqcont.h), and the branches through its BPs. */
+#include "cli.h"
+#include "continue_impl.h"
+
+#include "cylstab/core/eqcont.h"
+#include "cylstab/cylinder/parmodel.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+const char *const cli_continue_eq_help = CLI_CONTINUE_EQ_HELP;
+
+/* Most branches switched onto from the BPs of the first. */
+#define MAX_SWITCHED 8
+
+typedef struct eq_args {
+  const char *par, *out_path;
+  int is_nu;       /* --par nu */
+  int direction;   /* 0 both, 1 up, -1 down */
+  int do_switch;   /* --switch */
+  double a, b, p0; /* range and start of KEY */
+  double nu;       /* the fixed speed (KEY not nu) */
+  int y0_given;
+  double y0[CYLSTAB_NSTATE];
+} eq_args;
+
+typedef struct eq_result {
+  cylstab_model model; /* --par nu */
+  cylstab_parmodel *pm;
+  cylstab_ode ode;
+  size_t nb;
+  cylstab_eqbranch br[1 + MAX_SWITCHED];
+} eq_result;
+
+static int eq_parse(cli_ctx *ctx, int argc, char **argv, const char *help,
+                    eq_args *a) {
+  const char *of = NULL, *range_arg = NULL, *nu_arg = NULL, *vel_arg = NULL,
+             *par0_arg = NULL, *y0_arg = NULL, *dir_arg = NULL;
+  const cli_opt opts[] = {
+      CLI_ARG("of", &of),
+      CLI_ARG("par", &a->par),
+      CLI_ARG("range", &range_arg),
+      CLI_ARG("nu", &nu_arg),
+      CLI_ARG("velocity", &vel_arg),
+      CLI_ARG("par0", &par0_arg),
+      CLI_ARG("y0", &y0_arg),
+      CLI_ARG("direction", &dir_arg),
+      CLI_FLAG("switch", &a->do_switch),
+      CLI_ARG("out", &a->out_path),
+      CLI_OPTS_END,
+  };
+  int rc = cli_parse_status(ctx, argc, argv, opts, help);
+  if (rc != CLI_OK)
+    return rc;
+  if (dir_arg == NULL || strcmp(dir_arg, "both") == 0)
+    a->direction = 0;
+  else if (strcmp(dir_arg, "up") == 0)
+    a->direction = 1;
+  else if (strcmp(dir_arg, "down") == 0)
+    a->direction = -1;
+  else
+    return cli_error(ctx, CLI_USAGE,
+                     "--direction '%s': accepted: both, up, down", dir_arg);
+  if (a->par == NULL)
+    return cli_error(ctx, CLI_USAGE,
+                     "--of equilibrium needs --par KEY (nu or a numeric key "
+                     "of `cylstab params`) and --range A:B");
+  if (range_arg == NULL)
+    return cli_error(ctx, CLI_USAGE,
+                     "--par %s needs --range A:B (the range "
+                     "of %s)",
+                     a->par, a->par);
+  a->is_nu = strcmp(a->par, "nu") == 0;
+  cylstab_diag diag;
+  cylstab_diag_clear(&diag);
+  if (a->is_nu) {
+    if (nu_arg != NULL || vel_arg != NULL)
+      return cli_error(ctx, CLI_USAGE,
+                       "%s: with --par nu the speed is the continued "
+                       "parameter (--range A:B, --par0 Q)",
+                       nu_arg != NULL ? "--nu" : "--velocity");
+    if ((rc = cli_parse_interval(ctx, "--range", range_arg, 1, &a->a, &a->b,
+                                 "expected A:B (the step is adaptive: "
+                                 "cont_ds, cont_ds_min, cont_ds_max)")) !=
+        CLI_OK)
+      return rc;
+    if ((rc = cli_check_nu(ctx, "--range", range_arg, a->a, 0)) != CLI_OK)
+      return rc;
+    if (par0_arg == NULL)
+      return cli_error(ctx, CLI_USAGE,
+                       "--par nu needs its start --par0 Q (a speed in "
+                       "--range %s)",
+                       range_arg);
+    if ((rc = cli_parse_nu(ctx, "--par0", par0_arg, &a->p0)) != CLI_OK)
+      return rc;
+  } else {
+    if (cylstab_params_check_numeric(a->par, &diag) != CYLSTAB_OK)
+      return cli_error(ctx, CLI_USAGE, "--par %s: %s (or nu)", a->par,
+                       diag.message);
+    if ((rc = cli_parse_interval(ctx, "--range", range_arg, 0, &a->a, &a->b,
+                                 "expected A:B (the step is adaptive: "
+                                 "cont_ds, cont_ds_min, cont_ds_max)")) !=
+        CLI_OK)
+      return rc;
+    if ((rc = cli_check_par_range(ctx, a->par, a->a, a->b, range_arg)) !=
+        CLI_OK)
+      return rc;
+    cylstab_speed s;
+    if ((rc = cli_resolve_speed(ctx, nu_arg, vel_arg, 1, &s, NULL)) != CLI_OK)
+      return rc;
+    a->nu = s.nu;
+    if (par0_arg != NULL) {
+      if ((rc = cli_parse_double(ctx, "--par0", par0_arg, &a->p0)) != CLI_OK)
+        return rc;
+    } else if (cylstab_params_get_number(&ctx->params, a->par, &a->p0, &diag) !=
+               CYLSTAB_OK) {
+      return cli_error(ctx, CLI_USAGE, "--par %s: %s", a->par, diag.message);
+    }
+  }
+  if (!(a->p0 >= a->a && a->p0 <= a->b))
+    return cli_error(
+        ctx, CLI_USAGE, "the start %s = %s lies outside --range %s%s", a->par,
+        cli_n(a->p0).s, range_arg, par0_arg == NULL ? " (give --par0 Q)" : "");
+  a->y0_given = y0_arg != NULL;
+  if ((rc = cli_parse_y0(ctx, y0_arg, a->y0)) != CLI_OK)
+    return rc;
+  if ((rc = cli_require(ctx, a->out_path, "--out FILE.csv is required")) !=
+      CLI_OK)
+    return rc;
+  return cli_check_out(ctx, a->out_path);
+}
+
+/* The ODE in KEY (p = KEY) and the start guess. */
+static int eq_setup(const cli_ctx *ctx, const eq_args *a, eq_result *r,
+                    double *x0) {
+  cylstab_diag diag;
+  cylstab_diag_clear(&diag);
+  int st;
+  if (a->is_nu) {
+    int rc = cli_model_init(ctx, &r->model);
+    if (rc != CLI_OK)
+      return rc;
+    cylstab_model_ode(&r->model, a->p0, &r->ode);
+    cylstab_model_trivial_state(&r->model, a->p0, x0);
+  } else {
+    r->pm = malloc(sizeof *r->pm);
+    if (r->pm == NULL)
+      return cli_error(ctx, CLI_FAIL, "out of memory");
+    st = cylstab_parmodel_init(&ctx->params, a->par, a->nu, r->pm, &diag);
+    if (st == CYLSTAB_OK)
+      st = cylstab_parmodel_set(r->pm, a->p0, &diag);
+    if (st != CYLSTAB_OK)
+      return cli_lib_error(ctx, st, &diag);
+    cylstab_parmodel_ode(r->pm, a->p0, &r->ode);
+    cylstab_model_trivial_state(&r->pm->model, a->nu, x0);
+  }
+  if (a->y0_given)
+    memcpy(x0, a->y0, sizeof a->y0);
+  return CLI_OK;
+}
+
+static int eq_run(const cli_ctx *ctx, const eq_args *a, eq_result *r) {
+  double x0[CYLSTAB_NSTATE];
+  int rc = eq_setup(ctx, a, r, x0);
+  if (rc != CLI_OK)
+    return rc;
+  const cylstab_params *p = &ctx->params;
+  cylstab_eqcont_opts o;
+  cylstab_eqcont_opts_default(a->a, a->b, &o);
+  o.ds = p->cont_ds;
+  o.ds_min = p->cont_ds_min;
+  o.ds_max = p->cont_ds_max;
+  o.max_points = (size_t)p->cont_max_points;
+  o.locate_tol = p->cont_locate_tol;
+  o.newton_tol = p->eq_tol;
+  o.newton_max_iter = p->eq_max_iter;
+  o.direction = a->direction;
+  cylstab_diag diag;
+  cylstab_diag_clear(&diag);
+  r->nb = 1;
+  int st = cylstab_eqcont(&r->ode, a->p0, x0, &o, &r->br[0], &diag);
+  if (st != CYLSTAB_OK)
+    return cli_error(ctx, st == CYLSTAB_ERR_INPUT ? CLI_USAGE : CLI_FAIL,
+                     "start at %s = %s: %s", a->par, cli_n(a->p0).s,
+                     diag.message);
+  if (!a->do_switch)
+    return CLI_OK;
+  o.direction = 0;
+  const cylstab_eqbranch *b0 = &r->br[0];
+  for (size_t i = 0; i < b0->n && r->nb < 1 + MAX_SWITCHED; i++) {
+    if (b0->pts[i].type != CYLSTAB_EQ_BP || !b0->pts[i].located)
+      continue;
+    st = cylstab_eqcont_switch(&r->ode, b0, i, &o, &r->br[r->nb], &diag);
+    r->nb++;
+    if (st != CYLSTAB_OK)
+      return cli_error(ctx, CLI_FAIL, "switch at %s (%s = %s): %s",
+                       b0->pts[i].label, a->par, cli_n(b0->pts[i].p).s,
+                       diag.message);
+  }
+  return CLI_OK;
+}
+
+static int eq_write_csv(const cli_ctx *ctx, const eq_args *a,
+                        const eq_result *r) {
+  cli_out out;
+  int rc = cli_out_open(ctx, a->out_path, &out);
+  if (rc != CLI_OK)
+    return rc;
+  size_t n = r->ode.n;
+  cli_csv c;
+  cli_csv_begin(&c, out.f);
+  cli_csv_str(&c, a->par);
+  for (size_t k = 0; k < n; k++)
+    cli_csv_str(&c, cylstab_model_state_names[k]);
+  cli_csv_str(&c, "n_unstable");
+  cli_csv_str(&c, "label");
+  cli_csv_str(&c, "located");
+  cli_csv_str(&c, "residual");
+  cli_csv_str(&c, "branch");
+  cli_csv_end(&c);
+  for (size_t ib = 0; ib < r->nb; ib++) {
+    const cylstab_eqbranch *b = &r->br[ib];
+    for (size_t i = 0; i < b->n; i++) {
+      const cylstab_eq_point *pt = &b->pts[i];
+      const double *x = cylstab_eqbranch_state(b, i);
+      cli_csv_begin(&c, out.f);
+      cli_csv_num(&c, pt->p);
+      for (size_t k = 0; k < n; k++)
+        cli_csv_num(&c, x[k]);
+      cli_csv_int(&c, pt->n_unstable);
+      cli_csv_str(&c, pt->label);
+      cli_csv_int(&c, pt->located);
+      cli_csv_num(&c, pt->residual);
+      cli_csv_int(&c, (long)ib);
+      cli_csv_end(&c);
+    }
+  }
+  return cli_out_commit(ctx, &out);
+}
+
+static int is_special(const cylstab_eq_point *pt) {
+  return pt->type != CYLSTAB_EQ_REGULAR;
+}
+
+static cJSON *eq_json(const eq_args *a, const eq_result *r) {
+  cJSON *j = cJSON_CreateObject();
+  cJSON_AddStringToObject(j, "file", a->out_path);
+  size_t rows = 0, iters = 0, failed = 0;
+  for (size_t ib = 0; ib < r->nb; ib++) {
+    rows += r->br[ib].n;
+    iters += (size_t)r->br[ib].newton_iters;
+    failed += r->br[ib].failed_steps;
+  }
+  cJSON_AddNumberToObject(j, "rows", (double)rows);
+  cJSON_AddStringToObject(j, "par", a->par);
+  if (!a->is_nu)
+    cJSON_AddNumberToObject(j, "nu", a->nu);
+  cJSON *sp = cJSON_AddArrayToObject(j, "special_points");
+  for (size_t ib = 0; ib < r->nb; ib++) {
+    const cylstab_eqbranch *b = &r->br[ib];
+    for (size_t i = 0; i < b->n; i++) {
+      const cylstab_eq_point *pt = &b->pts[i];
+      if (!is_special(pt))
+        continue;
+      cJSON *o = cJSON_CreateObject();
+      cJSON_AddStringToObject(o, "label", pt->label);
+      cJSON_AddStringToObject(o, "type", cylstab_eq_point_type_name(pt->type));
+      cJSON_AddNumberToObject(o, a->par, pt->p);
+      cJSON *st = cJSON_AddArrayToObject(o, "state");
+      const double *x = cylstab_eqbranch_state(b, i);
+      for (size_t k = 0; k < b->n_state; k++)
+        cJSON_AddItemToArray(st, cJSON_CreateNumber(x[k]));
+      cJSON_AddNumberToObject(o, "n_unstable", pt->n_unstable);
+      cJSON_AddBoolToObject(o, "located", pt->located);
+      if (pt->type == CYLSTAB_EQ_H) {
+        cJSON_AddNumberToObject(o, "omega", pt->omega);
+        if (isfinite(pt->l1))
+          cJSON_AddNumberToObject(o, "l1", pt->l1);
+        else
+          cJSON_AddNullToObject(o, "l1");
+      }
+      if (pt->note[0] != '\0')
+        cJSON_AddStringToObject(o, "note", pt->note);
+      cJSON_AddNumberToObject(o, "branch", (double)ib);
+      cJSON_AddItemToArray(sp, o);
+    }
+  }
+  cJSON *ends = cJSON_AddArrayToObject(j, "ends");
+  for (size_t ib = 0; ib < r->nb; ib++)
+    for (int k = 0; k < 2; k++) {
+      if (ib == 0 &&
+          ((k == 0 && a->direction > 0) || (k == 1 && a->direction < 0)))
+        continue;
+      cJSON *e = cJSON_CreateObject();
+      cJSON_AddNumberToObject(e, "branch", (double)ib);
+      cJSON_AddStringToObject(e, "direction", k == 0 ? "down" : "up");
+      cJSON_AddBoolToObject(e, "ok", r->br[ib].end_status[k] >= 0);
+      cJSON_AddStringToObject(e, "reason", r->br[ib].end_reason[k]);
+      cJSON_AddItemToArray(ends, e);
+    }
+  cJSON_AddNumberToObject(j, "points", (double)rows);
+  cJSON_AddNumberToObject(j, "newton_iters", (double)iters);
+  cJSON_AddNumberToObject(j, "failed_steps", (double)failed);
+  return j;
+}
+
+static void eq_text(const eq_args *a, const eq_result *r) {
+  size_t rows = 0;
+  long iters = 0;
+  for (size_t ib = 0; ib < r->nb; ib++) {
+    const cylstab_eqbranch *b = &r->br[ib];
+    rows += b->n;
+    iters += b->newton_iters;
+    for (size_t i = 0; i < b->n; i++) {
+      const cylstab_eq_point *pt = &b->pts[i];
+      if (!is_special(pt))
+        continue;
+      const double *x = cylstab_eqbranch_state(b, i);
+      printf("%-6s %s = %s  beta = %s  gamma = %s  n_unstable = %d", pt->label,
+             a->par, cli_n(pt->p).s, cli_n(x[CYLSTAB_BETA]).s,
+             cli_n(x[CYLSTAB_GAMMA]).s, pt->n_unstable);
+      if (pt->type == CYLSTAB_EQ_H)
+        printf("  omega = %s  l1 = %s", cli_n(pt->omega).s, cli_n(pt->l1).s);
+      if (r->nb > 1)
+        printf("  branch %zu", ib);
+      printf("%s\n", pt->located ? "" : "  (detected, not located)");
+    }
+  }
+  printf("%zu points on %zu branch%s, %ld Newton iterations\n", rows, r->nb,
+         r->nb > 1 ? "es" : "", iters);
+}
+
+static int eq_print(const cli_ctx *ctx, const eq_args *a, const eq_result *r) {
+  int rc = eq_write_csv(ctx, a, r);
+  if (rc != CLI_OK)
+    return rc;
+  if (ctx->json)
+    rc = cli_print_json(ctx, eq_json(a, r));
+  else
+    eq_text(a, r);
+  fflush(stdout);
+  for (size_t ib = 0; ib < r->nb; ib++)
+    for (int k = 0; k < 2; k++) {
+      const cylstab_eqbranch *b = &r->br[ib];
+      if (b->end_reason[k][0] == '\0')
+        continue;
+      if (b->end_status[k] < 0)
+        rc = cli_error(ctx, CLI_FAIL,
+                       "branch %zu %s: %s (%s written up to there)", ib,
+                       k == 0 ? "down" : "up", b->end_reason[k], a->out_path);
+      else if (b->end_status[k] != CYLSTAB_OK)
+        cli_error(ctx, CLI_OK, "note: branch %zu %s: %s", ib,
+                  k == 0 ? "down" : "up", b->end_reason[k]);
+    }
+  return rc;
+}
+
+int cli_cmd_continue_eq(int argc, char **argv, const char *help) {
+  cli_ctx ctx;
+  cli_init(&ctx, "continue", argc);
+  eq_args a;
+  memset(&a, 0, sizeof a);
+  eq_result r;
+  memset(&r, 0, sizeof r);
+  int rc = eq_parse(&ctx, argc, argv, help, &a);
+  if (rc == CLI_OK)
+    rc = eq_run(&ctx, &a, &r);
+  if (rc == CLI_OK)
+    rc = eq_print(&ctx, &a, &r);
+  for (size_t ib = 0; ib < r.nb; ib++)
+    cylstab_eqbranch_free(&r.br[ib]);
+  free(r.pm);
+  return cli_finish(&ctx, rc);
+}
