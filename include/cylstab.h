@@ -34,6 +34,7 @@
 #include "cylstab/core/newton.h"
 #include "cylstab/core/ode.h"
 #include "cylstab/core/periodic.h"
+#include "cylstab/core/plugin.h"
 #include "cylstab/core/rk4.h"
 #include "cylstab/core/spectrum.h"
 
