@@ -15,6 +15,9 @@
 #    l1 agree with the closed forms;
 #  - the Python package imports from the stage (PYTHONPATH) and computes
 #    with the staged library;
+#  - examples/*_plugin.c build into shared objects with `pkg-config
+#    --cflags cylstab` alone, and the installed tool runs the Brusselator's
+#    (--model): its Hopf point at B = 2;
 #  - `make uninstall` removes every file it installed, and says nothing of
 #    an error (no "Error ... (ignored)" for a folder left in place).
 set -u
@@ -105,6 +108,18 @@ if make --no-print-directory -s -C examples OUT="$out" CC="${CC:-cc}" \
     *) fail "the example does not run with the staged libcylstab.so" ;;
   esac
   "$out/brusselator" || fail "examples/brusselator exited with status $?"
+  # the plugins, built with the headers alone, run by the installed tool:
+  # the Brusselator's Hopf point at B = 1 + A^2 = 2
+  if "$stage$prefix/bin/cylstab" continue --of equilibrium \
+       --model "$out/brusselator_plugin.so" --par B --range 1:3 --par0 1 \
+       --y0 1,1 --out "$out/brusselator_plugin.csv" >/dev/null; then
+    awk -F, '$5 == "H1" { h = $1 } END { d = h - 2; if (d < 0) d = -d
+      exit !(h != "" && d < 1e-8) }' "$out/brusselator_plugin.csv" ||
+      fail "the Brusselator plugin's H1 is not at B = 2"
+  else
+    fail "cylstab continue --model brusselator_plugin.so failed"
+  fi
+  [ -f "$out/bautin_plugin.so" ] || fail "examples/bautin_plugin.so not built"
 else
   fail "examples/brusselator.c does not build against the installed tree"
 fi

@@ -156,6 +156,16 @@ int cli_parse(cli_ctx *ctx, int argc, char **argv, const cli_opt *opts,
 int cli_parse_status(cli_ctx *ctx, int argc, char **argv, const cli_opt *opts,
                      const char *help);
 
+/* --model FILE: the plugin at path loaded into *out (close with
+ * cylstab_plugin_close) and every --set NAME=V naming one of its
+ * parameters applied to it and taken out of ctx's list (the rest are for
+ * cli_load_params). A plugin that cannot be loaded, lacks the symbol or
+ * describes itself inconsistently, or a bad value: CLI_USAGE, the message
+ * naming the file and the reason. */
+struct cylstab_plugin_model; /* cylstab/core/plugin.h */
+int cli_plugin_load(cli_ctx *ctx, const char *path,
+                    struct cylstab_plugin_model **out);
+
 /* cylstab_model_init from ctx->params; prints the error. Returns a CLI
  * exit code. */
 int cli_model_init(const cli_ctx *ctx, cylstab_model *model);

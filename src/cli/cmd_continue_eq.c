@@ -5,26 +5,101 @@
 #include "continue_impl.h"
 
 #include "cylstab/core/eqcont.h"
+#include "cylstab/core/plugin.h"
 #include "cylstab/cylinder/parmodel.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-const char *const cli_continue_eq_help = CLI_CONTINUE_EQ_HELP;
+/* The part of `cylstab continue --help` about --of equilibrium. */
+const char *const cli_continue_eq_help =
+    "\nBranches of equilibria:\n"
+    "       cylstab continue --of equilibrium --par KEY --range A:B\n"
+    "                        [--nu X | --velocity V] [--par0 Q] [--y0 LIST]\n"
+    "                        [--direction both|up|down] [--switch] --out "
+    "FILE.csv\n"
+    "                        [--model FILE.so] [--json] [--params FILE] "
+    "[--set K=V]...\n\n"
+    "Continue the branch of equilibria through the one at KEY = Q (the "
+    "trivial\n"
+    "state gamma = beta = 0, or --y0 refined by Newton) by pseudo-arclength "
+    "in\n"
+    "(state, KEY) to the ends of A:B (the steps cont_ds within "
+    "[cont_ds_min,\n"
+    "cont_ds_max] in the units of KEY and the state, Newton to eq_tol in at "
+    "most\n"
+    "eq_max_iter iterations), and detect and locate (to cont_locate_tol in "
+    "arclength)\n"
+    "LP (a fold: a real eigenvalue through 0, KEY turning), BP (a branch "
+    "point:\n"
+    "the Jacobian singular without a fold, where another branch crosses) and "
+    "H (a\n"
+    "complex pair through the imaginary axis, with omega and l1).\n\n"
+    "  --of equilibrium  branches of equilibria (--of cycle: the periodic "
+    "orbits\n"
+    "                    above, the default)\n"
+    "  --par KEY         nu or a numeric key of `cylstab params` (mys, delta, "
+    "mu,\n"
+    "                    Jy, R1, ...); for a KEY other than nu at the speed "
+    "--nu X\n"
+    "  --range A:B       the range of KEY\n"
+    "  --par0 Q          the start KEY = Q (default: its value in the "
+    "parameters;\n"
+    "                    required for nu)\n"
+    "  --y0 LIST         a guess of the starting equilibrium (6 numbers), "
+    "refined\n"
+    "                    by Newton at KEY = Q (default: the trivial one)\n"
+    "  --direction D     both, up or down: the start tangent oriented with "
+    "KEY\n"
+    "                    increasing, reversed, or both (default)\n"
+    "  --model FILE.so   a model of one's own instead of the cylinder: a\n"
+    "                    shared object exporting cylstab_plugin_get\n"
+    "                    (docs/library.md); --par NAME and --set NAME=V are "
+    "its\n"
+    "                    parameters, --y0 its state (default the origin), "
+    "the CSV\n"
+    "                    columns its state names; --nu and --velocity do "
+    "not apply\n"
+    "  --switch          also continue the other branch through every located "
+    "BP\n"
+    "                    (both ways from it; branch 1, 2, ... in the file)\n"
+    "  --out FILE        CSV, one row per point in branch order: KEY,theta,"
+    "dtheta,\n"
+    "                    gamma,dgamma,beta,dbeta,n_unstable,label,located,"
+    "residual,\n"
+    "                    branch (n_unstable: eigenvalues with Re > 0; label "
+    "START,\n"
+    "                    EP1.. (range end), MX1.. (stopped), LP1.., BP1.., "
+    "H1..\n"
+    "                    or empty; branch 0 the one started, k the k-th "
+    "switched)\n"
+    "  --json            {\"file\", \"rows\", \"par\", \"nu\" or \"model\", "
+    "\"special_points\":\n"
+    "                    [{\"label\", \"type\", KEY, \"state\", "
+    "\"n_unstable\", \"located\",\n"
+    "                    \"omega\", \"l1\" (H), \"branch\"}], \"ends\": "
+    "[{\"branch\",\n"
+    "                    \"direction\", \"ok\", \"reason\"}], \"points\", "
+    "\"newton_iters\",\n"
+    "                    \"failed_steps\"}\n"
+    "A branch that stops before the range ends is written up to there and "
+    "reported\nas a failure (exit code 1).\n";
 
 /* Most branches switched onto from the BPs of the first. */
 #define MAX_SWITCHED 8
 
 typedef struct eq_args {
-  const char *par, *out_path;
+  const char *par, *out_path, *model_path;
   int is_nu;       /* --par nu */
   int direction;   /* 0 both, 1 up, -1 down */
   int do_switch;   /* --switch */
   double a, b, p0; /* range and start of KEY */
   double nu;       /* the fixed speed (KEY not nu) */
   int y0_given;
-  double y0[CYLSTAB_NSTATE];
+  double y0[CYLSTAB_PLUGIN_MAX_N];
+  cylstab_plugin_model *plug; /* --model FILE */
+  size_t ipar;                /* its parameter --par */
 } eq_args;
 
 typedef struct eq_result {
@@ -34,6 +109,46 @@ typedef struct eq_result {
   size_t nb;
   cylstab_eqbranch br[1 + MAX_SWITCHED];
 } eq_result;
+
+/* --model FILE: --par NAME of the plugin, --range, --par0, --y0 of its
+ * dimension (default the origin); the flow speed does not apply. */
+static int eq_parse_plugin(cli_ctx *ctx, eq_args *a, const char *nu_arg,
+                           const char *vel_arg, const char *range_arg,
+                           const char *par0_arg, const char *y0_arg) {
+  const cylstab_plugin *pl = a->plug->pl;
+  if (nu_arg != NULL || vel_arg != NULL)
+    return cli_error(ctx, CLI_USAGE,
+                     "%s: the flow speed does not apply to --model %s (the "
+                     "model %s has parameters of its own: --set NAME=V)",
+                     nu_arg != NULL ? "--nu" : "--velocity", a->model_path,
+                     pl->name);
+  cylstab_diag diag;
+  cylstab_diag_clear(&diag);
+  if (cylstab_plugin_par_index(a->plug, a->par, &a->ipar, &diag) != CYLSTAB_OK)
+    return cli_error(ctx, CLI_USAGE, "--par %s: %s", a->par, diag.message);
+  int rc = cli_parse_interval(ctx, "--range", range_arg, 0, &a->a, &a->b,
+                              "expected A:B (the step is adaptive: cont_ds, "
+                              "cont_ds_min, cont_ds_max)");
+  if (rc != CLI_OK)
+    return rc;
+  a->p0 = a->plug->par[a->ipar];
+  if (par0_arg != NULL &&
+      (rc = cli_parse_double(ctx, "--par0", par0_arg, &a->p0)) != CLI_OK)
+    return rc;
+  if (!(a->p0 >= a->a && a->p0 <= a->b))
+    return cli_error(
+        ctx, CLI_USAGE, "the start %s = %s lies outside --range %s%s", a->par,
+        cli_n(a->p0).s, range_arg, par0_arg == NULL ? " (give --par0 Q)" : "");
+  a->y0_given = y0_arg != NULL;
+  memset(a->y0, 0, sizeof a->y0);
+  if (y0_arg != NULL &&
+      (rc = cli_parse_vector(ctx, "--y0", y0_arg, pl->n, a->y0)) != CLI_OK)
+    return rc;
+  if ((rc = cli_require(ctx, a->out_path, "--out FILE.csv is required")) !=
+      CLI_OK)
+    return rc;
+  return cli_check_out(ctx, a->out_path);
+}
 
 static int eq_parse(cli_ctx *ctx, int argc, char **argv, const char *help,
                     eq_args *a) {
@@ -50,10 +165,16 @@ static int eq_parse(cli_ctx *ctx, int argc, char **argv, const char *help,
       CLI_ARG("direction", &dir_arg),
       CLI_FLAG("switch", &a->do_switch),
       CLI_ARG("out", &a->out_path),
+      CLI_ARG("model", &a->model_path),
       CLI_OPTS_END,
   };
-  int rc = cli_parse_status(ctx, argc, argv, opts, help);
-  if (rc != CLI_OK)
+  int rc = CLI_OK;
+  if (cli_parse_options(ctx, argc, argv, opts, help, &rc))
+    return rc == CLI_OK ? CLI_STOP : rc;
+  if (a->model_path != NULL &&
+      (rc = cli_plugin_load(ctx, a->model_path, &a->plug)) != CLI_OK)
+    return rc;
+  if ((rc = cli_load_params(ctx)) != CLI_OK)
     return rc;
   if (dir_arg == NULL || strcmp(dir_arg, "both") == 0)
     a->direction = 0;
@@ -73,9 +194,12 @@ static int eq_parse(cli_ctx *ctx, int argc, char **argv, const char *help,
                      "--par %s needs --range A:B (the range "
                      "of %s)",
                      a->par, a->par);
-  a->is_nu = strcmp(a->par, "nu") == 0;
   cylstab_diag diag;
   cylstab_diag_clear(&diag);
+  if (a->plug != NULL)
+    return eq_parse_plugin(ctx, a, nu_arg, vel_arg, range_arg, par0_arg,
+                           y0_arg);
+  a->is_nu = strcmp(a->par, "nu") == 0;
   if (a->is_nu) {
     if (nu_arg != NULL || vel_arg != NULL)
       return cli_error(ctx, CLI_USAGE,
@@ -139,6 +263,12 @@ static int eq_setup(const cli_ctx *ctx, const eq_args *a, eq_result *r,
   cylstab_diag diag;
   cylstab_diag_clear(&diag);
   int st;
+  if (a->plug != NULL) {
+    a->plug->par[a->ipar] = a->p0;
+    cylstab_plugin_ode(a->plug, a->ipar, &r->ode);
+    memcpy(x0, a->y0, a->plug->pl->n * sizeof *x0);
+    return CLI_OK;
+  }
   if (a->is_nu) {
     int rc = cli_model_init(ctx, &r->model);
     if (rc != CLI_OK)
@@ -163,7 +293,7 @@ static int eq_setup(const cli_ctx *ctx, const eq_args *a, eq_result *r,
 }
 
 static int eq_run(const cli_ctx *ctx, const eq_args *a, eq_result *r) {
-  double x0[CYLSTAB_NSTATE];
+  double x0[CYLSTAB_PLUGIN_MAX_N];
   int rc = eq_setup(ctx, a, r, x0);
   if (rc != CLI_OK)
     return rc;
@@ -214,7 +344,7 @@ static int eq_write_csv(const cli_ctx *ctx, const eq_args *a,
   cli_csv_begin(&c, out.f);
   cli_csv_str(&c, a->par);
   for (size_t k = 0; k < n; k++)
-    cli_csv_str(&c, cylstab_model_state_names[k]);
+    cli_csv_str(&c, r->ode.names[k]);
   cli_csv_str(&c, "n_unstable");
   cli_csv_str(&c, "label");
   cli_csv_str(&c, "located");
@@ -256,7 +386,9 @@ static cJSON *eq_json(const eq_args *a, const eq_result *r) {
   }
   cJSON_AddNumberToObject(j, "rows", (double)rows);
   cJSON_AddStringToObject(j, "par", a->par);
-  if (!a->is_nu)
+  if (a->plug != NULL)
+    cJSON_AddStringToObject(j, "model", a->plug->pl->name);
+  else if (!a->is_nu)
     cJSON_AddNumberToObject(j, "nu", a->nu);
   cJSON *sp = cJSON_AddArrayToObject(j, "special_points");
   for (size_t ib = 0; ib < r->nb; ib++) {
@@ -319,9 +451,14 @@ static void eq_text(const eq_args *a, const eq_result *r) {
       if (!is_special(pt))
         continue;
       const double *x = cylstab_eqbranch_state(b, i);
-      printf("%-6s %s = %s  beta = %s  gamma = %s  n_unstable = %d", pt->label,
-             a->par, cli_n(pt->p).s, cli_n(x[CYLSTAB_BETA]).s,
-             cli_n(x[CYLSTAB_GAMMA]).s, pt->n_unstable);
+      printf("%-6s %s = %s", pt->label, a->par, cli_n(pt->p).s);
+      if (a->plug == NULL)
+        printf("  beta = %s  gamma = %s", cli_n(x[CYLSTAB_BETA]).s,
+               cli_n(x[CYLSTAB_GAMMA]).s);
+      else
+        for (size_t k = 0; k < b->n_state && k < 6; k++)
+          printf("  %s = %s", r->ode.names[k], cli_n(x[k]).s);
+      printf("  n_unstable = %d", pt->n_unstable);
       if (pt->type == CYLSTAB_EQ_H)
         printf("  omega = %s  l1 = %s", cli_n(pt->omega).s, cli_n(pt->l1).s);
       if (r->nb > 1)
@@ -373,5 +510,6 @@ int cli_cmd_continue_eq(int argc, char **argv, const char *help) {
   for (size_t ib = 0; ib < r.nb; ib++)
     cylstab_eqbranch_free(&r.br[ib]);
   free(r.pm);
+  cylstab_plugin_close(a.plug);
   return cli_finish(&ctx, rc);
 }
