@@ -5,7 +5,8 @@
  * Hopf normal form x' = a x - y - x (x^2 + y^2), y' = x + a y - y (x^2 +
  * y^2) (H at a = 0, omega 1, l1 = -2 in hopf.h's normalization; l1 < 0);
  * plugins that cannot be used refused with exit code 2 naming the file
- * and the reason.
+ * and the reason; `hopf --model` on examples/bautin_plugin.c on both
+ * sides of its GH point.
  *
  * Tolerances as tests/core/test_eqcont.c: location to 1e-8 in arclength
  * with |dp/ds| <= 1 (BP, H within 1e-8 in the parameter; a fold, quadratic
@@ -216,6 +217,52 @@ static void bad_plugins_should_be_refused_naming_the_file(void **state) {
   }
 }
 
+/* hopf --model on the shipped example examples/bautin_plugin.c (built
+ * here as examples/Makefile builds it, against include/): the Hopf point
+ * of the origin at beta1 = 0 (Brent to hopf_tol = 1e-10) with omega 1 and
+ * l1 = 2 beta2 (hopf.h's normalization; the cubic's differences exact to
+ * ~1e-5 relative with the quintic term, asked to 1e-4 relative), its sign
+ * that of beta2: the two sides of the GH point. */
+static void bautin_example_should_change_criticality_with_beta2(void **state) {
+  (void)state;
+  char so[256], cmd[1024];
+  snprintf(so, sizeof so, "%s/bautin_plugin.so", C.dir);
+  const char *cc = getenv("CC");
+  snprintf(cmd, sizeof cmd,
+           "%s -std=c11 -Wall -Wextra -Wpedantic -Werror -shared -fPIC "
+           "-Iinclude examples/bautin_plugin.c -o %s",
+           cc != NULL && cc[0] != '\0' ? cc : "cc", so);
+  assert_int_equal(system(cmd), 0);
+  const double beta2[2] = {0.5, -0.5};
+  for (int k = 0; k < 2; k++) {
+    assert_int_equal(support_cli_run(&C,
+                                     "hopf --model %s --par beta1 --range "
+                                     "-1:1 --set beta2=%g --json",
+                                     so, beta2[k]),
+                     0);
+    cJSON *j = cJSON_Parse(C.out);
+    assert_non_null(j);
+    assert_int_equal(cJSON_GetArraySize(j), 1);
+    const cJSON *h = cJSON_GetArrayItem(j, 0);
+    assert_true(fabs(support_json_num(h, "beta1")) < 1e-10);
+    assert_true(fabs(support_json_num(h, "omega") - 1.0) < 1e-9);
+    double l1 = support_json_num(h, "l1");
+    assert_true(fabs(l1 - 2.0 * beta2[k]) < 1e-4 * fabs(2.0 * beta2[k]));
+    assert_string_equal(cJSON_GetObjectItem(h, "criticality")->valuestring,
+                        beta2[k] > 0 ? "subcritical" : "supercritical");
+    cJSON_Delete(j);
+  }
+  /* the flow speed is the cylinder's */
+  assert_int_equal(
+      support_cli_run(&C, "hopf --model %s --par beta1 --range -1:1 --nu 2",
+                      so),
+      2);
+  assert_non_null(strstr(C.err, "does not apply"));
+  assert_int_equal(
+      support_cli_run(&C, "hopf --model %s --par gamma --range -1:1", so), 2);
+  assert_non_null(strstr(C.err, "beta1, beta2"));
+}
+
 static int setup(void **state) {
   (void)state;
   support_cli_init(&C);
@@ -234,6 +281,7 @@ int main(void) {
       cmocka_unit_test(pitchfork_plugin_should_have_its_bp_at_zero),
       cmocka_unit_test(hopf_plugin_should_have_omega_one_and_l1_negative),
       cmocka_unit_test(bad_plugins_should_be_refused_naming_the_file),
+      cmocka_unit_test(bautin_example_should_change_criticality_with_beta2),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

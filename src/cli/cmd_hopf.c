@@ -1,5 +1,6 @@
 /* cylstab hopf: the Hopf points of the trivial equilibrium along nu. */
 #include "cli.h"
+#include "hopf_impl.h"
 #include "verbs.h"
 
 #include "cylstab/cylinder/parmodel.h"
@@ -14,7 +15,10 @@ static const char *help =
     "usage: cylstab hopf [--nu A:B[:STEP] | --velocity A:B[:STEP]] [--json]\n"
     "                    [--params FILE] [--set K=V]...\n"
     "       cylstab hopf --par KEY --range A:B[:STEP] (--nu X | --velocity V)\n"
-    "                    [--json] [--params FILE] [--set K=V]...\n\n"
+    "                    [--json] [--params FILE] [--set K=V]...\n"
+    "       cylstab hopf --model FILE.so --par NAME --range A:B[:STEP] "
+    "[--y0 LIST]\n"
+    "                    [--json] [--set NAME=V]...\n\n"
     "Hopf points of the trivial equilibrium (gamma = beta = 0) for nu in "
     "[A, B]:\n"
     "eigenvalues on a grid of step STEP (default hopf_step = 0.005), every\n"
@@ -58,6 +62,18 @@ static const char *help =
     "(secondary and\n"
     "                    hurwitz_sign_change as true/false) instead of the "
     "CSV\n"
+    "  --model FILE.so   a model of one's own (docs/library.md section 6): "
+    "the Hopf\n"
+    "                    points of its equilibrium near --y0 (default the "
+    "origin),\n"
+    "                    followed by Newton along its parameter --par NAME "
+    "over\n"
+    "                    --range; --set NAME=V sets its parameters; the "
+    "columns\n"
+    "                    NAME,omega,dre_dNAME,secondary,l1,criticality,\n"
+    "                    hurwitz_sign_change (JSON: also the state); --nu "
+    "and\n"
+    "                    --velocity do not apply\n"
     "Progress goes to standard error when it is a terminal.\n" CLI_COMMON_HELP;
 
 enum { MAX_HOPF = 256 };
@@ -298,7 +314,17 @@ static int hopf_print(const cli_ctx *ctx, const hopf_args *a,
   return CLI_OK;
 }
 
+/* --model among the arguments. */
+static int wants_model(int argc, char **argv) {
+  for (int i = 1; i < argc; i++)
+    if (strcmp(argv[i], "--model") == 0 || strncmp(argv[i], "--model=", 8) == 0)
+      return 1;
+  return 0;
+}
+
 int cli_cmd_hopf(int argc, char **argv) {
+  if (wants_model(argc, argv))
+    return cli_cmd_hopf_model(argc, argv, help);
   cli_ctx ctx;
   cli_init(&ctx, "hopf", argc);
   hopf_args a;
