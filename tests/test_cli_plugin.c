@@ -6,7 +6,8 @@
  * y^2) (H at a = 0, omega 1, l1 = -2 in hopf.h's normalization; l1 < 0);
  * plugins that cannot be used refused with exit code 2 naming the file
  * and the reason; `hopf --model` on examples/bautin_plugin.c on both
- * sides of its GH point.
+ * sides of its GH point; `simulate --model` against the normal form's
+ * closed-form solution.
  *
  * Tolerances as tests/core/test_eqcont.c: location to 1e-8 in arclength
  * with |dp/ds| <= 1 (BP, H within 1e-8 in the parameter; a fold, quadratic
@@ -180,6 +181,28 @@ static void hopf_plugin_should_have_omega_one_and_l1_negative(void **state) {
   cJSON_Delete(root);
   assert_null(special(&root, "H2")); /* one Hopf point only */
   cJSON_Delete(root);
+
+  /* simulate --model: r' = a r - r^3, theta' = 1, so from (r0, 0)
+   * 1/r^2 = 1/a + (1/r0^2 - 1/a) e^(-2 a t) and theta = t; at a = -0.3,
+   * r0 = 0.5, t = 5 against CVODE at the default rtol 1e-8, atol 1e-10
+   * (4e-10 measured; the global error of a few hundred steps at rtol 1e-8
+   * stays well inside 1e-7, asked) */
+  assert_int_equal(support_cli_run(&C,
+                                   "simulate --model %s --set a=-0.3 --y0 "
+                                   "0.5,0 --t-end 5 --dt-out 1 --out %s "
+                                   "--json",
+                                   so_copy, support_cli_path(&C, "s.csv")),
+                   0);
+  cJSON *j = cJSON_Parse(C.out);
+  assert_non_null(j);
+  const cJSON *fs = cJSON_GetObjectItem(j, "final_state");
+  double a = -0.3, r0 = 0.5, t = 5.0;
+  double r =
+      1.0 / sqrt(1.0 / a + (1.0 / (r0 * r0) - 1.0 / a) * exp(-2 * a * t));
+  assert_true(fabs(support_json_num(fs, "x") - r * cos(t)) < 1e-7);
+  assert_true(fabs(support_json_num(fs, "y") - r * sin(t)) < 1e-7);
+  assert_int_equal((int)support_json_num(j, "rows"), 6);
+  cJSON_Delete(j);
 }
 
 static void bad_plugins_should_be_refused_naming_the_file(void **state) {

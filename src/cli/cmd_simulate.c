@@ -20,7 +20,10 @@ static const char *help =
     "                        [--params FILE] [--set K=V]...\n"
     "       cylstab simulate --format gy521 ...   (a GY-521 gyroscope "
     "record;\n"
-    "                        `cylstab simulate --format gy521 --help`)\n\n"
+    "                        `cylstab simulate --format gy521 --help`)\n"
+    "       cylstab simulate --model FILE.so --y0 LIST --t-end T --out "
+    "FILE.csv\n"
+    "                        [--dt-out H] [--set NAME=V]... [--json]\n\n"
     "Integrate the equations of motion (system 10, or with --set "
     "model=large the\n"
     "large-angle model) from tau = 0 to T with CVODE and write a CSV with "
@@ -49,6 +52,15 @@ static const char *help =
     "                    Default start: system (10) the state all zero but\n"
     "                    beta = 0.01; model = large the Euler angles all zero\n"
     "                    but psi = 0.01, all rates zero (no yaw spin)\n"
+    "  --model FILE.so   a model of one's own (docs/library.md section 6): "
+    "its\n"
+    "                    state from --y0 (its n numbers, required), "
+    "--set NAME=V its\n"
+    "                    parameters; columns t and its state names; no "
+    "divergence\n"
+    "                    bound; --json {\"file\", \"rows\", \"model\", "
+    "\"t_end\",\n"
+    "                    \"final_state\"}; --nu, --velocity do not apply\n"
     "  --format F        csv (default) or gy521 (a record of the paper's "
     "gyroscope)\n"
     "  --out FILE        output CSV ('-' for standard output; not with "
@@ -262,9 +274,19 @@ static int wants_gy521(int argc, char **argv) {
   return 0;
 }
 
+/* --model among the arguments. */
+static int wants_model(int argc, char **argv) {
+  for (int i = 1; i < argc; i++)
+    if (strcmp(argv[i], "--model") == 0 || strncmp(argv[i], "--model=", 8) == 0)
+      return 1;
+  return 0;
+}
+
 int cli_cmd_simulate(int argc, char **argv) {
   if (wants_gy521(argc, argv))
     return cli_simulate_gy521(argc, argv);
+  if (wants_model(argc, argv))
+    return cli_simulate_model(argc, argv, help);
   cli_ctx ctx;
   cli_init(&ctx, "simulate", argc);
   simulate_args a;
