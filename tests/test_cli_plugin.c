@@ -7,7 +7,8 @@
  * plugins that cannot be used refused with exit code 2 naming the file
  * and the reason; `hopf --model` on examples/bautin_plugin.c on both
  * sides of its GH point; `simulate --model` against the normal form's
- * closed-form solution.
+ * closed-form solution; `equilibria` and `stability --model` on
+ * examples/brusselator_plugin.c.
  *
  * Tolerances as tests/core/test_eqcont.c: location to 1e-8 in arclength
  * with |dp/ds| <= 1 (BP, H within 1e-8 in the parameter; a fold, quadratic
@@ -286,6 +287,67 @@ static void bautin_example_should_change_criticality_with_beta2(void **state) {
   assert_non_null(strstr(C.err, "beta1, beta2"));
 }
 
+/* equilibria and stability --model on the shipped example
+ * examples/brusselator_plugin.c: the one equilibrium (A, B / A) from any
+ * start, and at A = 1 the eigenvalues of J = [[B - 1, 1], [-B, -1]],
+ * (B - 2) / 2 +- i sqrt(1 - (B - 2)^2 / 4): stable for B = 1.5, two
+ * unstable for B = 2.5 (to 1e-12: LAPACK on a 2 x 2 matrix of O(1)). */
+static void
+brusselator_example_should_have_its_equilibrium_and_spectrum(void **state) {
+  (void)state;
+  char so[256], cmd[1024];
+  snprintf(so, sizeof so, "%s/brusselator_plugin.so", C.dir);
+  const char *cc = getenv("CC");
+  snprintf(cmd, sizeof cmd,
+           "%s -std=c11 -Wall -Wextra -Wpedantic -Werror -shared -fPIC "
+           "-Iinclude examples/brusselator_plugin.c -o %s",
+           cc != NULL && cc[0] != '\0' ? cc : "cc", so);
+  assert_int_equal(system(cmd), 0);
+  assert_int_equal(support_cli_run(&C,
+                                   "equilibria --model %s --set A=2 --set "
+                                   "B=3 --y0 1,1 --y0 0.5,4 --y0 3,0.1 "
+                                   "--json",
+                                   so),
+                   0);
+  cJSON *j = cJSON_Parse(C.out);
+  assert_non_null(j);
+  const cJSON *eqs = cJSON_GetObjectItem(j, "equilibria");
+  assert_int_equal(cJSON_GetArraySize(eqs), 1);
+  const cJSON *e = cJSON_GetArrayItem(eqs, 0);
+  assert_true(fabs(support_json_num(e, "x") - 2.0) < 1e-12);
+  assert_true(fabs(support_json_num(e, "y") - 1.5) < 1e-12);
+  assert_int_equal((int)support_json_num(e, "starts"), 3);
+  cJSON_Delete(j);
+  const double B[2] = {1.5, 2.5};
+  for (int k = 0; k < 2; k++) {
+    assert_int_equal(support_cli_run(&C,
+                                     "stability --model %s --set B=%g --y0 "
+                                     "1,1 --json",
+                                     so, B[k]),
+                     0);
+    j = cJSON_Parse(C.out);
+    assert_non_null(j);
+    double re = (B[k] - 2.0) / 2.0, im = sqrt(1.0 - re * re);
+    const cJSON *ev = cJSON_GetObjectItem(j, "eigenvalues");
+    assert_int_equal(cJSON_GetArraySize(ev), 2);
+    for (int i = 0; i < 2; i++) {
+      const cJSON *pair = cJSON_GetArrayItem(ev, i);
+      assert_true(fabs(cJSON_GetArrayItem(pair, 0)->valuedouble - re) < 1e-12);
+      assert_true(fabs(fabs(cJSON_GetArrayItem(pair, 1)->valuedouble) - im) <
+                  1e-12);
+    }
+    int nu = B[k] > 2.0 ? 2 : 0;
+    assert_int_equal((int)support_json_num(j, "n_unstable"), nu);
+    assert_int_equal((int)support_json_num(j, "routh_sign_changes"), nu);
+    assert_true(cJSON_IsBool(cJSON_GetObjectItem(j, "stable")));
+    assert_int_equal(cJSON_IsTrue(cJSON_GetObjectItem(j, "stable")), nu == 0);
+    cJSON_Delete(j);
+  }
+  assert_int_equal(
+      support_cli_run(&C, "stability --model %s --y0 1,1 --velocity 3", so), 2);
+  assert_non_null(strstr(C.err, "does not apply"));
+}
+
 static int setup(void **state) {
   (void)state;
   support_cli_init(&C);
@@ -305,6 +367,8 @@ int main(void) {
       cmocka_unit_test(hopf_plugin_should_have_omega_one_and_l1_negative),
       cmocka_unit_test(bad_plugins_should_be_refused_naming_the_file),
       cmocka_unit_test(bautin_example_should_change_criticality_with_beta2),
+      cmocka_unit_test(
+          brusselator_example_should_have_its_equilibrium_and_spectrum),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -165,6 +165,8 @@ int cli_parse_status(cli_ctx *ctx, int argc, char **argv, const cli_opt *opts,
 struct cylstab_plugin_model; /* cylstab/core/plugin.h */
 int cli_plugin_load(cli_ctx *ctx, const char *path,
                     struct cylstab_plugin_model **out);
+/* 1 when --model (or --model=FILE) is among a verb's arguments. */
+int cli_wants_model(int argc, char **argv);
 
 /* cylstab_model_init from ctx->params; prints the error. Returns a CLI
  * exit code. */

@@ -39,3 +39,10 @@ int cli_plugin_load(cli_ctx *ctx, const char *path,
   ctx->n_sets = kept;
   return CLI_OK;
 }
+
+int cli_wants_model(int argc, char **argv) {
+  for (int i = 1; i < argc; i++)
+    if (strcmp(argv[i], "--model") == 0 || strncmp(argv[i], "--model=", 8) == 0)
+      return 1;
+  return 0;
+}

@@ -1,6 +1,7 @@
 /* cylstab equilibria: every equilibrium of system (10) at one speed, found
  * with KINSOL from a grid of sideslip starts, deduplicated. */
 #include "cli.h"
+#include "model_impl.h"
 #include "verbs.h"
 
 #include "cylstab/cylinder/equilibria.h"
@@ -12,6 +13,8 @@
 
 static const char *help =
     "usage: cylstab equilibria (--nu X | --velocity V) [--beta-range A:B]\n"
+    "       cylstab equilibria --model FILE.so [--y0 LIST]... [--set "
+    "NAME=V]...\n"
     "                          [--starts N] [--json] [--params FILE] "
     "[--set K=V]...\n\n"
     "Every equilibrium of the equations of motion (system 10, or the "
@@ -40,6 +43,15 @@ static const char *help =
     "                    dtheta, gamma, dgamma, beta, dbeta, residual, "
     "trivial,\n"
     "                    starts}]}\n"
+    "  --model FILE.so   a model of one's own (docs/library.md section 6) "
+    "instead:\n"
+    "                    Newton from each --y0 LIST (repeatable; default the "
+    "origin),\n"
+    "                    --set NAME=V its parameters; columns its state "
+    "names,\n"
+    "                    residual, starts (JSON: {\"model\", \"starts\", "
+    "\"not_converged\",\n"
+    "                    \"equilibria\"}); --nu, --velocity do not apply\n"
     "Tolerances: eq_tol (accepted residual), eq_max_iter, eq_dedup_tol "
     "([solver]).\n" CLI_COMMON_HELP;
 
@@ -158,6 +170,8 @@ static int equilibria_print(const cli_ctx *ctx, const equilibria_args *a,
 }
 
 int cli_cmd_equilibria(int argc, char **argv) {
+  if (cli_wants_model(argc, argv))
+    return cli_equilibria_model(argc, argv, help);
   cli_ctx ctx;
   cli_init(&ctx, "equilibria", argc);
   equilibria_args a;

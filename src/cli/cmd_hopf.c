@@ -314,16 +314,8 @@ static int hopf_print(const cli_ctx *ctx, const hopf_args *a,
   return CLI_OK;
 }
 
-/* --model among the arguments. */
-static int wants_model(int argc, char **argv) {
-  for (int i = 1; i < argc; i++)
-    if (strcmp(argv[i], "--model") == 0 || strncmp(argv[i], "--model=", 8) == 0)
-      return 1;
-  return 0;
-}
-
 int cli_cmd_hopf(int argc, char **argv) {
-  if (wants_model(argc, argv))
+  if (cli_wants_model(argc, argv))
     return cli_cmd_hopf_model(argc, argv, help);
   cli_ctx ctx;
   cli_init(&ctx, "hopf", argc);

@@ -274,18 +274,10 @@ static int wants_gy521(int argc, char **argv) {
   return 0;
 }
 
-/* --model among the arguments. */
-static int wants_model(int argc, char **argv) {
-  for (int i = 1; i < argc; i++)
-    if (strcmp(argv[i], "--model") == 0 || strncmp(argv[i], "--model=", 8) == 0)
-      return 1;
-  return 0;
-}
-
 int cli_cmd_simulate(int argc, char **argv) {
   if (wants_gy521(argc, argv))
     return cli_simulate_gy521(argc, argv);
-  if (wants_model(argc, argv))
+  if (cli_wants_model(argc, argv))
     return cli_simulate_model(argc, argv, help);
   cli_ctx ctx;
   cli_init(&ctx, "simulate", argc);

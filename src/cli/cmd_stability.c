@@ -1,6 +1,7 @@
 /* cylstab stability: the engineer's query at one speed — eigenvalues by
  * mode, Routh-Hurwitz, the Hopf points around, and a verdict. */
 #include "cli.h"
+#include "model_impl.h"
 #include "verbs.h"
 
 #include "cylstab/cylinder/equilibria.h"
@@ -14,7 +15,9 @@
 static const char *help =
     "usage: cylstab stability (--nu X | --velocity V) [--json]\n"
     "                         [--hopf-range A:B] [--params FILE] [--set "
-    "K=V]...\n\n"
+    "K=V]...\n"
+    "       cylstab stability --model FILE.so [--y0 LIST] [--set NAME=V]... "
+    "[--json]\n\n"
     "Linear stability of the trivial equilibrium (gamma = beta = 0, theta =\n"
     "-R nu^2 cxa(0)) at one speed, seen two ways side by side:\n"
     " - Routh-Hurwitz on the characteristic polynomial (computed from the\n"
@@ -41,6 +44,15 @@ static const char *help =
     "criticality, mode)\n"
     "  --hopf-range A:B  nu range searched for Hopf points, A < X < B\n"
     "                    (default min(0.05, X/2) : max(5, 2X))\n"
+    "  --model FILE.so   a model of one's own (docs/library.md section 6): "
+    "its\n"
+    "                    equilibrium by Newton from --y0 (default the "
+    "origin), the\n"
+    "                    eigenvalues, how many have Re > 0, the Routh-Hurwitz "
+    "count\n"
+    "                    (JSON: model, equilibrium, residual, eigenvalues as "
+    "[re, im],\n"
+    "                    n_unstable, routh_sign_changes, stable)\n"
     "Grid step hopf_step, refinement hopf_tol, Routh zero test "
     "routh_zero_tol\n"
     "([solver]).\n" CLI_COMMON_HELP;
@@ -278,6 +290,8 @@ static void stability_text(const stability_args *a,
 }
 
 int cli_cmd_stability(int argc, char **argv) {
+  if (cli_wants_model(argc, argv))
+    return cli_stability_model(argc, argv, help);
   cli_ctx ctx;
   cli_init(&ctx, "stability", argc);
   stability_args a;
