@@ -137,6 +137,23 @@ static void sideslip_fold_should_bound_the_equilibria_count(void **state) {
   assert_true(fabs(support_json_num(o, "mys") - lp) < 1e-8);
   cJSON_Delete(root);
   assert_true(lp > 160.3 && lp < 160.45);
+  /* every label but the branches' STARTs names one point of the run */
+  root = cJSON_Parse(C.out);
+  assert_non_null(root);
+  const cJSON *sp = cJSON_GetObjectItem(root, "special_points"), *p1, *p2;
+  int n_sp = 0;
+  cJSON_ArrayForEach(p1, sp) {
+    const char *l1 = cJSON_GetObjectItem(p1, "label")->valuestring;
+    n_sp++;
+    if (strcmp(l1, "START") == 0)
+      continue;
+    int same = 0;
+    cJSON_ArrayForEach(p2, sp) same +=
+        strcmp(cJSON_GetObjectItem(p2, "label")->valuestring, l1) == 0;
+    assert_int_equal(same, 1);
+  }
+  assert_int_equal(n_sp, 12); /* 3 EP, 2 START, BP, 2 LP, 4 H */
+  cJSON_Delete(root);
   assert_int_equal(equilibria_count(lp - 1e-3), 1);
   assert_int_equal(equilibria_count(lp + 1e-3), 5);
 

@@ -72,8 +72,9 @@ const char *const cli_continue_eq_help =
     "START,\n"
     "                    EP1.. (range end), MX1.. (stopped), LP1.., BP1.., "
     "H1..\n"
-    "                    or empty; branch 0 the one started, k the k-th "
-    "switched)\n"
+    "                    or empty, numbered over the run; branch 0 the one "
+    "started,\n"
+    "                    k the k-th switched)\n"
     "  --json            {\"file\", \"rows\", \"par\", \"nu\" or \"model\", "
     "\"special_points\":\n"
     "                    [{\"label\", \"type\", KEY, \"state\", "
@@ -292,6 +293,23 @@ static int eq_setup(const cli_ctx *ctx, const eq_args *a, eq_result *r,
   return CLI_OK;
 }
 
+/* The labels of the switched branches go on from those of the branches
+ * before them (LP1, LP2 on branch 1 after branch 0's LP1 become LP2, LP3),
+ * so that a label names one point of the run; each branch's own START
+ * stays. */
+static void relabel(eq_result *r) {
+  int count[CYLSTAB_EQ_H + 1] = {0};
+  for (size_t ib = 0; ib < r->nb; ib++)
+    for (size_t i = 0; i < r->br[ib].n; i++) {
+      cylstab_eq_point *pt = &r->br[ib].pts[i];
+      if (pt->type <= CYLSTAB_EQ_START || pt->type > CYLSTAB_EQ_H)
+        continue;
+      pt->ordinal = ++count[pt->type];
+      snprintf(pt->label, sizeof pt->label, "%s%d",
+               cylstab_eq_point_type_name(pt->type), pt->ordinal);
+    }
+}
+
 static int eq_run(const cli_ctx *ctx, const eq_args *a, eq_result *r) {
   double x0[CYLSTAB_PLUGIN_MAX_N];
   int rc = eq_setup(ctx, a, r, x0);
@@ -330,6 +348,7 @@ static int eq_run(const cli_ctx *ctx, const eq_args *a, eq_result *r) {
                        b0->pts[i].label, a->par, cli_n(b0->pts[i].p).s,
                        diag.message);
   }
+  relabel(r);
   return CLI_OK;
 }
 
