@@ -183,6 +183,40 @@ static void hopf_plugin_should_have_omega_one_and_l1_negative(void **state) {
   assert_null(special(&root, "H2")); /* one Hopf point only */
   cJSON_Delete(root);
 
+  /* continue --model --from hopf: the cycles born at a = 0 have radius
+   * sqrt(a) (x = sqrt(a) cos t) and period 2 pi; at the range end a = 0.5
+   * within the shooting's 1e-9 (measured 2e-12 in the amplitude, 4e-11
+   * in the period) */
+  assert_int_equal(support_cli_run(&C,
+                                   "continue --model %s --from hopf --par a "
+                                   "--range -0.5:0.5 --par0 0.1 --out %s "
+                                   "--json",
+                                   so_copy, support_cli_path(&C, "c.csv")),
+                   0);
+  root = cJSON_Parse(C.out);
+  assert_non_null(root);
+  int n_ep = 0, n_h = 0;
+  const cJSON *q;
+  cJSON_ArrayForEach(q, cJSON_GetObjectItem(root, "special_points")) {
+    const char *ty = cJSON_GetObjectItem(q, "type")->valuestring;
+    if (strcmp(ty, "H") == 0) {
+      n_h++;
+      assert_true(fabs(support_json_num(q, "a")) < 1e-9);
+    }
+    if (strcmp(ty, "EP") != 0)
+      continue;
+    n_ep++;
+    assert_true(fabs(support_json_num(q, "a") - 0.5) < 1e-12);
+    const cJSON *am = cJSON_GetObjectItem(q, "amplitudes");
+    assert_true(fabs(support_json_num(am, "x") - sqrt(0.5)) < 1e-9);
+    assert_true(fabs(support_json_num(q, "period") -
+                     2.0 * 3.14159265358979323846) < 1e-9);
+    assert_true(cJSON_IsTrue(cJSON_GetObjectItem(q, "stable")));
+  }
+  assert_int_equal(n_ep, 1);
+  assert_int_equal(n_h, 1);
+  cJSON_Delete(root);
+
   /* simulate --model: r' = a r - r^3, theta' = 1, so from (r0, 0)
    * 1/r^2 = 1/a + (1/r0^2 - 1/a) e^(-2 a t) and theta = t; at a = -0.3,
    * r0 = 0.5, t = 5 against CVODE at the default rtol 1e-8, atol 1e-10

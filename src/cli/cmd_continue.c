@@ -559,6 +559,8 @@ int cli_cmd_continue(int argc, char **argv) {
   int rc_eq = -1;
   if (wants_equilibrium(argc, argv))
     rc_eq = cli_cmd_continue_eq(argc, argv, help);
+  else if (cli_wants_model(argc, argv))
+    rc_eq = cli_cmd_continue_model(argc, argv, help);
   if (rc_eq >= 0) {
     free(help);
     return rc_eq;

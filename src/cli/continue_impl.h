@@ -11,4 +11,8 @@ extern const char *const cli_continue_eq_help;
  * help: the verb's whole help text). Returns the exit code. */
 int cli_cmd_continue_eq(int argc, char **argv, const char *help);
 
+/* cylstab continue --model FILE.so: cycles of a plugin (cmd_continue_model.c;
+ * help: the verb's whole help text). Returns the exit code. */
+int cli_cmd_continue_model(int argc, char **argv, const char *help);
+
 #endif
