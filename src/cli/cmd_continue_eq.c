@@ -258,7 +258,9 @@ static int eq_parse(cli_ctx *ctx, int argc, char **argv, const char *help,
         ctx, CLI_USAGE, "the start %s = %s lies outside --range %s%s", a->par,
         cli_n(a->p0).s, range_arg, par0_arg == NULL ? " (give --par0 Q)" : "");
   a->y0_given = y0_arg != NULL;
-  if ((rc = cli_parse_y0(ctx, y0_arg, a->y0)) != CLI_OK)
+  if (y0_arg != NULL &&
+      (rc = cli_parse_vector(ctx, "--y0", y0_arg, CYLSTAB_NSTATE, a->y0)) !=
+          CLI_OK)
     return rc;
   if ((rc = cli_require(ctx, a->out_path, "--out FILE.csv is required")) !=
       CLI_OK)
