@@ -411,11 +411,21 @@ uninstall:
 bench: $(BIN) $(TEST_MPI) $(BENCHES)
 	@CYLSTAB_MPI_BIN=$(TEST_MPI) sh tests/bench.sh $(BENCHES)
 
+# The default regime map of both models, system (10) and the large-angle
+# one (the answer to the paper's Section 4): each model's map (both sweeps),
+# joined into results/map.csv with a first column `model` (small, large),
+# drawn by plots/section4_map.gp as four strips with the paper's
+# observations; about 2 s of wall time on 2 threads after the build.
 MAP_ARGS ?= --nu 0.5:3.5:0.01 --sweep both --threads 2
 map: $(DEPS_FIRST) $(BIN)
 	@mkdir -p results
-	$(BIN) map $(MAP_ARGS) --out results/map.csv
-	gnuplot -e "datafile='results/map.csv'; outfile='results/mode_map.png'" plots/mode_map.gp
+	$(BIN) map $(MAP_ARGS) --quiet --set model=small --out results/map_small.csv.part
+	$(BIN) map $(MAP_ARGS) --quiet --set model=large --out results/map_large.csv.part
+	sh mk/join_maps.sh small results/map_small.csv.part \
+	  large results/map_large.csv.part > results/map.csv.part
+	mv results/map.csv.part results/map.csv
+	rm -f results/map_small.csv.part results/map_large.csv.part
+	gnuplot -e "datafile='results/map.csv'; outfile='results/mode_map.png'" plots/section4_map.gp
 	@echo "cylstab: wrote results/map.csv and results/mode_map.png"
 
 # The default regime chart: nu 1.0-3.5 step 0.01 x Jy 0.03-0.10 step 0.001,

@@ -170,11 +170,81 @@ static void mode_map_should_draw_the_tools_maps(void **state) {
   grid_rmdir(dir);
 }
 
+/* make map's figure: the maps of both models joined by mk/join_maps.sh
+ * (a first column `model`, one header) and drawn by plots/section4_map.gp
+ * without a word on standard error; the grid step and the m/s scale it
+ * reads from the data are the map's (0.05; sqrt(g l) = sqrt(9.81 * 1.06)
+ * = 3.22469, to the 15 digits velocity_ms is written with). Maps of other
+ * headers are refused, exit 2. */
+static void section4_map_should_draw_both_models(void **state) {
+  (void)state;
+  char dir[64], a[128], b[128], csv[128], png[128], err[128], cmd[1400];
+  grid_tmpdir(dir, "s4map");
+  snprintf(a, sizeof a, "%s/small.csv", dir);
+  snprintf(b, sizeof b, "%s/large.csv", dir);
+  snprintf(csv, sizeof csv, "%s/map.csv", dir);
+  snprintf(png, sizeof png, "%s/map.png", dir);
+  snprintf(err, sizeof err, "%s/gp.err", dir);
+  const char *models[2] = {"small", "large"};
+  const char *paths[2] = {a, b};
+  for (int m = 0; m < 2; m++) {
+    snprintf(cmd, sizeof cmd,
+             "%s map --nu 2.25:2.35:0.05 --sweep both --set model=%s --out %s "
+             "2>/dev/null",
+             support_tool(), models[m], paths[m]);
+    assert_int_equal(grid_sh(cmd), 0);
+  }
+  snprintf(cmd, sizeof cmd, "sh mk/join_maps.sh small %s large %s > %s", a, b,
+           csv);
+  assert_int_equal(grid_sh(cmd), 0);
+  size_t len = 0;
+  char *text = grid_slurp(csv, &len);
+  assert_non_null(text);
+  int lines = 0, small = 0, large = 0;
+  for (const char *p = text; *p != '\0'; p = strchr(p, '\n') + 1) {
+    lines++;
+    small += strncmp(p, "small,", 6) == 0;
+    large += strncmp(p, "large,", 6) == 0;
+    if (strchr(p, '\n') == NULL)
+      break;
+  }
+  assert_true(strncmp(text, "model,nu,velocity_ms,sweep,regime,", 34) == 0);
+  assert_int_equal(lines, 13); /* a header, 3 speeds x 2 sweeps x 2 models */
+  assert_int_equal(small, 6);
+  assert_int_equal(large, 6);
+  free(text);
+  snprintf(cmd, sizeof cmd,
+           "gnuplot -e \"datafile='%s'; outfile='%s'\" "
+           "plots/section4_map.gp -e \"print sprintf('%%.17g %%.17g', step, "
+           "vs)\" 2>%s",
+           csv, png, err);
+  assert_int_equal(grid_sh(cmd), 0);
+  char *e = grid_slurp(err, &len);
+  double st = 0, vs = 0;
+  if (e == NULL || sscanf(e, "%lf %lf", &st, &vs) != 2 ||
+      strchr(e, '\n') != e + len - 1)
+    fail_msg("gnuplot printed '%s'", e != NULL ? e : "");
+  free(e);
+  assert_true(fabs(st - 0.05) < 1e-12);
+  assert_true(fabs(vs - sqrt(9.81 * 1.06)) < 1e-12);
+  char *p = grid_slurp(png, &len);
+  assert_non_null(p);
+  assert_memory_equal(p, "\x89PNG", 4);
+  free(p);
+  /* a map of another header (the joined file itself) is refused */
+  snprintf(cmd, sizeof cmd,
+           "sh mk/join_maps.sh small %s large %s > /dev/null 2>%s", a, csv,
+           err);
+  assert_int_equal(grid_sh(cmd), 2);
+  grid_rmdir(dir);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(mode_map_should_fit_the_maps_range_and_step),
       cmocka_unit_test(mode_map_should_draw_each_model_of_a_file),
       cmocka_unit_test(mode_map_should_draw_the_tools_maps),
+      cmocka_unit_test(section4_map_should_draw_both_models),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
