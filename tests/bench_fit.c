@@ -9,6 +9,9 @@
  *           analyses/calibration (yaw-only 0.5-1.0, constant roll at
  *           2.28, the edge at 2.30, beating 2.32-3.0), the fit alone at
  *           the default budget;
+ *   fit-4 large  the same on the large-angle model (model = large), the
+ *           fit alone at the default budget (1000 evaluations: tens of
+ *           minutes of CPU; CYLSTAB_BENCH_LARGE_FIT=0 leaves it out);
  * and, opt-in (CYLSTAB_BENCH_LHS=N, N > 0: they take tens of minutes), the
  * brute-force comparison:
  *   lhs-4   the best of N Latin-hypercube sets of the same four within the
@@ -140,6 +143,20 @@ int main(void) {
     goto fail;
   row("fit-4 (mu, delta, mass, Jy)", r, cpu_s() - c0);
   double fit4 = r->misfit_search;
+  const char *large_env = getenv("CYLSTAB_BENCH_LARGE_FIT");
+  if (large_env == NULL || strcmp(large_env, "0") != 0) {
+    cylstab_params pl = p;
+    pl.model = CYLSTAB_MODEL_LARGE;
+    cylstab_fit_target t4l;
+    if (load(text4, &pl, &t4l) != CYLSTAB_OK)
+      goto fail;
+    load_average();
+    c0 = cpu_s();
+    if (cylstab_fit_run(&t4l, &pl, &o, r, &d) != CYLSTAB_OK)
+      goto fail;
+    row("fit-4 on the large model", r, cpu_s() - c0);
+    load_average();
+  }
   const char *env = getenv("CYLSTAB_BENCH_LHS");
   size_t n = env != NULL ? (size_t)strtoul(env, NULL, 10) : 0;
   if (n > 0) {
