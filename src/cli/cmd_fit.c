@@ -1,6 +1,7 @@
 /* cylstab fit: the unmeasured parameters from observed regimes, band edges
  * and amplitudes (cylinder/fit.h). */
 #include "cli.h"
+#include "fit_driver.h"
 #include "verbs.h"
 
 #include "cylstab/cylinder/fit.h"
@@ -511,10 +512,22 @@ static void print_text(const fit_args *a, const cylstab_fit_result *r) {
 }
 
 int cli_cmd_fit(int argc, char **argv) {
+  const cli_fit_driver drv = {1, NULL, NULL, NULL};
+  return cli_fit_main(argc, argv, &drv);
+}
+
+int cli_fit_main(int argc, char **argv, const cli_fit_driver *drv) {
   cli_ctx ctx;
   cli_init(&ctx, "fit", argc);
   fit_args a;
   int rc = fit_parse(&ctx, argc, argv, &a);
+  /* every process of the job has read the arguments: go on only if all
+   * took them (a file one of them cannot read) */
+  if (drv->agree != NULL && !drv->agree(rc == CLI_OK, drv->user) &&
+      rc == CLI_OK)
+    rc = cli_error(&ctx, CLI_USAGE,
+                   "another process of the job refused these arguments (a "
+                   "file it cannot read?)");
   cylstab_fit_result *r = NULL;
   progress_state ps = {mono_s(), 0.0, -1, mono_s(), {0, 0, 0}, 0.0};
   if (rc == CLI_OK) {
@@ -523,7 +536,8 @@ int cli_cmd_fit(int argc, char **argv) {
       rc = cli_error(&ctx, CLI_FAIL, "out of memory");
   }
   if (rc == CLI_OK) {
-    if (!a.quiet && cli_stderr_is_tty()) {
+    a.o.dist = drv->dist;
+    if (drv->root && !a.quiet && cli_stderr_is_tty()) {
       a.o.progress = progress;
       a.o.progress_user = &ps;
       if (a.n_sample == 0)
@@ -532,17 +546,16 @@ int cli_cmd_fit(int argc, char **argv) {
     a.o.cancel = cli_embed_cancel(); /* NULL in the tool: a signal kills */
     cylstab_diag d;
     cylstab_diag_clear(&d);
-    int st = a.n_sample > 0
-                 ? cylstab_fit_sample(&a.t, &ctx.params, a.n_sample, a.o.seed,
-                                      a.o.threads, a.o.progress,
-                                      a.o.progress_user, r, &d)
-                 : cylstab_fit_run(&a.t, &ctx.params, &a.o, r, &d);
+    int st = a.n_sample > 0 ? cylstab_fit_sample_opts(&a.t, &ctx.params,
+                                                      a.n_sample, &a.o, r, &d)
+                            : cylstab_fit_run(&a.t, &ctx.params, &a.o, r, &d);
     if (st != CYLSTAB_OK)
       rc = cli_lib_error(&ctx, st, &d);
   }
-  if (rc == CLI_OK && a.out != NULL)
+  /* the other processes of a job have the same result and write nothing */
+  if (rc == CLI_OK && a.out != NULL && drv->root)
     rc = write_best(&ctx, &a, r);
-  if (rc == CLI_OK) {
+  if (rc == CLI_OK && drv->root) {
     if (ctx.json)
       rc = cli_print_json(&ctx, fit_json(&ctx, &a, r));
     else

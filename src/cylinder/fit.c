@@ -139,6 +139,46 @@ static void fail_merge(fail_count *to, const fail_count *from) {
   to->n += from->n;
 }
 
+/* ---- the distribution over processes (opts->dist) ---- */
+
+/* This process computes item i of a batch of independent items. */
+static int dist_mine(const cylstab_fit_opts *o, size_t i) {
+  const cylstab_fit_dist *d = o != NULL ? o->dist : NULL;
+  return d == NULL || d->size <= 1 || i % (size_t)d->size == (size_t)d->rank;
+}
+
+/* The indices of the n items this process computes, into mine (n
+ * entries); how many. */
+static size_t dist_list(const cylstab_fit_opts *o, size_t n, size_t *mine) {
+  size_t m = 0;
+  for (size_t i = 0; i < n; i++)
+    if (dist_mine(o, i))
+      mine[m++] = i;
+  return m;
+}
+
+/* Every process's items to every process (nothing to do alone). */
+static int dist_share(const cylstab_fit_opts *o, void *items, size_t n,
+                      size_t bytes, cylstab_diag *diag) {
+  const cylstab_fit_dist *d = o != NULL ? o->dist : NULL;
+  if (d == NULL || d->size <= 1 || n == 0)
+    return CYLSTAB_OK;
+  if (d->share(items, n, bytes, d->user) != 0)
+    return cylstab_diag_set(diag, CYLSTAB_ERR_SOLVER, "fit", 0,
+                            "sharing %zu evaluations among the %d processes "
+                            "failed",
+                            n, d->size);
+  return CYLSTAB_OK;
+}
+
+/* What one point of a batch gave (flat: shared as bytes). */
+typedef struct point_res {
+  double f;
+  int st;
+  cylstab_diag dg;
+  fail_count fl;
+} point_res;
+
 /* One optimization over some of the scaled coordinates. */
 typedef struct fit_ctx {
   const cylstab_fit_target *t;
@@ -365,46 +405,58 @@ static nlopt_algorithm global_alg(int g) {
  * index order: the same counts, best and archive for any threads. */
 static int eval_points(fit_ctx *c, const double *U, size_t m, double *f) {
   size_t d = c->t->n_free;
-  int *st = malloc(m * sizeof *st);
-  cylstab_diag *dg = malloc(m * sizeof *dg);
-  fail_count *fl = calloc(m, sizeof *fl);
-  if (st == NULL || dg == NULL || fl == NULL) {
-    free(st);
-    free(dg);
-    free(fl);
+  point_res *res = calloc(m, sizeof *res);
+  size_t *mine = malloc(m * sizeof *mine);
+  if (res == NULL || mine == NULL) {
+    free(res);
+    free(mine);
     return CYLSTAB_ERR_NOMEM;
   }
-  long m_l = (long)m;
-  int par = c->threads > 1 && m > 1;
+  /* this process's share of the points (all of them alone) */
+  size_t nm = dist_list(c->opts, m, mine);
+  long nm_l = (long)nm;
+  int par = c->threads > 1 && nm > 1;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(c->threads) if (par)
-  for (long i = 0; i < m_l; i++) {
+  for (long k = 0; k < nm_l; k++) {
+    size_t i = mine[k];
+    point_res *r = &res[i];
     double x[CYLSTAB_FIT_MAX_FREE];
     for (size_t j = 0; j < d; j++)
-      x[j] = cylstab_fit_unscale(&c->t->free[j], U[(size_t)i * d + j]);
-    cylstab_diag_clear(&dg[i]);
+      x[j] = cylstab_fit_unscale(&c->t->free[j], U[i * d + j]);
+    cylstab_diag_clear(&r->dg);
     int stop = cancelled(c);
     cylstab_fit_eval *ev = stop ? NULL : malloc(sizeof *ev);
-    st[i] = stop ? stop_requested(&dg[i])
+    r->st = stop ? stop_requested(&r->dg)
             : ev == NULL
                 ? CYLSTAB_ERR_NOMEM
                 : cylstab_fit_evaluate(c->t, c->base, x, par ? 1 : c->threads,
-                                       ev, &dg[i]);
-    f[i] = st[i] == CYLSTAB_OK ? ev->misfit : HUGE_VAL;
-    if (st[i] == CYLSTAB_OK && ev->failed)
-      fail_add(&fl[i], ev->note);
+                                       ev, &r->dg);
+    r->f = r->st == CYLSTAB_OK ? ev->misfit : HUGE_VAL;
+    if (r->st == CYLSTAB_OK && ev->failed)
+      fail_add(&r->fl, ev->note);
     free(ev);
   }
-  for (size_t i = 0; i < m; i++) {
-    if (st[i] != CYLSTAB_OK && c->status == CYLSTAB_OK) {
-      c->status = st[i];
-      c->diag = dg[i];
+  free(mine);
+  cylstab_diag sd;
+  int sst = dist_share(c->opts, res, m, sizeof *res, &sd);
+  if (sst != CYLSTAB_OK) {
+    free(res);
+    if (c->status == CYLSTAB_OK) {
+      c->status = sst;
+      c->diag = sd;
     }
-    fail_merge(&c->failed, &fl[i]);
+    return c->status;
+  }
+  for (size_t i = 0; i < m; i++) {
+    f[i] = res[i].f;
+    if (res[i].st != CYLSTAB_OK && c->status == CYLSTAB_OK) {
+      c->status = res[i].st;
+      c->diag = res[i].dg;
+    }
+    fail_merge(&c->failed, &res[i].fl);
     record(c, U + i * d, f[i], NULL);
   }
-  free(st);
-  free(dg);
-  free(fl);
+  free(res);
   return c->status;
 }
 
@@ -767,15 +819,28 @@ static int profiles(const cylstab_fit_target *t, const cylstab_params *base,
   size_t budgets[3];
   cylstab_fit_stage_budgets(t, o, budgets);
   size_t total = budgets[2];
-  int par = o->threads > 1;
-  long nj_l = (long)nj;
+  /* this process's share of the fits (all of them alone) */
+  size_t *mine = malloc(nj * sizeof *mine);
+  if (mine == NULL) {
+    free(jobs);
+    return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "fit", 0, "out of memory");
+  }
+  size_t nm = dist_list(o, nj, mine);
+  int par = o->threads > 1 && nm > 1;
+  long nm_l = (long)nm;
   /* parallel over the independent fits, each evaluation on one thread;
    * with one thread, the same fits one after the other: the same work and
    * results either way */
 #pragma omp parallel for schedule(dynamic, 1) num_threads(o->threads) if (par)
-  for (long j = 0; j < nj_l; j++)
-    profile_run(t, base, o, best_u, 1, &done, total, &shared_best, &jobs[j]);
-  int st = CYLSTAB_OK;
+  for (long k = 0; k < nm_l; k++)
+    profile_run(t, base, o, best_u, 1, &done, total, &shared_best,
+                &jobs[mine[k]]);
+  free(mine);
+  int st = dist_share(o, jobs, nj, sizeof *jobs, diag);
+  if (st != CYLSTAB_OK) {
+    free(jobs);
+    return st;
+  }
   fail_count fc = {out->evaluations_failed, ""};
   snprintf(fc.note, sizeof fc.note, "%s", out->failed_note);
   for (size_t j = 0; j < nj; j++) {
@@ -849,8 +914,21 @@ static int profiles(const cylstab_fit_target *t, const cylstab_params *base,
   return CYLSTAB_OK;
 }
 
+static int check_dist(const cylstab_fit_opts *o, cylstab_diag *diag) {
+  const cylstab_fit_dist *d = o->dist;
+  if (d != NULL && (d->size < 1 || d->rank < 0 || d->rank >= d->size ||
+                    (d->size > 1 && d->share == NULL)))
+    return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "fit", 0,
+                            "dist: rank %d of %d processes (0 <= rank < "
+                            "size) and a share function",
+                            d->rank, d->size);
+  return CYLSTAB_OK;
+}
+
 static int check_opts(const cylstab_fit_target *t, const cylstab_fit_opts *o,
                       cylstab_diag *diag) {
+  if (check_dist(o, diag) != CYLSTAB_OK)
+    return CYLSTAB_ERR_INPUT;
   if (o->threads < 1)
     return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "fit", 0,
                             "threads must be >= 1 (got %d)", o->threads);
@@ -956,16 +1034,35 @@ int cylstab_fit_run(const cylstab_fit_target *t, const cylstab_params *base,
       jobs[j].budget = b_local / nj + (j == 0 ? b_local % nj : 0);
     size_t done = 0;
     double shared_best = c->best_f;
-    int par = o->threads > 1 && nj > 1;
+    /* this process's share of the starts (all of them alone) */
+    size_t *mine = malloc(nj * sizeof *mine);
+    size_t nm = mine != NULL ? dist_list(o, nj, mine) : 0;
+    if (mine == NULL) {
+      st = cylstab_diag_set(&c->diag, CYLSTAB_ERR_NOMEM, "fit", 0,
+                            "out of memory");
+      c->status = st;
+    }
+    int par = o->threads > 1 && nm > 1;
     int inner = !par                   ? o->threads
-                : o->threads > (int)nj ? o->threads / (int)nj
+                : o->threads > (int)nm ? o->threads / (int)nm
                                        : 1;
-    long nj_l = (long)nj;
+    long nm_l = (long)nm;
     /* the starts side by side, each its own fit, stored by index: the
      * same results for any threads */
 #pragma omp parallel for schedule(dynamic, 1) num_threads(o->threads) if (par)
-    for (long j = 0; j < nj_l; j++)
-      polish_run(t, base, o, inner, &done, b_local, &shared_best, &jobs[j]);
+    for (long k = 0; k < nm_l; k++)
+      polish_run(t, base, o, inner, &done, b_local, &shared_best,
+                 &jobs[mine[k]]);
+    free(mine);
+    cylstab_diag sd;
+    int sst = st != CYLSTAB_OK ? st
+                               : dist_share(o, jobs, nj, sizeof *jobs, &sd);
+    if (st == CYLSTAB_OK && sst != CYLSTAB_OK) {
+      st = sst;
+      c->status = sst;
+      c->diag = sd;
+      nj = 0;
+    }
     for (size_t j = 0; j < nj; j++) {
       used += jobs[j].evals;
       fail_merge(&c->failed, &jobs[j].failed);
@@ -1024,77 +1121,97 @@ int cylstab_fit_sample(const cylstab_fit_target *t, const cylstab_params *base,
                        size_t n, unsigned long seed, int threads,
                        cylstab_fit_progress_fn progress, void *progress_user,
                        cylstab_fit_result *out, cylstab_diag *diag) {
+  cylstab_fit_opts o;
+  cylstab_fit_opts_default(&o);
+  o.seed = seed;
+  o.threads = threads;
+  o.progress = progress;
+  o.progress_user = progress_user;
+  return cylstab_fit_sample_opts(t, base, n, &o, out, diag);
+}
+
+int cylstab_fit_sample_opts(const cylstab_fit_target *t,
+                            const cylstab_params *base, size_t n,
+                            const cylstab_fit_opts *o,
+                            cylstab_fit_result *out, cylstab_diag *diag) {
   memset(out, 0, sizeof *out);
+  int threads = o->threads;
   if (n < 1 || threads < 1)
     return cylstab_diag_set(diag, CYLSTAB_ERR_INPUT, "fit", 0,
                             "a sample needs n >= 1 and threads >= 1");
+  int dst = check_dist(o, diag);
+  if (dst != CYLSTAB_OK)
+    return dst;
   double t0 = now_s();
   size_t d = t->n_free;
   double *u = malloc(n * d * sizeof *u);
   size_t *perm = malloc(n * sizeof *perm);
-  double *f = malloc(n * sizeof *f);
+  point_res *res = calloc(n, sizeof *res);
   cylstab_fit_eval *best = malloc(sizeof *best);
-  if (u == NULL || perm == NULL || f == NULL || best == NULL) {
+  if (u == NULL || perm == NULL || res == NULL || best == NULL) {
     free(u);
     free(perm);
-    free(f);
+    free(res);
     free(best);
     return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "fit", 0, "out of memory");
   }
-  fail_count *fl = calloc(n, sizeof *fl);
-  if (fl == NULL) {
-    free(u);
-    free(perm);
-    free(f);
-    free(best);
-    return cylstab_diag_set(diag, CYLSTAB_ERR_NOMEM, "fit", 0, "out of memory");
-  }
-  unsigned long long s = (unsigned long long)seed;
+  unsigned long long s = (unsigned long long)o->seed;
   lhs_fill(n, d, &s, perm, u);
   size_t done = 0;
   double shared_best = HUGE_VAL;
-  int status = CYLSTAB_OK;
-  cylstab_diag first;
-  cylstab_diag_clear(&first);
-  long n_l = (long)n;
+  /* this process's share of the points (all of them alone; perm is free
+   * again) */
+  size_t nm = dist_list(o, n, perm);
+  long nm_l = (long)nm;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-  for (long i = 0; i < n_l; i++) {
+  for (long k = 0; k < nm_l; k++) {
+    size_t i = perm[k];
+    point_res *r = &res[i];
     double x[CYLSTAB_FIT_MAX_FREE];
     for (size_t j = 0; j < d; j++)
-      x[j] = cylstab_fit_unscale(&t->free[j], u[(size_t)i * d + j]);
+      x[j] = cylstab_fit_unscale(&t->free[j], u[i * d + j]);
     cylstab_fit_eval *ev = malloc(sizeof *ev);
-    cylstab_diag dd;
-    cylstab_diag_clear(&dd);
-    int st = ev == NULL ? CYLSTAB_ERR_NOMEM
-                        : cylstab_fit_evaluate(t, base, x, 1, ev, &dd);
-    f[i] = st == CYLSTAB_OK ? ev->misfit : HUGE_VAL;
-    if (st == CYLSTAB_OK && ev->failed)
-      fail_add(&fl[i], ev->note);
+    cylstab_diag_clear(&r->dg);
+    r->st = ev == NULL ? CYLSTAB_ERR_NOMEM
+                       : cylstab_fit_evaluate(t, base, x, 1, ev, &r->dg);
+    r->f = r->st == CYLSTAB_OK ? ev->misfit : HUGE_VAL;
+    if (r->st == CYLSTAB_OK && ev->failed)
+      fail_add(&r->fl, ev->note);
 #pragma omp critical(cylstab_fit_sample)
     {
-      if (st != CYLSTAB_OK && status == CYLSTAB_OK) {
-        status = st;
-        first = dd;
-      }
       done++;
-      if (f[i] < shared_best)
-        shared_best = f[i];
-      if (progress != NULL)
-        progress(CYLSTAB_FIT_STAGE_SAMPLE, done, n, shared_best, progress_user);
+      if (r->f < shared_best)
+        shared_best = r->f;
+      if (o->progress != NULL)
+        o->progress(CYLSTAB_FIT_STAGE_SAMPLE, done, nm, shared_best,
+                    o->progress_user);
     }
     free(ev);
   }
+  int st = dist_share(o, res, n, sizeof *res, diag);
+  if (st != CYLSTAB_OK) {
+    free(u);
+    free(perm);
+    free(res);
+    free(best);
+    return st;
+  }
+  /* the first error in the order of the points, as the fit's stages */
+  cylstab_diag first;
+  cylstab_diag_clear(&first);
   size_t ib = 0;
-  for (size_t i = 1; i < n; i++)
-    if (f[i] < f[ib])
-      ib = i;
   fail_count fc = {0, ""};
-  for (size_t i = 0; i < n; i++)
-    fail_merge(&fc, &fl[i]);
-  free(fl);
+  for (size_t i = 0; i < n; i++) {
+    if (res[i].f < res[ib].f)
+      ib = i;
+    if (res[i].st != CYLSTAB_OK && st == CYLSTAB_OK) {
+      st = res[i].st;
+      first = res[i].dg;
+    }
+    fail_merge(&fc, &res[i].fl);
+  }
   out->evaluations_failed = out->evaluations_failed_fit = fc.n;
   snprintf(out->failed_note, sizeof out->failed_note, "%s", fc.note);
-  int st = status;
   if (st == CYLSTAB_OK && fc.n == n)
     st = cylstab_diag_set(diag, CYLSTAB_ERR_SOLVER, "fit", 0,
                           "no candidate could be evaluated (all %zu failed; "
@@ -1107,7 +1224,7 @@ int cylstab_fit_sample(const cylstab_fit_target *t, const cylstab_params *base,
     /* the best point evaluated again for its observations, every edge
      * solved, as the fit reports its best; the sample's own misfit is the
      * search's (compare it with the fit's misfit_search) */
-    out->misfit_search = f[ib];
+    out->misfit_search = res[ib].f;
     st = evaluate_exact(t, base, out->x, threads, best, diag);
     if (st == CYLSTAB_OK)
       out->best = *best;
@@ -1117,7 +1234,7 @@ int cylstab_fit_sample(const cylstab_fit_target *t, const cylstab_params *base,
   out->seconds = out->seconds_fit = now_s() - t0;
   free(u);
   free(perm);
-  free(f);
+  free(res);
   free(best);
   return st;
 }

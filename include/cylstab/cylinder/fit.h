@@ -280,6 +280,26 @@ enum {
 typedef void (*cylstab_fit_progress_fn)(int stage, size_t done, size_t total,
                                         double best, void *user);
 
+/* The evaluations of a fit spread over cooperating processes (the ranks of
+ * an MPI job, bin/cylstab-mpi), each running the same fit with the same
+ * options: where the fit evaluates independent items side by side (the
+ * global stage's population, the polish starts, the profile values, a
+ * sample's points), process `rank` of `size` computes only the items i
+ * with i % size == rank, then share(items, n, bytes, user) must give every
+ * process every item (n items of `bytes` bytes each, flat, no pointers;
+ * item i as computed by process i % size) and return 0, nonzero if that
+ * failed (the fit then fails with CYLSTAB_ERR_SOLVER). Everything else runs
+ * on every process alike, so every process ends with the same result, the
+ * one a single process gives. */
+typedef int (*cylstab_fit_share_fn)(void *items, size_t n, size_t bytes,
+                                    void *user);
+
+typedef struct cylstab_fit_dist {
+  int rank, size; /* 0 <= rank < size */
+  cylstab_fit_share_fn share;
+  void *user;
+} cylstab_fit_dist;
+
 typedef struct cylstab_fit_opts {
   unsigned long seed;    /* the random numbers (CRS2; NLopt's for MLSL) */
   size_t max_evals;      /* global + local (0: 250 per free parameter) */
@@ -300,6 +320,8 @@ typedef struct cylstab_fit_opts {
    * thread) no further point is evaluated and the fit returns
    * CYLSTAB_INTERRUPTED */
   const volatile sig_atomic_t *cancel;
+  /* may be NULL (one process); not owned */
+  const cylstab_fit_dist *dist;
 } cylstab_fit_opts;
 
 void cylstab_fit_opts_default(cylstab_fit_opts *o);
@@ -389,6 +411,13 @@ int cylstab_fit_sample(const cylstab_fit_target *t, const cylstab_params *base,
                        size_t n, unsigned long seed, int threads,
                        cylstab_fit_progress_fn progress, void *progress_user,
                        cylstab_fit_result *out, cylstab_diag *diag);
+
+/* cylstab_fit_sample with the seed, threads, progress and distribution
+ * (dist) of o; its other fields are not used. */
+int cylstab_fit_sample_opts(const cylstab_fit_target *t,
+                            const cylstab_params *base, size_t n,
+                            const cylstab_fit_opts *o,
+                            cylstab_fit_result *out, cylstab_diag *diag);
 
 /* Scaled coordinate in [0, 1] <-> the parameter's value. */
 double cylstab_fit_unscale(const cylstab_fit_free *f, double u);
