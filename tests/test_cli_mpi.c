@@ -3,7 +3,8 @@
  * cores: --oversubscribe); bad input is refused by rank 0 alone, once,
  * with exit 2 and no file, also when only rank 0 can see it (an existing
  * journal); a row whose solver fails is reported with its rank, the
- * others kept. The slow cases, in slow/test_cli_mpi.c (make test-slow):
+ * others kept. `cylstab-mpi fit` on 1, 2 and 3 ranks gives the --out and
+ * the JSON (but for the timings) of `cylstab fit --threads 2`. The slow cases, in slow/test_cli_mpi.c (make test-slow):
  * 1 rank, 2 ranks of 2 threads, and the jobs stopped part-way (SIGKILL of
  * rank 1, SIGTERM to rank 0, SIGTERM to mpirun: each a run of LONG long
  * enough for the signal to arrive part-way, and its resume). Needs Open
@@ -14,6 +15,7 @@
 #include <stdint.h>
 
 #include <cmocka.h>
+#include <cjson/cJSON.h>
 
 #include "support.h"
 #include "support_grid.h"
@@ -120,6 +122,128 @@ static void mpi_failing_row_should_be_reported_with_its_rank(void **state) {
   grid_rmdir(dir);
 }
 
+/* The fit's JSON of path without its timings ("seconds", "seconds_fit":
+ * every key starting with "seconds"). */
+static cJSON *fit_json_untimed(const char *path) {
+  size_t len = 0;
+  char *txt = grid_slurp(path, &len);
+  assert_non_null(txt);
+  cJSON *j = cJSON_Parse(txt);
+  free(txt);
+  if (j == NULL)
+    print_error("%s: not JSON\n", path);
+  assert_non_null(j);
+  cJSON *e = j->child;
+  while (e != NULL) {
+    cJSON *next = e->next;
+    if (strncmp(e->string, "seconds", 7) == 0)
+      cJSON_Delete(cJSON_DetachItemViaPointer(j, e));
+    e = next;
+  }
+  assert_null(cJSON_GetObjectItemCaseSensitive(j, "seconds"));
+  assert_non_null(cJSON_GetObjectItemCaseSensitive(j, "best"));
+  return j;
+}
+
+#define FIT_ARGS                                                               \
+  "--target analyses/calibration/paper.ini --max-evals 12 --quick "            \
+  "--threads 2 --json"
+#define FIT_ARGS2 "--max-evals 16 --quick --threads 2 --json"
+
+/* The fit on 1, 2 and 3 ranks: rank 0 writes the --out file of `cylstab
+ * fit --threads 2` byte for byte and its JSON but for the timings (the
+ * paper's target, one parameter: its 8 global and 4 polish evaluations,
+ * 15 profile values, on 1, 2, 3 ranks; a target of two parameters, its
+ * population, 3 polish starts and 30 profile values, on 2 ranks; a
+ * --sample of 7 points on 3), and the ranks leave no other file. */
+static void mpi_fit_should_give_the_threaded_result(void **state) {
+  (void)state;
+  need_mpi();
+  char dir[64], cmd[1600], target[128];
+  grid_tmpdir(dir, "cli_mpi_fit");
+  snprintf(target, sizeof target, "%s/two.ini", dir);
+  FILE *f = fopen(target, "w");
+  assert_non_null(f);
+  fputs("[free]\ndelta = 10:400\nmu = 1:4\n\n[observed]\n"
+        "edge.constant-roll.beating = 2.30\n",
+        f);
+  fclose(f);
+  char args[3][400];
+  snprintf(args[0], sizeof args[0], "%s", FIT_ARGS);
+  snprintf(args[1], sizeof args[1], "--target %s " FIT_ARGS2, target);
+  snprintf(args[2], sizeof args[2], "--target %s --sample 7 --threads 2 --json",
+           target);
+  const int ranks[3][3] = {{1, 2, 3}, {2, 0, 0}, {3, 0, 0}};
+  for (int c = 0; c < 3; c++) {
+    snprintf(cmd, sizeof cmd, "%s fit %s --out %s/s%d.ini >%s/s%d.json",
+             support_tool(), args[c], dir, c, dir, c);
+    assert_int_equal(grid_sh(cmd), 0);
+    char ref_ini[128], ref_json[128];
+    snprintf(ref_ini, sizeof ref_ini, "%s/s%d.ini", dir, c);
+    snprintf(ref_json, sizeof ref_json, "%s/s%d.json", dir, c);
+    cJSON *ref = fit_json_untimed(ref_json);
+    for (int k = 0; k < 3 && ranks[c][k] > 0; k++) {
+      int n = ranks[c][k];
+      char out[128], js[128];
+      snprintf(out, sizeof out, "%s/m%d_%d.ini", dir, c, n);
+      snprintf(js, sizeof js, "%s/m%d_%d.json", dir, c, n);
+      snprintf(cmd, sizeof cmd,
+               TIMEOUT "mpirun -n %d --oversubscribe %s fit %s --out %s >%s "
+                       "2>%s/err",
+               n, mpi_tool(), args[c], out, js, dir);
+      int rc = grid_sh(cmd);
+      if (rc != 0)
+        print_error("fit %s on %d ranks: exit %d\n", args[c], n, rc);
+      assert_int_equal(rc, 0);
+      grid_assert_same_file(ref_ini, out);
+      cJSON *got = fit_json_untimed(js);
+      if (!cJSON_Compare(ref, got, 1))
+        print_error("fit %s on %d ranks: the JSON differs\n", args[c], n);
+      assert_true(cJSON_Compare(ref, got, 1));
+      cJSON_Delete(got);
+    }
+    cJSON_Delete(ref);
+  }
+  /* no temporary of --out left by any rank: the target, err, the 3
+   * references' 2 files and the 5 runs' 2 files */
+  snprintf(cmd, sizeof cmd, "test $(ls %s | wc -l) = 18", dir);
+  assert_int_equal(grid_sh(cmd), 0);
+  grid_rmdir(dir);
+}
+
+/* Bad input to the fit: rank 0 says it in one line, exit 2, no file. */
+static void mpi_fit_bad_input_should_exit_2_once(void **state) {
+  (void)state;
+  need_mpi();
+  char dir[64], out[128], errp[128], cmd[1600];
+  grid_tmpdir(dir, "cli_mpi_fit_bad");
+  snprintf(out, sizeof out, "%s/bad.ini", dir);
+  snprintf(errp, sizeof errp, "%s/err", dir);
+  const char *bad[] = {
+      "--target analyses/calibration/paper.ini --max-evals 1",
+      "--target analyses/calibration/paper.ini --quick --no-profiles",
+      "--target /nonexistent/target.ini"};
+  const char *says[] = {"--max-evals '1'", "--no-profiles", "--target"};
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+    snprintf(cmd, sizeof cmd,
+             TIMEOUT "mpirun -n 2 --oversubscribe %s fit %s --out %s 2>%s",
+             mpi_tool(), bad[i], out, errp);
+    int rc = grid_sh(cmd);
+    if (rc != 2)
+      print_error("%s: exit %d\n", bad[i], rc);
+    assert_int_equal(rc, 2);
+    assert_false(grid_exists(out));
+    snprintf(cmd, sizeof cmd, "test $(grep -c '^cylstab' %s) = 1", errp);
+    assert_int_equal(grid_sh(cmd), 0);
+    size_t len = 0;
+    char *err = grid_slurp(errp, &len);
+    assert_non_null(strstr(err, says[i]));
+    assert_non_null(strstr(err, "cylstab: fit: "));
+    free(err);
+  }
+  grid_rmdir(dir);
+}
+
 int main(void) {
   /* Every job here ends by itself, and five of them with a nonzero exit
    * (bad input, a failed row): mpirun then terminates the job and waits
@@ -132,6 +256,8 @@ int main(void) {
       cmocka_unit_test(mpi_ranks_should_write_the_serial_csv),
       cmocka_unit_test(mpi_bad_input_should_exit_2_once),
       cmocka_unit_test(mpi_failing_row_should_be_reported_with_its_rank),
+      cmocka_unit_test(mpi_fit_should_give_the_threaded_result),
+      cmocka_unit_test(mpi_fit_bad_input_should_exit_2_once),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
