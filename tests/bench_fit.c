@@ -19,6 +19,13 @@
  *   fit-6   the full Section-4 fit: czs in [1, 4] and mys in [0.5, 2] free
  *           too (analyses/calibration/section4.ini);
  *   lhs-6   the best of N Latin-hypercube sets of those six, beside fit-6.
+ *   mpi     as programs: `cylstab fit` on the paper's target
+ *           (analyses/calibration/paper.ini, delta free, 100 evaluations,
+ *           no profiles) with --threads 2, beside `mpirun -n 2
+ *           cylstab-mpi fit` of the same with 1 and 2 threads per rank
+ *           (CYLSTAB_MPI_BIN, which `make bench` passes; skipped without
+ *           it): wall and CPU time (of the processes and their children),
+ *           and whether --out is the same file;
  * Each row: evaluations, seconds per evaluation, wall and CPU time (of the
  * process: user + system of every thread), misfit. The comparison is of
  * the misfits as the search saw them (misfit_search; the rows show the
@@ -30,7 +37,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <time.h>
+#include <unistd.h>
 
 static double cpu_s(void) {
   struct timespec ts;
@@ -82,6 +92,92 @@ static int compare(const char *what, const cylstab_fit_target *t,
   return 0;
 }
 
+static double now_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* CPU time of the children waited for so far (with theirs: mpirun's
+ * ranks). */
+static double cpu_children(void) {
+  struct rusage ru;
+  getrusage(RUSAGE_CHILDREN, &ru);
+  return (double)(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+         1e-6 * (double)(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+}
+
+/* Wall time of the shell command cmd, its CPU into *cpu; -1 if it
+ * failed. */
+static double timed(const char *cmd, double *cpu) {
+  double t0 = now_s(), c0 = cpu_children();
+  int rc = system(cmd);
+  double t = now_s() - t0;
+  *cpu = cpu_children() - c0;
+  return WIFEXITED(rc) && WEXITSTATUS(rc) == 0 ? t : -1.0;
+}
+
+#define MPI_FIT_ARGS                                                           \
+  "--target analyses/calibration/paper.ini --max-evals 100 --no-profiles "     \
+  "--quiet"
+
+/* `cylstab fit --threads 2` beside `mpirun -n 2 cylstab-mpi fit` (1 and 2
+ * threads per rank); returns 0 or 1 on failure. */
+static int mpi_rows(void) {
+  const char *tool = getenv("CYLSTAB_BIN");
+  const char *mpi = getenv("CYLSTAB_MPI_BIN");
+  if (tool == NULL || *tool == '\0')
+    tool = "bin/cylstab";
+  if (mpi == NULL || *mpi == '\0' || access(mpi, X_OK) != 0) {
+    printf("bench_fit: the mpi rows need CYLSTAB_MPI_BIN (make bench "
+           "passes it when Open MPI is installed)\n");
+    return 0;
+  }
+  char dir[] = "/tmp/cylstab_bench_fit_mpi_XXXXXX";
+  if (mkdtemp(dir) == NULL)
+    return 1;
+  char cmd[1200], ref[128], out[128];
+  snprintf(ref, sizeof ref, "%s/threads.ini", dir);
+  snprintf(cmd, sizeof cmd, "%s fit " MPI_FIT_ARGS " --threads 2 --out %s "
+           ">/dev/null", tool, ref);
+  double cpu, wall = timed(cmd, &cpu);
+  if (wall < 0.0) {
+    fprintf(stderr, "bench_fit: %s failed\n", cmd);
+    return 1;
+  }
+  printf("%-34s wall %.2f s  cpu %.2f s\n", "fit paper --threads 2", wall,
+         cpu);
+  int status = 0;
+  for (int threads = 1; threads <= 2; threads++) {
+    snprintf(out, sizeof out, "%s/mpi%d.ini", dir, threads);
+    snprintf(cmd, sizeof cmd,
+             "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
+             "mpirun -n 2 %s fit " MPI_FIT_ARGS " --threads %d --out %s "
+             ">/dev/null 2>&1",
+             mpi, threads, out);
+    double c, w = timed(cmd, &c);
+    if (w < 0.0) {
+      fprintf(stderr, "bench_fit: %s failed\n", cmd);
+      status = 1;
+      break;
+    }
+    snprintf(cmd, sizeof cmd, "cmp -s %s %s", ref, out);
+    int rc = system(cmd);
+    int same = WIFEXITED(rc) && WEXITSTATUS(rc) == 0;
+    char name[64];
+    snprintf(name, sizeof name, "cylstab-mpi fit, 2 ranks x %d", threads);
+    printf("%-34s wall %.2f s  cpu %.2f s  (x %.2f wall, x %.2f cpu)  --out "
+           "%s\n",
+           name, w, c, w / wall, c / cpu, same ? "the same" : "DIFFERS");
+    if (!same)
+      status = 1;
+  }
+  snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+  if (system(cmd) != 0)
+    status = 1;
+  return status;
+}
+
 static void load_average(void) {
   FILE *f = fopen("/proc/loadavg", "r");
   char buf[128] = "?";
@@ -125,6 +221,11 @@ int main(void) {
   o.threads = 2;
   cylstab_diag d;
   cylstab_diag_clear(&d);
+  load_average();
+  if (mpi_rows() != 0) {
+    free(r);
+    return 1;
+  }
   load_average();
   o.profiles = 0;
   double c0 = cpu_s();
