@@ -148,13 +148,13 @@ static cJSON *fit_json_untimed(const char *path) {
 #define FIT_ARGS                                                               \
   "--target analyses/calibration/paper.ini --max-evals 12 --quick "            \
   "--threads 2 --json"
-#define FIT_ARGS2 "--max-evals 16 --quick --threads 2 --json"
+#define FIT_ARGS2 "--max-evals 16 --no-profiles --threads 2 --json"
 
 /* The fit on 1, 2 and 3 ranks: rank 0 writes the --out file of `cylstab
  * fit --threads 2` byte for byte and its JSON but for the timings (the
  * paper's target, one parameter: its 8 global and 4 polish evaluations,
  * 15 profile values, on 1, 2, 3 ranks; a target of two parameters, its
- * population, 3 polish starts and 30 profile values, on 2 ranks; a
+ * population of 11 and 3 polish starts, on 2 ranks; a
  * --sample of 7 points on 3), and the ranks leave no other file. */
 static void mpi_fit_should_give_the_threaded_result(void **state) {
   (void)state;
