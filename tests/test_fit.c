@@ -1,6 +1,7 @@
 /* Tests of the calibration (cylinder/fit.h): the target reader, the
  * misfit's rules (pendulum band, rest, edges at the NS and Hopf points),
- * an unmeetable target, and the same result on one and two threads; the
+ * an unmeetable target, and the same result on one and two threads and
+ * over cooperating ranks (cylstab_fit_dist, threads standing in); the
  * recovery of known parameter sets (minutes) is in slow/test_fit.c, run by
  * `make test-slow`. */
 #include <setjmp.h>
@@ -18,7 +19,9 @@
 #include "cylstab/cylinder/map.h"
 
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 /* Write text to a temporary file and read it as a target. */
@@ -382,6 +385,155 @@ static void fit_should_not_depend_on_the_threads(void **state) {
   free(r[1]);
 }
 
+/* ---- cooperating processes (cylstab_fit_dist), stood in for by threads
+ * of this process: each runs its own fit, and share() hands every item
+ * from the one that computed it (rank i % size) to the others through a
+ * table of their buffers between two barriers ---- */
+
+#define COOP_RANKS 3
+
+typedef struct coop {
+  pthread_barrier_t bar;
+  void *items[COOP_RANKS];
+  size_t calls[COOP_RANKS]; /* share() calls of each rank */
+} coop;
+
+typedef struct coop_rank {
+  coop *co;
+  cylstab_fit_dist dist;
+  const cylstab_fit_target *t;
+  const cylstab_params *p;
+  cylstab_fit_opts o;
+  size_t sample; /* > 0: cylstab_fit_sample_opts of that many points */
+  cylstab_fit_result *r;
+  int st;
+} coop_rank;
+
+static int coop_share(void *items, size_t n, size_t bytes, void *user) {
+  coop_rank *me = user;
+  coop *co = me->co;
+  int rank = me->dist.rank, size = me->dist.size;
+  co->items[rank] = items;
+  co->calls[rank]++;
+  pthread_barrier_wait(&co->bar);
+  for (size_t i = 0; i < n; i++) {
+    int from = (int)(i % (size_t)size);
+    if (from != rank)
+      memcpy((char *)items + i * bytes, (char *)co->items[from] + i * bytes,
+             bytes);
+  }
+  pthread_barrier_wait(&co->bar); /* every copy made before anyone goes on */
+  return 0;
+}
+
+static void *coop_main(void *arg) {
+  coop_rank *me = arg;
+  cylstab_diag d;
+  cylstab_diag_clear(&d);
+  me->o.dist = &me->dist;
+  me->st = me->sample > 0 ? cylstab_fit_sample_opts(me->t, me->p, me->sample,
+                                                    &me->o, me->r, &d)
+                          : cylstab_fit_run(me->t, me->p, &me->o, me->r, &d);
+  return NULL;
+}
+
+/* The fit (or sample) of o on COOP_RANKS cooperating ranks, each rank's
+ * result into r[rank]; every rank shares the same number of times. */
+static void coop_run(const cylstab_fit_target *t, const cylstab_params *p,
+                     const cylstab_fit_opts *o, size_t sample,
+                     cylstab_fit_result **r) {
+  coop co;
+  memset(&co, 0, sizeof co);
+  assert_int_equal(pthread_barrier_init(&co.bar, NULL, COOP_RANKS), 0);
+  coop_rank rk[COOP_RANKS];
+  pthread_t th[COOP_RANKS];
+  for (int k = 0; k < COOP_RANKS; k++) {
+    rk[k] = (coop_rank){&co, {k, COOP_RANKS, coop_share, &rk[k]}, t, p, *o,
+                        sample, r[k], -1};
+    assert_int_equal(pthread_create(&th[k], NULL, coop_main, &rk[k]), 0);
+  }
+  for (int k = 0; k < COOP_RANKS; k++) {
+    pthread_join(th[k], NULL);
+    assert_int_equal(rk[k].st, CYLSTAB_OK);
+    assert_true(co.calls[k] == co.calls[0]);
+  }
+  assert_true(co.calls[0] > 0);
+  pthread_barrier_destroy(&co.bar);
+}
+
+/* Two results alike in everything but the timings. */
+static void assert_same_result(const cylstab_fit_result *a,
+                               const cylstab_fit_result *b) {
+  cylstab_fit_result x = *a, y = *b;
+  x.seconds = y.seconds = 0.0;
+  x.seconds_fit = y.seconds_fit = 0.0;
+  assert_int_equal(x.evaluations, y.evaluations);
+  assert_true(x.misfit_search == y.misfit_search);
+  for (size_t i = 0; i < x.n_free; i++)
+    assert_true(x.x[i] == y.x[i]);
+  /* and every other byte (the results are memset before they are filled) */
+  assert_memory_equal(&x, &y, sizeof x);
+}
+
+/* The fit and the sample spread over 3 cooperating ranks give, on every
+ * rank, the result of one process: the population of 5 (4 side by side),
+ * the 3 polish starts and the 6 profile fits split over the ranks; a
+ * distribution that names no rank of its own is refused. */
+static void fit_should_give_one_result_over_cooperating_ranks(void **state) {
+  (void)state;
+  cylstab_params p;
+  cylstab_params_default(&p);
+  cylstab_fit_target t;
+  cylstab_diag d;
+  assert_int_equal(load_text("coop.ini",
+                             "[free]\nJy = 0.04:0.08\nmu = 0.5:4\n"
+                             "[observed]\nbeating = 2.36\n"
+                             "constant-roll = 2.2\n[fit]\nsweep = both\n",
+                             &p, &t, &d),
+                   CYLSTAB_OK);
+  cylstab_fit_opts o;
+  cylstab_fit_opts_default(&o);
+  o.max_evals = 20;
+  o.population = 5;
+  o.profiles = 2;
+  o.profile_points = 3;
+  o.profile_evals = 3;
+  o.seed = 7;
+  cylstab_fit_result *one = malloc(sizeof *one), *r[COOP_RANKS];
+  assert_non_null(one);
+  for (int k = 0; k < COOP_RANKS; k++) {
+    r[k] = malloc(sizeof *r[k]);
+    assert_non_null(r[k]);
+  }
+  assert_int_equal(cylstab_fit_run(&t, &p, &o, one, &d), CYLSTAB_OK);
+  assert_int_equal(one->n_profiles, 2);
+  coop_run(&t, &p, &o, 0, r);
+  for (int k = 0; k < COOP_RANKS; k++)
+    assert_same_result(one, r[k]);
+  /* the sample: 7 points, 3, 2 and 2 per rank */
+  assert_int_equal(cylstab_fit_sample_opts(&t, &p, 7, &o, one, &d), CYLSTAB_OK);
+  coop_run(&t, &p, &o, 7, r);
+  for (int k = 0; k < COOP_RANKS; k++)
+    assert_same_result(one, r[k]);
+  /* rank 3 of 3, no share function: refused before any work */
+  const cylstab_fit_dist bad[] = {{3, 3, coop_share, NULL},
+                                  {-1, 2, coop_share, NULL},
+                                  {1, 2, NULL, NULL},
+                                  {0, 0, coop_share, NULL}};
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+    o.dist = &bad[i];
+    cylstab_diag_clear(&d);
+    assert_int_equal(cylstab_fit_run(&t, &p, &o, one, &d), CYLSTAB_ERR_INPUT);
+    assert_non_null(strstr(d.message, "dist: rank"));
+    assert_int_equal(one->evaluations, 0);
+    assert_int_equal(cylstab_fit_sample_opts(&t, &p, 7, &o, one, &d),
+                     CYLSTAB_ERR_INPUT);
+  }
+  free(one);
+  for (int k = 0; k < COOP_RANKS; k++)
+    free(r[k]);
+}
+
 /* A key of [observed] may repeat (constant-roll at 2.28 and at 2.4: two
  * observations, refused as "given twice" before); a weight applies to
  * each of them. */
@@ -460,6 +612,7 @@ int main(void) {
       cmocka_unit_test(rest_should_never_count_as_yaw_only),
       cmocka_unit_test(fit_should_report_an_unmeetable_target),
       cmocka_unit_test(fit_should_not_depend_on_the_threads),
+      cmocka_unit_test(fit_should_give_one_result_over_cooperating_ranks),
       cmocka_unit_test(fit_should_stop_on_request),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
