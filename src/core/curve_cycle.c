@@ -50,7 +50,11 @@
  * each correction step failed after newton_max_iter iterations and the
  * curve stopped at delta = 17.3. So an iterate is also converged when the
  * correction that produced it was at most newton_tol in the arclength
- * norm and the noise-free rows are within newton_tol: the point is then
+ * norm (relative to max(1, |z|) in that norm) and the noise-free rows are
+ * within newton_tol (each relative to its scale max(1, sum_j |J_ij|
+ * |z_j|), as newton.h: a fold of cycles of radius 1e4 has shooting
+ * residuals of 3e-8 at its rounding and integration noise, and failed at
+ * its start with the absolute test): the point is then
  * fixed to newton_tol, the condition's residual being its noise (the same
  * points corrected with flows at rtol 1e-14 move by < 4.1e-11 in nu and
  * reach residuals ~1e-12; tests/slow/test_model_curve.c checks one).
@@ -129,6 +133,20 @@ static double max_abs(const double *v, size_t n) {
   for (size_t i = 0; i < n; i++)
     r = fmax(r, fabs(v[i]));
   return isfinite(r) ? r : HUGE_VAL;
+}
+
+/* max_i |F_i| / max(1, sum_j |F_z,ij| |u_j|) over the shooting and phase
+ * rows at the cache (HUGE_VAL if not finite) */
+static double row_residual(const cyc_sys *c, const double *u) {
+  size_t R = c->mn + 1;
+  double res = 0.0;
+  for (size_t i = 0; i < R; i++) {
+    double sc = 0.0;
+    for (size_t j = 0; j < c->N; j++)
+      sc += fabs(c->Fz[i + j * R]) * fabs(u[j]);
+    res = fmax(res, fabs(c->F[i]) / (isfinite(sc) ? fmax(1.0, sc) : 1.0));
+  }
+  return isfinite(res) ? res : HUGE_VAL;
 }
 
 static int set_q(cyc_sys *c, double q, cylstab_diag *diag) {
@@ -422,18 +440,31 @@ static int c_correct(void *self, const double *z_pred, const double *z_init,
     }
     double g[2];
     g_sel(c, c->cond.G, g);
-    double r = 0.0;
-    for (size_t k = 0; k < nz; k++)
+    /* the residuals relative to the problem's scale (as newton.h): the
+     * shooting and phase rows and the arclength row each against max(1,
+     * sum_j |J_ij| |u_j|), the size of the terms the row sums; the
+     * condition's rows, functions of the monodromy (unchanged by a scaling
+     * of the state), as they are */
+    double r = 0.0, r_scale = 0.0, u_norm = 0.0;
+    for (size_t k = 0; k < nz; k++) {
       r += w[k] * t[k] * (u[k] - z_pred[k]);
-    double rF = max_abs(c->F, c->mn + 1), rg = max_abs(g, ng);
-    c->res = fmax(fmax(rF, rg), fabs(r));
+      r_scale += fabs(w[k] * t[k]) * fabs(u[k]);
+      u_norm += w[k] * u[k] * u[k];
+    }
+    double rF = row_residual(c, u), rg = max_abs(g, ng);
+    double ra = fabs(r) / (isfinite(r_scale) ? fmax(1.0, r_scale) : 1.0);
+    if (!isfinite(ra))
+      ra = HUGE_VAL;
+    u_norm = isfinite(u_norm) ? fmax(1.0, sqrt(u_norm)) : 1.0;
+    c->res = fmax(fmax(rF, rg), ra);
     /* converged: every row within newton_tol, or (the condition's rows at
      * their noise floor) the last correction moved the point by at most
-     * newton_tol in the weighted norm while the rows free of that noise
-     * (shooting, phase, arclength) are within newton_tol */
+     * newton_tol relative to its size, max(1, |u|), in the weighted norm
+     * while the rows free of that noise (shooting, phase, arclength) are
+     * within newton_tol */
     int conv = c->res <= c->opts->newton_tol ||
-               (step_last <= c->opts->newton_tol &&
-                fmax(rF, fabs(r)) <= c->opts->newton_tol);
+               (step_last <= c->opts->newton_tol * u_norm &&
+                fmax(rF, ra) <= c->opts->newton_tol);
     if (conv) {
       *iters = it;
       *res = c->res;
@@ -448,8 +479,8 @@ static int c_correct(void *self, const double *z_pred, const double *z_init,
       *iters = it;
       return cylstab_diag_set(diag, CYLSTAB_ERR_NOCONV, "cycle curve", 0,
                               "Newton did not converge in %ld iterations "
-                              "(shooting residual %.3g, %s condition %.3g, "
-                              "newton_tol %.3g)",
+                              "(shooting residual %.3g relative to its rows' "
+                              "scale, %s condition %.3g, newton_tol %.3g)",
                               it, rF, cylstab_curve_kind_name(c->kind), rg,
                               c->opts->newton_tol);
     }

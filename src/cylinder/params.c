@@ -290,8 +290,11 @@ static const cylstab_param_info table[] = {
        "relative step in KEY), 1 if that is 0 (0)"),
     D_(curve_newton_tol, "curve", 0, 1, 1, 1,
        "max-norm of every equation of a curve's defining system accepted "
-       "by its Newton corrector, a Hopf curve's rows relative to their "
-       "scale max(1, sum |J_ij u_j|) (1e-10, as newton_tol)"),
+       "by its Newton corrector, each row relative to its scale max(1, "
+       "sum |J_ij u_j|) (a cycle curve's condition rows, functions of the "
+       "monodromy, as they are; its last correction, when that decides, "
+       "relative to max(1, |z|) in the arclength norm) (1e-10, as "
+       "newton_tol)"),
     D_(curve_nu_min, "curve", CYLSTAB_NU_MIN, INF, 0, 1,
        "curves without --nu-range: the smallest nu (0.5)"),
     D_(curve_nu_max, "curve", CYLSTAB_NU_MIN, INF, 0, 1,

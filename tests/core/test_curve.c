@@ -490,6 +490,81 @@ static void lpc_curve_should_follow_the_parabola(void **state) {
   cylstab_curve_free(&c);
 }
 
+/* ---- the fold of cycles at a large scale ---------------------------------
+ * The system above in the state y = S x, S = 1e4: cycles |y|^2 = S^2 r^2,
+ * the same parabola b^2 + 4a = 0, period 2 pi / (1 + b/4) and |y|^2 =
+ * S^2 b/2 on it. The shooting rows sum terms of size |y| ~ 1e4, whose
+ * rounding (~1e-12) an absolute newton_tol 1e-10 barely clears and the
+ * integration's (rtol 1e-12 of 1e4) does not: the corrector is held to
+ * newton_tol relative to the rows' scale and the correction to newton_tol
+ * relative to the iterate's size. The curve to 1e-7 (as at S = 1), the
+ * period to 1e-8 and |y|^2 / S^2 to 1e-8. */
+#define LPC_SCALE 1e4
+static int lpc_big_rhs(double t, const double *y, double p, double *f,
+                       void *user) {
+  double x[2] = {y[0] / LPC_SCALE, y[1] / LPC_SCALE};
+  int st = lpc_rhs(t, x, p, f, user);
+  f[0] *= LPC_SCALE;
+  f[1] *= LPC_SCALE;
+  return st;
+}
+
+static void lpc_curve_at_a_large_scale_should_follow_the_parabola(void **s) {
+  (void)s;
+  qpar u = {1.0, HUGE_VAL, 0};
+  /* the start: the unit system's located fold of cycles, its state scaled
+   * by S (corrected again at fixed q by the curve's start); the arclength
+   * measures the state as it is, so the steps are scaled by S to cover
+   * (p, q) as at S = 1 */
+  cylstab_ode ode1 = support_ode(2, lpc_rhs, &u);
+  const double y1[2] = {1.0, 0.0};
+  cylstab_cont_point lpc =
+      branch_point(&ode1, -0.1, y1, -0.4, -0.1, -1, CYLSTAB_PT_LPC);
+  for (size_t k = 0; k < lpc.orbit.m * lpc.orbit.n; k++)
+    lpc.orbit.x[k] *= LPC_SCALE;
+  for (size_t k = 0; k < lpc.orbit.n; k++) {
+    lpc.orbit.xmin[k] *= LPC_SCALE;
+    lpc.orbit.xmax[k] *= LPC_SCALE;
+    lpc.orbit.xmean[k] *= LPC_SCALE;
+  }
+  cylstab_ode ode = support_ode(2, lpc_big_rhs, &u);
+  cylstab_curve_problem pb = problem(ode, 1.0);
+  cylstab_curve_opts co;
+  cylstab_curve_opts_default(-1.0, 0.0, 0.5, 1.5, &co);
+  co.ds *= LPC_SCALE;
+  co.ds_min *= LPC_SCALE;
+  co.ds_max *= LPC_SCALE;
+  cylstab_curve c;
+  run_cycle(&pb, CYLSTAB_CURVE_LPC, &lpc, &co, &c);
+  print_ends("LPC x 1e4", &c);
+  double e_c = 0.0, e_T = 0.0, e_r = 0.0;
+  for (size_t i = 0; i < c.n; i++) {
+    const cylstab_curve_point *pt = &c.pts[i];
+    double p = pt->p, q = pt->q;
+    e_c = fmax(e_c, fabs(q * q + 4.0 * p));
+    e_T = fmax(e_T, fabs(pt->orbit.period - 2.0 * PI / (1.0 + q / 4.0)));
+    for (size_t k = 0; k < pt->orbit.m; k++) {
+      const double *x = pt->orbit.x + 2 * k;
+      e_r = fmax(e_r, fabs((x[0] * x[0] + x[1] * x[1]) /
+                               (LPC_SCALE * LPC_SCALE) -
+                           q / 2.0));
+    }
+  }
+  fprintf(stderr,
+          "LPC curve x 1e4: %zu points, max |b^2 + 4a| %.3g, period %.3g, "
+          "|y|^2/S^2 %.3g; %ld iterations\n",
+          c.n, e_c, e_T, e_r, c.newton_iters);
+  assert_true(e_c < 1e-7);
+  assert_true(e_T < 1e-8);
+  assert_true(e_r < 1e-8);
+  assert_true(c.n > 10);
+  assert_int_equal(c.end[0], CYLSTAB_CURVE_END_RANGE);
+  assert_int_equal(c.end[1], CYLSTAB_CURVE_END_RANGE);
+  assert_int_equal(c.n_special, 2);
+  assert_residuals(&c, co.newton_tol);
+  cylstab_curve_free(&c);
+}
+
 static void pd_curve_should_follow_the_closed_form(void **state) {
   (void)state;
   qpar u = {0.5, HUGE_VAL, 0};
@@ -853,6 +928,7 @@ int main(void) {
       cmocka_unit_test(zero_hopf_should_be_at_the_fold_of_equilibria),
       cmocka_unit_test(ns_curve_should_follow_the_closed_form),
       cmocka_unit_test(lpc_curve_should_follow_the_parabola),
+      cmocka_unit_test(lpc_curve_at_a_large_scale_should_follow_the_parabola),
       cmocka_unit_test(lpc_curve_past_a_cusp_should_not_close),
       cmocka_unit_test(pd_curve_should_follow_the_closed_form),
       cmocka_unit_test(hopf_start_off_the_curve_should_be_refused),

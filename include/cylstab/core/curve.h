@@ -139,13 +139,17 @@ typedef struct cylstab_curve_opts {
   int direction;           /* +1: the way q grows at the start (p if the curve
                               starts parallel to the p axis), -1, 0 both */
   double locate_tol;       /* special points: bracket width in arclength */
-  double newton_tol;       /* max-norm of every equation accepted; cycle
-                              curves also accept a point whose last Newton
-                              correction was at most newton_tol in the
-                              arclength norm with the shooting, phase and
-                              arclength rows within newton_tol (the
-                              monodromy's condition at its integration
-                              noise: see curve_cycle.c) */
+  double newton_tol;       /* max-norm of every equation accepted, each
+                              row relative to its scale max(1, sum_j
+                              |J_ij| |u_j|) (a cycle curve's condition
+                              rows, functions of the monodromy, as they
+                              are); cycle curves also accept a point whose
+                              last Newton correction was at most
+                              newton_tol max(1, |z|) in the arclength norm
+                              with the shooting, phase and arclength rows
+                              within newton_tol (the monodromy's condition
+                              at its integration noise: see
+                              curve_cycle.c) */
   long newton_max_iter;
   double start_tol;    /* correcting the start at fixed q may move p by at
                           most start_tol max(1, |p|) */
@@ -192,7 +196,8 @@ typedef struct cylstab_curve_point {
   double s;            /* arclength from the start (along the direction) */
   double dp_ds, dq_ds; /* tangent, in the weighted norm of the curve */
   long newton_iters;   /* iterations of the correction that gave it */
-  double residual;     /* max-norm of the defining system there */
+  double residual;     /* max-norm of the defining system there (each
+                          row relative to its scale, as accepted) */
   double correction;   /* cycle curves: weighted norm of the last Newton
                           correction of that solve (0: none needed); 0 on
                           Hopf curves */
