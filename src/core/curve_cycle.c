@@ -118,7 +118,8 @@ typedef struct cyc_sys {
   double *xend, *Phi, *zp, *zq, *F, *Fz, *M, *f0, *K, *D0;
   double res;
   /* the weighted norm of the last Newton correction of the last
-   * correction (0 when none was needed) */
+   * correction (0 when none was needed), divided by max(1, |z|) in that
+   * norm once accepted */
   double step;
   double mre[NMAX], mim[NMAX];
   /* work */
@@ -468,6 +469,8 @@ static int c_correct(void *self, const double *z_pred, const double *z_init,
     if (conv) {
       *iters = it;
       *res = c->res;
+      /* the last correction as the test judged it, relative to u's size */
+      c->step = it > 0 ? step_last / u_norm : 0.0;
       memcpy(z, u, nz * sizeof *z);
       /* Newton's last S is from one short step before: good enough for
        * the tangent of an ordinary step (not for a precise one) */

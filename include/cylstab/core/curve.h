@@ -199,8 +199,9 @@ typedef struct cylstab_curve_point {
   double residual;     /* max-norm of the defining system there (each
                           row relative to its scale, as accepted) */
   double correction;   /* cycle curves: weighted norm of the last Newton
-                          correction of that solve (0: none needed); 0 on
-                          Hopf curves */
+                          correction of that solve relative to max(1,
+                          |z|) in that norm, as accepted (0: none
+                          needed); 0 on Hopf curves */
   /* The state: the equilibrium (m = 1, period 2 pi / omega) on a Hopf
    * curve, the orbit (its m segment starts, period, Floquet multipliers
    * sorted by decreasing modulus, trivial, n_unstable, stable) on a cycle
