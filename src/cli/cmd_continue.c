@@ -3,6 +3,7 @@
 #include "cli.h"
 #include "continue_impl.h"
 #include "orbit_common.h"
+#include "restart_impl.h"
 #include "verbs.h"
 
 #include "cylstab/core/continuation.h"
@@ -108,6 +109,12 @@ static const char *help_cycle =
 /* The rest of the help (one string would pass the 4095 characters C
  * compilers must support). */
 static const char *help_tail =
+    "With --of cycle every special point of --json carries \"label\" "
+    "(START, or its\ntype and ordinal along the branch: NS1, NS2, LPC1, "
+    "PD1, EP1, H1, ...), \"ordinal\"\nand \"restart\" (the branch's "
+    "parameter and its value, nu, the orbit's segment\nstarts, period and, "
+    "at NS, angle), and the object \"parameters\" (the model's):\nwhat "
+    "`curve TYPE --from FILE.json:LABEL` starts from.\n"
     CLI_COMMON_HELP
     "\nWithout --json the special points are printed one a line. A branch "
     "that stops\nbefore the range ends (Newton failure below cont_ds_min) "
@@ -406,7 +413,52 @@ static int end_run(const continue_result *r, int k) {
   return !((k == 0 && r->direction > 0) || (k == 1 && r->direction < 0));
 }
 
-static cJSON *continue_json(const continue_args *a, const continue_result *r) {
+/* The label of special point i along the branch: START, or its type and
+ * ordinal among the points of that type before it (NS1, NS2, EP1, ...);
+ * returns the ordinal (0 for START). */
+static int point_label(const cylstab_branch *br, size_t i, char *buf,
+                       size_t len) {
+  int type = br->pts[i].type, k = 0;
+  const char *name = cylstab_point_type_name(type);
+  if (type == CYLSTAB_PT_START) {
+    snprintf(buf, len, "%s", name);
+    return 0;
+  }
+  for (size_t j = 0; j <= i; j++)
+    k += br->pts[j].type == type;
+  cli_restart_label(name, k, buf, len);
+  return k;
+}
+
+/* What `continue` and `curve` need to start at the point (--from
+ * FILE.json:LABEL): the branch's parameter and its value, the speed, the
+ * orbit's segment starts and period (NS: the angle); at the Hopf point
+ * that ends a branch from --from hopf, its equilibrium and omega. */
+static void add_restart(cJSON *o, const continue_args *a,
+                        const continue_result *r,
+                        const cylstab_cont_point *pt) {
+  cJSON *rs = cJSON_AddObjectToObject(o, "restart");
+  const cylstab_orbit *orb = &pt->orbit;
+  cJSON_AddStringToObject(rs, "par", a->par != NULL ? a->par : "nu");
+  cJSON_AddNumberToObject(rs, "value", orb->p);
+  cJSON_AddNumberToObject(rs, "nu", a->par != NULL ? a->nu_fixed : orb->p);
+  cJSON_AddNumberToObject(rs, "period", orb->period);
+  cJSON_AddNumberToObject(rs, "segments", (double)orb->m);
+  if (pt->type == CYLSTAB_PT_NS)
+    cJSON_AddNumberToObject(rs, "angle", pt->angle);
+  cJSON *x = cJSON_AddArrayToObject(rs, "x");
+  for (size_t k = 0; k < orb->m * orb->n; k++)
+    cJSON_AddItemToArray(x, cJSON_CreateNumber(orb->x[k]));
+  if (pt->type == CYLSTAB_PT_H && a->from_hopf && r->hopf.n > 0) {
+    cJSON_AddNumberToObject(rs, "omega", r->hopf.omega);
+    cJSON *st = cJSON_AddArrayToObject(rs, "state");
+    for (size_t k = 0; k < r->hopf.n; k++)
+      cJSON_AddItemToArray(st, cJSON_CreateNumber(r->hopf.x[k]));
+  }
+}
+
+static cJSON *continue_json(const cli_ctx *ctx, const continue_args *a,
+                            const continue_result *r) {
   const cylstab_branch *br = &r->br;
   cJSON *j = cJSON_CreateObject();
   cJSON_AddStringToObject(j, "file", a->out_path);
@@ -417,7 +469,12 @@ static cJSON *continue_json(const continue_args *a, const continue_result *r) {
     if (pt->type == CYLSTAB_PT_REGULAR)
       continue;
     cJSON *o = cJSON_CreateObject();
+    char label[32];
+    int ordinal = point_label(br, i, label, sizeof label);
+    cJSON_AddStringToObject(o, "label", label);
     cJSON_AddStringToObject(o, "type", cylstab_point_type_name(pt->type));
+    if (ordinal > 0)
+      cJSON_AddNumberToObject(o, "ordinal", ordinal);
     if (a->par != NULL) {
       cJSON_AddNumberToObject(o, "nu", a->nu_fixed);
       cJSON_AddNumberToObject(o, a->par, pt->orbit.p);
@@ -439,6 +496,7 @@ static cJSON *continue_json(const continue_args *a, const continue_result *r) {
     stability_change(br, i, a->par != NULL ? a->par : "nu", chg, sizeof chg);
     if (chg[0] != '\0')
       cJSON_AddStringToObject(o, "stability_change", chg);
+    add_restart(o, a, r, pt);
     cJSON_AddItemToArray(sp, o);
   }
   cJSON *ends = cJSON_AddArrayToObject(j, "ends");
@@ -474,6 +532,7 @@ static cJSON *continue_json(const continue_args *a, const continue_result *r) {
   cJSON_AddNumberToObject(j, "points", (double)br->n);
   cJSON_AddNumberToObject(j, "newton_iters", (double)br->newton_iters);
   cJSON_AddNumberToObject(j, "failed_steps", (double)br->failed_steps);
+  cli_restart_add_params(j, &ctx->params);
   return j;
 }
 
@@ -517,7 +576,7 @@ static int continue_print(const cli_ctx *ctx, const continue_args *a,
   if (rc != CLI_OK)
     return rc;
   if (ctx->json)
-    rc = cli_print_json(ctx, continue_json(a, r));
+    rc = cli_print_json(ctx, continue_json(ctx, a, r));
   else
     continue_text(a, r);
   fflush(stdout);

@@ -3,6 +3,7 @@
  * points (cylstab/core/eqcont.h), and the branches through its BPs. */
 #include "cli.h"
 #include "continue_impl.h"
+#include "restart_impl.h"
 
 #include "cylstab/core/eqcont.h"
 #include "cylstab/core/plugin.h"
@@ -87,11 +88,17 @@ const char *const cli_continue_eq_help =
     "\"special_points\":\n"
     "                    [{\"label\", \"type\", KEY, \"state\", "
     "\"n_unstable\", \"located\",\n"
-    "                    \"omega\", \"l1\" (H), \"branch\"}], \"ends\": "
-    "[{\"branch\",\n"
-    "                    \"direction\", \"ok\", \"reason\"}], \"points\", "
-    "\"newton_iters\",\n"
-    "                    \"failed_steps\"}\n"
+    "                    \"omega\", \"l1\" (H), \"branch\", \"ordinal\", "
+    "\"restart\"}],\n"
+    "                    \"ends\": [{\"branch\", \"direction\", \"ok\", "
+    "\"reason\"}], \"points\",\n"
+    "                    \"newton_iters\", \"failed_steps\", "
+    "\"parameters\"};\n"
+    "                    \"restart\" (KEY, its value, nu, the state, omega "
+    "at H) and\n"
+    "                    \"parameters\" (the model's; not with --model) "
+    "are what\n"
+    "                    `curve hopf --from FILE.json:H1` starts from\n"
     "A branch that stops before the range ends is written up to there and "
     "reported\nas a failure (exit code 1).\n";
 
@@ -404,7 +411,26 @@ static int is_special(const cylstab_eq_point *pt) {
   return pt->type != CYLSTAB_EQ_REGULAR;
 }
 
-static cJSON *eq_json(const eq_args *a, const eq_result *r) {
+/* What `curve hopf` needs to start at the point (--from FILE.json:LABEL):
+ * the branch's parameter and its value, the speed, the equilibrium, and
+ * at a Hopf point omega. */
+static void add_restart(cJSON *o, const eq_args *a, const cylstab_eqbranch *b,
+                        size_t i) {
+  const cylstab_eq_point *pt = &b->pts[i];
+  cJSON *rs = cJSON_AddObjectToObject(o, "restart");
+  cJSON_AddStringToObject(rs, "par", a->par);
+  cJSON_AddNumberToObject(rs, "value", pt->p);
+  cJSON_AddNumberToObject(rs, "nu", a->is_nu ? pt->p : a->nu);
+  cJSON *st = cJSON_AddArrayToObject(rs, "state");
+  const double *x = cylstab_eqbranch_state(b, i);
+  for (size_t k = 0; k < b->n_state; k++)
+    cJSON_AddItemToArray(st, cJSON_CreateNumber(x[k]));
+  if (pt->type == CYLSTAB_EQ_H)
+    cJSON_AddNumberToObject(rs, "omega", pt->omega);
+}
+
+static cJSON *eq_json(const cli_ctx *ctx, const eq_args *a,
+                      const eq_result *r) {
   cJSON *j = cJSON_CreateObject();
   cJSON_AddStringToObject(j, "file", a->out_path);
   size_t rows = 0, iters = 0, failed = 0;
@@ -446,6 +472,10 @@ static cJSON *eq_json(const eq_args *a, const eq_result *r) {
       if (pt->note[0] != '\0')
         cJSON_AddStringToObject(o, "note", pt->note);
       cJSON_AddNumberToObject(o, "branch", (double)ib);
+      if (pt->ordinal > 0)
+        cJSON_AddNumberToObject(o, "ordinal", pt->ordinal);
+      if (a->plug == NULL)
+        add_restart(o, a, b, i);
       cJSON_AddItemToArray(sp, o);
     }
   }
@@ -465,6 +495,8 @@ static cJSON *eq_json(const eq_args *a, const eq_result *r) {
   cJSON_AddNumberToObject(j, "points", (double)rows);
   cJSON_AddNumberToObject(j, "newton_iters", (double)iters);
   cJSON_AddNumberToObject(j, "failed_steps", (double)failed);
+  if (a->plug == NULL)
+    cli_restart_add_params(j, &ctx->params);
   return j;
 }
 
@@ -504,7 +536,7 @@ static int eq_print(const cli_ctx *ctx, const eq_args *a, const eq_result *r) {
   if (rc != CLI_OK)
     return rc;
   if (ctx->json)
-    rc = cli_print_json(ctx, eq_json(a, r));
+    rc = cli_print_json(ctx, eq_json(ctx, a, r));
   else
     eq_text(a, r);
   fflush(stdout);

@@ -4,6 +4,7 @@
  * codimension-two points. */
 #include "cli.h"
 #include "orbit_common.h"
+#include "restart_impl.h"
 #include "verbs.h"
 
 #include "cylstab/core/continuation.h"
@@ -22,7 +23,9 @@ static const char *help =
     "                          [--from sim|hopf] [--branch-nu0 Y] "
     "[--nu-range A:B]\n"
     "                          [--out FILE.csv] [--json]\n"
-    "                          [--params FILE] [--set K=V]...\n\n"
+    "                          [--params FILE] [--set K=V]...\n"
+    "       cylstab curve TYPE --from FILE.json:LABEL --par KEY --range A:B "
+    "[...]\n\n"
     "The curve of Hopf points of the trivial equilibrium (hopf), of torus "
     "births\n"
     "(ns: Neimark-Sacker, where the beating regime begins), of folds of "
@@ -104,7 +107,29 @@ static const char *help =
     "terminal.\n";
 /* The rest of the help (one string would pass the 4095 characters C
  * compilers must support). */
-static const char *help_tail = CLI_COMMON_HELP
+static const char *help_tail =
+    "  --from FILE.json:LABEL\n"
+    "                    start at the special point LABEL of an earlier "
+    "run's --json\n"
+    "                    (`continue`, `continue --of equilibrium`, "
+    "`curve`), without\n"
+    "                    the scan or the branch: hopf from an H point, ns, "
+    "lpc, pd\n"
+    "                    from an NS, LPC, PD point of a branch of cycles; "
+    "the point's\n"
+    "                    run in nu (KEY from the parameter set) or in KEY "
+    "(nu and KEY\n"
+    "                    the point's); the file's model parameters must be "
+    "the\n"
+    "                    parameter set's (solver settings may differ); not "
+    "with --nu0\n"
+    "                    or --branch-nu0\n"
+    CLI_COMMON_HELP "\n"
+    "Every special point of --json carries \"label\" (its type and ordinal "
+    "along the\ncurve: GH1, fold1, R1_1 (an underscore after a type ending "
+    "in a digit)),\n\"ordinal\" and \"restart\" (KEY, its value, nu, and "
+    "the equilibrium and omega\nor the orbit's segment starts, period, "
+    "angle); the object carries \"parameters\",\nthe model's.\n"
     "\nA direction that fails (Newton below curve_ds_min) is reported with "
     "where and why\n(exit 1; --out is written up to there).\n";
 
@@ -114,12 +139,14 @@ typedef struct curve_args {
   double nu0, q0, q_min, q_max, nu_min, nu_max, branch_nu0;
   int from_hopf;
   const char *out_path;
+  const char *from_spec; /* --from FILE.json:LABEL, or NULL */
+  cli_restart rs;        /* its point */
 } curve_args;
 
 typedef struct curve_result {
   cylstab_parmodel *pm; /* the curve's user data: model first */
   cylstab_curve c;
-  char start_note[256];
+  char start_note[1024];
 } curve_result;
 
 static int parse_kind(const cli_ctx *ctx, const char *s, int *kind) {
@@ -139,6 +166,52 @@ static int parse_kind(const cli_ctx *ctx, const char *s, int *kind) {
     return cli_error(ctx, CLI_USAGE,
                      "the curve's TYPE is required: hopf, ns, lpc or pd");
   return cli_error(ctx, CLI_USAGE, "TYPE '%s': accepted: hopf, ns, lpc, pd", s);
+}
+
+/* --from FILE.json:LABEL: the point, of the curve's type (a Hopf point
+ * with its equilibrium and omega for hopf; an NS, LPC or PD point with its
+ * orbit for the others), on a run in nu or in --par KEY; the start nu0 and
+ * q0 from it. */
+static int restart_point(const cli_ctx *ctx, curve_args *a) {
+  cli_restart *r = &a->rs;
+  int rc = cli_restart_load(ctx, "--from", a->from_spec, r);
+  if (rc != CLI_OK)
+    return rc;
+  const char *want = cylstab_curve_kind_name(a->kind);
+  char what[160];
+  if (a->kind == CYLSTAB_CURVE_HOPF) {
+    if (strcmp(r->type, "H") != 0 || !r->has_state || !(r->h.omega > 0.0)) {
+      snprintf(what, sizeof what,
+               "curve hopf starts from a Hopf point (type H, with its "
+               "equilibrium and omega)");
+      return cli_restart_wrong_type(ctx, "--from", r, what);
+    }
+  } else {
+    const char *t = a->kind == CYLSTAB_CURVE_NS    ? "NS"
+                    : a->kind == CYLSTAB_CURVE_LPC ? "LPC"
+                                                   : "PD";
+    if (strcmp(r->type, t) != 0 || !r->has_orbit) {
+      snprintf(what, sizeof what,
+               "curve %s starts from a point of type %s of a branch of "
+               "cycles",
+               want, t);
+      return cli_restart_wrong_type(ctx, "--from", r, what);
+    }
+  }
+  if (strcmp(r->par, "nu") == 0)
+    a->nu0 = r->value;
+  else if (strcmp(r->par, a->key) == 0) {
+    a->nu0 = r->nu;
+    a->q0 = r->value;
+  } else
+    return cli_error(ctx, CLI_USAGE,
+                     "--from %s:%s: the point lies on a run in %s; a curve "
+                     "in (nu, %s) starts from a point of a run in nu or in "
+                     "%s",
+                     r->file, r->label, r->par, a->key, a->key);
+  r->pt.orbit.p = a->nu0;
+  r->h.p = a->nu0;
+  return CLI_OK;
 }
 
 static int curve_parse(cli_ctx *ctx, int argc, char **argv, curve_args *a) {
@@ -173,10 +246,23 @@ static int curve_parse(cli_ctx *ctx, int argc, char **argv, curve_args *a) {
     return rc;
   if (cylstab_params_check_numeric(a->key, &diag) != CYLSTAB_OK)
     return cli_error(ctx, CLI_USAGE, "--par %s: %s", a->key, diag.message);
-  if ((rc = cli_require(ctx, nu0_arg, "--nu0 X is required (the start)")) !=
-      CLI_OK)
-    return rc;
-  if ((rc = cli_parse_nu(ctx, "--nu0", nu0_arg, &a->nu0)) != CLI_OK)
+  if (from != NULL && !cli_restart_is_spec(from) &&
+      strcmp(from, "sim") != 0 && strcmp(from, "hopf") != 0)
+    return cli_error(ctx, CLI_USAGE,
+                     "--from '%s': accepted: sim, hopf (ns, lpc, pd: the "
+                     "branch's start) or FILE.json:LABEL (a special point "
+                     "of an earlier run)",
+                     from);
+  if (cli_restart_is_spec(from)) {
+    a->from_spec = from;
+    if (nu0_arg != NULL || bnu0_arg != NULL)
+      return cli_error(ctx, CLI_USAGE,
+                       "%s: not with --from FILE.json:LABEL (the point is "
+                       "the start)",
+                       nu0_arg != NULL ? "--nu0" : "--branch-nu0");
+  } else if ((rc = cli_require(ctx, nu0_arg,
+                               "--nu0 X is required (the start)")) != CLI_OK ||
+             (rc = cli_parse_nu(ctx, "--nu0", nu0_arg, &a->nu0)) != CLI_OK)
     return rc;
   if ((rc = cli_require(ctx, range_arg,
                         "--range A:B is required (the range "
@@ -193,11 +279,15 @@ static int curve_parse(cli_ctx *ctx, int argc, char **argv, curve_args *a) {
   if (cylstab_params_get_number(&ctx->params, a->key, &a->q0, &diag) !=
       CYLSTAB_OK)
     return cli_error(ctx, CLI_USAGE, "--par %s: %s", a->key, diag.message);
+  if (a->from_spec != NULL && (rc = restart_point(ctx, a)) != CLI_OK)
+    return rc;
   if (!(a->q0 >= a->q_min && a->q0 <= a->q_max))
     return cli_error(ctx, CLI_USAGE,
-                     "--range %s: the start %s = %s (the parameter set's; "
-                     "--set %s=V moves it) lies outside",
-                     range_arg, a->key, cli_n(a->q0).s, a->key);
+                     "--range %s: the start %s = %s (%s) lies outside",
+                     range_arg, a->key, cli_n(a->q0).s,
+                     a->from_spec != NULL ? "the point's"
+                                          : "the parameter set's; --set "
+                                            "KEY=V moves it");
   a->nu_min = ctx->params.curve_nu_min;
   a->nu_max = ctx->params.curve_nu_max;
   if (nu_range_arg != NULL &&
@@ -208,11 +298,15 @@ static int curve_parse(cli_ctx *ctx, int argc, char **argv, curve_args *a) {
     return rc;
   if (!(a->nu0 >= a->nu_min && a->nu0 <= a->nu_max))
     return cli_error(ctx, CLI_USAGE,
-                     "--nu0 %s lies outside the nu range "
+                     "%s %s lies outside the nu range "
                      "[%s, %s] (--nu-range)",
-                     nu0_arg, cli_n(a->nu_min).s, cli_n(a->nu_max).s);
+                     a->from_spec != NULL ? "the point's nu" : "--nu0",
+                     a->from_spec != NULL ? cli_n(a->nu0).s : nu0_arg,
+                     cli_n(a->nu_min).s, cli_n(a->nu_max).s);
   a->branch_nu0 = 1.0;
-  if (a->kind == CYLSTAB_CURVE_HOPF) {
+  if (a->from_spec != NULL) {
+    /* the point is the start: no branch, no scan */
+  } else if (a->kind == CYLSTAB_CURVE_HOPF) {
     if (from != NULL || bnu0_arg != NULL)
       return cli_error(ctx, CLI_USAGE,
                        "%s: only for the cycle curves (ns, "
@@ -415,7 +509,20 @@ static int curve_run(const cli_ctx *ctx, const curve_args *a, curve_result *r) {
   co.q_name = a->key;
   cylstab_curve_run *run = NULL;
   int rc = CLI_OK;
-  if (a->kind == CYLSTAB_CURVE_HOPF) {
+  if (a->from_spec != NULL) {
+    const cli_restart *rs = &a->rs;
+    snprintf(r->start_note, sizeof r->start_note,
+             "%s point %s of %s at nu = %s, %s = %s (%s %s)", rs->type,
+             rs->label, rs->file, cli_n(a->nu0).s, a->key, cli_n(a->q0).s,
+             a->kind == CYLSTAB_CURVE_HOPF ? "omega" : "period",
+             cli_n(a->kind == CYLSTAB_CURVE_HOPF ? rs->h.omega
+                                                 : rs->pt.orbit.period)
+                 .s);
+    if (a->kind == CYLSTAB_CURVE_HOPF)
+      st = cylstab_curve_hopf_set(&pb, &rs->h, &co, &run, &diag);
+    else
+      st = cylstab_curve_cycle_set(&pb, a->kind, &rs->pt, &co, &run, &diag);
+  } else if (a->kind == CYLSTAB_CURVE_HOPF) {
     cylstab_hopf_point h;
     rc = start_hopf(ctx, a, &r->pm->model, &h, r->start_note,
                     sizeof r->start_note);
@@ -523,7 +630,34 @@ static void add_values(cJSON *o, int kind, const char *key,
   }
 }
 
-static cJSON *curve_json(const curve_args *a, const curve_result *r) {
+/* What a run needs to start at the point (--from FILE.json:LABEL): KEY
+ * and its value, the speed, and the equilibrium (omega) on a Hopf curve,
+ * the orbit's segment starts and period (NS: the angle) on a cycle curve. */
+static void add_restart(cJSON *s, const curve_args *a,
+                        const cylstab_curve_point *pt) {
+  cJSON *rs = cJSON_AddObjectToObject(s, "restart");
+  const cylstab_orbit *o = &pt->orbit;
+  cJSON_AddStringToObject(rs, "par", a->key);
+  cJSON_AddNumberToObject(rs, "value", pt->q);
+  cJSON_AddNumberToObject(rs, "nu", pt->p);
+  if (a->kind == CYLSTAB_CURVE_HOPF) {
+    cJSON_AddNumberToObject(rs, "omega", pt->omega);
+    cJSON *st = cJSON_AddArrayToObject(rs, "state");
+    for (size_t k = 0; k < o->n; k++)
+      cJSON_AddItemToArray(st, cJSON_CreateNumber(o->x[k]));
+    return;
+  }
+  cJSON_AddNumberToObject(rs, "period", o->period);
+  cJSON_AddNumberToObject(rs, "segments", (double)o->m);
+  if (a->kind == CYLSTAB_CURVE_NS)
+    cJSON_AddNumberToObject(rs, "angle", ns_angle(pt));
+  cJSON *x = cJSON_AddArrayToObject(rs, "x");
+  for (size_t k = 0; k < o->m * o->n; k++)
+    cJSON_AddItemToArray(x, cJSON_CreateNumber(o->x[k]));
+}
+
+static cJSON *curve_json(const cli_ctx *ctx, const curve_args *a,
+                         const curve_result *r) {
   const cylstab_curve *c = &r->c;
   cJSON *j = cJSON_CreateObject();
   cJSON_AddStringToObject(j, "type", cylstab_curve_kind_name(a->kind));
@@ -549,11 +683,20 @@ static cJSON *curve_json(const curve_args *a, const curve_result *r) {
     if (csv_label(pt)[0] == '\0')
       continue;
     cJSON *s = cJSON_CreateObject();
+    char label[32];
+    int k = 0;
+    for (size_t j2 = 0; j2 <= i; j2++)
+      k += c->pts[j2].label == pt->label;
+    cli_restart_label(cylstab_curve_label_name(pt->label), k, label,
+                      sizeof label);
+    cJSON_AddStringToObject(s, "label", label);
     cJSON_AddStringToObject(s, "type", cylstab_curve_label_name(pt->label));
+    cJSON_AddNumberToObject(s, "ordinal", k);
     add_values(s, a->kind, a->key, pt);
     cJSON_AddBoolToObject(s, "located", pt->located);
     if (!pt->located)
       cJSON_AddStringToObject(s, "note", pt->note);
+    add_restart(s, a, pt);
     cJSON_AddItemToArray(sp, s);
   }
   cJSON *ends = cJSON_AddArrayToObject(j, "end");
@@ -568,6 +711,7 @@ static cJSON *curve_json(const curve_args *a, const curve_result *r) {
   }
   cJSON_AddNumberToObject(j, "newton_iters", (double)c->newton_iters);
   cJSON_AddNumberToObject(j, "failed_steps", (double)c->failed_steps);
+  cli_restart_add_params(j, &ctx->params);
   return j;
 }
 
@@ -584,7 +728,7 @@ static int curve_print(const cli_ctx *ctx, const curve_args *a,
   if (rc != CLI_OK)
     return rc;
   if (ctx->json)
-    rc = cli_print_json(ctx, curve_json(a, r));
+    rc = cli_print_json(ctx, curve_json(ctx, a, r));
   for (int k = 0; k < 2 && rc == CLI_OK; k++) {
     if (r->c.end[k] == CYLSTAB_CURVE_END_FAILURE)
       rc =
