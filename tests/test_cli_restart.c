@@ -280,6 +280,70 @@ static void restart_errors_should_exit_2_naming_file_and_label(void **state) {
   assert_non_null(strstr(C.err, "--nu0"));
 }
 
+/* continue --from branch.json:START over the same range: the same start
+ * orbit (solved again), the same branch: its NS points to the location
+ * tolerance cont_locate_tol = 1e-8 (measured 4e-12). From NS1 in --par
+ * delta at its speed: the branch in delta meets the torus birth again at
+ * delta = 88, where the point was (to 1e-6: 1e-8 in the arclength, whose
+ * delta steps are of order 1). A point without an orbit (an equilibrium's
+ * H1), a point outside the range, --nu0 besides the point: exit 2. */
+static void continue_from_label_should_equal_the_direct_start(void **state) {
+  (void)state;
+  static char text[1 << 16];
+  const char *b = branch_path();
+  support_slurp(b, text, sizeof text);
+  cJSON *orig = cJSON_Parse(text);
+  assert_non_null(orig);
+  const char *csv = support_cli_path(&C, "restart.csv");
+  assert_int_equal(support_cli_run(&C,
+                                   "continue --from %s:START --nu 2.3:2.7 "
+                                   "--out %s --json",
+                                   b, csv),
+                   0);
+  cJSON *j = json_out();
+  const char *labels[] = {"NS1", "NS2"};
+  for (size_t k = 0; k < 2; k++)
+    assert_true(fabs(support_json_num(special(j, labels[k]), "nu") -
+                     support_json_num(special(orig, labels[k]), "nu")) < 1e-8);
+  cJSON_Delete(j);
+  assert_int_equal(support_cli_run(&C,
+                                   "continue --from %s:NS1 --par delta "
+                                   "--range 50:150 --out %s --json",
+                                   b, csv),
+                   0);
+  j = json_out();
+  int near88 = 0;
+  const cJSON *sp;
+  cJSON_ArrayForEach(sp, cJSON_GetObjectItemCaseSensitive(j, "special_points")) {
+    if (strcmp(str(sp, "type"), "NS") == 0 &&
+        fabs(support_json_num(sp, "delta") - 88.0) < 1e-6)
+      near88++;
+    assert_true(support_json_num(sp, "nu") ==
+                support_json_num(special(orig, "NS1"), "nu"));
+  }
+  assert_int_equal(near88, 1);
+  cJSON_Delete(j);
+  cJSON_Delete(orig);
+  const char *bad[][2] = {
+      {"--nu 2.3:2.7 --nu0 2.4", "--nu0"},
+      {"--nu 2.6:2.7", "lies outside --nu 2.6:2.7"},
+      {"--nu 2.3:2.7 --y0 0,0,0,0,0,0", "--y0"},
+  };
+  for (size_t k = 0; k < 3; k++) {
+    int rc = support_cli_run(&C, "continue --from %s:NS1 %s --out %s", b,
+                             bad[k][0], csv);
+    if (rc != 2 || strstr(C.err, bad[k][1]) == NULL ||
+        strchr(C.err, '\n')[1] != '\0')
+      fail_msg("%s: exit %d, stderr '%s'", bad[k][0], rc, C.err);
+  }
+  assert_int_equal(support_cli_run(&C,
+                                   "continue --from %s:NOPE --nu 2.3:2.7 "
+                                   "--out %s",
+                                   b, csv),
+                   2);
+  assert_non_null(strstr(C.err, "NOPE"));
+}
+
 static int setup(void **state) {
   (void)state;
   support_cli_init(&C);
@@ -298,6 +362,7 @@ int main(void) {
       cmocka_unit_test(curve_ns_from_label_should_equal_the_direct_start),
       cmocka_unit_test(curve_hopf_from_label_should_equal_the_direct_start),
       cmocka_unit_test(restart_errors_should_exit_2_naming_file_and_label),
+      cmocka_unit_test(continue_from_label_should_equal_the_direct_start),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -21,6 +21,9 @@ static const char *help_cycle =
     "       cylstab continue --par KEY --range A:B (--nu X | --velocity V)\n"
     "                        --from sim|hopf [--par0 Q] --out FILE.csv "
     "[...]\n"
+    "       cylstab continue --from FILE.json:LABEL (--nu A:B | --par KEY "
+    "--range A:B)\n"
+    "                        --out FILE.csv [...]\n"
     "       cylstab continue --of equilibrium --par KEY --range A:B ... "
     "(below)\n\n"
     "Continue the branch of periodic orbits through the orbit at nu0 in "
@@ -109,6 +112,20 @@ static const char *help_cycle =
 /* The rest of the help (one string would pass the 4095 characters C
  * compilers must support). */
 static const char *help_tail =
+    "  --from FILE.json:LABEL\n"
+    "                    (--of cycle) start from the orbit of the special "
+    "point LABEL\n"
+    "                    of an earlier run's --json (`continue`, `curve "
+    "ns|lpc|pd`),\n"
+    "                    solved again, at its speed, without the "
+    "simulation or the\n"
+    "                    branch before it: --nu A:B (or --par KEY --range "
+    "A:B) around\n"
+    "                    the point; the file's model parameters must be the "
+    "parameter\n"
+    "                    set's (but the one its run moved, set to the "
+    "point's value);\n"
+    "                    not with --nu0, --par0, --y0\n"
     "With --of cycle every special point of --json carries \"label\" "
     "(START, or its\ntype and ordinal along the branch: NS1, NS2, LPC1, "
     "PD1, EP1, H1, ...), \"ordinal\"\nand \"restart\" (the branch's "
@@ -141,6 +158,8 @@ typedef struct continue_args {
   const char *out_path;
   const char *par; /* --par KEY: the ODE's parameter is KEY at nu = nu_fixed */
   double nu_fixed;
+  const char *from_spec; /* --from FILE.json:LABEL, or NULL */
+  cli_restart rs;        /* its point */
 } continue_args;
 
 typedef struct continue_result {
@@ -198,6 +217,78 @@ static int continue_parse_par(cli_ctx *ctx, continue_args *a,
   return cli_check_out(ctx, a->out_path);
 }
 
+/* --from FILE.json:LABEL: the orbit of a special point of an earlier run
+ * (a branch of cycles, or a cycle curve), continued in nu (--nu A:B) or in
+ * --par KEY (--range A:B) at the point's speed; the parameter the point's
+ * run moved is set to its value there. */
+static int continue_parse_restart(cli_ctx *ctx, continue_args *a,
+                                  const char *nu_arg, const char *vel_arg,
+                                  const char *range_arg) {
+  cli_restart *r = &a->rs;
+  int rc = cli_restart_load(ctx, "--from", a->from_spec, r);
+  if (rc != CLI_OK)
+    return rc;
+  if (!r->has_orbit)
+    return cli_restart_wrong_type(ctx, "--from", r,
+                                  "continue (--of cycle) starts from a point "
+                                  "with an orbit (of a branch of cycles or a "
+                                  "cycle curve)");
+  cylstab_diag diag;
+  cylstab_diag_clear(&diag);
+  if (strcmp(r->par, "nu") != 0 &&
+      cylstab_params_set_number(&ctx->params, r->par, r->value, &diag) !=
+          CYLSTAB_OK)
+    return cli_error(ctx, CLI_USAGE, "--from %s:%s: %s = %s: %s", r->file,
+                     r->label, r->par, cli_n(r->value).s, diag.message);
+  const char *range_name = a->par != NULL ? "--range" : "--nu";
+  const char *range_text = NULL;
+  if (a->par != NULL) {
+    if (cylstab_params_check_numeric(a->par, &diag) != CYLSTAB_OK)
+      return cli_error(ctx, CLI_USAGE, "--par %s: %s", a->par, diag.message);
+    if (range_arg == NULL)
+      return cli_error(ctx, CLI_USAGE,
+                       "--par %s needs --range A:B (the range of %s)", a->par,
+                       a->par);
+    if ((rc = cli_parse_interval(ctx, "--range", range_arg, 0, &a->a, &a->b,
+                                 "expected A:B (the step is adaptive: "
+                                 "cont_ds, cont_ds_min, cont_ds_max)")) !=
+            CLI_OK ||
+        (rc = cli_check_par_range(ctx, a->par, a->a, a->b, range_arg)) !=
+            CLI_OK)
+      return rc;
+    range_text = range_arg;
+    a->nu_fixed = r->nu;
+    if (cylstab_params_get_number(&ctx->params, a->par, &a->nu0, &diag) !=
+        CYLSTAB_OK)
+      return cli_error(ctx, CLI_USAGE, "--par %s: %s", a->par, diag.message);
+  } else {
+    if (nu_arg != NULL && range_arg != NULL)
+      return cli_error(ctx, CLI_USAGE,
+                       "give --nu A:B or its alias --range A:B, not both");
+    range_name = range_arg != NULL ? "--range" : "--nu";
+    cli_speed_range sr;
+    if ((rc = cli_resolve_speed_range(
+             ctx, range_name, nu_arg != NULL ? nu_arg : range_arg,
+             "--velocity", vel_arg, CLI_STEP_REFUSED,
+             "no STEP here (the step is adaptive: cont_ds, cont_ds_min, "
+             "cont_ds_max; the start is the point's)",
+             &sr)) != CLI_OK)
+      return rc;
+    a->a = sr.a;
+    a->b = sr.b;
+    range_name = sr.option;
+    range_text = sr.text;
+    a->nu0 = r->nu;
+  }
+  if (!(a->nu0 >= a->a && a->nu0 <= a->b))
+    return cli_error(ctx, CLI_USAGE,
+                     "--from %s:%s: the point's %s = %s lies outside %s %s",
+                     r->file, r->label, a->par != NULL ? a->par : "nu",
+                     cli_n(a->nu0).s, range_name, range_text);
+  r->pt.orbit.p = a->nu0;
+  return cli_check_out(ctx, a->out_path);
+}
+
 static int continue_parse(cli_ctx *ctx, int argc, char **argv, const char *help,
                           continue_args *a) {
   const char *from = NULL, *nu0_arg = NULL, *vel0_arg = NULL, *nu_arg = NULL,
@@ -222,18 +313,35 @@ static int continue_parse(cli_ctx *ctx, int argc, char **argv, const char *help,
   };
   int rc = CLI_OK;
   /* --from and --direction are checked before the parameters are loaded */
-  char full[8192];
+  char full[16384];
   snprintf(full, sizeof full, "%s%s", help, help_tail);
   if (cli_parse_options(ctx, argc, argv, opts, full, &rc))
     return rc == CLI_OK ? CLI_STOP : rc;
   if (of != NULL && strcmp(of, "cycle") != 0)
     return cli_error(ctx, CLI_USAGE, "--of '%s': accepted: cycle, equilibrium",
                      of);
-  if (from == NULL || (strcmp(from, "sim") != 0 && strcmp(from, "hopf") != 0))
-    return cli_error(ctx, CLI_USAGE, "--from sim|hopf is required%s%s%s",
+  if (cli_restart_is_spec(from)) {
+    a->from_spec = from;
+    const char *opt = nu0_arg != NULL    ? "--nu0"
+                      : vel0_arg != NULL ? "--velocity0"
+                      : par0_arg != NULL ? "--par0"
+                      : y0_arg != NULL   ? "--y0"
+                      : euler_arg != NULL ? "--y0-euler"
+                      : a->par != NULL && (nu_arg != NULL || vel_arg != NULL)
+                          ? (nu_arg != NULL ? "--nu" : "--velocity")
+                          : NULL;
+    if (opt != NULL)
+      return cli_error(ctx, CLI_USAGE,
+                       "%s: not with --from FILE.json:LABEL (the point is "
+                       "the start)",
+                       opt);
+  } else if (from == NULL ||
+             (strcmp(from, "sim") != 0 && strcmp(from, "hopf") != 0))
+    return cli_error(ctx, CLI_USAGE,
+                     "--from sim|hopf|FILE.json:LABEL is required%s%s%s",
                      from != NULL ? " (got '" : "", from != NULL ? from : "",
                      from != NULL ? "')" : "");
-  a->from_hopf = strcmp(from, "hopf") == 0;
+  a->from_hopf = a->from_spec == NULL && strcmp(from, "hopf") == 0;
   if (a->from_hopf && (y0_arg != NULL || euler_arg != NULL))
     return cli_error(ctx, CLI_USAGE,
                      "%s: not with --from hopf (the start of the "
@@ -251,6 +359,8 @@ static int continue_parse(cli_ctx *ctx, int argc, char **argv, const char *help,
                      "--direction '%s': accepted: both, up, down", dir_arg);
   if ((rc = cli_load_params(ctx)) != CLI_OK)
     return rc;
+  if (a->from_spec != NULL)
+    return continue_parse_restart(ctx, a, nu_arg, vel_arg, range_arg);
   if (a->par != NULL)
     return continue_parse_par(ctx, a, nu_arg, vel_arg, range_arg, par0_arg,
                               nu0_arg != NULL    ? "--nu0"
@@ -286,6 +396,32 @@ static int continue_parse(cli_ctx *ctx, int argc, char **argv, const char *help,
   return cli_check_out(ctx, a->out_path);
 }
 
+/* The orbit of --from FILE.json:LABEL, solved again by the shooter (its
+ * multipliers and profile; from a converged orbit Newton has nothing to
+ * correct). */
+static int restart_orbit(const cli_ctx *ctx, const continue_args *a,
+                         continue_result *r) {
+  const cli_restart *rs = &a->rs;
+  const cylstab_periodic_opts *po = cylstab_shooter_opts(r->env.s);
+  if (rs->pt.orbit.n != CYLSTAB_NSTATE || rs->pt.orbit.m != po->segments)
+    return cli_error(ctx, CLI_USAGE,
+                     "--from %s:%s: the orbit has %zu segments of %zu states; "
+                     "the solver %zu of %d (shoot_segments)",
+                     rs->file, rs->label, rs->pt.orbit.m, rs->pt.orbit.n,
+                     po->segments, CYLSTAB_NSTATE);
+  r->start = rs->pt.orbit;
+  cylstab_diag diag;
+  cylstab_diag_clear(&diag);
+  int st = cylstab_periodic_solve(r->env.s, &r->start, &diag);
+  if (st != CYLSTAB_OK)
+    return cli_error(ctx, CLI_FAIL,
+                     "--from %s:%s: no periodic orbit at %s = %s from the "
+                     "point's: %s",
+                     rs->file, rs->label, a->par != NULL ? a->par : "nu",
+                     cli_n(a->nu0).s, diag.message);
+  return CLI_OK;
+}
+
 /* The start (from a simulation or a Hopf point), then one call into the
  * library: the continuation (and, from a Hopf point, the point itself
  * added as the branch's end). */
@@ -296,7 +432,9 @@ static int continue_run(const cli_ctx *ctx, const continue_args *a,
                : cli_orbit_setup(ctx, a->nu0, &r->env);
   if (rc != CLI_OK)
     return rc;
-  if (a->from_hopf)
+  if (a->from_spec != NULL)
+    rc = restart_orbit(ctx, a, r);
+  else if (a->from_hopf)
     rc = cli_orbit_from_hopf(ctx, &r->env, a->nu0, a->a, a->b, &r->start,
                              &r->hopf);
   else
