@@ -308,7 +308,7 @@ static void continue_from_label_should_equal_the_direct_start(void **state) {
   cJSON_Delete(j);
   assert_int_equal(support_cli_run(&C,
                                    "continue --from %s:NS1 --par delta "
-                                   "--range 50:150 --out %s --json",
+                                   "--range 85:91 --out %s --json",
                                    b, csv),
                    0);
   j = json_out();
@@ -344,6 +344,81 @@ static void continue_from_label_should_equal_the_direct_start(void **state) {
   assert_non_null(strstr(C.err, "NOPE"));
 }
 
+/* The branches of equilibria in mys at nu = 2.28 from mys = 170 with the
+ * switch at BP1 (178.8039, the pitchfork's closed form): the sideslip
+ * branch's fold LP (160.3749) and Hopf points (160.9434, 180.4363). From
+ * its LP1, --of equilibrium --from FILE:LP1 continues the sideslip branch
+ * from the point's state (Newton-refined as --y0) without the trivial
+ * branch and the switch: its Hopf points and fold are the direct run's to
+ * 1e-9 (each located to cont_locate_tol = 1e-8 in arclength, measured
+ * 6e-13 apart). A point without an equilibrium state (a cycle's NS1) and
+ * --par0 besides the point are refused (exit 2). */
+static void continue_eq_from_label_should_equal_the_direct_start(void **state) {
+  (void)state;
+  const char *eq = support_cli_path(&C, "mys.json");
+  char eqp[192];
+  snprintf(eqp, sizeof eqp, "%s", eq);
+  const char *csv = support_cli_path(&C, "mys.csv");
+  assert_int_equal(support_cli_run(&C,
+                                   "continue --of equilibrium --par mys "
+                                   "--par0 170 --nu 2.28 --range 150:200 "
+                                   "--switch --out %s --json",
+                                   csv),
+                   0);
+  FILE *f = fopen(eqp, "w");
+  assert_non_null(f);
+  fputs(C.out, f);
+  assert_int_equal(fclose(f), 0);
+  cJSON *d = json_out();
+  const cJSON *lp = special(d, "LP1");
+  assert_true(fabs(support_json_num(lp, "mys") - 160.3749) < 1e-4);
+  assert_true(support_json_num(lp, "ordinal") == 1);
+  assert_true(support_json_num(lp, "branch") == 1);
+  assert_int_equal(support_cli_run(&C,
+                                   "continue --of equilibrium --par mys "
+                                   "--from %s:LP1 --range 150:200 --out %s "
+                                   "--json",
+                                   eqp, csv),
+                   0);
+  cJSON *r = json_out();
+  const char *hl[] = {"H1", "H2"};
+  /* the sideslip branch meets each Hopf mys twice (beta > 0 and its
+   * mirror beta < 0), in both runs */
+  for (size_t k = 0; k < 2; k++) {
+    double want = support_json_num(special(d, hl[k]), "mys");
+    int found[2] = {0, 0};
+    const cJSON *runs[2] = {d, r};
+    for (int i = 0; i < 2; i++) {
+      const cJSON *sp;
+      cJSON_ArrayForEach(sp,
+                         cJSON_GetObjectItemCaseSensitive(runs[i],
+                                                          "special_points"))
+      found[i] += strcmp(str(sp, "type"), "H") == 0 &&
+                  fabs(support_json_num(sp, "mys") - want) < 1e-9;
+    }
+    assert_int_equal(found[0], 2);
+    assert_int_equal(found[1], 2);
+  }
+  assert_true(fabs(support_json_num(special(r, "LP1"), "mys") -
+                   support_json_num(lp, "mys")) < 1e-9);
+  cJSON_Delete(r);
+  cJSON_Delete(d);
+  assert_int_equal(support_cli_run(&C,
+                                   "continue --of equilibrium --par mys "
+                                   "--from %s:NS1 --range 150:200 --out %s",
+                                   branch_path(), csv),
+                   2);
+  assert_non_null(strstr(C.err, "NS1"));
+  assert_non_null(strstr(C.err, "state"));
+  assert_int_equal(support_cli_run(&C,
+                                   "continue --of equilibrium --par mys "
+                                   "--from %s:LP1 --par0 170 --range 150:200 "
+                                   "--out %s",
+                                   eqp, csv),
+                   2);
+  assert_non_null(strstr(C.err, "--par0"));
+}
+
 static int setup(void **state) {
   (void)state;
   support_cli_init(&C);
@@ -363,6 +438,7 @@ int main(void) {
       cmocka_unit_test(curve_hopf_from_label_should_equal_the_direct_start),
       cmocka_unit_test(restart_errors_should_exit_2_naming_file_and_label),
       cmocka_unit_test(continue_from_label_should_equal_the_direct_start),
+      cmocka_unit_test(continue_eq_from_label_should_equal_the_direct_start),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

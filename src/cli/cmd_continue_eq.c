@@ -21,7 +21,9 @@ const char *const cli_continue_eq_help =
     "                        [--direction both|up|down] [--switch] --out "
     "FILE.csv\n"
     "                        [--model FILE.so] [--json] [--params FILE] "
-    "[--set K=V]...\n\n"
+    "[--set K=V]...\n"
+    "       cylstab continue --of equilibrium --par KEY --range A:B\n"
+    "                        --from FILE.json:LABEL --out FILE.csv [...]\n\n"
     "Continue the branch of equilibria through the one at KEY = Q (the "
     "trivial\n"
     "state gamma = beta = 0, or --y0 refined by Newton) by pseudo-arclength "
@@ -51,6 +53,14 @@ const char *const cli_continue_eq_help =
     "  --y0 LIST         a guess of the starting equilibrium (6 numbers), "
     "refined\n"
     "                    by Newton at KEY = Q (default: the trivial one)\n"
+    "  --from FILE.json:LABEL\n"
+    "                    instead, the state of the point LABEL of an earlier "
+    "run's\n"
+    "                    --json as --y0, at the point's speed and parameters "
+    "(those\n"
+    "                    of the model must be the parameter set's); not with "
+    "--par0,\n"
+    "                    --y0, --nu, --velocity, --model\n"
     "  --direction D     both, up or down: the start tangent oriented with "
     "KEY\n"
     "                    increasing, reversed, or both (default)\n"
@@ -93,12 +103,9 @@ const char *const cli_continue_eq_help =
     "                    \"ends\": [{\"branch\", \"direction\", \"ok\", "
     "\"reason\"}], \"points\",\n"
     "                    \"newton_iters\", \"failed_steps\", "
-    "\"parameters\"};\n"
-    "                    \"restart\" (KEY, its value, nu, the state, omega "
-    "at H) and\n"
-    "                    \"parameters\" (the model's; not with --model) "
-    "are what\n"
-    "                    `curve hopf --from FILE.json:H1` starts from\n"
+    "\"parameters\"}: the\n"
+    "                    data of --from FILE.json:LABEL (`continue`, `curve "
+    "hopf`)\n"
     "A branch that stops before the range ends is written up to there and "
     "reported\nas a failure (exit code 1).\n";
 
@@ -166,12 +173,74 @@ static int eq_parse_plugin(cli_ctx *ctx, eq_args *a, const char *nu_arg,
   return cli_check_out(ctx, a->out_path);
 }
 
+/* --from FILE.json:LABEL: the branch from the state of a labelled point
+ * of an earlier run (an equilibrium branch's point, or a Hopf point of a
+ * Hopf curve or of a branch of cycles from --from hopf), refined by Newton
+ * as --y0 is, at the point's speed (--par KEY) or from it (--par nu); the
+ * parameter the point's run moved is set to its value there. */
+static int eq_parse_restart(cli_ctx *ctx, eq_args *a, const char *spec,
+                            const char *range_arg, const char *refused) {
+  if (refused != NULL)
+    return cli_error(ctx, CLI_USAGE,
+                     "%s: not with --from FILE.json:LABEL (the point is the "
+                     "start)",
+                     refused);
+  cli_restart r;
+  int rc = cli_restart_load(ctx, "--from", spec, &r);
+  if (rc != CLI_OK)
+    return rc;
+  if (!r.has_state || r.h.n != CYLSTAB_NSTATE)
+    return cli_restart_wrong_type(ctx, "--from", &r,
+                                  "continue --of equilibrium starts from a "
+                                  "point with the equilibrium's state (of a "
+                                  "branch of equilibria, or a Hopf point)");
+  cylstab_diag diag;
+  cylstab_diag_clear(&diag);
+  if (strcmp(r.par, "nu") != 0 &&
+      cylstab_params_set_number(&ctx->params, r.par, r.value, &diag) !=
+          CYLSTAB_OK)
+    return cli_error(ctx, CLI_USAGE, "--from %s:%s: %s = %s: %s", r.file,
+                     r.label, r.par, cli_n(r.value).s, diag.message);
+  a->is_nu = strcmp(a->par, "nu") == 0;
+  if (!a->is_nu && cylstab_params_check_numeric(a->par, &diag) != CYLSTAB_OK)
+    return cli_error(ctx, CLI_USAGE, "--par %s: %s (or nu)", a->par,
+                     diag.message);
+  if ((rc = cli_parse_interval(ctx, "--range", range_arg, a->is_nu, &a->a,
+                               &a->b,
+                               "expected A:B (the step is adaptive: "
+                               "cont_ds, cont_ds_min, cont_ds_max)")) !=
+      CLI_OK)
+    return rc;
+  if ((rc = a->is_nu ? cli_check_nu(ctx, "--range", range_arg, a->a, 0)
+                     : cli_check_par_range(ctx, a->par, a->a, a->b,
+                                           range_arg)) != CLI_OK)
+    return rc;
+  a->nu = r.nu;
+  if (a->is_nu)
+    a->p0 = r.nu;
+  else if (cylstab_params_get_number(&ctx->params, a->par, &a->p0, &diag) !=
+           CYLSTAB_OK)
+    return cli_error(ctx, CLI_USAGE, "--par %s: %s", a->par, diag.message);
+  if (!(a->p0 >= a->a && a->p0 <= a->b))
+    return cli_error(ctx, CLI_USAGE,
+                     "--from %s:%s: the point's %s = %s lies outside --range "
+                     "%s",
+                     r.file, r.label, a->par, cli_n(a->p0).s, range_arg);
+  a->y0_given = 1;
+  memcpy(a->y0, r.h.x, CYLSTAB_NSTATE * sizeof *a->y0);
+  if ((rc = cli_require(ctx, a->out_path, "--out FILE.csv is required")) !=
+      CLI_OK)
+    return rc;
+  return cli_check_out(ctx, a->out_path);
+}
+
 static int eq_parse(cli_ctx *ctx, int argc, char **argv, const char *help,
                     eq_args *a) {
   const char *of = NULL, *range_arg = NULL, *nu_arg = NULL, *vel_arg = NULL,
-             *par0_arg = NULL, *y0_arg = NULL, *dir_arg = NULL;
+             *par0_arg = NULL, *y0_arg = NULL, *dir_arg = NULL, *from = NULL;
   const cli_opt opts[] = {
       CLI_ARG("of", &of),
+      CLI_ARG("from", &from),
       CLI_ARG("par", &a->par),
       CLI_ARG("range", &range_arg),
       CLI_ARG("nu", &nu_arg),
@@ -212,6 +281,17 @@ static int eq_parse(cli_ctx *ctx, int argc, char **argv, const char *help,
                      a->par, a->par);
   cylstab_diag diag;
   cylstab_diag_clear(&diag);
+  if (from != NULL && a->plug != NULL)
+    return cli_error(ctx, CLI_USAGE,
+                     "--from: not with --model (a plugin's runs keep no "
+                     "restart data)");
+  if (from != NULL)
+    return eq_parse_restart(ctx, a, from, range_arg,
+                            par0_arg != NULL ? "--par0"
+                            : y0_arg != NULL ? "--y0"
+                            : nu_arg != NULL ? "--nu"
+                            : vel_arg != NULL ? "--velocity"
+                                              : NULL);
   if (a->plug != NULL)
     return eq_parse_plugin(ctx, a, nu_arg, vel_arg, range_arg, par0_arg,
                            y0_arg);
