@@ -35,8 +35,10 @@ static const char *str(const cJSON *o, const char *key) {
 
 static const cJSON *special(const cJSON *j, const char *label) {
   const cJSON *sp;
-  cJSON_ArrayForEach(sp, cJSON_GetObjectItemCaseSensitive(j, "special_points"))
-  if (strcmp(str(sp, "label"), label) == 0) return sp;
+  cJSON_ArrayForEach(
+      sp, cJSON_GetObjectItemCaseSensitive(
+              j, "special_points")) if (strcmp(str(sp, "label"), label) ==
+                                        0) return sp;
   fail_msg("no special point %s", label);
   return NULL;
 }
@@ -73,7 +75,8 @@ static void branch_should_label_its_special_points_in_order(void **state) {
   const double nu[] = {2.3, 2.5477, 2.6365, 2.7};
   size_t k = 0;
   const cJSON *sp;
-  cJSON_ArrayForEach(sp, cJSON_GetObjectItemCaseSensitive(j, "special_points")) {
+  cJSON_ArrayForEach(sp,
+                     cJSON_GetObjectItemCaseSensitive(j, "special_points")) {
     assert_true(k < 4);
     assert_string_equal(str(sp, "label"), want[k]);
     if (ord[k] > 0)
@@ -91,10 +94,10 @@ static void branch_should_label_its_special_points_in_order(void **state) {
     k++;
   }
   assert_int_equal(k, 4);
-  assert_true(support_json_num(cJSON_GetObjectItemCaseSensitive(
-                                   special(j, "NS1"), "restart"),
-                               "angle") ==
-              support_json_num(special(j, "NS1"), "angle"));
+  assert_true(
+      support_json_num(
+          cJSON_GetObjectItemCaseSensitive(special(j, "NS1"), "restart"),
+          "angle") == support_json_num(special(j, "NS1"), "angle"));
   const cJSON *par = cJSON_GetObjectItemCaseSensitive(j, "parameters");
   assert_string_equal(str(par, "delta"), "88");
   assert_string_equal(str(par, "mys"), "1");
@@ -115,7 +118,8 @@ static sp_list curve_specials(const char *key) {
   cJSON *j = json_out();
   s.n_pts = (size_t)cJSON_GetArraySize(cJSON_GetObjectItem(j, "points"));
   const cJSON *sp;
-  cJSON_ArrayForEach(sp, cJSON_GetObjectItemCaseSensitive(j, "special_points")) {
+  cJSON_ArrayForEach(sp,
+                     cJSON_GetObjectItemCaseSensitive(j, "special_points")) {
     assert_true(s.n < 8);
     snprintf(s.label[s.n], sizeof s.label[s.n], "%s", str(sp, "label"));
     s.nu[s.n] = support_json_num(sp, "nu");
@@ -187,7 +191,8 @@ static void curve_hopf_from_label_should_equal_the_direct_start(void **state) {
   const double nu[] = {0.5, 1.0, 1.45134, 2.87606, 3.5};
   size_t k = 0;
   const cJSON *sp;
-  cJSON_ArrayForEach(sp, cJSON_GetObjectItemCaseSensitive(j, "special_points")) {
+  cJSON_ArrayForEach(sp,
+                     cJSON_GetObjectItemCaseSensitive(j, "special_points")) {
     assert_true(k < 5);
     assert_string_equal(str(sp, "label"), want[k]);
     assert_true(fabs(support_json_num(sp, "nu") - nu[k]) < 1e-5);
@@ -314,7 +319,8 @@ static void continue_from_label_should_equal_the_direct_start(void **state) {
   j = json_out();
   int near88 = 0;
   const cJSON *sp;
-  cJSON_ArrayForEach(sp, cJSON_GetObjectItemCaseSensitive(j, "special_points")) {
+  cJSON_ArrayForEach(sp,
+                     cJSON_GetObjectItemCaseSensitive(j, "special_points")) {
     if (strcmp(str(sp, "type"), "NS") == 0 &&
         fabs(support_json_num(sp, "delta") - 88.0) < 1e-6)
       near88++;
@@ -390,11 +396,10 @@ static void continue_eq_from_label_should_equal_the_direct_start(void **state) {
     const cJSON *runs[2] = {d, r};
     for (int i = 0; i < 2; i++) {
       const cJSON *sp;
-      cJSON_ArrayForEach(sp,
-                         cJSON_GetObjectItemCaseSensitive(runs[i],
-                                                          "special_points"))
-      found[i] += strcmp(str(sp, "type"), "H") == 0 &&
-                  fabs(support_json_num(sp, "mys") - want) < 1e-9;
+      cJSON_ArrayForEach(
+          sp, cJSON_GetObjectItemCaseSensitive(runs[i], "special_points"))
+          found[i] += strcmp(str(sp, "type"), "H") == 0 &&
+                      fabs(support_json_num(sp, "mys") - want) < 1e-9;
     }
     assert_int_equal(found[0], 2);
     assert_int_equal(found[1], 2);

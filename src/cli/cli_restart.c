@@ -104,8 +104,8 @@ static int vec(const cJSON *o, const char *key, double *v, size_t cap,
 }
 
 /* The restart object of the point into r. */
-static int read_restart(const cli_ctx *ctx, const char *option,
-                        const cJSON *rs, cli_restart *r) {
+static int read_restart(const cli_ctx *ctx, const char *option, const cJSON *rs,
+                        cli_restart *r) {
   const cJSON *par = cJSON_GetObjectItemCaseSensitive(rs, "par");
   if (!cJSON_IsString(par) || !num(rs, "nu", &r->nu) ||
       !num(rs, "value", &r->value))
@@ -179,8 +179,7 @@ static int check_params(const cli_ctx *ctx, const char *option,
                        "belongs to the file's parameters: --set %s=%s)",
                        option, r->file, r->label, info->key,
                        cJSON_IsString(v) ? v->valuestring : "(missing)", here,
-                       info->key,
-                       cJSON_IsString(v) ? v->valuestring : "...");
+                       info->key, cJSON_IsString(v) ? v->valuestring : "...");
   }
   return CLI_OK;
 }
@@ -190,8 +189,8 @@ int cli_restart_load(const cli_ctx *ctx, const char *option, const char *spec,
   memset(r, 0, sizeof *r);
   const char *colon = strrchr(spec, ':');
   size_t lf = colon != NULL ? (size_t)(colon - spec) : 0;
-  if (colon == NULL || lf == 0 || colon[1] == '\0' ||
-      lf >= sizeof r->file || strlen(colon + 1) >= sizeof r->label)
+  if (colon == NULL || lf == 0 || colon[1] == '\0' || lf >= sizeof r->file ||
+      strlen(colon + 1) >= sizeof r->label)
     return cli_error(ctx, CLI_USAGE,
                      "%s '%s': expected FILE.json:LABEL (a file and a label "
                      "of its special points)",
@@ -231,11 +230,11 @@ int cli_restart_load(const cli_ctx *ctx, const char *option, const char *spec,
   }
   int rc = CLI_OK;
   if (pt == NULL) {
-    rc = cli_error(ctx, CLI_USAGE, "%s %s:%s: no special point labelled %s "
+    rc = cli_error(ctx, CLI_USAGE,
+                   "%s %s:%s: no special point labelled %s "
                    "in %s (%s%s)",
                    option, r->file, r->label, r->label, r->file,
-                   labels[0] != '\0' ? "labels: " : "no labels",
-                   labels);
+                   labels[0] != '\0' ? "labels: " : "no labels", labels);
   } else {
     const cJSON *ty = cJSON_GetObjectItemCaseSensitive(pt, "type");
     snprintf(r->type, sizeof r->type, "%s",

@@ -130,8 +130,7 @@ static const char *help_tail =
     "PD1, EP1, H1, ...), \"ordinal\"\nand \"restart\" (the branch's "
     "parameter and its value, nu, the orbit's segment\nstarts, period and, "
     "at NS, angle), and the object \"parameters\" (the model's):\nwhat "
-    "`curve TYPE --from FILE.json:LABEL` starts from.\n"
-    CLI_COMMON_HELP
+    "`curve TYPE --from FILE.json:LABEL` starts from.\n" CLI_COMMON_HELP
     "\nWithout --json the special points are printed one a line. A branch "
     "that stops\nbefore the range ends (Newton failure below cont_ds_min) "
     "is written up to there\nand reported as a failure (exit code 1).\n";
@@ -267,8 +266,8 @@ static int continue_parse_restart(cli_ctx *ctx, continue_args *a,
     range_name = range_arg != NULL ? "--range" : "--nu";
     cli_speed_range sr;
     if ((rc = cli_resolve_speed_range(
-             ctx, range_name, nu_arg != NULL ? nu_arg : range_arg,
-             "--velocity", vel_arg, CLI_STEP_REFUSED,
+             ctx, range_name, nu_arg != NULL ? nu_arg : range_arg, "--velocity",
+             vel_arg, CLI_STEP_REFUSED,
              "no STEP here (the step is adaptive: cont_ds, cont_ds_min, "
              "cont_ds_max; the start is the point's)",
              &sr)) != CLI_OK)
@@ -321,10 +320,10 @@ static int continue_parse(cli_ctx *ctx, int argc, char **argv, const char *help,
                      of);
   if (cli_restart_is_spec(from)) {
     a->from_spec = from;
-    const char *opt = nu0_arg != NULL    ? "--nu0"
-                      : vel0_arg != NULL ? "--velocity0"
-                      : par0_arg != NULL ? "--par0"
-                      : y0_arg != NULL   ? "--y0"
+    const char *opt = nu0_arg != NULL     ? "--nu0"
+                      : vel0_arg != NULL  ? "--velocity0"
+                      : par0_arg != NULL  ? "--par0"
+                      : y0_arg != NULL    ? "--y0"
                       : euler_arg != NULL ? "--y0-euler"
                       : a->par != NULL && (nu_arg != NULL || vel_arg != NULL)
                           ? (nu_arg != NULL ? "--nu" : "--velocity")

@@ -205,11 +205,10 @@ static int eq_parse_restart(cli_ctx *ctx, eq_args *a, const char *spec,
   if (!a->is_nu && cylstab_params_check_numeric(a->par, &diag) != CYLSTAB_OK)
     return cli_error(ctx, CLI_USAGE, "--par %s: %s (or nu)", a->par,
                      diag.message);
-  if ((rc = cli_parse_interval(ctx, "--range", range_arg, a->is_nu, &a->a,
-                               &a->b,
-                               "expected A:B (the step is adaptive: "
-                               "cont_ds, cont_ds_min, cont_ds_max)")) !=
-      CLI_OK)
+  if ((rc =
+           cli_parse_interval(ctx, "--range", range_arg, a->is_nu, &a->a, &a->b,
+                              "expected A:B (the step is adaptive: "
+                              "cont_ds, cont_ds_min, cont_ds_max)")) != CLI_OK)
     return rc;
   if ((rc = a->is_nu ? cli_check_nu(ctx, "--range", range_arg, a->a, 0)
                      : cli_check_par_range(ctx, a->par, a->a, a->b,
@@ -287,9 +286,9 @@ static int eq_parse(cli_ctx *ctx, int argc, char **argv, const char *help,
                      "restart data)");
   if (from != NULL)
     return eq_parse_restart(ctx, a, from, range_arg,
-                            par0_arg != NULL ? "--par0"
-                            : y0_arg != NULL ? "--y0"
-                            : nu_arg != NULL ? "--nu"
+                            par0_arg != NULL  ? "--par0"
+                            : y0_arg != NULL  ? "--y0"
+                            : nu_arg != NULL  ? "--nu"
                             : vel_arg != NULL ? "--velocity"
                                               : NULL);
   if (a->plug != NULL)

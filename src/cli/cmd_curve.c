@@ -123,8 +123,7 @@ static const char *help_tail =
     "the\n"
     "                    parameter set's (solver settings may differ); not "
     "with --nu0\n"
-    "                    or --branch-nu0\n"
-    CLI_COMMON_HELP "\n"
+    "                    or --branch-nu0\n" CLI_COMMON_HELP "\n"
     "Every special point of --json carries \"label\" (its type and ordinal "
     "along the\ncurve: GH1, fold1, R1_1 (an underscore after a type ending "
     "in a digit)),\n\"ordinal\" and \"restart\" (KEY, its value, nu, and "
@@ -246,8 +245,8 @@ static int curve_parse(cli_ctx *ctx, int argc, char **argv, curve_args *a) {
     return rc;
   if (cylstab_params_check_numeric(a->key, &diag) != CYLSTAB_OK)
     return cli_error(ctx, CLI_USAGE, "--par %s: %s", a->key, diag.message);
-  if (from != NULL && !cli_restart_is_spec(from) &&
-      strcmp(from, "sim") != 0 && strcmp(from, "hopf") != 0)
+  if (from != NULL && !cli_restart_is_spec(from) && strcmp(from, "sim") != 0 &&
+      strcmp(from, "hopf") != 0)
     return cli_error(ctx, CLI_USAGE,
                      "--from '%s': accepted: sim, hopf (ns, lpc, pd: the "
                      "branch's start) or FILE.json:LABEL (a special point "
@@ -511,13 +510,13 @@ static int curve_run(const cli_ctx *ctx, const curve_args *a, curve_result *r) {
   int rc = CLI_OK;
   if (a->from_spec != NULL) {
     const cli_restart *rs = &a->rs;
-    snprintf(r->start_note, sizeof r->start_note,
-             "%s point %s of %s at nu = %s, %s = %s (%s %s)", rs->type,
-             rs->label, rs->file, cli_n(a->nu0).s, a->key, cli_n(a->q0).s,
-             a->kind == CYLSTAB_CURVE_HOPF ? "omega" : "period",
-             cli_n(a->kind == CYLSTAB_CURVE_HOPF ? rs->h.omega
-                                                 : rs->pt.orbit.period)
-                 .s);
+    snprintf(
+        r->start_note, sizeof r->start_note,
+        "%s point %s of %s at nu = %s, %s = %s (%s %s)", rs->type, rs->label,
+        rs->file, cli_n(a->nu0).s, a->key, cli_n(a->q0).s,
+        a->kind == CYLSTAB_CURVE_HOPF ? "omega" : "period",
+        cli_n(a->kind == CYLSTAB_CURVE_HOPF ? rs->h.omega : rs->pt.orbit.period)
+            .s);
     if (a->kind == CYLSTAB_CURVE_HOPF)
       st = cylstab_curve_hopf_set(&pb, &rs->h, &co, &run, &diag);
     else

@@ -14,13 +14,13 @@
 /* One labelled point read back from a JSON file. */
 typedef struct cli_restart {
   char file[512], label[64];
-  char type[16];     /* the point's type: NS, LPC, PD, H, LP, BP, ... */
-  char par[64];      /* the run's parameter ("nu" for a branch in nu) */
-  double nu;         /* the speed at the point */
-  double value;      /* the run's parameter at the point (= nu in nu) */
-  int has_orbit;     /* cycles: pt.orbit (x, m, n, period, p = value) */
+  char type[16]; /* the point's type: NS, LPC, PD, H, LP, BP, ... */
+  char par[64];  /* the run's parameter ("nu" for a branch in nu) */
+  double nu;     /* the speed at the point */
+  double value;  /* the run's parameter at the point (= nu in nu) */
+  int has_orbit; /* cycles: pt.orbit (x, m, n, period, p = value) */
   cylstab_cont_point pt;
-  int has_state;     /* equilibria, Hopf points: h.x, h.n, h.p = value */
+  int has_state;        /* equilibria, Hopf points: h.x, h.n, h.p = value */
   cylstab_hopf_point h; /* omega > 0 when the point is a Hopf point */
 } cli_restart;
 
