@@ -163,6 +163,33 @@ static void hints_should_keep_the_question(void **state) {
       cli.out, "`cylstab regime --set delta=90 --nu 2.2800000000000002`."));
 }
 
+/* A verdict that hangs on a threshold prints the measured value beside
+ * it: (10) beating at 2.6 says its modulation depth in % and mod_depth_min
+ * (1 %), the depth the JSON's mod_depth (rounded to the two digits
+ * printed); a constant roll at 2.28 says its depth is below the threshold;
+ * with --set mod_depth_min=0.02 the threshold printed follows the key. */
+static void verdict_should_print_the_depth_beside_its_threshold(void **state) {
+  (void)state;
+  cJSON *j = regime_json("--nu 2.6");
+  double depth = support_json_num(j, "mod_depth");
+  cJSON_Delete(j);
+  assert_true(depth >= 0.01 && depth < 1.0);
+  assert_int_equal(support_cli_run(&cli, "regime --nu 2.6"), 0);
+  char want[160];
+  snprintf(want, sizeof want,
+           "its amplitude modulated by %.2g %% (beating from mod_depth_min = "
+           "1 %%)",
+           100.0 * depth);
+  assert_non_null(strstr(cli.out, want));
+  assert_non_null(strstr(cli.out, "(beating from mod_depth_min = 0.01)"));
+  assert_int_equal(support_cli_run(&cli, "regime --nu 2.28"), 0);
+  assert_non_null(strstr(cli.out, "(below mod_depth_min = 0.01: a constant "
+                                  "amplitude)"));
+  assert_int_equal(
+      support_cli_run(&cli, "regime --nu 2.6 --set mod_depth_min=0.02"), 0);
+  assert_non_null(strstr(cli.out, "mod_depth_min = 2 %"));
+}
+
 /* --speed-scale paper: a velocity is nu = v / 3.114 m/s, the scale of the
  * paper's figures (8.1 m/s = 2.601, where the paper saw beating), on
  * every verb that takes --velocity; the verdict names the other scale's
@@ -241,6 +268,7 @@ int main(void) {
       cmocka_unit_test(velocity_and_floquet_should_be_reported),
       cmocka_unit_test(bad_input_should_exit_2),
       cmocka_unit_test(hints_should_keep_the_question),
+      cmocka_unit_test(verdict_should_print_the_depth_beside_its_threshold),
       cmocka_unit_test(speed_scale_paper_should_convert_with_3114),
   };
   return cmocka_run_group_tests(tests, setup, teardown);

@@ -263,9 +263,8 @@ static int regime_parse(cli_ctx *ctx, int argc, char **argv, regime_args *a) {
       (rc = cli_parse_positive(ctx, "--sweep-step", step_arg, &a->step)) !=
           CLI_OK)
     return rc;
-  if (from_arg != NULL &&
-      ceil(fabs(a->speed.nu - a->nu_from) / a->step) >
-          (double)ctx->params.map_max_rows)
+  if (from_arg != NULL && ceil(fabs(a->speed.nu - a->nu_from) / a->step) >
+                              (double)ctx->params.map_max_rows)
     return cli_error(ctx, CLI_USAGE,
                      "--sweep-from %s --sweep-step %s: %.3g speeds, more "
                      "than map_max_rows = %ld",
@@ -428,7 +427,14 @@ static void regime_verdict(const cli_ctx *ctx, const regime_args *a,
              valid_txt + 1);
     break;
   case CYLSTAB_REGIME_CONSTANT_ROLL:
-  case CYLSTAB_REGIME_BEATING:
+  case CYLSTAB_REGIME_BEATING: {
+    /* the verdict's margin: the measured depth beside its threshold */
+    char depth[96] = "";
+    if (f->beating)
+      snprintf(depth, sizeof depth,
+               ", its amplitude modulated by %.2g %% (beating from "
+               "mod_depth_min = %.2g %%)",
+               100.0 * ws->mod_depth, 100.0 * ctx->params.mod_depth_min);
     snprintf(verdict, len,
              "%s at nu = %.4g: the load swings transversely by %.3g deg "
              "(roll rate %.3g 1/s) at %.3g Hz = %.3g w0, %s the pendulum "
@@ -439,10 +445,10 @@ static void regime_verdict(const cli_ctx *ctx, const regime_args *a,
              f->band ? ""
                      : " (a roll forced by the yaw, not the paper's "
                        "pendulum swing)",
-             f->beating ? ", its amplitude modulated" : "",
-             ws->yaw_amp * RAD2DEG, (char)(valid_txt[0] - 'a' + 'A'),
+             depth, ws->yaw_amp * RAD2DEG, (char)(valid_txt[0] - 'a' + 'A'),
              valid_txt + 1);
     break;
+  }
   case CYLSTAB_REGIME_IRREGULAR:
     snprintf(verdict, len,
              "Irregular roll at nu = %.4g: a deep modulation that does not "
@@ -591,8 +597,15 @@ static void regime_text(const cli_ctx *ctx, const regime_args *a,
     printf("yaw frequency:  %.6g Hz = %.4g w0\n", f->yaw_hz,
            ws->yaw_freq * 2.0 * PI);
     if (f->beating)
-      printf("modulation: depth %.4g, period %.4g s (%.4g tau)\n",
-             ws->mod_depth, f->mod_period_s, ws->mod_period);
+      printf("modulation: depth %.4g (beating from mod_depth_min = %g), "
+             "period %.4g s (%.4g tau)\n",
+             ws->mod_depth, ctx->params.mod_depth_min, f->mod_period_s,
+             ws->mod_period);
+    else if (c->regime == CYLSTAB_REGIME_CONSTANT_ROLL &&
+             isfinite(ws->mod_depth))
+      printf("modulation: depth %.4g (below mod_depth_min = %g: a constant "
+             "amplitude)\n",
+             ws->mod_depth, ctx->params.mod_depth_min);
     if (ctx->params.model == CYLSTAB_MODEL_LARGE)
       printf("validity: %d (largest angle %.4g rad = %.3g deg; the large "
              "model: valid_angle_max %.4g alone)\n",
