@@ -217,11 +217,55 @@ static int teardown(void **state) {
   return 0;
 }
 
+/* The flow speed is a parameter like any other: `hopf --par nu --range
+ * A:B` is the scan of `hopf --nu A:B` (the same output, byte for byte),
+ * `continue --par nu --par0 Q --range A:B` the branch of `--nu0 Q --nu
+ * A:B` (the same CSV and summary); --nu beside --par nu is refused naming
+ * both (exit 2, one line). */
+static void nu_should_be_a_parameter_like_any_other(void **state) {
+  (void)state;
+  static char a[1 << 18];
+  assert_int_equal(support_cli_run(&cli, "hopf --nu 1:3.5"), 0);
+  memcpy(a, cli.out, sizeof a);
+  assert_int_equal(support_cli_run(&cli, "hopf --par nu --range 1:3.5"), 0);
+  assert_string_equal(cli.out, a);
+  assert_non_null(strstr(a, "2.876056445"));
+  char c1[256], c2[256];
+  snprintf(c1, sizeof c1, "%s", support_cli_path(&cli, "a.csv"));
+  snprintf(c2, sizeof c2, "%s", support_cli_path(&cli, "b.csv"));
+  assert_int_equal(support_cli_run(&cli,
+                                   "continue --from sim --nu0 1 --nu 0.9:1.3 "
+                                   "--out '%s'",
+                                   c1),
+                   0);
+  memcpy(a, cli.out, sizeof a);
+  assert_int_equal(support_cli_run(&cli,
+                                   "continue --from sim --par nu --par0 1 "
+                                   "--range 0.9:1.3 --out '%s'",
+                                   c2),
+                   0);
+  assert_string_equal(cli.out, a);
+  char cmd[700];
+  snprintf(cmd, sizeof cmd, "cmp -s '%s' '%s'", c1, c2);
+  assert_int_equal(system(cmd), 0);
+  assert_int_equal(support_cli_run(&cli, "hopf --par nu --nu 2 --range 1:3"),
+                   2);
+  assert_non_null(strstr(cli.err, "--par nu"));
+  assert_non_null(strstr(cli.err, "not --nu"));
+  assert_int_equal(support_cli_run(&cli,
+                                   "continue --from sim --par nu --nu 2 "
+                                   "--range 1:3 --out '%s'",
+                                   c2),
+                   2);
+  assert_non_null(strstr(cli.err, "not --nu"));
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(numbers_should_come_without_rounding_noise),
       cmocka_unit_test(messages_should_name_the_users_parameters),
       cmocka_unit_test(a_mistyped_key_should_be_suggested),
+      cmocka_unit_test(nu_should_be_a_parameter_like_any_other),
       cmocka_unit_test(defaults_and_ways_out_should_be_given),
   };
   return cmocka_run_group_tests(tests, setup, teardown);

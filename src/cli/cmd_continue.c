@@ -70,7 +70,8 @@ static const char *help_cycle =
     "--help`)\n"
     "  --par KEY         continue in the numeric key KEY of `cylstab params` "
     "(delta,\n"
-    "                    mu, Jy, R1, ...; not nu) at the speed --nu X; "
+    "                    mu, Jy, R1, ...; nu: the branch in nu, start --par0)\n"
+    "                    at the speed --nu X; "
     "--range A:B\n"
     "                    is then KEY's, the steps cont_ds... are in its "
     "units, the CSV\n"
@@ -291,8 +292,7 @@ static int continue_parse(cli_ctx *ctx, int argc, char **argv, const char *help,
                           continue_args *a) {
   const char *from = NULL, *nu0_arg = NULL, *vel0_arg = NULL, *nu_arg = NULL,
              *range_arg = NULL, *vel_arg = NULL, *y0_arg = NULL,
-             *dir_arg = NULL, *par0_arg = NULL, *euler_arg = NULL,
-             *of = NULL;
+             *dir_arg = NULL, *par0_arg = NULL, *euler_arg = NULL, *of = NULL;
   const cli_opt opts[] = {
       CLI_ARG("of", &of),
       CLI_ARG("par", &a->par),
@@ -359,6 +359,24 @@ static int continue_parse(cli_ctx *ctx, int argc, char **argv, const char *help,
     return rc;
   if (a->from_spec != NULL)
     return continue_parse_restart(ctx, a, nu_arg, vel_arg, range_arg);
+  if (a->par != NULL && strcmp(a->par, "nu") == 0) {
+    /* the speed as a parameter like any other: --par nu --range A:B
+     * --par0 Q is the branch in nu, --nu A:B --nu0 Q */
+    if (nu_arg != NULL || vel_arg != NULL)
+      return cli_error(ctx, CLI_USAGE,
+                       "--par nu continues the speed itself: its range is "
+                       "--range A:B and its start --par0 Q (or --nu0), not "
+                       "%s",
+                       nu_arg != NULL ? "--nu" : "--velocity");
+    if (par0_arg != NULL && (nu0_arg != NULL || vel0_arg != NULL))
+      return cli_error(ctx, CLI_USAGE,
+                       "--par nu: give its start as --par0 Q or --nu0 X, "
+                       "not both");
+    a->par = NULL;
+    if (par0_arg != NULL)
+      nu0_arg = par0_arg;
+    par0_arg = NULL;
+  }
   if (a->par != NULL)
     return continue_parse_par(ctx, a, nu_arg, vel_arg, range_arg, par0_arg,
                               nu0_arg != NULL    ? "--nu0"

@@ -47,7 +47,8 @@ static const char *help =
     "                    the output is still in nu and velocity_ms\n"
     "  --par KEY         scan the numeric parameter KEY (a key of `cylstab "
     "params`:\n"
-    "                    delta, mu, Jy, mass, R1, ...; not nu) instead of nu, "
+    "                    delta, mu, Jy, mass, R1, ...; nu: the same as --nu)\n"
+    "                    instead of nu, "
     "at the\n"
     "                    one speed --nu X (or --velocity V); a derived key "
     "(R, R1,\n"
@@ -142,6 +143,21 @@ static int hopf_parse(cli_ctx *ctx, int argc, char **argv, hopf_args *a) {
   int rc = cli_parse_status(ctx, argc, argv, opts, help);
   if (rc != CLI_OK)
     return rc;
+  if (a->par != NULL && strcmp(a->par, "nu") == 0) {
+    /* the speed as a parameter like any other: --par nu --range A:B[:STEP]
+     * is the scan along nu, --nu A:B[:STEP] */
+    if (nu_arg != NULL || vel_arg != NULL)
+      return cli_error(ctx, CLI_USAGE,
+                       "--par nu scans the speed itself: its range is "
+                       "--range A:B[:STEP], not %s",
+                       nu_arg != NULL ? "--nu" : "--velocity");
+    if (range_arg == NULL)
+      return cli_error(ctx, CLI_USAGE,
+                       "--par nu needs --range A:B[:STEP] (the range of nu)");
+    a->par = NULL;
+    nu_arg = range_arg;
+    range_arg = NULL;
+  }
   if (a->par != NULL)
     return hopf_parse_par(ctx, range_arg, nu_arg, vel_arg, a);
   if (range_arg != NULL)
