@@ -138,15 +138,16 @@ static int mpi_rows(void) {
     return 1;
   char cmd[1200], ref[128], out[128];
   snprintf(ref, sizeof ref, "%s/threads.ini", dir);
-  snprintf(cmd, sizeof cmd, "%s fit " MPI_FIT_ARGS " --threads 2 --out %s "
-           ">/dev/null", tool, ref);
+  snprintf(cmd, sizeof cmd,
+           "%s fit " MPI_FIT_ARGS " --threads 2 --out %s "
+           ">/dev/null",
+           tool, ref);
   double cpu, wall = timed(cmd, &cpu);
   if (wall < 0.0) {
     fprintf(stderr, "bench_fit: %s failed\n", cmd);
     return 1;
   }
-  printf("%-34s wall %.2f s  cpu %.2f s\n", "fit paper --threads 2", wall,
-         cpu);
+  printf("%-34s wall %.2f s  cpu %.2f s\n", "fit paper --threads 2", wall, cpu);
   int status = 0;
   for (int threads = 1; threads <= 2; threads++) {
     snprintf(out, sizeof out, "%s/mpi%d.ini", dir, threads);

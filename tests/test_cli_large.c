@@ -215,8 +215,8 @@ static void velocity_at_15_digits(const char *rows, char *out, size_t cap) {
       if (strtod(txt, NULL) == v)
         break;
     }
-    int n = snprintf(out + pos, cap - pos, "%.*s%s%.*s",
-                     (int)(c1 + 1 - p), p, txt, (int)(nl + 1 - c2), c2);
+    int n = snprintf(out + pos, cap - pos, "%.*s%s%.*s", (int)(c1 + 1 - p), p,
+                     txt, (int)(nl + 1 - c2), c2);
     assert_true(n > 0 && (size_t)n < cap - pos);
     pos += (size_t)n;
     p = nl + 1;

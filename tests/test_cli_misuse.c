@@ -179,8 +179,9 @@ static void sensor_scales_should_be_plausible(void **state) {
            "compare --record %s --nu 2.28 --accel-scale %s", rec(),
            bad_accel[i]);
   /* the ends themselves are accepted */
-  assert_int_equal(support_cli_run(&cli, "record %s --nu 2.28 --gyro-scale "
-                                         "1310 --accel-scale 204.8 --json",
+  assert_int_equal(support_cli_run(&cli,
+                                   "record %s --nu 2.28 --gyro-scale "
+                                   "1310 --accel-scale 204.8 --json",
                                    rec()),
                    0);
 }

@@ -4,18 +4,18 @@
  * with exit 2 and no file, also when only rank 0 can see it (an existing
  * journal); a row whose solver fails is reported with its rank, the
  * others kept. `cylstab-mpi fit` on 1, 2 and 3 ranks gives the --out and
- * the JSON (but for the timings) of `cylstab fit --threads 2`. The slow cases, in slow/test_cli_mpi.c (make test-slow):
- * 1 rank, 2 ranks of 2 threads, and the jobs stopped part-way (SIGKILL of
- * rank 1, SIGTERM to rank 0, SIGTERM to mpirun: each a run of LONG long
- * enough for the signal to arrive part-way, and its resume). Needs Open
- * MPI (support_mpi.h). */
+ * the JSON (but for the timings) of `cylstab fit --threads 2`. The slow cases,
+ * in slow/test_cli_mpi.c (make test-slow): 1 rank, 2 ranks of 2 threads, and
+ * the jobs stopped part-way (SIGKILL of rank 1, SIGTERM to rank 0, SIGTERM to
+ * mpirun: each a run of LONG long enough for the signal to arrive part-way, and
+ * its resume). Needs Open MPI (support_mpi.h). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
 
-#include <cmocka.h>
 #include <cjson/cJSON.h>
+#include <cmocka.h>
 
 #include "support.h"
 #include "support_grid.h"

@@ -200,9 +200,10 @@ static void edge_should_be_the_ns_point_of_the_branch(void **state) {
 }
 
 /* mod_depth = NU:D reads the roll envelope's depth at the grid speed
- * (interpolated between the grid speeds around it): (10) beats at 2.6 (the band 2.55-2.63), so the depth read is
- * that of a beating motion, above mod_depth_min = 0.01 and below 1, and
- * its residual and verdict follow amp_tol (0.1, relative) exactly. */
+ * (interpolated between the grid speeds around it): (10) beats at 2.6 (the
+ * band 2.55-2.63), so the depth read is that of a beating motion, above
+ * mod_depth_min = 0.01 and below 1, and its residual and verdict follow amp_tol
+ * (0.1, relative) exactly. */
 static void mod_depth_should_be_read_at_the_speed(void **state) {
   (void)state;
   cylstab_params p;
@@ -448,8 +449,8 @@ static void coop_run(const cylstab_fit_target *t, const cylstab_params *p,
   coop_rank rk[COOP_RANKS];
   pthread_t th[COOP_RANKS];
   for (int k = 0; k < COOP_RANKS; k++) {
-    rk[k] = (coop_rank){&co, {k, COOP_RANKS, coop_share, &rk[k]}, t, p, *o,
-                        sample, r[k], -1};
+    rk[k] = (coop_rank){
+        &co, {k, COOP_RANKS, coop_share, &rk[k]}, t, p, *o, sample, r[k], -1};
     assert_int_equal(pthread_create(&th[k], NULL, coop_main, &rk[k]), 0);
   }
   for (int k = 0; k < COOP_RANKS; k++) {

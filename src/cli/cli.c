@@ -414,10 +414,10 @@ int cli_load_params(cli_ctx *ctx) {
  *
  * A temporary being written is listed in a table that a signal handler
  * (every signal whose default action ends the process: fatal_signals)
- * and an atexit handler read, so that an interrupted run leaves the final name as it was
- * (the previous file or nothing) and no temporary behind. The table is
- * the one mutable global of the tool: a signal handler has no other way
- * to know what to remove. */
+ * and an atexit handler read, so that an interrupted run leaves the final name
+ * as it was (the previous file or nothing) and no temporary behind. The table
+ * is the one mutable global of the tool: a signal handler has no other way to
+ * know what to remove. */
 
 /* Temporaries written at once (a verb writes one or two). */
 #define CLI_OUT_MAX_PENDING 8
@@ -453,18 +453,28 @@ static void on_fatal_signal(int sig) {
 #define CLI_CLASSIC_SIGNALS 6
 static size_t fatal_signals(int *sigs, size_t cap, size_t *n_faults) {
   static const int plain[] = {
-      SIGINT,  SIGTERM, SIGHUP,  SIGPIPE,   SIGQUIT, SIGXFSZ, /* classic */
-      SIGALRM, SIGUSR1, SIGUSR2, SIGVTALRM, SIGPROF, SIGXCPU,
+    SIGINT,
+    SIGTERM,
+    SIGHUP,
+    SIGPIPE,
+    SIGQUIT,
+    SIGXFSZ, /* classic */
+    SIGALRM,
+    SIGUSR1,
+    SIGUSR2,
+    SIGVTALRM,
+    SIGPROF,
+    SIGXCPU,
 #if defined(SIGPOLL)
-      SIGPOLL,
+    SIGPOLL,
 #elif defined(SIGIO)
-      SIGIO,
+    SIGIO,
 #endif
 #ifdef SIGSTKFLT
-      SIGSTKFLT,
+    SIGSTKFLT,
 #endif
 #ifdef SIGPWR
-      SIGPWR,
+    SIGPWR,
 #endif
   };
   static const int faults[] = {SIGABRT, SIGBUS, SIGFPE, SIGILL,
@@ -643,8 +653,7 @@ static int out_kind(const cli_ctx *ctx, const char *opt, const char *path,
   return CLI_OUT_FILE;
 }
 
-int cli_check_out_as(const cli_ctx *ctx, const char *option,
-                     const char *path) {
+int cli_check_out_as(const cli_ctx *ctx, const char *option, const char *path) {
   struct stat st;
   int exists;
   return out_kind(ctx, option, path, &st, &exists) < 0 ? CLI_USAGE : CLI_OK;

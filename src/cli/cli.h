@@ -299,8 +299,8 @@ typedef struct cli_out {
   char *path;   /* the name given */
   char *target; /* the name renamed over: path, its links followed */
   int is_stdout;
-  int direct; /* written through (device or FIFO) */
-  int slot;   /* entry + 1 in the cleanup table, 0 = none */
+  int direct;         /* written through (device or FIFO) */
+  int slot;           /* entry + 1 in the cleanup table, 0 = none */
   const char *option; /* the option that named it ("--out"), for messages */
 } cli_out;
 

@@ -88,8 +88,7 @@ static const char *help =
 
 /* The rest of the help (one string would pass the 4095 characters C
  * compilers must support). */
-static const char *help_tail =
-    CLI_COMMON_HELP
+static const char *help_tail = CLI_COMMON_HELP
     "\nAn unmet observation at the best set: the first line says \"no set "
     "that\nreproduces ...: none found in N evaluations; closest: ...\", "
     "exit 0, reproduced\nfalse. No candidate evaluated: exit 1, no --out.\n";

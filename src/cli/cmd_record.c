@@ -109,8 +109,8 @@ static const char *help_options =
     "                    swing_amp, period_s, axis, windows, "
     "spread\n";
 
-static const char *help_notes =
-    CLI_COMMON_HELP "\nThe rate amplitudes and frequencies are those of the dominant "
+static const char *help_notes = CLI_COMMON_HELP
+    "\nThe rate amplitudes and frequencies are those of the dominant "
     "spectral line of\nwx and wy (FFTW: Hann window, padded 16 times, "
     "parabolic peak), the estimator\n`cylstab regime` applies to the model. "
     "A constant roll or beating whose roll\nfrequency lies off the pendulum "

@@ -66,7 +66,8 @@ static const char *help =
     "  --gyro-scale C    counts per deg/s (default 131: +-250 deg/s; accepted\n"
     "                    1.64 to 1310, the MPU-6050's 131 to 16.4 a factor 10\n"
     "                    either way)\n"
-    "  --accel-scale C   counts per g (default 16384: +-2 g; accepted 204.8 to\n"
+    "  --accel-scale C   counts per g (default 16384: +-2 g; accepted 204.8 "
+    "to\n"
     "                    163840, its 16384 to 2048 a factor 10 either way)\n"
     "  --no-quantize     counts as real numbers, no 16-bit clipping\n"
     "  --axes LIST       the body axis each sensor axis measures, e.g. "
@@ -75,7 +76,8 @@ static const char *help =
     "  --seed N          the noise generator's seed (default 1)\n"
     "  --time-unit U     ms (default, integers as the Arduino's millis()) or "
     "s\n"
-    "  --swing-decay Z   damping ratio of the swing, in [0, 1) (default 0.002;\n"
+    "  --swing-decay Z   damping ratio of the swing, in [0, 1) (default "
+    "0.002;\n"
     "                    only with --swing)\n"
     "  --out FILE        the record ('-' for standard output; not with "
     "--json)\n"
@@ -171,8 +173,8 @@ static int gy_parse(cli_ctx *ctx, int argc, char **argv, gy_args *a) {
     return cli_error(ctx, CLI_USAGE,
                      "--swing-decay: only with --swing (the damping of the "
                      "zero-flow swing)");
-  else if ((rc = cli_resolve_speed(ctx, nu_arg, vel_arg, 1, &a->speed,
-                                   NULL)) != CLI_OK)
+  else if ((rc = cli_resolve_speed(ctx, nu_arg, vel_arg, 1, &a->speed, NULL)) !=
+           CLI_OK)
     return rc;
   if (n_arg != NULL) {
     if ((rc = parse_count(ctx, "--samples", n_arg, 16, 1e7, &v)) != CLI_OK)
@@ -208,8 +210,8 @@ static int gy_parse(cli_ctx *ctx, int argc, char **argv, gy_args *a) {
                ? rc
                : cli_error(ctx, CLI_USAGE, "--accel-noise %s: must be >= 0",
                            anoise_arg);
-  if (gs_arg != NULL && (rc = record_parse_scale(ctx, "--gyro-scale", gs_arg,
-                                                 0, &a->g.gyro_scale)) != CLI_OK)
+  if (gs_arg != NULL && (rc = record_parse_scale(ctx, "--gyro-scale", gs_arg, 0,
+                                                 &a->g.gyro_scale)) != CLI_OK)
     return rc;
   if (as_arg != NULL &&
       (rc = record_parse_scale(ctx, "--accel-scale", as_arg, 1,

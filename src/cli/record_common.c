@@ -41,8 +41,7 @@ int record_parse_scale(const cli_ctx *ctx, const char *name, const char *arg,
     return cli_error(ctx, CLI_USAGE,
                      "%s %s: accepted [%s, %s] counts per %s: the "
                      "MPU-6050's %s, a factor 10 either way",
-                     name, arg, cli_n(lo).s, cli_n(hi).s,
-                     accel ? "g" : "deg/s",
+                     name, arg, cli_n(lo).s, cli_n(hi).s, accel ? "g" : "deg/s",
                      accel ? "16384 to 2048 (full scale 2 to 16 g)"
                            : "131 to 16.4 (full scale 250 to 2000 deg/s)");
   return CLI_OK;

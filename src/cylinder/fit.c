@@ -1055,8 +1055,8 @@ int cylstab_fit_run(const cylstab_fit_target *t, const cylstab_params *base,
                  &jobs[mine[k]]);
     free(mine);
     cylstab_diag sd;
-    int sst = st != CYLSTAB_OK ? st
-                               : dist_share(o, jobs, nj, sizeof *jobs, &sd);
+    int sst =
+        st != CYLSTAB_OK ? st : dist_share(o, jobs, nj, sizeof *jobs, &sd);
     if (st == CYLSTAB_OK && sst != CYLSTAB_OK) {
       st = sst;
       c->status = sst;
@@ -1132,8 +1132,8 @@ int cylstab_fit_sample(const cylstab_fit_target *t, const cylstab_params *base,
 
 int cylstab_fit_sample_opts(const cylstab_fit_target *t,
                             const cylstab_params *base, size_t n,
-                            const cylstab_fit_opts *o,
-                            cylstab_fit_result *out, cylstab_diag *diag) {
+                            const cylstab_fit_opts *o, cylstab_fit_result *out,
+                            cylstab_diag *diag) {
   memset(out, 0, sizeof *out);
   int threads = o->threads;
   if (n < 1 || threads < 1)

@@ -359,8 +359,8 @@ int cylstab_model_large_rhs(double t, const double *y, double nu, double *f,
   return 0;
 }
 
-int cylstab_model_large_rhs_jac(double t, const double *y, double nu,
-                                double *f, double *jac, void *user) {
+int cylstab_model_large_rhs_jac(double t, const double *y, double nu, double *f,
+                                double *jac, void *user) {
   (void)t;
   const cylstab_model *m = user;
   core_pre pc;

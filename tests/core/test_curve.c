@@ -545,9 +545,9 @@ static void lpc_curve_at_a_large_scale_should_follow_the_parabola(void **s) {
     e_T = fmax(e_T, fabs(pt->orbit.period - 2.0 * PI / (1.0 + q / 4.0)));
     for (size_t k = 0; k < pt->orbit.m; k++) {
       const double *x = pt->orbit.x + 2 * k;
-      e_r = fmax(e_r, fabs((x[0] * x[0] + x[1] * x[1]) /
-                               (LPC_SCALE * LPC_SCALE) -
-                           q / 2.0));
+      e_r =
+          fmax(e_r, fabs((x[0] * x[0] + x[1] * x[1]) / (LPC_SCALE * LPC_SCALE) -
+                         q / 2.0));
     }
   }
   fprintf(stderr,

@@ -416,8 +416,8 @@ int cylstab_fit_sample(const cylstab_fit_target *t, const cylstab_params *base,
  * (dist) of o; its other fields are not used. */
 int cylstab_fit_sample_opts(const cylstab_fit_target *t,
                             const cylstab_params *base, size_t n,
-                            const cylstab_fit_opts *o,
-                            cylstab_fit_result *out, cylstab_diag *diag);
+                            const cylstab_fit_opts *o, cylstab_fit_result *out,
+                            cylstab_diag *diag);
 
 /* Scaled coordinate in [0, 1] <-> the parameter's value. */
 double cylstab_fit_unscale(const cylstab_fit_free *f, double u);
